@@ -1,0 +1,59 @@
+"""What the grader assumes about the simulator's events, in one place.
+
+The simulator (llm_mars/sim/) decides how it reports game elements and actions;
+the execution grader reads those reports. Every name or rule the grader relies
+on is here, so aligning with the simulator is an edit of this module only.
+"""
+from __future__ import annotations
+
+import re
+
+# ElementChanged.change values.
+TAKEN: frozenset[str] = frozenset({"taken"})  # a robot picked the element up (layer from a stack/plate, cherry)
+PLACED: frozenset[str] = frozenset({"placed"})  # a layer put down (on a plate: part of a cake there)
+DROPPED: frozenset[str] = frozenset({"dropped"})  # lost on the field: no longer held, counts nowhere
+IN_BASKET: frozenset[str] = frozenset({"in_basket"})  # a cherry put into a basket
+ON_CAKE: frozenset[str] = frozenset({"on_cake"})  # a cherry put on top of a cake
+
+# ActionOutcome.action for the task types graded from action outcomes.
+ACTION_FUNNY = "funny_action"
+ACTION_ANNOUNCE = "announce_score"
+ACTION_WAIT = "wait"
+WAIT_PARAM_SECONDS = "seconds"  # params key holding the requested wait, if the sim reports it
+
+# Layers of one cake stand at (nearly) the same point of a plate: two placed layers
+# closer than this belong to the same cake. A layer is 0.12 m across.
+SAME_CAKE_RADIUS_M = 0.06
+# A cherry on a cake lies on the cake's axis; this much slack.
+CHERRY_ON_CAKE_RADIUS_M = 0.08
+
+# Layers of a cake are reported bottom first: placement events of one cake are in
+# record order bottom -> top (events of equal t_ns keep their write order in the log).
+
+_LAYER_COLOR_RE = re.compile(r"^layer_(brown|yellow|pink)(?:_|$)")
+
+
+def layer_color(element_id: str) -> str | None:
+    """A layer's colour from its id (``layer_brown_1_2`` -> brown), None when the id does not say."""
+    m = _LAYER_COLOR_RE.match(element_id)
+    return m.group(1) if m else None
+
+
+def is_plate(place: str | None) -> bool:
+    return place is not None and place.startswith("plate_")
+
+
+def is_stack(place: str | None) -> bool:
+    return place is not None and place.startswith("stack_")
+
+
+def is_support(place: str | None) -> bool:
+    return place is not None and place.startswith("support_")
+
+
+def is_basket(place: str | None) -> bool:
+    return place is not None and place.startswith("basket_")
+
+
+# Opponent behaviours a benchmark item may ask for (the simulator's opponent modes).
+OPPONENT_MODES: tuple[str, ...] = ("none", "patrol", "contest")

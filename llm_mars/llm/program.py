@@ -1,0 +1,328 @@
+"""The compact task program the model writes, and its parse back into tasks.
+
+The model does not write XML: it writes, per robot, the list of tasks of the
+command in a word-level form whose values are the same tokens as in the command,
+
+    black_samurai : take_layers stack brown 1 ; build_cake plate 2 legendary
+    | orange_shogun : retry 3 ( collect_cherries support north 10 ) ; fill_basket
+    | any : return_home
+
+and ``expand.py`` turns each task into a subtree over the node library. A
+section ``any`` holds tasks the command left to "someone"; expansion allocates
+them (``allocate_any``). Tasks carry the evaluation format (robot, type, params).
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from typing import Union
+
+ROBOTS: tuple[str, ...] = ("black_samurai", "orange_shogun")
+SECTION_NAMES: tuple[str, ...] = ROBOTS + ("any",)
+COLORS: tuple[str, ...] = ("brown", "yellow", "pink")
+SUPPORTS: tuple[str, ...] = ("blue", "green", "south", "north")
+RECIPES: tuple[str, ...] = ("legendary", "any")
+N_PLATES = 5
+N_STACKS = 4
+N_WAYPOINTS = 4
+MAX_TASKS_PER_ROBOT = 8
+MAX_NUMBER = 999
+
+# Task types of the evaluation (eval/bench_format.py uses the same names).
+TASK_TYPES: tuple[str, ...] = (
+    "take_layers", "build_cake", "cherry_on_cake", "collect_cherries", "fill_basket", "steal_cake",
+    "go_to", "return_home", "funny_action", "estimate_score", "wait",
+)
+WRAPPERS: tuple[str, ...] = ("retry", "fallback", "if_time_left")
+
+# Tokens of the program language that are not plain English words: the tokenizer
+# keeps each of them as one token.
+PROGRAM_KEYWORDS: tuple[str, ...] = ROBOTS + TASK_TYPES + ("if_time_left",)
+
+_TOKEN_RE = re.compile(r"[^\W\d_]+|\d|[^\w\s]|_")
+
+
+class ProgramError(ValueError):
+    """A program text that is not in the program language; says which token and why."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One task of a command, in the evaluation format: who does what, with which values."""
+
+    robot: str  # black_samurai | orange_shogun | any
+    type: str
+    params: dict[str, str | int] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, object]:
+        return {"robot": self.robot, "type": self.type, "params": dict(self.params)}
+
+
+@dataclass(frozen=True)
+class Wrapper:
+    """retry N ( ... ), fallback ( ... ; ... ), if_time_left S ( ... ) around some tasks."""
+
+    kind: str
+    value: int | None
+    tasks: tuple[Task, ...]
+
+
+Item = Union[Task, Wrapper]
+
+
+@dataclass(frozen=True)
+class Program:
+    sections: tuple[tuple[str, tuple[Item, ...]], ...]
+
+    def tasks(self) -> list[Task]:
+        out: list[Task] = []
+        for _, items in self.sections:
+            for it in items:
+                out.extend(it.tasks if isinstance(it, Wrapper) else (it,))
+        return out
+
+    def items(self, robot: str) -> tuple[Item, ...]:
+        for r, items in self.sections:
+            if r == robot:
+                return items
+        return ()
+
+
+def tokenize_words(text: str) -> list[str]:
+    """The same split as the model's pre-tokenizer, keeping program keywords whole."""
+    out: list[str] = []
+    for word in text.lower().split():
+        if word in PROGRAM_KEYWORDS:
+            out.append(word)
+        else:
+            out.extend(_TOKEN_RE.findall(word))
+    return out
+
+
+# ---------------------------------------------------------------- formatting
+
+def _num(n: int) -> str:
+    return str(int(n))
+
+
+def _plate_words(name: str) -> str:
+    # plate_2 -> "plate 2"; opponent_plate_2 -> "opponent plate 2"
+    return name.replace("_", " ")
+
+
+def place_words(place: str) -> str:
+    if place.startswith("wp_"):
+        return "waypoint " + place[3:]
+    if place.startswith("support_"):
+        return "support " + place[8:]
+    return place.replace("_", " ")
+
+
+def format_task(t: Task) -> str:
+    p = t.params
+    if t.type == "take_layers":
+        return f"take_layers {place_words(str(p['stack']))}" if p.get("stack") else f"take_layers {p['color']}"
+    if t.type == "build_cake":
+        return f"build_cake {_plate_words(str(p['plate']))} {p.get('recipe', 'any')}"
+    if t.type == "cherry_on_cake":
+        return f"cherry_on_cake {_plate_words(str(p['plate']))}"
+    if t.type == "collect_cherries":
+        s = f"collect_cherries {place_words(str(p['support']))}"
+        return s + (f" {_num(int(p['count']))}" if "count" in p else "")
+    if t.type == "fill_basket":
+        return "fill_basket" + (f" {_num(int(p['count']))}" if "count" in p else "")
+    if t.type == "steal_cake":
+        return f"steal_cake {_plate_words(str(p['from_plate']))} {_plate_words(str(p['to_plate']))}"
+    if t.type == "go_to":
+        return f"go_to {place_words(str(p['place']))}"
+    if t.type == "estimate_score":
+        return "estimate_score" + (f" {_num(int(p['estimate']))}" if "estimate" in p else "")
+    if t.type == "wait":
+        return f"wait {_num(int(p['seconds']))}"
+    if t.type in ("return_home", "funny_action"):
+        return t.type
+    raise ProgramError(f"unknown task type {t.type!r}")
+
+
+def format_item(it: Item) -> str:
+    if isinstance(it, Task):
+        return format_task(it)
+    inner = " ; ".join(format_task(t) for t in it.tasks)
+    head = it.kind if it.value is None else f"{it.kind} {_num(it.value)}"
+    return f"{head} ( {inner} )"
+
+
+def format_program(prog: Program) -> str:
+    return " | ".join(f"{r} : " + " ; ".join(format_item(i) for i in items) for r, items in prog.sections)
+
+
+# ---------------------------------------------------------------- parsing
+
+class _Reader:
+    def __init__(self, tokens: list[str]) -> None:
+        self.toks = tokens
+        self.i = 0
+
+    def peek(self) -> str | None:
+        return self.toks[self.i] if self.i < len(self.toks) else None
+
+    def take(self, *allowed: str) -> str:
+        tok = self.peek()
+        if tok is None:
+            raise ProgramError(f"program ends early at token {self.i}; expected {' or '.join(allowed) or 'more'}")
+        if allowed and tok not in allowed:
+            raise ProgramError(f"token {self.i} {tok!r}: expected {' or '.join(allowed)}")
+        self.i += 1
+        return tok
+
+    def number(self, lo: int, hi: int) -> int:
+        digits = ""
+        while (tok := self.peek()) is not None and tok.isdigit() and len(tok) == 1:
+            digits += tok
+            self.i += 1
+        if not digits:
+            raise ProgramError(f"token {self.i} {self.peek()!r}: expected a number")
+        n = int(digits)
+        if not lo <= n <= hi:
+            raise ProgramError(f"number {n} before token {self.i} is out of range {lo}..{hi}")
+        return n
+
+    def maybe_number(self, lo: int, hi: int) -> int | None:
+        tok = self.peek()
+        return self.number(lo, hi) if tok is not None and tok.isdigit() else None
+
+    def plate(self) -> str:
+        if self.peek() == "opponent":
+            self.take("opponent")
+            self.take("plate")
+            return f"opponent_plate_{self.number(1, N_PLATES)}"
+        self.take("plate")
+        return f"plate_{self.number(1, N_PLATES)}"
+
+    def own_plate(self) -> str:
+        self.take("plate")
+        return f"plate_{self.number(1, N_PLATES)}"
+
+    def stack(self) -> str:
+        self.take("stack")
+        color = self.take(*COLORS)
+        return f"stack_{color}_{self.number(1, N_STACKS)}"
+
+    def support(self) -> str:
+        self.take("support")
+        return f"support_{self.take(*SUPPORTS)}"
+
+    def place(self) -> str:
+        tok = self.peek()
+        if tok in ("plate", "opponent"):
+            return self.plate()
+        if tok == "stack":
+            return self.stack()
+        if tok == "support":
+            return self.support()
+        if tok == "waypoint":
+            self.take("waypoint")
+            return f"wp_{self.number(1, N_WAYPOINTS)}"
+        return self.take("basket", "home", "center")
+
+
+def _parse_task(r: _Reader, robot: str) -> Task:
+    kind = r.take(*TASK_TYPES)
+    p: dict[str, str | int] = {}
+    if kind == "take_layers":
+        if r.peek() == "stack":
+            p["stack"] = r.stack()
+            p["color"] = str(p["stack"]).split("_")[1]
+        else:
+            p["color"] = r.take(*COLORS)
+    elif kind == "build_cake":
+        p["plate"] = r.own_plate()
+        p["recipe"] = r.take(*RECIPES)
+    elif kind == "cherry_on_cake":
+        p["plate"] = r.own_plate()
+    elif kind == "collect_cherries":
+        p["support"] = r.support()
+        if (n := r.maybe_number(1, 10)) is not None:
+            p["count"] = n
+    elif kind == "fill_basket":
+        if (n := r.maybe_number(1, 10)) is not None:
+            p["count"] = n
+    elif kind == "steal_cake":
+        r.take("opponent")
+        r.take("plate")
+        p["from_plate"] = f"opponent_plate_{r.number(1, N_PLATES)}"
+        p["to_plate"] = r.own_plate()
+    elif kind == "go_to":
+        p["place"] = r.place()
+    elif kind == "estimate_score":
+        if (n := r.maybe_number(0, MAX_NUMBER)) is not None:
+            p["estimate"] = n
+    elif kind == "wait":
+        p["seconds"] = r.number(1, 100)
+    return Task(robot, kind, p)
+
+
+def _parse_item(r: _Reader, robot: str) -> Item:
+    tok = r.peek()
+    if tok not in WRAPPERS:
+        return _parse_task(r, robot)
+    kind = r.take(*WRAPPERS)
+    value: int | None = None
+    if kind == "retry":
+        value = r.number(2, 10)
+    elif kind == "if_time_left":
+        value = r.number(1, 100)
+    r.take("(")
+    tasks = [_parse_task(r, robot)]
+    while r.peek() == ";":
+        r.take(";")
+        tasks.append(_parse_task(r, robot))
+    r.take(")")
+    if kind == "fallback" and len(tasks) < 2:
+        raise ProgramError(f"fallback before token {r.i} needs at least two alternatives")
+    return Wrapper(kind, value, tuple(tasks))
+
+
+def parse_program(text: str | list[str]) -> Program:
+    """Parse a program (text or word tokens); raises ProgramError saying where it is wrong."""
+    tokens = tokenize_words(text) if isinstance(text, str) else [t for t in text if t not in ("<eos>",)]
+    r = _Reader(tokens)
+    sections: list[tuple[str, tuple[Item, ...]]] = []
+    seen: set[str] = set()
+    while True:
+        robot = r.take(*SECTION_NAMES)
+        if robot in seen:
+            raise ProgramError(f"robot {robot!r} has two sections")
+        seen.add(robot)
+        r.take(":")
+        items = [_parse_item(r, robot)]
+        while r.peek() == ";":
+            r.take(";")
+            items.append(_parse_item(r, robot))
+        n_tasks = sum(len(i.tasks) if isinstance(i, Wrapper) else 1 for i in items)
+        if n_tasks > MAX_TASKS_PER_ROBOT:
+            raise ProgramError(f"robot {robot!r} has {n_tasks} tasks; at most {MAX_TASKS_PER_ROBOT}")
+        sections.append((robot, tuple(items)))
+        if r.peek() is None:
+            break
+        r.take("|")
+    order = [SECTION_NAMES.index(s) for s, _ in sections]
+    if order != sorted(order):
+        raise ProgramError("sections must come in the order black_samurai, orange_shogun, any")
+    return Program(tuple(sections))
+
+
+def allocate_any(prog: Program) -> Program:
+    """Give each task of the ``any`` section to the robot with fewer tasks (ties: black_samurai)."""
+    items = {r: list(prog.items(r)) for r in ROBOTS}
+    counts = {r: sum(len(i.tasks) if isinstance(i, Wrapper) else 1 for i in items[r]) for r in ROBOTS}
+    for it in prog.items("any"):
+        robot = min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
+        if isinstance(it, Task):
+            items[robot].append(Task(robot, it.type, dict(it.params)))
+            counts[robot] += 1
+        else:
+            moved = tuple(Task(robot, t.type, dict(t.params)) for t in it.tasks)
+            items[robot].append(Wrapper(it.kind, it.value, moved))
+            counts[robot] += len(moved)
+    return Program(tuple((r, tuple(items[r])) for r in ROBOTS if items[r]))

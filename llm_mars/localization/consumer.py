@@ -1,0 +1,207 @@
+"""Localization as a consumer of the log: one particle filter per robot of ours.
+
+Reads ``/{robot}/odom`` (predict, then publish), ``/{robot}/scan`` (beacon
+update) and ``/camera/detections`` (marker update); publishes
+``/{robot}/pose_estimate`` (foxglove PoseInFrame, frame "field") and
+``/{robot}/pose_estimate/covariance`` once per odometry reading (40 Hz).
+Everything else is ignored.
+
+The fold owns its state: ``step`` updates the state it is given and returns it
+(copying 500 particles per record would cost more than the filter), so a state
+passed to ``step`` must not be used again. Replaying the same records from
+``initial`` gives bit-identical estimates: each robot's filter draws from its own
+child of ``default_rng([seed, STAGE_ID])``, so one robot's records never shift
+the other's random stream.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..log.record import Record
+from ..msgs.base import NS_PER_S, OUR_ROBOTS, Event
+from ..msgs.foxglove import LaserScan, Pose, PoseEstimated, Timestamp
+from ..msgs.perception import CameraDetections
+from ..msgs.run import RunStarted, Team
+from ..msgs.sensors import PoseCovariance, WheelOdometry
+from ..sim.field import Field, load_field
+from . import particle_filter as pf
+from .odom_history import IDENTITY, OdometryHistory, Pose2, compose, inverse
+
+STAGE_ID = 4  # localization's stream in default_rng([seed, STAGE_ID])
+FRAME_ID = "field"
+
+
+class LocalizationError(ValueError):
+    """A record the filter cannot use as it stands (time going backwards, a malformed scan)."""
+
+
+@dataclass(frozen=True)
+class LocalizationConfig:
+    filter: pf.ParticleFilterConfig = pf.ParticleFilterConfig()
+    robots: tuple[str, ...] = OUR_ROBOTS  # whose pose is estimated
+    use_beacons: bool = True
+    use_camera: bool = True
+    # The other team's beacons are retroreflective too if the table carries them; the
+    # outlier floor copes with unknown reflectors either way.
+    include_other_team_beacons: bool = False
+    odom_period_s: float = 0.025  # assumed span of the very first odometry increment
+
+
+def start_pose(field_: Field, robot: str, team: Team) -> Pose2:
+    """A robot's start pose: the centre of its start plate, its start heading (given for blue, mirrored about x = 1 for green)."""
+    spec = field_.raw["robots"].get(robot)
+    if spec is None:
+        raise LocalizationError(f"robot {robot!r} is not in field.json 'robots' (known: {sorted(field_.raw['robots'])})")
+    x, y = field_.position(f"plate_{int(spec['start_plate'])}", team)
+    yaw = float(spec["start_yaw_rad"])
+    if team == "green":
+        yaw = math.pi - yaw
+    return x, y, float(pf.wrap_angle(yaw))
+
+
+@dataclass
+class RobotFilter:
+    particles: np.ndarray  # (N, 3) x_m, y_m, yaw_rad in the field frame
+    weights: np.ndarray  # (N,)
+    rng: np.random.Generator
+    history: OdometryHistory
+    last_odom_t_ns: int | None = None
+    resamples: int = 0
+    beacon_updates: int = 0
+    camera_updates: int = 0
+
+
+@dataclass
+class LocalizationState:
+    team: Team
+    beacons_xy: np.ndarray  # (B, 2)
+    marker_robot: dict[int, str]  # marker id -> robot of ours
+    filters: dict[str, RobotFilter] = field(default_factory=dict)
+
+
+def _beacons(field_: Field, team: Team, both: bool) -> np.ndarray:
+    raw = field_.raw["beacons"]
+    teams = ("blue", "green") if both else (team,)
+    return np.asarray([xy for t in teams for xy in raw[t]], dtype=np.float64)
+
+
+def _maybe_resample(f: RobotFilter, cfg: pf.ParticleFilterConfig) -> None:
+    if pf.effective_sample_size(f.weights) < cfg.resample_ess_ratio * f.weights.shape[0]:
+        idx = pf.systematic_resample(f.weights, f.rng)
+        f.particles = f.particles[idx]
+        f.weights = np.full(f.weights.shape[0], 1.0 / f.weights.shape[0])
+        f.resamples += 1
+
+
+class LocalizationConsumer:
+    name = "localization"
+    derived_topics: tuple[str, ...] = (PoseEstimated.TOPIC, PoseCovariance.TOPIC)
+
+    def __init__(self, config: LocalizationConfig | None = None, field_: Field | None = None) -> None:
+        self.config = config or LocalizationConfig()
+        self.field = field_ or load_field()
+
+    def initial(self, run: RunStarted) -> LocalizationState:
+        cfg = self.config
+        children = np.random.default_rng([run.seed, STAGE_ID]).spawn(len(cfg.robots))
+        horizon_ns = int(cfg.filter.history_s * NS_PER_S)
+        filters: dict[str, RobotFilter] = {}
+        for robot, rng in zip(cfg.robots, children):
+            particles, weights = pf.initial_particles(start_pose(self.field, robot, run.team), cfg.filter, rng)
+            filters[robot] = RobotFilter(particles, weights, rng, OdometryHistory(horizon_ns))
+        markers = {int(self.field.raw["robots"][r]["marker_id"]): r for r in cfg.robots}
+        beacons = _beacons(self.field, run.team, cfg.include_other_team_beacons)
+        return LocalizationState(team=run.team, beacons_xy=beacons, marker_robot=markers, filters=filters)
+
+    def step(self, state: LocalizationState, record: Record) -> tuple[LocalizationState, list[tuple[Event, str | None]]]:
+        event = record.event
+        if isinstance(event, WheelOdometry):
+            f = state.filters.get(event.robot)
+            if f is None:
+                return state, []
+            return state, self._on_odometry(f, event)
+        if isinstance(event, LaserScan) and self.config.use_beacons:
+            f = state.filters.get(record.robot or "")
+            if f is not None:
+                self._on_scan(state, f, event, record.topic)
+            return state, []
+        if isinstance(event, CameraDetections) and self.config.use_camera:
+            self._on_camera(state, event)
+        return state, []
+
+    # -- handlers ---------------------------------------------------------------------------------
+
+    def _on_odometry(self, f: RobotFilter, odom: WheelOdometry) -> list[tuple[Event, str | None]]:
+        cfg = self.config.filter
+        t_start = (
+            f.last_odom_t_ns if f.last_odom_t_ns is not None else odom.t_ns - int(self.config.odom_period_s * NS_PER_S)
+        )
+        if odom.t_ns <= t_start:
+            raise LocalizationError(
+                f"/{odom.robot}/odom went back in time: reading at {odom.t_ns} ns after one at {t_start} ns"
+            )
+        f.particles = pf.motion_model(f.particles, odom.dx_m, odom.dy_m, odom.dyaw_rad, cfg, f.rng)
+        f.history.append(t_start, odom.t_ns, (odom.dx_m, odom.dy_m, odom.dyaw_rad))
+        f.last_odom_t_ns = odom.t_ns
+        mean, cov = pf.estimate(f.particles, f.weights)
+        stamp = Timestamp.from_ns(odom.t_ns)
+        pose = PoseEstimated(
+            timestamp=stamp, frame_id=FRAME_ID, pose=Pose.planar(float(mean[0]), float(mean[1]), float(mean[2]))
+        )
+        covariance = PoseCovariance(
+            t_ns=odom.t_ns,
+            robot=odom.robot,
+            covariance=[float(v) for v in cov.ravel()],
+            effective_particles=pf.effective_sample_size(f.weights),
+        )
+        return [(pose, odom.robot), (covariance, odom.robot)]
+
+    def _on_scan(self, state: LocalizationState, f: RobotFilter, scan: LaserScan, topic: str) -> None:
+        cfg = self.config.filter
+        ranges = np.asarray(scan.ranges, dtype=np.float64)
+        intensities = np.asarray(scan.intensities, dtype=np.float64)
+        if ranges.shape != intensities.shape:
+            raise LocalizationError(f"{topic}: {ranges.size} ranges but {intensities.size} intensities")
+        obs = pf.extract_beacon_observations(ranges, intensities, scan.start_angle, scan.end_angle, cfg)
+        if obs.range_m.size == 0:
+            return
+        r, b = obs.range_m, obs.bearing_rad
+        if cfg.deskew:
+            r, b = self._deskew(f, scan.stamp_ns(), obs)
+        ll = pf.beacon_log_likelihood(f.particles, r, b, state.beacons_xy, cfg)
+        f.weights = pf.reweight(f.weights, ll)
+        f.beacon_updates += 1
+        _maybe_resample(f, cfg)
+
+    def _deskew(self, f: RobotFilter, stamp_ns: int, obs: pf.BeaconObservations) -> tuple[np.ndarray, np.ndarray]:
+        """Re-express each sighting from where the robot was when its beams were taken to where it is now."""
+        r_out = np.empty_like(obs.range_m)
+        b_out = np.empty_like(obs.bearing_rad)
+        for i in range(obs.range_m.size):
+            t_ns = stamp_ns - int(round(float(obs.age_s[i]) * NS_PER_S))
+            then = f.history.pose_at(t_ns) or IDENTITY
+            r, b = float(obs.range_m[i]), float(obs.bearing_rad[i])
+            x, y, _ = compose(then, (r * math.cos(b), r * math.sin(b), 0.0))
+            r_out[i] = math.hypot(x, y)
+            b_out[i] = math.atan2(y, x)
+        return r_out, b_out
+
+    def _on_camera(self, state: LocalizationState, det: CameraDetections) -> None:
+        cfg = self.config.filter
+        for marker in det.markers:
+            robot = state.marker_robot.get(marker.marker_id)
+            f = state.filters.get(robot) if robot is not None else None
+            if f is None:
+                continue
+            then = f.history.pose_at(det.frame_t_ns)
+            if then is None:
+                continue  # older than the odometry memory: cannot be brought to the present
+            # Field pose now = marker pose at exposure (+) body-now seen from body-then.
+            now = compose((marker.x_m, marker.y_m, marker.yaw_rad), inverse(then))
+            ll = pf.camera_log_likelihood(f.particles, now, cfg)
+            f.weights = pf.reweight(f.weights, ll)
+            f.camera_updates += 1
+            _maybe_resample(f, cfg)

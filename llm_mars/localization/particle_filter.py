@@ -1,0 +1,288 @@
+"""Monte Carlo localization of one robot on the Eurobot table (PythonRobotics style).
+
+The filter is a set of small functions over a particle array ``(N, 3)`` of
+``(x_m, y_m, yaw_rad)`` in the field frame and normalized weights ``(N,)``:
+
+- ``motion_model``: move every particle by the wheel-odometry increment
+  (body frame) with noise proportional to the motion.
+- ``extract_beacon_observations``: turn a LiDAR scan into beacon
+  observations (range to the beacon's centre, bearing, time within the scan).
+- ``beacon_log_likelihood`` / ``camera_log_likelihood``: how well each particle
+  explains the observations (Gaussian, with an outlier floor so that a
+  reflective thing that is not a known beacon, or a wrong marker, cannot wipe
+  the particle set out).
+- ``systematic_resample``: filterpy's systematic resampling, drawing its one
+  offset from our generator.
+- ``estimate``: weighted mean and covariance.
+
+Everything is vectorized over particles; no function reads a clock or the
+global RNG. Parameters live in ``ParticleFilterConfig``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class ParticleFilterConfig:
+    """Filter parameters. Noise figures are a little wider than the sensors' own (see the
+    sensor-realism note): a filter that is more confident than its sensors collapses."""
+
+    n_particles: int = 500
+    # Initial spread around the start pose.
+    init_sigma_xy_m: float = 0.02
+    init_sigma_yaw_rad: float = 0.03
+    # Odometry noise, as standard deviations per increment.
+    odom_trans_sigma_per_m: float = 0.03  # of the distance travelled [m/m] (sensors: 1-2 %)
+    odom_yaw_sigma_per_m: float = 0.035  # heading drift [rad/m] (sensors: ~1 deg/m = 0.017)
+    odom_yaw_sigma_per_rad: float = 0.03  # of the rotation [rad/rad]
+    odom_floor_sigma_m: float = 0.0004  # per increment, keeps the set diverse at rest [m]
+    odom_floor_sigma_rad: float = 0.0004  # [rad]
+    # LiDAR beacons.
+    beacon_min_intensity: float = 200.0  # returns at or above are retroreflective
+    beacon_radius_m: float = 0.05  # beacons are 0.1 m cylinders; the return comes from the surface
+    scan_min_range_m: float = 0.15
+    scan_max_range_m: float = 8.0
+    cluster_max_gap_beams: int = 1  # a lost beam inside a beacon's run does not split it
+    cluster_max_range_jump_m: float = 0.15  # a range jump this large starts a new cluster
+    cluster_extra_width_beams: float = 2.5  # clusters wider than the beacon's span + this are not beacons
+    beacon_range_sigma_m: float = 0.015  # + beacon_range_sigma_per_m * range
+    beacon_range_sigma_per_m: float = 0.01
+    beacon_bearing_sigma_rad: float = 0.012
+    beacon_outlier_sigmas: float = 3.5  # log-likelihood floor per observation, in sigmas
+    scan_period_s: float = 0.1  # beams are taken in index order over this time, ending at the stamp
+    deskew: bool = True
+    # Camera markers (pose of our robot from the overhead camera).
+    camera_sigma_xy_m: float = 0.03
+    camera_sigma_yaw_rad: float = 0.06
+    camera_outlier_sigmas: float = 3.5
+    # Resampling.
+    resample_ess_ratio: float = 0.5  # resample when N_eff < ratio * N
+    # How much odometry history is kept to move delayed observations to the present.
+    history_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.n_particles < 2:
+            raise ValueError(f"ParticleFilterConfig.n_particles must be >= 2, got {self.n_particles}")
+        if not 0.0 < self.resample_ess_ratio <= 1.0:
+            raise ValueError(f"ParticleFilterConfig.resample_ess_ratio must be in (0, 1], got {self.resample_ess_ratio}")
+
+
+class BeaconObservations(NamedTuple):
+    """Beacon sightings of one scan, in the robot frame at the filter's time."""
+
+    range_m: np.ndarray  # (M,) distance to the beacon's centre
+    bearing_rad: np.ndarray  # (M,) counter-clockwise from the robot's forward axis
+
+
+def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
+    """Wrap to [-pi, pi) (arrays or floats)."""
+    return (a + math.pi) % TWO_PI - math.pi
+
+
+def initial_particles(
+    pose: tuple[float, float, float], config: ParticleFilterConfig, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Particles spread around a known pose, equal weights."""
+    n = config.n_particles
+    noise = rng.standard_normal((n, 3))  # (N, 3)
+    scale = np.array([config.init_sigma_xy_m, config.init_sigma_xy_m, config.init_sigma_yaw_rad])
+    particles = np.asarray(pose, dtype=np.float64) + noise * scale
+    particles[:, 2] = wrap_angle(particles[:, 2])
+    return particles, np.full(n, 1.0 / n)
+
+
+def motion_model(
+    particles: np.ndarray,
+    dx_m: float,
+    dy_m: float,
+    dyaw_rad: float,
+    config: ParticleFilterConfig,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """Apply a body-frame odometry increment to every particle, each with its own noise.
+
+    The increment is rotated into the field frame at the mid-increment heading
+    (second-order accurate for an arc)."""
+    n = particles.shape[0]
+    dist_m = math.hypot(dx_m, dy_m)
+    sigma_t = config.odom_trans_sigma_per_m * dist_m + config.odom_floor_sigma_m
+    sigma_r = (
+        config.odom_yaw_sigma_per_m * dist_m
+        + config.odom_yaw_sigma_per_rad * abs(dyaw_rad)
+        + config.odom_floor_sigma_rad
+    )
+    noise = rng.standard_normal((n, 3))  # (N, 3)
+    ndx = dx_m + sigma_t * noise[:, 0]
+    ndy = dy_m + sigma_t * noise[:, 1]
+    ndyaw = dyaw_rad + sigma_r * noise[:, 2]
+    mid = particles[:, 2] + 0.5 * ndyaw
+    c, s = np.cos(mid), np.sin(mid)
+    out = np.empty_like(particles)
+    out[:, 0] = particles[:, 0] + c * ndx - s * ndy
+    out[:, 1] = particles[:, 1] + s * ndx + c * ndy
+    out[:, 2] = wrap_angle(particles[:, 2] + ndyaw)
+    return out
+
+
+def select_beacon_beams(ranges_m: np.ndarray, intensities: np.ndarray, config: ParticleFilterConfig) -> np.ndarray:
+    """Indices of the retroreflective returns in a foxglove LaserScan (range 0 = no return)."""
+    if intensities.shape != ranges_m.shape:
+        raise ValueError(f"LaserScan has {ranges_m.shape[0]} ranges but {intensities.shape[0]} intensities")
+    bright = (
+        (intensities >= config.beacon_min_intensity)
+        & (ranges_m >= config.scan_min_range_m)
+        & (ranges_m <= config.scan_max_range_m)
+    )
+    return np.flatnonzero(bright)
+
+
+def beam_ages_s(idx: np.ndarray, n_beams: int, config: ParticleFilterConfig) -> np.ndarray:
+    """How long before the scan's stamp (its end) each beam was taken: beam i at (n-1-i)/n of a turn."""
+    return config.scan_period_s * (n_beams - 1 - idx) / n_beams
+
+
+def _split_runs(idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterConfig) -> list[np.ndarray]:
+    """Group sorted beam indices into runs of neighbouring beams, joining across beam 0.
+
+    Returns positions into ``idx`` (not beam indices)."""
+    breaks = (np.diff(idx) > 1 + config.cluster_max_gap_beams) | (
+        np.abs(np.diff(range_m)) > config.cluster_max_range_jump_m
+    )
+    starts = np.concatenate(([0], np.flatnonzero(breaks) + 1))
+    ends = np.concatenate((starts[1:], [idx.size]))
+    runs = [np.arange(a, b) for a, b in zip(starts.tolist(), ends.tolist())]
+    # The scan is a circle: a beacon straddling beam 0 shows up as a last and a first run.
+    if len(runs) > 1:
+        first, last = runs[0], runs[-1]
+        gap = idx[first[0]] + n - idx[last[-1]]
+        jump = abs(range_m[first[0]] - range_m[last[-1]])
+        if gap <= 1 + config.cluster_max_gap_beams and jump <= config.cluster_max_range_jump_m:
+            runs = [np.concatenate((last, first))] + runs[1:-1]
+    return runs
+
+
+def cluster_beacon_beams(
+    idx: np.ndarray,
+    range_m: np.ndarray,
+    bearing_rad: np.ndarray,
+    n_beams: int,
+    beam_step_rad: float,
+    config: ParticleFilterConfig,
+) -> BeaconObservations:
+    """Beacon observations from the bright beams ``idx`` of a scan of ``n_beams``.
+
+    ``range_m``/``bearing_rad`` are the beams' returns, already moved to a common
+    viewpoint (the robot now) if the scan was deskewed. Neighbouring beams form a
+    cluster. A return at angle ``phi`` from the cluster's centre line, at range r on
+    the surface of a cylinder of radius R, comes from a centre at distance
+    ``r cos(phi) + sqrt(R^2 - (r sin(phi))^2)`` (the near side of the circle); the
+    cluster's range is the mean of that over its beams, its bearing the mean bearing.
+    Clusters much wider than a beacon's angular span are dropped (not a beacon)."""
+    empty = BeaconObservations(np.empty(0), np.empty(0))
+    if idx.size == 0:
+        return empty
+    radius = config.beacon_radius_m
+    out_r: list[float] = []
+    out_b: list[float] = []
+    for run in _split_runs(idx, range_m, n_beams, config):
+        b = bearing_rad[run]
+        b = b[0] + wrap_angle(b - b[0])  # contiguous across +-pi
+        r = range_m[run]
+        centre = float(np.mean(b))
+        phi = b - centre
+        across = r * np.sin(phi)
+        d = float(np.mean(r * np.cos(phi) + np.sqrt(np.maximum(radius * radius - across * across, 0.0))))
+        beams = idx[run]
+        width_beams = float((beams[-1] - beams[0]) % n_beams + 1)
+        span_beams = 2.0 * math.asin(min(1.0, radius / max(d, radius))) / abs(beam_step_rad)
+        if width_beams > span_beams + config.cluster_extra_width_beams:
+            continue  # a long reflective surface, not a beacon
+        out_r.append(d)
+        out_b.append(float(wrap_angle(centre)))
+    return BeaconObservations(np.asarray(out_r), np.asarray(out_b))
+
+
+def beacon_log_likelihood(
+    particles: np.ndarray,
+    range_m: np.ndarray,
+    bearing_rad: np.ndarray,
+    beacons_xy: np.ndarray,
+    config: ParticleFilterConfig,
+) -> np.ndarray:
+    """Log-likelihood of M beacon observations for every particle, ``(N,)``.
+
+    Each particle associates each observation with the known beacon that explains
+    it best (nearest in Mahalanobis distance); an observation no beacon explains
+    within ``beacon_outlier_sigmas`` counts as an outlier of constant likelihood."""
+    if range_m.size == 0:
+        return np.zeros(particles.shape[0])
+    dx = beacons_xy[None, :, 0] - particles[:, 0:1]  # (N, B)
+    dy = beacons_xy[None, :, 1] - particles[:, 1:2]  # (N, B)
+    pred_r = np.hypot(dx, dy)  # (N, B)
+    pred_b = np.arctan2(dy, dx) - particles[:, 2:3]  # (N, B)
+    sigma_r = config.beacon_range_sigma_m + config.beacon_range_sigma_per_m * range_m  # (M,)
+    er = (range_m[None, :, None] - pred_r[:, None, :]) / sigma_r[None, :, None]  # (N, M, B)
+    eb = wrap_angle(bearing_rad[None, :, None] - pred_b[:, None, :]) / config.beacon_bearing_sigma_rad
+    ll = -0.5 * (er * er + eb * eb)  # (N, M, B)
+    floor = -0.5 * config.beacon_outlier_sigmas**2
+    best = np.maximum(ll.max(axis=2), floor)  # (N, M)
+    return best.sum(axis=1)
+
+
+def camera_log_likelihood(
+    particles: np.ndarray, pose: tuple[float, float, float], config: ParticleFilterConfig
+) -> np.ndarray:
+    """Log-likelihood of a camera marker pose of this robot (already moved to the present)."""
+    ex = (particles[:, 0] - pose[0]) / config.camera_sigma_xy_m
+    ey = (particles[:, 1] - pose[1]) / config.camera_sigma_xy_m
+    eyaw = wrap_angle(particles[:, 2] - pose[2]) / config.camera_sigma_yaw_rad
+    floor = -0.5 * config.camera_outlier_sigmas**2
+    return np.maximum(-0.5 * (ex * ex + ey * ey + eyaw * eyaw), floor)
+
+
+def reweight(weights: np.ndarray, log_likelihood: np.ndarray) -> np.ndarray:
+    """Bayes' rule in the log domain (stable when every likelihood is tiny)."""
+    logw = np.log(np.maximum(weights, 1e-300)) + log_likelihood
+    logw -= logw.max()
+    w = np.exp(logw)
+    return w / w.sum()
+
+
+def effective_sample_size(weights: np.ndarray) -> float:
+    return float(1.0 / np.sum(weights * weights))
+
+
+def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Indices of the resampled particles: ``filterpy.monte_carlo.systematic_resample``.
+
+    Same algorithm (N strata, one random offset, index i = first j with
+    ``(u + i)/N < cumsum(w)[j]``), but the offset comes from our generator: filterpy's
+    draws from numpy's global RNG, which a deterministic consumer must not touch.
+    Vectorized with searchsorted instead of filterpy's Python loop; a test checks it
+    gives filterpy's indices for the same offset."""
+    n = weights.shape[0]
+    positions = (rng.random() + np.arange(n)) / n
+    cumulative = np.cumsum(weights)
+    cumulative[-1] = 1.0  # guard against rounding leaving the last position past the end
+    return np.searchsorted(cumulative, positions, side="right").astype(np.intp)
+
+
+def estimate(particles: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Weighted mean pose (circular mean for yaw) and its 3x3 covariance."""
+    mean = np.empty(3)
+    # Plain sums (pairwise, in numpy's loops) rather than BLAS dot: the same bits on every run.
+    mean[0] = np.sum(weights * particles[:, 0])
+    mean[1] = np.sum(weights * particles[:, 1])
+    mean[2] = math.atan2(np.sum(weights * np.sin(particles[:, 2])), np.sum(weights * np.cos(particles[:, 2])))
+    d = particles - mean  # (N, 3)
+    d[:, 2] = wrap_angle(d[:, 2])
+    # einsum without optimize stays in numpy's own loops (no threaded BLAS): bit-stable.
+    cov = np.einsum("ni,nj->ij", d * weights[:, None], d)
+    return mean, cov

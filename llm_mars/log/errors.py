@@ -1,0 +1,27 @@
+"""What can be wrong with a file given as a log. Each error names the file."""
+from __future__ import annotations
+
+
+class LogError(Exception):
+    """A file that cannot be read as an LLM-MARS log; the message says why."""
+
+    def __init__(self, path: str, problem: str) -> None:
+        super().__init__(f"{path}: {problem}")
+        self.path = path
+        self.problem = problem
+
+
+class LogNotFoundError(LogError):
+    pass
+
+
+class NotALogError(LogError):
+    """Not an MCAP file at all (a text file, an image, random bytes)."""
+
+
+class EmptyLogError(LogError):
+    pass
+
+
+class CorruptLogError(LogError):
+    """An MCAP file whose records or messages do not decode."""

@@ -1,0 +1,189 @@
+"""Read typed events back from an MCAP log.
+
+A finished file is read through its index. A file whose writer never finished
+(a crash, a cut copy) has no footer, and mcap's seeking reader yields nothing
+there; then the reader falls back to scanning records from the start and keeps
+every message of every chunk that was closed, and says so (``recovered``).
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Iterator
+
+from mcap.reader import make_reader
+from mcap.records import Channel, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader
+
+from ..msgs.registry import UnknownTopicError, type_for_topic
+from ..msgs.run import RunStarted
+from .codec import DecodeError, decode
+from .errors import CorruptLogError, EmptyLogError, LogNotFoundError, NotALogError
+from .record import Record
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+@dataclass(frozen=True)
+class RawMessage:
+    topic: str
+    schema_name: str
+    log_time_ns: int
+    data: bytes
+
+
+@dataclass
+class _Scan:
+    """What a record-by-record scan of an unfinished file got back."""
+
+    schemas: dict[int, Schema] = field(default_factory=dict)
+    channels: dict[int, Channel] = field(default_factory=dict)
+    messages: list[Message] = field(default_factory=list)
+    metadata: list[Metadata] = field(default_factory=list)
+    stopped_by: str | None = None  # why the scan ended early
+
+
+def _check_file(path: Path) -> None:
+    if not path.exists():
+        raise LogNotFoundError(str(path), "no such file")
+    if path.is_dir():
+        raise NotALogError(str(path), "is a directory, not an MCAP log")
+    size = path.stat().st_size
+    if size == 0:
+        raise EmptyLogError(str(path), "empty file (0 bytes), not an MCAP log")
+    with open(path, "rb") as f:
+        head = f.read(len(MCAP_MAGIC))
+    if head != MCAP_MAGIC:
+        raise NotALogError(str(path), f"not an MCAP file (starts with {head[:8]!r}, expected the MCAP magic)")
+
+
+def _has_footer(path: Path) -> bool:
+    with open(path, "rb") as f:
+        f.seek(0, os.SEEK_END)
+        if f.tell() < 2 * len(MCAP_MAGIC):
+            return False
+        f.seek(-len(MCAP_MAGIC), os.SEEK_END)
+        return f.read(len(MCAP_MAGIC)) == MCAP_MAGIC
+
+
+def scan_records(path: Path) -> _Scan:
+    """Read records from the start until the file ends or stops making sense."""
+    scan = _Scan()
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f, validate_crcs=True, record_size_limit=1 << 30).records:
+                if isinstance(record, Schema):
+                    scan.schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    scan.channels[record.id] = record
+                elif isinstance(record, Message):
+                    if record.channel_id in scan.channels:
+                        scan.messages.append(record)
+                elif isinstance(record, Metadata):
+                    scan.metadata.append(record)
+        except Exception as e:  # a cut file ends in any of struct.error, EndOfFile, McapError...
+            scan.stopped_by = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
+    return scan
+
+
+class LogReader:
+    """A log on disk. ``recovered`` is True when the file was not finished and was scanned instead."""
+
+    def __init__(self, path: str | os.PathLike[str]) -> None:
+        self.path = Path(path)
+        _check_file(self.path)
+        self.recovered = not _has_footer(self.path)
+        self._scan: _Scan | None = None
+        if not self.recovered:
+            try:
+                with open(self.path, "rb") as f:
+                    make_reader(f).get_summary()
+            except Exception:
+                self.recovered = True
+        if self.recovered:
+            self._scan = scan_records(self.path)
+            if not self._scan.messages and not self._scan.channels:
+                raise CorruptLogError(
+                    str(self.path), f"unfinished MCAP file with no complete chunk ({self._scan.stopped_by})"
+                )
+
+    # -- raw access (recover and check use it) ---------------------------------------------
+    def raw_messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
+        """Messages in file order, undecoded."""
+        wanted = set(topics) if topics is not None else None
+        if self._scan is not None:
+            for m in self._scan.messages:
+                ch = self._scan.channels[m.channel_id]
+                if wanted is None or ch.topic in wanted:
+                    schema = self._scan.schemas.get(ch.schema_id)
+                    yield RawMessage(ch.topic, schema.name if schema else "", m.log_time, m.data)
+            return
+        with open(self.path, "rb") as f:
+            try:
+                for schema, channel, message in make_reader(f).iter_messages(
+                    topics=list(wanted) if wanted is not None else None, log_time_order=False
+                ):
+                    yield RawMessage(channel.topic, schema.name if schema else "", message.log_time, message.data)
+            except Exception as e:
+                raise CorruptLogError(str(self.path), f"unreadable chunk: {type(e).__name__}: {e}") from None
+
+    def metadata(self) -> dict[str, dict[str, str]]:
+        if self._scan is not None:
+            return {m.name: dict(m.metadata) for m in self._scan.metadata}
+        with open(self.path, "rb") as f:
+            return {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
+
+    def stopped_by(self) -> str | None:
+        return self._scan.stopped_by if self._scan is not None else None
+
+    # -- typed access -------------------------------------------------------------------------
+    def records(
+        self,
+        topics: Iterable[str] | None = None,
+        start_ns: int | None = None,
+        end_ns: int | None = None,
+    ) -> list[Record]:
+        """Typed events in log-time order (ties in write order), filtered by topic and [start, end)."""
+        out: list[Record] = []
+        for raw in self.raw_messages(topics):
+            if start_ns is not None and raw.log_time_ns < start_ns:
+                continue
+            if end_ns is not None and raw.log_time_ns >= end_ns:
+                continue
+            try:
+                out.append(Record(raw.topic, raw.log_time_ns, decode(raw.topic, raw.data)))
+            except DecodeError as e:
+                raise CorruptLogError(str(self.path), f"message at t={raw.log_time_ns} ns: {e}") from None
+        out.sort(key=lambda r: r.log_time_ns)  # stable: equal times keep write order
+        return out
+
+    def run(self) -> RunStarted | None:
+        """The run's RunStarted event, if the log has one."""
+        for record in self.records(topics=[RunStarted.TOPIC]):
+            assert isinstance(record.event, RunStarted)
+            return record.event
+        return None
+
+    def topics(self) -> list[str]:
+        seen: dict[str, None] = {}
+        for raw in self.raw_messages():
+            seen.setdefault(raw.topic, None)
+        return list(seen)
+
+
+def read_records(
+    path: str | os.PathLike[str],
+    topics: Iterable[str] | None = None,
+    start_ns: int | None = None,
+    end_ns: int | None = None,
+) -> list[Record]:
+    return LogReader(path).records(topics, start_ns, end_ns)
+
+
+def known_topic(topic: str) -> bool:
+    try:
+        type_for_topic(topic)
+        return True
+    except UnknownTopicError:
+        return False

@@ -1,0 +1,65 @@
+"""Rewrite a crashed (unfinished) log as a valid, indexed MCAP file."""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from mcap.writer import CompressionType, Writer
+
+from .codec import PROFILE
+from .reader import LogReader, scan_records
+from .writer import LIBRARY
+
+
+@dataclass(frozen=True)
+class RecoverReport:
+    source: str
+    output: str
+    was_finished: bool
+    messages_kept: int
+    channels: int
+    last_log_time_ns: int | None
+    stopped_by: str | None  # what ended the scan of the source, if it ended early
+
+    def summary_line(self) -> str:
+        last = f"{self.last_log_time_ns / 1e9:.3f} s" if self.last_log_time_ns is not None else "none"
+        state = "finished file, copied" if self.was_finished else "unfinished file, recovered"
+        return f"{state}: kept {self.messages_kept} messages on {self.channels} channels, last at {last}"
+
+
+def recover_log(source: str | os.PathLike[str], output: str | os.PathLike[str]) -> RecoverReport:
+    """Keep every message of every closed chunk of ``source`` and write them, indexed, to ``output``."""
+    reader = LogReader(source)  # raises a clear LogError for missing, empty and foreign files
+    scan = scan_records(Path(source))
+    out = Path(output)
+    if out.resolve() == Path(source).resolve():
+        raise ValueError(f"{output}: recover writes a new file; give an output path other than the input")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "wb") as f:
+        writer = Writer(f, compression=CompressionType.ZSTD)
+        writer.start(profile=PROFILE, library=LIBRARY)
+        schema_ids: dict[int, int] = {}
+        channel_ids: dict[int, int] = {}
+        for old_id, schema in scan.schemas.items():
+            schema_ids[old_id] = writer.register_schema(schema.name, schema.encoding, schema.data)
+        for old_id, channel in scan.channels.items():
+            channel_ids[old_id] = writer.register_channel(
+                channel.topic, channel.message_encoding, schema_ids.get(channel.schema_id, 0), dict(channel.metadata)
+            )
+        last: int | None = None
+        for m in scan.messages:
+            writer.add_message(channel_ids[m.channel_id], m.log_time, m.data, m.publish_time, m.sequence)
+            last = m.log_time if last is None else max(last, m.log_time)
+        for meta in scan.metadata:
+            writer.add_metadata(meta.name, dict(meta.metadata))
+        writer.finish()
+    return RecoverReport(
+        source=str(source),
+        output=str(output),
+        was_finished=not reader.recovered,
+        messages_kept=len(scan.messages),
+        channels=len(scan.channels),
+        last_log_time_ns=last,
+        stopped_by=scan.stopped_by,
+    )

@@ -1,0 +1,185 @@
+"""A 1 cm occupancy grid of the table, in configuration space (obstacles inflated by our radius).
+
+Like the seed's robots: the field borders and the 4 cherry supports are static; other robots are
+added as inflated circles, replaced each step. The static part is kept as a *clearance field*
+(distance from each cell centre to the nearest obstacle surface, metres) rather than a bare bit
+mask, for two reasons: one grid serves every inflation radius, and a robot that already sits
+inside an inflated zone (pushed, or parked at a support's access point) can be allowed to move
+*away* from the obstacle without being allowed to move closer (``escape`` in the segment checks).
+
+Other robots are kept as exact circles instead of being rasterised every 10 ms step: checking a
+few circles against the sampled points of a segment is both cheaper and exact, and
+:meth:`OccupancyGrid.occupancy` rasterises them on demand for viewers and tests.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from llm_mars.sim.field import Field
+
+Point = tuple[float, float]
+OtherRobot = tuple[float, float, float]  # (x_m, y_m, radius_m) of a robot that is not us
+
+
+class GridError(ValueError):
+    """Bad input to the grid (a malformed robot or point)."""
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    resolution_m: float = 0.01  # cell side [m]; the seed used 1 x 1 cm
+    robot_radius_m: float = 0.15  # our radius [m] (field.json robot.radius_m)
+    static_margin_m: float = 0.01  # extra clearance to borders and supports [m]; small so access points stay free
+    robot_margin_m: float = 0.08  # extra clearance to other robots [m]; above the controller's stop distance
+
+    @property
+    def static_inflation_m(self) -> float:
+        return self.robot_radius_m + self.static_margin_m
+
+
+def _rect_distance(xs: np.ndarray, ys: np.ndarray, centre: Point, size: Point) -> np.ndarray:
+    """Distance [m] from points to an axis-aligned rectangle (0 inside)."""
+    dx = np.maximum(np.abs(xs - centre[0]) - size[0] / 2.0, 0.0)
+    dy = np.maximum(np.abs(ys - centre[1]) - size[1] / 2.0, 0.0)
+    return np.hypot(dx, dy)
+
+
+class OccupancyGrid:
+    """Static clearance field of the table plus the other robots of the current step.
+
+    Cell ``(i, j)`` covers ``x in [i*res, (i+1)*res)``, ``y in [j*res, (j+1)*res)``; arrays are
+    indexed ``[i, j]`` (shape ``(nx, ny)`` = (200, 300) at 1 cm on the 2 x 3 m table).
+    """
+
+    def __init__(self, field: Field, config: GridConfig = GridConfig()) -> None:
+        self.config = config
+        self.width_m = field.width_m
+        self.length_m = field.length_m
+        res = config.resolution_m
+        self.nx = int(round(self.width_m / res))
+        self.ny = int(round(self.length_m / res))
+        xs = (np.arange(self.nx) + 0.5) * res
+        ys = (np.arange(self.ny) + 0.5) * res
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")  # (nx, ny)
+
+        # One distance layer per static obstacle; the nearest one names what occupies a cell.
+        self.obstacle_names: list[str] = ["border"]
+        layers = [np.minimum(np.minimum(gx, self.width_m - gx), np.minimum(gy, self.length_m - gy))]
+        for name, support in field.supports.items():
+            self.obstacle_names.append(name)
+            cx, cy = support["xy"]
+            sx, sy = support["size_m"]
+            layers.append(_rect_distance(gx, gy, (float(cx), float(cy)), (float(sx), float(sy))))
+        stack = np.stack(layers)  # (n_obstacles, nx, ny)
+        self.clearance_m = stack.min(axis=0).astype(np.float32)  # (nx, ny)
+        self.nearest_obstacle = stack.argmin(axis=0).astype(np.int8)  # (nx, ny)
+        self.static_occupied = self.clearance_m < config.static_inflation_m  # (nx, ny)
+        self._flat_clearance = self.clearance_m.ravel()
+        self.robots = np.zeros((0, 3))  # (R, 3): x, y, inflated radius [m]
+
+    # ---- dynamic obstacles ----------------------------------------------------------------------
+    def set_robots(self, others: Sequence[OtherRobot]) -> None:
+        """Replace the other robots (centre and *their* radius); inflation is added here."""
+        arr = np.asarray(list(others), dtype=float).reshape(-1, 3) if len(others) else np.zeros((0, 3))
+        if not np.all(np.isfinite(arr)) or np.any(arr[:, 2] < 0):
+            raise GridError(f"other robots must be finite (x_m, y_m, radius_m >= 0), got {others!r}")
+        arr = arr.copy()
+        arr[:, 2] += self.config.robot_radius_m + self.config.robot_margin_m
+        self.robots = arr
+
+    # ---- lookups ----------------------------------------------------------------------------------
+    def _cells(self, pts: np.ndarray) -> np.ndarray:
+        """Flat cell index of points (..., 2); points off the table clamp to the edge cell (occupied)."""
+        res = self.config.resolution_m
+        i = np.clip((pts[..., 0] / res).astype(np.int64), 0, self.nx - 1)
+        j = np.clip((pts[..., 1] / res).astype(np.int64), 0, self.ny - 1)
+        return i * self.ny + j
+
+    def static_clearance(self, pts: np.ndarray) -> np.ndarray:
+        """Clearance [m] of points (..., 2) to borders and supports, read from the grid."""
+        return self._flat_clearance[self._cells(pts)]
+
+    def robot_slack(self, pts: np.ndarray) -> np.ndarray:
+        """Per point (..., 2) and robot: distance to centre minus inflated radius [m]; shape (..., R)."""
+        d = np.hypot(pts[..., None, 0] - self.robots[:, 0], pts[..., None, 1] - self.robots[:, 1])
+        return d - self.robots[:, 2]
+
+    def point_free(self, x_m: float, y_m: float) -> bool:
+        return self.occupant(x_m, y_m) is None
+
+    def occupant(self, x_m: float, y_m: float) -> str | None:
+        """What a robot centre at (x, y) would hit: "border", a support name, "robot at (x, y)", None if free."""
+        p = np.array([x_m, y_m], dtype=float)
+        if not np.all(np.isfinite(p)):
+            raise GridError(f"point must be finite, got ({x_m}, {y_m})")
+        inside = 0.0 <= x_m < self.width_m and 0.0 <= y_m < self.length_m
+        cell = int(self._cells(p))
+        if not inside:
+            return "the outside of the field"
+        if self._flat_clearance[cell] < self.config.static_inflation_m:
+            return self.obstacle_names[int(self.nearest_obstacle.ravel()[cell])]
+        if len(self.robots):
+            slack = self.robot_slack(p)
+            k = int(np.argmin(slack))
+            if slack[k] < 0.0:
+                return f"robot at ({self.robots[k, 0]:.2f}, {self.robots[k, 1]:.2f})"
+        return None
+
+    # ---- segments ---------------------------------------------------------------------------------
+    def segments_free(self, starts: np.ndarray, ends: np.ndarray, escape: bool = False) -> np.ndarray:
+        """Which straight moves ``starts[k] -> ends[k]`` (K, 2) stay collision-free; bool (K,).
+
+        Each segment is sampled at <= 1 cell spacing (all share the sample count of the longest).
+        With ``escape`` a segment that starts inside an inflated zone passes as long as it never
+        gets closer to that obstacle than its start is: how a robot leaves a spot it was pushed into.
+        """
+        starts = np.asarray(starts, dtype=float).reshape(-1, 2)
+        ends = np.asarray(ends, dtype=float).reshape(-1, 2)
+        if len(starts) == 0:
+            return np.zeros(0, dtype=bool)
+        longest = float(np.max(np.hypot(*(ends - starts).T)))
+        n = max(2, int(np.ceil(longest / self.config.resolution_m)) + 1)
+        t = np.linspace(0.0, 1.0, n)[None, :, None]  # (1, n, 1)
+        pts = starts[:, None, :] + t * (ends - starts)[:, None, :]  # (K, n, 2)
+        clear = self.static_clearance(pts)  # (K, n)
+        need = np.full(len(starts), self.config.static_inflation_m)
+        if escape:
+            need = np.minimum(need, clear[:, 0])
+        ok = np.all(clear >= need[:, None], axis=1)
+        inside = (pts[..., 0] >= 0) & (pts[..., 0] < self.width_m) & (pts[..., 1] >= 0) & (pts[..., 1] < self.length_m)
+        ok &= np.all(inside, axis=1)
+        if len(self.robots):
+            slack = self.robot_slack(pts)  # (K, n, R)
+            need_r = np.minimum(slack[:, 0, :], 0.0) if escape else np.zeros((len(starts), len(self.robots)))
+            ok &= np.all(slack >= need_r[:, None, :] - 1e-12, axis=(1, 2))
+        return ok
+
+    def segment_free(self, a: Point, b: Point, escape: bool = False) -> bool:
+        return bool(self.segments_free(np.array([a]), np.array([b]), escape=escape)[0])
+
+    def path_free(self, path: Sequence[Point], escape_first: bool = True) -> bool:
+        """Whether every leg of a polyline is free (the first leg may escape, see segments_free)."""
+        if len(path) < 2:
+            return len(path) == 1 and self.point_free(*path[0])
+        pts = np.asarray(path, dtype=float)
+        first = self.segments_free(pts[:1], pts[1:2], escape=escape_first)
+        rest = self.segments_free(pts[1:-1], pts[2:]) if len(pts) > 2 else np.ones(0, dtype=bool)
+        return bool(first.all() and rest.all())
+
+    # ---- viewers ------------------------------------------------------------------------------------
+    def occupancy(self) -> np.ndarray:
+        """The 1 cm bit grid (nx, ny) with static obstacles and the current robots, all inflated."""
+        occ = self.static_occupied.copy()
+        res = self.config.resolution_m
+        for x, y, r in self.robots:
+            i0, i1 = max(0, int((x - r) / res)), min(self.nx, int((x + r) / res) + 1)
+            j0, j1 = max(0, int((y - r) / res)), min(self.ny, int((y + r) / res) + 1)
+            if i0 >= i1 or j0 >= j1:
+                continue
+            cx = (np.arange(i0, i1) + 0.5) * res
+            cy = (np.arange(j0, j1) + 0.5) * res
+            occ[i0:i1, j0:j1] |= np.hypot(cx[:, None] - x, cy[None, :] - y) < r
+        return occ

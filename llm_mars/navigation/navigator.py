@@ -1,0 +1,213 @@
+"""The navigator a robot's actions drive with: goal in, body-frame velocity out, every 10 ms.
+
+Each ``step``: refresh the other robots in the grid; stop with a reason on timeout or an
+occupied goal; plan (straight line first, RRT* when blocked) when there is no path, the path
+ahead is blocked by a robot, or the robot was pushed off it (at most one re-plan every
+``replan_interval_steps``); advance along the minimum-jerk profile (its clock slowed whenever
+the speed limit near robots slows us, so the reference never runs away); track with the PID
+loops; report "arrived" within the position (and heading) tolerance.
+
+Deterministic: random draws only from the generator passed in, time only from ``t_ns``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal, Sequence
+
+import numpy as np
+
+from llm_mars.navigation.control import ControlConfig, PathTracker, limit_near_robots, world_to_body, wrap_angle
+from llm_mars.navigation.grid import GridConfig, OccupancyGrid, OtherRobot, Point
+from llm_mars.navigation.rrt_star import RRTStarConfig, plan
+from llm_mars.navigation.trajectory import MinJerkProfile, Polyline, TrajectoryConfig, min_jerk_profile
+from llm_mars.sim.field import Field, load_field
+
+NavStatus = Literal["running", "arrived", "failed"]
+
+
+class NavigationError(ValueError):
+    """Bad input to the navigator (non-finite pose or goal, time going backwards)."""
+
+
+@dataclass(frozen=True)
+class NavCommand:
+    vx_mps: float  # forward, robot frame
+    vy_mps: float  # left, robot frame
+    wz_radps: float  # counter-clockwise
+    status: NavStatus
+    reason: str | None = None
+
+
+@dataclass(frozen=True)
+class NavigatorConfig:
+    grid: GridConfig = GridConfig()
+    planner: RRTStarConfig = RRTStarConfig()
+    trajectory: TrajectoryConfig = TrajectoryConfig()
+    control: ControlConfig = ControlConfig()
+    position_tolerance_m: float = 0.02  # "arrived" radius [m]
+    heading_tolerance_rad: float = 0.05  # "arrived" heading error when a yaw is given [rad] (~3 deg)
+    timeout_s: float = 12.0  # fail a goal not reached within this sim time [s]
+    replan_interval_steps: int = 10  # at most one plan per this many steps (0.1 s at 10 ms)
+    lookahead_m: float = 1.0  # length of path ahead checked against robots each step [m]
+    max_deviation_m: float = 0.25  # re-plan when this far from the reference point (pushed) [m]
+    blocked_patience_s: float = 1.5  # wait this long for a robot to clear the goal / the way [s]
+
+
+_STOP = (0.0, 0.0, 0.0)
+
+
+class Navigator:
+    def __init__(self, config: NavigatorConfig = NavigatorConfig(), rng: np.random.Generator | None = None,
+                 field: Field | None = None) -> None:
+        if rng is None:
+            raise NavigationError("Navigator needs a seeded generator: np.random.default_rng([seed, stage_id])")
+        self.config = config
+        self.rng = rng
+        self.grid = OccupancyGrid(field if field is not None else load_field(), config.grid)
+        self.tracker = PathTracker(config.control)
+        self._goal: np.ndarray | None = None
+        self._goal_yaw: float | None = None
+        self._idle_reason = "no goal set"
+        self.plans_made = 0  # plans since the last set_goal (tests and viewers read it)
+
+    # ---- API ------------------------------------------------------------------------------------------
+    def set_goal(self, x_m: float, y_m: float, yaw_rad: float | None, t_ns: int) -> None:
+        vals = [x_m, y_m] + ([] if yaw_rad is None else [yaw_rad])
+        if not all(math.isfinite(v) for v in vals):
+            raise NavigationError(f"goal must be finite, got ({x_m}, {y_m}, {yaw_rad})")
+        self._goal = np.array([float(x_m), float(y_m)])
+        self._goal_yaw = None if yaw_rad is None else float(yaw_rad)
+        self._t0_ns = int(t_ns)
+        self._last_t_ns = int(t_ns)
+        self._hold_yaw: float | None = None
+        self._polyline: Polyline | None = None
+        self._profile: MinJerkProfile | None = None
+        self._traj_t_s = 0.0
+        self._scale = 1.0
+        self._steps_since_plan = 0
+        self._blocked_since_ns: int | None = None
+        self._last_v = np.zeros(2)
+        self._done: NavCommand | None = None
+        self.plans_made = 0
+        self.tracker.reset()
+
+    def cancel(self) -> None:
+        self._goal = None
+        self._polyline = None
+        self._idle_reason = "cancelled"
+
+    @property
+    def path(self) -> list[Point]:
+        if self._goal is None or self._polyline is None:
+            return []
+        return [(float(p[0]), float(p[1])) for p in self._polyline.points]
+
+    def step(self, est_pose: tuple[float, float, float], others: Sequence[OtherRobot], t_ns: int) -> NavCommand:
+        if self._goal is None:
+            return NavCommand(*_STOP, "failed", self._idle_reason)
+        if self._done is not None:
+            return self._done
+        x, y, yaw = (float(v) for v in est_pose)
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            raise NavigationError(f"est_pose must be finite, got {est_pose!r}")
+        if t_ns < self._last_t_ns:
+            raise NavigationError(f"t_ns went backwards: {t_ns} < {self._last_t_ns}")
+        dt_s = (t_ns - self._last_t_ns) / 1e9
+        self._last_t_ns = int(t_ns)
+        cfg = self.config
+        self.grid.set_robots(others)
+        pos, goal = np.array([x, y]), self._goal
+        if self._hold_yaw is None:
+            self._hold_yaw = yaw  # without a goal yaw, keep the heading we started with
+        target_yaw = self._goal_yaw if self._goal_yaw is not None else self._hold_yaw
+
+        if (t_ns - self._t0_ns) / 1e9 > cfg.timeout_s:
+            return self._finish("failed", f"timeout after {cfg.timeout_s:.1f} s")
+        heading_ok = self._goal_yaw is None or abs(wrap_angle(self._goal_yaw - yaw)) <= cfg.heading_tolerance_rad
+        if math.hypot(*(goal - pos)) <= cfg.position_tolerance_m and heading_ok and self._reference_at_goal():
+            return self._finish("arrived", None)
+        occupant = self.grid.occupant(float(goal[0]), float(goal[1]))
+        if occupant is not None:
+            reason = f"goal occupied by {occupant}"
+            return self._finish("failed", reason) if not occupant.startswith("robot") else self._wait(t_ns, reason)
+
+        self._steps_since_plan += 1
+        if self._needs_plan(pos) and (self.plans_made == 0 or self._steps_since_plan >= cfg.replan_interval_steps):
+            if not self._replan(pos):
+                reason = f"no path to ({goal[0]:.2f}, {goal[1]:.2f})"
+                return self._finish("failed", reason) if len(others) == 0 else self._wait(t_ns, reason)
+        if self._polyline is None:  # waiting for the next allowed plan
+            return self._wait(t_ns, f"no path to ({goal[0]:.2f}, {goal[1]:.2f})")
+        self._blocked_since_ns = None
+        return self._track(pos, yaw, target_yaw, others, dt_s)
+
+    # ---- steps ----------------------------------------------------------------------------------------
+    def _reference(self) -> tuple[float, np.ndarray]:
+        assert self._polyline is not None and self._profile is not None
+        s = self._profile.s(self._traj_t_s)
+        return s, self._polyline.point_at(s)
+
+    def _reference_at_goal(self) -> bool:
+        """The profile has (nearly) run out, so "arrived" is not reported while still sweeping through."""
+        if self._polyline is None or self._profile is None:
+            return True
+        s, _ = self._reference()
+        return self._polyline.length_m - s <= self.config.position_tolerance_m
+
+    def _needs_plan(self, pos: np.ndarray) -> bool:
+        """No path yet, pushed off it, or a robot now blocks the stretch ahead."""
+        if self._polyline is None:
+            return True
+        s, ref = self._reference()
+        if math.hypot(*(ref - pos)) > self.config.max_deviation_m:
+            return True
+        ahead = [(float(pos[0]), float(pos[1]))] + self._polyline.sub_path(s, s + self.config.lookahead_m)
+        return not self.grid.path_free(ahead, escape_first=True)
+
+    def _replan(self, pos: np.ndarray) -> bool:
+        self._steps_since_plan = 0
+        self.plans_made += 1
+        assert self._goal is not None
+        result = plan(self.grid, (float(pos[0]), float(pos[1])), (float(self._goal[0]), float(self._goal[1])),
+                      self.rng, self.config.planner)
+        if not result.found:
+            self._polyline, self._profile = None, None
+            return False
+        self._polyline = Polyline(result.path)
+        # Keep the current speed along the new path so a re-plan does not brake the robot.
+        v0 = float(self._last_v @ self._polyline.tangent_at(0.0))
+        self._profile = min_jerk_profile(self._polyline.length_m, self.config.trajectory, v0_mps=v0)
+        self._traj_t_s, self._scale = 0.0, 1.0
+        self.tracker.cross.reset()
+        self.tracker.along.reset()
+        return True
+
+    def _track(self, pos: np.ndarray, yaw: float, target_yaw: float, others: Sequence[OtherRobot], dt_s: float) -> NavCommand:
+        assert self._polyline is not None and self._profile is not None
+        self._traj_t_s += dt_s * self._scale
+        s, ref = self._reference()
+        tangent = self._polyline.tangent_at(s)
+        v = self.tracker.velocity(pos, ref, self._profile.v(self._traj_t_s) * tangent, tangent, dt_s)
+        v_lim = limit_near_robots(v, pos, others, self.config.control)
+        speed = float(np.hypot(*v))
+        # Slow the reference clock as much as the robot was slowed (kept from stalling at zero).
+        self._scale = 1.0 if speed < 1e-6 else max(float(np.hypot(*v_lim)) / speed, 0.0)
+        self._last_v = v_lim
+        wz = self.tracker.yaw_rate(yaw, target_yaw, dt_s)
+        vx_b, vy_b = world_to_body(float(v_lim[0]), float(v_lim[1]), yaw)
+        return NavCommand(vx_b, vy_b, wz, "running", None)
+
+    def _wait(self, t_ns: int, reason: str) -> NavCommand:
+        """Stand still while a robot blocks the goal or every path; fail once patience runs out."""
+        if self._blocked_since_ns is None:
+            self._blocked_since_ns = int(t_ns)
+        self._last_v = np.zeros(2)
+        if (t_ns - self._blocked_since_ns) / 1e9 > self.config.blocked_patience_s:
+            return self._finish("failed", reason)
+        return NavCommand(*_STOP, "running", reason)
+
+    def _finish(self, status: NavStatus, reason: str | None) -> NavCommand:
+        self._done = NavCommand(*_STOP, status, reason)
+        self._polyline = None if status == "failed" else self._polyline
+        return self._done

@@ -1,0 +1,212 @@
+from __future__ import annotations
+
+import io
+import shutil
+
+import pytest
+from mcap.reader import make_reader
+from mcap.writer import Writer
+
+from llm_mars.cli import main
+from llm_mars.log import (
+    CorruptLogError, EmptyLogError, LogNotFoundError, LogReader, LogWriter, NotALogError, check_log, log_info,
+    read_records, recover_log,
+)
+from llm_mars.msgs import EVENT_TYPES, PoseEstimated, Pose, RunStarted, Timestamp, WheelOdometry
+from tests.event_examples import covered_types, examples
+
+NS = 1_000_000_000
+
+
+def odom(t_ns: int, robot: str = "black_samurai") -> WheelOdometry:
+    return WheelOdometry(t_ns=t_ns, robot=robot, dx_m=t_ns * 1e-12, dy_m=0.0, dyaw_rad=0.001,
+                         vx_mps=0.4, vy_mps=0.0, wz_radps=0.04)
+
+
+def write_match_like(path, seconds: float = 6.0, step_ns: int = 25_000_000) -> int:
+    """A run of odometry and pose events, 40 Hz for two robots; returns how many events."""
+    n = 0
+    with LogWriter(path) as w:
+        w.write(RunStarted(t_ns=0, run_id="r", seed=1, team="blue", opponents="none", config={},
+                           package_version="0.1.0"))
+        n += 1
+        t = 0
+        while t < seconds * NS:
+            for robot in ("black_samurai", "orange_shogun"):
+                w.write(odom(t, robot))
+                w.write(PoseEstimated(timestamp=Timestamp.from_ns(t), frame_id="field",
+                                      pose=Pose.planar(t * 1e-10, 1.0, 0.0)), robot=robot)
+                n += 2
+            t += step_ns
+    return n
+
+
+def test_every_event_type_has_an_example():
+    assert covered_types() == set(EVENT_TYPES)
+
+
+def test_round_trip_of_every_event_type_through_a_real_mcap_file(tmp_path):
+    path = tmp_path / "all.mcap"
+    items = examples()
+    with LogWriter(path) as w:
+        for event, robot in items:
+            w.write(event, robot)
+    records = LogReader(path).records()
+    assert not LogReader(path).recovered
+    expected = sorted(((e.topic(r), e.stamp_ns(), e) for e, r in items), key=lambda x: x[1])
+    assert [(r.topic, r.log_time_ns, r.event) for r in records] == expected
+    assert all(type(r.event) is type(e) for r, (_, _, e) in zip(records, expected))
+    assert check_log(path).ok
+
+
+def test_topics_are_ros_style_and_robot_comes_from_the_topic(tmp_path):
+    path = tmp_path / "t.mcap"
+    with LogWriter(path) as w:
+        w.write(PoseEstimated(timestamp=Timestamp.from_ns(5), frame_id="field", pose=Pose.planar(1, 2, 0)),
+                robot="orange_shogun")
+        w.write(odom(10))
+    recs = read_records(path)
+    assert [r.topic for r in recs] == ["/orange_shogun/pose_estimate", "/black_samurai/odom"]
+    assert [r.robot for r in recs] == ["orange_shogun", "black_samurai"]
+
+
+def test_reader_filters_by_topic_and_time_range_in_log_time_order(tmp_path):
+    path = tmp_path / "f.mcap"
+    with LogWriter(path) as w:
+        for t in (30, 10, 20, 20):  # out of order on purpose; ties keep write order
+            w.write(odom(t * NS // 10))
+        w.write(odom(15 * NS // 10, robot="orange_shogun"))
+    recs = read_records(path, topics=["/black_samurai/odom"], start_ns=NS, end_ns=3 * NS)
+    assert [r.log_time_ns for r in recs] == [NS, 2 * NS, 2 * NS]
+    everything = read_records(path)
+    assert [r.log_time_ns for r in everything] == sorted(r.log_time_ns for r in everything)
+
+
+def test_same_events_written_twice_give_byte_identical_files():
+    blobs = []
+    for _ in range(2):
+        buf = io.BytesIO()
+        with LogWriter(buf) as w:
+            for event, robot in examples():
+                w.write(event, robot)
+        blobs.append(buf.getvalue())
+    assert blobs[0] == blobs[1]
+
+
+def test_chunks_close_every_simulated_second(tmp_path):
+    path = tmp_path / "c.mcap"
+    write_match_like(path, seconds=5.0)
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    ends = sorted(c.message_end_time for c in summary.chunk_indexes)
+    assert len(ends) >= 5
+    assert all(b - a <= NS for a, b in zip(ends, ends[1:]))
+
+
+@pytest.mark.parametrize("fraction", [0.5, 0.9])
+def test_recovery_of_a_cut_file_keeps_every_message_of_every_closed_chunk(tmp_path, fraction):
+    full = tmp_path / "full.mcap"
+    write_match_like(full, seconds=8.0)
+    data = full.read_bytes()
+    cut_at = int(len(data) * fraction)
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[:cut_at])
+    with open(full, "rb") as f:
+        reader = make_reader(f)
+        closed = [c for c in reader.get_summary().chunk_indexes if c.chunk_start_offset + c.chunk_length <= cut_at]
+    expected = sum(1 for r in read_records(full) if any(
+        c.message_start_time <= r.log_time_ns <= c.message_end_time for c in closed))
+    assert LogReader(cut).recovered
+    report = recover_log(cut, tmp_path / "fixed.mcap")
+    assert report.messages_kept == expected > 0
+    fixed = LogReader(tmp_path / "fixed.mcap")
+    assert not fixed.recovered
+    assert len(fixed.records()) == expected
+    assert check_log(tmp_path / "fixed.mcap").ok
+    assert fixed.run() is not None
+
+
+def test_a_writer_that_never_finished_loses_at_most_one_second(tmp_path):
+    path = tmp_path / "crash.mcap"
+    w = LogWriter(path)
+    t = 0
+    while t <= 5_500_000_000:
+        w.write(odom(t))
+        t += 25_000_000
+    shutil.copy(path, tmp_path / "snapshot.mcap")  # the bytes on disk at the moment of a crash
+    w.close()
+    recs = LogReader(tmp_path / "snapshot.mcap").records()
+    assert recs[-1].log_time_ns >= 5_500_000_000 - NS
+
+
+def test_check_names_the_first_bad_message(tmp_path):
+    path = tmp_path / "bad.mcap"
+    with open(path, "wb") as f:
+        w = Writer(f)
+        w.start()
+        sid = w.register_schema("llm_mars.WheelOdometry", "jsonschema", b"{}")
+        cid = w.register_channel("/black_samurai/odom", "json", sid)
+        w.add_message(cid, log_time=5, data=odom(5).model_dump_json().encode(), publish_time=5)
+        w.add_message(cid, log_time=7, data=b'{"t_ns": 7, "robot": "black_samurai"}', publish_time=7)
+        w.finish()
+    result = check_log(path)
+    assert not result.ok
+    assert "message #1 on /black_samurai/odom at t=7 ns" in result.first_problem
+    assert "dx_m" in result.first_problem
+    with pytest.raises(CorruptLogError, match="t=7 ns"):
+        read_records(path)
+
+
+def test_bad_paths_and_foreign_files_raise_clear_errors(tmp_path):
+    with pytest.raises(LogNotFoundError, match="no such file"):
+        LogReader(tmp_path / "missing.mcap")
+    (tmp_path / "empty.mcap").write_bytes(b"")
+    with pytest.raises(EmptyLogError, match="empty file"):
+        LogReader(tmp_path / "empty.mcap")
+    (tmp_path / "notes.txt").write_text("hello, not a log\n")
+    with pytest.raises(NotALogError, match="not an MCAP file"):
+        LogReader(tmp_path / "notes.txt")
+    (tmp_path / "head.mcap").write_bytes(b"\x89MCAP0\r\n\x01\x02")
+    with pytest.raises(CorruptLogError, match="no complete chunk"):
+        LogReader(tmp_path / "head.mcap")
+
+
+@pytest.mark.parametrize("name,content,needle", [
+    ("missing.mcap", None, "no such file"),
+    ("empty.mcap", b"", "empty file"),
+    ("text.mcap", b"just some text\n", "not an MCAP file"),
+])
+def test_log_info_cli_gives_one_clear_line_and_exit_2(tmp_path, capsys, name, content, needle):
+    path = tmp_path / name
+    if content is not None:
+        path.write_bytes(content)
+    code = main(["log", "info", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert needle in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_log_info_cli_on_a_truncated_file_shows_the_recovered_view(tmp_path, capsys):
+    full = tmp_path / "full.mcap"
+    write_match_like(full, seconds=4.0)
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(full.read_bytes()[: int(full.stat().st_size * 0.7)])
+    assert main(["log", "info", str(cut)]) == 0
+    out = capsys.readouterr().out
+    assert "unfinished file" in out and "/black_samurai/odom" in out
+    info = log_info(cut)
+    assert info.recovered and 0 < info.message_count < log_info(full).message_count
+
+
+def test_log_recover_cli_reports_kept_messages(tmp_path, capsys):
+    full = tmp_path / "full.mcap"
+    n = write_match_like(full, seconds=3.0)
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(full.read_bytes()[: int(full.stat().st_size * 0.5)])
+    assert main(["log", "recover", str(cut), str(tmp_path / "out.mcap")]) == 0
+    out = capsys.readouterr().out
+    assert "recovered: kept" in out
+    kept = log_info(tmp_path / "out.mcap").message_count
+    assert 0 < kept < n
+    assert main(["log", "check", str(tmp_path / "out.mcap")]) == 0
