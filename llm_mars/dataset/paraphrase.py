@@ -83,7 +83,8 @@ TASK_TEMPLATES: dict[str, tuple[str, ...]] = {
     "fill_basket/plain": (
         "fill the basket", "put the cherries in the basket", "empty the cherries into our basket",
         "load the basket", "deposit the cherries in the basket", "fill our basket", "dump the cherries in the basket",
-        "put all cherries into the basket", "bring the cherries to the basket",
+        "put all cherries into the basket", "bring the cherries to the basket", "fill the basket with cherries",
+        "drop cherries into our basket",
     ),
     "steal_cake": (
         "steal the cake from {opp} and put it on {plate}", "take the cake from {opp} to {plate}",
@@ -95,16 +96,21 @@ TASK_TEMPLATES: dict[str, tuple[str, ...]] = {
     "go_to": (
         "go to {place}", "drive to {place}", "move to {place}", "head to {place}", "navigate to {place}",
         "go over to {place}", "travel to {place}", "get to {place}", "drive over to {place}", "make your way to {place}",
+        "go and stand on {place}", "visit {place}", "stand at {place}", "go and wait at {place}", "roll to {place}",
+        "pass by {place}",
     ),
     "return_home": (
         "return home", "go home", "go back home", "come back to the home zone", "return to base",
         "get back to the start zone", "park in the home zone", "drive home", "head back home",
-        "finish in the end zone", "go back to base", "return to the home area",
+        "finish in the end zone", "go back to base", "return to the home area", "be home when the match ends",
+        "be back home before the end", "come home", "come back home", "end the match at home", "finish at home",
+        "get home at the end",
     ),
     "funny_action": (
         "do the funny action", "put on the disguise", "perform the funny action", "do something funny",
         "wear the costume", "do the end of match disguise", "show the funny move", "make the funny action",
-        "do the disguise", "put the costume on",
+        "do the disguise", "put the costume on", "do your funny action", "finish with the funny action",
+        "perform the disguise",
     ),
     "estimate_score/count": (
         "announce a score of {n}", "announce {n} points", "estimate the score as {n}", "say the score is {n}",
@@ -113,11 +119,14 @@ TASK_TEMPLATES: dict[str, tuple[str, ...]] = {
     "estimate_score/plain": (
         "estimate the score", "announce the score", "estimate our score", "tell the score estimate",
         "predict the score", "say the score", "announce the estimated score", "give a score estimate",
+        "tell us what you think the score is", "work out our score and announce it", "announce our score",
+        "guess our score out loud", "report the expected score",
     ),
     "wait": (
         "wait {n} seconds", "wait for {n} s", "pause for {n} seconds", "hold on for {n} seconds",
         "stay put for {n} seconds", "sleep {n} seconds", "stand still for {n} seconds",
-        "do nothing for {n} seconds", "wait {n} sec", "idle for {n} seconds",
+        "do nothing for {n} seconds", "wait {n} sec", "idle for {n} seconds", "hold still for {n} seconds",
+        "stop for {n} seconds", "wait there {n} seconds",
     ),
 }
 
@@ -146,6 +155,12 @@ SUBJECT_TEMPLATES: tuple[str, ...] = (
     "i want {r} to {vp}", "have {r} {vp}", "{r} needs to {vp}", "{r} has to {vp}", "{vp}, {r}",
     "{r} is to {vp}", "{r} please {vp}", "tell {r} to {vp}", "{r} can {vp}",
 )
+SUBJECT_3RD_TEMPLATES: tuple[str, ...] = ("{r} {vp3}", "{r} then {vp3}", "{r} first {vp3}", "{r} {vp3}")
+CONTINUE_3RD_TEMPLATES: tuple[str, ...] = ("then {vp3}", "and {vp3}", "and then {vp3}", "after that {vp3}",
+                                          "{vp3}", "next it {vp3}", "afterwards {vp3}")
+# An "any" clause without a robot, or with the choice left open at its end.
+ANY_TEMPLATES: tuple[str, ...] = ("{vp}", "{vp}", "{vp}", "{vp}, whichever robot is closer", "{vp}, either robot",
+                                  "{vp}, one of you", "we need to {vp}", "i want you to {vp}", "someone {vp}")
 # A following clause of the same robot.
 CONTINUE_TEMPLATES: tuple[str, ...] = (
     "then {vp}", "and {vp}", "after that {vp}", "next, {vp}", "afterwards {vp}", "and then {vp}",
@@ -182,6 +197,7 @@ class Phraser:
     split: str  # "train" | "test"
     seed: int
     typo_rate: float = 0.03
+    team: str = "blue"
 
     def pick(self, key: str, options: tuple[str, ...]) -> tuple[str, str]:
         train, test = family_split(key, len(options), self.seed)
@@ -193,6 +209,14 @@ class Phraser:
         return options[int(self.rng.integers(len(options)))]
 
     # values --------------------------------------------------------------
+    def count(self, n: int) -> str:
+        u = self.rng.random()
+        if u < 0.2:
+            return f"at least {self.number(n)}"
+        if u < 0.27:
+            return f"{self.number(n)} or more"
+        return self.number(n)
+
     def number(self, n: int) -> str:
         if n in NUMBER_WORDS and self.rng.random() < 0.3:
             return NUMBER_WORDS[n]
@@ -211,6 +235,10 @@ class Phraser:
                             "the opponent plate {}")).format(self.number(n))
 
     def stack(self, color: str, n: int) -> str:
+        near_home = 3 if self.team == "blue" else 4  # yellow and pink stacks beside the home plate
+        if color in ("yellow", "pink") and n == near_home and self.rng.random() < 0.3:
+            return self.choice(("the {c} stack next to home", "the {c} stack by home", "the {c} stack near home",
+                                "the {c} stack closest to home", "the {c} stack beside our home")).format(c=color)
         u = self.rng.random()
         if u < 0.12 and n in ORDINALS:
             return f"the {ORDINALS[n]} {color} stack"
@@ -218,6 +246,13 @@ class Phraser:
                             "stack_{c}_{n}", "{c} {n}", "the {c} stack #{n}")).format(c=color, n=self.number(n))
 
     def support(self, name: str) -> str:
+        other = "green" if self.team == "blue" else "blue"
+        if name in (self.team, other) and self.rng.random() < 0.3:
+            if name == self.team:
+                return self.choice(("the support on our side", "our support", "our own cherry support",
+                                    "the support on our side of the field"))
+            return self.choice(("the support on their side", "their support", "the opponent's support",
+                                "the cherry support on their side"))
         return self.choice(("the {s} support", "support {s}", "the {s} cherry support", "the {s} side",
                             "support_{s}", "the {s} cherries", "the {s} rack")).format(s=name)
 
@@ -251,3 +286,65 @@ class Phraser:
         if kind == 1:  # drop
             return word[:i] + word[i + 1:]
         return word[:i] + word[i] + word[i:]  # double
+
+
+# Verbless noun phrases for terse lists ("bs: stack pink 2, plate 1, then home").
+TERSE_TEMPLATES: dict[str, tuple[str, ...]] = {
+    "take_layers/color": ("a {color} stack", "{color} layers", "any {color} stack"),
+    "take_layers/stack": ("{stack}", "the layers of {stack}"),
+    "build_cake/legendary": ("a legendary cake on {plate}", "legendary cake at {plate}"),
+    "build_cake/any": ("a cake on {plate}", "cake on {plate}"),
+    "cherry_on_cake": ("a cherry on the cake at {plate}", "cherry on {plate}"),
+    "collect_cherries/count": ("{count} cherries from {support}", "{count} cherries at {support}"),
+    "collect_cherries/plain": ("cherries from {support}", "the cherries at {support}"),
+    "fill_basket/count": ("{count} cherries into the basket", "{count} in the basket"),
+    "fill_basket/plain": ("the basket", "cherries into the basket"),
+    "steal_cake": ("the cake from {opp} to {plate}",),
+    "go_to": ("{place}", "to {place}"),
+    "return_home": ("home", "back home", "the home zone"),
+    "funny_action": ("the funny action", "the disguise"),
+    "estimate_score/count": ("a score of {n}",),
+    "estimate_score/plain": ("the score", "a score estimate", "the score announcement"),
+    "wait": ("a {n} second wait", "{n} seconds of waiting"),
+}
+# A task that refers back to the previous one of the same robot.
+ANAPHORA_TEMPLATES: dict[str, tuple[str, ...]] = {
+    "cherry_after_cake": ("put a cherry on it", "top it with a cherry", "add a cherry on top", "put a cherry on that cake",
+                          "crown it with a cherry", "finish it with a cherry"),
+    "basket_after_collect": ("drop them in the basket", "put them in the basket", "bring them to the basket",
+                             "deliver them to our basket", "empty them into the basket"),
+    "cake_after_takes": ("turn them into a legendary cake on {plate}", "make a legendary cake of them on {plate}",
+                         "stack them into a legendary cake on {plate}"),
+    "anycake_after_takes": ("build a cake on {plate} out of them", "put them down as a cake on {plate}",
+                            "use them for a cake on {plate}"),
+}
+# Words that set the scene but ask for nothing.
+CONTEXT_SENTENCES: tuple[str, ...] = (
+    "the opponents are patrolling.", "they will contest the stacks.", "watch out, they patrol.",
+    "opponents on patrol.", "their robots are aggressive today.", "be careful out there.", "good luck!",
+    "the match starts now.", "we have little time.", "they will fight us for the cherries.", "listen up.",
+    "this is the plan.", "the opponents are slow today.", "stay away from their robots.",
+)
+TEAM_SENTENCES: tuple[str, ...] = ("we are the {team} team today.", "{team} team.", "we're {team}.",
+                                   "{team} side this match.", "we play {team}.", "our colour is {team}.")
+_IRREGULAR = {"go": "goes", "do": "does", "have": "has", "be": "is"}
+VERBS_3RD_OK = frozenset("""take grab pick get collect fetch load go bring build make restack assemble put stack create
+place drop set deliver leave add top finish crown suck gather harvest fill empty deposit dump steal move snatch drive
+head navigate travel return come park do perform show wear estimate announce tell predict say give declare wait pause
+hold stay sleep stand idle visit roll pass try keep attempt end guess report stop work turn use""".split())
+
+
+def third_person(vp: str) -> str:
+    """"take the stack" -> "takes the stack" (first word only, when it is one of our verbs)."""
+    head, _, rest = vp.partition(" ")
+    if head not in VERBS_3RD_OK:
+        return vp
+    if head in _IRREGULAR:
+        verb = _IRREGULAR[head]
+    elif head.endswith(("s", "sh", "ch", "x", "z")):
+        verb = head + "es"
+    elif head.endswith("y") and head[-2:-1] not in "aeiou":
+        verb = head[:-1] + "ies"
+    else:
+        verb = head + "s"
+    return verb + (" " + rest if rest else "")

@@ -54,12 +54,12 @@ def _check_in(value: str | None, allowed: tuple[str, ...], what: str) -> str | N
     return value
 
 
-class _Task(BaseModel):
+class TaskBase(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
     robot: TaskRobot = "any"
 
 
-class TakeLayers(_Task):
+class TakeLayers(TaskBase):
     """The robot took layers from a stack of that colour (or that very stack)."""
 
     type: Literal["take_layers"]
@@ -79,7 +79,7 @@ class TakeLayers(_Task):
         return self
 
 
-class BuildCake(_Task):
+class BuildCake(TaskBase):
     """At the end a cake of that recipe and at least that many layers stands on the plate."""
 
     type: Literal["build_cake"]
@@ -99,7 +99,7 @@ class BuildCake(_Task):
         return self
 
 
-class CherryOnCake(_Task):
+class CherryOnCake(TaskBase):
     """At the end a cake on the plate has a cherry on top."""
 
     type: Literal["cherry_on_cake"]
@@ -111,7 +111,7 @@ class CherryOnCake(_Task):
         return _check_in(v, _own_plates(), "own plate")
 
 
-class CollectCherries(_Task):
+class CollectCherries(TaskBase):
     """The robot took at least ``count`` cherries (default 1) from the support."""
 
     type: Literal["collect_cherries"]
@@ -124,14 +124,14 @@ class CollectCherries(_Task):
         return _check_in(v, tuple(load_field().supports), "support")
 
 
-class FillBasket(_Task):
+class FillBasket(TaskBase):
     """At the end our basket holds at least ``count`` cherries (default 1), put there by the robot."""
 
     type: Literal["fill_basket"]
     count: int | None = Field(default=None, ge=1, le=40)
 
 
-class StealCake(_Task):
+class StealCake(TaskBase):
     """A cake that stood on an opponent plate ended on one of our plates, moved by the robot."""
 
     type: Literal["steal_cake"]
@@ -149,7 +149,7 @@ class StealCake(_Task):
         return _check_in(v, _own_plates(), "own plate")
 
 
-class GoTo(_Task):
+class GoTo(TaskBase):
     """The robot's true position came within the tolerance of the place."""
 
     type: Literal["go_to"]
@@ -162,21 +162,21 @@ class GoTo(_Task):
         return v
 
 
-class ReturnHome(_Task):
+class ReturnHome(TaskBase):
     """At the end the robot stands in the home zone."""
 
     type: Literal["return_home"]
 
 
-class FunnyAction(_Task):
+class FunnyAction(TaskBase):
     type: Literal["funny_action"]
 
 
-class EstimateScore(_Task):
+class EstimateScore(TaskBase):
     type: Literal["estimate_score"]
 
 
-class Wait(_Task):
+class Wait(TaskBase):
     """The robot waited at least that long (any wait when left out)."""
 
     type: Literal["wait"]
@@ -188,7 +188,7 @@ Task = Annotated[
           FunnyAction, EstimateScore, Wait],
     Field(discriminator="type"),
 ]
-TASK_TYPES: dict[str, type[_Task]] = {
+TASK_TYPES: dict[str, type[TaskBase]] = {
     t.model_fields["type"].annotation.__args__[0]: t  # type: ignore[union-attr]
     for t in (TakeLayers, BuildCake, CherryOnCake, CollectCherries, FillBasket, StealCake, GoTo, ReturnHome,
               FunnyAction, EstimateScore, Wait)
@@ -311,5 +311,5 @@ def shipped_bench_path(name: str = "seed60") -> Path:
     return Path(str(resources.files("llm_mars.data").joinpath("bench", f"{name}.jsonl")))
 
 
-__all__ = ["BenchItem", "BenchFormatError", "Setup", "Task", "TASK_TYPES", "load_bench", "parse_item",
+__all__ = ["BenchItem", "BenchFormatError", "Setup", "Task", "TaskBase", "TASK_TYPES", "load_bench", "parse_item",
            "shipped_bench_path", "COLORS"]

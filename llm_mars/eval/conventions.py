@@ -39,6 +39,22 @@ def layer_color(element_id: str) -> str | None:
     return m.group(1) if m else None
 
 
+_LAYER_STACK_RE = re.compile(r"^layer_(brown|yellow|pink)_(\d+)(?:_|$)")
+_CHERRY_SUPPORT_RE = re.compile(r"^cherry_(blue|green|south|north)(?:_|$)")
+
+
+def home_of(element_id: str) -> str | None:
+    """Where an element starts, from its id, for a take whose event names no source.
+
+    ``layer_brown_1_2`` -> stack_brown_1; ``cherry_north_3`` -> support_north.
+    """
+    m = _LAYER_STACK_RE.match(element_id)
+    if m:
+        return f"stack_{m.group(1)}_{m.group(2)}"
+    m = _CHERRY_SUPPORT_RE.match(element_id)
+    return f"support_{m.group(1)}" if m else None
+
+
 def is_plate(place: str | None) -> bool:
     return place is not None and place.startswith("plate_")
 
@@ -55,5 +71,9 @@ def is_basket(place: str | None) -> bool:
     return place is not None and place.startswith("basket_")
 
 
-# Opponent behaviours a benchmark item may ask for (the simulator's opponent modes).
-OPPONENT_MODES: tuple[str, ...] = ("none", "patrol", "contest")
+# Opponent behaviours a benchmark item may ask for: the simulator's opponent modes.
+from ..sim.config import OPPONENT_MODES  # noqa: E402,F401
+
+# When the sim reports no ActionOutcome "wait", Wait nodes' transitions (RUNNING -> SUCCESS)
+# give the waits: a NodeTransitioned whose node_name or node_type is one of these.
+WAIT_NODE_NAMES: frozenset[str] = frozenset({"Wait"})

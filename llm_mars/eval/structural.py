@@ -15,7 +15,7 @@ from typing import Mapping, Sequence
 
 from ..bt.library import robot_library
 from ..sim.field import COLORS, Team, load_field
-from .bench_format import TEAM_ROBOTS, BenchItem, _Task
+from .bench_format import TEAM_ROBOTS, BenchItem, TaskBase
 from .grades import Occurrence, TaskGrade, grades_from
 
 CONTROLS = frozenset({
@@ -132,7 +132,29 @@ def flatten(xml: str, robot: str) -> list[Step]:
 
 
 def validate(xml: str, robots: Sequence[str] = TEAM_ROBOTS) -> list[str]:
-    """Problems that would stop the tree from loading (empty: valid). A light check, not the BT parser."""
+    """Problems that stop the document from loading (empty: valid), found by the BT parser (llm_mars.bt)
+    against the robot library, plus: the document must hold a tree for one of our robots."""
+    from ..bt.errors import BTError
+    from ..bt.validate import validate_document
+    from ..bt.xml import parse_document
+
+    try:
+        doc = parse_document(xml)
+    except BTError as e:
+        return [str(e)]
+    problems = [str(e) for e in validate_document(doc, robot_library())]
+    try:
+        root = _parse(xml)
+    except TreeParseError as e:
+        return problems + [str(e)]
+    if not any(main_tree_id(root, r) for r in robots):
+        problems.append(f"no tree for any of {', '.join(robots)}")
+    return problems
+
+
+def light_validate(xml: str, robots: Sequence[str] = TEAM_ROBOTS) -> list[str]:
+    """The same question answered by this module's own light walk (no BT parser): known nodes,
+    child counts, ports and their values, SubTree targets."""
     try:
         root = _parse(xml)
     except TreeParseError as e:
@@ -230,7 +252,7 @@ def _own_plate(p: str | None) -> bool:
     return p is not None and p.startswith("plate_")
 
 
-def _match(task: _Task, steps: list[Step], i: int, team: Team, collect_for_cherry: bool) -> str | None:
+def _match(task: TaskBase, steps: list[Step], i: int, team: Team, collect_for_cherry: bool) -> str | None:
     """A description of how steps[i] accomplishes the task in this robot's tree, or None."""
     s, f, t = steps[i], load_field(), task.type
     before = steps[:i]
@@ -305,7 +327,7 @@ def _match(task: _Task, steps: list[Step], i: int, team: Team, collect_for_cherr
 
 
 def structural_candidates(
-    task: _Task, steps_by_robot: Mapping[str, list[Step]], team: Team, collect_for_cherry: bool = True
+    task: TaskBase, steps_by_robot: Mapping[str, list[Step]], team: Team, collect_for_cherry: bool = True
 ) -> list[Occurrence]:
     robots = TEAM_ROBOTS if task.robot == "any" else (task.robot,)
     out = []

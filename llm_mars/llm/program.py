@@ -14,6 +14,7 @@ them (``allocate_any``). Tasks carry the evaluation format (robot, type, params)
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass, field
 from typing import Union
 
@@ -39,7 +40,8 @@ WRAPPERS: tuple[str, ...] = ("retry", "fallback", "if_time_left")
 # keeps each of them as one token.
 PROGRAM_KEYWORDS: tuple[str, ...] = ROBOTS + TASK_TYPES + ("if_time_left",)
 
-_TOKEN_RE = re.compile(r"[^\W\d_]+|\d|[^\w\s]|_")
+_KEYWORD_ALT = "|".join(sorted(PROGRAM_KEYWORDS, key=len, reverse=True))
+_TOKEN_RE = re.compile(r"(?<!\w)(?:" + _KEYWORD_ALT + r")(?!\w)|[^\W\d_]+|\d|[^\w\s]|_")
 
 
 class ProgramError(ValueError):
@@ -90,13 +92,7 @@ class Program:
 
 def tokenize_words(text: str) -> list[str]:
     """The same split as the model's pre-tokenizer, keeping program keywords whole."""
-    out: list[str] = []
-    for word in text.lower().split():
-        if word in PROGRAM_KEYWORDS:
-            out.append(word)
-        else:
-            out.extend(_TOKEN_RE.findall(word))
-    return out
+    return _TOKEN_RE.findall(unicodedata.normalize("NFKC", text).lower())
 
 
 # ---------------------------------------------------------------- formatting

@@ -91,7 +91,7 @@ def _beacons(field_: Field, team: Team, both: bool) -> np.ndarray:
 def _maybe_resample(f: RobotFilter, cfg: pf.ParticleFilterConfig) -> None:
     if pf.effective_sample_size(f.weights) < cfg.resample_ess_ratio * f.weights.shape[0]:
         idx = pf.systematic_resample(f.weights, f.rng)
-        f.particles = f.particles[idx]
+        f.particles = pf.roughen(f.particles[idx], cfg, f.rng)
         f.weights = np.full(f.weights.shape[0], 1.0 / f.weights.shape[0])
         f.resamples += 1
 
@@ -143,8 +143,10 @@ class LocalizationConsumer:
             raise LocalizationError(
                 f"/{odom.robot}/odom went back in time: reading at {odom.t_ns} ns after one at {t_start} ns"
             )
-        f.particles = pf.motion_model(f.particles, odom.dx_m, odom.dy_m, odom.dyaw_rad, cfg, f.rng)
-        f.history.append(t_start, odom.t_ns, (odom.dx_m, odom.dy_m, odom.dyaw_rad))
+        # An increment of 25 ms turns far less than half a turn: a reading of -2 pi + e is a turn of e.
+        dyaw = float(pf.wrap_angle(odom.dyaw_rad))
+        f.particles = pf.motion_model(f.particles, odom.dx_m, odom.dy_m, dyaw, cfg, f.rng)
+        f.history.append(t_start, odom.t_ns, (odom.dx_m, odom.dy_m, dyaw))
         f.last_odom_t_ns = odom.t_ns
         mean, cov = pf.estimate(f.particles, f.weights)
         stamp = Timestamp.from_ns(odom.t_ns)
@@ -163,31 +165,40 @@ class LocalizationConsumer:
         cfg = self.config.filter
         ranges = np.asarray(scan.ranges, dtype=np.float64)
         intensities = np.asarray(scan.intensities, dtype=np.float64)
-        if ranges.shape != intensities.shape:
-            raise LocalizationError(f"{topic}: {ranges.size} ranges but {intensities.size} intensities")
-        obs = pf.extract_beacon_observations(ranges, intensities, scan.start_angle, scan.end_angle, cfg)
+        n = ranges.shape[0]
+        if intensities.shape[0] != n or n < 2:
+            raise LocalizationError(f"{topic}: need >= 2 beams and one intensity per range, got {n} and {intensities.shape[0]}")
+        idx = pf.select_beacon_beams(ranges, intensities, cfg)
+        if idx.size == 0:
+            return
+        step_rad = (scan.end_angle - scan.start_angle) / (n - 1)
+        r = ranges[idx]
+        b = scan.start_angle + idx * step_rad
+        if cfg.deskew:
+            r, b = self._deskew(f, scan.stamp_ns(), idx, n, r, b)
+        obs = pf.cluster_beacon_beams(idx, r, b, n, step_rad, cfg)
+        obs = pf.gate_observations(pf.estimate_mean(f.particles, f.weights), obs, state.beacons_xy, cfg)
         if obs.range_m.size == 0:
             return
-        r, b = obs.range_m, obs.bearing_rad
-        if cfg.deskew:
-            r, b = self._deskew(f, scan.stamp_ns(), obs)
-        ll = pf.beacon_log_likelihood(f.particles, r, b, state.beacons_xy, cfg)
+        ll = pf.beacon_log_likelihood(f.particles, obs.range_m, obs.bearing_rad, state.beacons_xy, cfg)
         f.weights = pf.reweight(f.weights, ll)
         f.beacon_updates += 1
         _maybe_resample(f, cfg)
 
-    def _deskew(self, f: RobotFilter, stamp_ns: int, obs: pf.BeaconObservations) -> tuple[np.ndarray, np.ndarray]:
-        """Re-express each sighting from where the robot was when its beams were taken to where it is now."""
-        r_out = np.empty_like(obs.range_m)
-        b_out = np.empty_like(obs.bearing_rad)
-        for i in range(obs.range_m.size):
-            t_ns = stamp_ns - int(round(float(obs.age_s[i]) * NS_PER_S))
-            then = f.history.pose_at(t_ns) or IDENTITY
-            r, b = float(obs.range_m[i]), float(obs.bearing_rad[i])
-            x, y, _ = compose(then, (r * math.cos(b), r * math.sin(b), 0.0))
-            r_out[i] = math.hypot(x, y)
-            b_out[i] = math.atan2(y, x)
-        return r_out, b_out
+    def _deskew(
+        self, f: RobotFilter, stamp_ns: int, idx: np.ndarray, n: int, r: np.ndarray, b: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Move each beam's return from where the robot was when the beam was taken to where it is now.
+
+        The scan turns for 0.1 s while the robot moves up to 8 cm: without this a beacon
+        seen at the start of the turn is off by that much."""
+        ages_ns = np.round(pf.beam_ages_s(idx, n, self.config.filter) * NS_PER_S).astype(np.int64)
+        then = f.history.poses_at(stamp_ns - ages_ns)  # (K, 3) body-then in body-now
+        then = np.where(np.isnan(then), 0.0, then)  # no memory yet: take the beam as if taken now
+        a = then[:, 2] + b
+        hx = then[:, 0] + r * np.cos(a)
+        hy = then[:, 1] + r * np.sin(a)
+        return np.hypot(hx, hy), np.arctan2(hy, hx)
 
     def _on_camera(self, state: LocalizationState, det: CameraDetections) -> None:
         cfg = self.config.filter

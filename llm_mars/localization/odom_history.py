@@ -13,6 +13,8 @@ import math
 from collections import deque
 from typing import NamedTuple
 
+import numpy as np
+
 Pose2 = tuple[float, float, float]  # (x_m, y_m, yaw_rad)
 
 IDENTITY: Pose2 = (0.0, 0.0, 0.0)
@@ -78,3 +80,49 @@ class OdometryHistory:
                 return compose(start, scaled(inc.delta, f))
             pose = start
         return None
+
+    def poses_at(self, t_ns: np.ndarray) -> np.ndarray:
+        """``pose_at`` for many times at once, ``(K, 3)``; rows older than the memory are NaN.
+
+        Walks back only as far as the oldest time asked for (a scan needs ~4 increments)."""
+        out = np.full((t_ns.shape[0], 3), np.nan)
+        if not self._items or t_ns.size == 0:
+            return out
+        last = self._items[-1]
+        ahead = t_ns >= last.t_end_ns
+        if ahead.any():
+            f = (t_ns[ahead] - last.t_end_ns) / (last.t_end_ns - last.t_start_ns)
+            out[ahead] = f[:, None] * np.asarray(last.delta)
+        oldest = int(t_ns.min())
+        pose = IDENTITY
+        starts_t: list[int] = []
+        ends_t: list[int] = []
+        starts: list[Pose2] = []
+        deltas: list[Pose2] = []
+        for inc in reversed(self._items):
+            start = compose(pose, inverse(inc.delta))
+            starts_t.append(inc.t_start_ns)
+            ends_t.append(inc.t_end_ns)
+            starts.append(start)
+            deltas.append(inc.delta)
+            pose = start
+            if inc.t_start_ns <= oldest:
+                break
+        # Knots run newest to oldest; flip so that searchsorted sees ascending start times.
+        t0 = np.asarray(starts_t[::-1], dtype=np.int64)
+        t1 = np.asarray(ends_t[::-1], dtype=np.int64)
+        p0 = np.asarray(starts[::-1])
+        dd = np.asarray(deltas[::-1])
+        inside = ~ahead & (t_ns >= t0[0])
+        if inside.any():
+            tq = t_ns[inside]
+            k = np.searchsorted(t0, tq, side="right") - 1
+            f = ((tq - t0[k]) / (t1[k] - t0[k]))[:, None]
+            part = dd[k] * f  # (K, 3) fraction of the increment
+            c, s = np.cos(p0[k, 2]), np.sin(p0[k, 2])
+            out_inside = np.empty((tq.shape[0], 3))
+            out_inside[:, 0] = p0[k, 0] + c * part[:, 0] - s * part[:, 1]
+            out_inside[:, 1] = p0[k, 1] + s * part[:, 0] + c * part[:, 1]
+            out_inside[:, 2] = p0[k, 2] + part[:, 2]
+            out[inside] = out_inside
+        return out

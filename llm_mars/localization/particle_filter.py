@@ -5,8 +5,8 @@ The filter is a set of small functions over a particle array ``(N, 3)`` of
 
 - ``motion_model``: move every particle by the wheel-odometry increment
   (body frame) with noise proportional to the motion.
-- ``extract_beacon_observations``: turn a LiDAR scan into beacon
-  observations (range to the beacon's centre, bearing, time within the scan).
+- ``select_beacon_beams`` / ``cluster_beacon_beams``: turn a LiDAR scan into
+  beacon observations (range to the beacon's centre, bearing).
 - ``beacon_log_likelihood`` / ``camera_log_likelihood``: how well each particle
   explains the observations (Gaussian, with an outlier floor so that a
   reflective thing that is not a known beacon, or a wrong marker, cannot wipe
@@ -36,11 +36,13 @@ class ParticleFilterConfig:
 
     n_particles: int = 500
     # Initial spread around the start pose.
-    init_sigma_xy_m: float = 0.02
-    init_sigma_yaw_rad: float = 0.03
+    init_sigma_xy_m: float = 0.04  # a robot put on its plate by hand is off by a few cm
+    init_sigma_yaw_rad: float = 0.05
     # Odometry noise, as standard deviations per increment.
     odom_trans_sigma_per_m: float = 0.03  # of the distance travelled [m/m] (sensors: 1-2 %)
-    odom_yaw_sigma_per_m: float = 0.035  # heading drift [rad/m] (sensors: ~1 deg/m = 0.017)
+    # [rad/m]: drift of ~1 deg/m plus the yaw noise of 2 % per-wheel encoder noise on a
+    # 0.12 m wheel base (~0.1 rad/m at 25 ms readings).
+    odom_yaw_sigma_per_m: float = 0.1
     odom_yaw_sigma_per_rad: float = 0.03  # of the rotation [rad/rad]
     odom_floor_sigma_m: float = 0.0004  # per increment, keeps the set diverse at rest [m]
     odom_floor_sigma_rad: float = 0.0004  # [rad]
@@ -52,10 +54,13 @@ class ParticleFilterConfig:
     cluster_max_gap_beams: int = 1  # a lost beam inside a beacon's run does not split it
     cluster_max_range_jump_m: float = 0.15  # a range jump this large starts a new cluster
     cluster_extra_width_beams: float = 2.5  # clusters wider than the beacon's span + this are not beacons
+    # Clusters narrower than the span - this are a beacon partly hidden (by a robot): its centre is off.
+    cluster_missing_width_beams: float = 2.5
     beacon_range_sigma_m: float = 0.015  # + beacon_range_sigma_per_m * range
     beacon_range_sigma_per_m: float = 0.01
     beacon_bearing_sigma_rad: float = 0.012
     beacon_outlier_sigmas: float = 3.5  # log-likelihood floor per observation, in sigmas
+    beacon_gate_m: float = 0.4  # sightings this far from every known beacon are not ours
     scan_period_s: float = 0.1  # beams are taken in index order over this time, ending at the stamp
     deskew: bool = True
     # Camera markers (pose of our robot from the overhead camera).
@@ -64,6 +69,9 @@ class ParticleFilterConfig:
     camera_outlier_sigmas: float = 3.5
     # Resampling.
     resample_ess_ratio: float = 0.5  # resample when N_eff < ratio * N
+    # Roughening after resampling (Gordon et al. 1993): jitter of K * spread * N^(-1/3) per
+    # dimension, so that copies of one particle part and the set can still move toward the truth.
+    roughening_k: float = 0.2
     # How much odometry history is kept to move delayed observations to the present.
     history_s: float = 0.5
 
@@ -82,8 +90,8 @@ class BeaconObservations(NamedTuple):
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
-    """Wrap to [-pi, pi) (arrays or floats)."""
-    return (a + math.pi) % TWO_PI - math.pi
+    """Wrap to [-pi, pi] (arrays or floats); rint is ten times faster than a float modulo."""
+    return a - TWO_PI * np.rint(a * (1.0 / TWO_PI))
 
 
 def initial_particles(
@@ -148,24 +156,25 @@ def beam_ages_s(idx: np.ndarray, n_beams: int, config: ParticleFilterConfig) -> 
     return config.scan_period_s * (n_beams - 1 - idx) / n_beams
 
 
-def _split_runs(idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterConfig) -> list[np.ndarray]:
-    """Group sorted beam indices into runs of neighbouring beams, joining across beam 0.
+def _runs(idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Split sorted bright-beam indices into runs of neighbouring beams, joining across beam 0.
 
-    Returns positions into ``idx`` (not beam indices)."""
+    Returns ``order`` (positions into ``idx`` such that every run is contiguous) and the
+    start of each run in that order."""
     breaks = (np.diff(idx) > 1 + config.cluster_max_gap_beams) | (
         np.abs(np.diff(range_m)) > config.cluster_max_range_jump_m
     )
     starts = np.concatenate(([0], np.flatnonzero(breaks) + 1))
-    ends = np.concatenate((starts[1:], [idx.size]))
-    runs = [np.arange(a, b) for a, b in zip(starts.tolist(), ends.tolist())]
+    order = np.arange(idx.size)
     # The scan is a circle: a beacon straddling beam 0 shows up as a last and a first run.
-    if len(runs) > 1:
-        first, last = runs[0], runs[-1]
-        gap = idx[first[0]] + n - idx[last[-1]]
-        jump = abs(range_m[first[0]] - range_m[last[-1]])
-        if gap <= 1 + config.cluster_max_gap_beams and jump <= config.cluster_max_range_jump_m:
-            runs = [np.concatenate((last, first))] + runs[1:-1]
-    return runs
+    if starts.size > 1:
+        last = starts[-1]
+        gap = idx[0] + n - idx[-1]
+        if gap <= 1 + config.cluster_max_gap_beams and abs(range_m[0] - range_m[-1]) <= config.cluster_max_range_jump_m:
+            tail = idx.size - last
+            order = np.roll(order, tail)  # the last run now leads, followed by the first
+            starts = np.concatenate(([0], starts[1:-1] + tail))
+    return order, starts
 
 
 def cluster_beacon_beams(
@@ -184,29 +193,51 @@ def cluster_beacon_beams(
     the surface of a cylinder of radius R, comes from a centre at distance
     ``r cos(phi) + sqrt(R^2 - (r sin(phi))^2)`` (the near side of the circle); the
     cluster's range is the mean of that over its beams, its bearing the mean bearing.
-    Clusters much wider than a beacon's angular span are dropped (not a beacon)."""
-    empty = BeaconObservations(np.empty(0), np.empty(0))
+    Clusters much wider than a beacon's angular span are dropped (not a beacon), and
+    so are much narrower ones: a beacon partly hidden behind a robot, whose visible
+    part puts the centre's bearing off by up to the beacon's angular radius (several
+    degrees near by), which would pull the filter off by centimetres. (A return in
+    front of the cluster's edge is no sign of that: the table border stands in front
+    of every beacon.)
+    Vectorized over clusters (reduceat), no Python loop per cluster."""
     if idx.size == 0:
-        return empty
+        return BeaconObservations(np.empty(0), np.empty(0))
+    order, starts = _runs(idx, range_m, n_beams, config)
+    beams, r, b = idx[order], range_m[order], bearing_rad[order]
+    counts = np.diff(np.append(starts, beams.size))  # (M,)
+    label = np.repeat(np.arange(starts.size), counts)  # (K,) cluster of each beam
+    first_b = b[starts][label]
+    rel = wrap_angle(b - first_b)  # contiguous across +-pi within a cluster
+    centre_rel = np.add.reduceat(rel, starts) / counts  # (M,)
+    phi = rel - centre_rel[label]
+    across = r * np.sin(phi)
     radius = config.beacon_radius_m
-    out_r: list[float] = []
-    out_b: list[float] = []
-    for run in _split_runs(idx, range_m, n_beams, config):
-        b = bearing_rad[run]
-        b = b[0] + wrap_angle(b - b[0])  # contiguous across +-pi
-        r = range_m[run]
-        centre = float(np.mean(b))
-        phi = b - centre
-        across = r * np.sin(phi)
-        d = float(np.mean(r * np.cos(phi) + np.sqrt(np.maximum(radius * radius - across * across, 0.0))))
-        beams = idx[run]
-        width_beams = float((beams[-1] - beams[0]) % n_beams + 1)
-        span_beams = 2.0 * math.asin(min(1.0, radius / max(d, radius))) / abs(beam_step_rad)
-        if width_beams > span_beams + config.cluster_extra_width_beams:
-            continue  # a long reflective surface, not a beacon
-        out_r.append(d)
-        out_b.append(float(wrap_angle(centre)))
-    return BeaconObservations(np.asarray(out_r), np.asarray(out_b))
+    d_beam = r * np.cos(phi) + np.sqrt(np.maximum(radius * radius - across * across, 0.0))
+    d = np.add.reduceat(d_beam, starts) / counts  # (M,)
+    width_beams = (beams[starts + counts - 1] - beams[starts]) % n_beams + 1
+    span_beams = 2.0 * np.arcsin(np.minimum(1.0, radius / np.maximum(d, radius))) / abs(beam_step_rad)
+    keep = width_beams <= span_beams + config.cluster_extra_width_beams  # wider: a reflective wall, not a beacon
+    keep &= width_beams >= span_beams - config.cluster_missing_width_beams
+    bearing = wrap_angle(b[starts] + centre_rel)
+    return BeaconObservations(d[keep], bearing[keep])
+
+
+def gate_observations(
+    mean_pose: np.ndarray, obs: BeaconObservations, beacons_xy: np.ndarray, config: ParticleFilterConfig
+) -> BeaconObservations:
+    """Drop sightings that land farther than ``beacon_gate_m`` from every known beacon.
+
+    Seen from the mean pose. Such a sighting (the other team's beacon, a reflective
+    robot) is at the outlier floor for every particle, so it would change no weight;
+    dropping it first only saves the likelihood its work."""
+    if obs.range_m.size == 0:
+        return obs
+    a = mean_pose[2] + obs.bearing_rad
+    wx = mean_pose[0] + obs.range_m * np.cos(a)  # (M,)
+    wy = mean_pose[1] + obs.range_m * np.sin(a)
+    d2 = (wx[:, None] - beacons_xy[None, :, 0]) ** 2 + (wy[:, None] - beacons_xy[None, :, 1]) ** 2  # (M, B)
+    keep = d2.min(axis=1) <= config.beacon_gate_m**2
+    return BeaconObservations(obs.range_m[keep], obs.bearing_rad[keep])
 
 
 def beacon_log_likelihood(
@@ -220,20 +251,24 @@ def beacon_log_likelihood(
 
     Each particle associates each observation with the known beacon that explains
     it best (nearest in Mahalanobis distance); an observation no beacon explains
-    within ``beacon_outlier_sigmas`` counts as an outlier of constant likelihood."""
+    within ``beacon_outlier_sigmas`` counts as an outlier of constant likelihood.
+    Arrays are laid out (M, B, N), particles last, so every operation runs over
+    contiguous memory (twice as fast as particles first)."""
     if range_m.size == 0:
         return np.zeros(particles.shape[0])
-    dx = beacons_xy[None, :, 0] - particles[:, 0:1]  # (N, B)
-    dy = beacons_xy[None, :, 1] - particles[:, 1:2]  # (N, B)
-    pred_r = np.hypot(dx, dy)  # (N, B)
-    pred_b = np.arctan2(dy, dx) - particles[:, 2:3]  # (N, B)
-    sigma_r = config.beacon_range_sigma_m + config.beacon_range_sigma_per_m * range_m  # (M,)
-    er = (range_m[None, :, None] - pred_r[:, None, :]) / sigma_r[None, :, None]  # (N, M, B)
-    eb = wrap_angle(bearing_rad[None, :, None] - pred_b[:, None, :]) / config.beacon_bearing_sigma_rad
-    ll = -0.5 * (er * er + eb * eb)  # (N, M, B)
-    floor = -0.5 * config.beacon_outlier_sigmas**2
-    best = np.maximum(ll.max(axis=2), floor)  # (N, M)
-    return best.sum(axis=1)
+    dx = beacons_xy[:, 0:1] - particles[:, 0][None, :]  # (B, N)
+    dy = beacons_xy[:, 1:2] - particles[:, 1][None, :]  # (B, N)
+    pred_r = np.sqrt(dx * dx + dy * dy)  # (B, N)
+    pred_b = np.arctan2(dy, dx) - particles[:, 2][None, :]  # (B, N)
+    inv_sigma_r = 1.0 / (config.beacon_range_sigma_m + config.beacon_range_sigma_per_m * range_m)  # (M,)
+    er = (range_m[:, None, None] - pred_r[None]) * inv_sigma_r[:, None, None]  # (M, B, N)
+    eb = bearing_rad[:, None, None] - pred_b[None]  # (M, B, N)
+    eb -= TWO_PI * np.rint(eb * (1.0 / TWO_PI))
+    eb *= 1.0 / config.beacon_bearing_sigma_rad
+    q = er * er
+    q += eb * eb  # squared Mahalanobis distance
+    best = np.minimum(q.min(axis=1), config.beacon_outlier_sigmas**2)  # (M, N)
+    return -0.5 * best.sum(axis=0)
 
 
 def camera_log_likelihood(
@@ -274,13 +309,33 @@ def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.nda
     return np.searchsorted(cumulative, positions, side="right").astype(np.intp)
 
 
-def estimate(particles: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Weighted mean pose (circular mean for yaw) and its 3x3 covariance."""
+def roughen(particles: np.ndarray, config: ParticleFilterConfig, rng: np.random.Generator) -> np.ndarray:
+    """Jitter a freshly resampled set in proportion to its own spread."""
+    if config.roughening_k <= 0.0:
+        return particles
+    n = particles.shape[0]
+    d = particles - particles[0]
+    d[:, 2] = wrap_angle(d[:, 2])  # spread of yaw measured across the +-pi seam
+    spread = d.max(axis=0) - d.min(axis=0)  # (3,)
+    sigma = config.roughening_k * spread * n ** (-1.0 / 3.0)
+    out = particles + rng.standard_normal((n, 3)) * sigma
+    out[:, 2] = wrap_angle(out[:, 2])
+    return out
+
+
+def estimate_mean(particles: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Weighted mean pose ``(3,)``, circular mean for yaw."""
     mean = np.empty(3)
     # Plain sums (pairwise, in numpy's loops) rather than BLAS dot: the same bits on every run.
     mean[0] = np.sum(weights * particles[:, 0])
     mean[1] = np.sum(weights * particles[:, 1])
     mean[2] = math.atan2(np.sum(weights * np.sin(particles[:, 2])), np.sum(weights * np.cos(particles[:, 2])))
+    return mean
+
+
+def estimate(particles: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Weighted mean pose (circular mean for yaw) and its 3x3 covariance."""
+    mean = estimate_mean(particles, weights)
     d = particles - mean  # (N, 3)
     d[:, 2] = wrap_angle(d[:, 2])
     # einsum without optimize stays in numpy's own loops (no threaded BLAS): bit-stable.

@@ -41,6 +41,7 @@ class SyntheticConfig:
     team: Team = "blue"
     seed: int = 7
     robots: tuple[str, ...] = ("black_samurai",)
+    start_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # truth start minus nominal start (x_m, y_m, yaw_rad)
     world_step_s: float = 0.005  # truth integration step; 40/10/5 Hz divide it
     max_speed_mps: float = 0.6
     max_accel_mps2: float = 1.2
@@ -50,8 +51,10 @@ class SyntheticConfig:
     odom_trans_sigma_per_m: float = 0.015
     odom_yaw_sigma_per_m: float = math.radians(1.0)
     odom_yaw_sigma_per_rad: float = 0.01
-    slip_rate_per_s: float = 0.05  # a few slips a match
-    slip_sigma_m: float = 0.01  # a slip leaves this much unmeasured motion
+    odom_scale_bias_sigma: float = 0.012  # per-robot wheel scale error, fixed for the run
+    odom_yaw_bias_sigma_per_m: float = math.radians(1.0)  # per-robot heading drift per metre, fixed
+    slip_rate_per_s: float = 0.1  # a few slips a match
+    slip_gain_max: float = 0.3  # a slipping reading over-reports its motion by up to this fraction
     # LiDAR.
     scan_hz: float = 10.0
     n_beams: int = 360
@@ -167,7 +170,11 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
     rng = np.random.default_rng([cfg.seed, 990])  # the generator's own stream, apart from the filter's
     dt = cfg.world_step_s
     steps = int(round(cfg.duration_s / dt))
-    truth = {r: _drive(cfg, start_pose(field_, r, cfg.team), DEFAULT_WAYPOINTS[r], steps) for r in cfg.robots}
+    truth = {}
+    for r in cfg.robots:
+        x, y, yaw = start_pose(field_, r, cfg.team)
+        start = (x + cfg.start_offset[0], y + cfg.start_offset[1], float(wrap_angle(yaw + cfg.start_offset[2])))
+        truth[r] = _drive(cfg, start, DEFAULT_WAYPOINTS[r], steps)
     raw_beacons = field_.raw["beacons"]
     teams = ("blue", "green") if cfg.other_team_beacons else (cfg.team,)
     beacons = np.asarray([xy for t in teams for xy in raw_beacons[t]], dtype=np.float64)
@@ -180,6 +187,8 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
     scan_every = int(round(1.0 / (cfg.scan_hz * dt)))
     cam_every = int(round(1.0 / (cfg.camera_hz * dt)))
     markers = {r: int(field_.raw["robots"][r]["marker_id"]) for r in cfg.robots}
+    scale_bias = {r: 1.0 + cfg.odom_scale_bias_sigma * float(rng.standard_normal()) for r in cfg.robots}
+    yaw_bias = {r: cfg.odom_yaw_bias_sigma_per_m * float(rng.standard_normal()) for r in cfg.robots}
     for step in range(1, steps + 1):
         t_s = step * dt
         t_ns = int(round(t_s * NS_PER_S))
@@ -188,14 +197,18 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
             if step % odom_every == 0:
                 prev = tuple(poses[step - odom_every])
                 now = tuple(poses[step])
-                d = compose(inverse(prev), now)  # true body-frame increment
+                dx, dy, dyaw = compose(inverse(prev), now)  # true body-frame increment
+                d = (dx, dy, float(wrap_angle(dyaw)))
                 dist = math.hypot(d[0], d[1])
                 st = cfg.odom_trans_sigma_per_m * dist
                 sr = cfg.odom_yaw_sigma_per_m * dist + cfg.odom_yaw_sigma_per_rad * abs(d[2])
                 nx, ny, nyaw = rng.standard_normal(3)
-                mx, my, myaw = d[0] + st * nx, d[1] + st * ny, d[2] + sr * nyaw
+                k = scale_bias[robot]
+                mx, my = k * d[0] + st * nx, k * d[1] + st * ny
+                myaw = d[2] + yaw_bias[robot] * dist + sr * nyaw
                 if rng.random() < cfg.slip_rate_per_s / cfg.odom_hz:
-                    mx -= abs(rng.normal(0.0, cfg.slip_sigma_m)) * (1 if d[0] >= 0 else -1)
+                    gain = 1.0 + cfg.slip_gain_max * float(rng.random())
+                    mx, my = mx * gain, my * gain
                 period = odom_every * dt
                 odom = WheelOdometry(
                     t_ns=t_ns, robot=robot, dx_m=mx, dy_m=my, dyaw_rad=myaw,
@@ -224,6 +237,6 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
             det = CameraDetections(t_ns=pub_ns, frame_t_ns=t_ns, markers=seen, cakes=[])
             out.append((pub_ns, 2, make_record(det)))
     out.sort(key=lambda item: (item[0], item[1]))
-    times = np.arange(steps + 1) * dt * NS_PER_S
+    times = np.round(np.arange(steps + 1) * dt * NS_PER_S)  # integer ns, exact in float64
     truth_rows = {r: np.column_stack((times, p)) for r, p in truth.items()}
     return SyntheticRun(run=run, records=[rec for _, _, rec in out], truth=truth_rows)

@@ -36,6 +36,10 @@ class ControlConfig:
     max_speed_mps: float = 0.8  # field.json robot.max_speed_mps
     max_yaw_rate_radps: float = 3.0  # field.json robot.max_yaw_rate_radps
     robot_radius_m: float = 0.15  # ours, for clearances to other robots [m]
+    # The command's own acceleration bound, under the base's 1.5 m/s^2: commanding the limit makes
+    # the wheels slip (the simulator models it), and a pose estimate that updates in steps (40 Hz
+    # odometry, 10 ms control) would otherwise turn into command jitter at the limit.
+    max_command_accel_mps2: float = 1.2
     slow_clearance_m: float = 0.5  # below this clearance to a robot, slow down toward it [m]
     stop_clearance_m: float = 0.05  # at or below this clearance, no motion toward it [m]
 
@@ -92,7 +96,8 @@ class PathTracker:
         self.along.reset()
         self.heading.reset()
 
-    def velocity(self, pos: np.ndarray, ref: np.ndarray, ref_vel: np.ndarray, tangent: np.ndarray, dt_s: float) -> np.ndarray:
+    def velocity(self, pos: np.ndarray, ref: np.ndarray, ref_vel: np.ndarray, tangent: np.ndarray,
+                 dt_s: float) -> np.ndarray:
         """Field-frame velocity [m/s]: feed-forward plus corrections, capped at max speed."""
         err = ref - pos
         t = tangent if np.hypot(*tangent) > 0 else (err / max(np.hypot(*err), 1e-9))
@@ -112,7 +117,8 @@ def clearance_to(pos: np.ndarray, other: OtherRobot, robot_radius_m: float) -> f
     return float(math.hypot(other[0] - pos[0], other[1] - pos[1]) - other[2] - robot_radius_m)
 
 
-def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobot], cfg: ControlConfig) -> np.ndarray:
+def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobot],
+                      cfg: ControlConfig) -> np.ndarray:
     """Cap the velocity component toward each robot by the clearance left to it."""
     out = np.array(v, dtype=float)
     span = cfg.slow_clearance_m - cfg.stop_clearance_m
@@ -130,3 +136,11 @@ def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobo
         if toward > allowed:
             out -= (toward - allowed) * u
     return out
+
+
+def slew_limit(v: np.ndarray, previous: np.ndarray, max_accel_mps2: float, dt_s: float) -> np.ndarray:
+    """Move from the previous command toward v by at most max_accel * dt."""
+    dv = np.asarray(v, dtype=float) - previous
+    n = float(np.hypot(*dv))
+    max_dv = max_accel_mps2 * dt_s
+    return previous + dv * (max_dv / n) if n > max_dv else previous + dv

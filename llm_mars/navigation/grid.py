@@ -32,7 +32,7 @@ class GridError(ValueError):
 class GridConfig:
     resolution_m: float = 0.01  # cell side [m]; the seed used 1 x 1 cm
     robot_radius_m: float = 0.15  # our radius [m] (field.json robot.radius_m)
-    static_margin_m: float = 0.01  # extra clearance to borders and supports [m]; small so access points stay free
+    static_margin_m: float = 0.01  # extra clearance to borders and supports [m]; small, for access points
     robot_margin_m: float = 0.08  # extra clearance to other robots [m]; above the controller's stop distance
 
     @property
@@ -74,7 +74,7 @@ class OccupancyGrid:
             sx, sy = support["size_m"]
             layers.append(_rect_distance(gx, gy, (float(cx), float(cy)), (float(sx), float(sy))))
         stack = np.stack(layers)  # (n_obstacles, nx, ny)
-        self.clearance_m = stack.min(axis=0).astype(np.float32)  # (nx, ny)
+        self.clearance_m = stack.min(axis=0)  # (nx, ny); float64 so every comparison rounds alike
         self.nearest_obstacle = stack.argmin(axis=0).astype(np.int8)  # (nx, ny)
         self.static_occupied = self.clearance_m < config.static_inflation_m  # (nx, ny)
         self._flat_clearance = self.clearance_m.ravel()
@@ -111,7 +111,7 @@ class OccupancyGrid:
         return self.occupant(x_m, y_m) is None
 
     def occupant(self, x_m: float, y_m: float) -> str | None:
-        """What a robot centre at (x, y) would hit: "border", a support name, "robot at (x, y)", None if free."""
+        """What a robot centre at (x, y) would hit: "border", a support, "robot at (x, y)"; None if free."""
         p = np.array([x_m, y_m], dtype=float)
         if not np.all(np.isfinite(p)):
             raise GridError(f"point must be finite, got ({x_m}, {y_m})")
@@ -128,13 +128,48 @@ class OccupancyGrid:
                 return f"robot at ({self.robots[k, 0]:.2f}, {self.robots[k, 1]:.2f})"
         return None
 
+    def goal_blocker(self, x_m: float, y_m: float) -> str | None:
+        """What makes (x, y) unusable as a goal, or None.
+
+        Softer than :meth:`occupant` for the static part: a goal inside the margin band (the robot
+        touches, but does not cut into, a border or support) is allowed, since actions drive
+        against the border to reach some supports. Robots keep their full inflation.
+        """
+        what = self.occupant(x_m, y_m)
+        if what is None or what.startswith("robot") or what == "the outside of the field":
+            return what
+        clear = float(self.static_clearance(np.array([x_m, y_m], dtype=float)))
+        # Cell-centre clearances are up to half a cell off the exact value: allow that much.
+        return what if clear < self.config.robot_radius_m - self.config.resolution_m / 2.0 else None
+
+    def nearest_free_point(self, x_m: float, y_m: float, max_shift_m: float) -> Point | None:
+        """The free cell centre (static obstacles and robots) nearest to (x, y) within ``max_shift_m``."""
+        res = self.config.resolution_m
+        k = int(np.ceil(max_shift_m / res))
+        i0, j0 = int(x_m / res), int(y_m / res)
+        di, dj = np.meshgrid(np.arange(-k, k + 1), np.arange(-k, k + 1), indexing="ij")
+        i, j = (i0 + di).ravel(), (j0 + dj).ravel()
+        keep = (i >= 0) & (i < self.nx) & (j >= 0) & (j < self.ny)
+        pts = np.stack([(i[keep] + 0.5) * res, (j[keep] + 0.5) * res], axis=1)  # (M, 2)
+        dist = np.hypot(pts[:, 0] - x_m, pts[:, 1] - y_m)
+        ok = (dist <= max_shift_m) & (self.static_clearance(pts) >= self.config.static_inflation_m)
+        if len(self.robots):
+            ok &= np.all(self.robot_slack(pts) >= 0.0, axis=1)
+        if not ok.any():
+            return None
+        best = int(np.argmin(np.where(ok, dist, np.inf)))
+        return float(pts[best, 0]), float(pts[best, 1])
+
     # ---- segments ---------------------------------------------------------------------------------
-    def segments_free(self, starts: np.ndarray, ends: np.ndarray, escape: bool = False) -> np.ndarray:
+    def segments_free(self, starts: np.ndarray, ends: np.ndarray, escape: bool = False,
+                      static: bool = True) -> np.ndarray:
         """Which straight moves ``starts[k] -> ends[k]`` (K, 2) stay collision-free; bool (K,).
 
         Each segment is sampled at <= 1 cell spacing (all share the sample count of the longest).
         With ``escape`` a segment that starts inside an inflated zone passes as long as it never
         gets closer to that obstacle than its start is: how a robot leaves a spot it was pushed into.
+        ``static=False`` checks the robots only (a planned path is already clear of the static part,
+        and re-sampling it at other points could flip cells on the inflation boundary).
         """
         starts = np.asarray(starts, dtype=float).reshape(-1, 2)
         ends = np.asarray(ends, dtype=float).reshape(-1, 2)
@@ -144,29 +179,37 @@ class OccupancyGrid:
         n = max(2, int(np.ceil(longest / self.config.resolution_m)) + 1)
         t = np.linspace(0.0, 1.0, n)[None, :, None]  # (1, n, 1)
         pts = starts[:, None, :] + t * (ends - starts)[:, None, :]  # (K, n, 2)
-        clear = self.static_clearance(pts)  # (K, n)
-        need = np.full(len(starts), self.config.static_inflation_m)
-        if escape:
-            need = np.minimum(need, clear[:, 0])
-        ok = np.all(clear >= need[:, None], axis=1)
-        inside = (pts[..., 0] >= 0) & (pts[..., 0] < self.width_m) & (pts[..., 1] >= 0) & (pts[..., 1] < self.length_m)
-        ok &= np.all(inside, axis=1)
+        ok = np.ones(len(starts), dtype=bool)
+        if static:
+            clear = self.static_clearance(pts)  # (K, n)
+            need = np.full(len(starts), self.config.static_inflation_m)
+            if escape:
+                need = np.minimum(need, clear[:, 0])
+            ok &= np.all(clear >= need[:, None], axis=1)
+            x, y = pts[..., 0], pts[..., 1]
+            ok &= np.all((x >= 0) & (x < self.width_m) & (y >= 0) & (y < self.length_m), axis=1)
         if len(self.robots):
             slack = self.robot_slack(pts)  # (K, n, R)
             need_r = np.minimum(slack[:, 0, :], 0.0) if escape else np.zeros((len(starts), len(self.robots)))
             ok &= np.all(slack >= need_r[:, None, :] - 1e-12, axis=(1, 2))
         return ok
 
-    def segment_free(self, a: Point, b: Point, escape: bool = False) -> bool:
-        return bool(self.segments_free(np.array([a]), np.array([b]), escape=escape)[0])
+    def segment_free(self, a: Point, b: Point, escape: bool = False, escape_end: bool = False) -> bool:
+        """One segment; ``escape_end`` also lets the end lie inside inflation, reached without getting
+        closer than the end point itself (the segment is checked as two halves, each from its end)."""
+        if not escape_end:
+            return bool(self.segments_free(np.array([a]), np.array([b]), escape=escape)[0])
+        mid = ((a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0)
+        first = self.segments_free(np.array([a]), np.array([mid]), escape=escape)[0]
+        return bool(first and self.segments_free(np.array([b]), np.array([mid]), escape=True)[0])
 
-    def path_free(self, path: Sequence[Point], escape_first: bool = True) -> bool:
+    def path_free(self, path: Sequence[Point], escape_first: bool = True, static: bool = True) -> bool:
         """Whether every leg of a polyline is free (the first leg may escape, see segments_free)."""
         if len(path) < 2:
             return len(path) == 1 and self.point_free(*path[0])
         pts = np.asarray(path, dtype=float)
-        first = self.segments_free(pts[:1], pts[1:2], escape=escape_first)
-        rest = self.segments_free(pts[1:-1], pts[2:]) if len(pts) > 2 else np.ones(0, dtype=bool)
+        first = self.segments_free(pts[:1], pts[1:2], escape=escape_first, static=static)
+        rest = self.segments_free(pts[1:-1], pts[2:], static=static) if len(pts) > 2 else np.ones(0, bool)
         return bool(first.all() and rest.all())
 
     # ---- viewers ------------------------------------------------------------------------------------

@@ -17,7 +17,14 @@ from typing import Literal, Sequence
 
 import numpy as np
 
-from llm_mars.navigation.control import ControlConfig, PathTracker, limit_near_robots, world_to_body, wrap_angle
+from llm_mars.navigation.control import (
+    ControlConfig,
+    PathTracker,
+    limit_near_robots,
+    slew_limit,
+    world_to_body,
+    wrap_angle,
+)
 from llm_mars.navigation.grid import GridConfig, OccupancyGrid, OtherRobot, Point
 from llm_mars.navigation.rrt_star import RRTStarConfig, plan
 from llm_mars.navigation.trajectory import MinJerkProfile, Polyline, TrajectoryConfig, min_jerk_profile
@@ -49,6 +56,7 @@ class NavigatorConfig:
     heading_tolerance_rad: float = 0.05  # "arrived" heading error when a yaw is given [rad] (~3 deg)
     timeout_s: float = 12.0  # fail a goal not reached within this sim time [s]
     replan_interval_steps: int = 10  # at most one plan per this many steps (0.1 s at 10 ms)
+    retry_interval_steps: int = 50  # after a failed plan (a full, costly search) wait longer to retry
     lookahead_m: float = 1.0  # length of path ahead checked against robots each step [m]
     max_deviation_m: float = 0.25  # re-plan when this far from the reference point (pushed) [m]
     blocked_patience_s: float = 1.5  # wait this long for a robot to clear the goal / the way [s]
@@ -61,7 +69,8 @@ class Navigator:
     def __init__(self, config: NavigatorConfig = NavigatorConfig(), rng: np.random.Generator | None = None,
                  field: Field | None = None) -> None:
         if rng is None:
-            raise NavigationError("Navigator needs a seeded generator: np.random.default_rng([seed, stage_id])")
+            raise NavigationError(
+                "Navigator needs a seeded generator: np.random.default_rng([seed, stage_id])")
         self.config = config
         self.rng = rng
         self.grid = OccupancyGrid(field if field is not None else load_field(), config.grid)
@@ -89,6 +98,7 @@ class Navigator:
         self._blocked_since_ns: int | None = None
         self._last_v = np.zeros(2)
         self._done: NavCommand | None = None
+        self._target: np.ndarray | None = None  # the goal, moved out of the static margin band if needed
         self.plans_made = 0
         self.tracker.reset()
 
@@ -103,7 +113,8 @@ class Navigator:
             return []
         return [(float(p[0]), float(p[1])) for p in self._polyline.points]
 
-    def step(self, est_pose: tuple[float, float, float], others: Sequence[OtherRobot], t_ns: int) -> NavCommand:
+    def step(self, est_pose: tuple[float, float, float], others: Sequence[OtherRobot],
+             t_ns: int) -> NavCommand:
         if self._goal is None:
             return NavCommand(*_STOP, "failed", self._idle_reason)
         if self._done is not None:
@@ -124,16 +135,23 @@ class Navigator:
 
         if (t_ns - self._t0_ns) / 1e9 > cfg.timeout_s:
             return self._finish("failed", f"timeout after {cfg.timeout_s:.1f} s")
-        heading_ok = self._goal_yaw is None or abs(wrap_angle(self._goal_yaw - yaw)) <= cfg.heading_tolerance_rad
-        if math.hypot(*(goal - pos)) <= cfg.position_tolerance_m and heading_ok and self._reference_at_goal():
+        heading_ok = (self._goal_yaw is None
+                      or abs(wrap_angle(self._goal_yaw - yaw)) <= cfg.heading_tolerance_rad)
+        aim = self._target if self._target is not None else goal
+        if math.hypot(*(aim - pos)) <= cfg.position_tolerance_m and heading_ok and self._reference_at_goal():
             return self._finish("arrived", None)
-        occupant = self.grid.occupant(float(goal[0]), float(goal[1]))
+        occupant = self.grid.goal_blocker(float(goal[0]), float(goal[1]))
         if occupant is not None:
             reason = f"goal occupied by {occupant}"
-            return self._finish("failed", reason) if not occupant.startswith("robot") else self._wait(t_ns, reason)
+            if not occupant.startswith("robot"):
+                return self._finish("failed", reason)
+            return self._wait(t_ns, reason)  # a robot may drive away
+        if self._target is None:
+            self._target = self._free_target(goal)
 
         self._steps_since_plan += 1
-        if self._needs_plan(pos) and (self.plans_made == 0 or self._steps_since_plan >= cfg.replan_interval_steps):
+        interval = cfg.replan_interval_steps if self._polyline is not None else cfg.retry_interval_steps
+        if self._needs_plan(pos) and (self.plans_made == 0 or self._steps_since_plan >= interval):
             if not self._replan(pos):
                 reason = f"no path to ({goal[0]:.2f}, {goal[1]:.2f})"
                 return self._finish("failed", reason) if len(others) == 0 else self._wait(t_ns, reason)
@@ -148,12 +166,24 @@ class Navigator:
         s = self._profile.s(self._traj_t_s)
         return s, self._polyline.point_at(s)
 
+    def _free_target(self, goal: np.ndarray) -> np.ndarray:
+        """Where to drive for a goal: itself, or, when it lies in the static margin band (some access
+        points put the robot's edge on the border), the nearest point with the full margin, a
+        centimetre or so away; that keeps the robot from touching the border while "arriving"."""
+        gx, gy = float(goal[0]), float(goal[1])
+        what = self.grid.occupant(gx, gy)
+        if what is None or what.startswith("robot"):
+            return goal
+        shift = self.config.grid.static_margin_m + self.config.grid.resolution_m
+        moved = self.grid.nearest_free_point(gx, gy, shift)
+        return goal if moved is None else np.array(moved)
+
     def _reference_at_goal(self) -> bool:
         """The profile has (nearly) run out, so "arrived" is not reported while still sweeping through."""
         if self._polyline is None or self._profile is None:
             return True
         s, _ = self._reference()
-        return self._polyline.length_m - s <= self.config.position_tolerance_m
+        return self._polyline.length_m - s <= 0.1 * self.config.position_tolerance_m
 
     def _needs_plan(self, pos: np.ndarray) -> bool:
         """No path yet, pushed off it, or a robot now blocks the stretch ahead."""
@@ -163,13 +193,14 @@ class Navigator:
         if math.hypot(*(ref - pos)) > self.config.max_deviation_m:
             return True
         ahead = [(float(pos[0]), float(pos[1]))] + self._polyline.sub_path(s, s + self.config.lookahead_m)
-        return not self.grid.path_free(ahead, escape_first=True)
+        return not self.grid.path_free(ahead, escape_first=True, static=False)
 
     def _replan(self, pos: np.ndarray) -> bool:
         self._steps_since_plan = 0
         self.plans_made += 1
         assert self._goal is not None
-        result = plan(self.grid, (float(pos[0]), float(pos[1])), (float(self._goal[0]), float(self._goal[1])),
+        aim = self._target if self._target is not None else self._goal
+        result = plan(self.grid, (float(pos[0]), float(pos[1])), (float(aim[0]), float(aim[1])),
                       self.rng, self.config.planner)
         if not result.found:
             self._polyline, self._profile = None, None
@@ -183,16 +214,20 @@ class Navigator:
         self.tracker.along.reset()
         return True
 
-    def _track(self, pos: np.ndarray, yaw: float, target_yaw: float, others: Sequence[OtherRobot], dt_s: float) -> NavCommand:
+    def _track(self, pos: np.ndarray, yaw: float, target_yaw: float, others: Sequence[OtherRobot],
+               dt_s: float) -> NavCommand:
         assert self._polyline is not None and self._profile is not None
         self._traj_t_s += dt_s * self._scale
         s, ref = self._reference()
         tangent = self._polyline.tangent_at(s)
         v = self.tracker.velocity(pos, ref, self._profile.v(self._traj_t_s) * tangent, tangent, dt_s)
         v_lim = limit_near_robots(v, pos, others, self.config.control)
+        v_lim = slew_limit(v_lim, self._last_v, self.config.control.max_command_accel_mps2, dt_s)
         speed = float(np.hypot(*v))
-        # Slow the reference clock as much as the robot was slowed (kept from stalling at zero).
-        self._scale = 1.0 if speed < 1e-6 else max(float(np.hypot(*v_lim)) / speed, 0.0)
+        # Slow the reference clock as much as the robot was slowed (near a robot, or while the command
+        # ramps up): the reference then waits for the robot instead of running ahead of it. At zero
+        # (stopped at a robot) it stays frozen until that robot leaves or the blocked path is re-planned.
+        self._scale = 1.0 if speed < 1e-6 else float(np.hypot(*v_lim)) / speed
         self._last_v = v_lim
         wz = self.tracker.yaw_rate(yaw, target_yaw, dt_s)
         vx_b, vy_b = world_to_body(float(v_lim[0]), float(v_lim[1]), yaw)

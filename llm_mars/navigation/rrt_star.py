@@ -112,7 +112,8 @@ def _edges_free(grid: OccupancyGrid, tree: _Tree, parents: np.ndarray, p: np.nda
     return ok
 
 
-def choose_parent(grid: OccupancyGrid, tree: _Tree, p: np.ndarray, near: np.ndarray, dist: np.ndarray) -> tuple[int, float]:
+def choose_parent(grid: OccupancyGrid, tree: _Tree, p: np.ndarray, near: np.ndarray,
+                  dist: np.ndarray) -> tuple[int, float]:
     """Cheapest collision-free parent among the near nodes; (-1, inf) if none."""
     total = tree.cost[near] + dist
     order = np.argsort(total, kind="stable")
@@ -146,7 +147,10 @@ def _is_ancestor(tree: _Tree, a: int, k: int) -> bool:
 
 
 def shortcut(grid: OccupancyGrid, path: list[Point]) -> list[Point]:
-    """Greedy string pulling: from each kept vertex jump to the farthest vertex in line of sight."""
+    """Greedy string pulling: from each kept vertex jump to the farthest vertex in line of sight.
+
+    The first vertex may lie inside inflation (escape) and so may the goal (checked from the goal).
+    """
     if len(path) <= 2:
         return list(path)
     pts = np.asarray(path, dtype=float)
@@ -155,24 +159,26 @@ def shortcut(grid: OccupancyGrid, path: list[Point]) -> list[Point]:
     while i < len(pts) - 1:
         later = np.arange(i + 1, len(pts))
         ok = grid.segments_free(np.broadcast_to(pts[i], (len(later), 2)), pts[later], escape=(i == 0))
+        ok[-1] = grid.segment_free(path[i], path[-1], escape=(i == 0), escape_end=True)
         ok[0] = True  # the planner's own edge stays usable even if rounding disagrees
         i = int(later[np.nonzero(ok)[0][-1]])
         out.append(path[i])
     return out
 
 
-def plan(grid: OccupancyGrid, start: Point, goal: Point, rng: np.random.Generator, cfg: RRTStarConfig = RRTStarConfig()) -> Plan:
+def plan(grid: OccupancyGrid, start: Point, goal: Point, rng: np.random.Generator,
+         cfg: RRTStarConfig = RRTStarConfig()) -> Plan:
     """Plan a collision-free polyline from start to goal on ``grid`` (with its current robots).
 
     The start may lie inside an inflated zone (edges from it may only move away); the goal must be
     free, else no path is returned (the navigator reports *what* occupies it before calling this).
     """
     s, g = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    if grid.segment_free(start, goal, escape=True):
+    if grid.goal_blocker(*goal) is not None:
+        return Plan(path=[], iterations=0, nodes=1, straight=False)
+    if grid.segment_free(start, goal, escape=True, escape_end=True):
         line = [tuple(map(float, start)), tuple(map(float, goal))]
         return Plan(path=line, iterations=0, nodes=2, straight=True, cost_m=path_length(line), raw_path=line)
-    if not grid.point_free(*goal):
-        return Plan(path=[], iterations=0, nodes=1, straight=False)
 
     tree = _Tree(s, 2 * cfg.max_iterations + 1)  # each sample adds a node and at most one goal node
     goal_nodes: list[int] = []
@@ -189,7 +195,8 @@ def plan(grid: OccupancyGrid, start: Point, goal: Point, rng: np.random.Generato
         if not grid.point_free(float(p[0]), float(p[1])):
             continue
         n = tree.n
-        radius = min(cfg.max_near_radius_m, max(cfg.step_m, cfg.gamma_m * math.sqrt(math.log(n + 1) / (n + 1))))
+        shrinking = cfg.gamma_m * math.sqrt(math.log(n + 1) / (n + 1))  # RRT*'s asymptotic radius
+        radius = min(cfg.max_near_radius_m, max(cfg.step_m, shrinking))
         d_new = np.hypot(*(tree.xy[:n] - p).T)
         near = np.nonzero(d_new <= radius)[0]
         if nearest not in near:
@@ -203,8 +210,10 @@ def plan(grid: OccupancyGrid, start: Point, goal: Point, rng: np.random.Generato
         to_goal = float(np.hypot(*(g - p)))
         if to_goal <= cfg.goal_tolerance_m:
             goal_nodes.append(k)
-        elif tree.cost[k] + to_goal < best_cost and grid.segment_free((float(p[0]), float(p[1])), goal):
-            goal_nodes.append(tree.add(g.copy(), k, float(tree.cost[k] + to_goal)))
+        elif tree.cost[k] + to_goal < best_cost:
+            # Checked from the goal's side: a goal in the margin band (touching a wall) can be reached.
+            if grid.segment_free(goal, (float(p[0]), float(p[1])), escape=True):
+                goal_nodes.append(tree.add(g.copy(), k, float(tree.cost[k] + to_goal)))
         if goal_nodes:
             found_at = it if found_at < 0 else found_at
             best_cost = float(tree.cost[goal_nodes].min())  # rewiring may have shortened any of them
@@ -213,4 +222,5 @@ def plan(grid: OccupancyGrid, start: Point, goal: Point, rng: np.random.Generato
         return Plan(path=[], iterations=it, nodes=tree.n, straight=False)
     raw = tree.branch(goal_nodes[int(np.argmin(tree.cost[goal_nodes]))])
     short = shortcut(grid, raw)
-    return Plan(path=short, iterations=it, nodes=tree.n, straight=False, cost_m=path_length(short), raw_path=raw)
+    return Plan(path=short, iterations=it, nodes=tree.n, straight=False, cost_m=path_length(short),
+                raw_path=raw)

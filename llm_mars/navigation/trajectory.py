@@ -99,26 +99,31 @@ class MinJerkProfile:
 
     def s(self, t_s: float) -> float:
         u, T = self._tau(t_s), self.duration_s
-        return self.length_m * (10 * u**3 - 15 * u**4 + 6 * u**5) + self.v0_mps * T * (u - 6 * u**3 + 8 * u**4 - 3 * u**5)
+        rest = self.length_m * (10 * u**3 - 15 * u**4 + 6 * u**5)
+        return rest + self.v0_mps * T * (u - 6 * u**3 + 8 * u**4 - 3 * u**5)
 
     def v(self, t_s: float) -> float:
         if self.duration_s <= 0:
             return 0.0
         u, T = self._tau(t_s), self.duration_s
-        return self.length_m / T * (30 * u**2 - 60 * u**3 + 30 * u**4) + self.v0_mps * (1 - 18 * u**2 + 32 * u**3 - 15 * u**4)
+        rest = self.length_m / T * (30 * u**2 - 60 * u**3 + 30 * u**4)
+        return rest + self.v0_mps * (1 - 18 * u**2 + 32 * u**3 - 15 * u**4)
 
     def a(self, t_s: float) -> float:
         if self.duration_s <= 0:
             return 0.0
         u, T = self._tau(t_s), self.duration_s
-        return self.length_m / T**2 * (60 * u - 180 * u**2 + 120 * u**3) + self.v0_mps / T * (-36 * u + 96 * u**2 - 60 * u**3)
+        rest = self.length_m / T**2 * (60 * u - 180 * u**2 + 120 * u**3)
+        return rest + self.v0_mps / T * (-36 * u + 96 * u**2 - 60 * u**3)
 
 
 def rest_to_rest_duration(length_m: float, cfg: TrajectoryConfig) -> float:
     """Shortest T of the rest-to-rest quintic within the speed and acceleration limits."""
     if length_m <= 0:
         return 0.0
-    return max(_PEAK_SPEED * length_m / cfg.max_speed_mps, math.sqrt(_PEAK_ACCEL * length_m / cfg.max_accel_mps2))
+    by_speed = _PEAK_SPEED * length_m / cfg.max_speed_mps
+    by_accel = math.sqrt(_PEAK_ACCEL * length_m / cfg.max_accel_mps2)
+    return max(by_speed, by_accel)
 
 
 def _fits(profile: MinJerkProfile, cfg: TrajectoryConfig) -> bool:
@@ -126,10 +131,12 @@ def _fits(profile: MinJerkProfile, cfg: TrajectoryConfig) -> bool:
     v = np.array([profile.v(t) for t in ts])
     a = np.array([profile.a(t) for t in ts])
     tol = 1e-9
-    return bool(v.min() >= -tol and v.max() <= cfg.max_speed_mps + tol and np.abs(a).max() <= cfg.max_accel_mps2 + tol)
+    speed_ok = v.min() >= -tol and v.max() <= cfg.max_speed_mps + tol
+    return bool(speed_ok and np.abs(a).max() <= cfg.max_accel_mps2 + tol)
 
 
-def min_jerk_profile(length_m: float, cfg: TrajectoryConfig = TrajectoryConfig(), v0_mps: float = 0.0) -> MinJerkProfile:
+def min_jerk_profile(length_m: float, cfg: TrajectoryConfig = TrajectoryConfig(),
+                     v0_mps: float = 0.0) -> MinJerkProfile:
     """The minimum-jerk profile over ``length_m``, stretched in time until it respects the limits.
 
     A start speed ``v0_mps`` (clipped to [0, max speed]) is matched when some duration allows it

@@ -1,0 +1,439 @@
+"""The robots' Actions and Conditions (bt/library.py) as asynchronous tree nodes.
+
+Every action is a StatefulActionNode that runs a short plan of steps: drive to where it
+acts (a navigation goal, RUNNING until "arrived"), then start a mechanism action (RUNNING
+until the handle says succeeded/failed). It ends SUCCESS, or FAILURE with the reason the
+navigator or the mechanism gave ("stack_brown_1 is empty", "blocked"), which becomes the
+reason of the NodeTransitioned event. A halt cancels the drive or halts the mechanism and
+drops the node's claims. Stacks and supports are claimed on the team's shared claims
+before a robot drives to them, so two robots never go for the same one.
+
+The nodes only talk to a ``RobotContext`` (below); robot_context.py binds it to the
+simulation and the navigator, tests bind it to a fake.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Protocol
+
+from ..sim.field import Field, Team, UnknownPlaceError
+from .factory import BehaviorTreeFactory
+from .library import robot_node_specs
+from .nodes import FAILURE, RUNNING, SUCCESS, ConditionNode, StatefulActionNode, TreeNode
+from .spec import NodeSpec
+
+
+class ActionHandleLike(Protocol):
+    """What a started mechanism action reports (sim.mechanisms.ActionHandle has these)."""
+
+    status: str  # "running" | "succeeded" | "failed" | "halted"
+    reason: str | None
+
+
+class RobotContext(Protocol):
+    """Everything the robot nodes need from the robot, its team and the world."""
+
+    robot: str
+    team: Team
+    field: Field
+
+    def pose(self) -> tuple[float, float, float]:
+        """The robot's estimated pose (x_m, y_m, yaw_rad) in frame F."""
+        ...
+
+    def navigate_to(self, x_m: float, y_m: float, yaw_rad: float | None) -> tuple[str, str | None]:
+        """Drive toward this goal (set if new, kept if the same): ("running"|"arrived"|"failed", reason)."""
+        ...
+
+    def stop(self) -> None:
+        """Cancel the navigation goal and stop the wheels."""
+        ...
+
+    def start_action(self, name: str, params: dict[str, Any]) -> ActionHandleLike:
+        """Start a mechanism action (sim.mechanisms.ACTION_NAMES)."""
+        ...
+
+    def halt_action(self) -> None: ...
+
+    def held_layers(self) -> list[list[str]]:
+        """Layer colours per gripper, bottom -> top."""
+        ...
+
+    def held_cherries(self) -> int: ...
+
+    def time_left_s(self) -> float: ...
+
+    def stack_remaining(self, stack: str) -> int: ...
+
+    def support_remaining(self, support: str) -> int: ...
+
+    def available_stacks(self, color: str) -> list[str]:
+        """Non-empty stacks of a colour."""
+        ...
+
+    def plate_cakes(self, plate: str) -> list[tuple[str, tuple[str, ...], bool]]:
+        """(cake_id, colours bottom -> top, has cherry) on a plate (team-relative name)."""
+        ...
+
+    def claim(self, element: str) -> bool:
+        """Reserve a stack/support for this robot; False when a teammate holds it."""
+        ...
+
+    def release(self, element: str | None = None) -> None:
+        """Drop this robot's claim on element (None: all its claims)."""
+        ...
+
+    def claimed_by(self, element: str) -> str | None: ...
+
+
+class TeamClaims:
+    """The team blackboard for claims, shared by the team's robot contexts (when no sim provides one)."""
+
+    def __init__(self) -> None:
+        self._owner: dict[str, str] = {}
+
+    def claim(self, robot: str, element: str) -> bool:
+        return self._owner.setdefault(element, robot) == robot
+
+    def release(self, robot: str, element: str | None = None) -> None:
+        for e in [e for e, r in self._owner.items() if r == robot and (element is None or e == element)]:
+            del self._owner[e]
+
+    def claimed_by(self, element: str) -> str | None:
+        return self._owner.get(element)
+
+
+@dataclass(frozen=True)
+class Drive:
+    x_m: float
+    y_m: float
+    yaw_rad: float | None = None
+
+
+@dataclass(frozen=True)
+class Act:
+    name: str
+    params: tuple[tuple[str, Any], ...] = ()
+
+
+Step = Drive | Act
+
+
+class RobotAction(StatefulActionNode):
+    """Base of the robot actions: ``plan()`` gives the steps (or a failure reason), then they run in order."""
+
+    def __init__(self, ctx: RobotContext) -> None:
+        super().__init__()
+        self.ctx = ctx
+        self._steps: list[Step] = []
+        self._i = 0
+        self._handle: ActionHandleLike | None = None
+        self._claimed: list[str] = []
+
+    # --- what a subclass says ------------------------------------------------------------------
+    def plan(self) -> list[Step] | str:
+        raise NotImplementedError
+
+    # --- helpers -------------------------------------------------------------------------------
+    def place(self, name: str) -> Drive | str:
+        try:
+            x, y = self.ctx.field.position(name, self.ctx.team)
+        except UnknownPlaceError as e:
+            return str(e)
+        return Drive(x, y)
+
+    def claim(self, element: str) -> str | None:
+        if not self.ctx.claim(element):
+            return f"{element} is claimed by {self.ctx.claimed_by(element)}"
+        self._claimed.append(element)
+        return None
+
+    def _release(self) -> None:
+        for e in self._claimed:
+            self.ctx.release(e)
+        self._claimed.clear()
+
+    def _end(self, status: str, reason: str | None) -> str:
+        self._release()
+        self.reason = reason
+        return status
+
+    # --- lifecycle -----------------------------------------------------------------------------
+    def on_start(self) -> str:
+        plan = self.plan()
+        if isinstance(plan, str):
+            return self._end(FAILURE, plan)
+        self._steps = plan
+        self._i = 0
+        self._handle = None
+        return self._advance()
+
+    def on_running(self) -> str:
+        return self._advance()
+
+    def on_halted(self) -> None:
+        step = self._steps[self._i] if self._i < len(self._steps) else None
+        if isinstance(step, Drive):
+            self.ctx.stop()
+        elif isinstance(step, Act) and self._handle is not None and self._handle.status == "running":
+            self.ctx.halt_action()
+        self._handle = None
+        self._release()
+
+    def _advance(self) -> str:
+        """Run steps until one is still running; finished steps lead straight to the next one."""
+        while self._i < len(self._steps):
+            step = self._steps[self._i]
+            if isinstance(step, Drive):
+                status, why = self.ctx.navigate_to(step.x_m, step.y_m, step.yaw_rad)
+                if status == "running":
+                    return RUNNING
+                if status != "arrived":
+                    self.ctx.stop()
+                    return self._end(FAILURE, why or "navigation failed")
+            else:
+                if self._handle is None:
+                    self._handle = self.ctx.start_action(step.name, dict(step.params))
+                h = self._handle
+                if h.status == "running":
+                    return RUNNING
+                self._handle = None
+                if h.status != "succeeded":
+                    return self._end(FAILURE, h.reason or f"{step.name} {h.status}")
+                last_reason = h.reason
+                if self._i == len(self._steps) - 1:
+                    self._i += 1
+                    return self._end(SUCCESS, last_reason)
+            self._i += 1
+        return self._end(SUCCESS, None)
+
+
+# --- the actions ---------------------------------------------------------------------------------
+
+class GoTo(RobotAction):
+    def plan(self) -> list[Step] | str:
+        d = self.place(str(self.get_input("place")))
+        return d if isinstance(d, str) else [d]
+
+
+class GoToPoint(RobotAction):
+    def plan(self) -> list[Step] | str:
+        x, y = float(self.get_input("x")), float(self.get_input("y"))
+        yaw = float(self.get_input("yaw"))
+        f = self.ctx.field
+        if not (0.0 <= x <= f.width_m and 0.0 <= y <= f.length_m):
+            return f"({x:.2f}, {y:.2f}) is outside the field"
+        return [Drive(x, y, yaw)]
+
+
+def _gripper_free(ctx: RobotContext) -> bool:
+    return any(not g for g in ctx.held_layers())
+
+
+def _layer_count(ctx: RobotContext) -> int:
+    return sum(len(g) for g in ctx.held_layers())
+
+
+class TakeStack(RobotAction):
+    def _take(self, stack: str) -> list[Step] | str:
+        if stack not in self.ctx.field.stacks:
+            return f"unknown stack {stack!r}"
+        if self.ctx.stack_remaining(stack) <= 0:
+            return f"{stack} is empty"
+        if not _gripper_free(self.ctx):
+            return "grippers full"
+        why = self.claim(stack)
+        if why is not None:
+            return why
+        x, y = self.ctx.field.stacks[stack]["xy"]
+        return [Drive(float(x), float(y)), Act("take_stack", (("stack", stack),))]
+
+    def plan(self) -> list[Step] | str:
+        return self._take(str(self.get_input("stack")))
+
+
+class TakeLayers(TakeStack):
+    """The nearest non-empty stack of the colour that no teammate claimed."""
+
+    def plan(self) -> list[Step] | str:
+        color = str(self.get_input("color"))
+        x, y, _ = self.ctx.pose()
+        me = self.ctx.robot
+        candidates = [s for s in self.ctx.available_stacks(color) if self.ctx.claimed_by(s) in (None, me)]
+        if not candidates:
+            return f"no {color} stack left"
+        stacks = self.ctx.field.stacks
+        best = min(candidates, key=lambda s: (math.hypot(stacks[s]["xy"][0] - x, stacks[s]["xy"][1] - y), s))
+        return self._take(best)
+
+
+class Restack(RobotAction):
+    def plan(self) -> list[Step] | str:
+        if _layer_count(self.ctx) == 0:
+            return "no layers held"
+        return [Act("restack")]
+
+
+class PlaceCake(RobotAction):
+    def plan(self) -> list[Step] | str:
+        plate = str(self.get_input("plate"))
+        if _layer_count(self.ctx) == 0:
+            return "no cake held"
+        d = self.place(plate)
+        return d if isinstance(d, str) else [d, Act("place_cake", (("plate", plate),))]
+
+
+class CollectCherries(RobotAction):
+    def plan(self) -> list[Step] | str:
+        support = str(self.get_input("support"))
+        count = int(self.get_input("count"))
+        if support not in self.ctx.field.supports:
+            return f"unknown support {support!r}"
+        if self.ctx.support_remaining(support) <= 0:
+            return f"{support} is empty"
+        why = self.claim(support)
+        if why is not None:
+            return why
+        d = self.place(support)
+        return d if isinstance(d, str) else [d, Act("collect_cherries", (("support", support), ("count", count)))]
+
+
+class DropCherry(RobotAction):
+    def plan(self) -> list[Step] | str:
+        plate = str(self.get_input("plate"))
+        if self.ctx.held_cherries() <= 0:
+            return "no cherries held"
+        d = self.place(plate)
+        return d if isinstance(d, str) else [d, Act("drop_cherry", (("plate", plate),))]
+
+
+class FillBasket(RobotAction):
+    def plan(self) -> list[Step] | str:
+        count = int(self.get_input("count"))
+        if self.ctx.held_cherries() <= 0:
+            return "no cherries held"
+        d = self.place("basket")
+        return d if isinstance(d, str) else [d, Act("fill_basket", (("count", count),))]
+
+
+class StealCake(RobotAction):
+    def plan(self) -> list[Step] | str:
+        src, dst = str(self.get_input("from_plate")), str(self.get_input("to_plate"))
+        if not _gripper_free(self.ctx):
+            return "grippers full"
+        a, b = self.place(src), self.place(dst)
+        if isinstance(a, str):
+            return a
+        if isinstance(b, str):
+            return b
+        return [a, Act("steal_cake", (("from_plate", src),)), b, Act("place_cake", (("plate", dst),))]
+
+
+class ReturnHome(RobotAction):
+    def plan(self) -> list[Step] | str:
+        d = self.place("home")
+        return d if isinstance(d, str) else [d]
+
+
+class FunnyAction(RobotAction):
+    def plan(self) -> list[Step] | str:
+        return [Act("funny_action")]
+
+
+class AnnounceScore(RobotAction):
+    def plan(self) -> list[Step] | str:
+        return [Act("announce_score", (("estimate", int(self.get_input("estimate"))),))]
+
+
+class Wait(RobotAction):
+    def plan(self) -> list[Step] | str:
+        seconds = float(self.get_input("seconds"))
+        if seconds < 0:
+            return f"bad wait {seconds} s"
+        return [Act("wait", (("seconds", seconds),))]
+
+
+# --- the conditions ------------------------------------------------------------------------------
+
+class RobotCondition(ConditionNode):
+    def __init__(self, ctx: RobotContext) -> None:
+        super().__init__()
+        self.ctx = ctx
+
+    def check(self) -> bool | str:
+        """True, or False / the reason it does not hold."""
+        raise NotImplementedError
+
+    def tick(self) -> str:
+        r = self.check()
+        if r is True:
+            return SUCCESS
+        self.reason = r if isinstance(r, str) else None
+        return FAILURE
+
+
+class HoldingLayers(RobotCondition):
+    def check(self) -> bool | str:
+        n, want = _layer_count(self.ctx), int(self.get_input("min"))
+        return True if n >= want else f"holding {n} layers, want {want}"
+
+
+class HoldingCherries(RobotCondition):
+    def check(self) -> bool | str:
+        n, want = self.ctx.held_cherries(), int(self.get_input("min"))
+        return True if n >= want else f"holding {n} cherries, want {want}"
+
+
+class TimeLeft(RobotCondition):
+    def check(self) -> bool | str:
+        left, want = self.ctx.time_left_s(), float(self.get_input("seconds"))
+        return True if left >= want else f"{left:.1f} s left"
+
+
+class ElementAvailable(RobotCondition):
+    def check(self) -> bool | str:
+        e = str(self.get_input("element"))
+        left = self.ctx.stack_remaining(e) if e in self.ctx.field.stacks else self.ctx.support_remaining(e)
+        if left <= 0:
+            return f"{e} is empty"
+        owner = self.ctx.claimed_by(e)
+        if owner not in (None, self.ctx.robot):
+            return f"{e} is claimed by {owner}"
+        return True
+
+
+class PlateFree(RobotCondition):
+    def check(self) -> bool | str:
+        plate = str(self.get_input("plate"))
+        n = len(self.ctx.plate_cakes(plate))
+        return True if n == 0 else f"{n} cakes on {plate}"
+
+
+ROBOT_NODE_CLASSES: dict[str, type[TreeNode]] = {
+    "GoTo": GoTo, "GoToPoint": GoToPoint, "TakeStack": TakeStack, "TakeLayers": TakeLayers, "Restack": Restack,
+    "PlaceCake": PlaceCake, "CollectCherries": CollectCherries, "DropCherry": DropCherry, "FillBasket": FillBasket,
+    "StealCake": StealCake, "ReturnHome": ReturnHome, "FunnyAction": FunnyAction, "AnnounceScore": AnnounceScore,
+    "Wait": Wait, "HoldingLayers": HoldingLayers, "HoldingCherries": HoldingCherries, "TimeLeft": TimeLeft,
+    "ElementAvailable": ElementAvailable, "PlateFree": PlateFree,
+}
+
+
+def _builder(cls: Callable[[RobotContext], TreeNode], ctx: RobotContext) -> Callable[[], TreeNode]:
+    return lambda: cls(ctx)
+
+
+def register_robot_nodes(factory: BehaviorTreeFactory, ctx: RobotContext,
+                         specs: tuple[NodeSpec, ...] | None = None) -> BehaviorTreeFactory:
+    """Register every robot node of the library, bound to one robot's context."""
+    for spec in specs or robot_node_specs():
+        cls = ROBOT_NODE_CLASSES.get(spec.name)
+        if cls is None:
+            raise KeyError(f"no implementation of robot node '{spec.name}'")
+        factory.register_node_type(spec, _builder(cls, ctx))  # type: ignore[arg-type]
+    return factory
+
+
+def robot_factory(ctx: RobotContext) -> BehaviorTreeFactory:
+    """A factory with the built-ins and the robot nodes bound to ``ctx`` (one factory per robot)."""
+    return register_robot_nodes(BehaviorTreeFactory(), ctx)

@@ -1,0 +1,14 @@
+<root BTCPP_format="4">
+  <BehaviorTree ID="black_samurai">
+    <Sequence>
+      <RetryUntilSuccessful num_attempts="3"><GoTo place="center"/></RetryUntilSuccessful>
+      <RetryUntilSuccessful num_attempts="3"><Wait seconds="3"/></RetryUntilSuccessful>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="orange_shogun">
+    <Sequence>
+      <RetryUntilSuccessful num_attempts="3"><GoTo place="wp_2"/></RetryUntilSuccessful>
+      <RetryUntilSuccessful num_attempts="3"><ReturnHome/></RetryUntilSuccessful>
+    </Sequence>
+  </BehaviorTree>
+</root>

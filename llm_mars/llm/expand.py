@@ -1,0 +1,150 @@
+"""Deterministic expansion of a task program into BT.CPP v4 trees, one per robot.
+
+Each task becomes a snippet over the robot node library, written the way a
+robot engineer would: what a task needs first is added when the robot's plan
+so far does not provide it (a cake needs layers, a legendary cake all three
+colours and a Restack, a cherry on a cake or a basket needs cherries), each
+top-level task sits under ForceSuccess so one failed task does not end the
+plan, ``retry N`` is RetryUntilSuccessful, ``fallback`` a Fallback, and
+``if_time_left S`` a TimeLeft guard that skips its tasks (not the plan) when
+time is short.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..bt.library import robot_library
+from ..bt.writer import write_document
+from ..sim.field import COLORS, Team, load_field
+from .program import ROBOTS, Program, Task, Wrapper, allocate_any
+
+CHERRIES_FOR_ONE_DROP = 3  # collected when a cherry is needed and none is held: a margin for misses
+
+
+@dataclass
+class _Held:
+    """What the robot's plan so far leaves in its grippers and collector (a static estimate)."""
+
+    colours: set[str] = field(default_factory=set)
+    n_takes: int = 0
+    cherries: int = 0
+
+
+@dataclass(frozen=True)
+class Expansion:
+    program: Program  # after allocating "any" tasks
+    trees: dict[str, str]  # robot -> document holding that robot's tree (and the TreeNodesModel)
+    document: str  # one document with both trees
+
+
+def _node(name: str, **ports: object) -> str:
+    attrs = "".join(f' {k}="{v}"' for k, v in ports.items())
+    return f"<{name}{attrs}/>"
+
+
+def _seq(children: list[str]) -> str:
+    return children[0] if len(children) == 1 else "<Sequence>" + "".join(children) + "</Sequence>"
+
+
+def _nearest_support(target: str, team: Team) -> str:
+    f = load_field()
+    tx, ty = f.position(target, team)
+    return min(f.supports, key=lambda s: (math.hypot(f.position(s, team)[0] - tx, f.position(s, team)[1] - ty), s))
+
+
+def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
+    """The nodes of one task, in order; updates what the robot holds afterwards."""
+    p = t.params
+    if t.type == "take_layers":
+        held.colours.add(str(p["color"]))
+        held.n_takes += 1
+        return [_node("TakeStack", stack=p["stack"])] if p.get("stack") else [_node("TakeLayers", color=p["color"])]
+    if t.type == "build_cake":
+        out: list[str] = []
+        if p.get("recipe") == "legendary":
+            out += [_node("TakeLayers", color=c) for c in COLORS if c not in held.colours]
+            out += [_node("Restack"), _node("PlaceCake", plate=p["plate"])]
+        else:
+            if held.n_takes == 0:
+                out.append(_node("TakeLayers", color=COLORS[0]))
+            out.append(_node("PlaceCake", plate=p["plate"]))
+        held.colours.clear()
+        held.n_takes = 0
+        return out
+    if t.type == "cherry_on_cake":
+        out = []
+        if held.cherries <= 0:
+            support = _nearest_support(str(p["plate"]), team)
+            out.append(_node("CollectCherries", support=support, count=CHERRIES_FOR_ONE_DROP))
+            held.cherries = CHERRIES_FOR_ONE_DROP
+        held.cherries -= 1
+        return out + [_node("DropCherry", plate=p["plate"])]
+    if t.type == "collect_cherries":
+        count = int(p.get("count", 10))
+        held.cherries = min(10, held.cherries + count)
+        return [_node("CollectCherries", support=p["support"], count=count)]
+    if t.type == "fill_basket":
+        want = int(p.get("count", 0))
+        out = []
+        if held.cherries < max(1, want):
+            need = want if want > 0 else 10
+            out.append(_node("CollectCherries", support=_nearest_support("basket", team), count=need))
+            held.cherries = min(10, held.cherries + need)
+        held.cherries = max(0, held.cherries - want) if want > 0 else 0
+        return out + [_node("FillBasket", count=want)]
+    if t.type == "steal_cake":
+        return [_node("StealCake", from_plate=p["from_plate"], to_plate=p["to_plate"])]
+    if t.type == "go_to":
+        return [_node("GoTo", place=p["place"])]
+    if t.type == "return_home":
+        return [_node("ReturnHome")]
+    if t.type == "funny_action":
+        return [_node("FunnyAction")]
+    if t.type == "estimate_score":
+        return [_node("AnnounceScore", estimate=int(p.get("estimate", -1)))]
+    if t.type == "wait":
+        return [_node("Wait", seconds=f"{float(p['seconds']):g}")]
+    raise ValueError(f"no expansion for task type {t.type!r}")
+
+
+def _copy(h: _Held) -> _Held:
+    return _Held(set(h.colours), h.n_takes, h.cherries)
+
+
+def item_xml(it: Task | Wrapper, held: _Held, team: Team) -> str:
+    if isinstance(it, Task):
+        return _seq(task_nodes(it, held, team))
+    if it.kind == "fallback":
+        # Each alternative starts from what was held before the fallback; afterwards assume the first's result.
+        before = _copy(held)
+        alts = []
+        for i, t in enumerate(it.tasks):
+            h = held if i == 0 else _copy(before)
+            alts.append(_seq(task_nodes(t, h, team)))
+        return "<Fallback>" + "".join(alts) + "</Fallback>"
+    body = _seq([n for t in it.tasks for n in task_nodes(t, held, team)])
+    if it.kind == "retry":
+        return f'<RetryUntilSuccessful num_attempts="{it.value}">{body}</RetryUntilSuccessful>'
+    if it.kind == "if_time_left":
+        guard = _node("TimeLeft", seconds=f"{float(it.value or 0):g}")
+        return f"<Fallback><Sequence>{guard}{body}</Sequence><AlwaysSuccess/></Fallback>"
+    raise ValueError(f"unknown wrapper {it.kind!r}")
+
+
+def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team) -> str:
+    """The root node of one robot's tree (compact XML)."""
+    if not items:
+        return "<AlwaysSuccess/>"
+    held = _Held()
+    parts = [f"<ForceSuccess>{item_xml(it, held, team)}</ForceSuccess>" for it in items]
+    return "<Sequence>" + "".join(parts) + "</Sequence>"
+
+
+def expand_program(prog: Program, team: Team = "blue") -> Expansion:
+    """Per-robot documents (each with the TreeNodesModel) and one document with both trees."""
+    allocated = allocate_any(prog)
+    lib = robot_library()
+    roots = {r: robot_tree_xml(allocated.items(r), team) for r in ROBOTS}
+    trees = {r: write_document({r: roots[r]}, lib) for r in ROBOTS}
+    return Expansion(allocated, trees, write_document(roots, lib))

@@ -1,0 +1,301 @@
+"""Command -> trees, and (context, question) -> answer, on one base with two adapters.
+
+``TreeGenerator`` loads a Hugging Face causal LM from a folder (the shipped
+default, or any local model), the ``bt`` and ``qa`` LoRA adapters resident
+together (peft ``set_adapter`` switches in milliseconds), and decodes greedily
+with a KV cache under an xgrammar grammar of the task program, built per
+command (``grammar.command_values``): every output parses and expands into a
+valid tree. Every Generation records the base and adapter hashes and the
+decoding settings.
+"""
+from __future__ import annotations
+
+import hashlib
+import re
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from ..sim.field import Team
+from .expand import expand_program
+from .grammar import FULL, command_values, program_ebnf, program_model_text
+from .model import folder_hash
+from .program import ProgramError, format_program, parse_program, tokenize_words
+
+MAX_COMMAND_CHARS = 4000
+_DIGIT_GAP = re.compile(r"(?<=\d) (?=\d)")
+
+
+class CommandRefused(ValueError):
+    """A command that cannot be turned into any task (empty, binary, nothing recognisable)."""
+
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+        super().__init__(f"command refused: {reason}")
+
+
+@dataclass(frozen=True)
+class DecodingConfig:
+    max_new_tokens: int = 160  # a 6-task program is ~45 tokens; 8 items x 2 robots stays well under
+    grammar: str = "per_command"  # per_command | full | none
+    max_answer_tokens: int = 24
+
+
+@dataclass
+class Generation:
+    trees: dict[str, str]  # robot -> BT.CPP v4 document with that robot's tree and the TreeNodesModel
+    document: str  # both robots' trees in one document
+    program: str  # what the model wrote (compact program)
+    tasks: list[dict[str, object]]  # eval-format tasks after allocating "any"
+    model_id: str
+    base_hash: str
+    adapter_id: str
+    adapter_hash: str
+    decoding: dict[str, Any]
+    latency_s: float
+    n_tokens: int = 0
+    raw_output: str = ""
+    extras: dict[str, Any] = field(default_factory=dict)
+
+
+def default_model_dir() -> Path:
+    return Path(str(resources.files("llm_mars.data").joinpath("model")))
+
+
+def _domain_words() -> frozenset[str]:
+    """Words that show a text is about the robots' work: task verbs and nouns, places, values, robot names."""
+    from ..dataset.paraphrase import ROBOT_NAMES
+
+    words = set("""take grab pick fetch collect get load bring gather harvest empty build make put place drop set
+    deliver leave assemble restack create stack stacks layer layers cake cakes cherry cherries basket plate plates
+    support supports home base zone steal snatch move go drive head navigate travel return park finish funny
+    disguise costume action score estimate announce predict declare points wait pause sleep idle hold stay
+    legendary recipe brown yellow pink north south blue green center centre middle waypoint wp opponent enemy
+    retry attempts tries seconds sec time left remain robot robots samurai shogun both someone""".split())
+    for names in ROBOT_NAMES.values():
+        for n in names:
+            words.update(w for w in tokenize_words(n) if w.isalpha() and len(w) > 1 and w not in ("the", "of"))
+    words -= {"one", "a", "all", "you", "each", "is", "free", "whichever", "either", "any", "team", "two"}
+    return frozenset(words)
+
+
+DOMAIN_WORDS = _domain_words()
+
+
+def check_command(command: object) -> str:
+    """The command as text, or CommandRefused saying why it is not one."""
+    if isinstance(command, (bytes, bytearray)):
+        try:
+            command = bytes(command).decode("utf-8")
+        except UnicodeDecodeError:
+            raise CommandRefused("binary data, not text") from None
+    if not isinstance(command, str):
+        raise CommandRefused(f"expected text, got {type(command).__name__}")
+    text = command.strip()
+    if not text:
+        raise CommandRefused("empty command")
+    if len(text) > MAX_COMMAND_CHARS:
+        raise CommandRefused(f"command of {len(text)} characters; at most {MAX_COMMAND_CHARS}")
+    controls = sum(1 for ch in text if (ord(ch) < 32 and ch not in "\t\n\r") or ch == "\ufffd")
+    if controls > 0.05 * len(text):
+        raise CommandRefused("looks like binary data (control characters)")
+    words = tokenize_words(text)
+    if not any(w in DOMAIN_WORDS for w in words):
+        raise CommandRefused("no task, place or robot recognised in the command")
+    return text
+
+
+class TreeGenerator:
+    """A base model with its bt and qa adapters; generate() writes trees, answer() answers questions."""
+
+    def __init__(self, base_path: str | Path | None = None, bt_adapter: str | Path | None = None,
+                 qa_adapter: str | Path | None = None, decoding: DecodingConfig = DecodingConfig(),
+                 threads: int | None = 1) -> None:
+        from transformers import AutoModelForCausalLM, AutoTokenizer
+
+        if threads is not None:
+            # One thread: at this model size more threads only add synchronisation (measured 2-3x slower
+            # per token on a shared 2-core machine). This is process-wide, as torch's setting is.
+            torch.set_num_threads(threads)
+        root = default_model_dir()
+        if base_path is None:
+            base_path = root / "base"
+            bt_adapter = bt_adapter if bt_adapter is not None else root / "bt"
+            qa_adapter = qa_adapter if qa_adapter is not None else root / "qa"
+        self.base_path = Path(base_path)
+        if not (self.base_path / "config.json").exists():
+            raise FileNotFoundError(f"no model at {self.base_path} (config.json missing)")
+        self.decoding = decoding
+        self.tok = AutoTokenizer.from_pretrained(str(self.base_path))
+        model = AutoModelForCausalLM.from_pretrained(str(self.base_path), dtype=torch.float32)
+        self.base_hash = folder_hash(self.base_path)
+        self.model_id = f"{self.base_path.name}@{self.base_hash[:8]}"
+        self.adapters: dict[str, tuple[str, str]] = {}  # name -> (path, hash)
+        if bt_adapter is not None or qa_adapter is not None:
+            from peft import PeftModel
+
+            first = True
+            for name, path in (("bt", bt_adapter), ("qa", qa_adapter)):
+                if path is None:
+                    continue
+                if first:
+                    model = PeftModel.from_pretrained(model, str(path), adapter_name=name)
+                    first = False
+                else:
+                    model.load_adapter(str(path), adapter_name=name)
+                self.adapters[name] = (str(path), folder_hash(path))
+        self.model = model.eval()
+        self.active: str | None = None
+        self.word_level = "<out>" in self.tok.get_vocab()
+        self._vocab_size = int(self.model.config.vocab_size) if hasattr(self.model, "config") else len(self.tok)
+        self._compiler = self._make_compiler()
+
+    # ------------------------------------------------------------ adapters
+    def set_adapter(self, name: str | None) -> float:
+        """Make ``name`` ("bt", "qa", or None for the bare base) active; returns the seconds it took."""
+        t0 = time.perf_counter()
+        if name is not None and name not in self.adapters:
+            raise KeyError(f"no adapter {name!r}; loaded: {', '.join(self.adapters) or 'none'}")
+        if self.adapters:
+            if name is None:
+                self.model.base_model.disable_adapter_layers()
+            else:
+                if self.active is None:
+                    self.model.base_model.enable_adapter_layers()
+                self.model.set_adapter(name)
+        self.active = name
+        return time.perf_counter() - t0
+
+    def _use(self, name: str) -> None:
+        if name in self.adapters and self.active != name:
+            self.set_adapter(name)
+
+    # ------------------------------------------------------------ prompts
+    def _bt_prompt(self, command: str, team: str) -> list[int]:
+        if self.word_level:
+            from .model import bt_prompt_ids
+            return bt_prompt_ids(self.tok, command, team)
+        return self.tok(f"Team: {team}\nCommand: {command}\nProgram:")["input_ids"]
+
+    def _qa_prompt(self, context: str, question: str) -> list[int]:
+        if self.word_level:
+            from .model import qa_prompt_ids
+            return qa_prompt_ids(self.tok, context, question)
+        return self.tok(f"Context: {context}\nQuestion: {question}\nAnswer:")["input_ids"]
+
+    # ------------------------------------------------------------ grammar
+    def _make_compiler(self) -> Any:
+        import xgrammar as xgr
+
+        if self.word_level:
+            specials = set(self.tok.all_special_tokens) | {"<team>", "<cmd>", "<out>", "<ctx>", "<q>", "<ans>"}
+            vocab = self.tok.convert_ids_to_tokens(list(range(len(self.tok))))
+            encoded = [t if t in specials else " " + t for t in vocab]
+            encoded += [f"<unused{i}>" for i in range(self._vocab_size - len(encoded))]
+            info = xgr.TokenizerInfo(encoded, stop_token_ids=[self.tok.eos_token_id])
+        else:
+            info = xgr.TokenizerInfo.from_huggingface(self.tok, vocab_size=self._vocab_size)
+        return xgr.GrammarCompiler(info, max_threads=1)
+
+    @lru_cache(maxsize=256)
+    def _compiled(self, ebnf: str) -> Any:
+        return self._compiler.compile_grammar(ebnf)
+
+    # ------------------------------------------------------------ decoding
+    @torch.no_grad()
+    def _greedy(self, prompt: list[int], max_new: int, ebnf: str | None) -> list[int]:
+        import xgrammar as xgr
+
+        matcher = xgr.GrammarMatcher(self._compiled(ebnf)) if ebnf is not None else None
+        bitmask = xgr.allocate_token_bitmask(1, self._vocab_size) if matcher is not None else None
+        eos = self.tok.eos_token_id
+        out = self.model(input_ids=torch.tensor([prompt]), use_cache=True, logits_to_keep=1)
+        past = out.cache
+        logits = out.logits[0, -1]  # (V,)
+        ids: list[int] = []
+        for _ in range(max_new):
+            if matcher is not None:
+                matcher.fill_next_token_bitmask(bitmask)
+                logits = logits.clone()
+                xgr.apply_token_bitmask_inplace(logits, bitmask)
+            nxt = int(torch.argmax(logits))
+            if matcher is not None and not matcher.accept_token(nxt):
+                raise RuntimeError(f"grammar rejected token {nxt} it allowed")  # cannot happen: masked
+            if nxt == eos:
+                break
+            ids.append(nxt)
+            if matcher is not None and matcher.is_terminated():
+                break
+            out = self.model(input_ids=torch.tensor([[nxt]]), cache=past, use_cache=True)
+            past = out.cache
+            logits = out.logits[0, -1]
+        return ids
+
+    def _decode_words(self, ids: list[int]) -> list[str]:
+        if self.word_level:
+            return [t for t in self.tok.convert_ids_to_tokens(ids) if t not in ("<eos>", "<pad>")]
+        return tokenize_words(self.tok.decode(ids, skip_special_tokens=True))
+
+    def grammar_for(self, command: str) -> str | None:
+        mode = self.decoding.grammar
+        if mode == "none":
+            return None
+        return program_ebnf(command_values(command) if mode == "per_command" else FULL)
+
+    def generate(self, command: object, team: Team = "blue") -> Generation:
+        """Trees for the command. Raises CommandRefused for input that holds no command."""
+        text = check_command(command)
+        if team not in ("blue", "green"):
+            raise ValueError(f"team must be 'blue' or 'green', got {team!r}")
+        t0 = time.perf_counter()
+        self._use("bt")
+        ebnf = self.grammar_for(text)
+        ids = self._greedy(self._bt_prompt(text, team), self.decoding.max_new_tokens, ebnf)
+        words = self._decode_words(ids)
+        raw = " ".join(words)
+        try:
+            prog = parse_program(words)
+        except ProgramError as e:
+            # Only reachable without a grammar: say so rather than return a broken tree.
+            raise CommandRefused(f"the model's program does not parse ({e}): {raw!r}") from None
+        exp = expand_program(prog, team)
+        latency = time.perf_counter() - t0
+        path, ahash = self.adapters.get("bt", ("", ""))
+        decoding = {"strategy": "greedy", "grammar": self.decoding.grammar, "max_new_tokens":
+                    self.decoding.max_new_tokens, "grammar_sha": hashlib.sha256((ebnf or "").encode()).hexdigest()[:12],
+                    "format": "task-program-v1", "expansion": "llm_mars.llm.expand"}
+        return Generation(trees=exp.trees, document=exp.document, program=format_program(prog),
+                          tasks=[t.as_dict() for t in exp.program.tasks()], model_id=self.model_id,
+                          base_hash=self.base_hash, adapter_id="bt" if path else "", adapter_hash=ahash,
+                          decoding=decoding, latency_s=latency, n_tokens=len(ids) + 1, raw_output=raw)
+
+    def answer(self, context: str, question: str) -> str:
+        """The qa adapter's answer to a question about the context (greedy, no grammar)."""
+        if not isinstance(question, str) or not question.strip():
+            raise ValueError("empty question")
+        self._use("qa")
+        ids = self._greedy(self._qa_prompt(context, question), self.decoding.max_answer_tokens, None)
+        if self.word_level:
+            return _DIGIT_GAP.sub("", " ".join(self._decode_words(ids)))
+        return self.tok.decode(ids, skip_special_tokens=True).strip()
+
+
+def program_target_text(program: str) -> str:
+    """What a generic-tokenizer model is trained to write after "Program:"."""
+    return program_model_text(program)
+
+
+_DEFAULT: TreeGenerator | None = None
+
+
+def load_default_model() -> TreeGenerator:
+    """The shipped base + bt + qa adapters (llm_mars/data/model), loaded once per process."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = TreeGenerator()
+    return _DEFAULT

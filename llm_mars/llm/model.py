@@ -1,0 +1,73 @@
+"""The small causal LM (a Llama) and the prompt layout it is trained on.
+
+Prompts: ``<bos> <team> blue <cmd> ...command... <out>`` then the program and
+``<eos>``; QA: ``<bos> <ctx> ...context... <q> ...question... <ans>`` then the
+answer and ``<eos>``. Loss is on what follows <out> / <ans> only.
+"""
+from __future__ import annotations
+
+import hashlib
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from transformers import LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+
+IGNORE_INDEX = -100
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    hidden_size: int = 192
+    num_layers: int = 4
+    num_heads: int = 4
+    intermediate_size: int = 512
+    max_positions: int = 512  # longest prompt + output: commands of 6 tasks are ~160 tokens
+    rope_theta: float = 10000.0
+
+
+def build_model(cfg: ModelConfig, tok: PreTrainedTokenizerFast) -> LlamaForCausalLM:
+    conf = LlamaConfig(
+        vocab_size=len(tok), hidden_size=cfg.hidden_size, intermediate_size=cfg.intermediate_size,
+        num_hidden_layers=cfg.num_layers, num_attention_heads=cfg.num_heads, num_key_value_heads=cfg.num_heads,
+        max_position_embeddings=cfg.max_positions, rope_theta=cfg.rope_theta, tie_word_embeddings=True,
+        pad_token_id=tok.pad_token_id, bos_token_id=tok.bos_token_id, eos_token_id=tok.eos_token_id,
+        attention_dropout=0.0,
+    )
+    return LlamaForCausalLM(conf)
+
+
+def bt_prompt_ids(tok: PreTrainedTokenizerFast, command: str, team: str) -> list[int]:
+    ids = [tok.bos_token_id, tok.convert_tokens_to_ids("<team>")]
+    ids += tok(team, add_special_tokens=False)["input_ids"]
+    ids.append(tok.convert_tokens_to_ids("<cmd>"))
+    ids += tok(command, add_special_tokens=False)["input_ids"]
+    ids.append(tok.convert_tokens_to_ids("<out>"))
+    return ids
+
+
+def qa_prompt_ids(tok: PreTrainedTokenizerFast, context: str, question: str) -> list[int]:
+    ids = [tok.bos_token_id, tok.convert_tokens_to_ids("<ctx>")]
+    ids += tok(context, add_special_tokens=False)["input_ids"]
+    ids.append(tok.convert_tokens_to_ids("<q>"))
+    ids += tok(question, add_special_tokens=False)["input_ids"]
+    ids.append(tok.convert_tokens_to_ids("<ans>"))
+    return ids
+
+
+def target_ids(tok: PreTrainedTokenizerFast, text: str) -> list[int]:
+    return tok(text, add_special_tokens=False)["input_ids"] + [tok.eos_token_id]
+
+
+def folder_hash(path: str | Path) -> str:
+    """sha256 (first 16 hex) over a model/adapter folder's weight and config files, in name order."""
+    h = hashlib.sha256()
+    root = Path(path)
+    for f in sorted(root.iterdir()):
+        if f.suffix in (".safetensors", ".json") and f.name != "train_info.json":
+            h.update(f.name.encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def config_dict(cfg: ModelConfig) -> dict[str, object]:
+    return asdict(cfg)

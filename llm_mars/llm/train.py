@@ -1,0 +1,289 @@
+"""Training: dataset files, the base model, and the bt / qa LoRA adapters.
+
+Each function has a fixed budget (max_minutes and max_steps, whichever comes
+first) and writes a folder with a ``train_info.json`` holding its config, data
+seed and sizes, steps, final loss and the hashes of what it started from. The
+lead's CLI calls these (``llm-mars train dataset|base|bt|qa``).
+"""
+from __future__ import annotations
+
+import json
+import math
+import random
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+import torch
+from tqdm import tqdm
+from transformers import LlamaForCausalLM, PreTrainedTokenizerFast
+
+from ..dataset.bt_samples import DatasetConfig, generate_samples, read_jsonl, write_jsonl
+from ..dataset.qa_samples import QAConfig, generate_qa_samples
+from .model import (IGNORE_INDEX, ModelConfig, bt_prompt_ids, build_model, folder_hash, qa_prompt_ids,
+                    target_ids)
+from .tokenizer import build_tokenizer, load_tokenizer, save_tokenizer
+
+LORA_TARGETS: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj", "gate_proj", "up_proj", "down_proj")
+
+
+@dataclass(frozen=True)
+class BaseTrainConfig:
+    out_dir: str
+    data_seed: int = 0
+    n_bt_samples: int = 120000  # fresh pool of the train split; the "dataset" files hold 7,500
+    n_qa_samples: int = 6000  # QA-shaped text so the base has seen that layout too
+    model: ModelConfig = field(default_factory=ModelConfig)
+    batch_size: int = 32
+    lr: float = 2e-3
+    warmup_steps: int = 100
+    max_steps: int = 20000
+    max_minutes: float = 30.0
+    seed: int = 0
+    threads: int = 1
+    checkpoint_minutes: float = 5.0
+
+
+@dataclass(frozen=True)
+class AdapterTrainConfig:
+    base_dir: str
+    out_dir: str
+    kind: str  # "bt" | "qa"
+    data_path: str | None = None  # JSONL; None: generate from data_seed
+    data_seed: int = 1
+    n_samples: int = 20000
+    rank: int = 16
+    alpha: int = 32
+    batch_size: int = 32
+    lr: float = 1e-3
+    warmup_steps: int = 30
+    max_steps: int = 5000
+    max_minutes: float = 5.0
+    seed: int = 0
+    threads: int = 1
+
+
+Example = tuple[list[int], list[int]]  # (prompt ids, target ids)
+
+
+def bt_examples(tok: PreTrainedTokenizerFast, samples: Sequence[dict[str, object]]) -> list[Example]:
+    return [(bt_prompt_ids(tok, str(s["command"]), str(s.get("team", "blue"))), target_ids(tok, str(s["program"])))
+            for s in samples]
+
+
+def qa_examples(tok: PreTrainedTokenizerFast, samples: Sequence[dict[str, str]]) -> list[Example]:
+    return [(qa_prompt_ids(tok, s["context"], s["question"]), target_ids(tok, s["answer"])) for s in samples]
+
+
+def collate(batch: Sequence[Example], pad_id: int, max_len: int) -> dict[str, torch.Tensor]:
+    seqs = [(p + t)[:max_len] for p, t in batch]
+    labels = [([IGNORE_INDEX] * len(p) + t)[:max_len] for p, t in batch]
+    n = max(len(s) for s in seqs)
+    ids = torch.full((len(seqs), n), pad_id, dtype=torch.long)  # (B, T)
+    lab = torch.full((len(seqs), n), IGNORE_INDEX, dtype=torch.long)
+    mask = torch.zeros((len(seqs), n), dtype=torch.long)
+    for i, (s, l) in enumerate(zip(seqs, labels)):
+        ids[i, : len(s)] = torch.tensor(s)
+        lab[i, : len(l)] = torch.tensor(l)
+        mask[i, : len(s)] = 1
+    return {"input_ids": ids, "attention_mask": mask, "labels": lab}
+
+
+def _bucketed_batches(examples: list[Example], batch_size: int, rnd: random.Random) -> list[list[int]]:
+    """One epoch of batches of similar length (less padding: about a third fewer tokens to compute)."""
+    idx = rnd.sample(range(len(examples)), len(examples))
+    chunk = batch_size * 50
+    batches: list[list[int]] = []
+    for c in range(0, len(idx), chunk):
+        part = sorted(idx[c:c + chunk], key=lambda i: len(examples[i][0]) + len(examples[i][1]))
+        batches += [part[b:b + batch_size] for b in range(0, len(part), batch_size)]
+    rnd.shuffle(batches)
+    return batches
+
+
+def _lr_at(step: int, total: int, warmup: int, lr: float) -> float:
+    if step < warmup:
+        return lr * (step + 1) / warmup
+    frac = min(1.0, (step - warmup) / max(1, total - warmup))
+    return lr * (0.1 + 0.9 * 0.5 * (1 + math.cos(math.pi * frac)))
+
+
+def _train_loop(model: torch.nn.Module, examples: list[Example], pad_id: int, max_len: int, batch_size: int,
+                lr: float, warmup: int, max_steps: int, max_minutes: float, seed: int, desc: str,
+                on_checkpoint: Callable[[int, float], None] | None = None,
+                checkpoint_minutes: float = 1e9) -> dict[str, float]:
+    params = [p for p in model.parameters() if p.requires_grad]
+    opt = torch.optim.AdamW(params, lr=lr, weight_decay=0.01, betas=(0.9, 0.98))
+    rnd = random.Random(seed)
+    order: list[list[int]] = []
+    start = time.monotonic()
+    last_ckpt = start
+    ema = float("nan")
+    tokens = 0
+    step = 0
+    # The lr schedule assumes the step budget; with a time budget, estimate the steps after a warm-up.
+    planned = max_steps
+    bar = tqdm(total=max_steps, desc=desc, mininterval=20.0)
+    model.train()
+    while step < max_steps:
+        elapsed_min = (time.monotonic() - start) / 60.0
+        if elapsed_min >= max_minutes:
+            break
+        if step == 50:
+            per_step_min = elapsed_min / 50
+            planned = min(max_steps, int(max_minutes / max(per_step_min, 1e-9)))
+        if not order:
+            order = _bucketed_batches(examples, batch_size, rnd)
+        idx = order.pop()
+        batch = collate([examples[i] for i in idx], pad_id, max_len)
+        for g in opt.param_groups:
+            g["lr"] = _lr_at(step, planned, warmup, lr)
+        loss = model(**batch).loss
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(params, 1.0)
+        opt.step()
+        tokens += int(batch["attention_mask"].sum())
+        value = loss.item()
+        ema = value if math.isnan(ema) else 0.98 * ema + 0.02 * value
+        step += 1
+        bar.update(1)
+        if step % 100 == 0:
+            rate = tokens / max(1e-9, time.monotonic() - start)
+            bar.set_postfix(loss=f"{ema:.4f}", tok_s=f"{rate:.0f}")
+            print(f"[{desc}] step {step} loss {ema:.4f} tok/s {rate:.0f} min {elapsed_min:.1f}", flush=True)
+        if on_checkpoint and (time.monotonic() - last_ckpt) / 60.0 >= checkpoint_minutes:
+            on_checkpoint(step, ema)
+            last_ckpt = time.monotonic()
+    bar.close()
+    minutes = (time.monotonic() - start) / 60.0
+    return {"steps": step, "loss_ema": ema, "minutes": minutes, "tokens": tokens,
+            "tokens_per_s": tokens / max(1e-9, minutes * 60)}
+
+
+def _write_info(path: Path, info: dict[str, object]) -> None:
+    (path / "train_info.json").write_text(json.dumps(info, indent=1, sort_keys=True, default=str))
+
+
+# ------------------------------------------------------------------ dataset
+
+def build_dataset(out_dir: str | Path, n_train: int = 7500, n_test: int = 1000, seed: int = 0,
+                  with_trees: bool = True) -> dict[str, object]:
+    """Write train.jsonl (train families) and test.jsonl (held-out families) with programs and trees."""
+    out = Path(out_dir)
+    train = generate_samples(DatasetConfig(n_samples=n_train, seed=seed, split="train"), with_trees=with_trees)
+    test = generate_samples(DatasetConfig(n_samples=n_test, seed=seed, split="test"), with_trees=with_trees)
+    write_jsonl(train, out / "train.jsonl")
+    write_jsonl(test, out / "test.jsonl")
+    info = {"seed": seed, "n_train": n_train, "n_test": n_test, "generator": "llm_mars.dataset.bt_samples"}
+    (out / "dataset_info.json").write_text(json.dumps(info, indent=1))
+    return info
+
+
+# ------------------------------------------------------------------ base
+
+def train_base(cfg: BaseTrainConfig) -> dict[str, object]:
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    bt = generate_samples(DatasetConfig(n_samples=cfg.n_bt_samples, seed=cfg.data_seed, split="train"))
+    qa = generate_qa_samples(QAConfig(n_samples=cfg.n_qa_samples, seed=cfg.data_seed))
+    corpus = [str(s["command"]) for s in bt] + [str(s["program"]) for s in bt]
+    corpus += [f"{q['context']} {q['question']} {q['answer']}" for q in qa]
+    tok = build_tokenizer(corpus)
+    model = build_model(cfg.model, tok)
+    examples = bt_examples(tok, bt) + qa_examples(tok, qa)
+    n_params = sum(p.numel() for p in model.parameters())
+    print(f"[base] vocab {len(tok)} params {n_params} examples {len(examples)}", flush=True)
+
+    def save(step: int, loss: float, final: bool = False) -> None:
+        # fp16 copy on disk (half the shipped size); training goes on in fp32.
+        half = {k: v.detach().half() for k, v in model.state_dict().items()}
+        model.save_pretrained(str(out), state_dict=half, safe_serialization=True)
+        save_tokenizer(tok, out)
+        _write_info(out, {"kind": "base", "config": asdict(cfg), "step": step, "loss_ema": loss,
+                          "final": final, "vocab_size": len(tok), "n_params": n_params})
+
+    stats = _train_loop(model, examples, tok.pad_token_id, cfg.model.max_positions, cfg.batch_size, cfg.lr,
+                        cfg.warmup_steps, cfg.max_steps, cfg.max_minutes, cfg.seed, "base",
+                        on_checkpoint=save, checkpoint_minutes=cfg.checkpoint_minutes)
+    save(int(stats["steps"]), float(stats["loss_ema"]), final=True)
+    info = {"kind": "base", "config": asdict(cfg), **stats, "vocab_size": len(tok), "n_params": n_params,
+            "hash": folder_hash(out)}
+    _write_info(out, info)
+    return info
+
+
+# ------------------------------------------------------------------ adapters
+
+def load_base(base_dir: str | Path) -> tuple[LlamaForCausalLM, PreTrainedTokenizerFast]:
+    model = LlamaForCausalLM.from_pretrained(str(base_dir), dtype=torch.float32)
+    return model, load_tokenizer(base_dir)
+
+
+def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
+    from peft import LoraConfig, get_peft_model
+
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    model, tok = load_base(cfg.base_dir)
+    if cfg.kind == "bt":
+        samples = (read_jsonl(cfg.data_path) if cfg.data_path else
+                   generate_samples(DatasetConfig(n_samples=cfg.n_samples, seed=cfg.data_seed, split="train")))
+        examples = bt_examples(tok, samples)
+    elif cfg.kind == "qa":
+        qa = ([{k: str(v) for k, v in s.items()} for s in read_jsonl(cfg.data_path)] if cfg.data_path else
+              generate_qa_samples(QAConfig(n_samples=cfg.n_samples, seed=cfg.data_seed)))
+        examples = qa_examples(tok, qa)
+    else:
+        raise ValueError(f"adapter kind must be 'bt' or 'qa', got {cfg.kind!r}")
+    lcfg = LoraConfig(r=cfg.rank, lora_alpha=cfg.alpha, target_modules=list(LORA_TARGETS), lora_dropout=0.0,
+                      task_type="CAUSAL_LM")
+    pm = get_peft_model(model, lcfg)
+    stats = _train_loop(pm, examples, tok.pad_token_id, model.config.max_position_embeddings, cfg.batch_size,
+                        cfg.lr, cfg.warmup_steps, cfg.max_steps, cfg.max_minutes, cfg.seed, cfg.kind)
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    pm.save_pretrained(str(out), safe_serialization=True)
+    _fp16_adapter(out)
+    info = {"kind": cfg.kind, "config": asdict(cfg), **stats, "base_hash": folder_hash(cfg.base_dir),
+            "n_examples": len(examples), "hash": folder_hash(out)}
+    _write_info(out, info)
+    return info
+
+
+def _fp16_adapter(folder: Path) -> None:
+    """Store the adapter weights in fp16 (half the size; peft loads them into the fp32 model)."""
+    from safetensors.torch import load_file, save_file
+
+    f = folder / "adapter_model.safetensors"
+    tensors = {k: v.half().contiguous() for k, v in load_file(str(f)).items()}
+    save_file(tensors, str(f), metadata={"format": "pt"})
+
+
+def train_bt(base_dir: str, out_dir: str, max_minutes: float = 5.0, **kw: object) -> dict[str, object]:
+    return train_adapter(AdapterTrainConfig(base_dir=base_dir, out_dir=out_dir, kind="bt", max_minutes=max_minutes,
+                                            **kw))  # type: ignore[arg-type]
+
+
+def train_qa(base_dir: str, out_dir: str, data_path: str | None = None, max_minutes: float = 5.0,
+             **kw: object) -> dict[str, object]:
+    return train_adapter(AdapterTrainConfig(base_dir=base_dir, out_dir=out_dir, kind="qa", data_path=data_path,
+                                            max_minutes=max_minutes, **kw))  # type: ignore[arg-type]
+
+
+def main_default(out_root: str = "/tmp/lm_run", base_minutes: float = 30.0, bt_minutes: float = 6.0,
+                 qa_minutes: float = 4.0) -> None:
+    """The run that made the shipped weights (see llm_mars/data/model/*/train_info.json)."""
+    root = Path(out_root)
+    print(train_base(BaseTrainConfig(out_dir=str(root / "base"), max_minutes=base_minutes)), flush=True)
+    print(train_bt(str(root / "base"), str(root / "bt"), max_minutes=bt_minutes), flush=True)
+    print(train_qa(str(root / "base"), str(root / "qa"), max_minutes=qa_minutes), flush=True)
+
+
+if __name__ == "__main__":
+    import sys
+
+    main_default(*(sys.argv[1:2] or []), *(float(a) for a in sys.argv[2:5]))

@@ -1,0 +1,347 @@
+"""What the overhead camera sees: robots by their ArUco markers, cakes by the Hough circle transform.
+
+Robots. ``cv2.aruco.ArucoDetector`` (DICT_4X4_50, sub-pixel corner refinement)
+finds each marker's four corners. The marker lies flat on the robot's top at a
+known height (``render.ROBOT_TOP_HEIGHT_M``), so each corner's pixel ray is
+intersected with that plane: the four field points give the robot's centre (their
+mean) and heading (TL, TR are on the robot's forward side; see
+``render.marker_corners_field``). With a known plane this is exact up to corner
+noise, and better conditioned than a per-marker solvePnP at the grazing angles of
+the far field.
+
+Cakes. A cake is a stack of 1..3 layers (radius 6 cm, 2 cm each); the camera sees
+its top (the top layer's colour) and its side (the renderer shades it as the
+bottom layer's colour at 70 % brightness). Steps:
+
+1. HSV thresholds split the frame into top pixels of each colour (full brightness)
+   and cake pixels of any brightness (top or side).
+2. The top mask is warped to a bird's-eye view of the plane z = 4 cm (the middle of
+   the possible top heights), where every cake top is a circle of ~6 cm whatever
+   the perspective; ``cv2.HoughCircles`` finds them there.
+3. The top colour is the majority colour of the top pixels inside the circle.
+4. Number of layers: the circle's centre fixes a ray from the camera; a cake of k
+   layers has its top where that ray crosses z = 2k cm, and its silhouette in the
+   image is the hull of its top disc and its bottom disc (z = 0). For k = 1, 2, 3
+   the predicted silhouette is drawn and compared with the observed cake pixels
+   around it (intersection over union); the best k wins. The cue is the height of
+   the side band below the top, which is about f * 2 cm / distance per layer
+   (~2 px per layer at the far end of the table, ~9 px near the camera): layer
+   counts are reliable near the camera and less so far away.
+5. The cake's field position is the ray's crossing at the chosen top height.
+
+Everything here is deterministic (no random draws), and it does no I/O beyond
+decoding the JPEG it is given.
+"""
+from __future__ import annotations
+
+import base64
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import cv2
+import numpy as np
+
+from ..log.record import Record
+from ..msgs.base import NS_PER_S, Event
+from ..msgs.foxglove import CompressedImage
+from ..msgs.perception import CakeDetection, CameraDetections, MarkerDetection
+from ..msgs.run import RunStarted
+from ..sim.field import load_field
+from . import render
+from .render import CameraModel
+
+COLOR_NAMES: tuple[str, ...] = ("brown", "yellow", "pink")
+
+
+class DetectionError(ValueError):
+    """An image the detector cannot read."""
+
+
+@dataclass(frozen=True)
+class HsvRange:
+    """OpenCV HSV (H 0..180, S and V 0..255); ``top_v_min``/``top_v_max`` separate the lit top from the shaded side."""
+
+    h_min: int
+    h_max: int
+    s_min: int
+    top_v_min: int
+    top_v_max: int
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    # ArUco.
+    aruco_dict_id: int = render.ARUCO_DICT_ID
+    marker_height_m: float = render.ROBOT_TOP_HEIGHT_M
+    # Cake colours (renderer: brown HSV (12,184,125), yellow (25,193,245), pink (166,122,250); sides at 0.7 V).
+    hsv: tuple[tuple[str, HsvRange], ...] = (
+        ("brown", HsvRange(6, 19, 100, 107, 170)),
+        ("yellow", HsvRange(20, 35, 100, 209, 255)),
+        ("pink", HsvRange(155, 175, 70, 213, 255)),
+    )
+    cake_v_min: int = 50  # any cake pixel, lit or shaded
+    # Cake geometry (rules: 120 mm layers, 20 mm thick, at most 3 counted).
+    layer_radius_m: float = render.LAYER_RADIUS_M
+    layer_thickness_m: float = render.LAYER_THICKNESS_M
+    max_layers: int = 3
+    # Bird's-eye view for the Hough transform.
+    birdseye_plane_z_m: float = 0.04
+    birdseye_res_m: float = 0.004  # metres per pixel
+    birdseye_margin_m: float = 0.05  # around the 2 x 3 m table
+    hough_dp: float = 1.0
+    hough_param1: float = 100.0  # Canny high threshold on the blurred 0/255 mask
+    hough_param2: float = 11.0  # accumulator votes (in px) to accept a circle
+    hough_min_dist_m: float = 0.09  # two cakes' centres are at least this far apart (touching: 0.12)
+    hough_radius_range_m: tuple[float, float] = (0.045, 0.075)
+    min_top_fill: float = 0.35  # share of the circle covered by top pixels of one colour
+    layer_roi_margin_px: int = 3
+
+
+@dataclass(frozen=True)
+class _Geometry:
+    """The camera model in the form the detector uses."""
+
+    k_inv: np.ndarray  # (3, 3)
+    r: np.ndarray  # (3, 3) field -> camera
+    centre: np.ndarray  # (3,) camera centre in the field
+    camera: CameraModel
+
+
+def _geometry(camera: CameraModel) -> _Geometry:
+    return _Geometry(np.linalg.inv(camera.k_matrix()), camera.r_matrix(), np.array(camera.position_m), camera)
+
+
+def rays_to_plane(geo: _Geometry, pixels: np.ndarray, z_m: float) -> np.ndarray:
+    """(K, 2) pixels -> (K, 3) field points where their rays cross the plane z = z_m."""
+    rays = (np.column_stack((pixels, np.ones(len(pixels)))) @ geo.k_inv.T) @ geo.r  # (K, 3) field directions
+    t = (z_m - geo.centre[2]) / rays[:, 2]
+    return geo.centre + t[:, None] * rays
+
+
+def marker_pose(geo: _Geometry, corners_px: np.ndarray, height_m: float) -> tuple[float, float, float]:
+    """A marker's (x_m, y_m, yaw_rad) from its four pixel corners (ArUco order TL, TR, BR, BL)."""
+    p = rays_to_plane(geo, corners_px.reshape(4, 2).astype(np.float64), height_m)[:, :2]
+    tl, tr, br, bl = p
+    fwd = (tl + tr - br - bl) / 2.0  # along the robot's x axis
+    left = (tl + bl - tr - br) / 2.0  # along its y axis
+    # Average the two axes' headings (left is forward turned by +90 deg).
+    yaw = math.atan2(fwd[1] - left[0], fwd[0] + left[1])
+    c = p.mean(axis=0)
+    return float(c[0]), float(c[1]), yaw
+
+
+def _birdseye_homography(geo: _Geometry, cfg: DetectorConfig) -> tuple[np.ndarray, tuple[int, int]]:
+    """Homography image -> bird's-eye pixels of the plane z = birdseye_plane_z_m, and the bird's-eye size."""
+    f = load_field()
+    m, res = cfg.birdseye_margin_m, cfg.birdseye_res_m
+    x0, y0, x1, y1 = -m, -m, f.width_m + m, f.length_m + m
+    z = cfg.birdseye_plane_z_m
+    world = np.array([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)])
+    img_pts = geo.camera.project(world).astype(np.float32)
+    size = (int(round((x1 - x0) / res)), int(round((y1 - y0) / res)))
+    bird = np.array([(0, 0), (size[0], 0), (size[0], size[1]), (0, size[1])], dtype=np.float32)
+    return cv2.getPerspectiveTransform(img_pts, bird), size
+
+
+def _bird_to_field(u: float, v: float, cfg: DetectorConfig) -> tuple[float, float]:
+    m, res = cfg.birdseye_margin_m, cfg.birdseye_res_m
+    return -m + u * res, -m + v * res
+
+
+def _hull_mask(geo: _Geometry, x: float, y: float, top_z: float, radius: float, shape: tuple[int, int],
+               origin: tuple[int, int]) -> np.ndarray:
+    """Predicted silhouette (0/1) of a cake with its top at top_z, in an ROI of ``shape`` at ``origin``."""
+    a = np.linspace(0.0, 2.0 * math.pi, 24, endpoint=False)
+    disc = np.column_stack((x + radius * np.cos(a), y + radius * np.sin(a)))
+    pts = np.vstack([np.column_stack((disc, np.zeros(len(a)))), np.column_stack((disc, np.full(len(a), top_z)))])
+    px = geo.camera.project(pts) - np.array(origin, dtype=np.float64)
+    hull = cv2.convexHull(px.astype(np.float32))[:, 0, :]
+    mask = np.zeros(shape, np.uint8)
+    cv2.fillPoly(mask, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
+    return mask
+
+
+@dataclass
+class CameraDetector:
+    """Stateless detection of markers and cakes in one frame (holds only precomputed geometry)."""
+
+    config: DetectorConfig = field(default_factory=DetectorConfig)
+    camera: CameraModel = render.CAMERA
+
+    def __post_init__(self) -> None:
+        self._geo = _geometry(self.camera)
+        params = cv2.aruco.DetectorParameters()
+        params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+        self._aruco = cv2.aruco.ArucoDetector(cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id), params)
+        self._homography, self._bird_size = _birdseye_homography(self._geo, self.config)
+        robots = load_field().raw["robots"]
+        self._marker_robot = {int(spec["marker_id"]): name for name, spec in robots.items()}
+
+    # -- robots -----------------------------------------------------------------------------------
+
+    def detect_markers(self, bgr: np.ndarray) -> list[MarkerDetection]:
+        gray = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY)
+        corners, ids, _ = self._aruco.detectMarkers(gray)
+        if ids is None:
+            return []
+        out = []
+        # Sorted by id: the output order must not depend on where in the image a marker was found.
+        for marker_id, c in sorted(zip(ids.ravel().tolist(), corners), key=lambda item: item[0]):
+            x, y, yaw = marker_pose(self._geo, np.asarray(c), self.config.marker_height_m)
+            out.append(MarkerDetection(marker_id=int(marker_id), robot=self._marker_robot.get(int(marker_id)),
+                                       x_m=x, y_m=y, yaw_rad=yaw))
+        return out
+
+    # -- cakes ------------------------------------------------------------------------------------
+
+    def _masks(self, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Top label image (0 none, 1 + colour index) and the mask of any cake pixel."""
+        hsv = cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV)
+        labels = np.zeros(bgr.shape[:2], np.uint8)
+        cake = np.zeros(bgr.shape[:2], np.uint8)
+        for i, (_, rng) in enumerate(self.config.hsv):
+            top = cv2.inRange(hsv, (rng.h_min, rng.s_min, rng.top_v_min), (rng.h_max, 255, rng.top_v_max))
+            anyv = cv2.inRange(hsv, (rng.h_min, rng.s_min, self.config.cake_v_min), (rng.h_max, 255, 255))
+            labels[top > 0] = i + 1
+            cake |= anyv
+        return labels, (cake > 0).astype(np.uint8)
+
+    def detect_cakes(self, bgr: np.ndarray) -> list[CakeDetection]:
+        cfg = self.config
+        labels, cake_mask = self._masks(bgr)
+        bird_labels = cv2.warpPerspective(labels, self._homography, self._bird_size, flags=cv2.INTER_NEAREST)
+        top = ((bird_labels > 0) * 255).astype(np.uint8)
+        top = cv2.GaussianBlur(top, (5, 5), 1.5)
+        res = cfg.birdseye_res_m
+        circles = cv2.HoughCircles(
+            top, cv2.HOUGH_GRADIENT, dp=cfg.hough_dp, minDist=cfg.hough_min_dist_m / res,
+            param1=cfg.hough_param1, param2=cfg.hough_param2,
+            minRadius=int(cfg.hough_radius_range_m[0] / res), maxRadius=int(math.ceil(cfg.hough_radius_range_m[1] / res)),
+        )
+        if circles is None:
+            return []
+        out: list[CakeDetection] = []
+        for u, v, r_px in circles[0].tolist():
+            color, fill = self._top_color(bird_labels, u, v, r_px)
+            if fill < cfg.min_top_fill:
+                continue
+            bx, by = _bird_to_field(u, v, cfg)
+            z_ref = cfg.birdseye_plane_z_m
+            layers, (x, y, z_top) = self._layers(cake_mask, (bx, by, z_ref))
+            # The circle was measured on z_ref; at the top's true height it is scaled by the ratio of depths.
+            scale = (self._geo.centre[2] - z_top) / (self._geo.centre[2] - z_ref)
+            out.append(CakeDetection(x_m=x, y_m=y, radius_m=float(r_px * res * scale), top_color=color, layers=layers))
+        # Stable order: by position, not by Hough's vote order.
+        return sorted(out, key=lambda c: (round(c.y_m, 3), round(c.x_m, 3)))
+
+    def _top_color(self, bird_labels: np.ndarray, u: float, v: float, r_px: float) -> tuple[str, float]:
+        h, w = bird_labels.shape
+        x0, x1 = max(int(u - r_px), 0), min(int(u + r_px) + 1, w)
+        y0, y1 = max(int(v - r_px), 0), min(int(v + r_px) + 1, h)
+        patch = bird_labels[y0:y1, x0:x1]
+        gy, gx = np.mgrid[y0:y1, x0:x1]
+        inside = (gx - u) ** 2 + (gy - v) ** 2 <= r_px * r_px
+        counts = np.bincount(patch[inside], minlength=len(self.config.hsv) + 1)[1:]
+        total = max(int(inside.sum()), 1)
+        best = int(np.argmax(counts))
+        return self.config.hsv[best][0], float(counts[best]) / total
+
+    def _layers(self, cake_mask: np.ndarray, ref_point: tuple[float, float, float]) -> tuple[int, tuple[float, float, float]]:
+        """The layer count whose predicted silhouette best matches the cake pixels, and the top's field point."""
+        cfg, geo = self.config, self._geo
+        c = geo.centre
+        ray = np.asarray(ref_point) - c
+        hyps = []
+        for k in range(1, cfg.max_layers + 1):
+            z = k * cfg.layer_thickness_m
+            t = (z - c[2]) / ray[2]
+            p = c + t * ray
+            hyps.append((k, float(p[0]), float(p[1]), z))
+        # One ROI holding every hypothesis' silhouette.
+        a = np.linspace(0.0, 2.0 * math.pi, 12, endpoint=False)
+        pts = []
+        for _, x, y, z in hyps:
+            for zz in (0.0, z):
+                pts.append(np.column_stack((x + cfg.layer_radius_m * np.cos(a), y + cfg.layer_radius_m * np.sin(a),
+                                            np.full(len(a), zz))))
+        px = geo.camera.project(np.vstack(pts))
+        m = cfg.layer_roi_margin_px
+        h, w = cake_mask.shape
+        x0, y0 = max(int(np.floor(px[:, 0].min())) - m, 0), max(int(np.floor(px[:, 1].min())) - m, 0)
+        x1, y1 = min(int(np.ceil(px[:, 0].max())) + m + 1, w), min(int(np.ceil(px[:, 1].max())) + m + 1, h)
+        if x1 <= x0 or y1 <= y0:
+            _, x, y, z = hyps[0]
+            return 1, (x, y, z)
+        observed = cake_mask[y0:y1, x0:x1]
+        preds = [_hull_mask(geo, x, y, z, cfg.layer_radius_m, observed.shape, (x0, y0)) for _, x, y, z in hyps]
+        # Only pixels some hypothesis could explain count: a neighbouring cake in the ROI is not evidence.
+        region = cv2.dilate(np.bitwise_or.reduce(np.stack(preds)), np.ones((3, 3), np.uint8))
+        observed = observed & region
+        best_k, best_iou, best_p = 1, -1.0, hyps[0][1:]
+        for (k, x, y, z), pred in zip(hyps, preds):
+            inter = int(np.count_nonzero(pred & observed))
+            union = int(np.count_nonzero(pred | observed))
+            iou = inter / union if union else 0.0
+            if iou > best_iou:
+                best_k, best_iou, best_p = k, iou, (x, y, z)
+        return best_k, best_p
+
+    # -- one frame --------------------------------------------------------------------------------
+
+    def detect(self, jpeg: bytes) -> tuple[list[MarkerDetection], list[CakeDetection]]:
+        bgr = decode_jpeg(jpeg)
+        return self.detect_markers(bgr), self.detect_cakes(bgr)
+
+
+def decode_jpeg(jpeg: bytes) -> np.ndarray:
+    bgr = cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise DetectionError(f"not a decodable image ({len(jpeg)} bytes)")
+    return bgr
+
+
+@lru_cache(maxsize=1)
+def default_detector() -> CameraDetector:
+    return CameraDetector()
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    detector: DetectorConfig = DetectorConfig()
+    latency_s: float = 0.1  # exposure to detection: the CameraDetections event is stamped this much later
+
+
+class PerceptionConsumer:
+    """``/camera/image/compressed`` -> ``/camera/detections``, one event per frame.
+
+    The event's ``frame_t_ns`` is the image's stamp (exposure) and its ``t_ns`` is
+    ``latency_s`` later, when a real detector would have published it: a log
+    reader delivers it to the localization at that time (log-time order)."""
+
+    name = "perception"
+    derived_topics: tuple[str, ...] = (CameraDetections.TOPIC,)
+
+    def __init__(self, config: PerceptionConfig | None = None) -> None:
+        self.config = config or PerceptionConfig()
+        self._detector = default_detector() if self.config.detector == DetectorConfig() else CameraDetector(self.config.detector)
+
+    def initial(self, run: RunStarted) -> None:
+        return None
+
+    def step(self, state: None, record: Record) -> tuple[None, list[tuple[Event, str | None]]]:
+        event = record.event
+        if not isinstance(event, CompressedImage):
+            return state, []
+        if event.format.lower() not in ("jpeg", "jpg"):
+            raise DetectionError(f"{record.topic}: format {event.format!r} is not jpeg")
+        try:
+            jpeg = base64.b64decode(event.data, validate=True)
+        except ValueError as e:
+            raise DetectionError(f"{record.topic} at {event.stamp_ns()} ns: data is not base64 ({e})") from e
+        markers, cakes = self._detector.detect(jpeg)
+        frame_t = event.stamp_ns()
+        det = CameraDetections(
+            t_ns=frame_t + int(round(self.config.latency_s * NS_PER_S)), frame_t_ns=frame_t, markers=markers, cakes=cakes
+        )
+        return state, [(det, None)]

@@ -1,0 +1,133 @@
+"""Ask a question about a recorded match: read the log, build the context, answer.
+
+``ask(log_path, question)`` infers the robot and the time from the question
+("why did Orange Shogun stop at 40 s?" -> orange_shogun, 40 s) unless given,
+reads only the topics the context needs, folds them up to that time and hands
+(context, question) to the answerer: the LM's qa adapter when one is installed,
+else the reference answerer (reference.answer_from_facts), labelled as such in
+the result. A log whose writer never finished is read as far as it goes and the
+answer says so.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass
+from typing import Callable
+
+from mcap.reader import make_reader
+
+from ..log.reader import LogReader
+from ..log.record import Record
+from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
+from ..msgs.bt import NodeTransitioned, TreeGenerated
+from ..msgs.foxglove import PoseEstimated
+from ..msgs.perception import CameraDetections
+from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
+from ..msgs.sensors import WheelOdometry
+from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from .context import build_context
+from .questions import Query, QuestionError, parse_question
+from .reference import REFERENCE_ADAPTER, answer_from_facts
+
+Answerer = Callable[[str, str], str]
+WHY_SLACK_NS = NS_PER_S  # "why did it stop at 40 s": the failure is logged up to a tick or so later
+
+
+@dataclass(frozen=True)
+class AskResult:
+    answer: str
+    context: str
+    robot: str | None
+    at_s: float | None  # the match time asked about (None: the end of the log)
+    recovered: bool  # the log was not finished (a crash); the answer says so
+    kind: str | None  # the question kind read from the question (None: not recognised)
+    answerer: str  # "qa" (the LM adapter) or "reference" (the deterministic reference answerer)
+    context_hash: str  # sha256 of the context text, first 16 hex digits (AnswerGiven.context_hash)
+
+
+def context_topics(available: set[str]) -> list[str]:
+    """The topics a QA context is folded from; odometry only where a robot has no pose estimate."""
+    fixed = [RunStarted.TOPIC, MatchEnded.TOPIC, ScoreChanged.TOPIC, ElementChanged.TOPIC, CameraDetections.TOPIC]
+    per_robot = [TreeGenerated.TOPIC, NodeTransitioned.TOPIC, ActionOutcome.TOPIC, CollisionDetected.TOPIC]
+    topics = fixed + [t.format(robot=r) for t in per_robot for r in ROBOTS]
+    for r in OUR_ROBOTS:
+        pose = PoseEstimated.TOPIC.format(robot=r)
+        topics.append(pose if pose in available else WheelOdometry.TOPIC.format(robot=r))
+    return [t for t in topics if t in available]
+
+
+def log_topics(reader: LogReader) -> set[str]:
+    """Topics of a log from its summary (no message is read), or from the scan of a recovered log."""
+    if reader.recovered:
+        return set(reader.topics())
+    with open(reader.path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    return {c.topic for c in summary.channels.values()} if summary is not None else set(reader.topics())
+
+
+_DEFAULT_ANSWERER: tuple[Answerer, str] | None = None
+
+
+def default_answerer() -> tuple[Answerer, str]:
+    """The LM's qa adapter when the shipped model has one, else the reference answerer (and its name)."""
+    global _DEFAULT_ANSWERER
+    if _DEFAULT_ANSWERER is None:
+        try:
+            from ..llm.generate import load_default_model
+
+            model = load_default_model()
+            if "qa" not in getattr(model, "adapters", {}):
+                raise FileNotFoundError("the shipped model has no qa adapter")
+            _DEFAULT_ANSWERER = (model.answer, "qa")
+        except (ImportError, FileNotFoundError, OSError, ValueError):
+            _DEFAULT_ANSWERER = (answer_from_facts, REFERENCE_ADAPTER)
+    return _DEFAULT_ANSWERER
+
+
+def context_hash(context: str) -> str:
+    return hashlib.sha256(context.encode()).hexdigest()[:16]
+
+
+def read_question(question: str, robot: str | None = None, at_s: float | None = None) -> tuple[Query | None, str | None, float | None]:
+    """The parsed question (None when unreadable) and the robot and time to build the context for."""
+    try:
+        query: Query | None = parse_question(question)
+    except QuestionError:
+        query = None
+    if robot is None and query is not None and query.kind != "compare":
+        robot = query.robot
+    if at_s is None and query is not None:
+        at_s = query.at_s
+    return query, robot, at_s
+
+
+def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = None, at_s: float | None = None,
+        answerer: Answerer | None = None) -> AskResult:
+    """Answer a question about the match in a log (see module doc)."""
+    if not isinstance(question, str) or not question.strip():
+        raise ValueError("ask: empty question")
+    if robot is not None and robot not in OUR_ROBOTS:
+        raise ValueError(f"ask: robot must be one of {', '.join(OUR_ROBOTS)}, got {robot!r}")
+    reader = LogReader(log_path)
+    query, robot, at_s = read_question(question, robot, at_s)
+    if query is not None and query.kind == "compare":
+        robot = None
+    at_ns = None if at_s is None else int(round(at_s * NS_PER_S))
+    if at_ns is not None and query is not None and query.kind == "why_failed":
+        at_ns += WHY_SLACK_NS
+    end_ns = None if at_ns is None else at_ns + 1
+    records: list[Record] = reader.records(topics=context_topics(log_topics(reader)), end_ns=end_ns)
+    ctx = build_context(records, robot, at_ns).to_xml()
+    if answerer is None:
+        fn, name = default_answerer()
+    else:
+        fn = answerer
+        name = REFERENCE_ADAPTER if answerer is answer_from_facts else getattr(answerer, "adapter_name", "qa")
+    answer = fn(ctx, question)
+    if reader.recovered:
+        last_s = records[-1].log_time_ns / NS_PER_S if records else 0.0
+        answer = (f"(Based on a recovered log: the match log was cut off, its facts end at {last_s:.1f} s.) "
+                  + answer)
+    return AskResult(answer, ctx, robot, at_s, reader.recovered, query.kind if query else None, name,
+                     context_hash(ctx))

@@ -1,0 +1,278 @@
+"""Consumer replay: re-run deterministic consumers over a recorded log, and check them against it.
+
+The consumers see the log in log-time order, exactly as they would live: first
+``initial(run)``, then ``step`` for every record. Records on the topics the
+replayed consumers derive are *not* fed to them (those are what is being
+re-derived); what a consumer emits is fed to the consumers after it in the
+list, so list them in pipeline order. ``start_s``/``end_s`` select a window of
+derived output: records before ``start_s`` are still folded (a fold cannot
+start in the middle), records from ``end_s`` on are not read.
+
+A consumer may declare ``input_topics`` (topic templates it reads); when every
+replayed consumer does, only those topics are decoded, which is most of the
+cost of a replay. Without it, every record is decoded and fed.
+
+``verify=True`` compares, topic by topic, every derived event with the
+recorded one at the same position, and reports the earliest divergence in
+simulation time: a differing field, a missing event or an extra one.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Sequence
+
+from ..log.codec import DecodeError, decode, encode
+from ..log.errors import CorruptLogError
+from ..log.reader import LogReader
+from ..log.record import Record, make_record
+from ..log.writer import LogWriter
+from ..msgs.base import NS_PER_S, Event
+from ..msgs.operator import CommandReceived
+from ..msgs.run import RunStarted
+from ..store.mcap_scan import scan_messages
+from .diff import first_difference, format_pair
+from .registry import make_consumer
+
+
+class ReplayError(ValueError):
+    """A log that cannot be replayed (no RunStarted, a bad window); the message says which and why."""
+
+
+@dataclass(frozen=True)
+class Divergence:
+    topic: str
+    t_ns: int
+    index: int  # position of the event among the topic's events in the window
+    kind: str  # "content", "missing" (recorded, not derived) or "extra" (derived, not recorded)
+    field: str | None = None
+    recorded: Any = None
+    derived: Any = None
+    recorded_count: int = 0
+    derived_count: int = 0
+
+    def message(self) -> str:
+        where = f"{self.topic} at {self.t_ns / NS_PER_S:.3f} s (event #{self.index})"
+        if self.kind == "content":
+            a, b = format_pair(self.recorded, self.derived)
+            return f"{where}: {self.field} {a} != {b} (recorded != replayed)"
+        if self.kind == "missing":
+            return (f"{where}: the log has this event and the replay did not derive it "
+                    f"(recorded {self.recorded_count}, replayed {self.derived_count} on this topic)")
+        return (f"{where}: the replay derived an event the log does not have "
+                f"(recorded {self.recorded_count}, replayed {self.derived_count} on this topic)")
+
+
+@dataclass
+class ReplayResult:
+    log_path: str
+    consumers: tuple[str, ...]
+    out_path: str | None
+    records_in: int  # records fed to the consumers
+    derived_counts: dict[str, int]  # topic -> events derived in the window
+    derived_hashes: dict[str, str]  # topic -> sha256 over the derived events (golden corpus)
+    sim_span_s: float  # simulation time covered by the records read
+    wall_s: float  # replay time (reading included); for the real-time factor only, never logged
+    verified: bool = False
+    recorded_counts: dict[str, int] = field(default_factory=dict)  # topic -> recorded events (verify)
+    divergence: Divergence | None = None
+    outcomes: dict[str, Any] = field(default_factory=dict)  # consumer -> result(state), for those that have one
+
+    @property
+    def ok(self) -> bool | None:
+        """True: the replay matches the log; False: it diverges; None: not verified."""
+        return None if not self.verified else self.divergence is None
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.sim_span_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+    def summary(self) -> str:
+        derived = sum(self.derived_counts.values())
+        head = (f"replayed {', '.join(self.consumers)} over {self.log_path}: {self.records_in} records in, "
+                f"{derived} derived, {self.sim_span_s:.1f} s of match in {self.wall_s:.2f} s "
+                f"({self.realtime_factor:.0f}x real time)")
+        if not self.verified:
+            return head
+        if self.divergence is None:
+            return head + f"\nverify: ok ({derived} events on {len(self.derived_counts)} topics match the log)"
+        return head + "\nverify: DIVERGES: " + self.divergence.message()
+
+    def count_lines(self) -> list[str]:
+        """'topic: recorded N, replayed M' per derived topic (verify)."""
+        topics = sorted(set(self.recorded_counts) | set(self.derived_counts))
+        return [f"{t}: recorded {self.recorded_counts.get(t, 0)}, replayed {self.derived_counts.get(t, 0)}"
+                for t in topics]
+
+    def to_json(self) -> dict[str, Any]:
+        d = self.divergence
+        return {
+            "log_path": self.log_path, "consumers": list(self.consumers), "out_path": self.out_path,
+            "records_in": self.records_in, "derived_counts": self.derived_counts,
+            "derived_hashes": self.derived_hashes, "sim_span_s": self.sim_span_s, "wall_s": self.wall_s,
+            "realtime_factor": self.realtime_factor, "verified": self.verified, "ok": self.ok,
+            "recorded_counts": self.recorded_counts,
+            "divergence": None if d is None else {**d.__dict__, "message": d.message()},
+        }
+
+
+def _template_regex(templates: Iterable[str]) -> re.Pattern[str] | None:
+    parts = [re.escape(t).replace(re.escape("{robot}"), r"[a-z][a-z0-9_]*") for t in templates]
+    return re.compile("^(?:" + "|".join(parts) + ")$") if parts else None
+
+
+def _event_hash(topic: str, event: Event) -> bytes:
+    return topic.encode() + b"\0" + str(event.stamp_ns()).encode() + b"\0" + encode(event) + b"\n"
+
+
+def _first_divergence(recorded: dict[str, list[Record]], derived: dict[str, list[Record]]) -> Divergence | None:
+    found: list[Divergence] = []
+    for topic in sorted(set(recorded) | set(derived)):
+        rec, der = recorded.get(topic, []), derived.get(topic, [])
+        counts = {"recorded_count": len(rec), "derived_count": len(der)}
+        for i in range(max(len(rec), len(der))):
+            if i >= len(der):
+                found.append(Divergence(topic, rec[i].log_time_ns, i, "missing", **counts))
+                break
+            if i >= len(rec):
+                found.append(Divergence(topic, der[i].log_time_ns, i, "extra", **counts))
+                break
+            a, b = rec[i], der[i]
+            if a.log_time_ns == b.log_time_ns and encode(a.event) == encode(b.event):
+                continue
+            diff = first_difference({"log_time_ns": a.log_time_ns, **a.event.model_dump(mode="json")},
+                                    {"log_time_ns": b.log_time_ns, **b.event.model_dump(mode="json")})
+            path, va, vb = diff if diff is not None else ("<encoding>", encode(a.event), encode(b.event))
+            found.append(Divergence(topic, min(a.log_time_ns, b.log_time_ns), i, "content", path, va, vb, **counts))
+            break
+    return min(found, key=lambda d: (d.t_ns, d.topic)) if found else None
+
+
+def replay_consumers(
+    log_path: str | os.PathLike[str],
+    consumer_names: Sequence[str],
+    start_s: float | None = None,
+    end_s: float | None = None,
+    topics: Iterable[str] | None = None,
+    out_path: str | os.PathLike[str] | None = None,
+    *,
+    verify: bool = False,
+) -> ReplayResult:
+    """Re-run the named consumers (registry.CONSUMERS) over a log; optionally write and verify their output.
+
+    ``topics`` limits the recorded topics fed to the consumers (RunStarted is always fed); ``out_path``
+    gets RunStarted and the derived events of the window.
+    """
+    started = time.perf_counter()
+    if not consumer_names:
+        raise ReplayError("no consumer named: give at least one (e.g. localization)")
+    if start_s is not None and end_s is not None and end_s <= start_s:
+        raise ReplayError(f"empty window: end_s {end_s} <= start_s {start_s}")
+    start_ns = None if start_s is None else int(round(start_s * NS_PER_S))
+    end_ns = None if end_s is None else int(round(end_s * NS_PER_S))
+    reader = LogReader(log_path)
+    run = reader.run()
+    if run is None:
+        raise ReplayError(f"{log_path}: the log has no RunStarted (/run/started); consumers start from it")
+    # The eval grader reads its benchmark item from the log's commands before the fold starts.
+    commands = reader.records(topics=[CommandReceived.TOPIC])
+    consumers = [make_consumer(name, run, commands) for name in consumer_names]
+    derived_re = _template_regex(t for c in consumers for t in c.derived_topics)
+    declared = [getattr(c, "input_topics", None) for c in consumers]
+    input_re = None if any(d is None for d in declared) else _template_regex(t for d in declared for t in d)
+    wanted = None if topics is None else set(topics)
+
+    def is_derived(topic: str) -> bool:
+        return derived_re is not None and derived_re.match(topic) is not None
+
+    def is_input(topic: str) -> bool:
+        if topic == RunStarted.TOPIC:
+            return True
+        if is_derived(topic) or (wanted is not None and topic not in wanted):
+            return False
+        return input_re is None or input_re.match(topic) is not None
+
+    records, span = _read(reader, lambda t: is_input(t) or (verify and is_derived(t)), end_ns)
+    inputs = [r for r in records if is_input(r.topic)]
+    states = [c.initial(run) for c in consumers]
+    derived: dict[str, list[Record]] = defaultdict(list)
+    hashes: dict[str, Any] = {}
+    out: list[Record] = []
+    for record in inputs:
+        upstream: list[Record] = []  # what earlier consumers derived from this record: later ones see it
+        for i, consumer in enumerate(consumers):
+            emitted_here: list[Record] = []
+            for item in (record, *upstream):
+                states[i], emitted = consumer.step(states[i], item)
+                emitted_here.extend(make_record(event, robot) for event, robot in emitted)
+            for rec in emitted_here:
+                if (start_ns is None or rec.log_time_ns >= start_ns) and (end_ns is None or rec.log_time_ns < end_ns):
+                    derived[rec.topic].append(rec)
+                    h = hashes.get(rec.topic)
+                    if h is None:
+                        h = hashes[rec.topic] = hashlib.sha256()
+                    h.update(_event_hash(rec.topic, rec.event))
+                    out.append(rec)
+            upstream.extend(emitted_here)
+    outcomes: dict[str, Any] = {}
+    for name, consumer, state in zip(consumer_names, consumers, states):
+        result_fn = getattr(consumer, "result", None)
+        if callable(result_fn):
+            outcomes[name] = result_fn(state)
+    if out_path is not None:
+        _write(out_path, run, out)
+    result = ReplayResult(
+        log_path=str(log_path), consumers=tuple(consumer_names), out_path=None if out_path is None else str(out_path),
+        records_in=len(inputs), derived_counts={t: len(v) for t, v in sorted(derived.items())},
+        derived_hashes={t: h.hexdigest() for t, h in sorted(hashes.items())}, sim_span_s=span, wall_s=0.0,
+    )
+    if verify:
+        recorded: dict[str, list[Record]] = defaultdict(list)
+        for r in records:
+            if is_derived(r.topic) and (start_ns is None or r.log_time_ns >= start_ns):  # end_ns: not read
+                recorded[r.topic].append(r)
+        result.verified = True
+        result.recorded_counts = {t: len(v) for t, v in sorted(recorded.items())}
+        result.divergence = _first_divergence(recorded, derived)
+    result.outcomes = outcomes
+    result.wall_s = time.perf_counter() - started
+    return result
+
+
+def _read(reader: LogReader, keep: Callable[[str], bool], end_ns: int | None) -> tuple[list[Record], float]:
+    """Decode the records on the kept topics before end_ns, in log-time order; and the span of the log read.
+
+    The undecoded bulk read (store.mcap_scan) costs a tenth of mcap's reader; decoding stays with the codec.
+    """
+    batch = scan_messages(reader.path)
+    out: list[Record] = []
+    first = last = None
+    keep_topic: dict[str, bool] = {}
+    for topic, t, data in zip(batch.topics, batch.log_times_ns, batch.data):
+        if end_ns is not None and t >= end_ns:
+            continue
+        first = t if first is None or t < first else first
+        last = t if last is None or t > last else last
+        k = keep_topic.get(topic)
+        if k is None:
+            k = keep_topic[topic] = keep(topic)
+        if k:
+            try:
+                out.append(Record(topic, t, decode(topic, data)))
+            except DecodeError as e:
+                raise CorruptLogError(str(reader.path), f"message at t={t} ns: {e}") from None
+    out.sort(key=lambda r: r.log_time_ns)  # stable: equal times keep write order
+    return out, 0.0 if first is None or last is None else (last - first) / NS_PER_S
+
+
+def _write(out_path: str | os.PathLike[str], run: RunStarted, derived: list[Record]) -> None:
+    path = Path(out_path)
+    with LogWriter(path) as log:
+        log.write(run)
+        for rec in sorted(derived, key=lambda r: r.log_time_ns):  # stable: same-time events keep their order
+            log.write(rec.event, rec.robot)

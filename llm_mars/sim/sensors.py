@@ -1,0 +1,192 @@
+"""Sensor models: wheel odometry, 2D LiDAR, ground truth, overhead camera.
+
+Each model reads the world's truth at its sample time and returns a typed event.
+Noise comes from the generator the simulation passes in (one per sensor stage);
+draws happen in a fixed order (robots in name order), so a seed fixes every reading.
+"""
+from __future__ import annotations
+
+import base64
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..msgs.foxglove import CompressedImage, LaserScan, Pose, Timestamp, TruthPose
+from ..msgs.sensors import WheelOdometry
+from ..perception.render import CameraScene, SceneCake, SceneRobot, render_frame
+from .config import LidarConfig, OdometryConfig
+from .field import Field
+from .world import World, layer_color
+
+PoseT = tuple[float, float, float]  # x [m], y [m], yaw [rad]
+
+
+def truth_event(t_ns: int, pose: PoseT) -> TruthPose:
+    return TruthPose(timestamp=Timestamp.from_ns(t_ns), frame_id="field", pose=Pose.planar(*pose))
+
+
+# ------------------------------------------------------------------ odometry
+
+# Three omni wheels at these angles around the centre, rolling tangentially.
+_WHEEL_ANGLES_RAD = (math.radians(60.0), math.radians(180.0), math.radians(300.0))
+_WHEEL_BASE_M = 0.12
+_J = np.array([[-math.sin(a), math.cos(a), _WHEEL_BASE_M] for a in _WHEEL_ANGLES_RAD])  # body (dx,dy,dyaw) -> wheels
+_J_INV = np.linalg.inv(_J)
+
+
+@dataclass
+class WheelOdometryModel:
+    """Encoder noise per wheel, a fixed per-robot wheel-scale and heading-drift error, and slips.
+
+    The reading is the displacement in the body frame of the robot at the previous
+    reading (dx forward, dy left), and the yaw change.
+    """
+
+    robot: str
+    config: OdometryConfig
+    rng: np.random.Generator
+    last_pose: PoseT
+    last_t_ns: int
+    wheel_bias: np.ndarray = field(init=False)
+    drift_radpm: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.wheel_bias = self.rng.normal(0.0, self.config.wheel_bias_frac, 3)
+        self.drift_radpm = float(self.rng.normal(0.0, self.config.heading_drift_radpm))
+
+    def read(self, t_ns: int, pose: PoseT, cmd_body: tuple[float, float, float],
+             hard_accel: bool, touching_robot: bool) -> WheelOdometry:
+        x0, y0, yaw0 = self.last_pose
+        dt_s = (t_ns - self.last_t_ns) / 1e9
+        c, s = math.cos(yaw0), math.sin(yaw0)
+        wx, wy = pose[0] - x0, pose[1] - y0
+        true = np.array([c * wx + s * wy, -s * wx + c * wy, math.atan2(math.sin(pose[2] - yaw0), math.cos(pose[2] - yaw0))])
+        cfg = self.config
+        slip = self.rng.random()
+        gain = float(self.rng.uniform(0.0, cfg.slip_gain_max))
+        if touching_robot and slip < cfg.slip_prob_contact:
+            # Pushing against another robot: the wheels turn although the robot hardly moves.
+            true = true + np.array(cmd_body) * dt_s * (1.0 - gain)
+        elif hard_accel and slip < cfg.slip_prob_hard_accel:
+            true = true * (1.0 + gain)
+        wheels = _J @ true
+        noisy = wheels * (1.0 + self.wheel_bias + self.rng.normal(0.0, cfg.wheel_noise_frac, 3))
+        dx, dy, dyaw = (float(v) for v in _J_INV @ noisy)
+        dyaw += self.drift_radpm * math.hypot(dx, dy)
+        self.last_pose, self.last_t_ns = pose, t_ns
+        inv = 1.0 / dt_s if dt_s > 0 else 0.0
+        return WheelOdometry(t_ns=t_ns, robot=self.robot, dx_m=dx, dy_m=dy, dyaw_rad=dyaw,
+                             vx_mps=dx * inv, vy_mps=dy * inv, wz_radps=dyaw * inv)
+
+
+# ------------------------------------------------------------------ lidar
+
+def _static_segments(f: Field) -> np.ndarray:
+    """(M, 4) segments (x0, y0, x1, y1): the table's inner border and the supports' outlines."""
+    w, ln = f.width_m, f.length_m
+    segs = [(0, 0, w, 0), (w, 0, w, ln), (w, ln, 0, ln), (0, ln, 0, 0)]
+    for spec in f.supports.values():
+        cx, cy = spec["xy"]
+        hx, hy = spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0
+        a, b, c, d = (cx - hx, cy - hy), (cx + hx, cy - hy), (cx + hx, cy + hy), (cx - hx, cy + hy)
+        segs += [(*a, *b), (*b, *c), (*c, *d), (*d, *a)]
+    return np.array(segs, dtype=np.float64)
+
+
+def _ray_segments(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, segs: np.ndarray) -> np.ndarray:
+    """(N,) nearest hit distance of each ray over all segments (inf: none)."""
+    px, py = segs[:, 0][None, :], segs[:, 1][None, :]
+    ex, ey = (segs[:, 2] - segs[:, 0])[None, :], (segs[:, 3] - segs[:, 1])[None, :]
+    qx, qy = px - ox[:, None], py - oy[:, None]  # (N, M)
+    denom = dx[:, None] * ey - dy[:, None] * ex
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (qx * ey - qy * ex) / denom
+        u = (qx * dy[:, None] - qy * dx[:, None]) / denom
+    ok = (np.abs(denom) > 1e-12) & (t > 1e-9) & (u >= 0.0) & (u <= 1.0)
+    return np.where(ok, t, np.inf).min(axis=1)
+
+
+def _ray_circles(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, circles: np.ndarray) -> np.ndarray:
+    """(N,) nearest hit distance over (K, 3) circles (x, y, r); inf when none or K == 0."""
+    if len(circles) == 0:
+        return np.full(len(ox), np.inf)
+    cx, cy, r = circles[:, 0][None, :], circles[:, 1][None, :], circles[:, 2][None, :]
+    qx, qy = cx - ox[:, None], cy - oy[:, None]
+    b = qx * dx[:, None] + qy * dy[:, None]
+    disc = b * b - (qx * qx + qy * qy - r * r)
+    with np.errstate(invalid="ignore"):
+        t = b - np.sqrt(disc)
+    ok = (disc >= 0.0) & (t > 1e-9)
+    return np.where(ok, t, np.inf).min(axis=1)
+
+
+@dataclass
+class LidarModel:
+    """A spinning 2D LiDAR on each of our robots, beams taken while the robot moves.
+
+    What it sees: the table's border and the cherry supports, the other robots
+    (0.15 m cylinders) and our team's three beacons (0.1 m retroreflective
+    cylinders: intensity >= 200). The beacon masts stand taller than the 70 mm
+    border, so a beam pointing at a beacon returns the beacon unless a robot is in
+    front of it (a 2.5D simplification of a scan plane above the border).
+    """
+
+    config: LidarConfig
+    field: Field
+    team: str
+    rng: np.random.Generator
+    segments: np.ndarray = field(init=False)
+    beacons: np.ndarray = field(init=False)
+    angles: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.segments = _static_segments(self.field)
+        r = float(self.field.raw["beacons"]["diameter_m"]) / 2.0
+        self.beacons = np.array([(x, y, r) for x, y in self.field.raw["beacons"][self.team]], dtype=np.float64)
+        n = self.config.beams
+        self.angles = 2.0 * np.pi * np.arange(n) / n
+
+    def scan(self, robot: str, t_end_ns: int, history: tuple[np.ndarray, ...], others: np.ndarray) -> LaserScan:
+        """history: (times_ns, x, y, unwrapped yaw) of this robot; others: (K, 3) robot circles."""
+        cfg = self.config
+        n = cfg.beams
+        beam_t = t_end_ns - (n - 1 - np.arange(n)) * (cfg.scan_time_s * 1e9 / n)
+        times, hx, hy, hyaw = history
+        ox, oy = np.interp(beam_t, times, hx), np.interp(beam_t, times, hy)
+        theta = np.interp(beam_t, times, hyaw) + self.angles
+        dx, dy = np.cos(theta), np.sin(theta)
+        hit_static = _ray_segments(ox, oy, dx, dy, self.segments)
+        hit_robot = _ray_circles(ox, oy, dx, dy, others)
+        hit_beacon = _ray_circles(ox, oy, dx, dy, self.beacons)
+        on_beacon = hit_beacon < hit_robot
+        rng_m = np.where(on_beacon, hit_beacon, np.minimum(hit_static, hit_robot))
+        noisy = rng_m + self.rng.normal(0.0, 1.0, n) * (cfg.noise_base_m + cfg.noise_frac * np.where(np.isfinite(rng_m), rng_m, 0.0))
+        lost = (self.rng.random(n) < cfg.dropout_prob) | ~np.isfinite(rng_m) | (noisy < cfg.range_min_m) | (noisy > cfg.range_max_m)
+        intensity = np.where(on_beacon, self.rng.uniform(205.0, 250.0, n), self.rng.uniform(10.0, 55.0, n))
+        ranges = np.where(lost, 0.0, np.round(noisy, 4))
+        intensity = np.where(lost, 0.0, np.round(intensity, 1))
+        return LaserScan(timestamp=Timestamp.from_ns(t_end_ns), frame_id=f"{robot}/laser",
+                         pose=Pose.planar(0.0, 0.0, 0.0), start_angle=0.0,
+                         end_angle=float(2.0 * np.pi * (n - 1) / n),
+                         ranges=ranges.tolist(), intensities=intensity.tolist())
+
+
+# ------------------------------------------------------------------ camera
+
+def camera_scene(world: World) -> CameraScene:
+    """What the overhead camera sees now: every spawned robot's marker, stacks and cakes on the field."""
+    markers = world.field.raw["robots"]
+    robots = tuple(SceneRobot(int(markers[r.name]["marker_id"]), r.x_m, r.y_m, r.yaw_rad)
+                   for r in sorted(world.robots.values(), key=lambda r: r.name))
+    cakes = [SceneCake(float(world.field.stacks[s]["xy"][0]), float(world.field.stacks[s]["xy"][1]),
+                       tuple(layer_color(l) for l in layers))
+             for s, layers in world.stacks.items() if layers]
+    cakes += [SceneCake(k.x_m, k.y_m, tuple(k.colors), k.cherry is not None) for k in world.cakes if k.layers]
+    return CameraScene(robots, tuple(cakes))
+
+
+def camera_event(t_ns: int, world: World, rng: np.random.Generator) -> CompressedImage:
+    jpeg = render_frame(camera_scene(world), rng)
+    return CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera",
+                           data=base64.b64encode(jpeg).decode("ascii"), format="jpeg")

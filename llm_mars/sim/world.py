@@ -1,0 +1,223 @@
+"""The world's truth: robots, game elements, and the rigid-body step.
+
+Plain Python floats for four robots are faster than numpy here. Cakes, stacks
+and cherries are not obstacles (robots drive over a stack to grip it); borders,
+the four cherry supports and the other robots are. A robot that would overlap an
+obstacle is clamped out of it and stopped; the caller turns new contacts into
+CollisionDetected events.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from .config import RobotLimits, SimConfig
+from .field import COLORS, Field, Team, other_team
+
+OUR_NAMES: tuple[str, ...] = ("black_samurai", "orange_shogun")
+OPPONENT_NAMES: tuple[str, ...] = ("opponent_1", "opponent_2")
+LAYER_RADIUS_M = 0.06
+
+
+def layer_color(layer_id: str) -> str:
+    """``layer_brown_1_0`` -> ``brown``."""
+    return layer_id.split("_")[1]
+
+
+@dataclass
+class GripperLoad:
+    """What one gripper holds: a stack of layers (bottom->top), maybe with a cherry on top."""
+
+    layers: list[str] = field(default_factory=list)
+    cherry: str | None = None
+
+
+@dataclass
+class Cake:
+    """A cake standing on the field (usually on a plate)."""
+
+    cake_id: str
+    layers: list[str]  # bottom -> top
+    cherry: str | None
+    x_m: float
+    y_m: float
+    plate: str | None  # absolute plate name, when put down on one
+
+    @property
+    def colors(self) -> list[str]:
+        return [layer_color(l) for l in self.layers]
+
+
+@dataclass
+class RobotState:
+    name: str
+    team: Team
+    limits: RobotLimits
+    x_m: float
+    y_m: float
+    yaw_rad: float
+    vx_mps: float = 0.0  # world frame
+    vy_mps: float = 0.0
+    wz_radps: float = 0.0
+    cmd: tuple[float, float, float] = (0.0, 0.0, 0.0)  # body frame (vx forward, vy left, wz)
+    grippers: list[GripperLoad] = field(default_factory=list)
+    cherries: list[str] = field(default_factory=list)
+    contacts: set[str] = field(default_factory=set)
+    hard_accel: bool = False  # the last step hit the acceleration limit (odometry slip risk)
+    busy: bool = False  # a mechanism is acting: the robot holds still
+
+    def held_layer_count(self) -> int:
+        return sum(len(g.layers) for g in self.grippers)
+
+
+@dataclass
+class World:
+    field: Field
+    team: Team  # our team
+    robots: dict[str, RobotState]
+    stacks: dict[str, list[str]]  # stack name -> layer ids bottom -> top
+    supports: dict[str, list[str]]  # support name -> cherry ids
+    cakes: list[Cake]
+    baskets: dict[str, list[str]]  # team -> cherry ids in its basket
+    counters: dict[str, int]  # team -> what its basket counter shows
+    dropped: list[tuple[str, float, float]]  # elements lost on the field
+    funny: dict[str, bool]
+    announced: dict[str, int | None]
+    baskets_present: bool = True
+    next_cake: int = 0
+
+    def new_cake_id(self) -> str:
+        self.next_cake += 1
+        return f"cake_{self.next_cake}"
+
+    def team_robots(self, team: str) -> list[RobotState]:
+        return [r for r in self.robots.values() if r.team == team]
+
+
+def build_world(config: SimConfig, field_: Field, spawn_opponents: bool) -> World:
+    """The table at the start: elements in place, robots on their start plates."""
+    team = config.team
+    them = other_team(team)
+    robots: dict[str, RobotState] = {}
+    names = OUR_NAMES + (OPPONENT_NAMES if spawn_opponents else ())
+    for name in names:
+        spec = field_.raw["robots"][name]
+        robot_team: Team = team if name in OUR_NAMES else them
+        x, y = field_.plates[field_.plate_name(robot_team, int(spec["start_plate"]))]
+        yaw = float(spec["start_yaw_rad"])
+        # field.json writes start yaws for the default sides (ours blue, theirs green); mirror about x = 1
+        if robot_team != ("blue" if name in OUR_NAMES else "green"):
+            yaw = math.atan2(math.sin(yaw), -math.cos(yaw))
+        limits = config.limits if name in OUR_NAMES else config.opponent_limits
+        n = int(field_.robot["grippers"])
+        robots[name] = RobotState(name, robot_team, limits, x, y, yaw, grippers=[GripperLoad() for _ in range(n)])
+    stacks = {
+        s: [f"layer_{spec['color']}_{s.rsplit('_', 1)[1]}_{k}" for k in range(int(field_.raw["layer"]["per_stack"]))]
+        for s, spec in field_.stacks.items()
+    }
+    supports = {
+        s: [f"cherry_{s.split('_', 1)[1]}_{k}" for k in range(int(field_.raw["cherry"]["per_support"]))]
+        for s in field_.supports
+    }
+    world = World(field_, team, robots, stacks, supports, [], {"blue": [], "green": []},
+                  {"blue": 0, "green": 0}, [], {"blue": False, "green": False},
+                  {"blue": None, "green": None}, config.baskets_present)
+    for rel_plate, colors in sorted(config.opponent_cakes.items()):
+        plate = field_.absolute_name(rel_plate, team)
+        px, py = field_.plates[plate]
+        layers = [f"layer_{c}_pre_{plate.rsplit('_', 1)[1]}_{k}" for k, c in enumerate(colors)]
+        assert all(c in COLORS for c in colors)
+        world.cakes.append(Cake(world.new_cake_id(), layers, None, px, py, plate))
+    return world
+
+
+# ---------------------------------------------------------------- dynamics
+
+def _approach(current: float, target: float, max_delta: float) -> float:
+    d = target - current
+    return target if abs(d) <= max_delta else current + math.copysign(max_delta, d)
+
+
+def integrate(robot: RobotState, dt_s: float) -> None:
+    """Apply the body-frame command under speed and acceleration limits (world-frame velocity)."""
+    lim = robot.limits
+    bvx, bvy, bwz = (0.0, 0.0, 0.0) if robot.busy else robot.cmd
+    c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
+    tvx, tvy = c * bvx - s * bvy, s * bvx + c * bvy
+    speed = math.hypot(tvx, tvy)
+    if speed > lim.max_speed_mps:
+        tvx, tvy = tvx * lim.max_speed_mps / speed, tvy * lim.max_speed_mps / speed
+    dvx, dvy = tvx - robot.vx_mps, tvy - robot.vy_mps
+    dv = math.hypot(dvx, dvy)
+    max_dv = lim.max_accel_mps2 * dt_s
+    robot.hard_accel = dv > 0.9 * max_dv
+    if dv > max_dv:
+        dvx, dvy = dvx * max_dv / dv, dvy * max_dv / dv
+    robot.vx_mps += dvx
+    robot.vy_mps += dvy
+    twz = max(-lim.max_yaw_rate_radps, min(lim.max_yaw_rate_radps, bwz))
+    robot.wz_radps = _approach(robot.wz_radps, twz, lim.max_yaw_accel_radps2 * dt_s)
+    robot.x_m += robot.vx_mps * dt_s
+    robot.y_m += robot.vy_mps * dt_s
+    robot.yaw_rad = math.atan2(math.sin(robot.yaw_rad + robot.wz_radps * dt_s),
+                               math.cos(robot.yaw_rad + robot.wz_radps * dt_s))
+
+
+def _stop(robot: RobotState) -> None:
+    robot.vx_mps = robot.vy_mps = 0.0
+
+
+def resolve_collisions(world: World) -> list[tuple[str, str]]:
+    """Clamp robots out of borders, supports and each other; return the (robot, other) contacts now."""
+    contacts: list[tuple[str, str]] = []
+    w, length = world.field.width_m, world.field.length_m
+    robots = list(world.robots.values())
+    supports = [(name, spec["xy"][0], spec["xy"][1], spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0)
+                for name, spec in world.field.supports.items()]
+    for _ in range(2):  # a second pass settles robot pushes that moved a robot into a wall
+        pushed = False
+        for a_i, a in enumerate(robots):
+            for b in robots[a_i + 1:]:
+                dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
+                min_d = a.limits.radius_m + b.limits.radius_m
+                if abs(dx) >= min_d or abs(dy) >= min_d:
+                    continue
+                dist = math.hypot(dx, dy)
+                if dist < min_d:
+                    nx, ny = (dx / dist, dy / dist) if dist > 1e-9 else (1.0, 0.0)
+                    push = (min_d - dist) / 2.0 + 1e-6
+                    a.x_m -= nx * push
+                    a.y_m -= ny * push
+                    b.x_m += nx * push
+                    b.y_m += ny * push
+                    _stop(a)
+                    _stop(b)
+                    pushed = True
+                    contacts += [(a.name, b.name), (b.name, a.name)]
+        for r in robots:
+            rad = r.limits.radius_m
+            for name, cx, cy, hx, hy in supports:
+                if abs(r.x_m - cx) >= hx + rad or abs(r.y_m - cy) >= hy + rad:
+                    continue
+                qx = min(max(r.x_m, cx - hx), cx + hx)
+                qy = min(max(r.y_m, cy - hy), cy + hy)
+                dx, dy = r.x_m - qx, r.y_m - qy
+                dist = math.hypot(dx, dy)
+                if dist < rad:
+                    if dist < 1e-9:  # centre inside the support: push out along x (the thin side)
+                        dx, dy, dist = (1.0 if r.x_m >= cx else -1.0), 0.0, 1.0
+                        qx = cx + hx * dx
+                        qy = r.y_m
+                    r.x_m = qx + dx / dist * (rad + 1e-6)
+                    r.y_m = qy + dy / dist * (rad + 1e-6)
+                    _stop(r)
+                    contacts.append((r.name, name))
+            cx = min(max(r.x_m, rad), w - rad)
+            cy = min(max(r.y_m, rad), length - rad)
+            if cx != r.x_m or cy != r.y_m:
+                r.x_m, r.y_m = cx, cy
+                _stop(r)
+                contacts.append((r.name, "border"))
+        if not pushed:
+            break
+    return list(dict.fromkeys(contacts))

@@ -1,0 +1,327 @@
+"""The catalog's index: Parquet tables per log, kept next to the logs and updated incrementally.
+
+Layout under ``<logs>/.llm_mars_index/``::
+
+    manifest.json                     path -> size, mtime, sha256, log_id, run_id, ...
+    tables/<table>/<log_id>.parquet   one file per log and table (tables.py)
+    tables/<table>/_empty.parquet     no rows: fixes the schema when no log has been indexed
+
+A log is re-indexed only when its size or mtime changed *and* its content hash
+changed; logs that disappeared are dropped; a change to any table definition
+rebuilds everything. Files are written under a temporary name and renamed, and
+the manifest last, so an interrupted run leaves a consistent index (files the
+manifest does not know are removed on the next run).
+"""
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import json
+import os
+import shutil
+import time
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Iterator
+
+import duckdb
+import pyarrow as pa
+
+from ..log.errors import LogError
+from ..msgs.registry import UnknownTopicError, type_for_topic
+from ..msgs.run import RunStarted
+from .errors import StoreError
+from .mcap_scan import RawBatch, scan_messages
+from .tables import ALL_TABLES, RUNS, definitions_hash
+
+INDEX_DIRNAME = ".llm_mars_index"
+MANIFEST_NAME = "manifest.json"
+FORMAT = 1
+EMPTY_NAME = "_empty"
+
+
+@dataclass(frozen=True)
+class IndexedLog:
+    path: str  # relative to the logs folder, "/"-separated
+    log_id: str
+    size: int
+    mtime_ns: int
+    sha256: str
+    run_id: str | None
+    messages: int
+    recovered: bool
+    error: str | None = None  # not indexed: why (the log is retried once it changes)
+
+
+@dataclass
+class IndexReport:
+    logs_dir: str
+    index_dir: str
+    added: list[str] = field(default_factory=list)
+    updated: list[str] = field(default_factory=list)
+    removed: list[str] = field(default_factory=list)
+    unchanged: int = 0
+    failed: dict[str, str] = field(default_factory=dict)  # path -> why it could not be indexed
+    rebuilt: bool = False  # the index was started afresh (first run, or table definitions changed)
+    seconds: float = 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def summary_line(self) -> str:
+        parts = [f"{len(self.added)} added", f"{len(self.updated)} updated", f"{len(self.removed)} removed",
+                 f"{self.unchanged} unchanged"]
+        if self.failed:
+            parts.append(f"{len(self.failed)} failed")
+        return f"index {self.index_dir}: " + ", ".join(parts) + f" ({self.seconds:.2f} s)"
+
+
+def index_dir_for(logs_dir: str | os.PathLike[str]) -> Path:
+    return Path(logs_dir) / INDEX_DIRNAME
+
+
+def log_id_for(relpath: str) -> str:
+    """Stable per path, so a changed log replaces its own files."""
+    return hashlib.sha256(relpath.encode()).hexdigest()[:16]
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _literal(value: Any) -> str:
+    if value is None:
+        return "NULL"
+    if isinstance(value, bool):
+        return "TRUE" if value else "FALSE"
+    if isinstance(value, int):
+        return str(value)
+    return "'" + str(value).replace("'", "''") + "'"
+
+
+@contextmanager
+def _locked(index_dir: Path) -> Iterator[None]:
+    """One indexer at a time per logs folder (two `sql` calls at once would race on the files)."""
+    with open(index_dir / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def _load_manifest(index_dir: Path) -> dict[str, IndexedLog] | None:
+    path = index_dir / MANIFEST_NAME
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    if doc.get("format") != FORMAT or doc.get("definitions") != definitions_hash():
+        return None
+    try:
+        return {entry["path"]: IndexedLog(**entry) for entry in doc["logs"]}
+    except (KeyError, TypeError):
+        return None
+
+
+def _write_manifest(index_dir: Path, logs: dict[str, IndexedLog]) -> None:
+    doc = {"format": FORMAT, "definitions": definitions_hash(),
+           "logs": [asdict(logs[p]) for p in sorted(logs)]}
+    tmp = index_dir / (MANIFEST_NAME + ".tmp")
+    tmp.write_text(json.dumps(doc, indent=1) + "\n")
+    os.replace(tmp, index_dir / MANIFEST_NAME)
+
+
+def _find_logs(logs_dir: Path, index_dir: Path) -> dict[str, Path]:
+    found: dict[str, Path] = {}
+    for path in logs_dir.rglob("*.mcap"):
+        if index_dir in path.parents or not path.is_file():
+            continue
+        found[path.relative_to(logs_dir).as_posix()] = path
+    return dict(sorted(found.items()))
+
+
+_KIND_ROBOT_CACHE: dict[str, tuple[str | None, str | None]] = {}
+
+
+def _kind_robot(topic: str) -> tuple[str | None, str | None]:
+    hit = _KIND_ROBOT_CACHE.get(topic)
+    if hit is None:
+        try:
+            event_type, robot = type_for_topic(topic)
+            hit = (event_type.__name__, robot)
+        except UnknownTopicError:
+            hit = (None, None)
+        _KIND_ROBOT_CACHE[topic] = hit
+    return hit
+
+
+def _stage(batch: RawBatch) -> pa.Table:
+    kinds, robots = [], []
+    per_topic: dict[str, tuple[str | None, str | None]] = {}
+    for topic in batch.topics:
+        kr = per_topic.get(topic)
+        if kr is None:
+            kr = per_topic[topic] = _kind_robot(topic)
+        kinds.append(kr[0])
+        robots.append(kr[1])
+    return pa.table({
+        "topic": pa.array(batch.topics, pa.string()),
+        "kind": pa.array(kinds, pa.string()),
+        "robot": pa.array(robots, pa.string()),
+        "t_ns": pa.array(batch.log_times_ns, pa.int64()),
+        "json": pa.array(batch.data, pa.binary()).view(pa.string()),  # our encoder writes UTF-8 JSON
+    })
+
+
+_EMPTY_STAGE = pa.table({"topic": pa.array([], pa.string()), "kind": pa.array([], pa.string()),
+                         "robot": pa.array([], pa.string()), "t_ns": pa.array([], pa.int64()),
+                         "json": pa.array([], pa.string())})
+
+
+def _run_id(batch: RawBatch) -> str | None:
+    for topic, data in zip(batch.topics, batch.data):
+        if topic == RunStarted.TOPIC:
+            try:
+                return str(json.loads(data)["run_id"])
+            except (ValueError, KeyError):
+                return None
+    return None
+
+
+class _Writer:
+    """Writes one log's tables with a single in-memory DuckDB connection."""
+
+    def __init__(self, tables_dir: Path) -> None:
+        self.tables_dir = tables_dir
+        self.con = duckdb.connect(":memory:")
+
+    def close(self) -> None:
+        self.con.close()
+
+    def _copy(self, select: str, dest: Path) -> None:
+        tmp = dest.with_name(dest.name + ".tmp")
+        self.con.execute(f"COPY ({select}) TO {_literal(str(tmp))} (FORMAT parquet, COMPRESSION zstd)")
+        os.replace(tmp, dest)
+
+    def _stage_view(self, stage: pa.Table, run_id: str | None, log_id: str) -> None:
+        self.con.register("ev_raw", stage)
+        self.con.execute(
+            f"CREATE OR REPLACE TEMP VIEW ev AS SELECT {_literal(run_id)}::VARCHAR AS run_id, "
+            f"{_literal(log_id)}::VARCHAR AS log_id, topic, kind, robot, t_ns, json FROM ev_raw"
+        )
+
+    def ensure_empty(self) -> None:
+        missing = [t for t in ALL_TABLES if not (self.tables_dir / t.name / f"{EMPTY_NAME}.parquet").exists()]
+        if not missing:
+            return
+        self._stage_view(_EMPTY_STAGE, None, "")
+        for table in missing:
+            (self.tables_dir / table.name).mkdir(parents=True, exist_ok=True)
+            self._copy(f"SELECT * FROM ({self._sql(table, None)}) LIMIT 0",
+                       self.tables_dir / table.name / f"{EMPTY_NAME}.parquet")
+
+    def _sql(self, table: Any, entry: IndexedLog | None) -> str:
+        if table is not RUNS:
+            return table.sql
+        sql = table.sql
+        values = {"run_id": entry.run_id or entry.log_id, "log_id": entry.log_id, "path": entry.path,
+                  "recovered": entry.recovered, "sha256": entry.sha256, "size": entry.size} if entry else {}
+        for key in ("run_id", "log_id", "path", "recovered", "sha256", "size"):
+            sql = sql.replace("{" + key + "}", _literal(values.get(key)))
+        return sql
+
+    def write_log(self, batch: RawBatch, entry: IndexedLog) -> None:
+        self._stage_view(_stage(batch), entry.run_id or entry.log_id, entry.log_id)
+        for table in ALL_TABLES:
+            self._copy(self._sql(table, entry), self.tables_dir / table.name / f"{entry.log_id}.parquet")
+        self.con.unregister("ev_raw")
+
+
+def _remove_log_files(tables_dir: Path, log_id: str) -> None:
+    for table in ALL_TABLES:
+        (tables_dir / table.name / f"{log_id}.parquet").unlink(missing_ok=True)
+
+
+def _remove_strays(tables_dir: Path, known_ids: set[str]) -> None:
+    for table in ALL_TABLES:
+        folder = tables_dir / table.name
+        if not folder.is_dir():
+            continue
+        for path in folder.iterdir():
+            stem = path.name.split(".", 1)[0]
+            if path.name.endswith(".tmp") or (stem != EMPTY_NAME and stem not in known_ids):
+                path.unlink(missing_ok=True)
+
+
+def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = False) -> IndexReport:
+    """Bring the index of ``logs_dir`` up to date with the ``*.mcap`` files under it (recursively)."""
+    started = time.perf_counter()
+    root = Path(logs_dir)
+    if not root.exists():
+        raise StoreError(f"{root}: no such logs folder")
+    if not root.is_dir():
+        raise StoreError(f"{root}: not a folder (give the folder that holds the .mcap logs)")
+    index_dir = index_dir_for(root)
+    tables_dir = index_dir / "tables"
+    index_dir.mkdir(exist_ok=True)
+    report = IndexReport(logs_dir=str(root), index_dir=str(index_dir))
+    with _locked(index_dir):
+        known = None if rebuild else _load_manifest(index_dir)
+        if known is None:
+            report.rebuilt = True
+            shutil.rmtree(tables_dir, ignore_errors=True)
+            known = {}
+        found = _find_logs(root, index_dir)
+        todo: list[tuple[str, Path, os.stat_result, str]] = []
+        logs: dict[str, IndexedLog] = {}
+        for rel, path in found.items():
+            st = path.stat()
+            old = known.get(rel)
+            if old is not None and old.size == st.st_size and old.mtime_ns == st.st_mtime_ns:
+                logs[rel] = old
+                report.unchanged += 1
+                continue
+            digest = _sha256(path)
+            if old is not None and old.sha256 == digest and old.size == st.st_size:
+                logs[rel] = IndexedLog(**{**asdict(old), "mtime_ns": st.st_mtime_ns})  # touched, not changed
+                report.unchanged += 1
+                continue
+            todo.append((rel, path, st, digest))
+        for rel in sorted(set(known) - set(found)):
+            _remove_log_files(tables_dir, known[rel].log_id)
+            report.removed.append(rel)
+        _remove_strays(tables_dir, {entry.log_id for entry in logs.values()})
+        writer = _Writer(tables_dir)
+        try:
+            writer.ensure_empty()
+            for rel, path, st, digest in todo:
+                log_id = log_id_for(rel)
+                _remove_log_files(tables_dir, log_id)
+                try:
+                    batch = scan_messages(path)
+                except LogError as e:
+                    logs[rel] = IndexedLog(rel, log_id, st.st_size, st.st_mtime_ns, digest, None, 0, False,
+                                           error=e.problem)
+                    report.failed[rel] = e.problem
+                    continue
+                entry = IndexedLog(rel, log_id, st.st_size, st.st_mtime_ns, digest, _run_id(batch),
+                                   len(batch.topics), batch.recovered)
+                writer.write_log(batch, entry)
+                logs[rel] = entry
+                (report.updated if rel in known else report.added).append(rel)
+        finally:
+            writer.close()
+        _write_manifest(index_dir, logs)
+    report.seconds = time.perf_counter() - started
+    return report
+
+
+def indexed_logs(logs_dir: str | os.PathLike[str] = "logs") -> list[IndexedLog]:
+    """What the index holds now (empty when there is no index yet)."""
+    return list((_load_manifest(index_dir_for(logs_dir)) or {}).values())

@@ -1,0 +1,110 @@
+"""Bulk, undecoded read of a log's messages for indexing.
+
+Indexing hands message JSON to DuckDB as it is, so it needs topic, log time and
+bytes only. mcap's Python reader builds an object per record (about 120k
+messages/s here); reading each chunk once and walking its records with
+``struct`` is about 8x faster, which is what keeps indexing 100 match logs
+within its budget. This reads finished, indexed files only; anything else
+(an unfinished log, an unexpected layout) goes through ``LogReader``, which
+recovers what can be recovered. Nothing here decodes an event: typed access
+stays in ``llm_mars.log``.
+"""
+from __future__ import annotations
+
+import os
+import struct
+from dataclasses import dataclass
+from pathlib import Path
+
+from mcap.reader import make_reader
+
+from ..log.reader import LogReader
+
+_OP_MESSAGE = 0x05
+_U64 = struct.Struct("<Q").unpack_from
+_U32 = struct.Struct("<I").unpack_from
+_MSG_HEAD = struct.Struct("<HIQQ").unpack_from  # channel id, sequence, log time, publish time
+_MSG_HEAD_SIZE = 2 + 4 + 8 + 8
+
+
+@dataclass
+class RawBatch:
+    """A log's messages, in file order, as parallel lists."""
+
+    topics: list[str]  # per message
+    log_times_ns: list[int]
+    data: list[bytes]
+    recovered: bool  # read by LogReader's scan of an unfinished file
+
+
+def _decompress(compression: str, data: bytes, size: int) -> bytes:
+    if compression == "":
+        return data
+    if compression == "zstd":
+        import zstandard
+
+        return zstandard.ZstdDecompressor().decompress(data, max_output_size=size)
+    if compression == "lz4":
+        import lz4.frame
+
+        return lz4.frame.decompress(data)
+    raise ValueError(f"unknown chunk compression {compression!r}")
+
+
+def _fast_scan(path: Path) -> RawBatch | None:
+    """Read every chunk through the summary's chunk index; None where the file does not allow it."""
+    with open(path, "rb") as f:
+        try:
+            summary = make_reader(f).get_summary()
+        except Exception:
+            return None
+        if summary is None or not summary.chunk_indexes:
+            return None
+        channel_topic = {cid: ch.topic for cid, ch in summary.channels.items()}
+        topics: list[str] = []
+        times: list[int] = []
+        data: list[bytes] = []
+        for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
+            f.seek(index.chunk_start_offset)
+            body = f.read(index.chunk_length)
+            if len(body) != index.chunk_length:
+                return None
+            # Chunk record: opcode u8, length u64, then message start/end u64, uncompressed size u64,
+            # uncompressed crc u32, compression (u32 length + utf-8), records (u64 length + bytes).
+            base = 9
+            size = _U64(body, base + 16)[0]
+            name_len = _U32(body, base + 28)[0]
+            compression = body[base + 32 : base + 32 + name_len].decode()
+            records_len = _U64(body, base + 32 + name_len)[0]
+            start = base + 40 + name_len
+            buf = _decompress(compression, body[start : start + records_len], size)
+            pos, end = 0, len(buf)
+            while pos < end:
+                length = _U64(buf, pos + 1)[0]
+                content = pos + 9
+                if buf[pos] == _OP_MESSAGE:
+                    channel_id, _, log_time, _ = _MSG_HEAD(buf, content)
+                    topic = channel_topic.get(channel_id)
+                    if topic is None:
+                        return None
+                    topics.append(topic)
+                    times.append(log_time)
+                    data.append(buf[content + _MSG_HEAD_SIZE : content + length])
+                pos = content + length
+    return RawBatch(topics, times, data, recovered=False)
+
+
+def scan_messages(path: str | os.PathLike[str]) -> RawBatch:
+    """Every message of a log, undecoded. Raises the log module's LogError for files that are not logs."""
+    p = Path(path)
+    reader = LogReader(p)  # the checks (missing, empty, foreign, unfinished) live there
+    if not reader.recovered:
+        batch = _fast_scan(p)
+        if batch is not None:
+            return batch
+    topics, times, data = [], [], []
+    for raw in reader.raw_messages():
+        topics.append(raw.topic)
+        times.append(raw.log_time_ns)
+        data.append(raw.data)
+    return RawBatch(topics, times, data, recovered=reader.recovered)

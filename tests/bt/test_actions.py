@@ -1,0 +1,111 @@
+"""Robot node bindings on a fake robot context: drive, act, reasons, halts, team claims."""
+from __future__ import annotations
+
+from llm_mars.bt.actions import TeamClaims
+
+from .helpers import FakeRobot, robot_tree, run_robot
+
+
+def doc(body: str) -> str:
+    return f'<root BTCPP_format="4"><BehaviorTree ID="main">{body}</BehaviorTree></root>'
+
+
+def test_take_stack_drives_to_the_stack_then_grips():
+    ctx = FakeRobot()
+    tree, rec = robot_tree(ctx, doc('<TakeStack stack="stack_brown_3"/>'))
+    status, ticks = run_robot(ctx, tree)
+    assert status == "SUCCESS"
+    assert ctx.log == [("goal", (0.725, 1.875)), ("start", "take_stack")]
+    assert ctx.grippers[0] == ["brown"] * 3 and ctx.stacks["stack_brown_3"] == 0
+    assert ticks == 5  # 2 ticks driving, arrival + start in the 3rd, 2 polls of the mechanism
+    assert ctx.claimed_by("stack_brown_3") is None  # released when done
+
+
+def test_failure_reason_reaches_the_transition():
+    ctx = FakeRobot()
+    ctx.stacks["stack_brown_3"] = 0
+    tree, rec = robot_tree(ctx, doc('<TakeStack stack="stack_brown_3"/>'))
+    assert tree.tick_once() == "FAILURE"
+    last = [t for t in rec.transitions if t.status == "FAILURE"][0]
+    assert last.reason == "stack_brown_3 is empty" and ctx.log == []
+
+
+def test_mechanism_and_navigation_failures_give_their_reasons():
+    ctx = FakeRobot(fail_actions={"take_stack": "a layer slipped"})
+    tree, rec = robot_tree(ctx, doc('<TakeStack stack="stack_pink_3"/>'))
+    assert run_robot(ctx, tree)[0] == "FAILURE"
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["a layer slipped"]
+    ctx = FakeRobot(fail_drive="blocked by opponent_1")
+    tree, rec = robot_tree(ctx, doc('<GoTo place="center"/>'))
+    assert run_robot(ctx, tree)[0] == "FAILURE"
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["blocked by opponent_1"]
+
+
+def test_a_teammate_cannot_take_a_claimed_stack():
+    claims = TeamClaims()
+    a = FakeRobot("black_samurai", claims=claims)
+    b = FakeRobot("orange_shogun", claims=claims)
+    ta, _ = robot_tree(a, doc('<TakeStack stack="stack_yellow_3"/>'))
+    tb, rb = robot_tree(b, doc('<Sequence><Inverter><ElementAvailable element="stack_yellow_3"/></Inverter>'
+                               '<TakeStack stack="stack_yellow_3"/></Sequence>'))
+    assert ta.tick_once() == "RUNNING" and claims.claimed_by("stack_yellow_3") == "black_samurai"
+    assert tb.tick_once() == "FAILURE"  # the Inverter passed: the stack is claimed...
+    reasons = [t.reason for t in rb.transitions if t.status == "FAILURE" and t.path == "0/1"]
+    assert reasons == ["stack_yellow_3 is claimed by black_samurai"]  # ...and TakeStack refuses it
+
+
+def test_take_layers_picks_the_nearest_unclaimed_stack_of_the_colour():
+    claims = TeamClaims()
+    claims.claim("orange_shogun", "stack_pink_3")
+    ctx = FakeRobot(claims=claims)  # at (0.2, 2.7): pink_3 is nearest but claimed
+    tree, _ = robot_tree(ctx, doc('<TakeLayers color="pink"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log[0] == ("goal", (1.775, 2.425))  # stack_pink_4
+
+
+def test_halt_while_driving_stops_and_releases_the_claim():
+    ctx = FakeRobot(drive_ticks=10)
+    tree, rec = robot_tree(ctx, doc('<TakeStack stack="stack_brown_1"/>'))
+    tree.tick_once()
+    assert ctx.claimed_by("stack_brown_1") == "black_samurai"
+    tree.halt()
+    assert ctx.log[-1] == ("stop", None) and ctx.claimed_by("stack_brown_1") is None
+    assert rec.transitions[-1].reason == "halted"
+
+
+def test_halt_while_acting_halts_the_mechanism():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=10)
+    tree, _ = robot_tree(ctx, doc('<FunnyAction/>'))
+    assert tree.tick_once() == "RUNNING"
+    tree.halt()
+    assert ctx.log == [("start", "funny_action"), ("halt", None)]
+
+
+def test_steal_cake_goes_to_both_plates():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    tree, _ = robot_tree(ctx, doc('<StealCake from_plate="opponent_plate_2" to_plate="plate_4"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log == [("goal", (0.225, 0.225)), ("start", "steal_cake"), ("goal", (1.775, 1.875)),
+                       ("start", "place_cake")]
+
+
+def test_conditions_read_the_robot_state():
+    ctx = FakeRobot()
+    ctx.grippers[0] = ["brown", "yellow"]
+    ctx.time_left = 12.5
+    ctx.cakes["plate_2"] = 1
+    body = ('<Sequence><HoldingLayers min="2"/><Inverter><HoldingLayers min="3"/></Inverter>'
+            '<Inverter><HoldingCherries/></Inverter><TimeLeft seconds="12"/><PlateFree plate="plate_1"/>'
+            '<Inverter><PlateFree plate="plate_2"/></Inverter><Inverter><TimeLeft seconds="20"/></Inverter></Sequence>')
+    tree, rec = robot_tree(ctx, doc(body))
+    assert tree.tick_once() == "SUCCESS"
+    reasons = {t.path: t.reason for t in rec.transitions if t.status == "FAILURE"}
+    assert reasons == {"0/1/0": "holding 2 layers, want 3", "0/2/0": "holding 0 cherries, want 1",
+                       "0/5/0": "1 cakes on plate_2", "0/6/0": "12.5 s left"}
+
+
+def test_go_to_point_outside_the_field_fails():
+    ctx = FakeRobot()
+    tree, rec = robot_tree(ctx, doc('<GoToPoint x="2.5" y="1.0"/>'))
+    assert tree.tick_once() == "FAILURE"
+    assert rec.transitions[-2].reason == "(2.50, 1.00) is outside the field"

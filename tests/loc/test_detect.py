@@ -1,0 +1,124 @@
+"""Camera detection on frames from the renderer: markers to robot poses, Hough cakes with colour and layers."""
+from __future__ import annotations
+
+import base64
+import math
+
+import numpy as np
+import pytest
+
+from llm_mars.consumers import fold
+from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
+from llm_mars.localization.synthetic import SyntheticConfig, generate
+from llm_mars.log.record import Record, make_record
+from llm_mars.msgs.foxglove import CompressedImage, LogLine, PoseEstimated, Timestamp
+from llm_mars.msgs.perception import CameraDetections
+from llm_mars.perception.detect import CameraDetector, DetectionError, PerceptionConsumer, default_detector
+from llm_mars.perception.render import CameraScene, SceneCake, SceneRobot, render_frame
+from llm_mars.sim.field import load_field
+
+ROBOTS = (
+    SceneRobot(1, 0.225, 2.775, -1.5708),  # black_samurai at its start
+    SceneRobot(2, 0.6, 1.3, 0.4),  # orange_shogun mid-field
+    SceneRobot(6, 1.5, 2.2, 2.5),
+    SceneRobot(7, 1.4, 0.35, -2.0),  # far end of the table
+)
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+@pytest.fixture(scope="module")
+def detector() -> CameraDetector:
+    return default_detector()
+
+
+def test_finds_every_robot_marker_with_small_pose_error(detector):
+    names = {int(s["marker_id"]): n for n, s in load_field().raw["robots"].items()}
+    for seed in range(3):
+        jpeg = render_frame(CameraScene(ROBOTS, ()), np.random.default_rng(seed))
+        markers = detector.detect(jpeg)[0]
+        assert [m.marker_id for m in markers] == [1, 2, 6, 7]
+        for m, truth in zip(markers, ROBOTS):
+            assert m.robot == names[m.marker_id]
+            assert math.hypot(m.x_m - truth.x_m, m.y_m - truth.y_m) < 0.012
+            assert abs(_wrap(m.yaw_rad - truth.yaw_rad)) < math.radians(3.0)
+
+
+CAKES = (
+    SceneCake(0.725, 1.125, ("brown", "brown", "brown")),
+    SceneCake(1.775, 0.775, ("yellow",)),
+    SceneCake(1.775, 2.425, ("pink", "pink")),
+    SceneCake(0.725, 2.3, ("brown", "yellow", "pink")),
+    SceneCake(1.2, 1.9, ("pink", "yellow")),
+    SceneCake(0.3, 0.5, ("yellow", "yellow", "yellow")),
+)
+
+
+def test_finds_cakes_with_top_colour_and_layer_count(detector):
+    jpeg = render_frame(CameraScene((), CAKES), np.random.default_rng(0))
+    cakes = detector.detect(jpeg)[1]
+    assert len(cakes) == len(CAKES)
+    for truth in CAKES:
+        c = min(cakes, key=lambda c: math.hypot(c.x_m - truth.x_m, c.y_m - truth.y_m))
+        assert math.hypot(c.x_m - truth.x_m, c.y_m - truth.y_m) < 0.02
+        assert c.top_color == truth.layers[-1]
+        assert c.layers == len(truth.layers), truth
+        assert 0.045 < c.radius_m < 0.075
+
+
+def test_empty_table_has_no_cakes_or_markers(detector):
+    markers, cakes = detector.detect(render_frame(CameraScene((), ()), np.random.default_rng(1)))
+    assert markers == [] and cakes == []
+
+
+def _image_record(t_ns: int, jpeg: bytes) -> Record:
+    img = CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera", data=base64.b64encode(jpeg).decode(),
+                          format="jpeg")
+    return make_record(img)
+
+
+def test_consumer_turns_images_into_late_detections_and_ignores_the_rest():
+    consumer = PerceptionConsumer()
+    syn = generate(SyntheticConfig(duration_s=0.05))
+    jpeg = render_frame(CameraScene(ROBOTS[:2], CAKES[:2]), np.random.default_rng(2))
+    log = make_record(LogLine(timestamp=Timestamp.from_ns(1), level=2, message="x", name="n", file="f", line=1))
+    records = [log, _image_record(200_000_000, jpeg), *syn.records[1:]]
+    out = fold(consumer, syn.run, records)
+    assert len(out) == 1
+    det, robot = out[0]
+    assert isinstance(det, CameraDetections) and robot is None
+    assert det.frame_t_ns == 200_000_000 and det.t_ns == 300_000_000
+    assert [m.robot for m in det.markers] == ["black_samurai", "orange_shogun"]
+    assert len(det.cakes) == 2
+    again = fold(PerceptionConsumer(), syn.run, records)
+    assert again[0][0].model_dump_json() == det.model_dump_json()
+
+
+def test_undecodable_image_is_a_clear_error():
+    consumer = PerceptionConsumer()
+    with pytest.raises(DetectionError, match="not a decodable image"):
+        consumer.step(None, _image_record(0, b"not a jpeg"))
+
+
+def test_detections_from_rendered_frames_localize_a_robot():
+    """Camera-only localization fed by the detector (not by synthetic marker poses)."""
+    syn = generate(SyntheticConfig(duration_s=4.0, seed=3, robots=("orange_shogun",), camera_hz=5.0,
+                                   camera_occlusion=0.0))
+    truth = syn.truth["orange_shogun"]
+    rng = np.random.default_rng([3, 304])
+    records = [r for r in syn.records if not isinstance(r.event, CameraDetections)]
+    frames = []
+    for t_ns in range(200_000_000, 4_000_000_001, 200_000_000):
+        k = int(np.searchsorted(truth[:, 0], t_ns))
+        x, y, yaw = truth[k, 1:]
+        frames.append(_image_record(t_ns, render_frame(CameraScene((SceneRobot(2, x, y, yaw),), ()), rng)))
+    dets = [make_record(e) for e, _ in fold(PerceptionConsumer(), syn.run, frames)]
+    assert all(len(d.event.markers) == 1 for d in dets)
+    merged = sorted(records + dets, key=lambda r: r.log_time_ns)  # what a log reader hands over
+    out = fold(LocalizationConsumer(LocalizationConfig(use_beacons=False)), syn.run, merged)
+    est = np.asarray([(e.stamp_ns(), *e.xy_yaw()) for e, r in out if isinstance(e, PoseEstimated)])
+    k = np.searchsorted(truth[:, 0], est[:, 0])
+    pos = np.hypot(est[:, 1] - truth[k, 1], est[:, 2] - truth[k, 2])
+    assert pos[est[:, 0] > 2e9].max() < 0.03

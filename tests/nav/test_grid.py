@@ -1,0 +1,97 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from llm_mars.navigation.grid import GridConfig, GridError, OccupancyGrid
+from llm_mars.sim.field import load_field
+
+
+@pytest.fixture(scope="module")
+def grid() -> OccupancyGrid:
+    return OccupancyGrid(load_field(), GridConfig())
+
+
+def test_grid_is_1cm_over_the_2_by_3_m_table(grid: OccupancyGrid) -> None:
+    assert (grid.nx, grid.ny) == (200, 300)
+    assert grid.static_occupied.shape == (200, 300)
+
+
+def test_borders_are_inflated_by_radius_plus_margin(grid: OccupancyGrid) -> None:
+    # inflation 0.16 m: the cell centred at 0.155 is occupied, the one at 0.165 free
+    assert grid.occupant(0.155, 1.0) == "border"
+    assert grid.occupant(0.165, 1.0) is None
+    assert grid.occupant(0.5, 2.845) == "border"
+    assert grid.occupant(0.5, 2.835) is None
+    assert grid.occupant(-0.1, 1.0) == "the outside of the field"
+
+
+def test_supports_are_named_and_inflated(grid: OccupancyGrid) -> None:
+    # support_south spans x 0.985..1.015, y 0..0.3; inflated it reaches y 0.46 and x 0.825
+    assert grid.occupant(1.0, 0.455) == "support_south"
+    assert grid.occupant(1.0, 0.465) is None
+    assert grid.occupant(0.83, 0.2) == "support_south"
+    assert grid.occupant(1.0, 2.6) == "support_north"
+    assert grid.occupant(1.9, 1.5) == "support_green"
+
+
+def test_every_named_place_is_a_usable_goal(grid: OccupancyGrid) -> None:
+    grid.set_robots([])
+    field = load_field()
+    for team in ("blue", "green"):
+        for name in field.relative_place_names():
+            assert grid.goal_blocker(*field.position(name, team)) is None, (team, name)
+
+
+def test_goal_touching_a_border_is_usable_but_not_one_cutting_into_it(grid: OccupancyGrid) -> None:
+    grid.set_robots([])
+    # support_south's access point (0.8, 0.15) puts the robot's edge on the y = 0 border
+    assert grid.occupant(0.8, 0.15) == "border"
+    assert grid.goal_blocker(0.8, 0.15) is None
+    assert grid.goal_blocker(0.8, 0.12) == "border"
+    assert grid.goal_blocker(0.9, 0.2) == "support_south"
+    assert grid.segment_free((0.6, 0.6), (0.8, 0.15), escape_end=True)
+    assert not grid.segment_free((0.6, 0.6), (0.8, 0.15))
+
+
+def test_robots_are_inflated_circles_replaced_each_step(grid: OccupancyGrid) -> None:
+    grid.set_robots([(1.0, 1.5, 0.15)])
+    # inflated radius 0.15 + 0.15 + 0.08 = 0.38
+    assert grid.occupant(1.0, 1.5 + 0.37) == "robot at (1.00, 1.50)"
+    assert grid.occupant(1.0, 1.5 + 0.39) is None
+    occ = grid.occupancy()
+    assert occ[100, 150] and occ[100, 150 + 37] and not occ[100, 150 + 39]
+    grid.set_robots([])
+    assert grid.occupant(1.0, 1.5) is None
+    assert not grid.occupancy()[100, 150]
+
+
+def test_segment_through_a_support_is_blocked_beside_it_free(grid: OccupancyGrid) -> None:
+    grid.set_robots([])
+    assert not grid.segment_free((0.6, 0.3), (1.4, 0.3))
+    assert grid.segment_free((0.6, 0.6), (1.4, 0.6))
+    ok = grid.segments_free(np.array([[0.6, 0.3], [0.6, 0.6]]), np.array([[1.4, 0.3], [1.4, 0.6]]))
+    assert ok.tolist() == [False, True]
+
+
+def test_thin_obstacle_is_not_skipped_by_long_segments(grid: OccupancyGrid) -> None:
+    # a 3 m segment across the 0.35 m wide inflated support_blue zone, sampled at <= 1 cm
+    grid.set_robots([(1.0, 1.5, 0.01)])  # a small robot: inflated radius 0.24 m
+    assert not grid.segment_free((0.5, 0.3), (1.5, 2.7))
+
+
+def test_escape_lets_a_robot_inside_inflation_move_away_but_not_closer(grid: OccupancyGrid) -> None:
+    grid.set_robots([(1.0, 1.5, 0.15)])
+    inside = (1.0, 1.5 + 0.35)  # 3 cm inside the robot's inflated circle
+    assert not grid.segment_free(inside, (1.0, 2.3))
+    assert grid.segment_free(inside, (1.0, 2.3), escape=True)
+    assert not grid.segment_free(inside, (1.0, 1.5 + 0.32), escape=True)
+    grid.set_robots([])
+    near_border = (0.12, 1.0)
+    assert grid.segment_free(near_border, (0.6, 1.0), escape=True)
+    assert not grid.segment_free(near_border, (0.05, 1.0), escape=True)
+
+
+def test_bad_robot_input_is_a_typed_error(grid: OccupancyGrid) -> None:
+    with pytest.raises(GridError, match="radius_m >= 0"):
+        grid.set_robots([(1.0, 1.0, -0.1)])
