@@ -68,29 +68,30 @@ def _count_nodes_py_trees(tree: Any) -> int:
     return sum(1 for _ in tree.root.iterate())
 
 
-def _rate(tick: Callable[[], Any], ticks: int, repeats: int) -> float:
-    best = float("inf")
+def _rates(ticks: int, repeats: int, **loops: Callable[[], Any]) -> dict[str, float]:
+    """Best ticks/s of each loop; the loops take turns in every repeat, so a busy machine hits all alike."""
+    best = {name: float("inf") for name in loops}
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(ticks):
-            tick()
-        best = min(best, time.perf_counter() - t0)
-    return ticks / best
+        for name, tick in loops.items():
+            t0 = time.perf_counter()
+            for _ in range(ticks):
+                tick()
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return {name: ticks / t for name, t in best.items()}
 
 
 def run(quick: bool = False) -> dict:
-    ticks = 200 if quick else 2000
-    repeats = 2 if quick else 3
+    ticks = 200 if quick else 1000
+    repeats = 3 if quick else 7
     ours = build_ours()
     ours.tick_once()  # the first tick starts every branch; measure the steady state
-    ours_rate = _rate(ours.tick_once, ticks, repeats)
     observed = build_ours()
     observed.add_observer(TransitionRecorder())
     observed.tick_once()
-    observed_rate = _rate(observed.tick_once, ticks, repeats)
     peer = build_py_trees()
     peer.tick()
-    peer_rate = _rate(peer.tick, ticks, repeats)
+    rates = _rates(ticks, repeats, ours=ours.tick_once, observed=observed.tick_once, peer=peer.tick)
+    ours_rate, observed_rate, peer_rate = rates["ours"], rates["observed"], rates["peer"]
     return {
         "ticks_per_s": round(ours_rate, 1),
         "ticks_per_s_with_recorder": round(observed_rate, 1),

@@ -77,7 +77,7 @@ def _timing(repeats: int) -> dict[str, Any]:
         state, _ = consumer.step(state, rec)
         step.append(time.perf_counter_ns() - t0)
     filter_update = [a + b for a, b in zip(predict, scan)]
-    beacons_seen = len(pf.cluster_beacon_beams(*_scan_beams(scan_rec.event, cfg), cfg).range_m)  # type: ignore[arg-type]
+    clusters = pf.cluster_beacon_beams(*_scan_beams(scan_rec.event, cfg), cfg)  # type: ignore[arg-type]
     return {
         "particles": cfg.n_particles,
         "repeats": repeats,
@@ -86,7 +86,7 @@ def _timing(repeats: int) -> dict[str, Any]:
         "beacon_update": _stats_ms(scan),
         "camera_update": _stats_ms(camera),
         "consumer_odometry_step_with_events": _stats_ms(step),
-        "beacon_clusters_in_timed_scan": beacons_seen,
+        "beacon_clusters_in_timed_scan": int(clusters.range_m.size),
         "goal_update_ms": GOAL_UPDATE_MS,
     }
 
@@ -99,7 +99,9 @@ def _scan_beams(scan: LaserScan, cfg: pf.ParticleFilterConfig) -> tuple:
     return idx, ranges[idx], scan.start_angle + idx * step, n, step
 
 
-def accuracy(run: RunStarted, records: list[Record], config: LocalizationConfig | None = None) -> dict[str, Any]:
+def accuracy(
+    run: RunStarted, records: list[Record], config: LocalizationConfig | None = None
+) -> dict[str, Any]:
     """RMSE of the estimates against the truth pose logged at the same time (or the nearest before)."""
     out = fold(LocalizationConsumer(config), run, records)
     truth: dict[str, list[tuple[int, float, float, float]]] = {}
@@ -108,7 +110,9 @@ def accuracy(run: RunStarted, records: list[Record], config: LocalizationConfig 
             truth.setdefault(rec.robot, []).append((rec.event.stamp_ns(), *rec.event.xy_yaw()))
     result: dict[str, Any] = {}
     for robot in sorted(truth):
-        est = np.asarray([(e.stamp_ns(), *e.xy_yaw()) for e, r in out if r == robot and isinstance(e, PoseEstimated)])
+        est = np.asarray(
+            [(e.stamp_ns(), *e.xy_yaw()) for e, r in out if r == robot and isinstance(e, PoseEstimated)]
+        )
         if est.size == 0:
             continue
         tr = np.asarray(truth[robot])
@@ -167,14 +171,15 @@ def _sim(duration_s: float, seed: int) -> dict[str, Any]:
     merged = sorted(records + detections, key=lambda r: r.log_time_ns)  # stable: ties keep sim order
     frames = sum(1 for r in records if isinstance(r.event, CompressedImage))
     markers_seen = {
-        robot: sum(1 for d in detections if any(m.robot == robot for m in d.event.markers))  # type: ignore[attr-defined]
+        robot: sum(1 for d in detections if any(m.robot == robot for m in d.event.markers))  # type: ignore
         for robot in ("black_samurai", "orange_shogun")
     }
     t0 = time.perf_counter()
     results = {name: accuracy(run_event, merged, c) for name, c in MODES.items()}
     loc_s = time.perf_counter() - t0
     return {
-        "source": "llm_mars.sim.demo.run_demo_match (demo drivers, patrol opponents), perception on rendered frames",
+        "source": "llm_mars.sim.demo.run_demo_match (demo drivers, patrol opponents); "
+        "perception on the rendered frames",
         "duration_s": duration_s,
         "seed": seed,
         "sim_config": sim_cfg.to_dict(),
@@ -197,6 +202,8 @@ def run(quick: bool = False) -> dict[str, Any]:
     else:
         out["sim"] = _sim(duration_s=20.0 if quick else 100.0, seed=2023)
     out["synthetic"] = _synthetic(20.0 if quick else 100.0)
-    out["goal"] = {"pos_rmse_m": GOAL_POS_RMSE_M, "yaw_rmse_deg": GOAL_YAW_RMSE_DEG, "update_ms": GOAL_UPDATE_MS}
+    out["goal"] = {
+        "pos_rmse_m": GOAL_POS_RMSE_M, "yaw_rmse_deg": GOAL_YAW_RMSE_DEG, "update_ms": GOAL_UPDATE_MS
+    }
     out["filter_config"] = asdict(LocalizationConfig())
     return out

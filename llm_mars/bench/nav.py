@@ -4,7 +4,8 @@ Start/goal pairs are drawn (seeded) from the free space of the grid, in two scen
 (borders and cherry supports) and the table with two parked robots at random places. For each scene
 it reports the pairs whose straight line is blocked (where the planner really works) and all
 pairs (most of which the straight-line check answers at once). Times are wall-clock of this
-machine, measured here only; nothing timed goes into a log.
+machine, measured here only; nothing timed goes into a log. The process-time figures are
+reported too, since the machine is shared and wall time swings with its load.
 """
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import math
 import os
 import platform
 import time
-from dataclasses import asdict
+from dataclasses import asdict, replace
 
 import numpy as np
 
@@ -55,14 +56,15 @@ def _scene(rng: np.random.Generator, grid: OccupancyGrid, robots: int, blocked: 
 def _measure(grid: OccupancyGrid, cfg: RRTStarConfig, robots: int, blocked: bool, pairs: int,
              stream: int) -> dict:
     scene_rng = np.random.default_rng([SEED, stream])
-    times_ms, ratios, iters, found = [], [], [], 0
+    times_ms, cpu_ms, ratios, iters, found = [], [], [], [], 0
     for k in range(pairs):
         start, goal, others = _scene(scene_rng, grid, robots, blocked)
         grid.set_robots(others)
         planner_rng = np.random.default_rng([SEED, stream, k])
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = plan(grid, start, goal, planner_rng, cfg)
         times_ms.append((time.perf_counter() - t0) * 1e3)
+        cpu_ms.append((time.process_time() - c0) * 1e3)
         iters.append(result.iterations)
         if result.found:
             found += 1
@@ -74,14 +76,33 @@ def _measure(grid: OccupancyGrid, cfg: RRTStarConfig, robots: int, blocked: bool
         "median_ms": round(float(np.median(t)), 2),
         "p90_ms": round(float(np.percentile(t, 90)), 2),
         "max_ms": round(float(t.max()), 2),
+        "cpu_median_ms": round(float(np.median(cpu_ms)), 2),  # process time: less hurt by a busy machine
+        "cpu_p90_ms": round(float(np.percentile(cpu_ms, 90)), 2),
         "median_iterations": float(np.median(iters)),
         "median_length_ratio": round(float(np.median(ratios)), 3) if ratios else None,
         "p90_length_ratio": round(float(np.percentile(ratios, 90)), 3) if ratios else None,
     }
 
 
+def _optimality_gap(grid: OccupancyGrid, cfg: RRTStarConfig, robots: int, pairs: int, stream: int) -> dict:
+    """Path length with ``cfg`` over the length after a 10x longer refinement, on blocked pairs."""
+    long_cfg = replace(cfg, max_iterations=4000, refine_iterations=1500)
+    scene_rng = np.random.default_rng([SEED, stream])
+    gaps = []
+    for k in range(pairs):
+        start, goal, others = _scene(scene_rng, grid, robots, True)
+        grid.set_robots(others)
+        ours = plan(grid, start, goal, np.random.default_rng([SEED, stream, k]), cfg)
+        best = plan(grid, start, goal, np.random.default_rng([SEED, stream, k, 1]), long_cfg)
+        if ours.found and best.found:
+            gaps.append(ours.cost_m / best.cost_m)
+    return {"pairs": pairs, "reference": "same planner, max_iterations 4000, refine_iterations 1500",
+            "median": round(float(np.median(gaps)), 3), "p90": round(float(np.percentile(gaps, 90)), 3)}
+
+
 def run(quick: bool = False) -> dict:
-    """Planning time (median, p90) and path length / straight-line distance, per scene."""
+    """Planning time (median, p90) and path length / straight-line distance, per scene; without
+    ``quick`` also the length over that of a much longer refinement (how far from converged)."""
     grid_cfg, planner_cfg = GridConfig(), RRTStarConfig()
     grid = OccupancyGrid(load_field(), grid_cfg)
     pairs = QUICK_PAIRS if quick else PAIRS
@@ -91,6 +112,8 @@ def run(quick: bool = False) -> dict:
             "blocked_straight_line": _measure(grid, planner_cfg, robots, True, pairs, stream),
             "all_pairs": _measure(grid, planner_cfg, robots, False, pairs, stream + 1),
         }
+        if not quick:
+            scenes[name]["length_over_long_refinement"] = _optimality_gap(grid, planner_cfg, robots, 20, stream + 2)
     blocked_medians = [s["blocked_straight_line"]["median_ms"] for s in scenes.values()]
     return {
         "bench": "nav",
@@ -100,7 +123,7 @@ def run(quick: bool = False) -> dict:
         "config": {"grid": asdict(grid_cfg), "planner": asdict(planner_cfg), "seed": SEED,
                    "pairs_per_set": pairs, "parked_robot_radius_m": ROBOT_RADIUS_M},
         "machine": {"python": platform.python_version(), "machine": platform.machine(),
-                    "cpus": os.cpu_count()},
+                    "cpus": os.cpu_count(), "load_avg_1min": round(os.getloadavg()[0], 2)},
         # The paper (Lykov et al. 2023) reports no planning times or path lengths to compare with.
         "peer": None,
     }

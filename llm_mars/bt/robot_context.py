@@ -171,6 +171,4 @@ def play_match(sim_factory: Callable[[EventSink], Simulation], document_xml: str
         for ctx in contexts.values():
             ctx.drive()
         sim.step()
-    scores = sim.end("all_trees_done") if not sim.finished else {t: sum(p.values()) for t, p in
-                                                                 sim.scores(final=True).items()}
-    return scores, trees
+    return sim.end("all_trees_done"), trees  # after time up: the final totals already written

@@ -9,8 +9,7 @@ import difflib
 import re
 from typing import Iterable
 
-from .builtins import BUILTIN_NAMES, POST_CONDITIONS, PRE_CONDITIONS, RESERVED_ATTRIBUTES, V3_NODE_RENAMES, \
-    builtin_library
+from .builtins import POST_CONDITIONS, PRE_CONDITIONS, RESERVED_ATTRIBUTES, V3_NODE_RENAMES, builtin_library
 from .errors import ChildCountError, DocumentError, MissingPortError, ModelMismatchError, PortValueError, \
     ScriptSyntaxError, SubTreeError, TreeError, UnknownNodeError, UnknownPortError
 from .script import compile_script
@@ -264,5 +263,5 @@ def model_library(doc: Document) -> Library:
     return doc.model
 
 
-__all__ = ["BUILTIN_NAMES", "check_document", "full_library", "is_blackboard_pointer", "literal_error",
+__all__ = ["check_document", "full_library", "is_blackboard_pointer", "literal_error",
            "load_document", "model_library", "pointer_key", "suggest", "validate_document"]

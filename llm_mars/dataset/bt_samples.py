@@ -17,8 +17,10 @@ import numpy as np
 
 from ..llm.program import (COLORS, N_PLATES, N_STACKS, N_WAYPOINTS, ROBOTS, SUPPORTS, Item, Program, Task, Wrapper,
                            format_program)
-from .paraphrase import (CLOSERS, CONTINUE_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES,
-                         SUBJECT_TEMPLATES, TASK_TEMPLATES, WRAPPER_TEMPLATES, Phraser)
+from .paraphrase import (ANAPHORA_TEMPLATES, ANY_TEMPLATES, CLOSERS, CONTEXT_SENTENCES, CONTINUE_3RD_TEMPLATES,
+                         CONTINUE_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES, SUBJECT_3RD_TEMPLATES,
+                         SUBJECT_TEMPLATES, TASK_TEMPLATES, TEAM_SENTENCES, TERSE_TEMPLATES, WRAPPER_TEMPLATES,
+                         Phraser, third_person)
 
 STAGE_ID = 701  # rng stream of this generator: np.random.default_rng([seed, STAGE_ID, split])
 
@@ -38,12 +40,16 @@ class DatasetConfig:
     split: str = "train"  # train | test (held-out families)
     min_tasks: int = 1
     max_tasks: int = 6
-    p_retry: float = 0.1  # per task
+    p_retry: float = 0.1  # per chunk
     p_fallback: float = 0.07
     p_if_time: float = 0.06
-    p_any: float = 0.08  # a clause left to "someone"
+    p_any: float = 0.16  # a clause left to "someone" (often said without any robot)
     p_both: float = 0.05
+    p_chunk: float = 0.35  # a linked pair/run: same-type list, cake + cherry, collect + basket, ...
     p_grouped: float = 0.6  # command names each robot once and lists its tasks
+    p_third_person: float = 0.2
+    p_terse: float = 0.08
+    p_context: float = 0.3  # a sentence that sets the scene and asks for nothing
     typo_rate: float = 0.03
 
 
@@ -51,22 +57,30 @@ class DatasetConfig:
 class Clause:
     robot: str  # black_samurai | orange_shogun | any | both
     item: Item
+    link: str | None = None  # how it refers to the clause before it: run | cherry | basket | cake | there
+    chunk: int = 0
 
 
-def _sample_task(rng: np.random.Generator, kind: str, robot: str) -> Task:
+RUN_TYPES = ("take_layers", "go_to", "build_cake")
+
+
+def _sample_task(rng: np.random.Generator, kind: str, robot: str, like: Task | None = None) -> Task:
+    """A random task of that kind; ``like`` keeps the variant (stack vs colour, recipe) of a run."""
     p: dict[str, str | int] = {}
     color = COLORS[int(rng.integers(3))]
     if kind == "take_layers":
         p["color"] = color
-        if rng.random() < 0.6:
+        with_stack = ("stack" in like.params) if like is not None else rng.random() < 0.6
+        if with_stack:
             p["stack"] = f"stack_{color}_{int(rng.integers(1, N_STACKS + 1))}"
     elif kind == "build_cake":
         p["plate"] = f"plate_{int(rng.integers(1, N_PLATES + 1))}"
-        p["recipe"] = "legendary" if rng.random() < 0.5 else "any"
+        p["recipe"] = str(like.params["recipe"]) if like is not None else ("legendary" if rng.random() < 0.5 else "any")
     elif kind == "cherry_on_cake":
         p["plate"] = f"plate_{int(rng.integers(1, N_PLATES + 1))}"
     elif kind == "collect_cherries":
-        p["support"] = f"support_{SUPPORTS[int(rng.integers(4))]}"
+        if rng.random() < 0.85:
+            p["support"] = f"support_{SUPPORTS[int(rng.integers(4))]}"
         if rng.random() < 0.5:
             p["count"] = int(rng.integers(1, 11))
     elif kind == "fill_basket":
@@ -89,6 +103,37 @@ def _sample_task(rng: np.random.Generator, kind: str, robot: str) -> Task:
     return Task(robot, kind, p)
 
 
+def _chunk(rng: np.random.Generator, robot: str, left: int, chunk: int) -> list[Clause]:
+    """Two to four linked tasks of one robot, as people say them together."""
+    kinds = ["run", "cherry", "basket", "there"] + (["legendary"] if left >= 4 else [])
+    kind = kinds[int(rng.integers(len(kinds)))]
+    if kind == "run":
+        t0 = _sample_task(rng, RUN_TYPES[int(rng.integers(len(RUN_TYPES)))], robot)
+        out = [Clause(robot, t0, None, chunk)]
+        for _ in range(int(rng.integers(1, min(3, left - 1) + 1)) if left > 2 else 1):
+            out.append(Clause(robot, _sample_task(rng, t0.type, robot, like=t0), "run", chunk))
+        return out
+    if kind == "cherry":
+        cake = _sample_task(rng, "build_cake", robot)
+        return [Clause(robot, cake, None, chunk),
+                Clause(robot, Task(robot, "cherry_on_cake", {"plate": cake.params["plate"]}), "cherry", chunk)]
+    if kind == "basket":
+        return [Clause(robot, _sample_task(rng, "collect_cherries", robot), None, chunk),
+                Clause(robot, Task(robot, "fill_basket", {}), "basket", chunk)]
+    if kind == "there":
+        return [Clause(robot, _sample_task(rng, "go_to", robot), None, chunk),
+                Clause(robot, _sample_task(rng, "wait", robot), "there", chunk)]
+    colours = list(COLORS)
+    if rng.random() < 0.3:
+        rng.shuffle(colours)
+    with_stack = rng.random() < 0.5
+    takes = [Task(robot, "take_layers", {"color": c, **({"stack": f"stack_{c}_{int(rng.integers(1, 5))}"}
+                                                        if with_stack else {})}) for c in colours]
+    cake = Task(robot, "build_cake", {"plate": f"plate_{int(rng.integers(1, N_PLATES + 1))}", "recipe": "legendary"})
+    return ([Clause(robot, takes[0], None, chunk)] + [Clause(robot, t, "run", chunk) for t in takes[1:]]
+            + [Clause(robot, cake, "cake", chunk)])
+
+
 def sample_strategy(rng: np.random.Generator, cfg: DatasetConfig) -> list[Clause]:
     """A random team strategy of min_tasks..max_tasks tasks as clauses in command order."""
     n_tasks = int(rng.integers(cfg.min_tasks, cfg.max_tasks + 1))
@@ -97,29 +142,38 @@ def sample_strategy(rng: np.random.Generator, cfg: DatasetConfig) -> list[Clause
     weights = weights / weights.sum()
     clauses: list[Clause] = []
     left = n_tasks
+    chunk = 0
     while left > 0:
+        chunk += 1
         u = rng.random()
         robot = "any" if u < cfg.p_any else ROBOTS[int(rng.integers(2))]
         kind = str(rng.choice(types, p=weights))
         if left >= 2 and kind in BOTH_TYPES and rng.random() < cfg.p_both * 4:
-            clauses.append(Clause("both", _sample_task(rng, kind, "both")))
+            clauses.append(Clause("both", _sample_task(rng, kind, "both"), None, chunk))
             left -= 2
+            continue
+        if left >= 2 and rng.random() < cfg.p_chunk:
+            part = _chunk(rng, robot, left, chunk)
+            clauses += part
+            left -= len(part)
             continue
         w = rng.random()
         if left >= 2 and w < cfg.p_fallback:
             a = _sample_task(rng, kind, robot)
             b = _sample_task(rng, kind if rng.random() < 0.6 else str(rng.choice(types, p=weights)), robot)
-            clauses.append(Clause(robot, Wrapper("fallback", None, (a, b))))
+            clauses.append(Clause(robot, Wrapper("fallback", None, (a, b)), None, chunk))
             left -= 2
         elif w < cfg.p_fallback + cfg.p_retry:
-            clauses.append(Clause(robot, Wrapper("retry", int(rng.integers(2, 6)), (_sample_task(rng, kind, robot),))))
+            item = Wrapper("retry", int(rng.integers(2, 6)), (_sample_task(rng, kind, robot),))
+            clauses.append(Clause(robot, item, None, chunk))
             left -= 1
         elif w < cfg.p_fallback + cfg.p_retry + cfg.p_if_time:
             secs = int(rng.choice([5, 10, 15, 20, 25, 30, 40, 50, 60]))
-            clauses.append(Clause(robot, Wrapper("if_time_left", secs, (_sample_task(rng, kind, robot),))))
+            item = Wrapper("if_time_left", secs, (_sample_task(rng, kind, robot),))
+            clauses.append(Clause(robot, item, None, chunk))
             left -= 1
         else:
-            clauses.append(Clause(robot, _sample_task(rng, kind, robot)))
+            clauses.append(Clause(robot, _sample_task(rng, kind, robot), None, chunk))
             left -= 1
     return clauses
 
@@ -147,22 +201,25 @@ def _fill(ph: Phraser, template: str, **slots: str) -> str:
     return " ".join(words).format(**slots)
 
 
-def task_phrase(ph: Phraser, t: Task, families: list[str]) -> str:
+def _task_key(t: Task) -> str:
     p = t.params
     if t.type == "take_layers":
-        key = "take_layers/stack" if "stack" in p else "take_layers/color"
-    elif t.type == "build_cake":
-        key = f"build_cake/{p['recipe']}"
-    elif t.type == "collect_cherries":
-        key = "collect_cherries/count" if "count" in p else "collect_cherries/plain"
-    elif t.type == "fill_basket":
-        key = "fill_basket/count" if "count" in p else "fill_basket/plain"
-    elif t.type == "estimate_score":
-        key = "estimate_score/count" if "estimate" in p else "estimate_score/plain"
-    else:
-        key = t.type
-    template, fam = ph.pick(key, TASK_TEMPLATES[key])
-    families.append(fam)
+        return "take_layers/stack" if "stack" in p else "take_layers/color"
+    if t.type == "build_cake":
+        return f"build_cake/{p['recipe']}"
+    if t.type == "collect_cherries":
+        if "support" not in p:
+            return "collect_cherries/nosupport_count" if "count" in p else "collect_cherries/nosupport"
+        return "collect_cherries/count" if "count" in p else "collect_cherries/plain"
+    if t.type == "fill_basket":
+        return "fill_basket/count" if "count" in p else "fill_basket/plain"
+    if t.type == "estimate_score":
+        return "estimate_score/count" if "estimate" in p else "estimate_score/plain"
+    return t.type
+
+
+def _slots(ph: Phraser, t: Task) -> dict[str, str]:
+    p = t.params
     slots: dict[str, str] = {}
     if "stack" in p:
         _, c, n = str(p["stack"]).split("_")
@@ -177,19 +234,76 @@ def task_phrase(ph: Phraser, t: Task, families: list[str]) -> str:
     if "support" in p:
         slots["support"] = ph.support(str(p["support"])[8:])
     if "count" in p:
-        slots["count"] = ph.number(int(p["count"]))
+        slots["count"] = ph.count(int(p["count"]))
     if "estimate" in p:
         slots["n"] = ph.number(int(p["estimate"]))
     if "seconds" in p:
         slots["n"] = ph.number(int(p["seconds"]))
     if "place" in p:
         slots["place"] = ph.place(str(p["place"]))
-    return _fill(ph, template, **slots)
+    return slots
 
 
-def item_phrase(ph: Phraser, it: Item, families: list[str]) -> str:
+_GO_PREFIX_TYPES = ("collect_cherries", "take_layers", "fill_basket", "steal_cake", "build_cake")
+
+
+def task_phrase(ph: Phraser, t: Task, families: list[str], terse: bool = False) -> str:
+    key = _task_key(t)
+    if not terse and t.type in _GO_PREFIX_TYPES and ph.rng.random() < 0.06:
+        return ph.choice(("go ", "go and ")) + task_phrase(ph, t, families)  # "go suck up cherries at ..."
+    if terse and t.type == "go_to" and str(t.params["place"]).startswith(("stack_", "plate_", "opponent_")):
+        # A bare "stack pink 2" in a terse list means taking it; going there needs its verb.
+        template, fam = ph.pick("terse/go_to_named", ("to {place}", "drive to {place}", "go to {place}"))
+    elif terse:
+        template, fam = ph.pick("terse/" + key, TERSE_TEMPLATES[key])
+    else:
+        template, fam = ph.pick(key, TASK_TEMPLATES[key])
+    families.append(fam)
+    return _fill(ph, template, **_slots(ph, t))
+
+
+def run_value(ph: Phraser, t: Task) -> str:
+    """The part of a task that differs from the previous one of a run ("yellow stack 1", "waypoint 4")."""
+    p = t.params
+    if t.type == "take_layers":
+        if "stack" in p:
+            _, c, n = str(p["stack"]).split("_")
+            return ph.stack(c, int(n))
+        return ph.choice(("a {c} one", "a {c} stack", "{c}", "one {c} stack")).format(c=p["color"])
+    if t.type == "go_to":
+        return ph.place(str(p["place"]))
+    n = int(str(p["plate"]).split("_")[1])
+    return ph.choice(("another on {p}", "one on {p}", "a second one on {p}", "also {p}")).format(p=ph.plate(n))
+
+
+def linked_phrase(ph: Phraser, c: Clause, families: list[str]) -> tuple[str, str]:
+    """(joiner, phrase) of a clause that refers to the one before it."""
+    t = c.item
+    assert isinstance(t, Task)
+    if c.link == "run":
+        if t.type == "go_to":
+            return ph.choice((", ", ", then ", " and then ", " and after that ")), ph.choice(("", "", "to ")) + run_value(ph, t)
+        return ph.choice((", ", " and ", ", then ", ", ")), run_value(ph, t)
+    if c.link == "cherry":
+        if ph.rng.random() < 0.3:
+            return "", ph.choice((" with a cherry on top", " and top it with a cherry", " with a cherry"))
+        key = "cherry_after_cake"
+    elif c.link == "basket":
+        key = "basket_after_collect"
+    elif c.link == "cake":
+        key = "cake_after_takes" if t.params.get("recipe") == "legendary" else "anycake_after_takes"
+    else:  # there
+        return ph.choice((" and ", ", then ", " and then ")), _fill(ph, ph.choice(
+            ("wait there {n} seconds", "wait there for {n} s", "stay there {n} seconds", "pause there {n} seconds")),
+            n=ph.number(int(t.params["seconds"])))
+    template, fam = ph.pick(key, ANAPHORA_TEMPLATES[key])
+    families.append(fam)
+    return ph.choice((" and ", ", then ", " and then ", ", ")), _fill(ph, template, **_slots(ph, t))
+
+
+def item_phrase(ph: Phraser, it: Item, families: list[str], terse: bool = False) -> str:
     if isinstance(it, Task):
-        return task_phrase(ph, it, families)
+        return task_phrase(ph, it, families, terse)
     template, fam = ph.pick(it.kind, WRAPPER_TEMPLATES[it.kind])
     families.append(fam)
     if it.kind == "fallback":
@@ -199,8 +313,21 @@ def item_phrase(ph: Phraser, it: Item, families: list[str]) -> str:
     return _fill(ph, template, vp=vp, n=ph.number(int(it.value or 0)))
 
 
-def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: list[str]) -> str:
-    """The operator's words for a strategy. Each robot's clauses keep their order."""
+def _plural_cakes(ph: Phraser, a: Item, b: Item) -> str:
+    assert isinstance(a, Task) and isinstance(b, Task)
+    n1, n2 = (ph.number(int(str(t.params["plate"]).split("_")[1])) for t in (a, b))
+    adj = "legendary " if a.params.get("recipe") == "legendary" else ph.choice(("", "", "simple "))
+    return _fill(ph, ph.choice(("build two {adj}cakes on plates {n1} and {n2}", "{adj}cakes on plates {n1} and {n2}",
+                                "make {adj}cakes on plates {n1} and {n2}", "build {adj}cakes, on plates {n1} and {n2}",
+                                "put two {adj}cakes on plates {n1} and {n2}")), adj=adj, n1=n1, n2=n2)
+
+
+def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: list[str],
+                   style: str = "plain") -> str:
+    """The operator's words for a strategy. Each robot's clauses keep their order.
+
+    style: plain (imperative), third (third person: "bs takes ..."), terse (verbless lists).
+    """
     if grouped:
         order = {"black_samurai": 0, "orange_shogun": 1, "any": 2, "both": 3}
         first = ROBOTS[int(ph.rng.integers(2))]
@@ -208,31 +335,73 @@ def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: 
             order["black_samurai"], order["orange_shogun"] = 1, 0
         clauses = sorted(clauses, key=lambda c: order[c.robot])  # stable: keeps per-robot order
     parts: list[str] = []
-    prev_robot: str | None = None
-    for c in clauses:
-        vp = item_phrase(ph, c.item, families)
-        if c.robot == prev_robot and c.robot not in ("any", "both"):
-            tmpl, fam = ph.pick("continue", CONTINUE_TEMPLATES)
-            parts.append(ph.choice(JOINERS) + _fill(ph, tmpl, vp=vp))
+    prev: Clause | None = None
+    skip: set[int] = set()
+    for idx, c in enumerate(clauses):
+        terse = style == "terse" and isinstance(c.item, Task) and c.robot not in ("any", "both")
+        if idx in skip:
+            prev = c
+            continue
+        if c.link is not None and prev is not None and prev.chunk == c.chunk:
+            joiner, phrase = linked_phrase(ph, c, families)
+            parts.append(joiner + (third_person(phrase) if style == "third" else phrase))
+            prev = c
+            continue
+        nxt = clauses[idx + 1] if idx + 1 < len(clauses) else None
+        after = clauses[idx + 2] if idx + 2 < len(clauses) else None
+        if (isinstance(c.item, Task) and c.item.type == "build_cake" and nxt is not None and nxt.link == "run"
+                and nxt.chunk == c.chunk and not (after is not None and after.chunk == c.chunk and after.link == "run")
+                and ph.rng.random() < 0.5):
+            vp = _plural_cakes(ph, c.item, nxt.item)  # "build two legendary cakes on plates 1 and 3"
+            skip.add(idx + 1)
         else:
-            tmpl, fam = ph.pick("subject", SUBJECT_TEMPLATES)
+            vp = item_phrase(ph, c.item, families, terse)
+        if style == "third":
+            vp3 = third_person(vp)
+        if c.robot == (prev.robot if prev else None) and c.robot not in ("any", "both"):
+            if style == "third":
+                tmpl, fam = ph.pick("continue3", CONTINUE_3RD_TEMPLATES)
+            elif terse:
+                tmpl, fam = ph.pick("continue_terse", ("{vp}", "then {vp}", "{vp}"))
+            else:
+                tmpl, fam = ph.pick("continue", CONTINUE_TEMPLATES)
+            parts.append(ph.choice((", ", ", ", "; ", " ", ", and ") if terse else JOINERS)
+                         + _fill(ph, tmpl, vp=vp, vp3=vp3 if style == "third" else vp))
+        else:
             name = ph.choice(ROBOT_NAMES[c.robot])
+            # A clause without any robot reads as "anyone" only where it cannot continue a named robot's list.
+            bare_ok = prev is None or prev.robot in ("any", "both")
+            if c.robot == "any" and bare_ok and ph.rng.random() < 0.6:
+                tmpl, fam = ph.pick("any", ANY_TEMPLATES)
+            elif style == "third" and c.robot != "any":
+                tmpl, fam = ph.pick("subject3", SUBJECT_3RD_TEMPLATES)
+            elif terse:
+                tmpl, fam = ph.pick("subject_terse", ("{r}: {vp}", "{r} - {vp}", "{r}, {vp}"))
+            else:
+                tmpl, fam = ph.pick("subject", SUBJECT_TEMPLATES)
             joiner = ph.choice(GROUP_JOINERS) if parts else ""
-            parts.append(joiner + _fill(ph, tmpl, r=name, vp=vp))
+            vp3v = vp3 if style == "third" else vp
+            parts.append(joiner + _fill(ph, tmpl, r=name, vp=vp, vp3=vp3v))
         families.append(fam)
-        prev_robot = c.robot
+        prev = c
     text = ph.choice(OPENERS) + "".join(parts) + ph.choice(CLOSERS)
     text = re.sub(r"\band,? and\b", "and", text)  # a joiner's "and" meeting a clause's own "and"
+    if ph.rng.random() < 0.3:
+        text = ph.choice(CONTEXT_SENTENCES) + " " + text
+    if ph.rng.random() < 0.12:
+        text = ph.choice(TEAM_SENTENCES).format(team=ph.team) + " " + text
     return text if ph.rng.random() < 0.5 else text.lower()
 
 
 def make_sample(rng: np.random.Generator, cfg: DatasetConfig, index: int) -> dict[str, object]:
-    ph = Phraser(rng, cfg.split, cfg.seed, cfg.typo_rate)
+    team = "blue" if rng.random() < 0.7 else "green"
+    ph = Phraser(rng, cfg.split, cfg.seed, cfg.typo_rate, team)
     clauses = sample_strategy(rng, cfg)
     prog = strategy_program(clauses)
     families: list[str] = []
-    command = render_command(ph, clauses, bool(rng.random() < cfg.p_grouped), families)
-    team = "blue" if rng.random() < 0.7 else "green"
+    u = rng.random()
+    style = "third" if u < cfg.p_third_person else ("terse" if u < cfg.p_third_person + cfg.p_terse else "plain")
+    command = render_command(ph, clauses, bool(rng.random() < cfg.p_grouped), families, style)
     tasks = [t.as_dict() for t in prog.tasks()]
     return {
         "id": f"{cfg.split}-{cfg.seed}-{index}", "split": cfg.split, "team": team, "command": command,
@@ -252,7 +421,8 @@ def generate_samples(cfg: DatasetConfig, with_trees: bool = False) -> list[dict[
         from ..llm.expand import expand_program
         from ..llm.program import parse_program
         for s in out:
-            s["trees"] = expand_program(parse_program(str(s["program"])), team=str(s["team"])).trees
+            # One document with both robots' trees (and the TreeNodesModel once).
+            s["document"] = expand_program(parse_program(str(s["program"])), team=str(s["team"])).document  # type: ignore[arg-type]
     return out
 
 

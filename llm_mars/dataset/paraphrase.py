@@ -61,13 +61,21 @@ TASK_TEMPLATES: dict[str, tuple[str, ...]] = {
         "put a cherry on the cake on {plate}", "put a cherry on top of the cake at {plate}",
         "add a cherry to the cake on {plate}", "drop a cherry on {plate}", "top the cake on {plate} with a cherry",
         "finish the cake on {plate} with a cherry", "place a cherry on {plate}", "cherry on the cake at {plate}",
-        "crown the cake on {plate} with a cherry", "add the cherry on top at {plate}",
+        "crown the cake on {plate} with a cherry", "add the cherry on top at {plate}", "put one on the cake at {plate}",
+        "put a cherry on the {plate} cake",
     ),
     "collect_cherries/count": (
         "collect {count} cherries from {support}", "take {count} cherries from {support}",
         "get {count} cherries from {support}", "grab {count} cherries at {support}",
         "pick up {count} cherries from {support}", "suck up {count} cherries at {support}",
         "load {count} cherries from {support}", "gather {count} cherries from {support}",
+    ),
+    "collect_cherries/nosupport": (
+        "collect some cherries", "grab a few cherries", "pick up some cherries", "get cherries", "collect cherries",
+        "gather some cherries", "go get cherries",
+    ),
+    "collect_cherries/nosupport_count": (
+        "collect {count} cherries", "grab {count} cherries", "pick up {count} cherries", "get {count} cherries",
     ),
     "collect_cherries/plain": (
         "collect cherries from {support}", "grab cherries at {support}", "pick up the cherries from {support}",
@@ -91,7 +99,8 @@ TASK_TEMPLATES: dict[str, tuple[str, ...]] = {
         "move the cake from {opp} to {plate}", "grab the cake on {opp} and bring it to {plate}",
         "steal a cake from {opp}, place it on {plate}", "steal the cake on {opp} and move it to {plate}",
         "bring the cake from {opp} over to {plate}", "snatch the cake from {opp} and put it on {plate}",
-        "steal from {opp} to {plate}",
+        "steal from {opp} to {plate}", "steal the cake on {opp} onto {plate}", "move their cake from {opp} to {plate}",
+        "the cake on {opp}: steal it and put it on {plate}", "take their cake on {opp} over to {plate}",
     ),
     "go_to": (
         "go to {place}", "drive to {place}", "move to {place}", "head to {place}", "navigate to {place}",
@@ -203,7 +212,7 @@ class Phraser:
         train, test = family_split(key, len(options), self.seed)
         pool = test if (self.split == "test" and test) else train
         i = int(pool[int(self.rng.integers(len(pool)))])
-        return options[i], f"{key}#{i}"
+        return options[i], f"{key}#{i}" + ("" if test else "~shared")  # lists too short to split are shared
 
     def choice(self, options: tuple[str, ...]) -> str:
         return options[int(self.rng.integers(len(options)))]
@@ -296,7 +305,16 @@ TERSE_TEMPLATES: dict[str, tuple[str, ...]] = {
     "build_cake/any": ("a cake on {plate}", "cake on {plate}"),
     "cherry_on_cake": ("a cherry on the cake at {plate}", "cherry on {plate}"),
     "collect_cherries/count": ("{count} cherries from {support}", "{count} cherries at {support}"),
+    "collect_cherries/nosupport": (
+        "collect some cherries", "grab a few cherries", "pick up some cherries", "get cherries", "collect cherries",
+        "gather some cherries", "go get cherries",
+    ),
+    "collect_cherries/nosupport_count": (
+        "collect {count} cherries", "grab {count} cherries", "pick up {count} cherries", "get {count} cherries",
+    ),
     "collect_cherries/plain": ("cherries from {support}", "the cherries at {support}"),
+    "collect_cherries/nosupport": ("some cherries", "cherries"),
+    "collect_cherries/nosupport_count": ("{count} cherries",),
     "fill_basket/count": ("{count} cherries into the basket", "{count} in the basket"),
     "fill_basket/plain": ("the basket", "cherries into the basket"),
     "steal_cake": ("the cake from {opp} to {plate}",),

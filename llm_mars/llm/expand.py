@@ -83,7 +83,8 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
     if t.type == "collect_cherries":
         count = int(p.get("count", 10))
         held.cherries = min(10, held.cherries + count)
-        return [_node("CollectCherries", support=p["support"], count=count)]
+        # No support named: the one on our side of the field.
+        return [_node("CollectCherries", support=p.get("support", f"support_{team}"), count=count)]
     if t.type == "fill_basket":
         want = int(p.get("count", 0))
         out = []

@@ -23,8 +23,8 @@ import torch
 
 from ..sim.field import Team
 from .expand import expand_program
-from .grammar import FULL, command_values, program_ebnf, program_model_text
-from .model import folder_hash
+from .grammar import FULL, command_values, program_ebnf
+from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import ProgramError, format_program, parse_program, tokenize_words
 
 MAX_COMMAND_CHARS = 4000
@@ -151,7 +151,7 @@ class TreeGenerator:
                 self.adapters[name] = (str(path), folder_hash(path))
         self.model = model.eval()
         self.active: str | None = None
-        self.word_level = "<out>" in self.tok.get_vocab()
+        self.word_level = is_word_level(self.tok)
         self._vocab_size = int(self.model.config.vocab_size) if hasattr(self.model, "config") else len(self.tok)
         self._compiler = self._make_compiler()
 
@@ -177,16 +177,10 @@ class TreeGenerator:
 
     # ------------------------------------------------------------ prompts
     def _bt_prompt(self, command: str, team: str) -> list[int]:
-        if self.word_level:
-            from .model import bt_prompt_ids
-            return bt_prompt_ids(self.tok, command, team)
-        return self.tok(f"Team: {team}\nCommand: {command}\nProgram:")["input_ids"]
+        return bt_prompt_ids(self.tok, command, team)
 
     def _qa_prompt(self, context: str, question: str) -> list[int]:
-        if self.word_level:
-            from .model import qa_prompt_ids
-            return qa_prompt_ids(self.tok, context, question)
-        return self.tok(f"Context: {context}\nQuestion: {question}\nAnswer:")["input_ids"]
+        return qa_prompt_ids(self.tok, context, question)
 
     # ------------------------------------------------------------ grammar
     def _make_compiler(self) -> Any:
@@ -283,11 +277,6 @@ class TreeGenerator:
         if self.word_level:
             return _DIGIT_GAP.sub("", " ".join(self._decode_words(ids)))
         return self.tok.decode(ids, skip_special_tokens=True).strip()
-
-
-def program_target_text(program: str) -> str:
-    """What a generic-tokenizer model is trained to write after "Program:"."""
-    return program_model_text(program)
 
 
 _DEFAULT: TreeGenerator | None = None

@@ -15,7 +15,6 @@ grammatical; this removes the values the command never said.
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from ..dataset.paraphrase import NUMBER_WORDS, ORDINALS
@@ -56,7 +55,7 @@ def command_numbers(command: str) -> set[int]:
             out.add(_TENS[w])
             nxt = words[i + 1] if i + 1 < len(words) else ""
             nxt = words[i + 2] if nxt == "-" and i + 2 < len(words) else nxt
-            if nxt in NUMBER_WORDS and 0 < _WORD_NUMBERS.get(nxt, 0) < 10:
+            if 0 < _WORD_NUMBERS.get(nxt, 0) < 10:
                 out.add(_TENS[w] + _WORD_NUMBERS[nxt])
         elif w in _WORD_NUMBERS:
             out.add(_WORD_NUMBERS[w])
@@ -65,11 +64,17 @@ def command_numbers(command: str) -> set[int]:
 
 
 def command_values(command: str) -> ValueSet:
+    """Values the command mentions, including those it names only by relation ("our support", "near home")."""
     words = set(tokenize_words(command))
     colors = frozenset(c for c in COLORS if c in words)
-    supports = frozenset(s for s in SUPPORTS if s in words or (s == "south" and "southern" in words)
-                         or (s == "north" and "northern" in words))
-    return ValueSet(frozenset(command_numbers(command)), colors or None, supports or None)
+    supports = {s for s in SUPPORTS if s in words or (s == "south" and "southern" in words)
+                or (s == "north" and "northern" in words)}
+    if words & {"our", "their", "own", "side", "opponent", "opponents", "enemy"}:
+        supports |= {"blue", "green"}  # "the support on our side" is the team's colour
+    numbers = command_numbers(command)
+    if "home" in words and words & {"stack", "stacks", "layers", "one"}:
+        numbers |= {3, 4}  # the yellow and pink stacks beside either team's home are number 3 and 4
+    return ValueSet(frozenset(numbers), colors or None, frozenset(supports) or None)
 
 
 def _alts(literals: list[str]) -> str:
@@ -103,7 +108,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
             '" take_layers" (color | stack)',
             '" build_cake" plate (" legendary" | " any")',
             '" cherry_on_cake" plate',
-            '" collect_cherries" support ncount?',
+            '" collect_cherries" support? ncount?',
             '" fill_basket" ncount?',
             '" steal_cake" " opponent" plate plate',
             '" go_to" place',
@@ -126,9 +131,6 @@ def program_ebnf(values: ValueSet = FULL) -> str:
         '" " [0-9] | " " [1-9] " " [0-9] | " " [1-9] " " [0-9] " " [0-9]',
     }
     return "\n".join(f"{k} ::= {v}" for k, v in rules.items()) + "\n"
-
-
-_SPACE_RE = re.compile(r"\s+")
 
 
 def program_model_text(program: str) -> str:

@@ -36,7 +36,15 @@ def build_model(cfg: ModelConfig, tok: PreTrainedTokenizerFast) -> LlamaForCausa
     return LlamaForCausalLM(conf)
 
 
+def is_word_level(tok: PreTrainedTokenizerFast) -> bool:
+    """Our own tokenizer (prompt markers are tokens) rather than a generic model's."""
+    return "<out>" in tok.get_vocab()
+
+
 def bt_prompt_ids(tok: PreTrainedTokenizerFast, command: str, team: str) -> list[int]:
+    if not is_word_level(tok):
+        # A generic Hugging Face model: a plain-text prompt; the program follows after a space.
+        return list(tok(f"Team: {team}\nCommand: {command}\nProgram:")["input_ids"])
     ids = [tok.bos_token_id, tok.convert_tokens_to_ids("<team>")]
     ids += tok(team, add_special_tokens=False)["input_ids"]
     ids.append(tok.convert_tokens_to_ids("<cmd>"))
@@ -46,6 +54,8 @@ def bt_prompt_ids(tok: PreTrainedTokenizerFast, command: str, team: str) -> list
 
 
 def qa_prompt_ids(tok: PreTrainedTokenizerFast, context: str, question: str) -> list[int]:
+    if not is_word_level(tok):
+        return list(tok(f"Context: {context}\nQuestion: {question}\nAnswer:")["input_ids"])
     ids = [tok.bos_token_id, tok.convert_tokens_to_ids("<ctx>")]
     ids += tok(context, add_special_tokens=False)["input_ids"]
     ids.append(tok.convert_tokens_to_ids("<q>"))
@@ -54,8 +64,19 @@ def qa_prompt_ids(tok: PreTrainedTokenizerFast, context: str, question: str) -> 
     return ids
 
 
-def target_ids(tok: PreTrainedTokenizerFast, text: str) -> list[int]:
-    return tok(text, add_special_tokens=False)["input_ids"] + [tok.eos_token_id]
+def target_ids(tok: PreTrainedTokenizerFast, text: str, program: bool = False) -> list[int]:
+    """Ids of what the model writes, then end-of-sequence.
+
+    A program for a generic tokenizer is spelled as the grammar reads it: every word and
+    digit after one space (" black_samurai : take_layers stack pink 2").
+    """
+    if not is_word_level(tok):
+        from .program import tokenize_words
+        text = "".join(" " + w for w in tokenize_words(text)) if program else " " + text
+    eos = tok.eos_token_id
+    if eos is None:
+        raise ValueError("the tokenizer has no eos token; generation could not stop")
+    return list(tok(text, add_special_tokens=False)["input_ids"]) + [eos]
 
 
 def folder_hash(path: str | Path) -> str:

@@ -35,6 +35,11 @@ TASK_TYPES: tuple[str, ...] = (
     "go_to", "return_home", "funny_action", "estimate_score", "wait",
 )
 WRAPPERS: tuple[str, ...] = ("retry", "fallback", "if_time_left")
+_EVAL_FIELDS: dict[str, tuple[str, ...]] = {
+    "take_layers": ("color", "stack"), "build_cake": ("plate", "recipe"), "cherry_on_cake": ("plate",),
+    "collect_cherries": ("support", "count"), "fill_basket": ("count",), "steal_cake": ("from_plate", "to_plate"),
+    "go_to": ("place",), "wait": ("seconds",),
+}
 
 # Tokens of the program language that are not plain English words: the tokenizer
 # keeps each of them as one token.
@@ -58,6 +63,11 @@ class Task:
 
     def as_dict(self) -> dict[str, object]:
         return {"robot": self.robot, "type": self.type, "params": dict(self.params)}
+
+    def as_eval(self) -> dict[str, object]:
+        """The benchmark file's task form (eval/bench_format.py): flat, only the fields it grades."""
+        params = {k: v for k, v in self.params.items() if k in _EVAL_FIELDS.get(self.type, ())}
+        return {"type": self.type, "robot": self.robot, **params}
 
 
 @dataclass(frozen=True)
@@ -123,7 +133,7 @@ def format_task(t: Task) -> str:
     if t.type == "cherry_on_cake":
         return f"cherry_on_cake {_plate_words(str(p['plate']))}"
     if t.type == "collect_cherries":
-        s = f"collect_cherries {place_words(str(p['support']))}"
+        s = "collect_cherries" + (f" {place_words(str(p['support']))}" if "support" in p else "")
         return s + (f" {_num(int(p['count']))}" if "count" in p else "")
     if t.type == "fill_basket":
         return "fill_basket" + (f" {_num(int(p['count']))}" if "count" in p else "")
@@ -237,7 +247,8 @@ def _parse_task(r: _Reader, robot: str) -> Task:
     elif kind == "cherry_on_cake":
         p["plate"] = r.own_plate()
     elif kind == "collect_cherries":
-        p["support"] = r.support()
+        if r.peek() == "support":  # left out when the command names no support
+            p["support"] = r.support()
         if (n := r.maybe_number(1, 10)) is not None:
             p["count"] = n
     elif kind == "fill_basket":

@@ -17,13 +17,13 @@ from typing import Callable, Sequence
 
 import torch
 from tqdm import tqdm
-from transformers import LlamaForCausalLM, PreTrainedTokenizerFast
+from transformers import PreTrainedModel, PreTrainedTokenizerFast
 
 from ..dataset.bt_samples import DatasetConfig, generate_samples, read_jsonl, write_jsonl
 from ..dataset.qa_samples import QAConfig, generate_qa_samples
 from .model import (IGNORE_INDEX, ModelConfig, bt_prompt_ids, build_model, folder_hash, qa_prompt_ids,
                     target_ids)
-from .tokenizer import build_tokenizer, load_tokenizer, save_tokenizer
+from .tokenizer import build_tokenizer, save_tokenizer
 
 LORA_TARGETS: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj", "gate_proj", "up_proj", "down_proj")
 
@@ -68,7 +68,7 @@ Example = tuple[list[int], list[int]]  # (prompt ids, target ids)
 
 
 def bt_examples(tok: PreTrainedTokenizerFast, samples: Sequence[dict[str, object]]) -> list[Example]:
-    return [(bt_prompt_ids(tok, str(s["command"]), str(s.get("team", "blue"))), target_ids(tok, str(s["program"])))
+    return [(bt_prompt_ids(tok, str(s["command"]), str(s.get("team", "blue"))), target_ids(tok, str(s["program"]), program=True))
             for s in samples]
 
 
@@ -218,9 +218,11 @@ def train_base(cfg: BaseTrainConfig) -> dict[str, object]:
 
 # ------------------------------------------------------------------ adapters
 
-def load_base(base_dir: str | Path) -> tuple[LlamaForCausalLM, PreTrainedTokenizerFast]:
-    model = LlamaForCausalLM.from_pretrained(str(base_dir), dtype=torch.float32)
-    return model, load_tokenizer(base_dir)
+def load_base(base_dir: str | Path) -> tuple[PreTrainedModel, PreTrainedTokenizerFast]:
+    from transformers import AutoModelForCausalLM, AutoTokenizer
+
+    model = AutoModelForCausalLM.from_pretrained(str(base_dir), dtype=torch.float32)
+    return model, AutoTokenizer.from_pretrained(str(base_dir))
 
 
 def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
@@ -239,10 +241,15 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
         examples = qa_examples(tok, qa)
     else:
         raise ValueError(f"adapter kind must be 'bt' or 'qa', got {cfg.kind!r}")
-    lcfg = LoraConfig(r=cfg.rank, lora_alpha=cfg.alpha, target_modules=list(LORA_TARGETS), lora_dropout=0.0,
+    # Llama-style projections when the model has them; else peft's defaults for its architecture.
+    names = {n.rsplit(".", 1)[-1] for n, _ in model.named_modules()}
+    targets = [t for t in LORA_TARGETS if t in names] or None
+    lcfg = LoraConfig(r=cfg.rank, lora_alpha=cfg.alpha, target_modules=targets, lora_dropout=0.0,
                       task_type="CAUSAL_LM")
     pm = get_peft_model(model, lcfg)
-    stats = _train_loop(pm, examples, tok.pad_token_id, model.config.max_position_embeddings, cfg.batch_size,
+    pad = tok.pad_token_id if tok.pad_token_id is not None else tok.eos_token_id
+    max_len = int(getattr(model.config, "max_position_embeddings", 512) or 512)
+    stats = _train_loop(pm, examples, pad, max_len, cfg.batch_size,
                         cfg.lr, cfg.warmup_steps, cfg.max_steps, cfg.max_minutes, cfg.seed, cfg.kind)
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -272,6 +279,25 @@ def train_qa(base_dir: str, out_dir: str, data_path: str | None = None, max_minu
              **kw: object) -> dict[str, object]:
     return train_adapter(AdapterTrainConfig(base_dir=base_dir, out_dir=out_dir, kind="qa", data_path=data_path,
                                             max_minutes=max_minutes, **kw))  # type: ignore[arg-type]
+
+
+def install_weights(run_dir: str | Path, target: str | Path | None = None) -> dict[str, str]:
+    """Copy a run's base/, bt/, qa/ into the package's shipped model folder; returns their hashes."""
+    import shutil
+
+    from .generate import default_model_dir
+
+    dest = Path(target) if target is not None else default_model_dir()
+    hashes = {}
+    for name in ("base", "bt", "qa"):
+        src = Path(run_dir) / name
+        if not (src / "train_info.json").exists():
+            raise FileNotFoundError(f"{src} is not a finished training folder (no train_info.json)")
+        if (dest / name).exists():
+            shutil.rmtree(dest / name)
+        shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("README.md"))
+        hashes[name] = folder_hash(dest / name)
+    return hashes
 
 
 def main_default(out_root: str = "/tmp/lm_run", base_minutes: float = 30.0, bt_minutes: float = 6.0,

@@ -1,1 +1,8 @@
-"""localization"""
+"""Localization of our robots: a particle filter per robot, run as a consumer of the log.
+
+- ``particle_filter``: the filter's step functions and ``ParticleFilterConfig``.
+- ``odom_history``: recent odometry, to move delayed observations to the present.
+- ``consumer``: ``LocalizationConsumer`` (odometry + LiDAR beacons + camera markers ->
+  ``/{robot}/pose_estimate`` and its covariance at 40 Hz).
+- ``synthetic``: a stand-alone generator of noisy drives for tests and benchmarks.
+"""

@@ -20,15 +20,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..consumers import Emitted
 from ..log.record import Record
-from ..msgs.base import NS_PER_S, OUR_ROBOTS, Event
+from ..msgs.base import NS_PER_S, OUR_ROBOTS
 from ..msgs.foxglove import LaserScan, Pose, PoseEstimated, Timestamp
 from ..msgs.perception import CameraDetections
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import PoseCovariance, WheelOdometry
 from ..sim.field import Field, load_field
 from . import particle_filter as pf
-from .odom_history import IDENTITY, OdometryHistory, Pose2, compose, inverse
+from .odom_history import OdometryHistory, Pose2, compose, inverse
 
 STAGE_ID = 4  # localization's stream in default_rng([seed, STAGE_ID])
 FRAME_ID = "field"
@@ -51,10 +52,13 @@ class LocalizationConfig:
 
 
 def start_pose(field_: Field, robot: str, team: Team) -> Pose2:
-    """A robot's start pose: the centre of its start plate, its start heading (given for blue, mirrored about x = 1 for green)."""
+    """A robot's start pose: its start plate's centre and its start heading.
+
+    field.json gives the heading for blue; green's is mirrored about x = 1 (yaw -> pi - yaw)."""
     spec = field_.raw["robots"].get(robot)
     if spec is None:
-        raise LocalizationError(f"robot {robot!r} is not in field.json 'robots' (known: {sorted(field_.raw['robots'])})")
+        known = sorted(field_.raw["robots"])
+        raise LocalizationError(f"robot {robot!r} is not in field.json 'robots' (known: {known})")
     x, y = field_.position(f"plate_{int(spec['start_plate'])}", team)
     yaw = float(spec["start_yaw_rad"])
     if team == "green":
@@ -110,13 +114,14 @@ class LocalizationConsumer:
         horizon_ns = int(cfg.filter.history_s * NS_PER_S)
         filters: dict[str, RobotFilter] = {}
         for robot, rng in zip(cfg.robots, children):
-            particles, weights = pf.initial_particles(start_pose(self.field, robot, run.team), cfg.filter, rng)
+            start = start_pose(self.field, robot, run.team)
+            particles, weights = pf.initial_particles(start, cfg.filter, rng)
             filters[robot] = RobotFilter(particles, weights, rng, OdometryHistory(horizon_ns))
         markers = {int(self.field.raw["robots"][r]["marker_id"]): r for r in cfg.robots}
         beacons = _beacons(self.field, run.team, cfg.include_other_team_beacons)
         return LocalizationState(team=run.team, beacons_xy=beacons, marker_robot=markers, filters=filters)
 
-    def step(self, state: LocalizationState, record: Record) -> tuple[LocalizationState, list[tuple[Event, str | None]]]:
+    def step(self, state: LocalizationState, record: Record) -> tuple[LocalizationState, Emitted]:
         event = record.event
         if isinstance(event, WheelOdometry):
             f = state.filters.get(event.robot)
@@ -134,11 +139,10 @@ class LocalizationConsumer:
 
     # -- handlers ---------------------------------------------------------------------------------
 
-    def _on_odometry(self, f: RobotFilter, odom: WheelOdometry) -> list[tuple[Event, str | None]]:
+    def _on_odometry(self, f: RobotFilter, odom: WheelOdometry) -> Emitted:
         cfg = self.config.filter
-        t_start = (
-            f.last_odom_t_ns if f.last_odom_t_ns is not None else odom.t_ns - int(self.config.odom_period_s * NS_PER_S)
-        )
+        first_span_ns = int(self.config.odom_period_s * NS_PER_S)
+        t_start = f.last_odom_t_ns if f.last_odom_t_ns is not None else odom.t_ns - first_span_ns
         if odom.t_ns <= t_start:
             raise LocalizationError(
                 f"/{odom.robot}/odom went back in time: reading at {odom.t_ns} ns after one at {t_start} ns"
@@ -150,9 +154,8 @@ class LocalizationConsumer:
         f.last_odom_t_ns = odom.t_ns
         mean, cov = pf.estimate(f.particles, f.weights)
         stamp = Timestamp.from_ns(odom.t_ns)
-        pose = PoseEstimated(
-            timestamp=stamp, frame_id=FRAME_ID, pose=Pose.planar(float(mean[0]), float(mean[1]), float(mean[2]))
-        )
+        planar = Pose.planar(float(mean[0]), float(mean[1]), float(mean[2]))
+        pose = PoseEstimated(timestamp=stamp, frame_id=FRAME_ID, pose=planar)
         covariance = PoseCovariance(
             t_ns=odom.t_ns,
             robot=odom.robot,
@@ -167,15 +170,16 @@ class LocalizationConsumer:
         intensities = np.asarray(scan.intensities, dtype=np.float64)
         n = ranges.shape[0]
         if intensities.shape[0] != n or n < 2:
-            raise LocalizationError(f"{topic}: need >= 2 beams and one intensity per range, got {n} and {intensities.shape[0]}")
+            raise LocalizationError(
+                f"{topic}: need >= 2 beams and one intensity per range, got {n} and {intensities.shape[0]}"
+            )
         idx = pf.select_beacon_beams(ranges, intensities, cfg)
         if idx.size == 0:
             return
         step_rad = (scan.end_angle - scan.start_angle) / (n - 1)
         r = ranges[idx]
         b = scan.start_angle + idx * step_rad
-        if cfg.deskew:
-            r, b = self._deskew(f, scan.stamp_ns(), idx, n, r, b)
+        r, b = self._to_robot_now(f, scan, idx, n, r, b)
         obs = pf.cluster_beacon_beams(idx, r, b, n, step_rad, cfg)
         obs = pf.gate_observations(pf.estimate_mean(f.particles, f.weights), obs, state.beacons_xy, cfg)
         if obs.range_m.size == 0:
@@ -185,16 +189,27 @@ class LocalizationConsumer:
         f.beacon_updates += 1
         _maybe_resample(f, cfg)
 
-    def _deskew(
-        self, f: RobotFilter, stamp_ns: int, idx: np.ndarray, n: int, r: np.ndarray, b: np.ndarray
+    def _to_robot_now(
+        self, f: RobotFilter, scan: LaserScan, idx: np.ndarray, n: int, r: np.ndarray, b: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Move each beam's return from where the robot was when the beam was taken to where it is now.
+        """Beam returns as seen from the robot's centre at the filter's time (range, bearing).
 
-        The scan turns for 0.1 s while the robot moves up to 8 cm: without this a beacon
-        seen at the start of the turn is off by that much."""
-        ages_ns = np.round(pf.beam_ages_s(idx, n, self.config.filter) * NS_PER_S).astype(np.int64)
-        then = f.history.poses_at(stamp_ns - ages_ns)  # (K, 3) body-then in body-now
-        then = np.where(np.isnan(then), 0.0, then)  # no memory yet: take the beam as if taken now
+        Two moves: from the laser's mount (``scan.pose``, identity on our robots) to the
+        robot's centre, and (deskew) from where the robot was when each beam was taken
+        to where it is now. The scan turns for 0.1 s while the robot moves up to 8 cm:
+        without the second a beacon seen at the start of the turn is off by that much."""
+        mount = scan.pose
+        mx, my, myaw = mount.position.x, mount.position.y, mount.orientation.yaw()
+        if self.config.filter.deskew:
+            ages_ns = np.round(pf.beam_ages_s(idx, n, self.config.filter) * NS_PER_S).astype(np.int64)
+            then = f.history.poses_at(scan.stamp_ns() - ages_ns)  # (K, 3) body-then in body-now
+            then = np.where(np.isnan(then), 0.0, then)  # no memory yet: take the beam as if taken now
+        else:
+            then = np.zeros((idx.size, 3))
+        if mx or my or myaw:
+            c, s = np.cos(then[:, 2]), np.sin(then[:, 2])
+            x, y = then[:, 0] + c * mx - s * my, then[:, 1] + s * mx + c * my
+            then = np.column_stack((x, y, then[:, 2] + myaw))
         a = then[:, 2] + b
         hx = then[:, 0] + r * np.cos(a)
         hy = then[:, 1] + r * np.sin(a)

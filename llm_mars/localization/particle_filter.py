@@ -79,7 +79,9 @@ class ParticleFilterConfig:
         if self.n_particles < 2:
             raise ValueError(f"ParticleFilterConfig.n_particles must be >= 2, got {self.n_particles}")
         if not 0.0 < self.resample_ess_ratio <= 1.0:
-            raise ValueError(f"ParticleFilterConfig.resample_ess_ratio must be in (0, 1], got {self.resample_ess_ratio}")
+            raise ValueError(
+                f"ParticleFilterConfig.resample_ess_ratio must be in (0, 1], got {self.resample_ess_ratio}"
+            )
 
 
 class BeaconObservations(NamedTuple):
@@ -139,7 +141,9 @@ def motion_model(
     return out
 
 
-def select_beacon_beams(ranges_m: np.ndarray, intensities: np.ndarray, config: ParticleFilterConfig) -> np.ndarray:
+def select_beacon_beams(
+    ranges_m: np.ndarray, intensities: np.ndarray, config: ParticleFilterConfig
+) -> np.ndarray:
     """Indices of the retroreflective returns in a foxglove LaserScan (range 0 = no return)."""
     if intensities.shape != ranges_m.shape:
         raise ValueError(f"LaserScan has {ranges_m.shape[0]} ranges but {intensities.shape[0]} intensities")
@@ -156,7 +160,9 @@ def beam_ages_s(idx: np.ndarray, n_beams: int, config: ParticleFilterConfig) -> 
     return config.scan_period_s * (n_beams - 1 - idx) / n_beams
 
 
-def _runs(idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterConfig) -> tuple[np.ndarray, np.ndarray]:
+def _runs(
+    idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterConfig
+) -> tuple[np.ndarray, np.ndarray]:
     """Split sorted bright-beam indices into runs of neighbouring beams, joining across beam 0.
 
     Returns ``order`` (positions into ``idx`` such that every run is contiguous) and the
@@ -170,7 +176,8 @@ def _runs(idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterCo
     if starts.size > 1:
         last = starts[-1]
         gap = idx[0] + n - idx[-1]
-        if gap <= 1 + config.cluster_max_gap_beams and abs(range_m[0] - range_m[-1]) <= config.cluster_max_range_jump_m:
+        jump = abs(range_m[0] - range_m[-1])
+        if gap <= 1 + config.cluster_max_gap_beams and jump <= config.cluster_max_range_jump_m:
             tail = idx.size - last
             order = np.roll(order, tail)  # the last run now leads, followed by the first
             starts = np.concatenate(([0], starts[1:-1] + tail))
@@ -216,7 +223,8 @@ def cluster_beacon_beams(
     d = np.add.reduceat(d_beam, starts) / counts  # (M,)
     width_beams = (beams[starts + counts - 1] - beams[starts]) % n_beams + 1
     span_beams = 2.0 * np.arcsin(np.minimum(1.0, radius / np.maximum(d, radius))) / abs(beam_step_rad)
-    keep = width_beams <= span_beams + config.cluster_extra_width_beams  # wider: a reflective wall, not a beacon
+    # Wider: a reflective wall, not a beacon. Narrower: a beacon partly hidden.
+    keep = width_beams <= span_beams + config.cluster_extra_width_beams
     keep &= width_beams >= span_beams - config.cluster_missing_width_beams
     bearing = wrap_angle(b[starts] + centre_rel)
     return BeaconObservations(d[keep], bearing[keep])

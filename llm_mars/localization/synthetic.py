@@ -41,7 +41,8 @@ class SyntheticConfig:
     team: Team = "blue"
     seed: int = 7
     robots: tuple[str, ...] = ("black_samurai",)
-    start_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # truth start minus nominal start (x_m, y_m, yaw_rad)
+    # Truth start minus nominal start (x_m, y_m, yaw_rad): the robot put down off its mark.
+    start_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     world_step_s: float = 0.005  # truth integration step; 40/10/5 Hz divide it
     max_speed_mps: float = 0.6
     max_accel_mps2: float = 1.2
@@ -81,7 +82,12 @@ class SyntheticRun:
     truth: dict[str, np.ndarray]  # robot -> (T, 4) rows of (t_ns, x_m, y_m, yaw_rad) at every world step
 
 
-def _drive(cfg: SyntheticConfig, start: tuple[float, float, float], waypoints: tuple[tuple[float, float], ...], steps: int) -> np.ndarray:
+def _drive(
+    cfg: SyntheticConfig,
+    start: tuple[float, float, float],
+    waypoints: tuple[tuple[float, float], ...],
+    steps: int,
+) -> np.ndarray:
     """Truth poses (steps+1, 3) of a holonomic robot going round its waypoints, turning to face its way."""
     poses = np.empty((steps + 1, 3))
     x, y, yaw = start
@@ -121,7 +127,9 @@ def _pose_at(poses: np.ndarray, t_s: np.ndarray, dt: float) -> np.ndarray:
     return out
 
 
-def _ray_circles(origin: np.ndarray, angle: np.ndarray, centres: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _ray_circles(
+    origin: np.ndarray, angle: np.ndarray, centres: np.ndarray, radius: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Nearest hit of each ray on a set of circles: (range (n,), index of circle (n,)); inf where none."""
     u = np.stack((np.cos(angle), np.sin(angle)), axis=1)  # (n, 2)
     w = centres[None, :, :] - origin[:, None, :]  # (n, C, 2)
@@ -135,7 +143,12 @@ def _ray_circles(origin: np.ndarray, angle: np.ndarray, centres: np.ndarray, rad
 
 
 def _scan(
-    cfg: SyntheticConfig, rng: np.random.Generator, robot: str, t_end_s: float, truth: dict[str, np.ndarray], beacons: np.ndarray
+    cfg: SyntheticConfig,
+    rng: np.random.Generator,
+    robot: str,
+    t_end_s: float,
+    truth: dict[str, np.ndarray],
+    beacons: np.ndarray,
 ) -> LaserScan:
     n = cfg.n_beams
     idx = np.arange(n)
@@ -144,10 +157,13 @@ def _scan(
     angles = 2.0 * math.pi * idx / n
     others = [r for r in truth if r != robot]
     centres = [beacons] + [_pose_at(truth[r], t_beam[-1:], cfg.world_step_s)[:, :2] for r in others]
-    radius = np.concatenate((np.full(beacons.shape[0], cfg.beacon_radius_m), np.full(len(others), cfg.robot_radius_m)))
+    radius = np.concatenate(
+        (np.full(beacons.shape[0], cfg.beacon_radius_m), np.full(len(others), cfg.robot_radius_m))
+    )
     rng_m, which = _ray_circles(pose[:, :2], pose[:, 2] + angles, np.concatenate(centres), radius)
     seen = np.isfinite(rng_m) & (rng_m <= cfg.max_range_m) & (rng.random(n) >= cfg.beam_loss)
-    noisy = rng_m + rng.standard_normal(n) * (cfg.range_sigma_m + cfg.range_sigma_per_m * np.where(seen, rng_m, 0.0))
+    sigma = cfg.range_sigma_m + cfg.range_sigma_per_m * np.where(seen, rng_m, 0.0)
+    noisy = rng_m + rng.standard_normal(n) * sigma
     ranges = np.where(seen, np.maximum(noisy, 0.01), 0.0)
     on_beacon = which < beacons.shape[0]
     intensity = np.where(on_beacon, rng.uniform(210.0, 255.0, n), rng.uniform(10.0, 55.0, n))
@@ -173,7 +189,8 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
     truth = {}
     for r in cfg.robots:
         x, y, yaw = start_pose(field_, r, cfg.team)
-        start = (x + cfg.start_offset[0], y + cfg.start_offset[1], float(wrap_angle(yaw + cfg.start_offset[2])))
+        ox, oy, oyaw = cfg.start_offset
+        start = (x + ox, y + oy, float(wrap_angle(yaw + oyaw)))
         truth[r] = _drive(cfg, start, DEFAULT_WAYPOINTS[r], steps)
     raw_beacons = field_.raw["beacons"]
     teams = ("blue", "green") if cfg.other_team_beacons else (cfg.team,)

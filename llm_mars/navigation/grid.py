@@ -13,6 +13,7 @@ few circles against the sampled points of a segment is both cheaper and exact, a
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -79,6 +80,8 @@ class OccupancyGrid:
         self.static_occupied = self.clearance_m < config.static_inflation_m  # (nx, ny)
         self._flat_clearance = self.clearance_m.ravel()
         self.robots = np.zeros((0, 3))  # (R, 3): x, y, inflated radius [m]
+        self._robot_list: list[tuple[float, float, float]] = []
+        self._fractions: dict[int, np.ndarray] = {}  # sample fractions along a segment, by count
 
     # ---- dynamic obstacles ----------------------------------------------------------------------
     def set_robots(self, others: Sequence[OtherRobot]) -> None:
@@ -89,14 +92,16 @@ class OccupancyGrid:
         arr = arr.copy()
         arr[:, 2] += self.config.robot_radius_m + self.config.robot_margin_m
         self.robots = arr
+        self._robot_list = [(float(x), float(y), float(r)) for x, y, r in arr]
 
     # ---- lookups ----------------------------------------------------------------------------------
     def _cells(self, pts: np.ndarray) -> np.ndarray:
         """Flat cell index of points (..., 2); points off the table clamp to the edge cell (occupied)."""
         res = self.config.resolution_m
-        i = np.clip((pts[..., 0] / res).astype(np.int64), 0, self.nx - 1)
-        j = np.clip((pts[..., 1] / res).astype(np.int64), 0, self.ny - 1)
-        return i * self.ny + j
+        i = (pts[..., 0] / res).astype(np.intp)
+        j = (pts[..., 1] / res).astype(np.intp)
+        # plain ufuncs: np.clip's wrapper cost more than the lookup itself
+        return np.minimum(np.maximum(i, 0), self.nx - 1) * self.ny + np.minimum(np.maximum(j, 0), self.ny - 1)
 
     def static_clearance(self, pts: np.ndarray) -> np.ndarray:
         """Clearance [m] of points (..., 2) to borders and supports, read from the grid."""
@@ -108,7 +113,14 @@ class OccupancyGrid:
         return d - self.robots[:, 2]
 
     def point_free(self, x_m: float, y_m: float) -> bool:
-        return self.occupant(x_m, y_m) is None
+        """Whether a robot centre at (x, y) is free; plain floats, as the planner asks once per sample."""
+        if not (0.0 <= x_m < self.width_m and 0.0 <= y_m < self.length_m):
+            return False
+        res = self.config.resolution_m
+        i, j = min(int(x_m / res), self.nx - 1), min(int(y_m / res), self.ny - 1)
+        if self.clearance_m[i, j] < self.config.static_inflation_m:
+            return False
+        return all(math.hypot(x_m - rx, y_m - ry) >= rr for rx, ry, rr in self._robot_list)
 
     def occupant(self, x_m: float, y_m: float) -> str | None:
         """What a robot centre at (x, y) would hit: "border", a support, "robot at (x, y)"; None if free."""
@@ -175,19 +187,22 @@ class OccupancyGrid:
         ends = np.asarray(ends, dtype=float).reshape(-1, 2)
         if len(starts) == 0:
             return np.zeros(0, dtype=bool)
-        longest = float(np.max(np.hypot(*(ends - starts).T)))
-        n = max(2, int(np.ceil(longest / self.config.resolution_m)) + 1)
-        t = np.linspace(0.0, 1.0, n)[None, :, None]  # (1, n, 1)
-        pts = starts[:, None, :] + t * (ends - starts)[:, None, :]  # (K, n, 2)
+        d = ends - starts
+        longest = math.sqrt(float(np.max(np.einsum("ki,ki->k", d, d))))
+        n = max(2, int(math.ceil(longest / self.config.resolution_m)) + 1)
+        t = self._fractions.get(n)
+        if t is None:
+            t = self._fractions[n] = np.linspace(0.0, 1.0, n)[None, :, None]  # (1, n, 1)
+        pts = starts[:, None, :] + t * d[:, None, :]  # (K, n, 2)
         ok = np.ones(len(starts), dtype=bool)
         if static:
+            # Points off the table read an edge cell, which the border inflation always occupies.
             clear = self.static_clearance(pts)  # (K, n)
-            need = np.full(len(starts), self.config.static_inflation_m)
             if escape:
-                need = np.minimum(need, clear[:, 0])
-            ok &= np.all(clear >= need[:, None], axis=1)
-            x, y = pts[..., 0], pts[..., 1]
-            ok &= np.all((x >= 0) & (x < self.width_m) & (y >= 0) & (y < self.length_m), axis=1)
+                need = np.minimum(self.config.static_inflation_m, clear[:, :1])  # (K, 1)
+                ok &= np.all(clear >= need, axis=1)
+            else:
+                ok &= np.all(clear >= self.config.static_inflation_m, axis=1)
         if len(self.robots):
             slack = self.robot_slack(pts)  # (K, n, R)
             need_r = np.minimum(slack[:, 0, :], 0.0) if escape else np.zeros((len(starts), len(self.robots)))

@@ -22,8 +22,10 @@ from llm_mars.navigation.grid import OccupancyGrid, Point
 @dataclass(frozen=True)
 class RRTStarConfig:
     max_iterations: int = 1500  # hard bound on samples [-]; no wall-clock bound (determinism)
-    refine_iterations: int = 60  # samples kept on after the first path reaches the goal [-]
-    step_m: float = 0.35  # steer distance [m]
+    # Samples kept on after the first path reaches the goal [-]. With 150 the path is 2-6 % (median)
+    # longer than after a 1500-sample refinement (bench nav), at ~15 ms CPU per blocked plan here.
+    refine_iterations: int = 150
+    step_m: float = 0.5  # steer distance [m]
     goal_bias: float = 0.15  # probability of sampling the goal itself [-]
     gamma_m: float = 3.0  # RRT* near-radius constant: r = gamma * sqrt(log n / n) [m]
     max_near_radius_m: float = 0.6  # cap on the rewiring radius [m]
@@ -114,14 +116,22 @@ def _edges_free(grid: OccupancyGrid, tree: _Tree, parents: np.ndarray, p: np.nda
 
 def choose_parent(grid: OccupancyGrid, tree: _Tree, p: np.ndarray, near: np.ndarray,
                   dist: np.ndarray) -> tuple[int, float]:
-    """Cheapest collision-free parent among the near nodes; (-1, inf) if none."""
+    """Cheapest collision-free parent among the near nodes; (-1, inf) if none.
+
+    Candidates are checked cheapest first in small batches: the cheapest is usually free, and
+    checking every near edge at once was most of the planner's time.
+    """
     total = tree.cost[near] + dist
     order = np.argsort(total, kind="stable")
-    ok = _edges_free(grid, tree, near[order], p)
-    if not ok.any():
-        return -1, math.inf
-    best = int(np.argmax(ok))
-    return int(near[order][best]), float(total[order][best])
+    batch = 4
+    for lo in range(0, len(order), batch):
+        idx = order[lo:lo + batch]
+        ok = _edges_free(grid, tree, near[idx], p)
+        if ok.any():
+            best = int(idx[int(np.argmax(ok))])
+            return int(near[best]), float(total[best])
+        batch *= 2
+    return -1, math.inf
 
 
 def rewire(grid: OccupancyGrid, tree: _Tree, k: int, near: np.ndarray, dist: np.ndarray) -> None:

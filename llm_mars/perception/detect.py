@@ -60,7 +60,9 @@ class DetectionError(ValueError):
 
 @dataclass(frozen=True)
 class HsvRange:
-    """OpenCV HSV (H 0..180, S and V 0..255); ``top_v_min``/``top_v_max`` separate the lit top from the shaded side."""
+    """A colour in OpenCV HSV (H 0..180, S and V 0..255).
+
+    ``top_v_min``/``top_v_max`` separate the lit top from the shaded side."""
 
     h_min: int
     h_max: int
@@ -74,7 +76,8 @@ class DetectorConfig:
     # ArUco.
     aruco_dict_id: int = render.ARUCO_DICT_ID
     marker_height_m: float = render.ROBOT_TOP_HEIGHT_M
-    # Cake colours (renderer: brown HSV (12,184,125), yellow (25,193,245), pink (166,122,250); sides at 0.7 V).
+    # Cake colours. The renderer's: brown HSV (12,184,125), yellow (25,193,245), pink (166,122,250),
+    # sides at 0.7 V; the red supports and cherries are H 0, the plates H 65 and 107, the mat S 30.
     hsv: tuple[tuple[str, HsvRange], ...] = (
         ("brown", HsvRange(6, 19, 100, 107, 170)),
         ("yellow", HsvRange(20, 35, 100, 209, 255)),
@@ -154,7 +157,9 @@ def _hull_mask(geo: _Geometry, x: float, y: float, top_z: float, radius: float, 
     """Predicted silhouette (0/1) of a cake with its top at top_z, in an ROI of ``shape`` at ``origin``."""
     a = np.linspace(0.0, 2.0 * math.pi, 24, endpoint=False)
     disc = np.column_stack((x + radius * np.cos(a), y + radius * np.sin(a)))
-    pts = np.vstack([np.column_stack((disc, np.zeros(len(a)))), np.column_stack((disc, np.full(len(a), top_z)))])
+    bottom = np.column_stack((disc, np.zeros(len(a))))
+    top = np.column_stack((disc, np.full(len(a), top_z)))
+    pts = np.vstack([bottom, top])
     px = geo.camera.project(pts) - np.array(origin, dtype=np.float64)
     hull = cv2.convexHull(px.astype(np.float32))[:, 0, :]
     mask = np.zeros(shape, np.uint8)
@@ -173,7 +178,8 @@ class CameraDetector:
         self._geo = _geometry(self.camera)
         params = cv2.aruco.DetectorParameters()
         params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
-        self._aruco = cv2.aruco.ArucoDetector(cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id), params)
+        dictionary = cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id)
+        self._aruco = cv2.aruco.ArucoDetector(dictionary, params)
         self._homography, self._bird_size = _birdseye_homography(self._geo, self.config)
         robots = load_field().raw["robots"]
         self._marker_robot = {int(spec["marker_id"]): name for name, spec in robots.items()}
@@ -217,7 +223,8 @@ class CameraDetector:
         circles = cv2.HoughCircles(
             top, cv2.HOUGH_GRADIENT, dp=cfg.hough_dp, minDist=cfg.hough_min_dist_m / res,
             param1=cfg.hough_param1, param2=cfg.hough_param2,
-            minRadius=int(cfg.hough_radius_range_m[0] / res), maxRadius=int(math.ceil(cfg.hough_radius_range_m[1] / res)),
+            minRadius=int(cfg.hough_radius_range_m[0] / res),
+            maxRadius=int(math.ceil(cfg.hough_radius_range_m[1] / res)),
         )
         if circles is None:
             return []
@@ -231,7 +238,8 @@ class CameraDetector:
             layers, (x, y, z_top) = self._layers(cake_mask, (bx, by, z_ref))
             # The circle was measured on z_ref; at the top's true height it is scaled by the ratio of depths.
             scale = (self._geo.centre[2] - z_top) / (self._geo.centre[2] - z_ref)
-            out.append(CakeDetection(x_m=x, y_m=y, radius_m=float(r_px * res * scale), top_color=color, layers=layers))
+            radius_m = float(r_px * res * scale)
+            out.append(CakeDetection(x_m=x, y_m=y, radius_m=radius_m, top_color=color, layers=layers))
         # Stable order: by position, not by Hough's vote order.
         return sorted(out, key=lambda c: (round(c.y_m, 3), round(c.x_m, 3)))
 
@@ -247,8 +255,10 @@ class CameraDetector:
         best = int(np.argmax(counts))
         return self.config.hsv[best][0], float(counts[best]) / total
 
-    def _layers(self, cake_mask: np.ndarray, ref_point: tuple[float, float, float]) -> tuple[int, tuple[float, float, float]]:
-        """The layer count whose predicted silhouette best matches the cake pixels, and the top's field point."""
+    def _layers(
+        self, cake_mask: np.ndarray, ref_point: tuple[float, float, float]
+    ) -> tuple[int, tuple[float, float, float]]:
+        """The layer count whose predicted silhouette best matches the cake pixels; the top's field point."""
         cfg, geo = self.config, self._geo
         c = geo.centre
         ray = np.asarray(ref_point) - c
@@ -263,8 +273,8 @@ class CameraDetector:
         pts = []
         for _, x, y, z in hyps:
             for zz in (0.0, z):
-                pts.append(np.column_stack((x + cfg.layer_radius_m * np.cos(a), y + cfg.layer_radius_m * np.sin(a),
-                                            np.full(len(a), zz))))
+                rx, ry = x + cfg.layer_radius_m * np.cos(a), y + cfg.layer_radius_m * np.sin(a)
+                pts.append(np.column_stack((rx, ry, np.full(len(a), zz))))
         px = geo.camera.project(np.vstack(pts))
         m = cfg.layer_roi_margin_px
         h, w = cake_mask.shape
@@ -274,7 +284,8 @@ class CameraDetector:
             _, x, y, z = hyps[0]
             return 1, (x, y, z)
         observed = cake_mask[y0:y1, x0:x1]
-        preds = [_hull_mask(geo, x, y, z, cfg.layer_radius_m, observed.shape, (x0, y0)) for _, x, y, z in hyps]
+        shape = observed.shape
+        preds = [_hull_mask(geo, x, y, z, cfg.layer_radius_m, shape, (x0, y0)) for _, x, y, z in hyps]
         # Only pixels some hypothesis could explain count: a neighbouring cake in the ROI is not evidence.
         region = cv2.dilate(np.bitwise_or.reduce(np.stack(preds)), np.ones((3, 3), np.uint8))
         observed = observed & region
@@ -324,7 +335,8 @@ class PerceptionConsumer:
 
     def __init__(self, config: PerceptionConfig | None = None) -> None:
         self.config = config or PerceptionConfig()
-        self._detector = default_detector() if self.config.detector == DetectorConfig() else CameraDetector(self.config.detector)
+        default = self.config.detector == DetectorConfig()
+        self._detector = default_detector() if default else CameraDetector(self.config.detector)
 
     def initial(self, run: RunStarted) -> None:
         return None
@@ -342,6 +354,9 @@ class PerceptionConsumer:
         markers, cakes = self._detector.detect(jpeg)
         frame_t = event.stamp_ns()
         det = CameraDetections(
-            t_ns=frame_t + int(round(self.config.latency_s * NS_PER_S)), frame_t_ns=frame_t, markers=markers, cakes=cakes
+            t_ns=frame_t + int(round(self.config.latency_s * NS_PER_S)),
+            frame_t_ns=frame_t,
+            markers=markers,
+            cakes=cakes,
         )
         return state, [(det, None)]

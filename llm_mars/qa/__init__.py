@@ -1,1 +1,12 @@
-"""qa"""
+"""Question answering about recorded matches.
+
+context.py   the QA context: a pure fold over a match's records (QAContextBuilder, build_context)
+facts.py     the context's facts and their compact XML text (QAContext.to_xml / from_xml)
+questions.py question kinds and the keyword parser (parse_question -> Query)
+grader.py    the true answer per kind (truth) and the automatic grader (grade)
+reference.py the deterministic reference answerer (answer_from_facts)
+ask.py       ask(log_path, question, ...) -> AskResult
+chat.py      route(utterance) and the dialogue loop chat(input_lines, session)
+synthetic.py a small hand-built match as Records, for tests and QA data
+conventions.py / vocab.py  how the sim names things; how facts are said and found in text
+"""

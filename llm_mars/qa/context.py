@@ -33,6 +33,8 @@ from .facts import COLORS, SCORE_KEYS, ActionRef, Failure, OpponentFacts, QACont
 OPPONENTS: tuple[str, ...] = ("opponent_1", "opponent_2")
 MAX_FAILURES = 2  # failures written per robot (the latest)
 MAX_TREE_LEAVES = 12  # the compact tree stops after this many leaves
+MOVING_MPS = 0.05  # faster than this: the robot is driving
+MOVING_RECENT_NS = NS_PER_S // 2
 FAILURE_REASON_WINDOW_NS = NS_PER_S  # a node failure without a reason takes the action's failure this recent
 
 
@@ -61,6 +63,8 @@ class _RobotState:
     pose: tuple[float, float] | None = None  # the latest PoseEstimated
     odom: tuple[float, float, float] | None = None  # dead reckoning from the start pose, when no estimate
     mechanism: tuple[str, dict, int] | None = None  # the mechanism action running (name, params, since)
+    last_pose_ns: int | None = None
+    moving_ns: int | None = None  # the last time it was seen moving (pose or odometry)
     cherries_collected: int = 0
     cherries_in_basket: int = 0
     steals: set[int] = field(default_factory=set)  # t_ns of takes from an opponent plate
@@ -226,14 +230,22 @@ class QAContextBuilder:
         elif isinstance(ev, PoseEstimated):
             robot = record.robot
             if robot in state.robots:
+                r = state.robots[robot]
                 x, y, _ = ev.xy_yaw()
-                state.robots[robot].pose = (x, y)
+                t = ev.stamp_ns()
+                if r.pose is not None and r.last_pose_ns is not None and t > r.last_pose_ns:
+                    speed = math.hypot(x - r.pose[0], y - r.pose[1]) / ((t - r.last_pose_ns) / NS_PER_S)
+                    if speed > MOVING_MPS:
+                        r.moving_ns = t
+                r.pose, r.last_pose_ns = (x, y), t
         elif isinstance(ev, ActionOutcome):
             self._action(state, ev)
         elif isinstance(ev, WheelOdometry):
             r = state.robots.get(ev.robot)
             if r is not None and r.pose is None:
                 r.odom = _dead_reckon(r.odom if r.odom is not None else start_pose(ev.robot, state.team), ev)
+                if math.hypot(ev.vx_mps, ev.vy_mps) > MOVING_MPS:
+                    r.moving_ns = ev.t_ns
         elif isinstance(ev, ScoreChanged):
             state.scores[ev.team] = (ev.total, dict(ev.breakdown))
         elif isinstance(ev, CollisionDetected):
@@ -344,12 +356,12 @@ class QAContextBuilder:
         t_ns = at_ns if at_ns is not None else s.last_ns
         cakes = _cakes(s)
         names = [robot] if robot is not None else list(OUR_ROBOTS)
-        robots = tuple(self._robot_facts(s, n, cakes, with_tree=robot is not None) for n in names)
+        robots = tuple(self._robot_facts(s, n, cakes, robot is not None, at_ns) for n in names)
         ours = s.scores.get(s.team, (0, {}))
         theirs = s.scores.get(other_team(s.team), (0, {}))  # type: ignore[arg-type]
         team = None
         if robot is None:
-            everyone = tuple(self._robot_facts(s, n, cakes, with_tree=False) for n in OUR_ROBOTS)
+            everyone = tuple(self._robot_facts(s, n, cakes, False, at_ns) for n in OUR_ROBOTS)
             estimates = [r.estimate for r in everyone if r.estimate is not None]
             team = TeamFacts(
                 sorted_cakes=sum(r.sorted_cakes for r in everyone),
@@ -364,7 +376,8 @@ class QAContextBuilder:
         return QAContext(_s(s, t_ns), s.team, s.ended, ours[0], theirs[0],
                          {k: int(ours[1].get(k, 0)) for k in SCORE_KEYS}, robots, opponents, robot, team)
 
-    def _robot_facts(self, s: QAState, name: str, cakes: list[tuple[str | None, bool]], with_tree: bool) -> RobotFacts:
+    def _robot_facts(self, s: QAState, name: str, cakes: list[tuple[str | None, bool]], with_tree: bool,
+                     at_ns: int | None = None) -> RobotFacts:
         r = s.robots[name]
         held = [e for e, h in s.holder.items() if h == name]
         layers = {c: sum(1 for e in held if cv.layer_color(e) == c) for c in COLORS}
@@ -379,9 +392,12 @@ class QAContextBuilder:
                 x, y = round(pose[0], 2), round(pose[1], 2)
         now, nxt = _now_and_next(s, r)
         if r.tree is None and r.mechanism is not None:
-            name, params, since = r.mechanism
-            node = cv.ACTION_NODE.get(name, name)
+            act, params, since = r.mechanism
+            node = cv.ACTION_NODE.get(act, act)
             now = ActionRef(node, _param_target(params, s.team) or cv.IMPLICIT_TARGET.get(node), _s(s, since))
+        elif r.tree is None and r.moving_ns is not None and (at_ns if at_ns is not None else s.last_ns) \
+                - r.moving_ns <= MOVING_RECENT_NS:
+            now = ActionRef("GoTo", None, None)  # driving somewhere: a log without a tree does not say where
         status = (r.root_status or ("RUNNING" if r.ran else "not_started")).lower()
         if r.tree is None:
             status = "no_tree"

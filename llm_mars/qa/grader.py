@@ -28,6 +28,9 @@ from .vocab import (
 
 _ALWAYS_CHECKED = ("number", "robot", "place")  # may be invented whatever the question
 _STOP = frozenset("the a an is are was of to at on in for and or no not its it".split())
+# Words of place and robot names: checked as places and robots, not as the reason's words.
+_NAME_WORDS = frozenset("stack plate support basket opponent home center waypoint brown yellow pink blue green "
+                        "north south black samurai orange shogun".split())
 
 
 @dataclass(frozen=True)
@@ -76,7 +79,7 @@ def _subject(q: Query, ctx: QAContext) -> tuple[str, list[RobotFacts], list[Fact
     if len(ctx.robots) == 1:  # a robot context answers about its robot
         r = ctx.robots[0]
         return robot_words(r.name), [r], [("robot", r.name)]
-    return "The team", list(ctx.robots), [("robot", r.name) for r in ctx.robots]
+    return "the team", list(ctx.robots), [("robot", r.name) for r in ctx.robots]
 
 
 _SINGULAR = {"cherries": "cherry", "cakes": "cake", "layers": "layer", "collisions": "collision",
@@ -130,7 +133,7 @@ def truth_count(q: Query, ctx: QAContext) -> Truth:
     n = count_value(q.subject, robots, ctx.team_facts, q.param)
     verb, noun = _COUNT_PHRASE[q.subject]
     noun = _noun(n, noun.format(param=q.param))
-    if q.subject in ("cherries_in_basket",) and who == "The team":
+    if q.subject in ("cherries_in_basket",) and who == "the team":
         sentence = f"{_when(q, ctx)}{n} {_noun(n, 'cherries')} {'is' if n == 1 else 'are'} in the basket."
     else:
         sentence = f"{_when(q, ctx)}{who} {verb} {n} {noun}."
@@ -146,7 +149,8 @@ def truth_state(q: Query, ctx: QAContext) -> Truth:
     allowed = who_facts + _time_facts(q, ctx)
     if q.subject == "tree_status":
         statuses = [r.tree_status for r in robots]
-        parts = [f"{robot_words(r.name)}'s tree is {STATUS_WORDS.get(r.tree_status, r.tree_status)}" for r in robots]
+        parts = [f"{robot_words(r.name)} has no tree" if r.tree_status == "no_tree" else
+                 f"{robot_words(r.name)}'s tree is {STATUS_WORDS.get(r.tree_status, r.tree_status)}" for r in robots]
         return Truth(q.kind, q.subject, tuple(("status", s) for s in dict.fromkeys(statuses)), tuple(allowed),
                      f"{_when(q, ctx)}{'; '.join(parts)}.")
     if q.subject == "estimate":
@@ -159,23 +163,25 @@ def truth_state(q: Query, ctx: QAContext) -> Truth:
     if q.subject == "at_base":
         yes = team.at_base if team is not None else robots[0].at_base
         if team is not None:
-            who_s, be, be_not = ("Both robots" if yes else "The robots"), "are", "are not"
+            who_s, be, be_not = ("both robots" if yes else "the robots"), "are", "are not"
         else:
             who_s, be, be_not = who, "is", "is not"
         verb = ("finished" if ctx.ended else be) if yes else ("did not finish" if ctx.ended else be_not)
         return Truth(q.kind, q.subject, (("polarity", "yes" if yes else "no"),), tuple(allowed + [("place", "home")]),
-                     f"{_when(q, ctx)}{'Yes' if yes else 'No'}, {who_s} {verb} at base.")
+                     f"{_when(q, ctx)}{'yes' if yes else 'no'}, {who_s} {verb} at base.")
     if q.subject == "funny_action":
         yes = team.funny_action if team is not None else robots[0].funny_action
         return Truth(q.kind, q.subject, (("polarity", "yes" if yes else "no"),),
                      tuple(allowed + [("action", "FunnyAction")]),
-                     f"{_when(q, ctx)}{'Yes' if yes else 'No'}, {who} "
+                     f"{_when(q, ctx)}{'yes' if yes else 'no'}, {who} "
                      f"{'did' if yes else 'did not do'} the funny action.")
     raise QuestionError(f"unknown state subject {q.subject!r}")
 
 
 def _action_phrase(a: ActionRef) -> str:
     words = ACTION_WORDS.get(a.action, a.action)
+    if a.action == "GoTo" and a.target is None:
+        return "driving"
     if a.target is None or a.action in ("FillBasket", "ReturnHome"):
         return words
     if a.action == "TakeLayers":
@@ -303,7 +309,7 @@ def truth_next(q: Query, ctx: QAContext) -> Truth:
     return Truth(q.kind, q.subject, tuple(required), tuple(allowed), _cap(f"{_when(q, ctx)}{'; '.join(parts)}."))
 
 
-_SCORE_WORDS = {"cake_layers": "cake layers", "legendary": "legendary cakes", "cake_cherries": "cherries on cakes",
+_SCORE_WORDS = {"cake_layers": "cake layers", "legendary": "the legendary bonus", "cake_cherries": "cherries on cakes",
                 "basket": "the basket", "end_zone": "the end zone", "funny_action": "the funny action"}
 
 
@@ -311,14 +317,14 @@ def truth_score(q: Query, ctx: QAContext) -> Truth:
     allowed: list[Fact] = _time_facts(q, ctx) + [_n(v) for v in ctx.breakdown.values()]
     if q.subject == "opponent":
         return Truth(q.kind, q.subject, (_n(ctx.opponent_score),), tuple(allowed + [_n(ctx.score)]),
-                     f"{_when(q, ctx)}The opponents have {ctx.opponent_score} points.")
+                     f"{_when(q, ctx)}the opponents have {ctx.opponent_score} points.")
     if q.subject == "part":
         part = q.param or "basket"
         v = ctx.breakdown.get(part, 0)
         return Truth(q.kind, q.subject, (_n(v),), tuple(allowed + [_n(ctx.score)]),
-                     _cap(f"{_when(q, ctx)}{_SCORE_WORDS.get(part, part)} gives {v} points."))
+                     f"{_when(q, ctx)}points from {_SCORE_WORDS.get(part, part)}: {v}.")
     return Truth(q.kind, q.subject, (_n(ctx.score),), tuple(allowed + [_n(ctx.opponent_score)]),
-                 f"{_when(q, ctx)}The team has {ctx.score} points.")
+                 f"{_when(q, ctx)}the team has {ctx.score} points.")
 
 
 _COMPARE_PHRASE = {
@@ -339,7 +345,8 @@ def truth_compare(q: Query, ctx: QAContext) -> Truth:
     allowed += _time_facts(q, ctx)
     if va == vb:
         return Truth(q.kind, q.subject, (), tuple(allowed),
-                     f"{_when(q, ctx)}Both robots {verb} {va} {noun}.".replace("holds", "hold"), winner="tie")
+                     f"{_when(q, ctx)}both robots {verb} {va} {_noun(va, noun)}.".replace("holds", "hold"),
+                     winner="tie")
     win, lose, vw, vl = (a, b, va, vb) if va > vb else (b, a, vb, va)
     return Truth(q.kind, q.subject, (("robot", win.name),), tuple(allowed),
                  _cap(f"{_when(q, ctx)}{robot_words(win.name)} {verb} more {noun}: {vw} against {vl} for "
@@ -354,7 +361,8 @@ def truth(query: Query, context: QAContext | str) -> Truth:
     """The true answer facts (and canonical sentence) to a question about this context."""
     if query.kind not in _TRUTHS:
         raise QuestionError(f"unknown question kind {query.kind!r}; kinds: {', '.join(_TRUTHS)}")
-    return _TRUTHS[query.kind](query, _ctx(context))
+    t = _TRUTHS[query.kind](query, _ctx(context))
+    return Truth(t.kind, t.subject, t.required, t.allowed, _cap(t.sentence), t.winner, t.reason)
 
 
 # ---------------------------------------------------------------- grading
@@ -366,7 +374,8 @@ def context_facts(context: QAContext | str) -> set[Fact]:
 
 
 def _content_words(text: str) -> set[str]:
-    return {w for w in re.findall(r"[a-z]+", text.lower().replace("_", " ")) if len(w) > 2 and w not in _STOP}
+    return {w for w in re.findall(r"[a-z]+", text.lower().replace("_", " "))
+            if len(w) > 2 and w not in _STOP and w not in _NAME_WORDS}
 
 
 def grade(answer_text: str, truth_facts: Truth, context: QAContext | str) -> Grade:
@@ -374,6 +383,8 @@ def grade(answer_text: str, truth_facts: Truth, context: QAContext | str) -> Gra
     stated = extract_facts(answer_text)
     in_context = context_facts(context)
     allowed = set(truth_facts.required) | set(truth_facts.allowed)
+    if ("polarity", "no") in allowed:
+        allowed.add(("number", "0"))  # "no failure", "none": a zero said in words
     checked = {t for t, _ in allowed} - {"polarity"}
     wrong: list[Fact] = []
     invented: list[Fact] = []

@@ -89,6 +89,8 @@ def _count_subject(low: str) -> tuple[str, str | None] | None:
         return "failures", None
     if re.search(r"\bsteal\w*|\bstole\w*|\bstolen\b", low):
         return "cakes_stolen", None
+    if re.search(r"\blayers?\b", low):  # before cakes: "cake layers" are layers
+        return ("color_layers", color.group(1)) if color else ("layers_held", None)
     if re.search(r"\bcakes?\b", low):
         if re.search(r"\bunsorted\b|\bnon-legendary\b|\bnot legendary\b|\bordinary\b|\bplain\b|\bmixed\b", low):
             return "unsorted_cakes", None
@@ -101,8 +103,6 @@ def _count_subject(low: str) -> tuple[str, str | None] | None:
         if re.search(r"\bcollect\w*|\bgather\w*|\bpick\w*|\bpicked\b|\bharvest\w*", low):
             return "cherries_collected", None
         return "cherries_held", None
-    if re.search(r"\blayers?\b", low):
-        return ("color_layers", color.group(1)) if color else ("layers_held", None)
     return None
 
 

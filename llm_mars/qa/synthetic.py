@@ -30,24 +30,29 @@ STAGE_ID = 801
 SPEED_MPS = 0.5
 POSE_PERIOD_NS = NS_PER_S // 2
 
-# (node type, key port, value, mechanism action, duration [s]); a tuple of two leaves is a Fallback.
-BLACK_SAMURAI_PLAN = (
-    ("TakeStack", "stack", "stack_brown_1", "take_stack", 1.5),
-    (("TakeStack", "stack", "stack_yellow_1", "take_stack", 1.5),
-     ("TakeStack", "stack", "stack_yellow_3", "take_stack", 1.5)),
-    ("TakeStack", "stack", "stack_pink_1", "take_stack", 1.5),
-    ("Restack", None, None, "restack", 3.0),
-    ("PlaceCake", "plate", "plate_3", "place_cake", 1.0),
-    ("ReturnHome", None, None, None, 0.0),
-)
-ORANGE_SHOGUN_PLAN = (
-    ("CollectCherries", "support", "support_north", "collect_cherries", 3.5),
-    ("FillBasket", None, None, "fill_basket", 2.5),
-    ("TakeStack", "stack", "stack_pink_3", "take_stack", 1.5),
-    ("PlaceCake", "plate", "plate_5", "place_cake", 1.0),
-    ("FunnyAction", None, None, "funny_action", 1.0),
-    ("AnnounceScore", None, None, "announce_score", 0.5),
-)
+# A plan step: (node type, key port, value, mechanism action, duration [s]); a pair of steps is a Fallback.
+def plans(rng: np.random.Generator) -> dict[str, tuple]:
+    """Both robots' plans, varied by the seed: which stacks, plates and support, what is announced."""
+    k = [int(x) for x in rng.permutation(4) + 1]
+    plate_bs, plate_os = (int(x) for x in rng.choice(5, 2, replace=False) + 1)
+    support = str(rng.choice(["support_blue", "support_north", "support_south", "support_green"]))
+    bs = [("TakeStack", "stack", f"stack_brown_{k[0]}", "take_stack", 1.5),
+          (("TakeStack", "stack", f"stack_yellow_{k[1]}", "take_stack", 1.5),
+           ("TakeStack", "stack", f"stack_yellow_{k[2]}", "take_stack", 1.5)),
+          ("TakeStack", "stack", f"stack_pink_{k[3]}", "take_stack", 1.5),
+          ("Restack", None, None, "restack", 3.0),
+          ("PlaceCake", "plate", f"plate_{plate_bs}", "place_cake", 1.0),
+          ("ReturnHome", None, None, None, 0.0)]
+    os_ = [("CollectCherries", "support", support, "collect_cherries", 3.5),
+           ("FillBasket", None, None, "fill_basket", 2.5),
+           ("TakeStack", "stack", f"stack_pink_{k[0]}", "take_stack", 1.5),
+           ("PlaceCake", "plate", f"plate_{plate_os}", "place_cake", 1.0)]
+    if rng.random() < 0.6:
+        os_.append(("FunnyAction", None, None, "funny_action", 1.0))
+    os_.append(("AnnounceScore", None, None, "announce_score", 0.5))
+    return {"black_samurai": tuple(bs), "orange_shogun": tuple(os_)}
+
+
 _WHERE = {"FillBasket": "basket", "ReturnHome": "home"}
 
 
@@ -103,15 +108,17 @@ def synthetic_match(seed: int = 0, team: str = "blue", duration_s: float = 100.0
                           config={"driver": "qa.synthetic"}, package_version="0"))
     sink.write(CommandReceived(t_ns=0, command_id=1, text="Black Samurai, build a legendary cake on plate 3; "
                                "Orange Shogun, collect the north cherries and fill the basket"))
-    plans = {"black_samurai": BLACK_SAMURAI_PLAN, "orange_shogun": ORANGE_SHOGUN_PLAN}
-    for robot, plan in plans.items():
+    plan_of = plans(rng)
+    for robot, plan in plan_of.items():
         sink.write(TreeGenerated(t_ns=0, robot=robot, command_id=1, xml=tree_xml(plan), model_id="hand",
                                  base_hash="", adapter_id="", adapter_hash="", decoding={}))
-    fail_yellow = bool(rng.random() < 0.5)
+    fail_first_yellow = bool(rng.random() < 0.5)  # then the Fallback takes the other yellow stack
+    fail_pink = bool(rng.random() < 0.2)  # then orange_shogun's Sequence fails there
+    announce = int(rng.integers(20, 90))
     n_cherries = int(rng.integers(6, 11))
     collide_at_s = float(rng.uniform(8.0, 30.0))
     ends: dict[str, int] = {}
-    for robot, plan in plans.items():
+    for robot, plan in plan_of.items():
         t = int(rng.integers(1, 5)) * NS_PER_S // 10
         pos = start_pose(robot, team)[:2]
         nt = _Transitions(sink, robot)
@@ -135,8 +142,10 @@ def synthetic_match(seed: int = 0, team: str = "blue", duration_s: float = 100.0
                     sink.write(ActionOutcome(t_ns=t, robot=robot, action=action, phase="started",
                                              params={"stack": value} if node == "TakeStack" else {}))
                     t += int((dur_s + float(rng.uniform(0, 0.5))) * NS_PER_S)
-                    ok, reason = _apply(w, robot, node, value, t, n_cherries,
-                                        fail=(node == "TakeStack" and value == "stack_yellow_1" and fail_yellow))
+                    fail = node == "TakeStack" and (
+                        (node_id.endswith("/0") and len(leaves) == 2 and fail_first_yellow)
+                        or (robot == "orange_shogun" and fail_pink))
+                    ok, reason = _apply(w, robot, node, value, t, n_cherries, announce, fail)
                     sink.write(ActionOutcome(t_ns=t, robot=robot, action=action,
                                              phase="succeeded" if ok else "failed", reason=reason))
                 else:
@@ -209,7 +218,7 @@ class _Transitions:
                                          node_type=node, previous=previous, status=status))  # type: ignore[arg-type]
 
 
-def _apply(w: _Writer, robot: str, node: str, value: str | None, t_ns: int, n_cherries: int,
+def _apply(w: _Writer, robot: str, node: str, value: str | None, t_ns: int, n_cherries: int, announce: int,
            fail: bool) -> tuple[bool, str | None]:
     """The element changes of one mechanism action; (succeeded, reason)."""
     sink, world, f = w.sink, w.world, w.field
@@ -217,7 +226,7 @@ def _apply(w: _Writer, robot: str, node: str, value: str | None, t_ns: int, n_ch
     x, y = 0.0, 0.0
     if node == "TakeStack":
         if fail:
-            return False, f"{value} is empty"
+            return False, f"{value} is empty" if robot == "black_samurai" else "a layer slipped"
         color, n = value.split("_")[1], value.split("_")[2]  # type: ignore[union-attr]
         for k in range(3):
             lid = f"layer_{color}_{n}_{k}"
@@ -258,5 +267,5 @@ def _apply(w: _Writer, robot: str, node: str, value: str | None, t_ns: int, n_ch
         world.funny = True
         return True, None
     if node == "AnnounceScore":
-        return True, "announced 42"
+        return True, f"announced {announce}"
     return True, None

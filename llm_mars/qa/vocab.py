@@ -58,12 +58,13 @@ _ACTION_PATTERNS: tuple[tuple[str, str], ...] = (  # most specific first; a span
     (r"\bdrop\w*\b[^.,;]{0,12}\bcherr\w*|\bcherry on (?:the |a )?cake", "DropCherry"),
     (r"\b(?:collect\w*|gather\w*|suck\w*|pick\w* up)\b[^.,;]{0,12}\bcherr\w*", "CollectCherries"),
     (r"\b(?:plac\w*|put\w*|set\w* down)\b[^.,;]{0,12}\bcake", "PlaceCake"),
-    (r"\b(?:tak\w*|grab\w*|pick\w*)\b[^.,;]{0,12}\blayers?\b", "TakeLayers"),
-    (r"\b(?:tak\w*|grab\w*|pick\w*)\b[^.,;]{0,20}\bstack", "TakeStack"),
+    (r"\b(?:tak\w*|took|grab\w*|pick\w*)\b[^.,;]{0,12}\blayers?\b", "TakeLayers"),
+    (r"\b(?:tak\w*|took|grab\w*|pick\w*)\b[^.,;]{0,20}\bstack", "TakeStack"),
     (r"\b(?:return\w*|go\w*|head\w*|driv\w*|com\w*|back)\b[^.,;]{0,8}\bhome\b|\bback to base", "ReturnHome"),
     (r"\bwait\w*", "Wait"),
     (r"\b(?:driv\w*|go\w*|head\w*|mov\w*)\b[^.,;]{0,6}\b(?:a|the) point\b|coordinates", "GoToPoint"),
     (r"\b(?:go|goes|going|went|driv\w*|head\w*|mov\w*|travel\w*)\b[^.,;]{0,4}\bto\b", "GoTo"),
+    (r"\bdriving\b|\bmoving\b|\bon the move\b", "GoTo"),
 )
 _ACTION_RE = [(re.compile(p), a) for p, a in _ACTION_PATTERNS]
 # CamelCase node names written as they are in the context ("FillBasket").

@@ -149,7 +149,6 @@ def synthetic_match_events(config: SyntheticMatchConfig = SyntheticMatchConfig()
         for k, t_ns in enumerate(range(step_ns, end_ns + 1, step_ns)):
             add(t_ns, TreeTicked(t_ns=t_ns, robot=robot, tick=k + 1, status="RUNNING"))
         # Each node of the sequence runs for a third of the match.
-        previous = "IDLE"
         for j, (node_id, node_name) in enumerate(_NODES):
             t_start = int(j * end_ns / 3) + step_ns
             add(t_start, NodeTransitioned(t_ns=t_start, robot=robot, node_id=node_id, node_name=node_name,
@@ -161,8 +160,6 @@ def synthetic_match_events(config: SyntheticMatchConfig = SyntheticMatchConfig()
                                          reason="plate occupied" if status == "FAILURE" else None))
             add(t_done, ActionOutcome(t_ns=t_done, robot=robot, action=node_name.lower(),
                                       phase="failed" if status == "FAILURE" else "succeeded"))
-            previous = status
-        del previous
     if config.camera_hz > 0:
         step_ns = int(round(NS_PER_S / config.camera_hz))
         for t_ns in range(0, end_ns + 1, step_ns):

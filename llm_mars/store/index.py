@@ -17,6 +17,7 @@ from __future__ import annotations
 import fcntl
 import hashlib
 import json
+import multiprocessing
 import os
 import shutil
 import time
@@ -200,6 +201,9 @@ class _Writer:
     def __init__(self, tables_dir: Path) -> None:
         self.tables_dir = tables_dir
         self.con = duckdb.connect(":memory:")
+        threads = os.environ.get("LLM_MARS_INDEX_THREADS")
+        if threads:
+            self.con.execute(f"SET threads = {int(threads)}")
 
     def close(self) -> None:
         self.con.close()
@@ -259,8 +263,57 @@ def _remove_strays(tables_dir: Path, known_ids: set[str]) -> None:
                 path.unlink(missing_ok=True)
 
 
-def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = False) -> IndexReport:
-    """Bring the index of ``logs_dir`` up to date with the ``*.mcap`` files under it (recursively)."""
+def _has_empties(tables_dir: Path) -> bool:
+    return all((tables_dir / t.name / f"{EMPTY_NAME}.parquet").exists() for t in ALL_TABLES)
+
+
+_WORKER_WRITER: _Writer | None = None
+
+
+def _index_one(job: tuple[str, str, int, int, str, str]) -> IndexedLog:
+    """Index one log (in this process or a worker); a log that cannot be read comes back with its error."""
+    global _WORKER_WRITER
+    rel, path, size, mtime_ns, digest, tables_dir = job
+    log_id = log_id_for(rel)
+    try:
+        batch = scan_messages(path)
+    except LogError as e:
+        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=e.problem)
+    if _WORKER_WRITER is None or str(_WORKER_WRITER.tables_dir) != tables_dir:
+        _WORKER_WRITER = _Writer(Path(tables_dir))
+    entry = IndexedLog(rel, log_id, size, mtime_ns, digest, _run_id(batch), len(batch.topics), batch.recovered)
+    _WORKER_WRITER.write_log(batch, entry)
+    return entry
+
+
+def _run_jobs(jobs: list[tuple[str, str, int, int, str, str]], workers: int | None) -> list[IndexedLog]:
+    """Logs are independent: with several, one process per core writes them (each DuckDB on one thread)."""
+    global _WORKER_WRITER
+    n = min(workers or os.cpu_count() or 1, len(jobs))
+    if n <= 1 or len(jobs) < 4:
+        try:
+            return [_index_one(job) for job in jobs]
+        finally:
+            if _WORKER_WRITER is not None:
+                _WORKER_WRITER.close()
+                _WORKER_WRITER = None
+    ctx = multiprocessing.get_context("fork")  # workers inherit the imports: no start-up cost per worker
+    with ctx.Pool(n, initializer=_single_threaded) as pool:
+        return pool.map(_index_one, jobs, chunksize=max(1, len(jobs) // (4 * n)))
+
+
+def _single_threaded() -> None:
+    global _WORKER_WRITER
+    _WORKER_WRITER = None
+    os.environ["LLM_MARS_INDEX_THREADS"] = "1"
+
+
+def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = False,
+                 workers: int | None = None) -> IndexReport:
+    """Bring the index of ``logs_dir`` up to date with the ``*.mcap`` files under it (recursively).
+
+    ``workers``: processes indexing logs in parallel (default: one per core; 1 for none).
+    """
     started = time.perf_counter()
     root = Path(logs_dir)
     if not root.exists():
@@ -297,27 +350,25 @@ def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = F
             _remove_log_files(tables_dir, known[rel].log_id)
             report.removed.append(rel)
         _remove_strays(tables_dir, {entry.log_id for entry in logs.values()})
-        writer = _Writer(tables_dir)
-        try:
-            writer.ensure_empty()
-            for rel, path, st, digest in todo:
-                log_id = log_id_for(rel)
-                _remove_log_files(tables_dir, log_id)
-                try:
-                    batch = scan_messages(path)
-                except LogError as e:
-                    logs[rel] = IndexedLog(rel, log_id, st.st_size, st.st_mtime_ns, digest, None, 0, False,
-                                           error=e.problem)
-                    report.failed[rel] = e.problem
-                    continue
-                entry = IndexedLog(rel, log_id, st.st_size, st.st_mtime_ns, digest, _run_id(batch),
-                                   len(batch.topics), batch.recovered)
-                writer.write_log(batch, entry)
-                logs[rel] = entry
-                (report.updated if rel in known else report.added).append(rel)
-        finally:
-            writer.close()
-        _write_manifest(index_dir, logs)
+        if todo or report.removed or report.rebuilt or not _has_empties(tables_dir):
+            for rel, _, _, _ in todo:
+                _remove_log_files(tables_dir, log_id_for(rel))
+            writer = _Writer(tables_dir)
+            try:
+                writer.ensure_empty()
+            finally:
+                writer.close()
+            jobs = [(rel, str(path), st.st_size, st.st_mtime_ns, digest, str(tables_dir))
+                    for rel, path, st, digest in todo]
+            for entry in _run_jobs(jobs, workers):
+                logs[entry.path] = entry
+                if entry.error is not None:
+                    report.failed[entry.path] = entry.error
+                else:
+                    (report.updated if entry.path in known else report.added).append(entry.path)
+            _write_manifest(index_dir, logs)
+        elif any(logs[rel].mtime_ns != known[rel].mtime_ns for rel in logs):
+            _write_manifest(index_dir, logs)  # only touched files: remember their new mtimes
     report.seconds = time.perf_counter() - started
     return report
 

@@ -264,3 +264,52 @@ def definitions_hash() -> str:
         for c in t.columns:
             h.update(f"{c.name}:{c.type}".encode())
     return h.hexdigest()[:16]
+
+
+_VIEWS_HEAD = """## SQL over runs
+
+`llm_mars.store.sql(query, logs_dir="logs", fmt="table" | "csv" | "json")` runs one read-only SQL
+statement (DuckDB dialect) over every log under `logs_dir`. Before it runs, the index in
+`<logs_dir>/.llm_mars_index/` is brought up to date: new or changed `.mcap` files (size or mtime
+changed, then content hash) are indexed, removed ones dropped, the rest left alone. Each log's
+tables are Parquet files there (`tables/<view>/<log_id>.parquet`), with `manifest.json` listing
+path, size, mtime, sha256, run id and message count of every log.
+
+Only a single read-only statement is accepted (SELECT, WITH ... SELECT, FROM, VALUES, DESCRIBE,
+SHOW, SUMMARIZE, EXPLAIN of those); INSERT, UPDATE, DELETE, COPY, ATTACH, CREATE, DROP, ALTER,
+INSTALL, LOAD, PRAGMA, SET, EXPORT, CALL and the rest are refused, named, before anything runs
+(DuckDB's own parser decides). The connection itself is in memory, can read files under the index
+only, and its configuration is locked.
+
+Times are simulation time: `t_ns` (integer nanoseconds, the log time) and `t_s` (seconds).
+Every view has `run_id` and `log_id`; join on `log_id` (the same run logged twice has one
+`run_id` and two `log_id`s). JSON columns take DuckDB's JSON operators: `breakdown ->> '$.layers'`.
+
+Examples:
+
+```sql
+-- final scores, best first
+SELECT run_id, seed, team, score, opponent_score, end_reason FROM runs ORDER BY score DESC;
+-- localization error per robot and run
+SELECT run_id, robot, avg(error_m) AS mean_error_m, max(error_m) AS max_error_m
+FROM estimates GROUP BY ALL ORDER BY mean_error_m DESC;
+-- which nodes fail, and why
+SELECT node_name, reason, count(*) AS n FROM transitions WHERE status = 'FAILURE' GROUP BY ALL ORDER BY n DESC;
+-- messages per topic in one run
+SELECT topic, count(*) FROM events WHERE run_id = 'run-0001' GROUP BY topic ORDER BY 2 DESC;
+```
+
+From the command line: `llm-mars sql` (see `llm-mars sql --help`).
+"""
+
+
+def views_markdown() -> str:
+    """VIEWS.md, generated from the table definitions (a test checks the file matches)."""
+    lines = [_VIEWS_HEAD, "### Views", ""]
+    lines.append(", ".join(f"[`{t.name}`](#{t.name})" for t in ALL_TABLES))
+    lines.append("")
+    for t in ALL_TABLES:
+        lines += [f"#### {t.name}", "", t.doc, "", "| column | type | meaning |", "|---|---|---|"]
+        lines += [f"| `{c.name}` | {c.type} | {c.doc.replace('|', '/')} |" for c in t.columns]
+        lines.append("")
+    return "\n".join(lines)

@@ -50,16 +50,27 @@ def _run_team(time_left_after: int | None = None, max_ticks: int = 400) -> tuple
     return robots["black_samurai"], robots["orange_shogun"], status
 
 
-def test_team_strategy_builds_six_cakes_with_cherries_and_finishes_at_home():
+def _in_home_zone(xy: tuple[float, float]) -> bool:
+    from llm_mars.sim.field import load_field
+    from llm_mars.sim.scoring import in_home_zone
+    return in_home_zone(load_field(), "blue", *xy)
+
+
+def test_team_strategy_parks_both_robots_in_the_home_zone_apart():
+    assert _in_home_zone((0.18, 2.82)) and _in_home_zone((0.52, 2.48))
+    assert ((0.52 - 0.18) ** 2 + (2.82 - 2.48) ** 2) ** 0.5 > 0.15 * 2 + 0.08 + 0.07  # navigator's robot clearance
+
+
+def test_team_strategy_builds_nine_cakes_with_cherries_and_finishes_at_home():
     black, orange, status = _run_team()
     assert status == {"black_samurai": "SUCCESS", "orange_shogun": "SUCCESS"}
-    assert black.cakes == {"plate_3": 3} and orange.cakes == {"plate_1": 3}
-    for ctx in (black, orange):
+    assert black.cakes == {"plate_3": 3} and orange.cakes == {"plate_1": 3, "plate_2": 3}
+    for ctx, stacks in ((black, 3), (orange, 6)):
         started = [name for kind, name in ctx.log if kind == "start"]
-        assert started.count("take_stack") == 3 and started.count("drop_cherry") == 3
+        assert started.count("take_stack") == stacks and started.count("drop_cherry") == 3
         assert "restack" in started and "funny_action" in started
     assert ("start", "fill_basket") in black.log and ("start", "announce_score") in black.log
-    assert black.xy == black.field.position("home", "blue") and orange.xy == (0.55, 2.55)
+    assert black.xy == (0.18, 2.82) and orange.xy == (0.52, 2.48)
     assert black.cherries == 0 and orange.cherries == 0
 
 
@@ -69,4 +80,4 @@ def test_team_strategy_stops_working_with_15_s_left_and_still_goes_home():
     assert sum(black.cakes.values()) == 0  # halted while taking stacks
     halted_at = max(i for i, e in enumerate(black.log) if e in (("stop", None), ("halt", None)))
     assert black.log.index(("start", "funny_action")) > halted_at  # the finish comes after the halt
-    assert black.xy == black.field.position("home", "blue") and orange.xy == (0.55, 2.55)
+    assert black.xy == (0.18, 2.82) and orange.xy == (0.52, 2.48)

@@ -15,7 +15,7 @@ from llm_mars.localization.consumer import (
 )
 from llm_mars.localization.synthetic import SyntheticConfig, generate
 from llm_mars.log.record import Record, make_record
-from llm_mars.msgs.foxglove import LaserScan, LogLine, PoseEstimated, Timestamp
+from llm_mars.msgs.foxglove import LaserScan, LogLine, Pose, PoseEstimated, Timestamp
 from llm_mars.msgs.sensors import PoseCovariance, WheelOdometry
 from llm_mars.sim.field import load_field
 
@@ -148,3 +148,47 @@ def test_green_team_localizes_against_green_beacons():
     out = fold(LocalizationConsumer(LocalizationConfig(use_camera=False)), syn.run, syn.records)
     t, pos, yaw = _errors(syn, out, "black_samurai")
     assert pos[t > 1.0].max() < 0.02 and yaw[t > 1.0].max() < 2.0
+
+
+def _static_scan(laser_pose, beacons, t_ns, mount, n=360, radius=0.05):
+    x, y, yaw = laser_pose
+    angles = yaw + 2 * math.pi * np.arange(n) / n
+    ranges = np.zeros(n)
+    inten = np.full(n, 20.0)
+    for bx, by in beacons:
+        wx, wy = bx - x, by - y
+        tca = wx * np.cos(angles) + wy * np.sin(angles)
+        d2 = wx * wx + wy * wy - tca * tca
+        hit = (d2 <= radius * radius) & (tca > 0)
+        ranges[hit] = (tca - np.sqrt(np.maximum(radius * radius - d2, 0.0)))[hit]
+        inten[hit] = 230.0
+    return LaserScan(timestamp=Timestamp.from_ns(t_ns), frame_id="black_samurai/laser", pose=Pose.planar(*mount),
+                     start_angle=0.0, end_angle=2 * math.pi * (n - 1) / n, ranges=ranges.tolist(),
+                     intensities=inten.tolist())
+
+
+@pytest.mark.parametrize("declared_mount, max_error_m", [((0.1, 0.0, 0.0), 0.02), ((0.0, 0.0, 0.0), None)])
+def test_laser_mount_offset_is_applied(declared_mount, max_error_m):
+    """A laser 10 cm ahead of the centre: the scan's pose says so, and the filter must use it."""
+    syn = generate(SyntheticConfig(duration_s=0.05))
+    field = load_field()
+    x, y, yaw = start_pose(field, "black_samurai", "blue")
+    laser = (x + 0.1 * math.cos(yaw), y + 0.1 * math.sin(yaw), yaw)
+    consumer = LocalizationConsumer()
+    state = consumer.initial(syn.run)
+    last = None
+    for k in range(1, 121):
+        t = k * 25_000_000
+        odom = WheelOdometry(t_ns=t, robot="black_samurai", dx_m=0.0, dy_m=0.0, dyaw_rad=0.0, vx_mps=0.0,
+                             vy_mps=0.0, wz_radps=0.0)
+        state, out = consumer.step(state, make_record(odom))
+        last = out[0][0]
+        if k % 4 == 0:
+            scan = _static_scan(laser, field.raw["beacons"]["blue"], t, declared_mount)
+            state, _ = consumer.step(state, make_record(scan, "black_samurai"))
+    ex, ey, _ = last.xy_yaw()
+    error = math.hypot(ex - x, ey - y)
+    if max_error_m is not None:
+        assert error < max_error_m, error
+    else:
+        assert error > 0.05, error  # ignoring the mount puts the robot where its laser is

@@ -1,6 +1,8 @@
 <!-- Two-robot strategy: each robot builds three legendary cakes on its own side, puts a cherry on each,
-     black_samurai baskets the rest; both stop working with 15 s left, do the funny action and park
-     in the home zone (orange_shogun beside black_samurai), black_samurai announces the estimate. -->
+     black_samurai baskets the rest, orange_shogun builds three more from the stacks on the far side for
+     our plate 2. Work stops with 15 s (18 s) left; both do the funny action and park in the home zone:
+     black_samurai by the basket, orange_shogun (which waits until 14 s are left, out of the way) beside
+     it, 0.48 m apart. black_samurai announces its estimate. -->
 <root BTCPP_format="4">
   <BehaviorTree ID="black_samurai">
     <Sequence>
@@ -20,7 +22,7 @@
       </ForceSuccess>
       <ForceSuccess>
         <RetryUntilSuccessful num_attempts="3">
-          <ReturnHome/>
+          <GoToPoint x="0.18" y="2.82" yaw="0.0"/>
         </RetryUntilSuccessful>
       </ForceSuccess>
       <AnnounceScore/>
@@ -30,21 +32,28 @@
     <Sequence>
       <ReactiveFallback>
         <Inverter>
-          <TimeLeft seconds="15"/>
+          <TimeLeft seconds="18"/>
         </Inverter>
         <ForceSuccess>
           <Sequence>
             <SubTree ID="legendary_cakes" first="stack_yellow_1" second="stack_pink_1" third="stack_brown_1" plate="plate_1"/>
             <SubTree ID="cherries_on_cakes" support="support_south" count="3" plate="plate_1"/>
+            <SubTree ID="legendary_cakes" first="stack_pink_2" second="stack_yellow_2" third="stack_brown_2" plate="plate_2"/>
           </Sequence>
         </ForceSuccess>
       </ReactiveFallback>
       <ForceSuccess>
         <FunnyAction/>
       </ForceSuccess>
+      <ReactiveFallback>
+        <Inverter>
+          <TimeLeft seconds="14"/>
+        </Inverter>
+        <Wait seconds="100"/>
+      </ReactiveFallback>
       <ForceSuccess>
         <RetryUntilSuccessful num_attempts="3">
-          <GoToPoint x="0.55" y="2.55" yaw="0.0"/>
+          <GoToPoint x="0.52" y="2.48" yaw="0.0"/>
         </RetryUntilSuccessful>
       </ForceSuccess>
     </Sequence>

@@ -1,0 +1,82 @@
+"""Benchmark of the language model: latency by task count, tokens/s, adapter switch, validity.
+
+``run(quick)`` loads the shipped model (base + bt + qa), generates trees for
+held-out commands of 1..6 tasks (phrasings never trained on), and times
+adapter switches. Full mode also reports held-out accuracy and, when the
+benchmark file exists, seed60 structural task integration.
+"""
+from __future__ import annotations
+
+import statistics
+import time
+from typing import Any
+
+from ..bt.library import robot_library
+from ..bt.validate import validate_document
+from ..bt.xml import parse_document
+from ..dataset.bt_samples import DatasetConfig, generate_samples
+
+# The seed paper (LLM-MARS, Lykov et al. 2023): Falcon-7B with two LoRA adapters.
+PEER = {"name": "LLM-MARS (Lykov et al. 2023)", "task_integration_avg_1_to_6": 0.7928,
+        "adapter_switch_s": 40.0, "model": "Falcon-7B + 2 LoRA"}
+
+
+def _pct(values: list[float], q: float) -> float:
+    s = sorted(values)
+    return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
+
+
+def run(quick: bool = False) -> dict[str, Any]:
+    from ..llm.evaluate import evaluate_bench, evaluate_samples
+    from ..llm.generate import load_default_model
+
+    gen = load_default_model()
+    per_n = 3 if quick else 20
+    samples = generate_samples(DatasetConfig(n_samples=per_n * 40, seed=123, split="test"))
+    chosen: dict[int, list[dict[str, object]]] = {n: [] for n in range(1, 7)}
+    for s in samples:
+        n = int(s["n_tasks"])  # type: ignore[arg-type]
+        if len(chosen[n]) < per_n:
+            chosen[n].append(s)
+    gen.generate("black samurai go home")  # warm-up: first call compiles kernels and the grammar cache
+    lib = robot_library()
+    latency: dict[str, dict[str, float]] = {}
+    tokens = seconds = 0.0
+    valid = total = 0
+    for n, items in chosen.items():
+        times = []
+        for s in items:
+            out = gen.generate(str(s["command"]), team=str(s["team"]))  # type: ignore[arg-type]
+            times.append(out.latency_s)
+            tokens += out.n_tokens
+            seconds += out.latency_s
+            total += 1
+            valid += all(not validate_document(parse_document(d), lib) for d in out.trees.values())
+        latency[str(n)] = {"median_s": statistics.median(times), "p90_s": _pct(times, 0.9), "n": len(times)}
+    switches = []
+    for i in range(10 if quick else 50):
+        switches.append(gen.set_adapter("qa" if i % 2 == 0 else "bt"))
+    gen.set_adapter("bt")
+    result: dict[str, Any] = {
+        "latency_by_tasks": latency,
+        "tokens_per_s": tokens / max(seconds, 1e-9),
+        "adapter_switch_median_ms": 1000 * statistics.median(switches),
+        "valid_tree_rate": valid / max(1, total),
+        "model": {"model_id": gen.model_id, "base_hash": gen.base_hash,
+                  "adapters": {k: v[1] for k, v in gen.adapters.items()}},
+        "decoding": {"strategy": "greedy", "grammar": gen.decoding.grammar,
+                     "max_new_tokens": gen.decoding.max_new_tokens, "threads": 1},
+        "config": {"quick": quick, "commands_per_task_count": per_n, "split": "test", "data_seed": 123},
+        "peer": PEER,
+    }
+    if not quick:
+        t0 = time.perf_counter()
+        held = evaluate_samples(gen, [s for items in chosen.values() for s in items])
+        result["heldout"] = {k: v for k, v in held.items() if k != "errors"}
+        try:
+            bench = evaluate_bench(gen)
+            result["seed60"] = {k: v for k, v in bench.items() if k != "rows"}
+        except FileNotFoundError:
+            result["seed60"] = None
+        result["accuracy_eval_s"] = time.perf_counter() - t0
+    return result

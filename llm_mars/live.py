@@ -1,0 +1,57 @@
+"""Run the deterministic consumers live, on the stream of events a match writes.
+
+``LiveConsumers`` is an EventSink placed between the simulation and the log: every
+event goes to the log and through the consumers (perception, then localization),
+whose derived events go to the log too and are fed on to the other consumers.
+An event a consumer stamps in the future (camera detections are published 100 ms
+after exposure) waits until the stream reaches its time, so the log's order is
+the order the consumers saw: replaying the log reproduces them exactly.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from .consumers import Consumer
+from .log.record import EventSink, Record, make_record
+from .msgs.base import Event
+from .msgs.run import RunStarted
+
+
+class LiveConsumers:
+    def __init__(self, sink: EventSink, run: RunStarted, consumers: list[Consumer],
+                 on_derived: Callable[[Record], None] | None = None) -> None:
+        self.sink = sink
+        self.consumers = consumers
+        self.states: list[Any] = [c.initial(run) for c in consumers]
+        self.on_derived = on_derived
+        self._pending: list[Record] = []  # derived events stamped later than the stream's time
+
+    def write(self, event: Event, robot: str | None = None) -> None:
+        record = make_record(event, robot)
+        self._release(record.log_time_ns)
+        self.sink.write(event, robot)
+        self._feed(record)
+
+    def flush(self) -> None:
+        """Release every pending event (end of the match)."""
+        self._release(None)
+
+    def _release(self, now_ns: int | None) -> None:
+        while self._pending and (now_ns is None or self._pending[0].log_time_ns <= now_ns):
+            record = self._pending.pop(0)
+            self.sink.write(record.event, record.robot)
+            self._feed(record)
+
+    def _feed(self, record: Record) -> None:
+        for i, consumer in enumerate(self.consumers):
+            self.states[i], out = consumer.step(self.states[i], record)
+            for event, robot in out:
+                derived = make_record(event, robot)
+                if derived.log_time_ns > record.log_time_ns:
+                    self._pending.append(derived)
+                    self._pending.sort(key=lambda r: r.log_time_ns)
+                    continue
+                self.sink.write(event, robot)
+                if self.on_derived is not None:
+                    self.on_derived(derived)
+                self._feed(derived)

@@ -1,0 +1,216 @@
+"""A match played by behaviour trees: simulation, live perception and localization, navigation.
+
+The robots act on what they estimate, never on ground truth: each robot's pose
+comes from the live localization consumer (wheel odometry, LiDAR beacons, camera
+markers), and the navigators avoid the opponents where the camera last saw them.
+Everything is written to one event sink (usually the MCAP LogWriter).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .bt.observe import EventEmitter
+from .bt.robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, SimRobotContext
+from .bt.actions import robot_factory
+from .bt.runtime import Tree
+from .bt.xml import parse_document
+from .live import LiveConsumers
+from .localization.consumer import LocalizationConsumer
+from .log.record import EventSink, Record
+from .msgs.bt import TreeGenerated
+from .msgs.foxglove import PoseEstimated
+from .msgs.operator import CommandReceived
+from .msgs.perception import CameraDetections
+from .msgs.run import ModelRef, RunStarted
+from .navigation.navigator import Navigator, NavigatorConfig
+from .perception.detect import PerceptionConsumer
+from .sim.config import SimConfig
+from .sim.simulation import Simulation
+
+OUR_ROBOTS = ("black_samurai", "orange_shogun")
+OPPONENT_MEMORY_NS = 1_000_000_000  # an opponent not seen for this long is no longer avoided
+SETTLE_NS = 500_000_000  # after every tree is done, let the world settle before ending early
+
+
+@dataclass(frozen=True)
+class Generation:
+    """Where a robot's tree came from (recorded in its TreeGenerated event)."""
+
+    model_id: str = "hand"
+    base_hash: str = ""
+    adapter_id: str = ""
+    adapter_hash: str = ""
+    decoding: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class MatchSpec:
+    seed: int = 0
+    team: str = "blue"
+    opponents: str = "patrol"
+    opponent_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    end_when_done: bool = True  # end once every tree is done (only without opponents: they keep playing)
+    run_id: str | None = None
+
+
+@dataclass
+class MatchResult:
+    run_id: str
+    scores: dict[str, int]
+    end_reason: str
+    end_s: float
+    tree_status: dict[str, str]
+    collisions: int = 0
+
+
+def run_id_for(spec: MatchSpec, trees: dict[str, str], command: str | None) -> str:
+    """Deterministic: the same seed, setup, trees and command give the same run id."""
+    blob = json.dumps({"spec": [spec.seed, spec.team, spec.opponents, sorted(spec.opponent_cakes.items())],
+                       "trees": sorted(trees.items()), "command": command}, sort_keys=True, default=list)
+    return f"run-{spec.seed}-{hashlib.sha256(blob.encode()).hexdigest()[:10]}"
+
+
+def sim_config(spec: MatchSpec) -> SimConfig:
+    return SimConfig(seed=spec.seed, team=spec.team, opponents=spec.opponents,  # type: ignore[arg-type]
+                     opponent_cakes={k: tuple(v) for k, v in spec.opponent_cakes.items()})
+
+
+class _Perceived:
+    """What our robots know of the world from the live consumers: own estimates, opponents seen."""
+
+    def __init__(self, start: dict[str, tuple[float, float, float]]) -> None:
+        self.pose = dict(start)
+        self.opponents: dict[str, tuple[int, float, float]] = {}  # robot -> (t_ns, x, y)
+
+    def __call__(self, record: Record) -> None:
+        event = record.event
+        if isinstance(event, PoseEstimated) and record.robot in self.pose:
+            self.pose[record.robot] = event.xy_yaw()  # type: ignore[index]
+        elif isinstance(event, CameraDetections):
+            for m in event.markers:
+                if m.robot is not None and m.robot not in self.pose:
+                    self.opponents[m.robot] = (event.frame_t_ns, m.x_m, m.y_m)
+
+    def others(self, robot: str, now_ns: int, radius_m: float) -> list[tuple[float, float, float]]:
+        near = [(p[0], p[1], radius_m) for name, p in self.pose.items() if name != robot]
+        near += [(x, y, radius_m) for t, x, y in self.opponents.values() if now_ns - t <= OPPONENT_MEMORY_NS]
+        return near
+
+
+def run_match(
+    spec: MatchSpec,
+    trees: dict[str, str],
+    sink: EventSink,
+    *,
+    command: str | None = None,
+    generation: dict[str, Generation] | None = None,
+    benchmark_item: dict[str, Any] | None = None,
+    base_model: ModelRef | None = None,
+    adapters: tuple[ModelRef, ...] = (),
+    nav_config: NavigatorConfig = NavigatorConfig(),
+) -> MatchResult:
+    """Play one match. ``trees`` maps a robot to the BT.CPP document it runs (its tree has the
+    robot's ID, or is the document's main tree). A robot without a tree stays where it is."""
+    unknown = sorted(set(trees) - set(OUR_ROBOTS))
+    if unknown:
+        raise ValueError(f"no such robot of ours: {', '.join(unknown)} (ours: {', '.join(OUR_ROBOTS)})")
+    run_id = spec.run_id or run_id_for(spec, trees, command)
+    cfg = sim_config(spec)
+    run = RunStarted(t_ns=0, run_id=run_id, seed=spec.seed, team=spec.team, opponents=spec.opponents,  # type: ignore[arg-type]
+                     config={"sim": cfg.to_dict(), "tick_hz": 1e9 / TICK_PERIOD_NS,
+                             "trees": {r: hashlib.sha256(x.encode()).hexdigest()[:16] for r, x in trees.items()}},
+                     package_version=__version__, base_model=base_model, adapters=list(adapters))
+    sink.write(run)
+    command_id = 0
+    if command is not None or benchmark_item is not None:
+        command_id = 1
+        sink.write(CommandReceived(t_ns=0, command_id=1, text=command or "", benchmark_item=benchmark_item))
+    generation = generation or {}
+    for robot, xml in trees.items():
+        g = generation.get(robot, Generation())
+        sink.write(TreeGenerated(t_ns=0, robot=robot, command_id=command_id, xml=xml, model_id=g.model_id,
+                                 base_hash=g.base_hash, adapter_id=g.adapter_id, adapter_hash=g.adapter_hash,
+                                 decoding=g.decoding))
+
+    live_sink: LiveConsumers | None = None
+
+    class _Tee:
+        def write(self, event, robot=None):  # the simulation writes through the live consumers
+            assert live_sink is not None
+            live_sink.write(event, robot)
+
+    sim = Simulation(cfg, _Tee())
+    perceived = _Perceived({r: sim.truth_pose(r) for r in OUR_ROBOTS})  # the known start pose, nothing later
+    live_sink = LiveConsumers(sink, run, [PerceptionConsumer(), LocalizationConsumer()], on_derived=perceived)
+    radius = float(sim.field.robot["radius_m"])
+
+    contexts: dict[str, SimRobotContext] = {}
+    bt: dict[str, Tree] = {}
+    for i, robot in enumerate(OUR_ROBOTS):
+        nav = Navigator(nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
+        ctx = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
+                              (lambda r=robot: perceived.others(r, sim.now_ns, radius)))
+        contexts[robot] = ctx
+        if robot not in trees:
+            continue
+        factory = robot_factory(ctx)
+        doc = factory.register_tree_from_text(trees[robot])
+        tree_id = robot if robot in factory.registered_behavior_trees() else doc.main_tree_id
+        tree = factory.create_tree(tree_id, clock=lambda: sim.now_ns)
+        tree.add_observer(EventEmitter(sink, robot))
+        bt[robot] = tree
+
+    status = {robot: "RUNNING" for robot in bt}
+    next_tick_ns = 0
+    done_since: int | None = None
+    collisions_before = 0
+    while not sim.finished:
+        if sim.now_ns >= next_tick_ns:
+            next_tick_ns += TICK_PERIOD_NS
+            for robot, tree in bt.items():
+                if status[robot] == "RUNNING":
+                    status[robot] = tree.tick_once()
+            if "RUNNING" not in status.values() and done_since is None:
+                done_since = sim.now_ns
+        if done_since is not None and spec.end_when_done and spec.opponents == "none" \
+                and sim.now_ns - done_since >= SETTLE_NS:
+            sim.end("all_trees_done")
+            break
+        for ctx in contexts.values():
+            ctx.drive()
+        sim.step()
+    live_sink.flush()
+    del collisions_before
+    return MatchResult(run_id=run_id, scores=sim.end("time_up"), end_reason=sim.end_reason or "time_up",
+                       end_s=sim.now_ns / 1e9, tree_status=status)
+
+
+def load_tree_arguments(pairs: list[str]) -> dict[str, str]:
+    """``black_samurai=A.xml`` pairs into robot -> XML text; a team document alone serves both robots."""
+    trees: dict[str, str] = {}
+    for pair in pairs:
+        if "=" in pair:
+            robot, path = pair.split("=", 1)
+            robots = [robot.strip()]
+        else:
+            path, robots = pair, list(OUR_ROBOTS)
+        p = Path(path)
+        if not p.is_file():
+            raise FileNotFoundError(f"--tree {pair}: no such file {path}")
+        text = p.read_text()
+        for robot in robots:
+            if robot not in OUR_ROBOTS:
+                raise ValueError(f"--tree {pair}: unknown robot {robot!r} (ours: {', '.join(OUR_ROBOTS)})")
+            trees[robot] = text
+    return trees
+
+
+def document_tree_ids(xml: str) -> list[str]:
+    return list(parse_document(xml).trees)

@@ -1,0 +1,113 @@
+"""A dialogue with the operator: each utterance is a command (new trees, a match) or a question.
+
+``route(utterance)`` tells which. ``chat(input_lines, session)`` answers each
+line: commands go to the lead's ``command_handler``; questions are answered over
+the current match's records (the context at the latest time, or at the time the
+question names), and QuestionAsked / AnswerGiven are appended to the match's
+sink at the match's latest time (simulation time, never the wall clock). Every
+reply starts with the path it took: "[command] ..." or "[question] ...".
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from typing import Callable, Iterable, Sequence
+
+from ..log.record import EventSink, Record
+from ..msgs.base import NS_PER_S
+from ..msgs.operator import AnswerGiven, QuestionAsked
+from .ask import Answerer, context_hash, default_answerer, read_question
+from .context import build_context
+from .reference import REFERENCE_ADAPTER, answer_from_facts
+
+Route = str  # "command" | "question"
+
+_VOCATIVE = re.compile(r"^(?:hey\s+|ok\s+|okay\s+)?(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|robots?|"
+                       r"team|both(?: robots)?)\s*[,:]\s*")
+_POLITE = re.compile(r"^(?:please\s+|kindly\s+)?(?:(?:can|could|would|will)\s+(?:you|they|the robots)\s+)?(?:please\s+)?")
+_QUESTION_WORDS = frozenset("what where why how who whom whose which when".split())
+_AUX = frozenset("did does is are was were has have had".split())
+_ASKING_VERBS = frozenset("tell explain describe report say show list give".split())
+_DO_SUBJECTS = re.compile(r"^do\s+(?:you|they|we|the robots|both|black|orange|samurai|shogun|our)\b")
+
+
+def route(utterance: str) -> Route:
+    """"question" for questions about the match, "command" for orders (new trees, a new match)."""
+    text = " ".join(utterance.strip().lower().split())
+    if not text:
+        return "question"
+    text = _VOCATIVE.sub("", text)
+    if text.endswith("?"):
+        return "question"
+    polite = _POLITE.match(text)
+    rest = text[polite.end():] if polite else text
+    first = rest.split()[0] if rest.split() else ""
+    if rest is not text and first in _ASKING_VERBS:  # "could you tell me the score"
+        return "question"
+    if first in _QUESTION_WORDS or first in _ASKING_VERBS:
+        return "question"
+    if rest is text and first in _AUX:  # "is orange shogun at home" (not "could you ...")
+        return "question"
+    if _DO_SUBJECTS.match(rest):
+        return "question"
+    return "command"
+
+
+@dataclass
+class ChatSession:
+    """The dialogue's state. ``records`` is the current match's records (a ListSink's list grows live);
+    a command handler that starts a new match replaces ``records`` and ``sink``."""
+
+    records: Sequence[Record]
+    sink: EventSink | None = None
+    command_handler: Callable[[str], str] | None = None
+    answerer: Answerer | None = None  # None: the qa adapter if installed, else the reference answerer
+    adapter_hash: str = ""
+    next_question_id: int = 1
+    transcript: list[tuple[str, str]] = field(default_factory=list)  # (utterance, reply)
+
+
+def _now_ns(records: Sequence[Record]) -> int:
+    return max((r.log_time_ns for r in records), default=0)
+
+
+def _answer(session: ChatSession, question: str) -> str:
+    _, robot, at_s = read_question(question)
+    now_ns = _now_ns(session.records)
+    at_ns = now_ns if at_s is None else min(int(round(at_s * NS_PER_S)), now_ns)
+    records = list(session.records)  # a snapshot: the fold must not see the QuestionAsked it causes
+    ctx = build_context(records, robot, at_ns).to_xml()
+    if session.answerer is not None:
+        fn, name = session.answerer, (REFERENCE_ADAPTER if session.answerer is answer_from_facts else "qa")
+    else:
+        fn, name = default_answerer()
+    qid = session.next_question_id
+    session.next_question_id += 1
+    if session.sink is not None:
+        session.sink.write(QuestionAsked(t_ns=now_ns, question_id=qid, text=question, robot=robot, at_ns=at_ns))
+    answer = fn(ctx, question)
+    if session.sink is not None:
+        session.sink.write(AnswerGiven(t_ns=now_ns, question_id=qid, text=answer, adapter=name,
+                                       adapter_hash=session.adapter_hash if name != REFERENCE_ADAPTER else "",
+                                       context_hash=context_hash(ctx)))
+    label = " (reference answerer)" if name == REFERENCE_ADAPTER else ""
+    return f"[question]{label} {answer}"
+
+
+def chat(input_lines: Iterable[str], session: ChatSession) -> list[str]:
+    """One reply per non-empty line, each starting with the path it took."""
+    replies: list[str] = []
+    for line in input_lines:
+        utterance = line.strip()
+        if not utterance:
+            continue
+        if route(utterance) == "command":
+            if session.command_handler is None:
+                reply = "[command] no command handler in this session: the command was not run."
+            else:
+                reply = f"[command] {session.command_handler(utterance)}"
+        else:
+            reply = _answer(session, utterance)
+        session.transcript.append((utterance, reply))
+        replies.append(reply)
+    return replies

@@ -1,0 +1,40 @@
+from __future__ import annotations
+
+from llm_mars.dataset.bt_samples import DatasetConfig, generate_samples, read_jsonl, write_jsonl
+from llm_mars.dataset.paraphrase import family_split
+from llm_mars.llm.program import parse_program
+
+
+def test_generation_is_seeded_and_reproducible(tmp_path) -> None:
+    a = generate_samples(DatasetConfig(n_samples=50, seed=3))
+    b = generate_samples(DatasetConfig(n_samples=50, seed=3))
+    c = generate_samples(DatasetConfig(n_samples=50, seed=4))
+    assert a == b
+    assert [s["command"] for s in a] != [s["command"] for s in c]
+    path = write_jsonl(a, tmp_path / "d.jsonl")
+    assert read_jsonl(path) == a
+
+
+def test_samples_have_1_to_6_tasks_and_programs_that_parse() -> None:
+    samples = generate_samples(DatasetConfig(n_samples=300, seed=1))
+    counts = {s["n_tasks"] for s in samples}
+    assert counts == {1, 2, 3, 4, 5, 6}
+    for s in samples:
+        prog = parse_program(str(s["program"]))
+        assert len(prog.tasks()) == s["n_tasks"] == len(s["tasks"])  # type: ignore[arg-type]
+
+
+def test_held_out_split_shares_no_phrasing_family_with_train() -> None:
+    train = generate_samples(DatasetConfig(n_samples=400, seed=0, split="train"))
+    test = generate_samples(DatasetConfig(n_samples=200, seed=0, split="test"))
+    train_fams = {f for s in train for f in s["families"]}  # type: ignore[union-attr]
+    test_fams = {f for s in test for f in s["families"]}  # type: ignore[union-attr]
+    split_test_fams = {f for f in test_fams if not f.endswith("~shared")}
+    assert len(split_test_fams) > 50  # the held-out phrasings are many and really used
+    assert not split_test_fams & train_fams
+
+
+def test_family_split_keeps_a_quarter_for_test() -> None:
+    train, test = family_split("go_to", 12, seed=0)
+    assert len(test) == 3 and len(train) == 9 and not set(train) & set(test)
+    assert family_split("x", 2, seed=0) == ([0, 1], [])

@@ -1,0 +1,49 @@
+from __future__ import annotations
+
+import pytest
+import xgrammar as xgr
+
+from llm_mars.dataset.bt_samples import DatasetConfig, generate_samples
+from llm_mars.llm.grammar import FULL, command_numbers, command_values, program_ebnf, program_model_text
+
+
+def _accepts(ebnf: str, program: str) -> bool:
+    return bool(xgr.testing._is_grammar_accept_string(xgr.Grammar.from_ebnf(ebnf), program_model_text(program)))
+
+
+def test_grammar_admits_every_generated_program_full_and_per_command() -> None:
+    full = program_ebnf(FULL)
+    for s in generate_samples(DatasetConfig(n_samples=150, seed=9)):
+        assert _accepts(full, str(s["program"])), s["program"]
+        assert _accepts(program_ebnf(command_values(str(s["command"]))), str(s["program"])), s["command"]
+
+
+@pytest.mark.parametrize("bad", [
+    "black_samurai : build_cake plate 6 any",  # no plate 6
+    "black_samurai : take_layers purple",  # no such colour
+    "black_samurai : dance",  # no such task
+    "orange_shogun : return_home | black_samurai : return_home",  # sections out of order
+    "black_samurai : " + " ; ".join(["return_home"] * 9),  # more than 8 items
+    "black_samurai : fallback ( return_home )",  # a fallback needs two alternatives
+    "black_samurai : take_layers stack pink 5",  # stacks 1..4
+])
+def test_grammar_rejects_invalid_programs(bad: str) -> None:
+    assert not _accepts(program_ebnf(FULL), bad)
+
+
+def test_per_command_grammar_admits_only_mentioned_values() -> None:
+    values = command_values("Black Samurai, put a cake on plate two and grab the pink stack 3")
+    assert values.numbers == frozenset({2, 3}) and values.colors == frozenset({"pink"})
+    ebnf = program_ebnf(values)
+    assert _accepts(ebnf, "black_samurai : build_cake plate 2 any ; take_layers stack pink 3")
+    assert not _accepts(ebnf, "black_samurai : build_cake plate 4 any ; take_layers stack pink 3")
+    assert not _accepts(ebnf, "black_samurai : build_cake plate 2 any ; take_layers stack brown 3")
+
+
+def test_slots_fall_back_to_full_range_when_the_command_names_none() -> None:
+    ebnf = program_ebnf(command_values("black samurai, wait a bit then go home"))
+    assert _accepts(ebnf, "black_samurai : wait 7 ; return_home")
+
+
+def test_number_words_and_compounds_are_read() -> None:
+    assert command_numbers("twenty five seconds, then the second plate, twice, 12") >= {20, 25, 2, 12}

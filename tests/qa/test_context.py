@@ -1,0 +1,110 @@
+from __future__ import annotations
+
+import pytest
+
+from llm_mars.consumers import fold
+from llm_mars.llm.program import tokenize_words
+from llm_mars.msgs import ActionOutcome, RunStarted, WheelOdometry
+from llm_mars.log.record import make_record
+from llm_mars.qa.context import QAContextBuilder, UnknownRobotError, build_context, contexts_at, relative_text
+from llm_mars.qa.facts import ActionRef, ContextFormatError, QAContext
+from llm_mars.qa.synthetic import synthetic_match
+from tests.qa.records import S, hand_match
+
+
+def test_context_counts_holdings_and_results_at_the_end():
+    ctx = build_context(hand_match(), "orange_shogun")
+    r = ctx.robot("orange_shogun")
+    assert (ctx.t_s, ctx.ended, ctx.score, ctx.breakdown["basket"]) == (16.0, True, 13, 13)
+    assert (r.cherries, r.layers, r.layer_count) == (1, {"brown": 3, "yellow": 0, "pink": 0}, 3)
+    assert (r.cherries_collected, r.cherries_in_basket, r.cakes_stolen) == (4, 3, 0)
+    assert (r.succeeded, r.failed, r.collisions, r.last_collision, r.last_collision_s) == (3, 1, 1, "opponent_1", 7.0)
+
+
+def test_failure_takes_the_action_reason_when_the_node_gives_none():
+    r = build_context(hand_match(), "orange_shogun").robot("orange_shogun")
+    assert [(f.action, f.target, f.t_s, f.reason) for f in r.failures] == [
+        ("TakeStack", "stack_brown_1", 9.1, "stack_brown_1 is empty")]
+
+
+def test_now_and_next_follow_the_tree_at_a_time():
+    records = hand_match()
+    at4 = build_context(records, "orange_shogun", 4 * S).robot("orange_shogun")
+    assert at4.now == ActionRef("FillBasket", "basket", 3.1)
+    assert at4.next == ActionRef("TakeStack", "stack_brown_1")
+    at10 = build_context(records, "orange_shogun", 10 * S).robot("orange_shogun")
+    assert at10.now == ActionRef("TakeStack", "stack_brown_2", 9.1)
+    assert at10.next == ActionRef("PlaceCake", "plate_2")  # the Fallback's other child is not "next"
+    end = build_context(records, "orange_shogun").robot("orange_shogun")
+    assert (end.now.action, end.next.action) == ("PlaceCake", "ReturnHome")
+
+
+def test_pose_is_the_estimate_with_the_nearest_place_not_the_truth():
+    records = hand_match()
+    r = build_context(records, "orange_shogun", 2 * S).robot("orange_shogun")
+    assert (r.x_m, r.y_m, r.place) == (0.79, 2.84, "support_north")  # TruthPose said (0.1, 0.1)
+    assert build_context(records, "orange_shogun", 9 * S).robot("orange_shogun").place == "stack_brown_1"
+
+
+def test_team_context_has_both_robots_without_trees_and_team_totals():
+    ctx = build_context(hand_match(), None, 7 * S)
+    assert [r.name for r in ctx.robots] == ["black_samurai", "orange_shogun"]
+    assert all(r.tree is None and r.x_m is None for r in ctx.robots)
+    assert ctx.team_facts.cherries_in_basket == 3 and ctx.team_facts.cherries_collected == 4
+    assert ctx.robot("black_samurai").tree_status == "no_tree" and ctx.robot("black_samurai").place is None
+    assert [o.name for o in ctx.opponents] == ["opponent_1"]  # collided, not yet seen by the camera
+
+
+def test_opponent_last_seen_from_camera_detections():
+    o = build_context(hand_match(), None, 8 * S).opponent("opponent_1")
+    assert (o.seen, o.place, o.t_s, o.collisions) == (1, "center", 7.9, 1)
+
+
+def test_xml_round_trips_and_stays_short():
+    for seed in range(3):
+        records = synthetic_match(seed)
+        for robot in ("orange_shogun", "black_samurai", None):
+            for at in (5 * S, 20 * S, None):
+                ctx = build_context(records, robot, at)
+                text = ctx.to_xml()
+                assert QAContext.from_xml(text) == ctx
+                # robot context: tree + ~150 tokens of facts; team: two robots without trees
+                assert len(tokenize_words(text)) <= (240 if robot else 300)
+
+
+def test_builder_is_a_pure_consumer_and_contexts_at_matches_build_context():
+    records = synthetic_match(4)
+    run = records[0].event
+    assert isinstance(run, RunStarted)
+    assert fold(QAContextBuilder(), run, records) == []
+    many = contexts_at(records, [3 * S, 11 * S], robots=("black_samurai", None))
+    assert many[("black_samurai", 11 * S)] == build_context(records, "black_samurai", 11 * S)
+    assert many[(None, 3 * S)] == build_context(records, None, 3 * S)
+    assert build_context(records, "orange_shogun") == build_context(list(records), "orange_shogun")
+
+
+def test_log_without_tree_reads_mechanism_actions_and_odometry():
+    run = RunStarted(t_ns=0, run_id="x", seed=0, team="blue", opponents="none", config={}, package_version="0")
+    odo = [WheelOdometry(t_ns=k * 25_000_000, robot="black_samurai", dx_m=0.01, dy_m=0.0, dyaw_rad=0.0,
+                         vx_mps=0.4, vy_mps=0.0, wz_radps=0.0) for k in range(1, 41)]  # 0.4 m forward
+    acts = [ActionOutcome(t_ns=2 * S, robot="black_samurai", action="collect_cherries", phase="started",
+                          params={"support": "support_north", "count": 10})]
+    records = [make_record(e) for e in [run, *odo, *acts]]
+    r = build_context(records, "black_samurai").robot("black_samurai")
+    # starts on plate_blue_5 (0.225, 2.775) facing -y: dead reckoning moves it to y = 2.375
+    assert r.x_m == pytest.approx(0.225, abs=0.006) and r.y_m == pytest.approx(2.375, abs=0.006)
+    assert r.now == ActionRef("CollectCherries", "support_north", 2.0) and r.tree_status == "no_tree"
+    moving = build_context(records[:30], "black_samurai", 700_000_000).robot("black_samurai")
+    assert moving.now == ActionRef("GoTo", None, None)
+
+
+def test_relative_names_and_errors():
+    assert relative_text("not at plate_blue_2, no cake on plate_green_1", "blue") == \
+        "not at plate_2, no cake on opponent_plate_1"
+    assert relative_text("not at basket_green", "green") == "not at basket"
+    with pytest.raises(UnknownRobotError):
+        build_context(hand_match(), "opponent_1")
+    with pytest.raises(ContextFormatError):
+        QAContext.from_xml("<qa>\nscore: lots\n</qa>")
+    with pytest.raises(ContextFormatError):
+        QAContext.from_xml("not xml at all")

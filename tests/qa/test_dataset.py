@@ -1,0 +1,88 @@
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+import pytest
+
+from llm_mars.dataset.qa_samples import (
+    FAMILIES, QAConfig, generate_qa_samples, samples_from_matches, write_jsonl,
+)
+from llm_mars.qa.grader import grade, truth
+from llm_mars.qa.questions import parse_question
+from llm_mars.qa.reference import answer_from_facts
+from llm_mars.qa.synthetic import synthetic_match
+from tests.qa.records import hand_match
+
+
+@pytest.fixture(scope="module")
+def samples():
+    return generate_qa_samples(QAConfig(n_samples=1500, synthetic_matches=4, seed=3))
+
+
+def test_samples_have_the_training_format_and_every_kind(samples):
+    keys = {"context", "question", "answer", "kind", "family", "split", "subject", "robot", "at_s", "match", "param"}
+    assert all(set(s) == keys for s in samples)
+    assert all(isinstance(s["context"], str) and s["context"].startswith("<qa>") for s in samples)
+    kinds = Counter(s["kind"] for s in samples)
+    assert set(kinds) == {"count", "state", "location", "why_failed", "doing", "score", "next", "compare"}
+    assert min(kinds.values()) > 60  # kinds are drawn evenly (compare only in team contexts)
+
+
+def test_held_out_split_is_by_paraphrase_family(samples):
+    by_split: dict[str, set[str]] = {"train": set(), "test": set()}
+    for s in samples:
+        by_split[str(s["split"])].add(str(s["family"]))
+    assert by_split["train"] and by_split["test"] and not (by_split["train"] & by_split["test"])
+    assert all(f.endswith(".C") for f in by_split["test"])
+    test_questions = {s["question"] for s in samples if s["split"] == "test"}
+    train_questions = {s["question"] for s in samples if s["split"] == "train"}
+    assert not (test_questions & train_questions)
+    share = sum(s["split"] == "test" for s in samples) / len(samples)
+    assert 0.07 < share < 0.2
+
+
+def test_every_question_reads_back_and_the_answer_is_the_graded_truth(samples):
+    for s in samples:
+        q = parse_question(str(s["question"]))
+        robot = s["robot"] if s["kind"] not in ("score", "compare") and s["subject"] != "opponent" else None
+        assert (q.kind, q.subject, q.robot, q.param) == (s["kind"], s["subject"], robot, s["param"]), s["question"]
+        assert answer_from_facts(str(s["context"]), str(s["question"])) == s["answer"]
+        assert grade(str(s["answer"]), truth(q, str(s["context"])), str(s["context"])).correct
+
+
+def test_generation_is_deterministic_and_writes_jsonl(tmp_path):
+    cfg = QAConfig(n_samples=40, synthetic_matches=2, seed=5)
+    a, b = generate_qa_samples(cfg), generate_qa_samples(cfg)
+    assert a == b and a != generate_qa_samples(QAConfig(n_samples=40, synthetic_matches=2, seed=6))
+    path = tmp_path / "qa.jsonl"
+    assert write_jsonl(a, path) == 40
+    assert [json.loads(line) for line in path.read_text().splitlines()] == a
+
+
+def test_samples_from_given_records():
+    out = samples_from_matches([("hand", hand_match())], 30, QAConfig(seed=1, points_per_match=6))
+    assert {s["match"] for s in out} == {"hand"} and len(out) == 30
+    held = [s for s in out if s["kind"] == "count" and s["subject"] == "cherries_collected" and s["robot"]]
+    for s in held:
+        assert s["answer"].rstrip(".").endswith(("0 cherries", "4 cherries"))
+
+
+def test_templates_of_every_family_parse_with_their_slots():
+    slots = {"robot": "Orange Shogun", "when": " at 12 s", "color": "pink", "part": "the basket", "opp": "opponent 2",
+             "verb": "collected", "inf": "collect", "noun": "cherries", "a": "Black Samurai", "b": "Orange Shogun"}
+    for (kind, subject), families in FAMILIES.items():
+        for family in families:
+            for template in family:
+                q = parse_question(template.format(**slots))
+                assert (q.kind, q.at_s) == (kind, 12.0), template
+                if kind not in ("compare", "score") and subject != "opponent":
+                    assert q.robot == "orange_shogun", template
+                assert q.subject == ("cherries_collected" if kind == "compare" else subject), template
+
+
+def test_synthetic_matches_vary_with_the_seed():
+    a, b = synthetic_match(0), synthetic_match(1)
+    assert a == synthetic_match(0) and a != b
+    trees = [{r.event.xml for r in m if r.topic.endswith("/bt/tree")} for m in (a, b)]
+    assert trees[0] != trees[1]  # other stacks, plates and support
