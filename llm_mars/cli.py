@@ -10,7 +10,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any, Callable, NoReturn
+from typing import Any
 
 from . import __version__
 
@@ -23,11 +23,6 @@ class UserError(Exception):
 
 def _print_json(obj: Any) -> None:
     print(json.dumps(obj, indent=2, sort_keys=True, default=str))
-
-
-def _not_landed(job: str, issue: int, what: str) -> NoReturn:
-    print(f"llm-mars {job}: not available yet ({what}, issue #{issue}, has not landed)", file=sys.stderr)
-    raise SystemExit(EXIT_USAGE)
 
 
 # -- log ------------------------------------------------------------------------------------------
@@ -93,11 +88,188 @@ def cmd_schemas_export(args: argparse.Namespace) -> int:
 
 # -- match ----------------------------------------------------------------------------------------
 def cmd_match(args: argparse.Namespace) -> int:
+    from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy
+
+    spec = MatchSpec(seed=args.seed, team=args.team, opponents=args.opponents)
+    kwargs: dict[str, Any] = {}
+    if args.tree:
+        trees = load_tree_arguments(args.tree)
+        source = "trees " + ", ".join(args.tree)
+    else:
+        from .commanding import default_command, default_model_available, generate_for_match
+
+        if args.operator_command is None and args.base_model is None and not default_model_available():
+            trees = {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")}
+            source = "the shipped strategy legendary_team.xml (no default model is shipped yet)"
+        else:
+            text = args.operator_command or default_command()
+            trees, kwargs = generate_for_match(text, args.team, base_model=args.base_model,
+                                               bt_adapter=args.bt_adapter)
+            source = f"command {text!r}"
+    result, path = play_to_log(spec, trees, out=args.out, **kwargs)
+    if args.json:
+        _print_json({"log": str(path), "run_id": result.run_id, "scores": result.scores,
+                     "end_reason": result.end_reason, "end_s": result.end_s, "trees": result.tree_status})
+        return 0
+    team, other = args.team, ("green" if args.team == "blue" else "blue")
+    print(f"match {result.run_id}: {source}, seed {args.seed}, opponents {args.opponents}")
+    print(f"score: {team} {result.scores[team]} - {other} {result.scores[other]}  "
+          f"({result.end_reason} at {result.end_s:.1f} s)")
+    for robot, status in result.tree_status.items():
+        print(f"  {robot}: tree {status}")
+    print(f"log: {path}")
+    return 0
+
+
+# -- generate -------------------------------------------------------------------------------------
+def _generator(base_model: str | None, bt_adapter: str | None = None, qa_adapter: str | None = None):
+    from .llm.generate import TreeGenerator, load_default_model
+
+    if base_model is None and bt_adapter is None and qa_adapter is None:
+        return load_default_model()
+    return TreeGenerator(base_path=base_model, bt_adapter=bt_adapter, qa_adapter=qa_adapter)
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    from .llm.generate import CommandRefused
+
     try:
-        from .match import run_match_cli
-    except ImportError:
-        _not_landed("match", 3, "the simulated match")
-    return run_match_cli(args)
+        g = _generator(args.base_model, args.bt_adapter).generate(args.text, team=args.team)
+    except CommandRefused as e:
+        raise UserError(str(e)) from None
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        for robot, xml in g.trees.items():
+            (out / f"{robot}.xml").write_text(xml)
+        (out / "team.xml").write_text(g.document)
+    if args.json:
+        _print_json({"program": g.program, "tasks": g.tasks, "trees": g.trees, "latency_s": g.latency_s,
+                     "model_id": g.model_id, "base_hash": g.base_hash, "adapter_id": g.adapter_id,
+                     "adapter_hash": g.adapter_hash, "decoding": g.decoding})
+    elif not args.out:
+        print(f"<!-- program: {g.program} -->")
+        print(g.document)
+    else:
+        print(f"wrote {', '.join(f'{r}.xml' for r in g.trees)} and team.xml to {args.out} "
+              f"({g.latency_s:.2f} s): {g.program}")
+    return 0
+
+
+# -- ask / chat -----------------------------------------------------------------------------------
+def cmd_ask(args: argparse.Namespace) -> int:
+    from .qa.ask import ask
+
+    answerer = None
+    if args.qa_adapter:
+        answerer = _generator(None, None, args.qa_adapter).answer
+    result = ask(args.log, args.question, robot=args.robot, at_s=args.at, answerer=answerer)
+    if args.json:
+        _print_json(result.__dict__)
+    else:
+        print(result.answer)
+        where = f"{result.robot or 'team'} at {result.at_s:.1f} s" if result.at_s is not None else \
+            f"{result.robot or 'team'} at the end"
+        print(f"({where}; answered by {result.answerer})", file=sys.stderr)
+    return 0
+
+
+def cmd_chat(args: argparse.Namespace) -> int:
+    from .chat_session import run_chat
+
+    return run_chat(sys.stdin, sys.stdout, seed=args.seed, opponents=args.opponents, team=args.team,
+                    logs_dir=args.logs)
+
+
+# -- replay / sql / view / eval -------------------------------------------------------------------
+def cmd_replay(args: argparse.Namespace) -> int:
+    if args.bt_adapter or args.qa_adapter:
+        from .replay.adapters import replay_with_adapters
+
+        report = replay_with_adapters(args.log, bt_adapter=args.bt_adapter, qa_adapter=args.qa_adapter,
+                                      base_model=args.base_model, out=args.out)
+        if args.json:
+            _print_json(report.to_json())
+        else:
+            print(report.text())
+        return 0
+    from .replay.consumers import replay_consumers
+
+    names = [n.strip() for n in args.consumers.split(",") if n.strip()]
+    result = replay_consumers(args.log, names, start_s=args.start, end_s=args.end, topics=args.topics,
+                              out_path=args.out, verify=args.verify)
+    if args.json:
+        _print_json(result.to_json())
+    else:
+        print(result.summary())
+        if args.verify:
+            for line in result.count_lines():
+                print("  " + line)
+    return 0 if result.ok is not False else 1
+
+
+def cmd_sql(args: argparse.Namespace) -> int:
+    from .store.errors import StoreError
+    from .store.query import sql
+
+    try:
+        print(sql(args.query, logs_dir=args.logs, fmt=args.format))
+    except StoreError as e:
+        raise UserError(str(e)) from None
+    return 0
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from .viz.rerun_export import export_rerun
+
+    info = export_rerun(args.log, args.out)
+    print(f"wrote {args.out}: recording {info.get('recording_id')}, "
+          f"{len(info.get('entities', []))} entities (open it with `rerun {args.out}`)")
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from .eval.bench_format import shipped_bench_path
+    from .eval.runner import evaluate, regrade_logs
+    from .eval.simulate import match_simulator
+
+    bench = args.bench or str(shipped_bench_path())
+    if args.logs:
+        summary = regrade_logs(args.logs, bench, out_dir=args.out)
+    elif args.trees:
+        summary = evaluate(bench, args.out, trees_dir=args.trees, simulate=match_simulator())
+    else:
+        from .eval.model_eval import model_generator
+
+        generate, provenance = model_generator(args.base_model, args.bt_adapter)
+        summary = evaluate(bench, args.out, generator=generate, simulate=match_simulator(provenance))
+    if args.json:
+        _print_json({k: v for k, v in summary.items() if k != "items"})
+    else:
+        print((Path(args.out) / "report.md").read_text())
+        print(f"report: {Path(args.out) / 'report.md'}, plot: {Path(args.out) / 'accuracy.png'}")
+    return 0
+
+
+# -- train ----------------------------------------------------------------------------------------
+def cmd_train(args: argparse.Namespace) -> int:
+    from .llm import train
+
+    out = args.out or {"dataset": "out/dataset", "base": "out/model/base", "bt": "out/model/bt",
+                       "qa": "out/model/qa"}[args.stage]
+    minutes = args.minutes
+    if args.stage == "dataset":
+        info = train.build_dataset(out, seed=args.seed)
+    elif args.stage == "base":
+        info = train.train_base(train.BaseTrainConfig(out_dir=out, max_minutes=minutes or 30.0, seed=args.seed))
+    else:
+        base = args.base_model or "out/model/base"
+        if not Path(base, "config.json").is_file():
+            raise UserError(f"no base model at {base}: run `llm-mars train base` first or give --base-model")
+        fn = train.train_bt if args.stage == "bt" else train.train_qa
+        info = fn(base, out, max_minutes=minutes or 5.0, seed=args.seed)
+    _print_json(info)
+    return 0
 
 
 # -- bench ----------------------------------------------------------------------------------------
@@ -116,13 +288,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.json or not args.output:
         print(text)
     return 0
-
-
-def _stub(job: str, issue: int, what: str) -> Callable[[argparse.Namespace], int]:
-    def handler(args: argparse.Namespace) -> int:
-        _not_landed(job, issue, what)
-
-    return handler
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -149,7 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--base-model", default=None)
     g.add_argument("--bt-adapter", default=None)
     g.add_argument("--json", action="store_true")
-    g.set_defaults(func=_stub("generate", 7, "the language model"))
+    g.set_defaults(func=cmd_generate)
 
     a = sub.add_parser("ask", help="ask a question about a recorded match")
     a.add_argument("log")
@@ -158,14 +323,19 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--at", type=float, default=None, help="seconds into the match")
     a.add_argument("--qa-adapter", default=None)
     a.add_argument("--json", action="store_true")
-    a.set_defaults(func=_stub("ask", 8, "question answering"))
+    a.set_defaults(func=cmd_ask)
 
     c = sub.add_parser("chat", help="talk to the team: commands and questions")
-    c.set_defaults(func=_stub("chat", 8, "dialogue"))
+    c.add_argument("--seed", type=int, default=0)
+    c.add_argument("--opponents", default="patrol", choices=["none", "static", "patrol", "contest"])
+    c.add_argument("--team", default="blue", choices=["blue", "green"])
+    c.add_argument("--logs", default="logs")
+    c.set_defaults(func=cmd_chat)
 
     r = sub.add_parser("replay", help="re-run consumers or a new adapter over a recorded log")
     r.add_argument("log")
-    r.add_argument("--consumers", default="localization,qa_context,eval")
+    r.add_argument("--consumers", default="perception,localization",
+                   help="comma-separated: perception, localization, dead_reckoning, qa_context, eval")
     r.add_argument("--verify", action="store_true")
     r.add_argument("--start", type=float, default=None)
     r.add_argument("--end", type=float, default=None)
@@ -175,13 +345,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--base-model", default=None)
     r.add_argument("-o", "--out", default=None)
     r.add_argument("--json", action="store_true")
-    r.set_defaults(func=_stub("replay", 9, "replay"))
+    r.set_defaults(func=cmd_replay)
 
     s = sub.add_parser("sql", help="SQL (DuckDB) over every recorded run")
     s.add_argument("query")
     s.add_argument("--logs", default="logs")
     s.add_argument("--format", default="table", choices=["table", "csv", "json"])
-    s.set_defaults(func=_stub("sql", 9, "SQL over runs"))
+    s.set_defaults(func=cmd_sql)
 
     e = sub.add_parser("eval", help="grade trees on a benchmark (by executing them)")
     e.add_argument("--bench", required=False, default=None)
@@ -189,12 +359,14 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--logs", default=None)
     e.add_argument("--out", default="out/eval")
     e.add_argument("--json", action="store_true")
-    e.set_defaults(func=_stub("eval", 6, "evaluation"))
+    e.add_argument("--base-model", default=None)
+    e.add_argument("--bt-adapter", default=None)
+    e.set_defaults(func=cmd_eval)
 
     v = sub.add_parser("view", help="write a Rerun recording of a match")
     v.add_argument("log")
     v.add_argument("-o", "--out", default="match.rrd")
-    v.set_defaults(func=_stub("view", 9, "the match viewer"))
+    v.set_defaults(func=cmd_view)
 
     lg = sub.add_parser("log", help="inspect, check and recover logs")
     lsub = lg.add_subparsers(dest="log_command", required=True, metavar="ACTION")
@@ -217,7 +389,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--out", default=None)
     t.add_argument("--minutes", type=float, default=None)
     t.add_argument("--seed", type=int, default=0)
-    t.set_defaults(func=_stub("train", 7, "training"))
+    t.add_argument("--base-model", default=None, help="base model folder for bt/qa (default out/model/base)")
+    t.set_defaults(func=cmd_train)
 
     b = sub.add_parser("bench", help="benchmarks, written as JSON")
     b.add_argument("name", choices=[*BENCHES, "all"])

@@ -32,6 +32,11 @@ class LiveConsumers:
         self.sink.write(event, robot)
         self._feed(record)
 
+    def feed(self, record: Record) -> None:
+        """An input that is already in a log (replay): through the consumers, not written again."""
+        self._release(record.log_time_ns)
+        self._feed(record)
+
     def flush(self) -> None:
         """Release every pending event (end of the match)."""
         self._release(None)

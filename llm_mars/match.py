@@ -214,3 +214,30 @@ def load_tree_arguments(pairs: list[str]) -> dict[str, str]:
 
 def document_tree_ids(xml: str) -> list[str]:
     return list(parse_document(xml).trees)
+
+
+DEFAULT_STRATEGY = "legendary_team.xml"
+
+
+def shipped_strategy(name: str = DEFAULT_STRATEGY) -> str:
+    from importlib import resources
+
+    return resources.files("llm_mars.data").joinpath("strategies", name).read_text()
+
+
+def play_to_log(
+    spec: MatchSpec,
+    trees: dict[str, str],
+    out: str | Path | None = None,
+    logs_dir: str | Path = "logs",
+    **kwargs: Any,
+) -> tuple[MatchResult, Path]:
+    """Run a match into an MCAP log (default ``logs/<run id>.mcap``); returns the result and the path."""
+    from .log.writer import LogWriter
+
+    run_id = spec.run_id or run_id_for(spec, trees, kwargs.get("command"))
+    path = Path(out) if out is not None else Path(logs_dir) / f"{run_id}.mcap"
+    spec = MatchSpec(**{**spec.__dict__, "run_id": run_id})
+    with LogWriter(path) as log:
+        result = run_match(spec, trees, log, **kwargs)
+    return result, path

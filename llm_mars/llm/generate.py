@@ -14,7 +14,6 @@ import hashlib
 import re
 import time
 from dataclasses import dataclass, field
-from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -61,6 +60,15 @@ class Generation:
     n_tokens: int = 0
     raw_output: str = ""
     extras: dict[str, Any] = field(default_factory=dict)
+
+
+    def events(self, command_id: int, t_ns: int) -> list[Any]:
+        """One TreeGenerated event per robot, carrying the model, adapter and decoding provenance."""
+        from ..msgs.bt import TreeGenerated
+
+        return [TreeGenerated(t_ns=t_ns, robot=robot, command_id=command_id, xml=xml, model_id=self.model_id,
+                              base_hash=self.base_hash, adapter_id=self.adapter_id, adapter_hash=self.adapter_hash,
+                              decoding=self.decoding) for robot, xml in self.trees.items()]
 
 
 def default_model_dir() -> Path:
@@ -154,6 +162,7 @@ class TreeGenerator:
         self.word_level = is_word_level(self.tok)
         self._vocab_size = int(self.model.config.vocab_size) if hasattr(self.model, "config") else len(self.tok)
         self._compiler = self._make_compiler()
+        self._grammar_cache: dict[str, Any] = {}
 
     # ------------------------------------------------------------ adapters
     def set_adapter(self, name: str | None) -> float:
@@ -196,9 +205,14 @@ class TreeGenerator:
             info = xgr.TokenizerInfo.from_huggingface(self.tok, vocab_size=self._vocab_size)
         return xgr.GrammarCompiler(info, max_threads=1)
 
-    @lru_cache(maxsize=256)
     def _compiled(self, ebnf: str) -> Any:
-        return self._compiler.compile_grammar(ebnf)
+        # Per-command grammars repeat (same value sets); compiling is ~2-6 ms, a cache hit ~0.
+        hit = self._grammar_cache.get(ebnf)
+        if hit is None:
+            if len(self._grammar_cache) >= 512:
+                self._grammar_cache.clear()
+            hit = self._grammar_cache[ebnf] = self._compiler.compile_grammar(ebnf)
+        return hit
 
     # ------------------------------------------------------------ decoding
     @torch.no_grad()

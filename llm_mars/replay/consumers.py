@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
+from ..live import LiveConsumers
+from ..log.bulk import scan_messages
 from ..log.codec import DecodeError, decode, encode
 from ..log.errors import CorruptLogError
 from ..log.reader import LogReader
@@ -35,7 +37,6 @@ from ..log.writer import LogWriter
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.operator import CommandReceived
 from ..msgs.run import RunStarted
-from ..store.mcap_scan import scan_messages
 from .diff import first_difference, format_pair
 from .registry import make_consumer
 
@@ -199,26 +200,30 @@ def replay_consumers(
 
     records, span = _read(reader, lambda t: is_input(t) or (verify and is_derived(t)), end_ns)
     inputs = [r for r in records if is_input(r.topic)]
-    states = [c.initial(run) for c in consumers]
     derived: dict[str, list[Record]] = defaultdict(list)
     hashes: dict[str, Any] = {}
     out: list[Record] = []
+
+    class _Collect:
+        """Where the consumers' derived events go: the window's are kept, hashed and counted."""
+
+        def write(self, event: Event, robot: str | None = None) -> None:
+            rec = make_record(event, robot)
+            if (start_ns is None or rec.log_time_ns >= start_ns) and (end_ns is None or rec.log_time_ns < end_ns):
+                derived[rec.topic].append(rec)
+                h = hashes.get(rec.topic)
+                if h is None:
+                    h = hashes[rec.topic] = hashlib.sha256()
+                h.update(_event_hash(rec.topic, rec.event))
+                out.append(rec)
+
+    # The same mechanism as a live match (llm_mars.live): derived events go on to every consumer, and
+    # one stamped in the future (camera detections) waits until the stream reaches its time.
+    live = LiveConsumers(_Collect(), run, consumers)
     for record in inputs:
-        upstream: list[Record] = []  # what earlier consumers derived from this record: later ones see it
-        for i, consumer in enumerate(consumers):
-            emitted_here: list[Record] = []
-            for item in (record, *upstream):
-                states[i], emitted = consumer.step(states[i], item)
-                emitted_here.extend(make_record(event, robot) for event, robot in emitted)
-            for rec in emitted_here:
-                if (start_ns is None or rec.log_time_ns >= start_ns) and (end_ns is None or rec.log_time_ns < end_ns):
-                    derived[rec.topic].append(rec)
-                    h = hashes.get(rec.topic)
-                    if h is None:
-                        h = hashes[rec.topic] = hashlib.sha256()
-                    h.update(_event_hash(rec.topic, rec.event))
-                    out.append(rec)
-            upstream.extend(emitted_here)
+        live.feed(record)
+    live.flush()
+    states = live.states
     outcomes: dict[str, Any] = {}
     for name, consumer, state in zip(consumer_names, consumers, states):
         result_fn = getattr(consumer, "result", None)
@@ -247,7 +252,7 @@ def replay_consumers(
 def _read(reader: LogReader, keep: Callable[[str], bool], end_ns: int | None) -> tuple[list[Record], float]:
     """Decode the records on the kept topics before end_ns, in log-time order; and the span of the log read.
 
-    The undecoded bulk read (store.mcap_scan) costs a tenth of mcap's reader; decoding stays with the codec.
+    The undecoded bulk read (log.bulk) costs a tenth of mcap's reader; decoding stays with the codec.
     """
     batch = scan_messages(reader.path)
     out: list[Record] = []

@@ -33,6 +33,8 @@ CONSUMERS: dict[str, ConsumerSpec] = {
     for spec in (
         ConsumerSpec("dead_reckoning", "llm_mars.replay.dead_reckoning", "DeadReckoningConsumer",
                      "odometry-only pose estimate (the baseline localization must beat)"),
+        ConsumerSpec("perception", "llm_mars.perception.detect", "PerceptionConsumer",
+                     "camera detections: ArUco robots, Hough cakes (/camera/detections)"),
         ConsumerSpec("localization", "llm_mars.localization.consumer", "LocalizationConsumer",
                      "particle filter pose estimates (/{robot}/pose_estimate, .../covariance)"),
         ConsumerSpec("qa_context", "llm_mars.qa.context", "QAContextBuilder",

@@ -33,7 +33,7 @@ from ..log.errors import LogError
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
 from .errors import StoreError
-from .mcap_scan import RawBatch, scan_messages
+from ..log.bulk import RawBatch, scan_messages
 from .tables import ALL_TABLES, RUNS, definitions_hash
 
 INDEX_DIRNAME = ".llm_mars_index"

@@ -68,3 +68,17 @@ def test_no_grammar_mode_reports_unparsable_output_as_refusal(tiny_model: dict[s
         assert out.decoding["grammar"] == "none"
     except CommandRefused as e:
         assert "does not parse" in e.reason
+
+
+def test_generation_becomes_one_tree_event_per_robot_with_provenance(gen: TreeGenerator) -> None:
+    out = gen.generate("orange shogun, go home")
+    events = out.events(command_id=3, t_ns=1_000)
+    assert [e.robot for e in events] == ["black_samurai", "orange_shogun"]
+    assert all(e.base_hash == gen.base_hash and e.adapter_id == "bt" and e.command_id == 3 for e in events)
+    assert events[1].xml == out.trees["orange_shogun"] and events[0].decoding["strategy"] == "greedy"
+
+
+def test_package_exports_the_public_api() -> None:
+    import llm_mars.llm as llm
+
+    assert llm.TreeGenerator is TreeGenerator and llm.CommandRefused is CommandRefused

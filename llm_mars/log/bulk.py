@@ -18,7 +18,7 @@ from pathlib import Path
 
 from mcap.reader import make_reader
 
-from ..log.reader import LogReader
+from .reader import LogReader
 
 _OP_MESSAGE = 0x05
 _U64 = struct.Struct("<Q").unpack_from
