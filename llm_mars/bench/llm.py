@@ -65,7 +65,7 @@ def run(quick: bool = False) -> dict[str, Any]:
         "model": {"model_id": gen.model_id, "base_hash": gen.base_hash,
                   "adapters": {k: v[1] for k, v in gen.adapters.items()}},
         "decoding": {"strategy": "greedy", "grammar": gen.decoding.grammar,
-                     "max_new_tokens": gen.decoding.max_new_tokens, "threads": 1},
+                     "max_new_tokens": gen.max_new_tokens, "threads": 1},
         "config": {"quick": quick, "commands_per_task_count": per_n, "split": "test", "data_seed": 123},
         "peer": PEER,
     }

@@ -40,7 +40,9 @@ class CommandRefused(ValueError):
 
 @dataclass(frozen=True)
 class DecodingConfig:
-    max_new_tokens: int = 160  # a 6-task program is ~45 tokens; 8 items x 2 robots stays well under
+    # None: the longest program the grammar admits (3 sections x 8 items x 3 wrapped tasks = 630 word tokens;
+    # more for a generic BPE tokenizer), so a grammatical output is never cut. A trained model stops at ~50.
+    max_new_tokens: int | None = None
     grammar: str = "per_command"  # per_command | full | none
     max_answer_tokens: int = 24
 
@@ -164,6 +166,12 @@ class TreeGenerator:
         self._compiler = self._make_compiler()
         self._grammar_cache: dict[str, Any] = {}
 
+    @property
+    def max_new_tokens(self) -> int:
+        if self.decoding.max_new_tokens is not None:
+            return self.decoding.max_new_tokens
+        return 640 if self.word_level else 2000
+
     # ------------------------------------------------------------ adapters
     def set_adapter(self, name: str | None) -> float:
         """Make ``name`` ("bt", "qa", or None for the bare base) active; returns the seconds it took."""
@@ -263,7 +271,7 @@ class TreeGenerator:
         t0 = time.perf_counter()
         self._use("bt")
         ebnf = self.grammar_for(text)
-        ids = self._greedy(self._bt_prompt(text, team), self.decoding.max_new_tokens, ebnf)
+        ids = self._greedy(self._bt_prompt(text, team), self.max_new_tokens, ebnf)
         words = self._decode_words(ids)
         raw = " ".join(words)
         try:
@@ -275,7 +283,7 @@ class TreeGenerator:
         latency = time.perf_counter() - t0
         path, ahash = self.adapters.get("bt", ("", ""))
         decoding = {"strategy": "greedy", "grammar": self.decoding.grammar, "max_new_tokens":
-                    self.decoding.max_new_tokens, "grammar_sha": hashlib.sha256((ebnf or "").encode()).hexdigest()[:12],
+                    self.max_new_tokens, "grammar_sha": hashlib.sha256((ebnf or "").encode()).hexdigest()[:12],
                     "format": "task-program-v1", "expansion": "llm_mars.llm.expand"}
         return Generation(trees=exp.trees, document=exp.document, program=format_program(prog),
                           tasks=[t.as_dict() for t in exp.program.tasks()], model_id=self.model_id,

@@ -18,9 +18,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..dataset.paraphrase import NUMBER_WORDS, ORDINALS
-from .program import (COLORS, MAX_TASKS_PER_ROBOT, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS, tokenize_words)
+from .program import (COLORS, MAX_ITEMS_PER_ROBOT, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS,
+                      tokenize_words)
 
-MAX_TASKS_PER_WRAPPER = 3
 _WORD_NUMBERS = {w: n for n, w in NUMBER_WORDS.items()} | {w: n for n, w in ORDINALS.items()} | {
     "once": 1, "twice": 2, "thrice": 3, "a couple": 2, "half": 50, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4,
     "5th": 5, "dozen": 12}
@@ -99,7 +99,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
         "bs": '" black_samurai" " :" items',
         "os": '" orange_shogun" " :" items',
         "anyr": '" any" " :" items',
-        "items": f'item (" ;" item){{0,{MAX_TASKS_PER_ROBOT - 1}}}',
+        "items": f'item (" ;" item){{0,{MAX_ITEMS_PER_ROBOT - 1}}}',
         "item": "task | retry | fallback | timeleft",
         "retry": f'" retry" nretry " (" task (" ;" task){{0,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',
         "fallback": f'" fallback" " (" task (" ;" task){{1,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',

@@ -26,7 +26,8 @@ RECIPES: tuple[str, ...] = ("legendary", "any")
 N_PLATES = 5
 N_STACKS = 4
 N_WAYPOINTS = 4
-MAX_TASKS_PER_ROBOT = 8
+MAX_ITEMS_PER_ROBOT = 8  # tasks or wrapped groups per robot
+MAX_TASKS_PER_WRAPPER = 3
 MAX_NUMBER = 999
 
 # Task types of the evaluation (eval/bench_format.py uses the same names).
@@ -285,6 +286,8 @@ def _parse_item(r: _Reader, robot: str) -> Item:
         r.take(";")
         tasks.append(_parse_task(r, robot))
     r.take(")")
+    if len(tasks) > MAX_TASKS_PER_WRAPPER:
+        raise ProgramError(f"{kind} before token {r.i} wraps {len(tasks)} tasks; at most {MAX_TASKS_PER_WRAPPER}")
     if kind == "fallback" and len(tasks) < 2:
         raise ProgramError(f"fallback before token {r.i} needs at least two alternatives")
     return Wrapper(kind, value, tuple(tasks))
@@ -306,9 +309,9 @@ def parse_program(text: str | list[str]) -> Program:
         while r.peek() == ";":
             r.take(";")
             items.append(_parse_item(r, robot))
-        n_tasks = sum(len(i.tasks) if isinstance(i, Wrapper) else 1 for i in items)
-        if n_tasks > MAX_TASKS_PER_ROBOT:
-            raise ProgramError(f"robot {robot!r} has {n_tasks} tasks; at most {MAX_TASKS_PER_ROBOT}")
+        # The same bounds as the grammar (grammar.py), so every grammatical program parses.
+        if len(items) > MAX_ITEMS_PER_ROBOT:
+            raise ProgramError(f"robot {robot!r} has {len(items)} items; at most {MAX_ITEMS_PER_ROBOT}")
         sections.append((robot, tuple(items)))
         if r.peek() is None:
             break

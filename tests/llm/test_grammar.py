@@ -47,3 +47,14 @@ def test_slots_fall_back_to_full_range_when_the_command_names_none() -> None:
 
 def test_number_words_and_compounds_are_read() -> None:
     assert command_numbers("twenty five seconds, then the second plate, twice, 12") >= {20, 25, 2, 12}
+
+
+def test_longest_grammatical_program_parses_and_fits_the_token_budget() -> None:
+    from llm_mars.llm.program import parse_program, tokenize_words
+
+    item = "retry 9 ( steal_cake opponent plate 1 plate 2 ; steal_cake opponent plate 1 plate 2 ; estimate_score 999 )"
+    section = " ; ".join([item] * 8)
+    text = " | ".join(f"{r} : {section}" for r in ("black_samurai", "orange_shogun", "any"))
+    assert _accepts(program_ebnf(FULL), text)
+    assert len(parse_program(text).tasks()) == 72
+    assert len(tokenize_words(text)) + 1 <= 640  # DecodingConfig's budget for the word-level tokenizer

@@ -29,6 +29,7 @@ def test_digit_tokens_merge_into_numbers() -> None:
     ("orange_shogun : return_home | black_samurai : return_home", "order"),
     ("black_samurai : fallback ( return_home )", "two alternatives"),
     ("black_samurai : " + " ; ".join(["return_home"] * 9), "at most 8"),
+    ("black_samurai : retry 2 ( wait 1 ; wait 2 ; wait 3 ; wait 4 )", "at most 3"),
 ])
 def test_bad_programs_raise_with_reason(bad: str, what: str) -> None:
     with pytest.raises(ProgramError, match=what):
