@@ -183,10 +183,32 @@ def cmd_chat(args: argparse.Namespace) -> int:
 
 # -- replay / sql / view / eval -------------------------------------------------------------------
 def cmd_replay(args: argparse.Namespace) -> int:
+    names = [n.strip() for n in args.consumers.split(",") if n.strip()]
+    if len(args.log) > 1 or args.backend != "local" or args.workers is not None:
+        from .replay.many import replay_adapters_many, replay_many
+
+        with _backend(args) as backend:
+            if args.bt_adapter or args.qa_adapter:
+                reports = replay_adapters_many(args.log, backend, bt_adapter=args.bt_adapter,
+                                               qa_adapter=args.qa_adapter, base_model=args.base_model,
+                                               out_dir=args.out_dir)
+                for log, report in zip(args.log, reports):
+                    print(f"== {log}")
+                    print(report.text())
+                return 0
+            results = replay_many(args.log, names, backend, start_s=args.start, end_s=args.end, topics=args.topics,
+                                  verify=args.verify, out_dir=args.out_dir)
+        if args.json:
+            _print_json([r.to_json() for r in results])
+        else:
+            for r in results:
+                print(r.summary())
+        return 1 if any(r.ok is False for r in results) else 0
+    log = args.log[0]
     if args.bt_adapter or args.qa_adapter:
         from .replay.adapters import replay_with_adapters
 
-        report = replay_with_adapters(args.log, bt_adapter=args.bt_adapter, qa_adapter=args.qa_adapter,
+        report = replay_with_adapters(log, bt_adapter=args.bt_adapter, qa_adapter=args.qa_adapter,
                                       base_model=args.base_model, out=args.out)
         if args.json:
             _print_json(report.to_json())
@@ -195,8 +217,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         return 0
     from .replay.consumers import replay_consumers
 
-    names = [n.strip() for n in args.consumers.split(",") if n.strip()]
-    result = replay_consumers(args.log, names, start_s=args.start, end_s=args.end, topics=args.topics,
+    result = replay_consumers(log, names, start_s=args.start, end_s=args.end, topics=args.topics,
                               out_path=args.out, verify=args.verify)
     if args.json:
         _print_json(result.to_json())
@@ -228,21 +249,32 @@ def cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
+def _backend(args: argparse.Namespace):
+    from .batch.backend import make_backend
+
+    return make_backend(args.backend, workers=args.workers, address=args.address, shared_fs=args.shared_fs)
+
+
 def cmd_eval(args: argparse.Namespace) -> int:
+    from .batch.backend import BatchError
+    from .batch.eval_jobs import MatchSimulate, ModelTrees
     from .eval.bench_format import shipped_bench_path
     from .eval.runner import evaluate, regrade_logs
-    from .eval.simulate import match_simulator
 
     bench = args.bench or str(shipped_bench_path())
-    if args.logs:
-        summary = regrade_logs(args.logs, bench, out_dir=args.out)
-    elif args.trees:
-        summary = evaluate(bench, args.out, trees_dir=args.trees, simulate=match_simulator())
-    else:
-        from .eval.model_eval import model_generator
-
-        generate, provenance = model_generator(args.base_model, args.bt_adapter)
-        summary = evaluate(bench, args.out, generator=generate, simulate=match_simulator(provenance))
+    try:
+        if args.logs:
+            summary = regrade_logs(args.logs, bench, out_dir=args.out)
+        else:
+            with _backend(args) as backend:
+                if args.trees:
+                    summary = evaluate(bench, args.out, trees_dir=args.trees, simulate=MatchSimulate(), backend=backend)
+                else:
+                    trees = ModelTrees(args.base_model, args.bt_adapter)
+                    summary = evaluate(bench, args.out, generator=trees, simulate=MatchSimulate(trees),
+                                       backend=backend)
+    except BatchError as e:
+        raise UserError(str(e)) from None
     if args.json:
         _print_json({k: v for k, v in summary.items() if k != "items"})
     else:
@@ -290,6 +322,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_backend_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--backend", default="local", choices=["local", "ray"], help="where the matches run")
+    p.add_argument("--workers", type=int, default=None, help="local processes (default: all CPUs; 1: in-process)")
+    p.add_argument("--address", default=None, help="Ray cluster address HOST:6379 (default: a private local Ray)")
+    p.add_argument("--shared-fs", action="store_true", help="workers see the driver's disk: they write logs in place")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="llm-mars", description="A language model runs two Eurobot robots.")
     p.add_argument("--version", action="version", version=f"llm-mars {__version__}")
@@ -333,7 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.set_defaults(func=cmd_chat)
 
     r = sub.add_parser("replay", help="re-run consumers or a new adapter over a recorded log")
-    r.add_argument("log")
+    r.add_argument("log", nargs="+")
     r.add_argument("--consumers", default="perception,localization",
                    help="comma-separated: perception, localization, dead_reckoning, qa_context, eval")
     r.add_argument("--verify", action="store_true")
@@ -344,7 +383,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--qa-adapter", default=None)
     r.add_argument("--base-model", default=None)
     r.add_argument("-o", "--out", default=None)
+    r.add_argument("--out-dir", default=None, help="with several logs: where derived logs go")
     r.add_argument("--json", action="store_true")
+    _add_backend_options(r)
     r.set_defaults(func=cmd_replay)
 
     s = sub.add_parser("sql", help="SQL (DuckDB) over every recorded run")
@@ -361,6 +402,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true")
     e.add_argument("--base-model", default=None)
     e.add_argument("--bt-adapter", default=None)
+    _add_backend_options(e)
     e.set_defaults(func=cmd_eval)
 
     v = sub.add_parser("view", help="write a Rerun recording of a match")

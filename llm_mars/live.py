@@ -45,6 +45,10 @@ class LiveConsumers:
         while self._pending and (now_ns is None or self._pending[0].log_time_ns <= now_ns):
             record = self._pending.pop(0)
             self.sink.write(record.event, record.robot)
+            # A derived event released late is still derived: the robots must see it (camera
+            # detections are all stamped 100 ms after exposure, so they all come this way).
+            if self.on_derived is not None:
+                self.on_derived(record)
             self._feed(record)
 
     def _feed(self, record: Record) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -82,12 +83,23 @@ def sim_config(spec: MatchSpec) -> SimConfig:
                      opponent_cakes={k: tuple(v) for k, v in spec.opponent_cakes.items()})
 
 
+# A camera sighting is 100..300 ms old when the robots use it (5 Hz, published 100 ms after
+# exposure), and an opponent covers up to 0.15 m in that time. So each opponent is extrapolated
+# with the velocity of its last two sightings (a sighting's noise is ~1 cm, so over 0.2 s the
+# velocity is good to ~0.1 m/s), at most EXTRAPOLATE_MAX_NS ahead, and its disc is grown by what
+# it may have moved meanwhile beyond that guess.
+EXTRAPOLATE_MAX_NS = 400_000_000
+OPPONENT_SPEED_MARGIN = 0.15  # extra radius per m/s of the opponent's seen speed, per s of age [m]
+OPPONENT_RADIUS_PAD_M = 0.02  # a sighting's noise and the marker's offset from the robot's centre
+
+
 class _Perceived:
     """What our robots know of the world from the live consumers: own estimates, opponents seen."""
 
     def __init__(self, start: dict[str, tuple[float, float, float]]) -> None:
         self.pose = dict(start)
         self.opponents: dict[str, tuple[int, float, float]] = {}  # robot -> (t_ns, x, y)
+        self.velocity: dict[str, tuple[float, float]] = {}  # robot -> (vx, vy) from the last two sightings
 
     def __call__(self, record: Record) -> None:
         event = record.event
@@ -96,11 +108,25 @@ class _Perceived:
         elif isinstance(event, CameraDetections):
             for m in event.markers:
                 if m.robot is not None and m.robot not in self.pose:
-                    self.opponents[m.robot] = (event.frame_t_ns, m.x_m, m.y_m)
+                    prev = self.opponents.get(m.robot)
+                    t = event.frame_t_ns
+                    if prev is not None and 0 < t - prev[0] <= 2 * EXTRAPOLATE_MAX_NS:
+                        dt = (t - prev[0]) / 1e9
+                        self.velocity[m.robot] = ((m.x_m - prev[1]) / dt, (m.y_m - prev[2]) / dt)
+                    else:
+                        self.velocity[m.robot] = (0.0, 0.0)
+                    self.opponents[m.robot] = (t, m.x_m, m.y_m)
 
     def others(self, robot: str, now_ns: int, radius_m: float) -> list[tuple[float, float, float]]:
         near = [(p[0], p[1], radius_m) for name, p in self.pose.items() if name != robot]
-        near += [(x, y, radius_m) for t, x, y in self.opponents.values() if now_ns - t <= OPPONENT_MEMORY_NS]
+        for name, (t, x, y) in self.opponents.items():
+            age_ns = now_ns - t
+            if age_ns > OPPONENT_MEMORY_NS:
+                continue
+            vx, vy = self.velocity.get(name, (0.0, 0.0))
+            ahead_s = min(max(age_ns, 0), EXTRAPOLATE_MAX_NS) / 1e9
+            pad = OPPONENT_RADIUS_PAD_M + OPPONENT_SPEED_MARGIN * math.hypot(vx, vy) * ahead_s
+            near.append((x + vx * ahead_s, y + vy * ahead_s, radius_m + pad))
         return near
 
 

@@ -23,6 +23,9 @@ def machine() -> dict[str, Any]:
 
 
 def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
+    """Each bench's figures under its name. One bench run alone raises its errors; in a run of several
+    (``bench all``) a bench that fails is recorded as ``{"status": "failed", "error": ...}`` and the
+    others still run, so one missing prerequisite (e.g. no shipped model) does not cost every figure."""
     results: dict[str, Any] = {"machine": machine()}
     for name in names:
         try:
@@ -32,5 +35,15 @@ def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
                 raise
             results[name] = {"status": "not available yet"}
             continue
-        results[name] = module.run(quick=quick)
+        try:
+            results[name] = module.run(quick=quick)
+        except Exception as e:
+            if len(names) == 1:
+                raise
+            results[name] = {"status": "failed", "error": f"{type(e).__name__}: {e}"}
     return results
+
+
+def failed_benches(results: dict[str, Any]) -> list[str]:
+    """Names of the benches of a ``run_benches`` result that failed."""
+    return [name for name, r in results.items() if isinstance(r, dict) and r.get("status") == "failed"]

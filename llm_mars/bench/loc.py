@@ -4,14 +4,19 @@
   the odometry predict, the LiDAR beacon update (beam selection, deskew, clustering,
   likelihood, reweight, resample when due), the camera update, and one full
   consumer step on an odometry record (predict + estimate + the two events).
-- Accuracy: position and heading RMSE of /{robot}/pose_estimate against
-  /truth/{robot}/pose over a 100 s run, for our two robots, with the filter's
-  default config. The run is a simulated match when the simulator can produce one
-  (``_sim``: the demo match, camera frames through the perception consumer), and
-  always also over the localization package's synthetic generator (noise no kinder
-  than the reference note). Modes: beacons+camera, beacons only, camera only,
-  odometry only (the dead-reckoning baseline the filter must beat).
-Goal: RMSE <= 2 cm and <= 2 deg; update <= 1 ms.
+- Accuracy in real matches (``_matches``): the match runner ``llm_mars.match.run_match``
+  plays the shipped strategy (``legendary_team.xml``) for both robots against patrol
+  opponents over several seeds; the robots drive on the live estimates of
+  ``LocalizationConsumer`` (as in every match), so contacts with opponents, wheel
+  slip and hidden beacons are the match's own. Figures: position and heading RMSE
+  and max of the live /{robot}/pose_estimate against /truth/{robot}/pose per robot
+  and seed, the contacts of the match, and, replayed over the same log, the dead-
+  reckoning baseline (odometry only) and the filter without its recovery (what the
+  filter did before augmented MCL; the robots' path is still the one the live
+  filter drove, so this is the same sensor data, not the same match).
+- Accuracy over the localization package's synthetic generator (noise no kinder than
+  the reference note), modes beacons+camera, beacons only, camera only, odometry only.
+Goal (issue #5): RMSE <= 2 cm and <= 2 deg for both robots over 100 s matches; update <= 1 ms.
 """
 from __future__ import annotations
 
@@ -26,11 +31,12 @@ from llm_mars.consumers import fold
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
 from llm_mars.localization.synthetic import SyntheticConfig, generate
 from llm_mars.log.record import Record
-from llm_mars.msgs.foxglove import CompressedImage, LaserScan, PoseEstimated, TruthPose
+from llm_mars.msgs.foxglove import LaserScan, PoseEstimated, TruthPose
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.msgs.run import RunStarted
 from llm_mars.msgs.sensors import WheelOdometry
 from llm_mars.localization import particle_filter as pf
+from llm_mars.localization import recovery as rc
 
 GOAL_POS_RMSE_M = 0.02
 GOAL_YAW_RMSE_DEG = 2.0
@@ -43,7 +49,11 @@ def _stats_ms(samples_ns: list[int]) -> dict[str, float]:
 
 
 def _timing(repeats: int) -> dict[str, Any]:
-    """Time each update on a filter warmed up over 2 s of a synthetic drive."""
+    """Time each update on a filter warmed up over 2 s of a synthetic drive.
+
+    The same scan and camera frame are applied again and again while the particles move
+    on, so the set soon stops fitting them and recovery re-seeds on many of the timed
+    updates (an extra likelihood pass): the figures include that cost."""
     syn = generate(SyntheticConfig(duration_s=3.0, robots=("black_samurai",)))
     consumer = LocalizationConsumer()
     state = consumer.initial(syn.run)
@@ -58,14 +68,15 @@ def _timing(repeats: int) -> dict[str, Any]:
     cfg = consumer.config.filter
     odom = odom_rec.event
     assert isinstance(odom, WheelOdometry)
-    predict, scan, camera, step = [], [], [], []
+    predict, scan, camera, step, scan_cpu = [], [], [], [], []
     for _ in range(repeats):
         t0 = time.perf_counter_ns()
         f.particles = pf.motion_model(f.particles, odom.dx_m, odom.dy_m, odom.dyaw_rad, cfg, f.rng)
         predict.append(time.perf_counter_ns() - t0)
-        t0 = time.perf_counter_ns()
+        t0, c0 = time.perf_counter_ns(), time.thread_time_ns()
         consumer._on_scan(state, f, scan_rec.event, scan_rec.topic)  # type: ignore[arg-type]
         scan.append(time.perf_counter_ns() - t0)
+        scan_cpu.append(time.thread_time_ns() - c0)
         t0 = time.perf_counter_ns()
         consumer._on_camera(state, cam_rec.event)  # type: ignore[arg-type]
         camera.append(time.perf_counter_ns() - t0)
@@ -84,6 +95,9 @@ def _timing(repeats: int) -> dict[str, Any]:
         "filter_update_predict_plus_beacons": _stats_ms(filter_update),
         "predict": _stats_ms(predict),
         "beacon_update": _stats_ms(scan),
+        # CPU time of this thread: the wall figures' tail is other processes taking the core.
+        "beacon_update_thread_cpu": {**_stats_ms(scan_cpu),
+                                     "p99_ms": round(float(np.percentile(scan_cpu, 99)) / 1e6, 4)},
         "camera_update": _stats_ms(camera),
         "consumer_odometry_step_with_events": _stats_ms(step),
         "beacon_clusters_in_timed_scan": int(clusters.range_m.size),
@@ -103,16 +117,21 @@ def accuracy(
     run: RunStarted, records: list[Record], config: LocalizationConfig | None = None
 ) -> dict[str, Any]:
     """RMSE of the estimates against the truth pose logged at the same time (or the nearest before)."""
-    out = fold(LocalizationConsumer(config), run, records)
+    inputs = [r for r in records if not isinstance(r.event, PoseEstimated)]  # re-derived, not read
+    out = fold(LocalizationConsumer(config), run, inputs)
+    return errors(records, [(e, r) for e, r in out if isinstance(e, PoseEstimated)])
+
+
+def errors(records: list[Record], estimates: list[tuple[Any, str | None]]) -> dict[str, Any]:
+    """Per robot: position and heading error of ``estimates`` (PoseEstimated, robot) against the truth in
+    ``records`` at the same stamp (or the nearest before)."""
     truth: dict[str, list[tuple[int, float, float, float]]] = {}
     for rec in records:
         if isinstance(rec.event, TruthPose) and rec.robot is not None:
             truth.setdefault(rec.robot, []).append((rec.event.stamp_ns(), *rec.event.xy_yaw()))
     result: dict[str, Any] = {}
     for robot in sorted(truth):
-        est = np.asarray(
-            [(e.stamp_ns(), *e.xy_yaw()) for e, r in out if r == robot and isinstance(e, PoseEstimated)]
-        )
+        est = np.asarray([(e.stamp_ns(), *e.xy_yaw()) for e, r in estimates if r == robot])
         if est.size == 0:
             continue
         tr = np.asarray(truth[robot])
@@ -149,58 +168,98 @@ def _synthetic(duration_s: float) -> dict[str, Any]:
     }
 
 
-def _sim(duration_s: float, seed: int) -> dict[str, Any]:
-    """A demo match (scripted drivers, patrol opponents) in the simulator; the camera frames go through
-    the perception consumer, and its detections reach the filter in log-time order (100 ms late)."""
-    from llm_mars.log.record import ListSink, make_record
-    from llm_mars.perception.detect import PerceptionConsumer
-    from llm_mars.sim.config import SimConfig
-    from llm_mars.sim.demo import run_demo_match
+class _Enough(Exception):
+    """Raised by the bench's sink to end a match early (quick mode)."""
 
-    sim_cfg = SimConfig(seed=seed, opponents="patrol", match_duration_s=duration_s)
-    sink = ListSink()
+
+class _UntilSink:
+    """A ListSink that stops the match once simulation time passes ``end_ns``."""
+
+    def __init__(self, end_ns: int | None) -> None:
+        from llm_mars.log.record import ListSink
+
+        self.inner = ListSink()
+        self.end_ns = end_ns
+
+    def write(self, event: Any, robot: str | None = None) -> None:
+        t_ns = getattr(event, "t_ns", None)
+        if self.end_ns is not None and isinstance(t_ns, int) and t_ns > self.end_ns:
+            raise _Enough
+        self.inner.write(event, robot)
+
+
+def _match(seed: int, duration_s: float) -> dict[str, Any]:
+    """One match of the shipped strategy against patrol opponents, the robots driving on the live filter."""
+    from llm_mars.match import DEFAULT_STRATEGY, MatchSpec, run_match, shipped_strategy
+    from llm_mars.msgs.world import CollisionDetected
+
+    trees = {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")}
+    sink = _UntilSink(None if duration_s >= 100.0 else int(duration_s * 1e9))
     t0 = time.perf_counter()
-    run_demo_match(seed, "patrol", sink, sim_cfg)
-    sim_s = time.perf_counter() - t0
-    run_event = sink.records[0].event
+    try:
+        result = run_match(MatchSpec(seed=seed, opponents="patrol"), trees, sink)
+        end = {"end_reason": result.end_reason, "scores": result.scores}
+    except _Enough:
+        end = {"end_reason": f"stopped by the bench at {duration_s} s", "scores": None}
+    match_s = time.perf_counter() - t0
+    records = sink.inner.records
+    run_event = records[0].event
     assert isinstance(run_event, RunStarted)
-    records = sink.records[1:]
+    live = [(r.event, r.robot) for r in records if isinstance(r.event, PoseEstimated)]
+    contacts: dict[str, dict[str, int]] = {}
+    for r in records:
+        if isinstance(r.event, CollisionDetected) and r.event.robot in ("black_samurai", "orange_shogun"):
+            per = contacts.setdefault(r.event.robot, {})
+            per[r.event.other] = per.get(r.event.other, 0) + 1
     t0 = time.perf_counter()
-    detections = [make_record(e) for e, _ in fold(PerceptionConsumer(), run_event, records)]
-    perception_s = time.perf_counter() - t0
-    merged = sorted(records + detections, key=lambda r: r.log_time_ns)  # stable: ties keep sim order
-    frames = sum(1 for r in records if isinstance(r.event, CompressedImage))
-    markers_seen = {
-        robot: sum(1 for d in detections if any(m.robot == robot for m in d.event.markers))  # type: ignore
-        for robot in ("black_samurai", "orange_shogun")
+    replayed = {
+        "odometry_only": accuracy(run_event, records[1:], MODES["odometry_only"]),
+        "without_recovery": accuracy(run_event, records[1:], WITHOUT_RECOVERY),
     }
-    t0 = time.perf_counter()
-    results = {name: accuracy(run_event, merged, c) for name, c in MODES.items()}
-    loc_s = time.perf_counter() - t0
     return {
-        "source": "llm_mars.sim.demo.run_demo_match (demo drivers, patrol opponents); "
-        "perception on the rendered frames",
-        "duration_s": duration_s,
         "seed": seed,
-        "sim_config": sim_cfg.to_dict(),
-        "camera_frames": frames,
-        "frames_with_marker": markers_seen,
-        "wall_s": {"sim": round(sim_s, 2), "perception": round(perception_s, 2),
-                   "perception_per_frame_ms": round(1e3 * perception_s / max(frames, 1), 2),
-                   f"localization_{len(MODES)}_modes": round(loc_s, 2)},
-        "results": results,
+        "strategy": DEFAULT_STRATEGY,
+        "opponents": "patrol",
+        "sim_s": round(max(r.log_time_ns for r in records) / 1e9, 2),
+        **end,
+        "contacts": contacts,
+        "live": errors(records, live),
+        "replayed_same_sensor_data": replayed,
+        "wall_s": {"match": round(match_s, 1), "replays": round(time.perf_counter() - t0, 1)},
+    }
+
+
+WITHOUT_RECOVERY = LocalizationConfig(
+    filter=pf.ParticleFilterConfig(odom_slip_fraction=0.0), recovery=rc.RecoveryConfig(enabled=False)
+)
+
+
+def _matches(seeds: tuple[int, ...], duration_s: float) -> dict[str, Any]:
+    per_seed = [_match(seed, duration_s) for seed in seeds]
+    worst: dict[str, dict[str, float]] = {}
+    for m in per_seed:
+        for robot, e in m["live"].items():
+            w = worst.setdefault(robot, {"pos_rmse_m": 0.0, "pos_max_m": 0.0, "yaw_rmse_deg": 0.0,
+                                         "yaw_max_deg": 0.0})
+            for k in w:
+                w[k] = max(w[k], e[k])
+    meets = all(w["pos_rmse_m"] <= GOAL_POS_RMSE_M and w["yaw_rmse_deg"] <= GOAL_YAW_RMSE_DEG
+                for w in worst.values()) and len(worst) == 2
+    return {
+        "source": "llm_mars.match.run_match (shipped strategy for both robots, patrol opponents; the robots "
+                  "steer on the live LocalizationConsumer estimates)",
+        "duration_s": duration_s,
+        "seeds": list(seeds),
+        "worst_over_seeds": worst,
+        "meets_goal": meets,
+        "per_seed": per_seed,
     }
 
 
 def run(quick: bool = False) -> dict[str, Any]:
     timing = _timing(repeats=200 if quick else 2000)
     out: dict[str, Any] = {"timing": timing}
-    try:
-        import llm_mars.sim.demo  # noqa: F401
-    except ImportError as e:  # the simulator is another stage's; bench what exists
-        out["sim"] = {"status": f"simulator not available ({e}); synthetic only"}
-    else:
-        out["sim"] = _sim(duration_s=20.0 if quick else 100.0, seed=2023)
+    out["matches"] = _matches(seeds=(1,) if quick else (1, 2, 3), duration_s=20.0 if quick else 100.0)
     out["synthetic"] = _synthetic(20.0 if quick else 100.0)
     out["goal"] = {
         "pos_rmse_m": GOAL_POS_RMSE_M, "yaw_rmse_deg": GOAL_YAW_RMSE_DEG, "update_ms": GOAL_UPDATE_MS

@@ -330,10 +330,52 @@ class StealCake(RobotAction):
         return [a, Act("steal_cake", (("from_plate", src),)), b, Act("place_cake", (("plate", dst),))]
 
 
+# Parking spots in the home plate's square (0.45 m), as offsets (toward the nearer x border, toward
+# the nearer y border) from the plate's centre, in order of preference. The end zone needs BOTH
+# robots in, and two 0.3 m robots do not fit on the centre: A (deep in the corner, 3.5 cm from both
+# borders) pairs with B (the opposite corner of the square, 0.354 m away), C with D. A comes first
+# as it leaves the nearby stack (stack_pink_3 / stack_pink_4) reachable for a teammate still at work.
+HOME_SPOTS: tuple[tuple[str, float, float], ...] = (
+    ("home_spot_a", 0.04, 0.04), ("home_spot_b", -0.21, -0.21),
+    ("home_spot_c", -0.21, 0.04), ("home_spot_d", 0.04, -0.21),
+)
+HOME_SPOT_SPACING_M = 0.35  # two parked robots' centres at least this far apart (navigator goal margin)
+
+
+def home_spots(field: Field, team: Team) -> list[tuple[str, float, float]]:
+    """The home zone's parking spots (claim name, x_m, y_m) for a team, in order of preference."""
+    hx, hy = field.position("home", team)
+    sx = -1.0 if hx < field.width_m / 2.0 else 1.0
+    sy = -1.0 if hy < field.length_m / 2.0 else 1.0
+    return [(name, hx + sx * dx, hy + sy * dy) for name, dx, dy in HOME_SPOTS]
+
+
 class ReturnHome(RobotAction):
+    """Drive to a free parking spot in the home zone: one a teammate has not claimed, and far
+    enough from the spots teammates claimed that both robots fit (the end zone counts only then).
+    The spot stays claimed after arriving: the robot is parked there."""
+
     def plan(self) -> list[Step] | str:
-        d = self.place("home")
-        return d if isinstance(d, str) else [d]
+        spots = home_spots(self.ctx.field, self.ctx.team)
+        me = self.ctx.robot
+        taken = [(x, y) for name, x, y in spots if self.ctx.claimed_by(name) not in (None, me)]
+        for name, x, y in spots:
+            if self.ctx.claimed_by(name) not in (None, me):
+                continue
+            if any(math.hypot(x - tx, y - ty) < HOME_SPOT_SPACING_M for tx, ty in taken):
+                continue
+            for other, _, _ in spots:  # one spot per robot: drop an earlier one of mine
+                if other != name and self.ctx.claimed_by(other) == me:
+                    self.ctx.release(other)
+            if self.claim(name) is not None:
+                continue
+            return [Drive(x, y)]
+        return "no free spot in the home zone"
+
+    def _end(self, status: str, reason: str | None) -> str:
+        if status == SUCCESS:  # keep the spot: parked
+            self._claimed.clear()
+        return super()._end(status, reason)
 
 
 class FunnyAction(RobotAction):

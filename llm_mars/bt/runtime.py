@@ -49,6 +49,9 @@ class TreeObserver:
         pass
 
 
+MAX_WAKE_UPS = 1000  # immediate re-ticks within one tick_once (see Tree.tick_once)
+
+
 class Tree:
     def __init__(self, tree_id: str, root: TreeNode, nodes: list[TreeNode], blackboard: Blackboard,
                  clock: Clock, observers: list[Any]) -> None:
@@ -65,11 +68,20 @@ class Tree:
 
     # --- ticking ----------------------------------------------------------------------------
     def tick_once(self) -> str:
+        """Tick the root, and again at once while a node asked for a wake-up (BT.CPP tickOnce).
+
+        The re-ticks are bounded: ``RetryUntilSuccessful num_attempts="-1"`` over a child that fails
+        synchronously asks for a wake-up forever, and BT.CPP would spin there; this returns RUNNING
+        after MAX_WAKE_UPS re-ticks and goes on at the next tick, so the match clock keeps moving.
+        """
         root = self.root
         status = root.execute_tick()
-        while status == RUNNING and self._wake_up:
+        wake_ups = 0
+        while status == RUNNING and self._wake_up and wake_ups < MAX_WAKE_UPS:
             self._wake_up = False
+            wake_ups += 1
             status = root.execute_tick()
+        self._wake_up = False
         return self._after_tick(status)
 
     def tick_exactly_once(self) -> str:

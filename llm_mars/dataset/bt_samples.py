@@ -178,19 +178,17 @@ def sample_strategy(rng: np.random.Generator, cfg: DatasetConfig) -> list[Clause
     return clauses
 
 
-def _with_robot(it: Item, robot: str) -> Item:
-    if isinstance(it, Task):
-        return Task(robot, it.type, dict(it.params))
-    return Wrapper(it.kind, it.value, tuple(Task(robot, t.type, dict(t.params)) for t in it.tasks))
-
-
 def strategy_program(clauses: list[Clause]) -> Program:
-    sections: dict[str, list[Item]] = {"black_samurai": [], "orange_shogun": [], "any": []}
+    """The program of clauses in the order the command says them."""
+    items: list[tuple[str, Item]] = []
     for c in clauses:
-        targets = ROBOTS if c.robot == "both" else (c.robot,)
-        for r in targets:
-            sections[r].append(_with_robot(c.item, r))
-    return Program(tuple((r, tuple(items)) for r, items in sections.items() if items))
+        it = c.item
+        if isinstance(it, Task):
+            it = Task(c.robot, it.type, dict(it.params))
+        else:
+            it = Wrapper(it.kind, it.value, tuple(Task(c.robot, t.type, dict(t.params)) for t in it.tasks))
+        items.append((c.robot, it))
+    return Program(tuple(items))
 
 
 # ------------------------------------------------------------------ rendering
@@ -323,8 +321,10 @@ def _plural_cakes(ph: Phraser, a: Item, b: Item) -> str:
 
 
 def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: list[str],
-                   style: str = "plain") -> str:
-    """The operator's words for a strategy. Each robot's clauses keep their order.
+                   style: str = "plain") -> tuple[str, list[Clause]]:
+    """The operator's words for a strategy, and its clauses in the order the words say them.
+
+    Each robot's clauses keep their order; grouping moves a robot's clauses together.
 
     style: plain (imperative), third (third person: "bs takes ..."), terse (verbless lists).
     """
@@ -390,18 +390,18 @@ def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: 
         text = ph.choice(CONTEXT_SENTENCES) + " " + text
     if ph.rng.random() < 0.12:
         text = ph.choice(TEAM_SENTENCES).format(team=ph.team) + " " + text
-    return text if ph.rng.random() < 0.5 else text.lower()
+    return (text if ph.rng.random() < 0.5 else text.lower()), clauses
 
 
 def make_sample(rng: np.random.Generator, cfg: DatasetConfig, index: int) -> dict[str, object]:
     team = "blue" if rng.random() < 0.7 else "green"
     ph = Phraser(rng, cfg.split, cfg.seed, cfg.typo_rate, team)
     clauses = sample_strategy(rng, cfg)
-    prog = strategy_program(clauses)
     families: list[str] = []
     u = rng.random()
     style = "third" if u < cfg.p_third_person else ("terse" if u < cfg.p_third_person + cfg.p_terse else "plain")
-    command = render_command(ph, clauses, bool(rng.random() < cfg.p_grouped), families, style)
+    command, said = render_command(ph, clauses, bool(rng.random() < cfg.p_grouped), families, style)
+    prog = strategy_program(said)
     tasks = [t.as_dict() for t in prog.tasks()]
     return {
         "id": f"{cfg.split}-{cfg.seed}-{index}", "split": cfg.split, "team": team, "command": command,

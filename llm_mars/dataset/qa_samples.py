@@ -16,7 +16,7 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
 
@@ -32,6 +32,9 @@ from ..qa.context import contexts_at
 from ..qa.grader import truth
 from ..qa.questions import Query
 from ..qa.synthetic import synthetic_match
+
+if TYPE_CHECKING:
+    from ..batch.backend import Backend
 
 STAGE_ID = 702
 SPLIT_OF_FAMILY = {"A": "train", "B": "train", "C": "test"}
@@ -195,6 +198,12 @@ def demo_match_records(seed: int, opponents: str = "patrol") -> list[Record]:
     return sorted(sink.records, key=lambda r: r.log_time_ns)
 
 
+def demo_match_task(seed_and_opponents: tuple[int, str]) -> list[Record]:
+    """One demo match as a batch task (llm_mars.batch): (seed, opponents) -> its QA records."""
+    seed, opponents = seed_and_opponents
+    return demo_match_records(seed, opponents)
+
+
 def _pick(rng: np.random.Generator, items: Sequence) -> object:
     return items[int(rng.integers(len(items)))]
 
@@ -293,12 +302,18 @@ def write_jsonl(samples: Iterable[dict[str, object]], out_path: str | os.PathLik
 
 def generate_qa_dataset(n_samples: int = 11000, seeds: Sequence[int] = (0, 1, 2, 3),
                         out_path: str | os.PathLike[str] = "data/qa.jsonl", synthetic_matches: int = 8,
-                        opponents: Sequence[str] = ("patrol", "contest"), seed: int = 0) -> dict[str, object]:
+                        opponents: Sequence[str] = ("patrol", "contest"), seed: int = 0,
+                        backend: "Backend | None" = None) -> dict[str, object]:
     """QA samples from real seeded demo matches (one per seed) plus synthetic matches, written as JSONL.
 
-    Returns the counts per split and kind, and what the data was made from."""
-    matches = [(f"demo-{s}-{opponents[i % len(opponents)]}", demo_match_records(s, opponents[i % len(opponents)]))
-               for i, s in enumerate(seeds)]
+    ``backend`` (llm_mars.batch) plays the demo matches as parallel tasks, one per seed; the
+    samples are drawn afterwards from the matches in seed order, so the file is the same whichever
+    backend played them. Returns the counts per split and kind, and what the data was made from."""
+    from ..batch.backend import run_all
+
+    demos = [(int(s), opponents[i % len(opponents)]) for i, s in enumerate(seeds)]
+    played = run_all(backend, demo_match_task, demos, "demo matches")
+    matches = [(f"demo-{s}-{opp}", records) for (s, opp), records in zip(demos, played)]
     matches += [(f"synthetic-{seed + k}", synthetic_match(seed + k)) for k in range(synthetic_matches)]
     samples = samples_from_matches(matches, n_samples, QAConfig(n_samples=n_samples, seed=seed))
     write_jsonl(samples, out_path)

@@ -12,9 +12,12 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
+import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
 
 from ..log.record import Record
 from ..msgs.bt import TreeGenerated
@@ -23,6 +26,9 @@ from .execution import ExecutionConfig, grade_execution
 from .grades import TaskGrade
 from .report import ItemResult, summarize, write_report
 from .structural import TreeParseError, grade_structural, trees_from_document, validate
+
+if TYPE_CHECKING:
+    from ..batch.backend import Backend
 
 # (command, team) -> {robot: BT.CPP document holding that robot's tree}
 Generate = Callable[[str, str], Mapping[str, str]]
@@ -96,6 +102,83 @@ def _select(items: list[BenchItem], ids: Sequence[str] | None) -> list[BenchItem
     return [i for i in items if i.id in wanted]
 
 
+@dataclass(frozen=True)
+class ItemJob:
+    """One item's work: trees (given, or from ``generator``), checks, the match, the grades.
+
+    Picklable when its callables are (module-level functions or instances of module-level
+    classes), so a backend can run it in another process or on another machine.
+    ``log_dir`` None: the match is logged to a temporary folder and its bytes come back
+    (workers that do not see the driver's disk); else the log is written there in place.
+    """
+
+    item: BenchItem
+    trees: Mapping[str, str] | None  # None: ask the generator
+    problems: list[str] | None
+    generator: Generate | None
+    simulate: Simulate | None
+    log_dir: str | None
+    read_records: ReadRecords = _default_reader
+    validate_fn: Validate = validate
+    config: ExecutionConfig = ExecutionConfig()
+    clock: Callable[[], float] = time.perf_counter
+
+
+@dataclass
+class ItemDone:
+    result: ItemResult
+    generation: dict[str, Any]  # what logs/generation.json keeps for the item
+    log_bytes: bytes | None = None  # the match log, when it came back as bytes
+
+
+def run_item_job(job: ItemJob) -> ItemDone:
+    """Generate (timed), check, simulate and grade one item; the same code for every backend."""
+    item = job.item
+    latency = None
+    problems = job.problems
+    if job.trees is not None:
+        trees: Mapping[str, str] = job.trees
+    else:
+        t0 = job.clock()
+        try:
+            trees = dict(job.generator(item.command, item.team))  # type: ignore[misc]
+        except Exception as e:  # a generator that fails is an invalid tree for this command, not a crash
+            trees, problems = {}, [f"generator failed: {type(e).__name__}: {e}"]
+        latency = round(job.clock() - t0, 4)
+    if problems is None:
+        problems = _check_trees(trees, job.validate_fn)
+    records = None
+    simulated = job.simulate is not None and not problems
+    log_bytes = None
+    tmp = None if job.log_dir is not None or not simulated else tempfile.mkdtemp(prefix="llm-mars-eval-")
+    log_path = Path(job.log_dir if job.log_dir is not None else (tmp or ".")) / f"{item.id}.mcap"
+    try:
+        if simulated:
+            got = job.simulate(item, trees, log_path)  # type: ignore[misc]
+            records = list(got) if got is not None else list(job.read_records(log_path))
+            if tmp is not None and log_path.exists():
+                log_bytes = log_path.read_bytes()
+        elif job.simulate is not None:
+            records = []
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+    result = grade_item(item, trees, records, problems, job.validate_fn, job.config)
+    result.latency_s = latency
+    result.log = log_path.name if simulated else None
+    return ItemDone(result, {"latency_s": latency, "problems": problems}, log_bytes)
+
+
+def _hand_trees(trees_dir: Path, item: BenchItem) -> tuple[dict[str, str], list[str] | None]:
+    path = trees_dir / f"{item.id}.xml"
+    if not path.exists():
+        return {}, [f"no tree file {path.name}"]
+    try:
+        return load_tree_file(path), None
+    except TreeParseError as e:
+        return {}, [f"{path.name}: {e}"]
+
+
 def evaluate(
     bench_path: str | os.PathLike[str],
     out_dir: str | os.PathLike[str],
@@ -108,11 +191,16 @@ def evaluate(
     validate_fn: Validate = validate,
     config: ExecutionConfig = ExecutionConfig(),
     clock: Callable[[], float] = time.perf_counter,
+    backend: "Backend | None" = None,
 ) -> dict[str, Any]:
     """Evaluate a benchmark; writes logs/, summary.json, report.md and accuracy.png to out_dir.
 
     Trees come from ``trees_dir`` (``<id>.xml`` each; a missing file is an invalid tree)
     or from ``generator``. Without ``simulate`` only the structural measure is computed.
+    ``backend`` (llm_mars.batch) runs the items as parallel tasks, one item per task;
+    ``generator`` and ``simulate`` must then be picklable (llm_mars.batch.eval_jobs has
+    the model's and the match's). Whatever ran them, the logs and the report are the
+    same, item by item, in benchmark order; only generation latencies (wall clock) differ.
     Returns the JSON summary.
     """
     if (trees_dir is None) == (generator is None):
@@ -123,41 +211,24 @@ def evaluate(
     out = Path(out_dir)
     logs = out / "logs"
     logs.mkdir(parents=True, exist_ok=True)
+    # Workers that see this disk write logs in place; others send them back as bytes.
+    log_dir = str(logs) if backend is None else str(logs.resolve()) if backend.shared_fs else None
+    jobs = []
+    for item in items:
+        trees, problems = _hand_trees(Path(trees_dir), item) if trees_dir is not None else (None, None)
+        jobs.append(ItemJob(item, trees, problems, generator, simulate, log_dir, read_records, validate_fn,
+                            config, clock))
+    if backend is None:
+        done: Iterable[ItemDone] = (run_item_job(j) for j in jobs)
+    else:
+        done = backend.imap(run_item_job, jobs, desc="eval")
     generation: dict[str, Any] = {}
     results: list[ItemResult] = []
-    for item in items:
-        latency = None
-        problems: list[str] | None = None
-        trees: Mapping[str, str]
-        if trees_dir is not None:
-            path = Path(trees_dir) / f"{item.id}.xml"
-            try:
-                trees = load_tree_file(path) if path.exists() else {}
-            except TreeParseError as e:
-                trees, problems = {}, [f"{path.name}: {e}"]
-            if not path.exists():
-                problems = [f"no tree file {path.name}"]
-        else:
-            t0 = clock()
-            try:
-                trees = dict(generator(item.command, item.team))  # type: ignore[misc]
-            except Exception as e:  # a generator that fails is an invalid tree for this command, not a crash
-                trees, problems = {}, [f"generator failed: {type(e).__name__}: {e}"]
-            latency = round(clock() - t0, 4)
-        if problems is None:
-            problems = _check_trees(trees, validate_fn)
-        records = None
-        log_path = logs / f"{item.id}.mcap"
-        if simulate is not None and not problems:
-            got = simulate(item, trees, log_path)
-            records = list(got) if got is not None else list(read_records(log_path))
-        elif simulate is not None:
-            records = []
-        result = grade_item(item, trees, records, problems, validate_fn, config)
-        result.latency_s = latency
-        result.log = log_path.name if (simulate is not None and not problems) else None
-        results.append(result)
-        generation[item.id] = {"latency_s": latency, "problems": problems}
+    for item, d in zip(items, done):
+        if d.log_bytes is not None:
+            (logs / f"{item.id}.mcap").write_bytes(d.log_bytes)
+        results.append(d.result)
+        generation[item.id] = d.generation
     (logs / GENERATION_FILE).write_text(json.dumps(generation, indent=1, sort_keys=True) + "\n")
     source = str(trees_dir) if trees_dir is not None else "generator"
     summary = summarize(results, bench=str(bench_path), source=source)

@@ -33,7 +33,7 @@ class _Held:
 
 @dataclass(frozen=True)
 class Expansion:
-    program: Program  # after allocating "any" tasks
+    program: Program  # after allocating "any" items and splitting "both"
     trees: dict[str, str]  # robot -> document holding that robot's tree (and the TreeNodesModel)
     document: str  # one document with both trees
 
@@ -146,6 +146,6 @@ def expand_program(prog: Program, team: Team = "blue") -> Expansion:
     """Per-robot documents (each with the TreeNodesModel) and one document with both trees."""
     allocated = allocate_any(prog)
     lib = robot_library()
-    roots = {r: robot_tree_xml(allocated.items(r), team) for r in ROBOTS}
+    roots = {r: robot_tree_xml(allocated.robot_items(r), team) for r in ROBOTS}
     trees = {r: write_document({r: roots[r]}, lib) for r in ROBOTS}
     return Expansion(allocated, trees, write_document(roots, lib))

@@ -109,6 +109,13 @@ def check_command(command: object) -> str:
     text = command.strip()
     if not text:
         raise CommandRefused("empty command")
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as e:
+        # Lone surrogates: undecodable bytes from argv/stdin (surrogateescape). No event could record
+        # such text, so it is refused here rather than at the log writer.
+        raise CommandRefused(f"not valid Unicode text (undecodable byte or lone surrogate at character "
+                             f"{e.start})") from None
     if len(text) > MAX_COMMAND_CHARS:
         raise CommandRefused(f"command of {len(text)} characters; at most {MAX_COMMAND_CHARS}")
     controls = sum(1 for ch in text if (ord(ch) < 32 and ch not in "\t\n\r") or ch == "\ufffd")

@@ -3,9 +3,9 @@
 Every word of the program is a literal with a leading space (" take_layers",
 " stack", " 1"), numbers are single digits, so the same grammar serves the
 word-level tokenizer (each token encoded as " word") and a generic BPE
-tokenizer (whose program text is " black_samurai : ..."). Task counts are
-bounded (at most 8 items per robot, 3 tasks per wrapper): an unbounded
-repetition let an undertrained model run to the token limit.
+tokenizer (whose program text is " black_samurai take_layers ..."). Items are
+bounded (at most 16, 3 tasks per wrapper): an unbounded repetition let an
+undertrained model run to the token limit.
 
 ``command_values`` reads the numbers (digits, number words, ordinals), colours
 and cherry supports a command mentions; ``program_ebnf(values)`` then admits
@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..dataset.paraphrase import NUMBER_WORDS, ORDINALS
-from .program import (COLORS, MAX_ITEMS_PER_ROBOT, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS,
+from .program import (COLORS, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS,
                       tokenize_words)
 
 _WORD_NUMBERS = {w: n for n, w in NUMBER_WORDS.items()} | {w: n for n, w in ORDINALS.items()} | {
@@ -95,11 +95,8 @@ def _words(values: frozenset[str] | None, full: tuple[str, ...]) -> str:
 def program_ebnf(values: ValueSet = FULL) -> str:
     n = values.numbers
     rules = {
-        "root": 'bs (" |" os)? (" |" anyr)? | os (" |" anyr)? | anyr',
-        "bs": '" black_samurai" " :" items',
-        "os": '" orange_shogun" " :" items',
-        "anyr": '" any" " :" items',
-        "items": f'item (" ;" item){{0,{MAX_ITEMS_PER_ROBOT - 1}}}',
+        "root": f'entry (" ;" entry){{0,{MAX_ITEMS - 1}}}',
+        "entry": '(" black_samurai" | " orange_shogun" | " any" | " both") item',
         "item": "task | retry | fallback | timeleft",
         "retry": f'" retry" nretry " (" task (" ;" task){{0,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',
         "fallback": f'" fallback" " (" task (" ;" task){{1,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',

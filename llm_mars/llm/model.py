@@ -68,7 +68,7 @@ def target_ids(tok: PreTrainedTokenizerFast, text: str, program: bool = False) -
     """Ids of what the model writes, then end-of-sequence.
 
     A program for a generic tokenizer is spelled as the grammar reads it: every word and
-    digit after one space (" black_samurai : take_layers stack pink 2").
+    digit after one space (" black_samurai take_layers stack pink 2").
     """
     if not is_word_level(tok):
         from .program import tokenize_words

@@ -1,15 +1,18 @@
 """The compact task program the model writes, and its parse back into tasks.
 
-The model does not write XML: it writes, per robot, the list of tasks of the
-command in a word-level form whose values are the same tokens as in the command,
+The model does not write XML: it writes the tasks of the command in the order
+the command says them, each after the robot that does it, in a word-level form
+whose values are the same tokens as in the command,
 
-    black_samurai : take_layers stack brown 1 ; build_cake plate 2 legendary
-    | orange_shogun : retry 3 ( collect_cherries support north 10 ) ; fill_basket
-    | any : return_home
+    black_samurai take_layers stack brown 1 ; orange_shogun retry 3 ( collect_cherries support north 10 )
+    ; black_samurai build_cake plate 2 legendary ; any return_home ; both funny_action
 
-and ``expand.py`` turns each task into a subtree over the node library. A
-section ``any`` holds tasks the command left to "someone"; expansion allocates
-them (``allocate_any``). Tasks carry the evaluation format (robot, type, params).
+and ``expand.py`` turns each robot's tasks into subtrees over the node library.
+Following the command's order keeps the alignment monotone (clause i of the
+command is item i of the program), which a small model learns far more easily
+than regrouping by robot. ``any`` marks a task the command left to "someone";
+``allocate_any`` gives it to a robot; ``both`` is one task said for both robots.
+Tasks carry the evaluation format (robot, type, params).
 """
 from __future__ import annotations
 
@@ -19,14 +22,14 @@ from dataclasses import dataclass, field
 from typing import Union
 
 ROBOTS: tuple[str, ...] = ("black_samurai", "orange_shogun")
-SECTION_NAMES: tuple[str, ...] = ROBOTS + ("any",)
+ASSIGNEES: tuple[str, ...] = ROBOTS + ("any", "both")
 COLORS: tuple[str, ...] = ("brown", "yellow", "pink")
 SUPPORTS: tuple[str, ...] = ("blue", "green", "south", "north")
 RECIPES: tuple[str, ...] = ("legendary", "any")
 N_PLATES = 5
 N_STACKS = 4
 N_WAYPOINTS = 4
-MAX_ITEMS_PER_ROBOT = 8  # tasks or wrapped groups per robot
+MAX_ITEMS = 16  # tasks or wrapped groups in one program
 MAX_TASKS_PER_WRAPPER = 3
 MAX_NUMBER = 999
 
@@ -44,7 +47,7 @@ _EVAL_FIELDS: dict[str, tuple[str, ...]] = {
 
 # Tokens of the program language that are not plain English words: the tokenizer
 # keeps each of them as one token.
-PROGRAM_KEYWORDS: tuple[str, ...] = ROBOTS + TASK_TYPES + ("if_time_left",)
+PROGRAM_KEYWORDS: tuple[str, ...] = ROBOTS + TASK_TYPES + ("if_time_left",)  # "any", "both" are words
 
 _KEYWORD_ALT = "|".join(sorted(PROGRAM_KEYWORDS, key=len, reverse=True))
 _TOKEN_RE = re.compile(r"(?<!\w)(?:" + _KEYWORD_ALT + r")(?!\w)|[^\W\d_]+|\d|[^\w\s]|_")
@@ -85,20 +88,28 @@ Item = Union[Task, Wrapper]
 
 @dataclass(frozen=True)
 class Program:
-    sections: tuple[tuple[str, tuple[Item, ...]], ...]
+    """(assignee, item) pairs in the command's order; assignee is a robot, "any" or "both"."""
+
+    items: tuple[tuple[str, Item], ...]
 
     def tasks(self) -> list[Task]:
+        """Every task, in order; a "both" item counts once per robot."""
         out: list[Task] = []
-        for _, items in self.sections:
-            for it in items:
-                out.extend(it.tasks if isinstance(it, Wrapper) else (it,))
+        for who, it in self.items:
+            for robot in (ROBOTS if who == "both" else (who,)):
+                out.extend(_assigned(it, robot).tasks if isinstance(it, Wrapper) else (_assigned(it, robot),))
         return out
 
-    def items(self, robot: str) -> tuple[Item, ...]:
-        for r, items in self.sections:
-            if r == robot:
-                return items
-        return ()
+    def robot_items(self, robot: str) -> tuple[Item, ...]:
+        """The items of one assignee, in order (for a robot: its own and the "both" ones)."""
+        return tuple(_assigned(it, robot) for who, it in self.items
+                     if who == robot or (who == "both" and robot in ROBOTS))
+
+
+def _assigned(it: Item, robot: str) -> Item:
+    if isinstance(it, Task):
+        return it if it.robot == robot else Task(robot, it.type, dict(it.params))
+    return Wrapper(it.kind, it.value, tuple(Task(robot, t.type, dict(t.params)) for t in it.tasks))
 
 
 def tokenize_words(text: str) -> list[str]:
@@ -160,7 +171,7 @@ def format_item(it: Item) -> str:
 
 
 def format_program(prog: Program) -> str:
-    return " | ".join(f"{r} : " + " ; ".join(format_item(i) for i in items) for r, items in prog.sections)
+    return " ; ".join(f"{who} {format_item(it)}" for who, it in prog.items)
 
 
 # ---------------------------------------------------------------- parsing
@@ -297,42 +308,37 @@ def parse_program(text: str | list[str]) -> Program:
     """Parse a program (text or word tokens); raises ProgramError saying where it is wrong."""
     tokens = tokenize_words(text) if isinstance(text, str) else [t for t in text if t not in ("<eos>",)]
     r = _Reader(tokens)
-    sections: list[tuple[str, tuple[Item, ...]]] = []
-    seen: set[str] = set()
+    items: list[tuple[str, Item]] = []
     while True:
-        robot = r.take(*SECTION_NAMES)
-        if robot in seen:
-            raise ProgramError(f"robot {robot!r} has two sections")
-        seen.add(robot)
-        r.take(":")
-        items = [_parse_item(r, robot)]
-        while r.peek() == ";":
-            r.take(";")
-            items.append(_parse_item(r, robot))
-        # The same bounds as the grammar (grammar.py), so every grammatical program parses.
-        if len(items) > MAX_ITEMS_PER_ROBOT:
-            raise ProgramError(f"robot {robot!r} has {len(items)} items; at most {MAX_ITEMS_PER_ROBOT}")
-        sections.append((robot, tuple(items)))
+        who = r.take(*ASSIGNEES)
+        items.append((who, _parse_item(r, who)))
         if r.peek() is None:
             break
-        r.take("|")
-    order = [SECTION_NAMES.index(s) for s, _ in sections]
-    if order != sorted(order):
-        raise ProgramError("sections must come in the order black_samurai, orange_shogun, any")
-    return Program(tuple(sections))
+        r.take(";")
+    # The same bound as the grammar (grammar.py), so every grammatical program parses.
+    if len(items) > MAX_ITEMS:
+        raise ProgramError(f"the program has {len(items)} items; at most {MAX_ITEMS}")
+    return Program(tuple(items))
 
 
 def allocate_any(prog: Program) -> Program:
-    """Give each task of the ``any`` section to the robot with fewer tasks (ties: black_samurai)."""
-    items = {r: list(prog.items(r)) for r in ROBOTS}
-    counts = {r: sum(len(i.tasks) if isinstance(i, Wrapper) else 1 for i in items[r]) for r in ROBOTS}
-    for it in prog.items("any"):
-        robot = min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
-        if isinstance(it, Task):
-            items[robot].append(Task(robot, it.type, dict(it.params)))
-            counts[robot] += 1
+    """Give each "any" item to the robot with fewer tasks so far (ties: black_samurai); split "both".
+
+    Counts start from every task the command gave a robot by name (or to both), then grow
+    as "any" items are given out in order.
+    """
+    counts = {r: 0 for r in ROBOTS}
+    for who, it in prog.items:
+        for r in (ROBOTS if who == "both" else (who,) if who in ROBOTS else ()):
+            counts[r] += len(it.tasks) if isinstance(it, Wrapper) else 1
+    out: list[tuple[str, Item]] = []
+    for who, it in prog.items:
+        if who == "any":
+            robot = min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
+            counts[robot] += len(it.tasks) if isinstance(it, Wrapper) else 1
+            out.append((robot, _assigned(it, robot)))
+        elif who == "both":
+            out += [(r, _assigned(it, r)) for r in ROBOTS]
         else:
-            moved = tuple(Task(robot, t.type, dict(t.params)) for t in it.tasks)
-            items[robot].append(Wrapper(it.kind, it.value, moved))
-            counts[robot] += len(moved)
-    return Program(tuple((r, tuple(items[r])) for r in ROBOTS if items[r]))
+            out.append((who, it))
+    return Program(tuple(out))

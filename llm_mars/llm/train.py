@@ -305,8 +305,8 @@ def main_default(out_root: str = "/tmp/lm_run", base_minutes: float = 30.0, bt_m
     """The run that made the shipped weights (see llm_mars/data/model/*/train_info.json)."""
     root = Path(out_root)
     print(train_base(BaseTrainConfig(out_dir=str(root / "base"), max_minutes=base_minutes)), flush=True)
-    print(train_bt(str(root / "base"), str(root / "bt"), max_minutes=bt_minutes), flush=True)
-    print(train_qa(str(root / "base"), str(root / "qa"), max_minutes=qa_minutes), flush=True)
+    print(train_bt(str(root / "base"), str(root / "bt"), max_minutes=bt_minutes, n_samples=40000, lr=2e-3), flush=True)
+    print(train_qa(str(root / "base"), str(root / "qa"), max_minutes=qa_minutes, n_samples=6000, lr=2e-3), flush=True)
 
 
 if __name__ == "__main__":

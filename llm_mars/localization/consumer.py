@@ -6,6 +6,11 @@ update) and ``/camera/detections`` (marker update); publishes
 ``/{robot}/pose_estimate/covariance`` once per odometry reading (40 Hz).
 Everything else is ignored.
 
+When the observations stop fitting (wheels slipping against an opponent for
+seconds, a robot pushed aside) the filter re-seeds part of its particle set
+around the camera's marker pose of the robot (``recovery``: augmented MCL with
+sensor resetting), so that it cannot stay lost.
+
 The fold owns its state: ``step`` updates the state it is given and returns it
 (copying 500 particles per record would cost more than the filter), so a state
 passed to ``step`` must not be used again. Replaying the same records from
@@ -29,6 +34,7 @@ from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import PoseCovariance, WheelOdometry
 from ..sim.field import Field, load_field
 from . import particle_filter as pf
+from . import recovery as rc
 from .odom_history import OdometryHistory, Pose2, compose, inverse
 
 STAGE_ID = 4  # localization's stream in default_rng([seed, STAGE_ID])
@@ -42,6 +48,7 @@ class LocalizationError(ValueError):
 @dataclass(frozen=True)
 class LocalizationConfig:
     filter: pf.ParticleFilterConfig = pf.ParticleFilterConfig()
+    recovery: rc.RecoveryConfig = rc.RecoveryConfig()
     robots: tuple[str, ...] = OUR_ROBOTS  # whose pose is estimated
     use_beacons: bool = True
     use_camera: bool = True
@@ -76,6 +83,16 @@ class RobotFilter:
     resamples: int = 0
     beacon_updates: int = 0
     camera_updates: int = 0
+    # Recovery: likelihood averages per sensor, the camera gate's run of misses, and the latest
+    # camera pose of this robot carried forward with every odometry reading since (so it is at
+    # the filter's time), to re-seed from at scans; with the exposure time it was taken at.
+    beacon_fit: rc.LikelihoodAverages = field(default_factory=rc.LikelihoodAverages)
+    camera_fit: rc.LikelihoodAverages = field(default_factory=rc.LikelihoodAverages)
+    gate_misses: int = 0
+    camera_pose_now: Pose2 | None = None
+    camera_pose_t_ns: int = 0
+    injections: int = 0  # how many times particles were re-seeded
+    injected: int = 0  # particles re-seeded in all
 
 
 @dataclass
@@ -152,6 +169,11 @@ class LocalizationConsumer:
         f.particles = pf.motion_model(f.particles, odom.dx_m, odom.dy_m, dyaw, cfg, f.rng)
         f.history.append(t_start, odom.t_ns, (odom.dx_m, odom.dy_m, dyaw))
         f.last_odom_t_ns = odom.t_ns
+        if f.camera_pose_now is not None:
+            if odom.t_ns - f.camera_pose_t_ns > f.history.horizon_ns:
+                f.camera_pose_now = None  # too old to re-seed from: odometry drift and slip add up
+            else:
+                f.camera_pose_now = compose(f.camera_pose_now, (odom.dx_m, odom.dy_m, dyaw))
         mean, cov = pf.estimate(f.particles, f.weights)
         stamp = Timestamp.from_ns(odom.t_ns)
         planar = Pose.planar(float(mean[0]), float(mean[1]), float(mean[2]))
@@ -181,13 +203,54 @@ class LocalizationConsumer:
         b = scan.start_angle + idx * step_rad
         r, b = self._to_robot_now(f, scan, idx, n, r, b)
         obs = pf.cluster_beacon_beams(idx, r, b, n, step_rad, cfg)
-        obs = pf.gate_observations(pf.estimate_mean(f.particles, f.weights), obs, state.beacons_xy, cfg)
+        seed = f.camera_pose_now
+        mean = pf.estimate_mean(f.particles, f.weights)
+        obs = pf.gate_observations(mean if seed is None else np.vstack((mean, seed)), obs, state.beacons_xy, cfg)
         if obs.range_m.size == 0:
             return
         ll = pf.beacon_log_likelihood(f.particles, obs.range_m, obs.bearing_rad, state.beacons_xy, cfg)
+        # Re-seed at scans on any sign of trouble: the beacons then weigh the camera's hypotheses
+        # against the old set, so a wrong marker pose only costs particles.
+        watch = [f.beacon_fit, f.camera_fit]
+        if self._recover(f, ll, obs.range_m.size, f.beacon_fit, watch, seed, gate_fired=False):
+            ll = pf.beacon_log_likelihood(f.particles, obs.range_m, obs.bearing_rad, state.beacons_xy, cfg)
         f.weights = pf.reweight(f.weights, ll)
         f.beacon_updates += 1
         _maybe_resample(f, cfg)
+
+    def _recover(
+        self,
+        f: RobotFilter,
+        ll: np.ndarray,
+        n_obs: int,
+        fit: rc.LikelihoodAverages,
+        watch: list[rc.LikelihoodAverages],
+        seed: Pose2 | None,
+        gate_fired: bool,
+    ) -> bool:
+        """Track how well the set explains this measurement (``fit``); re-seed around ``seed`` if the
+        averages in ``watch`` say it lost track, or the camera gate fired.
+
+        Returns whether particles were replaced (their likelihood must then be recomputed)."""
+        cfg = self.config.recovery
+        if not cfg.enabled:
+            return False
+        fit.update(rc.average_likelihood(f.weights, ll, n_obs), cfg)
+        if seed is None:
+            return False
+        fraction = rc.injection_fraction(watch, gate_fired, cfg)
+        k = rc.inject(f.particles, f.weights, seed, fraction, cfg, f.rng)
+        if k == 0:
+            return False
+        f.injections += 1
+        f.injected += k
+        if gate_fired:
+            f.gate_misses = 0
+        # The averages saw the lost set; start the short one afresh so that one bad stretch
+        # does not keep re-seeding after the set has been repaired.
+        f.beacon_fit.w_fast = f.beacon_fit.w_slow
+        f.camera_fit.w_fast = f.camera_fit.w_slow
+        return True
 
     def _to_robot_now(
         self, f: RobotFilter, scan: LaserScan, idx: np.ndarray, n: int, r: np.ndarray, b: np.ndarray
@@ -227,7 +290,21 @@ class LocalizationConsumer:
                 continue  # older than the odometry memory: cannot be brought to the present
             # Field pose now = marker pose at exposure (+) body-now seen from body-then.
             now = compose((marker.x_m, marker.y_m, marker.yaw_rad), inverse(then))
+            f.camera_pose_now, f.camera_pose_t_ns = now, det.frame_t_ns
+            gate_fired = False
+            if self.config.recovery.enabled:
+                mean, cov = pf.estimate(f.particles, f.weights)
+                if rc.camera_innovation_chi2(mean, cov, now, cfg) > self.config.recovery.gate_chi2:
+                    f.gate_misses += 1
+                else:
+                    f.gate_misses = 0
+                gate_fired = f.gate_misses >= self.config.recovery.gate_after
             ll = pf.camera_log_likelihood(f.particles, now, cfg)
+            # Here the camera weighs its own hypotheses, so one stray marker pose must not re-seed:
+            # only the gate (several in a row) does, or, with no beacons to wait for, the averages.
+            watch = [] if self.config.use_beacons else [f.camera_fit]
+            if self._recover(f, ll, 1, f.camera_fit, watch, now, gate_fired):
+                ll = pf.camera_log_likelihood(f.particles, now, cfg)
             f.weights = pf.reweight(f.weights, ll)
             f.camera_updates += 1
             _maybe_resample(f, cfg)

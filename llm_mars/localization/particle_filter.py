@@ -46,6 +46,11 @@ class ParticleFilterConfig:
     odom_yaw_sigma_per_rad: float = 0.03  # of the rotation [rad/rad]
     odom_floor_sigma_m: float = 0.0004  # per increment, keeps the set diverse at rest [m]
     odom_floor_sigma_rad: float = 0.0004  # [rad]
+    # Wheel slip (pushing against a robot, hard acceleration): the wheels report more motion than
+    # the robot made, by up to all of it. This fraction of the particles takes, each reading, only
+    # a uniform random part of the increment, so that after a slip some particles are where the
+    # robot really is and the next beacon update can pick them (a mixture motion model).
+    odom_slip_fraction: float = 0.05
     # LiDAR beacons.
     beacon_min_intensity: float = 200.0  # returns at or above are retroreflective
     beacon_radius_m: float = 0.05  # beacons are 0.1 m cylinders; the return comes from the surface
@@ -64,8 +69,10 @@ class ParticleFilterConfig:
     scan_period_s: float = 0.1  # beams are taken in index order over this time, ending at the stamp
     deskew: bool = True
     # Camera markers (pose of our robot from the overhead camera).
-    camera_sigma_xy_m: float = 0.03
-    camera_sigma_yaw_rad: float = 0.06
+    # The simulator's markers are off by ~3 mm (rms) at exposure, the synthetic generator's by
+    # 1 cm / 0.02 rad; moving the pose 100 ms forward on odometry adds a few mm more.
+    camera_sigma_xy_m: float = 0.015
+    camera_sigma_yaw_rad: float = 0.04
     camera_outlier_sigmas: float = 3.5
     # Resampling.
     resample_ess_ratio: float = 0.5  # resample when N_eff < ratio * N
@@ -81,6 +88,10 @@ class ParticleFilterConfig:
         if not 0.0 < self.resample_ess_ratio <= 1.0:
             raise ValueError(
                 f"ParticleFilterConfig.resample_ess_ratio must be in (0, 1], got {self.resample_ess_ratio}"
+            )
+        if not 0.0 <= self.odom_slip_fraction < 1.0:
+            raise ValueError(
+                f"ParticleFilterConfig.odom_slip_fraction must be in [0, 1), got {self.odom_slip_fraction}"
             )
 
 
@@ -119,7 +130,10 @@ def motion_model(
     """Apply a body-frame odometry increment to every particle, each with its own noise.
 
     The increment is rotated into the field frame at the mid-increment heading
-    (second-order accurate for an arc)."""
+    (second-order accurate for an arc). A ``odom_slip_fraction`` of the particles,
+    drawn anew each reading, moves by only a uniform random part of the increment
+    (the wheels slipped).
+    The slip draw is skipped at rest, so that a robot standing still costs no extra."""
     n = particles.shape[0]
     dist_m = math.hypot(dx_m, dy_m)
     sigma_t = config.odom_trans_sigma_per_m * dist_m + config.odom_floor_sigma_m
@@ -129,9 +143,17 @@ def motion_model(
         + config.odom_floor_sigma_rad
     )
     noise = rng.standard_normal((n, 3))  # (N, 3)
-    ndx = dx_m + sigma_t * noise[:, 0]
-    ndy = dy_m + sigma_t * noise[:, 1]
-    ndyaw = dyaw_rad + sigma_r * noise[:, 2]
+    if config.odom_slip_fraction > 0.0 and (dist_m > 0.0 or dyaw_rad != 0.0):
+        u = rng.random(n)  # (N,)
+        # u < f: slipped, keep the part u / f in [0, 1) of the reported motion.
+        part = np.where(u < config.odom_slip_fraction, u * (1.0 / config.odom_slip_fraction), 1.0)
+        ndx = dx_m * part + sigma_t * noise[:, 0]
+        ndy = dy_m * part + sigma_t * noise[:, 1]
+        ndyaw = dyaw_rad * part + sigma_r * noise[:, 2]
+    else:
+        ndx = dx_m + sigma_t * noise[:, 0]
+        ndy = dy_m + sigma_t * noise[:, 1]
+        ndyaw = dyaw_rad + sigma_r * noise[:, 2]
     mid = particles[:, 2] + 0.5 * ndyaw
     c, s = np.cos(mid), np.sin(mid)
     out = np.empty_like(particles)
@@ -231,20 +253,25 @@ def cluster_beacon_beams(
 
 
 def gate_observations(
-    mean_pose: np.ndarray, obs: BeaconObservations, beacons_xy: np.ndarray, config: ParticleFilterConfig
+    poses: np.ndarray, obs: BeaconObservations, beacons_xy: np.ndarray, config: ParticleFilterConfig
 ) -> BeaconObservations:
     """Drop sightings that land farther than ``beacon_gate_m`` from every known beacon.
 
-    Seen from the mean pose. Such a sighting (the other team's beacon, a reflective
-    robot) is at the outlier floor for every particle, so it would change no weight;
-    dropping it first only saves the likelihood its work."""
+    ``poses`` is one pose ``(3,)`` or several ``(P, 3)``: a sighting is kept if it
+    lands near a beacon seen from any of them. Such a sighting (the other team's
+    beacon, a reflective robot) is at the outlier floor for every particle, so it
+    changes no weight, but it would lower the average likelihood that recovery
+    watches. Seen from the mean pose alone, a filter that has diverged by more than
+    the gate would drop exactly the sightings that could bring it back: the consumer
+    also passes the camera's pose of the robot, where it has one."""
     if obs.range_m.size == 0:
         return obs
-    a = mean_pose[2] + obs.bearing_rad
-    wx = mean_pose[0] + obs.range_m * np.cos(a)  # (M,)
-    wy = mean_pose[1] + obs.range_m * np.sin(a)
-    d2 = (wx[:, None] - beacons_xy[None, :, 0]) ** 2 + (wy[:, None] - beacons_xy[None, :, 1]) ** 2  # (M, B)
-    keep = d2.min(axis=1) <= config.beacon_gate_m**2
+    p = np.atleast_2d(np.asarray(poses, dtype=np.float64))  # (P, 3)
+    a = p[:, 2:3] + obs.bearing_rad[None, :]  # (P, M)
+    wx = p[:, 0:1] + obs.range_m[None, :] * np.cos(a)
+    wy = p[:, 1:2] + obs.range_m[None, :] * np.sin(a)
+    d2 = (wx[..., None] - beacons_xy[None, None, :, 0]) ** 2 + (wy[..., None] - beacons_xy[None, None, :, 1]) ** 2
+    keep = d2.min(axis=(0, 2)) <= config.beacon_gate_m**2  # (M,)  (P, M, B) -> nearest over poses and beacons
     return BeaconObservations(obs.range_m[keep], obs.bearing_rad[keep])
 
 

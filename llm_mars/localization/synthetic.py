@@ -7,6 +7,11 @@ with occasional slips; a 360-beam LiDAR at 10 Hz, turning in 0.1 s while the rob
 moves, range noise 1 cm + 1 %, 3 % of beams lost; camera marker poses at 5 Hz,
 100 ms late, sometimes occluded.
 
+Two faults for recovery tests: a kidnapping (``kidnap_at_s``: the robot is moved
+by ``kidnap_offset`` in one step, and its wheels do not notice) and a burst of
+slipping odometry (``slip_burst_s``: over that window every reading over-reports
+its motion by ``slip_burst_gain``, as wheels spinning against an opponent do).
+
 Conventions match the simulator's contract: odometry at 40 Hz as body-frame
 increments; scans stamped at their end, beam i taken (n-1-i)/n of a turn before
 the stamp, range 0 for no return, intensity >= 200 only on beacons.
@@ -73,6 +78,13 @@ class SyntheticConfig:
     camera_sigma_xy_m: float = 0.01
     camera_sigma_yaw_rad: float = 0.02
     camera_occlusion: float = 0.1
+    # Faults (recovery tests). Kidnapping: at this time the robot is moved by the offset (field
+    # frame x_m, y_m, yaw_rad) and no odometry reading reports it.
+    kidnap_at_s: float | None = None
+    kidnap_offset: tuple[float, float, float] = (0.5, 0.0, 0.0)
+    # Slip burst: readings ending in [start_s, end_s) report (1 + gain) times their motion.
+    slip_burst_s: tuple[float, float] | None = None
+    slip_burst_gain: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -87,8 +99,11 @@ def _drive(
     start: tuple[float, float, float],
     waypoints: tuple[tuple[float, float], ...],
     steps: int,
+    kidnap_step: int | None = None,
 ) -> np.ndarray:
-    """Truth poses (steps+1, 3) of a holonomic robot going round its waypoints, turning to face its way."""
+    """Truth poses (steps+1, 3) of a holonomic robot going round its waypoints, turning to face its way.
+
+    At ``kidnap_step`` the robot is moved by ``cfg.kidnap_offset`` before it moves on."""
     poses = np.empty((steps + 1, 3))
     x, y, yaw = start
     vx = vy = 0.0
@@ -112,6 +127,9 @@ def _drive(
         heading = math.atan2(dy, dx) if dist > 0.05 else yaw
         wz = max(-cfg.max_yaw_rate_radps, min(cfg.max_yaw_rate_radps, 3.0 * float(wrap_angle(heading - yaw))))
         x, y, yaw = x + vx * dt, y + vy * dt, float(wrap_angle(yaw + wz * dt))
+        if i == kidnap_step:
+            ox, oy, oyaw = cfg.kidnap_offset
+            x, y, yaw = x + ox, y + oy, float(wrap_angle(yaw + oyaw))
         poses[i] = (x, y, yaw)
     return poses
 
@@ -186,12 +204,13 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
     rng = np.random.default_rng([cfg.seed, 990])  # the generator's own stream, apart from the filter's
     dt = cfg.world_step_s
     steps = int(round(cfg.duration_s / dt))
+    kidnap_step = None if cfg.kidnap_at_s is None else int(round(cfg.kidnap_at_s / dt))
     truth = {}
     for r in cfg.robots:
         x, y, yaw = start_pose(field_, r, cfg.team)
         ox, oy, oyaw = cfg.start_offset
         start = (x + ox, y + oy, float(wrap_angle(yaw + oyaw)))
-        truth[r] = _drive(cfg, start, DEFAULT_WAYPOINTS[r], steps)
+        truth[r] = _drive(cfg, start, DEFAULT_WAYPOINTS[r], steps, kidnap_step)
     raw_beacons = field_.raw["beacons"]
     teams = ("blue", "green") if cfg.other_team_beacons else (cfg.team,)
     beacons = np.asarray([xy for t in teams for xy in raw_beacons[t]], dtype=np.float64)
@@ -214,6 +233,11 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
             if step % odom_every == 0:
                 prev = tuple(poses[step - odom_every])
                 now = tuple(poses[step])
+                if kidnap_step is not None and step - odom_every < kidnap_step <= step:
+                    # The wheels felt only the driving, not the move: measure from where the
+                    # robot would have been had it been moved already.
+                    ox, oy, oyaw = cfg.kidnap_offset
+                    prev = (prev[0] + ox, prev[1] + oy, prev[2] + oyaw)
                 dx, dy, dyaw = compose(inverse(prev), now)  # true body-frame increment
                 d = (dx, dy, float(wrap_angle(dyaw)))
                 dist = math.hypot(d[0], d[1])
@@ -226,6 +250,9 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
                 if rng.random() < cfg.slip_rate_per_s / cfg.odom_hz:
                     gain = 1.0 + cfg.slip_gain_max * float(rng.random())
                     mx, my = mx * gain, my * gain
+                if cfg.slip_burst_s is not None and cfg.slip_burst_s[0] <= t_s < cfg.slip_burst_s[1]:
+                    burst = 1.0 + cfg.slip_burst_gain
+                    mx, my, myaw = mx * burst, my * burst, myaw * burst
                 period = odom_every * dt
                 odom = WheelOdometry(
                     t_ns=t_ns, robot=robot, dx_m=mx, dy_m=my, dyaw_rad=myaw,

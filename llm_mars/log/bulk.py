@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import os
 import struct
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
 from mcap.reader import make_reader
 
+from .errors import CorruptLogError
 from .reader import LogReader
 
 _OP_MESSAGE = 0x05
@@ -73,11 +75,20 @@ def _fast_scan(path: Path) -> RawBatch | None:
             # uncompressed crc u32, compression (u32 length + utf-8), records (u64 length + bytes).
             base = 9
             size = _U64(body, base + 16)[0]
+            crc = _U32(body, base + 24)[0]
             name_len = _U32(body, base + 28)[0]
-            compression = body[base + 32 : base + 32 + name_len].decode()
+            compression = body[base + 32 : base + 32 + name_len].decode(errors="replace")
             records_len = _U64(body, base + 32 + name_len)[0]
             start = base + 40 + name_len
-            buf = _decompress(compression, body[start : start + records_len], size)
+            try:
+                buf = _decompress(compression, body[start : start + records_len], size)
+            except Exception as e:  # zstd/lz4 errors on damaged bytes
+                raise CorruptLogError(str(path), f"damaged chunk at byte {index.chunk_start_offset} "
+                                                 f"({type(e).__name__}: {e})") from None
+            if crc != 0 and zlib.crc32(buf) != crc:
+                # The index path of LogReader checks CRCs too: garbage never reaches the catalog.
+                raise CorruptLogError(str(path), f"damaged chunk at byte {index.chunk_start_offset} (CRC "
+                                                 "mismatch); `llm-mars log recover` keeps every other chunk")
             pos, end = 0, len(buf)
             while pos < end:
                 length = _U64(buf, pos + 1)[0]

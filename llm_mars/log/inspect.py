@@ -8,6 +8,7 @@ from typing import Any
 
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from .codec import DecodeError, decode
+from .errors import CorruptLogError
 from .reader import LogReader, scan_records
 
 
@@ -78,30 +79,34 @@ def check_log(path: str | os.PathLike[str], max_problems: int = 20) -> CheckResu
     """Structure (footer, index, CRCs) and every message against its event model and schema name."""
     reader = LogReader(path)
     result = CheckResult(str(path), ok=True, messages_checked=0)
+    scan = reader._scan if reader._scan is not None else scan_records(Path(path))  # one scan, not two
     if reader.recovered:
-        result.problems.append(f"file is unfinished (no footer/index): {reader.stopped_by}; run `llm-mars log recover`")
-    else:
-        scan = scan_records(Path(path))
-        if scan.stopped_by is not None:
-            result.problems.append(f"structure: {scan.stopped_by}")
-    for index, raw in enumerate(reader.raw_messages()):
-        result.messages_checked += 1
-        where = f"message #{index} on {raw.topic} at t={raw.log_time_ns} ns"
-        try:
-            event_type, _ = type_for_topic(raw.topic)
-        except UnknownTopicError as e:
-            result.problems.append(f"{where}: {e}")
-            continue
-        if raw.schema_name != event_type.SCHEMA:
-            result.problems.append(f"{where}: schema {raw.schema_name!r}, expected {event_type.SCHEMA!r}")
-        try:
-            event = decode(raw.topic, raw.data)
-        except DecodeError as e:
-            result.problems.append(f"{where}: {e}")
-            continue
-        if event.stamp_ns() != raw.log_time_ns:
-            result.problems.append(f"{where}: log time differs from the event's time {event.stamp_ns()} ns")
-        if len(result.problems) >= max_problems:
-            break
+        result.problems.append(f"file is unfinished (no footer/index): {reader.stopped_by()}; "
+                               "run `llm-mars log recover`")
+    elif scan.stopped_by is not None:
+        result.problems.append(f"structure: {scan.stopped_by}")
+    result.problems.extend(f"structure: {d}" for d in scan.damaged)
+    try:
+        for index, raw in enumerate(reader.raw_messages()):
+            result.messages_checked += 1
+            where = f"message #{index} on {raw.topic} at t={raw.log_time_ns} ns"
+            try:
+                event_type, _ = type_for_topic(raw.topic)
+            except UnknownTopicError as e:
+                result.problems.append(f"{where}: {e}")
+                continue
+            if raw.schema_name != event_type.SCHEMA:
+                result.problems.append(f"{where}: schema {raw.schema_name!r}, expected {event_type.SCHEMA!r}")
+            try:
+                event = decode(raw.topic, raw.data)
+            except DecodeError as e:
+                result.problems.append(f"{where}: {e}")
+                continue
+            if event.stamp_ns() != raw.log_time_ns:
+                result.problems.append(f"{where}: log time differs from the event's time {event.stamp_ns()} ns")
+            if len(result.problems) >= max_problems:
+                break
+    except CorruptLogError as e:  # a damaged chunk read through the index (the scan above named it too)
+        result.problems.append(e.problem)
     result.ok = not result.problems
     return result

@@ -13,8 +13,8 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 from mcap.reader import make_reader
-from mcap.records import Channel, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader
+from mcap.records import Channel, Chunk, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader, breakup_chunk
 
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
@@ -42,6 +42,7 @@ class _Scan:
     messages: list[Message] = field(default_factory=list)
     metadata: list[Metadata] = field(default_factory=list)
     stopped_by: str | None = None  # why the scan ended early
+    damaged: list[str] = field(default_factory=list)  # chunks skipped: their CRC or compression is broken
 
 
 def _check_file(path: Path) -> None:
@@ -68,23 +69,44 @@ def _has_footer(path: Path) -> bool:
 
 
 def scan_records(path: Path) -> _Scan:
-    """Read records from the start until the file ends or stops making sense."""
+    """Read records from the start until the file ends or stops making sense.
+
+    A chunk whose bytes are damaged (CRC mismatch, broken compression) but whose record
+    framing is intact is skipped and listed in ``damaged``; the scan goes on with the next
+    record, so one bad chunk does not cost every later second of the match.
+    """
     scan = _Scan()
     with open(path, "rb") as f:
         try:
-            for record in StreamReader(f, validate_crcs=True, record_size_limit=1 << 30).records:
-                if isinstance(record, Schema):
-                    scan.schemas[record.id] = record
-                elif isinstance(record, Channel):
-                    scan.channels[record.id] = record
-                elif isinstance(record, Message):
-                    if record.channel_id in scan.channels:
-                        scan.messages.append(record)
-                elif isinstance(record, Metadata):
-                    scan.metadata.append(record)
+            reader = StreamReader(f, emit_chunks=True, validate_crcs=True, record_size_limit=1 << 30)
+            for outer in reader.records:
+                if isinstance(outer, Chunk):
+                    try:
+                        inner = breakup_chunk(outer, validate_crc=True)
+                    except Exception as e:  # CRCValidationError, zstd/lz4 errors, a cut inner record
+                        scan.damaged.append(f"chunk of messages at {outer.message_start_time / 1e9:.3f}.."
+                                            f"{outer.message_end_time / 1e9:.3f} s is damaged ({_describe(e)}); "
+                                            "skipped")
+                        continue
+                else:
+                    inner = [outer]
+                for record in inner:
+                    if isinstance(record, Schema):
+                        scan.schemas[record.id] = record
+                    elif isinstance(record, Channel):
+                        scan.channels[record.id] = record
+                    elif isinstance(record, Message):
+                        if record.channel_id in scan.channels:
+                            scan.messages.append(record)
+                    elif isinstance(record, Metadata):
+                        scan.metadata.append(record)
         except Exception as e:  # a cut file ends in any of struct.error, EndOfFile, McapError...
-            scan.stopped_by = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
+            scan.stopped_by = _describe(e)
     return scan
+
+
+def _describe(e: Exception) -> str:
+    return f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
 
 
 class LogReader:
@@ -121,12 +143,14 @@ class LogReader:
             return
         with open(self.path, "rb") as f:
             try:
-                for schema, channel, message in make_reader(f).iter_messages(
+                # CRCs checked: a damaged chunk is an error here, not garbage handed to the decoder.
+                for schema, channel, message in make_reader(f, validate_crcs=True).iter_messages(
                     topics=list(wanted) if wanted is not None else None, log_time_order=False
                 ):
                     yield RawMessage(channel.topic, schema.name if schema else "", message.log_time, message.data)
             except Exception as e:
-                raise CorruptLogError(str(self.path), f"unreadable chunk: {type(e).__name__}: {e}") from None
+                raise CorruptLogError(str(self.path), f"damaged chunk ({_describe(e)}); `llm-mars log recover` "
+                                      "keeps every other chunk") from None
 
     def metadata(self) -> dict[str, dict[str, str]]:
         if self._scan is not None:

@@ -21,11 +21,20 @@ class RecoverReport:
     channels: int
     last_log_time_ns: int | None
     stopped_by: str | None  # what ended the scan of the source, if it ended early
+    damaged_chunks: tuple[str, ...] = ()  # chunks of the source that were skipped (bad CRC or compression)
 
     def summary_line(self) -> str:
         last = f"{self.last_log_time_ns / 1e9:.3f} s" if self.last_log_time_ns is not None else "none"
         state = "finished file, copied" if self.was_finished else "unfinished file, recovered"
-        return f"{state}: kept {self.messages_kept} messages on {self.channels} channels, last at {last}"
+        if self.damaged_chunks:
+            state = ("finished" if self.was_finished else "unfinished") + \
+                f" file with {len(self.damaged_chunks)} damaged chunk(s) skipped, recovered"
+        elif self.was_finished and self.stopped_by is not None:
+            state = "finished file cut short by a damaged record, recovered"
+        line = f"{state}: kept {self.messages_kept} messages on {self.channels} channels, last at {last}"
+        if self.was_finished and self.stopped_by is not None:
+            line += f"; reading stopped at {self.stopped_by}"
+        return line
 
 
 def recover_log(source: str | os.PathLike[str], output: str | os.PathLike[str]) -> RecoverReport:
@@ -35,6 +44,8 @@ def recover_log(source: str | os.PathLike[str], output: str | os.PathLike[str]) 
     out = Path(output)
     if out.resolve() == Path(source).resolve():
         raise ValueError(f"{output}: recover writes a new file; give an output path other than the input")
+    if out.is_dir():
+        raise ValueError(f"{output}: is a directory; give the path of the file to write")
     out.parent.mkdir(parents=True, exist_ok=True)
     with open(out, "wb") as f:
         writer = Writer(f, compression=CompressionType.ZSTD)
@@ -62,4 +73,5 @@ def recover_log(source: str | os.PathLike[str], output: str | os.PathLike[str]) 
         channels=len(scan.channels),
         last_log_time_ns=last,
         stopped_by=scan.stopped_by,
+        damaged_chunks=tuple(scan.damaged),
     )

@@ -41,7 +41,9 @@ class ControlConfig:
     # odometry, 10 ms control) would otherwise turn into command jitter at the limit.
     max_command_accel_mps2: float = 1.2
     slow_clearance_m: float = 0.5  # below this clearance to a robot, slow down toward it [m]
-    stop_clearance_m: float = 0.05  # at or below this clearance, no motion toward it [m]
+    # At or below this clearance, no motion toward it [m]; under the grid's goal margin for robots
+    # (0.045 m), so a goal beside a robot can be reached.
+    stop_clearance_m: float = 0.035
 
 
 class Pid:
@@ -122,6 +124,7 @@ def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobo
     """Cap the velocity component toward each robot by the clearance left to it."""
     out = np.array(v, dtype=float)
     span = cfg.slow_clearance_m - cfg.stop_clearance_m
+    limits: list[tuple[np.ndarray, float]] = []
     for other in others:
         gap = clearance_to(pos, other, cfg.robot_radius_m)
         if gap >= cfg.slow_clearance_m:
@@ -130,11 +133,20 @@ def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobo
         n = float(np.hypot(*d))
         if n <= 1e-9:
             continue
-        u = d / n
-        allowed = cfg.max_speed_mps * min(max((gap - cfg.stop_clearance_m) / span, 0.0), 1.0)
-        toward = float(out @ u)
-        if toward > allowed:
-            out -= (toward - allowed) * u
+        limits.append((d / n, cfg.max_speed_mps * min(max((gap - cfg.stop_clearance_m) / span, 0.0), 1.0)))
+    # Cutting the motion toward one robot can turn it toward another (between two robots): project
+    # onto each limit in turn until all hold; standing still always does.
+    for _ in range(8):
+        worst = 0.0
+        for u, allowed in limits:
+            toward = float(out @ u)
+            if toward > allowed + 1e-9:
+                worst = max(worst, toward - allowed)
+                out -= (toward - allowed) * u
+        if worst == 0.0:
+            return out
+    if any(float(out @ u) > allowed + 1e-6 for u, allowed in limits):
+        out[:] = 0.0
     return out
 
 

@@ -33,8 +33,21 @@ class GridError(ValueError):
 class GridConfig:
     resolution_m: float = 0.01  # cell side [m]; the seed used 1 x 1 cm
     robot_radius_m: float = 0.15  # our radius [m] (field.json robot.radius_m)
-    static_margin_m: float = 0.01  # extra clearance to borders and supports [m]; small, for access points
+    # Extra clearance to borders and supports [m]: the tracking loop cuts a path's corners by ~1 cm
+    # at speed and the pose estimate is off by up to ~1.5 cm, so a 1 cm margin let a robot graze a
+    # support's corner. Goals may still lie in the margin band (goal_blocker, access points).
+    static_margin_m: float = 0.03
     robot_margin_m: float = 0.08  # extra clearance to other robots [m]; above the controller's stop distance
+    # A *goal* only needs the controller's stop distance (0.05 m) and a centimetre: robots at work
+    # stand closer than the planning margin (a teammate restacking at stack_pink_3 is 0.375 m from
+    # the basket's access point), and the planner reaches a goal inside a robot's inflation from
+    # the goal's side without getting closer to it than the goal is.
+    goal_robot_margin_m: float = 0.045
+
+    @property
+    def goal_robot_slack_m(self) -> float:
+        """A goal is usable while every robot's slack (distance minus inflated radius) is at least this."""
+        return self.goal_robot_margin_m - self.robot_margin_m
 
     @property
     def static_inflation_m(self) -> float:
@@ -140,19 +153,52 @@ class OccupancyGrid:
                 return f"robot at ({self.robots[k, 0]:.2f}, {self.robots[k, 1]:.2f})"
         return None
 
+    def _static_occupant(self, x_m: float, y_m: float) -> str | None:
+        cell = int(self._cells(np.array([x_m, y_m], dtype=float)))
+        if self._flat_clearance[cell] < self.config.static_inflation_m:
+            return self.obstacle_names[int(self.nearest_obstacle.ravel()[cell])]
+        return None
+
+    def nearest_goal_point(self, x_m: float, y_m: float, max_shift_m: float) -> Point | None:
+        """The cell centre nearest to (x, y), within ``max_shift_m``, that :meth:`goal_blocker` accepts."""
+        res = self.config.resolution_m
+        k = int(np.ceil(max_shift_m / res))
+        i0, j0 = int(x_m / res), int(y_m / res)
+        di, dj = np.meshgrid(np.arange(-k, k + 1), np.arange(-k, k + 1), indexing="ij")
+        i, j = (i0 + di).ravel(), (j0 + dj).ravel()
+        keep = (i >= 0) & (i < self.nx) & (j >= 0) & (j < self.ny)
+        pts = np.stack([(i[keep] + 0.5) * res, (j[keep] + 0.5) * res], axis=1)  # (M, 2)
+        dist = np.hypot(pts[:, 0] - x_m, pts[:, 1] - y_m)
+        ok = (dist <= max_shift_m) & (self.static_clearance(pts) >= self.config.robot_radius_m + res / 2.0)
+        if len(self.robots):
+            ok &= np.all(self.robot_slack(pts) >= self.config.goal_robot_slack_m, axis=1)
+        if not ok.any():
+            return None
+        best = int(np.argmin(np.where(ok, dist, np.inf)))
+        return float(pts[best, 0]), float(pts[best, 1])
+
     def goal_blocker(self, x_m: float, y_m: float) -> str | None:
         """What makes (x, y) unusable as a goal, or None.
 
-        Softer than :meth:`occupant` for the static part: a goal inside the margin band (the robot
-        touches, but does not cut into, a border or support) is allowed, since actions drive
-        against the border to reach some supports. Robots keep their full inflation.
+        Softer than :meth:`occupant`: a goal inside the static margin band (the robot touches, but
+        does not cut into, a border or support) is allowed, since actions drive against the border
+        to reach some supports; and a robot blocks a goal only within its radius, ours and
+        ``goal_robot_margin_m`` (not the planning margin): robots at work stand that close.
         """
         what = self.occupant(x_m, y_m)
-        if what is None or what.startswith("robot") or what == "the outside of the field":
+        if what is None or what == "the outside of the field":
             return what
-        clear = float(self.static_clearance(np.array([x_m, y_m], dtype=float)))
+        p = np.array([x_m, y_m], dtype=float)
+        static = self._static_occupant(x_m, y_m)
         # Cell-centre clearances are up to half a cell off the exact value: allow that much.
-        return what if clear < self.config.robot_radius_m - self.config.resolution_m / 2.0 else None
+        if static is not None and float(self.static_clearance(p)) < self.config.robot_radius_m - self.config.resolution_m / 2.0:
+            return static
+        if len(self.robots):
+            slack = self.robot_slack(p)
+            k = int(np.argmin(slack))
+            if slack[k] < self.config.goal_robot_slack_m:
+                return f"robot at ({self.robots[k, 0]:.2f}, {self.robots[k, 1]:.2f})"
+        return None
 
     def nearest_free_point(self, x_m: float, y_m: float, max_shift_m: float) -> Point | None:
         """The free cell centre (static obstacles and robots) nearest to (x, y) within ``max_shift_m``."""
@@ -218,11 +264,19 @@ class OccupancyGrid:
         first = self.segments_free(np.array([a]), np.array([mid]), escape=escape)[0]
         return bool(first and self.segments_free(np.array([b]), np.array([mid]), escape=True)[0])
 
-    def path_free(self, path: Sequence[Point], escape_first: bool = True, static: bool = True) -> bool:
-        """Whether every leg of a polyline is free (the first leg may escape, see segments_free)."""
+    def path_free(self, path: Sequence[Point], escape_first: bool = True, static: bool = True,
+                  escape_last: bool = False) -> bool:
+        """Whether every leg of a polyline is free (the first leg may escape, see segments_free;
+        with ``escape_last`` the end may lie inside inflation, as a goal may: see segment_free)."""
         if len(path) < 2:
             return len(path) == 1 and self.point_free(*path[0])
         pts = np.asarray(path, dtype=float)
+        if escape_last:
+            a, b = pts[-2], pts[-1]
+            mid = (a + b) / 2.0
+            tail = bool(self.segments_free(pts[-1:], mid[None, :], escape=True, static=static)[0])
+            head = [tuple(map(float, p)) for p in pts[:-1]] + [(float(mid[0]), float(mid[1]))]
+            return tail and self.path_free(head, escape_first=escape_first, static=static)
         first = self.segments_free(pts[:1], pts[1:2], escape=escape_first, static=static)
         rest = self.segments_free(pts[1:-1], pts[2:], static=static) if len(pts) > 2 else np.ones(0, bool)
         return bool(first.all() and rest.all())

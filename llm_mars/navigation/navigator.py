@@ -59,7 +59,14 @@ class NavigatorConfig:
     retry_interval_steps: int = 50  # after a failed plan (a full, costly search) wait longer to retry
     lookahead_m: float = 1.0  # length of path ahead checked against robots each step [m]
     max_deviation_m: float = 0.25  # re-plan when this far from the reference point (pushed) [m]
-    blocked_patience_s: float = 1.5  # wait this long for a robot to clear the goal / the way [s]
+    blocked_patience_s: float = 1.5  # wait this long for a robot to clear the way [s]
+    # Wait this long for a robot to leave the goal [s]: a teammate at work there or an opponent
+    # pausing on its patrol usually leaves within a few seconds; failing sooner only makes the
+    # tree retry the same goal.
+    goal_patience_s: float = 5.0
+    # How far a goal a robot stands too close to may be moved [m]; the mechanisms reach 0.1 m, and
+    # the pose estimate's error and the arrival tolerance take up to 0.04 m of that.
+    goal_shift_m: float = 0.05
 
 
 _STOP = (0.0, 0.0, 0.0)
@@ -99,6 +106,7 @@ class Navigator:
         self._last_v = np.zeros(2)
         self._done: NavCommand | None = None
         self._target: np.ndarray | None = None  # the goal, moved out of the static margin band if needed
+        self._force_plan = False  # the target moved: plan anew at the next allowed step
         self.plans_made = 0
         self.tracker.reset()
 
@@ -141,13 +149,19 @@ class Navigator:
         if math.hypot(*(aim - pos)) <= cfg.position_tolerance_m and heading_ok and self._reference_at_goal():
             return self._finish("arrived", None)
         occupant = self.grid.goal_blocker(float(goal[0]), float(goal[1]))
-        if occupant is not None:
-            reason = f"goal occupied by {occupant}"
-            if not occupant.startswith("robot"):
-                return self._finish("failed", reason)
-            return self._wait(t_ns, reason)  # a robot may drive away
-        if self._target is None:
+        if occupant is not None and not occupant.startswith("robot"):
+            return self._finish("failed", f"goal occupied by {occupant}")
+        if self._target is None and occupant is None:
             self._target = self._free_target(goal)
+        if occupant is not None or self.grid.goal_blocker(*self._aim()) is not None:
+            # A robot stands on (or beside) the goal: a point a few centimetres off may still do
+            # (the mechanisms reach 0.1 m); keep a shifted target while it stays usable.
+            moved = self.grid.nearest_goal_point(float(goal[0]), float(goal[1]), cfg.goal_shift_m)
+            if moved is None:
+                reason = f"goal occupied by {occupant or self.grid.goal_blocker(*self._aim())}"
+                return self._wait(t_ns, reason, cfg.goal_patience_s)  # a robot may drive away
+            self._target = np.array(moved)
+            self._force_plan = True
 
         self._steps_since_plan += 1
         interval = cfg.replan_interval_steps if self._polyline is not None else cfg.retry_interval_steps
@@ -161,6 +175,11 @@ class Navigator:
         return self._track(pos, yaw, target_yaw, others, dt_s)
 
     # ---- steps ----------------------------------------------------------------------------------------
+    def _aim(self) -> tuple[float, float]:
+        aim = self._target if self._target is not None else self._goal
+        assert aim is not None
+        return float(aim[0]), float(aim[1])
+
     def _reference(self) -> tuple[float, np.ndarray]:
         assert self._polyline is not None and self._profile is not None
         s = self._profile.s(self._traj_t_s)
@@ -187,16 +206,18 @@ class Navigator:
 
     def _needs_plan(self, pos: np.ndarray) -> bool:
         """No path yet, pushed off it, or a robot now blocks the stretch ahead."""
-        if self._polyline is None:
+        if self._polyline is None or self._force_plan:
             return True
         s, ref = self._reference()
         if math.hypot(*(ref - pos)) > self.config.max_deviation_m:
             return True
         ahead = [(float(pos[0]), float(pos[1]))] + self._polyline.sub_path(s, s + self.config.lookahead_m)
-        return not self.grid.path_free(ahead, escape_first=True, static=False)
+        to_goal = self._polyline.length_m - s <= self.config.lookahead_m  # the goal may lie in a robot's inflation
+        return not self.grid.path_free(ahead, escape_first=True, static=False, escape_last=to_goal)
 
     def _replan(self, pos: np.ndarray) -> bool:
         self._steps_since_plan = 0
+        self._force_plan = False
         self.plans_made += 1
         assert self._goal is not None
         aim = self._target if self._target is not None else self._goal
@@ -233,12 +254,13 @@ class Navigator:
         vx_b, vy_b = world_to_body(float(v_lim[0]), float(v_lim[1]), yaw)
         return NavCommand(vx_b, vy_b, wz, "running", None)
 
-    def _wait(self, t_ns: int, reason: str) -> NavCommand:
+    def _wait(self, t_ns: int, reason: str, patience_s: float | None = None) -> NavCommand:
         """Stand still while a robot blocks the goal or every path; fail once patience runs out."""
         if self._blocked_since_ns is None:
             self._blocked_since_ns = int(t_ns)
         self._last_v = np.zeros(2)
-        if (t_ns - self._blocked_since_ns) / 1e9 > self.config.blocked_patience_s:
+        patience = self.config.blocked_patience_s if patience_s is None else patience_s
+        if (t_ns - self._blocked_since_ns) / 1e9 > patience:
             return self._finish("failed", reason)
         return NavCommand(*_STOP, "running", reason)
 

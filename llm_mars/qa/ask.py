@@ -11,12 +11,14 @@ answer says so.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 from dataclasses import dataclass
 from typing import Callable
 
 from mcap.reader import make_reader
 
+from ..log.errors import NotALogError
 from ..log.reader import LogReader
 from ..log.record import Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
@@ -74,6 +76,11 @@ def default_answerer() -> tuple[Answerer, str]:
     global _DEFAULT_ANSWERER
     if _DEFAULT_ANSWERER is None:
         try:
+            from importlib import resources
+
+            if not resources.files("llm_mars.data").joinpath("model", "base", "config.json").is_file():
+                # No shipped weights: say so without importing torch and transformers (~5 s per `ask`).
+                raise FileNotFoundError("no shipped model")
             from ..llm.generate import load_default_model
 
             model = load_default_model()
@@ -109,6 +116,8 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
         raise ValueError("ask: empty question")
     if robot is not None and robot not in OUR_ROBOTS:
         raise ValueError(f"ask: robot must be one of {', '.join(OUR_ROBOTS)}, got {robot!r}")
+    if at_s is not None and not (math.isfinite(at_s) and at_s >= 0):
+        raise ValueError(f"ask: the time asked about must be a number of seconds >= 0, got {at_s}")
     reader = LogReader(log_path)
     query, robot, at_s = read_question(question, robot, at_s)
     if query is not None and query.kind == "compare":
@@ -118,6 +127,10 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
         at_ns += WHY_SLACK_NS
     end_ns = None if at_ns is None else at_ns + 1
     records: list[Record] = reader.records(topics=context_topics(log_topics(reader)), end_ns=end_ns)
+    if not any(isinstance(r.event, RunStarted) for r in records):
+        # A foreign MCAP file (or one with its start cut off) has no match to answer about: say so
+        # rather than answer "0 points" from an empty context.
+        raise NotALogError(str(log_path), f"no RunStarted on {RunStarted.TOPIC}: not the log of an LLM-MARS match")
     ctx = build_context(records, robot, at_ns).to_xml()
     if answerer is None:
         fn, name = default_answerer()

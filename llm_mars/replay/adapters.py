@@ -103,7 +103,9 @@ def replay_with_adapters(
     qa_adapter: str | None = None,
     base_model: str | None = None,
     out: str | os.PathLike[str] | None = None,
+    generator: Any | None = None,
 ) -> AdapterReplayReport:
+    """``generator``: an already loaded TreeGenerator of these adapters (batch replays load it once per worker)."""
     from ..llm.generate import TreeGenerator
 
     reader = LogReader(log_path)
@@ -113,7 +115,8 @@ def replay_with_adapters(
     records = reader.records()
     old = _summary(str(log_path), records, run.team)
     report = AdapterReplayReport(old=old, new=None)
-    generator = TreeGenerator(base_path=base_model, bt_adapter=bt_adapter, qa_adapter=qa_adapter)
+    if generator is None:
+        generator = TreeGenerator(base_path=base_model, bt_adapter=bt_adapter, qa_adapter=qa_adapter)
     if bt_adapter is not None:
         commands = [r.event for r in records if isinstance(r.event, CommandReceived)]
         if not commands:

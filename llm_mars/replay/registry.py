@@ -15,7 +15,7 @@ from ..msgs.operator import CommandReceived
 from ..msgs.run import RunStarted
 
 
-class ConsumerUnavailableError(LookupError):
+class ConsumerUnavailableError(LookupError, ValueError):  # ValueError: the CLI prints it as one line
     """A consumer whose module or class is not in this checkout (yet), or an unknown name."""
 
 

@@ -33,6 +33,50 @@ def drive_toward(r: RobotState, gx: float, gy: float, speed_mps: float, gain: fl
     return c * wx + s * wy, -s * wx + c * wy, 0.0
 
 
+# Opponents avoid the other robots (real Eurobot robots must: a robot that rams another is
+# disqualified). They see the truth, so a simple velocity filter is enough: near a robot, the part of
+# the command that heads toward it is cut in proportion to the gap left, to nothing at STOP_GAP_M.
+# The band is long enough to brake at the base's 1.5 m/s^2 from 0.5 m/s (gap shrinks at most
+# exponentially with rate v_max / band).
+SLOW_GAP_M = 0.45
+STOP_GAP_M = 0.04
+BLOCKED_S = 2.0  # a patrol held this long by a robot in its way turns to its next waypoint
+
+
+def avoid_robots(sim: Simulation, r: RobotState, cmd: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The body-frame command with its motion toward nearby robots cut (truth poses)."""
+    vx_b, vy_b, wz = cmd
+    c, s = math.cos(r.yaw_rad), math.sin(r.yaw_rad)
+    wx, wy = c * vx_b - s * vy_b, s * vx_b + c * vy_b
+    limits: list[tuple[float, float, float]] = []  # (ux, uy, allowed speed toward that robot)
+    for other in sim.world.robots.values():
+        if other is r:
+            continue
+        dx, dy = other.x_m - r.x_m, other.y_m - r.y_m
+        dist = math.hypot(dx, dy)
+        gap = dist - r.limits.radius_m - other.limits.radius_m
+        if gap >= SLOW_GAP_M or dist < 1e-9:
+            continue
+        allowed = r.limits.max_speed_mps * min(max((gap - STOP_GAP_M) / (SLOW_GAP_M - STOP_GAP_M), 0.0), 1.0)
+        limits.append((dx / dist, dy / dist, allowed))
+    # Cutting the motion toward one robot can turn it toward another (squeezed between two): project
+    # onto each limit in turn until all hold; standing still always does.
+    for _ in range(8):
+        worst = 0.0
+        for ux, uy, allowed in limits:
+            toward = wx * ux + wy * uy
+            if toward > allowed + 1e-9:
+                worst = max(worst, toward - allowed)
+                wx -= (toward - allowed) * ux
+                wy -= (toward - allowed) * uy
+        if worst == 0.0:
+            break
+    else:
+        if any(wx * ux + wy * uy > allowed + 1e-6 for ux, uy, allowed in limits):
+            wx = wy = 0.0
+    return c * wx + s * wy, -s * wx + c * wy, wz
+
+
 def _mirror(points: list[tuple[float, float]], team: str) -> list[tuple[float, float]]:
     """Points are written for a green opponent (x > 1); mirror them for a blue one."""
     return points if team == "green" else [(2.0 - x, y) for x, y in points]
@@ -60,6 +104,7 @@ class PatrolOpponent(Opponent):
     waypoints: list[tuple[float, float]] = field(default_factory=list)
     index: int = 0
     wait_until_ns: int = 0
+    held_since_ns: int | None = None  # since when a robot in the way holds this patrol back
 
     def step(self, sim: Simulation) -> None:
         r = sim.world.robots[self.robot]
@@ -68,11 +113,26 @@ class PatrolOpponent(Opponent):
             return
         gx, gy = self.waypoints[self.index]
         if math.hypot(gx - r.x_m, gy - r.y_m) < ARRIVE_M:
-            self.index = (self.index + 1) % len(self.waypoints)
-            self.wait_until_ns = sim.now_ns + int(self.rng.uniform(0.5, 2.0) * 1e9)
-            sim.set_velocity(self.robot, 0.0, 0.0, 0.0)
+            self._next(sim, pause=True)
             return
-        sim.set_velocity(self.robot, *drive_toward(r, gx, gy, r.limits.max_speed_mps))
+        want = drive_toward(r, gx, gy, r.limits.max_speed_mps)
+        cmd = avoid_robots(sim, r, want)
+        if math.hypot(cmd[0], cmd[1]) < 0.2 * math.hypot(want[0], want[1]):
+            if self.held_since_ns is None:
+                self.held_since_ns = sim.now_ns
+            elif sim.now_ns - self.held_since_ns > BLOCKED_S * 1e9:
+                self._next(sim, pause=False)  # someone stands on the way: patrol the other leg
+                return
+        else:
+            self.held_since_ns = None
+        sim.set_velocity(self.robot, *cmd)
+
+    def _next(self, sim: Simulation, pause: bool) -> None:
+        self.index = (self.index + 1) % len(self.waypoints)
+        self.held_since_ns = None
+        if pause:
+            self.wait_until_ns = sim.now_ns + int(self.rng.uniform(0.5, 2.0) * 1e9)
+        sim.set_velocity(self.robot, 0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -147,8 +207,9 @@ class ContestOpponent(Opponent):
             self.progress = (sim.now_ns, d)
         elif sim.now_ns - t0 > STUCK_S * 1e9:  # blocked: give this target up
             self.route, self.then = [], None
+            sim.set_velocity(self.robot, 0.0, 0.0, 0.0)
             return
-        sim.set_velocity(self.robot, *drive_toward(r, gx, gy, r.limits.max_speed_mps))
+        sim.set_velocity(self.robot, *avoid_robots(sim, r, drive_toward(r, gx, gy, r.limits.max_speed_mps)))
 
 
 def make_opponents(mode: str, team: str, rng: np.random.Generator) -> list[Opponent]:

@@ -282,7 +282,16 @@ def _index_one(job: tuple[str, str, int, int, str, str]) -> IndexedLog:
     if _WORKER_WRITER is None or str(_WORKER_WRITER.tables_dir) != tables_dir:
         _WORKER_WRITER = _Writer(Path(tables_dir))
     entry = IndexedLog(rel, log_id, size, mtime_ns, digest, _run_id(batch), len(batch.topics), batch.recovered)
-    _WORKER_WRITER.write_log(batch, entry)
+    try:
+        _WORKER_WRITER.write_log(batch, entry)
+    except (duckdb.Error, ValueError) as e:  # ValueError: UnicodeDecodeError of non-UTF-8 bytes
+        # Messages that are not the JSON of our events (a foreign or damaged file): the log is left out,
+        # with the reason, like a file that is not a log; its half-written tables go with it.
+        _WORKER_WRITER.close()
+        _WORKER_WRITER = None
+        _remove_log_files(Path(tables_dir), log_id)
+        reason = str(e).splitlines()[0] if str(e) else type(e).__name__
+        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=f"not indexed: {reason}")
     return entry
 
 

@@ -161,6 +161,8 @@ def export_rerun(log_path: str | os.PathLike[str], out_rrd: str | os.PathLike[st
     run = next((r.event for r in records if isinstance(r.event, RunStarted)), None)
     recording_id = run.run_id if isinstance(run, RunStarted) else f"log-{Path(log_path).stem}"
     out = Path(out_rrd)
+    if out.is_dir():
+        raise ExportError(f"{out}: is a directory; give the path of the .rrd file to write")
     out.parent.mkdir(parents=True, exist_ok=True)
     rec = rr.RecordingStream(APP_ID, recording_id=recording_id, send_properties=False)
     rr.set_log_time_enabled(False, recording=rec)  # wall clock: not in a deterministic export

@@ -1,6 +1,8 @@
 """Robot node bindings on a fake robot context: drive, act, reasons, halts, team claims."""
 from __future__ import annotations
 
+import pytest
+
 from llm_mars.bt.actions import TeamClaims
 
 from .helpers import FakeRobot, robot_tree, run_robot
@@ -109,3 +111,35 @@ def test_go_to_point_outside_the_field_fails():
     tree, rec = robot_tree(ctx, doc('<GoToPoint x="2.5" y="1.0"/>'))
     assert tree.tick_once() == "FAILURE"
     assert rec.transitions[-2].reason == "(2.50, 1.00) is outside the field"
+
+
+def test_two_robots_returning_home_park_on_separate_spots_that_both_fit_the_zone():
+    from llm_mars.bt.actions import home_spots
+    from llm_mars.sim.scoring import in_home_zone
+
+    claims = TeamClaims()
+    a = FakeRobot("black_samurai", claims=claims)
+    b = FakeRobot("orange_shogun", claims=claims)
+    ta, _ = robot_tree(a, doc("<ReturnHome/>"))
+    tb, _ = robot_tree(b, doc("<ReturnHome/>"))
+    assert run_robot(a, ta)[0] == "SUCCESS" and run_robot(b, tb)[0] == "SUCCESS"
+    assert a.xy == pytest.approx((0.185, 2.815)) and b.xy == pytest.approx((0.435, 2.565))
+    dist = ((a.xy[0] - b.xy[0]) ** 2 + (a.xy[1] - b.xy[1]) ** 2) ** 0.5
+    assert dist >= 0.35  # both fit, with room for the navigator
+    for r in (a, b):
+        assert in_home_zone(a.field, "blue", *r.xy)
+        assert abs(r.xy[0] - 0.225) <= 0.225 and abs(r.xy[1] - 2.775) <= 0.225  # on the plate's square
+    # the spots stay claimed once parked; green's are mirrored about x = 1
+    assert {claims.claimed_by("home_spot_a"), claims.claimed_by("home_spot_b")} == {"black_samurai", "orange_shogun"}
+    green = home_spots(a.field, "green")
+    assert green[0][1:] == pytest.approx((2.0 - home_spots(a.field, "blue")[0][1], home_spots(a.field, "blue")[0][2]))
+
+
+def test_return_home_fails_with_a_reason_when_teammates_hold_the_spots():
+    claims = TeamClaims()
+    claims.claim("orange_shogun", "home_spot_a")
+    claims.claim("opponent_1", "home_spot_c")  # (a third robot of ours, say) holds the other pair
+    ctx = FakeRobot(claims=claims)
+    tree, rec = robot_tree(ctx, doc("<ReturnHome/>"))
+    assert run_robot(ctx, tree)[0] == "FAILURE"
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no free spot in the home zone"]

@@ -37,7 +37,7 @@ def test_expanded_trees_pass_the_structural_grader_on_their_own_tasks() -> None:
 
 
 def test_legendary_cake_takes_missing_colours_then_restacks() -> None:
-    exp = expand_program(parse_program("black_samurai : take_layers stack yellow 2 ; build_cake plate 3 legendary"))
+    exp = expand_program(parse_program("black_samurai take_layers stack yellow 2 ; black_samurai build_cake plate 3 legendary"))
     leaves = [el.tag for el in ET.fromstring(exp.trees["black_samurai"]).find("BehaviorTree").iter()
               if len(el) == 0]
     assert leaves == ["TakeStack", "TakeLayers", "TakeLayers", "Restack", "PlaceCake"]
@@ -45,8 +45,8 @@ def test_legendary_cake_takes_missing_colours_then_restacks() -> None:
 
 def test_wrappers_expand_to_retry_fallback_and_time_guard() -> None:
     exp = expand_program(parse_program(
-        "orange_shogun : retry 3 ( go_to center ) ; fallback ( take_layers pink ; take_layers brown ) ; "
-        "if_time_left 20 ( funny_action )"))
+        "orange_shogun retry 3 ( go_to center ) ; orange_shogun fallback ( take_layers pink ; take_layers brown ) ; "
+        "orange_shogun if_time_left 20 ( funny_action )"))
     tree = ET.fromstring(exp.trees["orange_shogun"]).find("BehaviorTree")
     assert tree.find(".//RetryUntilSuccessful").get("num_attempts") == "3"  # type: ignore[union-attr]
     assert [c.tag for c in tree.find(".//Fallback")] == ["TakeLayers", "TakeLayers"]  # type: ignore[union-attr]
@@ -54,6 +54,6 @@ def test_wrappers_expand_to_retry_fallback_and_time_guard() -> None:
 
 
 def test_robot_without_tasks_gets_an_idle_tree() -> None:
-    exp = expand_program(parse_program("black_samurai : return_home"))
+    exp = expand_program(parse_program("black_samurai return_home"))
     tree = ET.fromstring(exp.trees["orange_shogun"]).find("BehaviorTree")
     assert [c.tag for c in tree] == ["AlwaysSuccess"]  # type: ignore[union-attr]

@@ -39,4 +39,4 @@ def test_generic_model_with_adapter_writes_valid_trees(gpt2_folder: Path) -> Non
     out = gen.generate("Black Samurai, take the pink stack 2 and go home")
     for robot, doc in out.trees.items():
         assert list(load_document(doc, robot_library()).trees) == [robot]
-    assert out.adapter_id == "bt" and out.program.split(" ")[0] in ("black_samurai", "orange_shogun", "any")
+    assert out.adapter_id == "bt" and out.program.split(" ")[0] in ("black_samurai", "orange_shogun", "any", "both")

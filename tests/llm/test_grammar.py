@@ -19,13 +19,13 @@ def test_grammar_admits_every_generated_program_full_and_per_command() -> None:
 
 
 @pytest.mark.parametrize("bad", [
-    "black_samurai : build_cake plate 6 any",  # no plate 6
-    "black_samurai : take_layers purple",  # no such colour
-    "black_samurai : dance",  # no such task
-    "orange_shogun : return_home | black_samurai : return_home",  # sections out of order
-    "black_samurai : " + " ; ".join(["return_home"] * 9),  # more than 8 items
-    "black_samurai : fallback ( return_home )",  # a fallback needs two alternatives
-    "black_samurai : take_layers stack pink 5",  # stacks 1..4
+    "black_samurai build_cake plate 6 any",  # no plate 6
+    "black_samurai take_layers purple",  # no such colour
+    "black_samurai dance",  # no such task
+    "return_home",  # no assignee
+    " ; ".join(["black_samurai return_home"] * 17),  # more than 16 items
+    "black_samurai fallback ( return_home )",  # a fallback needs two alternatives
+    "black_samurai take_layers stack pink 5",  # stacks 1..4
 ])
 def test_grammar_rejects_invalid_programs(bad: str) -> None:
     assert not _accepts(program_ebnf(FULL), bad)
@@ -35,14 +35,14 @@ def test_per_command_grammar_admits_only_mentioned_values() -> None:
     values = command_values("Black Samurai, put a cake on plate two and grab the pink stack 3")
     assert values.numbers == frozenset({2, 3}) and values.colors == frozenset({"pink"})
     ebnf = program_ebnf(values)
-    assert _accepts(ebnf, "black_samurai : build_cake plate 2 any ; take_layers stack pink 3")
-    assert not _accepts(ebnf, "black_samurai : build_cake plate 4 any ; take_layers stack pink 3")
-    assert not _accepts(ebnf, "black_samurai : build_cake plate 2 any ; take_layers stack brown 3")
+    assert _accepts(ebnf, "black_samurai build_cake plate 2 any ; black_samurai take_layers stack pink 3")
+    assert not _accepts(ebnf, "black_samurai build_cake plate 4 any ; black_samurai take_layers stack pink 3")
+    assert not _accepts(ebnf, "black_samurai build_cake plate 2 any ; black_samurai take_layers stack brown 3")
 
 
 def test_slots_fall_back_to_full_range_when_the_command_names_none() -> None:
     ebnf = program_ebnf(command_values("black samurai, wait a bit then go home"))
-    assert _accepts(ebnf, "black_samurai : wait 7 ; return_home")
+    assert _accepts(ebnf, "black_samurai wait 7 ; black_samurai return_home")
 
 
 def test_number_words_and_compounds_are_read() -> None:
@@ -52,9 +52,9 @@ def test_number_words_and_compounds_are_read() -> None:
 def test_longest_grammatical_program_parses_and_fits_the_token_budget() -> None:
     from llm_mars.llm.program import parse_program, tokenize_words
 
-    item = "retry 9 ( steal_cake opponent plate 1 plate 2 ; steal_cake opponent plate 1 plate 2 ; estimate_score 999 )"
-    section = " ; ".join([item] * 8)
-    text = " | ".join(f"{r} : {section}" for r in ("black_samurai", "orange_shogun", "any"))
+    item = ("orange_shogun retry 1 0 ( steal_cake opponent plate 1 plate 2 ; steal_cake opponent plate 1 plate 2 ; "
+            "estimate_score 999 )")
+    text = " ; ".join([item] * 16)
     assert _accepts(program_ebnf(FULL), text)
-    assert len(parse_program(text).tasks()) == 72
+    assert len(parse_program(text).tasks()) == 48
     assert len(tokenize_words(text)) + 1 <= 640  # DecodingConfig's budget for the word-level tokenizer

@@ -141,10 +141,30 @@ def test_motion_model_moves_particles_in_their_own_heading():
 def test_motion_noise_grows_with_distance():
     particles = np.zeros((2000, 3))
     rng = np.random.default_rng(0)
-    still = pf.motion_model(particles, 0.0, 0.0, 0.0, CFG, rng)
-    moving = pf.motion_model(particles, 0.02, 0.0, 0.0, CFG, rng)
+    cfg = pf.ParticleFilterConfig(odom_slip_fraction=0.0)
+    still = pf.motion_model(particles, 0.0, 0.0, 0.0, cfg, rng)
+    moving = pf.motion_model(particles, 0.02, 0.0, 0.0, cfg, rng)
     assert moving[:, 0].std() > 2 * still[:, 0].std()
     assert abs(moving[:, 0].mean() - 0.02) < 1e-4
+
+
+def test_slip_mixture_keeps_a_few_particles_behind_the_reported_motion():
+    """A slip fraction f of the particles moves a uniform part of the increment; the rest all of it."""
+    particles = np.zeros((20000, 3))
+    cfg = pf.ParticleFilterConfig(odom_slip_fraction=0.05)
+    moved = pf.motion_model(particles, 0.02, 0.0, 0.01, cfg, np.random.default_rng(1))
+    behind = moved[:, 0] < 0.02 - 5 * (cfg.odom_trans_sigma_per_m * 0.02 + cfg.odom_floor_sigma_m)
+    assert 0.035 < behind.mean() < 0.055  # ~f, less the slips of nearly the whole increment
+    # Those behind spread over the whole way back to no motion at all.
+    assert moved[behind, 0].min() < 0.002 and moved[behind, 0].max() > 0.013
+    assert abs(moved[~behind, 0].mean() - 0.02) < 2e-4
+    # At rest there is nothing to slip, and the draw is not made.
+    a = pf.motion_model(particles, 0.0, 0.0, 0.0, cfg, np.random.default_rng(2))
+    b = pf.motion_model(particles, 0.0, 0.0, 0.0, pf.ParticleFilterConfig(odom_slip_fraction=0.0),
+                        np.random.default_rng(2))
+    np.testing.assert_array_equal(a, b)
+    with pytest.raises(ValueError, match="odom_slip_fraction"):
+        pf.ParticleFilterConfig(odom_slip_fraction=1.0)
 
 
 def test_estimate_averages_yaw_across_the_seam():

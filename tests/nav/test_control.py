@@ -48,19 +48,19 @@ def test_heading_loop_turns_the_short_way_and_is_rate_limited() -> None:
     assert wrap_angle(3 * math.pi) == pytest.approx(-math.pi)
 
 
-def test_speed_toward_a_robot_drops_with_clearance_and_stops_at_5cm() -> None:
+def test_speed_toward_a_robot_drops_with_clearance_and_stops_at_3_5cm() -> None:
     v = np.array([0.8, 0.0])
     other = (1.0, 0.0, 0.15)
     gap = lambda g: np.array([1.0 - 0.3 - g, 0.0])  # our position for a given clearance
     assert limit_near_robots(v, gap(0.6), [other], CFG).tolist() == pytest.approx([0.8, 0.0])
-    half = limit_near_robots(v, gap(0.275), [other], CFG)
+    half = limit_near_robots(v, gap(0.2675), [other], CFG)  # half way from 0.5 to 0.035
     assert half[0] == pytest.approx(0.4)
-    assert limit_near_robots(v, gap(0.04), [other], CFG).tolist() == pytest.approx([0.0, 0.0])
+    assert limit_near_robots(v, gap(0.03), [other], CFG).tolist() == pytest.approx([0.0, 0.0])
 
 
 def test_moving_away_or_sideways_from_a_close_robot_is_allowed() -> None:
     other = (1.0, 0.0, 0.15)
-    pos = np.array([0.67, 0.0])  # 3 cm of clearance
+    pos = np.array([0.67, 0.0])  # 3 cm of clearance (under the stop clearance)
     assert limit_near_robots(np.array([-0.5, 0.0]), pos, [other], CFG).tolist() == pytest.approx([-0.5, 0.0])
     assert limit_near_robots(np.array([0.0, 0.5]), pos, [other], CFG).tolist() == pytest.approx([0.0, 0.5])
     diag = limit_near_robots(np.array([0.4, 0.4]), pos, [other], CFG)

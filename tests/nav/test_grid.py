@@ -18,19 +18,19 @@ def test_grid_is_1cm_over_the_2_by_3_m_table(grid: OccupancyGrid) -> None:
 
 
 def test_borders_are_inflated_by_radius_plus_margin(grid: OccupancyGrid) -> None:
-    # inflation 0.16 m: the cell centred at 0.155 is occupied, the one at 0.165 free
-    assert grid.occupant(0.155, 1.0) == "border"
-    assert grid.occupant(0.165, 1.0) is None
-    assert grid.occupant(0.5, 2.845) == "border"
-    assert grid.occupant(0.5, 2.835) is None
+    # inflation 0.18 m: the cell centred at 0.175 is occupied, the one at 0.185 free
+    assert grid.occupant(0.175, 1.0) == "border"
+    assert grid.occupant(0.185, 1.0) is None
+    assert grid.occupant(0.5, 2.825) == "border"
+    assert grid.occupant(0.5, 2.815) is None
     assert grid.occupant(-0.1, 1.0) == "the outside of the field"
 
 
 def test_supports_are_named_and_inflated(grid: OccupancyGrid) -> None:
-    # support_south spans x 0.985..1.015, y 0..0.3; inflated it reaches y 0.46 and x 0.825
-    assert grid.occupant(1.0, 0.455) == "support_south"
-    assert grid.occupant(1.0, 0.465) is None
-    assert grid.occupant(0.83, 0.2) == "support_south"
+    # support_south spans x 0.985..1.015, y 0..0.3; inflated it reaches y 0.48 and x 0.805
+    assert grid.occupant(1.0, 0.475) == "support_south"
+    assert grid.occupant(1.0, 0.485) is None
+    assert grid.occupant(0.81, 0.2) == "support_south"
     assert grid.occupant(1.0, 2.6) == "support_north"
     assert grid.occupant(1.9, 1.5) == "support_green"
 

@@ -47,8 +47,8 @@ def test_goal_touching_the_border_is_approached_without_touching_it() -> None:
     # support_south's access point (0.8, 0.15) puts the robot's edge on the y = 0 border
     run = drive(nav(), (0.5, 0.75, 0.0), (0.8, 0.15, None))
     assert run.final.status == "arrived"
-    assert min(p[1] for p in run.poses) >= 0.155  # kept the 1 cm margin (to a cell)
-    assert _dist(run.poses[-1], (0.8, 0.15)) <= 0.035  # the margin shift plus the tolerance
+    assert min(p[1] for p in run.poses) >= 0.175  # kept the 3 cm margin (to a cell)
+    assert _dist(run.poses[-1], (0.8, 0.15)) <= 0.055  # the margin shift plus the tolerance
 
 
 def test_arrives_with_the_requested_heading() -> None:
@@ -93,8 +93,28 @@ def test_goal_off_the_table_fails() -> None:
 def test_goal_occupied_by_a_robot_fails_after_waiting() -> None:
     run = drive(nav(), (0.5, 0.75, 0.0), (1.0, 1.5, None), others=lambda t: [(1.0, 1.55, 0.15)])
     assert (run.final.status, run.final.reason) == ("failed", "goal occupied by robot at (1.00, 1.55)")
-    assert 1.5 < run.t_s < 1.7  # the patience, then give up
+    assert 5.0 < run.t_s < 5.2  # the goal patience, then give up
     assert run.poses[-1][:2] == pytest.approx((0.5, 0.75))  # it waited in place
+
+
+def test_a_robot_leaving_the_goal_within_the_patience_lets_the_robot_in() -> None:
+    # an opponent pauses on the goal for 3 s, then drives off
+    def pausing(t: float) -> list[tuple[float, float, float]]:
+        return [(1.0, 1.55 + max(t - 3.0, 0.0) * 0.5, 0.15)] if t < 5.0 else [(1.0, 2.6, 0.15)]
+
+    run = drive(nav(), (0.5, 0.75, 0.0), (1.0, 1.5, None), others=pausing)
+    assert run.final.status == "arrived"
+    assert _dist(run.poses[-1], (1.0, 1.5)) <= 0.02
+
+
+def test_a_goal_beside_a_working_robot_is_reached_inside_the_planning_margin() -> None:
+    # a teammate restacking at stack_pink_3 (0.225, 2.425) stands 0.375 m from the basket's access
+    # point: closer than the planning inflation (0.38 m), yet there is room for both robots
+    parked = [(0.225, 2.425, 0.15)]
+    run = drive(nav(), (0.6, 2.75, 0.0), (0.225, 2.8, None), others=lambda t: parked)
+    assert run.final.status == "arrived"
+    assert _dist(run.poses[-1], (0.225, 2.8)) <= 0.02
+    assert run.min_robot_gap_m >= 0.05
 
 
 def test_enclosed_goal_fails_with_no_path() -> None:

@@ -1,0 +1,75 @@
+"""Picklable tree sources and simulators for ``evaluate(..., backend=...)``.
+
+``eval.model_eval.model_generator`` and ``eval.simulate.match_simulator`` return
+closures over a loaded model: right for one process, but neither can be sent to
+a worker. These are their picklable twins: a task carries only the model's
+paths, and each worker loads the model once (``batch.worker.worker_cache``).
+The trees, the provenance recorded in TreeGenerated and the match are the same
+as the closures give, so a parallel evaluation logs what a serial one logs.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..eval.bench_format import BenchItem
+from .worker import worker_cache
+
+# (model key, command, team) -> the Generation last made for it in this process: generation and match
+# of an item run in the same task, hence the same process, so the match can record its provenance.
+_LAST: dict[tuple[Any, str, str], Any] = {}
+
+
+@dataclass(frozen=True)
+class ModelTrees:
+    """generate(command, team) -> trees by a model; the shipped one when no path is given."""
+
+    base_model: str | None = None
+    bt_adapter: str | None = None
+
+    @property
+    def key(self) -> tuple[str, str | None, str | None]:
+        return ("tree_generator", self.base_model, self.bt_adapter)
+
+    def model(self) -> Any:
+        def load() -> Any:
+            from ..llm.generate import TreeGenerator, load_default_model
+
+            if self.base_model is None and self.bt_adapter is None:
+                return load_default_model()
+            return TreeGenerator(base_path=self.base_model, bt_adapter=self.bt_adapter)
+
+        return worker_cache(self.key, load)
+
+    def __call__(self, command: str, team: str) -> dict[str, str]:
+        g = self.model().generate(command, team=team)
+        _LAST[(self.key, command, team)] = g
+        return dict(g.trees)
+
+    def provenance(self, item: BenchItem) -> dict[str, Any]:
+        """run_match's model keyword arguments for the trees last generated for the item's command."""
+        from ..match import Generation as TreeProvenance
+        from ..msgs.run import ModelRef
+
+        g = _LAST.get((self.key, item.command, item.team))
+        if g is None:
+            return {}
+        prov = TreeProvenance(model_id=g.model_id, base_hash=g.base_hash, adapter_id=g.adapter_id,
+                              adapter_hash=g.adapter_hash, decoding=dict(g.decoding))
+        return {"generation": {robot: prov for robot in g.trees},
+                "base_model": ModelRef(id=g.model_id, hash=g.base_hash),
+                "adapters": (ModelRef(id=g.adapter_id, hash=g.adapter_hash),)}
+
+
+@dataclass(frozen=True)
+class MatchSimulate:
+    """simulate(item, trees, log_path): the real match (eval.simulate), provenance from ``trees_from``."""
+
+    trees_from: ModelTrees | None = None
+
+    def __call__(self, item: BenchItem, trees: Mapping[str, str], log_path: Path) -> None:
+        from ..eval.simulate import match_simulator
+
+        provenance = self.trees_from.provenance if self.trees_from is not None else None
+        return match_simulator(provenance)(item, trees, log_path)
