@@ -102,7 +102,13 @@ def cmd_match(args: argparse.Namespace) -> int:
             trees = {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")}
             source = "the shipped strategy legendary_team.xml (no default model is shipped yet)"
         else:
+            from .llm.generate import CommandRefused, check_command
+
             text = args.operator_command or default_command()
+            try:
+                check_command(text)
+            except CommandRefused as e:
+                raise UserError(str(e)) from None
             trees, kwargs = generate_for_match(text, args.team, base_model=args.base_model,
                                                bt_adapter=args.bt_adapter)
             source = f"command {text!r}"
@@ -131,9 +137,10 @@ def _generator(base_model: str | None, bt_adapter: str | None = None, qa_adapter
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
-    from .llm.generate import CommandRefused
+    from .llm.generate import CommandRefused, check_command
 
     try:
+        check_command(args.text)  # refuse an unusable command before paying for the model
         g = _generator(args.base_model, args.bt_adapter).generate(args.text, team=args.team)
     except CommandRefused as e:
         raise UserError(str(e)) from None
@@ -185,25 +192,37 @@ def cmd_chat(args: argparse.Namespace) -> int:
 def cmd_replay(args: argparse.Namespace) -> int:
     names = [n.strip() for n in args.consumers.split(",") if n.strip()]
     if len(args.log) > 1 or args.backend != "local" or args.workers is not None:
+        from .batch.backend import BatchError, BatchTaskError
         from .replay.many import replay_adapters_many, replay_many
 
-        with _backend(args) as backend:
-            if args.bt_adapter or args.qa_adapter:
-                reports = replay_adapters_many(args.log, backend, bt_adapter=args.bt_adapter,
-                                               qa_adapter=args.qa_adapter, base_model=args.base_model,
-                                               out_dir=args.out_dir)
-                for log, report in zip(args.log, reports):
-                    print(f"== {log}")
-                    print(report.text())
-                return 0
-            results = replay_many(args.log, names, backend, start_s=args.start, end_s=args.end, topics=args.topics,
-                                  verify=args.verify, out_dir=args.out_dir)
-        if args.json:
-            _print_json([r.to_json() for r in results])
-        else:
-            for r in results:
-                print(r.summary())
-        return 1 if any(r.ok is False for r in results) else 0
+        try:
+            return _replay_many(args, names, replay_adapters_many, replay_many)
+        except (BatchError, BatchTaskError) as e:
+            raise UserError(str(e)) from None
+    return _replay_one(args, names)
+
+
+def _replay_many(args: argparse.Namespace, names: list[str], replay_adapters_many, replay_many) -> int:
+    with _backend(args) as backend:
+        if args.bt_adapter or args.qa_adapter:
+            reports = replay_adapters_many(args.log, backend, bt_adapter=args.bt_adapter,
+                                           qa_adapter=args.qa_adapter, base_model=args.base_model,
+                                           out_dir=args.out_dir)
+            for log, report in zip(args.log, reports):
+                print(f"== {log}")
+                print(report.text())
+            return 0
+        results = replay_many(args.log, names, backend, start_s=args.start, end_s=args.end, topics=args.topics,
+                              verify=args.verify, out_dir=args.out_dir)
+    if args.json:
+        _print_json([r.to_json() for r in results])
+    else:
+        for r in results:
+            print(r.summary())
+    return 1 if any(r.ok is False for r in results) else 0
+
+
+def _replay_one(args: argparse.Namespace, names: list[str]) -> int:
     log = args.log[0]
     if args.bt_adapter or args.qa_adapter:
         from .replay.adapters import replay_with_adapters
@@ -256,7 +275,7 @@ def _backend(args: argparse.Namespace):
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from .batch.backend import BatchError
+    from .batch.backend import BatchError, BatchTaskError
     from .batch.eval_jobs import MatchSimulate, ModelTrees
     from .eval.bench_format import shipped_bench_path
     from .eval.runner import evaluate, regrade_logs
@@ -273,7 +292,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
                     trees = ModelTrees(args.base_model, args.bt_adapter)
                     summary = evaluate(bench, args.out, generator=trees, simulate=MatchSimulate(trees),
                                        backend=backend)
-    except BatchError as e:
+    except (BatchError, BatchTaskError) as e:
         raise UserError(str(e)) from None
     if args.json:
         _print_json({k: v for k, v in summary.items() if k != "items"})
@@ -455,7 +474,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (LogError, UserError, FileNotFoundError, ValueError) as e:
+    except (LogError, UserError, OSError, ValueError) as e:
         print(f"llm-mars {args.command}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

@@ -230,7 +230,11 @@ def load_tree_arguments(pairs: list[str]) -> dict[str, str]:
         p = Path(path)
         if not p.is_file():
             raise FileNotFoundError(f"--tree {pair}: no such file {path}")
-        text = p.read_text()
+        try:
+            text = p.read_text(encoding="utf-8")
+        except UnicodeDecodeError as e:
+            raise ValueError(f"--tree {pair}: {path} is not a UTF-8 text file (byte {e.start}): "
+                             "give a BehaviorTree.CPP XML document") from None
         for robot in robots:
             if robot not in OUR_ROBOTS:
                 raise ValueError(f"--tree {pair}: unknown robot {robot!r} (ours: {', '.join(OUR_ROBOTS)})")

@@ -67,6 +67,15 @@ class NavigatorConfig:
     # How far a goal a robot stands too close to may be moved [m]; the mechanisms reach 0.1 m, and
     # the pose estimate's error and the arrival tolerance take up to 0.04 m of that.
     goal_shift_m: float = 0.05
+    # Slow down for a path's corners: the reference turns at a vertex at once, the base cannot (at
+    # 0.6 m/s a right-angle turn carried the robot 7 cm past the corner, into the border; at 0.5 m/s
+    # a 50 deg turn cut 4 cm into a support's inflation). Turning through theta at speed v with
+    # acceleration a strays ~ (v sin(theta/2))^2 / a off the path, so the speed at a vertex is
+    # sqrt(corner_deviation * a) / sin(theta/2) (at least corner_min_speed_mps), braked to at corner_decel.
+    corner_deviation_m: float = 0.01
+    corner_accel_mps2: float = 1.0
+    corner_min_speed_mps: float = 0.1
+    corner_decel_mps2: float = 0.8
 
 
 _STOP = (0.0, 0.0, 0.0)
@@ -242,6 +251,10 @@ class Navigator:
         s, ref = self._reference()
         tangent = self._polyline.tangent_at(s)
         v = self.tracker.velocity(pos, ref, self._profile.v(self._traj_t_s) * tangent, tangent, dt_s)
+        corner = self._corner_speed_limit(s)
+        speed_now = float(np.hypot(*v))
+        if speed_now > corner:
+            v = v * (corner / speed_now)
         v_lim = limit_near_robots(v, pos, others, self.config.control)
         v_lim = slew_limit(v_lim, self._last_v, self.config.control.max_command_accel_mps2, dt_s)
         speed = float(np.hypot(*v))
@@ -253,6 +266,32 @@ class Navigator:
         wz = self.tracker.yaw_rate(yaw, target_yaw, dt_s)
         vx_b, vy_b = world_to_body(float(v_lim[0]), float(v_lim[1]), yaw)
         return NavCommand(vx_b, vy_b, wz, "running", None)
+
+    def _corner_speed_limit(self, s_m: float) -> float:
+        """The speed [m/s] allowed at path position s_m so the coming vertices can be turned."""
+        assert self._polyline is not None
+        cfg = self.config
+        pts, cum = self._polyline.points, self._polyline.cum_s
+        v_max = cfg.control.max_speed_mps
+        limit = math.inf
+        for k in range(1, len(pts) - 1):
+            d = float(cum[k]) - s_m
+            if d < -0.05:  # well past it: the turn is done
+                continue
+            if d > v_max * v_max / (2.0 * cfg.corner_decel_mps2):
+                break  # farther than the braking distance from full speed: no limit yet
+            a, b = pts[k] - pts[k - 1], pts[k + 1] - pts[k]
+            na, nb = float(np.hypot(*a)), float(np.hypot(*b))
+            if na < 1e-9 or nb < 1e-9:
+                continue
+            cos_turn = min(max(float(a @ b) / (na * nb), -1.0), 1.0)
+            half_sin = math.sqrt((1.0 - cos_turn) / 2.0)  # sin(theta / 2)
+            if half_sin < 1e-6:
+                continue
+            v_corner = math.sqrt(cfg.corner_deviation_m * cfg.corner_accel_mps2) / half_sin
+            v_corner = min(v_max, max(cfg.corner_min_speed_mps, v_corner))
+            limit = min(limit, math.sqrt(v_corner * v_corner + 2.0 * cfg.corner_decel_mps2 * max(d, 0.0)))
+        return limit
 
     def _wait(self, t_ns: int, reason: str, patience_s: float | None = None) -> NavCommand:
         """Stand still while a robot blocks the goal or every path; fail once patience runs out."""

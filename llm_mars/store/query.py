@@ -48,6 +48,12 @@ def _keyword(statement_text: str) -> str:
 
 def check_read_only(query: str) -> str:
     """The query's single statement, if it is read-only; raises RefusedQueryError (or QueryError) otherwise."""
+    if not isinstance(query, str):
+        raise QueryError(f"the query must be text, got {type(query).__name__}")
+    try:
+        query.encode("utf-8")
+    except UnicodeEncodeError as e:  # undecodable bytes from argv (surrogateescape): DuckDB raises TypeError
+        raise QueryError(f"the query is not valid UTF-8 text (undecodable byte at character {e.start})") from None
     try:
         statements = duckdb.extract_statements(query)
     except duckdb.Error as e:

@@ -235,3 +235,26 @@ def test_as_a_user_runs_it_no_traceback(bad: dict[str, Path], tmp_path: Path, ki
     assert "Traceback" not in done.stderr
     if code == 2:
         assert len([line for line in done.stderr.splitlines() if "error:" in line]) == 1
+
+
+@pytest.mark.parametrize("content, pair, words", [
+    (b"<root><BehaviorTree ID='x'><TakeCak/></BehaviorTree></root>", "{f}", "unknown node 'TakeCak'"),
+    (b"\x00\xff\xfe binary", "{f}", "not a UTF-8 text file"),
+    (b"<root", "{f}", "malformed XML"),
+    (None, "{tmp}/no_such.xml", "no such file"),
+    (b"<root/>", "nobody={f}", "unknown robot 'nobody'"),
+])
+def test_wrong_tree_files_for_a_match(tmp_path: Path, content: bytes | None, pair: str, words: str) -> None:
+    f = tmp_path / "tree.xml"
+    if content is not None:
+        f.write_bytes(content)
+    r = run_cli(["match", "--tree", pair.format(f=f, tmp=tmp_path), "--opponents", "none",
+                 "--out", str(tmp_path / "m.mcap")])
+    assert_clear_error(r, "match")
+    assert words in r.err
+
+
+def test_replay_of_several_logs_names_the_bad_one(bad: dict[str, Path], short_log: Path) -> None:
+    r = run_cli(["replay", str(short_log), str(bad["text"]), "--workers", "1"])
+    assert_clear_error(r, "replay")
+    assert "not an MCAP file" in r.err

@@ -13,8 +13,9 @@ other exception fails. Every command is then logged the way the system logs it (
 with the exact text where it is text; the trees' TreeGenerated events; a LogLine with the
 refusal), and the log must pass ``check_log`` and read back the same texts.
 
-Default: a deterministic sample of 120 (10 of every kind); ``--runslow``: all 1,000. Generation
-takes ~30 ms per accepted command with the tiny in-test model and up to ~1 s with a shipped one.
+Default: a deterministic sample of 130 (the first 10 of each of the 13 kinds); ``--runslow``: all
+1,000. Generation takes ~30 ms per accepted command with the tiny in-test model, more with the
+shipped one.
 """
 from __future__ import annotations
 

@@ -38,6 +38,7 @@ REFUSED = [
     ("WITH x AS (SELECT 1 AS a) INSERT INTO t SELECT * FROM x", "refused"),
     ("SELECT 1; DROP VIEW runs", "2 statements given"),
     ("", "empty query"),
+    ("SELECT '\udcff'", "not valid UTF-8"),  # an undecodable byte of argv (surrogateescape)
 ]
 # Read-only forms that try to read outside the index: DuckDB's own sandbox says no.
 SANDBOXED = ["SELECT * FROM read_csv('/etc/passwd')", "SELECT * FROM glob('/etc/*')",

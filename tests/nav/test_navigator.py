@@ -183,3 +183,23 @@ def test_home_is_reachable_from_every_start_plate() -> None:
         x, y = field.position(name, "blue")
         run = drive(nav(), (x, y, 0.0), (home[0], home[1], None))
         assert run.final.status == "arrived", name
+
+
+def test_sharp_corners_are_taken_slowly_enough_to_stay_on_the_path() -> None:
+    navigator = nav()
+    navigator.set_goal(1.0, 1.0, None, 0)
+    from llm_mars.navigation.trajectory import Polyline
+
+    navigator._polyline = Polyline([(0.2, 0.2), (1.0, 0.2), (1.0, 1.0)])  # a right angle at (1.0, 0.2)
+    at_corner = navigator._corner_speed_limit(0.8)
+    assert at_corner == pytest.approx(math.sqrt(0.01 * 1.0) / math.sin(math.pi / 4))  # ~0.14 m/s
+    assert navigator._corner_speed_limit(0.8 - 0.2) == pytest.approx(math.sqrt(at_corner ** 2 + 2 * 0.8 * 0.2))
+    assert navigator._corner_speed_limit(0.0) == math.inf  # 0.8 m away: beyond the braking distance
+    navigator._polyline = Polyline([(0.2, 0.2), (1.0, 0.2), (1.8, 0.25)])  # a 3.6 deg bend
+    assert navigator._corner_speed_limit(0.8) == pytest.approx(0.8)  # no slowing worth the name
+
+
+def test_around_a_support_the_robot_keeps_most_of_the_static_margin() -> None:
+    run = drive(nav(), (0.5, 0.3, 0.0), (1.5, 0.3, None))
+    assert run.final.status == "arrived"
+    assert run.min_support_gap_m >= 0.015  # of the 3 cm margin, corners taken slowly
