@@ -28,6 +28,15 @@ from .program import ProgramError, format_program, parse_program, tokenize_words
 
 MAX_COMMAND_CHARS = 4000
 _DIGIT_GAP = re.compile(r"(?<=\d) (?=\d)")
+_DECIMAL = re.compile(r"(?<=\d) \. (?=\d)")
+_BEFORE_PUNCT = re.compile(r" (?=[.,;:!?')])")
+
+
+def detokenize(words: list[str]) -> str:
+    """Word tokens back to text: "3 1 . 0 s ." -> "31.0 s." (the tokenizer lower-cases; case is not restored)."""
+    text = _DIGIT_GAP.sub("", " ".join(words))
+    text = _DECIMAL.sub(".", _DIGIT_GAP.sub("", text))
+    return _BEFORE_PUNCT.sub("", text).replace("( ", "(").replace(" _ ", "_")
 
 
 class CommandRefused(ValueError):
@@ -304,7 +313,7 @@ class TreeGenerator:
         self._use("qa")
         ids = self._greedy(self._qa_prompt(context, question), self.decoding.max_answer_tokens, None)
         if self.word_level:
-            return _DIGIT_GAP.sub("", " ".join(self._decode_words(ids)))
+            return detokenize(self._decode_words(ids))
         return self.tok.decode(ids, skip_special_tokens=True).strip()
 
 

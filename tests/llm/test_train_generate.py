@@ -82,3 +82,10 @@ def test_package_exports_the_public_api() -> None:
     import llm_mars.llm as llm
 
     assert llm.TreeGenerator is TreeGenerator and llm.CommandRefused is CommandRefused
+
+
+def test_answers_are_detokenized() -> None:
+    from llm_mars.llm.generate import detokenize
+
+    assert detokenize("at 3 1 . 5 s , black samurai holds 1 0 cherries .".split()) == \
+        "at 31.5 s, black samurai holds 10 cherries."
