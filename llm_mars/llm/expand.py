@@ -20,15 +20,18 @@ from ..sim.field import COLORS, Team, load_field
 from .program import ROBOTS, Program, Task, Wrapper, allocate_any
 
 CHERRIES_FOR_ONE_DROP = 3  # collected when a cherry is needed and none is held: a margin for misses
+GRIPPERS = 3  # each holds one stack's load: after a Restack of brown + yellow + pink, three legendary cakes
+MECHANISM_RETRIES = 3  # every mechanism can slip or miss (seeded failures): an engineer retries it
 
 
 @dataclass
 class _Held:
     """What the robot's plan so far leaves in its grippers and collector (a static estimate)."""
 
-    colours: set[str] = field(default_factory=set)
-    n_takes: int = 0
+    colours: set[str] = field(default_factory=set)  # colours taken since the last Restack
+    n_takes: int = 0  # gripper loads held (cakes to place)
     cherries: int = 0
+    legendary: int = 0  # legendary cakes held (after a Restack), placed before anything else
 
 
 @dataclass(frozen=True)
@@ -58,19 +61,27 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
     p = t.params
     if t.type == "take_layers":
         held.colours.add(str(p["color"]))
-        held.n_takes += 1
+        held.n_takes = min(GRIPPERS, held.n_takes + 1)
         return [_node("TakeStack", stack=p["stack"])] if p.get("stack") else [_node("TakeLayers", color=p["color"])]
     if t.type == "build_cake":
         out: list[str] = []
-        if p.get("recipe") == "legendary":
-            out += [_node("TakeLayers", color=c) for c in COLORS if c not in held.colours]
-            out += [_node("Restack"), _node("PlaceCake", plate=p["plate"])]
-        else:
-            if held.n_takes == 0:
-                out.append(_node("TakeLayers", color=COLORS[0]))
-            out.append(_node("PlaceCake", plate=p["plate"]))
-        held.colours.clear()
-        held.n_takes = 0
+        if p.get("recipe") == "legendary" and held.legendary == 0:
+            # Brown, yellow and pink stacks re-stacked give a legendary cake per gripper: the next
+            # legendary cakes of the plan are already held and only need placing.
+            missing = [c for c in COLORS if c not in held.colours]
+            out += [_node("TakeLayers", color=c) for c in missing]
+            out.append(_node("Restack"))
+            held.n_takes = min(GRIPPERS, held.n_takes + len(missing))
+            held.legendary = held.n_takes
+            held.colours.clear()
+        elif held.n_takes == 0:
+            out.append(_node("TakeLayers", color=COLORS[0]))
+            held.n_takes = 1
+        out.append(_node("PlaceCake", plate=p["plate"]))
+        held.n_takes -= 1
+        held.legendary = max(0, held.legendary - 1)  # the sim places the best held cake first
+        if held.n_takes == 0:
+            held.colours.clear()
         return out
     if t.type == "cherry_on_cake":
         out = []
@@ -110,21 +121,37 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
 
 
 def _copy(h: _Held) -> _Held:
-    return _Held(set(h.colours), h.n_takes, h.cherries)
+    return _Held(set(h.colours), h.n_takes, h.cherries, h.legendary)
+
+
+_MECHANISMS = ("TakeStack", "TakeLayers", "Restack", "PlaceCake", "CollectCherries", "DropCherry", "FillBasket",
+               "StealCake", "FunnyAction", "AnnounceScore")
+
+
+def _with_retries(node: str) -> str:
+    """A mechanism action under RetryUntilSuccessful: a slipped layer or a missed cherry is tried again."""
+    name = node[1:].split(" ", 1)[0].rstrip("/>")
+    if name not in _MECHANISMS:
+        return node
+    return f'<RetryUntilSuccessful num_attempts="{MECHANISM_RETRIES}">{node}</RetryUntilSuccessful>'
+
+
+def _retrying(nodes: list[str]) -> list[str]:
+    return [_with_retries(n) for n in nodes]
 
 
 def item_xml(it: Task | Wrapper, held: _Held, team: Team) -> str:
     if isinstance(it, Task):
-        return _seq(task_nodes(it, held, team))
+        return _seq(_retrying(task_nodes(it, held, team)))
     if it.kind == "fallback":
         # Each alternative starts from what was held before the fallback; afterwards assume the first's result.
         before = _copy(held)
         alts = []
         for i, t in enumerate(it.tasks):
             h = held if i == 0 else _copy(before)
-            alts.append(_seq(task_nodes(t, h, team)))
+            alts.append(_seq(_retrying(task_nodes(t, h, team))))
         return "<Fallback>" + "".join(alts) + "</Fallback>"
-    body = _seq([n for t in it.tasks for n in task_nodes(t, held, team)])
+    body = _seq(_retrying([n for t in it.tasks for n in task_nodes(t, held, team)]))
     if it.kind == "retry":
         return f'<RetryUntilSuccessful num_attempts="{it.value}">{body}</RetryUntilSuccessful>'
     if it.kind == "if_time_left":

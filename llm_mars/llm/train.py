@@ -62,6 +62,31 @@ class AdapterTrainConfig:
     max_minutes: float = 5.0
     seed: int = 0
     threads: int = 1
+    init_adapter: str | None = None  # an adapter folder to continue from (same rank); None: fresh LoRA
+    split: str | None = "train"  # qa samples of this split only (held-out families stay unseen); None: all
+    min_lr_frac: float = 0.1  # the cosine ends at lr * this
+
+
+@dataclass(frozen=True)
+class ContinueTrainConfig:
+    """Warm start: more training of a finished base folder (its tokenizer and architecture kept).
+
+    A fresh data pool (a data seed the parent did not use), a lower peak lr and a cosine
+    decay to zero over the minute budget: the parent's schedule had ended at lr/10."""
+    parent_dir: str
+    out_dir: str
+    data_seed: int = 2
+    n_bt_samples: int = 120000
+    n_qa_samples: int = 6000
+    batch_size: int = 32
+    lr: float = 8e-4
+    warmup_steps: int = 30
+    max_steps: int = 40000
+    max_minutes: float = 25.0
+    seed: int = 1
+    threads: int = 1
+    checkpoint_minutes: float = 5.0
+    min_lr_frac: float = 0.0
 
 
 Example = tuple[list[int], list[int]]  # (prompt ids, target ids)
@@ -102,17 +127,17 @@ def _bucketed_batches(examples: list[Example], batch_size: int, rnd: random.Rand
     return batches
 
 
-def _lr_at(step: int, total: int, warmup: int, lr: float) -> float:
+def _lr_at(step: int, total: int, warmup: int, lr: float, min_frac: float = 0.1) -> float:
     if step < warmup:
         return lr * (step + 1) / warmup
     frac = min(1.0, (step - warmup) / max(1, total - warmup))
-    return lr * (0.1 + 0.9 * 0.5 * (1 + math.cos(math.pi * frac)))
+    return lr * (min_frac + (1.0 - min_frac) * 0.5 * (1 + math.cos(math.pi * frac)))
 
 
 def _train_loop(model: torch.nn.Module, examples: list[Example], pad_id: int, max_len: int, batch_size: int,
                 lr: float, warmup: int, max_steps: int, max_minutes: float, seed: int, desc: str,
                 on_checkpoint: Callable[[int, float], None] | None = None,
-                checkpoint_minutes: float = 1e9) -> dict[str, float]:
+                checkpoint_minutes: float = 1e9, min_lr_frac: float = 0.1) -> dict[str, float]:
     params = [p for p in model.parameters() if p.requires_grad]
     opt = torch.optim.AdamW(params, lr=lr, weight_decay=0.01, betas=(0.9, 0.98))
     rnd = random.Random(seed)
@@ -130,15 +155,16 @@ def _train_loop(model: torch.nn.Module, examples: list[Example], pad_id: int, ma
         elapsed_min = (time.monotonic() - start) / 60.0
         if elapsed_min >= max_minutes:
             break
-        if step == 50:
-            per_step_min = elapsed_min / 50
+        if step in (50, 500):
+            # Re-estimated at 500: the first steps include warm-up costs and the load may change.
+            per_step_min = elapsed_min / step
             planned = min(max_steps, int(max_minutes / max(per_step_min, 1e-9)))
         if not order:
             order = _bucketed_batches(examples, batch_size, rnd)
         idx = order.pop()
         batch = collate([examples[i] for i in idx], pad_id, max_len)
         for g in opt.param_groups:
-            g["lr"] = _lr_at(step, planned, warmup, lr)
+            g["lr"] = _lr_at(step, planned, warmup, lr, min_lr_frac)
         loss = model(**batch).loss
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -216,6 +242,71 @@ def train_base(cfg: BaseTrainConfig) -> dict[str, object]:
     return info
 
 
+def _read_info(folder: Path) -> dict[str, object]:
+    f = folder / "train_info.json"
+    if not f.exists():
+        raise FileNotFoundError(f"{folder} is not a finished training folder (no train_info.json)")
+    return dict(json.loads(f.read_text()))
+
+
+def continue_base(cfg: ContinueTrainConfig) -> dict[str, object]:
+    """Warm-start a base: load the parent's weights and tokenizer, train on a fresh pool, save a new folder.
+
+    The parent's data seeds (its own and its ancestors') are refused so the pool is new; the
+    train_info.json records the parent's hash, steps and minutes and the running totals."""
+    import shutil
+
+    from transformers import AutoTokenizer
+
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    parent_dir = Path(cfg.parent_dir)
+    parent = _read_info(parent_dir)
+    if parent.get("kind") != "base":
+        raise ValueError(f"{parent_dir} holds a {parent.get('kind')!r} folder, not a base")
+    seeds = [int(x) for x in parent.get("data_seeds", [dict(parent["config"])["data_seed"]])]  # type: ignore[arg-type]
+    if cfg.data_seed in seeds:
+        raise ValueError(f"data_seed {cfg.data_seed} was already used by {parent_dir} (seeds {seeds})")
+    out = Path(cfg.out_dir)
+    if out.resolve() == parent_dir.resolve():
+        raise ValueError("continue_base writes a new folder; out_dir must differ from parent_dir")
+    out.mkdir(parents=True, exist_ok=True)
+    model, _ = load_base(parent_dir)
+    tok = AutoTokenizer.from_pretrained(str(parent_dir))
+    bt = generate_samples(DatasetConfig(n_samples=cfg.n_bt_samples, seed=cfg.data_seed, split="train"))
+    qa = [q for q in generate_qa_samples(QAConfig(n_samples=cfg.n_qa_samples, seed=cfg.data_seed))
+          if q.get("split") == "train"]
+    examples = bt_examples(tok, bt) + qa_examples(tok, [{k: str(v) for k, v in q.items()} for q in qa])
+    n_params = sum(p.numel() for p in model.parameters())
+    max_len = int(model.config.max_position_embeddings)
+    parent_hash = folder_hash(parent_dir)
+    provenance = {"parent": {"dir": str(parent_dir), "hash": parent_hash, "steps": parent.get("steps"),
+                             "minutes": parent.get("minutes")},
+                  "data_seeds": seeds + [cfg.data_seed]}
+    print(f"[continue] parent {parent_hash} params {n_params} examples {len(examples)}", flush=True)
+
+    def save(step: int, loss: float, final: bool = False) -> None:
+        half = {k: v.detach().half() for k, v in model.state_dict().items()}
+        model.save_pretrained(str(out), state_dict=half, safe_serialization=True)
+        for name in ("tokenizer.json", "tokenizer_config.json", "special_tokens_map.json"):
+            if (parent_dir / name).exists():
+                shutil.copyfile(parent_dir / name, out / name)
+        _write_info(out, {"kind": "base", "config": asdict(cfg), "step": step, "loss_ema": loss, "final": final,
+                          **provenance})
+
+    stats = _train_loop(model, examples, tok.pad_token_id, max_len, cfg.batch_size, cfg.lr, cfg.warmup_steps,
+                        cfg.max_steps, cfg.max_minutes, cfg.seed, "continue", on_checkpoint=save,
+                        checkpoint_minutes=cfg.checkpoint_minutes, min_lr_frac=cfg.min_lr_frac)
+    save(int(stats["steps"]), float(stats["loss_ema"]), final=True)
+    info = {"kind": "base", "config": asdict(cfg), **stats, **provenance, "vocab_size": len(tok),
+            "n_params": n_params, "model": parent.get("config", {}).get("model"),  # type: ignore[union-attr]
+            "total_steps": int(parent.get("total_steps", parent.get("steps", 0))) + int(stats["steps"]),  # type: ignore[arg-type]
+            "total_minutes": float(parent.get("total_minutes", parent.get("minutes", 0.0))) + float(stats["minutes"]),  # type: ignore[arg-type]
+            "hash": folder_hash(out)}
+    _write_info(out, info)
+    return info
+
+
 # ------------------------------------------------------------------ adapters
 
 def load_base(base_dir: str | Path) -> tuple[PreTrainedModel, PreTrainedTokenizerFast]:
@@ -236,27 +327,42 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
                    generate_samples(DatasetConfig(n_samples=cfg.n_samples, seed=cfg.data_seed, split="train")))
         examples = bt_examples(tok, samples)
     elif cfg.kind == "qa":
-        qa = ([{k: str(v) for k, v in s.items()} for s in read_jsonl(cfg.data_path)] if cfg.data_path else
-              generate_qa_samples(QAConfig(n_samples=cfg.n_samples, seed=cfg.data_seed)))
+        raw = (read_jsonl(cfg.data_path) if cfg.data_path else
+               generate_qa_samples(QAConfig(n_samples=cfg.n_samples, seed=cfg.data_seed)))
+        qa = [{k: str(v) for k, v in s.items()} for s in raw if cfg.split is None or s.get("split") == cfg.split]
         examples = qa_examples(tok, qa)
     else:
         raise ValueError(f"adapter kind must be 'bt' or 'qa', got {cfg.kind!r}")
     # Llama-style projections when the model has them; else peft's defaults for its architecture.
     names = {n.rsplit(".", 1)[-1] for n, _ in model.named_modules()}
     targets = [t for t in LORA_TARGETS if t in names] or None
-    lcfg = LoraConfig(r=cfg.rank, lora_alpha=cfg.alpha, target_modules=targets, lora_dropout=0.0,
-                      task_type="CAUSAL_LM")
-    pm = get_peft_model(model, lcfg)
+    if cfg.init_adapter is not None:
+        from peft import PeftModel
+
+        pm = PeftModel.from_pretrained(model, cfg.init_adapter, is_trainable=True)
+    else:
+        lcfg = LoraConfig(r=cfg.rank, lora_alpha=cfg.alpha, target_modules=targets, lora_dropout=0.0,
+                          task_type="CAUSAL_LM")
+        pm = get_peft_model(model, lcfg)
     pad = tok.pad_token_id if tok.pad_token_id is not None else tok.eos_token_id
     max_len = int(getattr(model.config, "max_position_embeddings", 512) or 512)
     stats = _train_loop(pm, examples, pad, max_len, cfg.batch_size,
-                        cfg.lr, cfg.warmup_steps, cfg.max_steps, cfg.max_minutes, cfg.seed, cfg.kind)
+                        cfg.lr, cfg.warmup_steps, cfg.max_steps, cfg.max_minutes, cfg.seed, cfg.kind,
+                        min_lr_frac=cfg.min_lr_frac)
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     pm.save_pretrained(str(out), safe_serialization=True)
     _fp16_adapter(out)
-    info = {"kind": cfg.kind, "config": asdict(cfg), **stats, "base_hash": folder_hash(cfg.base_dir),
-            "n_examples": len(examples), "hash": folder_hash(out)}
+    info: dict[str, object] = {"kind": cfg.kind, "config": asdict(cfg), **stats,
+                               "base_hash": folder_hash(cfg.base_dir), "n_examples": len(examples),
+                               "hash": folder_hash(out)}
+    if cfg.init_adapter is not None:
+        parent = _read_info(Path(cfg.init_adapter))
+        info["parent"] = {"hash": folder_hash(cfg.init_adapter), "base_hash": parent.get("base_hash"),
+                          "steps": parent.get("steps"), "minutes": parent.get("minutes"),
+                          "data_seed": dict(parent.get("config", {})).get("data_seed")}  # type: ignore[arg-type]
+        info["total_steps"] = int(parent.get("total_steps", parent.get("steps", 0))) + int(stats["steps"])  # type: ignore[arg-type]
+        info["total_minutes"] = float(parent.get("total_minutes", parent.get("minutes", 0.0))) + float(stats["minutes"])  # type: ignore[arg-type]
     _write_info(out, info)
     return info
 
@@ -278,6 +384,13 @@ def train_bt(base_dir: str, out_dir: str, max_minutes: float = 5.0, **kw: object
 def train_qa(base_dir: str, out_dir: str, data_path: str | None = None, max_minutes: float = 5.0,
              **kw: object) -> dict[str, object]:
     return train_adapter(AdapterTrainConfig(base_dir=base_dir, out_dir=out_dir, kind="qa", data_path=data_path,
+                                            max_minutes=max_minutes, **kw))  # type: ignore[arg-type]
+
+
+def continue_bt(base_dir: str, out_dir: str, init_adapter: str | None = None, max_minutes: float = 5.0,
+                **kw: object) -> dict[str, object]:
+    """The bt adapter on a (warm-started) base: fresh LoRA, or continued from ``init_adapter``."""
+    return train_adapter(AdapterTrainConfig(base_dir=base_dir, out_dir=out_dir, kind="bt", init_adapter=init_adapter,
                                             max_minutes=max_minutes, **kw))  # type: ignore[arg-type]
 
 

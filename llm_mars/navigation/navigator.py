@@ -53,6 +53,9 @@ class NavigatorConfig:
     trajectory: TrajectoryConfig = TrajectoryConfig()
     control: ControlConfig = ControlConfig()
     position_tolerance_m: float = 0.02  # "arrived" radius [m]
+    # "arrived" also needs the command slowed to this [m/s]: arriving at 0.38 m/s, the base's
+    # braking (1.5 m/s^2) carried the robot 3.5 cm on, into support_north beside its access point.
+    arrive_speed_mps: float = 0.05
     heading_tolerance_rad: float = 0.05  # "arrived" heading error when a yaw is given [rad] (~3 deg)
     timeout_s: float = 12.0  # fail a goal not reached within this sim time [s]
     replan_interval_steps: int = 10  # at most one plan per this many steps (0.1 s at 10 ms)
@@ -155,7 +158,8 @@ class Navigator:
         heading_ok = (self._goal_yaw is None
                       or abs(wrap_angle(self._goal_yaw - yaw)) <= cfg.heading_tolerance_rad)
         aim = self._target if self._target is not None else goal
-        if math.hypot(*(aim - pos)) <= cfg.position_tolerance_m and heading_ok and self._reference_at_goal():
+        slow = float(np.hypot(*self._last_v)) <= cfg.arrive_speed_mps
+        if math.hypot(*(aim - pos)) <= cfg.position_tolerance_m and heading_ok and slow and self._reference_at_goal():
             return self._finish("arrived", None)
         occupant = self.grid.goal_blocker(float(goal[0]), float(goal[1]))
         if occupant is not None and not occupant.startswith("robot"):

@@ -29,7 +29,10 @@ class TrajectoryError(ValueError):
 @dataclass(frozen=True)
 class TrajectoryConfig:
     max_speed_mps: float = 0.8  # field.json robot.max_speed_mps
-    max_accel_mps2: float = 1.5  # field.json robot.max_accel_mps2
+    # Under the navigator's command bound (control.max_command_accel_mps2, 1.2) and the base's 1.5,
+    # leaving room for the tracking loop's corrections: a profile braking at the base's limit left
+    # the robot behind its reference, and it arrived at 0.38 m/s and ran 3.5 cm past its goal.
+    max_accel_mps2: float = 0.9
     stretch_factor: float = 1.03  # duration growth per try when a moving start needs a longer T [-]
 
 

@@ -49,8 +49,33 @@ def test_wrappers_expand_to_retry_fallback_and_time_guard() -> None:
         "orange_shogun if_time_left 20 ( funny_action )"))
     tree = ET.fromstring(exp.trees["orange_shogun"]).find("BehaviorTree")
     assert tree.find(".//RetryUntilSuccessful").get("num_attempts") == "3"  # type: ignore[union-attr]
-    assert [c.tag for c in tree.find(".//Fallback")] == ["TakeLayers", "TakeLayers"]  # type: ignore[union-attr]
+    alternatives = list(tree.find(".//Fallback"))  # type: ignore[arg-type]
+    assert [c.tag for c in alternatives] == ["RetryUntilSuccessful", "RetryUntilSuccessful"]
+    assert [c[0].get("color") for c in alternatives] == ["pink", "brown"]  # each mechanism retried on a slip
     assert tree.find(".//TimeLeft").get("seconds") == "20"  # type: ignore[union-attr]
+
+
+def test_a_second_legendary_cake_is_placed_from_the_same_restack() -> None:
+    """Brown + yellow + pink re-stacked give three legendary cakes: the plan takes no more stacks."""
+    exp = expand_program(parse_program("black_samurai build_cake plate 1 legendary ; "
+                                       "black_samurai build_cake plate 2 legendary ; "
+                                       "black_samurai build_cake plate 4 legendary ; "
+                                       "black_samurai build_cake plate 5 legendary"))
+    leaves = [el for el in ET.fromstring(exp.trees["black_samurai"]).find("BehaviorTree").iter() if len(el) == 0]
+    names = [(el.tag, el.get("plate") or el.get("color")) for el in leaves]
+    assert names == [("TakeLayers", "brown"), ("TakeLayers", "yellow"), ("TakeLayers", "pink"), ("Restack", None),
+                     ("PlaceCake", "plate_1"), ("PlaceCake", "plate_2"), ("PlaceCake", "plate_4"),
+                     ("TakeLayers", "brown"), ("TakeLayers", "yellow"), ("TakeLayers", "pink"), ("Restack", None),
+                     ("PlaceCake", "plate_5")]
+
+
+def test_mechanism_actions_are_retried_and_driving_is_not() -> None:
+    exp = expand_program(parse_program("black_samurai go_to center ; black_samurai funny_action"))
+    tree = ET.fromstring(exp.trees["black_samurai"]).find("BehaviorTree")
+    parents = {c: p for p in tree.iter() for c in p}  # type: ignore[union-attr]
+    goto, funny = tree.find(".//GoTo"), tree.find(".//FunnyAction")  # type: ignore[union-attr]
+    assert parents[goto].tag == "ForceSuccess"
+    assert parents[funny].tag == "RetryUntilSuccessful" and parents[funny].get("num_attempts") == "3"
 
 
 def test_robot_without_tasks_gets_an_idle_tree() -> None:

@@ -203,3 +203,15 @@ def test_around_a_support_the_robot_keeps_most_of_the_static_margin() -> None:
     run = drive(nav(), (0.5, 0.3, 0.0), (1.5, 0.3, None))
     assert run.final.status == "arrived"
     assert run.min_support_gap_m >= 0.015  # of the 3 cm margin, corners taken slowly
+
+
+def test_arrives_slowed_down_without_running_past_the_goal() -> None:
+    # home to support_north's access point (0.8, 2.83): a robot that "arrived" at speed coasted on
+    # into the support beside it
+    navigator = nav()
+    run = drive(navigator, (0.225, 2.775, -1.57), (0.8, 2.83, None))
+    assert run.final.status == "arrived"
+    target_x = float(navigator._target[0])
+    assert max(p[0] for p in run.poses) <= target_x + 0.005
+    last = run.poses[-2:]
+    assert math.hypot(last[1][0] - last[0][0], last[1][1] - last[0][1]) / 0.01 <= 0.05 + 1e-9
