@@ -59,6 +59,7 @@ class MatchSpec:
     opponent_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     end_when_done: bool = True  # end once every tree is done (only without opponents: they keep playing)
     run_id: str | None = None
+    duration_s: float = 100.0  # the rules' 100 s; shorter for golden logs and smoke tests
 
 
 @dataclass
@@ -73,14 +74,16 @@ class MatchResult:
 
 def run_id_for(spec: MatchSpec, trees: dict[str, str], command: str | None) -> str:
     """Deterministic: the same seed, setup, trees and command give the same run id."""
-    blob = json.dumps({"spec": [spec.seed, spec.team, spec.opponents, sorted(spec.opponent_cakes.items())],
+    blob = json.dumps({"spec": [spec.seed, spec.team, spec.opponents, sorted(spec.opponent_cakes.items()),
+                                *([spec.duration_s] if spec.duration_s != 100.0 else [])],
                        "trees": sorted(trees.items()), "command": command}, sort_keys=True, default=list)
     return f"run-{spec.seed}-{hashlib.sha256(blob.encode()).hexdigest()[:10]}"
 
 
 def sim_config(spec: MatchSpec) -> SimConfig:
     return SimConfig(seed=spec.seed, team=spec.team, opponents=spec.opponents,  # type: ignore[arg-type]
-                     opponent_cakes={k: tuple(v) for k, v in spec.opponent_cakes.items()})
+                     opponent_cakes={k: tuple(v) for k, v in spec.opponent_cakes.items()},
+                     match_duration_s=spec.duration_s)
 
 
 # A camera sighting is 100..300 ms old when the robots use it (5 Hz, published 100 ms after

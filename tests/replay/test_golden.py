@@ -52,7 +52,7 @@ def test_a_malformed_manifest_is_named(tmp_path):
 
 
 def test_the_repository_corpus_verifies():
-    """Passes trivially while replay/manifest.json lists no logs (until the lead records real matches)."""
+    """The recorded golden matches in replay/ (llm_mars.replay.corpus): their consumers must reproduce them."""
     results = verify_golden(REPO_REPLAY)
-    assert [r.summary_line() for r in results if not r.ok] == []
-    assert len(results) == len(load_manifest(REPO_REPLAY)["logs"])
+    assert len(results) == len(load_manifest(REPO_REPLAY)["logs"]) >= 2
+    assert all(r.ok for r in results), [r.problems for r in results if not r.ok]

@@ -1,0 +1,59 @@
+"""Warm start: a finished base trained further keeps its tokenizer and records where it came from."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from safetensors.torch import load_file
+
+from llm_mars.llm.model import folder_hash
+from llm_mars.llm.train import ContinueTrainConfig, _lr_at, continue_base, continue_bt
+
+
+@pytest.fixture(scope="module")
+def warm(tiny_model: dict[str, Path], tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    root = tmp_path_factory.mktemp("warm")
+    continue_base(ContinueTrainConfig(parent_dir=str(tiny_model["base"]), out_dir=str(root / "base"), data_seed=5,
+                                      n_bt_samples=120, n_qa_samples=40, batch_size=8, max_steps=4, warmup_steps=1))
+    continue_bt(str(root / "base"), str(root / "bt"), init_adapter=str(tiny_model["bt"]), max_steps=2,
+                n_samples=24, batch_size=8)
+    return {"base": root / "base", "bt": root / "bt", "root": root}
+
+
+def test_continued_base_keeps_tokenizer_and_records_its_parent(tiny_model: dict[str, Path],
+                                                               warm: dict[str, Path]) -> None:
+    info = json.loads((warm["base"] / "train_info.json").read_text())
+    parent = json.loads((tiny_model["base"] / "train_info.json").read_text())
+    assert info["parent"]["hash"] == folder_hash(tiny_model["base"]) and info["parent"]["steps"] == 8
+    assert info["steps"] == 4 and info["total_steps"] == 12 and info["data_seeds"] == [0, 5]
+    assert info["hash"] == folder_hash(warm["base"]) != parent["hash"]
+    assert (warm["base"] / "tokenizer.json").read_bytes() == (tiny_model["base"] / "tokenizer.json").read_bytes()
+    old, new = (load_file(str(d / "model.safetensors")) for d in (tiny_model["base"], warm["base"]))
+    assert old.keys() == new.keys() and all(old[k].shape == new[k].shape for k in old)
+    assert any(not (old[k] == new[k]).all() for k in old)  # trained, not copied
+    assert all(v.dtype.itemsize == 2 for v in new.values())  # stored in fp16
+
+
+def test_continued_adapter_records_the_adapter_it_started_from(tiny_model: dict[str, Path],
+                                                               warm: dict[str, Path]) -> None:
+    info = json.loads((warm["bt"] / "train_info.json").read_text())
+    assert info["base_hash"] == folder_hash(warm["base"])
+    assert info["parent"]["hash"] == folder_hash(tiny_model["bt"]) and info["total_steps"] == 3 + 2
+
+
+def test_warm_start_refuses_a_used_data_seed_and_its_own_folder(tiny_model: dict[str, Path],
+                                                                warm: dict[str, Path]) -> None:
+    with pytest.raises(ValueError, match="data_seed 5 was already used"):
+        continue_base(ContinueTrainConfig(parent_dir=str(warm["base"]), out_dir=str(warm["root"] / "again"),
+                                          data_seed=5, max_steps=1))
+    with pytest.raises(ValueError, match="out_dir must differ"):
+        continue_base(ContinueTrainConfig(parent_dir=str(warm["base"]), out_dir=str(warm["base"]), data_seed=6))
+    with pytest.raises(ValueError, match="not a base"):
+        continue_base(ContinueTrainConfig(parent_dir=str(tiny_model["bt"]), out_dir=str(warm["root"] / "x")))
+
+
+def test_warm_start_schedule_decays_to_zero() -> None:
+    assert _lr_at(0, 100, 10, 1e-3, 0.0) == pytest.approx(1e-4)
+    assert _lr_at(100, 100, 10, 1e-3, 0.0) == pytest.approx(0.0)
+    assert _lr_at(100, 100, 10, 1e-3) == pytest.approx(1e-4)  # the default keeps a tenth
