@@ -26,7 +26,7 @@ from .live import LiveConsumers
 from .localization.consumer import LocalizationConsumer
 from .log.record import EventSink, Record
 from .msgs.bt import TreeGenerated
-from .msgs.foxglove import PoseEstimated
+from .msgs.foxglove import PathPlanned, Pose, PoseEstimated, Timestamp
 from .msgs.operator import CommandReceived
 from .msgs.perception import CameraDetections
 from .msgs.run import ModelRef, RunStarted
@@ -197,6 +197,7 @@ def run_match(
         bt[robot] = tree
 
     status = {robot: "RUNNING" for robot in bt}
+    last_path: dict[str, list] = {robot: [] for robot in contexts}
     next_tick_ns = 0
     done_since: int | None = None
     collisions_before = 0
@@ -212,8 +213,13 @@ def run_match(
                 and sim.now_ns - done_since >= SETTLE_NS:
             sim.end("all_trees_done")
             break
-        for ctx in contexts.values():
+        for robot, ctx in contexts.items():
             ctx.drive()
+            path = ctx.navigator.path
+            if path and path != last_path[robot]:  # a new plan: for viewers (Foxglove 3D, Rerun)
+                last_path[robot] = list(path)
+                live_sink.write(PathPlanned(timestamp=Timestamp.from_ns(sim.now_ns), frame_id="field",
+                                            poses=[Pose.planar(x, y, 0.0) for x, y in ctx.navigator.path]), robot)
         sim.step()
     live_sink.flush()
     del collisions_before

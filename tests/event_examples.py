@@ -6,7 +6,7 @@ import base64
 from llm_mars.msgs import (
     EVENT_TYPES, ActionOutcome, AnswerGiven, CakeDetection, CameraDetections, CollisionDetected, CommandReceived,
     CompressedImage, ElementChanged, Event, FrameTransform, LaserScan, MarkerDetection, MatchEnded, ModelRef,
-    NodeTransitioned, Pose, PoseCovariance, PoseEstimated, QuestionAsked, Quaternion, RunStarted, SceneUpdate,
+    NodeTransitioned, PathPlanned, Pose, PoseCovariance, PoseEstimated, QuestionAsked, Quaternion, RunStarted, SceneUpdate,
     ScoreChanged, Timestamp, TreeGenerated, TreeTicked, TruthPose, Vector3, WheelOdometry,
 )
 from llm_mars.msgs.foxglove import (
@@ -51,6 +51,8 @@ def examples() -> list[tuple[Event, str | None]]:
         (PoseCovariance(t_ns=T, robot="black_samurai", covariance=[1e-4, 0, 0, 0, 1e-4, 0, 0, 0, 1e-3],
                         effective_particles=412.5), None),
         (TruthPose(timestamp=TS, frame_id="field", pose=pose), "opponent_1"),
+        (PathPlanned(timestamp=TS, frame_id="field", poses=[Pose.planar(0.2, 2.7, 0), Pose.planar(0.5, 2.25, 0)]),
+         "black_samurai"),
         (FrameTransform(timestamp=TS, parent_frame_id="field", child_frame_id="black_samurai",
                         translation=Vector3(x=0.5, y=1.25, z=0), rotation=Quaternion.from_yaw(0.3)), None),
         (SceneUpdate(deletions=[], entities=[entity]), None),

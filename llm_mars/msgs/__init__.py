@@ -6,6 +6,7 @@ from .foxglove import (
     FrameTransform,
     LaserScan,
     LogLine,
+    PathPlanned,
     Pose,
     PoseEstimated,
     Quaternion,

@@ -88,6 +88,15 @@ class TruthPose(PoseInFrameBase):
     TOPIC = "/truth/{robot}/pose"
 
 
+class PathPlanned(StampedFoxglove):
+    """The navigator's current plan (foxglove.PosesInFrame), written whenever it re-plans."""
+
+    TOPIC = "/{robot}/nav/path"
+    SCHEMA = "foxglove.PosesInFrame"
+    frame_id: str
+    poses: list[Pose]
+
+
 class LaserScan(StampedFoxglove):
     TOPIC = "/{robot}/scan"
     SCHEMA = "foxglove.LaserScan"
