@@ -1,7 +1,13 @@
-"""Suite-wide options: ``--runslow`` runs the long variants (tests marked ``slow``), skipped by default."""
+"""Suite-wide options and fixtures: ``--runslow`` runs the long variants (tests marked ``slow``), skipped by
+default; ``tiny_model`` is a base + bt + qa adapters trained for a few steps once per session (seconds)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
+
+from llm_mars.llm.model import ModelConfig
+from llm_mars.llm.train import BaseTrainConfig, train_bt, train_base, train_qa
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -16,3 +22,17 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(skip)
+
+
+TINY = ModelConfig(hidden_size=32, num_layers=1, num_heads=2, intermediate_size=64, max_positions=256)
+
+
+@pytest.fixture(scope="session")
+def tiny_model(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    root = tmp_path_factory.mktemp("tiny_lm")
+    base_info = train_base(BaseTrainConfig(out_dir=str(root / "base"), n_bt_samples=300, n_qa_samples=60,
+                                           model=TINY, max_steps=8, batch_size=8, warmup_steps=2))
+    bt_info = train_bt(str(root / "base"), str(root / "bt"), max_steps=3, n_samples=40, batch_size=8)
+    qa_info = train_qa(str(root / "base"), str(root / "qa"), max_steps=3, n_samples=40, batch_size=8)
+    return {"root": root, "base": root / "base", "bt": root / "bt", "qa": root / "qa",
+            "infos": (base_info, bt_info, qa_info)}  # type: ignore[dict-item]

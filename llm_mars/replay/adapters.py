@@ -138,7 +138,7 @@ def _resimulate(run: RunStarted, command: CommandReceived, generator: Any, out: 
     sim = run.config.get("sim", {})
     spec = MatchSpec(seed=run.seed, team=run.team, opponents=run.opponents,
                      opponent_cakes={k: tuple(v) for k, v in sim.get("opponent_cakes", {}).items()},
-                     run_id=f"{run.run_id}-replay")
+                     duration_s=float(sim.get("match_duration_s", 100.0)), run_id=f"{run.run_id}-replay")
     g = generator.generate(command.text, team=run.team)
     prov = Generation(model_id=g.model_id, base_hash=g.base_hash, adapter_id=g.adapter_id,
                       adapter_hash=g.adapter_hash, decoding=dict(g.decoding))
