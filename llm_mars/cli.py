@@ -168,7 +168,11 @@ def cmd_ask(args: argparse.Namespace) -> int:
     from .qa.ask import ask
 
     answerer = None
-    if args.qa_adapter:
+    if args.answerer == "reference":
+        from .qa.reference import answer_from_facts
+
+        answerer = answer_from_facts
+    elif args.qa_adapter:
         answerer = _generator(None, None, args.qa_adapter).answer
     result = ask(args.log, args.question, robot=args.robot, at_s=args.at, answerer=answerer)
     if args.json:
@@ -324,7 +328,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 # -- bench ----------------------------------------------------------------------------------------
-BENCHES = ("log", "sim", "bt", "loc", "nav", "llm", "replay", "sql", "eval")
+BENCHES = ("log", "sim", "bt", "loc", "nav", "matches", "llm", "replay", "sql", "eval")
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -380,6 +384,9 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--robot", default=None)
     a.add_argument("--at", type=float, default=None, help="seconds into the match")
     a.add_argument("--qa-adapter", default=None)
+    a.add_argument("--answerer", default="qa", choices=["qa", "reference"],
+                   help="qa: the language model's qa adapter (default); reference: the deterministic "
+                        "reference answerer that reads the context's facts")
     a.add_argument("--json", action="store_true")
     a.set_defaults(func=cmd_ask)
 

@@ -18,7 +18,9 @@ QUESTIONS = ("what is the score?", "where is black samurai at the end?")
 
 
 def _ask_both(log: Path) -> list[tuple[int, str, str]]:
-    procs = [subprocess.Popen([sys.executable, "-m", "llm_mars", "ask", str(log), q], cwd=ROOT,
+    # The reference answerer: this pins concurrent reads of one log, not the qa adapter's wording.
+    procs = [subprocess.Popen([sys.executable, "-m", "llm_mars", "ask", str(log), q, "--answerer", "reference"],
+                              cwd=ROOT,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for q in QUESTIONS]
     results = []
     for p in procs:
