@@ -10,15 +10,8 @@ from pathlib import Path
 import pytest
 
 from llm_mars.match import MatchSpec, play_to_log
+from llm_mars.replay.corpus import SHORT_TREE  # drive to wp_3, funny action: a match of about 3 s
 
-SHORT_TREE = """<root BTCPP_format="4">
-  <BehaviorTree ID="black_samurai">
-    <Sequence>
-      <GoTo place="wp_3"/>
-      <FunnyAction/>
-    </Sequence>
-  </BehaviorTree>
-</root>"""
 
 
 @pytest.fixture(scope="session")

@@ -9,15 +9,9 @@ from llm_mars.log import LogReader, check_log, read_records
 from llm_mars.match import MatchSpec, play_to_log, run_id_for
 from llm_mars.msgs import ActionOutcome, PoseEstimated, TreeGenerated, TruthPose
 from llm_mars.replay.consumers import replay_consumers
+from llm_mars.replay.corpus import SHORT_TREE
 
-SHORT = """<root BTCPP_format="4">
-  <BehaviorTree ID="black_samurai">
-    <Sequence>
-      <GoTo place="wp_3"/>
-      <FunnyAction/>
-    </Sequence>
-  </BehaviorTree>
-</root>"""
+SHORT = SHORT_TREE  # drive to wp_3, funny action: a match of about 3 s
 
 
 @pytest.fixture(scope="module")
