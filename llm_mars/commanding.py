@@ -24,7 +24,6 @@ def generate_for_match(command: str, team: str = "blue", base_model: str | None 
                        bt_adapter: str | None = None) -> tuple[dict[str, str], dict[str, Any]]:
     """Trees for both robots and the run_match keyword arguments that record their provenance."""
     from .llm.generate import TreeGenerator, load_default_model
-    from .msgs.run import ModelRef
 
     if base_model is None and bt_adapter is None:
         generator = load_default_model()
@@ -32,12 +31,15 @@ def generate_for_match(command: str, team: str = "blue", base_model: str | None 
         generator = TreeGenerator(base_path=Path(base_model) if base_model else None,
                                   bt_adapter=Path(bt_adapter) if bt_adapter else None)
     g = generator.generate(command, team=team)
+    return dict(g.trees), {"command": command, **match_provenance(g)}
+
+
+def match_provenance(g: Any) -> dict[str, Any]:
+    """run_match's keyword arguments that record which model, adapter and decoding wrote the trees."""
+    from .msgs.run import ModelRef
+
     prov = Generation(model_id=g.model_id, base_hash=g.base_hash, adapter_id=g.adapter_id,
                       adapter_hash=g.adapter_hash, decoding=dict(g.decoding))
-    kwargs: dict[str, Any] = {
-        "command": command,
-        "generation": {robot: prov for robot in g.trees},
-        "base_model": ModelRef(id=g.model_id, hash=g.base_hash),
-        "adapters": (ModelRef(id=g.adapter_id, hash=g.adapter_hash),),
-    }
-    return dict(g.trees), kwargs
+    return {"generation": {robot: prov for robot in g.trees},
+            "base_model": ModelRef(id=g.model_id, hash=g.base_hash),
+            "adapters": (ModelRef(id=g.adapter_id, hash=g.adapter_hash),)}

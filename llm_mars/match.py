@@ -69,7 +69,6 @@ class MatchResult:
     end_reason: str
     end_s: float
     tree_status: dict[str, str]
-    collisions: int = 0
 
 
 def run_id_for(spec: MatchSpec, trees: dict[str, str], command: str | None) -> str:
@@ -200,7 +199,6 @@ def run_match(
     last_path: dict[str, list] = {robot: [] for robot in contexts}
     next_tick_ns = 0
     done_since: int | None = None
-    collisions_before = 0
     while not sim.finished:
         if sim.now_ns >= next_tick_ns:
             next_tick_ns += TICK_PERIOD_NS
@@ -222,7 +220,6 @@ def run_match(
                                             poses=[Pose.planar(x, y, 0.0) for x, y in ctx.navigator.path]), robot)
         sim.step()
     live_sink.flush()
-    del collisions_before
     return MatchResult(run_id=run_id, scores=sim.end("time_up"), end_reason=sim.end_reason or "time_up",
                        end_s=sim.now_ns / 1e9, tree_status=status)
 

@@ -1,8 +1,7 @@
 """Picklable tree sources and simulators for ``evaluate(..., backend=...)``.
 
-``eval.model_eval.model_generator`` and ``eval.simulate.match_simulator`` return
-closures over a loaded model: right for one process, but neither can be sent to
-a worker. These are their picklable twins: a task carries only the model's
+``eval.simulate.match_simulator`` returns a closure: right for one process, but it
+cannot be sent to a worker. These are the picklable tree source and simulator: a task carries only the model's
 paths, and each worker loads the model once (``batch.worker.worker_cache``).
 The trees, the provenance recorded in TreeGenerated and the match are the same
 as the closures give, so a parallel evaluation logs what a serial one logs.
@@ -49,17 +48,10 @@ class ModelTrees:
 
     def provenance(self, item: BenchItem) -> dict[str, Any]:
         """run_match's model keyword arguments for the trees last generated for the item's command."""
-        from ..match import Generation as TreeProvenance
-        from ..msgs.run import ModelRef
+        from ..commanding import match_provenance
 
         g = _LAST.get((self.key, item.command, item.team))
-        if g is None:
-            return {}
-        prov = TreeProvenance(model_id=g.model_id, base_hash=g.base_hash, adapter_id=g.adapter_id,
-                              adapter_hash=g.adapter_hash, decoding=dict(g.decoding))
-        return {"generation": {robot: prov for robot in g.trees},
-                "base_model": ModelRef(id=g.model_id, hash=g.base_hash),
-                "adapters": (ModelRef(id=g.adapter_id, hash=g.adapter_hash),)}
+        return {} if g is None else match_provenance(g)
 
 
 @dataclass(frozen=True)

@@ -1,34 +1,22 @@
-"""RobotContext bound to the simulation and a Navigator, and a match played by behaviour trees.
+"""RobotContext bound to the simulation and a Navigator.
 
 ``SimRobotContext`` is what the robot nodes (bt/actions.py) see of one of our robots: the
 navigator drives it (``drive()`` every 10 ms world step), mechanisms and queries go to the
-Simulation, claims to the simulation's team claims. ``play_match`` is the example wiring:
-one document with a tree per robot, ticked at 10 Hz on simulation time, transitions and
-ticks logged as NodeTransitioned/TreeTicked.
-
-Pose estimates come from a callable per robot; the example uses dead reckoning on the wheel
-odometry (sim.demo.DeadReckoning) until the localization stage is wired in live. Obstacles
-for the navigator: the teammate's estimate, and the opponents' true poses as a STAND-IN for
-the camera detections (perception) -- replace ``others`` when those are available live.
+Simulation, claims to the simulation's team claims. Its pose and the obstacles it avoids come
+from callables: ``llm_mars.match.run_match`` passes the live localization's estimate and the
+robots the camera saw, never ground truth.
 """
 from __future__ import annotations
 
 from typing import Any, Callable
 
-import numpy as np
-
-from ..log.record import EventSink
-from ..msgs.base import Event
-from ..msgs.sensors import WheelOdometry
-from ..navigation.navigator import Navigator, NavigatorConfig
-from ..sim.demo import END_ZONE_POINTS, DeadReckoning
+from ..navigation.navigator import Navigator
+from ..sim.demo import END_ZONE_POINTS
 from ..sim.simulation import Simulation
-from .actions import ActionHandleLike, robot_factory
-from .observe import EventEmitter
-from .runtime import Tree
+from .actions import ActionHandleLike
 
 Pose = tuple[float, float, float]
-NAV_STAGE_ID = 501  # this module's navigators: default_rng([seed, NAV_STAGE_ID, robot index])
+NAV_STAGE_ID = 501  # our robots' navigators: default_rng([seed, NAV_STAGE_ID, robot index]) (match.run_match)
 TICK_PERIOD_NS = 100_000_000  # trees tick at 10 Hz
 
 
@@ -113,62 +101,3 @@ class SimRobotContext:
 
     def claimed_by(self, element: str) -> str | None:
         return self.sim.claimed_by(element)
-
-
-class _OdometryTap:
-    """Passes every event on and feeds our robots' wheel odometry to their dead reckoning."""
-
-    def __init__(self, sink: EventSink, estimators: dict[str, DeadReckoning]) -> None:
-        self.sink, self.estimators = sink, estimators
-
-    def write(self, event: Event, robot: str | None = None) -> None:
-        self.sink.write(event, robot)
-        if isinstance(event, WheelOdometry) and event.robot in self.estimators:
-            self.estimators[event.robot].update(event)
-
-
-def play_match(sim_factory: Callable[[EventSink], Simulation], document_xml: str, sink: EventSink,
-               seed: int, nav_config: NavigatorConfig = NavigatorConfig()) -> tuple[dict[str, int], dict[str, Tree]]:
-    """Play a match: each of our robots runs the tree of its name in ``document_xml``.
-
-    ``sim_factory(sink)`` builds the Simulation writing into the given sink (so odometry can be
-    tapped). Returns (team -> final score, robot -> tree). The match ends at time up, or when
-    every tree completed ("all_trees_done").
-    """
-    estimators: dict[str, DeadReckoning] = {}
-    sim = sim_factory(_OdometryTap(sink, estimators))
-    ours = list(sim.our_robots)
-    contexts: dict[str, SimRobotContext] = {}
-    trees: dict[str, Tree] = {}
-    for i, name in enumerate(ours):
-        estimators[name] = DeadReckoning(*sim.truth_pose(name))  # the known start pose, nothing later
-        mates = [m for m in ours if m != name]
-        radius = float(sim.field.robot["radius_m"])
-
-        def others(mates: list[str] = mates) -> list[tuple[float, float, float]]:
-            near = [(estimators[m].x_m, estimators[m].y_m, radius) for m in mates]
-            near += [(*sim.truth_pose(o)[:2], radius) for o in sim.robots if o not in ours]  # STAND-IN
-            return near
-
-        nav = Navigator(nav_config, np.random.default_rng([seed, NAV_STAGE_ID, i]), sim.field)
-        ctx = SimRobotContext(sim, name, nav, (lambda e=estimators[name]: e.pose), others)
-        contexts[name] = ctx
-        factory = robot_factory(ctx)
-        factory.register_tree_from_text(document_xml)
-        tree = factory.create_tree(name, clock=lambda: sim.now_ns)
-        tree.add_observer(EventEmitter(sink, name))
-        trees[name] = tree
-    status = {name: "RUNNING" for name in ours}
-    next_tick_ns = 0
-    while not sim.finished:
-        if sim.now_ns >= next_tick_ns:
-            next_tick_ns += TICK_PERIOD_NS
-            for name, tree in trees.items():
-                if status[name] == "RUNNING":
-                    status[name] = tree.tick_once()
-            if "RUNNING" not in status.values():
-                break
-        for ctx in contexts.values():
-            ctx.drive()
-        sim.step()
-    return sim.end("all_trees_done"), trees  # after time up: the final totals already written

@@ -132,20 +132,16 @@ def replay_with_adapters(
 
 
 def _resimulate(run: RunStarted, command: CommandReceived, generator: Any, out: str | os.PathLike[str]) -> RunSummary:
-    from ..match import Generation, MatchSpec, play_to_log
-    from ..msgs.run import ModelRef
+    from ..commanding import match_provenance
+    from ..match import MatchSpec, play_to_log
 
     sim = run.config.get("sim", {})
     spec = MatchSpec(seed=run.seed, team=run.team, opponents=run.opponents,
                      opponent_cakes={k: tuple(v) for k, v in sim.get("opponent_cakes", {}).items()},
                      duration_s=float(sim.get("match_duration_s", 100.0)), run_id=f"{run.run_id}-replay")
     g = generator.generate(command.text, team=run.team)
-    prov = Generation(model_id=g.model_id, base_hash=g.base_hash, adapter_id=g.adapter_id,
-                      adapter_hash=g.adapter_hash, decoding=dict(g.decoding))
     _, path = play_to_log(spec, dict(g.trees), out=out, command=command.text,
-                          benchmark_item=command.benchmark_item, generation={r: prov for r in g.trees},
-                          base_model=ModelRef(id=g.model_id, hash=g.base_hash),
-                          adapters=(ModelRef(id=g.adapter_id, hash=g.adapter_hash),))
+                          benchmark_item=command.benchmark_item, **match_provenance(g))
     new_records = LogReader(path).records()
     return _summary(str(path), new_records, run.team)
 
