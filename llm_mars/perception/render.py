@@ -213,11 +213,17 @@ def _draw_marker(img: np.ndarray, marker_id: int, corners_px: np.ndarray) -> Non
     img[y0:y1, x0:x1] = roi
 
 
-def render_image(scene: CameraScene, rng: np.random.Generator) -> np.ndarray:
-    """The frame as a BGR array (before JPEG)."""
+@lru_cache(maxsize=8)
+def _field_with_cakes(cakes: tuple[SceneCake, ...]) -> np.ndarray:
+    """The field with its cakes and stacks drawn, far to near (read-only).
+
+    Cakes are always drawn under the robots, and they change only when an element
+    moves (a handful of times a match), so each arrangement is drawn once and
+    frames start from a copy of it.
+    """
     img = _background().copy()
-    cam_xy = np.array(CAMERA.position_m[:2])
-    for cake in sorted(scene.cakes, key=lambda k: -math.hypot(k.x_m - cam_xy[0], k.y_m - cam_xy[1])):
+    cam_x, cam_y = CAMERA.position_m[:2]
+    for cake in sorted(cakes, key=lambda k: -math.hypot(k.x_m - cam_x, k.y_m - cam_y)):
         if not cake.layers:
             continue
         top = LAYER_THICKNESS_M * len(cake.layers)
@@ -227,19 +233,43 @@ def render_image(scene: CameraScene, rng: np.random.Generator) -> np.ndarray:
         _fill(img, CAMERA.project(_disc(cake.x_m, cake.y_m, LAYER_RADIUS_M, top)), COLORS_BGR[cake.layers[-1]])
         if cake.cherry:
             _fill(img, CAMERA.project(_disc(cake.x_m, cake.y_m, 0.012, top + 0.02)), (20, 20, 200))
-    for robot in sorted(scene.robots, key=lambda r: -math.hypot(r.x_m - cam_xy[0], r.y_m - cam_xy[1])):
-        body = np.vstack([_disc(robot.x_m, robot.y_m, ROBOT_RADIUS_M, 0.0),
-                          _disc(robot.x_m, robot.y_m, ROBOT_RADIUS_M, ROBOT_TOP_HEIGHT_M)])
-        hull = cv2.convexHull(CAMERA.project(body).astype(np.float32))[:, 0, :]
+    img.flags.writeable = False
+    return img
+
+
+_N_RIM = len(_CIRCLE)
+
+
+def _robot_points(robots: list[SceneRobot]) -> np.ndarray:
+    """(R, 2 * rim + 4, 3) field points per robot: body bottom rim, top rim, marker corners."""
+    pts = np.empty((len(robots), 2 * _N_RIM + 4, 3))
+    for i, robot in enumerate(robots):
+        for k, z in enumerate((0.0, ROBOT_TOP_HEIGHT_M)):
+            rim = pts[i, k * _N_RIM:(k + 1) * _N_RIM]
+            rim[:, 0] = robot.x_m + ROBOT_RADIUS_M * _CIRCLE[:, 0]
+            rim[:, 1] = robot.y_m + ROBOT_RADIUS_M * _CIRCLE[:, 1]
+            rim[:, 2] = z
+        pts[i, 2 * _N_RIM:] = marker_corners_field(robot.x_m, robot.y_m, robot.yaw_rad)
+    return pts
+
+
+def render_image(scene: CameraScene, rng: np.random.Generator) -> np.ndarray:
+    """The frame as a BGR array (before JPEG)."""
+    img = _field_with_cakes(scene.cakes).copy()
+    cam_x, cam_y = CAMERA.position_m[:2]
+    robots = sorted(scene.robots, key=lambda r: -math.hypot(r.x_m - cam_x, r.y_m - cam_y))
+    if robots:
+        pixels = CAMERA.project(_robot_points(robots).reshape(-1, 3)).reshape(len(robots), -1, 2)
+    for robot, px in zip(robots, pixels if robots else ()):
+        hull = cv2.convexHull(px[:2 * _N_RIM].astype(np.float32))[:, 0, :]
         _fill(img, hull, (55, 55, 55))
-        _fill(img, CAMERA.project(_disc(robot.x_m, robot.y_m, ROBOT_RADIUS_M, ROBOT_TOP_HEIGHT_M)), (235, 235, 235))
-        corners = CAMERA.project(marker_corners_field(robot.x_m, robot.y_m, robot.yaw_rad))
-        corners = corners + rng.normal(0.0, CORNER_NOISE_PX, corners.shape)
+        _fill(img, px[_N_RIM:2 * _N_RIM], (235, 235, 235))
+        corners = px[2 * _N_RIM:] + rng.normal(0.0, CORNER_NOISE_PX, (4, 2))
         _draw_marker(img, robot.marker_id, corners)
     n = CAMERA.height_px * CAMERA.width_px * 3
     start = int(rng.integers(0, 64 * CAMERA.width_px)) * 3  # a contiguous window: a fast add
-    img = cv2.add(img, _noise_bank()[start:start + n].reshape(img.shape))
-    return cv2.subtract(img, (PIXEL_NOISE, PIXEL_NOISE, PIXEL_NOISE, 0))
+    cv2.add(img, _noise_bank()[start:start + n].reshape(img.shape), dst=img)
+    return cv2.subtract(img, (PIXEL_NOISE, PIXEL_NOISE, PIXEL_NOISE, 0), dst=img)
 
 
 def render_frame(scene: CameraScene, rng: np.random.Generator) -> bytes:
