@@ -82,43 +82,51 @@ class WheelOdometryModel:
 
 # ------------------------------------------------------------------ lidar
 
-def _static_segments(f: Field) -> np.ndarray:
-    """(M, 4) segments (x0, y0, x1, y1): the table's inner border and the supports' outlines."""
-    w, ln = f.width_m, f.length_m
-    segs = [(0, 0, w, 0), (w, 0, w, ln), (w, ln, 0, ln), (0, ln, 0, 0)]
+def _support_boxes(f: Field) -> np.ndarray:
+    """(B, 4) axis-aligned boxes (x_min, y_min, x_max, y_max): the cherry supports."""
+    boxes = []
     for spec in f.supports.values():
         cx, cy = spec["xy"]
         hx, hy = spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0
-        a, b, c, d = (cx - hx, cy - hy), (cx + hx, cy - hy), (cx + hx, cy + hy), (cx - hx, cy + hy)
-        segs += [(*a, *b), (*b, *c), (*c, *d), (*d, *a)]
-    return np.array(segs, dtype=np.float64)
+        boxes.append((cx - hx, cy - hy, cx + hx, cy + hy))
+    return np.array(boxes, dtype=np.float64).reshape(-1, 4)
 
 
-def _ray_segments(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, segs: np.ndarray) -> np.ndarray:
-    """(N,) nearest hit distance of each ray over all segments (inf: none)."""
-    px, py = segs[:, 0][None, :], segs[:, 1][None, :]
-    ex, ey = (segs[:, 2] - segs[:, 0])[None, :], (segs[:, 3] - segs[:, 1])[None, :]
-    qx, qy = px - ox[:, None], py - oy[:, None]  # (N, M)
-    denom = dx[:, None] * ey - dy[:, None] * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (qx * ey - qy * ex) / denom
-        u = (qx * dy[:, None] - qy * dx[:, None]) / denom
-    ok = (np.abs(denom) > 1e-12) & (t > 1e-9) & (u >= 0.0) & (u <= 1.0)
-    return np.where(ok, t, np.inf).min(axis=1)
+def _ray_inside_box(ox: np.ndarray, oy: np.ndarray, inv_dx: np.ndarray, inv_dy: np.ndarray,
+                    box: tuple[float, float, float, float]) -> np.ndarray:
+    """(N,) distance at which rays starting inside an axis-aligned box leave it (the table's border)."""
+    x0, y0, x1, y1 = box
+    with np.errstate(invalid="ignore"):
+        tx = np.maximum((x0 - ox) * inv_dx, (x1 - ox) * inv_dx)  # the x wall the ray heads for
+        ty = np.maximum((y0 - oy) * inv_dy, (y1 - oy) * inv_dy)
+    return np.fmin(tx, ty)
+
+
+def _ray_boxes(ox: np.ndarray, oy: np.ndarray, inv_dx: np.ndarray, inv_dy: np.ndarray,
+               boxes: np.ndarray) -> np.ndarray:
+    """(N,) nearest entry distance into (B, 4) axis-aligned boxes from outside (slab method; inf: none)."""
+    if len(boxes) == 0:
+        return np.full(len(ox), np.inf)
+    # (B, N): the beams run along the fast axis, so each operation is a few long loops.
+    with np.errstate(invalid="ignore"):
+        ax = (boxes[:, 0:1] - ox) * inv_dx
+        bx = (boxes[:, 2:3] - ox) * inv_dx
+        ay = (boxes[:, 1:2] - oy) * inv_dy
+        by = (boxes[:, 3:4] - oy) * inv_dy
+        near = np.maximum(np.minimum(ax, bx), np.minimum(ay, by))
+        far = np.minimum(np.maximum(ax, bx), np.maximum(ay, by))
+    ok = (near <= far) & (near > 1e-9)
+    return np.where(ok, near, np.inf).min(axis=0)
 
 
 def _ray_circles(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, circles: np.ndarray) -> np.ndarray:
-    """(N,) nearest hit distance over (K, 3) circles (x, y, r); inf when none or K == 0."""
-    if len(circles) == 0:
-        return np.full(len(ox), np.inf)
-    cx, cy, r = circles[:, 0][None, :], circles[:, 1][None, :], circles[:, 2][None, :]
-    qx, qy = cx - ox[:, None], cy - oy[:, None]
-    b = qx * dx[:, None] + qy * dy[:, None]
-    disc = b * b - (qx * qx + qy * qy - r * r)
+    """(K, N) hit distance on each of (K, 3) circles (x, y, r) of each ray, entering from outside (inf: none)."""
+    qx, qy = circles[:, 0:1] - ox, circles[:, 1:2] - oy
+    b = qx * dx + qy * dy
+    disc = b * b - (qx * qx + qy * qy - circles[:, 2:3] ** 2)
     with np.errstate(invalid="ignore"):
         t = b - np.sqrt(disc)
-    ok = (disc >= 0.0) & (t > 1e-9)
-    return np.where(ok, t, np.inf).min(axis=1)
+    return np.where((disc >= 0.0) & (t > 1e-9), t, np.inf)
 
 
 @dataclass
@@ -136,12 +144,14 @@ class LidarModel:
     field: Field
     team: str
     rng: np.random.Generator
-    segments: np.ndarray = field(init=False)
+    border: tuple[float, float, float, float] = field(init=False)
+    supports: np.ndarray = field(init=False)
     beacons: np.ndarray = field(init=False)
     angles: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
-        self.segments = _static_segments(self.field)
+        self.border = (0.0, 0.0, self.field.width_m, self.field.length_m)
+        self.supports = _support_boxes(self.field)
         r = float(self.field.raw["beacons"]["diameter_m"]) / 2.0
         self.beacons = np.array([(x, y, r) for x, y in self.field.raw["beacons"][self.team]], dtype=np.float64)
         n = self.config.beams
@@ -156,9 +166,15 @@ class LidarModel:
         ox, oy = np.interp(beam_t, times, hx), np.interp(beam_t, times, hy)
         theta = np.interp(beam_t, times, hyaw) + self.angles
         dx, dy = np.cos(theta), np.sin(theta)
-        hit_static = _ray_segments(ox, oy, dx, dy, self.segments)
-        hit_robot = _ray_circles(ox, oy, dx, dy, others)
-        hit_beacon = _ray_circles(ox, oy, dx, dy, self.beacons)
+        with np.errstate(divide="ignore"):
+            inv_dx, inv_dy = 1.0 / dx, 1.0 / dy
+        hit_static = np.minimum(_ray_inside_box(ox, oy, inv_dx, inv_dy, self.border),
+                                _ray_boxes(ox, oy, inv_dx, inv_dy, self.supports))
+        # Robots and beacons in one pass: rows [0, K) are the robots, the rest the beacons.
+        hit = _ray_circles(ox, oy, dx, dy, np.concatenate([others.reshape(-1, 3), self.beacons]))
+        k = len(others)
+        hit_robot = hit[:k].min(axis=0, initial=np.inf)
+        hit_beacon = hit[k:].min(axis=0, initial=np.inf)
         on_beacon = hit_beacon < hit_robot
         rng_m = np.where(on_beacon, hit_beacon, np.minimum(hit_static, hit_robot))
         noisy = rng_m + self.rng.normal(0.0, 1.0, n) * (cfg.noise_base_m + cfg.noise_frac * np.where(np.isfinite(rng_m), rng_m, 0.0))
