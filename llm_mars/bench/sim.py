@@ -1,8 +1,8 @@
 """Benchmark: how fast a full match simulates and logs (4 robots, all sensors).
 
-Runs the scripted demo match (patrol opponents) into a ListSink and, when the
-MCAP writer exists, into an MCAP file too; reports wall time and the real-time
-factor, with the camera on (all sensors) and off (simulation and logging only).
+Runs the scripted demo match (patrol opponents) into an MCAP file, counting
+events per topic on the way; reports wall and CPU (process) time and the
+real-time factor (on wall time), with the camera on (all sensors) and off.
 """
 from __future__ import annotations
 
@@ -13,38 +13,43 @@ import time
 from dataclasses import replace
 from typing import Any
 
-from ..log.record import ListSink
 from ..msgs.base import Event
 from ..sim.config import CameraConfig, SimConfig
 from ..sim.demo import run_demo_match
 
 
-class _Tee:
-    def __init__(self, *sinks: Any) -> None:
-        self.sinks = sinks
+class _TopicCounter:
+    """Counts events per topic and passes them on (a counter, not a list: the bench keeps no frames)."""
+
+    def __init__(self, sink: Any = None) -> None:
+        self.sink = sink
+        self.topics: collections.Counter[str] = collections.Counter()
 
     def write(self, event: Event, robot: str | None = None) -> None:
-        for s in self.sinks:
-            s.write(event, robot)
+        self.topics[event.topic(robot)] += 1
+        if self.sink is not None:
+            self.sink.write(event, robot)
 
 
 def _one(config: SimConfig, mcap_path: str | None) -> dict[str, Any]:
-    listing = ListSink()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if mcap_path is not None:
         from ..log.writer import LogWriter  # type: ignore[import-not-found]
 
         with LogWriter(mcap_path) as writer:
-            scores = run_demo_match(config.seed, config.opponents, _Tee(listing, writer), config=config)
+            counter = _TopicCounter(writer)
+            scores = run_demo_match(config.seed, config.opponents, counter, config=config)
     else:
-        scores = run_demo_match(config.seed, config.opponents, listing, config=config)
-    wall_s = time.perf_counter() - t0
-    topics = collections.Counter(r.topic for r in listing.records)
+        counter = _TopicCounter()
+        scores = run_demo_match(config.seed, config.opponents, counter, config=config)
+    wall_s, cpu_s = time.perf_counter() - t0, time.process_time() - c0
     out: dict[str, Any] = {
         "wall_s": round(wall_s, 3),
+        "cpu_s": round(cpu_s, 3),
         "real_time_factor": round(config.match_duration_s / wall_s, 1),
-        "events": len(listing.records),
-        "events_per_topic": dict(sorted(topics.items())),
+        "real_time_factor_cpu": round(config.match_duration_s / cpu_s, 1),
+        "events": sum(counter.topics.values()),
+        "events_per_topic": dict(sorted(counter.topics.items())),
         "scores": scores,
     }
     if mcap_path is not None:

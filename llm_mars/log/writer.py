@@ -11,12 +11,13 @@ import os
 from pathlib import Path
 from typing import IO
 
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
 
 from .. import __version__
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.run import RunStarted
 from .codec import MESSAGE_ENCODING, PROFILE, SCHEMA_ENCODING, encode, json_schema_bytes
+from .lean_mcap import LeanWriter
 
 LIBRARY = f"llm-mars {__version__}"
 
@@ -45,7 +46,7 @@ class LogWriter:
             self._stream = path
             self._owns_stream = False
         kind = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}[compression]
-        self._mcap = Writer(self._stream, chunk_size=chunk_size, compression=kind)
+        self._mcap = LeanWriter(self._stream, chunk_size=chunk_size, compression=kind)
         self._mcap.start(profile=PROFILE, library=LIBRARY)
         self._schema_ids: dict[str, int] = {}
         self._channel_ids: dict[str, int] = {}

@@ -210,3 +210,26 @@ def test_log_recover_cli_reports_kept_messages(tmp_path, capsys):
     kept = log_info(tmp_path / "out.mcap").message_count
     assert 0 < kept < n
     assert main(["log", "check", str(tmp_path / "out.mcap")]) == 0
+
+
+def test_lean_writer_writes_the_same_bytes_as_mcaps_writer():
+    """LeanWriter's add_message reaches into mcap's Writer: its file must match mcap's own, chunk splits included."""
+    from llm_mars.log.lean_mcap import LeanWriter
+
+    def written(writer_type) -> bytes:
+        out = io.BytesIO()
+        w = writer_type(out, chunk_size=4096)
+        w.start(profile="", library="test")
+        schema = w.register_schema(name="s", encoding="jsonschema", data=b"{}")
+        channels = [w.register_channel(topic=f"/t{i}", message_encoding="json", schema_id=schema) for i in range(3)]
+        for k in range(500):  # out-of-order times and sizes that cross the chunk limit
+            t = (k * 7919) % 1000 * 1_000_000
+            w.add_message(channels[k % 3], t, b"x" * (k % 97), t + 1, sequence=k)
+            if k == 250:
+                w.flush()
+        w.finish()
+        return out.getvalue()
+
+    lean = LeanWriter(io.BytesIO())
+    assert lean._lean, "mcap's Writer internals changed: LeanWriter fell back to the slow add_message"
+    assert written(LeanWriter) == written(Writer)
