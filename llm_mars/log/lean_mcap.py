@@ -5,7 +5,7 @@ field by field through ``RecordBuilder`` (six struct packs and two seeks), about
 20 us a message; a 100 s match logs ~27,000 messages, so that was most of the
 logging cost. Here a message is one packed header and its payload, appended to
 the chunk in progress, with the same statistics, chunk times and message index
-mcap keeps. Everything else (schemas, channels, chunk compression, summary) is
+mcap keeps, and each chunk's message index is packed in one go. Everything else (schemas, channels, chunk compression, summary) is
 mcap's own code.
 
 This reaches into the Writer's private state (``_Writer__*``); ``LeanWriter``
@@ -24,6 +24,19 @@ from mcap.writer import Writer
 # opcode, record length, channel id, sequence, log time, publish time (then the payload)
 _MESSAGE_HEADER = struct.Struct("<BQHIQQ")
 _MESSAGE_FIXED = _MESSAGE_HEADER.size - 9  # record length = this + payload (opcode and length excluded)
+
+
+class _LeanMessageIndex(MessageIndex):
+    """A chunk's message index written with one pack for all its entries (mcap packs two per message)."""
+
+    def write(self, stream: Any) -> None:
+        stream.start_record(Opcode.MESSAGE_INDEX)
+        stream.write2(self.channel_id)
+        stream.write4(len(self.records) * 16)
+        stream.write(struct.pack(f"<{2 * len(self.records)}Q", *(v for entry in self.records for v in entry)))
+        stream.finish_record()
+
+
 _PRIVATE = ("_Writer__statistics", "_Writer__chunk_builder", "_Writer__chunk_size", "_Writer__finalize_chunk")
 
 
@@ -52,7 +65,7 @@ class LeanWriter(Writer):
             chunk.message_end_time = log_time
         index = chunk.message_indices.get(channel_id)
         if index is None:
-            index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
+            index = chunk.message_indices[channel_id] = _LeanMessageIndex(channel_id=channel_id, records=[])
         buffer = chunk.record_writer._buffer  # replaced at each chunk's end: look it up per message
         offset = buffer.tell()
         index.records.append((log_time, offset))
