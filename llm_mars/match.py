@@ -4,6 +4,9 @@ The robots act on what they estimate, never on ground truth: each robot's pose
 comes from the live localization consumer (wheel odometry, LiDAR beacons, camera
 markers), and the navigators avoid the opponents where the camera last saw them.
 Everything is written to one event sink (usually the MCAP LogWriter).
+
+``MatchRunner`` plays a match in segments (the chat's commands): trees until they are done, a
+pause, new trees from that moment in the same world and log. ``run_match`` is one segment to the end.
 """
 from __future__ import annotations
 
@@ -32,6 +35,7 @@ from .msgs.perception import CameraDetections
 from .msgs.run import ModelRef, RunStarted
 from .navigation.navigator import Navigator, NavigatorConfig
 from .perception.detect import PerceptionConsumer
+from .sim import scoring
 from .sim.config import SimConfig
 from .sim.simulation import Simulation
 
@@ -132,6 +136,222 @@ class _Perceived:
         return near
 
 
+class MatchRunner:
+    """One match played in segments: start with trees, play until they are done, give new trees, go on.
+
+    The simulation, the live consumers, the navigators and the opponents live as long as the match,
+    so a later segment continues the same world, clock, RNG streams and log. ``run_match`` is the
+    one-segment case: start, play to the end, finish.
+    """
+
+    def __init__(self, spec: MatchSpec, sink: EventSink, nav_config: NavigatorConfig = NavigatorConfig()) -> None:
+        self.spec = spec
+        self.sink = sink
+        self.nav_config = nav_config
+        self.run_id = ""
+        self.commands = 0  # CommandReceived events written so far (the last one's command_id)
+        self.sim: Simulation | None = None
+        self.status: dict[str, str] = {}  # robot -> its current tree's last status
+        self._bt: dict[str, Tree] = {}
+        self._contexts: dict[str, SimRobotContext] = {}
+        self._live: LiveConsumers | None = None
+        self._last_path: dict[str, list] = {}
+        self._next_tick_ns = 0
+        self._done_since: int | None = None
+        self._flushed = False
+
+    # --- the segments -----------------------------------------------------------------------------
+    def start(self, trees: dict[str, str], *, command: str | None = None,
+              generation: dict[str, Generation] | None = None, benchmark_item: dict[str, Any] | None = None,
+              base_model: ModelRef | None = None, adapters: tuple[ModelRef, ...] = ()) -> None:
+        """Set up the world, consumers and navigators, build the trees, then write RunStarted, the command
+        and the trees at t = 0. A tree that does not build raises before anything is written."""
+        if self.sim is not None:
+            raise RuntimeError("the match has already started")
+        _check_robots(trees)
+        spec = self.spec
+        self.run_id = spec.run_id or run_id_for(spec, trees, command)
+        cfg = sim_config(spec)
+        run = RunStarted(t_ns=0, run_id=self.run_id, seed=spec.seed, team=spec.team,  # type: ignore[arg-type]
+                         opponents=spec.opponents,  # type: ignore[arg-type]
+                         config={"sim": cfg.to_dict(), "tick_hz": 1e9 / TICK_PERIOD_NS,
+                                 "trees": {r: hashlib.sha256(x.encode()).hexdigest()[:16] for r, x in trees.items()}},
+                         package_version=__version__, base_model=base_model, adapters=list(adapters))
+        runner = self
+
+        class _Tee:
+            def write(self, event, robot=None):  # the simulation writes through the live consumers
+                assert runner._live is not None
+                runner._live.write(event, robot)
+
+        sim = Simulation(cfg, _Tee())  # writes nothing until its first step
+        perceived = _Perceived({r: sim.truth_pose(r) for r in OUR_ROBOTS})  # the known start pose, nothing later
+        radius = float(sim.field.robot["radius_m"])
+        contexts = {}
+        for i, robot in enumerate(OUR_ROBOTS):
+            nav = Navigator(self.nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
+            contexts[robot] = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
+                                              (lambda r=robot: perceived.others(r, sim.now_ns, radius)))
+        built = _build_trees(trees, contexts, sim)
+
+        self.sim, self._contexts = sim, contexts
+        self._last_path = {robot: [] for robot in contexts}
+        self.sink.write(run)
+        self._write_command(self.sink, 0, trees, command, generation, benchmark_item)
+        self._live = LiveConsumers(self.sink, run, [PerceptionConsumer(), LocalizationConsumer()],
+                                   on_derived=perceived)
+        self._install(built)
+
+    def replace_trees(self, trees: dict[str, str], *, command: str | None = None,
+                      generation: dict[str, Generation] | None = None) -> None:
+        """From now on the named robots run these trees (the others keep theirs); logged at the match's time.
+
+        Every tree is built before anything changes, so a tree that does not build leaves the match as it was.
+        """
+        sim = self._require_running()
+        _check_robots(trees)
+        built = _build_trees(trees, self._contexts, sim)
+        assert self._live is not None
+        self._write_command(self._live, sim.now_ns, trees, command, generation, None)  # through the consumers:
+        # they release what they hold up to now first, so log times stay in order
+        if "RUNNING" not in self.status.values() and self._next_tick_ns - TICK_PERIOD_NS == sim.now_ns:
+            self._next_tick_ns = sim.now_ns  # paused right after an empty tick slot: the new trees take it
+        for robot in built:
+            old = self._bt.get(robot)
+            if old is not None and self.status.get(robot) == "RUNNING":
+                old.halt()  # its running action stops and its nodes drop their claims (logged as transitions)
+            self._contexts[robot].stop()
+        self._install(built)
+
+    def run_until_done(self) -> str:
+        """Play until every tree is done and the world has settled (then pause), or the match ends.
+
+        Returns "paused", or the end reason ("time_up"). A match paused here goes on at the next call
+        (after replace_trees, or as it is)."""
+        return self._play(pause_when_done=True, end_when_done=False)
+
+    def finish(self, play_out: bool = True) -> MatchResult:
+        """End the match: play the rest (to the end of time; without opponents and with
+        ``spec.end_when_done``, once every tree is done: nothing else would move) or, with
+        ``play_out=False``, stop it now. Writes MatchEnded (once) and returns the result."""
+        sim = self._require_started()
+        if not sim.finished:
+            if play_out:
+                self._play(pause_when_done=False, end_when_done=self.spec.end_when_done
+                           and self.spec.opponents == "none")
+            else:
+                sim.end("stopped")
+        return self._result()
+
+    # --- what the chat and callers read -----------------------------------------------------------
+    @property
+    def started(self) -> bool:
+        return self.sim is not None
+
+    @property
+    def finished(self) -> bool:
+        return self.sim is not None and self.sim.finished
+
+    @property
+    def now_s(self) -> float:
+        return self.sim.now_ns / 1e9 if self.sim is not None else 0.0
+
+    def scores(self) -> dict[str, int]:
+        """Team -> points so far (the final totals once the match has ended)."""
+        sim = self._require_started()
+        return {team: scoring.total(points) for team, points in sim.scores(final=sim.finished).items()}
+
+    # --- inside -----------------------------------------------------------------------------------
+    def _play(self, *, pause_when_done: bool, end_when_done: bool) -> str:
+        sim = self._require_started()
+        live = self._live
+        assert live is not None
+        while not sim.finished:
+            if sim.now_ns >= self._next_tick_ns:
+                self._next_tick_ns += TICK_PERIOD_NS
+                for robot, tree in self._bt.items():
+                    if self.status[robot] == "RUNNING":
+                        self.status[robot] = tree.tick_once()
+                if "RUNNING" not in self.status.values() and self._done_since is None:
+                    self._done_since = sim.now_ns
+            if self._done_since is not None and sim.now_ns - self._done_since >= SETTLE_NS:
+                if end_when_done:
+                    sim.end("all_trees_done")
+                    break
+                if pause_when_done:
+                    return "paused"
+            for robot, ctx in self._contexts.items():
+                ctx.drive()
+                path = ctx.navigator.path
+                if path and path != self._last_path[robot]:  # a new plan: for viewers (Foxglove 3D, Rerun)
+                    self._last_path[robot] = list(path)
+                    live.write(PathPlanned(timestamp=Timestamp.from_ns(sim.now_ns), frame_id="field",
+                                           poses=[Pose.planar(x, y, 0.0) for x, y in ctx.navigator.path]), robot)
+            sim.step()
+        return sim.end_reason or "time_up"
+
+    def _result(self) -> MatchResult:
+        sim = self._require_started()
+        assert self._live is not None
+        if not self._flushed:  # what the consumers still hold comes after MatchEnded, as it always has
+            self._flushed = True
+            self._live.flush()
+        return MatchResult(run_id=self.run_id, scores=sim.end("time_up"), end_reason=sim.end_reason or "time_up",
+                           end_s=sim.now_ns / 1e9, tree_status=dict(self.status))
+
+    def _write_command(self, sink: EventSink, t_ns: int, trees: dict[str, str], command: str | None,
+                       generation: dict[str, Generation] | None, benchmark_item: dict[str, Any] | None) -> None:
+        command_id = 0
+        if command is not None or benchmark_item is not None:
+            self.commands += 1
+            command_id = self.commands
+            sink.write(CommandReceived(t_ns=t_ns, command_id=command_id, text=command or "",
+                                       benchmark_item=benchmark_item))
+        generation = generation or {}
+        for robot, xml in trees.items():
+            g = generation.get(robot, Generation())
+            sink.write(TreeGenerated(t_ns=t_ns, robot=robot, command_id=command_id, xml=xml, model_id=g.model_id,
+                                     base_hash=g.base_hash, adapter_id=g.adapter_id, adapter_hash=g.adapter_hash,
+                                     decoding=g.decoding))
+
+    def _install(self, built: dict[str, Tree]) -> None:
+        for robot, tree in built.items():
+            tree.add_observer(EventEmitter(self.sink, robot))
+            self._bt[robot] = tree
+            self.status[robot] = "RUNNING"
+        self._done_since = None
+
+    def _require_started(self) -> Simulation:
+        if self.sim is None:
+            raise RuntimeError("the match has not started: call start(trees) first")
+        return self.sim
+
+    def _require_running(self) -> Simulation:
+        sim = self._require_started()
+        if sim.finished:
+            raise RuntimeError(f"the match has ended ({sim.end_reason} at {sim.now_ns / 1e9:.1f} s)")
+        return sim
+
+
+def _build_trees(trees: dict[str, str], contexts: dict[str, SimRobotContext], sim: Simulation) -> dict[str, Tree]:
+    """Each robot's tree from its document (the tree with the robot's ID, or the main tree); no events yet."""
+    built: dict[str, Tree] = {}
+    for robot in OUR_ROBOTS:  # the team's order: the trees tick in the same order every time
+        if robot not in trees:
+            continue
+        factory = robot_factory(contexts[robot])
+        doc = factory.register_tree_from_text(trees[robot])
+        tree_id = robot if robot in factory.registered_behavior_trees() else doc.main_tree_id
+        built[robot] = factory.create_tree(tree_id, clock=lambda: sim.now_ns)
+    return built
+
+
+def _check_robots(trees: dict[str, str]) -> None:
+    unknown = sorted(set(trees) - set(OUR_ROBOTS))
+    if unknown:
+        raise ValueError(f"no such robot of ours: {', '.join(unknown)} (ours: {', '.join(OUR_ROBOTS)})")
+
+
 def run_match(
     spec: MatchSpec,
     trees: dict[str, str],
@@ -145,83 +365,12 @@ def run_match(
     nav_config: NavigatorConfig = NavigatorConfig(),
 ) -> MatchResult:
     """Play one match. ``trees`` maps a robot to the BT.CPP document it runs (its tree has the
-    robot's ID, or is the document's main tree). A robot without a tree stays where it is."""
-    unknown = sorted(set(trees) - set(OUR_ROBOTS))
-    if unknown:
-        raise ValueError(f"no such robot of ours: {', '.join(unknown)} (ours: {', '.join(OUR_ROBOTS)})")
-    run_id = spec.run_id or run_id_for(spec, trees, command)
-    cfg = sim_config(spec)
-    run = RunStarted(t_ns=0, run_id=run_id, seed=spec.seed, team=spec.team, opponents=spec.opponents,  # type: ignore[arg-type]
-                     config={"sim": cfg.to_dict(), "tick_hz": 1e9 / TICK_PERIOD_NS,
-                             "trees": {r: hashlib.sha256(x.encode()).hexdigest()[:16] for r, x in trees.items()}},
-                     package_version=__version__, base_model=base_model, adapters=list(adapters))
-    sink.write(run)
-    command_id = 0
-    if command is not None or benchmark_item is not None:
-        command_id = 1
-        sink.write(CommandReceived(t_ns=0, command_id=1, text=command or "", benchmark_item=benchmark_item))
-    generation = generation or {}
-    for robot, xml in trees.items():
-        g = generation.get(robot, Generation())
-        sink.write(TreeGenerated(t_ns=0, robot=robot, command_id=command_id, xml=xml, model_id=g.model_id,
-                                 base_hash=g.base_hash, adapter_id=g.adapter_id, adapter_hash=g.adapter_hash,
-                                 decoding=g.decoding))
-
-    live_sink: LiveConsumers | None = None
-
-    class _Tee:
-        def write(self, event, robot=None):  # the simulation writes through the live consumers
-            assert live_sink is not None
-            live_sink.write(event, robot)
-
-    sim = Simulation(cfg, _Tee())
-    perceived = _Perceived({r: sim.truth_pose(r) for r in OUR_ROBOTS})  # the known start pose, nothing later
-    live_sink = LiveConsumers(sink, run, [PerceptionConsumer(), LocalizationConsumer()], on_derived=perceived)
-    radius = float(sim.field.robot["radius_m"])
-
-    contexts: dict[str, SimRobotContext] = {}
-    bt: dict[str, Tree] = {}
-    for i, robot in enumerate(OUR_ROBOTS):
-        nav = Navigator(nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
-        ctx = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
-                              (lambda r=robot: perceived.others(r, sim.now_ns, radius)))
-        contexts[robot] = ctx
-        if robot not in trees:
-            continue
-        factory = robot_factory(ctx)
-        doc = factory.register_tree_from_text(trees[robot])
-        tree_id = robot if robot in factory.registered_behavior_trees() else doc.main_tree_id
-        tree = factory.create_tree(tree_id, clock=lambda: sim.now_ns)
-        tree.add_observer(EventEmitter(sink, robot))
-        bt[robot] = tree
-
-    status = {robot: "RUNNING" for robot in bt}
-    last_path: dict[str, list] = {robot: [] for robot in contexts}
-    next_tick_ns = 0
-    done_since: int | None = None
-    while not sim.finished:
-        if sim.now_ns >= next_tick_ns:
-            next_tick_ns += TICK_PERIOD_NS
-            for robot, tree in bt.items():
-                if status[robot] == "RUNNING":
-                    status[robot] = tree.tick_once()
-            if "RUNNING" not in status.values() and done_since is None:
-                done_since = sim.now_ns
-        if done_since is not None and spec.end_when_done and spec.opponents == "none" \
-                and sim.now_ns - done_since >= SETTLE_NS:
-            sim.end("all_trees_done")
-            break
-        for robot, ctx in contexts.items():
-            ctx.drive()
-            path = ctx.navigator.path
-            if path and path != last_path[robot]:  # a new plan: for viewers (Foxglove 3D, Rerun)
-                last_path[robot] = list(path)
-                live_sink.write(PathPlanned(timestamp=Timestamp.from_ns(sim.now_ns), frame_id="field",
-                                            poses=[Pose.planar(x, y, 0.0) for x, y in ctx.navigator.path]), robot)
-        sim.step()
-    live_sink.flush()
-    return MatchResult(run_id=run_id, scores=sim.end("time_up"), end_reason=sim.end_reason or "time_up",
-                       end_s=sim.now_ns / 1e9, tree_status=status)
+    robot's ID, or is the document's main tree). A robot without a tree stays where it is.
+    One segment of a MatchRunner: started, played out, finished."""
+    runner = MatchRunner(spec, sink, nav_config)
+    runner.start(trees, command=command, generation=generation, benchmark_item=benchmark_item,
+                 base_model=base_model, adapters=adapters)
+    return runner.finish()
 
 
 def load_tree_arguments(pairs: list[str]) -> dict[str, str]:
