@@ -1,18 +1,29 @@
 """``llm-mars chat``: the operator talks to the team, line by line.
 
-A command (an order) makes the model write new trees and plays a match with them;
-its log stays open while the operator asks questions about it, so the
-conversation lands in the same log as QuestionAsked / AnswerGiven events.
+A chat match is played in segments. A command (an order) makes the model write new trees:
+with no match in progress it starts one, else it continues the one in progress from where
+it paused (same world, clock and log). Each segment plays until every tree is done, then
+pauses, so the operator can ask questions about it; QuestionAsked / AnswerGiven land in
+the same log. "End the match" (or quitting the chat) ends it and closes the log; a command
+after a match ended starts a new one, in a new log.
 """
 from __future__ import annotations
 
+import sys
+import traceback
 from pathlib import Path
-from typing import IO
+from typing import IO, Any, Callable
 
 from .log.record import ListSink
 from .log.writer import LogWriter
+from .match import MatchRunner, MatchSpec, run_id_for
 from .msgs.base import Event
+from .qa.ask import Answerer
 from .qa.chat import ChatSession, chat
+
+# command, team -> (robot -> tree XML, run_match's provenance keywords): commanding.generate_for_match
+Generate = Callable[[str, str], tuple[dict[str, str], dict[str, Any]]]
+_STOP_WORDS = ("stop", "abort", "now")  # "stop the match", "end it now": no playing out
 
 
 class _Tee:
@@ -27,64 +38,162 @@ class _Tee:
 
 
 class ChatRunner:
-    def __init__(self, seed: int = 0, opponents: str = "patrol", team: str = "blue", logs_dir: str = "logs") -> None:
+    """The chat's matches: at most one in progress, played a segment per command."""
+
+    def __init__(self, seed: int = 0, opponents: str = "patrol", team: str = "blue", logs_dir: str = "logs",
+                 generate: Generate | None = None, play_out_on_quit: bool = False,
+                 answerer: Answerer | None = None) -> None:
         self.seed, self.opponents, self.team, self.logs_dir = seed, opponents, team, Path(logs_dir)
-        self.session = ChatSession(records=[], sink=None, command_handler=self.command)
+        self.generate = generate  # None: the shipped model (commanding.generate_for_match)
+        self.play_out_on_quit = play_out_on_quit
+        self.session = ChatSession(records=[], sink=None, command_handler=self.command, end_handler=self.end,
+                                   answerer=answerer)
+        self.match: MatchRunner | None = None
         self._log: LogWriter | None = None
         self.log_paths: list[Path] = []
-        self.matches = 0
+        self.matches = 0  # matches started (each new one takes the next seed)
 
+    @property
+    def in_progress(self) -> bool:
+        return self.match is not None and not self.match.finished
+
+    # --- the command path -------------------------------------------------------------------------
     def command(self, text: str) -> str:
-        from .commanding import generate_for_match
         from .llm.generate import CommandRefused
-        from .match import MatchSpec, run_id_for, run_match
 
         try:
-            trees, kwargs = generate_for_match(text, self.team)
+            trees, kwargs = self._generate(text)
         except CommandRefused as e:
-            return f"refused: {e.reason}"
-        self.close()
-        spec = MatchSpec(seed=self.seed + self.matches, team=self.team, opponents=self.opponents)
-        self.matches += 1
-        run_id = run_id_for(spec, trees, text)
-        path = self.logs_dir / f"{run_id}.mcap"
-        self._log = LogWriter(path)
-        memory = ListSink()
-        sink = _Tee(memory, self._log)
-        result = run_match(MatchSpec(**{**spec.__dict__, "run_id": run_id}), trees, sink, **kwargs)
-        self.session.records = memory.records
-        self.session.sink = sink
-        self.session.adapter_hash = kwargs["adapters"][0].hash if kwargs.get("adapters") else ""
-        self.log_paths.append(path)
-        ours = result.scores[self.team]
-        return (f"new trees for {', '.join(trees)}; match {run_id} played: {ours} points "
-                f"({result.end_reason} at {result.end_s:.1f} s); log {path}. Ask me about it.")
+            return f"refused: {e.reason}. {self.state()}"
+        try:
+            if self.in_progress:
+                assert self.match is not None
+                at_s = self.match.now_s
+                self.match.replace_trees(trees, command=text, generation=kwargs.get("generation"))
+                how = f"continued match {self.match.run_id} at {at_s:.1f} s"
+            else:
+                self._start(trees, text, kwargs)
+                how = f"started match {self.match.run_id} at 0.0 s"  # type: ignore[union-attr]
+        except ValueError as e:  # a tree that does not build: nothing was written or changed
+            return f"refused: the trees do not build: {e}. {self.state()}"
+        if kwargs.get("adapters"):
+            self.session.adapter_hash = kwargs["adapters"][0].hash
+        return f"{how} with new trees for {', '.join(trees)}; {self._play()}"
 
-    def close(self) -> None:
+    def end(self, text: str = "end the match") -> str:
+        """End the match in progress: play the rest out, or stop it now ("stop the match", "... now")."""
+        if not self.in_progress:
+            return "no match in progress: nothing to end. " + self.state()
+        play_out = not any(w in text.lower().split() for w in _STOP_WORDS)
+        return self._finish(play_out)
+
+    def close(self, play_out: bool | None = None) -> str | None:
+        """Quitting: the match in progress ends (stopped now, or played out) and its log is closed."""
+        reply = None
+        if self.in_progress:
+            reply = self._finish(self.play_out_on_quit if play_out is None else play_out)
         if self._log is not None:
             self._log.close()
             self._log = None
+        return reply
 
     def reply(self, line: str) -> str | None:
         replies = chat([line], self.session)
         return replies[0] if replies else None
 
+    # --- inside -----------------------------------------------------------------------------------
+    def _generate(self, text: str) -> tuple[dict[str, str], dict[str, Any]]:
+        if self.generate is not None:
+            return self.generate(text, self.team)
+        from .commanding import generate_for_match
+
+        return generate_for_match(text, self.team)
+
+    def _start(self, trees: dict[str, str], text: str, kwargs: dict[str, Any]) -> None:
+        self.close()  # the last match has ended: its log is complete
+        spec = MatchSpec(seed=self.seed + self.matches, team=self.team, opponents=self.opponents)
+        run_id = run_id_for(spec, trees, text)
+        spec = MatchSpec(**{**spec.__dict__, "run_id": run_id})
+        path = self.logs_dir / f"{run_id}.mcap"
+        log = LogWriter(path)
+        memory = ListSink()
+        sink = _Tee(memory, log)
+        match = MatchRunner(spec, sink)
+        try:
+            match.start(trees, **kwargs)
+        except ValueError:
+            log.close()
+            path.unlink(missing_ok=True)
+            raise
+        self.matches += 1
+        self.match, self._log = match, log
+        self.log_paths.append(path)
+        self.session.records, self.session.sink = memory.records, sink
+
+    def _play(self) -> str:
+        match = self.match
+        assert match is not None
+        outcome = match.run_until_done()
+        done = ", ".join(f"{robot} {status}" for robot, status in match.status.items())
+        log = self.log_paths[-1]
+        if outcome == "paused":
+            return (f"played to {match.now_s:.1f} s, when the trees were done ({done}); paused, "
+                    f"score so far {self._score()}; log {log}. Ask about it, give the next order, or say "
+                    f"\"end the match\".")
+        result = match.finish()
+        return (f"played to {result.end_s:.1f} s: the match is over ({result.end_reason}; {done}), "
+                f"final score {self._score()}; log {log}. The next order starts a new match.")
+
+    def _finish(self, play_out: bool) -> str:
+        match = self.match
+        assert match is not None
+        at_s = match.now_s
+        result = match.finish(play_out)
+        how = f"played the rest out from {at_s:.1f} s ({result.end_reason} at {result.end_s:.1f} s)" if play_out \
+            else f"stopped at {at_s:.1f} s"
+        return (f"match {result.run_id} ended: {how}, final score "
+                f"{self._score()}; log {self.log_paths[-1]}. The next order starts a new match.")
+
+    def _score(self) -> str:
+        assert self.match is not None
+        scores = self.match.scores()
+        theirs = sum(v for team, v in scores.items() if team != self.team)
+        return f"{scores[self.team]} points (opponents {theirs})"
+
+    def state(self) -> str:
+        """Where the chat's match stands, for a reply."""
+        if self.match is None:
+            return "No match was started."
+        if self.match.finished:
+            return f"Match {self.match.run_id} is over: final score {self._score()}."
+        return f"Match {self.match.run_id} is as it was: paused at {self.match.now_s:.1f} s, score so far {self._score()}."
+
 
 def run_chat(stdin: IO[str], stdout: IO[str], seed: int = 0, opponents: str = "patrol", team: str = "blue",
-             logs_dir: str = "logs") -> int:
-    runner = ChatRunner(seed, opponents, team, logs_dir)
+             logs_dir: str = "logs", play_out_on_quit: bool = False, answerer: Answerer | None = None,
+             generate: Generate | None = None) -> int:
+    runner = ChatRunner(seed, opponents, team, logs_dir, generate=generate, play_out_on_quit=play_out_on_quit,
+                        answerer=answerer)
     interactive = stdin.isatty()
     try:
         if interactive:
-            stdout.write("LLM-MARS chat: give an order or ask a question (Ctrl-D to quit)\n> ")
+            stdout.write("LLM-MARS chat: give an order or ask a question; \"end the match\" ends it "
+                         "(Ctrl-D to quit)\n> ")
             stdout.flush()
         for line in stdin:
-            reply = runner.reply(line)
+            try:
+                reply = runner.reply(line)
+            except Exception as e:  # one line that breaks must not lose the match and its log
+                traceback.print_exc(file=sys.stderr)
+                reply = f"[error] that line failed ({type(e).__name__}: {e}); {runner.state()}"
             if reply is not None:
                 stdout.write(reply + "\n")
             if interactive:
                 stdout.write("> ")
             stdout.flush()
     finally:
-        runner.close()
+        last = runner.close()
+        if last is not None:
+            stdout.write(f"[command] {last}\n")
+            stdout.flush()
     return 0

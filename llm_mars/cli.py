@@ -188,8 +188,13 @@ def cmd_ask(args: argparse.Namespace) -> int:
 def cmd_chat(args: argparse.Namespace) -> int:
     from .chat_session import run_chat
 
+    answerer = None  # the session's default
+    if args.answerer == "reference":
+        from .qa.reference import answer_from_facts
+
+        answerer = answer_from_facts
     return run_chat(sys.stdin, sys.stdout, seed=args.seed, opponents=args.opponents, team=args.team,
-                    logs_dir=args.logs)
+                    logs_dir=args.logs, play_out_on_quit=args.play_out_on_quit, answerer=answerer)
 
 
 # -- replay / sql / view / eval -------------------------------------------------------------------
@@ -396,6 +401,11 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--opponents", default="patrol", choices=["none", "static", "patrol", "contest"])
     c.add_argument("--team", default="blue", choices=["blue", "green"])
     c.add_argument("--logs", default="logs")
+    c.add_argument("--play-out-on-quit", action="store_true",
+                   help="quitting plays the match in progress out to its end (default: it is stopped there)")
+    c.add_argument("--answerer", default=None, choices=["qa", "reference"],
+                   help="who answers questions (default: the qa adapter when the shipped model has one, "
+                        "else the reference answerer)")
     c.set_defaults(func=cmd_chat)
 
     r = sub.add_parser("replay", help="re-run consumers or a new adapter over a recorded log")

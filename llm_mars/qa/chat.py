@@ -1,7 +1,9 @@
-"""A dialogue with the operator: each utterance is a command (new trees, a match) or a question.
+"""A dialogue with the operator: each utterance is a command (new trees: a match starts or
+continues), the end of the match, or a question.
 
 ``route(utterance)`` tells which. ``chat(input_lines, session)`` answers each
-line: commands go to the lead's ``command_handler``; questions are answered over
+line: commands go to the lead's ``command_handler``, "end the match" to its
+``end_handler`` (both replies start "[command]"); questions are answered over
 the current match's records (the context at the latest time, or at the time the
 question names), and QuestionAsked / AnswerGiven are appended to the match's
 sink at the match's latest time (simulation time, never the wall clock). Every
@@ -20,7 +22,7 @@ from .ask import Answerer, context_hash, default_answerer, read_question
 from .context import build_context
 from .reference import REFERENCE_ADAPTER, answer_from_facts
 
-Route = str  # "command" | "question"
+Route = str  # "command" | "end" | "question"
 
 _VOCATIVE = re.compile(r"^(?:hey\s+|ok\s+|okay\s+)?(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|robots?|"
                        r"team|both(?: robots)?)\s*[,:]\s*")
@@ -29,16 +31,26 @@ _QUESTION_WORDS = frozenset("what where why how who whom whose which when".split
 _AUX = frozenset("did does is are was were has have had".split())
 _ASKING_VERBS = frozenset("tell explain describe report say show list give".split())
 _DO_SUBJECTS = re.compile(r"^do\s+(?:you|they|we|the robots|both|black|orange|samurai|shogun|our)\b")
+# The whole utterance, so "finish the cake on plate 1" stays an order for the robots.
+_END_OF_MATCH = re.compile(r"(?:let'?s\s+)?(?:(?:end|finish)(?:\s+(?:the\s+|this\s+)?(?:match|game))?"
+                           r"|(?:stop|abort|close)\s+(?:the\s+|this\s+)?(?:match|game))(?:\s+(?:it|now|here))*"
+                           r"|(?:play|run)\s+(?:it|the match|the rest(?: of the match)?)\s+out"
+                           r"|(?:play|run)\s+out\s+(?:the match|the rest(?: of the match)?)|game over|that'?s all")
+_TO_ONE_ROBOT = re.compile(r"^(?:hey\s+|ok\s+|okay\s+)?(?:black|orange|samurai|shogun)\b")  # "Shogun, finish": an order
 
 
 def route(utterance: str) -> Route:
-    """"question" for questions about the match, "command" for orders (new trees, a new match)."""
+    """"question" for questions about the match, "command" for orders (new trees: the match starts
+    or continues), "end" for ending the match ("end the match", "finish", "play it out")."""
     text = " ".join(utterance.strip().lower().split())
     if not text:
         return "question"
+    to_one_robot = _TO_ONE_ROBOT.match(text) is not None
     text = _VOCATIVE.sub("", text)
     if text.endswith("?"):
         return "question"
+    if not to_one_robot and _END_OF_MATCH.fullmatch(_POLITE.sub("", text, count=1).rstrip(" .!")):
+        return "end"
     polite = _POLITE.match(text)
     rest = text[polite.end():] if polite else text
     first = rest.split()[0] if rest.split() else ""
@@ -55,12 +67,14 @@ def route(utterance: str) -> Route:
 
 @dataclass
 class ChatSession:
-    """The dialogue's state. ``records`` is the current match's records (a ListSink's list grows live);
-    a command handler that starts a new match replaces ``records`` and ``sink``."""
+    """The dialogue's state. ``records`` is the current match's records (a ListSink's list grows live,
+    also while a command continues the match); a command handler that starts a new match replaces
+    ``records`` and ``sink``."""
 
     records: Sequence[Record]
     sink: EventSink | None = None
     command_handler: Callable[[str], str] | None = None
+    end_handler: Callable[[str], str] | None = None  # "end the match": plays the rest out or stops it
     answerer: Answerer | None = None  # None: the qa adapter if installed, else the reference answerer
     adapter_hash: str = ""
     next_question_id: int = 1
@@ -101,11 +115,17 @@ def chat(input_lines: Iterable[str], session: ChatSession) -> list[str]:
         utterance = line.strip()
         if not utterance:
             continue
-        if route(utterance) == "command":
+        path = route(utterance)
+        if path == "command":
             if session.command_handler is None:
                 reply = "[command] no command handler in this session: the command was not run."
             else:
                 reply = f"[command] {session.command_handler(utterance)}"
+        elif path == "end":
+            if session.end_handler is None:
+                reply = "[command] no match to end in this session."
+            else:
+                reply = f"[command] {session.end_handler(utterance)}"
         else:
             reply = _answer(session, utterance)
         session.transcript.append((utterance, reply))
