@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..msgs.base import NS_PER_S
 from ..msgs.foxglove import CompressedImage, LaserScan, Pose, Timestamp, TruthPose
 from ..msgs.sensors import WheelOdometry
 from ..perception.render import CameraScene, SceneCake, SceneRobot, render_frame
@@ -23,7 +24,13 @@ PoseT = tuple[float, float, float]  # x [m], y [m], yaw [rad]
 
 
 def truth_event(t_ns: int, pose: PoseT) -> TruthPose:
-    return TruthPose(timestamp=Timestamp.from_ns(t_ns), frame_id="field", pose=Pose.planar(*pose))
+    # One validation of the nested dict (the same values Timestamp.from_ns and Pose.planar give):
+    # 16,000 truth poses per 100 s, and five model constructions each cost a third more.
+    x, y, yaw = pose
+    return TruthPose.model_validate({
+        "timestamp": {"sec": t_ns // NS_PER_S, "nsec": t_ns % NS_PER_S}, "frame_id": "field",
+        "pose": {"position": {"x": x, "y": y, "z": 0.0},
+                 "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2.0), "w": math.cos(yaw / 2.0)}}})
 
 
 # ------------------------------------------------------------------ odometry
@@ -54,6 +61,7 @@ class WheelOdometryModel:
     def __post_init__(self) -> None:
         self.wheel_bias = self.rng.normal(0.0, self.config.wheel_bias_frac, 3)
         self.drift_radpm = float(self.rng.normal(0.0, self.config.heading_drift_radpm))
+        self._wheel_scale = 1.0 + self.wheel_bias  # the fixed part of each reading's wheel factor
 
     def read(self, t_ns: int, pose: PoseT, cmd_body: tuple[float, float, float],
              hard_accel: bool, touching_robot: bool) -> WheelOdometry:
@@ -71,8 +79,8 @@ class WheelOdometryModel:
         elif hard_accel and slip < cfg.slip_prob_hard_accel:
             true = true * (1.0 + gain)
         wheels = _J @ true
-        noisy = wheels * (1.0 + self.wheel_bias + self.rng.normal(0.0, cfg.wheel_noise_frac, 3))
-        dx, dy, dyaw = (float(v) for v in _J_INV @ noisy)
+        noisy = wheels * (self._wheel_scale + self.rng.normal(0.0, cfg.wheel_noise_frac, 3))
+        dx, dy, dyaw = (_J_INV @ noisy).tolist()
         dyaw += self.drift_radpm * math.hypot(dx, dy)
         self.last_pose, self.last_t_ns = pose, t_ns
         inv = 1.0 / dt_s if dt_s > 0 else 0.0
@@ -92,41 +100,44 @@ def _support_boxes(f: Field) -> np.ndarray:
     return np.array(boxes, dtype=np.float64).reshape(-1, 4)
 
 
+# The ray helpers take beams as (..., N) arrays (a leading axis per robot) and expect the caller to
+# ignore numpy's divide and invalid warnings: a beam parallel to a wall has an infinite inverse.
+
 def _ray_inside_box(ox: np.ndarray, oy: np.ndarray, inv_dx: np.ndarray, inv_dy: np.ndarray,
                     box: tuple[float, float, float, float]) -> np.ndarray:
-    """(N,) distance at which rays starting inside an axis-aligned box leave it (the table's border)."""
+    """(..., N) distance at which rays starting inside an axis-aligned box leave it (the table's border)."""
     x0, y0, x1, y1 = box
-    with np.errstate(invalid="ignore"):
-        tx = np.maximum((x0 - ox) * inv_dx, (x1 - ox) * inv_dx)  # the x wall the ray heads for
-        ty = np.maximum((y0 - oy) * inv_dy, (y1 - oy) * inv_dy)
+    tx = np.maximum((x0 - ox) * inv_dx, (x1 - ox) * inv_dx)  # the x wall the ray heads for
+    ty = np.maximum((y0 - oy) * inv_dy, (y1 - oy) * inv_dy)
     return np.fmin(tx, ty)
 
 
 def _ray_boxes(ox: np.ndarray, oy: np.ndarray, inv_dx: np.ndarray, inv_dy: np.ndarray,
                boxes: np.ndarray) -> np.ndarray:
-    """(N,) nearest entry distance into (B, 4) axis-aligned boxes from outside (slab method; inf: none)."""
+    """(..., N) nearest entry distance into (B, 4) axis-aligned boxes from outside (slab method; inf: none)."""
     if len(boxes) == 0:
-        return np.full(len(ox), np.inf)
-    # (B, N): the beams run along the fast axis, so each operation is a few long loops.
-    with np.errstate(invalid="ignore"):
-        ax = (boxes[:, 0:1] - ox) * inv_dx
-        bx = (boxes[:, 2:3] - ox) * inv_dx
-        ay = (boxes[:, 1:2] - oy) * inv_dy
-        by = (boxes[:, 3:4] - oy) * inv_dy
-        near = np.maximum(np.minimum(ax, bx), np.minimum(ay, by))
-        far = np.minimum(np.maximum(ax, bx), np.maximum(ay, by))
+        return np.full(ox.shape, np.inf)
+    # (B, ..., N): the beams run along the fast axis, so each operation is a few long loops.
+    walls = boxes.reshape(boxes.shape + (1,) * ox.ndim)
+    ax, bx = (walls[:, 0] - ox) * inv_dx, (walls[:, 2] - ox) * inv_dx
+    ay, by = (walls[:, 1] - oy) * inv_dy, (walls[:, 3] - oy) * inv_dy
+    near = np.maximum(np.minimum(ax, bx), np.minimum(ay, by))
+    far = np.minimum(np.maximum(ax, bx), np.maximum(ay, by))
     ok = (near <= far) & (near > 1e-9)
     return np.where(ok, near, np.inf).min(axis=0)
 
 
 def _ray_circles(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, circles: np.ndarray) -> np.ndarray:
-    """(K, N) hit distance on each of (K, 3) circles (x, y, r) of each ray, entering from outside (inf: none)."""
-    qx, qy = circles[:, 0:1] - ox, circles[:, 1:2] - oy
-    b = qx * dx + qy * dy
-    disc = b * b - (qx * qx + qy * qy - circles[:, 2:3] ** 2)
-    with np.errstate(invalid="ignore"):
-        t = b - np.sqrt(disc)
+    """(..., K, N) hit distance on (..., K, 3) circles (x, y, r) of rays (..., N), entering from outside (inf: none)."""
+    ox, oy = ox[..., None, :], oy[..., None, :]
+    qx, qy = circles[..., 0:1] - ox, circles[..., 1:2] - oy
+    b = qx * dx[..., None, :] + qy * dy[..., None, :]
+    disc = b * b - (qx * qx + qy * qy - circles[..., 2:3] ** 2)
+    t = b - np.sqrt(disc)
     return np.where((disc >= 0.0) & (t > 1e-9), t, np.inf)
+
+
+_SENSOR_AT_ORIGIN = Pose.planar(0.0, 0.0, 0.0)  # the scan's frame is the robot's (a frozen model: shared)
 
 
 @dataclass
@@ -156,36 +167,56 @@ class LidarModel:
         self.beacons = np.array([(x, y, r) for x, y in self.field.raw["beacons"][self.team]], dtype=np.float64)
         n = self.config.beams
         self.angles = 2.0 * np.pi * np.arange(n) / n
+        self._beam_offsets_ns = (n - 1 - np.arange(n)) * (self.config.scan_time_s * 1e9 / n)  # before the scan end
+        self._end_angle = float(2.0 * np.pi * (n - 1) / n)
 
     def scan(self, robot: str, t_end_ns: int, history: tuple[np.ndarray, ...], others: np.ndarray) -> LaserScan:
         """history: (times_ns, x, y, unwrapped yaw) of this robot; others: (K, 3) robot circles."""
+        return self.scan_many(t_end_ns, [(robot, history, others)])[0]
+
+    def scan_many(self, t_end_ns: int,
+                  scans: list[tuple[str, tuple[np.ndarray, ...], np.ndarray]]) -> list[LaserScan]:
+        """Scans of several robots ending at the same time, as ``scan`` gives them one by one.
+
+        The geometry runs on (robots, beams) arrays at once (numpy's per-call cost is most
+        of a scan's); the noise is drawn robot by robot in list order, as separate scans
+        would draw it. Every robot must see the same number of others.
+        """
         cfg = self.config
         n = cfg.beams
-        beam_t = t_end_ns - (n - 1 - np.arange(n)) * (cfg.scan_time_s * 1e9 / n)
-        times, hx, hy, hyaw = history
-        ox, oy = np.interp(beam_t, times, hx), np.interp(beam_t, times, hy)
-        theta = np.interp(beam_t, times, hyaw) + self.angles
-        dx, dy = np.cos(theta), np.sin(theta)
-        with np.errstate(divide="ignore"):
+        beam_t = t_end_ns - self._beam_offsets_ns
+        r_count = len(scans)
+        ox, oy, theta = np.empty((r_count, n)), np.empty((r_count, n)), np.empty((r_count, n))  # (R, N)
+        k = len(scans[0][2])
+        circles = np.empty((r_count, k + len(self.beacons), 3))  # rows [0, K): the other robots, then the beacons
+        circles[:, k:] = self.beacons
+        for i, (_, (times, hx, hy, hyaw), others) in enumerate(scans):
+            ox[i], oy[i], theta[i] = np.interp(beam_t, times, hx), np.interp(beam_t, times, hy), np.interp(beam_t, times, hyaw)
+            circles[i, :k] = others
+        theta += self.angles
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dx, dy = np.cos(theta), np.sin(theta)
             inv_dx, inv_dy = 1.0 / dx, 1.0 / dy
-        hit_static = np.minimum(_ray_inside_box(ox, oy, inv_dx, inv_dy, self.border),
-                                _ray_boxes(ox, oy, inv_dx, inv_dy, self.supports))
-        # Robots and beacons in one pass: rows [0, K) are the robots, the rest the beacons.
-        hit = _ray_circles(ox, oy, dx, dy, np.concatenate([others.reshape(-1, 3), self.beacons]))
-        k = len(others)
-        hit_robot = hit[:k].min(axis=0, initial=np.inf)
-        hit_beacon = hit[k:].min(axis=0, initial=np.inf)
+            hit_static = np.minimum(_ray_inside_box(ox, oy, inv_dx, inv_dy, self.border),
+                                    _ray_boxes(ox, oy, inv_dx, inv_dy, self.supports))
+            hit = _ray_circles(ox, oy, dx, dy, circles)  # (R, K + beacons, N)
+        hit_robot = hit[:, :k].min(axis=1, initial=np.inf)
+        hit_beacon = hit[:, k:].min(axis=1, initial=np.inf)
         on_beacon = hit_beacon < hit_robot
         rng_m = np.where(on_beacon, hit_beacon, np.minimum(hit_static, hit_robot))
-        noisy = rng_m + self.rng.normal(0.0, 1.0, n) * (cfg.noise_base_m + cfg.noise_frac * np.where(np.isfinite(rng_m), rng_m, 0.0))
-        lost = (self.rng.random(n) < cfg.dropout_prob) | ~np.isfinite(rng_m) | (noisy < cfg.range_min_m) | (noisy > cfg.range_max_m)
-        intensity = np.where(on_beacon, self.rng.uniform(205.0, 250.0, n), self.rng.uniform(10.0, 55.0, n))
-        ranges = np.where(lost, 0.0, np.round(noisy, 4))
-        intensity = np.where(lost, 0.0, np.round(intensity, 1))
-        return LaserScan(timestamp=Timestamp.from_ns(t_end_ns), frame_id=f"{robot}/laser",
-                         pose=Pose.planar(0.0, 0.0, 0.0), start_angle=0.0,
-                         end_angle=float(2.0 * np.pi * (n - 1) / n),
-                         ranges=ranges.tolist(), intensities=intensity.tolist())
+        gauss, dropped, bright, dim = (np.empty((r_count, n)) for _ in range(4))
+        for i in range(r_count):  # robot by robot, in the order separate scans draw
+            gauss[i], dropped[i] = self.rng.normal(0.0, 1.0, n), self.rng.random(n)
+            bright[i], dim[i] = self.rng.uniform(205.0, 250.0, n), self.rng.uniform(10.0, 55.0, n)
+        finite = np.isfinite(rng_m)
+        noisy = rng_m + gauss * (cfg.noise_base_m + cfg.noise_frac * np.where(finite, rng_m, 0.0))
+        lost = (dropped < cfg.dropout_prob) | ~finite | (noisy < cfg.range_min_m) | (noisy > cfg.range_max_m)
+        ranges = np.where(lost, 0.0, np.round(noisy, 4)).tolist()
+        intensity = np.where(lost, 0.0, np.round(np.where(on_beacon, bright, dim), 1)).tolist()
+        stamp = Timestamp.from_ns(t_end_ns)
+        return [LaserScan(timestamp=stamp, frame_id=f"{robot}/laser", pose=_SENSOR_AT_ORIGIN, start_angle=0.0,
+                          end_angle=self._end_angle, ranges=r, intensities=i)
+                for (robot, _, _), r, i in zip(scans, ranges, intensity)]
 
 
 # ------------------------------------------------------------------ camera

@@ -26,6 +26,7 @@ from .world import OUR_NAMES, build_world, integrate, layer_color, resolve_colli
 
 
 CONTACT_MEMORY_NS = 500_000_000  # a contact seen again within this time is the same collision
+_SAMPLE_KINDS = ("truth", "odometry", "lidar", "camera")  # at the same time, samples are written in this order
 
 
 class MatchOverError(RuntimeError):
@@ -76,6 +77,8 @@ class Simulation:
             "lidar": _period_ns(config.lidar.rate_hz),
             "camera": _period_ns(config.camera.rate_hz),
         }
+        self._sample_periods = [(order, kind, self._periods[kind]) for order, kind in enumerate(_SAMPLE_KINDS)
+                                if kind != "camera" or config.camera.enabled]
 
     # ------------------------------------------------------------ queries
     @property
@@ -239,14 +242,14 @@ class Simulation:
 
     # ------------------------------------------------------------ the step
     def _samples(self, t0: int, t1: int) -> list[tuple[int, int, str]]:
+        """(time, order, kind) of the sensor samples in (t0, t1], in time order (kinds in _SAMPLE_KINDS order)."""
         out = []
-        for order, kind in enumerate(("truth", "odometry", "lidar", "camera")):
-            p = self._periods[kind]
-            if kind == "camera" and not self.config.camera.enabled:
-                continue
+        for order, kind, p in self._sample_periods:
             for k in range(t0 // p + 1, t1 // p + 1):
                 out.append((k * p, order, kind))
-        return sorted(out)
+        if len(out) > 1:
+            out.sort()
+        return out
 
     def _sample(self, t: int, kind: str, t0: int, t1: int, before: dict, after: dict) -> None:
         frac = (t - t0) / (t1 - t0)
@@ -261,18 +264,24 @@ class Simulation:
             for name in self.world.robots:
                 self._write(truth_event(t, pose_at(name)), name)
         elif kind == "odometry":
+            robots = self.world.robots
             for name, model in self._odometry.items():
-                r = self.world.robots[name]
-                touching = any(o in self.world.robots for o in self._contacts[name])
+                r = robots[name]
+                touching = any(o in robots for o in self._contacts[name])
                 self._write(model.read(t, pose_at(name), r.cmd if not r.busy else (0.0, 0.0, 0.0),
                                        r.hard_accel, touching))
         elif kind == "lidar":
-            others_all = {n: (r.x_m, r.y_m, r.limits.radius_m) for n, r in self.world.robots.items()}
+            others_all = [(n, (r.x_m, r.y_m, r.limits.radius_m)) for n, r in self.world.robots.items()]
+            scans = []
             for name in OUR_NAMES:
                 hist = np.array(self._history[name], dtype=np.float64)
-                hist[:, 3] = np.unwrap(hist[:, 3])
-                others = np.array([v for n, v in others_all.items() if n != name], dtype=np.float64).reshape(-1, 3)
-                self._write(self._lidar.scan(name, t, (hist[:, 0], hist[:, 1], hist[:, 2], hist[:, 3]), others), name)
+                yaw = hist[:, 3]
+                if np.abs(np.diff(yaw)).max(initial=0.0) >= math.pi:  # np.unwrap changes nothing otherwise
+                    hist[:, 3] = np.unwrap(yaw)
+                others = np.array([v for n, v in others_all if n != name], dtype=np.float64).reshape(-1, 3)
+                scans.append((name, (hist[:, 0], hist[:, 1], hist[:, 2], hist[:, 3]), others))
+            for (name, _, _), scan in zip(scans, self._lidar.scan_many(t, scans)):
+                self._write(scan, name)
         elif kind == "camera":
             self._write(camera_event(t, self.world, self._rng_camera))
 

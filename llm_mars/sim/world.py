@@ -85,6 +85,13 @@ class World:
     announced: dict[str, int | None]
     baskets_present: bool = True
     next_cake: int = 0
+    # (name, centre x, centre y, half width, half length) of each support: collisions check them every step
+    support_boxes: tuple[tuple[str, float, float, float, float], ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.support_boxes = tuple(
+            (name, spec["xy"][0], spec["xy"][1], spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0)
+            for name, spec in self.field.supports.items())
 
     def new_cake_id(self) -> str:
         self.next_cake += 1
@@ -140,9 +147,15 @@ def _approach(current: float, target: float, max_delta: float) -> float:
 
 def integrate(robot: RobotState, dt_s: float) -> None:
     """Apply the body-frame command under speed and acceleration limits (world-frame velocity)."""
-    lim = robot.limits
     bvx, bvy, bwz = (0.0, 0.0, 0.0) if robot.busy else robot.cmd
-    c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
+    yaw = robot.yaw_rad
+    if bvx == bvy == bwz == 0.0 and robot.vx_mps == robot.vy_mps == robot.wz_radps == 0.0:
+        # At rest and told to stay: only the yaw's normalisation below would run (most steps of a match).
+        robot.hard_accel = False
+        robot.yaw_rad = math.atan2(math.sin(yaw), math.cos(yaw))
+        return
+    lim = robot.limits
+    c, s = math.cos(yaw), math.sin(yaw)
     tvx, tvy = c * bvx - s * bvy, s * bvx + c * bvy
     speed = math.hypot(tvx, tvy)
     if speed > lim.max_speed_mps:
@@ -159,8 +172,8 @@ def integrate(robot: RobotState, dt_s: float) -> None:
     robot.wz_radps = _approach(robot.wz_radps, twz, lim.max_yaw_accel_radps2 * dt_s)
     robot.x_m += robot.vx_mps * dt_s
     robot.y_m += robot.vy_mps * dt_s
-    robot.yaw_rad = math.atan2(math.sin(robot.yaw_rad + robot.wz_radps * dt_s),
-                               math.cos(robot.yaw_rad + robot.wz_radps * dt_s))
+    yaw += robot.wz_radps * dt_s
+    robot.yaw_rad = math.atan2(math.sin(yaw), math.cos(yaw))
 
 
 def _stop(robot: RobotState) -> None:
@@ -172,8 +185,7 @@ def resolve_collisions(world: World) -> list[tuple[str, str]]:
     contacts: list[tuple[str, str]] = []
     w, length = world.field.width_m, world.field.length_m
     robots = list(world.robots.values())
-    supports = [(name, spec["xy"][0], spec["xy"][1], spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0)
-                for name, spec in world.field.supports.items()]
+    supports = world.support_boxes
     for _ in range(2):  # a second pass settles robot pushes that moved a robot into a wall
         pushed = False
         for a_i, a in enumerate(robots):
@@ -212,10 +224,9 @@ def resolve_collisions(world: World) -> list[tuple[str, str]]:
                     r.y_m = qy + dy / dist * (rad + 1e-6)
                     _stop(r)
                     contacts.append((r.name, name))
-            cx = min(max(r.x_m, rad), w - rad)
-            cy = min(max(r.y_m, rad), length - rad)
-            if cx != r.x_m or cy != r.y_m:
-                r.x_m, r.y_m = cx, cy
+            x, y = r.x_m, r.y_m
+            if x < rad or y < rad or x > w - rad or y > length - rad:
+                r.x_m, r.y_m = min(max(x, rad), w - rad), min(max(y, rad), length - rad)
                 _stop(r)
                 contacts.append((r.name, "border"))
         if not pushed:
