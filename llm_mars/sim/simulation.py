@@ -66,6 +66,7 @@ class Simulation:
         self._history: dict[str, deque[tuple[int, float, float, float]]] = {
             n: deque([(0, *self._pose(n))], maxlen=keep) for n in self.world.robots}
         self._contacts: dict[str, set[str]] = {n: set() for n in self.world.robots}
+        self._no_contacts: dict[str, frozenset[str]] = {n: frozenset() for n in self.world.robots}  # never mutated
         self._contact_seen_ns: dict[tuple[str, str], int] = {}
         self._claims: dict[str, str] = {}
         self._scores: dict[str, dict[str, int] | None] = {"blue": None, "green": None}
@@ -169,9 +170,8 @@ class Simulation:
     def set_velocity(self, robot: str, vx_mps: float, vy_mps: float, wz_radps: float) -> None:
         """Body-frame command (vx forward, vy left, wz counter-clockwise), held until changed."""
         r = self._robot(robot)
-        for v in (vx_mps, vy_mps, wz_radps):
-            if not math.isfinite(v):
-                raise ValueError(f"set_velocity({robot}): non-finite command {(vx_mps, vy_mps, wz_radps)}")
+        if not (math.isfinite(vx_mps) and math.isfinite(vy_mps) and math.isfinite(wz_radps)):
+            raise ValueError(f"set_velocity({robot}): non-finite command {(vx_mps, vy_mps, wz_radps)}")
         r.cmd = (0.0, 0.0, 0.0) if self.finished else (float(vx_mps), float(vy_mps), float(wz_radps))
 
     def start_action(self, robot: str, name: str, **params: object) -> ActionHandle:
@@ -294,19 +294,20 @@ class Simulation:
             opponent.step(self)
         t0, t1 = self.now_ns, self.now_ns + self.config.dt_ns
         dt_s = self.config.dt_ns / 1e9
-        before = {n: self._pose(n) for n in self.world.robots}
-        for r in self.world.robots.values():
+        robots = self.world.robots
+        before = {n: (r.x_m, r.y_m, r.yaw_rad) for n, r in robots.items()}
+        for r in robots.values():
             integrate(r, dt_s)
         contacts = resolve_collisions(self.world)
-        after = {n: self._pose(n) for n in self.world.robots}
-        for n, pose in after.items():
-            self._history[n].append((t1, *pose))
+        after = {n: (r.x_m, r.y_m, r.yaw_rad) for n, r in robots.items()}
+        for n, (x, y, yaw) in after.items():
+            self._history[n].append((t1, x, y, yaw))
         samples = self._samples(t0, t1)
         for t, _, kind in samples:
             if t < t1:
                 self._sample(t, kind, t0, t1, before, after)
         self.now_ns = self._event_t_ns = t1
-        now_contacts: dict[str, set[str]] = {n: set() for n in self.world.robots}
+        now_contacts: dict[str, set[str]] = {n: set() for n in robots} if contacts else self._no_contacts
         for robot, other in contacts:
             now_contacts[robot].add(other)
             # A push against the same obstacle clamps every few steps: report it once, not per clamp.

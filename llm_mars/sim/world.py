@@ -87,8 +87,10 @@ class World:
     next_cake: int = 0
     # (name, centre x, centre y, half width, half length) of each support: collisions check them every step
     support_boxes: tuple[tuple[str, float, float, float, float], ...] = field(init=False, repr=False)
+    size_m: tuple[float, float] = field(init=False, repr=False)  # (width, length) of the table
 
     def __post_init__(self) -> None:
+        self.size_m = (self.field.width_m, self.field.length_m)
         self.support_boxes = tuple(
             (name, spec["xy"][0], spec["xy"][1], spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0)
             for name, spec in self.field.supports.items())
@@ -183,7 +185,7 @@ def _stop(robot: RobotState) -> None:
 def resolve_collisions(world: World) -> list[tuple[str, str]]:
     """Clamp robots out of borders, supports and each other; return the (robot, other) contacts now."""
     contacts: list[tuple[str, str]] = []
-    w, length = world.field.width_m, world.field.length_m
+    w, length = world.size_m
     robots = list(world.robots.values())
     supports = world.support_boxes
     for _ in range(2):  # a second pass settles robot pushes that moved a robot into a wall
@@ -209,7 +211,7 @@ def resolve_collisions(world: World) -> list[tuple[str, str]]:
         for r in robots:
             rad = r.limits.radius_m
             for name, cx, cy, hx, hy in supports:
-                if abs(r.x_m - cx) >= hx + rad or abs(r.y_m - cy) >= hy + rad:
+                if abs(r.x_m - cx) >= hx + rad or abs(r.y_m - cy) >= hy + rad:  # far from it (nearly always)
                     continue
                 qx = min(max(r.x_m, cx - hx), cx + hx)
                 qy = min(max(r.y_m, cy - hy), cy + hy)
@@ -231,4 +233,4 @@ def resolve_collisions(world: World) -> list[tuple[str, str]]:
                 contacts.append((r.name, "border"))
         if not pushed:
             break
-    return list(dict.fromkeys(contacts))
+    return list(dict.fromkeys(contacts)) if contacts else contacts
