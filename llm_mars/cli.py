@@ -289,6 +289,9 @@ def cmd_eval(args: argparse.Namespace) -> int:
     from .eval.bench_format import shipped_bench_path
     from .eval.runner import evaluate, regrade_logs
 
+    if args.qa:
+        return _eval_qa(args)
+    args.out = args.out or "out/eval"
     bench = args.bench or str(shipped_bench_path())
     try:
         if args.logs:
@@ -308,6 +311,38 @@ def cmd_eval(args: argparse.Namespace) -> int:
     else:
         print((Path(args.out) / "report.md").read_text())
         print(f"report: {Path(args.out) / 'report.md'}, plot: {Path(args.out) / 'accuracy.png'}")
+    return 0
+
+
+def _eval_qa(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from .qa.evaluate import QAEvalConfig, evaluate_qa, record_eval_logs, write_report
+    from .qa.reference import REFERENCE
+
+    out = Path(args.out or "out/eval-qa")
+    if args.logs:
+        root = Path(args.logs)
+        logs = sorted(root.glob("*.mcap")) if root.is_dir() else [root]
+        if not logs:
+            raise UserError(f"no .mcap logs in {root}")
+    else:
+        print(f"recording the evaluation matches into {out / 'logs'} (reused when there)", file=sys.stderr)
+        logs = record_eval_logs(out / "logs")
+    if args.answerer == "reference":
+        answerer = REFERENCE
+    else:
+        answerer = _generator(None, None, args.qa_adapter).qa_answerer()
+    bar = tqdm(total=args.questions, desc="questions", disable=not sys.stderr.isatty())
+    result = evaluate_qa(answerer, logs, QAEvalConfig(n_questions=args.questions, seed=args.seed),
+                         progress=lambda i, n: bar.update(1))
+    bar.close()
+    report = write_report(result, out)
+    if args.json:
+        _print_json({k: v for k, v in result.items() if k != "errors"})
+    else:
+        print(report.read_text())
+        print(f"report: {report}")
     return 0
 
 
@@ -435,10 +470,17 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--bench", required=False, default=None)
     e.add_argument("--trees", default=None)
     e.add_argument("--logs", default=None)
-    e.add_argument("--out", default="out/eval")
+    e.add_argument("--out", default=None, help="report folder (default out/eval, with --qa out/eval-qa)")
     e.add_argument("--json", action="store_true")
     e.add_argument("--base-model", default=None)
     e.add_argument("--bt-adapter", default=None)
+    e.add_argument("--qa", action="store_true",
+                   help="grade answers to held-out questions about the logs in --logs (a folder or one log; "
+                        "default: record the evaluation matches) instead of trees")
+    e.add_argument("--answerer", default="qa", choices=["qa", "reference"], help="with --qa: who answers")
+    e.add_argument("--qa-adapter", default=None, help="with --qa: a qa adapter folder (default: the shipped one)")
+    e.add_argument("--questions", type=int, default=400, help="with --qa: how many questions")
+    e.add_argument("--seed", type=int, default=0, help="with --qa: which questions")
     _add_backend_options(e)
     e.set_defaults(func=cmd_eval)
 

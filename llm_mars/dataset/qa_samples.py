@@ -3,8 +3,10 @@
 A match (Records: a real seeded demo match, or a synthetic one from
 qa.synthetic) is sampled at (robot or team, time) points; each point's context
 is the QA context builder's text (qa.context), a question comes from a
-paraphrase family of its (kind, subject), and the answer is the truth's short
-canonical sentence (qa.grader.truth), e.g. "Orange Shogun holds 10 cherries.".
+paraphrase family of its (kind, subject), the query is what the qa adapter
+learns to write for it (qa.query_text, "count cherries held"), and the answer
+is the query's truth over the context, its short canonical sentence
+(qa.grader.truth), e.g. "Orange Shogun holds 10 cherries.".
 
 Held-out split by paraphrase family: every (kind, subject) has three families
 of wording, A and B for training and C only in "test", so the test set measures
@@ -15,6 +17,8 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, Sequence
 
@@ -30,15 +34,20 @@ from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..qa.context import contexts_at
 from ..qa.grader import truth
+from ..qa.query_text import query_text
 from ..qa.questions import Query
 from ..qa.synthetic import synthetic_match
+from .qa_paraphrase import paraphrase
 
 if TYPE_CHECKING:
     from ..batch.backend import Backend
 
 STAGE_ID = 702
-SPLIT_OF_FAMILY = {"A": "train", "B": "train", "C": "test"}
-FAMILY_WEIGHTS = (0.44, 0.44, 0.12)  # about one sample in eight is held out
+# A, B: fixed templates (train); P: the paraphrase engine (qa_paraphrase.py, train); C: fixed templates
+# held out; D: held out, written blind by someone who never saw A, B, C or P (data/qa_family_d.json),
+# drawn only when asked for (the QA evaluation), never by the dataset.
+SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "C": "test", "D": "test"}
+FAMILY_WEIGHTS: dict[str, float] = {"A": 0.22, "B": 0.22, "P": 0.44, "C": 0.12}  # one sample in eight held out
 
 Families = tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]
 
@@ -209,20 +218,30 @@ def _pick(rng: np.random.Generator, items: Sequence) -> object:
 
 
 def _family(rng: np.random.Generator) -> str:
-    return "ABC"[int(rng.choice(3, p=FAMILY_WEIGHTS))]
+    letters = tuple(FAMILY_WEIGHTS)
+    return letters[int(rng.choice(len(letters), p=list(FAMILY_WEIGHTS.values())))]
+
+
+@lru_cache(maxsize=1)
+def family_d() -> dict[str, tuple[str, ...]]:
+    """The blind held-out wordings, by "kind.subject" ("compare.<subject>" per compared count)."""
+    raw = json.loads(resources.files("llm_mars.data").joinpath("qa_family_d.json").read_text())
+    return {k: tuple(v) for k, v in raw.items() if not k.startswith("_")}
 
 
 def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], match_id: str,
-                p_time: float) -> dict[str, object]:
-    """One sample from a match's contexts: a point, a (kind, subject), a family, a wording, the truth."""
+                p_time: float, family: str | None = None) -> dict[str, object]:
+    """One sample from a match's contexts: a point, a (kind, subject), a family (drawn, or the one
+    given), a wording, the truth."""
     t_ns = int(_pick(rng, times_ns))  # type: ignore[arg-type]
     team_ctx = bool(rng.random() < 0.4)
     robot = None if team_ctx else str(_pick(rng, ("black_samurai", "orange_shogun")))
     keys = [k for k in FAMILIES if team_ctx or k not in TEAM_ONLY]
     kind = str(_pick(rng, sorted({k for k, _ in keys})))  # kinds evenly, then a subject of the kind
     subject = str(_pick(rng, [s for k, s in keys if k == kind]))
-    letter = _family(rng)
-    template = str(_pick(rng, FAMILIES[(kind, subject)]["ABC".index(letter)]))
+    letter = _family(rng) if family is None else family
+    if letter in "ABC":
+        template = str(_pick(rng, FAMILIES[(kind, subject)]["ABC".index(letter)]))
     ctx = contexts[(robot, t_ns)]
     at_s = None
     when = ""
@@ -248,14 +267,34 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
         slots["verb"], slots["inf"], slots["noun"] = COMPARE_WORDS[q_subject]
         a, b = ("black_samurai", "orange_shogun") if rng.random() < 0.5 else ("orange_shogun", "black_samurai")
         slots["a"], slots["b"] = str(_pick(rng, ROBOT_SAYINGS[a])), str(_pick(rng, ROBOT_SAYINGS[b]))
-    question = template.format(**slots)
+    if letter == "P":
+        question = paraphrase(rng, (kind, subject), slots, when.strip() or None)
+    else:
+        if letter == "D":
+            template = str(_pick(rng, family_d()[f"{kind}.{q_subject if kind == 'compare' else subject}"]))
+        question = template.format(**slots)
     question = question[:1].upper() + question[1:]
     q_robot = robot if kind not in ("score", "compare") and subject != "opponent" else None
     query = Query(kind, q_subject, q_robot, at_s, param)
     answer = truth(query, ctx).sentence
-    return {"context": ctx.to_xml(), "question": question, "answer": answer, "kind": kind,
+    return {"context": ctx.to_xml(), "question": question, "answer": answer, "query": query_text(kind, q_subject, param),
+            "kind": kind,
             "subject": q_subject, "family": f"{kind}.{subject}.{letter}", "split": SPLIT_OF_FAMILY[letter],
-            "robot": robot, "at_s": round(t_ns / NS_PER_S, 1), "match": match_id, "param": param}
+            "robot": robot, "at_s": round(t_ns / NS_PER_S, 1), "when_named": at_s is not None, "match": match_id,
+            "param": param}
+
+
+def sample_times(records: Sequence[Record], rng: np.random.Generator, cfg: QAConfig) -> list[int]:
+    """Whole seconds of a match to ask about: most while the robots act (after that every context
+    reads "finished"), some later, and the end."""
+    end_ns = max((r.log_time_ns for r in records), default=0)
+    active_ns = max((r.log_time_ns for r in records if isinstance(r.event, _ACTIVITY)), default=end_ns)
+    active_ns = min(end_ns, active_ns + 5 * NS_PER_S)
+    n_active = (cfg.points_per_match * 3) // 4
+    times = sorted({int(t) for t in rng.integers(NS_PER_S, max(active_ns, NS_PER_S + 1), n_active)}
+                   | {int(t) for t in rng.integers(NS_PER_S, max(end_ns, NS_PER_S + 1),
+                                                   cfg.points_per_match - n_active)} | {end_ns})
+    return sorted({t - t % NS_PER_S for t in times})  # whole seconds: "at 37 s" is the context's time
 
 
 def samples_from_matches(matches: Sequence[tuple[str, list[Record]]], n_samples: int,
@@ -266,15 +305,7 @@ def samples_from_matches(matches: Sequence[tuple[str, list[Record]]], n_samples:
     rng = np.random.default_rng([cfg.seed, STAGE_ID])
     prepared = []
     for match_id, records in matches:
-        end_ns = max((r.log_time_ns for r in records), default=0)
-        # Most points while the robots act (after that every context reads "finished"), some later, the end.
-        active_ns = max((r.log_time_ns for r in records if isinstance(r.event, _ACTIVITY)), default=end_ns)
-        active_ns = min(end_ns, active_ns + 5 * NS_PER_S)
-        n_active = (cfg.points_per_match * 3) // 4
-        times = sorted({int(t) for t in rng.integers(NS_PER_S, max(active_ns, NS_PER_S + 1), n_active)}
-                       | {int(t) for t in rng.integers(NS_PER_S, max(end_ns, NS_PER_S + 1),
-                                                       cfg.points_per_match - n_active)} | {end_ns})
-        times = sorted({t - t % NS_PER_S for t in times})  # whole seconds: "at 37 s" is the context's time
+        times = sample_times(records, rng, cfg)
         prepared.append((match_id, contexts_at(records, times), times))
     out = []
     for i in range(n_samples):

@@ -1,4 +1,4 @@
-"""Command -> trees, and (context, question) -> answer, on one base with two adapters.
+"""Command -> trees, and question -> query (answered from a context), on one base with two adapters.
 
 ``TreeGenerator`` loads a Hugging Face causal LM from a folder (the shipped
 default, or any local model), the ``bt`` and ``qa`` LoRA adapters resident
@@ -20,6 +20,9 @@ from typing import Any
 
 import torch
 
+from ..qa.query_text import parse_query, query_ebnf
+from ..qa.questions import Query, QuestionError
+from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
@@ -212,8 +215,8 @@ class TreeGenerator:
     def _bt_prompt(self, command: str, team: str) -> list[int]:
         return bt_prompt_ids(self.tok, command, team)
 
-    def _qa_prompt(self, context: str, question: str) -> list[int]:
-        return qa_prompt_ids(self.tok, context, question)
+    def _qa_prompt(self, question: str) -> list[int]:
+        return qa_prompt_ids(self.tok, question)
 
     # ------------------------------------------------------------ grammar
     def _make_compiler(self) -> Any:
@@ -306,15 +309,23 @@ class TreeGenerator:
                           base_hash=self.base_hash, adapter_id="bt" if path else "", adapter_hash=ahash,
                           decoding=decoding, latency_s=latency, n_tokens=len(ids) + 1, raw_output=raw)
 
+    def read_query(self, question: str) -> Query:
+        """The query the qa adapter reads the question as (greedy, under the query grammar)."""
+        if not isinstance(question, str) or not question.strip():
+            raise QuestionError("empty question")
+        self._use("qa")
+        ids = self._greedy(self._qa_prompt(question), self.decoding.max_answer_tokens, query_ebnf())
+        return parse_query(self._decode_words(ids), question)
+
+    def qa_answerer(self) -> QueryAnswerer:
+        """The qa adapter as an answerer: it reads the question, the context's facts answer it."""
+        return QueryAnswerer("qa", self.read_query, self.adapters.get("qa", ("", ""))[1])
+
     def answer(self, context: str, question: str) -> str:
-        """The qa adapter's answer to a question about the context (greedy, no grammar)."""
+        """The answer to a question about the context: the qa adapter's query, answered from its facts."""
         if not isinstance(question, str) or not question.strip():
             raise ValueError("empty question")
-        self._use("qa")
-        ids = self._greedy(self._qa_prompt(context, question), self.decoding.max_answer_tokens, None)
-        if self.word_level:
-            return detokenize(self._decode_words(ids))
-        return self.tok.decode(ids, skip_special_tokens=True).strip()
+        return self.qa_answerer()(context, question)
 
 
 _DEFAULT: TreeGenerator | None = None

@@ -1,8 +1,10 @@
 """The small causal LM (a Llama) and the prompt layout it is trained on.
 
 Prompts: ``<bos> <team> blue <cmd> ...command... <out>`` then the program and
-``<eos>``; QA: ``<bos> <ctx> ...context... <q> ...question... <ans>`` then the
-answer and ``<eos>``. Loss is on what follows <out> / <ans> only.
+``<eos>``; QA: ``<bos> <q> ...question... <ans>`` then the query the question
+asks (qa/query_text.py: "count cherries collected") and ``<eos>``; the answer is
+that query's truth over the context, so the context is not part of the prompt.
+Loss is on what follows <out> / <ans> only.
 """
 from __future__ import annotations
 
@@ -53,12 +55,11 @@ def bt_prompt_ids(tok: PreTrainedTokenizerFast, command: str, team: str) -> list
     return ids
 
 
-def qa_prompt_ids(tok: PreTrainedTokenizerFast, context: str, question: str) -> list[int]:
+def qa_prompt_ids(tok: PreTrainedTokenizerFast, question: str) -> list[int]:
+    """The qa adapter's prompt: the question alone (what it writes is a query, answered from the context)."""
     if not is_word_level(tok):
-        return list(tok(f"Context: {context}\nQuestion: {question}\nAnswer:")["input_ids"])
-    ids = [tok.bos_token_id, tok.convert_tokens_to_ids("<ctx>")]
-    ids += tok(context, add_special_tokens=False)["input_ids"]
-    ids.append(tok.convert_tokens_to_ids("<q>"))
+        return list(tok(f"Question: {question}\nQuery:")["input_ids"])
+    ids = [tok.bos_token_id, tok.convert_tokens_to_ids("<q>")]
     ids += tok(question, add_special_tokens=False)["input_ids"]
     ids.append(tok.convert_tokens_to_ids("<ans>"))
     return ids

@@ -98,7 +98,8 @@ def bt_examples(tok: PreTrainedTokenizerFast, samples: Sequence[dict[str, object
 
 
 def qa_examples(tok: PreTrainedTokenizerFast, samples: Sequence[dict[str, str]]) -> list[Example]:
-    return [(qa_prompt_ids(tok, s["context"], s["question"]), target_ids(tok, s["answer"])) for s in samples]
+    """question -> the query it asks (qa/query_text.py), spelled as the query grammar reads it."""
+    return [(qa_prompt_ids(tok, s["question"]), target_ids(tok, s["query"], program=True)) for s in samples]
 
 
 def collate(batch: Sequence[Example], pad_id: int, max_len: int) -> dict[str, torch.Tensor]:
@@ -217,7 +218,7 @@ def train_base(cfg: BaseTrainConfig) -> dict[str, object]:
     bt = generate_samples(DatasetConfig(n_samples=cfg.n_bt_samples, seed=cfg.data_seed, split="train"))
     qa = generate_qa_samples(QAConfig(n_samples=cfg.n_qa_samples, seed=cfg.data_seed))
     corpus = [str(s["command"]) for s in bt] + [str(s["program"]) for s in bt]
-    corpus += [f"{q['context']} {q['question']} {q['answer']}" for q in qa]
+    corpus += [f"{q['context']} {q['question']} {q['answer']} {q['query']}" for q in qa]
     tok = build_tokenizer(corpus)
     model = build_model(cfg.model, tok)
     examples = bt_examples(tok, bt) + qa_examples(tok, qa)

@@ -3,9 +3,10 @@
 ``ask(log_path, question)`` infers the robot and the time from the question
 ("why did Orange Shogun stop at 40 s?" -> orange_shogun, 40 s) unless given,
 reads only the topics the context needs, folds them up to that time and hands
-(context, question) to the answerer: the LM's qa adapter when one is installed,
-else the reference answerer (reference.answer_from_facts), labelled as such in
-the result. A log whose writer never finished is read as far as it goes and the
+(context, question) to the answerer. An answerer reads the question into a
+query and answers it from the context's facts (reference.QueryAnswerer): the
+LM's qa adapter reads it when one is installed, else the keyword parser of the
+reference answerer, labelled as such in the result. A log whose writer never finished is read as far as it goes and the
 answer says so.
 """
 from __future__ import annotations
@@ -30,7 +31,7 @@ from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from .context import build_context
 from .questions import Query, QuestionError, parse_question
-from .reference import REFERENCE_ADAPTER, answer_from_facts
+from .reference import REFERENCE, REFERENCE_ADAPTER, QueryAnswerer, answer_from_facts
 
 Answerer = Callable[[str, str], str]
 WHY_SLACK_NS = NS_PER_S  # "why did it stop at 40 s": the failure is logged up to a tick or so later
@@ -68,11 +69,11 @@ def log_topics(reader: LogReader) -> set[str]:
     return {c.topic for c in summary.channels.values()} if summary is not None else set(reader.topics())
 
 
-_DEFAULT_ANSWERER: tuple[Answerer, str] | None = None
+_DEFAULT_ANSWERER: QueryAnswerer | None = None
 
 
-def default_answerer() -> tuple[Answerer, str]:
-    """The LM's qa adapter when the shipped model has one, else the reference answerer (and its name)."""
+def default_answerer() -> QueryAnswerer:
+    """The LM's qa adapter when the shipped model has one, else the reference answerer."""
     global _DEFAULT_ANSWERER
     if _DEFAULT_ANSWERER is None:
         try:
@@ -86,22 +87,37 @@ def default_answerer() -> tuple[Answerer, str]:
             model = load_default_model()
             if "qa" not in getattr(model, "adapters", {}):
                 raise FileNotFoundError("the shipped model has no qa adapter")
-            _DEFAULT_ANSWERER = (model.answer, "qa")
+            _DEFAULT_ANSWERER = model.qa_answerer()
         except (ImportError, FileNotFoundError, OSError, ValueError):
-            _DEFAULT_ANSWERER = (answer_from_facts, REFERENCE_ADAPTER)
+            _DEFAULT_ANSWERER = REFERENCE
     return _DEFAULT_ANSWERER
+
+
+def answerer_name(answerer: Answerer) -> str:
+    """The adapter name AnswerGiven records for an answerer ("reference", "qa", ...)."""
+    if answerer is answer_from_facts:
+        return REFERENCE_ADAPTER
+    return str(getattr(answerer, "name", None) or getattr(answerer, "adapter_name", "qa"))
 
 
 def context_hash(context: str) -> str:
     return hashlib.sha256(context.encode()).hexdigest()[:16]
 
 
-def read_question(question: str, robot: str | None = None, at_s: float | None = None) -> tuple[Query | None, str | None, float | None]:
-    """The parsed question (None when unreadable) and the robot and time to build the context for."""
-    try:
-        query: Query | None = parse_question(question)
-    except QuestionError:
-        query = None
+def read_question(question: str, robot: str | None = None, at_s: float | None = None,
+                  answerer: Answerer | None = None) -> tuple[Query | None, str | None, float | None]:
+    """The query (None when unreadable) and the robot and time to build the context for.
+
+    The answerer's own reader tells the query (a comparison or the score is about the team);
+    an answerer without one is read with the keyword parser."""
+    read = getattr(answerer, "read", None)
+    if read is not None:
+        query: Query | None = read(question)
+    else:
+        try:
+            query = parse_question(question)
+        except QuestionError:
+            query = None
     if robot is None and query is not None and query.kind != "compare":
         robot = query.robot
     if at_s is None and query is not None:
@@ -119,7 +135,8 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     if at_s is not None and not (math.isfinite(at_s) and at_s >= 0):
         raise ValueError(f"ask: the time asked about must be a number of seconds >= 0, got {at_s}")
     reader = LogReader(log_path)
-    query, robot, at_s = read_question(question, robot, at_s)
+    fn = answerer if answerer is not None else default_answerer()
+    query, robot, at_s = read_question(question, robot, at_s, fn)
     if query is not None and query.kind == "compare":
         robot = None
     at_ns = None if at_s is None else int(round(at_s * NS_PER_S))
@@ -132,11 +149,7 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
         # rather than answer "0 points" from an empty context.
         raise NotALogError(str(log_path), f"no RunStarted on {RunStarted.TOPIC}: not the log of an LLM-MARS match")
     ctx = build_context(records, robot, at_ns).to_xml()
-    if answerer is None:
-        fn, name = default_answerer()
-    else:
-        fn = answerer
-        name = REFERENCE_ADAPTER if answerer is answer_from_facts else getattr(answerer, "adapter_name", "qa")
+    name = answerer_name(fn)
     answer = fn(ctx, question)
     if reader.recovered:
         last_s = records[-1].log_time_ns / NS_PER_S if records else 0.0

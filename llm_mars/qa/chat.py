@@ -18,9 +18,9 @@ from typing import Callable, Iterable, Sequence
 from ..log.record import EventSink, Record
 from ..msgs.base import NS_PER_S
 from ..msgs.operator import AnswerGiven, QuestionAsked
-from .ask import Answerer, context_hash, default_answerer, read_question
+from .ask import Answerer, answerer_name, context_hash, default_answerer, read_question
 from .context import build_context
-from .reference import REFERENCE_ADAPTER, answer_from_facts
+from .reference import REFERENCE_ADAPTER
 
 Route = str  # "command" | "end" | "question"
 
@@ -86,15 +86,13 @@ def _now_ns(records: Sequence[Record]) -> int:
 
 
 def _answer(session: ChatSession, question: str) -> str:
-    _, robot, at_s = read_question(question)
+    fn = session.answerer if session.answerer is not None else default_answerer()
+    name = answerer_name(fn)
+    _, robot, at_s = read_question(question, answerer=fn)
     now_ns = _now_ns(session.records)
     at_ns = now_ns if at_s is None else min(int(round(at_s * NS_PER_S)), now_ns)
     records = list(session.records)  # a snapshot: the fold must not see the QuestionAsked it causes
     ctx = build_context(records, robot, at_ns).to_xml()
-    if session.answerer is not None:
-        fn, name = session.answerer, (REFERENCE_ADAPTER if session.answerer is answer_from_facts else "qa")
-    else:
-        fn, name = default_answerer()
     qid = session.next_question_id
     session.next_question_id += 1
     if session.sink is not None:
@@ -102,7 +100,8 @@ def _answer(session: ChatSession, question: str) -> str:
     answer = fn(ctx, question)
     if session.sink is not None:
         session.sink.write(AnswerGiven(t_ns=now_ns, question_id=qid, text=answer, adapter=name,
-                                       adapter_hash=session.adapter_hash if name != REFERENCE_ADAPTER else "",
+                                       adapter_hash=(getattr(fn, "adapter_hash", "") or session.adapter_hash)
+                                       if name != REFERENCE_ADAPTER else "",
                                        context_hash=context_hash(ctx)))
     label = " (reference answerer)" if name == REFERENCE_ADAPTER else ""
     return f"[question]{label} {answer}"

@@ -383,6 +383,9 @@ def grade(answer_text: str, truth_facts: Truth, context: QAContext | str) -> Gra
     stated = extract_facts(answer_text)
     in_context = context_facts(context)
     allowed = set(truth_facts.required) | set(truth_facts.allowed)
+    if truth_facts.reason is not None:
+        # Words of the true reason are true ("nothing to steal" is not the status "idle").
+        allowed |= set(extract_facts(_reason_words(truth_facts.reason)))
     if ("polarity", "no") in allowed:
         allowed.add(("number", "0"))  # "no failure", "none": a zero said in words
     checked = {t for t, _ in allowed} - {"polarity"}

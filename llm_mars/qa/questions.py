@@ -106,14 +106,24 @@ def _count_subject(low: str) -> tuple[str, str | None] | None:
     return None
 
 
+def _normal(text: str) -> str:
+    return " ".join(text.lower().replace("_", " ").split())
+
+
+def who_and_when(text: str) -> tuple[str | None, float | None]:
+    """The one robot of ours a question names (None: none or both) and the match time it names (None: now)."""
+    low = _normal(text)
+    ours = [r for r in dict.fromkeys(robots_in(low)) if r in OUR_ROBOTS]
+    return (ours[0] if len(ours) == 1 else None), at_time(low)
+
+
 def parse_question(text: str) -> Query:
     """Read a question's kind, subject, robot and time; raises QuestionError when it says too little."""
-    low = " ".join(text.lower().replace("_", " ").split())
+    low = _normal(text)
     named = robots_in(low)
     ours = [r for r in dict.fromkeys(named) if r in OUR_ROBOTS]
     opponents = [r for r in dict.fromkeys(named) if r not in OUR_ROBOTS]
-    robot = ours[0] if len(ours) == 1 else None
-    at_s = at_time(low)
+    robot, at_s = who_and_when(low)
     if _WHY.search(low):
         return Query("why_failed", "last_failure", robot, at_s)
     if len(ours) == 2 or (re.search(r"\bwho\b|\bwhich (?:robot|one)\b", low) and _MORE.search(low)):

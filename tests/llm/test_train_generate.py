@@ -37,7 +37,7 @@ def test_even_an_untrained_model_writes_valid_trees_under_the_grammar(gen: TreeG
             assert list(load_document(doc, lib).trees) == [robot]
         assert out.adapter_id == "bt" and out.adapter_hash == folder_hash(gen.adapters["bt"][0])
         assert out.base_hash == gen.base_hash and out.decoding["grammar"] == "per_command"
-        assert out.n_tokens >= 4 and out.latency_s > 0
+        assert out.n_tokens >= 3 and out.latency_s > 0  # at least an assignee, a task and <eos>
 
 
 def test_per_command_grammar_keeps_values_to_those_mentioned(gen: TreeGenerator) -> None:

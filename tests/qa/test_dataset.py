@@ -5,14 +5,19 @@ from collections import Counter
 
 import pytest
 
+import numpy as np
+
 from llm_mars.dataset.qa_samples import (
-    FAMILIES, QAConfig, generate_qa_samples, samples_from_matches, write_jsonl,
+    COMPARE_WORDS, FAMILIES, QAConfig, family_d, generate_qa_samples, make_sample, samples_from_matches, write_jsonl,
 )
+from llm_mars.dataset.qa_paraphrase import KERNELS
+from llm_mars.qa.context import contexts_at
+from llm_mars.qa.query_text import parse_query
 from llm_mars.qa.grader import grade, truth
-from llm_mars.qa.questions import parse_question
-from llm_mars.qa.reference import answer_from_facts
+from llm_mars.qa.questions import QuestionError, parse_question
+from llm_mars.qa.reference import answer_from_facts, answer_query
 from llm_mars.qa.synthetic import synthetic_match
-from tests.qa.records import hand_match
+from tests.qa.records import S, hand_match
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +26,8 @@ def samples():
 
 
 def test_samples_have_the_training_format_and_every_kind(samples):
-    keys = {"context", "question", "answer", "kind", "family", "split", "subject", "robot", "at_s", "match", "param"}
+    keys = {"context", "question", "answer", "query", "kind", "family", "split", "subject", "robot", "at_s",
+            "when_named", "match", "param"}
     assert all(set(s) == keys for s in samples)
     assert all(isinstance(s["context"], str) and s["context"].startswith("<qa>") for s in samples)
     kinds = Counter(s["kind"] for s in samples)
@@ -42,8 +48,11 @@ def test_held_out_split_is_by_paraphrase_family(samples):
     assert 0.07 < share < 0.2
 
 
-def test_every_question_reads_back_and_the_answer_is_the_graded_truth(samples):
-    for s in samples:
+def test_every_template_question_reads_back_and_the_answer_is_the_graded_truth(samples):
+    # The keyword parser reads the fixed families; the paraphrase engine's wordings (P) are for the model.
+    fixed = [s for s in samples if not str(s["family"]).endswith(".P")]
+    assert len(fixed) > 600
+    for s in fixed:
         q = parse_question(str(s["question"]))
         robot = s["robot"] if s["kind"] not in ("score", "compare") and s["subject"] != "opponent" else None
         assert (q.kind, q.subject, q.robot, q.param) == (s["kind"], s["subject"], robot, s["param"]), s["question"]
@@ -86,3 +95,44 @@ def test_synthetic_matches_vary_with_the_seed():
     assert a == synthetic_match(0) and a != b
     trees = [{r.event.xml for r in m if r.topic.endswith("/bt/tree")} for m in (a, b)]
     assert trees[0] != trees[1]  # other stacks, plates and support
+
+
+def test_the_query_of_every_sample_is_the_question_as_meant(samples):
+    for s in samples:
+        q = parse_query(str(s["query"]), str(s["question"]))
+        robot = s["robot"] if s["kind"] not in ("score", "compare") and s["subject"] != "opponent" else None
+        assert (q.kind, q.subject, q.robot, q.param) == (s["kind"], s["subject"], robot, s["param"]), s["question"]
+        assert answer_query(q, str(s["context"])) == s["answer"]
+
+
+def test_the_paraphrase_engine_varies_wordings_and_keeps_slots_filled(samples):
+    engine = [str(s["question"]) for s in samples if str(s["family"]).endswith(".P")]
+    assert len(engine) > 500 and len(set(engine)) > 0.9 * len(engine)
+    assert not any("{" in q or "}" in q for q in engine)
+    # Wordings the keyword parser does not read are there: the engine is not the parser's mirror.
+    unread = 0
+    for q in engine:
+        try:
+            parse_question(q)
+        except QuestionError:
+            unread += 1
+    assert unread > 0
+
+
+def test_blind_family_d_covers_every_question_type_and_is_only_drawn_on_request():
+    d = family_d()
+    keys = {f"{k}.{s}" for k, s in FAMILIES if k != "compare"} | {f"compare.{s}" for s in COMPARE_WORDS}
+    assert set(d) == keys and all(len(v) >= 4 for v in d.values())
+    rng = np.random.default_rng(0)
+    records = synthetic_match(1)
+    times = [5 * S, 20 * S]
+    contexts = contexts_at(records, times)
+    drawn = [make_sample(rng, contexts, times, "m", 0.5, family="D") for _ in range(60)]
+    assert all(s["split"] == "test" and str(s["family"]).endswith(".D") for s in drawn)
+    assert not any("{" in str(s["question"]) for s in drawn)
+
+
+def test_no_engine_wording_is_a_held_out_template():
+    for key, forms in KERNELS.items():
+        held_out = set(FAMILIES[key][2])
+        assert not held_out & {k for form in forms for k in form}, key

@@ -1,0 +1,230 @@
+"""A paraphrase engine for QA questions: many wordings of each question type, for training only.
+
+Three templates per question type (qa_samples.FAMILIES A and B) teach a small
+model those sentences, not the question: it then reads any other wording as the
+nearest template it knows. This engine composes a question from parts, so
+what stays constant across wordings is what the question asks:
+
+- a kernel per type, in three forms: direct ("How many cherries does {robot}
+  hold?"), indirect, for a lead-in ("how many cherries {robot} holds"), and
+  terse ("{robot} cherries on board?");
+- lead-ins for the indirect form ("Tell me", "I'd like to know", "Do you know");
+- the time phrase at the end or in front ("At 40 s, ..."), or none;
+- styles: lower case, a missing question mark, a filler word, an adjacent-key typo.
+
+It is a training family (letter "P"): the held-out families C (qa_samples) and D
+(data/qa_family_d.json, written blind) are never drawn from here. Slots are the
+same as the families': {robot} {when} {color} {part} {opp} {a} {b} {noun} {verb} {inf}.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+Kernel = tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]  # direct, indirect, terse
+
+KERNELS: dict[tuple[str, str], Kernel] = {
+    ("count", "cherries_held"): (
+        ("How many cherries does {robot} hold{when}?", "How many cherries has {robot} got on board{when}?",
+         "How many cherries is {robot} carrying{when}?", "What number of cherries does {robot} have{when}?",
+         "How many cherries are loaded on {robot}{when}?", "How many cherries remain on {robot}{when}?"),
+        ("how many cherries {robot} holds{when}", "how many cherries {robot} is carrying{when}",
+         "the number of cherries {robot} has on board{when}", "how many cherries are on {robot}{when}"),
+        ("{robot} cherries held{when}?", "cherries on {robot}{when}?", "{robot}, cherries carried{when}?")),
+    ("count", "layers_held"): (
+        ("How many layers does {robot} hold{when}?", "How many cake layers is {robot} holding{when}?",
+         "How many layers are in {robot}'s grippers{when}?", "How many layers has {robot} got{when}?",
+         "What number of cake layers does {robot} carry{when}?"),
+        ("how many layers {robot} holds{when}", "how many cake layers {robot} is carrying{when}",
+         "the number of layers in {robot}'s grippers{when}"),
+        ("{robot} layers held{when}?", "layers in {robot}'s grippers{when}?", "{robot}, cake layers on board{when}?")),
+    ("count", "color_layers"): (
+        ("How many {color} layers does {robot} hold{when}?", "How many {color} cake layers is {robot} carrying{when}?",
+         "How many {color} layers are in {robot}'s grippers{when}?", "How many {color} ones does {robot} hold{when}?",
+         "What number of {color} layers has {robot} got{when}?"),
+        ("how many {color} layers {robot} holds{when}", "how many {color} cake layers {robot} carries{when}",
+         "the number of {color} layers {robot} has{when}"),
+        ("{robot} {color} layers{when}?", "{color} layers held by {robot}{when}?", "{color} layers on {robot}{when}?")),
+    ("count", "sorted_cakes"): (
+        ("How many sorted cakes has {robot} placed{when}?", "How many legendary cakes has {robot} made{when}?",
+         "How many cakes in the legendary recipe did {robot} put down{when}?",
+         "How many sorted cakes did {robot} deliver{when}?", "How many legendary cakes are by {robot}{when}?"),
+        ("how many sorted cakes {robot} has placed{when}", "how many legendary cakes {robot} built{when}",
+         "the number of recipe cakes {robot} delivered{when}"),
+        ("{robot} sorted cakes{when}?", "legendary cakes by {robot}{when}?", "{robot}, legendary cakes placed{when}?")),
+    ("count", "unsorted_cakes"): (
+        ("How many unsorted cakes has {robot} placed{when}?", "How many non-legendary cakes did {robot} make{when}?",
+         "How many cakes not in recipe order did {robot} put down{when}?",
+         "How many plain cakes has {robot} delivered{when}?", "How many unsorted cakes are by {robot}{when}?"),
+        ("how many unsorted cakes {robot} has placed{when}", "how many non-legendary cakes {robot} built{when}",
+         "the number of unsorted cakes {robot} delivered{when}"),
+        ("{robot} unsorted cakes{when}?", "unsorted cakes by {robot}{when}?", "{robot}, plain cakes placed{when}?")),
+    ("count", "cherries_collected"): (
+        ("How many cherries has {robot} collected{when}?", "How many cherries did {robot} gather{when}?",
+         "How many cherries has {robot} picked up in total{when}?", "How many cherries did {robot} take{when}?",
+         "What number of cherries has {robot} harvested{when}?"),
+        ("how many cherries {robot} has collected{when}", "how many cherries {robot} picked up{when}",
+         "the number of cherries {robot} gathered{when}"),
+        ("{robot} cherries collected{when}?", "cherries gathered by {robot}{when}?", "{robot}, cherries picked{when}?")),
+    ("count", "cherries_in_basket"): (
+        ("How many cherries has {robot} put in the basket{when}?", "How many cherries did {robot} drop into the basket{when}?",
+         "How many cherries went into the basket from {robot}{when}?",
+         "How many cherries has {robot} delivered to the basket{when}?",
+         "How many of {robot}'s cherries are in the basket{when}?"),
+        ("how many cherries {robot} put in the basket{when}", "how many cherries {robot} dropped in the basket{when}",
+         "the number of cherries {robot} delivered to the basket{when}"),
+        ("{robot} basket cherries{when}?", "cherries in the basket from {robot}{when}?",
+         "{robot}, cherries into the basket{when}?")),
+    ("count", "cakes_stolen"): (
+        ("How many cakes has {robot} stolen{when}?", "How many cakes did {robot} take from the opponents{when}?",
+         "How many opponent cakes has {robot} grabbed{when}?", "How many cakes did {robot} steal{when}?",
+         "How many of their cakes has {robot} taken{when}?"),
+        ("how many cakes {robot} has stolen{when}", "how many opponent cakes {robot} took{when}",
+         "the number of cakes {robot} stole{when}"),
+        ("{robot} stolen cakes{when}?", "cakes stolen by {robot}{when}?", "{robot}, cakes taken from them{when}?")),
+    ("count", "collisions"): (
+        ("How many collisions has {robot} had{when}?", "How many times did {robot} hit something{when}?",
+         "How many times has {robot} crashed{when}?", "How many bumps did {robot} have{when}?",
+         "How many times did {robot} collide with something{when}?"),
+        ("how many collisions {robot} had{when}", "how many times {robot} bumped into something{when}",
+         "the number of crashes of {robot}{when}"),
+        ("{robot} collisions{when}?", "collisions of {robot}{when}?", "{robot}, crash count{when}?")),
+    ("count", "failures"): (
+        ("How many actions of {robot} failed{when}?", "How many times did {robot} fail{when}?",
+         "How many failed actions has {robot} had{when}?", "How many of {robot}'s actions went wrong{when}?",
+         "How many failures did {robot} have{when}?"),
+        ("how many actions of {robot} failed{when}", "how many times {robot} failed{when}",
+         "the number of failed actions of {robot}{when}"),
+        ("{robot} failures{when}?", "failed actions of {robot}{when}?", "{robot}, failure count{when}?")),
+    ("state", "at_base"): (
+        ("Is {robot} at base{when}?", "Has {robot} returned home{when}?", "Has {robot} reached the home zone{when}?",
+         "Is {robot} in the end zone{when}?", "Did {robot} make it home{when}?", "Is {robot} at home{when}?"),
+        ("whether {robot} is at base{when}", "if {robot} is back home{when}", "whether {robot} reached the end zone{when}"),
+        ("{robot} home{when}?", "{robot} at base{when}?", "{robot} in the end zone{when}?")),
+    ("state", "funny_action"): (
+        ("Did {robot} do the funny action{when}?", "Has {robot} done its funny action{when}?",
+         "Has {robot} put on the disguise{when}?", "Did {robot} perform the funny action{when}?",
+         "Is the funny action of {robot} done{when}?"),
+        ("whether {robot} did the funny action{when}", "if {robot} has put on its disguise{when}",
+         "whether the funny action of {robot} is done{when}"),
+        ("{robot} funny action{when}?", "{robot} disguise on{when}?", "funny action by {robot}{when}?")),
+    ("state", "tree_status"): (
+        ("What is the status of {robot}'s tree{when}?", "Is {robot}'s tree done{when}?",
+         "Has {robot}'s plan finished{when}?", "Is {robot}'s behavior tree still running{when}?",
+         "Did {robot}'s tree succeed{when}?", "How is {robot}'s mission going{when}?"),
+        ("the status of {robot}'s tree{when}", "whether {robot}'s plan is finished{when}",
+         "how {robot}'s tree is doing{when}"),
+        ("{robot} tree status{when}?", "{robot}'s plan{when}?", "status of {robot}'s tree{when}?")),
+    ("state", "estimate"): (
+        ("What score did {robot} announce{when}?", "What estimate did {robot} give{when}?",
+         "Which score estimate has {robot} announced{when}?", "What did {robot} predict for our score{when}?",
+         "Has {robot} announced a score estimate{when}?"),
+        ("what score {robot} announced{when}", "the estimate {robot} gave{when}", "what score {robot} predicted{when}"),
+        ("{robot} estimate{when}?", "score announced by {robot}{when}?", "{robot}'s announced score{when}?")),
+    ("location", "robot"): (
+        ("Where is {robot}{when}?", "Where was {robot}{when}?", "Where can I find {robot}{when}?",
+         "What is {robot}'s position{when}?", "Where on the table is {robot}{when}?", "Where's {robot}{when}?"),
+        ("where {robot} is{when}", "where {robot} was{when}", "the position of {robot}{when}"),
+        ("{robot} position{when}?", "{robot} location{when}?", "position of {robot}{when}?")),
+    ("location", "opponent"): (
+        ("Where is {opp}{when}?", "Where was {opp} seen last{when}?", "Where did we last see {opp}{when}?",
+         "What is the position of {opp}{when}?", "Where's {opp}{when}?"),
+        ("where {opp} is{when}", "where {opp} was last seen{when}", "the position of {opp}{when}"),
+        ("{opp} position{when}?", "{opp} location{when}?", "last position of {opp}{when}?")),
+    ("why_failed", "last_failure"): (
+        ("Why did {robot} fail{when}?", "Why has {robot} stopped{when}?", "What went wrong with {robot}{when}?",
+         "What was the reason {robot} failed{when}?", "Why did {robot}'s last action fail{when}?",
+         "What caused {robot} to fail{when}?"),
+        ("why {robot} failed{when}", "why {robot} stopped{when}", "the reason for {robot}'s failure{when}"),
+        ("{robot} failure reason{when}?", "why {robot} failed{when}?", "reason {robot} stopped{when}?")),
+    ("doing", "now"): (
+        ("What is {robot} doing{when}?", "What was {robot} doing{when}?", "What is {robot} busy with{when}?",
+         "What action is {robot} on{when}?", "What is {robot} working on{when}?", "What's {robot} doing{when}?"),
+        ("what {robot} is doing{when}", "what {robot} was doing{when}", "what {robot} is busy with{when}"),
+        ("{robot} current action{when}?", "{robot} activity{when}?", "current task of {robot}{when}?")),
+    ("next", "next_action"): (
+        ("What will {robot} do next{when}?", "What is {robot}'s next step{when}?", "What comes next for {robot}{when}?",
+         "What does {robot} do after this{when}?", "What is {robot} going to do next{when}?"),
+        ("what {robot} will do next{when}", "what {robot} does next{when}", "the next step of {robot}{when}"),
+        ("{robot} next action{when}?", "next for {robot}{when}?", "{robot}'s next step{when}?")),
+    ("score", "total"): (
+        ("What is the score{when}?", "What is our score{when}?", "How many points do we have{when}?",
+         "How many points has our team got{when}?", "What's the team's score{when}?", "What are we at{when}?"),
+        ("what our score is{when}", "how many points we have{when}", "the team's score{when}"),
+        ("Score{when}?", "Our points{when}?", "Team score{when}?")),
+    ("score", "part"): (
+        ("How many points come from {part}{when}?", "How many points did {part} earn us{when}?",
+         "What is {part} worth{when}?", "How much does {part} add to our score{when}?",
+         "How many of our points are from {part}{when}?"),
+        ("how many points come from {part}{when}", "what {part} is worth{when}", "the points from {part}{when}"),
+        ("Points from {part}{when}?", "{part} points{when}?", "Score for {part}{when}?")),
+    ("score", "opponent"): (
+        ("What is the opponents' score{when}?", "How many points do the opponents have{when}?",
+         "What is the other team's score{when}?", "How many points have they got{when}?",
+         "What are the opponents at{when}?"),
+        ("what the opponents' score is{when}", "how many points the other team has{when}",
+         "the opponents' score{when}"),
+        ("Opponents' score{when}?", "Their score{when}?", "Other team's points{when}?")),
+    ("compare", "any"): (
+        ("Who {verb} more {noun}, {a} or {b}{when}?", "Which robot {verb} more {noun}{when}?",
+         "Between {a} and {b}, who {verb} more {noun}{when}?", "Has {a} or {b} {verb} more {noun}{when}?",
+         "Which of our robots {verb} the most {noun}{when}?"),
+        ("who {verb} more {noun}, {a} or {b}{when}", "which robot {verb} more {noun}{when}",
+         "which of {a} and {b} {verb} more {noun}{when}"),
+        ("More {noun}: {a} or {b}{when}?", "{a} vs {b}, {noun}{when}?", "{noun}: {a} or {b}{when}?")),
+}
+LEAD_INS: tuple[str, ...] = ("Tell me", "Can you tell me", "Could you tell me", "I'd like to know", "I want to know",
+                             "Do you know", "Please tell me", "Let me know", "I wonder", "Show me",
+                             "Report", "Give me")
+FILLERS: tuple[str, ...] = ("Hey,", "So,", "Quick question:", "Okay,", "Operator here:", "Hi,")
+_KEYBOARD = "qwertyuiopasdfghjklzxcvbnm"
+KINDS_WITHOUT_ROBOT = frozenset({("score", "total"), ("score", "part"), ("score", "opponent")})
+
+
+def _pick(rng: np.random.Generator, items: tuple[str, ...]) -> str:
+    return items[int(rng.integers(len(items)))]
+
+
+def _typo(rng: np.random.Generator, text: str, protect: set[str]) -> str:
+    """Swap two adjacent letters of one longer word (one typo, as a hurried operator makes).
+
+    Names and the time phrase (``protect``) stay whole: the robot and the time are read from them."""
+    words = text.split(" ")
+    long = [i for i, w in enumerate(words) if len(w) > 5 and w.isalpha() and w.lower() not in protect]
+    if not long:
+        return text
+    i = long[int(rng.integers(len(long)))]
+    w = words[i]
+    j = int(rng.integers(1, len(w) - 2))
+    words[i] = w[:j] + w[j + 1] + w[j] + w[j + 2:]
+    return " ".join(words)
+
+
+def paraphrase(rng: np.random.Generator, key: tuple[str, str], slots: dict[str, str],
+               time_phrase: str | None) -> str:
+    """One wording of question type ``key`` with its slots filled; ``time_phrase`` like "at 40 s" or None."""
+    direct, indirect, terse = KERNELS[key]
+    form = float(rng.random())
+    front_time = time_phrase is not None and rng.random() < 0.3
+    when = "" if time_phrase is None or front_time else " " + time_phrase
+    fill = {**slots, "when": when}
+    if form < 0.55:
+        text = _pick(rng, direct).format(**fill)
+    elif form < 0.85:
+        lead = _pick(rng, LEAD_INS)
+        text = f"{lead} {_pick(rng, indirect).format(**fill)}" + ("?" if lead in ("Do you know", "Can you tell me",
+                                                                               "Could you tell me") else ".")
+    else:
+        text = _pick(rng, terse).format(**fill)
+    if front_time:
+        text = f"{time_phrase[:1].upper()}{time_phrase[1:]}, {text[:1].lower()}{text[1:]}"
+    if rng.random() < 0.1:
+        text = f"{_pick(rng, FILLERS)} {text[:1].lower()}{text[1:]}"
+    style = float(rng.random())
+    if style < 0.15:
+        text = text.lower()
+    elif style < 0.25:
+        text = text.rstrip("?.")
+    if rng.random() < 0.05:
+        protect = {w.lower() for v in [*slots.values(), time_phrase or ""] for w in v.replace("_", " ").split()}
+        text = _typo(rng, text, protect | {"seconds", "second"})
+    return text[:1].upper() + text[1:]
