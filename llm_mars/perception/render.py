@@ -198,19 +198,27 @@ def _noise_bank() -> np.ndarray:
     return gen.integers(0, 2 * PIXEL_NOISE + 1, (CAMERA.height_px + 64) * CAMERA.width_px * 3, dtype=np.uint8)
 
 
+@lru_cache(maxsize=8)
+def _bitmap_corners(side: int) -> np.ndarray:
+    """(4, 2) pixel-edge corners of a side x side bitmap, ArUco order."""
+    return np.array([(-0.5, -0.5), (side - 0.5, -0.5), (side - 0.5, side - 0.5), (-0.5, side - 0.5)], np.float32)
+
+
 def _draw_marker(img: np.ndarray, marker_id: int, corners_px: np.ndarray) -> None:
     bitmap = _marker_bitmap(marker_id)
-    side = bitmap.shape[0]
-    src = np.array([(-0.5, -0.5), (side - 0.5, -0.5), (side - 0.5, side - 0.5), (-0.5, side - 0.5)], np.float32)
+    src = _bitmap_corners(bitmap.shape[0])
     x0, y0 = (int(v) for v in np.floor(corners_px.min(axis=0)) - 1)
     x1, y1 = (int(v) for v in np.ceil(corners_px.max(axis=0)) + 2)
     x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, img.shape[1]), min(y1, img.shape[0])
     if x1 <= x0 or y1 <= y0:
         return
     h = cv2.getPerspectiveTransform(src, (corners_px - (x0, y0)).astype(np.float32))
-    roi = cv2.warpPerspective(bitmap, h, (x1 - x0, y1 - y0), flags=cv2.INTER_AREA, borderMode=cv2.BORDER_TRANSPARENT,
-                              dst=img[y0:y1, x0:x1].copy())
-    img[y0:y1, x0:x1] = roi
+    # The ROI is a view with the frame's row stride, which OpenCV takes as it is: the warp writes in place.
+    roi = img[y0:y1, x0:x1]
+    out = cv2.warpPerspective(bitmap, h, (x1 - x0, y1 - y0), flags=cv2.INTER_AREA, borderMode=cv2.BORDER_TRANSPARENT,
+                              dst=roi)
+    if out is not roi and not np.shares_memory(out, roi):  # an OpenCV that copied the view: write it back
+        roi[:] = out
 
 
 @lru_cache(maxsize=8)
@@ -243,12 +251,13 @@ _N_RIM = len(_CIRCLE)
 def _robot_points(robots: list[SceneRobot]) -> np.ndarray:
     """(R, 2 * rim + 4, 3) field points per robot: body bottom rim, top rim, marker corners."""
     pts = np.empty((len(robots), 2 * _N_RIM + 4, 3))
+    xs = np.array([r.x_m for r in robots])[:, None]
+    ys = np.array([r.y_m for r in robots])[:, None]
+    rim_x, rim_y = xs + ROBOT_RADIUS_M * _CIRCLE[:, 0], ys + ROBOT_RADIUS_M * _CIRCLE[:, 1]  # (R, rim)
+    for k, z in enumerate((0.0, ROBOT_TOP_HEIGHT_M)):
+        rim = pts[:, k * _N_RIM:(k + 1) * _N_RIM]
+        rim[..., 0], rim[..., 1], rim[..., 2] = rim_x, rim_y, z
     for i, robot in enumerate(robots):
-        for k, z in enumerate((0.0, ROBOT_TOP_HEIGHT_M)):
-            rim = pts[i, k * _N_RIM:(k + 1) * _N_RIM]
-            rim[:, 0] = robot.x_m + ROBOT_RADIUS_M * _CIRCLE[:, 0]
-            rim[:, 1] = robot.y_m + ROBOT_RADIUS_M * _CIRCLE[:, 1]
-            rim[:, 2] = z
         pts[i, 2 * _N_RIM:] = marker_corners_field(robot.x_m, robot.y_m, robot.yaw_rad)
     return pts
 
