@@ -120,6 +120,8 @@ def _maybe_resample(f: RobotFilter, cfg: pf.ParticleFilterConfig) -> None:
 class LocalizationConsumer:
     name = "localization"
     derived_topics: tuple[str, ...] = (PoseEstimated.TOPIC, PoseCovariance.TOPIC)
+    # What ``step`` reads: a replay decodes only these (camera frames and true poses are most of a log).
+    input_topics: tuple[str, ...] = (WheelOdometry.TOPIC, LaserScan.TOPIC, CameraDetections.TOPIC)
 
     def __init__(self, config: LocalizationConfig | None = None, field_: Field | None = None) -> None:
         self.config = config or LocalizationConfig()
@@ -181,7 +183,7 @@ class LocalizationConsumer:
         covariance = PoseCovariance(
             t_ns=odom.t_ns,
             robot=odom.robot,
-            covariance=[float(v) for v in cov.ravel()],
+            covariance=cov.ravel().tolist(),
             effective_particles=pf.effective_sample_size(f.weights),
         )
         return [(pose, odom.robot), (covariance, odom.robot)]

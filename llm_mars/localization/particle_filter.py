@@ -143,17 +143,19 @@ def motion_model(
         + config.odom_floor_sigma_rad
     )
     noise = rng.standard_normal((n, 3))  # (N, 3)
+    noise *= (sigma_t, sigma_t, sigma_r)
+    delta = np.array((dx_m, dy_m, dyaw_rad))
     if config.odom_slip_fraction > 0.0 and (dist_m > 0.0 or dyaw_rad != 0.0):
         u = rng.random(n)  # (N,)
         # u < f: slipped, keep the part u / f in [0, 1) of the reported motion.
         part = np.where(u < config.odom_slip_fraction, u * (1.0 / config.odom_slip_fraction), 1.0)
-        ndx = dx_m * part + sigma_t * noise[:, 0]
-        ndy = dy_m * part + sigma_t * noise[:, 1]
-        ndyaw = dyaw_rad * part + sigma_r * noise[:, 2]
+        inc = np.multiply.outer(part, delta)  # (N, 3)
+        inc += noise
     else:
-        ndx = dx_m + sigma_t * noise[:, 0]
-        ndy = dy_m + sigma_t * noise[:, 1]
-        ndyaw = dyaw_rad + sigma_r * noise[:, 2]
+        inc = noise
+        inc += delta
+    # The three columns at once, element by element the same sums as one column at a time.
+    ndx, ndy, ndyaw = inc[:, 0], inc[:, 1], inc[:, 2]
     mid = particles[:, 2] + 0.5 * ndyaw
     c, s = np.cos(mid), np.sin(mid)
     out = np.empty_like(particles)
@@ -326,7 +328,7 @@ def reweight(weights: np.ndarray, log_likelihood: np.ndarray) -> np.ndarray:
 
 
 def effective_sample_size(weights: np.ndarray) -> float:
-    return float(1.0 / np.sum(weights * weights))
+    return float(1.0 / np.add.reduce(weights * weights))
 
 
 def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -362,9 +364,12 @@ def estimate_mean(particles: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Weighted mean pose ``(3,)``, circular mean for yaw."""
     mean = np.empty(3)
     # Plain sums (pairwise, in numpy's loops) rather than BLAS dot: the same bits on every run.
-    mean[0] = np.sum(weights * particles[:, 0])
-    mean[1] = np.sum(weights * particles[:, 1])
-    mean[2] = math.atan2(np.sum(weights * np.sin(particles[:, 2])), np.sum(weights * np.cos(particles[:, 2])))
+    # add.reduce is what np.sum calls, without its argument handling (a third of this function).
+    total = np.add.reduce
+    yaw = particles[:, 2]
+    mean[0] = total(weights * particles[:, 0])
+    mean[1] = total(weights * particles[:, 1])
+    mean[2] = math.atan2(total(weights * np.sin(yaw)), total(weights * np.cos(yaw)))
     return mean
 
 

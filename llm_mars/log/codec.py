@@ -26,9 +26,16 @@ def encode(event: Event) -> bytes:
     return event.__pydantic_serializer__.to_json(event)
 
 
+@lru_cache(maxsize=4096)
+def _event_type(topic: str) -> type[Event]:
+    # A log has a few dozen topics and tens of thousands of messages: match each topic's
+    # template once, not once per message (the regex scan was a third of decoding).
+    return type_for_topic(topic)[0]
+
+
 def decode(topic: str, data: bytes) -> Event:
     try:
-        event_type, _ = type_for_topic(topic)
+        event_type = _event_type(topic)
     except UnknownTopicError as e:
         raise DecodeError(str(e)) from None
     try:

@@ -18,11 +18,13 @@ simulation time: a differing field, a missing event or an extra one.
 """
 from __future__ import annotations
 
+import gc
 import hashlib
 import os
 import re
 import time
 from collections import defaultdict
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
@@ -154,6 +156,22 @@ def _first_divergence(recorded: dict[str, list[Record]], derived: dict[str, list
     return min(found, key=lambda d: (d.t_ns, d.topic)) if found else None
 
 
+@contextmanager
+def _collector_paused():
+    """No cyclic garbage collection during a replay.
+
+    A replay holds tens of thousands of decoded records, and each collection of the oldest
+    generation walks all of them: that was half of a qa_context replay. Records and the
+    consumers' states form no reference cycles, so nothing is left for the collector to free."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def replay_consumers(
     log_path: str | os.PathLike[str],
     consumer_names: Sequence[str],
@@ -170,6 +188,21 @@ def replay_consumers(
     gets RunStarted and the derived events of the window.
     """
     started = time.perf_counter()
+    with _collector_paused():
+        result = _replay(log_path, consumer_names, start_s, end_s, topics, out_path, verify)
+    result.wall_s = time.perf_counter() - started
+    return result
+
+
+def _replay(
+    log_path: str | os.PathLike[str],
+    consumer_names: Sequence[str],
+    start_s: float | None,
+    end_s: float | None,
+    topics: Iterable[str] | None,
+    out_path: str | os.PathLike[str] | None,
+    verify: bool,
+) -> ReplayResult:
     if not consumer_names:
         raise ReplayError("no consumer named: give at least one (e.g. localization)")
     if start_s is not None and end_s is not None and end_s <= start_s:
@@ -245,7 +278,6 @@ def replay_consumers(
         result.recorded_counts = {t: len(v) for t, v in sorted(recorded.items())}
         result.divergence = _first_divergence(recorded, derived)
     result.outcomes = outcomes
-    result.wall_s = time.perf_counter() - started
     return result
 
 
