@@ -152,19 +152,35 @@ def _bird_to_field(u: float, v: float, cfg: DetectorConfig) -> tuple[float, floa
     return -m + u * res, -m + v * res
 
 
-def _hull_mask(geo: _Geometry, x: float, y: float, top_z: float, radius: float, shape: tuple[int, int],
-               origin: tuple[int, int]) -> np.ndarray:
-    """Predicted silhouette (0/1) of a cake with its top at top_z, in an ROI of ``shape`` at ``origin``."""
-    a = np.linspace(0.0, 2.0 * math.pi, 24, endpoint=False)
-    disc = np.column_stack((x + radius * np.cos(a), y + radius * np.sin(a)))
-    bottom = np.column_stack((disc, np.zeros(len(a))))
-    top = np.column_stack((disc, np.full(len(a), top_z)))
-    pts = np.vstack([bottom, top])
-    px = geo.camera.project(pts) - np.array(origin, dtype=np.float64)
-    hull = cv2.convexHull(px.astype(np.float32))[:, 0, :]
-    mask = np.zeros(shape, np.uint8)
-    cv2.fillPoly(mask, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
-    return mask
+def _unit_ring(n: int, radius_m: float) -> np.ndarray:
+    """(2, n): radius * (cos, sin) of n angles around a circle."""
+    a = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    return np.stack((radius_m * np.cos(a), radius_m * np.sin(a)))
+
+
+def _rings(x: np.ndarray, y: np.ndarray, tops_m: np.ndarray, ring: np.ndarray) -> np.ndarray:
+    """(H, 2, n, 3) field points: for each hypothesis (x, y, top height), its bottom (z = 0) and
+    top rings of ``ring`` (``_unit_ring``) around (x, y)."""
+    out = np.empty((x.size, 2, ring.shape[1], 3))
+    out[:, :, :, 0] = (x[:, None] + ring[0])[:, None, :]
+    out[:, :, :, 1] = (y[:, None] + ring[1])[:, None, :]
+    out[:, 0, :, 2] = 0.0
+    out[:, 1, :, 2] = tops_m[:, None]
+    return out
+
+
+def _hue_luts(cfg: DetectorConfig) -> tuple[np.ndarray, ...]:
+    """Lookup tables for ``CameraDetector._masks``: hue -> 1 + colour index (0: no colour's hue);
+    and, by that label, 255 for a colour (0 for none) and the colour's S minimum and lit-top V
+    minimum and maximum."""
+    hue = np.zeros(256, np.uint8)
+    known, s_min, v_min, v_max = (np.zeros(256, np.uint8) for _ in range(4))
+    for i, (name, rng) in enumerate(cfg.hsv):
+        if hue[rng.h_min : rng.h_max + 1].any():
+            raise ValueError(f"DetectorConfig.hsv: the hue range of {name!r} overlaps another colour's")
+        hue[rng.h_min : rng.h_max + 1] = i + 1
+        known[i + 1], s_min[i + 1], v_min[i + 1], v_max[i + 1] = 255, rng.s_min, rng.top_v_min, rng.top_v_max
+    return hue, known, s_min, v_min, v_max
 
 
 @dataclass
@@ -181,6 +197,12 @@ class CameraDetector:
         dictionary = cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id)
         self._aruco = cv2.aruco.ArucoDetector(dictionary, params)
         self._homography, self._bird_size = _birdseye_homography(self._geo, self.config)
+        self._hue_luts = _hue_luts(self.config)
+        cfg = self.config
+        self._layer_tops_m = np.arange(1, cfg.max_layers + 1) * cfg.layer_thickness_m  # (H,)
+        self._ring_roi = _unit_ring(12, cfg.layer_radius_m)
+        self._ring_hull = _unit_ring(24, cfg.layer_radius_m)
+        self._kernel3 = np.ones((3, 3), np.uint8)
         robots = load_field().raw["robots"]
         self._marker_robot = {int(spec["marker_id"]): name for name, spec in robots.items()}
 
@@ -202,23 +224,28 @@ class CameraDetector:
     # -- cakes ------------------------------------------------------------------------------------
 
     def _masks(self, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Top label image (0 none, 1 + colour index) and the mask of any cake pixel."""
-        hsv = cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV)
-        labels = np.zeros(bgr.shape[:2], np.uint8)
-        cake = np.zeros(bgr.shape[:2], np.uint8)
-        for i, (_, rng) in enumerate(self.config.hsv):
-            top = cv2.inRange(hsv, (rng.h_min, rng.s_min, rng.top_v_min), (rng.h_max, 255, rng.top_v_max))
-            anyv = cv2.inRange(hsv, (rng.h_min, rng.s_min, self.config.cake_v_min), (rng.h_max, 255, 255))
-            labels[top > 0] = i + 1
-            cake |= anyv
-        return labels, (cake > 0).astype(np.uint8)
+        """Top label image (0 none, 1 + colour index) and the mask of any cake pixel.
+
+        The same thresholds as one ``cv2.inRange`` per colour and kind, computed by lookup
+        instead: the colours' hue ranges are disjoint, so hue alone names the colour (one
+        LUT), and that colour's S and V limits are looked up per pixel and compared. Six
+        three-channel range tests over the frame cost three times as much."""
+        h, s, v = cv2.split(cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV))
+        hue, known, s_min, v_min, v_max = self._hue_luts
+        color = cv2.LUT(h, hue)  # 0: no colour's hue, else 1 + colour index
+        has_s = cv2.bitwise_and(cv2.LUT(color, known), cv2.compare(s, cv2.LUT(color, s_min), cv2.CMP_GE))
+        cake = cv2.bitwise_and(has_s, cv2.compare(v, self.config.cake_v_min, cv2.CMP_GE))
+        lit = cv2.bitwise_and(cv2.compare(v, cv2.LUT(color, v_min), cv2.CMP_GE),
+                              cv2.compare(v, cv2.LUT(color, v_max), cv2.CMP_LE))
+        top = cv2.bitwise_and(has_s, lit)
+        labels = cv2.bitwise_and(color, top)  # top is 0/255: the colour where it is 255, else 0
+        return labels, cake >> 7
 
     def detect_cakes(self, bgr: np.ndarray) -> list[CakeDetection]:
         cfg = self.config
         labels, cake_mask = self._masks(bgr)
         bird_labels = cv2.warpPerspective(labels, self._homography, self._bird_size, flags=cv2.INTER_NEAREST)
-        top = ((bird_labels > 0) * 255).astype(np.uint8)
-        top = cv2.GaussianBlur(top, (5, 5), 1.5)
+        top = cv2.GaussianBlur(cv2.compare(bird_labels, 0, cv2.CMP_GT), (5, 5), 1.5)  # 0/255 where a top is
         res = cfg.birdseye_res_m
         circles = cv2.HoughCircles(
             top, cv2.HOUGH_GRADIENT, dp=cfg.hough_dp, minDist=cfg.hough_min_dist_m / res,
@@ -248,7 +275,7 @@ class CameraDetector:
         x0, x1 = max(int(u - r_px), 0), min(int(u + r_px) + 1, w)
         y0, y1 = max(int(v - r_px), 0), min(int(v + r_px) + 1, h)
         patch = bird_labels[y0:y1, x0:x1]
-        gy, gx = np.mgrid[y0:y1, x0:x1]
+        gy, gx = np.ogrid[y0:y1, x0:x1]  # broadcast: the same grid without building it
         inside = (gx - u) ** 2 + (gy - v) ** 2 <= r_px * r_px
         counts = np.bincount(patch[inside], minlength=len(self.config.hsv) + 1)[1:]
         total = max(int(inside.sum()), 1)
@@ -258,24 +285,18 @@ class CameraDetector:
     def _layers(
         self, cake_mask: np.ndarray, ref_point: tuple[float, float, float]
     ) -> tuple[int, tuple[float, float, float]]:
-        """The layer count whose predicted silhouette best matches the cake pixels; the top's field point."""
+        """The layer count whose predicted silhouette best matches the cake pixels; the top's field point.
+
+        All hypotheses at once: one projection for the ROI's rings, one for the silhouettes'
+        (eight cakes a frame made this a third of the detector when done point set by point set)."""
         cfg, geo = self.config, self._geo
         c = geo.centre
         ray = np.asarray(ref_point) - c
-        hyps = []
-        for k in range(1, cfg.max_layers + 1):
-            z = k * cfg.layer_thickness_m
-            t = (z - c[2]) / ray[2]
-            p = c + t * ray
-            hyps.append((k, float(p[0]), float(p[1]), z))
-        # One ROI holding every hypothesis' silhouette.
-        a = np.linspace(0.0, 2.0 * math.pi, 12, endpoint=False)
-        pts = []
-        for _, x, y, z in hyps:
-            for zz in (0.0, z):
-                rx, ry = x + cfg.layer_radius_m * np.cos(a), y + cfg.layer_radius_m * np.sin(a)
-                pts.append(np.column_stack((rx, ry, np.full(len(a), zz))))
-        px = geo.camera.project(np.vstack(pts))
+        tops = self._layer_tops_m  # (H,) k layers' top heights
+        p = c + ((tops - c[2]) / ray[2])[:, None] * ray  # (H, 3) where the ray crosses each top
+        hyps = [(k + 1, float(p[k, 0]), float(p[k, 1]), float(tops[k])) for k in range(tops.size)]
+        # One ROI holding every hypothesis' silhouette: its bottom and top rings (12 points each).
+        px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_roi).reshape(-1, 3))
         m = cfg.layer_roi_margin_px
         h, w = cake_mask.shape
         x0, y0 = max(int(np.floor(px[:, 0].min())) - m, 0), max(int(np.floor(px[:, 1].min())) - m, 0)
@@ -285,14 +306,25 @@ class CameraDetector:
             return 1, (x, y, z)
         observed = cake_mask[y0:y1, x0:x1]
         shape = observed.shape
-        preds = [_hull_mask(geo, x, y, z, cfg.layer_radius_m, shape, (x0, y0)) for _, x, y, z in hyps]
+        # Predicted silhouettes (0/1): the hull of the bottom and top discs (24 points each).
+        hull_px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_hull).reshape(-1, 3))
+        hull_px = (hull_px - np.array((x0, y0), dtype=np.float64)).reshape(tops.size, -1, 2).astype(np.float32)
+        preds = []
+        for pts in hull_px:
+            mask = np.zeros(shape, np.uint8)
+            hull = cv2.convexHull(pts)[:, 0, :]
+            cv2.fillPoly(mask, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
+            preds.append(mask)
         # Only pixels some hypothesis could explain count: a neighbouring cake in the ROI is not evidence.
-        region = cv2.dilate(np.bitwise_or.reduce(np.stack(preds)), np.ones((3, 3), np.uint8))
-        observed = observed & region
+        union_of_preds = preds[0]
+        for pred in preds[1:]:
+            union_of_preds = cv2.bitwise_or(union_of_preds, pred)
+        region = cv2.dilate(union_of_preds, self._kernel3)
+        observed = cv2.bitwise_and(observed, region)
         best_k, best_iou, best_p = 1, -1.0, hyps[0][1:]
         for (k, x, y, z), pred in zip(hyps, preds):
-            inter = int(np.count_nonzero(pred & observed))
-            union = int(np.count_nonzero(pred | observed))
+            inter = cv2.countNonZero(cv2.bitwise_and(pred, observed))
+            union = cv2.countNonZero(cv2.bitwise_or(pred, observed))
             iou = inter / union if union else 0.0
             if iou > best_iou:
                 best_k, best_iou, best_p = k, iou, (x, y, z)
@@ -332,6 +364,7 @@ class PerceptionConsumer:
 
     name = "perception"
     derived_topics: tuple[str, ...] = (CameraDetections.TOPIC,)
+    input_topics: tuple[str, ...] = (CompressedImage.TOPIC,)  # a replay decodes only the frames
 
     def __init__(self, config: PerceptionConfig | None = None) -> None:
         self.config = config or PerceptionConfig()

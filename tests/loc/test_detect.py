@@ -122,3 +122,29 @@ def test_detections_from_rendered_frames_localize_a_robot():
     k = np.searchsorted(truth[:, 0], est[:, 0])
     pos = np.hypot(est[:, 1] - truth[k, 1], est[:, 2] - truth[k, 2])
     assert pos[est[:, 0] > 2e9].max() < 0.03
+
+
+def _masks_by_in_range(detector: CameraDetector, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The colour masks the plain way: one cv2.inRange per colour, for its lit top and for any cake pixel."""
+    import cv2
+
+    cfg = detector.config
+    hsv = cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV)
+    labels = np.zeros(bgr.shape[:2], np.uint8)
+    cake = np.zeros(bgr.shape[:2], np.uint8)
+    for i, (_, rng) in enumerate(cfg.hsv):
+        labels[cv2.inRange(hsv, (rng.h_min, rng.s_min, rng.top_v_min), (rng.h_max, 255, rng.top_v_max)) > 0] = i + 1
+        cake |= cv2.inRange(hsv, (rng.h_min, rng.s_min, cfg.cake_v_min), (rng.h_max, 255, 255))
+    return labels, (cake > 0).astype(np.uint8)
+
+
+def test_lookup_masks_are_the_in_range_masks(detector):
+    from llm_mars.perception.detect import decode_jpeg
+
+    jpeg = render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(3))
+    bgr = decode_jpeg(jpeg)
+    labels, cake = detector._masks(bgr)
+    want_labels, want_cake = _masks_by_in_range(detector, bgr)
+    assert labels.dtype == want_labels.dtype and cake.dtype == want_cake.dtype
+    assert np.array_equal(labels, want_labels) and np.array_equal(cake, want_cake)
+    assert labels.any() and cake.any()
