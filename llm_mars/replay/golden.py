@@ -7,13 +7,19 @@
                "log_sha256": "<sha256 of the file>",  # the log itself must not change
                "consumers": ["localization"],         # replayed together, in this order
                "outputs": {"/black_samurai/pose_estimate": {"count": 4000, "sha256": "<...>"}, ...},
-               "note": "why this log is in the corpus"}]}
+               "note": "why this log is in the corpus",
+               "numpy_simd": ["AVX2", ...]}]}             # the CPU's numpy SIMD targets at recording
 
 ``verify_golden`` replays every entry and compares each derived topic's event
 count and hash (sha256 over topic, log time and JSON of every derived event, in
 order) with the manifest; where they differ it also replays against the
 events recorded in the log, to name the first divergence. ``record_golden``
 adds or refreshes an entry from a log.
+
+The hashes are bit-exact on the CPU class they were recorded on: numpy picks its
+vectorized float64 maths (sin, cos, ...) by the CPU's SIMD targets, and those differ
+in the last bit between, say, an AVX2 and an AVX-512 machine. An entry records its
+machine's targets, and a mismatch on another class says so (``other_cpu``).
 """
 from __future__ import annotations
 
@@ -42,10 +48,20 @@ class GoldenResult:
     ok: bool
     problems: list[str] = field(default_factory=list)
     replay: ReplayResult | None = None
+    other_cpu: bool = False  # recorded on a CPU with other numpy SIMD targets (see the module doc)
 
     def summary_line(self) -> str:
         head = f"{self.log} [{', '.join(self.consumers)}]: "
         return head + ("ok" if self.ok else "FAILED: " + "; ".join(self.problems))
+
+
+def numpy_simd() -> list[str] | None:
+    """The SIMD targets numpy dispatches to on this CPU (what ``numpy.show_runtime`` calls "found")."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:  # a numpy without these (private) names: the entry just records nothing
+        return None
+    return sorted(t for t in __cpu_dispatch__ if __cpu_features__.get(t))
 
 
 def _sha256(path: Path) -> str:
@@ -95,7 +111,7 @@ def record_golden(log_path: str | os.PathLike[str], consumers: Sequence[str],
         raise GoldenManifestError(f"{log}: a golden log must be inside {root} (copy it there first)") from None
     result = replay_consumers(log, list(consumers))
     entry = {"log": rel, "log_sha256": _sha256(log), "consumers": list(consumers), "outputs": _outputs(result),
-             "note": note}
+             "note": note, "numpy_simd": numpy_simd()}
     doc = load_manifest(root)
     doc["logs"] = [e for e in doc["logs"] if not (e["log"] == rel and e["consumers"] == list(consumers))] + [entry]
     root.mkdir(parents=True, exist_ok=True)
@@ -138,5 +154,10 @@ def verify_golden(replay_dir: str | os.PathLike[str] = "replay") -> list[GoldenR
                 res.problems.append(f"{topic}: same count ({g['count']}), different content")
         if res.problems and replay.divergence is not None:
             res.problems.append("first divergence from the log's recorded events: " + replay.divergence.message())
+        here, there = numpy_simd(), entry.get("numpy_simd")
+        if res.problems and there is not None and here is not None and here != there:
+            res.other_cpu = True
+            res.problems.append(f"recorded on a CPU with numpy SIMD targets {there}, replayed on one with {here}: "
+                                "numpy's vectorized float64 maths differs in the last bit between them")
         res.ok = not res.problems
     return results

@@ -55,4 +55,7 @@ def test_the_repository_corpus_verifies():
     """The recorded golden matches in replay/ (llm_mars.replay.corpus): their consumers must reproduce them."""
     results = verify_golden(REPO_REPLAY)
     assert len(results) == len(load_manifest(REPO_REPLAY)["logs"]) >= 2
+    if any(r.other_cpu for r in results):
+        pytest.skip("the corpus was recorded on another CPU class (numpy SIMD targets): "
+                    + next(p for r in results for p in r.problems if "SIMD" in p))
     assert all(r.ok for r in results), [r.problems for r in results if not r.ok]
