@@ -162,21 +162,44 @@ def _kind_robot(topic: str) -> tuple[str | None, str | None]:
     return hit
 
 
+_IMAGE_DATA = b'"data":"'
+
+
+def _without_image_data(data: bytes) -> bytes:
+    """A camera frame's JSON with its JPEG (base64, no quotes inside) cut down to ``"data":null``.
+
+    The events table leaves the JPEG out anyway (json_merge_patch with null removes the key, as it
+    removes this null): cutting it here spares DuckDB parsing 40 kB of base64 per frame, which was
+    most of the cost of indexing a real match. Anything unexpected is left whole for DuckDB."""
+    start = data.find(_IMAGE_DATA)
+    if start < 0 or data.find(_IMAGE_DATA, start + 1) >= 0:
+        return data
+    end = data.find(b'"', start + len(_IMAGE_DATA))
+    if end < 0:
+        return data
+    return data[:start] + b'"data":null' + data[end + 1 :]
+
+
 def _stage(batch: RawBatch) -> pa.Table:
     kinds, robots = [], []
     per_topic: dict[str, tuple[str | None, str | None]] = {}
-    for topic in batch.topics:
+    data = batch.data
+    for i, topic in enumerate(batch.topics):
         kr = per_topic.get(topic)
         if kr is None:
             kr = per_topic[topic] = _kind_robot(topic)
         kinds.append(kr[0])
         robots.append(kr[1])
+        if kr[0] == "CompressedImage":
+            if data is batch.data:
+                data = list(data)  # the caller's batch stays as it was read
+            data[i] = _without_image_data(data[i])
     return pa.table({
         "topic": pa.array(batch.topics, pa.string()),
         "kind": pa.array(kinds, pa.string()),
         "robot": pa.array(robots, pa.string()),
         "t_ns": pa.array(batch.log_times_ns, pa.int64()),
-        "json": pa.array(batch.data, pa.binary()).view(pa.string()),  # our encoder writes UTF-8 JSON
+        "json": pa.array(data, pa.binary()).view(pa.string()),  # our encoder writes UTF-8 JSON
     })
 
 
@@ -210,7 +233,9 @@ class _Writer:
 
     def _copy(self, select: str, dest: Path) -> None:
         tmp = dest.with_name(dest.name + ".tmp")
-        self.con.execute(f"COPY ({select}) TO {_literal(str(tmp))} (FORMAT parquet, COMPRESSION zstd)")
+        # zstd level 1: a third faster than the default 3 on a match's JSON, and no larger.
+        self.con.execute(f"COPY ({select}) TO {_literal(str(tmp))} (FORMAT parquet, COMPRESSION zstd, "
+                         "COMPRESSION_LEVEL 1)")
         os.replace(tmp, dest)
 
     def _stage_view(self, stage: pa.Table, run_id: str | None, log_id: str) -> None:
