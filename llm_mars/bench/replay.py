@@ -1,71 +1,106 @@
-"""Consumer replay throughput: simulated seconds replayed per wall second (goal: >= 100x real time).
+"""Consumer replay throughput on a real match log: simulated seconds replayed per wall second (goal: >= 100x).
 
-A synthetic 100 s match (odometry at 40 Hz for 2 robots, true poses at 40 Hz
-for 4, ticks, transitions, scores): dead reckoning replayed and verified
-against the log, and localization where it is in the tree. The peer is the
-plain way: ``LogReader.records()`` (every record decoded) folded through
-``consumers.fold``.
+The log is recorded here, once, by the match runner (``bench.match_log``): the
+shipped strategy for both robots against patrol opponents, with every sensor a
+match logs (camera JPEGs at 5 Hz, LiDAR scans at 10 Hz per robot, odometry at
+40 Hz, true poses, the live consumers' detections and estimates) and a
+benchmark item, so that the execution grader has something to grade. Recording
+is not part of any figure.
+
+Each registry consumer is replayed alone, then the sets a user runs:
+``perception,localization`` (``llm-mars replay``'s default, what a match runs
+live) and every consumer together. Per replay: the best wall time of the
+repeats, its CPU time (process time: OpenCV's threads count too, which is why
+CPU can exceed wall), the real-time factors of both, and the records fed. The
+set is verified against the log once (outside the timing). ``meets_goal`` is the
+worst wall-clock factor over these real-log replays.
+
+The peer is the plain way for the cheapest consumer: ``LogReader.records()``
+(every record decoded) folded through ``consumers.fold``.
 """
 from __future__ import annotations
 
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from ..consumers import fold
+from ..log.bulk import scan_messages
 from ..log.reader import LogReader
-from ..replay.consumers import replay_consumers
+from ..replay.consumers import ReplayResult, replay_consumers
 from ..replay.dead_reckoning import DeadReckoningConsumer
-from ..replay.registry import available_consumers
-from ..replay.synthetic import SyntheticMatchConfig, write_synthetic_match
+from ..replay.registry import CONSUMERS, available_consumers
+from .match_log import BENCH_ITEM, record_match
 
 GOAL_REALTIME_FACTOR = 100.0
+MATCH_S, QUICK_MATCH_S = 100.0, 6.0
+SEED = 1
+LIVE_SET = ("perception", "localization")
 
 
-def _best_of(n: int, fn) -> tuple[float, Any]:
-    best, out = float("inf"), None
-    for _ in range(n):
-        t = time.perf_counter()
+def _timed(repeats: int, fn: Callable[[], Any]) -> tuple[float, float, Any]:
+    """(best wall s, CPU s of that run, result) over the repeats."""
+    best: tuple[float, float, Any] = (float("inf"), 0.0, None)
+    for _ in range(repeats):
+        t, c = time.perf_counter(), time.process_time()
         out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
+        wall, cpu = time.perf_counter() - t, time.process_time() - c
+        if wall < best[0]:
+            best = (wall, cpu, out)
+    return best
+
+
+def _replay_figures(log: Path, names: tuple[str, ...], repeats: int) -> dict[str, Any]:
+    wall, cpu, res = _timed(repeats, lambda: replay_consumers(log, list(names)))
+    assert isinstance(res, ReplayResult)
+    return {"wall_s": round(wall, 4), "cpu_s": round(cpu, 4),
+            "realtime_factor": round(res.sim_span_s / wall, 1), "cpu_realtime_factor": round(res.sim_span_s / cpu, 1),
+            "records_in": res.records_in, "derived": sum(res.derived_counts.values())}
 
 
 def run(quick: bool = False) -> dict[str, Any]:
-    config = SyntheticMatchConfig(duration_s=100.0, seed=3)
+    match_s = QUICK_MATCH_S if quick else MATCH_S
     repeats = 1 if quick else 3
-    result: dict[str, Any] = {"config": {"match_s": config.duration_s, "odom_hz": config.odom_hz,
-                                         "truth_hz": config.truth_hz, "robots_with_odometry": 2, "repeats": repeats},
-                              "goal_realtime_factor": GOAL_REALTIME_FACTOR}
+    available = available_consumers()
+    names = tuple(n for n in CONSUMERS if available[n] is None)
+    result: dict[str, Any] = {
+        "config": {"match_s": match_s, "seed": SEED, "opponents": "patrol", "strategy": "legendary_team.xml",
+                   "benchmark_item": BENCH_ITEM, "repeats": repeats},
+        "goal_realtime_factor": GOAL_REALTIME_FACTOR,
+        "unavailable": {n: why for n, why in available.items() if why is not None},
+    }
     with tempfile.TemporaryDirectory() as d:
-        log = write_synthetic_match(Path(d) / "match.mcap", config)
-        result["log_messages"] = sum(1 for _ in LogReader(log).raw_messages())
-        wall, res = _best_of(repeats, lambda: replay_consumers(log, ["dead_reckoning"]))
-        result["dead_reckoning"] = {"wall_s": wall, "realtime_factor": res.sim_span_s / wall,
-                                    "records_in": res.records_in, "derived": sum(res.derived_counts.values())}
-        wall_v, res_v = _best_of(repeats, lambda: replay_consumers(log, ["dead_reckoning"], verify=True))
-        result["dead_reckoning_verify"] = {"wall_s": wall_v, "realtime_factor": res_v.sim_span_s / wall_v,
-                                           "ok": res_v.ok}
+        t = time.perf_counter()
+        log = record_match(Path(d) / "match.mcap", match_s, SEED)
+        result["recording_wall_s"] = round(time.perf_counter() - t, 2)  # not part of any figure
+        batch = scan_messages(log)
+        result["log"] = {"mb": round(log.stat().st_size / 1e6, 2), "messages": len(batch.topics),
+                         "camera_frames": batch.topics.count("/camera/image/compressed"),
+                         "scans": sum(1 for t in batch.topics if t.endswith("/scan"))}
+        result["consumers"] = {n: _replay_figures(log, (n,), repeats) for n in names}
+        live_set = tuple(n for n in LIVE_SET if n in names)
+        sets = {",".join(live_set): live_set, "all": names}
+        result["sets"] = {label: _replay_figures(log, s, repeats) for label, s in sets.items()}
+        check = replay_consumers(log, list(live_set), verify=True)
+        result["sets"][",".join(live_set)]["verify_ok"] = check.ok
+
         consumer = DeadReckoningConsumer()
 
         def plain() -> int:
             reader = LogReader(log)
-            return len(fold(consumer, reader.run(), reader.records()))
+            run_started = reader.run()
+            assert run_started is not None
+            return len(fold(consumer, run_started, reader.records()))
 
-        wall_p, n = _best_of(repeats, plain)
-        result["peer_plain_fold"] = {"wall_s": wall_p, "realtime_factor": config.duration_s / wall_p, "derived": n,
-                                     "what": "LogReader.records() (all decoded) + consumers.fold"}
-        result["meets_goal"] = result["dead_reckoning"]["realtime_factor"] >= GOAL_REALTIME_FACTOR
-        if available_consumers().get("localization") is None:
-            end_s = 20.0 if quick else None
-            t = time.perf_counter()
-            loc = replay_consumers(log, ["localization"], end_s=end_s)
-            wall_l = time.perf_counter() - t
-            result["localization"] = {"wall_s": wall_l, "match_s": loc.sim_span_s,
-                                      "realtime_factor": loc.sim_span_s / wall_l, "records_in": loc.records_in,
-                                      "derived": sum(loc.derived_counts.values()),
-                                      "note": "no scans or camera in this synthetic log: odometry-driven only"}
-        else:
-            result["localization"] = {"skipped": available_consumers()["localization"]}
+        wall, cpu, _ = _timed(repeats, plain)
+        span = check.sim_span_s
+        result["peer_plain_fold_dead_reckoning"] = {
+            "wall_s": round(wall, 4), "realtime_factor": round(span / wall, 1),
+            "what": "LogReader.records() (all decoded) + consumers.fold"}
+    factors = {**{n: f["realtime_factor"] for n, f in result["consumers"].items()},
+               **{s: f["realtime_factor"] for s, f in result["sets"].items()}}
+    worst = min(factors, key=factors.__getitem__)
+    result["worst"] = {"replay": worst, "realtime_factor": factors[worst]}
+    result["meets_goal"] = factors[worst] >= GOAL_REALTIME_FACTOR
     return result

@@ -1,14 +1,17 @@
 """Run catalog: indexing 100 match logs (goal <= 30 s), a typical query (<= 200 ms), a no-op re-index (<= 1 s).
 
-Logs are synthetic 100 s matches (about 34k messages each: odometry and pose
-estimates at 40 Hz for 2 robots, true poses at 40 Hz for 4, ticks,
-transitions, scores, elements, dialogue). A few distinct matches are written
-and copied to make the hundred: indexing cost does not depend on the content
-being distinct, and writing 100 matches would dominate the benchmark.
+Logs are real 100 s matches recorded by the match runner (``bench.match_log``: about
+27 MB and 45k messages each, camera JPEGs and LiDAR scans included). Two distinct
+matches are recorded and copied to make the hundred: indexing cost does not depend
+on the content being distinct, and playing 100 matches would dominate the benchmark.
+Recording is not part of any figure. Indexing is timed in wall clock and in CPU time
+(this process and its worker processes): on a shared machine the second says what
+the indexer costs, the first what the others left of the cores.
 """
 from __future__ import annotations
 
 import os
+import resource
 import shutil
 import statistics
 import tempfile
@@ -16,7 +19,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..replay.synthetic import SyntheticMatchConfig, write_synthetic_match
+from .match_log import record_match
 from ..store.index import update_index
 from ..store.query import connect, sql
 
@@ -43,24 +46,32 @@ def _median_ms(fn, n: int) -> float:
     return statistics.median(times)
 
 
+def _cpu_s() -> float:
+    """CPU seconds of this process and of its children that have ended (the index workers)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def run(quick: bool = False) -> dict[str, Any]:
     n_logs = 10 if quick else 100
-    distinct = 2 if quick else 5
+    distinct = 1 if quick else 2
+    match_s = 5.0 if quick else 100.0
     repeats = 5 if quick else 9
-    result: dict[str, Any] = {"config": {"logs": n_logs, "distinct_matches": distinct, "match_s": 100.0,
+    result: dict[str, Any] = {"config": {"logs": n_logs, "distinct_matches": distinct, "match_s": match_s,
                                          "query_repeats": repeats, "cpu_count": os.cpu_count()},
                               "goals": GOALS}
     with tempfile.TemporaryDirectory() as d:
         root = Path(d) / "logs"
-        sources = [write_synthetic_match(Path(d) / f"src{i}.mcap", SyntheticMatchConfig(seed=i, run_id=f"run-{i:03d}"))
-                   for i in range(distinct)]
+        sources = [record_match(Path(d) / f"src{i}.mcap", match_s, seed=i + 1) for i in range(distinct)]
         root.mkdir(parents=True)
         for i in range(n_logs):
             shutil.copy(sources[i % distinct], root / f"match_{i:03d}.mcap")
         size = sum(p.stat().st_size for p in root.glob("*.mcap"))
         result["logs_mb"] = size / 1e6
+        cpu = _cpu_s()
         first = update_index(root)
         result["index_s"] = first.seconds
+        result["index_cpu_s"] = _cpu_s() - cpu
         result["index_per_log_s"] = first.seconds / n_logs
         noop = update_index(root)
         result["noop_reindex_s"] = noop.seconds
