@@ -42,8 +42,9 @@ class ChatRunner:
 
     def __init__(self, seed: int = 0, opponents: str = "patrol", team: str = "blue", logs_dir: str = "logs",
                  generate: Generate | None = None, play_out_on_quit: bool = False,
-                 answerer: Answerer | None = None) -> None:
+                 answerer: Answerer | None = None, duration_s: float = 100.0) -> None:
         self.seed, self.opponents, self.team, self.logs_dir = seed, opponents, team, Path(logs_dir)
+        self.duration_s = duration_s  # the rules' 100 s; shorter for smoke tests
         self.generate = generate  # None: the shipped model (commanding.generate_for_match)
         self.play_out_on_quit = play_out_on_quit
         self.session = ChatSession(records=[], sink=None, command_handler=self.command, end_handler=self.end,
@@ -111,7 +112,8 @@ class ChatRunner:
 
     def _start(self, trees: dict[str, str], text: str, kwargs: dict[str, Any]) -> None:
         self.close()  # the last match has ended: its log is complete
-        spec = MatchSpec(seed=self.seed + self.matches, team=self.team, opponents=self.opponents)
+        spec = MatchSpec(seed=self.seed + self.matches, team=self.team, opponents=self.opponents,
+                         duration_s=self.duration_s)
         run_id = run_id_for(spec, trees, text)
         spec = MatchSpec(**{**spec.__dict__, "run_id": run_id})
         path = self.logs_dir / f"{run_id}.mcap"

@@ -96,6 +96,16 @@ def test_a_command_after_the_end_starts_a_new_match_in_a_new_log(tmp_path):
     assert [e.reason for e in ended] == ["stopped"]
 
 
+def test_a_command_when_the_time_is_up_starts_a_new_match(tmp_path):
+    chat = runner(tmp_path, duration_s=3.0)  # taking the layers needs 4 s
+    over = chat.reply("take the brown layers")
+    assert "played to 3.0 s: the match is over (time_up" in over and "The next order starts a new match" in over
+    assert chat.reply("What is the score?").startswith("[question]")  # still about the match that ended
+    assert chat.reply("do the funny action").startswith("[command] started match run-4-")
+    chat.close()
+    assert len(chat.log_paths) == 2 and all(check_log(p).ok for p in chat.log_paths)
+
+
 def test_run_chat_ends_the_match_when_the_operator_quits(tmp_path):
     out = io.StringIO()
     run_chat(io.StringIO("do the funny action\nWhat is the score?\n"), out, seed=3, opponents="none",
