@@ -24,6 +24,7 @@ from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
+from .coverage import CoverageGuide, command_cues
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
@@ -57,6 +58,7 @@ class DecodingConfig:
     max_new_tokens: int | None = None
     grammar: str = "per_command"  # per_command | full | none
     max_answer_tokens: int = 24
+    coverage: bool = True  # coverage-guided decoding of programs (coverage.py; word-level tokenizer only)
 
 
 @dataclass
@@ -184,6 +186,9 @@ class TreeGenerator:
         self._vocab_size = int(self.model.config.vocab_size) if hasattr(self.model, "config") else len(self.tok)
         self._compiler = self._make_compiler()
         self._grammar_cache: dict[str, Any] = {}
+        self._word_masks: dict[str, torch.Tensor] = {}
+        self._id_words = list(self.tok.convert_ids_to_tokens(list(range(len(self.tok)))))
+        self._id_words += [""] * (self._vocab_size - len(self._id_words))
 
     @property
     def max_new_tokens(self) -> int:
@@ -243,11 +248,13 @@ class TreeGenerator:
 
     # ------------------------------------------------------------ decoding
     @torch.no_grad()
-    def _greedy(self, prompt: list[int], max_new: int, ebnf: str | None) -> list[int]:
+    def _greedy(self, prompt: list[int], max_new: int, ebnf: str | None,
+                guide: CoverageGuide | None = None) -> list[int]:
         import xgrammar as xgr
 
         matcher = xgr.GrammarMatcher(self._compiled(ebnf)) if ebnf is not None else None
         bitmask = xgr.allocate_token_bitmask(1, self._vocab_size) if matcher is not None else None
+        whole = self._whole_words(ebnf) if matcher is not None and self.word_level else None
         eos = self.tok.eos_token_id
         out = self.model(input_ids=torch.tensor([prompt]), use_cache=True, logits_to_keep=1)
         past = out.cache
@@ -258,6 +265,10 @@ class TreeGenerator:
                 matcher.fill_next_token_bitmask(bitmask)
                 logits = logits.clone()
                 xgr.apply_token_bitmask_inplace(logits, bitmask)
+                if whole is not None:
+                    logits[~whole] = float("-inf")
+            if guide is not None:
+                logits = guide.adjust(logits, ids)
             nxt = int(torch.argmax(logits))
             if matcher is not None and not matcher.accept_token(nxt):
                 raise RuntimeError(f"grammar rejected token {nxt} it allowed")  # cannot happen: masked
@@ -270,6 +281,20 @@ class TreeGenerator:
             past = out.cache
             logits = out.logits[0, -1]
         return ids
+
+    def _whole_words(self, ebnf: str) -> torch.Tensor:
+        """Tokens that are whole words of the grammar. xgrammar matches bytes, so it also admits a word
+        token that is only a prefix of a literal (" s" of " score"), after which no token fits: a dead end
+        an undertrained model can walk into. With a word-level tokenizer every literal is one token."""
+        hit = self._word_masks.get(ebnf)
+        if hit is None:
+            words = set(re.findall(r'" ([^"\s]+)"', ebnf)) | {str(d) for d in range(10)}
+            hit = torch.tensor([w in words for w in self._id_words], dtype=torch.bool)
+            hit[self.tok.eos_token_id] = True
+            if len(self._word_masks) >= 512:
+                self._word_masks.clear()
+            self._word_masks[ebnf] = hit
+        return hit
 
     def _decode_words(self, ids: list[int]) -> list[str]:
         if self.word_level:
@@ -290,7 +315,10 @@ class TreeGenerator:
         t0 = time.perf_counter()
         self._use("bt")
         ebnf = self.grammar_for(text)
-        ids = self._greedy(self._bt_prompt(text, team), self.max_new_tokens, ebnf)
+        guide = None
+        if self.decoding.coverage and self.word_level and ebnf is not None:
+            guide = CoverageGuide(command_cues(text), self._id_words, self.tok.eos_token_id)
+        ids = self._greedy(self._bt_prompt(text, team), self.max_new_tokens, ebnf, guide)
         words = self._decode_words(ids)
         raw = " ".join(words)
         try:
@@ -301,7 +329,8 @@ class TreeGenerator:
         exp = expand_program(prog, team)
         latency = time.perf_counter() - t0
         path, ahash = self.adapters.get("bt", ("", ""))
-        decoding = {"strategy": "greedy", "grammar": self.decoding.grammar, "max_new_tokens":
+        decoding = {"strategy": "greedy", "grammar": self.decoding.grammar, "coverage": guide is not None,
+                    "forced_continuations": guide.forced if guide is not None else 0, "max_new_tokens":
                     self.max_new_tokens, "grammar_sha": hashlib.sha256((ebnf or "").encode()).hexdigest()[:12],
                     "format": "task-program-v1", "expansion": "llm_mars.llm.expand"}
         return Generation(trees=exp.trees, document=exp.document, program=format_program(prog),

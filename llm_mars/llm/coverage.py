@@ -1,0 +1,182 @@
+"""Coverage-guided decoding: the program must do what the command plainly says.
+
+The grammar (grammar.py) keeps every value to one the command mentions, but a
+small model still (a) stops early, leaving out the last task or two of a long
+command ("... and then announce the score"), and (b) copies a value twice where
+the command gave two ("plates 1 and 2" -> plate 2, plate 2). Those were most of
+the default model's failures on long commands. ``CoverageGuide`` steers greedy
+decoding against both, from cues read off the command:
+
+- the task types a command certainly asks for, from unambiguous words ("funny",
+  "disguise" -> funny_action; "basket" -> fill_basket; "announce", "estimate"
+  -> estimate_score; "wait", "pause" -> wait; "steal", "their plate" ->
+  steal_cake; "home", "base", "end zone" (not "the stack by home") ->
+  return_home; "a cherry on" -> cherry_on_cake);
+- the plate and waypoint numbers it mentions, with how often.
+
+While a cue is not yet covered, the program may not end: the guide masks
+``<eos>``, the grammar continues with ``;`` and a new entry, and the new
+entry's task is one of the missing types. At a plate or waypoint number, a
+number already used as often as the command mentions it gives way to one not
+used yet, when there is one. The model still chooses everything else: who does
+it, the order, the other values. This acts on the word-level tokenizer (our
+model); a generic tokenizer decodes under the grammar alone.
+"""
+from __future__ import annotations
+
+import re
+from collections import Counter
+from dataclasses import dataclass, field
+
+import torch
+
+from .program import TASK_TYPES, WRAPPERS
+
+_CUES: dict[str, re.Pattern[str]] = {
+    "funny_action": re.compile(r"\bfunny\b|\bdisguise\b|\bcostume\b"),
+    "fill_basket": re.compile(r"\bbasket\b"),
+    "estimate_score": re.compile(r"\bannounc\w*|\bestimat\w*|\bpredict\w*|\bdeclare\w*|\bsay the score\b"),
+    "wait": re.compile(r"\bwait\w*|\bpause\w*|\bhold (?:on|still) for\b|\bdo nothing\b|\bidle\b|\bstop for\b"),
+    "steal_cake": re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\btheir (?:cakes?|plates?)\b|"
+                             r"\bopponents?'? (?:cakes?|plates?)\b"),
+    "cherry_on_cake": re.compile(r"\bcherr(?:y|ies) (?:on|to the cake)\b|\bwith a cherry\b|\bput one on\b|"
+                                 r"\bcrown\w*"),
+}
+_HOME = re.compile(r"\b(?:home|base|end zone|start zone|home zone|home area)\b")
+_NOT_A_DESTINATION = frozenset({"by", "near", "beside", "nearest", "closest", "next", "from"})
+_NUMBER = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "first": 1, "second": 2, "third": 3,
+           "fourth": 4, "fifth": 5}
+_NUM = r"(?:\d|one|two|three|four|five|first|second|third|fourth|fifth)"
+_LISTED = {"plate": re.compile(rf"\bplates?\s+({_NUM}(?:\s*(?:,|and|&|or|then)\s*{_NUM})*)"),
+           "waypoint": re.compile(rf"\bwaypoints?\s+({_NUM}(?:\s*(?:,|and|&|or|then)\s*{_NUM})*)")}
+_MAX_FORCED = 4  # continuations the guide may force in one program
+
+
+@dataclass(frozen=True)
+class Cues:
+    """What a command plainly asks for: task types, and mentioned numbers (with counts) per slot."""
+
+    task_types: frozenset[str] = frozenset()
+    numbers: dict[str, Counter[int]] = field(default_factory=dict)  # "plate" | "waypoint" -> mentions
+
+
+def _home_is_a_destination(low: str) -> bool:
+    for m in _HOME.finditer(low):
+        before = low[:m.start()].split()[-2:]
+        if not _NOT_A_DESTINATION & set(before):
+            return True
+    return False
+
+
+def _normal(command: str) -> str:
+    low = command.lower().replace("_", " ").replace("#", " ")
+    low = re.sub(r"\bwp\b", "waypoint", low)
+    low = re.sub(r"\b(plates?|waypoints?) numbers?\b", r"\1", low)
+    return " ".join(low.split())
+
+
+def command_cues(command: str) -> Cues:
+    low = _normal(command)
+    types = {t for t, cue in _CUES.items() if cue.search(low)}
+    if _home_is_a_destination(low):
+        types.add("return_home")
+    numbers: dict[str, Counter[int]] = {}
+    for slot, pattern in _LISTED.items():
+        found: Counter[int] = Counter()
+        for m in pattern.finditer(low):
+            for w in re.findall(_NUM, m.group(1)):
+                found[int(w) if w.isdigit() else _NUMBER[w]] += 1
+        for m in re.finditer(rf"\b(first|second|third|fourth|fifth) {slot}\b", low):  # "our fourth plate"
+            found[_NUMBER[m.group(1)]] += 1
+        numbers[slot] = found
+    return Cues(frozenset(types), numbers)
+
+
+def missing(cues: Cues, words: list[str]) -> tuple[set[str], dict[str, set[int]]]:
+    """The cued task types and numbers a (partial) program does not hold yet."""
+    types = cues.task_types - set(words)
+    used = _numbers_used(words)
+    nums = {slot: {n for n in mentioned if used[slot][n] == 0} for slot, mentioned in cues.numbers.items()}
+    return types, {s: v for s, v in nums.items() if v}
+
+
+def _numbers_used(words: list[str], task: str | None = None) -> dict[str, Counter[int]]:
+    """How often each plate and waypoint number is used (by tasks of type ``task`` only, if given)."""
+    used: dict[str, Counter[int]] = {"plate": Counter(), "waypoint": Counter()}
+    current = None
+    for prev, w in zip([""] + words, words):
+        if w in TASK_TYPES:
+            current = w
+        elif prev in used and w.isdigit() and (task is None or current == task):
+            used[prev][int(w)] += 1
+    return used
+
+
+def _current_task(words: list[str]) -> str | None:
+    return next((w for w in reversed(words) if w in TASK_TYPES), None)
+
+
+# Task types that take a plate or a waypoint: what a continuation for a missing number may be.
+_TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake", "go_to"), "waypoint": ("go_to",)}
+
+
+class CoverageGuide:
+    """Adjusts next-token logits (already grammar-masked) of one program's greedy decoding."""
+
+    def __init__(self, cues: Cues, id_words: list[str], eos_id: int) -> None:
+        self.cues = cues
+        self.words = id_words
+        self.eos = eos_id
+        self.ids = {w: i for i, w in enumerate(id_words)}
+        self.task_ids = {t: self.ids[t] for t in TASK_TYPES if t in self.ids}
+        self.wrapper_ids = [self.ids[w] for w in WRAPPERS if w in self.ids]
+        self.digit_ids = {d: self.ids[str(d)] for d in range(10) if str(d) in self.ids}
+        self.forced = 0
+        self.want: set[str] | None = None  # task types the forced entry may take
+
+    def adjust(self, logits: torch.Tensor, so_far: list[int]) -> torch.Tensor:
+        words = [self.words[i] for i in so_far]
+        allowed = logits > float("-inf")
+        if self.want is not None and any(bool(allowed[i]) for i in self.task_ids.values()):
+            keep = [self.task_ids[t] for t in self.want if t in self.task_ids and bool(allowed[self.task_ids[t]])]
+            if keep:
+                logits = _only(logits, keep)
+            self.want = None
+            return logits
+        if self.want is not None and self.wrapper_ids:
+            logits = logits.clone()
+            logits[self.wrapper_ids] = float("-inf")  # a forced entry is one plain task
+        if words and words[-1] in ("plate", "waypoint"):
+            return self._steer_number(logits, words, words[-1])
+        if int(torch.argmax(logits)) == self.eos and self.forced < _MAX_FORCED:
+            types, nums = missing(self.cues, words)
+            want = set(types) | {t for slot in nums for t in _TAKES[slot]}
+            others = allowed.clone()
+            others[self.eos] = False
+            if want and bool(others.any()):
+                logits = logits.clone()
+                logits[self.eos] = float("-inf")
+                self.forced += 1
+                self.want = want
+        return logits
+
+    def _steer_number(self, logits: torch.Tensor, words: list[str], slot: str) -> torch.Tensor:
+        mentioned = self.cues.numbers.get(slot, Counter())
+        if not mentioned:
+            return logits
+        # Only a repeat within one task type gives way ("plates 1 and 2": build 2, build 2 -> build 2,
+        # build 1); "build on plate 2 and top it with a cherry" uses plate 2 twice, by two task types.
+        used = _numbers_used(words, _current_task(words))[slot]
+        best = int(torch.argmax(logits))
+        chosen = next((d for d, i in self.digit_ids.items() if i == best), None)
+        if chosen is None or mentioned[chosen] == 0 or used[chosen] < mentioned[chosen]:
+            return logits
+        spare = [self.digit_ids[d] for d in mentioned if used[d] < mentioned[d] and d in self.digit_ids
+                 and bool(logits[self.digit_ids[d]] > float("-inf"))]
+        return _only(logits, spare) if spare else logits
+
+
+def _only(logits: torch.Tensor, keep: list[int]) -> torch.Tensor:
+    out = torch.full_like(logits, float("-inf"))
+    out[keep] = logits[keep]
+    return out
