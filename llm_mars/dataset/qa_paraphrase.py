@@ -172,9 +172,141 @@ KERNELS: dict[tuple[str, str], Kernel] = {
          "which of {a} and {b} {verb} more {noun}{when}"),
         ("More {noun}: {a} or {b}{when}?", "{a} vs {b}, {noun}{when}?", "{noun}: {a} or {b}{when}?")),
 }
+# More wordings per type, written after the first evaluation on the held-out families C and D (so those
+# became development sets; family E, written blind afterwards, is the final test): causes, "after the
+# current action", parts of the field, "which one ... the most", counting phrased as "the number of".
+MORE_KERNELS: dict[tuple[str, str], Kernel] = {
+    ("count", "cherries_held"): (
+        ("What's the number of cherries {robot} has right now{when}?", "How full is {robot}'s cherry tank{when}?",
+         "Cherries currently aboard {robot}{when}?", "How many cherries does {robot} have with it{when}?"),
+        ("the number of cherries {robot} currently holds{when}", "how many cherries {robot} has with it{when}"),
+        ("cherries aboard {robot}{when}?", "{robot} cherries now{when}?")),
+    ("count", "layers_held"): (
+        ("What's the number of layers {robot} is carrying{when}?", "How many layers has {robot} got loaded{when}?",
+         "How many cake pieces is {robot} holding{when}?"),
+        ("the number of cake layers {robot} has loaded{when}", "how many layers are loaded on {robot}{when}"),
+        ("layer count on {robot}{when}?", "{robot} layers loaded{when}?")),
+    ("count", "color_layers"): (
+        ("What's the number of {color} layers {robot} has{when}?", "How many {color} pieces is {robot} holding{when}?",
+         "Does {robot} carry any {color} layers, and how many{when}?"),
+        ("the number of {color} layers {robot} carries{when}", "how many {color} pieces {robot} has{when}"),
+        ("{color} layer count on {robot}{when}?", "{robot}, how many {color}{when}?")),
+    ("count", "sorted_cakes"): (
+        ("What's the number of properly stacked cakes {robot} put on plates{when}?",
+         "How many cakes with the right layer order did {robot} place{when}?",
+         "How many brown-yellow-pink cakes has {robot} finished{when}?"),
+        ("the number of legendary cakes {robot} has finished{when}", "how many properly ordered cakes {robot} placed{when}"),
+        ("legendary cake count for {robot}{when}?", "{robot} recipe cakes{when}?")),
+    ("count", "unsorted_cakes"): (
+        ("What's the number of wrongly stacked cakes {robot} put on plates{when}?",
+         "How many cakes in the wrong layer order did {robot} place{when}?",
+         "How many non-recipe cakes has {robot} finished{when}?"),
+        ("the number of unsorted cakes {robot} has finished{when}", "how many badly ordered cakes {robot} placed{when}"),
+        ("unsorted cake count for {robot}{when}?", "{robot} non-legendary cakes{when}?")),
+    ("count", "cherries_collected"): (
+        ("What's the total number of cherries {robot} picked up{when}?", "How many cherries has {robot} grabbed so far{when}?",
+         "How many cherries did {robot} get from the supports{when}?"),
+        ("the total of cherries {robot} has gathered{when}", "how many cherries {robot} grabbed so far{when}"),
+        ("total cherries picked by {robot}{when}?", "{robot} cherry harvest{when}?")),
+    ("count", "cherries_in_basket"): (
+        ("What's the number of cherries {robot} dropped in the basket{when}?",
+         "How many cherries did {robot} score in the basket{when}?", "How many cherries has {robot} basketed{when}?"),
+        ("the number of cherries {robot} put into the basket{when}", "how many cherries {robot} has in the basket{when}"),
+        ("basket cherries by {robot}{when}?", "{robot} cherries basketed{when}?")),
+    ("count", "cakes_stolen"): (
+        ("What's the number of cakes {robot} took off the opponents' plates{when}?",
+         "How many cakes has {robot} snatched from the other team{when}?", "How many enemy cakes did {robot} steal{when}?"),
+        ("the number of cakes {robot} snatched{when}", "how many enemy cakes {robot} stole{when}"),
+        ("cakes snatched by {robot}{when}?", "{robot} thefts{when}?")),
+    ("count", "collisions"): (
+        ("In how many crashes was {robot} involved{when}?", "How many times has {robot} run into something{when}?",
+         "How many impacts did {robot} have{when}?", "How many contacts did {robot} make with other robots{when}?"),
+        ("the number of crashes {robot} was involved in{when}", "how many times {robot} ran into something{when}"),
+        ("crash count for {robot}{when}?", "{robot} bumps{when}?")),
+    ("count", "failures"): (
+        ("What's the number of failed actions for {robot}{when}?", "How many of {robot}'s tasks didn't work{when}?",
+         "How many errors has {robot} had{when}?", "How many actions did {robot} not manage{when}?"),
+        ("the number of errors of {robot}{when}", "how many of {robot}'s actions did not work{when}"),
+        ("error count for {robot}{when}?", "{robot} failed tasks{when}?")),
+    ("state", "at_base"): (
+        ("Is {robot} parked in the home area{when}?", "Has {robot} got back to the start zone{when}?",
+         "Is {robot} inside the end zone yet{when}?", "Is {robot} at its base{when}?"),
+        ("whether {robot} is parked at home{when}", "if {robot} got back to base{when}"),
+        ("{robot} back at base{when}?", "{robot} parked home{when}?")),
+    ("state", "funny_action"): (
+        ("Has {robot} shown its costume{when}?", "Did {robot} do its end-of-match disguise{when}?",
+         "Is {robot} wearing the disguise{when}?", "Did {robot} manage the funny action{when}?"),
+        ("whether {robot} showed the costume{when}", "if {robot} did its disguise{when}"),
+        ("{robot} costume{when}?", "{robot} funny action status{when}?")),
+    ("state", "tree_status"): (
+        ("What state is {robot}'s behavior tree in{when}?", "Is {robot}'s BT done or still going{when}?",
+         "Has {robot} completed its plan{when}?", "Did {robot}'s mission fail{when}?",
+         "Is {robot} finished with its program{when}?"),
+        ("what state {robot}'s tree is in{when}", "whether {robot}'s BT is still going{when}",
+         "if {robot} completed its plan{when}"),
+        ("{robot} BT state{when}?", "{robot} mission status{when}?")),
+    ("state", "estimate"): (
+        ("What total did {robot} say we would get{when}?", "What score did {robot} call out{when}?",
+         "What number did {robot} announce for the score{when}?", "Did {robot} announce any score{when}?"),
+        ("how many points {robot} said it expects{when}", "what score {robot} called out{when}"),
+        ("{robot} score call{when}?", "points announced by {robot}{when}?")),
+    ("location", "robot"): (
+        ("In which part of the table is {robot}{when}?", "Whereabouts is {robot}{when}?",
+         "Where on the field is {robot}{when}?", "Which area is {robot} in{when}?", "Where has {robot} got to{when}?",
+         "What's {robot}'s current location{when}?"),
+        ("which part of the field {robot} is in{when}", "where on the field {robot} is{when}",
+         "the whereabouts of {robot}{when}"),
+        ("{robot} whereabouts{when}?", "{robot} area{when}?", "{robot} where{when}?")),
+    ("location", "opponent"): (
+        ("Which part of the field is {opp} in{when}?", "Whereabouts is {opp}{when}?",
+         "Where on the field did we see {opp}{when}?", "Where has {opp} got to{when}?"),
+        ("which part of the field {opp} is in{when}", "the whereabouts of {opp}{when}"),
+        ("{opp} whereabouts{when}?", "{opp} area{when}?")),
+    ("why_failed", "last_failure"): (
+        ("How come {robot} failed{when}?", "What stopped {robot}{when}?",
+         "Explain why {robot} failed{when}.", "What was the cause of {robot}'s last failure{when}?",
+         "What happened to {robot}'s last action{when}?", "Why couldn't {robot} finish its action{when}?"),
+        ("how come {robot}'s action did not work{when}", "what stopped {robot}{when}", "the cause of {robot}'s last failed action{when}"),
+        ("cause of {robot}'s failure{when}?", "{robot} what went wrong{when}?")),
+    ("doing", "now"): (
+        ("What is {robot} up to right now{when}?", "What task is {robot} on{when}?",
+         "What's {robot} currently executing{when}?", "Which action is {robot} running{when}?"),
+        ("what {robot} is up to{when}", "which action {robot} is running{when}", "what task {robot} was on{when}"),
+        ("{robot} current task{when}?", "{robot} doing what{when}?")),
+    ("next", "next_action"): (
+        ("What does {robot} do after the current action{when}?", "What's {robot} gonna do after this task{when}?",
+         "What is {robot}'s upcoming action{when}?", "Which action follows for {robot}{when}?",
+         "What is {robot} planned to do afterwards{when}?"),
+        ("what {robot} does after the current action{when}", "what {robot} is going to do afterwards{when}",
+         "which action comes after this for {robot}{when}"),
+        ("{robot} upcoming action{when}?", "{robot} then what{when}?")),
+    ("score", "total"): (
+        ("What's the current score of our team{when}?", "How are we doing on points{when}?",
+         "How many points have we earned{when}?", "What do we have on the scoreboard{when}?"),
+        ("how many points we have earned{when}", "what our team's score is{when}"),
+        ("Our total{when}?", "Points so far{when}?")),
+    ("score", "part"): (
+        ("How many points did we get from {part}{when}?", "What did {part} bring us{when}?",
+         "How much of the score is {part}{when}?"),
+        ("how many points we got from {part}{when}", "how much of our score is {part}{when}"),
+        ("{part}: points{when}?", "Value of {part}{when}?")),
+    ("score", "opponent"): (
+        ("What's the score of the opposing team{when}?", "How many points has the enemy got{when}?",
+         "How many points are the opponents on{when}?", "What do they have on the scoreboard{when}?"),
+        ("how many points the opposing team has{when}", "what the enemy's score is{when}"),
+        ("Enemy score{when}?", "Opposing team's points{when}?")),
+    ("compare", "any"): (
+        ("Compare {a} and {b} on {noun}{when}.", "Which robot of ours {verb} the most {noun}{when}?",
+         "Which of the two {verb} more {noun}{when}?", "Who is ahead on {noun}, {a} or {b}{when}?",
+         "Did {a} or {b} {inf} more {noun}{when}?"),
+        ("which of them {verb} the most {noun}{when}", "who is ahead on {noun}{when}",
+         "which of the two robots {verb} more {noun}{when}"),
+        ("{noun}, {a} vs {b}{when}?", "Most {noun}: {a} or {b}{when}?")),
+}
 LEAD_INS: tuple[str, ...] = ("Tell me", "Can you tell me", "Could you tell me", "I'd like to know", "I want to know",
                              "Do you know", "Please tell me", "Let me know", "I wonder", "Show me",
-                             "Report", "Give me")
+                             "Report", "Give me", "I need to know", "Check", "Find out", "Explain",
+                             "Any idea", "Remind me")
 FILLERS: tuple[str, ...] = ("Hey,", "So,", "Quick question:", "Okay,", "Operator here:", "Hi,")
 _KEYBOARD = "qwertyuiopasdfghjklzxcvbnm"
 KINDS_WITHOUT_ROBOT = frozenset({("score", "total"), ("score", "part"), ("score", "opponent")})
@@ -202,7 +334,7 @@ def _typo(rng: np.random.Generator, text: str, protect: set[str]) -> str:
 def paraphrase(rng: np.random.Generator, key: tuple[str, str], slots: dict[str, str],
                time_phrase: str | None) -> str:
     """One wording of question type ``key`` with its slots filled; ``time_phrase`` like "at 40 s" or None."""
-    direct, indirect, terse = KERNELS[key]
+    direct, indirect, terse = (a + b for a, b in zip(KERNELS[key], MORE_KERNELS.get(key, ((), (), ()))))
     form = float(rng.random())
     front_time = time_phrase is not None and rng.random() < 0.3
     when = "" if time_phrase is None or front_time else " " + time_phrase

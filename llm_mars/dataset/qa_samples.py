@@ -44,9 +44,11 @@ if TYPE_CHECKING:
 
 STAGE_ID = 702
 # A, B: fixed templates (train); P: the paraphrase engine (qa_paraphrase.py, train); C: fixed templates
-# held out; D: held out, written blind by someone who never saw A, B, C or P (data/qa_family_d.json),
-# drawn only when asked for (the QA evaluation), never by the dataset.
-SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "C": "test", "D": "test"}
+# held out; D and E: held out, each written blind by someone who never saw A, B, C or P
+# (data/qa_family_d.json, qa_family_e.json), drawn only when asked for (the QA evaluation), never by the
+# dataset. C and D were looked at while the engine was extended (development sets); E never was.
+SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "C": "test", "D": "test", "E": "test"}
+BLIND_FAMILIES = ("D", "E")  # data/qa_family_<letter>.json, each written by someone who saw no other wording
 FAMILY_WEIGHTS: dict[str, float] = {"A": 0.22, "B": 0.22, "P": 0.44, "C": 0.12}  # one sample in eight held out
 
 Families = tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]
@@ -222,11 +224,33 @@ def _family(rng: np.random.Generator) -> str:
     return letters[int(rng.choice(len(letters), p=list(FAMILY_WEIGHTS.values())))]
 
 
-@lru_cache(maxsize=1)
-def family_d() -> dict[str, tuple[str, ...]]:
-    """The blind held-out wordings, by "kind.subject" ("compare.<subject>" per compared count)."""
-    raw = json.loads(resources.files("llm_mars.data").joinpath("qa_family_d.json").read_text())
+@lru_cache(maxsize=None)
+def blind_family(letter: str) -> dict[str, tuple[str, ...]]:
+    """A blind held-out family's wordings, by "kind.subject" ("compare.<subject>" per compared count)."""
+    if letter not in BLIND_FAMILIES:
+        raise ValueError(f"no blind family {letter!r}; there are {', '.join(BLIND_FAMILIES)}")
+    raw = json.loads(resources.files("llm_mars.data").joinpath(f"qa_family_{letter.lower()}.json").read_text())
     return {k: tuple(v) for k, v in raw.items() if not k.startswith("_")}
+
+
+def family_d() -> dict[str, tuple[str, ...]]:
+    return blind_family("D")
+
+
+def _normal_template(t: str) -> str:
+    return t.lower().rstrip("?. ")
+
+
+@lru_cache(maxsize=1)
+def training_templates() -> frozenset[str]:
+    """Every whole wording a training family can produce (A, B, and the engine's direct and terse forms),
+    normalised: a held-out question with one of these templates is not a new wording."""
+    from .qa_paraphrase import KERNELS, MORE_KERNELS
+
+    out = {_normal_template(t) for fams in FAMILIES.values() for fam in fams[:2] for t in fam}
+    for kernels in (KERNELS, MORE_KERNELS):
+        out |= {_normal_template(t) for direct, _, terse in kernels.values() for t in direct + terse}
+    return frozenset(out)
 
 
 def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], match_id: str,
@@ -240,6 +264,7 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     kind = str(_pick(rng, sorted({k for k, _ in keys})))  # kinds evenly, then a subject of the kind
     subject = str(_pick(rng, [s for k, s in keys if k == kind]))
     letter = _family(rng) if family is None else family
+    template: str | None = None
     if letter in "ABC":
         template = str(_pick(rng, FAMILIES[(kind, subject)]["ABC".index(letter)]))
     ctx = contexts[(robot, t_ns)]
@@ -270,9 +295,9 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     if letter == "P":
         question = paraphrase(rng, (kind, subject), slots, when.strip() or None)
     else:
-        if letter == "D":
-            template = str(_pick(rng, family_d()[f"{kind}.{q_subject if kind == 'compare' else subject}"]))
-        question = template.format(**slots)
+        if letter in BLIND_FAMILIES:
+            template = str(_pick(rng, blind_family(letter)[f"{kind}.{q_subject if kind == 'compare' else subject}"]))
+        question = str(template).format(**slots)
     question = question[:1].upper() + question[1:]
     q_robot = robot if kind not in ("score", "compare") and subject != "opponent" else None
     query = Query(kind, q_subject, q_robot, at_s, param)
@@ -281,7 +306,7 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
             "kind": kind,
             "subject": q_subject, "family": f"{kind}.{subject}.{letter}", "split": SPLIT_OF_FAMILY[letter],
             "robot": robot, "at_s": round(t_ns / NS_PER_S, 1), "when_named": at_s is not None, "match": match_id,
-            "param": param}
+            "param": param, "new_wording": template is not None and _normal_template(template) not in training_templates()}
 
 
 def sample_times(records: Sequence[Record], rng: np.random.Generator, cfg: QAConfig) -> list[int]:

@@ -34,7 +34,11 @@ from .questions import Query
 from .reference import answer_query
 
 STAGE_ID = 703  # the evaluation's own RNG stream (the dataset uses 702)
-HELD_OUT = ("C", "D")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split (D: written blind)
+HELD_OUT = ("C", "D", "E")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split
+# C: fixed templates; D, E: written blind. C and D were looked at while the training wordings were extended;
+# E never was: it is the final test.
+FAMILY_ROLE = {"C": "held-out templates (development)", "D": "written blind (development)",
+               "E": "written blind, never looked at (final test)"}
 
 
 @dataclass(frozen=True)
@@ -108,6 +112,10 @@ def evaluate_qa(answerer: Answerer, logs: Sequence[str | Path], cfg: QAEvalConfi
         fam = by_family[str(s["family"])[-1]]
         fam[0] += 1
         fam[1] += g.correct
+        if s["new_wording"]:
+            novel = by_family[str(s["family"])[-1] + " new wordings only"]
+            novel[0] += 1
+            novel[1] += g.correct
         correct += g.correct
         exact += answer == s["answer"]
         invented += bool(g.invented_facts)
@@ -150,8 +158,8 @@ def write_report(result: dict[str, Any], out_dir: str | Path) -> Path:
     lines += [f"| {k} | {v['questions']} | {100 * v['accuracy']:.1f}% |" for k, v in result["by_kind"].items()]
     lines += [f"| **all** | {result['questions']} | **{100 * result['accuracy']:.1f}%** |", "",
               "| held-out family | questions | accuracy |", "|---|---|---|"]
-    lines += [f"| {k}{' (written blind)' if k == 'D' else ''} | {v['questions']} | {100 * v['accuracy']:.1f}% |"
-              for k, v in result["by_family"].items()]
+    lines += [f"| {k}: {FAMILY_ROLE.get(k, 'its questions whose wording no training family has')} | "
+              f"{v['questions']} | {100 * v['accuracy']:.1f}% |" for k, v in result["by_family"].items()]
     lines += ["",
               f"Seed paper (expert-graded): {100 * SEED_PAPER_QA:.1f}%. Exact canonical sentence: "
               f"{100 * result['exact_sentence']:.1f}%. Answers with an invented fact: "

@@ -10,7 +10,7 @@ import numpy as np
 from llm_mars.dataset.qa_samples import (
     COMPARE_WORDS, FAMILIES, QAConfig, family_d, generate_qa_samples, make_sample, samples_from_matches, write_jsonl,
 )
-from llm_mars.dataset.qa_paraphrase import KERNELS
+from llm_mars.dataset.qa_paraphrase import KERNELS, MORE_KERNELS
 from llm_mars.qa.context import contexts_at
 from llm_mars.qa.query_text import parse_query
 from llm_mars.qa.grader import grade, truth
@@ -27,7 +27,7 @@ def samples():
 
 def test_samples_have_the_training_format_and_every_kind(samples):
     keys = {"context", "question", "answer", "query", "kind", "family", "split", "subject", "robot", "at_s",
-            "when_named", "match", "param"}
+            "when_named", "match", "param", "new_wording"}
     assert all(set(s) == keys for s in samples)
     assert all(isinstance(s["context"], str) and s["context"].startswith("<qa>") for s in samples)
     kinds = Counter(s["kind"] for s in samples)
@@ -133,6 +133,10 @@ def test_blind_family_d_covers_every_question_type_and_is_only_drawn_on_request(
 
 
 def test_no_engine_wording_is_a_held_out_template():
-    for key, forms in KERNELS.items():
-        held_out = set(FAMILIES[key][2])
-        assert not held_out & {k for form in forms for k in form}, key
+    blind = {t.lower().rstrip("?. ") for ts in family_d().values() for t in ts}
+    for key in KERNELS:
+        engine = {k for kernels in (KERNELS, MORE_KERNELS) for form in kernels.get(key, ()) for k in form}
+        assert not {t.lower().rstrip("?. ") for t in FAMILIES[key][2]} & {k.lower().rstrip("?. ") for k in engine}, key
+        # The wordings added after the first evaluation on D must not be D's (the first set was written before).
+        added = {k.lower().rstrip("?. ") for form in MORE_KERNELS.get(key, ()) for k in form}
+        assert not blind & added, key

@@ -41,7 +41,7 @@ def test_a_reader_that_gets_questions_wrong_is_graded_wrong(logs):
     assert result["accuracy"] < 0.3
     assert result["errors"] and all(e["expected"] != e["got"] or e["missing"] or e["wrong"]
                                     for e in result["errors"])
-    assert set(result["by_family"]) == {"C", "D"}
+    assert {"C", "D", "E"} <= set(result["by_family"])
 
 
 def test_the_same_seed_asks_the_same_questions_and_the_report_is_written(logs, tmp_path):
