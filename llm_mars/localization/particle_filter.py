@@ -143,19 +143,17 @@ def motion_model(
         + config.odom_floor_sigma_rad
     )
     noise = rng.standard_normal((n, 3))  # (N, 3)
-    noise *= (sigma_t, sigma_t, sigma_r)
-    delta = np.array((dx_m, dy_m, dyaw_rad))
     if config.odom_slip_fraction > 0.0 and (dist_m > 0.0 or dyaw_rad != 0.0):
         u = rng.random(n)  # (N,)
         # u < f: slipped, keep the part u / f in [0, 1) of the reported motion.
         part = np.where(u < config.odom_slip_fraction, u * (1.0 / config.odom_slip_fraction), 1.0)
-        inc = np.multiply.outer(part, delta)  # (N, 3)
-        inc += noise
+        ndx = dx_m * part + sigma_t * noise[:, 0]
+        ndy = dy_m * part + sigma_t * noise[:, 1]
+        ndyaw = dyaw_rad * part + sigma_r * noise[:, 2]
     else:
-        inc = noise
-        inc += delta
-    # The three columns at once, element by element the same sums as one column at a time.
-    ndx, ndy, ndyaw = inc[:, 0], inc[:, 1], inc[:, 2]
+        ndx = dx_m + sigma_t * noise[:, 0]
+        ndy = dy_m + sigma_t * noise[:, 1]
+        ndyaw = dyaw_rad + sigma_r * noise[:, 2]
     mid = particles[:, 2] + 0.5 * ndyaw
     c, s = np.cos(mid), np.sin(mid)
     out = np.empty_like(particles)
