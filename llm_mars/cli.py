@@ -173,7 +173,7 @@ def cmd_ask(args: argparse.Namespace) -> int:
 
         answerer = answer_from_facts
     elif args.qa_adapter:
-        answerer = _generator(None, None, args.qa_adapter).answer
+        answerer = _generator(None, None, args.qa_adapter).qa_answerer()
     result = ask(args.log, args.question, robot=args.robot, at_s=args.at, answerer=answerer)
     if args.json:
         _print_json(result.__dict__)

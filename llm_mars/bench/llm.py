@@ -69,6 +69,7 @@ def run(quick: bool = False) -> dict[str, Any]:
         "config": {"quick": quick, "commands_per_task_count": per_n, "split": "test", "data_seed": 123},
         "peer": PEER,
     }
+    result["ask"] = _ask_latency(gen, quick)
     if not quick:
         t0 = time.perf_counter()
         held = evaluate_samples(gen, [s for items in chosen.values() for s in items])
@@ -80,3 +81,41 @@ def run(quick: bool = False) -> dict[str, Any]:
             result["seed60"] = None
         result["accuracy_eval_s"] = time.perf_counter() - t0
     return result
+
+
+ASK_QUESTIONS = ("How many cherries has Orange Shogun collected?", "Why did Black Samurai stop at 40 s?",
+                 "What is the score at 60 s?", "Where is opponent 1?", "What will Black Samurai do next?",
+                 "Who collected more cherries, Black Samurai or Orange Shogun?")
+
+
+def _ask_latency(gen: Any, quick: bool) -> dict[str, Any]:
+    """``ask`` on a real 100 s match log (camera, scans): in a process that holds the model (chat, a
+    service), and as a fresh ``llm-mars ask`` command (Python, torch and the model loaded each time)."""
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    from ..qa.ask import ask
+    from .match_log import record_match
+
+    with tempfile.TemporaryDirectory() as tmp:
+        log = record_match(Path(tmp) / "match.mcap", match_s=20.0 if quick else 100.0)
+        answerer = gen.qa_answerer()
+        ask(log, ASK_QUESTIONS[0], answerer=answerer)  # warm-up: the first read of a file
+        warm = []
+        for q in ASK_QUESTIONS * (1 if quick else 3):
+            t0 = time.perf_counter()
+            ask(log, q, answerer=answerer)
+            warm.append(time.perf_counter() - t0)
+        cold = []
+        for q in ASK_QUESTIONS[:1 if quick else 3]:
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "llm_mars.cli", "ask", str(log), q, "--answerer", "qa"],
+                           check=True, capture_output=True)
+            cold.append(time.perf_counter() - t0)
+        return {"log_mb": round(log.stat().st_size / 1e6, 1), "match_s": 20.0 if quick else 100.0,
+                "model_resident_median_s": statistics.median(warm), "model_resident_max_s": max(warm),
+                "fresh_command_median_s": statistics.median(cold), "goal_s": 1.0,
+                "note": "model_resident: ask() with the qa adapter loaded (chat, a service); fresh_command: "
+                        "`llm-mars ask LOG Q --answerer qa` as a new process"}

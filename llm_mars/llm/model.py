@@ -8,11 +8,12 @@ Loss is on what follows <out> / <ans> only.
 """
 from __future__ import annotations
 
-import hashlib
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from transformers import LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+
+from .hashing import folder_hash  # noqa: F401  (re-exported: callers import it from here)
 
 IGNORE_INDEX = -100
 
@@ -78,17 +79,6 @@ def target_ids(tok: PreTrainedTokenizerFast, text: str, program: bool = False) -
     if eos is None:
         raise ValueError("the tokenizer has no eos token; generation could not stop")
     return list(tok(text, add_special_tokens=False)["input_ids"]) + [eos]
-
-
-def folder_hash(path: str | Path) -> str:
-    """sha256 (first 16 hex) over a model/adapter folder's weight and config files, in name order."""
-    h = hashlib.sha256()
-    root = Path(path)
-    for f in sorted(root.iterdir()):
-        if f.suffix in (".safetensors", ".json") and f.name != "train_info.json":
-            h.update(f.name.encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()[:16]
 
 
 def config_dict(cfg: ModelConfig) -> dict[str, object]:

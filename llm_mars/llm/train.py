@@ -411,7 +411,17 @@ def install_weights(run_dir: str | Path, target: str | Path | None = None) -> di
             shutil.rmtree(dest / name)
         shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("README.md"))
         hashes[name] = folder_hash(dest / name)
+    write_qa_onnx(dest)
     return hashes
+
+
+def write_qa_onnx(model_root: str | Path) -> Path:
+    """Export the qa adapter of a model folder (base/, bt/, qa/) to model_root/qa.onnx (see onnx_qa.py)."""
+    from .generate import TreeGenerator
+    from .onnx_qa import ONNX_NAME, export_qa_onnx
+
+    root = Path(model_root)
+    return export_qa_onnx(TreeGenerator(root / "base", root / "bt", root / "qa"), root / ONNX_NAME)
 
 
 def main_default(out_root: str = "/tmp/lm_run", base_minutes: float = 30.0, bt_minutes: float = 6.0,

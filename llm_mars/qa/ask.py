@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+from pathlib import Path
 from dataclasses import dataclass
 from typing import Callable
 
@@ -73,24 +74,46 @@ _DEFAULT_ANSWERER: QueryAnswerer | None = None
 
 
 def default_answerer() -> QueryAnswerer:
-    """The LM's qa adapter when the shipped model has one, else the reference answerer."""
+    """The shipped qa adapter when there is one, else the reference answerer.
+
+    The adapter runs from its ONNX export when that matches the shipped folders (no torch: a fresh
+    ``llm-mars ask`` answers in well under a second), else on torch with the whole model."""
     global _DEFAULT_ANSWERER
     if _DEFAULT_ANSWERER is None:
         try:
             from importlib import resources
 
-            if not resources.files("llm_mars.data").joinpath("model", "base", "config.json").is_file():
+            root = resources.files("llm_mars.data").joinpath("model")
+            if not root.joinpath("base", "config.json").is_file():
                 # No shipped weights: say so without importing torch and transformers (~5 s per `ask`).
                 raise FileNotFoundError("no shipped model")
-            from ..llm.generate import load_default_model
-
-            model = load_default_model()
-            if "qa" not in getattr(model, "adapters", {}):
-                raise FileNotFoundError("the shipped model has no qa adapter")
-            _DEFAULT_ANSWERER = model.qa_answerer()
+            _DEFAULT_ANSWERER = _onnx_answerer(Path(str(root))) or _torch_answerer()
         except (ImportError, FileNotFoundError, OSError, ValueError):
             _DEFAULT_ANSWERER = REFERENCE
     return _DEFAULT_ANSWERER
+
+
+def _onnx_answerer(root: Path) -> QueryAnswerer | None:
+    from ..llm.hashing import folder_hash
+    from ..llm.onnx_qa import ONNX_NAME, OnnxQueryReader
+
+    path = root / ONNX_NAME
+    if not path.is_file() or not (root / "qa").is_dir():
+        return None
+    reader = OnnxQueryReader(path, root / "base" / "tokenizer.json")
+    qa_hash = folder_hash(root / "qa")
+    if reader.meta.get("qa_adapter_hash") != qa_hash or reader.meta.get("base_hash") != folder_hash(root / "base"):
+        return None  # an export of other weights: the torch path reads the folders themselves
+    return QueryAnswerer("qa", reader, qa_hash)
+
+
+def _torch_answerer() -> QueryAnswerer:
+    from ..llm.generate import load_default_model
+
+    model = load_default_model()
+    if "qa" not in getattr(model, "adapters", {}):
+        raise FileNotFoundError("the shipped model has no qa adapter")
+    return model.qa_answerer()
 
 
 def answerer_name(answerer: Answerer) -> str:
