@@ -331,6 +331,10 @@ def _eval_qa(args: argparse.Namespace) -> int:
         logs = record_eval_logs(out / "logs")
     if args.answerer == "reference":
         answerer = REFERENCE
+    elif args.qa_adapter is None:
+        from .qa.ask import default_answerer
+
+        answerer = default_answerer()  # the shipped qa adapter (its ONNX export when it matches)
     else:
         answerer = _generator(None, None, args.qa_adapter).qa_answerer()
     bar = tqdm(total=args.questions, desc="questions", disable=not sys.stderr.isatty())
