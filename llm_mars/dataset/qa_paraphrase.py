@@ -303,6 +303,52 @@ MORE_KERNELS: dict[tuple[str, str], Kernel] = {
          "which of the two robots {verb} more {noun}{when}"),
         ("{noun}, {a} vs {b}{when}?", "Most {noun}: {a} or {b}{when}?")),
 }
+# A third set, after the second evaluation on C and D: past-tense "what did it do", "going to do after the
+# current task", "scored" for our own points, "compare the number of", states of a "BT", score guesses.
+ROUND_3_KERNELS: dict[tuple[str, str], Kernel] = {
+    ("doing", "now"): (
+        ("What was {robot} busy doing{when}?", "What was {robot} up to{when}?", "What has {robot} been doing{when}?",
+         "What did {robot} get up to{when}?", "Which task was {robot} on{when}?"),
+        ("what {robot} did{when}", "what {robot} has been doing{when}"),
+        ("{robot} activity now{when}?", "{robot}: doing{when}?")),
+    ("next", "next_action"): (
+        ("What's {robot} going to do after the current task{when}?", "What will {robot} do after this action{when}?",
+         "After the current task, what does {robot} do{when}?", "What's {robot}'s plan after this step{when}?",
+         "What's the following action for {robot}{when}?"),
+        ("what {robot} is going to do after the current task{when}", "what {robot} has planned next{when}",
+         "what comes after the current task for {robot}{when}"),
+        ("{robot} after current task{when}?", "{robot} following action{when}?")),
+    ("score", "total"): (
+        ("How many points has our side scored{when}?", "How many points have we scored{when}?",
+         "What has our team scored{when}?", "How many points did we score{when}?", "How much have we scored{when}?"),
+        ("how many points our team has scored{when}", "what we have scored{when}"),
+        ("Points scored by us{when}?", "Our team's points{when}?")),
+    ("score", "opponent"): (
+        ("How many points has the other side scored{when}?", "What has the other team scored{when}?",
+         "How much did the enemy score{when}?"),
+        ("how many points the opponents have scored{when}", "what the other team scored{when}"),
+        ("Points scored by them{when}?", "The opponents' points{when}?")),
+    ("score", "part"): (
+        ("How much have we earned through {part}{when}?", "How many points did {part} make{when}?",
+         "What did we get for {part}{when}?"),
+        ("how much we earned with {part}{when}", "what we got for {part}{when}"),
+        ("Earned with {part}{when}?", "Points made by {part}{when}?")),
+    ("state", "tree_status"): (
+        ("What's the state of {robot}'s BT{when}?", "In what state is {robot}'s behavior tree{when}?",
+         "Where is {robot}'s tree at{when}?", "Is {robot}'s BT running or finished{when}?"),
+        ("the state of {robot}'s BT{when}", "whether {robot}'s tree is running or finished{when}"),
+        ("{robot} tree state{when}?", "state of {robot}'s BT{when}?")),
+    ("state", "estimate"): (
+        ("What was the score guess of {robot}{when}?", "What score did {robot} guess{when}?",
+         "What was the guessed score from {robot}{when}?", "Which estimate did {robot} call{when}?"),
+        ("the score {robot} guessed{when}", "what estimate {robot} gave for our points{when}"),
+        ("{robot} guess{when}?", "{robot} score guess{when}?")),
+    ("compare", "any"): (
+        ("Compare the number of {noun} of {a} and {b}{when}.", "Compare {a} with {b}: who {verb} more {noun}{when}?",
+         "Of {a} and {b}, which {verb} more {noun}{when}?", "Which robot, {a} or {b}, {verb} the most {noun}{when}?"),
+        ("the number of {noun} of {a} compared with {b}{when}", "which of {a} and {b} {verb} the most {noun}{when}"),
+        ("{a} or {b}, more {noun}{when}?", "Compare {noun}: {a}, {b}{when}.")),
+}
 LEAD_INS: tuple[str, ...] = ("Tell me", "Can you tell me", "Could you tell me", "I'd like to know", "I want to know",
                              "Do you know", "Please tell me", "Let me know", "I wonder", "Show me",
                              "Report", "Give me", "I need to know", "Check", "Find out", "Explain",
@@ -334,7 +380,8 @@ def _typo(rng: np.random.Generator, text: str, protect: set[str]) -> str:
 def paraphrase(rng: np.random.Generator, key: tuple[str, str], slots: dict[str, str],
                time_phrase: str | None) -> str:
     """One wording of question type ``key`` with its slots filled; ``time_phrase`` like "at 40 s" or None."""
-    direct, indirect, terse = (a + b for a, b in zip(KERNELS[key], MORE_KERNELS.get(key, ((), (), ()))))
+    direct, indirect, terse = (a + b + c for a, b, c in zip(KERNELS[key], MORE_KERNELS.get(key, ((), (), ())),
+                                                           ROUND_3_KERNELS.get(key, ((), (), ()))))
     form = float(rng.random())
     front_time = time_phrase is not None and rng.random() < 0.3
     when = "" if time_phrase is None or front_time else " " + time_phrase
