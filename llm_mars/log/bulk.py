@@ -37,6 +37,7 @@ class RawBatch:
     log_times_ns: list[int]
     data: list[bytes]
     recovered: bool  # read by LogReader's scan of an unfinished file
+    schema_of: dict[str, str] | None = None  # topic -> schema name (the fast scan fills it)
 
 
 def _decompress(compression: str, data: bytes, size: int) -> bytes:
@@ -53,8 +54,9 @@ def _decompress(compression: str, data: bytes, size: int) -> bytes:
     raise ValueError(f"unknown chunk compression {compression!r}")
 
 
-def _fast_scan(path: Path) -> RawBatch | None:
-    """Read every chunk through the summary's chunk index; None where the file does not allow it."""
+def _fast_scan(path: Path, wanted: set[str] | None = None) -> RawBatch | None:
+    """Read every chunk through the summary's chunk index, keeping the messages of the ``wanted`` topics
+    (None: all); None where the file does not allow it."""
     with open(path, "rb") as f:
         try:
             summary = make_reader(f).get_summary()
@@ -63,6 +65,11 @@ def _fast_scan(path: Path) -> RawBatch | None:
         if summary is None or not summary.chunk_indexes:
             return None
         channel_topic = {cid: ch.topic for cid, ch in summary.channels.items()}
+        schema_of = {ch.topic: (summary.schemas[ch.schema_id].name if ch.schema_id in summary.schemas else "")
+                     for ch in summary.channels.values()}
+        keep = {cid for cid, t in channel_topic.items() if wanted is None or t in wanted}
+        if not keep:
+            return RawBatch([], [], [], recovered=False, schema_of=schema_of)
         topics: list[str] = []
         times: list[int] = []
         data: list[bytes] = []
@@ -95,14 +102,14 @@ def _fast_scan(path: Path) -> RawBatch | None:
                 content = pos + 9
                 if buf[pos] == _OP_MESSAGE:
                     channel_id, _, log_time, _ = _MSG_HEAD(buf, content)
-                    topic = channel_topic.get(channel_id)
-                    if topic is None:
+                    if channel_id in keep:
+                        topics.append(channel_topic[channel_id])
+                        times.append(log_time)
+                        data.append(buf[content + _MSG_HEAD_SIZE : content + length])
+                    elif channel_id not in channel_topic:
                         return None
-                    topics.append(topic)
-                    times.append(log_time)
-                    data.append(buf[content + _MSG_HEAD_SIZE : content + length])
                 pos = content + length
-    return RawBatch(topics, times, data, recovered=False)
+    return RawBatch(topics, times, data, recovered=False, schema_of=schema_of)
 
 
 def scan_messages(path: str | os.PathLike[str]) -> RawBatch:

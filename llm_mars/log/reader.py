@@ -141,6 +141,16 @@ class LogReader:
                     schema = self._scan.schemas.get(ch.schema_id)
                     yield RawMessage(ch.topic, schema.name if schema else "", m.log_time, m.data)
             return
+        from .bulk import _fast_scan
+
+        # Chunks walked with struct (CRCs checked): mcap's reader builds an object per record of every
+        # topic, ~8x slower, and a QA context or a consumer reads a few topics of a 27 MB log.
+        batch = _fast_scan(self.path, wanted)
+        if batch is not None:
+            schema_of = batch.schema_of or {}
+            for topic, t, data in zip(batch.topics, batch.log_times_ns, batch.data):
+                yield RawMessage(topic, schema_of.get(topic, ""), t, data)
+            return
         with open(self.path, "rb") as f:
             try:
                 # CRCs checked: a damaged chunk is an error here, not garbage handed to the decoder.
