@@ -35,32 +35,105 @@ class ValueSet:
     numbers: frozenset[int] | None = None
     colors: frozenset[str] | None = None
     supports: frozenset[str] | None = None
+    typed: tuple[tuple[str, frozenset[int]], ...] = ()  # (kind, numbers of that kind), see typed_numbers
+
+    def for_slot(self, kind: str) -> frozenset[int] | None:
+        """The numbers a slot of this kind may take: those said as of its kind and those said as of no
+        kind ("three from the south one"), not those said as of another kind; else all said."""
+        if self.numbers is None:
+            return None
+        typed = dict(self.typed)
+        of_a_kind = frozenset().union(*typed.values()) if typed else frozenset()
+        return (typed.get(kind, frozenset()) | (self.numbers - of_a_kind)) or self.numbers
 
 
 FULL = ValueSet()
 
 
-def command_numbers(command: str) -> set[int]:
-    words = tokenize_words(command)
-    out: set[int] = set()
+def _number_spans(words: list[str]) -> list[tuple[int, int, int]]:
+    """(value, first word, last word) of every number a command says: digits, words, tens compounds."""
+    out: list[tuple[int, int, int]] = []
+    start = -1
     digits = ""
     for i, w in enumerate(words + [""]):
         if w.isdigit() and len(w) == 1:
+            start = i if not digits else start
             digits += w
             continue
         if digits:
-            out.add(int(digits))
+            out.append((int(digits), start, i - 1))
             digits = ""
         if w in _TENS:
-            out.add(_TENS[w])
+            out.append((_TENS[w], i, i))
             nxt = words[i + 1] if i + 1 < len(words) else ""
-            nxt = words[i + 2] if nxt == "-" and i + 2 < len(words) else nxt
+            j = i + 2 if nxt == "-" else i + 1
+            nxt = words[j] if nxt == "-" and j < len(words) else nxt
             if 0 < _WORD_NUMBERS.get(nxt, 0) < 10:
-                out.add(_TENS[w] + _WORD_NUMBERS[nxt])
+                out.append((_TENS[w] + _WORD_NUMBERS[nxt], i, j))
         elif w in _WORD_NUMBERS:
-            out.add(_WORD_NUMBERS[w])
+            out.append((_WORD_NUMBERS[w], i, i))
     # "1st"/"2nd" arrive as digit + suffix words, already read as digits above.
     return out
+
+
+def command_numbers(command: str) -> set[int]:
+    return {v for v, _, _ in _number_spans(tokenize_words(command))}
+
+
+# What a number is of, from the words around it ("plate 2", "plates 1 and 3", "wait two seconds",
+# "at least six cherries", "retry 3 times"): a slot then admits only its own kind of number when the
+# command says some. Without this, "pink stack 1, wait two seconds" let the model write "wait 1".
+_BEFORE = {"plate": {"plate", "plates"}, "stack": {"stack", "stacks"}, "waypoint": {"waypoint", "waypoints", "wp", "point"},
+           "retry": {"retry", "retries"}}
+_AFTER = {"sec": {"seconds", "second", "s", "sec", "secs"}, "count": {"cherries", "cherry"},
+          "retry": {"times", "tries", "attempts", "retries"}, "plate": {"plate", "plates"},
+          "waypoint": {"waypoint"}, "stack": {"stack", "stacks"}}
+_SKIP = {"number", "#", "no", "nr", "the", "our", "their", "opponent", "opponents", "'", "s", "yellow", "brown",
+         "pink", "more", "than", "least", "at", "most", "up", "to", "exactly", "only", "extra", "_", "-"}
+_COLORS = {"yellow", "brown", "pink"}
+_LIST = {",", "and", "or", "&", "then"}
+
+
+def _misspelt(word: str, of: set[str]) -> bool:
+    """"secnods", "cherires": a unit word with a typo (commands have them) still says what a number is of."""
+    import difflib
+
+    return len(word) >= 5 and bool(difflib.get_close_matches(word, [w for w in of if len(w) >= 5], n=1, cutoff=0.75))
+
+
+def typed_numbers(command: str) -> dict[str, frozenset[int]]:
+    """Numbers of each kind the command says: plate, stack, waypoint, sec, count, retry."""
+    words = tokenize_words(command)
+    spans = _number_spans(words)
+    kinds: list[set[str]] = []
+    for value, a, b in spans:
+        k: set[str] = set()
+        i = a - 1
+        while i >= 0 and words[i] in _SKIP - {"the"}:
+            i -= 1
+        prev = words[i] if i >= 0 else ""
+        k |= {kind for kind, ws in _BEFORE.items() if prev in ws}
+        if a > 0 and words[a - 1] in _COLORS:
+            k.add("stack")  # "pink 2", "brown one": a stack by its colour
+        if not k and {"least", "most"} & set(words[i + 1:a]):
+            k.add("count")  # "at least six (cherries) into the basket"
+        nxt = words[b + 1] if b + 1 < len(words) else ""
+        if nxt in ("more", "extra", "of") or nxt in _COLORS:  # "the third brown stack", "six more cherries"
+            nxt = words[b + 2] if b + 2 < len(words) else ""
+        elif nxt == "or" and b + 3 < len(words) and words[b + 2] == "more":  # "3 or more cherries"
+            nxt = words[b + 3]
+        k |= {kind for kind, ws in _AFTER.items() if nxt in ws or _misspelt(nxt, ws)}
+        if not k and prev in _LIST and kinds:
+            # "plates 1 and 3", "stacks 2, 3": a listed number is of the kind of the one before it
+            j = len(kinds) - 1
+            if spans[j][2] >= i - 1:
+                k = set(kinds[j])
+        kinds.append(k)
+    out: dict[str, set[int]] = {}
+    for (value, _, _), k in zip(spans, kinds):
+        for kind in k:
+            out.setdefault(kind, set()).add(value)
+    return {kind: frozenset(v) for kind, v in out.items()}
 
 
 def command_values(command: str) -> ValueSet:
@@ -74,7 +147,13 @@ def command_values(command: str) -> ValueSet:
     numbers = command_numbers(command)
     if "home" in words and words & {"stack", "stacks", "layers", "one"}:
         numbers |= {3, 4}  # the yellow and pink stacks beside either team's home are number 3 and 4
-    return ValueSet(frozenset(numbers), colors or None, frozenset(supports) or None)
+    typed = typed_numbers(command)
+    seq = tokenize_words(command)
+    if any(w == "home" and {"by", "near", "next", "beside", "closest", "nearest"} & set(seq[max(0, i - 3):i])
+           for i, w in enumerate(seq)):
+        typed = {**typed, "stack": typed.get("stack", frozenset()) | {3, 4}}  # "the yellow stack by home"
+    return ValueSet(frozenset(numbers), colors or None, frozenset(supports) or None,
+                    tuple(sorted(typed.items())))
 
 
 def _alts(literals: list[str]) -> str:
@@ -118,12 +197,12 @@ def program_ebnf(values: ValueSet = FULL) -> str:
         "plate": '" plate" nplate',
         "support": '" support" ' + _words(values.supports, SUPPORTS),
         "place": 'plate | " opponent" plate | stack | support | " basket" | " home" | " center" | " waypoint" nwp',
-        "nplate": _number_rule(n, 1, N_PLATES),
-        "nstack": _number_rule(n, 1, N_STACKS),
-        "nwp": _number_rule(n, 1, N_WAYPOINTS),
-        "ncount": _number_rule(n, 1, 10),
-        "nretry": _number_rule(n, 2, 10),
-        "nsec": _number_rule(n, 1, 100),
+        "nplate": _number_rule(values.for_slot("plate"), 1, N_PLATES),
+        "nstack": _number_rule(values.for_slot("stack"), 1, N_STACKS),
+        "nwp": _number_rule(values.for_slot("waypoint"), 1, N_WAYPOINTS),
+        "ncount": _number_rule(values.for_slot("count"), 1, 10),
+        "nretry": _number_rule(values.for_slot("retry"), 2, 10),
+        "nsec": _number_rule(values.for_slot("sec"), 1, 100),
         "nscore": _number_rule(n, 0, 999) if n and any(0 <= v <= 999 for v in n) else
         '" " [0-9] | " " [1-9] " " [0-9] | " " [1-9] " " [0-9] " " [0-9]',
     }

@@ -58,3 +58,20 @@ def test_longest_grammatical_program_parses_and_fits_the_token_budget() -> None:
     assert _accepts(program_ebnf(FULL), text)
     assert len(parse_program(text).tasks()) == 48
     assert len(tokenize_words(text)) + 1 <= 640  # DecodingConfig's budget for the word-level tokenizer
+
+
+def test_numbers_are_typed_by_the_words_around_them() -> None:
+    from llm_mars.llm.grammar import typed_numbers
+
+    typed = typed_numbers("Black Samurai: go to waypoint 1, take pink stack 1, wait two seconds, then plates 3 "
+                          "and 4, at least six into the basket, retry 3 times, brown two, the fourth yellow stack")
+    assert typed == {"waypoint": {1}, "stack": {1, 2, 4}, "sec": {2}, "plate": {3, 4}, "count": {6}, "retry": {3}}
+    assert typed_numbers("wait 5 secnods") == {"sec": {5}}  # a typo in the unit
+
+
+def test_a_slot_takes_its_own_numbers_and_untyped_ones_but_not_another_kinds() -> None:
+    values = command_values("take pink stack 1, wait two seconds, then collect three from the south support")
+    assert values.for_slot("sec") == {2, 3} and values.for_slot("stack") == {1, 3}
+    ebnf = program_ebnf(values)
+    assert _accepts(ebnf, "black_samurai take_layers stack pink 1 ; black_samurai wait 2")
+    assert not _accepts(ebnf, "black_samurai take_layers stack pink 1 ; black_samurai wait 1")
