@@ -116,8 +116,9 @@ def _current_task(words: list[str]) -> str | None:
     return next((w for w in reversed(words) if w in TASK_TYPES), None)
 
 
-# Task types that take a plate or a waypoint: what a continuation for a missing number may be.
-_TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake", "go_to"), "waypoint": ("go_to",)}
+# Task types that take a plate or a waypoint: what a continuation for a missing number may be (not
+# go_to for a plate: forced, the model sent robots to stacks and supports instead).
+_TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake"), "waypoint": ("go_to",)}
 
 
 class CoverageGuide:
