@@ -428,10 +428,10 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--robot", default=None)
     a.add_argument("--at", type=float, default=None, help="seconds into the match")
     a.add_argument("--qa-adapter", default=None)
-    a.add_argument("--answerer", default="reference", choices=["qa", "reference"],
-                   help="reference (default): the deterministic reference answerer that reads the context's "
-                        "computed facts; qa: the language model's qa adapter (the shipped one answers only "
-                        "about 1 in 5 held-out questions right: see llm_mars/data/model/README.md)")
+    a.add_argument("--answerer", default="qa", choices=["qa", "reference"],
+                   help="qa (default): the language model's qa adapter reads the question into a query, "
+                        "answered from the context's facts (96.5%% right on held-out wordings, "
+                        "docs/eval-qa/); reference: the keyword parser reads it instead")
     a.add_argument("--json", action="store_true")
     a.set_defaults(func=cmd_ask)
 
