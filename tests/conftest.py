@@ -2,12 +2,20 @@
 default; ``tiny_model`` is a base + bt + qa adapters trained for a few steps once per session (seconds)."""
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
-import pytest
+# The golden corpus (replay/) pins float64 results bit for bit, and numpy picks its vectorized maths by
+# CPU class: AVX2 (X86_V3) and AVX-512 (X86_V4) machines differ in the last bit, which a particle filter
+# carries on. The corpus is pinned on X86_V3 paths, so the suite runs on them everywhere; this must be
+# set before numpy is first imported (a machine without AVX-512 is unaffected).
+os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", "X86_V4 AVX512_ICL AVX512_SPR")
 
-from llm_mars.llm.model import ModelConfig
-from llm_mars.llm.train import BaseTrainConfig, train_bt, train_base, train_qa
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+
+from llm_mars.llm.model import ModelConfig  # noqa: E402
+from llm_mars.llm.train import BaseTrainConfig, train_bt, train_base, train_qa  # noqa: E402
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
