@@ -101,7 +101,8 @@ def evaluate_qa(answerer: Answerer, logs: Sequence[str | Path], cfg: QAEvalConfi
     t0 = time.perf_counter()
     for i, (s, contexts) in enumerate(items):
         t_ns = int(round(float(s["at_s"]) * NS_PER_S))
-        gold_ctx = contexts[(s["robot"], t_ns)]
+        # The context ask builds for the question as meant: a score or a comparison is about the team.
+        gold_ctx = contexts[(_gold_robot(s), t_ns)]
         gold = truth(Query(str(s["kind"]), str(s["subject"]), _gold_robot(s), s["at_s"] if s["when_named"] else None,
                            s["param"]), gold_ctx)
         answer, query = _answer(answerer, str(s["question"]), contexts, t_ns)

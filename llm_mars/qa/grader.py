@@ -195,6 +195,9 @@ def _action_facts(a: ActionRef) -> list[Fact]:
     facts: list[Fact] = [("action", a.action)]
     if a.target is not None and a.action == "TakeLayers":
         facts.append(("color", a.target))
+    elif a.target is not None and a.action in ("Wait", "AnnounceScore", "GoToPoint"):
+        # "wait (2)", "announce the score (40)": the action's number is part of the true answer
+        facts += [f for f in extract_facts(str(a.target)) if f[0] == "number"]
     elif a.target is not None:
         facts += [("place", p) for p in places_in(place_words(a.target))]
     return facts

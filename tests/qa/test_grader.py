@@ -148,3 +148,16 @@ def test_fact_extraction_keeps_places_apart_from_numbers():
         ("robot", "opponent_1"), ("action", "TakeStack"), ("place", "stack_pink_2"), ("number", "41.5"),
         ("number", "3")]
     assert ("number", "8.8") in extract_facts("at 8 . 8 s")  # a word-level decoder's spacing
+
+
+def test_the_number_of_a_next_wait_or_announcement_is_part_of_the_true_answer():
+    from llm_mars.qa.facts import ActionRef, QAContext, RobotFacts
+
+    robots = (RobotFacts("black_samurai", tree_status="running", next=ActionRef("Wait", "2")),
+              RobotFacts("orange_shogun", tree_status="running", next=ActionRef("AnnounceScore", "40")))
+    ctx = QAContext(t_s=12.0, team="blue", ended=False, score=5, opponent_score=5, breakdown={}, robots=robots,
+                    opponents=(), focus=None)
+    t = truth(Query("next", "next_action"), ctx)
+    assert "(2)" in t.sentence and "(40)" in t.sentence
+    assert grade(t.sentence, t, ctx).correct
+    assert not grade(t.sentence.replace("(2)", "(3)"), t, ctx).correct
