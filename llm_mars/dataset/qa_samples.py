@@ -47,9 +47,12 @@ STAGE_ID = 702
 # held out; D and E: held out, each written blind by someone who never saw A, B, C or P
 # (data/qa_family_d.json, qa_family_e.json), drawn only when asked for (the QA evaluation), never by the
 # dataset. C and D were looked at while the engine was extended (development sets); E never was.
-SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "C": "test", "D": "test", "E": "test"}
+SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "T": "train", "C": "test", "D": "test", "E": "test"}
 BLIND_FAMILIES = ("D", "E")  # data/qa_family_<letter>.json, each written by someone who saw no other wording
-FAMILY_WEIGHTS: dict[str, float] = {"A": 0.22, "B": 0.22, "P": 0.44, "C": 0.12}  # one sample in eight held out
+# T: training wordings written the same way (independently, data/qa_family_t.json), less any that equals a
+# held-out template (C, D or E), so no held-out question is ever a training one.
+FILE_FAMILIES = BLIND_FAMILIES + ("T",)
+FAMILY_WEIGHTS: dict[str, float] = {"A": 0.15, "B": 0.15, "P": 0.38, "T": 0.2, "C": 0.12}  # one in eight held out
 
 Families = tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]
 
@@ -226,11 +229,16 @@ def _family(rng: np.random.Generator) -> str:
 
 @lru_cache(maxsize=None)
 def blind_family(letter: str) -> dict[str, tuple[str, ...]]:
-    """A blind held-out family's wordings, by "kind.subject" ("compare.<subject>" per compared count)."""
-    if letter not in BLIND_FAMILIES:
-        raise ValueError(f"no blind family {letter!r}; there are {', '.join(BLIND_FAMILIES)}")
+    """A family's wordings from its file, by "kind.subject" ("compare.<subject>" per compared count)."""
+    if letter not in FILE_FAMILIES:
+        raise ValueError(f"no family file for {letter!r}; there are {', '.join(FILE_FAMILIES)}")
     raw = json.loads(resources.files("llm_mars.data").joinpath(f"qa_family_{letter.lower()}.json").read_text())
-    return {k: tuple(v) for k, v in raw.items() if not k.startswith("_")}
+    fam = {k: tuple(v) for k, v in raw.items() if not k.startswith("_")}
+    if letter == "T":
+        held_out = {_normal_template(t) for fams in FAMILIES.values() for t in fams[2]}
+        held_out |= {_normal_template(t) for b in BLIND_FAMILIES for ts in blind_family(b).values() for t in ts}
+        fam = {k: tuple(t for t in v if _normal_template(t) not in held_out) for k, v in fam.items()}
+    return fam
 
 
 def family_d() -> dict[str, tuple[str, ...]]:
@@ -250,6 +258,7 @@ def training_templates() -> frozenset[str]:
     out = {_normal_template(t) for fams in FAMILIES.values() for fam in fams[:2] for t in fam}
     for kernels in (KERNELS, MORE_KERNELS, ROUND_3_KERNELS):
         out |= {_normal_template(t) for direct, _, terse in kernels.values() for t in direct + terse}
+    out |= {_normal_template(t) for ts in blind_family("T").values() for t in ts}
     return frozenset(out)
 
 
@@ -295,7 +304,7 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     if letter == "P":
         question = paraphrase(rng, (kind, subject), slots, when.strip() or None)
     else:
-        if letter in BLIND_FAMILIES:
+        if letter in FILE_FAMILIES:
             template = str(_pick(rng, blind_family(letter)[f"{kind}.{q_subject if kind == 'compare' else subject}"]))
         question = str(template).format(**slots)
     question = question[:1].upper() + question[1:]

@@ -8,7 +8,8 @@ import pytest
 import numpy as np
 
 from llm_mars.dataset.qa_samples import (
-    COMPARE_WORDS, FAMILIES, QAConfig, family_d, generate_qa_samples, make_sample, samples_from_matches, write_jsonl,
+    COMPARE_WORDS, FAMILIES, QAConfig, blind_family, family_d, generate_qa_samples, make_sample, samples_from_matches,
+    write_jsonl,
 )
 from llm_mars.dataset.qa_paraphrase import KERNELS, MORE_KERNELS, ROUND_3_KERNELS
 from llm_mars.qa.context import contexts_at
@@ -49,9 +50,9 @@ def test_held_out_split_is_by_paraphrase_family(samples):
 
 
 def test_every_template_question_reads_back_and_the_answer_is_the_graded_truth(samples):
-    # The keyword parser reads the fixed families; the paraphrase engine's wordings (P) are for the model.
-    fixed = [s for s in samples if not str(s["family"]).endswith(".P")]
-    assert len(fixed) > 600
+    # The keyword parser reads the fixed families; the engine's (P) and family T's wordings are for the model.
+    fixed = [s for s in samples if str(s["family"])[-1] in "ABC"]
+    assert len(fixed) > 500
     for s in fixed:
         q = parse_question(str(s["question"]))
         robot = s["robot"] if s["kind"] not in ("score", "compare") and s["subject"] != "opponent" else None
@@ -142,3 +143,13 @@ def test_no_engine_wording_is_a_held_out_template():
         added = {k.lower().rstrip("?. ") for kernels in (MORE_KERNELS, ROUND_3_KERNELS)
                  for form in kernels.get(key, ()) for k in form}
         assert not blind & added, key
+
+
+def test_training_family_t_covers_every_type_and_shares_no_wording_with_a_held_out_family():
+    t = blind_family("T")
+    keys = {f"{k}.{s}" for k, s in FAMILIES if k != "compare"} | {f"compare.{s}" for s in COMPARE_WORDS}
+    assert set(t) == keys and all(len(v) >= 4 for v in t.values())
+    norm = lambda x: x.lower().rstrip("?. ")  # noqa: E731
+    held_out = {norm(x) for fams in FAMILIES.values() for x in fams[2]}
+    held_out |= {norm(x) for letter in ("D", "E") for ts in blind_family(letter).values() for x in ts}
+    assert not held_out & {norm(x) for ts in t.values() for x in ts}
