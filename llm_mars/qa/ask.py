@@ -32,7 +32,8 @@ from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from .context import build_context
 from .questions import Query, QuestionError, parse_question
-from .reference import REFERENCE, REFERENCE_ADAPTER, QueryAnswerer, answer_from_facts
+from .facts import QAContext
+from .reference import REFERENCE, REFERENCE_ADAPTER, QueryAnswerer, answer_from_facts, answer_query
 
 Answerer = Callable[[str, str], str]
 WHY_SLACK_NS = NS_PER_S  # "why did it stop at 40 s": the failure is logged up to a tick or so later
@@ -148,6 +149,14 @@ def read_question(question: str, robot: str | None = None, at_s: float | None = 
     return query, robot, at_s
 
 
+def answer_read(answerer: Answerer, query: Query | None, context: QAContext | str, question: str) -> str:
+    """The answer to a question whose query ``read_question`` already read: an answerer with its own
+    reader is not run a second time (for the qa adapter that is a second pass of the model)."""
+    if query is not None and hasattr(answerer, "read"):
+        return answer_query(query, context)
+    return answerer(context if isinstance(context, str) else context.to_xml(), question)
+
+
 def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = None, at_s: float | None = None,
         answerer: Answerer | None = None) -> AskResult:
     """Answer a question about the match in a log (see module doc)."""
@@ -173,7 +182,7 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
         raise NotALogError(str(log_path), f"no RunStarted on {RunStarted.TOPIC}: not the log of an LLM-MARS match")
     ctx = build_context(records, robot, at_ns).to_xml()
     name = answerer_name(fn)
-    answer = fn(ctx, question)
+    answer = answer_read(fn, query, ctx, question)
     if reader.recovered:
         last_s = records[-1].log_time_ns / NS_PER_S if records else 0.0
         answer = (f"(Based on a recovered log: the match log was cut off, its facts end at {last_s:.1f} s.) "

@@ -18,7 +18,7 @@ from typing import Callable, Iterable, Sequence
 from ..log.record import EventSink, Record
 from ..msgs.base import NS_PER_S
 from ..msgs.operator import AnswerGiven, QuestionAsked
-from .ask import Answerer, answerer_name, context_hash, default_answerer, read_question
+from .ask import Answerer, answer_read, answerer_name, context_hash, default_answerer, read_question
 from .context import build_context
 from .reference import REFERENCE_ADAPTER
 
@@ -88,7 +88,7 @@ def _now_ns(records: Sequence[Record]) -> int:
 def _answer(session: ChatSession, question: str) -> str:
     fn = session.answerer if session.answerer is not None else default_answerer()
     name = answerer_name(fn)
-    _, robot, at_s = read_question(question, answerer=fn)
+    query, robot, at_s = read_question(question, answerer=fn)
     now_ns = _now_ns(session.records)
     at_ns = now_ns if at_s is None else min(int(round(at_s * NS_PER_S)), now_ns)
     records = list(session.records)  # a snapshot: the fold must not see the QuestionAsked it causes
@@ -97,7 +97,7 @@ def _answer(session: ChatSession, question: str) -> str:
     session.next_question_id += 1
     if session.sink is not None:
         session.sink.write(QuestionAsked(t_ns=now_ns, question_id=qid, text=question, robot=robot, at_ns=at_ns))
-    answer = fn(ctx, question)
+    answer = answer_read(fn, query, ctx, question)
     if session.sink is not None:
         session.sink.write(AnswerGiven(t_ns=now_ns, question_id=qid, text=answer, adapter=name,
                                        adapter_hash=(getattr(fn, "adapter_hash", "") or session.adapter_hash)

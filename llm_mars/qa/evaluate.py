@@ -27,11 +27,10 @@ from ..log.reader import LogReader
 from ..log.record import Record
 from ..msgs.base import NS_PER_S
 from ..msgs.run import RunStarted
-from .ask import Answerer, answerer_name, context_topics, log_topics, read_question
+from .ask import Answerer, answer_read, answerer_name, context_topics, log_topics, read_question
 from .context import contexts_at
 from .grader import grade, truth
 from .questions import Query
-from .reference import answer_query
 
 STAGE_ID = 703  # the evaluation's own RNG stream (the dataset uses 702)
 HELD_OUT = ("C", "D", "E")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split
@@ -81,10 +80,7 @@ def _questions(matches: Sequence[tuple[str, list[Record]]], cfg: QAEvalConfig) -
 def _answer(answerer: Answerer, question: str, contexts: dict, t_ns: int) -> tuple[str, Query | None]:
     """What ``ask`` would answer at t_ns: the answerer's query, over the context it picks."""
     query, robot, _ = read_question(question, answerer=answerer)
-    ctx = contexts[(robot, t_ns)]
-    if query is not None and hasattr(answerer, "read"):
-        return answer_query(query, ctx), query
-    return answerer(ctx.to_xml(), question), query
+    return answer_read(answerer, query, contexts[(robot, t_ns)], question), query
 
 
 def evaluate_qa(answerer: Answerer, logs: Sequence[str | Path], cfg: QAEvalConfig = QAEvalConfig(),
