@@ -33,6 +33,7 @@ from .msgs.foxglove import PathPlanned, Pose, PoseEstimated, Timestamp
 from .msgs.operator import CommandReceived
 from .msgs.perception import CameraDetections
 from .msgs.run import ModelRef, RunStarted
+from .navigation.make_way import MakeWay
 from .navigation.navigator import Navigator, NavigatorConfig
 from .perception.detect import PerceptionConsumer
 from .sim import scoring
@@ -155,6 +156,7 @@ class MatchRunner:
         self._bt: dict[str, Tree] = {}
         self._contexts: dict[str, SimRobotContext] = {}
         self._live: LiveConsumers | None = None
+        self._make_way: MakeWay | None = None
         self._last_path: dict[str, list] = {}
         self._next_tick_ns = 0
         self._done_since: int | None = None
@@ -200,6 +202,7 @@ class MatchRunner:
         self._write_command(self.sink, 0, trees, command, generation, benchmark_item)
         self._live = LiveConsumers(self.sink, run, [PerceptionConsumer(), LocalizationConsumer()],
                                    on_derived=perceived)
+        self._make_way = MakeWay(contexts, self._live)
         self._install(built)
 
     def replace_trees(self, trees: dict[str, str], *, command: str | None = None,
@@ -220,6 +223,8 @@ class MatchRunner:
             old = self._bt.get(robot)
             if old is not None and self.status.get(robot) == "RUNNING":
                 old.halt()  # its running action stops and its nodes drop their claims (logged as transitions)
+            assert self._make_way is not None
+            self._make_way.cancel(robot, sim.now_ns)
             self._contexts[robot].stop()
         self._install(built)
 
@@ -272,7 +277,12 @@ class MatchRunner:
                 for robot, tree in self._bt.items():
                     if self.status[robot] == "RUNNING":
                         self.status[robot] = tree.tick_once()
-                if "RUNNING" not in self.status.values() and self._done_since is None:
+                assert self._make_way is not None
+                self._make_way.update(sim.now_ns, {r: self.status.get(r, "IDLE") != "RUNNING" for r in self._contexts})
+                settled = "RUNNING" not in self.status.values() and not self._make_way.active
+                if not settled:
+                    self._done_since = None
+                elif self._done_since is None:
                     self._done_since = sim.now_ns
             if self._done_since is not None and sim.now_ns - self._done_since >= SETTLE_NS:
                 if end_when_done:

@@ -45,6 +45,22 @@ class SimRobotContext:
             self._nav = ("running", None)
         return self._nav
 
+    @property
+    def active_goal(self) -> tuple[float, float] | None:
+        """Where the navigator is driving now (None when it has no goal, has arrived or gave up)."""
+        if self._goal is None or self._nav[0] != "running":
+            return None
+        return self._goal[0], self._goal[1]
+
+    @property
+    def nav_state(self) -> tuple[str, str | None]:
+        """The navigator's last (status, reason): running, arrived or failed."""
+        return self._nav
+
+    def others(self) -> list[tuple[float, float, float]]:
+        """The other robots as this robot perceives them: (x, y, radius)."""
+        return self._others_fn()
+
     def drive(self) -> None:
         """One navigator step toward the current goal; call before every sim.step()."""
         if self._goal is None or self._nav[0] != "running":

@@ -1,0 +1,181 @@
+"""Making way: a teammate whose tree is done moves off the spot the other one must reach, then comes back.
+
+The robots start on plates (Orange Shogun on plate 3, Black Samurai on plate 5, the home plate) and a
+robot whose tree has finished stands wherever it ended. Sent to such a spot, the other robot's
+navigator waits for the goal to clear and fails ("goal occupied by robot at ..."): nothing would ever
+move the idle one. Real teams settle this over their radio link; here the match runner does it, each
+tree tick:
+
+1. robot A drives to a goal (its navigator has one) and teammate B, whose tree is done, stands within
+   ``block_radius_m`` of it;
+2. B drives to the free spot nearest to it that is clear of A's goal and of A's straight way there;
+3. once A has a goal elsewhere (or none) and is clear of where B stood, B drives back there (its end
+   zone, often: leaving it for good would cost the team its end-zone points). If A's tree ends with A
+   standing there, B stays where it is: nothing is left to wait for.
+
+Each yield is logged as B's ActionOutcome "make_way" (started, then succeeded, failed or halted) with
+the robot it made way for. Decisions use the robots' estimated poses only, and no random draws: the same
+match makes the same moves.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from ..log.record import EventSink
+from ..msgs.world import ActionOutcome
+
+if TYPE_CHECKING:
+    from ..bt.robot_context import SimRobotContext
+
+ACTION = "make_way"
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class MakeWayConfig:
+    # A goal is blocked while another robot's centre is within both radii and the navigator's goal
+    # margin (0.15 + 0.15 + 0.045 m, grid.goal_blocker); a little more leaves room for estimate noise.
+    block_radius_m: float = 0.40
+    spot_radii_m: tuple[float, ...] = (0.5, 0.65, 0.8)  # rings around the goal where a yield spot may be
+    spot_angles: int = 24  # candidate spots per ring
+    clear_of_way_m: float = 0.5  # a spot this close to A's straight way to its goal is in the way (the
+    # planner keeps 0.38 m from robots: a spot nearer leaves A no corridor)
+
+
+@dataclass
+class _Yield:
+    for_robot: str
+    goal: Point
+    origin: tuple[float, float, float]
+    phase: str  # "leaving" | "waiting" | "returning"
+
+
+def _dist(a: Point, b: Point) -> float:
+    return math.hypot(a[0] - b[0], a[1] - b[1])
+
+
+def _dist_to_segment(p: Point, a: Point, b: Point) -> float:
+    ax, ay = b[0] - a[0], b[1] - a[1]
+    n2 = ax * ax + ay * ay
+    t = 0.0 if n2 == 0.0 else max(0.0, min(1.0, ((p[0] - a[0]) * ax + (p[1] - a[1]) * ay) / n2))
+    return math.hypot(p[0] - (a[0] + t * ax), p[1] - (a[1] + t * ay))
+
+
+class MakeWay:
+    """The match runner's yield protocol between our two robots (see module doc)."""
+
+    def __init__(self, contexts: dict[str, SimRobotContext], sink: EventSink,
+                 config: MakeWayConfig = MakeWayConfig()) -> None:
+        self.contexts = contexts
+        self.sink = sink
+        self.config = config
+        self._yields: dict[str, _Yield] = {}
+
+    @property
+    def active(self) -> bool:
+        """Some robot is away from where it stood (the match is not settled while it is)."""
+        return bool(self._yields)
+
+    def cancel(self, robot: str, t_ns: int) -> None:
+        """The robot got a new tree: its yield ends where it is."""
+        y = self._yields.pop(robot, None)
+        if y is not None:
+            self._event(robot, t_ns, "halted", "a new tree", y)
+
+    def update(self, t_ns: int, tree_done: dict[str, bool]) -> None:
+        """One decision round (each tree tick)."""
+        for robot, ctx in self.contexts.items():
+            y = self._yields.get(robot)
+            if y is None:
+                if tree_done.get(robot, False):
+                    self._maybe_start(robot, ctx, t_ns)
+            else:
+                self._advance(robot, ctx, y, t_ns, tree_done.get(y.for_robot, False))
+
+    # ---- inside --------------------------------------------------------------------------------------
+    def _blocked_teammate(self, robot: str, at: Point) -> tuple[str, Point] | None:
+        """A teammate driving to a goal that ``at`` blocks, and that goal."""
+        for other, octx in self.contexts.items():
+            if other == robot:
+                continue
+            goal = octx.active_goal
+            if goal is not None and _dist(at, goal) < self.config.block_radius_m:
+                return other, goal
+        return None
+
+    def _maybe_start(self, robot: str, ctx: SimRobotContext, t_ns: int, origin=None) -> bool:
+        x, y, yaw = ctx.pose()
+        blocked = self._blocked_teammate(robot, (x, y))
+        if blocked is None:
+            return False
+        other, goal = blocked
+        spot = self._spot(robot, ctx, other, goal)
+        if spot is None:
+            return False  # nowhere to go: the teammate's navigator reports the blocked goal
+        state = _Yield(other, goal, origin if origin is not None else (x, y, yaw), "leaving")
+        self._yields[robot] = state
+        ctx.stop()
+        ctx.navigate_to(spot[0], spot[1], None)
+        if origin is None:
+            self._event(robot, t_ns, "started", f"clearing the way for {other}", state, spot)
+        return True
+
+    def _spot(self, robot: str, ctx: SimRobotContext, other: str, goal: Point) -> Point | None:
+        cfg = self.config
+        here = ctx.pose()[:2]
+        way_from = self.contexts[other].pose()[:2]
+        grid = ctx.navigator.grid
+        grid.set_robots(ctx.others())
+        best: tuple[float, Point] | None = None
+        for r in cfg.spot_radii_m:
+            for k in range(cfg.spot_angles):
+                a = 2.0 * math.pi * k / cfg.spot_angles
+                p = (goal[0] + r * math.cos(a), goal[1] + r * math.sin(a))
+                if _dist_to_segment(p, way_from, goal) < cfg.clear_of_way_m or grid.occupant(*p) is not None:
+                    continue
+                d = _dist(p, here)
+                if best is None or d < best[0] - 1e-9:
+                    best = (d, p)
+            if best is not None:
+                return best[1]
+        return None
+
+    def _advance(self, robot: str, ctx: SimRobotContext, y: _Yield, t_ns: int, other_done: bool) -> None:
+        status, reason = ctx.nav_state
+        if y.phase in ("leaving", "returning") and status == "failed":
+            self._yields.pop(robot)
+            ctx.stop()
+            self._event(robot, t_ns, "failed", reason, y)
+            return
+        if y.phase == "leaving" and status == "arrived":
+            y.phase = "waiting"
+            ctx.stop()
+        if y.phase == "waiting":
+            here = ctx.pose()[:2]
+            if self._blocked_teammate(robot, here) is not None:  # the teammate now heads for this spot
+                self._maybe_start(robot, ctx, t_ns, origin=y.origin)
+                return
+            other = self.contexts[y.for_robot]
+            goal = other.active_goal
+            origin = y.origin[:2]
+            goal_clear = goal is None or _dist(goal, origin) >= self.config.block_radius_m
+            if goal_clear and _dist(other.pose()[:2], origin) >= self.config.block_radius_m:
+                y.phase = "returning"
+                ctx.navigate_to(y.origin[0], y.origin[1], y.origin[2])
+            elif goal_clear and other_done:
+                self._yields.pop(robot)
+                self._event(robot, t_ns, "succeeded", f"{y.for_robot} ended its tree on that spot", y)
+        elif y.phase == "returning" and status == "arrived":
+            self._yields.pop(robot)
+            ctx.stop()
+            self._event(robot, t_ns, "succeeded", "back where it stood", y)
+
+    def _event(self, robot: str, t_ns: int, phase: str, reason: str | None, y: _Yield,
+               spot: Point | None = None) -> None:
+        params: dict[str, object] = {"for": y.for_robot}
+        if spot is not None:
+            params.update(x_m=round(spot[0], 3), y_m=round(spot[1], 3))
+        self.sink.write(ActionOutcome(t_ns=t_ns, robot=robot, action=ACTION, phase=phase,  # type: ignore[arg-type]
+                                      reason=reason, params=params), robot)

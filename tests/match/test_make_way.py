@@ -1,0 +1,57 @@
+"""An idle teammate standing on a goal makes way, then comes back when it can (navigation/make_way.py)."""
+from __future__ import annotations
+
+import pytest
+
+from llm_mars.log.record import ListSink
+from llm_mars.match import MatchSpec, run_match
+from llm_mars.msgs import ActionOutcome
+
+
+def tree(robot: str, body: str) -> str:
+    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
+
+
+def play(trees: dict[str, str]) -> ListSink:
+    sink = ListSink()
+    run_match(MatchSpec(seed=2, opponents="none", duration_s=40.0), trees, sink)
+    return sink
+
+
+def outcomes(sink: ListSink, robot: str, action: str | None = None) -> list[ActionOutcome]:
+    return [e for e in sink.events(ActionOutcome) if e.robot == robot and (action is None or e.action == action)]
+
+
+@pytest.fixture(scope="module")
+def onto_the_shoguns_start():
+    # Orange Shogun starts on plate 3 and has nothing to do; Black Samurai is sent there.
+    return play({"black_samurai": tree("black_samurai", '<TakeLayers color="brown"/><PlaceCake plate="plate_3"/>'
+                                                        '<GoTo place="wp_2"/>')})
+
+
+def test_the_idle_robot_leaves_the_goal_and_the_other_one_gets_there(onto_the_shoguns_start):
+    sink = onto_the_shoguns_start
+    way = outcomes(sink, "orange_shogun", "make_way")
+    assert [e.phase for e in way] == ["started", "succeeded"]
+    assert way[0].params["for"] == "black_samurai" and way[0].reason == "clearing the way for black_samurai"
+    placed = [e for e in outcomes(sink, "black_samurai", "place_cake") if e.phase == "succeeded"]
+    assert placed and way[0].t_ns < placed[0].t_ns < way[1].t_ns
+
+
+def test_it_comes_back_where_it_stood_once_the_spot_is_free(onto_the_shoguns_start):
+    sink = onto_the_shoguns_start
+    way = outcomes(sink, "orange_shogun", "make_way")
+    assert way[1].reason == "back where it stood"
+    poses = [r.event for r in sink.records if r.topic == "/truth/orange_shogun/pose"]
+    start, end = poses[0].xy_yaw(), poses[-1].xy_yaw()
+    assert max(abs(a - b) for a, b in zip(start[:2], end[:2])) < 0.05  # back on plate 3
+    away = max(abs(p.xy_yaw()[0] - start[0]) + abs(p.xy_yaw()[1] - start[1]) for p in poses)
+    assert away > 0.3  # and it did leave
+
+
+def test_a_robot_still_running_its_tree_is_not_moved():
+    # Orange Shogun waits on plate 3 inside its own tree: it is busy, so it stays; the samurai gives up.
+    sink = play({"black_samurai": tree("black_samurai", '<TakeLayers color="brown"/><PlaceCake plate="plate_3"/>'),
+                 "orange_shogun": tree("orange_shogun", '<Wait seconds="12"/>')})
+    assert outcomes(sink, "orange_shogun", "make_way") == []
+    assert not [e for e in outcomes(sink, "black_samurai", "place_cake") if e.phase == "succeeded"]
