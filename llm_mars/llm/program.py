@@ -321,8 +321,29 @@ def parse_program(text: str | list[str]) -> Program:
     return Program(tuple(items))
 
 
+def _depends_on(task: Task, done: list[tuple[str, Task]]) -> str | None:
+    """The robot that must do ``task`` because an earlier task leaves it what ``task`` needs, if any:
+    a cherry goes on a cake its plate's builder (or thief) put there, the basket is filled by whoever
+    collected cherries, a cake is built by whoever picked up layers. Giving such a task to the other
+    robot would split one job between two robots that do not wait for each other (the cherry's robot
+    arrives at an empty plate)."""
+    wants = {"cherry_on_cake": ("build_cake", "steal_cake"), "fill_basket": ("collect_cherries",),
+             "build_cake": ("take_layers",)}.get(task.type)
+    if not wants:
+        return None
+    plate = task.params.get("plate")
+    for robot, t in reversed(done):
+        if t.type not in wants:
+            continue
+        if task.type == "cherry_on_cake" and plate != t.params.get("plate" if t.type == "build_cake" else "to_plate"):
+            continue
+        return robot
+    return None
+
+
 def allocate_any(prog: Program) -> Program:
-    """Give each "any" item to the robot with fewer tasks so far (ties: black_samurai); split "both".
+    """Give each "any" item to the robot an earlier task ties it to (``_depends_on``), else to the
+    robot with fewer tasks so far (ties: black_samurai); split "both".
 
     Counts start from every task the command gave a robot by name (or to both), then grow
     as "any" items are given out in order.
@@ -332,13 +353,17 @@ def allocate_any(prog: Program) -> Program:
         for r in (ROBOTS if who == "both" else (who,) if who in ROBOTS else ()):
             counts[r] += len(it.tasks) if isinstance(it, Wrapper) else 1
     out: list[tuple[str, Item]] = []
+    done: list[tuple[str, Task]] = []  # (robot, task) in order, as allocated so far
     for who, it in prog.items:
+        first = it.tasks[0] if isinstance(it, Wrapper) else it
         if who == "any":
-            robot = min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
+            robot = _depends_on(first, done) or min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
             counts[robot] += len(it.tasks) if isinstance(it, Wrapper) else 1
             out.append((robot, _assigned(it, robot)))
         elif who == "both":
             out += [(r, _assigned(it, r)) for r in ROBOTS]
         else:
             out.append((who, it))
+        for robot, item in out[-len(ROBOTS):] if who == "both" else out[-1:]:
+            done += [(robot, t) for t in (item.tasks if isinstance(item, Wrapper) else (item,))]
     return Program(tuple(out))

@@ -55,3 +55,19 @@ def test_eval_form_is_flat_and_drops_ungraded_fields() -> None:
     assert Task("any", "estimate_score", {"estimate": 50}).as_eval() == {"type": "estimate_score", "robot": "any"}
     assert Task("black_samurai", "go_to", {"place": "wp_2"}).as_eval() == {"type": "go_to", "robot": "black_samurai",
                                                                           "place": "wp_2"}
+
+
+def test_an_any_task_goes_to_the_robot_an_earlier_task_left_what_it_needs():
+    from llm_mars.llm.program import allocate_any, parse_program
+
+    def robots(text: str) -> list[str]:
+        return [who for who, _ in allocate_any(parse_program(text)).items]
+
+    # Balanced when nothing ties them ...
+    assert robots("any build_cake plate 2 any ; any funny_action") == ["black_samurai", "orange_shogun"]
+    # ... but the cherry goes on the cake with the robot that built it, the basket with the collector.
+    assert robots("any build_cake plate 2 any ; any cherry_on_cake plate 2") == ["black_samurai"] * 2
+    assert robots("orange_shogun collect_cherries support south 5 ; any fill_basket 5") == ["orange_shogun"] * 2
+    assert robots("any take_layers brown ; any build_cake plate 1 any") == ["black_samurai"] * 2
+    # A cherry for another plate is not tied to that builder.
+    assert robots("any build_cake plate 2 any ; any cherry_on_cake plate 4") == ["black_samurai", "orange_shogun"]
