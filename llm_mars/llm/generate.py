@@ -25,10 +25,11 @@ from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
 from .coverage import CoverageGuide, command_cues
+from .decompose import split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
-from .program import ProgramError, format_program, parse_program, tokenize_words
+from .program import Program, ProgramError, format_program, parse_program, tokenize_words
 
 MAX_COMMAND_CHARS = 4000
 _DIGIT_GAP = re.compile(r"(?<=\d) (?=\d)")
@@ -59,6 +60,7 @@ class DecodingConfig:
     grammar: str = "per_command"  # per_command | full | none
     max_answer_tokens: int = 24
     coverage: bool = True  # coverage-guided decoding of programs (coverage.py; word-level tokenizer only)
+    decompose: bool = True  # a command of several sentences is read sentence by sentence (decompose.py)
 
 
 @dataclass
@@ -139,6 +141,16 @@ def check_command(command: object) -> str:
     if not any(w in DOMAIN_WORDS for w in words):
         raise CommandRefused("no task, place or robot recognised in the command")
     return text
+
+
+@dataclass(frozen=True)
+class _ReadProgram:
+    program: Program
+    ebnf: str | None
+    guided: bool
+    forced: int
+    n_tokens: int
+    raw: str
 
 
 class TreeGenerator:
@@ -314,6 +326,32 @@ class TreeGenerator:
             raise ValueError(f"team must be 'blue' or 'green', got {team!r}")
         t0 = time.perf_counter()
         self._use("bt")
+        parts = split_command(text) if self.decoding.decompose else [text]
+        try:
+            read = [self._read_program(part, team) for part in parts]
+        except CommandRefused:
+            if len(parts) == 1:
+                raise
+            parts, read = [text], [self._read_program(text, team)]  # a part alone holds no command
+        prog = Program(tuple(item for r in read for item in r.program.items))
+        exp = expand_program(prog, team)
+        latency = time.perf_counter() - t0
+        path, ahash = self.adapters.get("bt", ("", ""))
+        grammars = "\n".join(r.ebnf or "" for r in read)
+        decoding = {"strategy": "greedy", "grammar": self.decoding.grammar, "coverage": read[0].guided,
+                    "forced_continuations": sum(r.forced for r in read), "max_new_tokens": self.max_new_tokens,
+                    "grammar_sha": hashlib.sha256(grammars.encode()).hexdigest()[:12],
+                    "format": "task-program-v1", "expansion": "llm_mars.llm.expand",
+                    "decompose": self.decoding.decompose, "parts": len(parts)}
+        return Generation(trees=exp.trees, document=exp.document, program=format_program(prog),
+                          tasks=[t.as_dict() for t in exp.program.tasks()], model_id=self.model_id,
+                          base_hash=self.base_hash, adapter_id="bt" if path else "", adapter_hash=ahash,
+                          decoding=decoding, latency_s=latency, n_tokens=sum(r.n_tokens for r in read),
+                          raw_output=" | ".join(r.raw for r in read), extras={"parts": parts} if len(parts) > 1 else {})
+
+    def _read_program(self, text: str, team: Team) -> _ReadProgram:
+        """The program the bt adapter writes for one command (or one part of one)."""
+        check_command(text)
         ebnf = self.grammar_for(text)
         guide = None
         if self.decoding.coverage and self.word_level and ebnf is not None:
@@ -326,17 +364,7 @@ class TreeGenerator:
         except ProgramError as e:
             # Only reachable without a grammar: say so rather than return a broken tree.
             raise CommandRefused(f"the model's program does not parse ({e}): {raw!r}") from None
-        exp = expand_program(prog, team)
-        latency = time.perf_counter() - t0
-        path, ahash = self.adapters.get("bt", ("", ""))
-        decoding = {"strategy": "greedy", "grammar": self.decoding.grammar, "coverage": guide is not None,
-                    "forced_continuations": guide.forced if guide is not None else 0, "max_new_tokens":
-                    self.max_new_tokens, "grammar_sha": hashlib.sha256((ebnf or "").encode()).hexdigest()[:12],
-                    "format": "task-program-v1", "expansion": "llm_mars.llm.expand"}
-        return Generation(trees=exp.trees, document=exp.document, program=format_program(prog),
-                          tasks=[t.as_dict() for t in exp.program.tasks()], model_id=self.model_id,
-                          base_hash=self.base_hash, adapter_id="bt" if path else "", adapter_hash=ahash,
-                          decoding=decoding, latency_s=latency, n_tokens=len(ids) + 1, raw_output=raw)
+        return _ReadProgram(prog, ebnf, guide is not None, guide.forced if guide is not None else 0, len(ids) + 1, raw)
 
     def read_query(self, question: str) -> Query:
         """The query the qa adapter reads the question as (greedy, under the query grammar)."""

@@ -6,6 +6,7 @@ read this one list.
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 
 from .base import Event
 from .bt import NodeTransitioned, TreeGenerated, TreeTicked
@@ -65,6 +66,7 @@ class UnknownTopicError(ValueError):
     pass
 
 
+@lru_cache(maxsize=4096)  # a log has a few dozen topics and its readers ask once per message
 def type_for_topic(topic: str) -> tuple[type[Event], str | None]:
     """The event type recorded on a topic, and the robot named in the topic (or None)."""
     for pattern, event_type in _PATTERNS:

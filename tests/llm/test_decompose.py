@@ -1,0 +1,53 @@
+"""Command decomposition (llm/decompose.py): sentences become parts, each with its robot."""
+from __future__ import annotations
+
+from llm_mars.llm.decompose import split_command
+
+
+def test_one_sentence_is_one_part_unchanged():
+    cmd = "Black Samurai, build two legendary cakes on plates 1 and 3, then come home"
+    assert split_command(cmd) == [cmd]
+    assert split_command("  We're green. Build a cake on plate 2.  ") == ["We're green. Build a cake on plate 2."]
+
+
+def test_each_robot_sentence_is_a_part():
+    assert split_command("Black Samurai, build a cake on plate 1. Orange Shogun, fill the basket and go home.") == [
+        "Black Samurai, build a cake on plate 1.", "Orange Shogun, fill the basket and go home."]
+    assert split_command("bs takes brown stack 3; os goes to waypoint 2") == [
+        "bs takes brown stack 3.", "os goes to waypoint 2."]
+
+
+def test_a_scene_sentence_goes_in_front_of_the_next_part():
+    assert split_command("They will contest everything. Orange Shogun, take a pink stack. "
+                         "Black Samurai, fill the basket.") == [
+        "They will contest everything. Orange Shogun, take a pink stack.", "Black Samurai, fill the basket."]
+
+
+def test_a_part_naming_no_robot_continues_the_previous_robot():
+    assert split_command("let orange shogun build a cake on plate 2. next, go get cherries. and then do the funny "
+                         "action") == [
+        "let orange shogun build a cake on plate 2.", "Orange Shogun, next, go get cherries.",
+        "Orange Shogun, and then do the funny action."]
+    # "next it ..." is the same robot even when the sentence names the other one later.
+    assert split_command("the black robot gets cherries; next it loads the yellow layers, orange shogun loads pink "
+                         "stack 4")[1] == "Black Samurai, next it loads the yellow layers, orange shogun loads pink stack 4."
+
+
+def test_someone_or_both_is_not_the_previous_robot():
+    parts = split_command("Black Samurai, take brown stack 1. Someone builds a cake on plate 2. Both go home.")
+    assert parts == ["Black Samurai, take brown stack 1.", "Someone builds a cake on plate 2.", "Both go home."]
+
+
+def test_politeness_joins_the_part_before_it():
+    assert split_command("Orange Shogun, go to waypoint 1. Black Samurai, go home. thanks") == [
+        "Orange Shogun, go to waypoint 1.", "Black Samurai, go home, thanks."]
+
+
+def test_the_shipped_generator_reads_a_long_command_part_by_part():
+    from llm_mars.llm.generate import load_default_model
+
+    out = load_default_model().generate("Black Samurai, go to waypoint 3. Orange Shogun, do the funny action.")
+    assert out.decoding["decompose"] is True and out.decoding["parts"] == 2
+    assert out.extras["parts"] == ["Black Samurai, go to waypoint 3.", "Orange Shogun, do the funny action."]
+    robots = {t["robot"] for t in out.tasks}
+    assert robots == {"black_samurai", "orange_shogun"}
