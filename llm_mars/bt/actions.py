@@ -135,6 +135,14 @@ class RobotAction(StatefulActionNode):
     def plan(self) -> list[Step] | str:
         raise NotImplementedError
 
+    def follow_up(self) -> list[Step]:
+        """Steps to add once the planned ones succeeded (a top-up, say); none by default."""
+        return []
+
+    def success_reason(self, last: str | None) -> str | None:
+        """The reason a success reports (by default the last mechanism's)."""
+        return last
+
     # --- helpers -------------------------------------------------------------------------------
     def place(self, name: str) -> Drive | str:
         try:
@@ -165,6 +173,8 @@ class RobotAction(StatefulActionNode):
         if isinstance(plan, str):
             return self._end(FAILURE, plan)
         self._steps = plan
+        self._planned = len(plan)  # steps from here on are follow-ups
+        self._done_reason: str | None = None
         self._i = 0
         self._handle = None
         return self._advance()
@@ -200,11 +210,17 @@ class RobotAction(StatefulActionNode):
                     return RUNNING
                 self._handle = None
                 if h.status != "succeeded":
+                    if self._i >= self._planned:  # a follow-up that did not work: the task itself did
+                        return self._end(SUCCESS, self.success_reason(self._done_reason))
                     return self._end(FAILURE, h.reason or f"{step.name} {h.status}")
                 last_reason = h.reason
+                if self._i < self._planned:
+                    self._done_reason = last_reason
+                if self._i == len(self._steps) - 1:
+                    self._steps += self.follow_up()
                 if self._i == len(self._steps) - 1:
                     self._i += 1
-                    return self._end(SUCCESS, last_reason)
+                    return self._end(SUCCESS, self.success_reason(last_reason))
             self._i += 1
         return self._end(SUCCESS, None)
 
@@ -285,9 +301,30 @@ class PlaceCake(RobotAction):
 
 
 class CollectCherries(RobotAction):
+    """Collect ``count`` cherries: a cherry that misses the collector (the mechanism reports "5 of 6
+    collected") is made up for by collecting again, at most ``TOP_UPS`` times, while the support has any."""
+
+    TOP_UPS = 2
+
+    def follow_up(self) -> list[Step]:
+        short = self._target - self.ctx.held_cherries()
+        if short <= 0 or self._top_ups >= self.TOP_UPS or self.ctx.support_remaining(self._support) <= 0:
+            return []
+        self._top_ups += 1
+        return [Act("collect_cherries", (("support", self._support), ("count", short)))]
+
+    def success_reason(self, last: str | None) -> str | None:
+        if self._top_ups == 0:
+            return last
+        got = self.ctx.held_cherries() - self._held_before
+        return f"{got} of {self._count} collected ({self._top_ups} more {'try' if self._top_ups == 1 else 'tries'})"
+
     def plan(self) -> list[Step] | str:
         support = str(self.get_input("support"))
         count = int(self.get_input("count"))
+        self._support, self._top_ups, self._count = support, 0, count
+        self._held_before = self.ctx.held_cherries()
+        self._target = min(self.ctx.held_cherries() + count, int(self.ctx.field.robot["cherry_capacity"]))
         if support not in self.ctx.field.supports:
             return f"unknown support {support!r}"
         if self.ctx.support_remaining(support) <= 0:

@@ -143,3 +143,38 @@ def test_return_home_fails_with_a_reason_when_teammates_hold_the_spots():
     tree, rec = robot_tree(ctx, doc("<ReturnHome/>"))
     assert run_robot(ctx, tree)[0] == "FAILURE"
     assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no free spot in the home zone"]
+
+
+class MissingCollector(FakeRobot):
+    """Its collector misses one cherry of each of the first ``misses`` collections."""
+
+    def __init__(self, misses: int, **kw) -> None:
+        super().__init__(**kw)
+        self.misses = misses
+
+    def _apply(self, h) -> None:
+        super()._apply(h)
+        if h.name == "collect_cherries" and self.misses > 0:
+            self.misses -= 1
+            self.cherries -= 1  # fell on the table
+            h.reason = "one missed"
+
+
+@pytest.mark.parametrize("misses, collections, held", [(0, 1, 6), (1, 2, 6), (2, 3, 6), (5, 3, 5)])
+def test_collect_cherries_makes_up_for_missed_cherries_twice_at_most(misses, collections, held):
+    ctx = MissingCollector(misses)
+    tree, rec = robot_tree(ctx, doc('<CollectCherries support="support_north" count="6"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"  # a top-up that falls short does not fail the task
+    assert [e for e in ctx.log if e[0] == "start"] == [("start", "collect_cherries")] * collections
+    assert ctx.cherries == held
+    reason = [t.reason for t in rec.transitions if t.status == "SUCCESS"][0]
+    assert reason == (None if collections == 1 else f"{held} of 6 collected ({collections - 1} more "
+                      f"{'try' if collections == 2 else 'tries'})")
+
+
+def test_a_top_up_stops_at_the_collector_capacity():
+    ctx = MissingCollector(1)
+    ctx.cherries = 5  # 5 + 6 is more than the collector holds (10): one miss leaves it full, no top-up
+    tree, _ = robot_tree(ctx, doc('<CollectCherries support="support_north" count="6"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.cherries == 10 and [e for e in ctx.log if e[0] == "start"] == [("start", "collect_cherries")]
