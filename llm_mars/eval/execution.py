@@ -295,7 +295,7 @@ class ExecutionGrader:
                 for robot in robots for k, t_ns in enumerate(s.visits.get((robot, task.place), []))]
 
     def _c_return_home(self, s: ExecState, task: TaskBase, robots: tuple[str, ...]) -> list[Occurrence]:
-        return [Occurrence(robot, since, ("home", robot), f"{robot} home at the end")
+        return [Occurrence(robot, since, ("home", robot), f"{robot} home at the end", until=s.last_ns)
                 for robot in robots if (since := s.home_since.get(robot)) is not None]
 
     def _succeeded(self, s: ExecState, name: str, robots: tuple[str, ...]) -> list[Occurrence]:

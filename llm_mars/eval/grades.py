@@ -22,6 +22,9 @@ class Occurrence:
     order: int  # structural: position in the tree's execution order; execution: completion t_ns
     key: Hashable  # two tasks cannot both use the occurrence with this key
     detail: str = ""
+    # A state that holds from ``order`` until ``until`` (the robot is home from then to the end): under
+    # "sequence" it may count at any moment in between, e.g. after a task it was already home for.
+    until: int | None = None
 
 
 @dataclass(frozen=True)
@@ -73,13 +76,16 @@ def assign(
         for occ in cands[i]:
             if occ.key in used:
                 continue
-            if sequence and occ.order < last.get(occ.robot, -1):
-                continue
+            at = occ.order
+            if sequence and at < last.get(occ.robot, -1):
+                if occ.until is None or last[occ.robot] > occ.until:
+                    continue
+                at = last[occ.robot]  # the state still held then
             prev = last.get(occ.robot)
             used.add(occ.key)
             chosen[i] = occ
             if sequence:
-                last[occ.robot] = occ.order
+                last[occ.robot] = at
             done = search(i + 1, count + 1)
             used.discard(occ.key)
             chosen[i] = None
