@@ -120,6 +120,11 @@ class Act:
 Step = Drive | Act
 
 
+class Busy(str):
+    """A plan's reason not to start *yet*: a teammate holds what the action needs (its claim on a
+    support). The node stays RUNNING and plans again each tick, for up to ``RobotAction.BUSY_PATIENCE_S``."""
+
+
 class RobotAction(StatefulActionNode):
     """Base of the robot actions: ``plan()`` gives the steps (or a failure reason), then they run in order."""
 
@@ -168,8 +173,22 @@ class RobotAction(StatefulActionNode):
         return status
 
     # --- lifecycle -----------------------------------------------------------------------------
+    BUSY_PATIENCE_S = 20.0
+
     def on_start(self) -> str:
+        self._busy_since_left: float | None = None
+        return self._start()
+
+    def _start(self) -> str:
         plan = self.plan()
+        if isinstance(plan, Busy):
+            left = self.ctx.time_left_s()
+            if self._busy_since_left is None:
+                self._busy_since_left = left
+            if self._busy_since_left - left < self.BUSY_PATIENCE_S:
+                self._steps = []
+                return RUNNING
+            return self._end(FAILURE, f"{plan} for {self.BUSY_PATIENCE_S:g} s")
         if isinstance(plan, str):
             return self._end(FAILURE, plan)
         self._steps = plan
@@ -180,6 +199,8 @@ class RobotAction(StatefulActionNode):
         return self._advance()
 
     def on_running(self) -> str:
+        if self._busy_since_left is not None and not self._steps:  # still waiting for a teammate
+            return self._start()
         return self._advance()
 
     def on_halted(self) -> None:
@@ -331,7 +352,7 @@ class CollectCherries(RobotAction):
             return f"{support} is empty"
         why = self.claim(support)
         if why is not None:
-            return why
+            return Busy(why)  # the teammate leaves cherries: wait for its turn to end
         d = self.place(support)
         return d if isinstance(d, str) else [d, Act("collect_cherries", (("support", support), ("count", count)))]
 

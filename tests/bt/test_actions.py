@@ -178,3 +178,27 @@ def test_a_top_up_stops_at_the_collector_capacity():
     tree, _ = robot_tree(ctx, doc('<CollectCherries support="support_north" count="6"/>'))
     assert run_robot(ctx, tree)[0] == "SUCCESS"
     assert ctx.cherries == 10 and [e for e in ctx.log if e[0] == "start"] == [("start", "collect_cherries")]
+
+
+def test_collect_cherries_waits_while_a_teammate_holds_the_support_then_collects():
+    claims = TeamClaims()
+    ctx = FakeRobot("orange_shogun", claims=claims)
+    claims.claim("black_samurai", "support_south")
+    tree, rec = robot_tree(ctx, doc('<CollectCherries support="support_south" count="3"/>'))
+    for _ in range(5):
+        assert tree.tick_once() == "RUNNING"  # waiting, not failing (a Retry would burn its tries)
+    assert ctx.log == []
+    claims.release("black_samurai")
+    assert run_robot(ctx, tree)[0] == "SUCCESS" and ctx.cherries == 3
+
+
+def test_it_gives_up_when_the_support_stays_claimed():
+    claims = TeamClaims()
+    ctx = FakeRobot("orange_shogun", claims=claims)
+    claims.claim("black_samurai", "support_south")
+    tree, rec = robot_tree(ctx, doc('<CollectCherries support="support_south" count="3"/>'))
+    assert tree.tick_once() == "RUNNING"
+    ctx.time_left -= 25.0
+    assert tree.tick_once() == "FAILURE"
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == [
+        "support_south is claimed by black_samurai for 20 s"]
