@@ -58,6 +58,7 @@ class Cues:
 
     task_types: frozenset[str] = frozenset()
     numbers: dict[str, Counter[int]] = field(default_factory=dict)  # "plate" | "waypoint" -> mentions
+    scores: frozenset[int] = frozenset()  # score estimates it gives ("announce a score of 21")
 
 
 def _home_is_a_destination(low: str) -> bool:
@@ -89,7 +90,9 @@ def command_cues(command: str) -> Cues:
         for m in re.finditer(rf"\b(first|second|third|fourth|fifth) {slot}\b", low):  # "our fourth plate"
             found[_NUMBER[m.group(1)]] += 1
         numbers[slot] = found
-    return Cues(frozenset(types), numbers)
+    from .grammar import typed_numbers
+
+    return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()))
 
 
 def missing(cues: Cues, words: list[str]) -> tuple[set[str], dict[str, set[int]]]:
@@ -149,6 +152,11 @@ class CoverageGuide:
             logits[self.wrapper_ids] = float("-inf")  # a forced entry is one plain task
         if words and words[-1] in ("plate", "waypoint"):
             return self._steer_number(logits, words, words[-1])
+        if words and words[-1] == "estimate_score" and self._unused_score(words):
+            # "announce a score of 21": the estimate the command gives is written, not left out.
+            digits = [i for i in self.digit_ids.values() if bool(allowed[i])]
+            if digits:
+                return _only(logits, digits)
         if int(torch.argmax(logits)) == self.eos and self.forced < _MAX_FORCED:
             types, nums = missing(self.cues, words)
             want = set(types) | {t for slot in nums for t in _TAKES[slot]}
@@ -160,6 +168,13 @@ class CoverageGuide:
                 self.forced += 1
                 self.want = want
         return logits
+
+    def _unused_score(self, words: list[str]) -> bool:
+        said = self.cues.scores
+        if not said:
+            return False
+        written = {int("".join(run)) for run in _digit_runs(words, after="estimate_score")}
+        return any(n not in written for n in said)
 
     def _steer_number(self, logits: torch.Tensor, words: list[str], slot: str) -> torch.Tensor:
         mentioned = self.cues.numbers.get(slot, Counter())
@@ -175,6 +190,21 @@ class CoverageGuide:
         spare = [self.digit_ids[d] for d in mentioned if used[d] < mentioned[d] and d in self.digit_ids
                  and bool(logits[self.digit_ids[d]] > float("-inf"))]
         return _only(logits, spare) if spare else logits
+
+
+def _digit_runs(words: list[str], after: str) -> list[list[str]]:
+    """The numbers (runs of digit words) written right after each ``after`` word."""
+    runs: list[list[str]] = []
+    for i, w in enumerate(words):
+        if w == after:
+            run = []
+            for d in words[i + 1:]:
+                if not d.isdigit():
+                    break
+                run.append(d)
+            if run:
+                runs.append(run)
+    return runs
 
 
 def _only(logits: torch.Tensor, keep: list[int]) -> torch.Tensor:

@@ -35,7 +35,7 @@ _ROBOT_WORDS: tuple[tuple[str, str], ...] = (
 _ROBOT = re.compile(r"\b(" + "|".join(p for _, p in _ROBOT_WORDS) + r")\b", re.I)
 _SAY = {"black_samurai": "Black Samurai", "orange_shogun": "Orange Shogun"}
 # Words that give a part to someone other than "the robot we were talking about".
-_ANYONE = re.compile(r"\b(either|any|anyone|anybody|someone|somebody|a robot|one of the|both|everyone|"
+_ANYONE = re.compile(r"\b(either|any|anyone|whichever|whoever|anybody|someone|somebody|a robot|one of the|both|everyone|"
                      r"everybody|each|all robots|robots|one robot|team)\b", re.I)
 _PRONOUN_START = re.compile(r"^(?:(?:next|then|and then|later|after that|afterwards|and|also)[ ,]+)?"
                             r"(?:it|he|she)\b", re.I)

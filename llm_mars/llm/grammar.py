@@ -86,11 +86,14 @@ def command_numbers(command: str) -> set[int]:
 _BEFORE = {"plate": {"plate", "plates"}, "stack": {"stack", "stacks"}, "waypoint": {"waypoint", "waypoints", "wp", "point"},
            "retry": {"retry", "retries"}}
 _AFTER = {"sec": {"seconds", "second", "s", "sec", "secs"}, "count": {"cherries", "cherry"},
+          "score": {"points", "point", "pts"},
           "retry": {"times", "tries", "attempts", "retries"}, "plate": {"plate", "plates"},
           "waypoint": {"waypoint"}, "stack": {"stack", "stacks"}}
 _SKIP = {"number", "#", "no", "nr", "the", "our", "their", "opponent", "opponents", "'", "s", "yellow", "brown",
          "pink", "more", "than", "least", "at", "most", "up", "to", "exactly", "only", "extra", "_", "-"}
 _COLORS = {"yellow", "brown", "pink"}
+_SCORE_BEFORE = {"as", "of", "be", "is", "=", "at"}
+_SCORE_WORDS = {"score", "estimate", "estimates", "estimated", "points"}
 _LIST = {",", "and", "or", "&", "then"}
 
 
@@ -102,7 +105,7 @@ def _misspelt(word: str, of: set[str]) -> bool:
 
 
 def typed_numbers(command: str) -> dict[str, frozenset[int]]:
-    """Numbers of each kind the command says: plate, stack, waypoint, sec, count, retry."""
+    """Numbers of each kind the command says: plate, stack, waypoint, sec, count, retry, score."""
     words = tokenize_words(command)
     spans = _number_spans(words)
     kinds: list[set[str]] = []
@@ -123,6 +126,8 @@ def typed_numbers(command: str) -> dict[str, frozenset[int]]:
         elif nxt == "or" and b + 3 < len(words) and words[b + 2] == "more":  # "3 or more cherries"
             nxt = words[b + 3]
         k |= {kind for kind, ws in _AFTER.items() if nxt in ws or _misspelt(nxt, ws)}
+        if prev in _SCORE_BEFORE and _SCORE_WORDS & set(words[max(0, i - 4):i]):
+            k.add("score")  # "announce a score of 21", "estimate the score as 84"
         if not k and prev in _LIST and kinds:
             # "plates 1 and 3", "stacks 2, 3": a listed number is of the kind of the one before it
             j = len(kinds) - 1
@@ -203,7 +208,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
         "ncount": _number_rule(values.for_slot("count"), 1, 10),
         "nretry": _number_rule(values.for_slot("retry"), 2, 10),
         "nsec": _number_rule(values.for_slot("sec"), 1, 100),
-        "nscore": _number_rule(n, 0, 999) if n and any(0 <= v <= 999 for v in n) else
+        "nscore": _number_rule(values.for_slot("score"), 0, 999) if n and any(0 <= v <= 999 for v in n) else
         '" " [0-9] | " " [1-9] " " [0-9] | " " [1-9] " " [0-9] " " [0-9]',
     }
     return "\n".join(f"{k} ::= {v}" for k, v in rules.items()) + "\n"

@@ -75,3 +75,23 @@ def test_a_slot_takes_its_own_numbers_and_untyped_ones_but_not_another_kinds() -
     ebnf = program_ebnf(values)
     assert _accepts(ebnf, "black_samurai take_layers stack pink 1 ; black_samurai wait 2")
     assert not _accepts(ebnf, "black_samurai take_layers stack pink 1 ; black_samurai wait 1")
+
+
+def test_a_score_estimate_is_typed_and_not_left_out():
+    from llm_mars.llm.coverage import CoverageGuide, command_cues
+    from llm_mars.llm.grammar import typed_numbers
+
+    assert typed_numbers("announce a score of 21, retry up to 5 times")["score"] == {21}
+    assert typed_numbers("estimate the score as 84")["score"] == {84}
+    assert typed_numbers("announce an estimate of 55 points")["score"] == {55}
+    assert "score" not in typed_numbers("try up to 4 times to take brown stack 2")
+    cues = command_cues("Black Samurai, announce a score of 21")
+    assert cues.scores == {21}
+    words = ["<eos>", ";", "black_samurai", "estimate_score", "1", "2"]
+    guide = CoverageGuide(cues, words, eos_id=0)
+    import torch
+
+    logits = torch.tensor([5.0, 4.0, 0.0, 0.0, 1.0, 1.0])  # the model would stop after estimate_score
+    out = guide.adjust(logits, [2, 3])
+    assert torch.isinf(out[0]) and torch.isinf(out[1]) and not torch.isinf(out[4])  # a digit must follow
+    assert guide._unused_score(["black_samurai", "estimate_score", "2", "1"]) is False
