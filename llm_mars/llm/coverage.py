@@ -76,9 +76,35 @@ def _normal(command: str) -> str:
     return " ".join(low.split())
 
 
+# "navigate to our basket", "move to their plate one": the basket or their plate as a place to drive to
+# is a go_to, not a cue for filling the basket or stealing.
+_MOTION = frozenset({"go", "goes", "drive", "drives", "navigate", "navigates", "travel", "travels", "move", "moves",
+                     "head", "heads", "get", "gets", "pass", "passes", "visit", "visits", "roll", "come", "comes",
+                     "over", "park", "parks"})
+_DESTINATION_CUES = frozenset({"fill_basket", "steal_cake"})
+_ACTING = frozenset({"fill", "fills", "put", "puts", "drop", "drops", "dump", "dumps", "empty", "empties", "deliver",
+                     "delivers", "load", "loads", "bring", "brings", "unload", "place", "places", "leave", "take",
+                     "takes", "grab", "grabs", "snatch", "steal", "steals", "them", "cherries", "cake", "cakes"})
+
+
+def _only_a_destination(low: str, cue: re.Pattern[str]) -> bool:
+    """Every match of the cue follows a motion verb within four words, with no word of acting on cherries
+    or cakes after that verb ("go fill the basket" fills it)."""
+    matches = list(cue.finditer(low))
+    if not matches:
+        return False
+    for m in matches:
+        before = re.findall(r"[a-z']+", low[:m.start()])[-4:]
+        moved = [i for i, w in enumerate(before) if w in _MOTION]
+        if not moved or _ACTING & set(before[moved[-1] + 1:]):
+            return False
+    return True
+
+
 def command_cues(command: str) -> Cues:
     low = _normal(command)
-    types = {t for t, cue in _CUES.items() if cue.search(low)}
+    types = {t for t, cue in _CUES.items() if cue.search(low)
+             and not (t in _DESTINATION_CUES and _only_a_destination(low, cue))}
     if _home_is_a_destination(low):
         types.add("return_home")
     numbers: dict[str, Counter[int]] = {}

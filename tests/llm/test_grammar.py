@@ -95,3 +95,13 @@ def test_a_score_estimate_is_typed_and_not_left_out():
     out = guide.adjust(logits, [2, 3])
     assert torch.isinf(out[0]) and torch.isinf(out[1]) and not torch.isinf(out[4])  # a digit must follow
     assert guide._unused_score(["black_samurai", "estimate_score", "2", "1"]) is False
+
+
+def test_the_basket_or_their_plate_as_a_destination_is_not_a_cue_to_fill_or_steal():
+    from llm_mars.llm.coverage import command_cues
+
+    assert command_cues("any robot, navigate to our basket!").task_types == frozenset()
+    assert command_cues("bs, move to their plate one").task_types == frozenset()
+    assert command_cues("go get cherries and go fill the basket").task_types == {"fill_basket"}
+    assert command_cues("drive to the basket and drop the cherries in the basket").task_types == {"fill_basket"}
+    assert command_cues("go take their cake on their plate 4 over to plate 2").task_types == {"steal_cake"}
