@@ -59,6 +59,8 @@ class Cues:
     task_types: frozenset[str] = frozenset()
     numbers: dict[str, Counter[int]] = field(default_factory=dict)  # "plate" | "waypoint" -> mentions
     scores: frozenset[int] = frozenset()  # score estimates it gives ("announce a score of 21")
+    # "build cakes on plates 2 and 4 and put a cherry on both": a cherry for each of those plates
+    cherry_plates: frozenset[int] = frozenset()
 
 
 def _home_is_a_destination(low: str) -> bool:
@@ -118,7 +120,23 @@ def command_cues(command: str) -> Cues:
         numbers[slot] = found
     from .grammar import typed_numbers
 
-    return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()))
+    return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()), _cherry_plates(low))
+
+
+_ON_EACH = re.compile(r"\bcherr(?:y|ies)\b[^.;]*?\b(?:on|onto|to|for|top)\s+(?:both|each|every|all)\b|"
+                      r"\b(?:top|crown|finish)\s+(?:both|each|every|all)\b[^.;]*?\bcherr")
+
+
+def _cherry_plates(low: str) -> frozenset[int]:
+    """The plates a "cherry on both / each of them" is for: those its sentence names."""
+    for sentence in re.split(r"[.;!?]", low):
+        if _ON_EACH.search(sentence):
+            found: set[int] = set()
+            for m in _LISTED["plate"].finditer(sentence):
+                found |= {int(w) if w.isdigit() else _NUMBER[w] for w in re.findall(_NUM, m.group(1))}
+            if len(found) >= 2:
+                return frozenset(found)
+    return frozenset()
 
 
 def missing(cues: Cues, words: list[str]) -> tuple[set[str], dict[str, set[int]]]:
@@ -126,6 +144,9 @@ def missing(cues: Cues, words: list[str]) -> tuple[set[str], dict[str, set[int]]
     types = cues.task_types - set(words)
     used = _numbers_used(words)
     nums = {slot: {n for n in mentioned if used[slot][n] == 0} for slot, mentioned in cues.numbers.items()}
+    if cues.cherry_plates:
+        topped = _numbers_used(words, "cherry_on_cake")["plate"]
+        nums["cherry_plate"] = {n for n in cues.cherry_plates if topped[n] == 0}
     return types, {s: v for s, v in nums.items() if v}
 
 
@@ -147,7 +168,8 @@ def _current_task(words: list[str]) -> str | None:
 
 # Task types that take a plate or a waypoint: what a continuation for a missing number may be (not
 # go_to for a plate: forced, the model sent robots to stacks and supports instead).
-_TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake"), "waypoint": ("go_to",)}
+_TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake"), "waypoint": ("go_to",),
+          "cherry_plate": ("cherry_on_cake",)}
 
 
 class CoverageGuide:
@@ -204,6 +226,8 @@ class CoverageGuide:
 
     def _steer_number(self, logits: torch.Tensor, words: list[str], slot: str) -> torch.Tensor:
         mentioned = self.cues.numbers.get(slot, Counter())
+        if slot == "plate" and _current_task(words) == "cherry_on_cake" and self.cues.cherry_plates:
+            mentioned = Counter(self.cues.cherry_plates)  # one cherry for each of those plates
         if not mentioned:
             return logits
         # Only a repeat within one task type gives way ("plates 1 and 2": build 2, build 2 -> build 2,

@@ -105,3 +105,16 @@ def test_the_basket_or_their_plate_as_a_destination_is_not_a_cue_to_fill_or_stea
     assert command_cues("go get cherries and go fill the basket").task_types == {"fill_basket"}
     assert command_cues("drive to the basket and drop the cherries in the basket").task_types == {"fill_basket"}
     assert command_cues("go take their cake on their plate 4 over to plate 2").task_types == {"steal_cake"}
+
+
+def test_a_cherry_on_both_or_each_is_one_cherry_per_plate_named():
+    from llm_mars.llm.coverage import command_cues, missing
+
+    cues = command_cues("Build cakes on plates 2 and 4, and put a cherry on both of them.")
+    assert cues.cherry_plates == {2, 4}
+    assert command_cues("Build a legendary cake on plate 2 and another on plate 4, put a cherry on each").cherry_plates \
+        == {2, 4}
+    assert command_cues("build on plates 1 and 2 and put a cherry on the one on plate 1").cherry_plates == frozenset()
+    words = "any build_cake plate 2 any ; any build_cake plate 4 any ; any cherry_on_cake plate 4".split()
+    assert missing(cues, words)[1] == {"cherry_plate": {2}}
+    assert "cherry_plate" not in missing(cues, words + "; any cherry_on_cake plate 2".split())[1]
