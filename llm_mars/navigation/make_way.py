@@ -36,8 +36,9 @@ Point = tuple[float, float]
 @dataclass(frozen=True)
 class MakeWayConfig:
     # A goal is blocked while another robot's centre is within both radii and the navigator's goal
-    # margin (0.15 + 0.15 + 0.045 m, grid.goal_blocker); a little more leaves room for estimate noise.
-    block_radius_m: float = 0.40
+    # margin (0.15 + 0.15 + 0.045 = 0.345 m, grid.goal_blocker); 5 mm more for estimate noise, not
+    # more: the end zone's two parking spots are 0.354 m apart and neither blocks the other.
+    block_radius_m: float = 0.35
     spot_radii_m: tuple[float, ...] = (0.5, 0.65, 0.8)  # rings around the goal where a yield spot may be
     spot_angles: int = 24  # candidate spots per ring
     clear_of_way_m: float = 0.5  # a spot this close to A's straight way to its goal is in the way (the

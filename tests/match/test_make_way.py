@@ -55,3 +55,11 @@ def test_a_robot_still_running_its_tree_is_not_moved():
                  "orange_shogun": tree("orange_shogun", '<Wait seconds="12"/>')})
     assert outcomes(sink, "orange_shogun", "make_way") == []
     assert not [e for e in outcomes(sink, "black_samurai", "place_cake") if e.phase == "succeeded"]
+
+
+def test_two_robots_parking_at_home_do_not_make_way_for_each_other():
+    # The end zone's two parking spots are 0.354 m apart: neither covers the other's goal.
+    sink = play({"black_samurai": tree("black_samurai", "<ReturnHome/>"),
+                 "orange_shogun": tree("orange_shogun", "<ReturnHome/>")})
+    assert outcomes(sink, "orange_shogun", "make_way") == outcomes(sink, "black_samurai", "make_way") == []
+    assert [e for e in outcomes(sink, "orange_shogun") if e.phase == "failed"] == []
