@@ -44,15 +44,19 @@ if TYPE_CHECKING:
 
 STAGE_ID = 702
 # A, B: fixed templates (train); P: the paraphrase engine (qa_paraphrase.py, train); C: fixed templates
-# held out; D and E: held out, each written blind by someone who never saw A, B, C or P
-# (data/qa_family_d.json, qa_family_e.json), drawn only when asked for (the QA evaluation), never by the
-# dataset. C and D were looked at while the engine was extended (development sets); E never was.
-SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "T": "train", "C": "test", "D": "test", "E": "test"}
-BLIND_FAMILIES = ("D", "E")  # data/qa_family_<letter>.json, each written by someone who saw no other wording
-# T: training wordings written the same way (independently, data/qa_family_t.json), less any that equals a
-# held-out template (C, D or E), so no held-out question is ever a training one.
-FILE_FAMILIES = BLIND_FAMILIES + ("T",)
-FAMILY_WEIGHTS: dict[str, float] = {"A": 0.15, "B": 0.15, "P": 0.38, "T": 0.2, "C": 0.12}  # one in eight held out
+# held out; D, E and F: held out, each written blind by someone who never saw A, B, C or P
+# (data/qa_family_<letter>.json), drawn only when asked for (the QA evaluation), never by the dataset.
+# C and D were looked at while the engine was extended, and E's errors were published with session 2's
+# report (development sets since); F was written afterwards and is never looked at: the final test.
+SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "T": "train", "U": "train",
+                   "C": "test", "D": "test", "E": "test", "F": "test"}
+BLIND_FAMILIES = ("D", "E", "F")  # data/qa_family_<letter>.json, each written by someone who saw no other wording
+# T and U: training wordings written the same way (independently, each by a writer who saw no other family),
+# less any that equals a held-out template (C, D, E or F), so no held-out question is ever a training one.
+TRAINING_FILE_FAMILIES = ("T", "U")
+FILE_FAMILIES = BLIND_FAMILIES + TRAINING_FILE_FAMILIES
+FAMILY_WEIGHTS: dict[str, float] = {"A": 0.12, "B": 0.12, "P": 0.3, "T": 0.17, "U": 0.17,
+                                    "C": 0.12}  # one in eight held out
 
 Families = tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]
 
@@ -234,7 +238,7 @@ def blind_family(letter: str) -> dict[str, tuple[str, ...]]:
         raise ValueError(f"no family file for {letter!r}; there are {', '.join(FILE_FAMILIES)}")
     raw = json.loads(resources.files("llm_mars.data").joinpath(f"qa_family_{letter.lower()}.json").read_text())
     fam = {k: tuple(v) for k, v in raw.items() if not k.startswith("_")}
-    if letter == "T":
+    if letter in TRAINING_FILE_FAMILIES:
         held_out = {_normal_template(t) for fams in FAMILIES.values() for t in fams[2]}
         held_out |= {_normal_template(t) for b in BLIND_FAMILIES for ts in blind_family(b).values() for t in ts}
         fam = {k: tuple(t for t in v if _normal_template(t) not in held_out) for k, v in fam.items()}
@@ -258,7 +262,7 @@ def training_templates() -> frozenset[str]:
     out = {_normal_template(t) for fams in FAMILIES.values() for fam in fams[:2] for t in fam}
     for kernels in (KERNELS, MORE_KERNELS, ROUND_3_KERNELS):
         out |= {_normal_template(t) for direct, _, terse in kernels.values() for t in direct + terse}
-    out |= {_normal_template(t) for ts in blind_family("T").values() for t in ts}
+    out |= {_normal_template(t) for letter in TRAINING_FILE_FAMILIES for ts in blind_family(letter).values() for t in ts}
     return frozenset(out)
 
 

@@ -33,11 +33,13 @@ from .grader import grade, truth
 from .questions import Query
 
 STAGE_ID = 703  # the evaluation's own RNG stream (the dataset uses 702)
-HELD_OUT = ("C", "D", "E")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split
-# C: fixed templates; D, E: written blind. C and D were looked at while the training wordings were extended;
-# E never was: it is the final test.
+HELD_OUT = ("C", "D", "E", "F")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split
+# C: fixed templates; D, E, F: written blind. C and D were looked at while the training wordings were
+# extended, E's errors were published (session 2); F never was looked at: it is the final test.
+FINAL_TEST = frozenset({"F"})  # never looked at: its wrong answers are not written to reports
 FAMILY_ROLE = {"C": "held-out templates (development)", "D": "written blind (development)",
-               "E": "written blind, never looked at (final test)"}
+               "E": "written blind (development since its errors were published)",
+               "F": "written blind, never looked at (final test)"}
 
 
 @dataclass(frozen=True)
@@ -141,9 +143,15 @@ SEED_PAPER_QA = 0.728  # the seed's QA accuracy (expert-graded)
 
 
 def write_report(result: dict[str, Any], out_dir: str | Path) -> Path:
-    """report.md (table by kind, the failures) and summary.json; returns the report's path."""
+    """report.md (table by kind, the failures) and summary.json; returns the report's path.
+
+    The final test's wrong answers (FINAL_TEST) are counted but not written out, so that it stays
+    blind: whoever tunes the training wordings next cannot fit them to its questions."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    hidden = [e for e in result["errors"] if str(e["family"])[-1] in FINAL_TEST]
+    result = {**result, "errors": [e for e in result["errors"] if e not in hidden],
+              "final_test_errors_not_listed": len(hidden)}
     (out / "summary.json").write_text(json.dumps(result, indent=1, sort_keys=True, default=str) + "\n")
     lines = ["# QA accuracy on held-out question phrasings", "",
              f"Answerer: {result['answerer']}. {result['questions']} questions from families "
@@ -162,6 +170,9 @@ def write_report(result: dict[str, Any], out_dir: str | Path) -> Path:
               f"{100 * result['exact_sentence']:.1f}%. Answers with an invented fact: "
               f"{result['answers_with_invented_facts']}. {1000 * result['seconds_per_question']:.1f} ms per "
               "question (context already folded).", ""]
+    if hidden:
+        lines += [f"Wrong answers of the final test ({', '.join(sorted(FINAL_TEST))}) are not listed: "
+                  f"{len(hidden)}, kept blind.", ""]
     if result["errors"]:
         lines += ["## Wrong answers (first 40)", ""]
         for e in result["errors"]:

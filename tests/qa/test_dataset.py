@@ -108,7 +108,7 @@ def test_the_query_of_every_sample_is_the_question_as_meant(samples):
 
 def test_the_paraphrase_engine_varies_wordings_and_keeps_slots_filled(samples):
     engine = [str(s["question"]) for s in samples if str(s["family"]).endswith(".P")]
-    assert len(engine) > 500 and len(set(engine)) > 0.9 * len(engine)
+    assert len(engine) > 400 and len(set(engine)) > 0.9 * len(engine)
     assert not any("{" in q or "}" in q for q in engine)
     # Wordings the keyword parser does not read are there: the engine is not the parser's mirror.
     unread = 0
@@ -145,11 +145,12 @@ def test_no_engine_wording_is_a_held_out_template():
         assert not blind & added, key
 
 
-def test_training_family_t_covers_every_type_and_shares_no_wording_with_a_held_out_family():
-    t = blind_family("T")
+@pytest.mark.parametrize("letter", ["T", "U"])
+def test_training_file_families_cover_every_type_and_share_no_wording_with_a_held_out_family(letter):
+    t = blind_family(letter)
     keys = {f"{k}.{s}" for k, s in FAMILIES if k != "compare"} | {f"compare.{s}" for s in COMPARE_WORDS}
     assert set(t) == keys and all(len(v) >= 4 for v in t.values())
     norm = lambda x: x.lower().rstrip("?. ")  # noqa: E731
     held_out = {norm(x) for fams in FAMILIES.values() for x in fams[2]}
-    held_out |= {norm(x) for letter in ("D", "E") for ts in blind_family(letter).values() for x in ts}
+    held_out |= {norm(x) for letter in ("D", "E", "F") for ts in blind_family(letter).values() for x in ts}
     assert not held_out & {norm(x) for ts in t.values() for x in ts}

@@ -60,3 +60,22 @@ def test_a_file_that_is_no_match_log_is_named(tmp_path):
         pass
     with pytest.raises(NotALogError, match="no RunStarted"):
         evaluate_qa(REFERENCE, [bad])
+
+
+def test_the_final_test_family_wrong_answers_are_counted_not_written(tmp_path):
+    import json
+
+    from llm_mars.qa.evaluate import write_report
+
+    err = {"question": "Q?", "expected": "a", "got": "b"}
+    result = {"answerer": "qa", "questions": 2, "families": ["E", "F"], "logs": [], "by_kind": {},
+              "accuracy": 0.0, "by_family": {}, "exact_sentence": 0.0, "answers_with_invented_facts": 0,
+              "seconds_per_question": 0.0,
+              "errors": [{**err, "question": "secret F wording?", "family": "count.failures.F"},
+                         {**err, "question": "open E wording?", "family": "count.failures.E"}]}
+    report = write_report(result, tmp_path).read_text()
+    assert "secret F wording" not in report and "open E wording" in report
+    assert "not listed: 1, kept blind" in report
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert [e["family"] for e in summary["errors"]] == ["count.failures.E"]
+    assert summary["final_test_errors_not_listed"] == 1
