@@ -173,7 +173,7 @@ def cmd_ask(args: argparse.Namespace) -> int:
 
         answerer = answer_from_facts
     elif args.qa_adapter:
-        answerer = _generator(None, None, args.qa_adapter).qa_answerer()
+        answerer = _generator(args.base_model, None, args.qa_adapter).qa_answerer()
     result = ask(args.log, args.question, robot=args.robot, at_s=args.at, answerer=answerer)
     if args.json:
         _print_json(result.__dict__)
@@ -317,7 +317,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
 def _eval_qa(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from .qa.evaluate import QAEvalConfig, evaluate_qa, record_eval_logs, write_report
+    from .qa.evaluate import HELD_OUT, QAEvalConfig, evaluate_qa, record_eval_logs, write_report
     from .qa.reference import REFERENCE
 
     out = Path(args.out or "out/eval-qa")
@@ -336,9 +336,16 @@ def _eval_qa(args: argparse.Namespace) -> int:
 
         answerer = default_answerer()  # the shipped qa adapter (its ONNX export when it matches)
     else:
-        answerer = _generator(None, None, args.qa_adapter).qa_answerer()
+        answerer = _generator(args.base_model, None, args.qa_adapter).qa_answerer()
+    families = HELD_OUT
+    if args.families:
+        families = tuple(f.strip().upper() for f in args.families.split(",") if f.strip())
+        unknown = [f for f in families if f not in HELD_OUT]
+        if unknown or not families:
+            raise UserError(f"--families: {', '.join(unknown) or 'none given'}; the held-out families are "
+                            f"{', '.join(HELD_OUT)}")
     bar = tqdm(total=args.questions, desc="questions", disable=not sys.stderr.isatty())
-    result = evaluate_qa(answerer, logs, QAEvalConfig(n_questions=args.questions, seed=args.seed),
+    result = evaluate_qa(answerer, logs, QAEvalConfig(n_questions=args.questions, seed=args.seed, families=families),
                          progress=lambda i, n: bar.update(1))
     bar.close()
     report = write_report(result, out)
@@ -428,6 +435,7 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--robot", default=None)
     a.add_argument("--at", type=float, default=None, help="seconds into the match")
     a.add_argument("--qa-adapter", default=None)
+    a.add_argument("--base-model", default=None, help="with --qa-adapter: the base it was trained on")
     a.add_argument("--answerer", default="qa", choices=["qa", "reference"],
                    help="qa (default): the language model's qa adapter reads the question into a query, "
                         "answered from the context's facts (97.7%% right on held-out wordings, "
@@ -485,6 +493,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--qa-adapter", default=None, help="with --qa: a qa adapter folder (default: the shipped one)")
     e.add_argument("--questions", type=int, default=400, help="with --qa: how many questions")
     e.add_argument("--seed", type=int, default=0, help="with --qa: which questions")
+    e.add_argument("--families", default=None,
+                   help="with --qa: held-out families to draw from, e.g. C,D,E (default: all of them)")
     _add_backend_options(e)
     e.set_defaults(func=cmd_eval)
 

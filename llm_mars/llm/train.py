@@ -24,6 +24,7 @@ from ..dataset.qa_samples import QAConfig, generate_qa_samples
 from .model import (IGNORE_INDEX, ModelConfig, bt_prompt_ids, build_model, folder_hash, qa_prompt_ids,
                     target_ids)
 from .tokenizer import build_tokenizer, save_tokenizer
+from .vocab import new_rows
 
 LORA_TARGETS: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj", "gate_proj", "up_proj", "down_proj")
 
@@ -65,6 +66,9 @@ class AdapterTrainConfig:
     init_adapter: str | None = None  # an adapter folder to continue from (same rank); None: fresh LoRA
     split: str | None = "train"  # qa samples of this split only (held-out families stay unseen); None: all
     min_lr_frac: float = 0.1  # the cosine ends at lr * this
+    # Also learn the embedding rows a vocabulary extension added to the base (vocab.new_rows; peft's
+    # trainable tokens: only those rows are stored in the adapter).
+    new_token_rows: bool = False
 
 
 @dataclass(frozen=True)
@@ -337,7 +341,12 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
     # Llama-style projections when the model has them; else peft's defaults for its architecture.
     names = {n.rsplit(".", 1)[-1] for n, _ in model.named_modules()}
     targets = [t for t in LORA_TARGETS if t in names] or None
-    if cfg.init_adapter is not None:
+    rows = new_rows(cfg.base_dir) if cfg.new_token_rows else []
+    if cfg.new_token_rows and not rows:
+        raise ValueError(f"new_token_rows: the base {cfg.base_dir} has no vocabulary extension")
+    if rows:
+        pm = _lora_with_new_rows(model, cfg, targets, rows)
+    elif cfg.init_adapter is not None:
         from peft import PeftModel
 
         pm = PeftModel.from_pretrained(model, cfg.init_adapter, is_trainable=True)
@@ -366,6 +375,30 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
         info["total_minutes"] = float(parent.get("total_minutes", parent.get("minutes", 0.0))) + float(stats["minutes"])  # type: ignore[arg-type]
     _write_info(out, info)
     return info
+
+
+def _lora_with_new_rows(model: PreTrainedModel, cfg: AdapterTrainConfig, targets: list[str] | None,
+                        rows: list[int]) -> torch.nn.Module:
+    """A LoRA (the init adapter's rank, targets and weights, if given) that also trains embedding ``rows``."""
+    from peft import LoraConfig, get_peft_model, get_peft_model_state_dict, set_peft_model_state_dict
+    from safetensors.torch import load_file
+
+    rank, alpha = cfg.rank, cfg.alpha
+    if cfg.init_adapter is not None:
+        init = json.loads((Path(cfg.init_adapter) / "adapter_config.json").read_text())
+        rank, alpha, targets = int(init["r"]), int(init["lora_alpha"]), sorted(init["target_modules"])
+    lcfg = LoraConfig(r=rank, lora_alpha=alpha, target_modules=targets, lora_dropout=0.0, task_type="CAUSAL_LM",
+                      trainable_token_indices={"embed_tokens": rows})
+    pm = get_peft_model(model, lcfg)
+    if cfg.init_adapter is not None:
+        state = {k: v.float() for k, v in load_file(str(Path(cfg.init_adapter) / "adapter_model.safetensors")).items()}
+        # The init adapter has no rows of its own: they start as the base has them (<unk>'s copies).
+        state = {**get_peft_model_state_dict(pm), **state}
+        result = set_peft_model_state_dict(pm, state)
+        if result.unexpected_keys:
+            raise ValueError(f"init adapter {cfg.init_adapter}: keys this LoRA does not have: "
+                             f"{result.unexpected_keys[:3]}")
+    return pm
 
 
 def _fp16_adapter(folder: Path) -> None:
