@@ -19,8 +19,8 @@ import re
 from dataclasses import dataclass
 
 from ..msgs.base import OUR_ROBOTS
-from .facts import ActionRef, QAContext, RobotFacts, TeamFacts
-from .questions import Query, QuestionError
+from .facts import COLORS, ActionRef, QAContext, RobotFacts, TeamFacts
+from .questions import COUNT_SUBJECTS, Query, QuestionError
 from .vocab import (
     ACTION_WORDS, STATUS_WORDS, Fact, extract_facts, number_key, place_words, places_in, polarity_of, robot_words,
     robots_in, says_fewer, says_tie,
@@ -371,9 +371,16 @@ def truth(query: Query, context: QAContext | str) -> Truth:
 # ---------------------------------------------------------------- grading
 
 def context_facts(context: QAContext | str) -> set[Fact]:
-    """Every fact the context text states (what an answer may mention without inventing it)."""
+    """Every fact the context states (what an answer may mention without inventing it): those its text
+    says, and the counts of its robots together (a team total is the sum of facts it states)."""
+    ctx = context if isinstance(context, QAContext) else None
     text = context.to_xml() if isinstance(context, QAContext) else context
-    return set(extract_facts(text))
+    facts = set(extract_facts(text))
+    if ctx is not None and len(ctx.robots) > 1:
+        for subject in COUNT_SUBJECTS:
+            for param in (COLORS if subject == "color_layers" else (None,)):
+                facts.add(("number", str(count_value(subject, list(ctx.robots), ctx.team_facts, param))))
+    return facts
 
 
 def _content_words(text: str) -> set[str]:

@@ -161,3 +161,19 @@ def test_the_number_of_a_next_wait_or_announcement_is_part_of_the_true_answer():
     assert "(2)" in t.sentence and "(40)" in t.sentence
     assert grade(t.sentence, t, ctx).correct
     assert not grade(t.sentence.replace("(2)", "(3)"), t, ctx).correct
+
+
+def test_a_team_total_answering_the_wrong_question_is_wrong_but_not_invented(team_ctx):
+    # The qa adapter read "where is the team?" as "count collisions": the team's total is the sum of
+    # the robots' counts the context states, so it is a wrong answer, not an invented fact.
+    from dataclasses import replace
+
+    samurai, shogun = team_ctx.robots
+    ctx = replace(team_ctx, robots=(replace(samurai, collisions=40), shogun))  # 40 + 1 collisions
+    assert ("number", "41") not in extract_facts(ctx.to_xml())  # stated nowhere as such
+    count = truth(Query("count", "collisions", None), ctx)
+    assert count.sentence == "The team had 41 collisions."
+    where = truth(Query("location", "robot", None), ctx)
+    g = grade(count.sentence, where, ctx)
+    assert not g.correct and g.invented_facts == ()
+    assert ("number", "977") in grade("The team had 977 collisions.", where, ctx).invented_facts
