@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Iterator
+from typing import Callable, Iterable, Iterator
 
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Metadata, Schema
@@ -177,13 +177,17 @@ class LogReader:
         topics: Iterable[str] | None = None,
         start_ns: int | None = None,
         end_ns: int | None = None,
+        keep: Callable[[str, int], bool] | None = None,
     ) -> list[Record]:
-        """Typed events in log-time order (ties in write order), filtered by topic and [start, end)."""
+        """Typed events in log-time order (ties in write order), filtered by topic and [start, end), and by
+        ``keep(topic, log_time_ns)`` (asked in write order, before a message is decoded)."""
         out: list[Record] = []
         for raw in self.raw_messages(topics):
             if start_ns is not None and raw.log_time_ns < start_ns:
                 continue
             if end_ns is not None and raw.log_time_ns >= end_ns:
+                continue
+            if keep is not None and not keep(raw.topic, raw.log_time_ns):
                 continue
             try:
                 out.append(Record(raw.topic, raw.log_time_ns, decode(raw.topic, raw.data)))

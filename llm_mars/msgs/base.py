@@ -20,7 +20,7 @@ NS_PER_S = 1_000_000_000
 class Event(BaseModel):
     """An immutable record of something that happened, at simulation time."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", defer_build=True)
 
     TOPIC: ClassVar[str]
     SCHEMA: ClassVar[str]

@@ -13,7 +13,7 @@ from .base import NS_PER_S, Event
 
 
 class _Plain(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", defer_build=True)
 
 
 class Timestamp(_Plain):

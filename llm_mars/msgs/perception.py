@@ -7,7 +7,7 @@ from .base import SimEvent
 
 
 class MarkerDetection(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", defer_build=True)
     marker_id: int
     robot: str | None  # the robot that carries this marker, if known
     x_m: float
@@ -16,7 +16,7 @@ class MarkerDetection(BaseModel):
 
 
 class CakeDetection(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", defer_build=True)
     x_m: float
     y_m: float
     radius_m: float

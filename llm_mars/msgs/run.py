@@ -13,7 +13,7 @@ Team = Literal["blue", "green"]
 class ModelRef(BaseModel):
     """A model or adapter by id and content hash (sha256 of its weight files)."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", defer_build=True)
     id: str
     hash: str
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from dataclasses import dataclass
 from typing import Callable
@@ -30,7 +31,7 @@ from ..msgs.perception import CameraDetections
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
-from .context import build_context
+from .context import PoseThinner, build_context
 from .questions import Query, QuestionError, parse_question
 from .facts import QAContext
 from .reference import REFERENCE, REFERENCE_ADAPTER, QueryAnswerer, answer_from_facts, answer_query
@@ -167,7 +168,17 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     if at_s is not None and not (math.isfinite(at_s) and at_s >= 0):
         raise ValueError(f"ask: the time asked about must be a number of seconds >= 0, got {at_s}")
     reader = LogReader(log_path)
-    fn = answerer if answerer is not None else default_answerer()
+    topics = context_topics(log_topics(reader))
+    everything: list[Record] | None = None
+    if answerer is None and _DEFAULT_ANSWERER is None:
+        # A fresh process (the `ask` command): load the model on a second thread while this one reads
+        # the log (onnxruntime builds its session outside the GIL); the question's time cuts it after.
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            loading = pool.submit(default_answerer)
+            everything = reader.records(topics=topics, keep=PoseThinner())
+            fn: Answerer = loading.result()
+    else:
+        fn = answerer if answerer is not None else default_answerer()
     query, robot, at_s = read_question(question, robot, at_s, fn)
     if query is not None and query.kind == "compare":
         robot = None
@@ -175,7 +186,10 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     if at_ns is not None and query is not None and query.kind == "why_failed":
         at_ns += WHY_SLACK_NS
     end_ns = None if at_ns is None else at_ns + 1
-    records: list[Record] = reader.records(topics=context_topics(log_topics(reader)), end_ns=end_ns)
+    if everything is None:
+        records: list[Record] = reader.records(topics=topics, end_ns=end_ns, keep=PoseThinner())
+    else:
+        records = [r for r in everything if end_ns is None or r.log_time_ns < end_ns]
     if not any(isinstance(r.event, RunStarted) for r in records):
         # A foreign MCAP file (or one with its start cut off) has no match to answer about: say so
         # rather than answer "0 points" from an empty context.

@@ -81,6 +81,29 @@ class _Opponent:
     collisions: int = 0
 
 
+POSE_PERIOD_NS = 100_000_000
+
+
+class PoseThinner:
+    """The pose estimates a QA context is folded from: each robot's first in every 100 ms (the trees' 10 Hz).
+
+    Localization publishes at the odometry's 40 Hz; a context needs where a robot is and when it last
+    moved, which 10 Hz tells as well, and poses were half the messages ``ask`` decoded. The fold applies
+    this itself, and ``ask`` gives the same predicate to the log reader so the skipped messages are not
+    even decoded: either way the fold sees the same poses (each topic's messages come in time order)."""
+
+    def __init__(self) -> None:
+        self._next: dict[str, int] = {}
+
+    def __call__(self, topic: str, log_time_ns: int) -> bool:
+        if not topic.endswith("/pose_estimate"):
+            return True
+        if log_time_ns < self._next.get(topic, -1):
+            return False
+        self._next[topic] = (log_time_ns // POSE_PERIOD_NS + 1) * POSE_PERIOD_NS
+        return True
+
+
 @dataclass
 class QAState:
     """What the fold has seen so far (mutated in place by step; owned by one fold)."""
@@ -96,6 +119,7 @@ class QAState:
     on_plates: dict[str, tuple[str, float, float, int, str | None]] = field(default_factory=dict)
     basket: dict[str, int] = field(default_factory=lambda: {"blue": 0, "green": 0})
     scores: dict[str, tuple[int, dict[str, int]]] = field(default_factory=dict)
+    poses: PoseThinner = field(default_factory=PoseThinner)
 
 
 # ---------------------------------------------------------------- trees
@@ -229,7 +253,7 @@ class QAContextBuilder:
             self._element(state, ev)
         elif isinstance(ev, PoseEstimated):
             robot = record.robot
-            if robot in state.robots:
+            if robot in state.robots and state.poses(record.topic, record.log_time_ns):
                 r = state.robots[robot]
                 x, y, _ = ev.xy_yaw()
                 t = ev.stamp_ns()

@@ -108,3 +108,24 @@ def test_relative_names_and_errors():
         QAContext.from_xml("<qa>\nscore: lots\n</qa>")
     with pytest.raises(ContextFormatError):
         QAContext.from_xml("not xml at all")
+
+
+def test_poses_are_folded_at_10_hz_and_a_thinned_read_gives_the_same_context():
+    from llm_mars.log.record import make_record
+    from llm_mars.msgs import Pose, PoseEstimated, Timestamp
+    from llm_mars.qa.context import PoseThinner, build_context
+    from tests.qa.records import hand_match
+
+    base = hand_match()
+    poses = [make_record(PoseEstimated(timestamp=Timestamp.from_ns(k * 25_000_000), frame_id="field",
+                                       pose=Pose.planar(0.3 + 0.01 * min(k, 40), 0.5, 0.0)), "black_samurai")
+             for k in range(1, 200)]  # 40 Hz for 5 s: moving for the first second, then still
+    records = sorted(base + poses, key=lambda r: r.log_time_ns)
+    keep = PoseThinner()
+    thinned = [r for r in records if keep(r.topic, r.log_time_ns)]
+    kept = [r.log_time_ns for r in thinned if r.topic == "/black_samurai/pose_estimate"]
+    assert kept == [25_000_000] + [k * 100_000_000 for k in range(1, 50)]  # the first, then one per 100 ms
+    not_poses = [r for r in records if not r.topic.endswith("/pose_estimate")]
+    assert [r for r in thinned if not r.topic.endswith("/pose_estimate")] == not_poses  # nothing else dropped
+    for robot in (None, "black_samurai"):
+        assert build_context(records, robot).to_xml() == build_context(thinned, robot).to_xml()
