@@ -313,11 +313,11 @@ class TreeGenerator:
             return [t for t in self.tok.convert_ids_to_tokens(ids) if t not in ("<eos>", "<pad>")]
         return tokenize_words(self.tok.decode(ids, skip_special_tokens=True))
 
-    def grammar_for(self, command: str) -> str | None:
+    def grammar_for(self, command: str, team: str | None = None) -> str | None:
         mode = self.decoding.grammar
         if mode == "none":
             return None
-        return program_ebnf(command_values(command) if mode == "per_command" else FULL)
+        return program_ebnf(command_values(command, team) if mode == "per_command" else FULL)
 
     def generate(self, command: object, team: Team = "blue") -> Generation:
         """Trees for the command. Raises CommandRefused for input that holds no command."""
@@ -352,7 +352,7 @@ class TreeGenerator:
     def _read_program(self, text: str, team: Team) -> _ReadProgram:
         """The program the bt adapter writes for one command (or one part of one)."""
         check_command(text)
-        ebnf = self.grammar_for(text)
+        ebnf = self.grammar_for(text, team)
         guide = None
         if self.decoding.coverage and self.word_level and ebnf is not None:
             guide = CoverageGuide(command_cues(text), self._id_words, self.tok.eos_token_id)

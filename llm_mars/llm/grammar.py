@@ -24,6 +24,8 @@ from .program import (COLORS, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STAC
 _WORD_NUMBERS = {w: n for n, w in NUMBER_WORDS.items()} | {w: n for n, w in ORDINALS.items()} | {
     "once": 1, "twice": 2, "thrice": 3, "a couple": 2, "half": 50, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4,
     "5th": 5, "dozen": 12}
+# "one after another", "one by one", "one of you": the word one, not a number.
+_ONE_IDIOMS = frozenset({"after", "by", "of", "another", "robot", "at"})
 _TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70, "eighty": 80,
          "ninety": 90}
 
@@ -70,7 +72,7 @@ def _number_spans(words: list[str]) -> list[tuple[int, int, int]]:
             nxt = words[j] if nxt == "-" and j < len(words) else nxt
             if 0 < _WORD_NUMBERS.get(nxt, 0) < 10:
                 out.append((_TENS[w] + _WORD_NUMBERS[nxt], i, j))
-        elif w in _WORD_NUMBERS:
+        elif w in _WORD_NUMBERS and not (w == "one" and i + 1 < len(words) and words[i + 1] in _ONE_IDIOMS):
             out.append((_WORD_NUMBERS[w], i, i))
     # "1st"/"2nd" arrive as digit + suffix words, already read as digits above.
     return out
@@ -141,8 +143,11 @@ def typed_numbers(command: str) -> dict[str, frozenset[int]]:
     return {kind: frozenset(v) for kind, v in out.items()}
 
 
-def command_values(command: str) -> ValueSet:
-    """Values the command mentions, including those it names only by relation ("our support", "near home")."""
+def command_values(command: str, team: str | None = None) -> ValueSet:
+    """Values the command mentions, including those it names only by relation ("our support", "near home").
+
+    With the team known, "the yellow stack by home" is that team's: stack 3 beside the blue home plate,
+    stack 4 beside the green one (either, when the team is not given)."""
     words = set(tokenize_words(command))
     colors = frozenset(c for c in COLORS if c in words)
     supports = {s for s in SUPPORTS if s in words or (s == "south" and "southern" in words)
@@ -150,13 +155,14 @@ def command_values(command: str) -> ValueSet:
     if words & {"our", "their", "own", "side", "opponent", "opponents", "enemy"}:
         supports |= {"blue", "green"}  # "the support on our side" is the team's colour
     numbers = command_numbers(command)
+    beside_home = frozenset({3, 4}) if team not in ("blue", "green") else frozenset({3 if team == "blue" else 4})
     if "home" in words and words & {"stack", "stacks", "layers", "one"}:
-        numbers |= {3, 4}  # the yellow and pink stacks beside either team's home are number 3 and 4
+        numbers |= beside_home  # the yellow and pink stacks beside the home plate
     typed = typed_numbers(command)
     seq = tokenize_words(command)
     if any(w == "home" and {"by", "near", "next", "beside", "closest", "nearest"} & set(seq[max(0, i - 3):i])
            for i, w in enumerate(seq)):
-        typed = {**typed, "stack": typed.get("stack", frozenset()) | {3, 4}}  # "the yellow stack by home"
+        typed = {**typed, "stack": typed.get("stack", frozenset()) | beside_home}  # "the yellow stack by home"
     return ValueSet(frozenset(numbers), colors or None, frozenset(supports) or None,
                     tuple(sorted(typed.items())))
 

@@ -118,3 +118,14 @@ def test_a_cherry_on_both_or_each_is_one_cherry_per_plate_named():
     words = "any build_cake plate 2 any ; any build_cake plate 4 any ; any cherry_on_cake plate 4".split()
     assert missing(cues, words)[1] == {"cherry_plate": {2}}
     assert "cherry_plate" not in missing(cues, words + "; any cherry_on_cake plate 2".split())[1]
+
+
+def test_the_stack_by_home_is_the_teams_and_one_after_another_is_no_number():
+    from llm_mars.llm.grammar import command_numbers, command_values
+
+    cmd = "Black Samurai, take the yellow stack by home"
+    assert command_values(cmd, "blue").for_slot("stack") == {3}
+    assert command_values(cmd, "green").for_slot("stack") == {4}
+    assert command_values(cmd).for_slot("stack") == {3, 4}  # team unknown: either home's
+    assert command_numbers("one after another: waypoint 3, then plate 4") == {3, 4}
+    assert command_numbers("one of you, take one brown stack") == {1}  # the second "one" is a number
