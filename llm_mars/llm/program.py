@@ -321,7 +321,7 @@ def parse_program(text: str | list[str]) -> Program:
     return Program(tuple(items))
 
 
-def _depends_on(task: Task, done: list[tuple[str, Task]]) -> str | None:
+def _depends_on(task: Task, earlier: list[Task]) -> str | None:
     """The robot that must do ``task`` because an earlier task leaves it what ``task`` needs, if any:
     a cherry goes on a cake its plate's builder (or thief) put there, the basket is filled by whoever
     collected cherries, a cake is built by whoever picked up layers. Giving such a task to the other
@@ -332,12 +332,12 @@ def _depends_on(task: Task, done: list[tuple[str, Task]]) -> str | None:
     if not wants:
         return None
     plate = task.params.get("plate")
-    for robot, t in reversed(done):
+    for t in reversed(earlier):
         if t.type not in wants:
             continue
         if task.type == "cherry_on_cake" and plate != t.params.get("plate" if t.type == "build_cake" else "to_plate"):
             continue
-        return robot
+        return t.robot
     return None
 
 
@@ -353,17 +353,15 @@ def allocate_any(prog: Program) -> Program:
         for r in (ROBOTS if who == "both" else (who,) if who in ROBOTS else ()):
             counts[r] += len(it.tasks) if isinstance(it, Wrapper) else 1
     out: list[tuple[str, Item]] = []
-    done: list[tuple[str, Task]] = []  # (robot, task) in order, as allocated so far
     for who, it in prog.items:
-        first = it.tasks[0] if isinstance(it, Wrapper) else it
         if who == "any":
-            robot = _depends_on(first, done) or min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
+            first = it.tasks[0] if isinstance(it, Wrapper) else it
+            earlier = Program(tuple(out)).tasks()  # what is allocated so far, each task with its robot
+            robot = _depends_on(first, earlier) or min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
             counts[robot] += len(it.tasks) if isinstance(it, Wrapper) else 1
             out.append((robot, _assigned(it, robot)))
         elif who == "both":
             out += [(r, _assigned(it, r)) for r in ROBOTS]
         else:
             out.append((who, it))
-        for robot, item in out[-len(ROBOTS):] if who == "both" else out[-1:]:
-            done += [(robot, t) for t in (item.tasks if isinstance(item, Wrapper) else (item,))]
     return Program(tuple(out))
