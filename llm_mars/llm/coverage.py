@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import torch
 
+from .grammar import typed_numbers
 from .program import TASK_TYPES, WRAPPERS
 
 _CUES: dict[str, re.Pattern[str]] = {
@@ -103,6 +104,12 @@ def _only_a_destination(low: str, cue: re.Pattern[str]) -> bool:
     return True
 
 
+def _listed(slot: str, text: str) -> list[int]:
+    """The numbers ``text`` lists after the slot's word ("plates 1 and 3" -> [1, 3]), in order."""
+    return [int(w) if w.isdigit() else _NUMBER[w]
+            for m in _LISTED[slot].finditer(text) for w in re.findall(_NUM, m.group(1))]
+
+
 def command_cues(command: str) -> Cues:
     low = _normal(command)
     types = {t for t, cue in _CUES.items() if cue.search(low)
@@ -110,16 +117,11 @@ def command_cues(command: str) -> Cues:
     if _home_is_a_destination(low):
         types.add("return_home")
     numbers: dict[str, Counter[int]] = {}
-    for slot, pattern in _LISTED.items():
-        found: Counter[int] = Counter()
-        for m in pattern.finditer(low):
-            for w in re.findall(_NUM, m.group(1)):
-                found[int(w) if w.isdigit() else _NUMBER[w]] += 1
+    for slot in _LISTED:
+        found: Counter[int] = Counter(_listed(slot, low))
         for m in re.finditer(rf"\b(first|second|third|fourth|fifth) {slot}\b", low):  # "our fourth plate"
             found[_NUMBER[m.group(1)]] += 1
         numbers[slot] = found
-    from .grammar import typed_numbers
-
     return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()), _cherry_plates(low))
 
 
@@ -131,9 +133,7 @@ def _cherry_plates(low: str) -> frozenset[int]:
     """The plates a "cherry on both / each of them" is for: those its sentence names."""
     for sentence in re.split(r"[.;!?]", low):
         if _ON_EACH.search(sentence):
-            found: set[int] = set()
-            for m in _LISTED["plate"].finditer(sentence):
-                found |= {int(w) if w.isdigit() else _NUMBER[w] for w in re.findall(_NUM, m.group(1))}
+            found = set(_listed("plate", sentence))
             if len(found) >= 2:
                 return frozenset(found)
     return frozenset()
