@@ -45,11 +45,13 @@ class MakeWayConfig:
     # planner keeps 0.38 m from robots: a spot nearer leaves A no corridor)
 
 
+Pose = tuple[float, float, float]
+
+
 @dataclass
 class _Yield:
     for_robot: str
-    goal: Point
-    origin: tuple[float, float, float]
+    origin: Pose  # where it stood, and goes back to
     phase: str  # "leaving" | "waiting" | "returning"
 
 
@@ -106,22 +108,23 @@ class MakeWay:
                 return other, goal
         return None
 
-    def _maybe_start(self, robot: str, ctx: SimRobotContext, t_ns: int, origin=None) -> bool:
+    def _maybe_start(self, robot: str, ctx: SimRobotContext, t_ns: int, origin: Pose | None = None) -> None:
+        """Leave for a yield spot if this robot blocks a teammate's goal (``origin``: a yield already under
+        way, from a spot the teammate now needs too)."""
         x, y, yaw = ctx.pose()
         blocked = self._blocked_teammate(robot, (x, y))
         if blocked is None:
-            return False
+            return
         other, goal = blocked
         spot = self._spot(robot, ctx, other, goal)
         if spot is None:
-            return False  # nowhere to go: the teammate's navigator reports the blocked goal
-        state = _Yield(other, goal, origin if origin is not None else (x, y, yaw), "leaving")
+            return  # nowhere to go: the teammate's navigator reports the blocked goal
+        state = _Yield(other, origin if origin is not None else (x, y, yaw), "leaving")
         self._yields[robot] = state
         ctx.stop()
         ctx.navigate_to(spot[0], spot[1], None)
         if origin is None:
             self._event(robot, t_ns, "started", f"clearing the way for {other}", state, spot)
-        return True
 
     def _spot(self, robot: str, ctx: SimRobotContext, other: str, goal: Point) -> Point | None:
         cfg = self.config
