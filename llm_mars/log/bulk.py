@@ -18,11 +18,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mcap.reader import make_reader
+from mcap.records import ChunkIndex
+from mcap.summary import Summary
 
 from .errors import CorruptLogError
 from .reader import LogReader
 
 _OP_MESSAGE = 0x05
+_OP_MESSAGE_INDEX = 0x07
+_U16 = struct.Struct("<H").unpack_from
 _U64 = struct.Struct("<Q").unpack_from
 _U32 = struct.Struct("<I").unpack_from
 _MSG_HEAD = struct.Struct("<HIQQ").unpack_from  # channel id, sequence, log time, publish time
@@ -54,14 +58,15 @@ def _decompress(compression: str, data: bytes, size: int) -> bytes:
     raise ValueError(f"unknown chunk compression {compression!r}")
 
 
-def _fast_scan(path: Path, wanted: set[str] | None = None) -> RawBatch | None:
+def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | None = None) -> RawBatch | None:
     """Read every chunk through the summary's chunk index, keeping the messages of the ``wanted`` topics
-    (None: all); None where the file does not allow it."""
+    (None: all); None where the file does not allow it. ``summary``: the file's, if already read."""
     with open(path, "rb") as f:
-        try:
-            summary = make_reader(f).get_summary()
-        except Exception:
-            return None
+        if summary is None:
+            try:
+                summary = make_reader(f).get_summary()
+            except Exception:
+                return None
         if summary is None or not summary.chunk_indexes:
             return None
         channel_topic = {cid: ch.topic for cid, ch in summary.channels.items()}
@@ -70,32 +75,31 @@ def _fast_scan(path: Path, wanted: set[str] | None = None) -> RawBatch | None:
         keep = {cid for cid, t in channel_topic.items() if wanted is None or t in wanted}
         if not keep:
             return RawBatch([], [], [], recovered=False, schema_of=schema_of)
+        # A few topics of many (a QA context, one consumer): the chunk's message index says where their
+        # messages are, so the other ~80% of the records are never walked.
+        by_index = len(keep) < len(channel_topic)
         topics: list[str] = []
         times: list[int] = []
         data: list[bytes] = []
         for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
+            indexed = by_index and bool(index.message_index_offsets)
             f.seek(index.chunk_start_offset)
-            body = f.read(index.chunk_length)
-            if len(body) != index.chunk_length:
+            body = f.read(index.chunk_length + (index.message_index_length if indexed else 0))
+            if len(body) < index.chunk_length:
                 return None
-            # Chunk record: opcode u8, length u64, then message start/end u64, uncompressed size u64,
-            # uncompressed crc u32, compression (u32 length + utf-8), records (u64 length + bytes).
-            base = 9
-            size = _U64(body, base + 16)[0]
-            crc = _U32(body, base + 24)[0]
-            name_len = _U32(body, base + 28)[0]
-            compression = body[base + 32 : base + 32 + name_len].decode(errors="replace")
-            records_len = _U64(body, base + 32 + name_len)[0]
-            start = base + 40 + name_len
-            try:
-                buf = _decompress(compression, body[start : start + records_len], size)
-            except Exception as e:  # zstd/lz4 errors on damaged bytes
-                raise CorruptLogError(str(path), f"damaged chunk at byte {index.chunk_start_offset} "
-                                                 f"({type(e).__name__}: {e})") from None
-            if crc != 0 and zlib.crc32(buf) != crc:
-                # The index path of LogReader checks CRCs too: garbage never reaches the catalog.
-                raise CorruptLogError(str(path), f"damaged chunk at byte {index.chunk_start_offset} (CRC "
-                                                 "mismatch); `llm-mars log recover` keeps every other chunk")
+            buf = _chunk_records(path, index.chunk_start_offset, body)
+            if indexed:
+                offsets = _wanted_offsets(body, index, keep)
+                if offsets is None:
+                    return None
+                for offset in offsets:
+                    length = _U64(buf, offset + 1)[0]
+                    content = offset + 9
+                    channel_id, _, log_time, _ = _MSG_HEAD(buf, content)
+                    topics.append(channel_topic[channel_id])
+                    times.append(log_time)
+                    data.append(buf[content + _MSG_HEAD_SIZE : content + length])
+                continue
             pos, end = 0, len(buf)
             while pos < end:
                 length = _U64(buf, pos + 1)[0]
@@ -110,6 +114,46 @@ def _fast_scan(path: Path, wanted: set[str] | None = None) -> RawBatch | None:
                         return None
                 pos = content + length
     return RawBatch(topics, times, data, recovered=False, schema_of=schema_of)
+
+
+def _chunk_records(path: Path, offset: int, body: bytes) -> bytes:
+    """The decompressed records of the chunk record at the start of ``body`` (CRC checked)."""
+    # Chunk record: opcode u8, length u64, then message start/end u64, uncompressed size u64,
+    # uncompressed crc u32, compression (u32 length + utf-8), records (u64 length + bytes).
+    base = 9
+    size = _U64(body, base + 16)[0]
+    crc = _U32(body, base + 24)[0]
+    name_len = _U32(body, base + 28)[0]
+    compression = body[base + 32 : base + 32 + name_len].decode(errors="replace")
+    records_len = _U64(body, base + 32 + name_len)[0]
+    start = base + 40 + name_len
+    try:
+        buf = _decompress(compression, body[start : start + records_len], size)
+    except Exception as e:  # zstd/lz4 errors on damaged bytes
+        raise CorruptLogError(str(path), f"damaged chunk at byte {offset} ({type(e).__name__}: {e})") from None
+    if crc != 0 and zlib.crc32(buf) != crc:
+        # The index path of LogReader checks CRCs too: garbage never reaches the catalog.
+        raise CorruptLogError(str(path), f"damaged chunk at byte {offset} (CRC mismatch); `llm-mars log recover` "
+                                         "keeps every other chunk")
+    return buf
+
+
+def _wanted_offsets(body: bytes, index: ChunkIndex, keep: set[int]) -> list[int] | None:
+    """Offsets in the chunk's records of the messages of channels ``keep``, in file order, from the
+    message index records after the chunk (None: they are not where the chunk index says)."""
+    offsets: list[int] = []
+    for channel_id, at in index.message_index_offsets.items():
+        if channel_id not in keep:
+            continue
+        pos = at - index.chunk_start_offset
+        # Message index record: opcode u8, length u64, channel id u16, records (u32 byte length, then
+        # (log time u64, offset u64) pairs).
+        if pos + 15 > len(body) or body[pos] != _OP_MESSAGE_INDEX or _U16(body, pos + 9)[0] != channel_id:
+            return None
+        n = _U32(body, pos + 11)[0] // 16
+        offsets.extend(struct.unpack_from(f"<{2 * n}Q", body, pos + 15)[1::2])
+    offsets.sort()
+    return offsets
 
 
 def scan_messages(path: str | os.PathLike[str]) -> RawBatch:

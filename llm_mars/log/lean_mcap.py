@@ -6,7 +6,10 @@ field by field through ``RecordBuilder`` (six struct packs and two seeks), about
 logging cost. Here a message is one packed header and its payload, appended to
 the chunk in progress, with the same statistics, chunk times and message index
 mcap keeps, and each chunk's message index is packed in one go. Everything else (schemas, channels, chunk compression, summary) is
-mcap's own code.
+mcap's own code, except that zstd chunks are compressed at level 1 (mcap uses the
+library default, 3): on a match log (mostly base64 JPEG) that is 2.5x faster to
+write and 1.7x faster to read for a file 7% larger (48 MB of chunks: 0.55 s ->
+0.21 s to compress, 26.5 -> 28.4 MB), and every MCAP reader decodes it the same.
 
 This reaches into the Writer's private state (``_Writer__*``); ``LeanWriter``
 checks at construction that it is there and falls back to mcap's own
@@ -15,11 +18,13 @@ checks at construction that it is there and falls back to mcap's own
 from __future__ import annotations
 
 import struct
+import zlib
 from typing import Any
 
+import zstandard
 from mcap.opcode import Opcode
-from mcap.records import MessageIndex
-from mcap.writer import Writer
+from mcap.records import Chunk, ChunkIndex, MessageIndex
+from mcap.writer import CompressionType, IndexType, Writer
 
 # opcode, record length, channel id, sequence, log time, publish time (then the payload)
 _MESSAGE_HEADER = struct.Struct("<BQHIQQ")
@@ -37,7 +42,10 @@ class _LeanMessageIndex(MessageIndex):
         stream.finish_record()
 
 
-_PRIVATE = ("_Writer__statistics", "_Writer__chunk_builder", "_Writer__chunk_size", "_Writer__finalize_chunk")
+_PRIVATE = ("_Writer__statistics", "_Writer__chunk_builder", "_Writer__chunk_size", "_Writer__finalize_chunk",
+            "_Writer__flush", "_Writer__stream", "_Writer__record_builder", "_Writer__chunk_indices",
+            "_Writer__compression", "_Writer__enable_crcs", "_Writer__index_types")
+ZSTD_LEVEL = 1
 
 
 class LeanWriter(Writer):
@@ -46,6 +54,7 @@ class LeanWriter(Writer):
         self._lean = all(hasattr(self, name) for name in _PRIVATE) and self._Writer__chunk_builder is not None
         if self._lean:
             self._chunk_limit = self._Writer__chunk_size
+            self._zstd = zstandard.ZstdCompressor(level=ZSTD_LEVEL)
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0) -> None:
         if not self._lean:
@@ -75,3 +84,35 @@ class LeanWriter(Writer):
         buffer.write(data)
         if buffer.tell() > self._chunk_limit:
             self._Writer__finalize_chunk()
+
+    def _Writer__finalize_chunk(self) -> None:  # noqa: N802 (mcap's private method, by its mangled name)
+        """mcap's ``__finalize_chunk`` with the zstd level set (the records written are the same)."""
+        if not self._lean or self._Writer__compression != CompressionType.ZSTD:
+            return Writer._Writer__finalize_chunk(self)  # type: ignore[attr-defined]
+        builder = self._Writer__chunk_builder
+        if builder.num_messages == 0:
+            return
+        self._Writer__statistics.chunk_count += 1
+        data = builder.end()
+        compressed = self._zstd.compress(data)
+        start, end = builder.message_start_time, builder.message_end_time
+        chunk = Chunk(compression="zstd", data=compressed, message_start_time=start, message_end_time=end,
+                      uncompressed_crc=zlib.crc32(data) if self._Writer__enable_crcs else 0,
+                      uncompressed_size=len(data))
+        records, stream = self._Writer__record_builder, self._Writer__stream
+        self._Writer__flush()
+        chunk_start = stream.tell()
+        chunk.write(records)
+        chunk_index = ChunkIndex(message_start_time=start, message_end_time=end, chunk_start_offset=chunk_start,
+                                 chunk_length=records.count, message_index_offsets={}, message_index_length=0,
+                                 compression="zstd", compressed_size=len(compressed), uncompressed_size=len(data))
+        self._Writer__flush()
+        index_start = stream.tell()
+        if self._Writer__index_types & IndexType.MESSAGE:
+            for channel_id, index in builder.message_indices.items():
+                chunk_index.message_index_offsets[channel_id] = index_start + records.count
+                index.write(records)
+        chunk_index.message_index_length = records.count
+        self._Writer__flush()
+        self._Writer__chunk_indices.append(chunk_index)
+        builder.reset()

@@ -15,6 +15,7 @@ from typing import Callable, Iterable, Iterator
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.summary import Summary
 
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
@@ -117,10 +118,11 @@ class LogReader:
         _check_file(self.path)
         self.recovered = not _has_footer(self.path)
         self._scan: _Scan | None = None
+        self.summary: Summary | None = None  # a finished file's summary (read once: every read uses it)
         if not self.recovered:
             try:
                 with open(self.path, "rb") as f:
-                    make_reader(f).get_summary()
+                    self.summary = make_reader(f).get_summary()
             except Exception:
                 self.recovered = True
         if self.recovered:
@@ -145,7 +147,7 @@ class LogReader:
 
         # Chunks walked with struct (CRCs checked): mcap's reader builds an object per record of every
         # topic, ~8x slower, and a QA context or a consumer reads a few topics of a 27 MB log.
-        batch = _fast_scan(self.path, wanted)
+        batch = _fast_scan(self.path, wanted, self.summary)
         if batch is not None:
             schema_of = batch.schema_of or {}
             for topic, t, data in zip(batch.topics, batch.log_times_ns, batch.data):

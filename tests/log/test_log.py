@@ -82,6 +82,22 @@ def test_reader_filters_by_topic_and_time_range_in_log_time_order(tmp_path):
     assert [r.log_time_ns for r in everything] == sorted(r.log_time_ns for r in everything)
 
 
+def test_a_few_topics_are_read_through_the_message_index_as_a_full_walk_reads_them(tmp_path):
+    from llm_mars.log.bulk import _fast_scan
+
+    path = tmp_path / "f.mcap"
+    write_match_like(path, seconds=3.0)
+    reader = LogReader(path)
+    assert reader.summary is not None and len(reader.summary.chunk_indexes) >= 3
+    wanted = {"/orange_shogun/odom", "/black_samurai/pose_estimate", "/run/started"}
+    indexed = _fast_scan(path, wanted, reader.summary)
+    full = _fast_scan(path, None)
+    assert indexed is not None and full is not None
+    picked = [(t, n, d) for t, n, d in zip(full.topics, full.log_times_ns, full.data) if t in wanted]
+    assert list(zip(indexed.topics, indexed.log_times_ns, indexed.data)) == picked and len(picked) == 1 + 2 * 120
+    assert [r.event for r in reader.records(topics=wanted)] == [r.event for r in read_records(path) if r.topic in wanted]
+
+
 def test_same_events_written_twice_give_byte_identical_files():
     blobs = []
     for _ in range(2):
@@ -212,8 +228,12 @@ def test_log_recover_cli_reports_kept_messages(tmp_path, capsys):
     assert main(["log", "check", str(tmp_path / "out.mcap")]) == 0
 
 
-def test_lean_writer_writes_the_same_bytes_as_mcaps_writer():
-    """LeanWriter's add_message reaches into mcap's Writer: its file must match mcap's own, chunk splits included."""
+def test_lean_writer_writes_the_same_bytes_as_mcaps_writer(monkeypatch):
+    """LeanWriter reaches into mcap's Writer: at mcap's zstd level its file must match mcap's own, chunk
+    splits included; at its own level it holds the same messages."""
+    from mcap.reader import make_reader
+
+    from llm_mars.log import lean_mcap
     from llm_mars.log.lean_mcap import LeanWriter
 
     def written(writer_type) -> bytes:
@@ -232,4 +252,12 @@ def test_lean_writer_writes_the_same_bytes_as_mcaps_writer():
 
     lean = LeanWriter(io.BytesIO())
     assert lean._lean, "mcap's Writer internals changed: LeanWriter fell back to the slow add_message"
-    assert written(LeanWriter) == written(Writer)
+    ours = written(LeanWriter)
+    mcaps = written(Writer)
+
+    def messages(data: bytes) -> list[tuple[int, int, bytes]]:
+        return [(m.channel_id, m.log_time, m.data) for _, _, m in make_reader(io.BytesIO(data)).iter_messages()]
+
+    assert messages(ours) == messages(mcaps) and len(messages(ours)) == 500
+    monkeypatch.setattr(lean_mcap, "ZSTD_LEVEL", 3)
+    assert written(LeanWriter) == mcaps
