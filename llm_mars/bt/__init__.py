@@ -10,22 +10,39 @@ Modules: xml (parse, v3 -> v4), validate, builtins (built-in node specs), nodes/
 (execution), runtime (Tree, observers, clock), factory, script (BT.CPP scripting), blackboard,
 observe (events), writer (TreeNodesModel, documents), btlog (Groot2 .btlog), actions (robot nodes),
 robot_context (binding to the simulation and the navigator; import it explicitly).
+
+The names below load their module on first use (llm_mars._lazy): reading a tree's XML
+(``llm_mars.bt.xml``, what the QA context needs) does not import the runtime.
 """
 from __future__ import annotations
 
-from .blackboard import Blackboard
-from .errors import BTError, BTRuntimeError, TreeError
-from .factory import BehaviorTreeFactory
-from .nodes import ConditionNode, NodeStatus, StatefulActionNode, SyncActionNode, TreeNode
-from .observe import EventEmitter, StatusCounter, TransitionRecorder, events_from_tree
-from .runtime import ManualClock, Tree, TreeObserver
-from .validate import load_document, validate_document
-from .writer import tree_nodes_model_xml, write_document
-from .xml import Document, parse_document
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "BTError", "BTRuntimeError", "BehaviorTreeFactory", "Blackboard", "ConditionNode", "Document", "EventEmitter",
-    "ManualClock", "NodeStatus", "StatefulActionNode", "StatusCounter", "SyncActionNode", "TransitionRecorder",
-    "Tree", "TreeError", "TreeNode", "TreeObserver", "events_from_tree", "load_document", "parse_document",
-    "tree_nodes_model_xml", "validate_document", "write_document",
-]
+from .._lazy import lazy_exports
+
+_WHERE = {
+    "Blackboard": "blackboard", "BTError": "errors", "BTRuntimeError": "errors", "TreeError": "errors",
+    "BehaviorTreeFactory": "factory",
+    "ConditionNode": "nodes", "NodeStatus": "nodes", "StatefulActionNode": "nodes", "SyncActionNode": "nodes",
+    "TreeNode": "nodes",
+    "EventEmitter": "observe", "StatusCounter": "observe", "TransitionRecorder": "observe",
+    "events_from_tree": "observe",
+    "ManualClock": "runtime", "Tree": "runtime", "TreeObserver": "runtime",
+    "load_document": "validate", "validate_document": "validate",
+    "tree_nodes_model_xml": "writer", "write_document": "writer",
+    "Document": "xml", "parse_document": "xml",
+}
+__all__ = sorted(_WHERE)
+
+if TYPE_CHECKING:
+    from .blackboard import Blackboard
+    from .errors import BTError, BTRuntimeError, TreeError
+    from .factory import BehaviorTreeFactory
+    from .nodes import ConditionNode, NodeStatus, StatefulActionNode, SyncActionNode, TreeNode
+    from .observe import EventEmitter, StatusCounter, TransitionRecorder, events_from_tree
+    from .runtime import ManualClock, Tree, TreeObserver
+    from .validate import load_document, validate_document
+    from .writer import tree_nodes_model_xml, write_document
+    from .xml import Document, parse_document
+
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -11,8 +11,7 @@ from typing import ClassVar
 
 from pydantic import BaseModel, ConfigDict
 
-ROBOTS: tuple[str, ...] = ("black_samurai", "orange_shogun", "opponent_1", "opponent_2")
-OUR_ROBOTS: tuple[str, ...] = ("black_samurai", "orange_shogun")
+from ..names import OUR_ROBOTS, ROBOTS  # noqa: F401 (re-exported: events name their robots)
 
 NS_PER_S = 1_000_000_000
 

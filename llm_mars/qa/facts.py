@@ -19,7 +19,7 @@ reference answerer and the grader read facts from the text the model saw).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from xml.sax.saxutils import escape
+from html import escape as _html_escape
 
 from ..bt.errors import BTError
 from ..bt.xml import XmlElement, parse_xml
@@ -186,7 +186,8 @@ def _opt(v: object) -> str:
 
 
 def _one_line(text: str) -> str:
-    return escape(" ".join(text.split()))
+    # html.escape without quotes is xml.sax.saxutils.escape, minus its import of urllib (~30 ms of `ask`)
+    return _html_escape(" ".join(text.split()), quote=False)
 
 
 def _results(r: RobotFacts | TeamFacts, at_base: bool, funny: bool, estimate: int | None) -> str:

@@ -17,7 +17,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from ..msgs.base import OUR_ROBOTS
+from ..names import OUR_ROBOTS
 from .vocab import robots_in
 
 KINDS: tuple[str, ...] = ("count", "state", "location", "why_failed", "doing", "score", "next", "compare")
