@@ -62,6 +62,10 @@ class Cues:
     scores: frozenset[int] = frozenset()  # score estimates it gives ("announce a score of 21")
     # "build cakes on plates 2 and 4 and put a cherry on both": a cherry for each of those plates
     cherry_plates: frozenset[int] = frozenset()
+    # "steal the ones on their plates 2 and 4 onto our plate 3": a steal from each of their plates named,
+    # in order, to the plates of ours named (one for all, or one each in the same order)
+    steal_from: tuple[int, ...] = ()
+    steal_to: tuple[int, ...] = ()
 
 
 def _home_is_a_destination(low: str) -> bool:
@@ -94,14 +98,7 @@ def _only_a_destination(low: str, cue: re.Pattern[str]) -> bool:
     """Every match of the cue follows a motion verb within four words, with no word of acting on cherries
     or cakes after that verb ("go fill the basket" fills it)."""
     matches = list(cue.finditer(low))
-    if not matches:
-        return False
-    for m in matches:
-        before = re.findall(r"[a-z']+", low[:m.start()])[-4:]
-        moved = [i for i, w in enumerate(before) if w in _MOTION]
-        if not moved or _ACTING & set(before[moved[-1] + 1:]):
-            return False
-    return True
+    return bool(matches) and all(_a_destination(low, m.start()) for m in matches)
 
 
 def _listed(slot: str, text: str) -> list[int]:
@@ -122,7 +119,35 @@ def command_cues(command: str) -> Cues:
         for m in re.finditer(rf"\b(first|second|third|fourth|fifth) {slot}\b", low):  # "our fourth plate"
             found[_NUMBER[m.group(1)]] += 1
         numbers[slot] = found
-    return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()), _cherry_plates(low))
+    steal_from, steal_to = _steal_plates(low) if "steal_cake" in types else ((), ())
+    numbers["plate"] -= Counter(steal_from)  # their plates are covered as steals, not by any task on a plate
+    return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()), _cherry_plates(low),
+                steal_from, steal_to)
+
+
+_THEIR_PLATES = re.compile(rf"\b(?:their|opponents?'?s?|enemy|other team'?s?)\s+plates?\s+({_NUM}(?:\s*(?:,|and|&|or|then)"
+                           rf"\s*{_NUM})*)")
+_OUR_PLATES = re.compile(rf"\b(?:our|own)\s+plates?\s+({_NUM}(?:\s*(?:,|and|&|or|then)\s*{_NUM})*)")
+
+
+def _steal_plates(low: str) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """Their plates a command steals from and our plates it steals to, in the order said (not their plates
+    it only drives to: "pass by their plate 2")."""
+
+    def listed(pattern: re.Pattern[str]) -> tuple[int, ...]:
+        return tuple(int(w) if w.isdigit() else _NUMBER[w] for m in pattern.finditer(low)
+                     if not (pattern is _THEIR_PLATES and _a_destination(low, m.start()))
+                     for w in re.findall(_NUM, m.group(1)))
+
+    return listed(_THEIR_PLATES), listed(_OUR_PLATES)
+
+
+def _a_destination(low: str, at: int) -> bool:
+    """The words before ``at`` make it a place driven to: a motion verb within four words, with no word of
+    acting on cherries or cakes after it."""
+    before = re.findall(r"[a-z']+", low[:at])[-4:]
+    moved = [i for i, w in enumerate(before) if w in _MOTION]
+    return bool(moved) and not _ACTING & set(before[moved[-1] + 1:])
 
 
 _ON_EACH = re.compile(r"\bcherr(?:y|ies)\b[^.;]*?\b(?:on|onto|to|for|top)\s+(?:both|each|every|all)\b|"
@@ -147,7 +172,21 @@ def missing(cues: Cues, words: list[str]) -> tuple[set[str], dict[str, set[int]]
     if cues.cherry_plates:
         topped = _numbers_used(words, "cherry_on_cake")["plate"]
         nums["cherry_plate"] = {n for n in cues.cherry_plates if topped[n] == 0}
+    if cues.steal_from:
+        taken = Counter(f for f, _ in _steals(words))
+        nums["steal_from"] = {n for n in cues.steal_from if taken[n] < cues.steal_from.count(n)}
     return types, {s: v for s, v in nums.items() if v}
+
+
+def _steals(words: list[str]) -> list[tuple[int, int | None]]:
+    """(their plate, our plate or None yet) of each steal_cake a (partial) program holds."""
+    out: list[tuple[int, int | None]] = []
+    for i, w in enumerate(words):
+        if w == "steal_cake" and words[i + 1:i + 3] == ["opponent", "plate"] and i + 3 < len(words) \
+                and words[i + 3].isdigit():
+            to = words[i + 5] if words[i + 4:i + 5] == ["plate"] and i + 5 < len(words) else None
+            out.append((int(words[i + 3]), int(to) if to is not None and to.isdigit() else None))
+    return out
 
 
 def _numbers_used(words: list[str], task: str | None = None) -> dict[str, Counter[int]]:
@@ -169,7 +208,7 @@ def _current_task(words: list[str]) -> str | None:
 # Task types that take a plate or a waypoint: what a continuation for a missing number may be (not
 # go_to for a plate: forced, the model sent robots to stacks and supports instead).
 _TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake"), "waypoint": ("go_to",),
-          "cherry_plate": ("cherry_on_cake",)}
+          "cherry_plate": ("cherry_on_cake",), "steal_from": ("steal_cake",)}
 
 
 class CoverageGuide:
@@ -224,7 +263,32 @@ class CoverageGuide:
         written = {int("".join(run)) for run in _digit_runs(words, after="estimate_score")}
         return any(n not in written for n in said)
 
+    def _steer_steal(self, logits: torch.Tensor, words: list[str]) -> torch.Tensor | None:
+        """A steal's plates from the steal cues: each of their plates named once, in order, to ours (the
+        one named, or the one named in the same place); None where the cues say nothing of this slot."""
+        cues = self.cues
+        if words[-2] == "opponent":  # the plate stolen from
+            taken = Counter(f for f, _ in _steals(words))
+            left = [n for n in dict.fromkeys(cues.steal_from) if taken[n] < cues.steal_from.count(n)]
+            keep = left[:1]  # the next one in the order said
+        elif words[-4:-2] == ["opponent", "plate"] and words[-2].isdigit() and cues.steal_to:
+            their = int(words[-2])
+            if len(cues.steal_to) == 1:
+                keep = [cues.steal_to[0]]
+            elif len(cues.steal_to) == len(cues.steal_from) and their in cues.steal_from:
+                keep = [cues.steal_to[cues.steal_from.index(their)]]
+            else:
+                keep = []
+        else:
+            keep = []
+        ids = [self.digit_ids[d] for d in keep if d in self.digit_ids and bool(logits[self.digit_ids[d]] > float("-inf"))]
+        return _only(logits, ids) if ids else None
+
     def _steer_number(self, logits: torch.Tensor, words: list[str], slot: str) -> torch.Tensor:
+        if slot == "plate" and self.cues.steal_from and _current_task(words) == "steal_cake":
+            steered = self._steer_steal(logits, words)
+            if steered is not None:
+                return steered
         mentioned = self.cues.numbers.get(slot, Counter())
         if slot == "plate" and _current_task(words) == "cherry_on_cake" and self.cues.cherry_plates:
             mentioned = Counter(self.cues.cherry_plates)  # one cherry for each of those plates

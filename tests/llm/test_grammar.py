@@ -120,6 +120,35 @@ def test_a_cherry_on_both_or_each_is_one_cherry_per_plate_named():
     assert "cherry_plate" not in missing(cues, words + "; any cherry_on_cake plate 2".split())[1]
 
 
+def test_each_of_their_plates_named_is_a_steal_to_the_plate_of_ours_named():
+    import torch
+
+    from llm_mars.llm.coverage import CoverageGuide, command_cues, missing
+
+    cues = command_cues("Steal both of their cakes, the ones on their plates 2 and 4, onto our plate 3.")
+    assert (cues.steal_from, cues.steal_to) == ((2, 4), (3,))
+    assert cues.numbers["plate"] == {3: 1}  # their plates are steals' to cover, not any task's
+    paired = command_cues("the one on their plate 2 goes to our plate 1, the one on their plate 4 to our plate 3; "
+                          "steal them")
+    assert (paired.steal_from, paired.steal_to) == ((2, 4), (1, 3))
+    assert command_cues("drive to their plate 2 and build on plate 1").steal_from == ()  # no steal: no cue
+    one = "any steal_cake opponent plate 2 plate 3".split()
+    assert missing(cues, one)[1] == {"steal_from": {4}}
+    assert "steal_from" not in missing(cues, one + "; any steal_cake opponent plate 4 plate 3".split())[1]
+
+    words = ["<eos>", ";", "any", "steal_cake", "opponent", "plate"] + [str(d) for d in range(10)]
+    ids = {w: i for i, w in enumerate(words)}
+    so_far = [ids[w] for w in one[:3]] + [ids["plate"]]  # ... steal_cake opponent plate | ?
+    logits = torch.zeros(len(words))
+    logits[ids["4"]] = 5.0  # the model would steal from 4 first
+    out = CoverageGuide(paired, words, eos_id=0).adjust(logits, so_far)
+    assert int(torch.argmax(out)) == ids["2"] and torch.isinf(out[ids["4"]])  # the order said: 2 first
+    so_far += [ids["2"], ids["plate"]]  # ... plate 2 plate | ?
+    logits[ids["4"]], logits[ids["3"]] = 0.0, 5.0
+    out = CoverageGuide(paired, words, eos_id=0).adjust(logits, so_far)
+    assert int(torch.argmax(out)) == ids["1"]  # their 2 goes to our 1, as said
+
+
 def test_the_stack_by_home_is_the_teams_and_one_after_another_is_no_number():
     from llm_mars.llm.grammar import command_numbers, command_values
 
