@@ -66,6 +66,7 @@ class Cues:
     # in order, to the plates of ours named (one for all, or one each in the same order)
     steal_from: tuple[int, ...] = ()
     steal_to: tuple[int, ...] = ()
+    text: str = ""  # the command, normalized (what a repeated entry is checked against)
 
 
 def _home_is_a_destination(low: str) -> bool:
@@ -122,7 +123,7 @@ def command_cues(command: str) -> Cues:
     steal_from, steal_to = _steal_plates(low) if "steal_cake" in types else ((), ())
     numbers["plate"] -= Counter(steal_from)  # their plates are covered as steals, not by any task on a plate
     return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()), _cherry_plates(low),
-                steal_from, steal_to)
+                steal_from, steal_to, low)
 
 
 _THEIR_PLATES = re.compile(rf"\b(?:their|opponents?'?s?|enemy|other team'?s?)\s+plates?\s+({_NUM}(?:\s*(?:,|and|&|or|then)"
@@ -211,13 +212,64 @@ _TAKES = {"plate": ("build_cake", "cherry_on_cake", "steal_cake"), "waypoint": (
           "cherry_plate": ("cherry_on_cake",), "steal_from": ("steal_cake",)}
 
 
+# A small model sometimes writes an entry twice in a row ("wait 32 ; wait 32", "go_to center ; go_to
+# center"): on three fresh held-out sets, 18 of its wrong programs did, against 3 whose command asked
+# for it twice. So an entry equal to the one before it is a stutter unless the command says it twice
+# (one of its values twice, or a word of repetition): decoding starts over with the stutter's last real
+# choice (the last word where the grammar allowed another) banned at that point, so the model takes its
+# next-best there (the entry that was to come next).
+_REPEAT_WORDS = re.compile(r"\b(?:second|another|again|twice|one more)\b")
+_BOUNDARIES = frozenset({";", "(", ")"})
+_NOT_VALUES = frozenset(TASK_TYPES) | set(WRAPPERS) | {"plate", "stack", "support", "waypoint", "opponent",
+                                                       "black_samurai", "orange_shogun", "any", "both"}
+_SPELLED = {"center": r"cent(?:er|re)", "home": r"home|base|end zone|start zone"}
+_RECIPE = re.compile(r"\bbrown\W+yellow\W+(?:and\W+)?pink\b")
+MAX_RESTARTS = 3
+
+
+class Stutter(Exception):
+    """The program repeats an entry the command said once: ban ``token`` after ``prefix`` and start over."""
+
+    def __init__(self, prefix: tuple[int, ...], token: int) -> None:
+        super().__init__(f"stutter: ban token {token} after {len(prefix)} tokens")
+        self.prefix = prefix
+        self.token = token
+
+
+def _said_twice(cues: Cues, entry: list[str]) -> bool:
+    """The command asks for this entry more than once: a word of repetition, or one of its values said twice."""
+    if _REPEAT_WORDS.search(cues.text):
+        return True
+    task = next((w for w in entry if w in TASK_TYPES), None)
+    text = _RECIPE.sub(" ", cues.text)  # "a brown yellow pink cake" names no stack
+    for prev, w in zip([""] + entry, entry):
+        if w.isdigit():  # a plate or waypoint said twice (a stack's number is read with its colour)
+            if prev in cues.numbers and cues.numbers[prev][int(w)] >= 2:
+                return True
+        elif w not in _NOT_VALUES and len(re.findall(rf"\b(?:{_SPELLED.get(w, re.escape(w))})", text)) >= 2:
+            return True
+    if task in ("return_home",) and len(re.findall(rf"\b(?:{_SPELLED['home']})\b", cues.text)) >= 2:
+        return True
+    return task in _CUES and len(_CUES[task].findall(cues.text)) >= 2
+
+
+def _last_run(words: list[str]) -> tuple[int, int]:
+    """(start, end) of the run of words since the last boundary (; ( )), and of the one before it."""
+    cut = max((i for i, w in enumerate(words) if w in _BOUNDARIES), default=-1)
+    return cut + 1, cut
+
+
 class CoverageGuide:
     """Adjusts next-token logits (already grammar-masked) of one program's greedy decoding."""
 
-    def __init__(self, cues: Cues, id_words: list[str], eos_id: int) -> None:
+    def __init__(self, cues: Cues, id_words: list[str], eos_id: int,
+                 bans: dict[tuple[int, ...], set[int]] | None = None, stutters: bool = True) -> None:
         self.cues = cues
         self.words = id_words
         self.eos = eos_id
+        self.bans = bans or {}  # token ids banned after a prefix (from stutters found on earlier passes)
+        self.stutters = stutters  # raise Stutter at a repeated entry (the last pass does not)
+        self._choices: list[bool] = []  # per position: did the grammar allow more than one token there
         self.ids = {w: i for i, w in enumerate(id_words)}
         self.task_ids = {t: self.ids[t] for t in TASK_TYPES if t in self.ids}
         self.wrapper_ids = [self.ids[w] for w in WRAPPERS if w in self.ids]
@@ -226,6 +278,37 @@ class CoverageGuide:
         self.want: set[str] | None = None  # task types the forced entry may take
 
     def adjust(self, logits: torch.Tensor, so_far: list[int]) -> torch.Tensor:
+        banned = self.bans.get(tuple(so_far))
+        if banned:
+            keep = logits.clone()
+            keep[list(banned)] = float("-inf")
+            if bool((keep > float("-inf")).any()):
+                logits = keep
+        out = self._adjust(logits, so_far)
+        del self._choices[len(so_far):]
+        self._choices.append(int((out > float("-inf")).sum()) > 1)
+        if self.stutters:
+            self._check_stutter(out, so_far)
+        return out
+
+    def _check_stutter(self, logits: torch.Tensor, so_far: list[int]) -> None:
+        """Raise Stutter when the token chosen ends an entry equal to the one before it."""
+        nxt = int(torch.argmax(logits))
+        if nxt != self.eos and self.words[nxt] not in _BOUNDARIES:
+            return
+        words = [self.words[i] for i in so_far]
+        start, cut = _last_run(words)
+        if cut < 0 or words[cut] != ";" or start >= len(words):
+            return
+        entry = words[start:]
+        p_start, _ = _last_run(words[:cut])
+        if words[p_start:cut] != entry or _said_twice(self.cues, entry):
+            return
+        where = [i for i in range(start, len(so_far)) if self._choices[i]]
+        if where:
+            raise Stutter(tuple(so_far[:where[-1]]), so_far[where[-1]])
+
+    def _adjust(self, logits: torch.Tensor, so_far: list[int]) -> torch.Tensor:
         words = [self.words[i] for i in so_far]
         allowed = logits > float("-inf")
         if self.want is not None and any(bool(allowed[i]) for i in self.task_ids.values()):

@@ -24,7 +24,7 @@ from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
-from .coverage import CoverageGuide, command_cues
+from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
@@ -354,9 +354,19 @@ class TreeGenerator:
         check_command(text)
         ebnf = self.grammar_for(text, team)
         guide = None
+        prompt = self._bt_prompt(text, team)
         if self.decoding.coverage and self.word_level and ebnf is not None:
-            guide = CoverageGuide(command_cues(text), self._id_words, self.tok.eos_token_id)
-        ids = self._greedy(self._bt_prompt(text, team), self.max_new_tokens, ebnf, guide)
+            cues, bans = command_cues(text), {}  # type: ignore[var-annotated]
+            for attempt in range(MAX_RESTARTS + 1):
+                guide = CoverageGuide(cues, self._id_words, self.tok.eos_token_id, bans,
+                                      stutters=attempt < MAX_RESTARTS)
+                try:
+                    ids = self._greedy(prompt, self.max_new_tokens, ebnf, guide)
+                    break
+                except Stutter as s:  # an entry written twice: again, with its last choice banned there
+                    bans.setdefault(s.prefix, set()).add(s.token)
+        else:
+            ids = self._greedy(prompt, self.max_new_tokens, ebnf, guide)
         words = self._decode_words(ids)
         raw = " ".join(words)
         try:

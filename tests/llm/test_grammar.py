@@ -149,6 +149,39 @@ def test_each_of_their_plates_named_is_a_steal_to_the_plate_of_ours_named():
     assert int(torch.argmax(out)) == ids["1"]  # their 2 goes to our 1, as said
 
 
+def test_an_entry_written_twice_is_a_stutter_unless_the_command_says_it_twice():
+    import torch
+
+    from llm_mars.llm.coverage import CoverageGuide, Stutter, command_cues
+
+    words = ["<eos>", ";", "black_samurai", "go_to", "center", "basket", "wait"]
+    ids = {w: i for i, w in enumerate(words)}
+    program = [ids[w] for w in ("black_samurai", "go_to", "center", ";", "black_samurai", "go_to", "center")]
+
+    def run(command: str, bans=None) -> None:
+        guide = CoverageGuide(command_cues(command), words, eos_id=0, bans=bans)
+        for k in range(len(program) + 1):
+            logits = torch.full((len(words),), float("-inf"))
+            if k == len(program):
+                logits[[ids[";"], 0]] = torch.tensor([2.0, 1.0])  # the entry ends here
+            else:
+                logits[program[k]] = 1.0
+                if words[program[k]] == "center":
+                    logits[ids["basket"]] = 0.5  # the grammar allows another place here
+            guide.adjust(logits, program[:k])
+
+    with pytest.raises(Stutter) as caught:
+        run("black samurai, go to the centre and then the basket")
+    assert caught.value.prefix == tuple(program[:-1]) and caught.value.token == ids["center"]
+    run("black samurai, go to the centre, and the centre again")  # said twice: no stutter
+    run("black samurai, go to the center and then the centre")
+    guide = CoverageGuide(command_cues("go to the centre and the basket"), words, 0,
+                          bans={tuple(program[:-1]): {ids["center"]}})
+    logits = torch.full((len(words),), float("-inf"))
+    logits[ids["center"]], logits[ids["basket"]] = 1.0, 0.5
+    assert int(torch.argmax(guide.adjust(logits, program[:-1]))) == ids["basket"]  # its next-best there
+
+
 def test_the_stack_by_home_is_the_teams_and_one_after_another_is_no_number():
     from llm_mars.llm.grammar import command_numbers, command_values
 
