@@ -165,16 +165,26 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
 # -- ask / chat -----------------------------------------------------------------------------------
 def cmd_ask(args: argparse.Namespace) -> int:
-    from .qa.ask import ask
+    reading = None
+    if args.answerer == "qa" and not args.qa_adapter and isinstance(args.question, str) and args.question.strip():
+        from .qa.read_ahead import start
 
-    answerer = None
-    if args.answerer == "reference":
-        from .qa.reference import answer_from_facts
+        reading = start(args.question)  # the shipped model reads the question in a child, before the imports
+    try:
+        from .qa.ask import ask
 
-        answerer = answer_from_facts
-    elif args.qa_adapter:
-        answerer = _generator(args.base_model, None, args.qa_adapter).qa_answerer()
-    result = ask(args.log, args.question, robot=args.robot, at_s=args.at, answerer=answerer)
+        answerer = None
+        if args.answerer == "reference":
+            from .qa.reference import answer_from_facts
+
+            answerer = answer_from_facts
+        elif args.qa_adapter:
+            answerer = _generator(args.base_model, None, args.qa_adapter).qa_answerer()
+        result = ask(args.log, args.question, robot=args.robot, at_s=args.at, answerer=answerer,
+                     read_ahead=reading)
+    finally:
+        if reading is not None:
+            reading.close()  # a child still reading (the log was not found, say) is stopped
     if args.json:
         _print_json(result.__dict__)
     else:

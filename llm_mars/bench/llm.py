@@ -90,7 +90,8 @@ ASK_QUESTIONS = ("How many cherries has Orange Shogun collected?", "Why did Blac
 
 def _ask_latency(gen: Any, quick: bool) -> dict[str, Any]:
     """``ask`` on a real 100 s match log (camera, scans): in a process that holds the model (chat, a
-    service), and as a fresh ``llm-mars ask`` command (Python, torch and the model loaded each time)."""
+    service), and as a fresh ``llm-mars ask`` command (Python, onnxruntime and the model loaded each time)."""
+    import os
     import subprocess
     import sys
     import tempfile
@@ -108,14 +109,28 @@ def _ask_latency(gen: Any, quick: bool) -> dict[str, Any]:
             t0 = time.perf_counter()
             ask(log, q, answerer=answerer)
             warm.append(time.perf_counter() - t0)
-        cold = []
-        for q in ASK_QUESTIONS[:1 if quick else 3]:
+        resident = {q: ask(log, q, answerer=answerer).answer for q in ASK_QUESTIONS}
+        # Bytecode as after `pip install` (which compiles it): a machine that forbids writing it
+        # (PYTHONDONTWRITEBYTECODE) would compile llm_mars' sources in every process (~0.1 s here).
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
+
+        def fresh(q: str) -> tuple[float, str]:
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "llm_mars.cli", "ask", str(log), q, "--answerer", "qa"],
-                           check=True, capture_output=True)
-            cold.append(time.perf_counter() - t0)
+            done = subprocess.run([sys.executable, "-m", "llm_mars.cli", "ask", str(log), q, "--answerer", "qa"],
+                                  check=True, capture_output=True, text=True, env=env)
+            return time.perf_counter() - t0, done.stdout.strip()
+
+        fresh(ASK_QUESTIONS[0])  # writes the bytecode
+        cold, same = [], 0
+        for q in ASK_QUESTIONS * (1 if quick else 2):
+            seconds, answer = fresh(q)
+            cold.append(seconds)
+            same += answer == resident[q]
         return {"log_mb": round(log.stat().st_size / 1e6, 1), "match_s": 20.0 if quick else 100.0,
                 "model_resident_median_s": statistics.median(warm), "model_resident_max_s": max(warm),
-                "fresh_command_median_s": statistics.median(cold), "goal_s": 1.0,
+                "fresh_command_median_s": statistics.median(cold), "fresh_command_max_s": max(cold),
+                "fresh_command_runs": len(cold), "fresh_answers_same_as_resident": f"{same}/{len(cold)}",
+                "goal_s": 1.0,
                 "note": "model_resident: ask() with the qa adapter loaded (chat, a service); fresh_command: "
-                        "`llm-mars ask LOG Q --answerer qa` as a new process"}
+                        "`llm-mars ask LOG Q --answerer qa` as a new process, bytecode cached"}

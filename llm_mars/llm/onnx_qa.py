@@ -108,3 +108,20 @@ class OnnxQueryReader:
             logits = self.session.run(None, {"input_ids": ids})[0][0]
             chosen += (allowed[int(np.argmax(logits[allowed]))],)
         return parse_query(self.candidates[chosen], question)
+
+
+def shipped_reader(root: str | Path) -> tuple[OnnxQueryReader, str] | None:
+    """The ONNX reader in the model folder ``root`` and its qa adapter's hash, when the export there was
+    made from the base and qa folders beside it (None: no export, or one of other weights)."""
+    from .hashing import folder_hash
+
+    root = Path(root)
+    path = root / ONNX_NAME
+    if not path.is_file() or not (root / "qa").is_dir():
+        return None
+    reader = OnnxQueryReader(path, root / "base" / "tokenizer.json")
+    qa_hash = folder_hash(root / "qa")
+    if reader.meta.get("qa_adapter_hash") != qa_hash or reader.meta.get("base_hash") != folder_hash(root / "base"):
+        return None  # an export of other weights: the torch path reads the folders themselves
+    return reader, qa_hash
+

@@ -19,8 +19,6 @@ from pathlib import Path
 from dataclasses import dataclass
 from typing import Callable
 
-from mcap.reader import make_reader
-
 from ..log.errors import NotALogError
 from ..log.reader import LogReader
 from ..log.record import Record
@@ -33,6 +31,7 @@ from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from .context import PoseThinner, build_context
 from .questions import Query, QuestionError, parse_question
+from .read_ahead import ReadAhead
 from .facts import QAContext
 from .reference import REFERENCE, REFERENCE_ADAPTER, QueryAnswerer, answer_from_facts, answer_query
 
@@ -65,11 +64,9 @@ def context_topics(available: set[str]) -> list[str]:
 
 def log_topics(reader: LogReader) -> set[str]:
     """Topics of a log from its summary (no message is read), or from the scan of a recovered log."""
-    if reader.recovered:
+    if reader.recovered or reader.summary is None:
         return set(reader.topics())
-    with open(reader.path, "rb") as f:
-        summary = make_reader(f).get_summary()
-    return {c.topic for c in summary.channels.values()} if summary is not None else set(reader.topics())
+    return {c.topic for c in reader.summary.channels.values()}
 
 
 _DEFAULT_ANSWERER: QueryAnswerer | None = None
@@ -96,17 +93,10 @@ def default_answerer() -> QueryAnswerer:
 
 
 def _onnx_answerer(root: Path) -> QueryAnswerer | None:
-    from ..llm.hashing import folder_hash
-    from ..llm.onnx_qa import ONNX_NAME, OnnxQueryReader
+    from ..llm.onnx_qa import shipped_reader
 
-    path = root / ONNX_NAME
-    if not path.is_file() or not (root / "qa").is_dir():
-        return None
-    reader = OnnxQueryReader(path, root / "base" / "tokenizer.json")
-    qa_hash = folder_hash(root / "qa")
-    if reader.meta.get("qa_adapter_hash") != qa_hash or reader.meta.get("base_hash") != folder_hash(root / "base"):
-        return None  # an export of other weights: the torch path reads the folders themselves
-    return QueryAnswerer("qa", reader, qa_hash)
+    found = shipped_reader(root)
+    return None if found is None else QueryAnswerer("qa", found[0], found[1])
 
 
 def _torch_answerer() -> QueryAnswerer:
@@ -159,8 +149,9 @@ def answer_read(answerer: Answerer, query: Query | None, context: QAContext | st
 
 
 def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = None, at_s: float | None = None,
-        answerer: Answerer | None = None) -> AskResult:
-    """Answer a question about the match in a log (see module doc)."""
+        answerer: Answerer | None = None, read_ahead: ReadAhead | None = None) -> AskResult:
+    """Answer a question about the match in a log (see module doc). ``read_ahead``: the shipped model
+    reading this question in a child process (the CLI's, read_ahead.py), collected once the log is read."""
     if not isinstance(question, str) or not question.strip():
         raise ValueError("ask: empty question")
     if robot is not None and robot not in OUR_ROBOTS:
@@ -170,13 +161,16 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     reader = LogReader(log_path)
     topics = context_topics(log_topics(reader))
     everything: list[Record] | None = None
-    if answerer is None and _DEFAULT_ANSWERER is None:
+    if answerer is None and read_ahead is not None:
+        everything = reader.records(topics=topics, keep=PoseThinner())
+        fn: Answerer = read_ahead.answerer() or default_answerer()
+    elif answerer is None and _DEFAULT_ANSWERER is None:
         # A fresh process (the `ask` command): load the model on a second thread while this one reads
         # the log (onnxruntime builds its session outside the GIL); the question's time cuts it after.
         with ThreadPoolExecutor(max_workers=1) as pool:
             loading = pool.submit(default_answerer)
             everything = reader.records(topics=topics, keep=PoseThinner())
-            fn: Answerer = loading.result()
+            fn = loading.result()
     else:
         fn = answerer if answerer is not None else default_answerer()
     query, robot, at_s = read_question(question, robot, at_s, fn)
