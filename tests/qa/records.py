@@ -76,3 +76,13 @@ def hand_match() -> list[Record]:
     _pose(sink, 15.0, 1.7, 0.3)
     sink.write(MatchEnded(t_ns=16 * S, reason="stopped", scores={"blue": 13}, breakdown={"blue": {"basket": 13}}))
     return sorted(sink.records, key=lambda r: r.log_time_ns)
+
+
+def write_hand_log(path):  # type: ignore[no-untyped-def]
+    """hand_match() written as an MCAP log at ``path`` (returned)."""
+    from llm_mars.log.writer import LogWriter
+
+    with LogWriter(path) as w:
+        for r in hand_match():
+            w.write(r.event, r.robot)
+    return path

@@ -10,16 +10,12 @@ from llm_mars.qa.ask import ask
 from llm_mars.qa.chat import ChatSession, chat, route
 from llm_mars.qa.reference import answer_from_facts
 from llm_mars.qa.synthetic import synthetic_match
-from tests.qa.records import S, hand_match
+from tests.qa.records import S, hand_match, write_hand_log
 
 
 @pytest.fixture(scope="module")
 def log_path(tmp_path_factory):
-    path = tmp_path_factory.mktemp("qa") / "hand.mcap"
-    with LogWriter(path) as w:
-        for r in hand_match():
-            w.write(r.event, r.robot)
-    return path
+    return write_hand_log(tmp_path_factory.mktemp("qa") / "hand.mcap")
 
 
 def test_ask_infers_robot_and_time_from_the_question(log_path):

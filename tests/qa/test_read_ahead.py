@@ -8,11 +8,10 @@ import threading
 
 import pytest
 
-from llm_mars.log import LogWriter
 from llm_mars.qa import read_ahead
 from llm_mars.qa.ask import ask, default_answerer
 from llm_mars.qa.questions import Query, QuestionError
-from tests.qa.records import hand_match
+from tests.qa.records import write_hand_log
 
 pytest.importorskip("onnxruntime")
 QUESTIONS = ("Why did Orange Shogun stop at 9 s?", "What is the score?", "How many cherries does Orange Shogun hold?")
@@ -20,11 +19,7 @@ QUESTIONS = ("Why did Orange Shogun stop at 9 s?", "What is the score?", "How ma
 
 @pytest.fixture(scope="module")
 def log_path(tmp_path_factory):
-    path = tmp_path_factory.mktemp("read_ahead") / "hand.mcap"
-    with LogWriter(path) as w:
-        for r in hand_match():
-            w.write(r.event, r.robot)
-    return path
+    return write_hand_log(tmp_path_factory.mktemp("read_ahead") / "hand.mcap")
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess[str]:
