@@ -184,6 +184,11 @@ def _words(values: frozenset[str] | None, full: tuple[str, ...]) -> str:
 
 def program_ebnf(values: ValueSet = FULL) -> str:
     n = values.numbers
+    # A count is optional ("collect cherries"): where the command says no number a count can be, none is
+    # written (1,907 of the 1,908 counts of the training programs are among the numbers the count slot
+    # takes; without this the model wrote "9" for "pause there 49 seconds").
+    counts = values.for_slot("count")
+    count = " ncount?" if n is None or any(1 <= v <= 10 for v in counts or ()) else ""
     rules = {
         "root": f'entry (" ;" entry){{0,{MAX_ITEMS - 1}}}',
         "entry": '(" black_samurai" | " orange_shogun" | " any" | " both") item',
@@ -195,8 +200,8 @@ def program_ebnf(values: ValueSet = FULL) -> str:
             '" take_layers" (color | stack)',
             '" build_cake" plate (" legendary" | " any")',
             '" cherry_on_cake" plate',
-            '" collect_cherries" support? ncount?',
-            '" fill_basket" ncount?',
+            f'" collect_cherries" support?{count}',
+            f'" fill_basket"{count}',
             '" steal_cake" " opponent" plate plate',
             '" go_to" place',
             '" return_home"', '" funny_action"',
@@ -211,7 +216,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
         "nplate": _number_rule(values.for_slot("plate"), 1, N_PLATES),
         "nstack": _number_rule(values.for_slot("stack"), 1, N_STACKS),
         "nwp": _number_rule(values.for_slot("waypoint"), 1, N_WAYPOINTS),
-        "ncount": _number_rule(values.for_slot("count"), 1, 10),
+        "ncount": _number_rule(counts, 1, 10),
         "nretry": _number_rule(values.for_slot("retry"), 2, 10),
         "nsec": _number_rule(values.for_slot("sec"), 1, 100),
         "nscore": _number_rule(values.for_slot("score"), 0, 999) if n and any(0 <= v <= 999 for v in n) else

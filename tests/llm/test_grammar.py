@@ -182,6 +182,15 @@ def test_an_entry_written_twice_is_a_stutter_unless_the_command_says_it_twice():
     assert int(torch.argmax(guide.adjust(logits, program[:-1]))) == ids["basket"]  # its next-best there
 
 
+def test_no_count_is_written_where_the_command_says_no_number_a_count_can_be():
+    values = command_values("pause there 49 seconds, then grab cherries at the south side")
+    ebnf = program_ebnf(values)
+    assert _accepts(ebnf, "black_samurai wait 4 9 ; black_samurai collect_cherries support south")
+    assert not _accepts(ebnf, "black_samurai wait 4 9 ; black_samurai collect_cherries support south 9")
+    assert _accepts(program_ebnf(command_values("grab 4 cherries")), "any collect_cherries 4")
+    assert _accepts(program_ebnf(FULL), "any fill_basket 7")
+
+
 def test_the_stack_by_home_is_the_teams_and_one_after_another_is_no_number():
     from llm_mars.llm.grammar import command_numbers, command_values
 
