@@ -96,7 +96,8 @@ def cmd_match(args: argparse.Namespace) -> int:
         trees = load_tree_arguments(args.tree)
         source = "trees " + ", ".join(args.tree)
     else:
-        from .commanding import default_command, default_model_available, generate_for_match
+        from .commanding import default_command, generate_for_match
+        from .llm import default_model_available
 
         if args.operator_command is None and args.base_model is None and not default_model_available():
             trees = {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")}
@@ -166,7 +167,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
 # -- ask / chat -----------------------------------------------------------------------------------
 def cmd_ask(args: argparse.Namespace) -> int:
     reading = None
-    if args.answerer == "qa" and not args.qa_adapter and isinstance(args.question, str) and args.question.strip():
+    if args.answerer == "qa" and not args.qa_adapter and args.question.strip():
         from .qa.read_ahead import start
 
         reading = start(args.question)  # the shipped model reads the question in a child, before the imports

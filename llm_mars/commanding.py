@@ -14,12 +14,6 @@ def default_command() -> str:
     return DEFAULT_COMMAND
 
 
-def default_model_available() -> bool:
-    from .llm.generate import default_model_dir
-
-    return (default_model_dir() / "base" / "config.json").is_file()
-
-
 def generate_for_match(command: str, team: str = "blue", base_model: str | None = None,
                        bt_adapter: str | None = None) -> tuple[dict[str, str], dict[str, Any]]:
     """Trees for both robots and the run_match keyword arguments that record their provenance."""

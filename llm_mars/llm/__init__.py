@@ -1,6 +1,7 @@
 """The language model: command -> compact task program -> BT.CPP trees; QA answers.
 
 Public API (imported lazily: torch loads only when a model is used):
+    default_model_dir(), default_model_available()  the shipped weights' folder, and whether it holds any
     load_default_model() -> TreeGenerator         the shipped base + bt + qa adapters
     TreeGenerator(base_path=None, bt_adapter=None, qa_adapter=None)
         .generate(command, team="blue") -> Generation   raises CommandRefused
@@ -10,7 +11,10 @@ Public API (imported lazily: torch loads only when a model is used):
 """
 from __future__ import annotations
 
-from typing import Any
+from importlib import resources
+from pathlib import Path
+
+from .._lazy import lazy_exports
 
 _EXPORTS = {
     "load_default_model": "generate", "TreeGenerator": "generate", "Generation": "generate",
@@ -20,12 +24,15 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _EXPORTS:
-        import importlib
-
-        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-    raise AttributeError(f"module 'llm_mars.llm' has no attribute {name!r}")
+def default_model_dir() -> Path:
+    """Where the shipped weights live (llm_mars/data/model): base/, bt/, qa/ and qa.onnx."""
+    return Path(str(resources.files("llm_mars.data").joinpath("model")))
 
 
-__all__ = sorted(_EXPORTS)
+def default_model_available() -> bool:
+    """Whether weights are installed there (told without importing torch)."""
+    return (default_model_dir() / "base" / "config.json").is_file()
+
+
+__all__ = sorted(_EXPORTS) + ["default_model_available", "default_model_dir"]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

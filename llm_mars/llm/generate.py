@@ -14,7 +14,6 @@ import hashlib
 import re
 import time
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +23,7 @@ from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
+from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)
 from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_command
 from .expand import expand_program
@@ -87,10 +87,6 @@ class Generation:
         return [TreeGenerated(t_ns=t_ns, robot=robot, command_id=command_id, xml=xml, model_id=self.model_id,
                               base_hash=self.base_hash, adapter_id=self.adapter_id, adapter_hash=self.adapter_hash,
                               decoding=self.decoding) for robot, xml in self.trees.items()]
-
-
-def default_model_dir() -> Path:
-    return Path(str(resources.files("llm_mars.data").joinpath("model")))
 
 
 def _domain_words() -> frozenset[str]:
@@ -356,7 +352,8 @@ class TreeGenerator:
         guide = None
         prompt = self._bt_prompt(text, team)
         if self.decoding.coverage and self.word_level and ebnf is not None:
-            cues, bans = command_cues(text), {}  # type: ignore[var-annotated]
+            cues = command_cues(text)
+            bans: dict[tuple[int, ...], set[int]] = {}  # prefix -> tokens banned there (stutters found)
             for attempt in range(MAX_RESTARTS + 1):
                 guide = CoverageGuide(cues, self._id_words, self.tok.eos_token_id, bans,
                                       stutters=attempt < MAX_RESTARTS)

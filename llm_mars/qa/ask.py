@@ -14,11 +14,11 @@ from __future__ import annotations
 import hashlib
 import math
 import os
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from dataclasses import dataclass
 from typing import Callable
 
+from ..llm import default_model_available, default_model_dir
 from ..log.errors import NotALogError
 from ..log.reader import LogReader
 from ..log.record import Record
@@ -80,13 +80,10 @@ def default_answerer() -> QueryAnswerer:
     global _DEFAULT_ANSWERER
     if _DEFAULT_ANSWERER is None:
         try:
-            from importlib import resources
-
-            root = resources.files("llm_mars.data").joinpath("model")
-            if not root.joinpath("base", "config.json").is_file():
+            if not default_model_available():
                 # No shipped weights: say so without importing torch and transformers (~5 s per `ask`).
                 raise FileNotFoundError("no shipped model")
-            _DEFAULT_ANSWERER = _onnx_answerer(Path(str(root))) or _torch_answerer()
+            _DEFAULT_ANSWERER = _onnx_answerer(default_model_dir()) or _torch_answerer()
         except (ImportError, FileNotFoundError, OSError, ValueError):
             _DEFAULT_ANSWERER = REFERENCE
     return _DEFAULT_ANSWERER
@@ -162,15 +159,9 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     topics = context_topics(log_topics(reader))
     everything: list[Record] | None = None
     if answerer is None and read_ahead is not None:
+        # The child reads the question meanwhile; the question's time cuts what was read after.
         everything = reader.records(topics=topics, keep=PoseThinner())
         fn: Answerer = read_ahead.answerer() or default_answerer()
-    elif answerer is None and _DEFAULT_ANSWERER is None:
-        # A fresh process (the `ask` command): load the model on a second thread while this one reads
-        # the log (onnxruntime builds its session outside the GIL); the question's time cuts it after.
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            loading = pool.submit(default_answerer)
-            everything = reader.records(topics=topics, keep=PoseThinner())
-            fn = loading.result()
     else:
         fn = answerer if answerer is not None else default_answerer()
     query, robot, at_s = read_question(question, robot, at_s, fn)

@@ -7,8 +7,8 @@ them side by side (the import and the decoding hold the GIL, and onnxruntime
 builds its session without releasing it). So the CLI forks before either starts:
 the child loads the shipped model, reads the question into a query with it and
 sends the query back through a pipe; the parent reads the log meanwhile. The
-child runs the same reader the parent would (``ask.default_answerer``), so the
-answer is the same one; where there is no fork (or the process is not fresh:
+child runs the ONNX reader the parent would load (``ask.default_answerer``), so
+the answer is the same one; where there is no fork (or the process is not fresh:
 threads running, onnxruntime already loaded, as in a test run) nothing is
 forked and the caller reads the question in-process.
 """
@@ -117,13 +117,11 @@ def _read_in_child(question: str) -> tuple[str, Any]:
 
     Only the ONNX reader and the query parser are imported here (not the event models, not ``ask``):
     the child is done before the parent has read the log."""
-    from importlib import resources
-
+    from ..llm import default_model_available, default_model_dir
     from ..llm.onnx_qa import shipped_reader
     from .questions import QuestionError
 
-    root = resources.files("llm_mars.data").joinpath("model")
-    found = shipped_reader(str(root)) if root.joinpath("base", "config.json").is_file() else None
+    found = shipped_reader(default_model_dir()) if default_model_available() else None
     if found is None:
         return ("unavailable", None)
     reader, adapter_hash = found
