@@ -248,13 +248,13 @@ def _said_twice(cues: Cues, entry: list[str]) -> bool:
                 return True
         elif w not in _NOT_VALUES and len(re.findall(rf"\b(?:{_SPELLED.get(w, re.escape(w))})", text)) >= 2:
             return True
-    if task in ("return_home",) and len(re.findall(rf"\b(?:{_SPELLED['home']})\b", cues.text)) >= 2:
+    if task == "return_home" and len(re.findall(rf"\b(?:{_SPELLED['home']})\b", cues.text)) >= 2:
         return True
     return task in _CUES and len(_CUES[task].findall(cues.text)) >= 2
 
 
 def _last_run(words: list[str]) -> tuple[int, int]:
-    """(start, end) of the run of words since the last boundary (; ( )), and of the one before it."""
+    """(where the run of words since the last boundary (; ( )) starts, where that boundary is: -1 if none)."""
     cut = max((i for i, w in enumerate(words) if w in _BOUNDARIES), default=-1)
     return cut + 1, cut
 

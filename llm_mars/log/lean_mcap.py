@@ -8,8 +8,8 @@ the chunk in progress, with the same statistics, chunk times and message index
 mcap keeps, and each chunk's message index is packed in one go. Everything else (schemas, channels, chunk compression, summary) is
 mcap's own code, except that zstd chunks are compressed at level 1 (mcap uses the
 library default, 3): on a match log (mostly base64 JPEG) that is 2.5x faster to
-write and 1.7x faster to read for a file 7% larger (48 MB of chunks: 0.55 s ->
-0.21 s to compress, 26.5 -> 28.4 MB), and every MCAP reader decodes it the same.
+write for a file 7% larger (48 MB of chunks: 0.55 s -> 0.21 s to compress,
+26.5 -> 28.4 MB; reading is about as fast), and every MCAP reader decodes it the same.
 
 This reaches into the Writer's private state (``_Writer__*``); ``LeanWriter``
 checks at construction that it is there and falls back to mcap's own
