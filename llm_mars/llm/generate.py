@@ -192,6 +192,10 @@ class TreeGenerator:
         self.active: str | None = None
         self.word_level = is_word_level(self.tok)
         self._vocab_size = int(self.model.config.vocab_size) if hasattr(self.model, "config") else len(self.tok)
+        # The longest sequence the model takes (GPT-2 has a table of positions: past it, an IndexError).
+        config = getattr(self.model, "config", None)
+        self._max_positions: int | None = getattr(config, "max_position_embeddings", None) or \
+            getattr(config, "n_positions", None)
         self._compiler = self._make_compiler()
         self._grammar_cache: dict[str, Any] = {}
         self._word_masks: dict[str, torch.Tensor] = {}
@@ -260,6 +264,11 @@ class TreeGenerator:
                 guide: CoverageGuide | None = None) -> list[int]:
         import xgrammar as xgr
 
+        if self._max_positions is not None:
+            if len(prompt) >= self._max_positions:
+                raise CommandRefused(f"the prompt is {len(prompt)} tokens long; the model takes at most "
+                                     f"{self._max_positions} in all")
+            max_new = min(max_new, self._max_positions - len(prompt))  # an unfinished program then fails to parse
         matcher = xgr.GrammarMatcher(self._compiled(ebnf)) if ebnf is not None else None
         bitmask = xgr.allocate_token_bitmask(1, self._vocab_size) if matcher is not None else None
         whole = self._whole_words(ebnf) if matcher is not None and self.word_level else None
@@ -369,7 +378,7 @@ class TreeGenerator:
         try:
             prog = parse_program(words)
         except ProgramError as e:
-            # Only reachable without a grammar: say so rather than return a broken tree.
+            # Without a grammar, or a program the model's positions ran out in: say so, not a broken tree.
             raise CommandRefused(f"the model's program does not parse ({e}): {raw!r}") from None
         return _ReadProgram(prog, ebnf, guide is not None, guide.forced if guide is not None else 0, len(ids) + 1, raw)
 
