@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import torch
 
-from .grammar import typed_numbers
+from .grammar import COLORS, misspelt, number_values, typed_numbers
 from .program import TASK_TYPES, WRAPPERS
 
 _CUES: dict[str, re.Pattern[str]] = {
@@ -38,8 +38,8 @@ _CUES: dict[str, re.Pattern[str]] = {
     "fill_basket": re.compile(r"\bbasket\b"),
     "estimate_score": re.compile(r"\bannounc\w*|\bestimat\w*|\bpredict\w*|\bdeclare\w*|\bsay the score\b"),
     "wait": re.compile(r"\bwait\w*|\bpause\w*|\bhold (?:on|still) for\b|\bdo nothing\b|\bidle\b|\bstop for\b"),
-    "steal_cake": re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\btheir (?:cakes?|plates?)\b|"
-                             r"\bopponents?'? (?:cakes?|plates?)\b"),
+    "steal_cake": re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|"
+                             r"\b(?:their|opponents?'?s?|enemy|other team'?s?) (?:cakes?|plates?)\b"),
     "cherry_on_cake": re.compile(r"\bcherr(?:y|ies) (?:on|to the cake)\b|\bwith a cherry\b|\bput one on\b|"
                                  r"\bcrown\w*"),
 }
@@ -63,9 +63,9 @@ class Cues:
     # "build cakes on plates 2 and 4 and put a cherry on both": a cherry for each of those plates
     cherry_plates: frozenset[int] = frozenset()
     # "steal the ones on their plates 2 and 4 onto our plate 3": a steal from each of their plates named,
-    # in order, to the plates of ours named (one for all, or one each in the same order)
+    # in order, each to the plate of ours said after it (None where none is)
     steal_from: tuple[int, ...] = ()
-    steal_to: tuple[int, ...] = ()
+    steal_to: tuple[int | None, ...] = ()  # per plate of steal_from
     text: str = ""  # the command, normalized (what a repeated entry is checked against)
 
 
@@ -86,20 +86,25 @@ def _normal(command: str) -> str:
 
 # "navigate to our basket", "move to their plate one": the basket or their plate as a place to drive to
 # is a go_to, not a cue for filling the basket or stealing.
-_MOTION = frozenset({"go", "goes", "drive", "drives", "navigate", "navigates", "travel", "travels", "move", "moves",
-                     "head", "heads", "get", "gets", "pass", "passes", "visit", "visits", "roll", "come", "comes",
-                     "over", "park", "parks"})
+_MOTION = frozenset({"go", "goes", "drive", "drives", "navigate", "navigates", "travel", "travels", "move",
+                     "moves", "head", "heads", "get", "gets", "pass", "passes", "visit", "visits", "roll", "rolls",
+                     "come", "comes", "over", "park", "parks", "stand", "stands", "reach", "reaches"})
 _DESTINATION_CUES = frozenset({"fill_basket", "steal_cake"})
 _ACTING = frozenset({"fill", "fills", "put", "puts", "drop", "drops", "dump", "dumps", "empty", "empties", "deliver",
                      "delivers", "load", "loads", "bring", "brings", "unload", "place", "places", "leave", "take",
-                     "takes", "grab", "grabs", "snatch", "steal", "steals", "them", "cherries", "cake", "cakes"})
+                     "takes", "grab", "grabs", "snatch", "steal", "steals", "them", "cherries", "cake", "cakes",
+                     "from"})  # "move the cake from their plate 2": a place taken from, not driven to
+
+
+_PLACES = re.compile(r"\b(?:basket|plates?)\b")  # a cue that may name a place ("steal", "their cake" never do)
 
 
 def _only_a_destination(low: str, cue: re.Pattern[str]) -> bool:
-    """Every match of the cue follows a motion verb within four words, with no word of acting on cherries
-    or cakes after that verb ("go fill the basket" fills it)."""
+    """Every match of the cue names a place (the basket, their plate, not "steal" or "their cake") that is
+    driven to (``_a_destination``: "go fill the basket" fills it)."""
     matches = list(cue.finditer(low))
-    return bool(matches) and all(_a_destination(low, m.start()) for m in matches)
+    return bool(matches) and all(_PLACES.search(m.group(0)) and _a_destination(low, m.start())
+                                 for m in matches)
 
 
 def _listed(slot: str, text: str) -> list[int]:
@@ -121,34 +126,79 @@ def command_cues(command: str) -> Cues:
             found[_NUMBER[m.group(1)]] += 1
         numbers[slot] = found
     steal_from, steal_to = _steal_plates(low) if "steal_cake" in types else ((), ())
-    numbers["plate"] -= Counter(steal_from)  # their plates are covered as steals, not by any task on a plate
+    # Their plates are stolen from or driven to, never built on: the plate numbers to cover are ours.
+    numbers["plate"] -= Counter(n for m in _THEIR_PLATES.finditer(low) for n in _said(m))
     return Cues(frozenset(types), numbers, typed_numbers(command).get("score", frozenset()), _cherry_plates(low),
                 steal_from, steal_to, low)
 
 
+_THEIRS = ("their", "opponent", "enemy", "other team")
 _THEIR_PLATES = re.compile(rf"\b(?:their|opponents?'?s?|enemy|other team'?s?)\s+plates?\s+({_NUM}(?:\s*(?:,|and|&|or|then)"
                            rf"\s*{_NUM})*)")
-_OUR_PLATES = re.compile(rf"\b(?:our|own)\s+plates?\s+({_NUM}(?:\s*(?:,|and|&|or|then)\s*{_NUM})*)")
 
 
-def _steal_plates(low: str) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """Their plates a command steals from and our plates it steals to, in the order said (not their plates
-    it only drives to: "pass by their plate 2")."""
+# Where a stolen cake goes: the first plate of ours said after their plate, in the same clause, with no
+# other task's verb between ("from their plate 1 to plate #1", "over to our second plate", "onto our plate 3").
+_TO_OURS = re.compile(rf"\b(?:to|onto|on|into)\s+(?:the\s+)?(?:our\s+|own\s+)?(?:plates?\s+({_NUM})\b|"
+                      rf"({_NUM})\s+plate\b)")
+_OTHER_TASK = re.compile(r"\b(?:build\w*|make|makes|assembl\w*|create\w*|legendary|cherr\w*|crown\w*|top|tops|"
+                         r"wait\w*|pause\w*|drive\w*|travel\w*|visit\w*)\b")
 
-    def listed(pattern: re.Pattern[str]) -> tuple[int, ...]:
-        return tuple(int(w) if w.isdigit() else _NUMBER[w] for m in pattern.finditer(low)
-                     if not (pattern is _THEIR_PLATES and _a_destination(low, m.start()))
-                     for w in re.findall(_NUM, m.group(1)))
 
-    return listed(_THEIR_PLATES), listed(_OUR_PLATES)
+def _said(m: re.Match[str]) -> list[int]:
+    """The numbers a plate pattern's match lists ("plates 2 and 4" -> [2, 4])."""
+    return [int(w) if w.isdigit() else _NUMBER[w] for w in re.findall(_NUM, m.group(1))]
+
+
+def _steal_target(low: str, m: re.Match[str], next_start: int) -> int | None:
+    clause = re.split(r"[.;]|\bwhile\b|\bmeanwhile\b", low[m.end():next_start])[0]
+    to = _TO_OURS.search(clause)
+    if to is None or _OTHER_TASK.search(clause[:to.start()]):
+        return None
+    word = to.group(1) or to.group(2)
+    return int(word) if word.isdigit() else _NUMBER[word]
+
+
+def _steal_plates(low: str) -> tuple[tuple[int, ...], tuple[int | None, ...]]:
+    """Their plates a command steals from, in the order said (not their plates it only drives to: "pass by
+    their plate 2"), and for each the plate of ours its cake goes to (None: not said there)."""
+    theirs = list(_THEIR_PLATES.finditer(low))
+    stolen: list[int] = []
+    to: list[int | None] = []
+    for i, m in enumerate(theirs):
+        if _a_destination(low, m.start()):
+            continue
+        target = _steal_target(low, m, theirs[i + 1].start() if i + 1 < len(theirs) else len(low))
+        for n in _said(m):
+            stolen.append(n)
+            to.append(target)
+    return tuple(stolen), tuple(to)
 
 
 def _a_destination(low: str, at: int) -> bool:
     """The words before ``at`` make it a place driven to: a motion verb within four words, with no word of
-    acting on cherries or cakes after it."""
-    before = re.findall(r"[a-z']+", low[:at])[-4:]
-    moved = [i for i, w in enumerate(before) if w in _MOTION]
-    return bool(moved) and not _ACTING & set(before[moved[-1] + 1:])
+    acting on cherries or cakes after it, or anywhere before in its sentence with only a route of places
+    after it ("travel to the fourth brown stack, to center and then their plate 5"), or, for their plates,
+    right after "to"."""
+    before = re.findall(r"[a-z']+", re.split(r"[.;!?]", low[:at])[-1])
+    if low.startswith(_THEIRS, at) and [w for w in before[-2:] if w != "the"][-1:] == ["to"]:
+        return True  # "bs, to the enemy plate five": nothing is brought to their plates, so it is driven to
+    near = before[-4:]
+    moved = [i for i, w in enumerate(near) if _moving(w)]
+    if moved and not _ACTING & set(near[moved[-1] + 1:]):
+        return True
+    moved = [i for i, w in enumerate(before) if _moving(w)]
+    return bool(moved) and all(w in _ROUTE for w in before[moved[-1] + 1:])
+
+
+def _moving(word: str) -> bool:
+    return word in _MOTION or misspelt(word, _MOTION)  # "naviagte to the opponent's plate one"
+
+
+# The words of a route: places and the words that join them ("to center and after that the pink stack 2").
+_ROUTE = frozenset("""to at the then and after that next afterwards later finally over via a an our their opponent
+opponents opponent's other team's field center centre middle of stack plate waypoint wp basket home support rack side
+north south blue green brown yellow pink number one two three four five first second third fourth fifth""".split())
 
 
 _ON_EACH = re.compile(r"\bcherr(?:y|ies)\b[^.;]*?\b(?:on|onto|to|for|top)\s+(?:both|each|every|all)\b|"
@@ -191,13 +241,13 @@ def _steals(words: list[str]) -> list[tuple[int, int | None]]:
 
 
 def _numbers_used(words: list[str], task: str | None = None) -> dict[str, Counter[int]]:
-    """How often each plate and waypoint number is used (by tasks of type ``task`` only, if given)."""
+    """How often each plate (of ours) and waypoint number is used (by tasks of type ``task`` only, if given)."""
     used: dict[str, Counter[int]] = {"plate": Counter(), "waypoint": Counter()}
     current = None
-    for prev, w in zip([""] + words, words):
+    for before, prev, w in zip(["", ""] + words, [""] + words, words):
         if w in TASK_TYPES:
             current = w
-        elif prev in used and w.isdigit() and (task is None or current == task):
+        elif prev in used and w.isdigit() and before != "opponent" and (task is None or current == task):
             used[prev][int(w)] += 1
     return used
 
@@ -240,6 +290,10 @@ def _said_twice(cues: Cues, entry: list[str]) -> bool:
     """The command asks for this entry more than once: a word of repetition, or one of its values said twice."""
     if _REPEAT_WORDS.search(cues.text):
         return True
+    amounts = _amounts(entry)
+    if amounts:  # "wait 8 ... hold on for twenty seconds" says wait twice, but each amount once
+        said = Counter(number_values(cues.text))
+        return all(said[v] >= 2 for v in amounts)
     task = next((w for w in entry if w in TASK_TYPES), None)
     text = _RECIPE.sub(" ", cues.text)  # "a brown yellow pink cake" names no stack
     for prev, w in zip([""] + entry, entry):
@@ -251,6 +305,20 @@ def _said_twice(cues: Cues, entry: list[str]) -> bool:
     if task == "return_home" and len(re.findall(rf"\b(?:{_SPELLED['home']})\b", cues.text)) >= 2:
         return True
     return task in _CUES and len(_CUES[task].findall(cues.text)) >= 2
+
+
+def _amounts(entry: list[str]) -> list[int]:
+    """The amounts an entry holds (seconds, cherries, a score), not the numbers of places."""
+    out: list[int] = []
+    for i, w in enumerate(entry):
+        if w.isdigit() and (i == 0 or not entry[i - 1].isdigit()):
+            prev = entry[i - 1] if i else ""
+            if prev not in ("plate", "waypoint") and prev not in COLORS:
+                j = i
+                while j < len(entry) and entry[j].isdigit():
+                    j += 1
+                out.append(int("".join(entry[i:j])))
+    return out
 
 
 def _last_run(words: list[str]) -> tuple[int, int]:
@@ -354,14 +422,9 @@ class CoverageGuide:
             taken = Counter(f for f, _ in _steals(words))
             left = [n for n in dict.fromkeys(cues.steal_from) if taken[n] < cues.steal_from.count(n)]
             keep = left[:1]  # the next one in the order said
-        elif words[-4:-2] == ["opponent", "plate"] and words[-2].isdigit() and cues.steal_to:
-            their = int(words[-2])
-            if len(cues.steal_to) == 1:
-                keep = [cues.steal_to[0]]
-            elif len(cues.steal_to) == len(cues.steal_from) and their in cues.steal_from:
-                keep = [cues.steal_to[cues.steal_from.index(their)]]
-            else:
-                keep = []
+        elif words[-4:-2] == ["opponent", "plate"] and words[-2].isdigit() and int(words[-2]) in cues.steal_from:
+            target = cues.steal_to[cues.steal_from.index(int(words[-2]))]
+            keep = [target] if target is not None else []
         else:
             keep = []
         ids = [self.digit_ids[d] for d in keep if d in self.digit_ids and bool(logits[self.digit_ids[d]] > float("-inf"))]

@@ -15,6 +15,7 @@ grammatical; this removes the values the command never said.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from ..dataset.paraphrase import NUMBER_WORDS, ORDINALS
@@ -38,6 +39,8 @@ class ValueSet:
     colors: frozenset[str] | None = None
     supports: frozenset[str] | None = None
     typed: tuple[tuple[str, frozenset[int]], ...] = ()  # (kind, numbers of that kind), see typed_numbers
+    untyped: frozenset[int] = frozenset()  # numbers said at least once as of no kind
+    stacks: tuple[tuple[str, frozenset[int]], ...] = ()  # (colour, the only numbers its stacks may take)
 
     def for_slot(self, kind: str) -> frozenset[int] | None:
         """The numbers a slot of this kind may take: those said as of its kind and those said as of no
@@ -99,8 +102,8 @@ _SCORE_WORDS = {"score", "estimate", "estimates", "estimated", "points"}
 _LIST = {",", "and", "or", "&", "then"}
 
 
-def _misspelt(word: str, of: set[str]) -> bool:
-    """"secnods", "cherires": a unit word with a typo (commands have them) still says what a number is of."""
+def misspelt(word: str, of: set[str] | frozenset[str]) -> bool:
+    """"secnods", "cherires": a word of five letters or more with a typo (commands have them) still counts."""
     import difflib
 
     return len(word) >= 5 and bool(difflib.get_close_matches(word, [w for w in of if len(w) >= 5], n=1, cutoff=0.75))
@@ -108,6 +111,58 @@ def _misspelt(word: str, of: set[str]) -> bool:
 
 def typed_numbers(command: str) -> dict[str, frozenset[int]]:
     """Numbers of each kind the command says: plate, stack, waypoint, sec, count, retry, score."""
+    out: dict[str, set[int]] = {}
+    for value, kinds in _number_kinds(command):
+        for kind in kinds:
+            out.setdefault(kind, set()).add(value)
+    return {kind: frozenset(v) for kind, v in out.items()}
+
+
+def number_values(command: str) -> list[int]:
+    """Every number the command says, in order ("wait 5 s, then five more" -> [5, 5])."""
+    return [value for value, _, _ in _number_spans(tokenize_words(command))]
+
+
+_STACK_NUM = "(" + "|".join(["[1-9]"] + [NUMBER_WORDS[n] for n in range(1, N_STACKS + 1)]) + ")"
+_STACK_ORD = "(" + "|".join(ORDINALS[n] for n in range(1, N_STACKS + 1)) + ")"
+_COLOR_RE = "(" + "|".join(COLORS) + ")"
+_STACK_MENTIONS = (  # (pattern, group of the colour, group of the number); the phrasings of a numbered stack
+    (re.compile(rf"\bstack {_COLOR_RE} {_STACK_NUM}\b"), 1, 2),  # "stack brown 1", "stack_brown_1"
+    (re.compile(rf"\b{_COLOR_RE} stack (?:number )?{_STACK_NUM}\b"), 1, 2),  # "the pink stack #3"
+    (re.compile(rf"\b{_STACK_ORD} {_COLOR_RE} stack\b"), 2, 1),  # "the fourth brown stack"
+    (re.compile(rf"\b{_COLOR_RE} {_STACK_NUM}\b"), 1, 2),  # "yellow 4"
+)
+
+
+def stack_numbers(command: str) -> dict[str, frozenset[int]]:
+    """Colours whose stacks the command names only by number, with those numbers ("stack_brown_1 ... the
+    brown stack 1" -> brown: {1}). A colour it also names by relation ("the yellow stack by home") or in
+    the plural ("the brown stacks") is left out: its numbers are not all written out.
+
+    On the 7,500 training commands and three held-out sets every "stack C N" of the programs is among
+    the numbers this finds for C (4,257 of 4,525 stacks; the rest name their colour otherwise)."""
+    text = " ".join(w for w in tokenize_words(command) if w not in ("_", "#"))
+    found: dict[str, set[int]] = {}
+    taken: list[tuple[int, int]] = []
+    for pattern, color_group, number_group in _STACK_MENTIONS:
+        for m in pattern.finditer(text):
+            if any(a < m.end() and m.start() < b for a, b in taken):
+                continue  # "stack brown 1" is not also "brown 1"
+            taken.append(m.span())
+            n = m.group(number_group)
+            found.setdefault(m.group(color_group), set()).add(
+                int(n) if n.isdigit() else _WORD_NUMBERS[n])
+    return {c: frozenset(v) for c, v in found.items()
+            if not re.search(rf"\b{c} (?:stack|one|layers)\b[^.;]{{0,30}}\bhome\b|\b{c} stacks\b", text)}
+
+
+def untyped_numbers(command: str) -> frozenset[int]:
+    """Numbers the command says at least once as of no kind ("three from the south one")."""
+    return frozenset(value for value, kinds in _number_kinds(command) if not kinds)
+
+
+def _number_kinds(command: str) -> list[tuple[int, set[str]]]:
+    """Each number the command says, in order, with the kinds its neighbouring words give it."""
     words = tokenize_words(command)
     spans = _number_spans(words)
     kinds: list[set[str]] = []
@@ -127,7 +182,7 @@ def typed_numbers(command: str) -> dict[str, frozenset[int]]:
             nxt = words[b + 2] if b + 2 < len(words) else ""
         elif nxt == "or" and b + 3 < len(words) and words[b + 2] == "more":  # "3 or more cherries"
             nxt = words[b + 3]
-        k |= {kind for kind, ws in _AFTER.items() if nxt in ws or _misspelt(nxt, ws)}
+        k |= {kind for kind, ws in _AFTER.items() if nxt in ws or misspelt(nxt, ws)}
         if prev in _SCORE_BEFORE and _SCORE_WORDS & set(words[max(0, i - 4):i]):
             k.add("score")  # "announce a score of 21", "estimate the score as 84"
         if not k and prev in _LIST and kinds:
@@ -136,11 +191,7 @@ def typed_numbers(command: str) -> dict[str, frozenset[int]]:
             if spans[j][2] >= i - 1:
                 k = set(kinds[j])
         kinds.append(k)
-    out: dict[str, set[int]] = {}
-    for (value, _, _), k in zip(spans, kinds):
-        for kind in k:
-            out.setdefault(kind, set()).add(value)
-    return {kind: frozenset(v) for kind, v in out.items()}
+    return [(value, k) for (value, _, _), k in zip(spans, kinds)]
 
 
 def command_values(command: str, team: str | None = None) -> ValueSet:
@@ -164,7 +215,8 @@ def command_values(command: str, team: str | None = None) -> ValueSet:
            for i, w in enumerate(seq)):
         typed = {**typed, "stack": typed.get("stack", frozenset()) | beside_home}  # "the yellow stack by home"
     return ValueSet(frozenset(numbers), colors or None, frozenset(supports) or None,
-                    tuple(sorted(typed.items())))
+                    tuple(sorted(typed.items())), untyped_numbers(command),
+                    tuple(sorted(stack_numbers(command).items())))
 
 
 def _alts(literals: list[str]) -> str:
@@ -182,13 +234,25 @@ def _words(values: frozenset[str] | None, full: tuple[str, ...]) -> str:
     return _alts([f'" {w}"' for w in (sorted(values) if values else full)])
 
 
+def _stack_alternatives(values: ValueSet) -> str:
+    """A stack's colour and number: numbers paired with their colour where the command pairs them."""
+    paired = dict(values.stacks)
+    if not paired:
+        return "color nstack"
+    alts = [f'" {c}" ' + (_number_rule(paired[c], 1, N_STACKS) if c in paired else "nstack")
+            for c in (sorted(values.colors) if values.colors else COLORS)]
+    return "(" + " | ".join(alts) + ")"
+
+
 def program_ebnf(values: ValueSet = FULL) -> str:
     n = values.numbers
-    # A count is optional ("collect cherries"): where the command says no number a count can be, none is
-    # written (1,907 of the 1,908 counts of the training programs are among the numbers the count slot
-    # takes; without this the model wrote "9" for "pause there 49 seconds").
+    # A count is optional ("collect cherries"): where the command says no number a count can be (one said
+    # as a count, or one said as of no kind), none is written: 1,907 of the 1,908 counts of the training
+    # programs are such numbers; without this the model wrote "9" for "pause there 49 seconds" and
+    # "fill_basket 3" for "then brown three next, put all cherries into the basket".
     counts = values.for_slot("count")
-    count = " ncount?" if n is None or any(1 <= v <= 10 for v in counts or ()) else ""
+    said = dict(values.typed).get("count", frozenset()) | values.untyped
+    count = " ncount?" if n is None or any(1 <= v <= 10 for v in said) else ""
     rules = {
         "root": f'entry (" ;" entry){{0,{MAX_ITEMS - 1}}}',
         "entry": '(" black_samurai" | " orange_shogun" | " any" | " both") item',
@@ -209,7 +273,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
             '" wait" nsec',
         ]),
         "color": _words(values.colors, COLORS),
-        "stack": '" stack" color nstack',
+        "stack": '" stack" ' + _stack_alternatives(values),
         "plate": '" plate" nplate',
         "support": '" support" ' + _words(values.supports, SUPPORTS),
         "place": 'plate | " opponent" plate | stack | support | " basket" | " home" | " center" | " waypoint" nwp',

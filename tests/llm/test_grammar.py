@@ -126,12 +126,20 @@ def test_each_of_their_plates_named_is_a_steal_to_the_plate_of_ours_named():
     from llm_mars.llm.coverage import CoverageGuide, command_cues, missing
 
     cues = command_cues("Steal both of their cakes, the ones on their plates 2 and 4, onto our plate 3.")
-    assert (cues.steal_from, cues.steal_to) == ((2, 4), (3,))
+    assert (cues.steal_from, cues.steal_to) == ((2, 4), (3, 3))
     assert cues.numbers["plate"] == {3: 1}  # their plates are steals' to cover, not any task's
     paired = command_cues("the one on their plate 2 goes to our plate 1, the one on their plate 4 to our plate 3; "
                           "steal them")
     assert (paired.steal_from, paired.steal_to) == ((2, 4), (1, 3))
     assert command_cues("drive to their plate 2 and build on plate 1").steal_from == ()  # no steal: no cue
+    # Where the cake goes is said right after their plate, "our" or not; a plate of another task is not it.
+    moved = command_cues("move the cake from opponent's plate 1 to plate #1, while OS builds a cake on plate_5")
+    assert (moved.steal_from, moved.steal_to, moved.numbers["plate"]) == ((1,), (1,), {1: 1, 5: 1})
+    other = command_cues("OS tops the cake on our plate four with a cherry and steals the cake from the enemy "
+                         "plate 5 and puts it on our first plate")
+    assert (other.steal_from, other.steal_to) == ((5,), (1,))
+    unsaid = command_cues("steal the cake from their plate 3, then build a cake on plate 2")
+    assert (unsaid.steal_from, unsaid.steal_to) == ((3,), (None,))
     one = "any steal_cake opponent plate 2 plate 3".split()
     assert missing(cues, one)[1] == {"steal_from": {4}}
     assert "steal_from" not in missing(cues, one + "; any steal_cake opponent plate 4 plate 3".split())[1]
@@ -200,3 +208,54 @@ def test_the_stack_by_home_is_the_teams_and_one_after_another_is_no_number():
     assert command_values(cmd).for_slot("stack") == {3, 4}  # team unknown: either home's
     assert command_numbers("one after another: waypoint 3, then plate 4") == {3, 4}
     assert command_numbers("one of you, take one brown stack") == {1}  # the second "one" is a number
+
+
+def test_their_plates_and_the_basket_on_a_route_are_places_driven_to():
+    from llm_mars.llm.coverage import command_cues
+
+    route = command_cues("orange_shogun will travel to the fourth brown stack, to center and then their plate 5, "
+                         "then brown three")
+    assert "steal_cake" not in route.task_types and route.numbers["plate"] == {}
+    assert "fill_basket" not in command_cues("BS will drive over to the plate 3 and after that center and then to "
+                                             "basket and after that our fourth plate").task_types
+    assert "steal_cake" not in command_cues("bs, to the enemy plate five, then wait there 3 s").task_types
+    assert "steal_cake" not in command_cues("then naviagte to the opponent's plate one").task_types  # a typo
+    # Acting on what is there is not driving to it; "their cake" is never a place.
+    assert "steal_cake" in command_cues("the black robot moves their cake from opponent's plate 3 to plate_five"
+                                        ).task_types
+    assert "steal_cake" in command_cues("drive home, then the orange shogun steals the cake on the enemy plate 3"
+                                        ).task_types
+    assert "fill_basket" in command_cues("go to the support and bring the cherries to the basket").task_types
+
+
+def test_a_count_is_written_only_where_the_command_says_a_number_a_count_can_be():
+    from llm_mars.llm.grammar import command_values, program_ebnf
+
+    def has_count(command: str) -> bool:
+        return '" fill_basket" ncount?' in program_ebnf(command_values(command))
+
+    assert not has_count("go to their plate 5, then brown three next, put all cherries into the basket")
+    assert has_count("put 4 cherries into the basket")
+    assert has_count("orange shogun, 4 in the basket and build on plate number 4")  # 4 said once as no kind
+
+
+def test_a_stack_number_is_one_the_command_says_with_that_colour():
+    from llm_mars.llm.grammar import command_values, program_ebnf, stack_numbers
+
+    command = ("load stack_brown_1, the pink layers, the layers of stack_yellow_1 and pink 2 and the brown stack 1, "
+               "the fourth brown stack")
+    assert stack_numbers(command) == {"brown": {1, 4}, "yellow": {1}, "pink": {2}}
+    stack_rule = next(l for l in program_ebnf(command_values(command)).splitlines() if l.startswith("stack "))
+    assert stack_rule == 'stack ::= " stack" (" brown" (" 1" | " 4") | " pink" (" 2") | " yellow" (" 1"))'
+    # Named by relation or in the plural: its numbers are not all written out, so the colour is left free.
+    assert stack_numbers("the yellow stack by home, then yellow 2, and the brown stacks 1") == {}
+    assert stack_numbers("take pink stack number three") == {"pink": {3}}
+
+
+def test_a_repeated_amount_is_a_stutter_unless_the_amount_is_said_twice():
+    from llm_mars.llm.coverage import _said_twice, command_cues
+
+    entry = ["any", "wait", "2", "0"]
+    assert not _said_twice(command_cues("travel to way point 4 and wait there for 8 s and somebody will hold on "
+                                        "for twenty seconds"), entry)
+    assert _said_twice(command_cues("wait there 20 seconds, then hold still for twenty seconds"), entry)
