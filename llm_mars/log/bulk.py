@@ -11,6 +11,7 @@ stays in ``llm_mars.log``.
 """
 from __future__ import annotations
 
+import operator
 import os
 import struct
 import zlib
@@ -35,13 +36,24 @@ _MSG_HEAD_SIZE = 2 + 4 + 8 + 8
 
 @dataclass
 class RawBatch:
-    """A log's messages, in file order, as parallel lists."""
+    """A log's messages in log-time order (equal times in write order) unless read unordered, as parallel
+    lists."""
 
     topics: list[str]  # per message
     log_times_ns: list[int]
     data: list[bytes]
     recovered: bool  # read by LogReader's scan of an unfinished file
     schema_of: dict[str, str] | None = None  # topic -> schema name (the fast scan fills it)
+
+
+def write_order(times: list[int], sequences: list[int]) -> list[int] | None:
+    """The permutation that puts messages read chunk by chunk in log-time order, equal times in write order
+    (``sequence``; 0 in logs from before chunk groups, whose file order is the write order); None where
+    they already are (sorting is stable, so file order breaks the remaining ties)."""
+    keys = [t << 32 | s for t, s in zip(times, sequences)]  # one int per message: compared in C
+    if not any(map(operator.gt, keys, keys[1:])):
+        return None
+    return sorted(range(len(keys)), key=keys.__getitem__)
 
 
 def _decompress(compression: str, data: bytes, size: int) -> bytes:
@@ -58,9 +70,12 @@ def _decompress(compression: str, data: bytes, size: int) -> bytes:
     raise ValueError(f"unknown chunk compression {compression!r}")
 
 
-def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | None = None) -> RawBatch | None:
-    """Read every chunk through the summary's chunk index, keeping the messages of the ``wanted`` topics
-    (None: all); None where the file does not allow it. ``summary``: the file's, if already read."""
+def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | None = None,
+               ordered: bool = True) -> RawBatch | None:
+    """Read the chunks through the summary's chunk index, keeping the messages of the ``wanted`` topics
+    (None: all); None where the file does not allow it. ``summary``: the file's, if already read.
+    A chunk holding none of them is skipped. ``ordered=False``: in file order (chunk groups one after
+    another), for a reader to which order means nothing."""
     with open(path, "rb") as f:
         if summary is None:
             try:
@@ -80,8 +95,11 @@ def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | No
         by_index = len(keep) < len(channel_topic)
         topics: list[str] = []
         times: list[int] = []
+        sequences: list[int] = []
         data: list[bytes] = []
         for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
+            if by_index and index.message_index_offsets and not keep & index.message_index_offsets.keys():
+                continue  # a chunk of none of the wanted channels (camera frames, scans): never decompressed
             indexed = by_index and bool(index.message_index_offsets)
             f.seek(index.chunk_start_offset)
             body = f.read(index.chunk_length + (index.message_index_length if indexed else 0))
@@ -95,9 +113,10 @@ def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | No
                 for offset in offsets:
                     length = _U64(buf, offset + 1)[0]
                     content = offset + 9
-                    channel_id, _, log_time, _ = _MSG_HEAD(buf, content)
+                    channel_id, sequence, log_time, _ = _MSG_HEAD(buf, content)
                     topics.append(channel_topic[channel_id])
                     times.append(log_time)
+                    sequences.append(sequence)
                     data.append(buf[content + _MSG_HEAD_SIZE : content + length])
                 continue
             pos, end = 0, len(buf)
@@ -105,14 +124,18 @@ def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | No
                 length = _U64(buf, pos + 1)[0]
                 content = pos + 9
                 if buf[pos] == _OP_MESSAGE:
-                    channel_id, _, log_time, _ = _MSG_HEAD(buf, content)
+                    channel_id, sequence, log_time, _ = _MSG_HEAD(buf, content)
                     if channel_id in keep:
                         topics.append(channel_topic[channel_id])
                         times.append(log_time)
+                        sequences.append(sequence)
                         data.append(buf[content + _MSG_HEAD_SIZE : content + length])
                     elif channel_id not in channel_topic:
                         return None
                 pos = content + length
+    order = write_order(times, sequences) if ordered else None
+    if order is not None:
+        topics, times, data = [topics[i] for i in order], [times[i] for i in order], [data[i] for i in order]
     return RawBatch(topics, times, data, recovered=False, schema_of=schema_of)
 
 
@@ -156,17 +179,14 @@ def _wanted_offsets(body: bytes, index: ChunkIndex, keep: set[int]) -> list[int]
     return offsets
 
 
-def scan_messages(path: str | os.PathLike[str]) -> RawBatch:
-    """Every message of a log, undecoded. Raises the log module's LogError for files that are not logs."""
+def scan_messages(path: str | os.PathLike[str], topics: set[str] | None = None, ordered: bool = True) -> RawBatch:
+    """Every message of a log (of ``topics`` only, if given), undecoded, in log-time order (``ordered=False``:
+    a finished file's in file order, for a reader to which order means nothing, as a SQL table). Raises the
+    log module's LogError for files that are not logs."""
     p = Path(path)
     reader = LogReader(p)  # the checks (missing, empty, foreign, unfinished) live there
     if not reader.recovered:
-        batch = _fast_scan(p)
+        batch = _fast_scan(p, topics, reader.summary, ordered)
         if batch is not None:
             return batch
-    topics, times, data = [], [], []
-    for raw in reader.raw_messages():
-        topics.append(raw.topic)
-        times.append(raw.log_time_ns)
-        data.append(raw.data)
-    return RawBatch(topics, times, data, recovered=reader.recovered)
+    return reader.in_order(topics)

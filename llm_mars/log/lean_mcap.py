@@ -11,9 +11,20 @@ library default, 3): on a match log (mostly base64 JPEG) that is 2.5x faster to
 write for a file 7% larger (48 MB of chunks: 0.55 s -> 0.21 s to compress,
 26.5 -> 28.4 MB; reading is about as fast), and every MCAP reader decodes it the same.
 
+Chunk groups: a channel can be put in a group of its own (``set_chunk_group``),
+whose messages go to chunks of that group only, closed when they fill up or at
+``flush``. A log's camera frames are 60% of its bytes and LiDAR scans 20%, and
+most readers want neither (a QA context, localization): with them in chunks of
+their own, those readers skip those chunks, never decompressing them (the chunk
+index lists the channels a chunk holds). Chunks of different groups then cover
+the same time; MCAP allows that, and readers merge messages by log time (ties by
+``sequence``, which LogWriter sets to the write order). Each group's first chunk
+repeats the schema and channel records of its channels, so a scan of a cut file
+knows them wherever it starts reading.
+
 This reaches into the Writer's private state (``_Writer__*``); ``LeanWriter``
 checks at construction that it is there and falls back to mcap's own
-``add_message`` otherwise, and tests/log compares the bytes with mcap's.
+``add_message`` otherwise (one group), and tests/log compares the bytes with mcap's.
 """
 from __future__ import annotations
 
@@ -22,6 +33,7 @@ import zlib
 from typing import Any
 
 import zstandard
+from mcap._chunk_builder import ChunkBuilder
 from mcap.opcode import Opcode
 from mcap.records import Chunk, ChunkIndex, MessageIndex
 from mcap.writer import CompressionType, IndexType, Writer
@@ -44,7 +56,8 @@ class _LeanMessageIndex(MessageIndex):
 
 _PRIVATE = ("_Writer__statistics", "_Writer__chunk_builder", "_Writer__chunk_size", "_Writer__finalize_chunk",
             "_Writer__flush", "_Writer__stream", "_Writer__record_builder", "_Writer__chunk_indices",
-            "_Writer__compression", "_Writer__enable_crcs", "_Writer__index_types")
+            "_Writer__compression", "_Writer__enable_crcs", "_Writer__index_types", "_Writer__channels",
+            "_Writer__schemas")
 ZSTD_LEVEL = 1
 
 
@@ -55,6 +68,40 @@ class LeanWriter(Writer):
         if self._lean:
             self._chunk_limit = self._Writer__chunk_size
             self._zstd = zstandard.ZstdCompressor(level=ZSTD_LEVEL)
+            self._builders: list[ChunkBuilder] = [self._Writer__chunk_builder]  # per group; 0: mcap's own
+            self._group_of: dict[int, int] = {}  # channel id -> group, where not 0
+
+    def set_chunk_group(self, channel_id: int, group: int) -> None:
+        """Write the channel's messages to chunks of ``group`` (0: the chunks of every other channel).
+        Without the lean path (mcap's private state changed) there is one group: this does nothing."""
+        if not self._lean or group == 0:
+            return
+        while len(self._builders) <= group:
+            self._builders.append(ChunkBuilder())
+        self._group_of[channel_id] = group
+        builder, channel = self._builders[group], self._Writer__channels[channel_id]
+        builder.add_schema(self._Writer__schemas[channel.schema_id])
+        builder.add_channel(channel)
+
+    def flush(self) -> None:
+        if self._lean:
+            for builder in self._builders:  # in group order: the chunks of a second always in one order
+                self._finalize_group(builder)
+        super().flush()
+
+    def finish(self) -> None:
+        if self._lean:
+            for builder in self._builders:
+                self._finalize_group(builder)
+        super().finish()
+
+    def _finalize_group(self, builder: ChunkBuilder) -> None:
+        main = self._Writer__chunk_builder
+        self._Writer__chunk_builder = builder  # mcap's chunk writing, pointed at this group's builder
+        try:
+            self._Writer__finalize_chunk()
+        finally:
+            self._Writer__chunk_builder = main
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0) -> None:
         if not self._lean:
@@ -67,7 +114,7 @@ class LeanWriter(Writer):
         stats.channel_message_counts[channel_id] += 1
         stats.message_count += 1
 
-        chunk = self._Writer__chunk_builder
+        chunk = self._builders[self._group_of.get(channel_id, 0)]
         if chunk.num_messages == 0 or log_time < chunk.message_start_time:
             chunk.message_start_time = log_time
         if log_time > chunk.message_end_time:
@@ -83,7 +130,7 @@ class LeanWriter(Writer):
                                           log_time, publish_time))
         buffer.write(data)
         if buffer.tell() > self._chunk_limit:
-            self._Writer__finalize_chunk()
+            self._finalize_group(chunk)
 
     def _Writer__finalize_chunk(self) -> None:  # noqa: N802 (mcap's private method, by its mangled name)
         """mcap's ``__finalize_chunk`` with the zstd level set (the records written are the same)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterable, Iterator
+from typing import TYPE_CHECKING, Callable, Iterable, Iterator
 
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Metadata, Schema
@@ -23,6 +23,9 @@ from .codec import DecodeError, decode
 from .errors import CorruptLogError, EmptyLogError, LogNotFoundError, NotALogError
 from .record import Record
 
+if TYPE_CHECKING:
+    from .bulk import RawBatch
+
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 
@@ -32,6 +35,7 @@ class RawMessage:
     schema_name: str
     log_time_ns: int
     data: bytes
+    sequence: int = 0  # the write order (LogWriter), by which chunk groups' messages of equal time merge
 
 
 @dataclass
@@ -134,32 +138,40 @@ class LogReader:
 
     # -- raw access (recover and check use it) ---------------------------------------------
     def raw_messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
-        """Messages in file order, undecoded."""
+        """Messages undecoded: of a finished file in log-time order (equal times in write order), of an
+        unfinished one in file order (``in_order`` sorts them)."""
         wanted = set(topics) if topics is not None else None
         if self._scan is not None:
             for m in self._scan.messages:
                 ch = self._scan.channels[m.channel_id]
                 if wanted is None or ch.topic in wanted:
                     schema = self._scan.schemas.get(ch.schema_id)
-                    yield RawMessage(ch.topic, schema.name if schema else "", m.log_time, m.data)
+                    yield RawMessage(ch.topic, schema.name if schema else "", m.log_time, m.data, m.sequence)
             return
-        from .bulk import _fast_scan
-
-        # Chunks walked with struct (CRCs checked): mcap's reader builds an object per record of every
-        # topic, ~8x slower, and a QA context or a consumer reads a few topics of a 27 MB log.
-        batch = _fast_scan(self.path, wanted, self.summary)
+        batch = self._fast_scan(wanted)
         if batch is not None:
             schema_of = batch.schema_of or {}
             for topic, t, data in zip(batch.topics, batch.log_times_ns, batch.data):
                 yield RawMessage(topic, schema_of.get(topic, ""), t, data)
             return
+        yield from self._mcap_messages(wanted)
+
+    def _fast_scan(self, wanted: set[str] | None) -> RawBatch | None:
+        from .bulk import _fast_scan
+
+        # Chunks walked with struct (CRCs checked): mcap's reader builds an object per record of every
+        # topic, ~8x slower, and a QA context or a consumer reads a few topics of a 27 MB log.
+        return _fast_scan(self.path, wanted, self.summary)
+
+    def _mcap_messages(self, wanted: set[str] | None) -> Iterator[RawMessage]:
         with open(self.path, "rb") as f:
             try:
                 # CRCs checked: a damaged chunk is an error here, not garbage handed to the decoder.
                 for schema, channel, message in make_reader(f, validate_crcs=True).iter_messages(
                     topics=list(wanted) if wanted is not None else None, log_time_order=False
                 ):
-                    yield RawMessage(channel.topic, schema.name if schema else "", message.log_time, message.data)
+                    yield RawMessage(channel.topic, schema.name if schema else "", message.log_time, message.data,
+                                     message.sequence)
             except Exception as e:
                 raise CorruptLogError(str(self.path), f"damaged chunk ({_describe(e)}); `llm-mars log recover` "
                                       "keeps every other chunk") from None
@@ -184,19 +196,36 @@ class LogReader:
         """Typed events in log-time order (ties in write order), filtered by topic and [start, end), and by
         ``keep(topic, log_time_ns)`` (asked in write order, before a message is decoded)."""
         out: list[Record] = []
-        for raw in self.raw_messages(topics):
-            if start_ns is not None and raw.log_time_ns < start_ns:
+        batch = self.in_order(topics)
+        for topic, t, data in zip(batch.topics, batch.log_times_ns, batch.data):
+            if start_ns is not None and t < start_ns:
                 continue
-            if end_ns is not None and raw.log_time_ns >= end_ns:
+            if end_ns is not None and t >= end_ns:
                 continue
-            if keep is not None and not keep(raw.topic, raw.log_time_ns):
+            if keep is not None and not keep(topic, t):
                 continue
             try:
-                out.append(Record(raw.topic, raw.log_time_ns, decode(raw.topic, raw.data)))
+                out.append(Record(topic, t, decode(topic, data)))
             except DecodeError as e:
-                raise CorruptLogError(str(self.path), f"message at t={raw.log_time_ns} ns: {e}") from None
-        out.sort(key=lambda r: r.log_time_ns)  # stable: equal times keep write order
+                raise CorruptLogError(str(self.path), f"message at t={t} ns: {e}") from None
         return out
+
+    def in_order(self, topics: Iterable[str] | None = None) -> RawBatch:
+        """The messages (of ``topics``), undecoded, in log-time order, equal times in write order: chunk
+        groups (camera frames, scans) interleave in the file, and messages carry their write order."""
+        from .bulk import RawBatch, write_order
+
+        wanted = set(topics) if topics is not None else None
+        if self._scan is None:
+            batch = self._fast_scan(wanted)
+            if batch is not None:
+                return batch
+        raws = list(self.raw_messages(wanted) if self._scan is not None else self._mcap_messages(wanted))
+        order = write_order([r.log_time_ns for r in raws], [r.sequence for r in raws])
+        if order is not None:
+            raws = [raws[i] for i in order]
+        return RawBatch([r.topic for r in raws], [r.log_time_ns for r in raws], [r.data for r in raws],
+                        recovered=self.recovered)
 
     def run(self) -> RunStarted | None:
         """The run's RunStarted event, if the log has one."""

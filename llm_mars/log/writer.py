@@ -15,11 +15,25 @@ from mcap.writer import CompressionType
 
 from .. import __version__
 from ..msgs.base import NS_PER_S, Event
+from ..msgs.foxglove import CompressedImage
 from ..msgs.run import RunStarted
 from .codec import MESSAGE_ENCODING, PROFILE, SCHEMA_ENCODING, encode, json_schema_bytes
 from .lean_mcap import LeanWriter
 
 LIBRARY = f"llm-mars {__version__}"
+
+
+# Bulky topics most readers skip get chunks of their own (lean_mcap.py): camera frames (60% of a log's
+# bytes) and LiDAR scans (20%). A reader of the other topics then decompresses a fifth of the file.
+_CAMERA_GROUP, _SCAN_GROUP = 1, 2
+
+
+def chunk_group(topic: str) -> int:
+    if topic == CompressedImage.TOPIC:
+        return _CAMERA_GROUP
+    if topic.endswith("/scan"):
+        return _SCAN_GROUP
+    return 0
 
 
 class LogWriter:
@@ -77,6 +91,7 @@ class LogWriter:
             topic=topic, message_encoding=MESSAGE_ENCODING, schema_id=schema_id, metadata={}
         )
         self._channel_ids[topic] = channel_id
+        self._mcap.set_chunk_group(channel_id, chunk_group(topic))
         return channel_id
 
     def write(self, event: Event, robot: str | None = None) -> None:
@@ -94,7 +109,8 @@ class LogWriter:
             # split at whole seconds of simulation time.
             self._mcap.flush()
             self._next_flush_ns = (t_ns // self._flush_interval_ns + 1) * self._flush_interval_ns
-        self._add_message(channel_id, t_ns, encode(event), t_ns)
+        # sequence: the write order, by which readers merge the chunk groups' messages of equal log time
+        self._add_message(channel_id, t_ns, encode(event), t_ns, self.count & 0xFFFFFFFF)
         self.count += 1
         if event_type is RunStarted:
             self._mcap.add_metadata("run", _run_metadata(event))  # type: ignore[arg-type]

@@ -285,10 +285,17 @@ def _read(reader: LogReader, keep: Callable[[str], bool], end_ns: int | None) ->
     """Decode the records on the kept topics before end_ns, in log-time order; and the span of the log read.
 
     The undecoded bulk read (log.bulk) costs a tenth of mcap's reader; decoding stays with the codec.
+    Only the kept topics are walked, through each chunk's message index (a consumer reads a few of them).
     """
-    batch = scan_messages(reader.path)
+    summary = reader.summary
+    wanted = None if summary is None else {c.topic for c in summary.channels.values() if keep(c.topic)}
+    batch = scan_messages(reader.path, wanted)
     out: list[Record] = []
     first = last = None
+    if summary is not None and summary.statistics is not None and summary.statistics.message_count:
+        first, last = summary.statistics.message_start_time, summary.statistics.message_end_time
+        if end_ns is not None:
+            last = min(last, end_ns - 1)
     keep_topic: dict[str, bool] = {}
     for topic, t, data in zip(batch.topics, batch.log_times_ns, batch.data):
         if end_ns is not None and t >= end_ns:

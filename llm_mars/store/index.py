@@ -301,7 +301,7 @@ def _index_one(job: tuple[str, str, int, int, str, str]) -> IndexedLog:
     rel, path, size, mtime_ns, digest, tables_dir = job
     log_id = log_id_for(rel)
     try:
-        batch = scan_messages(path)
+        batch = scan_messages(path, ordered=False)  # rows of a table: their order means nothing
     except LogError as e:
         return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=e.problem)
     if _WORKER_WRITER is None or str(_WORKER_WRITER.tables_dir) != tables_dir:

@@ -42,12 +42,16 @@ def _flip(data: bytes, start: int, n: int, mask: int = 0xFF) -> bytes:
 
 
 def _chunk_offsets(path: Path) -> list[tuple[int, int]]:
+    """(offset, length) of the chunks that hold more than camera frames or scans (which have chunks of
+    their own, and which most readers skip), in file order."""
     from mcap.reader import make_reader
 
     with open(path, "rb") as f:
         summary = make_reader(f).get_summary()
     assert summary is not None
-    return sorted((c.chunk_start_offset, c.chunk_length) for c in summary.chunk_indexes)
+    bulky = {cid for cid, c in summary.channels.items() if c.topic.endswith(("/scan", "/image/compressed"))}
+    return sorted((c.chunk_start_offset, c.chunk_length) for c in summary.chunk_indexes
+                  if set(c.message_index_offsets) - bulky)
 
 
 def _foreign(path: Path, topic: str, payload: bytes, schema: str = "std_msgs/String",

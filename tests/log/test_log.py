@@ -98,6 +98,87 @@ def test_a_few_topics_are_read_through_the_message_index_as_a_full_walk_reads_th
     assert [r.event for r in reader.records(topics=wanted)] == [r.event for r in read_records(path) if r.topic in wanted]
 
 
+def _frame(t_ns: int):
+    import base64
+
+    from llm_mars.msgs import CompressedImage
+
+    return CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera", format="jpeg",
+                           data=base64.b64encode(bytes([t_ns % 251]) * 3000).decode())
+
+
+def _scan(t_ns: int):
+    from llm_mars.msgs import LaserScan
+
+    return LaserScan(timestamp=Timestamp.from_ns(t_ns), frame_id="black_samurai/laser", pose=Pose.planar(0, 0, 0),
+                     start_angle=0.0, end_angle=3.0, ranges=[1.0, 2.0], intensities=[0.0, 9.0])
+
+
+def write_with_sensors(path, seconds: float = 3.0) -> list[tuple[str, int]]:
+    """Odometry at 40 Hz, scans at 10 Hz, camera frames at 5 Hz, at shared times; (topic, time) as written."""
+    written = []
+    with LogWriter(path) as w:
+        w.write(RunStarted(t_ns=0, run_id="r", seed=1, team="blue", opponents="none", config={},
+                           package_version="0.1.0"))
+        written.append(("/run/started", 0))
+        for t in range(0, int(seconds * NS), 25_000_000):
+            w.write(odom(t))
+            written.append(("/black_samurai/odom", t))
+            if t % 100_000_000 == 0:
+                w.write(_scan(t), "black_samurai")
+                written.append(("/black_samurai/scan", t))
+            if t % 200_000_000 == 0:
+                w.write(_frame(t))
+                written.append(("/camera/image/compressed", t))
+    return written
+
+
+def test_camera_frames_and_scans_have_chunks_of_their_own_and_read_back_in_write_order(tmp_path, monkeypatch):
+    from mcap.reader import make_reader as mcap_reader
+
+    from llm_mars.log import bulk
+
+    path = tmp_path / "s.mcap"
+    written = write_with_sensors(path)
+    reader = LogReader(path)
+    channels = {c.id: c.topic for c in reader.summary.channels.values()}
+    held = [{channels[i] for i in c.message_index_offsets} for c in reader.summary.chunk_indexes]
+    assert {"/camera/image/compressed"} in held and {"/black_samurai/scan"} in held
+    assert all(len(h) == 1 or not h & {"/camera/image/compressed", "/black_samurai/scan"} for h in held)
+    # Equal times across chunk groups come back in the order written, through every read path.
+    assert [(r.topic, r.log_time_ns) for r in reader.records()] == written
+    batch = bulk.scan_messages(path)
+    assert list(zip(batch.topics, batch.log_times_ns)) == written
+    with open(path, "rb") as f:  # any MCAP reader sees one file: every message, in log-time order
+        seen = [(c.topic, m.log_time) for _, c, m in mcap_reader(f).iter_messages(log_time_order=True)]
+    assert sorted(seen, key=lambda x: x[1]) == seen and sorted(seen) == sorted(written)
+    # A reader of other topics never decompresses the camera's or the scans' chunks.
+    sizes: list[int] = []
+    real = bulk._decompress
+    monkeypatch.setattr(bulk, "_decompress", lambda c, data, size: sizes.append(size) or real(c, data, size))
+    odom_only = reader.records(topics=["/black_samurai/odom"])
+    assert [(r.topic, r.log_time_ns) for r in odom_only] == [w for w in written if w[0] == "/black_samurai/odom"]
+    with_odom = [c for c, h in zip(reader.summary.chunk_indexes, held) if "/black_samurai/odom" in h]
+    assert sorted(sizes) == sorted(c.uncompressed_size for c in with_odom)
+    sizes.clear()
+    batch = bulk.scan_messages(path, {"/black_samurai/odom", "/run/started"})  # what a replay reads
+    assert list(zip(batch.topics, batch.log_times_ns)) == [w for w in written
+                                                           if "scan" not in w[0] and "camera" not in w[0]]
+    assert sorted(sizes) == sorted(c.uncompressed_size for c in with_odom)
+
+
+def test_a_cut_file_with_chunk_groups_recovers_in_write_order(tmp_path):
+    path = tmp_path / "s.mcap"
+    written = write_with_sensors(path, seconds=4.0)
+    data = path.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: int(len(data) * 0.7)])
+    got = [(r.topic, r.log_time_ns) for r in LogReader(cut).records()]
+    assert LogReader(cut).recovered and len(got) > len(written) // 3
+    assert got == [w for w in written if w in set(got)]  # what was kept, in the order written
+    assert {"/camera/image/compressed", "/black_samurai/scan", "/black_samurai/odom"} <= {t for t, _ in got}
+
+
 def test_same_events_written_twice_give_byte_identical_files():
     blobs = []
     for _ in range(2):
