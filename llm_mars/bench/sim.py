@@ -1,8 +1,10 @@
 """Benchmark: how fast a full match simulates and logs (4 robots, all sensors).
 
 Runs the scripted demo match (patrol opponents) into an MCAP file, counting
-events per topic on the way; reports wall and CPU (process) time and the
-real-time factor (on wall time), with the camera on (all sensors) and off.
+events per topic on the way; reports wall and CPU time (this process and its
+camera worker: frames are drawn in a worker process while the match goes on,
+``run_demo_match(render_ahead=True)``) and the real-time factor (on wall time),
+with the camera on (all sensors) and off.
 """
 from __future__ import annotations
 
@@ -23,26 +25,45 @@ class _TopicCounter:
 
     def __init__(self, sink: Any = None) -> None:
         self.sink = sink
-        self.topics: collections.Counter[str] = collections.Counter()
+        # Counted per (event class, robot), which fixes the topic (as in LogWriter): filling the topic
+        # template for each of 27,000 events would cost more than the count.
+        self._counts: collections.Counter[tuple[type[Event], str | None]] = collections.Counter()
+        self._topic_of: dict[tuple[type[Event], str | None], str] = {}
 
     def write(self, event: Event, robot: str | None = None) -> None:
-        self.topics[event.topic(robot)] += 1
+        key = (type(event), robot or getattr(event, "robot", None))
+        if key not in self._topic_of:
+            self._topic_of[key] = event.topic(robot)
+        self._counts[key] += 1
         if self.sink is not None:
             self.sink.write(event, robot)
 
+    @property
+    def topics(self) -> collections.Counter[str]:
+        topics: collections.Counter[str] = collections.Counter()
+        for key, n in self._counts.items():
+            topics[self._topic_of[key]] += n
+        return topics
+
+
+def _cpu_s() -> float:
+    """CPU time of this process and of its children that have ended (the camera worker)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
 
 def _one(config: SimConfig, mcap_path: str | None) -> dict[str, Any]:
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0, c0 = time.perf_counter(), _cpu_s()
     if mcap_path is not None:
         from ..log.writer import LogWriter  # type: ignore[import-not-found]
 
         with LogWriter(mcap_path) as writer:
             counter = _TopicCounter(writer)
-            scores = run_demo_match(config.seed, config.opponents, counter, config=config)
+            scores = run_demo_match(config.seed, config.opponents, counter, config=config, render_ahead=True)
     else:
         counter = _TopicCounter()
-        scores = run_demo_match(config.seed, config.opponents, counter, config=config)
-    wall_s, cpu_s = time.perf_counter() - t0, time.process_time() - c0
+        scores = run_demo_match(config.seed, config.opponents, counter, config=config, render_ahead=True)
+    wall_s, cpu_s = time.perf_counter() - t0, _cpu_s() - c0
     out: dict[str, Any] = {
         "wall_s": round(wall_s, 3),
         "cpu_s": round(cpu_s, 3),
@@ -76,5 +97,6 @@ def run(quick: bool = False) -> dict[str, Any]:
         "mcap_written": have_writer,
         "goal_real_time_factor": 50.0,
         "config": {"match_duration_s": duration_s, "seed": 0, "opponents": "patrol", "driver": "demo",
+                   "camera_frames": "drawn ahead in a worker process",
                    "sim": config.to_dict()},
     }

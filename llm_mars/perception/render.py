@@ -25,9 +25,10 @@ are drawn far to near, so a near robot occludes a far one.
 """
 from __future__ import annotations
 
+import base64
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import cv2
 import numpy as np
@@ -72,15 +73,23 @@ class CameraModel:
         rvec, _ = cv2.Rodrigues(r)
         return rvec.ravel(), -r @ np.array(self.position_m)
 
+    @cached_property
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float, float]]:
+        """(position, R transposed, (fx, cx, fy, cy)), built once: every frame projects (read-only)."""
+        position, r_t = np.array(self.position_m), self.r_matrix().T
+        position.flags.writeable = r_t.flags.writeable = False
+        return position, r_t, (self.K[0][0], self.K[0][2], self.K[1][1], self.K[1][2])
+
     def to_camera(self, points_m: np.ndarray) -> np.ndarray:
         """(N, 3) field points -> (N, 3) camera-frame points."""
-        return (np.asarray(points_m, dtype=np.float64) - np.array(self.position_m)) @ self.r_matrix().T
+        position, r_t, _ = self._arrays
+        return (np.asarray(points_m, dtype=np.float64) - position) @ r_t
 
     def project(self, points_m: np.ndarray) -> np.ndarray:
         """(N, 3) field points -> (N, 2) pixel coordinates (points must be in front of the camera)."""
         c = self.to_camera(points_m)
-        k = self.k_matrix()
-        return np.stack([k[0, 0] * c[:, 0] / c[:, 2] + k[0, 2], k[1, 1] * c[:, 1] / c[:, 2] + k[1, 2]], axis=1)
+        fx, cx, fy, cy = self._arrays[2]
+        return np.stack([fx * c[:, 0] / c[:, 2] + cx, fy * c[:, 1] / c[:, 2] + cy], axis=1)
 
 
 def _mast_camera(width_px: int = 800, height_px: int = 600, target_y_m: float = 2.8) -> CameraModel:
@@ -151,7 +160,8 @@ _CIRCLE = np.stack([np.cos(np.linspace(0, 2 * np.pi, 20, endpoint=False)),
 
 
 def _fill(img: np.ndarray, pixels: np.ndarray, color: tuple[int, int, int]) -> None:
-    cv2.fillPoly(img, [np.round(pixels * (1 << _SHIFT)).astype(np.int32)], color, cv2.LINE_AA, _SHIFT)
+    # rint is what np.round does with no decimals (half to even), without its wrapper
+    cv2.fillPoly(img, [np.rint(pixels * (1 << _SHIFT)).astype(np.int32)], color, cv2.LINE_AA, _SHIFT)
 
 
 def _disc(cx: float, cy: float, r: float, z: float) -> np.ndarray:
@@ -207,8 +217,9 @@ def _bitmap_corners(side: int) -> np.ndarray:
 def _draw_marker(img: np.ndarray, marker_id: int, corners_px: np.ndarray) -> None:
     bitmap = _marker_bitmap(marker_id)
     src = _bitmap_corners(bitmap.shape[0])
-    x0, y0 = (int(v) for v in np.floor(corners_px.min(axis=0)) - 1)
-    x1, y1 = (int(v) for v in np.ceil(corners_px.max(axis=0)) + 2)
+    xs, ys = corners_px.T.tolist()  # four corners: Python's min and floor are quicker than numpy's here
+    x0, y0 = math.floor(min(xs)) - 1, math.floor(min(ys)) - 1
+    x1, y1 = math.ceil(max(xs)) + 2, math.ceil(max(ys)) + 2
     x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, img.shape[1]), min(y1, img.shape[0])
     if x1 <= x0 or y1 <= y0:
         return
@@ -246,6 +257,9 @@ def _field_with_cakes(cakes: tuple[SceneCake, ...]) -> np.ndarray:
 
 
 _N_RIM = len(_CIRCLE)
+_MARKER_HALF = MARKER_SIZE_M / 2.0  # the marker corners' robot-frame offsets (a, b), as in marker_corners_field
+_MARKER_A = np.array([_MARKER_HALF, _MARKER_HALF, -_MARKER_HALF, -_MARKER_HALF])
+_MARKER_B = np.array([_MARKER_HALF, -_MARKER_HALF, -_MARKER_HALF, _MARKER_HALF])
 
 
 def _robot_points(robots: list[SceneRobot]) -> np.ndarray:
@@ -257,33 +271,71 @@ def _robot_points(robots: list[SceneRobot]) -> np.ndarray:
     for k, z in enumerate((0.0, ROBOT_TOP_HEIGHT_M)):
         rim = pts[:, k * _N_RIM:(k + 1) * _N_RIM]
         rim[..., 0], rim[..., 1], rim[..., 2] = rim_x, rim_y, z
-    for i, robot in enumerate(robots):
-        pts[i, 2 * _N_RIM:] = marker_corners_field(robot.x_m, robot.y_m, robot.yaw_rad)
+    # marker_corners_field for every robot at once, in its operation order (cos and sin from math, as there)
+    cos = np.array([math.cos(r.yaw_rad) for r in robots])[:, None]
+    sin = np.array([math.sin(r.yaw_rad) for r in robots])[:, None]
+    corners = pts[:, 2 * _N_RIM:]
+    corners[..., 0] = xs + cos * _MARKER_A - sin * _MARKER_B
+    corners[..., 1] = ys + sin * _MARKER_A + cos * _MARKER_B
+    corners[..., 2] = ROBOT_TOP_HEIGHT_M
     return pts
+
+
+@dataclass(frozen=True)
+class FrameNoise:
+    """A frame's random draws: each robot's marker-corner jitter (far to near) and the noise window's start.
+
+    Drawn apart from the pixels so that a frame can be drawn later, elsewhere (a worker
+    process), from the same draws: ``render_image(scene, rng)`` is
+    ``draw_image(scene, frame_noise(scene, rng))``.
+    """
+
+    corners_px: tuple[np.ndarray, ...]  # (4, 2) per robot, in drawing order (far to near)
+    window_start: int  # offset into the noise bank, in bytes
+
+
+def frame_noise(scene: CameraScene, rng: np.random.Generator) -> FrameNoise:
+    """The draws ``render_image`` makes, in its order: corners robot by robot, then the window."""
+    corners = tuple(rng.normal(0.0, CORNER_NOISE_PX, (4, 2)) for _ in scene.robots)
+    return FrameNoise(corners, int(rng.integers(0, 64 * CAMERA.width_px)) * 3)
 
 
 def render_image(scene: CameraScene, rng: np.random.Generator) -> np.ndarray:
     """The frame as a BGR array (before JPEG)."""
+    return draw_image(scene, frame_noise(scene, rng))
+
+
+def draw_image(scene: CameraScene, noise: FrameNoise) -> np.ndarray:
+    """The frame as a BGR array (before JPEG), from its draws."""
     img = _field_with_cakes(scene.cakes).copy()
     cam_x, cam_y = CAMERA.position_m[:2]
     robots = sorted(scene.robots, key=lambda r: -math.hypot(r.x_m - cam_x, r.y_m - cam_y))
     if robots:
         pixels = CAMERA.project(_robot_points(robots).reshape(-1, 3)).reshape(len(robots), -1, 2)
-    for robot, px in zip(robots, pixels if robots else ()):
+    for robot, px, jitter in zip(robots, pixels if robots else (), noise.corners_px):
         hull = cv2.convexHull(px[:2 * _N_RIM].astype(np.float32))[:, 0, :]
         _fill(img, hull, (55, 55, 55))
         _fill(img, px[_N_RIM:2 * _N_RIM], (235, 235, 235))
-        corners = px[2 * _N_RIM:] + rng.normal(0.0, CORNER_NOISE_PX, (4, 2))
-        _draw_marker(img, robot.marker_id, corners)
+        _draw_marker(img, robot.marker_id, px[2 * _N_RIM:] + jitter)
     n = CAMERA.height_px * CAMERA.width_px * 3
-    start = int(rng.integers(0, 64 * CAMERA.width_px)) * 3  # a contiguous window: a fast add
+    start = noise.window_start  # a contiguous window: a fast add
     cv2.add(img, _noise_bank()[start:start + n].reshape(img.shape), dst=img)
     return cv2.subtract(img, (PIXEL_NOISE, PIXEL_NOISE, PIXEL_NOISE, 0), dst=img)
 
 
-def render_frame(scene: CameraScene, rng: np.random.Generator) -> bytes:
-    """The frame as JPEG bytes (what CompressedImage carries, base64-encoded)."""
-    ok, buf = cv2.imencode(".jpg", render_image(scene, rng), [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
+def encode_jpeg(img: np.ndarray) -> bytes:
+    """A frame's JPEG bytes (what CompressedImage carries, base64-encoded)."""
+    ok, buf = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
     if not ok:
         raise RuntimeError("cv2.imencode failed to encode the camera frame")
     return buf.tobytes()
+
+
+def render_frame(scene: CameraScene, rng: np.random.Generator) -> bytes:
+    """The frame as JPEG bytes (what CompressedImage carries, base64-encoded)."""
+    return encode_jpeg(render_image(scene, rng))
+
+
+def frame_data(scene: CameraScene, noise: FrameNoise) -> bytes:
+    """The frame drawn from its draws, as CompressedImage's data: base64 of the JPEG (ASCII bytes)."""
+    return base64.b64encode(encode_jpeg(draw_image(scene, noise)))

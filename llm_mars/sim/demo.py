@@ -93,6 +93,9 @@ class _OdometryTap:
 
     def __init__(self, sink: EventSink, estimators: dict[str, DeadReckoning]) -> None:
         self.sink, self.estimators = sink, estimators
+        write_shot = getattr(sink, "write_camera_shot", None)
+        if write_shot is not None:  # frames steer nothing here: they may go on to be drawn later
+            self.write_camera_shot = write_shot
 
     def write(self, event: Event, robot: str | None = None) -> None:
         self.sink.write(event, robot)
@@ -142,11 +145,26 @@ class ScriptedRobot:
 
 
 def run_demo_match(seed: int, opponents: str, sink: EventSink, config: SimConfig | None = None,
-                   run_id: str | None = None) -> dict[str, int]:
-    """Play a full scripted match into ``sink`` (RunStarted first); returns team -> final score."""
+                   run_id: str | None = None, render_ahead: bool = False) -> dict[str, int]:
+    """Play a full scripted match into ``sink`` (RunStarted first); returns team -> final score.
+
+    ``render_ahead``: camera frames are drawn in a worker process while the match goes on
+    (``FramePipeline``), for a sink that steers nothing (a log): the same events in the same
+    order, all written by the time this returns. The robots read their odometry as it comes
+    either way.
+    """
     cfg = config or SimConfig(seed=seed, opponents=opponents)  # type: ignore[arg-type]
     if config is not None and (config.seed != seed or config.opponents != opponents):
         raise ValueError("run_demo_match: config.seed/opponents disagree with the seed/opponents arguments")
+    if render_ahead and cfg.camera.enabled:
+        from .frame_pipeline import FramePipeline
+
+        with FramePipeline(sink) as frames:
+            return _play_demo_match(seed, opponents, frames, cfg, run_id)
+    return _play_demo_match(seed, opponents, sink, cfg, run_id)
+
+
+def _play_demo_match(seed: int, opponents: str, sink: EventSink, cfg: SimConfig, run_id: str | None) -> dict[str, int]:
     import importlib.metadata as md
 
     try:

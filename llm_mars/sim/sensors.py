@@ -6,7 +6,6 @@ draws happen in a fixed order (robots in name order), so a seed fixes every read
 """
 from __future__ import annotations
 
-import base64
 import math
 from dataclasses import dataclass, field
 
@@ -15,7 +14,7 @@ import numpy as np
 from ..msgs.base import NS_PER_S
 from ..msgs.foxglove import CompressedImage, LaserScan, Pose, Timestamp, TruthPose
 from ..msgs.sensors import WheelOdometry
-from ..perception.render import CameraScene, SceneCake, SceneRobot, render_frame
+from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data, frame_noise
 from .config import LidarConfig, OdometryConfig
 from .field import Field
 from .world import World, layer_color
@@ -23,12 +22,15 @@ from .world import World, layer_color
 PoseT = tuple[float, float, float]  # x [m], y [m], yaw [rad]
 
 
-def truth_event(t_ns: int, pose: PoseT) -> TruthPose:
+def truth_event(t_ns: int, pose: PoseT, stamp: Timestamp | None = None) -> TruthPose:
+    """``stamp``: ``Timestamp.from_ns(t_ns)`` when the caller has it (a frozen model: the robots' poses
+    at one time share it, and it is not validated again)."""
     # One validation of the nested dict (the same values Timestamp.from_ns and Pose.planar give):
     # 16,000 truth poses per 100 s, and five model constructions each cost a third more.
     x, y, yaw = pose
     return TruthPose.model_validate({
-        "timestamp": {"sec": t_ns // NS_PER_S, "nsec": t_ns % NS_PER_S}, "frame_id": "field",
+        "timestamp": stamp if stamp is not None else {"sec": t_ns // NS_PER_S, "nsec": t_ns % NS_PER_S},
+        "frame_id": "field",
         "pose": {"position": {"x": x, "y": y, "z": 0.0},
                  "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2.0), "w": math.cos(yaw / 2.0)}}})
 
@@ -72,7 +74,8 @@ class WheelOdometryModel:
         true = np.array([c * wx + s * wy, -s * wx + c * wy, math.atan2(math.sin(pose[2] - yaw0), math.cos(pose[2] - yaw0))])
         cfg = self.config
         slip = self.rng.random()
-        gain = float(self.rng.uniform(0.0, cfg.slip_gain_max))
+        # uniform(0, max) is 0 + max * random() in numpy: the same draw and value, without uniform's overhead
+        gain = cfg.slip_gain_max * self.rng.random()
         if touching_robot and slip < cfg.slip_prob_contact:
             # Pushing against another robot: the wheels turn although the robot hardly moves.
             true = true + np.array(cmd_body) * dt_s * (1.0 - gain)
@@ -135,6 +138,13 @@ def _ray_circles(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray,
     disc = b * b - (qx * qx + qy * qy - circles[..., 2:3] ** 2)
     t = b - np.sqrt(disc)
     return np.where((disc >= 0.0) & (t > 1e-9), t, np.inf)
+
+
+def _uniform_into(rng: np.random.Generator, low: float, high: float, out: np.ndarray) -> None:
+    """``out[:] = rng.uniform(low, high, out.shape)``, drawn in place (numpy computes low + (high - low) * u)."""
+    rng.random(out=out)
+    out *= high - low
+    out += low
 
 
 _SENSOR_AT_ORIGIN = Pose.planar(0.0, 0.0, 0.0)  # the scan's frame is the robot's (a frozen model: shared)
@@ -206,16 +216,23 @@ class LidarModel:
         rng_m = np.where(on_beacon, hit_beacon, np.minimum(hit_static, hit_robot))
         gauss, dropped, bright, dim = (np.empty((r_count, n)) for _ in range(4))
         for i in range(r_count):  # robot by robot, in the order separate scans draw
-            gauss[i], dropped[i] = self.rng.normal(0.0, 1.0, n), self.rng.random(n)
-            bright[i], dim[i] = self.rng.uniform(205.0, 250.0, n), self.rng.uniform(10.0, 55.0, n)
+            # The draws of normal(0, 1, n), random(n), uniform(205, 250, n) and uniform(10, 55, n), made
+            # into the rows: numpy's normal(0, 1) is 0 + 1 * standard_normal() and uniform(a, b) is
+            # a + (b - a) * random(), the same values from the same stream.
+            self.rng.standard_normal(n, out=gauss[i])
+            self.rng.random(n, out=dropped[i])
+            _uniform_into(self.rng, 205.0, 250.0, bright[i])
+            _uniform_into(self.rng, 10.0, 55.0, dim[i])
         finite = np.isfinite(rng_m)
         noisy = rng_m + gauss * (cfg.noise_base_m + cfg.noise_frac * np.where(finite, rng_m, 0.0))
         lost = (dropped < cfg.dropout_prob) | ~finite | (noisy < cfg.range_min_m) | (noisy > cfg.range_max_m)
         ranges = np.where(lost, 0.0, np.round(noisy, 4)).tolist()
         intensity = np.where(lost, 0.0, np.round(np.where(on_beacon, bright, dim), 1)).tolist()
         stamp = Timestamp.from_ns(t_end_ns)
-        return [LaserScan(timestamp=stamp, frame_id=f"{robot}/laser", pose=_SENSOR_AT_ORIGIN, start_angle=0.0,
-                          end_angle=self._end_angle, ranges=r, intensities=i)
+        # Built without validation: every field already has its type (models, str, Python floats from
+        # tolist), and checking 720 floats a scan one by one costs more than the rest of the scan's Python.
+        return [LaserScan.model_construct(timestamp=stamp, frame_id=f"{robot}/laser", pose=_SENSOR_AT_ORIGIN,
+                                          start_angle=0.0, end_angle=self._end_angle, ranges=r, intensities=i)
                 for (robot, _, _), r, i in zip(scans, ranges, intensity)]
 
 
@@ -233,7 +250,30 @@ def camera_scene(world: World) -> CameraScene:
     return CameraScene(robots, tuple(cakes))
 
 
-def camera_event(t_ns: int, world: World, rng: np.random.Generator) -> CompressedImage:
-    jpeg = render_frame(camera_scene(world), rng)
+@dataclass(frozen=True)
+class CameraShot:
+    """A frame taken but not yet drawn: what the camera saw at ``t_ns`` and the frame's random draws.
+
+    Drawing it needs nothing else, so it can be drawn later or in another process
+    (``llm_mars.sim.camera_worker``) and still give the frame ``camera_event`` gives.
+    """
+
+    t_ns: int
+    scene: CameraScene
+    noise: FrameNoise
+
+
+def camera_shot(t_ns: int, world: World, rng: np.random.Generator) -> CameraShot:
+    scene = camera_scene(world)
+    return CameraShot(t_ns, scene, frame_noise(scene, rng))
+
+
+def camera_image(t_ns: int, data: bytes) -> CompressedImage:
+    """The logged frame, from ``frame_data``'s base64 bytes."""
     return CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera",
-                           data=base64.b64encode(jpeg).decode("ascii"), format="jpeg")
+                           data=data.decode("ascii"), format="jpeg")
+
+
+def camera_event(t_ns: int, world: World, rng: np.random.Generator) -> CompressedImage:
+    shot = camera_shot(t_ns, world, rng)
+    return camera_image(t_ns, frame_data(shot.scene, shot.noise))

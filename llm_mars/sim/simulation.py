@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from typing import Callable
 
 import numpy as np
 
 from ..log.record import EventSink
+from ..msgs.foxglove import Timestamp
 from ..msgs.run import MatchEnded, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from . import scoring
@@ -21,7 +23,7 @@ from .config import STAGE_IDS, SimConfig
 from .field import Field, load_field, other_team
 from .mechanisms import ACTION_NAMES, ActionHandle, Mechanisms, UnknownActionError
 from .opponents import make_opponents
-from .sensors import LidarModel, WheelOdometryModel, camera_event, truth_event
+from .sensors import LidarModel, WheelOdometryModel, camera_event, camera_shot, truth_event
 from .world import OUR_NAMES, build_world, integrate, layer_color, resolve_collisions
 
 
@@ -45,6 +47,9 @@ class Simulation:
     def __init__(self, config: SimConfig, sink: EventSink, field: Field | None = None) -> None:
         self.config = config
         self.sink = sink
+        # A sink that offers write_camera_shot has frames drawn elsewhere, later (frame_pipeline.py): it
+        # declares that nothing it is given steers the match. Any other sink gets each frame drawn here.
+        self._write_shot = getattr(sink, "write_camera_shot", None)
         self.field = field or load_field()
         self.team = config.team
         self.world = build_world(config, self.field, spawn_opponents=config.opponents != "none")
@@ -80,6 +85,7 @@ class Simulation:
         }
         self._sample_periods = [(order, kind, self._periods[kind]) for order, kind in enumerate(_SAMPLE_KINDS)
                                 if kind != "camera" or config.camera.enabled]
+        self._next_sample_ns = 0  # no sample is due before this time (steps before it skip the schedule)
 
     # ------------------------------------------------------------ queries
     @property
@@ -243,32 +249,43 @@ class Simulation:
     # ------------------------------------------------------------ the step
     def _samples(self, t0: int, t1: int) -> list[tuple[int, int, str]]:
         """(time, order, kind) of the sensor samples in (t0, t1], in time order (kinds in _SAMPLE_KINDS order)."""
+        if t1 < self._next_sample_ns:  # most 10 ms steps hold no sample
+            return []
         out = []
         for order, kind, p in self._sample_periods:
             for k in range(t0 // p + 1, t1 // p + 1):
                 out.append((k * p, order, kind))
+        self._next_sample_ns = min((t1 // p + 1) * p for _, _, p in self._sample_periods)
         if len(out) > 1:
             out.sort()
         return out
 
-    def _sample(self, t: int, kind: str, t0: int, t1: int, before: dict, after: dict) -> None:
+    @staticmethod
+    def _poses_at(t: int, t0: int, t1: int, before: dict, after: dict) -> dict[str, tuple[float, float, float]]:
+        """Every robot's pose at t in [t0, t1], interpolated between the step's ends (yaw the short way)."""
         frac = (t - t0) / (t1 - t0)
+        sin, cos, atan2 = math.sin, math.cos, math.atan2
+        poses = {}
+        for name, (x0, y0, a0) in before.items():
+            x1, y1, a1 = after[name]
+            d = a1 - a0
+            a = a0 + frac * atan2(sin(d), cos(d))
+            poses[name] = (x0 + frac * (x1 - x0), y0 + frac * (y1 - y0), atan2(sin(a), cos(a)))
+        return poses
 
-        def pose_at(name: str) -> tuple[float, float, float]:
-            (x0, y0, a0), (x1, y1, a1) = before[name], after[name]
-            da = math.atan2(math.sin(a1 - a0), math.cos(a1 - a0))
-            a = a0 + frac * da
-            return x0 + frac * (x1 - x0), y0 + frac * (y1 - y0), math.atan2(math.sin(a), math.cos(a))
-
+    def _sample(self, t: int, kind: str, poses: Callable[[int], dict[str, tuple[float, float, float]]]) -> None:
+        """Write the sample of one kind at t; ``poses(t)`` gives the robots' poses then."""
         if kind == "truth":
-            for name in self.world.robots:
-                self._write(truth_event(t, pose_at(name)), name)
+            stamp = Timestamp.from_ns(t)
+            for name, pose in poses(t).items():
+                self._write(truth_event(t, pose, stamp), name)
         elif kind == "odometry":
             robots = self.world.robots
+            at_t = poses(t)
             for name, model in self._odometry.items():
                 r = robots[name]
                 touching = any(o in robots for o in self._contacts[name])
-                self._write(model.read(t, pose_at(name), r.cmd if not r.busy else (0.0, 0.0, 0.0),
+                self._write(model.read(t, at_t[name], r.cmd if not r.busy else (0.0, 0.0, 0.0),
                                        r.hard_accel, touching))
         elif kind == "lidar":
             others_all = [(n, (r.x_m, r.y_m, r.limits.radius_m)) for n, r in self.world.robots.items()]
@@ -283,7 +300,10 @@ class Simulation:
             for (name, _, _), scan in zip(scans, self._lidar.scan_many(t, scans)):
                 self._write(scan, name)
         elif kind == "camera":
-            self._write(camera_event(t, self.world, self._rng_camera))
+            if self._write_shot is not None:
+                self._write_shot(camera_shot(t, self.world, self._rng_camera))
+            else:
+                self._write(camera_event(t, self.world, self._rng_camera))
 
     def step(self) -> None:
         """Advance the world by one 10 ms step and write what happened."""
@@ -303,9 +323,17 @@ class Simulation:
         for n, (x, y, yaw) in after.items():
             self._history[n].append((t1, x, y, yaw))
         samples = self._samples(t0, t1)
+        memo: dict[int, dict[str, tuple[float, float, float]]] = {}  # truth and odometry share their times
+
+        def poses(t: int) -> dict[str, tuple[float, float, float]]:
+            at_t = memo.get(t)
+            if at_t is None:
+                at_t = memo[t] = self._poses_at(t, t0, t1, before, after)
+            return at_t
+
         for t, _, kind in samples:
             if t < t1:
-                self._sample(t, kind, t0, t1, before, after)
+                self._sample(t, kind, poses)
         self.now_ns = self._event_t_ns = t1
         now_contacts: dict[str, set[str]] = {n: set() for n in robots} if contacts else self._no_contacts
         for robot, other in contacts:
@@ -328,7 +356,7 @@ class Simulation:
             self._emit_scores(final=False)
         for t, _, kind in samples:
             if t == t1:
-                self._sample(t, kind, t0, t1, before, after)
+                self._sample(t, kind, poses)
         if self.now_ns >= self.config.duration_ns:
             self.end("time_up")
 
