@@ -8,6 +8,7 @@ it. Drift shows: late tasks may fail with "not at <place>", as they would.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 from ..log.record import EventSink
@@ -156,7 +157,7 @@ def run_demo_match(seed: int, opponents: str, sink: EventSink, config: SimConfig
     cfg = config or SimConfig(seed=seed, opponents=opponents)  # type: ignore[arg-type]
     if config is not None and (config.seed != seed or config.opponents != opponents):
         raise ValueError("run_demo_match: config.seed/opponents disagree with the seed/opponents arguments")
-    if render_ahead and cfg.camera.enabled:
+    if render_ahead and cfg.camera.enabled and os.name == "posix":  # the worker's pipes are polled with select
         from .frame_pipeline import FramePipeline
 
         with FramePipeline(sink) as frames:
