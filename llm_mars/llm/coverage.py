@@ -107,10 +107,19 @@ def _only_a_destination(low: str, cue: re.Pattern[str]) -> bool:
                                  for m in matches)
 
 
+def _value(word: str) -> int:
+    """A number said as a digit or a word ("3", "three", "third")."""
+    return int(word) if word.isdigit() else _NUMBER[word]
+
+
+def _said(m: re.Match[str]) -> list[int]:
+    """The numbers a slot pattern's match lists ("plates 2 and 4" -> [2, 4])."""
+    return [_value(w) for w in re.findall(_NUM, m.group(1))]
+
+
 def _listed(slot: str, text: str) -> list[int]:
     """The numbers ``text`` lists after the slot's word ("plates 1 and 3" -> [1, 3]), in order."""
-    return [int(w) if w.isdigit() else _NUMBER[w]
-            for m in _LISTED[slot].finditer(text) for w in re.findall(_NUM, m.group(1))]
+    return [n for m in _LISTED[slot].finditer(text) for n in _said(m)]
 
 
 def command_cues(command: str) -> Cues:
@@ -145,18 +154,12 @@ _OTHER_TASK = re.compile(r"\b(?:build\w*|make|makes|assembl\w*|create\w*|legenda
                          r"wait\w*|pause\w*|drive\w*|travel\w*|visit\w*)\b")
 
 
-def _said(m: re.Match[str]) -> list[int]:
-    """The numbers a plate pattern's match lists ("plates 2 and 4" -> [2, 4])."""
-    return [int(w) if w.isdigit() else _NUMBER[w] for w in re.findall(_NUM, m.group(1))]
-
-
 def _steal_target(low: str, m: re.Match[str], next_start: int) -> int | None:
     clause = re.split(r"[.;]|\bwhile\b|\bmeanwhile\b", low[m.end():next_start])[0]
     to = _TO_OURS.search(clause)
     if to is None or _OTHER_TASK.search(clause[:to.start()]):
         return None
-    word = to.group(1) or to.group(2)
-    return int(word) if word.isdigit() else _NUMBER[word]
+    return _value(to.group(1) or to.group(2))
 
 
 def _steal_plates(low: str) -> tuple[tuple[int, ...], tuple[int | None, ...]]:
@@ -309,16 +312,7 @@ def _said_twice(cues: Cues, entry: list[str]) -> bool:
 
 def _amounts(entry: list[str]) -> list[int]:
     """The amounts an entry holds (seconds, cherries, a score), not the numbers of places."""
-    out: list[int] = []
-    for i, w in enumerate(entry):
-        if w.isdigit() and (i == 0 or not entry[i - 1].isdigit()):
-            prev = entry[i - 1] if i else ""
-            if prev not in ("plate", "waypoint") and prev not in COLORS:
-                j = i
-                while j < len(entry) and entry[j].isdigit():
-                    j += 1
-                out.append(int("".join(entry[i:j])))
-    return out
+    return [n for before, n in _numbers_written(entry) if before not in ("plate", "waypoint") and before not in COLORS]
 
 
 def _last_run(words: list[str]) -> tuple[int, int]:
@@ -411,12 +405,12 @@ class CoverageGuide:
         said = self.cues.scores
         if not said:
             return False
-        written = {int("".join(run)) for run in _digit_runs(words, after="estimate_score")}
+        written = {n for before, n in _numbers_written(words) if before == "estimate_score"}
         return any(n not in written for n in said)
 
     def _steer_steal(self, logits: torch.Tensor, words: list[str]) -> torch.Tensor | None:
-        """A steal's plates from the steal cues: each of their plates named once, in order, to ours (the
-        one named, or the one named in the same place); None where the cues say nothing of this slot."""
+        """A steal's plates from the steal cues: each of their plates named once, in order, to the plate of
+        ours said after it; None where the cues say nothing of this slot."""
         cues = self.cues
         if words[-2] == "opponent":  # the plate stolen from
             taken = Counter(f for f, _ in _steals(words))
@@ -452,19 +446,20 @@ class CoverageGuide:
         return _only(logits, spare) if spare else logits
 
 
-def _digit_runs(words: list[str], after: str) -> list[list[str]]:
-    """The numbers (runs of digit words) written right after each ``after`` word."""
-    runs: list[list[str]] = []
-    for i, w in enumerate(words):
-        if w == after:
-            run = []
-            for d in words[i + 1:]:
-                if not d.isdigit():
-                    break
-                run.append(d)
-            if run:
-                runs.append(run)
-    return runs
+def _numbers_written(words: list[str]) -> list[tuple[str, int]]:
+    """Each number of a (partial) program (a run of digit words) with the word before it ("" at the start)."""
+    out: list[tuple[str, int]] = []
+    i = 0
+    while i < len(words):
+        if not words[i].isdigit():
+            i += 1
+            continue
+        j = i
+        while j < len(words) and words[j].isdigit():
+            j += 1
+        out.append((words[i - 1] if i else "", int("".join(words[i:j]))))
+        i = j
+    return out
 
 
 def _only(logits: torch.Tensor, keep: list[int]) -> torch.Tensor:
