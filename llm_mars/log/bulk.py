@@ -183,10 +183,5 @@ def scan_messages(path: str | os.PathLike[str], topics: set[str] | None = None, 
     """Every message of a log (of ``topics`` only, if given), undecoded, in log-time order (``ordered=False``:
     a finished file's in file order, for a reader to which order means nothing, as a SQL table). Raises the
     log module's LogError for files that are not logs."""
-    p = Path(path)
-    reader = LogReader(p)  # the checks (missing, empty, foreign, unfinished) live there
-    if not reader.recovered:
-        batch = _fast_scan(p, topics, reader.summary, ordered)
-        if batch is not None:
-            return batch
-    return reader.in_order(topics)
+    reader = LogReader(path)  # the checks (missing, empty, foreign, unfinished) live there
+    return reader.in_order(topics, ordered)

@@ -84,16 +84,17 @@ class LeanWriter(Writer):
         builder.add_channel(channel)
 
     def flush(self) -> None:
-        if self._lean:
-            for builder in self._builders:  # in group order: the chunks of a second always in one order
-                self._finalize_group(builder)
+        self._finalize_groups()
         super().flush()
 
     def finish(self) -> None:
-        if self._lean:
-            for builder in self._builders:
-                self._finalize_group(builder)
+        self._finalize_groups()
         super().finish()
+
+    def _finalize_groups(self) -> None:
+        if self._lean:
+            for builder in self._builders:  # in group order: the chunks of a second always in one order
+                self._finalize_group(builder)
 
     def _finalize_group(self, builder: ChunkBuilder) -> None:
         main = self._Writer__chunk_builder

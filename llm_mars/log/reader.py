@@ -138,8 +138,8 @@ class LogReader:
 
     # -- raw access (recover and check use it) ---------------------------------------------
     def raw_messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
-        """Messages undecoded: of a finished file in log-time order (equal times in write order), of an
-        unfinished one in file order (``in_order`` sorts them)."""
+        """Messages undecoded: in log-time order (equal times in write order) where the fast scan reads the
+        file, else in file order (``in_order`` sorts them)."""
         wanted = set(topics) if topics is not None else None
         if self._scan is not None:
             for m in self._scan.messages:
@@ -156,12 +156,12 @@ class LogReader:
             return
         yield from self._mcap_messages(wanted)
 
-    def _fast_scan(self, wanted: set[str] | None) -> RawBatch | None:
+    def _fast_scan(self, wanted: set[str] | None, ordered: bool = True) -> RawBatch | None:
         from .bulk import _fast_scan
 
         # Chunks walked with struct (CRCs checked): mcap's reader builds an object per record of every
         # topic, ~8x slower, and a QA context or a consumer reads a few topics of a 27 MB log.
-        return _fast_scan(self.path, wanted, self.summary)
+        return _fast_scan(self.path, wanted, self.summary, ordered)
 
     def _mcap_messages(self, wanted: set[str] | None) -> Iterator[RawMessage]:
         with open(self.path, "rb") as f:
@@ -210,14 +210,15 @@ class LogReader:
                 raise CorruptLogError(str(self.path), f"message at t={t} ns: {e}") from None
         return out
 
-    def in_order(self, topics: Iterable[str] | None = None) -> RawBatch:
+    def in_order(self, topics: Iterable[str] | None = None, ordered: bool = True) -> RawBatch:
         """The messages (of ``topics``), undecoded, in log-time order, equal times in write order: chunk
-        groups (camera frames, scans) interleave in the file, and messages carry their write order."""
+        groups (camera frames, scans) interleave in the file, and messages carry their write order.
+        ``ordered=False``: a finished file's in file order, for a reader to which order means nothing."""
         from .bulk import RawBatch, write_order
 
         wanted = set(topics) if topics is not None else None
         if self._scan is None:
-            batch = self._fast_scan(wanted)
+            batch = self._fast_scan(wanted, ordered)
             if batch is not None:
                 return batch
         raws = list(self.raw_messages(wanted) if self._scan is not None else self._mcap_messages(wanted))

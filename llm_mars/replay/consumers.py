@@ -30,7 +30,6 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
 from ..live import LiveConsumers
-from ..log.bulk import scan_messages
 from ..log.codec import DecodeError, decode, encode
 from ..log.errors import CorruptLogError
 from ..log.reader import LogReader
@@ -289,7 +288,7 @@ def _read(reader: LogReader, keep: Callable[[str], bool], end_ns: int | None) ->
     """
     summary = reader.summary
     wanted = None if summary is None else {c.topic for c in summary.channels.values() if keep(c.topic)}
-    batch = scan_messages(reader.path, wanted)
+    batch = reader.in_order(wanted)
     out: list[Record] = []
     first = last = None
     if summary is not None and summary.statistics is not None and summary.statistics.message_count:
@@ -310,7 +309,6 @@ def _read(reader: LogReader, keep: Callable[[str], bool], end_ns: int | None) ->
                 out.append(Record(topic, t, decode(topic, data)))
             except DecodeError as e:
                 raise CorruptLogError(str(reader.path), f"message at t={t} ns: {e}") from None
-    out.sort(key=lambda r: r.log_time_ns)  # stable: equal times keep write order
     return out, 0.0 if first is None or last is None else (last - first) / NS_PER_S
 
 
