@@ -148,10 +148,22 @@ class CameraScene:
 def marker_corners_field(x_m: float, y_m: float, yaw_rad: float,
                          size_m: float = MARKER_SIZE_M, height_m: float = ROBOT_TOP_HEIGHT_M) -> np.ndarray:
     """(4, 3) field coordinates of a robot's marker corners, ArUco order TL, TR, BR, BL."""
+    out = np.empty((1, 4, 3))
+    _marker_corners(np.array([[x_m]]), np.array([[y_m]]), [yaw_rad], out, size_m, height_m)
+    return out[0]
+
+
+def _marker_corners(xs: np.ndarray, ys: np.ndarray, yaws: list[float], out: np.ndarray,
+                    size_m: float = MARKER_SIZE_M, height_m: float = ROBOT_TOP_HEIGHT_M) -> None:
+    """The marker corners of robots at (R, 1) ``xs``, ``ys`` into ``out`` (R, 4, 3): robot-frame offsets
+    (a, b) = (h, h), (h, -h), (-h, -h), (-h, h), rotated by the yaw (cos and sin from math) and moved."""
     h = size_m / 2.0
-    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-    local = ((h, h), (h, -h), (-h, -h), (-h, h))
-    return np.array([(x_m + c * a - s * b, y_m + s * a + c * b, height_m) for a, b in local])
+    a, b = np.array([h, h, -h, -h]), np.array([h, -h, -h, h])
+    cos = np.array([math.cos(y) for y in yaws])[:, None]
+    sin = np.array([math.sin(y) for y in yaws])[:, None]
+    out[..., 0] = xs + cos * a - sin * b
+    out[..., 1] = ys + sin * a + cos * b
+    out[..., 2] = height_m
 
 
 _SHIFT = 4  # sub-pixel bits for anti-aliased polygons
@@ -257,9 +269,6 @@ def _field_with_cakes(cakes: tuple[SceneCake, ...]) -> np.ndarray:
 
 
 _N_RIM = len(_CIRCLE)
-_MARKER_HALF = MARKER_SIZE_M / 2.0  # the marker corners' robot-frame offsets (a, b), as in marker_corners_field
-_MARKER_A = np.array([_MARKER_HALF, _MARKER_HALF, -_MARKER_HALF, -_MARKER_HALF])
-_MARKER_B = np.array([_MARKER_HALF, -_MARKER_HALF, -_MARKER_HALF, _MARKER_HALF])
 
 
 def _robot_points(robots: list[SceneRobot]) -> np.ndarray:
@@ -271,13 +280,7 @@ def _robot_points(robots: list[SceneRobot]) -> np.ndarray:
     for k, z in enumerate((0.0, ROBOT_TOP_HEIGHT_M)):
         rim = pts[:, k * _N_RIM:(k + 1) * _N_RIM]
         rim[..., 0], rim[..., 1], rim[..., 2] = rim_x, rim_y, z
-    # marker_corners_field for every robot at once, in its operation order (cos and sin from math, as there)
-    cos = np.array([math.cos(r.yaw_rad) for r in robots])[:, None]
-    sin = np.array([math.sin(r.yaw_rad) for r in robots])[:, None]
-    corners = pts[:, 2 * _N_RIM:]
-    corners[..., 0] = xs + cos * _MARKER_A - sin * _MARKER_B
-    corners[..., 1] = ys + sin * _MARKER_A + cos * _MARKER_B
-    corners[..., 2] = ROBOT_TOP_HEIGHT_M
+    _marker_corners(xs, ys, [r.yaw_rad for r in robots], pts[:, 2 * _N_RIM:])  # every robot's at once
     return pts
 
 
