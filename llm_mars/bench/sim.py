@@ -5,11 +5,18 @@ events per topic on the way; reports wall and CPU time (this process and its
 camera worker: frames are drawn in a worker process while the match goes on,
 ``run_demo_match(render_ahead=True)``) and the real-time factor (on wall time),
 with the camera on (all sensors) and off.
+
+Each is run ``repeats`` times in this process (3; 1 with ``quick``) and the best
+wall time is the figure, as ``timeit`` and the replay bench take it: the machine
+is shared, and a slower run measures its neighbours, not the simulator. Every
+run's wall time is listed with the best, and the first run also pays the
+process's one-time costs (event models built, schemas generated, frames' caches).
 """
 from __future__ import annotations
 
 import collections
 import os
+import statistics
 import tempfile
 import time
 from dataclasses import replace
@@ -78,8 +85,19 @@ def _one(config: SimConfig, mcap_path: str | None) -> dict[str, Any]:
     return out
 
 
+def _best_of(repeats: int, config: SimConfig, mcap_path: str | None) -> dict[str, Any]:
+    """The figures of the run with the least wall time, with every run's wall time."""
+    runs = [_one(config, mcap_path) for _ in range(repeats)]
+    best = dict(min(runs, key=lambda r: r["wall_s"]))
+    best["runs_wall_s"] = [r["wall_s"] for r in runs]
+    best["median_wall_s"] = round(statistics.median(best["runs_wall_s"]), 3)
+    best["median_real_time_factor"] = round(config.match_duration_s / best["median_wall_s"], 1)
+    return best
+
+
 def run(quick: bool = False) -> dict[str, Any]:
     duration_s = 20.0 if quick else 100.0
+    repeats = 1 if quick else 3
     config = SimConfig(seed=0, opponents="patrol", match_duration_s=duration_s)
     try:
         from ..log import writer as _writer  # noqa: F401
@@ -88,15 +106,16 @@ def run(quick: bool = False) -> dict[str, Any]:
     except ImportError:
         have_writer = False
     with tempfile.TemporaryDirectory() as tmp:
-        full = _one(config, os.path.join(tmp, "full.mcap") if have_writer else None)
-        no_camera = _one(replace(config, camera=CameraConfig(enabled=False)),
-                         os.path.join(tmp, "nocam.mcap") if have_writer else None)
+        full = _best_of(repeats, config, os.path.join(tmp, "full.mcap") if have_writer else None)
+        no_camera = _best_of(repeats, replace(config, camera=CameraConfig(enabled=False)),
+                             os.path.join(tmp, "nocam.mcap") if have_writer else None)
     return {
         "all_sensors": full,
         "no_camera": no_camera,
         "mcap_written": have_writer,
         "goal_real_time_factor": 50.0,
-        "config": {"match_duration_s": duration_s, "seed": 0, "opponents": "patrol", "driver": "demo",
+        "meets_goal": full["real_time_factor"] >= 50.0,
+        "config": {"match_duration_s": duration_s, "repeats": repeats, "seed": 0, "opponents": "patrol", "driver": "demo",
                    "camera_frames": "drawn ahead in a worker process",
                    "sim": config.to_dict()},
     }
