@@ -94,9 +94,9 @@ class _OdometryTap:
 
     def __init__(self, sink: EventSink, estimators: dict[str, DeadReckoning]) -> None:
         self.sink, self.estimators = sink, estimators
-        write_shot = getattr(sink, "write_camera_shot", None)
-        if write_shot is not None:  # frames steer nothing here: they may go on to be drawn later
-            self.write_camera_shot = write_shot
+        write_shot = getattr(sink, "write_shot", None)
+        if write_shot is not None:  # frames and scans steer nothing here: they may go on to be made later
+            self.write_shot = write_shot
 
     def write(self, event: Event, robot: str | None = None) -> None:
         self.sink.write(event, robot)
@@ -149,19 +149,19 @@ def run_demo_match(seed: int, opponents: str, sink: EventSink, config: SimConfig
                    run_id: str | None = None, render_ahead: bool = False) -> dict[str, int]:
     """Play a full scripted match into ``sink`` (RunStarted first); returns team -> final score.
 
-    ``render_ahead``: camera frames are drawn in a worker process while the match goes on
-    (``FramePipeline``), for a sink that steers nothing (a log): the same events in the same
-    order, all written by the time this returns. The robots read their odometry as it comes
-    either way.
+    ``render_ahead``: camera frames are drawn and LiDAR scans computed in a worker process while
+    the match goes on (``SensorPipeline``), for a sink that steers nothing (a log): the same events
+    in the same order, all written by the time this returns. The robots read their odometry as it
+    comes either way.
     """
     cfg = config or SimConfig(seed=seed, opponents=opponents)  # type: ignore[arg-type]
     if config is not None and (config.seed != seed or config.opponents != opponents):
         raise ValueError("run_demo_match: config.seed/opponents disagree with the seed/opponents arguments")
-    if render_ahead and cfg.camera.enabled and os.name == "posix":  # the worker's pipes are polled with select
-        from .frame_pipeline import FramePipeline
+    if render_ahead and os.name == "posix":  # the worker's pipes are polled with select
+        from .sensor_pipeline import SensorPipeline
 
-        with FramePipeline(sink) as frames:
-            return _play_demo_match(seed, opponents, frames, cfg, run_id)
+        with SensorPipeline(sink) as ahead:
+            return _play_demo_match(seed, opponents, ahead, cfg, run_id)
     return _play_demo_match(seed, opponents, sink, cfg, run_id)
 
 

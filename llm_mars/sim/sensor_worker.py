@@ -1,4 +1,4 @@
-"""Camera frames drawn in a child process, in the order they are sent.
+"""Camera frames drawn, and LiDAR scans computed, in a child process, answered in the order sent.
 
 Why a process and not a thread: a frame is about 1.6 ms of JPEG encoding and 1 ms
 of drawing, most of which is Python around small OpenCV calls. In a thread that
@@ -7,15 +7,21 @@ calls has to win the GIL back when it returns (up to the 5 ms switch interval
 while the match runs Python): tried on the bench, a drawing thread left the match
 as slow as drawing in line. A child process draws on the other core; the match
 pays for sending the scene (~0.1 ms a frame) and reading back the base64 JPEG.
+A pair of scans is ~0.3 ms of numpy geometry, sent as the rays' poses (~1 KB).
 
-The child imports the renderer only (no event models), and a frame depends on
-nothing but what is sent, ``(CameraScene, FrameNoise)``: the random draws were
-made by the match, so the child draws the same bytes ``camera_event`` would.
+The child imports the renderer and the ray geometry only (no event models), and
+an answer depends on nothing but what was sent: a frame on ``(CameraScene,
+FrameNoise)``, whose random draws the match made, so the child draws the same
+bytes ``camera_event`` would; scans on their rays and on the LiDAR's generator,
+which comes with the first LiDAR shot and is drawn from here on in the order the
+match would have drawn it (the match draws nothing more from it).
 
 Messages both ways: one kind byte, a 4-byte little-endian length, the payload.
-Requests ``S`` carry the scene and the draws as pickled plain tuples (``_pack``: a
-quarter of the dataclasses' pickling time, paid by the match); answers ``F`` the
-frame's data, ``E`` the child's traceback (then it exits).
+Requests ``S`` carry a frame's scene and draws as pickled plain tuples (``_pack``:
+a quarter of the dataclasses' pickling time, paid by the match); ``L`` a LiDAR
+shot's time, rays and (the first time) its geometry and generator. Answers ``A``
+carry a frame's data or the pickled returns of a scan pair, ``E`` the child's
+traceback (then it exits).
 """
 from __future__ import annotations
 
@@ -28,18 +34,23 @@ import sys
 import traceback
 from collections import deque
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data
+from .lidar_rays import LidarGeometry, draw_scan_noise
+
+if TYPE_CHECKING:
+    from .sensors import CameraShot, LidarShot
 
 _HEADER = struct.Struct("<cI")
 _PIPE_BYTES = 1 << 20  # what Linux lets anyone ask for (fs.pipe-max-size): a dozen frames, 900 requests
 _PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])  # the folder holding llm_mars, for the child's imports
 
 
-class CameraWorkerError(RuntimeError):
-    """The camera worker failed to draw a frame, or ended before it did."""
+class SensorWorkerError(RuntimeError):
+    """The sensor worker failed to draw a frame or compute a scan, or ended before it did."""
 
 
 def _widen_pipe(fd: int) -> int:
@@ -53,8 +64,8 @@ def _widen_pipe(fd: int) -> int:
         return 16384  # what every POSIX pipe holds at least
 
 
-class CameraWorker:
-    """The match's side: ``send`` shots, then ``take`` their frames' data in the same order.
+class SensorWorker:
+    """The match's side: ``send`` shots, then ``take`` their answers in the same order (``answer_of`` reads one).
 
     ``send`` never blocks on a full pipe: it first takes answers (keeping them) until the
     requests not yet answered fit in the request pipe, so the child can always finish what
@@ -64,6 +75,9 @@ class CameraWorker:
     def __init__(self) -> None:
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in (_PACKAGE_ROOT, env.get("PYTHONPATH")) if p)
+        # The child draws on one core and calls no BLAS worth a thread; numpy's OpenBLAS would start a
+        # thread per core at import and spin it (0.2 s of CPU per start here, taken from the match's core).
+        env["OPENBLAS_NUM_THREADS"] = "1"
         self._proc = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
                                       stdout=subprocess.PIPE, env=env)
         assert self._proc.stdin is not None and self._proc.stdout is not None
@@ -74,11 +88,12 @@ class CameraWorker:
         self._unanswered: deque[int] = deque()  # sizes of the requests sent and not answered yet
         self._unanswered_bytes = 0
         self._received = bytearray()
-        self._frames: deque[bytes] = deque()  # answers read, not taken yet
-        self._failure: CameraWorkerError | None = None
+        self._answers_read: deque[bytes] = deque()  # answers read, not taken yet
+        self._failure: SensorWorkerError | None = None
+        self._lidars: dict[tuple[int, int], tuple[int, LidarGeometry, np.random.Generator]] = {}
 
-    def send(self, scene: CameraScene, noise: FrameNoise) -> None:
-        message = _message(b"S", _pack(scene, noise))
+    def send(self, shot: CameraShot | LidarShot) -> None:
+        message = self._request(shot)
         while self._unanswered and self._unanswered_bytes + len(message) > self._request_room:
             if self._failure is not None:
                 raise self._failure
@@ -92,22 +107,39 @@ class CameraWorker:
             self._receive(block=True)  # the child is gone: its last words say why
             raise self._ended()
 
+    def _request(self, shot: CameraShot | LidarShot) -> bytes:
+        if not hasattr(shot, "rng"):
+            return _message(b"S", _pack(shot.scene, shot.noise))  # type: ignore[union-attr]
+        lidar: LidarShot = shot  # type: ignore[assignment]
+        # A LiDAR's geometry and generator go with its first shot only: the child keeps them by a number
+        # and draws from its copy of the generator from then on (the match's copy is drawn no more).
+        key = (id(lidar.geometry), id(lidar.rng))
+        known = self._lidars.get(key)
+        first = known is None
+        if first:
+            self._lidars[key] = (len(self._lidars), lidar.geometry, lidar.rng)  # held: their ids stay theirs
+        number = self._lidars[key][0]
+        # Lists, not arrays: a dozen small arrays pickle ten times slower than their floats (exact either way).
+        scans = [(robot, [a.tolist() for a in history], others.tolist()) for robot, history, others in lidar.scans]
+        sources = (lidar.geometry, lidar.rng) if first else None
+        return _message(b"L", pickle.dumps((number, sources, lidar.t_ns, scans), protocol=pickle.HIGHEST_PROTOCOL))
+
     def ready(self) -> bool:
-        """Whether the oldest frame sent is drawn (reads what has arrived, never waits)."""
-        if not self._frames and self._failure is None:
+        """Whether the oldest shot sent is answered (reads what has arrived, never waits)."""
+        if not self._answers_read and self._failure is None:
             self._receive(block=False)
-        return bool(self._frames) or self._failure is not None
+        return bool(self._answers_read) or self._failure is not None
 
     def take(self) -> bytes:
-        """The oldest frame's data (waits for it); raises CameraWorkerError if the child failed."""
-        while not self._frames:
+        """The oldest shot's answer (waits for it); raises SensorWorkerError if the child failed."""
+        while not self._answers_read:
             if self._failure is not None:
                 raise self._failure
             self._receive(block=True)
-        return self._frames.popleft()
+        return self._answers_read.popleft()
 
     def close(self) -> None:
-        """End the child (it finishes the frame it is drawing); frames not taken are dropped."""
+        """End the child (it finishes the shot in hand); answers not taken are dropped."""
         # The child sees the requests end, or EPIPE if it is writing an answer no one is left to read.
         try:
             self._requests.close()
@@ -129,27 +161,34 @@ class CameraWorker:
         if not chunk:
             self._failure = self._ended()
             return
-        self._received += chunk
-        while len(self._received) >= _HEADER.size:
-            kind, size = _HEADER.unpack_from(self._received)
-            end = _HEADER.size + size
-            if len(self._received) < end:
-                break
-            payload = bytes(self._received[_HEADER.size:end])
-            del self._received[:end]
-            if kind == b"E":
-                self._failure = CameraWorkerError(
-                    f"the camera worker failed to draw a frame:\n{payload.decode('utf-8', 'replace')}")
-                return
-            self._unanswered_bytes -= self._unanswered.popleft()
-            self._frames.append(payload)
+        received = self._received
+        received += chunk
+        # A read holds up to a dozen frames or more scans: take them by offset and cut the bytes taken once
+        # (cutting each answer off the front would move the rest of the read each time).
+        start = 0
+        with memoryview(received) as view:  # released before the cut (a bytearray with a view cannot resize)
+            while len(view) - start >= _HEADER.size:
+                kind, size = _HEADER.unpack_from(view, start)
+                end = start + _HEADER.size + size
+                if len(view) < end:
+                    break
+                payload = bytes(view[start + _HEADER.size:end])  # one copy, out of the read
+                start = end
+                if kind == b"E":
+                    self._failure = SensorWorkerError(
+                        f"the sensor worker failed to develop a shot (a camera frame or a LiDAR scan):\n"
+                        f"{payload.decode('utf-8', 'replace')}")
+                    break
+                self._unanswered_bytes -= self._unanswered.popleft()
+                self._answers_read.append(payload)
+        del received[:start]
 
-    def _ended(self) -> CameraWorkerError:
+    def _ended(self) -> SensorWorkerError:
         if self._failure is not None:
             return self._failure
         code = self._proc.wait()
-        return CameraWorkerError(f"the camera worker ended (exit code {code}) with {len(self._unanswered)} "
-                                 "frame(s) not drawn; its error, if any, is on stderr above")
+        return SensorWorkerError(f"the sensor worker ended (exit code {code}) with {len(self._unanswered)} "
+                                 "shot(s) not answered; its error, if any, is on stderr above")
 
 
 def _message(kind: bytes, payload: bytes) -> bytes:
@@ -185,7 +224,7 @@ def _write_all(fd: int, data: bytes) -> None:
 
 
 def main() -> int:
-    """The child: draw each requested frame, answer in order, until the requests end."""
+    """The child: draw each requested frame and compute each scan, answer in order, until the requests end."""
     import signal
 
     import cv2
@@ -197,21 +236,48 @@ def main() -> int:
     requests = sys.stdin.buffer
     answers = os.dup(sys.stdout.fileno())
     os.dup2(sys.stderr.fileno(), sys.stdout.fileno())  # a stray print goes to stderr, not into the answers
+    lidars: dict[int, tuple[LidarGeometry, np.random.Generator]] = {}
     try:
         while True:
             header = _read_exactly(requests, _HEADER.size)
             if not header:
                 return 0
-            _, size = _HEADER.unpack(header)
+            kind, size = _HEADER.unpack(header)
             try:
-                scene, noise = _unpack(_read_exactly(requests, size))
-                answer = _message(b"F", frame_data(scene, noise))
+                payload = _read_exactly(requests, size)
+                if kind == b"S":
+                    answer = frame_data(*_unpack(payload))
+                else:
+                    answer = _scan_returns(payload, lidars)
             except Exception:
                 _write_all(answers, _message(b"E", traceback.format_exc().encode("utf-8")))
                 return 1
-            _write_all(answers, answer)
+            _write_all(answers, _message(b"A", answer))
     except BrokenPipeError:  # the match stopped reading (it ended early): no one is left to answer
         return 0
+
+
+def _scan_returns(payload: bytes, lidars: dict[int, tuple[LidarGeometry, np.random.Generator]]) -> bytes:
+    """A LiDAR shot's returns, pickled: drawn from the child's copy of its generator, in the order sent."""
+    number, sources, t_ns, scans = pickle.loads(payload)
+    if sources is not None:
+        lidars[number] = sources
+    geometry, rng = lidars[number]
+    scans = tuple((robot, tuple(np.array(a, dtype=np.float64) for a in history),
+                   np.array(others, dtype=np.float64).reshape(-1, 3)) for robot, history, others in scans)
+    noise = draw_scan_noise(rng, len(scans), geometry.config.beams)
+    # The returns as float64 bytes, (2, R, N): the match reads them with one tolist (a quarter of unpickling lists).
+    return np.array(geometry.returns(t_ns, scans, noise, as_lists=False), dtype=np.float64).tobytes()
+
+
+def answer_of(shot: CameraShot | LidarShot, answer: bytes) -> object:
+    """What ``shot.develop()`` gives, from the worker's answer to it."""
+    if not hasattr(shot, "rng"):
+        return answer
+    lidar: LidarShot = shot  # type: ignore[assignment]
+    returns = np.frombuffer(answer, dtype=np.float64).reshape(2, len(lidar.scans), lidar.geometry.config.beams)
+    ranges, intensities = returns.tolist()
+    return ranges, intensities
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ from ..msgs.sensors import WheelOdometry
 from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data, frame_noise
 from .config import LidarConfig, OdometryConfig
 from .field import Field
+from .lidar_rays import LidarGeometry, beam_layout, draw_scan_noise
 from .world import World, layer_color
 
 PoseT = tuple[float, float, float]  # x [m], y [m], yaw [rad]
@@ -93,64 +94,44 @@ class WheelOdometryModel:
 
 # ------------------------------------------------------------------ lidar
 
-def _support_boxes(f: Field) -> np.ndarray:
-    """(B, 4) axis-aligned boxes (x_min, y_min, x_max, y_max): the cherry supports."""
-    boxes = []
-    for spec in f.supports.values():
-        cx, cy = spec["xy"]
-        hx, hy = spec["size_m"][0] / 2.0, spec["size_m"][1] / 2.0
-        boxes.append((cx - hx, cy - hy, cx + hx, cy + hy))
-    return np.array(boxes, dtype=np.float64).reshape(-1, 4)
-
-
-# The ray helpers take beams as (..., N) arrays (a leading axis per robot) and expect the caller to
-# ignore numpy's divide and invalid warnings: a beam parallel to a wall has an infinite inverse.
-
-def _ray_inside_box(ox: np.ndarray, oy: np.ndarray, inv_dx: np.ndarray, inv_dy: np.ndarray,
-                    box: tuple[float, float, float, float]) -> np.ndarray:
-    """(..., N) distance at which rays starting inside an axis-aligned box leave it (the table's border)."""
-    x0, y0, x1, y1 = box
-    tx = np.maximum((x0 - ox) * inv_dx, (x1 - ox) * inv_dx)  # the x wall the ray heads for
-    ty = np.maximum((y0 - oy) * inv_dy, (y1 - oy) * inv_dy)
-    return np.fmin(tx, ty)
-
-
-def _ray_boxes(ox: np.ndarray, oy: np.ndarray, inv_dx: np.ndarray, inv_dy: np.ndarray,
-               boxes: np.ndarray) -> np.ndarray:
-    """(..., N) nearest entry distance into (B, 4) axis-aligned boxes from outside (slab method; inf: none)."""
-    if len(boxes) == 0:
-        return np.full(ox.shape, np.inf)
-    # (B, ..., N): the beams run along the fast axis, so each operation is a few long loops.
-    walls = boxes.reshape(boxes.shape + (1,) * ox.ndim)
-    ax, bx = (walls[:, 0] - ox) * inv_dx, (walls[:, 2] - ox) * inv_dx
-    ay, by = (walls[:, 1] - oy) * inv_dy, (walls[:, 3] - oy) * inv_dy
-    near = np.maximum(np.minimum(ax, bx), np.minimum(ay, by))
-    far = np.minimum(np.maximum(ax, bx), np.maximum(ay, by))
-    ok = (near <= far) & (near > 1e-9)
-    return np.where(ok, near, np.inf).min(axis=0)
-
-
-def _ray_circles(ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray, circles: np.ndarray) -> np.ndarray:
-    """(..., K, N) hit distance on (..., K, 3) circles (x, y, r) of rays (..., N), entering from outside (inf: none)."""
-    ox, oy = ox[..., None, :], oy[..., None, :]
-    qx, qy = circles[..., 0:1] - ox, circles[..., 1:2] - oy
-    b = qx * dx[..., None, :] + qy * dy[..., None, :]
-    disc = b * b - (qx * qx + qy * qy - circles[..., 2:3] ** 2)
-    t = b - np.sqrt(disc)
-    return np.where((disc >= 0.0) & (t > 1e-9), t, np.inf)
-
-
-def _uniform_into(rng: np.random.Generator, low: float, high: float, out: np.ndarray) -> None:
-    """``out[:] = rng.uniform(low, high, out.shape)``, drawn in place (numpy computes low + (high - low) * u)."""
-    rng.random(out=out)
-    out *= high - low
-    out += low
-
-
 _SENSOR_AT_ORIGIN = Pose.planar(0.0, 0.0, 0.0)  # the scan's frame is the robot's (a frozen model: shared)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
+class LidarShot:
+    """Scans taken but not yet computed: the rays' poses, what they can hit, and the generator of their draws.
+
+    Like a CameraShot it needs nothing else, so its returns can be computed later or in
+    another process (``develop``) and give the scans ``LidarModel.scan_many`` gives, as long as
+    the shots of one generator are developed in the order they were taken (the draws are made
+    when a shot is developed; the camera worker gets the generator with its first shot).
+    """
+
+    t_ns: int
+    geometry: LidarGeometry
+    scans: tuple[tuple[str, tuple[np.ndarray, ...], np.ndarray], ...]  # (robot, history, others) each
+    rng: np.random.Generator
+
+    def develop(self) -> tuple[list[list[float]], list[list[float]]]:
+        noise = draw_scan_noise(self.rng, len(self.scans), self.geometry.config.beams)
+        return self.geometry.returns(self.t_ns, self.scans, noise)
+
+    def events(self, returns: tuple[list[list[float]], list[list[float]]]) -> list[tuple[LaserScan, str]]:
+        robots = tuple(robot for robot, _, _ in self.scans)
+        return list(zip(laser_scans(self.t_ns, self.geometry.config, robots, returns), robots))
+
+
+def laser_scans(t_end_ns: int, config: LidarConfig, robots: tuple[str, ...],
+                returns: tuple[list[list[float]], list[list[float]]]) -> list[LaserScan]:
+    stamp = Timestamp.from_ns(t_end_ns)
+    end_angle = beam_layout(config.beams, config.scan_time_s)[2]
+    # Built without validation: every field already has its type (models, str, Python floats from
+    # tolist), and checking 720 floats a scan one by one costs more than the rest of the scan's Python.
+    return [LaserScan.model_construct(timestamp=stamp, frame_id=f"{robot}/laser", pose=_SENSOR_AT_ORIGIN,
+                                      start_angle=0.0, end_angle=end_angle, ranges=r, intensities=i)
+            for robot, r, i in zip(robots, *returns)]
+
+
 class LidarModel:
     """A spinning 2D LiDAR on each of our robots, beams taken while the robot moves.
 
@@ -161,24 +142,9 @@ class LidarModel:
     front of it (a 2.5D simplification of a scan plane above the border).
     """
 
-    config: LidarConfig
-    field: Field
-    team: str
-    rng: np.random.Generator
-    border: tuple[float, float, float, float] = field(init=False)
-    supports: np.ndarray = field(init=False)
-    beacons: np.ndarray = field(init=False)
-    angles: np.ndarray = field(init=False)
-
-    def __post_init__(self) -> None:
-        self.border = (0.0, 0.0, self.field.width_m, self.field.length_m)
-        self.supports = _support_boxes(self.field)
-        r = float(self.field.raw["beacons"]["diameter_m"]) / 2.0
-        self.beacons = np.array([(x, y, r) for x, y in self.field.raw["beacons"][self.team]], dtype=np.float64)
-        n = self.config.beams
-        self.angles = 2.0 * np.pi * np.arange(n) / n
-        self._beam_offsets_ns = (n - 1 - np.arange(n)) * (self.config.scan_time_s * 1e9 / n)  # before the scan end
-        self._end_angle = float(2.0 * np.pi * (n - 1) / n)
+    def __init__(self, config: LidarConfig, f: Field, team: str, rng: np.random.Generator) -> None:
+        self.config, self.team, self.rng = config, team, rng
+        self.geometry = LidarGeometry.of(config, f, team)
 
     def scan(self, robot: str, t_end_ns: int, history: tuple[np.ndarray, ...], others: np.ndarray) -> LaserScan:
         """history: (times_ns, x, y, unwrapped yaw) of this robot; others: (K, 3) robot circles."""
@@ -186,54 +152,13 @@ class LidarModel:
 
     def scan_many(self, t_end_ns: int,
                   scans: list[tuple[str, tuple[np.ndarray, ...], np.ndarray]]) -> list[LaserScan]:
-        """Scans of several robots ending at the same time, as ``scan`` gives them one by one.
+        """Scans of several robots ending at the same time, as ``scan`` gives them one by one."""
+        shot = self.shot(t_end_ns, scans)
+        return [event for event, _ in shot.events(shot.develop())]
 
-        The geometry runs on (robots, beams) arrays at once (numpy's per-call cost is most
-        of a scan's); the noise is drawn robot by robot in list order, as separate scans
-        would draw it. Every robot must see the same number of others.
-        """
-        cfg = self.config
-        n = cfg.beams
-        beam_t = t_end_ns - self._beam_offsets_ns
-        r_count = len(scans)
-        ox, oy, theta = np.empty((r_count, n)), np.empty((r_count, n)), np.empty((r_count, n))  # (R, N)
-        k = len(scans[0][2])
-        circles = np.empty((r_count, k + len(self.beacons), 3))  # rows [0, K): the other robots, then the beacons
-        circles[:, k:] = self.beacons
-        for i, (_, (times, hx, hy, hyaw), others) in enumerate(scans):
-            ox[i], oy[i], theta[i] = np.interp(beam_t, times, hx), np.interp(beam_t, times, hy), np.interp(beam_t, times, hyaw)
-            circles[i, :k] = others
-        theta += self.angles
-        with np.errstate(divide="ignore", invalid="ignore"):
-            dx, dy = np.cos(theta), np.sin(theta)
-            inv_dx, inv_dy = 1.0 / dx, 1.0 / dy
-            hit_static = np.minimum(_ray_inside_box(ox, oy, inv_dx, inv_dy, self.border),
-                                    _ray_boxes(ox, oy, inv_dx, inv_dy, self.supports))
-            hit = _ray_circles(ox, oy, dx, dy, circles)  # (R, K + beacons, N)
-        hit_robot = hit[:, :k].min(axis=1, initial=np.inf)
-        hit_beacon = hit[:, k:].min(axis=1, initial=np.inf)
-        on_beacon = hit_beacon < hit_robot
-        rng_m = np.where(on_beacon, hit_beacon, np.minimum(hit_static, hit_robot))
-        gauss, dropped, bright, dim = (np.empty((r_count, n)) for _ in range(4))
-        for i in range(r_count):  # robot by robot, in the order separate scans draw
-            # The draws of normal(0, 1, n), random(n), uniform(205, 250, n) and uniform(10, 55, n), made
-            # into the rows: numpy's normal(0, 1) is 0 + 1 * standard_normal() and uniform(a, b) is
-            # a + (b - a) * random(), the same values from the same stream.
-            self.rng.standard_normal(n, out=gauss[i])
-            self.rng.random(n, out=dropped[i])
-            _uniform_into(self.rng, 205.0, 250.0, bright[i])
-            _uniform_into(self.rng, 10.0, 55.0, dim[i])
-        finite = np.isfinite(rng_m)
-        noisy = rng_m + gauss * (cfg.noise_base_m + cfg.noise_frac * np.where(finite, rng_m, 0.0))
-        lost = (dropped < cfg.dropout_prob) | ~finite | (noisy < cfg.range_min_m) | (noisy > cfg.range_max_m)
-        ranges = np.where(lost, 0.0, np.round(noisy, 4)).tolist()
-        intensity = np.where(lost, 0.0, np.round(np.where(on_beacon, bright, dim), 1)).tolist()
-        stamp = Timestamp.from_ns(t_end_ns)
-        # Built without validation: every field already has its type (models, str, Python floats from
-        # tolist), and checking 720 floats a scan one by one costs more than the rest of the scan's Python.
-        return [LaserScan.model_construct(timestamp=stamp, frame_id=f"{robot}/laser", pose=_SENSOR_AT_ORIGIN,
-                                          start_angle=0.0, end_angle=self._end_angle, ranges=r, intensities=i)
-                for (robot, _, _), r, i in zip(scans, ranges, intensity)]
+    def shot(self, t_end_ns: int, scans: list[tuple[str, tuple[np.ndarray, ...], np.ndarray]]) -> LidarShot:
+        """The scans' shot: their rays, and this LiDAR's generator for their draws."""
+        return LidarShot(t_end_ns, self.geometry, tuple(scans), self.rng)
 
 
 # ------------------------------------------------------------------ camera
@@ -261,6 +186,13 @@ class CameraShot:
     t_ns: int
     scene: CameraScene
     noise: FrameNoise
+
+    def develop(self) -> bytes:
+        """The frame's data (base64 of the JPEG)."""
+        return frame_data(self.scene, self.noise)
+
+    def events(self, data: bytes) -> list[tuple[CompressedImage, None]]:
+        return [(camera_image(self.t_ns, data), None)]
 
 
 def camera_shot(t_ns: int, world: World, rng: np.random.Generator) -> CameraShot:

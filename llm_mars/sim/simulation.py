@@ -47,9 +47,10 @@ class Simulation:
     def __init__(self, config: SimConfig, sink: EventSink, field: Field | None = None) -> None:
         self.config = config
         self.sink = sink
-        # A sink that offers write_camera_shot has frames drawn elsewhere, later (frame_pipeline.py): it
-        # declares that nothing it is given steers the match. Any other sink gets each frame drawn here.
-        self._write_shot = getattr(sink, "write_camera_shot", None)
+        # A sink that offers write_shot has frames drawn and scans computed elsewhere, later
+        # (sensor_pipeline.py): it declares that nothing it is given steers the match. Any other sink gets
+        # each frame and scan made here, in its step.
+        self._write_shot = getattr(sink, "write_shot", None)
         self.field = field or load_field()
         self.team = config.team
         self.world = build_world(config, self.field, spawn_opponents=config.opponents != "none")
@@ -297,8 +298,11 @@ class Simulation:
                     hist[:, 3] = np.unwrap(yaw)
                 others = np.array([v for n, v in others_all if n != name], dtype=np.float64).reshape(-1, 3)
                 scans.append((name, (hist[:, 0], hist[:, 1], hist[:, 2], hist[:, 3]), others))
-            for (name, _, _), scan in zip(scans, self._lidar.scan_many(t, scans)):
-                self._write(scan, name)
+            if self._write_shot is not None:
+                self._write_shot(self._lidar.shot(t, scans))
+            else:
+                for (name, _, _), scan in zip(scans, self._lidar.scan_many(t, scans)):
+                    self._write(scan, name)
         elif kind == "camera":
             if self._write_shot is not None:
                 self._write_shot(camera_shot(t, self.world, self._rng_camera))
