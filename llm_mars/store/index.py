@@ -295,15 +295,26 @@ def _has_empties(tables_dir: Path) -> bool:
 _WORKER_WRITER: _Writer | None = None
 
 
-def _index_one(job: tuple[str, str, int, int, str, str]) -> IndexedLog:
-    """Index one log (in this process or a worker); a log that cannot be read comes back with its error."""
+_Job = tuple[str, str, int, int, str, str]  # relative path, path, size, mtime, the indexed copy's sha256 ("": none), tables
+
+
+def _index_one(job: _Job) -> tuple[IndexedLog, bool]:
+    """Index one log (in this process or a worker): (its entry, whether it is only touched).
+
+    The digest is taken here, so that the workers hash their logs in parallel (hashing 100 logs of
+    27 MB in the parent took 4 s before the first was indexed). A log with the digest of its indexed
+    copy was only touched: its tables stay. One that cannot be read comes back with its error."""
     global _WORKER_WRITER
-    rel, path, size, mtime_ns, digest, tables_dir = job
+    rel, path, size, mtime_ns, indexed_sha, tables_dir = job
     log_id = log_id_for(rel)
+    digest = _sha256(Path(path))
+    if digest == indexed_sha:
+        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False), True
+    _remove_log_files(Path(tables_dir), log_id)  # a changed log: its old tables go, even if it cannot be read now
     try:
         batch = scan_messages(path, ordered=False)  # rows of a table: their order means nothing
     except LogError as e:
-        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=e.problem)
+        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=e.problem), False
     if _WORKER_WRITER is None or str(_WORKER_WRITER.tables_dir) != tables_dir:
         _WORKER_WRITER = _Writer(Path(tables_dir))
     entry = IndexedLog(rel, log_id, size, mtime_ns, digest, _run_id(batch), len(batch.topics), batch.recovered)
@@ -316,11 +327,11 @@ def _index_one(job: tuple[str, str, int, int, str, str]) -> IndexedLog:
         _WORKER_WRITER = None
         _remove_log_files(Path(tables_dir), log_id)
         reason = str(e).splitlines()[0] if str(e) else type(e).__name__
-        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=f"not indexed: {reason}")
-    return entry
+        return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=f"not indexed: {reason}"), False
+    return entry, False
 
 
-def _run_jobs(jobs: list[tuple[str, str, int, int, str, str]], workers: int | None) -> list[IndexedLog]:
+def _run_jobs(jobs: list[_Job], workers: int | None) -> list[tuple[IndexedLog, bool]]:
     """Logs are independent: with several, one process per core writes them (each DuckDB on one thread)."""
     global _WORKER_WRITER
     n = min(workers or os.cpu_count() or 1, len(jobs))
@@ -334,6 +345,11 @@ def _run_jobs(jobs: list[tuple[str, str, int, int, str, str]], workers: int | No
     ctx = multiprocessing.get_context("fork")  # workers inherit the imports: no start-up cost per worker
     with ctx.Pool(n, initializer=_single_threaded) as pool:
         return pool.map(_index_one, jobs, chunksize=max(1, len(jobs) // (4 * n)))
+
+
+def _indexed_sha(old: IndexedLog | None, st: os.stat_result) -> str:
+    """The digest a log must have to be only touched: its indexed copy's, if the size is the same."""
+    return old.sha256 if old is not None and old.size == st.st_size else ""
 
 
 def _single_threaded() -> None:
@@ -365,7 +381,7 @@ def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = F
             shutil.rmtree(tables_dir, ignore_errors=True)
             known = {}
         found = _find_logs(root, index_dir)
-        todo: list[tuple[str, Path, os.stat_result, str]] = []
+        todo: list[tuple[str, Path, os.stat_result]] = []
         logs: dict[str, IndexedLog] = {}
         for rel, path in found.items():
             st = path.stat()
@@ -374,36 +390,34 @@ def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = F
                 logs[rel] = old
                 report.unchanged += 1
                 continue
-            digest = _sha256(path)
-            if old is not None and old.sha256 == digest and old.size == st.st_size:
-                logs[rel] = IndexedLog(**{**asdict(old), "mtime_ns": st.st_mtime_ns})  # touched, not changed
-                report.unchanged += 1
-                continue
-            todo.append((rel, path, st, digest))
+            todo.append((rel, path, st))
         for rel in sorted(set(known) - set(found)):
             _remove_log_files(tables_dir, known[rel].log_id)
             report.removed.append(rel)
-        _remove_strays(tables_dir, {entry.log_id for entry in logs.values()})
+        # What may still be needed: the known logs, also those only touched since (their digests tell).
+        _remove_strays(tables_dir, {entry.log_id for entry in known.values() if entry.path in found})
         if todo or report.removed or report.rebuilt or not _has_empties(tables_dir):
-            for rel, _, _, _ in todo:
-                _remove_log_files(tables_dir, log_id_for(rel))
             writer = _Writer(tables_dir)
             try:
                 writer.ensure_empty()
             finally:
                 writer.close()
-            jobs = [(rel, str(path), st.st_size, st.st_mtime_ns, digest, str(tables_dir))
-                    for rel, path, st, digest in todo]
-            for entry in _run_jobs(jobs, workers):
+            jobs = [(rel, str(path), st.st_size, st.st_mtime_ns, _indexed_sha(known.get(rel), st), str(tables_dir))
+                    for rel, path, st in todo]
+            for entry, touched in _run_jobs(jobs, workers):
+                if touched:  # touched, not changed: the indexed copy with its new mtime
+                    logs[entry.path] = IndexedLog(**{**asdict(known[entry.path]), "mtime_ns": entry.mtime_ns})
+                    report.unchanged += 1
+                    continue
                 logs[entry.path] = entry
                 if entry.error is not None:
                     report.failed[entry.path] = entry.error
                 else:
                     (report.updated if entry.path in known else report.added).append(entry.path)
-            _write_manifest(index_dir, logs)
-        elif any(logs[rel].mtime_ns != known[rel].mtime_ns for rel in logs):
-            _write_manifest(index_dir, logs)  # only touched files: remember their new mtimes
-    report.seconds = time.perf_counter() - started
+            if report.added or report.updated or report.failed or report.removed or report.rebuilt \
+                    or any(logs[rel].mtime_ns != known[rel].mtime_ns for rel in logs if rel in known):
+                _write_manifest(index_dir, logs)
+        report.seconds = time.perf_counter() - started
     return report
 
 

@@ -100,6 +100,7 @@ def test_index_updates_only_what_changed(logs, template_logs):
     assert (again.added, again.updated, again.removed, again.unchanged) == ([], [], [], 3)
     os.utime(logs / "a.mcap", ns=(1, 1))  # touched, same content: not re-indexed
     assert update_index(logs).unchanged == 3
+    assert next(e for e in indexed_logs(logs) if e.path == "a.mcap").mtime_ns == 1  # remembered: not hashed again
     _match(logs / "b.mcap", 22, "blue")  # rewritten
     (logs / "sub" / "c.mcap").unlink()
     shutil.copy(template_logs / "c.mcap", logs / "d.mcap")
