@@ -108,14 +108,14 @@ class SensorWorker:
             raise self._ended()
 
     def _request(self, shot: CameraShot | LidarShot) -> bytes:
-        if not hasattr(shot, "rng"):
+        # Told apart by their fields: the shots' module (event models) is not imported in the child.
+        if not _is_lidar(shot):
             return _message(b"S", _pack(shot.scene, shot.noise))  # type: ignore[union-attr]
         lidar: LidarShot = shot  # type: ignore[assignment]
         # A LiDAR's geometry and generator go with its first shot only: the child keeps them by a number
         # and draws from its copy of the generator from then on (the match's copy is drawn no more).
         key = (id(lidar.geometry), id(lidar.rng))
-        known = self._lidars.get(key)
-        first = known is None
+        first = key not in self._lidars
         if first:
             self._lidars[key] = (len(self._lidars), lidar.geometry, lidar.rng)  # held: their ids stay theirs
         number = self._lidars[key][0]
@@ -270,9 +270,13 @@ def _scan_returns(payload: bytes, lidars: dict[int, tuple[LidarGeometry, np.rand
     return np.array(geometry.returns(t_ns, scans, noise, as_lists=False), dtype=np.float64).tobytes()
 
 
+def _is_lidar(shot: CameraShot | LidarShot) -> bool:
+    return hasattr(shot, "rng")
+
+
 def answer_of(shot: CameraShot | LidarShot, answer: bytes) -> object:
     """What ``shot.develop()`` gives, from the worker's answer to it."""
-    if not hasattr(shot, "rng"):
+    if not _is_lidar(shot):
         return answer
     lidar: LidarShot = shot  # type: ignore[assignment]
     returns = np.frombuffer(answer, dtype=np.float64).reshape(2, len(lidar.scans), lidar.geometry.config.beams)
