@@ -2,8 +2,8 @@
 
 Runs the scripted demo match (patrol opponents) into an MCAP file, counting
 events per topic on the way; reports wall and CPU time (this process and its
-camera worker: frames are drawn in a worker process while the match goes on,
-``run_demo_match(render_ahead=True)``) and the real-time factor (on wall time),
+sensor worker: frames are drawn and scans computed in a worker process while the
+match goes on, ``run_demo_match(render_ahead=True)``) and the real-time factor (on wall time),
 with the camera on (all sensors) and off.
 
 Each is run ``repeats`` times in this process (3; 1 with ``quick``) and the best
@@ -54,7 +54,7 @@ class _TopicCounter:
 
 
 def _cpu_s() -> float:
-    """CPU time of this process and of its children that have ended (the camera worker)."""
+    """CPU time of this process and of its children that have ended (the sensor worker)."""
     t = os.times()
     return t.user + t.system + t.children_user + t.children_system
 
@@ -116,6 +116,6 @@ def run(quick: bool = False) -> dict[str, Any]:
         "goal_real_time_factor": 50.0,
         "meets_goal": full["real_time_factor"] >= 50.0,
         "config": {"match_duration_s": duration_s, "repeats": repeats, "seed": 0, "opponents": "patrol", "driver": "demo",
-                   "camera_frames": "drawn ahead in a worker process",
+                   "camera_frames": "drawn ahead in a worker process, with the LiDAR scans",
                    "sim": config.to_dict()},
     }

@@ -1,8 +1,9 @@
 """The LiDAR's rays: what a scan's beams hit, and its returns from its random draws.
 
 Plain numpy and no event models, so that a scan's returns can be computed in the
-camera worker's process as well as in the match's (``sensors.LidarShot``); the
-draws themselves are made by the match (``sensors.LidarModel``), in its order.
+sensor worker's process as well as in the match's (``sensors.LidarShot``): the
+draws are made from the LiDAR's generator wherever the shots are developed, in
+the order they were taken.
 """
 from __future__ import annotations
 
@@ -90,9 +91,8 @@ class LidarGeometry:
         return cls(config, (0.0, 0.0, f.width_m, f.length_m), support_boxes(f), beacons)
 
     def returns(self, t_end_ns: int, scans: tuple[tuple[str, tuple[np.ndarray, ...], np.ndarray], ...],
-                noise: ScanNoise, as_lists: bool = True) -> tuple[list[list[float]], list[list[float]]]:
-        """Each scan's ranges and intensities (0 where lost), from the rays' geometry and the draws
-        (lists of floats, or with ``as_lists=False`` the two (R, N) arrays).
+                noise: ScanNoise) -> tuple[np.ndarray, np.ndarray]:
+        """The (R, N) ranges and intensities of the scans (0 where lost), from the rays' geometry and the draws.
 
         The geometry runs on (robots, beams) arrays at once (numpy's per-call cost is most of a
         scan's). Every robot must see the same number of others."""
@@ -124,8 +124,7 @@ class LidarGeometry:
         lost = (noise.dropped < cfg.dropout_prob) | ~finite | (noisy < cfg.range_min_m) | (noisy > cfg.range_max_m)
         ranges = np.where(lost, 0.0, np.round(noisy, 4))
         intensity = np.where(lost, 0.0, np.round(np.where(on_beacon, noise.bright, noise.dim), 1))
-        return (ranges.tolist(), intensity.tolist()) if as_lists else (ranges, intensity)  # type: ignore[return-value]
-
+        return ranges, intensity
 
 
 class ScanNoise(NamedTuple):

@@ -267,7 +267,7 @@ def _scan_returns(payload: bytes, lidars: dict[int, tuple[LidarGeometry, np.rand
                    np.array(others, dtype=np.float64).reshape(-1, 3)) for robot, history, others in scans)
     noise = draw_scan_noise(rng, len(scans), geometry.config.beams)
     # The returns as float64 bytes, (2, R, N): the match reads them with one tolist (a quarter of unpickling lists).
-    return np.array(geometry.returns(t_ns, scans, noise, as_lists=False), dtype=np.float64).tobytes()
+    return np.array(geometry.returns(t_ns, scans, noise), dtype=np.float64).tobytes()
 
 
 def _is_lidar(shot: CameraShot | LidarShot) -> bool:

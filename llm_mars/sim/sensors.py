@@ -104,7 +104,7 @@ class LidarShot:
     Like a CameraShot it needs nothing else, so its returns can be computed later or in
     another process (``develop``) and give the scans ``LidarModel.scan_many`` gives, as long as
     the shots of one generator are developed in the order they were taken (the draws are made
-    when a shot is developed; the camera worker gets the generator with its first shot).
+    when a shot is developed; the sensor worker gets the generator with its first shot).
     """
 
     t_ns: int
@@ -114,7 +114,8 @@ class LidarShot:
 
     def develop(self) -> tuple[list[list[float]], list[list[float]]]:
         noise = draw_scan_noise(self.rng, len(self.scans), self.geometry.config.beams)
-        return self.geometry.returns(self.t_ns, self.scans, noise)
+        ranges, intensities = self.geometry.returns(self.t_ns, self.scans, noise)
+        return ranges.tolist(), intensities.tolist()
 
     def events(self, returns: tuple[list[list[float]], list[list[float]]]) -> list[tuple[LaserScan, str]]:
         robots = tuple(robot for robot, _, _ in self.scans)
@@ -143,8 +144,8 @@ class LidarModel:
     """
 
     def __init__(self, config: LidarConfig, f: Field, team: str, rng: np.random.Generator) -> None:
-        self.config, self.team, self.rng = config, team, rng
         self.geometry = LidarGeometry.of(config, f, team)
+        self.rng = rng
 
     def scan(self, robot: str, t_end_ns: int, history: tuple[np.ndarray, ...], others: np.ndarray) -> LaserScan:
         """history: (times_ns, x, y, unwrapped yaw) of this robot; others: (K, 3) robot circles."""
@@ -180,7 +181,7 @@ class CameraShot:
     """A frame taken but not yet drawn: what the camera saw at ``t_ns`` and the frame's random draws.
 
     Drawing it needs nothing else, so it can be drawn later or in another process
-    (``llm_mars.sim.camera_worker``) and still give the frame ``camera_event`` gives.
+    (``llm_mars.sim.sensor_worker``) and still give the frame ``camera_event`` gives.
     """
 
     t_ns: int
