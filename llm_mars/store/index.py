@@ -414,9 +414,7 @@ def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = F
                     report.failed[entry.path] = entry.error
                 else:
                     (report.updated if entry.path in known else report.added).append(entry.path)
-            if report.added or report.updated or report.failed or report.removed or report.rebuilt \
-                    or any(logs[rel].mtime_ns != known[rel].mtime_ns for rel in logs if rel in known):
-                _write_manifest(index_dir, logs)
+            _write_manifest(index_dir, logs)  # something changed, or a touched log has a new mtime
         report.seconds = time.perf_counter() - started
     return report
 
