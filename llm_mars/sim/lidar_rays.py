@@ -90,6 +90,11 @@ class LidarGeometry:
         beacons = np.array([(x, y, r) for x, y in f.raw["beacons"][team]], dtype=np.float64)
         return cls(config, (0.0, 0.0, f.width_m, f.length_m), support_boxes(f), beacons)
 
+    def drawn_returns(self, t_end_ns: int, scans: tuple[tuple[str, tuple[np.ndarray, ...], np.ndarray], ...],
+                      rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """``returns`` with the scans' noise drawn from ``rng`` now (where a shot is developed)."""
+        return self.returns(t_end_ns, scans, draw_scan_noise(rng, len(scans), self.config.beams))
+
     def returns(self, t_end_ns: int, scans: tuple[tuple[str, tuple[np.ndarray, ...], np.ndarray], ...],
                 noise: ScanNoise) -> tuple[np.ndarray, np.ndarray]:
         """The (R, N) ranges and intensities of the scans (0 where lost), from the rays' geometry and the draws.

@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data
-from .lidar_rays import LidarGeometry, draw_scan_noise
+from .lidar_rays import LidarGeometry
 
 if TYPE_CHECKING:
     from .sensors import CameraShot, LidarShot
@@ -265,9 +265,8 @@ def _scan_returns(payload: bytes, lidars: dict[int, tuple[LidarGeometry, np.rand
     geometry, rng = lidars[number]
     scans = tuple((robot, tuple(np.array(a, dtype=np.float64) for a in history),
                    np.array(others, dtype=np.float64).reshape(-1, 3)) for robot, history, others in scans)
-    noise = draw_scan_noise(rng, len(scans), geometry.config.beams)
     # The returns as float64 bytes, (2, R, N): the match reads them with one tolist (a quarter of unpickling lists).
-    return np.array(geometry.returns(t_ns, scans, noise), dtype=np.float64).tobytes()
+    return np.array(geometry.drawn_returns(t_ns, scans, rng), dtype=np.float64).tobytes()
 
 
 def _is_lidar(shot: CameraShot | LidarShot) -> bool:

@@ -17,7 +17,7 @@ from ..msgs.sensors import WheelOdometry
 from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data, frame_noise
 from .config import LidarConfig, OdometryConfig
 from .field import Field
-from .lidar_rays import LidarGeometry, beam_layout, draw_scan_noise
+from .lidar_rays import LidarGeometry, beam_layout
 from .world import World, layer_color
 
 PoseT = tuple[float, float, float]  # x [m], y [m], yaw [rad]
@@ -113,8 +113,7 @@ class LidarShot:
     rng: np.random.Generator
 
     def develop(self) -> tuple[list[list[float]], list[list[float]]]:
-        noise = draw_scan_noise(self.rng, len(self.scans), self.geometry.config.beams)
-        ranges, intensities = self.geometry.returns(self.t_ns, self.scans, noise)
+        ranges, intensities = self.geometry.drawn_returns(self.t_ns, self.scans, self.rng)
         return ranges.tolist(), intensities.tolist()
 
     def events(self, returns: tuple[list[list[float]], list[list[float]]]) -> list[tuple[LaserScan, str]]:
