@@ -23,13 +23,13 @@ machine's targets, and a mismatch on another class says so (``other_cpu``).
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Sequence
 
+from ..log.digest import file_sha256
 from .consumers import ReplayResult, replay_consumers
 from .registry import ConsumerUnavailableError
 
@@ -62,14 +62,6 @@ def numpy_simd() -> list[str] | None:
     except ImportError:  # a numpy without these (private) names: the entry just records nothing
         return None
     return sorted(t for t in __cpu_dispatch__ if __cpu_features__.get(t))
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def load_manifest(replay_dir: str | os.PathLike[str] = "replay") -> dict[str, Any]:
@@ -110,7 +102,7 @@ def record_golden(log_path: str | os.PathLike[str], consumers: Sequence[str],
     except ValueError:
         raise GoldenManifestError(f"{log}: a golden log must be inside {root} (copy it there first)") from None
     result = replay_consumers(log, list(consumers))
-    entry = {"log": rel, "log_sha256": _sha256(log), "consumers": list(consumers), "outputs": _outputs(result),
+    entry = {"log": rel, "log_sha256": file_sha256(log), "consumers": list(consumers), "outputs": _outputs(result),
              "note": note, "numpy_simd": numpy_simd()}
     doc = load_manifest(root)
     doc["logs"] = [e for e in doc["logs"] if not (e["log"] == rel and e["consumers"] == list(consumers))] + [entry]
@@ -131,7 +123,7 @@ def verify_golden(replay_dir: str | os.PathLike[str] = "replay") -> list[GoldenR
         if not log.exists():
             res.problems.append(f"log {log} is missing")
             continue
-        digest = _sha256(log)
+        digest = file_sha256(log)
         if digest != entry["log_sha256"]:
             res.problems.append(f"the log changed (sha256 {digest[:12]}..., manifest {entry['log_sha256'][:12]}...)")
             continue

@@ -27,8 +27,10 @@ from pathlib import Path
 from typing import Any, Iterator
 
 import duckdb
+import numpy as np
 import pyarrow as pa
 
+from ..log.digest import file_sha256
 from ..log.errors import LogError
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
@@ -85,14 +87,6 @@ def index_dir_for(logs_dir: str | os.PathLike[str]) -> Path:
 def log_id_for(relpath: str) -> str:
     """Stable per path, so a changed log replaces its own files."""
     return hashlib.sha256(relpath.encode()).hexdigest()[:16]
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def _literal(value: Any) -> str:
@@ -170,34 +164,36 @@ def _without_image_data(data: bytes) -> bytes:
 
     The events table leaves the JPEG out anyway (json_merge_patch with null removes the key, as it
     removes this null): cutting it here spares DuckDB parsing 40 kB of base64 per frame, which was
-    most of the cost of indexing a real match. Anything unexpected is left whole for DuckDB."""
+    most of the cost of indexing a real match. Anything unexpected is left whole for DuckDB. The
+    base64 is scanned once, for its closing quote; only the short rest is searched for a second key."""
     start = data.find(_IMAGE_DATA)
-    if start < 0 or data.find(_IMAGE_DATA, start + 1) >= 0:
+    if start < 0:
         return data
     end = data.find(b'"', start + len(_IMAGE_DATA))
-    if end < 0:
+    if end < 0 or data.find(_IMAGE_DATA, end) >= 0:
         return data
     return data[:start] + b'"data":null' + data[end + 1 :]
 
 
 def _stage(batch: RawBatch) -> pa.Table:
-    kinds, robots = [], []
-    per_topic: dict[str, tuple[str | None, str | None]] = {}
+    """The messages as an Arrow table ``(topic, kind, robot, t_ns, json)``, built column by column:
+    kind and robot are looked up once per topic and spread by the topics' dictionary indices (a
+    loop over 45k messages in Python was most of the staging)."""
+    topics = pa.array(batch.topics, pa.string()).dictionary_encode()
+    names = topics.dictionary.to_pylist()
+    kind_robot = [_kind_robot(t) for t in names]
+    indices = topics.indices
     data = batch.data
-    for i, topic in enumerate(batch.topics):
-        kr = per_topic.get(topic)
-        if kr is None:
-            kr = per_topic[topic] = _kind_robot(topic)
-        kinds.append(kr[0])
-        robots.append(kr[1])
-        if kr[0] == "CompressedImage":
-            if data is batch.data:
-                data = list(data)  # the caller's batch stays as it was read
+    images = [i for i, (kind, _) in enumerate(kind_robot) if kind == "CompressedImage"]
+    if images:
+        data = list(data)  # the caller's batch stays as it was read
+        at = np.flatnonzero(np.isin(indices.to_numpy(zero_copy_only=False), images))
+        for i in at.tolist():
             data[i] = _without_image_data(data[i])
     return pa.table({
-        "topic": pa.array(batch.topics, pa.string()),
-        "kind": pa.array(kinds, pa.string()),
-        "robot": pa.array(robots, pa.string()),
+        "topic": topics.dictionary.take(indices),
+        "kind": pa.array([k for k, _ in kind_robot], pa.string()).take(indices),
+        "robot": pa.array([r for _, r in kind_robot], pa.string()).take(indices),
         "t_ns": pa.array(batch.log_times_ns, pa.int64()),
         "json": pa.array(data, pa.binary()).view(pa.string()),  # our encoder writes UTF-8 JSON
     })
@@ -307,7 +303,7 @@ def _index_one(job: _Job) -> tuple[IndexedLog, bool]:
     global _WORKER_WRITER
     rel, path, size, mtime_ns, indexed_sha, tables_dir = job
     log_id = log_id_for(rel)
-    digest = _sha256(Path(path))
+    digest = file_sha256(Path(path))
     if digest == indexed_sha:
         return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False), True
     _remove_log_files(Path(tables_dir), log_id)  # a changed log: its old tables go, even if it cannot be read now
@@ -344,7 +340,8 @@ def _run_jobs(jobs: list[_Job], workers: int | None) -> list[tuple[IndexedLog, b
                 _WORKER_WRITER = None
     ctx = multiprocessing.get_context("fork")  # workers inherit the imports: no start-up cost per worker
     with ctx.Pool(n, initializer=_single_threaded) as pool:
-        return pool.map(_index_one, jobs, chunksize=max(1, len(jobs) // (4 * n)))
+        # One log per task: logs cost about the same, and chunks of several left one worker idle at the end.
+        return pool.map(_index_one, jobs, chunksize=1)
 
 
 def _indexed_sha(old: IndexedLog | None, st: os.stat_result) -> str:

@@ -223,14 +223,15 @@ RUNS = Table(
         Column("sha256", "VARCHAR", "content hash of the log file"),
         Column("size_bytes", "BIGINT", "file size"),
     ),
-    # Placeholders {path}, {recovered}, {sha256}, {size} are SQL literals filled by the indexer.
+    # Placeholders {path}, {recovered}, {sha256}, {size} are SQL literals filled by the indexer. The CTEs
+    # read by several subqueries are MATERIALIZED: each is then computed once, not once per reader.
     f"""
-WITH rs AS (SELECT t_ns, json_transform(json, {_j(_RUN_SPEC)}) AS j FROM ev WHERE kind = 'RunStarted'
-            ORDER BY t_ns LIMIT 1),
-     me AS (SELECT t_ns, json FROM ev WHERE kind = 'MatchEnded' ORDER BY t_ns LIMIT 1),
+WITH rs AS MATERIALIZED (SELECT t_ns, json_transform(json, {_j(_RUN_SPEC)}) AS j FROM ev
+                         WHERE kind = 'RunStarted' ORDER BY t_ns LIMIT 1),
+     me AS MATERIALIZED (SELECT t_ns, json FROM ev WHERE kind = 'MatchEnded' ORDER BY t_ns LIMIT 1),
      sc AS (SELECT json ->> '$.team' AS team, arg_max((json ->> '$.total')::BIGINT, t_ns) AS total
             FROM ev WHERE kind = 'ScoreChanged' GROUP BY 1),
-     span AS (SELECT min(t_ns) AS t0, max(t_ns) AS t1, count(*) AS n FROM ev),
+     span AS MATERIALIZED (SELECT min(t_ns) AS t0, max(t_ns) AS t1, count(*) AS n FROM ev),
      fin AS (SELECT coalesce((SELECT (json -> '$.scores' ->> 'blue')::BIGINT FROM me),
                              (SELECT total FROM sc WHERE team = 'blue'), 0) AS blue,
                     coalesce((SELECT (json -> '$.scores' ->> 'green')::BIGINT FROM me),
