@@ -257,7 +257,7 @@ def _replay_one(args: argparse.Namespace, names: list[str]) -> int:
     from .replay.consumers import replay_consumers
 
     result = replay_consumers(log, names, start_s=args.start, end_s=args.end, topics=args.topics,
-                              out_path=args.out, verify=args.verify)
+                              out_path=args.out, verify=args.verify, workers=args.workers)
     if args.json:
         _print_json(result.to_json())
     else:

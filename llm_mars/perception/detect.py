@@ -338,7 +338,10 @@ class CameraDetector:
 
 
 def decode_jpeg(jpeg: bytes) -> np.ndarray:
-    bgr = cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
+    try:
+        bgr = cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
+    except cv2.error:  # an empty buffer is an assertion in OpenCV, not a None
+        bgr = None
     if bgr is None:
         raise DetectionError(f"not a decodable image ({len(jpeg)} bytes)")
     return bgr
@@ -365,6 +368,7 @@ class PerceptionConsumer:
     name = "perception"
     derived_topics: tuple[str, ...] = (CameraDetections.TOPIC,)
     input_topics: tuple[str, ...] = (CompressedImage.TOPIC,)  # a replay decodes only the frames
+    stateless = True  # a frame's detections depend on the frame alone: a replay works ahead (replay.ahead)
 
     def __init__(self, config: PerceptionConfig | None = None) -> None:
         self.config = config or PerceptionConfig()

@@ -38,6 +38,7 @@ from ..log.writer import LogWriter
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.operator import CommandReceived
 from ..msgs.run import RunStarted
+from .ahead import MIN_RECORDS as AHEAD_MIN_RECORDS, AheadConsumer, runs_ahead
 from .diff import first_difference, format_pair
 from .registry import make_consumer
 
@@ -180,15 +181,17 @@ def replay_consumers(
     out_path: str | os.PathLike[str] | None = None,
     *,
     verify: bool = False,
+    workers: int | None = None,
 ) -> ReplayResult:
     """Re-run the named consumers (registry.CONSUMERS) over a log; optionally write and verify their output.
 
     ``topics`` limits the recorded topics fed to the consumers (RunStarted is always fed); ``out_path``
-    gets RunStarted and the derived events of the window.
+    gets RunStarted and the derived events of the window. ``workers``: processes a stateless consumer
+    (perception) may work ahead in (``ahead``; default: one per core; 1: none, all in this process).
     """
     started = time.perf_counter()
     with _collector_paused():
-        result = _replay(log_path, consumer_names, start_s, end_s, topics, out_path, verify)
+        result = _replay(log_path, consumer_names, start_s, end_s, topics, out_path, verify, workers)
     result.wall_s = time.perf_counter() - started
     return result
 
@@ -201,6 +204,7 @@ def _replay(
     topics: Iterable[str] | None,
     out_path: str | os.PathLike[str] | None,
     verify: bool,
+    workers: int | None,
 ) -> ReplayResult:
     if not consumer_names:
         raise ReplayError("no consumer named: give at least one (e.g. localization)")
@@ -214,7 +218,58 @@ def _replay(
         raise ReplayError(f"{log_path}: the log has no RunStarted (/run/started); consumers start from it")
     # The eval grader reads its benchmark item from the log's commands before the fold starts.
     commands = reader.records(topics=[CommandReceived.TOPIC])
-    consumers = [make_consumer(name, run, commands) for name in consumer_names]
+    consumers: list[Any] = [make_consumer(name, run, commands) for name in consumer_names]
+    # Stateless consumers (perception) work ahead in other processes; started now, their imports
+    # overlap the reading of the log.
+    ahead = _ahead(consumer_names, consumers, reader, workers)
+    for i, a in ahead.items():
+        a.start(run, commands)
+        consumers[i] = a
+    try:
+        return _replay_fold(log_path, reader, run, consumer_names, consumers, ahead, start_ns, end_ns, topics,
+                            out_path, verify)
+    finally:
+        for a in ahead.values():
+            a.close()
+
+
+def _ahead(names: Sequence[str], consumers: list[Any], reader: LogReader,
+           workers: int | None) -> dict[int, AheadConsumer]:
+    """The consumers to run ahead in worker processes: stateless ones with enough input records (the
+    summary's message counts say) when more than one process may be used, and no other consumer
+    derives what they read."""
+    n = workers if workers is not None else (os.cpu_count() or 1)
+    summary = reader.summary
+    if n < 2 or summary is None or summary.statistics is None:
+        return {}
+    counts = summary.statistics.channel_message_counts
+    out: dict[int, AheadConsumer] = {}
+    for i, (name, consumer) in enumerate(zip(names, consumers)):
+        if not runs_ahead(consumer):
+            continue
+        others = {t for j, c in enumerate(consumers) if j != i for t in c.derived_topics}
+        if others & set(consumer.input_topics):
+            continue
+        is_input = _template_regex(consumer.input_topics).match
+        records = sum(counts.get(cid, 0) for cid, ch in summary.channels.items() if is_input(ch.topic))
+        if records >= AHEAD_MIN_RECORDS:
+            out[i] = AheadConsumer(name, consumer, lambda topic, m=is_input: m(topic) is not None, n)
+    return out
+
+
+def _replay_fold(
+    log_path: str | os.PathLike[str],
+    reader: LogReader,
+    run: RunStarted,
+    consumer_names: Sequence[str],
+    consumers: list[Any],
+    ahead: dict[int, AheadConsumer],
+    start_ns: int | None,
+    end_ns: int | None,
+    topics: Iterable[str] | None,
+    out_path: str | os.PathLike[str] | None,
+    verify: bool,
+) -> ReplayResult:
     derived_re = _template_regex(t for c in consumers for t in c.derived_topics)
     declared = [getattr(c, "input_topics", None) for c in consumers]
     input_re = None if any(d is None for d in declared) else _template_regex(t for d in declared for t in d)
@@ -232,6 +287,8 @@ def _replay(
 
     records, span = _read(reader, lambda t: is_input(t) or (verify and is_derived(t)), end_ns)
     inputs = [r for r in records if is_input(r.topic)]
+    for a in ahead.values():
+        a.submit([r for r in inputs if a.is_input(r.topic)])
     derived: dict[str, list[Record]] = defaultdict(list)
     hashes: dict[str, Any] = {}
     out: list[Record] = []

@@ -64,7 +64,8 @@ def run_replay_job(job: ReplayJob) -> tuple[ReplayResult, bytes | None]:
         log = _staged(job.log_path, job.log_bytes, tmp)
         out = job.out_path if job.out_path is None or job.out_in_place else str(tmp / "out.mcap")
         result = replay_consumers(log, list(job.consumers), job.start_s, job.end_s,
-                                  None if job.topics is None else list(job.topics), out, verify=job.verify)
+                                  None if job.topics is None else list(job.topics), out, verify=job.verify,
+                                  workers=1)  # one task per log already keeps the cores busy
         out_bytes = Path(out).read_bytes() if out is not None and not job.out_in_place else None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
