@@ -205,4 +205,7 @@ def serve() -> None:
     # Answers go on a copy of stdout; anything a library prints goes to stderr instead of into them.
     answers = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
     os.dup2(sys.stderr.fileno(), sys.stdout.fileno())
-    _serve(sys.stdin.buffer, answers)
+    try:
+        _serve(sys.stdin.buffer, answers)
+    except BrokenPipeError:  # the replay stopped reading (it failed elsewhere, or was interrupted)
+        os._exit(0)
