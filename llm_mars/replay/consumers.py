@@ -236,11 +236,12 @@ def _replay(
 def _ahead(names: Sequence[str], consumers: list[Any], reader: LogReader,
            workers: int | None) -> dict[int, AheadConsumer]:
     """The consumers to run ahead in worker processes: stateless ones with enough input records (the
-    summary's message counts say) when more than one process may be used, and no other consumer
-    derives what they read."""
+    summary's message counts say) when more than one process may be used, other consumers fold
+    meanwhile, and none of them derives what they read. (Alone, perception in line already keeps
+    every core busy with OpenCV's threads: workers only add their start.)"""
     n = workers if workers is not None else (os.cpu_count() or 1)
     summary = reader.summary
-    if n < 2 or summary is None or summary.statistics is None:
+    if n < 2 or len(consumers) < 2 or summary is None or summary.statistics is None:
         return {}
     counts = summary.statistics.channel_message_counts
     out: dict[int, AheadConsumer] = {}

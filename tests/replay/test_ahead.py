@@ -40,9 +40,13 @@ def test_worked_ahead_the_replay_derives_what_it_derives_in_line(started):
     assert worked_ahead.derived_hashes == in_line.derived_hashes
 
 
-def test_few_frames_are_detected_in_line(monkeypatch):
-    monkeypatch.setattr(ahead.AheadConsumer, "start", lambda *a: pytest.fail("workers started for 17 frames"))
-    assert replay_consumers(GOLDEN, ["perception"], workers=2).derived_counts == {"/camera/detections": 17}
+def test_few_frames_or_perception_alone_are_detected_in_line(monkeypatch):
+    monkeypatch.setattr(ahead.AheadConsumer, "start", lambda *a: pytest.fail("workers started"))
+    both = replay_consumers(GOLDEN, ["perception", "dead_reckoning"], workers=2)  # 17 frames: too few
+    assert both.derived_counts["/camera/detections"] == 17
+    monkeypatch.setattr(consumers, "AHEAD_MIN_RECORDS", 1)
+    alone = replay_consumers(GOLDEN, ["perception"], workers=2)  # in line, OpenCV's threads use the cores
+    assert alone.derived_counts == {"/camera/detections": 17}
 
 
 def _log_with_a_bad_frame(path: Path) -> Path:
@@ -59,9 +63,9 @@ def _log_with_a_bad_frame(path: Path) -> Path:
 def test_a_frame_that_fails_raises_the_consumers_error_as_in_line(tmp_path, started):
     log = _log_with_a_bad_frame(tmp_path / "bad.mcap")
     with pytest.raises(DetectionError) as in_line:
-        replay_consumers(log, ["perception"], workers=1)
+        replay_consumers(log, ["perception", "dead_reckoning"], workers=1)
     with pytest.raises(DetectionError) as worked_ahead:
-        replay_consumers(log, ["perception"], workers=2)
+        replay_consumers(log, ["perception", "dead_reckoning"], workers=2)
     assert started == [2]
     assert str(worked_ahead.value) == str(in_line.value)
     assert "not a decodable image (0 bytes)" in str(in_line.value)
