@@ -147,6 +147,22 @@ def _birdseye_homography(geo: _Geometry, cfg: DetectorConfig) -> tuple[np.ndarra
     return cv2.getPerspectiveTransform(img_pts, bird), size
 
 
+def _sampled_box(homography: np.ndarray, bird_size: tuple[int, int], image_size: tuple[int, int],
+                 margin_px: int = 2) -> tuple[int, int, int, int]:
+    """(x0, y0, x1, y1): the part of the image a warp to the bird's-eye view reads, with a margin.
+
+    A homography maps the bird's-eye rectangle to a convex quadrilateral, so the corners' source
+    pixels bound every pixel it samples; the table is about two thirds of the frame."""
+    w, h = bird_size
+    corners = np.array([(0, 0, 1), (w - 1, 0, 1), (w - 1, h - 1, 1), (0, h - 1, 1)], dtype=np.float64).T
+    src = np.linalg.inv(homography) @ corners
+    x, y = src[0] / src[2], src[1] / src[2]
+    width, height = image_size
+    x0, y0 = max(int(np.floor(x.min())) - margin_px, 0), max(int(np.floor(y.min())) - margin_px, 0)
+    x1, y1 = min(int(np.ceil(x.max())) + margin_px + 1, width), min(int(np.ceil(y.max())) + margin_px + 1, height)
+    return x0, y0, x1, y1
+
+
 def _bird_to_field(u: float, v: float, cfg: DetectorConfig) -> tuple[float, float]:
     m, res = cfg.birdseye_margin_m, cfg.birdseye_res_m
     return -m + u * res, -m + v * res
@@ -197,6 +213,7 @@ class CameraDetector:
         dictionary = cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id)
         self._aruco = cv2.aruco.ArucoDetector(dictionary, params)
         self._homography, self._bird_size = _birdseye_homography(self._geo, self.config)
+        self._mask_box = _sampled_box(self._homography, self._bird_size, (self.camera.width_px, self.camera.height_px))
         self._hue_luts = _hue_luts(self.config)
         cfg = self.config
         self._layer_tops_m = np.arange(1, cfg.max_layers + 1) * cfg.layer_thickness_m  # (H,)
@@ -241,9 +258,18 @@ class CameraDetector:
         labels = cv2.bitwise_and(color, top)  # top is 0/255: the colour where it is 255, else 0
         return labels, cake >> 7
 
+    def _table_masks(self, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``_masks`` over the part of the frame the bird's-eye view reads (``_mask_box``), zero elsewhere:
+        the pixels are thresholded one by one, so those masks are the frame's there, for a third less."""
+        x0, y0, x1, y1 = self._mask_box
+        labels = np.zeros(bgr.shape[:2], np.uint8)
+        cake = np.zeros(bgr.shape[:2], np.uint8)
+        labels[y0:y1, x0:x1], cake[y0:y1, x0:x1] = self._masks(bgr[y0:y1, x0:x1])
+        return labels, cake
+
     def detect_cakes(self, bgr: np.ndarray) -> list[CakeDetection]:
         cfg = self.config
-        labels, cake_mask = self._masks(bgr)
+        labels, cake_mask = self._table_masks(bgr)
         bird_labels = cv2.warpPerspective(labels, self._homography, self._bird_size, flags=cv2.INTER_NEAREST)
         top = cv2.GaussianBlur(cv2.compare(bird_labels, 0, cv2.CMP_GT), (5, 5), 1.5)  # 0/255 where a top is
         res = cfg.birdseye_res_m
@@ -262,7 +288,7 @@ class CameraDetector:
                 continue
             bx, by = _bird_to_field(u, v, cfg)
             z_ref = cfg.birdseye_plane_z_m
-            layers, (x, y, z_top) = self._layers(cake_mask, (bx, by, z_ref))
+            layers, (x, y, z_top) = self._layers(cake_mask, bgr, (bx, by, z_ref))
             # The circle was measured on z_ref; at the top's true height it is scaled by the ratio of depths.
             scale = (self._geo.centre[2] - z_top) / (self._geo.centre[2] - z_ref)
             radius_m = float(r_px * res * scale)
@@ -283,7 +309,7 @@ class CameraDetector:
         return self.config.hsv[best][0], float(counts[best]) / total
 
     def _layers(
-        self, cake_mask: np.ndarray, ref_point: tuple[float, float, float]
+        self, cake_mask: np.ndarray, bgr: np.ndarray, ref_point: tuple[float, float, float]
     ) -> tuple[int, tuple[float, float, float]]:
         """The layer count whose predicted silhouette best matches the cake pixels; the top's field point.
 
@@ -304,7 +330,11 @@ class CameraDetector:
         if x1 <= x0 or y1 <= y0:
             _, x, y, z = hyps[0]
             return 1, (x, y, z)
-        observed = cake_mask[y0:y1, x0:x1]
+        bx0, by0, bx1, by1 = self._mask_box
+        if bx0 <= x0 and by0 <= y0 and x1 <= bx1 and y1 <= by1:
+            observed = cake_mask[y0:y1, x0:x1]
+        else:  # a cake at the table's edge: its ROI reaches past the masked part of the frame
+            observed = self._masks(bgr[y0:y1, x0:x1])[1]
         shape = observed.shape
         # Predicted silhouettes (0/1): the hull of the bottom and top discs (24 points each).
         hull_px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_hull).reshape(-1, 3))

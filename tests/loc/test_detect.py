@@ -148,3 +148,23 @@ def test_lookup_masks_are_the_in_range_masks(detector):
     assert labels.dtype == want_labels.dtype and cake.dtype == want_cake.dtype
     assert np.array_equal(labels, want_labels) and np.array_equal(cake, want_cake)
     assert labels.any() and cake.any()
+
+
+def test_masks_of_the_table_only_give_the_detections_of_the_whole_frame():
+    """Thresholding only what the bird's-eye view reads changes nothing, also for a cake whose layer
+    ROI reaches past that part (here: a box shrunk to just the cakes' centres)."""
+    from llm_mars.perception.detect import decode_jpeg
+
+    bgr = decode_jpeg(render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(4)))
+    whole = CameraDetector()
+    whole._mask_box = (0, 0, bgr.shape[1], bgr.shape[0])
+    want = whole.detect_cakes(bgr)
+    table = CameraDetector()
+    assert table._mask_box != whole._mask_box and len(want) >= 4  # robots hide a few
+    assert table.detect_cakes(bgr) == want
+    # Every cake's ROI outside the masked part: each comes from the frame itself.
+    cake_mask = whole._masks(bgr)[1]
+    for cake in want:
+        ref = (cake.x_m, cake.y_m, table.config.birdseye_plane_z_m)
+        table._mask_box = (0, 0, 1, 1)
+        assert table._layers(np.zeros_like(cake_mask), bgr, ref) == whole._layers(cake_mask, bgr, ref)
