@@ -159,7 +159,8 @@ def _sampled_box(homography: np.ndarray, bird_size: tuple[int, int], image_size:
     x, y = src[0] / src[2], src[1] / src[2]
     width, height = image_size
     x0, y0 = max(int(np.floor(x.min())) - margin_px, 0), max(int(np.floor(y.min())) - margin_px, 0)
-    x1, y1 = min(int(np.ceil(x.max())) + margin_px + 1, width), min(int(np.ceil(y.max())) + margin_px + 1, height)
+    x1 = min(int(np.ceil(x.max())) + margin_px + 1, width)
+    y1 = min(int(np.ceil(y.max())) + margin_px + 1, height)
     return x0, y0, x1, y1
 
 
@@ -213,7 +214,8 @@ class CameraDetector:
         dictionary = cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id)
         self._aruco = cv2.aruco.ArucoDetector(dictionary, params)
         self._homography, self._bird_size = _birdseye_homography(self._geo, self.config)
-        self._mask_box = _sampled_box(self._homography, self._bird_size, (self.camera.width_px, self.camera.height_px))
+        image_size = (self.camera.width_px, self.camera.height_px)
+        self._mask_box = _sampled_box(self._homography, self._bird_size, image_size)
         self._hue_luts = _hue_luts(self.config)
         cfg = self.config
         self._layer_tops_m = np.arange(1, cfg.max_layers + 1) * cfg.layer_thickness_m  # (H,)
