@@ -33,9 +33,9 @@ import sys
 import threading
 import traceback
 from collections import deque
-from pathlib import Path
 from typing import IO, Any, Callable, Sequence
 
+from .._child import child_env
 from ..consumers import Consumer, Emitted
 from ..log.record import Record
 from ..msgs.run import RunStarted
@@ -44,7 +44,6 @@ from ..msgs.run import RunStarted
 MIN_RECORDS = 64
 
 _LENGTH = struct.Struct("<I")
-_PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])  # the folder holding llm_mars, for the children
 
 
 class AheadWorkerError(RuntimeError):
@@ -75,12 +74,9 @@ def _receive(pipe: IO[bytes]) -> Any | None:
 
 class _Worker:
     def __init__(self, setup: tuple[str, RunStarted, list[Record]]) -> None:
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (_PACKAGE_ROOT, env.get("PYTHONPATH")) if p)
-        # Each worker is one core's worth: OpenBLAS's thread pool would only contend (OpenCV's: see _serve).
-        env["OPENBLAS_NUM_THREADS"] = "1"
+        # One core's worth each: OpenBLAS on one thread (child_env), OpenCV too (_serve).
         self.proc = subprocess.Popen([sys.executable, "-c", f"from {__name__} import serve; serve()"],
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=child_env())
         assert self.proc.stdin is not None and self.proc.stdout is not None
         self._requests, self._answers = self.proc.stdin, self.proc.stdout
         self._setup = setup
@@ -188,11 +184,11 @@ def _serve(requests: IO[bytes], answers: IO[bytes]) -> None:
         try:
             _, out = consumer.step(None, record)
         except Exception as e:  # raised in the replay as the consumer raised it
+            where = traceback.format_exc()
             try:
-                pickle.dumps(e)
-            except Exception:
-                e = RuntimeError(traceback.format_exc())
-            _send(answers, ("error", e))
+                _send(answers, ("error", e))  # pickled before anything is written
+            except Exception:  # an exception that does not pickle: its traceback instead
+                _send(answers, ("error", RuntimeError(where)))
             answers.flush()
             return
         _send(answers, ("ok", out))

@@ -33,11 +33,11 @@ import subprocess
 import sys
 import traceback
 from collections import deque
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._child import child_env
 from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data
 from .lidar_rays import LidarGeometry
 
@@ -46,7 +46,6 @@ if TYPE_CHECKING:
 
 _HEADER = struct.Struct("<cI")
 _PIPE_BYTES = 1 << 20  # what Linux lets anyone ask for (fs.pipe-max-size): a dozen frames, 900 requests
-_PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])  # the folder holding llm_mars, for the child's imports
 
 
 class SensorWorkerError(RuntimeError):
@@ -73,13 +72,8 @@ class SensorWorker:
     """
 
     def __init__(self) -> None:
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (_PACKAGE_ROOT, env.get("PYTHONPATH")) if p)
-        # The child draws on one core and calls no BLAS worth a thread; numpy's OpenBLAS would start a
-        # thread per core at import and spin it (0.2 s of CPU per start here, taken from the match's core).
-        env["OPENBLAS_NUM_THREADS"] = "1"
         self._proc = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
-                                      stdout=subprocess.PIPE, env=env)
+                                      stdout=subprocess.PIPE, env=child_env())
         assert self._proc.stdin is not None and self._proc.stdout is not None
         self._requests, self._answers = self._proc.stdin, self._proc.stdout
         self._request_room = _widen_pipe(self._requests.fileno())
