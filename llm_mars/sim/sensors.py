@@ -208,4 +208,4 @@ def camera_image(t_ns: int, data: bytes) -> CompressedImage:
 
 def camera_event(t_ns: int, world: World, rng: np.random.Generator) -> CompressedImage:
     shot = camera_shot(t_ns, world, rng)
-    return camera_image(t_ns, frame_data(shot.scene, shot.noise))
+    return camera_image(t_ns, shot.develop())
