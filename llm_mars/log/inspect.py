@@ -28,6 +28,7 @@ class LogInfo:
     topics: dict[str, TopicInfo]
     metadata: dict[str, dict[str, str]]
     run: dict[str, Any] | None
+    complete_until_ns: int | None = None  # a cut file: every topic's messages are all here up to this time
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -60,6 +61,7 @@ def log_info(path: str | os.PathLike[str]) -> LogInfo:
         topics={t: TopicInfo(schema=s, count=c) for t, (s, c) in sorted(counts.items())},
         metadata=reader.metadata(),
         run=run.model_dump() if run is not None else None,
+        complete_until_ns=reader.complete_until_ns(),
     )
 
 

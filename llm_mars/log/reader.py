@@ -22,6 +22,7 @@ from ..msgs.run import RunStarted
 from .codec import DecodeError, decode
 from .errors import CorruptLogError, EmptyLogError, LogNotFoundError, NotALogError
 from .record import Record
+from .writer import chunk_group
 
 if TYPE_CHECKING:
     from .bulk import RawBatch
@@ -48,6 +49,18 @@ class _Scan:
     metadata: list[Metadata] = field(default_factory=list)
     stopped_by: str | None = None  # why the scan ended early
     damaged: list[str] = field(default_factory=list)  # chunks skipped: their CRC or compression is broken
+    last_chunk_end_ns: dict[int, int] = field(default_factory=dict)  # chunk group -> its last whole chunk's end
+
+    @property
+    def complete_until_ns(self) -> int | None:
+        """The log time up to which (inclusive) every chunk group's messages are all here.
+
+        LogWriter closes each group's chunk at every second of simulation time, group after
+        group, so a cut file loses each group's open chunk and the chunks after the cut: the
+        groups' last chunks end at different times (a cut between a second's chunk of events
+        and its chunk of camera frames keeps that second's detections, not their frames). Up
+        to the earliest of their ends, nothing is missing."""
+        return min(self.last_chunk_end_ns.values()) if self.last_chunk_end_ns else None
 
 
 def _check_file(path: Path) -> None:
@@ -95,6 +108,7 @@ def scan_records(path: Path) -> _Scan:
                         continue
                 else:
                     inner = [outer]
+                group = None
                 for record in inner:
                     if isinstance(record, Schema):
                         scan.schemas[record.id] = record
@@ -103,8 +117,14 @@ def scan_records(path: Path) -> _Scan:
                     elif isinstance(record, Message):
                         if record.channel_id in scan.channels:
                             scan.messages.append(record)
+                            if group is None:
+                                group = chunk_group(scan.channels[record.channel_id].topic)
                     elif isinstance(record, Metadata):
                         scan.metadata.append(record)
+                if group is not None:  # a chunk of messages (of one group: LogWriter never mixes them)
+                    end = scan.last_chunk_end_ns.get(group)
+                    scan.last_chunk_end_ns[group] = outer.message_end_time if end is None else \
+                        max(end, outer.message_end_time)
         except Exception as e:  # a cut file ends in any of struct.error, EndOfFile, McapError...
             scan.stopped_by = _describe(e)
     return scan
@@ -184,6 +204,11 @@ class LogReader:
 
     def stopped_by(self) -> str | None:
         return self._scan.stopped_by if self._scan is not None else None
+
+    def complete_until_ns(self) -> int | None:
+        """For a recovered (cut) file, the log time up to which no message is missing (``_Scan``); None for a
+        finished file, which is whole."""
+        return self._scan.complete_until_ns if self._scan is not None else None
 
     # -- typed access -------------------------------------------------------------------------
     def records(

@@ -85,6 +85,8 @@ class ReplayResult:
     recorded_counts: dict[str, int] = field(default_factory=dict)  # topic -> recorded events (verify)
     divergence: Divergence | None = None
     outcomes: dict[str, Any] = field(default_factory=dict)  # consumer -> result(state), for those that have one
+    # A cut log (recovered): the time after which some topic's messages are missing, where the replay ended.
+    cut_at_ns: int | None = None
 
     @property
     def ok(self) -> bool | None:
@@ -100,6 +102,9 @@ class ReplayResult:
         head = (f"replayed {', '.join(self.consumers)} over {self.log_path}: {self.records_in} records in, "
                 f"{derived} derived, {self.sim_span_s:.1f} s of match in {self.wall_s:.2f} s "
                 f"({self.realtime_factor:.0f}x real time)")
+        if self.cut_at_ns is not None:
+            head += (f"\nthe log was cut (not finished): every topic is complete up to {self.cut_at_ns / NS_PER_S:.3f} s, "
+                     f"where the replay{' and its check' if self.verified else ''} ended")
         if not self.verified:
             return head
         if self.divergence is None:
@@ -120,6 +125,7 @@ class ReplayResult:
             "derived_hashes": self.derived_hashes, "sim_span_s": self.sim_span_s, "wall_s": self.wall_s,
             "realtime_factor": self.realtime_factor, "verified": self.verified, "ok": self.ok,
             "recorded_counts": self.recorded_counts,
+            "cut_at_s": None if self.cut_at_ns is None else self.cut_at_ns / NS_PER_S,
             "divergence": None if d is None else {**d.__dict__, "message": d.message()},
         }
 
@@ -213,6 +219,16 @@ def _replay(
     start_ns = None if start_s is None else int(round(start_s * NS_PER_S))
     end_ns = None if end_s is None else int(round(end_s * NS_PER_S))
     reader = LogReader(log_path)
+    # A cut log keeps, per chunk group, what was closed before the cut: past the earliest group's end some
+    # topics go on and others do not (detections without their frames), so the replay ends there.
+    cut_at_ns = reader.complete_until_ns()
+    if cut_at_ns is not None and (end_ns is None or end_ns > cut_at_ns + 1):
+        if start_ns is not None and start_ns > cut_at_ns:
+            raise ReplayError(f"{log_path}: the log was cut; every topic is complete up to {cut_at_ns / NS_PER_S:.3f} s "
+                              f"only, before the window's start ({start_s} s)")
+        end_ns = cut_at_ns + 1
+    else:
+        cut_at_ns = None
     run = reader.run()
     if run is None:
         raise ReplayError(f"{log_path}: the log has no RunStarted (/run/started); consumers start from it")
@@ -226,8 +242,10 @@ def _replay(
         a.start(run, commands)
         consumers[i] = a
     try:
-        return _replay_fold(log_path, reader, run, consumer_names, consumers, ahead, start_ns, end_ns, topics,
-                            out_path, verify)
+        result = _replay_fold(log_path, reader, run, consumer_names, consumers, ahead, start_ns, end_ns, topics,
+                              out_path, verify)
+        result.cut_at_ns = cut_at_ns
+        return result
     finally:
         for a in ahead.values():
             a.close()

@@ -179,6 +179,30 @@ def test_a_cut_file_with_chunk_groups_recovers_in_write_order(tmp_path):
     assert {"/camera/image/compressed", "/black_samurai/scan", "/black_samurai/odom"} <= {t for t, _ in got}
 
 
+def _cut_after_first_chunk_from(full, t_ns: int) -> bytes:
+    """The file's bytes up to the end of its first chunk that starts at ``t_ns`` or later."""
+    with open(full, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    first = next(c for c in chunks if c.message_start_time >= t_ns)
+    return full.read_bytes()[: first.chunk_start_offset + first.chunk_length]
+
+
+def test_a_cut_file_says_up_to_when_every_topic_is_complete(tmp_path):
+    full = tmp_path / "s.mcap"
+    written = write_with_sensors(full, seconds=4.0)
+    assert LogReader(full).complete_until_ns() is None  # a finished file is whole
+    # Each second's chunks are closed group after group (events, camera, scans): cut after the events' chunk
+    # of second 2, the file has odometry to 2.975 s but frames and scans only to the end of second 1.
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(_cut_after_first_chunk_from(full, 2 * NS))
+    reader = LogReader(cut)
+    kept = [(r.topic, r.log_time_ns) for r in reader.records()]
+    assert max(t for topic, t in kept if topic.endswith("/odom")) == 2 * NS + 975_000_000
+    assert max(t for topic, t in kept if topic.startswith("/camera")) == 1_800_000_000
+    assert reader.complete_until_ns() == 1_800_000_000
+    assert [w for w in written if w[1] <= 1_800_000_000] == [k for k in kept if k[1] <= 1_800_000_000]
+
+
 def test_same_events_written_twice_give_byte_identical_files():
     blobs = []
     for _ in range(2):

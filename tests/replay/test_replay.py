@@ -176,3 +176,50 @@ def test_dead_reckoning_state_is_not_mutated(log):
     new_state, out = consumer.step(state, odom)
     assert state == before and new_state != state and len(out) == 1
     assert make_record(*out[0]).topic == "/black_samurai/pose_estimate"
+
+
+def _camera_log(path: Path, seconds: float) -> None:
+    """Frames of a robot crossing the table at 5 Hz and, as live, perception's detections 0.1 s after each."""
+    import base64
+
+    import numpy as np
+
+    from llm_mars.msgs import CompressedImage, RunStarted
+    from llm_mars.perception.detect import PerceptionConsumer
+    from llm_mars.perception.render import CameraScene, SceneRobot, render_frame
+
+    perception, rng = PerceptionConsumer(), np.random.default_rng(5)
+    with LogWriter(path) as w:
+        w.write(RunStarted(t_ns=0, run_id="r", seed=1, team="blue", opponents="none", config={},
+                           package_version="0.1.0"))
+        for k in range(int(seconds * 5)):
+            t_ns = k * 200_000_000
+            jpeg = render_frame(CameraScene((SceneRobot(2, 0.5 + 0.1 * k, 1.2, 0.3),), ()), rng)
+            frame = CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera",
+                                    data=base64.b64encode(jpeg).decode(), format="jpeg")
+            w.write(frame)
+            for event, robot in perception.step(None, make_record(frame))[1]:
+                w.write(event, robot)
+
+
+def test_a_cut_log_is_replayed_and_verified_up_to_where_every_topic_is_complete(tmp_path):
+    from mcap.reader import make_reader
+
+    full = tmp_path / "full.mcap"
+    _camera_log(full, seconds=3.0)
+    with open(full, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    # Cut after the events' chunk of second 2 (detections at 2.1..2.9 s) and before its camera chunk (their
+    # frames): checked to the end of the file, the replay would miss those five detections.
+    first = next(c for c in chunks if c.message_start_time >= 2_000_000_000)
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(full.read_bytes()[: first.chunk_start_offset + first.chunk_length])
+    assert len(LogReader(cut).records(topics=["/camera/detections"])) == 15
+    result = replay_consumers(cut, ["perception"], verify=True)
+    assert result.ok, result.summary()
+    assert result.cut_at_ns == 1_800_000_000
+    assert result.derived_counts == {"/camera/detections": 9}  # frames 0.0..1.6 s; 1.8 s's is due at 1.9 s
+    assert "complete up to 1.800 s" in result.summary() and result.to_json()["cut_at_s"] == 1.8
+    assert replay_consumers(full, ["perception"], verify=True).cut_at_ns is None  # a finished log: all of it
+    with pytest.raises(ReplayError, match="complete up to 1.800 s only"):
+        replay_consumers(cut, ["perception"], start_s=2.5)
