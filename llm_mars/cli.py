@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -561,7 +562,14 @@ def main(argv: list[str] | None = None) -> int:
 
     args = build_parser().parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # a reader that left shows here, not in the interpreter's last flush
+        return code
+    except BrokenPipeError:
+        # Whoever read the output left (`llm-mars sql ... | head`): stop quietly, as Unix tools do. stdout
+        # goes to devnull so that the interpreter's last flush of it does not fail again (Python's docs).
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 128 + 13  # killed by SIGPIPE, as a shell reports it
     except (LogError, UserError, OSError, ValueError) as e:
         print(f"llm-mars {args.command}: error: {e}", file=sys.stderr)
         return EXIT_USAGE

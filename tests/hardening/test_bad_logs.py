@@ -140,7 +140,9 @@ def test_cut_files_are_read_as_far_as_they_go_and_say_so(bad: dict[str, Path], k
     assert check_log(tmp_path / "r.mcap").ok
     ask = run_cli(["ask", str(path), "what is the score?"])
     assert ask.code == 0 and "Based on a recovered log" in ask.out
-    assert run_cli(["replay", str(path)]).code == 0
+    replay = run_cli(["replay", str(path), "--verify"])  # to where every topic is complete, and checked there
+    assert replay.code == 0 and "verify: ok" in replay.out and "the log was cut" in replay.out, replay.out
+    assert "complete:  every topic up to" in info.out
     assert run_cli(["view", str(path), "-o", str(tmp_path / "v.rrd")]).code == 0
 
 
@@ -239,6 +241,17 @@ def test_as_a_user_runs_it_no_traceback(bad: dict[str, Path], tmp_path: Path, ki
     assert "Traceback" not in done.stderr
     if code == 2:
         assert len([line for line in done.stderr.splitlines() if "error:" in line]) == 1
+
+
+def test_a_reader_that_leaves_early_ends_the_command_quietly(short_log: Path) -> None:
+    """`llm-mars log info LOG | head -1`: the pipe closes before the output is written."""
+    proc = subprocess.Popen([sys.executable, "-m", "llm_mars", "log", "info", str(short_log)], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # nobody reads
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141, err  # 128 + SIGPIPE, as a shell reports a pipe's early end
+    assert err == ""
 
 
 @pytest.mark.parametrize("content, pair, words", [
