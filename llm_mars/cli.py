@@ -22,6 +22,26 @@ class UserError(Exception):
     """A problem with what the user asked for: printed as one line, exit code 2."""
 
 
+# The model folders a command takes, checked before it imports torch (seconds): a wrong path is told at once.
+_MODEL_FOLDERS = (("base_model", "config.json", "Hugging Face causal LM"),
+                  ("bt_adapter", "adapter_config.json", "PEFT adapter"),
+                  ("qa_adapter", "adapter_config.json", "PEFT adapter"))
+
+
+def _check_model_folders(args: argparse.Namespace) -> None:
+    for attr, marker, what in _MODEL_FOLDERS:
+        value = getattr(args, attr, None)
+        if value is None:
+            continue
+        option, path = "--" + attr.replace("_", "-"), Path(value)
+        if not path.exists():
+            raise UserError(f"{option} {value}: no such folder")
+        if not path.is_dir():
+            raise UserError(f"{option} {value}: is a file; give the {what} folder")
+        if not (path / marker).is_file():
+            raise UserError(f"{option} {value}: not a {what} folder ({marker} missing)")
+
+
 def _print_json(obj: Any) -> None:
     print(json.dumps(obj, indent=2, sort_keys=True, default=str))
 
@@ -562,6 +582,7 @@ def main(argv: list[str] | None = None) -> int:
 
     args = build_parser().parse_args(argv)
     try:
+        _check_model_folders(args)
         code = int(args.func(args) or 0)
         sys.stdout.flush()  # a reader that left shows here, not in the interpreter's last flush
         return code

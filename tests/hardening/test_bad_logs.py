@@ -218,6 +218,10 @@ def test_sql_wrong_logs_path(tmp_path: Path, logs_arg: str, words: str) -> None:
     (["view", "{log}", "-o", "{tmp}"], "is a directory"),
     (["replay", "{log}", "--consumers", "nope"], "unknown consumer 'nope'"),
     (["replay", "{log}", "--start", "5", "--end", "1"], "empty window"),
+    (["replay", "{log}", "--bt-adapter", "{tmp}/nope"], "--bt-adapter {tmp}/nope: no such folder"),
+    (["replay", "{log}", "--qa-adapter", "{log}"], "is a file; give the PEFT adapter folder"),
+    (["replay", "{log}", "--bt-adapter", "{tmp}"], "not a PEFT adapter folder (adapter_config.json missing)"),
+    (["generate", "two cakes", "--base-model", "{tmp}"], "not a Hugging Face causal LM folder (config.json"),
     (["ask", "{log}", "   "], "empty question"),
     (["ask", "{log}", "score?", "--robot", "nobody"], "robot must be one of"),
     (["ask", "{log}", "score?", "--at", "-5"], "seconds >= 0"),
@@ -228,7 +232,7 @@ def test_wrong_arguments_with_a_good_log(short_log: Path, tmp_path: Path, argv: 
     argv = [a.format(log=short_log, tmp=tmp_path) for a in argv]
     r = run_cli(argv)
     assert_clear_error(r, argv[0])
-    assert words in r.err
+    assert words.format(tmp=tmp_path) in r.err
 
 
 @pytest.mark.parametrize("kind, command, code", [("text", "info", 2), ("cut_half", "info", 0),
