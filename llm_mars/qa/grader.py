@@ -239,8 +239,13 @@ def truth_why_failed(q: Query, ctx: QAContext) -> Truth:
         failures.sort(key=lambda x: -x[0].t_s)
     allowed = who_facts + _time_facts(q, ctx)
     if not failures:
-        return Truth(q.kind, q.subject, (("polarity", "no"),), tuple(allowed),
-                     f"{who} had no failure{' by then' if q.at_s is not None else ''}.")
+        # "Why did Orange Shogun stop at 40 s?" with nothing failed: what it was doing then is the rest of
+        # the answer (finished its tree, idle, waiting), so that is said too, and its facts are allowed.
+        doing = truth_doing(q, ctx)
+        then = "a" + doing.sentence[1:] if doing.sentence.startswith("At ") else doing.sentence
+        said = allowed + list(doing.required + doing.allowed) + [("status", "failure")]  # "no failure" names it
+        return Truth(q.kind, q.subject, (("polarity", "no"),), tuple(said),
+                     f"{who} had no failure{' by then' if q.at_s is not None else ''}; {then}")
     f, r = failures[0]
     action = ActionRef(f.action, f.target)
     required = [("action", f.action), ("robot", r.name)] if len(robots) > 1 else [("action", f.action)]

@@ -84,6 +84,19 @@ def test_why_failed_needs_the_action_and_the_reason():
     assert not _ok("Placing a cake on plate 2 failed because stack brown 1 is empty.", q, ctx)
 
 
+def test_why_with_no_failure_says_what_the_robot_was_doing_then():
+    # "Why did Orange Shogun stop at 5 s?": nothing failed by then; at 5 s it was filling the basket.
+    ctx = build_context(hand_match(), "orange_shogun", 5 * S)
+    q = parse_question("Why did Orange Shogun stop at 5 s?")
+    t = truth(q, ctx)
+    assert t.sentence == ("Orange Shogun had no failure by then; at 5.0 s, Orange Shogun is filling the basket "
+                          "since 3.1 s.")
+    assert grade(t.sentence, t, ctx).correct
+    assert _ok("It had no failure; it was still filling the basket.", q, ctx)
+    assert not _ok("It failed taking stack brown 1.", q, ctx)  # the failure came at 9.1 s
+    assert not _ok("No failure; it was placing a cake on plate 2.", q, ctx)  # not what it was doing then
+
+
 def test_doing_and_next(end_ctx):
     ctx = build_context(hand_match(), "orange_shogun", 4 * S)
     doing = Query("doing", "now", "orange_shogun", 4.0)
