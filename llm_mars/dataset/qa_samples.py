@@ -48,15 +48,17 @@ STAGE_ID = 702
 # (data/qa_family_<letter>.json), drawn only when asked for (the QA evaluation), never by the dataset.
 # C and D were looked at while the engine was extended, and E's errors were published with session 2's
 # report (development sets since); F was written afterwards and is never looked at: the final test.
-SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "T": "train", "U": "train",
+SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "T": "train", "U": "train", "W": "train",
                    "C": "test", "D": "test", "E": "test", "F": "test"}
 BLIND_FAMILIES = ("D", "E", "F")  # data/qa_family_<letter>.json, each written by someone who saw no other wording
 # T and U: training wordings written the same way (independently, each by a writer who saw no other family),
 # less any that equals a held-out template (C, D, E or F), so no held-out question is ever a training one.
-TRAINING_FILE_FAMILIES = ("T", "U")
+# W: team questions with "we" or no subject ("How many cherries did we put in the basket?"), drawn for team
+# points only; without them a question naming no robot read as one about the score (session 8).
+TRAINING_FILE_FAMILIES = ("T", "U", "W")
 FILE_FAMILIES = BLIND_FAMILIES + TRAINING_FILE_FAMILIES
-FAMILY_WEIGHTS: dict[str, float] = {"A": 0.12, "B": 0.12, "P": 0.3, "T": 0.17, "U": 0.17,
-                                    "C": 0.12}  # one in eight held out
+FAMILY_WEIGHTS: dict[str, float] = {"A": 0.12, "B": 0.12, "P": 0.2, "T": 0.12, "U": 0.12, "W": 0.2,
+                                    "C": 0.12}  # one in eight held out; W for team points only (~7 %)
 
 Families = tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]
 
@@ -277,6 +279,8 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     kind = str(_pick(rng, sorted({k for k, _ in keys})))  # kinds evenly, then a subject of the kind
     subject = str(_pick(rng, [s for k, s in keys if k == kind]))
     letter = _family(rng) if family is None else family
+    if letter == "W" and not (team_ctx and blind_family("W").get(f"{kind}.{subject}")):
+        letter = "P"  # W words team questions only, and not every kind (comparisons name both robots)
     template: str | None = None
     if letter in "ABC":
         template = str(_pick(rng, FAMILIES[(kind, subject)]["ABC".index(letter)]))
