@@ -473,7 +473,7 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--base-model", default=None, help="with --qa-adapter: the base it was trained on")
     a.add_argument("--answerer", default="qa", choices=["qa", "reference"],
                    help="qa (default): the language model's qa adapter reads the question into a query, "
-                        "answered from the context's facts (98.2%% right on held-out wordings, "
+                        "answered from the context's facts (99.0%% right on held-out wordings, "
                         "docs/eval-qa/); reference: the keyword parser reads it instead")
     a.add_argument("--json", action="store_true")
     a.set_defaults(func=cmd_ask)
