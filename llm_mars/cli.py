@@ -56,9 +56,9 @@ def cmd_log_info(args: argparse.Namespace) -> int:
         return 0
     if info.recovered:
         print(f"{info.path}: unfinished file (crashed or cut); showing what its closed chunks hold")
-        if info.complete_until_ns is not None:
-            print(f"complete:  every topic up to {info.complete_until_ns / 1e9:.3f} s (later, only the topics "
-                  "whose chunks were closed before the cut)")
+    if info.complete_until_ns is not None:  # a cut file, or the file `log recover` made of one
+        print(f"complete:  every topic up to {info.complete_until_ns / 1e9:.3f} s (later, only the topics "
+              "whose chunks were closed before the cut)")
     run = info.run or {}
     print(f"log:       {info.path}")
     if run:

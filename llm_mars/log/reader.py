@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from .bulk import RawBatch
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
+RECOVERED_METADATA = "recovered"  # written by `log recover` into the file it makes of a cut one
 
 
 @dataclass(frozen=True)
@@ -206,9 +207,12 @@ class LogReader:
         return self._scan.stopped_by if self._scan is not None else None
 
     def complete_until_ns(self) -> int | None:
-        """For a recovered (cut) file, the log time up to which no message is missing (``_Scan``); None for a
-        finished file, which is whole."""
-        return self._scan.complete_until_ns if self._scan is not None else None
+        """For a cut file, the log time up to which no message is missing (``_Scan``); for the file `log
+        recover` made of one, the same time, from its metadata; None for a file that was finished whole."""
+        if self._scan is not None:
+            return self._scan.complete_until_ns
+        recovered = self.metadata().get(RECOVERED_METADATA)
+        return int(recovered["complete_until_ns"]) if recovered and "complete_until_ns" in recovered else None
 
     # -- typed access -------------------------------------------------------------------------
     def records(

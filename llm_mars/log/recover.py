@@ -8,7 +8,7 @@ from pathlib import Path
 from mcap.writer import CompressionType, Writer
 
 from .codec import PROFILE
-from .reader import LogReader, scan_records
+from .reader import RECOVERED_METADATA, LogReader, scan_records
 from .writer import LIBRARY
 
 
@@ -64,6 +64,11 @@ def recover_log(source: str | os.PathLike[str], output: str | os.PathLike[str]) 
             last = m.log_time if last is None else max(last, m.log_time)
         for meta in scan.metadata:
             writer.add_metadata(meta.name, dict(meta.metadata))
+        if reader.recovered and scan.complete_until_ns is not None:
+            # The rewritten file is whole, but what it holds past this time is not (some topics' chunks were
+            # lost with the cut): readers that need every topic (replay) stop here, as on the cut file.
+            writer.add_metadata(RECOVERED_METADATA, {"complete_until_ns": str(scan.complete_until_ns),
+                                                     "stopped_by": scan.stopped_by or ""})
         writer.finish()
     return RecoverReport(
         source=str(source),

@@ -103,8 +103,8 @@ class ReplayResult:
                 f"{derived} derived, {self.sim_span_s:.1f} s of match in {self.wall_s:.2f} s "
                 f"({self.realtime_factor:.0f}x real time)")
         if self.cut_at_ns is not None:
-            head += (f"\nthe log was cut (not finished): every topic is complete up to {self.cut_at_ns / NS_PER_S:.3f} s, "
-                     f"where the replay{' and its check' if self.verified else ''} ended")
+            head += (f"\nthe log was cut (a crash, or a partial copy): every topic is complete up to "
+                     f"{self.cut_at_ns / NS_PER_S:.3f} s, where the replay{' and its check' if self.verified else ''} ended")
         if not self.verified:
             return head
         if self.divergence is None:

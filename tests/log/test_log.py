@@ -201,6 +201,10 @@ def test_a_cut_file_says_up_to_when_every_topic_is_complete(tmp_path):
     assert max(t for topic, t in kept if topic.startswith("/camera")) == 1_800_000_000
     assert reader.complete_until_ns() == 1_800_000_000
     assert [w for w in written if w[1] <= 1_800_000_000] == [k for k in kept if k[1] <= 1_800_000_000]
+    # `log recover` keeps every message and the mark: its whole file says the same time.
+    recover_log(cut, tmp_path / "fixed.mcap")
+    fixed = LogReader(tmp_path / "fixed.mcap")
+    assert not fixed.recovered and fixed.complete_until_ns() == 1_800_000_000 and len(fixed.records()) == len(kept)
 
 
 def test_same_events_written_twice_give_byte_identical_files():
