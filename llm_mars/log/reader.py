@@ -206,6 +206,13 @@ class LogReader:
     def stopped_by(self) -> str | None:
         return self._scan.stopped_by if self._scan is not None else None
 
+    def last_log_time_ns(self) -> int | None:
+        """The log time of the file's last message (None: it has none)."""
+        if self._scan is not None:
+            return max((m.log_time for m in self._scan.messages), default=None)
+        stats = self.summary.statistics if self.summary is not None else None
+        return stats.message_end_time if stats is not None and stats.message_count else None
+
     def complete_until_ns(self) -> int | None:
         """For a cut file, the log time up to which no message is missing (``_Scan``); for the file `log
         recover` made of one, the same time, from its metadata; None for a file that was finished whole."""

@@ -15,7 +15,7 @@ import hashlib
 import math
 import os
 from pathlib import Path
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 from ..llm import default_model_available, default_model_dir
@@ -140,9 +140,27 @@ def read_question(question: str, robot: str | None = None, at_s: float | None = 
 def answer_read(answerer: Answerer, query: Query | None, context: QAContext | str, question: str) -> str:
     """The answer to a question whose query ``read_question`` already read: an answerer with its own
     reader is not run a second time (for the qa adapter that is a second pass of the model)."""
-    if query is not None and hasattr(answerer, "read"):
+    # The reference function reads the question as read_question did: its query is answered the same way
+    # (so that a time past the record, moved to its end, is the time the answer names).
+    if query is not None and (hasattr(answerer, "read") or answerer is answer_from_facts):
         return answer_query(query, context)
     return answerer(context if isinstance(context, str) else context.to_xml(), question)
+
+
+def past_the_record(query: Query | None, at_s: float | None, last_ns: int,
+                    nothing_after: str) -> tuple[Query | None, float | None, str]:
+    """A question about a time after the last record is answered at that record's time, and says so:
+    "at 140 s" in a 100 s match must not read as if something had been seen at 140 s. ``nothing_after``
+    says why nothing is there ("the match log ends at", "the match is at"); returns the query and time to answer
+    and the note to put before the answer ("" when the time was recorded)."""
+    if at_s is None or at_s * NS_PER_S <= last_ns:
+        return query, at_s, ""
+    last_s = last_ns / NS_PER_S
+    note = (f"({nothing_after[:1].upper()}{nothing_after[1:]} {last_s:.1f} s, before {at_s:.1f} s: "
+            "this is the latest there is.) ")
+    if query is not None and query.at_s is not None:
+        query = replace(query, at_s=last_s)
+    return query, last_s, note
 
 
 def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = None, at_s: float | None = None,
@@ -179,11 +197,17 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
         # A foreign MCAP file (or one with its start cut off) has no match to answer about: say so
         # rather than answer "0 points" from an empty context.
         raise NotALogError(str(log_path), f"no RunStarted on {RunStarted.TOPIC}: not the log of an LLM-MARS match")
+    last_ns = reader.last_log_time_ns() or 0
+    query, at_s, note = past_the_record(query, at_s, last_ns, "the match log ends at")
+    if note:
+        at_ns = last_ns
+    if reader.recovered:
+        note = ""  # a cut log's own note (below) says where its facts end
     ctx = build_context(records, robot, at_ns).to_xml()
     name = answerer_name(fn)
-    answer = answer_read(fn, query, ctx, question)
+    answer = note + answer_read(fn, query, ctx, question)
     if reader.recovered:
-        last_s = records[-1].log_time_ns / NS_PER_S if records else 0.0
+        last_s = last_ns / NS_PER_S
         answer = (f"(Based on a recovered log: the match log was cut off, its facts end at {last_s:.1f} s.) "
                   + answer)
     return AskResult(answer, ctx, robot, at_s, reader.recovered, query.kind if query else None, name,

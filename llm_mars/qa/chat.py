@@ -18,7 +18,8 @@ from typing import Callable, Iterable, Sequence
 from ..log.record import EventSink, Record
 from ..msgs.base import NS_PER_S
 from ..msgs.operator import AnswerGiven, QuestionAsked
-from .ask import Answerer, answer_read, answerer_name, context_hash, default_answerer, read_question
+from .ask import (Answerer, answer_read, answerer_name, context_hash, default_answerer, past_the_record,
+                  read_question)
 from .context import build_context
 from .reference import REFERENCE_ADAPTER
 
@@ -37,6 +38,14 @@ _END_OF_MATCH = re.compile(r"(?:let'?s\s+)?(?:(?:end|finish)(?:\s+(?:the\s+|this
                            r"|(?:play|run)\s+(?:it|the match|the rest(?: of the match)?)\s+out"
                            r"|(?:play|run)\s+out\s+(?:the match|the rest(?: of the match)?)|game over|that'?s all")
 _TO_ONE_ROBOT = re.compile(r"^(?:hey\s+|ok\s+|okay\s+)?(?:black|orange|samurai|shogun)\b")  # "Shogun, finish": an order
+
+
+_QUIT = re.compile(r"(?:quit|exit|bye|goodbye|q)[.!]*")
+
+
+def is_quit(utterance: str) -> bool:
+    """Whether the operator leaves the chat ("quit", "exit", "bye"), as a REPL's user would type."""
+    return _QUIT.fullmatch(" ".join(utterance.strip().lower().split())) is not None
 
 
 def route(utterance: str) -> Route:
@@ -90,6 +99,7 @@ def _answer(session: ChatSession, question: str) -> str:
     name = answerer_name(fn)
     query, robot, at_s = read_question(question, answerer=fn)
     now_ns = _now_ns(session.records)
+    query, at_s, note = past_the_record(query, at_s, now_ns, "the match is at")  # "at 40 s", paused at 29 s
     at_ns = now_ns if at_s is None else min(int(round(at_s * NS_PER_S)), now_ns)
     records = list(session.records)  # a snapshot: the fold must not see the QuestionAsked it causes
     ctx = build_context(records, robot, at_ns).to_xml()
@@ -97,7 +107,7 @@ def _answer(session: ChatSession, question: str) -> str:
     session.next_question_id += 1
     if session.sink is not None:
         session.sink.write(QuestionAsked(t_ns=now_ns, question_id=qid, text=question, robot=robot, at_ns=at_ns))
-    answer = answer_read(fn, query, ctx, question)
+    answer = note + answer_read(fn, query, ctx, question)
     if session.sink is not None:
         session.sink.write(AnswerGiven(t_ns=now_ns, question_id=qid, text=answer, adapter=name,
                                        adapter_hash=(getattr(fn, "adapter_hash", "") or session.adapter_hash)

@@ -104,3 +104,17 @@ def test_chat_without_a_command_handler_says_so():
     session = ChatSession(records=hand_match(), answerer=answer_from_facts)
     assert chat(["take stack brown 1"], session) == [
         "[command] no command handler in this session: the command was not run."]
+
+
+def test_a_time_after_the_record_is_answered_at_its_end_and_says_so(log_path):
+    end_s = max(r.log_time_ns for r in hand_match()) / S
+    res = ask(log_path, "Where was the shogun at 500 s?", answerer=answer_from_facts)
+    assert res.at_s == end_s
+    assert res.answer.startswith(f"(The match log ends at {end_s:.1f} s, before 500.0 s: this is the latest there "
+                                 f"is.) At {end_s:.1f} s, Orange Shogun is near ")
+    assert ask(log_path, "Where was the shogun at 5 s?", answerer=answer_from_facts).answer.startswith("At 5.0 s,")
+    # Live: a question about a time the paused match has not reached.
+    paused = [r for r in hand_match() if r.log_time_ns <= 4 * S]  # its last record: 3.1 s
+    reply = chat(["What was the shogun doing at 40 s?"], ChatSession(records=paused, answerer=answer_from_facts))[0]
+    assert reply == ("[question] (reference answerer) (The match is at 3.1 s, before 40.0 s: this is the latest "
+                     "there is.) At 3.1 s, Orange Shogun is filling the basket since 3.1 s.")
