@@ -19,7 +19,7 @@ from .log.writer import LogWriter
 from .match import MatchRunner, MatchSpec, run_id_for
 from .msgs.base import Event
 from .qa.ask import Answerer
-from .qa.chat import ChatSession, chat
+from .qa.chat import ChatSession, chat, is_quit
 
 # command, team -> (robot -> tree XML, run_match's provenance keywords): commanding.generate_for_match
 Generate = Callable[[str, str], tuple[dict[str, str], dict[str, Any]]]
@@ -180,9 +180,11 @@ def run_chat(stdin: IO[str], stdout: IO[str], seed: int = 0, opponents: str = "p
     try:
         if interactive:
             stdout.write("LLM-MARS chat: give an order or ask a question; \"end the match\" ends it "
-                         "(Ctrl-D to quit)\n> ")
+                         "(\"quit\" or Ctrl-D to quit)\n> ")
             stdout.flush()
         for line in stdin:
+            if is_quit(line):  # as Ctrl-D: the match in progress ends as quitting says (below)
+                break
             try:
                 reply = runner.reply(line)
             except Exception as e:  # one line that breaks must not lose the match and its log

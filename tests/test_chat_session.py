@@ -10,7 +10,7 @@ from llm_mars.cli import main
 from llm_mars.llm.generate import CommandRefused
 from llm_mars.log import check_log, read_records
 from llm_mars.msgs import AnswerGiven, CommandReceived, MatchEnded, QuestionAsked, RunStarted, TreeGenerated
-from llm_mars.qa.chat import route
+from llm_mars.qa.chat import is_quit, route
 from llm_mars.qa.reference import answer_from_facts
 
 
@@ -115,6 +115,16 @@ def test_run_chat_ends_the_match_when_the_operator_quits(tmp_path):
     assert "started match" in lines[0] and "ended: stopped at" in lines[2]
     [path] = tmp_path.glob("*.mcap")
     assert main(["log", "check", str(path)]) == 0
+
+
+def test_quit_leaves_the_chat_as_ctrl_d_does(tmp_path):
+    out = io.StringIO()
+    run_chat(io.StringIO("do the funny action\nquit\nWhat is the score?\n"), out, seed=3, opponents="none",
+             logs_dir=str(tmp_path), answerer=answer_from_facts, generate=fake_model)
+    lines = out.getvalue().splitlines()
+    assert [line.split()[0] for line in lines] == ["[command]", "[command]"]  # the question after it is not read
+    assert "ended: stopped at" in lines[1]
+    assert all(is_quit(t) for t in ("quit", "Exit", " bye! ", "q")) and not is_quit("quit the match now")
 
 
 @pytest.mark.parametrize("text, expected", [
