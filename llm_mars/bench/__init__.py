@@ -22,11 +22,49 @@ def machine() -> dict[str, Any]:
     }
 
 
+def speed_reference() -> dict[str, float]:
+    """How fast this machine is now, on a fixed piece of each kind of work the benches time (best of 5, ms):
+    Python bytecode, small numpy operations, one JPEG encode of a camera-sized frame.
+
+    The machine is shared and its speed drifts by a third or more over minutes (the same code's `bench
+    sim` gave 34x and 59x in one session): read against these, two runs' figures tell the code's change
+    from the machine's. Taken before and after the benches."""
+    import time
+
+    import cv2
+    import numpy as np
+
+    frame = np.random.default_rng(0).integers(0, 256, (600, 800, 3), dtype=np.uint8)
+    a, b = np.arange(500.0), np.ones(500)
+
+    def python_work() -> None:
+        total = 0
+        for i in range(200_000):
+            total += i * i
+
+    def numpy_work() -> None:
+        for _ in range(2_000):
+            np.add(a, b)
+
+    def jpeg_work() -> None:
+        cv2.imencode(".jpg", frame, [cv2.IMWRITE_JPEG_QUALITY, 85])
+
+    def best_ms(work: Any) -> float:
+        times = []
+        for _ in range(5):
+            t = time.perf_counter()
+            work()
+            times.append(time.perf_counter() - t)
+        return round(min(times) * 1e3, 2)
+
+    return {"python_ms": best_ms(python_work), "numpy_ms": best_ms(numpy_work), "jpeg_ms": best_ms(jpeg_work)}
+
+
 def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
     """Each bench's figures under its name. One bench run alone raises its errors; in a run of several
     (``bench all``) a bench that fails is recorded as ``{"status": "failed", "error": ...}`` and the
     others still run, so one missing prerequisite (e.g. no shipped model) does not cost every figure."""
-    results: dict[str, Any] = {"machine": machine()}
+    results: dict[str, Any] = {"machine": {**machine(), "speed_before": speed_reference()}}
     for name in names:
         try:
             module = importlib.import_module(f"{__name__}.{name}")
@@ -41,6 +79,7 @@ def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
             if len(names) == 1:
                 raise
             results[name] = {"status": "failed", "error": f"{type(e).__name__}: {e}"}
+    results["machine"]["speed_after"] = speed_reference()
     return results
 
 
