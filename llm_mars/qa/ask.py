@@ -33,7 +33,7 @@ from .context import PoseThinner, build_context
 from .questions import Query, QuestionError, parse_question
 from .read_ahead import ReadAhead
 from .facts import QAContext
-from .reference import REFERENCE, REFERENCE_ADAPTER, QueryAnswerer, answer_from_facts, answer_query
+from .reference import REFERENCE, QueryAnswerer, answer_query
 
 Answerer = Callable[[str, str], str]
 WHY_SLACK_NS = NS_PER_S  # "why did it stop at 40 s": the failure is logged up to a tick or so later
@@ -107,8 +107,6 @@ def _torch_answerer() -> QueryAnswerer:
 
 def answerer_name(answerer: Answerer) -> str:
     """The adapter name AnswerGiven records for an answerer ("reference", "qa", ...)."""
-    if answerer is answer_from_facts:
-        return REFERENCE_ADAPTER
     return str(getattr(answerer, "name", None) or getattr(answerer, "adapter_name", "qa"))
 
 
@@ -140,9 +138,7 @@ def read_question(question: str, robot: str | None = None, at_s: float | None = 
 def answer_read(answerer: Answerer, query: Query | None, context: QAContext | str, question: str) -> str:
     """The answer to a question whose query ``read_question`` already read: an answerer with its own
     reader is not run a second time (for the qa adapter that is a second pass of the model)."""
-    # The reference function reads the question as read_question did: its query is answered the same way
-    # (so that a time past the record, moved to its end, is the time the answer names).
-    if query is not None and (hasattr(answerer, "read") or answerer is answer_from_facts):
+    if query is not None and hasattr(answerer, "read"):
         return answer_query(query, context)
     return answerer(context if isinstance(context, str) else context.to_xml(), question)
 

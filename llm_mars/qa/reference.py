@@ -58,6 +58,7 @@ class QueryAnswerer:
 REFERENCE = QueryAnswerer(REFERENCE_ADAPTER, parse_question)
 
 
-def answer_from_facts(context: QAContext | str, question: str) -> str:
-    """The reference answer; a sentence saying why when the question or the context cannot be read."""
-    return REFERENCE(context, question)
+# ``answer_from_facts(context, question)``: the reference answer, a sentence saying why when the question or
+# the context cannot be read. The reference answerer itself, so that it has the reader every query answerer
+# has (``ask`` and ``chat`` read the question once and answer that query).
+answer_from_facts = REFERENCE
