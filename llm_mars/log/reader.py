@@ -123,9 +123,8 @@ def scan_records(path: Path) -> _Scan:
                     elif isinstance(record, Metadata):
                         scan.metadata.append(record)
                 if group is not None:  # a chunk of messages (of one group: LogWriter never mixes them)
-                    end = scan.last_chunk_end_ns.get(group)
-                    scan.last_chunk_end_ns[group] = outer.message_end_time if end is None else \
-                        max(end, outer.message_end_time)
+                    end = outer.message_end_time
+                    scan.last_chunk_end_ns[group] = max(scan.last_chunk_end_ns.get(group, end), end)
         except Exception as e:  # a cut file ends in any of struct.error, EndOfFile, McapError...
             scan.stopped_by = _describe(e)
     return scan
