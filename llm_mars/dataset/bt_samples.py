@@ -18,7 +18,7 @@ import numpy as np
 from ..llm.program import (COLORS, N_PLATES, N_STACKS, N_WAYPOINTS, ROBOTS, SUPPORTS, Item, Program, Task, Wrapper,
                            format_program)
 from .paraphrase import (ANAPHORA_TEMPLATES, ANY_TEMPLATES, CLOSERS, CONTEXT_SENTENCES, CONTINUE_3RD_TEMPLATES,
-                         CONTINUE_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES, SUBJECT_3RD_TEMPLATES,
+                         CONTINUE_TEMPLATES, DELIVER_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES, SUBJECT_3RD_TEMPLATES,
                          SUBJECT_TEMPLATES, TASK_TEMPLATES, TEAM_SENTENCES, TERSE_TEMPLATES, WRAPPER_TEMPLATES,
                          Phraser, third_person)
 
@@ -57,7 +57,7 @@ class DatasetConfig:
 class Clause:
     robot: str  # black_samurai | orange_shogun | any | both
     item: Item
-    link: str | None = None  # how it refers to the clause before it: run | cherry | basket | cake | there
+    link: str | None = None  # how it refers to the clause before it: run | cherry | basket | cake | there | deliver
     chunk: int = 0
 
 
@@ -105,8 +105,15 @@ def _sample_task(rng: np.random.Generator, kind: str, robot: str, like: Task | N
 
 def _chunk(rng: np.random.Generator, robot: str, left: int, chunk: int) -> list[Clause]:
     """Two to four linked tasks of one robot, as people say them together."""
-    kinds = ["run", "cherry", "basket", "there"] + (["legendary"] if left >= 4 else [])
+    kinds = ["run", "cherry", "basket", "there", "deliver"] + (["legendary"] if left >= 4 else [])
     kind = kinds[int(rng.integers(len(kinds)))]
+    if kind == "deliver":  # take layers and put them down as a cake ("bring brown stack 1 to plate 3")
+        take = _sample_task(rng, "take_layers", robot)
+        cake = Task(robot, "build_cake", {"plate": f"plate_{int(rng.integers(1, N_PLATES + 1))}", "recipe": "any"})
+        out = [Clause(robot, take, None, chunk), Clause(robot, cake, "deliver", chunk)]
+        if left >= 3 and rng.random() < 0.3:  # "... and put a cherry on it"
+            out.append(Clause(robot, Task(robot, "cherry_on_cake", {"plate": cake.params["plate"]}), "cherry", chunk))
+        return out
     if kind == "run":
         t0 = _sample_task(rng, RUN_TYPES[int(rng.integers(len(RUN_TYPES)))], robot)
         out = [Clause(robot, t0, None, chunk)]
@@ -290,6 +297,8 @@ def linked_phrase(ph: Phraser, c: Clause, families: list[str]) -> tuple[str, str
         key = "basket_after_collect"
     elif c.link == "cake":
         key = "cake_after_takes" if t.params.get("recipe") == "legendary" else "anycake_after_takes"
+    elif c.link == "deliver":
+        key = "deliver_after_take"
     else:  # there
         return ph.choice((" and ", ", then ", " and then ")), _fill(ph, ph.choice(
             ("wait there {n} seconds", "wait there for {n} s", "stay there {n} seconds", "pause there {n} seconds")),
@@ -318,6 +327,15 @@ def _plural_cakes(ph: Phraser, a: Item, b: Item) -> str:
     return _fill(ph, ph.choice(("build two {adj}cakes on plates {n1} and {n2}", "{adj}cakes on plates {n1} and {n2}",
                                 "make {adj}cakes on plates {n1} and {n2}", "build {adj}cakes, on plates {n1} and {n2}",
                                 "put two {adj}cakes on plates {n1} and {n2}")), adj=adj, n1=n1, n2=n2)
+
+
+def deliver_phrase(ph: Phraser, take: Item, cake: Item, families: list[str]) -> str:
+    """One phrase for a take_layers and the build_cake (any recipe) that puts those layers down."""
+    assert isinstance(take, Task) and isinstance(cake, Task)
+    key = "deliver/stack" if "stack" in take.params else "deliver/color"
+    template, fam = ph.pick(key, DELIVER_TEMPLATES[key])
+    families.append(fam)
+    return _fill(ph, template, **_slots(ph, take), plate=_slots(ph, cake)["plate"])
 
 
 def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: list[str],
@@ -353,6 +371,10 @@ def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: 
                 and nxt.chunk == c.chunk and not (after is not None and after.chunk == c.chunk and after.link == "run")
                 and ph.rng.random() < 0.5):
             vp = _plural_cakes(ph, c.item, nxt.item)  # "build two legendary cakes on plates 1 and 3"
+            skip.add(idx + 1)
+        elif (not terse and nxt is not None and nxt.link == "deliver" and nxt.chunk == c.chunk
+              and ph.rng.random() < 0.6):
+            vp = deliver_phrase(ph, c.item, nxt.item, families)  # "put brown stack 1 on plate 3"
             skip.add(idx + 1)
         else:
             vp = item_phrase(ph, c.item, families, terse)

@@ -297,6 +297,26 @@ class Phraser:
         return word[:i] + word[i] + word[i:]  # double
 
 
+# Taking layers and putting them down as a cake, said as one phrase ("put brown stack 1 on plate 3"):
+# the tasks take_layers + build_cake (any recipe). Key = the take's variant.
+DELIVER_TEMPLATES: dict[str, tuple[str, ...]] = {
+    "deliver/stack": (
+        "put {stack} on {plate}", "bring {stack} to {plate}", "move {stack} to {plate}", "take {stack} to {plate}",
+        "carry {stack} over to {plate}", "move {stack} onto {plate}", "bring {stack} over to {plate}",
+        "place {stack} on {plate}", "take {stack} over to {plate}", "deliver {stack} to {plate}",
+        "put the layers of {stack} on {plate}", "move the layers from {stack} to {plate}",
+        "take {stack} and put it on {plate}", "grab {stack} and bring it to {plate}",
+        "pick up {stack} and place it on {plate}", "get {stack} and drop it on {plate}",
+    ),
+    "deliver/color": (
+        "put {color} layers on {plate}", "bring {color} layers to {plate}", "put some {color} layers on {plate}",
+        "bring a {color} stack to {plate}", "move a {color} stack to {plate}", "take a {color} stack to {plate}",
+        "place a {color} stack on {plate}", "deliver {color} layers to {plate}",
+        "grab a {color} stack and put it on {plate}", "take {color} layers and bring them to {plate}",
+        "carry some {color} layers over to {plate}", "put a {color} stack down on {plate}",
+    ),
+}
+
 # Verbless noun phrases for terse lists ("bs: stack pink 2, plate 1, then home").
 TERSE_TEMPLATES: dict[str, tuple[str, ...]] = {
     "take_layers/color": ("a {color} stack", "{color} layers", "any {color} stack"),
@@ -305,13 +325,6 @@ TERSE_TEMPLATES: dict[str, tuple[str, ...]] = {
     "build_cake/any": ("a cake on {plate}", "cake on {plate}"),
     "cherry_on_cake": ("a cherry on the cake at {plate}", "cherry on {plate}"),
     "collect_cherries/count": ("{count} cherries from {support}", "{count} cherries at {support}"),
-    "collect_cherries/nosupport": (
-        "collect some cherries", "grab a few cherries", "pick up some cherries", "get cherries", "collect cherries",
-        "gather some cherries", "go get cherries",
-    ),
-    "collect_cherries/nosupport_count": (
-        "collect {count} cherries", "grab {count} cherries", "pick up {count} cherries", "get {count} cherries",
-    ),
     "collect_cherries/plain": ("cherries from {support}", "the cherries at {support}"),
     "collect_cherries/nosupport": ("some cherries", "cherries"),
     "collect_cherries/nosupport_count": ("{count} cherries",),
@@ -333,6 +346,10 @@ ANAPHORA_TEMPLATES: dict[str, tuple[str, ...]] = {
                              "deliver them to our basket", "empty them into the basket"),
     "cake_after_takes": ("turn them into a legendary cake on {plate}", "make a legendary cake of them on {plate}",
                          "stack them into a legendary cake on {plate}"),
+    "deliver_after_take": ("put it on {plate}", "put them on {plate}", "place it on {plate}", "bring it to {plate}",
+                           "drop it on {plate}", "set it down on {plate}", "take it to {plate}", "deliver it to {plate}",
+                           "move it to {plate}", "put it down on {plate}", "bring them over to {plate}",
+                           "carry it to {plate}"),
     "anycake_after_takes": ("build a cake on {plate} out of them", "put them down as a cake on {plate}",
                             "use them for a cake on {plate}"),
 }
@@ -347,7 +364,7 @@ TEAM_SENTENCES: tuple[str, ...] = ("we are the {team} team today.", "{team} team
                                    "{team} side this match.", "we play {team}.", "our colour is {team}.")
 _IRREGULAR = {"go": "goes", "do": "does", "have": "has", "be": "is"}
 VERBS_3RD_OK = frozenset("""take grab pick get collect fetch load go bring build make restack assemble put stack create
-place drop set deliver leave add top finish crown suck gather harvest fill empty deposit dump steal move snatch drive
+place drop set deliver carry leave add top finish crown suck gather harvest fill empty deposit dump steal move snatch drive
 head navigate travel return come park do perform show wear estimate announce tell predict say give declare wait pause
 hold stay sleep stand idle visit roll pass try keep attempt end guess report stop work turn use""".split())
 

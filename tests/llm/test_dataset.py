@@ -38,3 +38,26 @@ def test_family_split_keeps_a_quarter_for_test() -> None:
     train, test = family_split("go_to", 12, seed=0)
     assert len(test) == 3 and len(train) == 9 and not set(train) & set(test)
     assert family_split("x", 2, seed=0) == ([0, 1], [])
+
+
+def test_taking_layers_to_a_plate_is_said_as_one_phrase_or_with_it_and_means_take_then_place() -> None:
+    """"put brown stack 1 on plate 3" / "take brown stack 1 and put it on plate 3": take_layers, then
+    build_cake of any recipe on that plate (before session 9 such orders were read as a cherry or a go_to)."""
+    samples = generate_samples(DatasetConfig(n_samples=600, seed=2))
+    families = {f.split("#")[0] for s in samples for f in s["families"]}  # type: ignore[union-attr]
+    assert {"deliver/stack", "deliver/color", "deliver_after_take"} <= families
+    seen = 0
+    for s in samples:
+        if not any(f.startswith(("deliver/", "deliver_after_take")) for f in s["families"]):  # type: ignore[union-attr]
+            continue
+        tasks = s["tasks"]  # type: ignore[assignment]
+        pairs = [(a, b) for a, b in zip(tasks, tasks[1:])  # type: ignore[arg-type]
+                 if a["type"] == "take_layers" and b["type"] == "build_cake" and a["robot"] == b["robot"]
+                 and b["params"]["recipe"] == "any"]
+        assert pairs, s["command"]
+        plate_said = [b["params"]["plate"].split("_")[1] for _, b in pairs]
+        assert any(n in str(s["command"]) or w in str(s["command"]).lower()
+                   for n in plate_said for w in ("one", "two", "three", "four", "five", "first", "second",
+                                                 "third", "fourth", "fifth")), s["command"]
+        seen += 1
+    assert seen > 30
