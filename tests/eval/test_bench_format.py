@@ -118,3 +118,11 @@ def test_shipped_tasks_fit_what_two_robots_can_do(bench):
             assert sum(t.type == "take_layers" for t in mine) <= 3, item.id
             legendary = sum(t.type == "build_cake" and t.recipe == "legendary" for t in mine)
             assert legendary <= 3, item.id
+
+
+def test_shipped_operator_orders_load_and_include_orders_to_take_a_stack_to_a_plate():
+    items = load_bench(shipped_bench_path("operators"))
+    assert len(items) == 37 and len({i.command for i in items}) == 37
+    deliver = [i for i in items if [t.type for t in i.tasks][:2] == ["take_layers", "build_cake"]]
+    assert len(deliver) >= 12
+    assert sum(t.type == "go_to" for i in items for t in i.tasks) >= 12  # going to a stack is not taking it
