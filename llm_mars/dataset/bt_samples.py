@@ -18,9 +18,9 @@ import numpy as np
 from ..llm.program import (COLORS, N_PLATES, N_STACKS, N_WAYPOINTS, ROBOTS, SUPPORTS, Item, Program, Task, Wrapper,
                            format_program)
 from .paraphrase import (ANAPHORA_TEMPLATES, ANY_TEMPLATES, CLOSERS, CONTEXT_SENTENCES, CONTINUE_3RD_TEMPLATES,
-                         CONTINUE_TEMPLATES, DELIVER_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES, SUBJECT_3RD_TEMPLATES,
-                         SUBJECT_TEMPLATES, TASK_TEMPLATES, TEAM_SENTENCES, TERSE_TEMPLATES, WRAPPER_TEMPLATES,
-                         Phraser, third_person)
+                         CONTINUE_TEMPLATES, DELIVER_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES,
+                         SUBJECT_3RD_TEMPLATES, SUBJECT_TEMPLATES, TASK_TEMPLATES, TEAM_SENTENCES, TERSE_TEMPLATES,
+                         WRAPPER_TEMPLATES, Phraser, third_person)
 
 STAGE_ID = 701  # rng stream of this generator: np.random.default_rng([seed, STAGE_ID, split])
 
@@ -109,10 +109,11 @@ def _chunk(rng: np.random.Generator, robot: str, left: int, chunk: int) -> list[
     kind = kinds[int(rng.integers(len(kinds)))]
     if kind == "deliver":  # take layers and put them down as a cake ("bring brown stack 1 to plate 3")
         take = _sample_task(rng, "take_layers", robot)
-        cake = Task(robot, "build_cake", {"plate": f"plate_{int(rng.integers(1, N_PLATES + 1))}", "recipe": "any"})
+        plate = f"plate_{int(rng.integers(1, N_PLATES + 1))}"
+        cake = Task(robot, "build_cake", {"plate": plate, "recipe": "any"})
         out = [Clause(robot, take, None, chunk), Clause(robot, cake, "deliver", chunk)]
         if left >= 3 and rng.random() < 0.3:  # "... and put a cherry on it"
-            out.append(Clause(robot, Task(robot, "cherry_on_cake", {"plate": cake.params["plate"]}), "cherry", chunk))
+            out.append(Clause(robot, Task(robot, "cherry_on_cake", {"plate": plate}), "cherry", chunk))
         return out
     if kind == "run":
         t0 = _sample_task(rng, RUN_TYPES[int(rng.integers(len(RUN_TYPES)))], robot)

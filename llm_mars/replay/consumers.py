@@ -103,8 +103,9 @@ class ReplayResult:
                 f"{derived} derived, {self.sim_span_s:.1f} s of match in {self.wall_s:.2f} s "
                 f"({self.realtime_factor:.0f}x real time)")
         if self.cut_at_ns is not None:
+            ended = "the replay and its check ended" if self.verified else "the replay ended"
             head += (f"\nthe log was cut (a crash, or a partial copy): every topic is complete up to "
-                     f"{self.cut_at_ns / NS_PER_S:.3f} s, where the replay{' and its check' if self.verified else ''} ended")
+                     f"{self.cut_at_ns / NS_PER_S:.3f} s, where {ended}")
         if not self.verified:
             return head
         if self.divergence is None:
@@ -224,8 +225,8 @@ def _replay(
     cut_at_ns = reader.complete_until_ns()
     if cut_at_ns is not None and (end_ns is None or end_ns > cut_at_ns + 1):
         if start_ns is not None and start_ns > cut_at_ns:
-            raise ReplayError(f"{log_path}: the log was cut; every topic is complete up to {cut_at_ns / NS_PER_S:.3f} s "
-                              f"only, before the window's start ({start_s} s)")
+            raise ReplayError(f"{log_path}: the log was cut; every topic is complete up to "
+                              f"{cut_at_ns / NS_PER_S:.3f} s only, before the window's start ({start_s} s)")
         end_ns = cut_at_ns + 1
     else:
         cut_at_ns = None
