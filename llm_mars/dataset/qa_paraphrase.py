@@ -114,6 +114,20 @@ KERNELS: dict[tuple[str, str], Kernel] = {
         ("the status of {robot}'s tree{when}", "whether {robot}'s plan is finished{when}",
          "how {robot}'s tree is doing{when}"),
         ("{robot} tree status{when}?", "{robot}'s plan{when}?", "status of {robot}'s tree{when}?")),
+    ("count", "cakes_placed"): (
+        ("How many cakes has {robot} placed{when}?", "How many cakes did {robot} put down{when}?",
+         "How many cakes has {robot} delivered{when}?", "How many cakes of any kind did {robot} place{when}?",
+         "How many cakes are by {robot}{when}?", "How many cakes stand on plates thanks to {robot}{when}?"),
+        ("how many cakes {robot} has placed{when}", "the number of cakes {robot} put down{when}",
+         "how many cakes {robot} placed in all{when}"),
+        ("{robot} cakes placed{when}?", "cakes by {robot}{when}?", "{robot}, total cakes{when}?")),
+    ("state", "plate"): (
+        ("What is on {plate}{when}?", "What stands on {plate}{when}?", "Which cakes are on {plate}{when}?",
+         "What did {robot} leave on {plate}{when}?", "What has {robot} built on {plate}{when}?",
+         "What cake did {robot} put on {plate}{when}?", "Is there a cake on {plate}{when}?"),
+        ("what is on {plate}{when}", "which cakes sit on {plate}{when}", "what {robot} put on {plate}{when}",
+         "what kind of cake is on {plate}{when}"),
+        ("{plate} contents{when}?", "cakes on {plate}{when}?", "{robot}, what's on {plate}{when}?")),
     ("state", "estimate"): (
         ("What score did {robot} announce{when}?", "What estimate did {robot} give{when}?",
          "Which score estimate has {robot} announced{when}?", "What did {robot} predict for our score{when}?",

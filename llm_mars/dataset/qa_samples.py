@@ -35,7 +35,7 @@ from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..qa.context import contexts_at
 from ..qa.grader import truth
 from ..qa.query_text import query_text
-from ..qa.questions import Query
+from ..qa.questions import PLATE_NUMBERS, Query, who_and_when
 from ..qa.synthetic import synthetic_match
 from .qa_paraphrase import paraphrase
 
@@ -56,6 +56,10 @@ BLIND_FAMILIES = ("D", "E", "F")  # data/qa_family_<letter>.json, each written b
 # W: team questions with "we" or no subject ("How many cherries did we put in the basket?"), drawn for team
 # points only; without them a question naming no robot read as one about the score (session 8).
 TRAINING_FILE_FAMILIES = ("T", "U", "W")
+# Question types added after D, E, F, T and U were written (session 10: "How many cakes have we placed?",
+# "What is on plate 3?"); those families do not word them, so such a draw is asked with a family of the same
+# split (C for a held-out one, P for a training one). W words both.
+ADDED_TYPES: frozenset[str] = frozenset({"count.cakes_placed", "state.plate"})
 FILE_FAMILIES = BLIND_FAMILIES + TRAINING_FILE_FAMILIES
 FAMILY_WEIGHTS: dict[str, float] = {"A": 0.12, "B": 0.12, "P": 0.2, "T": 0.12, "U": 0.12, "W": 0.2,
                                     "C": 0.12}  # one in eight held out; W for team points only (~7 %)
@@ -106,6 +110,10 @@ FAMILIES: dict[tuple[str, str], Families] = {
         ("How many actions of {robot} failed{when}?", "How many failures has {robot} had{when}?"),
         ("Number of failed actions for {robot}{when}?", "{robot}: failure count{when}?"),
         ("How often did an action of {robot} fail{when}?", "Tell me how many times {robot} failed{when}.")),
+    ("count", "cakes_placed"): (
+        ("How many cakes has {robot} placed{when}?", "How many cakes did {robot} put on our plates{when}?"),
+        ("Number of cakes placed by {robot}{when}?", "{robot}: how many cakes on plates{when}?"),
+        ("Count the cakes {robot} has put down{when}.", "Tell me how many cakes {robot} delivered{when}.")),
     ("state", "at_base"): (
         ("Is {robot} at base{when}?", "Is {robot} in the home zone{when}?"),
         ("Has {robot} reached the end zone{when}?", "{robot} back at base{when}?"),
@@ -122,6 +130,10 @@ FAMILIES: dict[tuple[str, str], Families] = {
         ("What score did {robot} announce{when}?", "What estimate did {robot} announce{when}?"),
         ("{robot}: announced estimate{when}?", "Which score estimate did {robot} give{when}?"),
         ("Tell me the score {robot} predicted{when}.", "What did {robot} guess our score would be{when}?")),
+    ("state", "plate"): (
+        ("What is on {plate}{when}?", "What did {robot} put on {plate}{when}?"),
+        ("{plate}: which cakes{when}?", "What cake is on {plate}{when}?"),
+        ("Tell me what stands on {plate}{when}.", "What has {robot} placed on {plate}{when}?")),
     ("location", "robot"): (
         ("Where is {robot}{when}?", "Where was {robot}{when}?"),
         ("{robot}: position{when}?", "What is the location of {robot}{when}?"),
@@ -175,6 +187,7 @@ ROBOT_SAYINGS: dict[str, tuple[str, ...]] = {
     "opponent_2": ("opponent 2", "opponent_2", "the second opponent"),
 }
 TEAM_SAYINGS: tuple[str, ...] = ("the team", "our team")
+PLATE_SAYINGS: tuple[str, ...] = ("plate {n}", "plate {n}", "plate #{n}", "our plate {n}", "plate_{n}")
 TIME_FORMS: tuple[str, ...] = (" at {t} s", " at {t} seconds", " at t={t}", " after {t} s", " {t} seconds in")
 TEAM_ONLY: frozenset[tuple[str, str]] = frozenset({("compare", "any")})
 COLORS: tuple[str, ...] = ("brown", "yellow", "pink")
@@ -281,6 +294,11 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     letter = _family(rng) if family is None else family
     if letter == "W" and not (team_ctx and blind_family("W").get(f"{kind}.{subject}")):
         letter = "P"  # W words team questions only, and not every kind (comparisons name both robots)
+    elif letter in FILE_FAMILIES and letter != "W" and f"{kind}.{subject}" in ADDED_TYPES:
+        if family is not None:  # an evaluation of this family: one of its own types instead
+            subject = str(_pick(rng, [s for k, s in keys if k == kind and f"{k}.{s}" not in ADDED_TYPES]))
+        else:
+            letter = "C" if SPLIT_OF_FAMILY[letter] == "test" else "P"
     template: str | None = None
     if letter in "ABC":
         template = str(_pick(rng, FAMILIES[(kind, subject)]["ABC".index(letter)]))
@@ -301,6 +319,9 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     elif subject == "part":
         param = str(_pick(rng, tuple(SCORE_PART_WORDS)))
         slots["part"] = SCORE_PART_WORDS[param]
+    elif kind == "state" and subject == "plate":
+        param = str(_pick(rng, PLATE_NUMBERS))
+        slots["plate"] = str(_pick(rng, PLATE_SAYINGS)).format(n=param)
     elif subject == "opponent" and kind == "location":
         param = str(_pick(rng, ("opponent_1", "opponent_2")))
         slots["opp"] = str(_pick(rng, ROBOT_SAYINGS[param]))
@@ -316,14 +337,24 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
             template = str(_pick(rng, blind_family(letter)[f"{kind}.{q_subject if kind == 'compare' else subject}"]))
         question = str(template).format(**slots)
     question = question[:1].upper() + question[1:]
-    q_robot = robot if kind not in ("score", "compare") and subject != "opponent" else None
-    query = Query(kind, q_subject, q_robot, at_s, param)
+    query = Query(kind, q_subject, query_robot(kind, subject, robot, question), at_s, param)
     answer = truth(query, ctx).sentence
     return {"context": ctx.to_xml(), "question": question, "answer": answer, "query": query_text(kind, q_subject, param),
             "kind": kind,
             "subject": q_subject, "family": f"{kind}.{subject}.{letter}", "split": SPLIT_OF_FAMILY[letter],
             "robot": robot, "at_s": round(t_ns / NS_PER_S, 1), "when_named": at_s is not None, "match": match_id,
             "param": param, "new_wording": template is not None and _normal_template(template) not in training_templates()}
+
+
+def query_robot(kind: str, subject: str, context_robot: str | None, question: str) -> str | None:
+    """The robot a sample's query is about: the context's, but none for the team's and opponents' facts,
+    and for a plate (a team fact) the robot the question names, if any ("What did the samurai put on
+    plate 1?")."""
+    if kind in ("score", "compare") or subject == "opponent":
+        return None
+    if (kind, subject) == ("state", "plate"):
+        return who_and_when(question)[0]
+    return context_robot
 
 
 def sample_times(records: Sequence[Record], rng: np.random.Generator, cfg: QAConfig) -> list[int]:

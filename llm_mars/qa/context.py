@@ -28,7 +28,8 @@ from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..sim.field import LEGENDARY_RECIPE, load_field, other_team
 from ..sim.scoring import in_home_zone
 from . import conventions as cv
-from .facts import COLORS, SCORE_KEYS, ActionRef, Failure, OpponentFacts, QAContext, RobotFacts, TeamFacts
+from .facts import (COLORS, SCORE_KEYS, ActionRef, Failure, OpponentFacts, PlateCake, QAContext, RobotFacts,
+                    TeamFacts)
 
 OPPONENTS: tuple[str, ...] = ("opponent_1", "opponent_2")
 MAX_FAILURES = 2  # failures written per robot (the latest)
@@ -117,6 +118,7 @@ class QAState:
     opponents: dict[str, _Opponent] = field(default_factory=lambda: {o: _Opponent() for o in OPPONENTS})
     holder: dict[str, str] = field(default_factory=dict)  # element -> robot holding it
     on_plates: dict[str, tuple[str, float, float, int, str | None]] = field(default_factory=dict)
+    on_cakes: dict[str, tuple[str, float, float]] = field(default_factory=dict)  # cherry -> (plate, x, y)
     basket: dict[str, int] = field(default_factory=lambda: {"blue": 0, "green": 0})
     scores: dict[str, tuple[int, dict[str, int]]] = field(default_factory=dict)
     poses: PoseThinner = field(default_factory=PoseThinner)
@@ -322,6 +324,7 @@ class QAContextBuilder:
         else:
             s.holder.pop(ev.element_id, None)
         s.on_plates.pop(ev.element_id, None)
+        s.on_cakes.pop(ev.element_id, None)
         r = s.robots.get(who) if who is not None else None
         if ev.change in cv.TAKEN:
             if r is not None and ev.kind == "cherry" and (ev.place or "").startswith("support_"):
@@ -331,6 +334,8 @@ class QAContextBuilder:
                 r.steals.add(ev.t_ns)
         elif ev.change in cv.PLACED and ev.kind == "layer" and (ev.place or "").startswith("plate_"):
             s.on_plates[ev.element_id] = (ev.place or "", ev.x_m, ev.y_m, s.seq, who)
+        elif ev.change in cv.ON_CAKE and ev.kind == "cherry" and (ev.place or "").startswith("plate_"):
+            s.on_cakes[ev.element_id] = (ev.place or "", ev.x_m, ev.y_m)
         elif ev.change in cv.IN_BASKET:
             team = (ev.place or "").rsplit("_", 1)[-1]
             if team in s.basket:
@@ -378,7 +383,8 @@ class QAContextBuilder:
         if robot is not None and robot not in s.robots:
             raise UnknownRobotError(f"no QA context for robot {robot!r}; ours: {', '.join(s.robots)}")
         t_ns = at_ns if at_ns is not None else s.last_ns
-        cakes = _cakes(s)
+        plates = _plate_cakes(s)
+        cakes = [(c.by, c.layers == LEGENDARY_RECIPE) for c in plates]
         names = [robot] if robot is not None else list(OUR_ROBOTS)
         robots = tuple(self._robot_facts(s, n, cakes, robot is not None, at_ns) for n in names)
         ours = s.scores.get(s.team, (0, {}))
@@ -398,7 +404,8 @@ class QAContextBuilder:
         opponents = tuple(self._opponent_facts(s, o) for o in OPPONENTS if s.opponents[o].seen
                           or s.opponents[o].collisions)
         return QAContext(_s(s, t_ns), s.team, s.ended, ours[0], theirs[0],
-                         {k: int(ours[1].get(k, 0)) for k in SCORE_KEYS}, robots, opponents, robot, team)
+                         {k: int(ours[1].get(k, 0)) for k in SCORE_KEYS}, robots, opponents, robot, team,
+                         tuple(plates))
 
     def _robot_facts(self, s: QAState, name: str, cakes: list[tuple[str | None, bool]], with_tree: bool,
                      at_ns: int | None = None) -> RobotFacts:
@@ -445,13 +452,13 @@ class QAContextBuilder:
         return OpponentFacts(name, o.seen, nearest_place(x, y, s.team), _s(s, t), o.collisions)
 
 
-def _cakes(s: QAState) -> list[tuple[str | None, bool]]:
-    """Cakes standing on our plates: (robot that placed the top layer, legendary?)."""
+def _plate_cakes(s: QAState) -> list[PlateCake]:
+    """Cakes standing on our plates, by plate, each in the order its first layer was put down."""
     by_plate: dict[str, list[tuple[str, tuple[str, float, float, int, str | None]]]] = {}
     for el, rest in s.on_plates.items():
         if rest[0].startswith(f"plate_{s.team}_"):
             by_plate.setdefault(rest[0], []).append((el, rest))
-    out: list[tuple[str | None, bool]] = []
+    out: list[PlateCake] = []
     for plate in sorted(by_plate):
         clusters: list[list[tuple[str, tuple[str, float, float, int, str | None]]]] = []
         for el, rest in sorted(by_plate[plate], key=lambda e: e[1][3]):
@@ -462,8 +469,11 @@ def _cakes(s: QAState) -> list[tuple[str | None, bool]]:
             else:
                 clusters.append([(el, rest)])
         for c in clusters:
-            colors = tuple(cv.layer_color(el) for el, _ in c)
-            out.append((c[-1][1][4], colors == LEGENDARY_RECIPE))
+            x, y = c[0][1][1], c[0][1][2]
+            cherry = any(p == plate and math.hypot(cx - x, cy - y) <= cv.SAME_CAKE_RADIUS_M
+                         for p, cx, cy in s.on_cakes.values())
+            colors = tuple(cv.layer_color(el) or "unknown" for el, _ in c)
+            out.append(PlateCake(relative_text(plate, s.team), colors, cherry, c[-1][1][4]))
     return out
 
 

@@ -5,6 +5,7 @@ one decimal), one fact per line, so a small model reads rather than counts:
 
     <qa t="40.0" team="blue" match="running">
     <score total="23" opponent="8" cake_layers="9" legendary="4" .../>
+    cake: plate_1 layers brown yellow pink cherry yes by black_samurai
     <robot name="orange_shogun">
     <tree>Sequence(CollectCherries support_north, FillBasket, ReturnHome)</tree>
     <status tree="running" succeeded="1" failed="0"/>
@@ -125,6 +126,16 @@ class TeamFacts:
 
 
 @dataclass(frozen=True)
+class PlateCake:
+    """A cake standing on one of our plates (team-relative name, "plate_1")."""
+
+    plate: str
+    layers: tuple[str, ...]  # colours, bottom first
+    cherry: bool = False
+    by: str | None = None  # the robot that put its top layer down
+
+
+@dataclass(frozen=True)
 class QAContext:
     t_s: float
     team: str
@@ -136,6 +147,7 @@ class QAContext:
     opponents: tuple[OpponentFacts, ...]
     focus: str | None  # the robot asked about, None: the team
     team_facts: TeamFacts | None = None  # team contexts only
+    plates: tuple[PlateCake, ...] = ()  # cakes on our plates, by plate then in the order they were put down
 
     def robot(self, name: str) -> RobotFacts | None:
         return next((r for r in self.robots if r.name == name), None)
@@ -151,6 +163,9 @@ class QAContext:
         if self.team_facts is not None:
             tf = self.team_facts
             lines.append(f"team: {_results(tf, tf.at_base, tf.funny_action, tf.estimate)}")
+        for c in self.plates:
+            layers = " ".join(c.layers)
+            lines.append(f"cake: {c.plate} layers {layers} cherry {_yn(c.cherry)} by {_opt(c.by)}")
         for r in self.robots:
             lines += _robot_lines(r)
         for o in self.opponents:
@@ -307,6 +322,7 @@ def _parse(root: XmlElement) -> QAContext:
     score, opp, breakdown = 0, 0, {k: 0 for k in SCORE_KEYS}
     opponents: list[OpponentFacts] = []
     team: TeamFacts | None = None
+    plates: list[PlateCake] = []
     for key, w in _lines(root.text):
         if key == "match":
             t_s, ended, team_name = float(w[1]), w[2] == "ended", w[4]
@@ -316,6 +332,10 @@ def _parse(root: XmlElement) -> QAContext:
             breakdown = {k: int(p[SCORE_ATTRS[k]]) for k in SCORE_KEYS}
         elif key == "team":
             team = TeamFacts(**_result_kw(_pairs(w)))  # type: ignore[arg-type]
+        elif key == "cake":
+            i, j = w.index("cherry"), w.index("by")
+            by = None if w[j + 1] == "none" else w[j + 1]
+            plates.append(PlateCake(w[0], tuple(w[2:i]), w[i + 1] == "yes", by))
         elif key == "opponent":
             p = _pairs(w[1:])
             opponents.append(OpponentFacts(w[0], int(p["seen"]), p.get("place"), _f(p.get("t")),
@@ -328,4 +348,5 @@ def _parse(root: XmlElement) -> QAContext:
             raise ValueError(f"unknown element <{c.tag}> in <qa>")
         robots.append(_parse_robot(c))
     focus = robots[0].name if len(robots) == 1 and team is None else None
-    return QAContext(t_s, team_name, ended, score, opp, breakdown, tuple(robots), tuple(opponents), focus, team)
+    return QAContext(t_s, team_name, ended, score, opp, breakdown, tuple(robots), tuple(opponents), focus,
+                     team, tuple(plates))

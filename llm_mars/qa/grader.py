@@ -19,7 +19,8 @@ import re
 from dataclasses import dataclass
 
 from ..msgs.base import OUR_ROBOTS
-from .facts import COLORS, ActionRef, QAContext, RobotFacts, TeamFacts
+from ..sim.field import LEGENDARY_RECIPE
+from .facts import COLORS, ActionRef, PlateCake, QAContext, RobotFacts, TeamFacts
 from .questions import COUNT_SUBJECTS, Query, QuestionError
 from .vocab import (
     ACTION_WORDS, STATUS_WORDS, Fact, extract_facts, number_key, place_words, places_in, polarity_of, robot_words,
@@ -143,7 +144,32 @@ def truth_count(q: Query, ctx: QAContext) -> Truth:
     return Truth(q.kind, q.subject, (_n(n),), tuple(allowed), _cap(sentence))
 
 
+def _cake_words(c: PlateCake) -> str:
+    """"brown, yellow, pink (legendary) with a cherry, put there by Black Samurai"."""
+    recipe = " (legendary)" if c.layers == LEGENDARY_RECIPE else ""
+    cherry = " with a cherry" if c.cherry else ""
+    by = f", put there by {robot_words(c.by)}" if c.by else ""
+    return f"{', '.join(c.layers)} from the bottom{recipe}{cherry}{by}"
+
+
+def truth_plate(q: Query, ctx: QAContext) -> Truth:
+    """What stands on one of our plates: its cakes, layers bottom first, cherries, who put them there."""
+    plate = f"plate_{q.param or '1'}"
+    cakes = [c for c in ctx.plates if c.plate == plate]
+    allowed: list[Fact] = [("place", plate)] + _time_facts(q, ctx) + ([("robot", q.robot)] if q.robot else [])
+    allowed += [("robot", c.by) for c in cakes if c.by] + [("color", x) for c in cakes for x in c.layers]
+    where = place_words(plate)
+    if not cakes:
+        return Truth(q.kind, q.subject, (_n(0),), tuple(allowed),
+                     f"{_when(q, ctx)}there is no cake on {where}.")
+    said = "; ".join(_cake_words(c) for c in cakes)
+    return Truth(q.kind, q.subject, (_n(len(cakes)),), tuple(allowed),
+                 f"{_when(q, ctx)}{where} has {len(cakes)} {_noun(len(cakes), 'cakes')}: {said}.")
+
+
 def truth_state(q: Query, ctx: QAContext) -> Truth:
+    if q.subject == "plate":
+        return truth_plate(q, ctx)
     who, robots, who_facts = _subject(q, ctx)
     team = ctx.team_facts if len(robots) > 1 else None
     allowed = who_facts + _time_facts(q, ctx)

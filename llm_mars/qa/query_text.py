@@ -4,6 +4,7 @@ The qa adapter does not write the answer sentence. It reads the operator's
 question into a query,
 
     "How many cherries did the shogun pick up at 40 s?"  ->  count cherries collected
+    "What did Black Samurai put on plate 1?"              ->  state plate 1
     "Where was opponent 2 last seen?"                     ->  location opponent 2
     "Who has more collisions, samurai or shogun?"         ->  compare collisions
 
@@ -21,7 +22,8 @@ Who is asked about and when come from the question's names and times
 from __future__ import annotations
 
 from .facts import COLORS
-from .questions import COMPARE_SUBJECTS, COUNT_SUBJECTS, SCORE_PARTS, Query, QuestionError, who_and_when
+from .questions import (COMPARE_SUBJECTS, COUNT_SUBJECTS, PLATE_NUMBERS, SCORE_PARTS, Query, QuestionError,
+                        who_and_when)
 
 # Every word below is a word of the shipped tokenizer (a test checks it), so a query is
 # a handful of whole tokens.
@@ -48,6 +50,7 @@ def _all_queries() -> dict[Key, str]:
         else:
             out[("count", s, None)] = f"count {_SUBJECT_WORDS[s]}"
     out.update({("state", s, None): f"state {w}" for s, w in _STATE_WORDS.items()})
+    out.update({("state", "plate", n): f"state plate {n}" for n in PLATE_NUMBERS})
     out[("location", "robot", None)] = "location robot"
     out.update({("location", "opponent", o): f"location opponent {w}" for o, w in _OPPONENT_WORDS.items()})
     out[("why_failed", "last_failure", None)] = "why failed"
@@ -61,6 +64,8 @@ def _all_queries() -> dict[Key, str]:
 
 
 QUERIES: dict[Key, str] = _all_queries()
+_WITH_PARAM = frozenset({("count", "color_layers"), ("score", "part"), ("location", "opponent"),
+                         ("state", "plate")})
 _BY_TEXT: dict[str, Key] = {text: key for key, text in QUERIES.items()}
 # Kinds about the team or an opponent, never about the robot the question may name.
 _TEAM_KINDS = frozenset({"score", "compare"})
@@ -68,8 +73,7 @@ _TEAM_KINDS = frozenset({"score", "compare"})
 
 def query_text(kind: str, subject: str, param: str | None = None) -> str:
     """The words of a query ("count layers pink"); raises QuestionError for a query there is none of."""
-    key = (kind, subject, param if (kind, subject) in {("count", "color_layers"), ("score", "part"),
-                                                        ("location", "opponent")} else None)
+    key = (kind, subject, param if (kind, subject) in _WITH_PARAM else None)
     if key not in QUERIES:
         raise QuestionError(f"no query for kind {kind!r}, subject {subject!r}, param {param!r}")
     return QUERIES[key]

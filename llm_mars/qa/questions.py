@@ -2,7 +2,8 @@
 
 Kinds (what an operator asks about a match):
   count      how many of something (cherries held, cakes placed, collisions ...)
-  state      yes/no or status facts (at base, funny action, tree status, announced estimate)
+  state      yes/no or status facts (at base, funny action, tree status, announced estimate),
+             and what stands on one of our plates (param: the plate's number)
   location   where a robot is (ours: estimated pose; opponents: where last seen)
   why_failed why an action failed (the failure's reason and time)
   doing      what a robot is doing now, or was doing at a time
@@ -23,9 +24,10 @@ from .vocab import robots_in
 KINDS: tuple[str, ...] = ("count", "state", "location", "why_failed", "doing", "score", "next", "compare")
 COUNT_SUBJECTS: tuple[str, ...] = (
     "cherries_held", "layers_held", "color_layers", "sorted_cakes", "unsorted_cakes", "cherries_collected",
-    "cherries_in_basket", "cakes_stolen", "collisions", "failures",
+    "cherries_in_basket", "cakes_stolen", "collisions", "failures", "cakes_placed",
 )
-STATE_SUBJECTS: tuple[str, ...] = ("at_base", "funny_action", "tree_status", "estimate")
+STATE_SUBJECTS: tuple[str, ...] = ("at_base", "funny_action", "tree_status", "estimate", "plate")
+PLATE_NUMBERS: tuple[str, ...] = ("1", "2", "3", "4", "5")  # our plates, as trees and operators name them
 SCORE_SUBJECTS: tuple[str, ...] = ("total", "part", "opponent")
 COMPARE_SUBJECTS: tuple[str, ...] = (
     "cherries_collected", "sorted_cakes", "cakes_placed", "collisions", "cherries_held", "layers_held",
@@ -40,7 +42,8 @@ class QuestionError(ValueError):
 @dataclass(frozen=True)
 class Query:
     """What a question asks: kind, subject, about whom (None: the team), at what match time, a parameter
-    (a colour for color_layers, a score part for score/part, an opponent's name for location)."""
+    (a colour for color_layers, a score part for score/part, an opponent's name for location, a plate's
+    number for state/plate)."""
 
     kind: str
     subject: str
@@ -68,6 +71,8 @@ _BASE = re.compile(r"\bhome\b|\bbase\b|\bend zone\b")
 _FUNNY = re.compile(r"\bfunny\b|\bdisguise")
 _TREE = re.compile(r"\btree\b|\bplan\b|\bmission\b|\bprogram\b")
 _COUNT = re.compile(r"\bhow many\b|\bnumber of\b|\bcount\b|\bhow often\b|\btimes\b")
+# "plate 3", "plate #3", "plate_3"; not an opponent's plate (the context has facts about ours only).
+_PLATE = re.compile(r"(?<!opponent )(?<!their )(?<!opponent's )\bplate\s*#?\s*([1-5])\b")
 _MORE = re.compile(r"\bmore\b|\bmost\b|\bfewer\b|\bless\b|\bbetter\b|\bhigher\b|\bahead\b")
 
 
@@ -87,12 +92,15 @@ def _count_subject(low: str) -> tuple[str, str | None] | None:
         return "collisions", None
     if re.search(r"\bfail\w*", low):
         return "failures", None
-    if re.search(r"\bsteal\w*|\bstole\w*|\bstolen\b", low):
+    if re.search(r"\bsteal\w*|\bstole\w*|\bstolen\b", low) or re.search(  # or taking from them
+            r"\b(?:take|took|taken|grab\w*|snatch\w*)\b.{0,30}\b(?:opponent\w*|their|other team|enemy)\b",
+            low):
         return "cakes_stolen", None
     if re.search(r"\blayers?\b", low):  # before cakes: "cake layers" are layers
         return ("color_layers", color.group(1)) if color else ("layers_held", None)
     if re.search(r"\bcakes?\b", low):
-        if re.search(r"\bunsorted\b|\bnon-legendary\b|\bnot legendary\b|\bordinary\b|\bplain\b|\bmixed\b", low):
+        if re.search(r"\bunsorted\b|\bnon-legendary\b|\bnot legendary\b|n't legendary\b|\bordinary\b|"
+                     r"\bplain\b|\bmixed\b", low):
             return "unsorted_cakes", None
         if re.search(r"\bsorted\b|\blegendary\b|\brecipe\b", low):
             return "sorted_cakes", None
@@ -140,6 +148,9 @@ def parse_question(text: str) -> Query:
         return Query("location", "robot", robot, at_s)
     if _ESTIMATE.search(low):
         return Query("state", "estimate", robot, at_s)
+    plate = _PLATE.search(low)
+    if plate and not _SCORE.search(low):  # "What is on plate 3?", "What did the samurai put on plate 1?"
+        return Query("state", "plate", robot, at_s, plate.group(1))
     if _SCORE.search(low):
         if re.search(r"\bopponent\w*|\btheir\b|\bother team\b|\benemy\b|\bthey\b", low):
             return Query("score", "opponent", None, at_s)
@@ -149,7 +160,7 @@ def parse_question(text: str) -> Query:
         return Query("doing", "now", robot, at_s)
     if _COUNT.search(low):
         subject = _count_subject(low)
-        if subject is None or subject[0] == "cakes_placed":
+        if subject is None:
             raise QuestionError(f"how many of what? {text!r} names nothing countable "
                                 f"({', '.join(COUNT_SUBJECTS)})")
         return Query("count", subject[0], robot, at_s, subject[1])
@@ -160,7 +171,7 @@ def parse_question(text: str) -> Query:
     if _TREE.search(low) or re.search(r"\bfinish\w*|\bdone\b|\bsucceed\w*|\bstatus\b|\bstill running\b", low):
         return Query("state", "tree_status", robot, at_s)
     subject = _count_subject(low)
-    if subject is not None and subject[0] != "cakes_placed":
+    if subject is not None:
         return Query("count", subject[0], robot, at_s, subject[1])
     raise QuestionError(f"cannot tell what {text!r} asks; ask about counts, states, locations, failures, "
                         f"what a robot is doing or does next, the score, or compare the robots")

@@ -4,10 +4,11 @@ import pytest
 
 from llm_mars.consumers import fold
 from llm_mars.llm.program import tokenize_words
-from llm_mars.msgs import ActionOutcome, RunStarted, WheelOdometry
-from llm_mars.log.record import make_record
+from llm_mars.msgs import ActionOutcome, ElementChanged, RunStarted, WheelOdometry
+from llm_mars.log.record import Record, make_record
 from llm_mars.qa.context import QAContextBuilder, UnknownRobotError, build_context, contexts_at, relative_text
-from llm_mars.qa.facts import ActionRef, ContextFormatError, QAContext
+from llm_mars.qa.facts import ActionRef, ContextFormatError, PlateCake, QAContext
+from llm_mars.qa.reference import REFERENCE
 from llm_mars.qa.synthetic import synthetic_match
 from tests.qa.records import S, hand_match
 
@@ -68,8 +69,12 @@ def test_xml_round_trips_and_stays_short():
                 ctx = build_context(records, robot, at)
                 text = ctx.to_xml()
                 assert QAContext.from_xml(text) == ctx
-                # robot context: tree + ~150 tokens of facts; team: two robots without trees
-                assert len(tokenize_words(text)) <= (240 if robot else 300)
+                # robot context: tree + ~150 tokens of facts; team: two robots without trees; and a line
+                # of at most 14 tokens per cake on our plates ("cake: plate_1 layers brown yellow pink ...")
+                cake_lines = [line for line in text.splitlines() if line.startswith("cake:")]
+                assert len(cake_lines) == len(ctx.plates)
+                assert all(len(tokenize_words(line)) <= 14 for line in cake_lines)
+                assert len(tokenize_words(text)) <= (240 if robot else 300) + 14 * len(cake_lines)
 
 
 def test_builder_is_a_pure_consumer_and_contexts_at_matches_build_context():
@@ -129,3 +134,49 @@ def test_poses_are_folded_at_10_hz_and_a_thinned_read_gives_the_same_context():
     assert [r for r in thinned if not r.topic.endswith("/pose_estimate")] == not_poses  # nothing else dropped
     for robot in (None, "black_samurai"):
         assert build_context(records, robot).to_xml() == build_context(thinned, robot).to_xml()
+
+
+
+def _layer_or_cherry(t_s: float, el: str, change: str, place: str, x: float, y: float, robot: str) -> Record:
+    return make_record(ElementChanged(t_ns=int(t_s * S), element_id=el, kind="cherry" if el.startswith("cherry")
+                                      else "layer", change=change, place=place,
+                                      holder=robot if change == "taken" else None, x_m=x, y_m=y, robot=robot))
+
+
+def _with_plates() -> list[Record]:
+    """hand_match, then cakes on our plates 2 (three brown layers, a cherry on top) and 1 (legendary), and a layer
+    on an opponent plate (not ours: no fact)."""
+    extra = [_layer_or_cherry(15, f"layer_brown_2_{k}", "placed", "plate_blue_2", 1.7, 0.3, "orange_shogun")
+             for k in range(3)]
+    extra.append(_layer_or_cherry(15.5, "cherry_north_3", "on_cake", "plate_blue_2", 1.7, 0.3, "orange_shogun"))
+    extra += [_layer_or_cherry(15.8, f"layer_{c}_1_0", "placed", "plate_blue_1", 0.2, 0.4, "black_samurai")
+              for c in ("brown", "yellow", "pink")]
+    extra.append(_layer_or_cherry(15.9, "layer_pink_3_0", "placed", "plate_green_1", 2.8, 0.4, "black_samurai"))
+    return sorted([r for r in hand_match() if r.log_time_ns < 16 * S] + extra, key=lambda r: r.log_time_ns)
+
+
+def test_the_cakes_on_our_plates_are_facts_of_every_context_and_answer_plate_questions():
+    records = _with_plates()
+    for robot in (None, "black_samurai", "orange_shogun"):
+        ctx = build_context(records, robot)
+        assert ctx.plates == (PlateCake("plate_1", ("brown", "yellow", "pink"), False, "black_samurai"),
+                              PlateCake("plate_2", ("brown", "brown", "brown"), True, "orange_shogun"))
+        assert QAContext.from_xml(ctx.to_xml()) == ctx
+        assert "cake: plate_2 layers brown brown brown cherry yes by orange_shogun" in ctx.to_xml()
+    team = build_context(records).to_xml()
+    assert REFERENCE(team, "What is on plate 1?") == (
+        "Plate 1 has 1 cake: brown, yellow, pink from the bottom (legendary), put there by Black Samurai.")
+    assert REFERENCE(team, "What did Orange Shogun put on plate #2?") == (
+        "Plate 2 has 1 cake: brown, brown, brown from the bottom with a cherry, put there by Orange Shogun.")
+    assert REFERENCE(team, "What is on plate 3?") == "There is no cake on plate 3."
+    assert REFERENCE(team, "How many cakes have we placed?") == "The team placed 2 cakes."
+    assert REFERENCE(build_context(records, "orange_shogun").to_xml(),
+                     "How many cakes has Orange Shogun placed?") == "Orange Shogun placed 1 cake."
+    assert build_context(records, None, 14 * S).plates == ()  # before anything was put down
+    # A layer taken off a plate (the legendary cake's top, by a thief) is no longer on it; the cherry goes with
+    # the cake it was on.
+    later = records + [_layer_or_cherry(17, "layer_pink_1_0", "taken", "plate_blue_1", 0.2, 0.4, "opponent_1"),
+                       _layer_or_cherry(18, "cherry_north_3", "taken", "plate_blue_2", 1.7, 0.3, "opponent_1")]
+    assert build_context(sorted(later, key=lambda r: r.log_time_ns)).plates == (
+        PlateCake("plate_1", ("brown", "yellow"), False, "black_samurai"),
+        PlateCake("plate_2", ("brown", "brown", "brown"), False, "orange_shogun"))

@@ -8,8 +8,8 @@ import pytest
 import numpy as np
 
 from llm_mars.dataset.qa_samples import (
-    COMPARE_WORDS, FAMILIES, QAConfig, blind_family, family_d, generate_qa_samples, make_sample, samples_from_matches,
-    write_jsonl,
+    ADDED_TYPES, COMPARE_WORDS, FAMILIES, QAConfig, blind_family, family_d, generate_qa_samples, make_sample,
+    query_robot, samples_from_matches, write_jsonl,
 )
 from llm_mars.dataset.qa_paraphrase import KERNELS, MORE_KERNELS, ROUND_3_KERNELS
 from llm_mars.qa.context import contexts_at
@@ -55,7 +55,7 @@ def test_every_template_question_reads_back_and_the_answer_is_the_graded_truth(s
     assert len(fixed) > 500
     for s in fixed:
         q = parse_question(str(s["question"]))
-        robot = s["robot"] if s["kind"] not in ("score", "compare") and s["subject"] != "opponent" else None
+        robot = query_robot(str(s["kind"]), str(s["subject"]), s["robot"], str(s["question"]))  # type: ignore
         assert (q.kind, q.subject, q.robot, q.param) == (s["kind"], s["subject"], robot, s["param"]), s["question"]
         assert answer_from_facts(str(s["context"]), str(s["question"])) == s["answer"]
         assert grade(str(s["answer"]), truth(q, str(s["context"])), str(s["context"])).correct
@@ -80,14 +80,17 @@ def test_samples_from_given_records():
 
 def test_templates_of_every_family_parse_with_their_slots():
     slots = {"robot": "Orange Shogun", "when": " at 12 s", "color": "pink", "part": "the basket", "opp": "opponent 2",
-             "verb": "collected", "inf": "collect", "noun": "cherries", "a": "Black Samurai", "b": "Orange Shogun"}
+             "verb": "collected", "inf": "collect", "noun": "cherries", "a": "Black Samurai", "b": "Orange Shogun",
+             "plate": "plate 4"}
     for (kind, subject), families in FAMILIES.items():
         for family in families:
             for template in family:
                 q = parse_question(template.format(**slots))
                 assert (q.kind, q.at_s) == (kind, 12.0), template
-                if kind not in ("compare", "score") and subject != "opponent":
+                if kind not in ("compare", "score") and subject != "opponent" and "{robot}" in template:
                     assert q.robot == "orange_shogun", template
+                if subject == "plate":
+                    assert q.param == "4", template
                 assert q.subject == ("cherries_collected" if kind == "compare" else subject), template
 
 
@@ -101,7 +104,7 @@ def test_synthetic_matches_vary_with_the_seed():
 def test_the_query_of_every_sample_is_the_question_as_meant(samples):
     for s in samples:
         q = parse_query(str(s["query"]), str(s["question"]))
-        robot = s["robot"] if s["kind"] not in ("score", "compare") and s["subject"] != "opponent" else None
+        robot = query_robot(str(s["kind"]), str(s["subject"]), s["robot"], str(s["question"]))  # type: ignore
         assert (q.kind, q.subject, q.robot, q.param) == (s["kind"], s["subject"], robot, s["param"]), s["question"]
         assert answer_query(q, str(s["context"])) == s["answer"]
 
@@ -123,13 +126,14 @@ def test_the_paraphrase_engine_varies_wordings_and_keeps_slots_filled(samples):
 def test_blind_family_d_covers_every_question_type_and_is_only_drawn_on_request():
     d = family_d()
     keys = {f"{k}.{s}" for k, s in FAMILIES if k != "compare"} | {f"compare.{s}" for s in COMPARE_WORDS}
-    assert set(d) == keys and all(len(v) >= 4 for v in d.values())
+    assert set(d) == keys - ADDED_TYPES and all(len(v) >= 4 for v in d.values())
     rng = np.random.default_rng(0)
     records = synthetic_match(1)
     times = [5 * S, 20 * S]
     contexts = contexts_at(records, times)
     drawn = [make_sample(rng, contexts, times, "m", 0.5, family="D") for _ in range(60)]
     assert all(s["split"] == "test" and str(s["family"]).endswith(".D") for s in drawn)
+    assert not any(f"{s['kind']}.{s['subject']}" in ADDED_TYPES for s in drawn)
     assert not any("{" in str(s["question"]) for s in drawn)
 
 
@@ -149,7 +153,7 @@ def test_no_engine_wording_is_a_held_out_template():
 def test_training_file_families_cover_every_type_and_share_no_wording_with_a_held_out_family(letter):
     t = blind_family(letter)
     keys = {f"{k}.{s}" for k, s in FAMILIES if k != "compare"} | {f"compare.{s}" for s in COMPARE_WORDS}
-    assert set(t) == keys and all(len(v) >= 4 for v in t.values())
+    assert set(t) == keys - ADDED_TYPES and all(len(v) >= 4 for v in t.values())
     norm = lambda x: x.lower().rstrip("?. ")  # noqa: E731
     held_out = {norm(x) for fams in FAMILIES.values() for x in fams[2]}
     held_out |= {norm(x) for letter in ("D", "E", "F") for ts in blind_family(letter).values() for x in ts}

@@ -156,6 +156,35 @@ def test_question_parsing_reads_robot_time_and_kind():
     assert answer_from_facts("<qa>broken", "What is the score?").startswith("I cannot answer that")
 
 
+def test_plates_and_cakes_placed_are_read_and_an_opponent_plate_is_not_ours():
+    assert parse_question("What did Black Samurai place on plate 1?") == \
+        Query("state", "plate", "black_samurai", None, "1")
+    assert parse_question("what's on plate_4 at 30 s?") == Query("state", "plate", None, 30.0, "4")
+    assert parse_question("How many cakes have we placed?") == Query("count", "cakes_placed")
+    assert parse_question("How many points does plate 2 give?").kind == "score"
+    with pytest.raises(QuestionError):
+        parse_question("what is on opponent plate 2?")
+    # Taking from the opponents is stealing; "aren't legendary" is unsorted.
+    assert parse_question("did we take any cake from the opponents?").subject == "cakes_stolen"
+    assert parse_question("how many cakes that aren't legendary did we place?").subject == "unsorted_cakes"
+
+
+def test_a_plate_answer_names_its_cakes_and_grades_against_a_wrong_count():
+    from llm_mars.qa.facts import PlateCake, QAContext
+
+    ctx = QAContext(t_s=50.0, team="blue", ended=False, score=12, opponent_score=0, breakdown={}, robots=(),
+                    opponents=(), focus=None, plates=(PlateCake("plate_3", ("brown", "yellow", "pink"), True,
+                                                                "orange_shogun"),))
+    t = truth(Query("state", "plate", None, None, "3"), ctx)
+    assert t.sentence == ("Plate 3 has 1 cake: brown, yellow, pink from the bottom (legendary) with a cherry, "
+                          "put there by Orange Shogun.")
+    assert grade(t.sentence, t, ctx).correct
+    assert not grade("Plate 3 has 2 cakes.", t, ctx).correct
+    empty = truth(Query("state", "plate", None, None, "1"), ctx)
+    assert empty.sentence == "There is no cake on plate 1." and grade(empty.sentence, empty, ctx).correct
+    assert not grade("Plate 1 has 1 cake.", empty, ctx).correct
+
+
 def test_fact_extraction_keeps_places_apart_from_numbers():
     assert extract_facts("Opponent 1 took stack_pink_2 at 41.5 s, 3 layers") == [
         ("robot", "opponent_1"), ("action", "TakeStack"), ("place", "stack_pink_2"), ("number", "41.5"),

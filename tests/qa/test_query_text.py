@@ -17,7 +17,7 @@ def test_every_query_round_trips_and_names_who_and_when_from_the_question():
         about_team = kind in ("score", "compare") or (kind, subject) == ("location", "opponent")
         assert q.robot == (None if about_team else "orange_shogun")
         assert query_text(kind, subject, param) == text
-    assert len(set(QUERIES.values())) == len(QUERIES) == 36
+    assert len(set(QUERIES.values())) == len(QUERIES) == 42
 
 
 def test_queries_agree_with_the_keyword_parser_on_plain_questions():
