@@ -61,3 +61,14 @@ def test_taking_layers_to_a_plate_is_said_as_one_phrase_or_with_it_and_means_tak
                                                  "third", "fourth", "fifth")), s["command"]
         seen += 1
     assert seen > 30
+
+
+def test_a_stack_is_a_quarter_of_the_places_to_go_to() -> None:
+    """Going to a stack is drawn twice as often as another place (session 10: "go to the brown stack 1" was
+    read as taking it, next to the many take_layers orders that name a stack)."""
+    samples = generate_samples(DatasetConfig(n_samples=1500, seed=5))
+    places = [str(t["params"]["place"]) for s in samples for t in s["tasks"] if t["type"] == "go_to"]  # type: ignore
+    share = sum(p.startswith("stack_") for p in places) / len(places)
+    assert len(places) > 300 and 0.19 < share < 0.31
+    kinds = {p.split("_")[0] for p in places}
+    assert kinds == {"plate", "opponent", "stack", "support", "basket", "center", "wp"}
