@@ -145,7 +145,7 @@ def truth_count(q: Query, ctx: QAContext) -> Truth:
 
 
 def _cake_words(c: PlateCake) -> str:
-    """"brown, yellow, pink (legendary) with a cherry, put there by Black Samurai"."""
+    """"brown, yellow, pink from the bottom (legendary) with a cherry, put there by Black Samurai"."""
     recipe = " (legendary)" if c.layers == LEGENDARY_RECIPE else ""
     cherry = " with a cherry" if c.cherry else ""
     by = f", put there by {robot_words(c.by)}" if c.by else ""

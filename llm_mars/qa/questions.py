@@ -72,7 +72,7 @@ _FUNNY = re.compile(r"\bfunny\b|\bdisguise")
 _TREE = re.compile(r"\btree\b|\bplan\b|\bmission\b|\bprogram\b")
 _COUNT = re.compile(r"\bhow many\b|\bnumber of\b|\bcount\b|\bhow often\b|\btimes\b")
 # "plate 3", "plate #3", "plate_3"; not an opponent's plate (the context has facts about ours only).
-_PLATE = re.compile(r"(?<!opponent )(?<!their )(?<!opponent's )\bplate\s*#?\s*([1-5])\b")
+_PLATE = re.compile(r"(?<!opponent )(?<!their )(?<!opponent's )(?<!opponents' )\bplate\s*#?\s*([1-5])\b")
 _MORE = re.compile(r"\bmore\b|\bmost\b|\bfewer\b|\bless\b|\bbetter\b|\bhigher\b|\bahead\b")
 
 

@@ -162,8 +162,9 @@ def test_plates_and_cakes_placed_are_read_and_an_opponent_plate_is_not_ours():
     assert parse_question("what's on plate_4 at 30 s?") == Query("state", "plate", None, 30.0, "4")
     assert parse_question("How many cakes have we placed?") == Query("count", "cakes_placed")
     assert parse_question("How many points does plate 2 give?").kind == "score"
-    with pytest.raises(QuestionError):
-        parse_question("what is on opponent plate 2?")
+    for theirs in ("what is on opponent plate 2?", "what is on the opponents' plate 2?"):
+        with pytest.raises(QuestionError):
+            parse_question(theirs)
     # Taking from the opponents is stealing; "aren't legendary" is unsorted.
     assert parse_question("did we take any cake from the opponents?").subject == "cakes_stolen"
     assert parse_question("how many cakes that aren't legendary did we place?").subject == "unsorted_cakes"
