@@ -94,9 +94,9 @@ def _sample_task(rng: np.random.Generator, kind: str, robot: str, like: Task | N
         # and next to the take_layers orders that name a stack, one in seven was too few (session 10).
         u = int(rng.integers(8))
         n = int(rng.integers(1, N_PLATES + 1))
-        p["place"] = (f"plate_{n}", f"opponent_plate_{n}", f"stack_{color}_{min(n, N_STACKS)}",
-                      f"support_{SUPPORTS[int(rng.integers(4))]}", "basket", "center",
-                      f"wp_{min(n, N_WAYPOINTS)}", f"stack_{color}_{min(n, N_STACKS)}")[u]
+        stack = f"stack_{color}_{min(n, N_STACKS)}"
+        p["place"] = (f"plate_{n}", f"opponent_plate_{n}", stack, f"support_{SUPPORTS[int(rng.integers(4))]}",
+                      "basket", "center", f"wp_{min(n, N_WAYPOINTS)}", stack)[u]
     elif kind == "estimate_score":
         if rng.random() < 0.4:
             p["estimate"] = int(rng.integers(10, 160))

@@ -34,7 +34,7 @@ from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..qa.context import contexts_at
 from ..qa.grader import truth
-from ..qa.query_text import query_text
+from ..qa.query_text import about_team, query_text
 from ..qa.questions import PLATE_NUMBERS, Query, who_and_when
 from ..qa.synthetic import synthetic_match
 from .qa_paraphrase import paraphrase
@@ -350,7 +350,7 @@ def query_robot(kind: str, subject: str, context_robot: str | None, question: st
     """The robot a sample's query is about: the context's, but none for the team's and opponents' facts,
     and for a plate (a team fact) the robot the question names, if any ("What did the samurai put on
     plate 1?")."""
-    if kind in ("score", "compare") or subject == "opponent":
+    if about_team(kind, subject):
         return None
     if (kind, subject) == ("state", "plate"):
         return who_and_when(question)[0]

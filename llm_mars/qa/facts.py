@@ -3,15 +3,18 @@
 A context holds COMPUTED facts (counts, totals, statuses, times in seconds with
 one decimal), one fact per line, so a small model reads rather than counts:
 
-    <qa t="40.0" team="blue" match="running">
-    <score total="23" opponent="8" cake_layers="9" legendary="4" .../>
-    cake: plate_1 layers brown yellow pink cherry yes by black_samurai
-    <robot name="orange_shogun">
-    <tree>Sequence(CollectCherries support_north, FillBasket, ReturnHome)</tree>
-    <status tree="running" succeeded="1" failed="0"/>
+    <qa>
+    match: t 100.1 ended team blue
+    score: 33 layers 6 legendary 8 cherries 0 basket 19 home 0 funny 0 estimate 0 opponent 5
+    team: sorted 2 unsorted 0 collected 9 basket 9 stolen 0 home no funny no estimate none
+    cake: plate_1 layers brown yellow pink cherry no by black_samurai
+    <robot name="black_samurai">
+    status: success succeeded 6 failed 0
+    pose: place plate_2
+    holding: layers 3 brown 1 yellow 1 pink 1 cherries 0
     ...
     </robot>
-    <opponent name="opponent_1" seen="12" x="1.20" y="1.50" place="center" t="39.8"/>
+    opponent: opponent_1 seen 500 place wp_4 t 100.0 collisions 0
     </qa>
 
 ``QAContext.to_xml`` writes it and ``QAContext.from_xml`` reads it back (the

@@ -154,7 +154,9 @@ def _cake_words(c: PlateCake) -> str:
 
 def truth_plate(q: Query, ctx: QAContext) -> Truth:
     """What stands on one of our plates: its cakes, layers bottom first, cherries, who put them there."""
-    plate = f"plate_{q.param or '1'}"
+    if q.param is None:
+        raise QuestionError("a question about a plate needs the plate's number")
+    plate = f"plate_{q.param}"
     cakes = [c for c in ctx.plates if c.plate == plate]
     allowed: list[Fact] = [("place", plate)] + _time_facts(q, ctx) + ([("robot", q.robot)] if q.robot else [])
     allowed += [("robot", c.by) for c in cakes if c.by] + [("color", x) for c in cakes for x in c.layers]

@@ -71,6 +71,11 @@ _BY_TEXT: dict[str, Key] = {text: key for key, text in QUERIES.items()}
 _TEAM_KINDS = frozenset({"score", "compare"})
 
 
+def about_team(kind: str, subject: str) -> bool:
+    """A query about the team or an opponent: it names none of our robots, whoever the question names."""
+    return kind in _TEAM_KINDS or (kind == "location" and subject == "opponent")
+
+
 def query_text(kind: str, subject: str, param: str | None = None) -> str:
     """The words of a query ("count layers pink"); raises QuestionError for a query there is none of."""
     key = (kind, subject, param if (kind, subject) in _WITH_PARAM else None)
@@ -97,6 +102,6 @@ def parse_query(words: str | list[str], question: str) -> Query:
         raise QuestionError(f"{text!r} is not a query (queries: {', '.join(sorted(_BY_TEXT)[:4])}, ...)")
     kind, subject, param = _BY_TEXT[text]
     robot, at_s = who_and_when(question)
-    if kind in _TEAM_KINDS or (kind == "location" and subject == "opponent"):
+    if about_team(kind, subject):
         robot = None
     return Query(kind, subject, robot, at_s, param)

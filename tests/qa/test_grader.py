@@ -184,6 +184,8 @@ def test_a_plate_answer_names_its_cakes_and_grades_against_a_wrong_count():
     empty = truth(Query("state", "plate", None, None, "1"), ctx)
     assert empty.sentence == "There is no cake on plate 1." and grade(empty.sentence, empty, ctx).correct
     assert not grade("Plate 1 has 1 cake.", empty, ctx).correct
+    with pytest.raises(QuestionError, match="plate's number"):
+        truth(Query("state", "plate"), ctx)
 
 
 def test_fact_extraction_keeps_places_apart_from_numbers():
