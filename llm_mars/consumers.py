@@ -8,7 +8,8 @@ global RNG: its generator comes from the run's seed
 """
 from __future__ import annotations
 
-from typing import Any, Protocol
+import re
+from typing import Any, Callable, Iterable, Protocol
 
 from .log.record import Record
 from .msgs.base import Event
@@ -26,6 +27,24 @@ class Consumer(Protocol):
     def initial(self, run: RunStarted) -> Any: ...
 
     def step(self, state: Any, record: Record) -> tuple[Any, Emitted]: ...
+
+
+def topic_regex(templates: Iterable[str]) -> re.Pattern[str] | None:
+    """One regex for topic templates (``/{robot}/odom``: any robot name); None for no templates."""
+    parts = [re.escape(t).replace(re.escape("{robot}"), r"[a-z][a-z0-9_]*") for t in templates]
+    return re.compile("^(?:" + "|".join(parts) + ")$") if parts else None
+
+
+def reads_topic(consumer: Any) -> Callable[[str], bool]:
+    """Whether ``consumer.step`` reads a topic: its ``input_topics`` if it declares them, else every topic.
+
+    A consumer that declares them returns its state unchanged and emits nothing for any other topic,
+    so those records need not reach it (a replay does not even decode them)."""
+    templates = getattr(consumer, "input_topics", None)
+    if templates is None:
+        return lambda topic: True
+    regex = topic_regex(templates)
+    return (lambda topic: False) if regex is None else (lambda topic: regex.match(topic) is not None)
 
 
 def fold(consumer: Consumer, run: RunStarted, records: list[Record] | Any) -> Emitted:

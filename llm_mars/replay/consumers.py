@@ -21,7 +21,6 @@ from __future__ import annotations
 import gc
 import hashlib
 import os
-import re
 import time
 from collections import defaultdict
 from contextlib import contextmanager
@@ -29,6 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
+from ..consumers import topic_regex
 from ..live import LiveConsumers
 from ..log.codec import DecodeError, decode, encode
 from ..log.errors import CorruptLogError
@@ -131,13 +131,9 @@ class ReplayResult:
         }
 
 
-def _template_regex(templates: Iterable[str]) -> re.Pattern[str] | None:
-    parts = [re.escape(t).replace(re.escape("{robot}"), r"[a-z][a-z0-9_]*") for t in templates]
-    return re.compile("^(?:" + "|".join(parts) + ")$") if parts else None
-
-
-def _event_hash(topic: str, event: Event) -> bytes:
-    return topic.encode() + b"\0" + str(event.stamp_ns()).encode() + b"\0" + encode(event) + b"\n"
+def _event_hash(topic: str, event: Event, stamp_ns: int | None = None) -> bytes:
+    stamp = event.stamp_ns() if stamp_ns is None else stamp_ns
+    return b"%s\0%d\0%s\n" % (topic.encode(), stamp, encode(event))
 
 
 def _first_divergence(recorded: dict[str, list[Record]], derived: dict[str, list[Record]]) -> Divergence | None:
@@ -270,11 +266,39 @@ def _ahead(names: Sequence[str], consumers: list[Any], reader: LogReader,
         others = {t for j, c in enumerate(consumers) if j != i for t in c.derived_topics}
         if others & set(consumer.input_topics):
             continue
-        is_input = _template_regex(consumer.input_topics).match
+        is_input = topic_regex(consumer.input_topics).match
         records = sum(counts.get(cid, 0) for cid, ch in summary.channels.items() if is_input(ch.topic))
         if records >= AHEAD_MIN_RECORDS:
             out[i] = AheadConsumer(name, consumer, lambda topic, m=is_input: m(topic) is not None, n)
     return out
+
+
+class _DerivedCollector:
+    """Where the consumers' derived events go: the window's are kept, hashed and counted.
+
+    A module-level class, not one defined in the replay's function: a class is always in a
+    reference cycle, and one whose methods closed over the derived records kept all of them
+    alive after the replay until the cyclic collector walked them (a tenth of a replay)."""
+
+    def __init__(self, start_ns: int | None, end_ns: int | None) -> None:
+        self.start_ns, self.end_ns = start_ns, end_ns
+        self.derived: dict[str, list[Record]] = defaultdict(list)
+        self.hashes: dict[str, Any] = {}
+        self.out: list[Record] = []
+
+    def write(self, event: Event, robot: str | None = None) -> None:
+        self.write_record(make_record(event, robot))
+
+    def write_record(self, rec: Record) -> None:
+        """``write`` of an event whose record the caller already made (``LiveConsumers``)."""
+        t = rec.log_time_ns
+        if (self.start_ns is None or t >= self.start_ns) and (self.end_ns is None or t < self.end_ns):
+            self.derived[rec.topic].append(rec)
+            h = self.hashes.get(rec.topic)
+            if h is None:
+                h = self.hashes[rec.topic] = hashlib.sha256()
+            h.update(_event_hash(rec.topic, rec.event, t))  # a record's log time is its event's stamp
+            self.out.append(rec)
 
 
 def _replay_fold(
@@ -290,9 +314,9 @@ def _replay_fold(
     out_path: str | os.PathLike[str] | None,
     verify: bool,
 ) -> ReplayResult:
-    derived_re = _template_regex(t for c in consumers for t in c.derived_topics)
+    derived_re = topic_regex(t for c in consumers for t in c.derived_topics)
     declared = [getattr(c, "input_topics", None) for c in consumers]
-    input_re = None if any(d is None for d in declared) else _template_regex(t for d in declared for t in d)
+    input_re = None if any(d is None for d in declared) else topic_regex(t for d in declared for t in d)
     wanted = None if topics is None else set(topics)
 
     def is_derived(topic: str) -> bool:
@@ -306,29 +330,15 @@ def _replay_fold(
         return input_re is None or input_re.match(topic) is not None
 
     records, span = _read(reader, lambda t: is_input(t) or (verify and is_derived(t)), end_ns)
-    inputs = [r for r in records if is_input(r.topic)]
+    input_topics = {t for t in {r.topic for r in records} if is_input(t)}
+    inputs = [r for r in records if r.topic in input_topics]
     for a in ahead.values():
         a.submit([r for r in inputs if a.is_input(r.topic)])
-    derived: dict[str, list[Record]] = defaultdict(list)
-    hashes: dict[str, Any] = {}
-    out: list[Record] = []
-
-    class _Collect:
-        """Where the consumers' derived events go: the window's are kept, hashed and counted."""
-
-        def write(self, event: Event, robot: str | None = None) -> None:
-            rec = make_record(event, robot)
-            if (start_ns is None or rec.log_time_ns >= start_ns) and (end_ns is None or rec.log_time_ns < end_ns):
-                derived[rec.topic].append(rec)
-                h = hashes.get(rec.topic)
-                if h is None:
-                    h = hashes[rec.topic] = hashlib.sha256()
-                h.update(_event_hash(rec.topic, rec.event))
-                out.append(rec)
-
+    collected = _DerivedCollector(start_ns, end_ns)
+    derived, hashes, out = collected.derived, collected.hashes, collected.out
     # The same mechanism as a live match (llm_mars.live): derived events go on to every consumer, and
     # one stamped in the future (camera detections) waits until the stream reaches its time.
-    live = LiveConsumers(_Collect(), run, consumers)
+    live = LiveConsumers(collected, run, consumers)
     for record in inputs:
         live.feed(record)
     live.flush()
