@@ -1,10 +1,22 @@
 """Localization as a consumer of the log: one particle filter per robot of ours.
 
-Reads ``/{robot}/odom`` (predict, then publish), ``/{robot}/scan`` (beacon
+Reads ``/{robot}/odom`` (predict and publish), ``/{robot}/scan`` (beacon
 update) and ``/camera/detections`` (marker update); publishes
 ``/{robot}/pose_estimate`` (foxglove PoseInFrame, frame "field") and
-``/{robot}/pose_estimate/covariance`` once per odometry reading (40 Hz).
+``/{robot}/pose_estimate/covariance`` with the estimate of an odometry
+reading (40 Hz), the covariance only when the filter has changed since the
+last one it published (it would repeat itself between updates).
 Everything else is ignored.
+
+The particles move in steps of a few readings, as AMCL's do (it updates its
+filter only after ``update_min_d`` of travel and publishes odometry in
+between): the readings compose into one increment, applied with the noise of
+all of them before a beacon update, and at the latest once
+``motion_update_readings`` readings wait. A camera update weighs the particles
+where they are, against the marker pose brought back to their time. The
+estimate published at a reading is the filter's, composed with the odometry
+not yet applied; the covariance is the filter's. Moving 500 particles at every
+reading was most of a replay's time.
 
 When the observations stop fitting (wheels slipping against an opponent for
 seconds, a robot pushed aside) the filter re-seeds part of its particle set
@@ -28,11 +40,12 @@ import numpy as np
 from ..consumers import Emitted
 from ..log.record import Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS
-from ..msgs.foxglove import LaserScan, Pose, PoseEstimated, Timestamp
+from ..msgs.foxglove import LaserScan, PoseEstimated
 from ..msgs.perception import CameraDetections
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import PoseCovariance, WheelOdometry
 from ..sim.field import Field, load_field
+from . import kernels
 from . import particle_filter as pf
 from . import recovery as rc
 from .odom_history import OdometryHistory, Pose2, compose, inverse
@@ -56,6 +69,21 @@ class LocalizationConfig:
     # outlier floor copes with unknown reflectors either way.
     include_other_team_beacons: bool = False
     odom_period_s: float = 0.025  # assumed span of the very first odometry increment
+    # The particles move before every measurement update that uses them (a scan with beacons in it),
+    # and at the latest when this many odometry readings wait: 4 readings of 25 ms = 0.1 s, the
+    # LiDAR's period, at most ~5 cm of travel.
+    motion_update_readings: int = 4
+    # The noise of such a composed increment, times this. Moving once per 0.1 s loses the spread each
+    # reading's yaw error adds as it turns the readings after it, and the set gets too narrow. Synthetic
+    # 8 s drives (session 11; max over 4 seeds / mean RMS): with camera, moving at every reading 1.54 /
+    # 0.52 cm, every 4th at gain 1: 1.73 / 0.55 cm, at 2: 1.48 / 0.48 cm; beacons only (green) 1.38 /
+    # 0.84, 2.03 / 0.77, 1.43 / 0.58 cm.
+    motion_noise_gain: float = 2.0
+
+    def __post_init__(self) -> None:
+        if self.motion_update_readings < 1:
+            raise ValueError(
+                f"LocalizationConfig.motion_update_readings must be >= 1, got {self.motion_update_readings}")
 
 
 def start_pose(field_: Field, robot: str, team: Team) -> Pose2:
@@ -93,6 +121,32 @@ class RobotFilter:
     camera_pose_t_ns: int = 0
     injections: int = 0  # how many times particles were re-seeded
     injected: int = 0  # particles re-seeded in all
+    # Odometry not yet applied to the particles: the readings' increments composed (body frame at the
+    # particles' time), and how many readings that is.
+    pending: Pose2 | None = None
+    pending_readings: int = 0
+    # The filter's estimate at the particles' time, kept fresh whenever particles or weights change
+    # (also as the plain floats the published events are made of).
+    mean: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    cov: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+    n_eff: float = 0.0
+    mean_pose: Pose2 = (0.0, 0.0, 0.0)
+    cov_list: list[float] = field(default_factory=list)
+    cov_published: bool = False  # this estimate's covariance is in the log already
+
+    def refresh_estimate(self) -> None:
+        self.mean, self.cov = pf.estimate(self.particles, self.weights)
+        self.n_eff = pf.effective_sample_size(self.weights)
+        self.mean_pose = (float(self.mean[0]), float(self.mean[1]), float(self.mean[2]))
+        self.cov_list = self.cov.ravel().tolist()
+        self.cov_published = False
+
+    def pose_now(self) -> Pose2:
+        """The estimate at the latest odometry reading: the filter's, moved by the odometry not yet applied."""
+        if self.pending is None:
+            return self.mean_pose
+        x, y, yaw = compose(self.mean_pose, self.pending)
+        return x, y, float(pf.wrap_angle(yaw))
 
 
 @dataclass
@@ -107,6 +161,22 @@ def _beacons(field_: Field, team: Team, both: bool) -> np.ndarray:
     raw = field_.raw["beacons"]
     teams = ("blue", "green") if both else (team,)
     return np.asarray([xy for t in teams for xy in raw[t]], dtype=np.float64)
+
+
+def _estimate_events(robot: str, t_ns: int, f: RobotFilter) -> Emitted:
+    """The events of an odometry reading: the estimate, and the covariance if it is new. The pose is
+    validated from plain dicts in one call: building its five nested models one by one cost as much
+    as the filter's step."""
+    x, y, yaw = f.pose_now()
+    estimate = PoseEstimated(
+        timestamp={"sec": t_ns // NS_PER_S, "nsec": t_ns % NS_PER_S}, frame_id=FRAME_ID,
+        pose={"position": {"x": x, "y": y, "z": 0.0},
+              "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2.0), "w": math.cos(yaw / 2.0)}})
+    if f.cov_published:
+        return [(estimate, robot)]
+    f.cov_published = True
+    covariance = PoseCovariance(t_ns=t_ns, robot=robot, covariance=f.cov_list, effective_particles=f.n_eff)
+    return [(estimate, robot), (covariance, robot)]
 
 
 def _maybe_resample(f: RobotFilter, cfg: pf.ParticleFilterConfig) -> None:
@@ -135,7 +205,8 @@ class LocalizationConsumer:
         for robot, rng in zip(cfg.robots, children):
             start = start_pose(self.field, robot, run.team)
             particles, weights = pf.initial_particles(start, cfg.filter, rng)
-            filters[robot] = RobotFilter(particles, weights, rng, OdometryHistory(horizon_ns))
+            filters[robot] = f = RobotFilter(particles, weights, rng, OdometryHistory(horizon_ns))
+            f.refresh_estimate()
         markers = {int(self.field.raw["robots"][r]["marker_id"]): r for r in cfg.robots}
         beacons = _beacons(self.field, run.team, cfg.include_other_team_beacons)
         return LocalizationState(team=run.team, beacons_xy=beacons, marker_robot=markers, filters=filters)
@@ -159,7 +230,6 @@ class LocalizationConsumer:
     # -- handlers ---------------------------------------------------------------------------------
 
     def _on_odometry(self, f: RobotFilter, odom: WheelOdometry) -> Emitted:
-        cfg = self.config.filter
         first_span_ns = int(self.config.odom_period_s * NS_PER_S)
         t_start = f.last_odom_t_ns if f.last_odom_t_ns is not None else odom.t_ns - first_span_ns
         if odom.t_ns <= t_start:
@@ -168,25 +238,32 @@ class LocalizationConsumer:
             )
         # An increment of 25 ms turns far less than half a turn: a reading of -2 pi + e is a turn of e.
         dyaw = float(pf.wrap_angle(odom.dyaw_rad))
-        f.particles = pf.motion_model(f.particles, odom.dx_m, odom.dy_m, dyaw, cfg, f.rng)
-        f.history.append(t_start, odom.t_ns, (odom.dx_m, odom.dy_m, dyaw))
+        increment = (odom.dx_m, odom.dy_m, dyaw)
+        f.history.append(t_start, odom.t_ns, increment)
         f.last_odom_t_ns = odom.t_ns
         if f.camera_pose_now is not None:
             if odom.t_ns - f.camera_pose_t_ns > f.history.horizon_ns:
                 f.camera_pose_now = None  # too old to re-seed from: odometry drift and slip add up
             else:
-                f.camera_pose_now = compose(f.camera_pose_now, (odom.dx_m, odom.dy_m, dyaw))
-        mean, cov = pf.estimate(f.particles, f.weights)
-        stamp = Timestamp.from_ns(odom.t_ns)
-        planar = Pose.planar(float(mean[0]), float(mean[1]), float(mean[2]))
-        pose = PoseEstimated(timestamp=stamp, frame_id=FRAME_ID, pose=planar)
-        covariance = PoseCovariance(
-            t_ns=odom.t_ns,
-            robot=odom.robot,
-            covariance=cov.ravel().tolist(),
-            effective_particles=pf.effective_sample_size(f.weights),
-        )
-        return [(pose, odom.robot), (covariance, odom.robot)]
+                f.camera_pose_now = compose(f.camera_pose_now, increment)
+        if f.pending_readings >= self.config.motion_update_readings:
+            self._move_particles(f)  # no measurement came for that long: move them now
+        f.pending = increment if f.pending is None else compose(f.pending, increment)
+        f.pending_readings += 1
+        return _estimate_events(odom.robot, odom.t_ns, f)
+
+    def _move_particles(self, f: RobotFilter, refresh: bool = True) -> None:
+        """Apply the odometry not yet applied (the particles are then at the latest reading's time).
+
+        ``refresh=False``: a measurement update follows at once, which refreshes the estimate."""
+        if f.pending is None:
+            return
+        dx, dy, dyaw = f.pending
+        f.particles = pf.motion_model(f.particles, dx, dy, float(pf.wrap_angle(dyaw)), self.config.filter, f.rng,
+                                      readings=f.pending_readings, noise_gain=self.config.motion_noise_gain)
+        f.pending, f.pending_readings = None, 0
+        if refresh:
+            f.refresh_estimate()
 
     def _on_scan(self, state: LocalizationState, f: RobotFilter, scan: LaserScan, topic: str) -> None:
         cfg = self.config.filter
@@ -205,11 +282,13 @@ class LocalizationConsumer:
         b = scan.start_angle + idx * step_rad
         r, b = self._to_robot_now(f, scan, idx, n, r, b)
         obs = pf.cluster_beacon_beams(idx, r, b, n, step_rad, cfg)
+        # Gated from the estimate now (where the beams were brought), before the particles move there.
         seed = f.camera_pose_now
-        mean = pf.estimate_mean(f.particles, f.weights)
-        obs = pf.gate_observations(mean if seed is None else np.vstack((mean, seed)), obs, state.beacons_xy, cfg)
+        mean = f.pose_now()
+        obs = pf.gate_observations(mean if seed is None else np.array((mean, seed)), obs, state.beacons_xy, cfg)
         if obs.range_m.size == 0:
             return
+        self._move_particles(f, refresh=False)
         ll = pf.beacon_log_likelihood(f.particles, obs.range_m, obs.bearing_rad, state.beacons_xy, cfg)
         # Re-seed at scans on any sign of trouble: the beacons then weigh the camera's hypotheses
         # against the old set, so a wrong marker pose only costs particles.
@@ -219,6 +298,7 @@ class LocalizationConsumer:
         f.weights = pf.reweight(f.weights, ll)
         f.beacon_updates += 1
         _maybe_resample(f, cfg)
+        f.refresh_estimate()
 
     def _recover(
         self,
@@ -266,19 +346,12 @@ class LocalizationConsumer:
         mount = scan.pose
         mx, my, myaw = mount.position.x, mount.position.y, mount.orientation.yaw()
         if self.config.filter.deskew:
-            ages_ns = np.round(pf.beam_ages_s(idx, n, self.config.filter) * NS_PER_S).astype(np.int64)
-            then = f.history.poses_at(scan.stamp_ns() - ages_ns)  # (K, 3) body-then in body-now
-            then = np.where(np.isnan(then), 0.0, then)  # no memory yet: take the beam as if taken now
+            times_ns = kernels.beam_times_ns(idx, n, self.config.filter.scan_period_s, scan.stamp_ns())
+            then = f.history.poses_at(times_ns)  # (K, 3) body-then in body-now; NaN: no memory
         else:
             then = np.zeros((idx.size, 3))
-        if mx or my or myaw:
-            c, s = np.cos(then[:, 2]), np.sin(then[:, 2])
-            x, y = then[:, 0] + c * mx - s * my, then[:, 1] + s * mx + c * my
-            then = np.column_stack((x, y, then[:, 2] + myaw))
-        a = then[:, 2] + b
-        hx = then[:, 0] + r * np.cos(a)
-        hy = then[:, 1] + r * np.sin(a)
-        return np.hypot(hx, hy), np.arctan2(hy, hx)
+        out = kernels.beams_to_robot_now(r, b, then, mx, my, myaw)
+        return out[0], out[1]
 
     def _on_camera(self, state: LocalizationState, det: CameraDetections) -> None:
         cfg = self.config.filter
@@ -293,20 +366,23 @@ class LocalizationConsumer:
             # Field pose now = marker pose at exposure (+) body-now seen from body-then.
             now = compose((marker.x_m, marker.y_m, marker.yaw_rad), inverse(then))
             f.camera_pose_now, f.camera_pose_t_ns = now, det.frame_t_ns
+            # The particles may be a few readings behind (odometry not yet applied): weigh them against
+            # the marker pose at their own time rather than move them now.
+            at_particles = now if f.pending is None else compose(now, inverse(f.pending))
             gate_fired = False
             if self.config.recovery.enabled:
-                mean, cov = pf.estimate(f.particles, f.weights)
-                if rc.camera_innovation_chi2(mean, cov, now, cfg) > self.config.recovery.gate_chi2:
+                if rc.camera_innovation_chi2(f.mean, f.cov, at_particles, cfg) > self.config.recovery.gate_chi2:
                     f.gate_misses += 1
                 else:
                     f.gate_misses = 0
                 gate_fired = f.gate_misses >= self.config.recovery.gate_after
-            ll = pf.camera_log_likelihood(f.particles, now, cfg)
+            ll = pf.camera_log_likelihood(f.particles, at_particles, cfg)
             # Here the camera weighs its own hypotheses, so one stray marker pose must not re-seed:
             # only the gate (several in a row) does, or, with no beacons to wait for, the averages.
             watch = [] if self.config.use_beacons else [f.camera_fit]
-            if self._recover(f, ll, 1, f.camera_fit, watch, now, gate_fired):
-                ll = pf.camera_log_likelihood(f.particles, now, cfg)
+            if self._recover(f, ll, 1, f.camera_fit, watch, at_particles, gate_fired):
+                ll = pf.camera_log_likelihood(f.particles, at_particles, cfg)
             f.weights = pf.reweight(f.weights, ll)
             f.camera_updates += 1
             _maybe_resample(f, cfg)
+            f.refresh_estimate()

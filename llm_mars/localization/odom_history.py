@@ -10,15 +10,12 @@ can be re-expressed as if made now.
 from __future__ import annotations
 
 import math
-from collections import deque
-from typing import NamedTuple
 
 import numpy as np
 
+from . import kernels
+
 Pose2 = tuple[float, float, float]  # (x_m, y_m, yaw_rad)
-
-IDENTITY: Pose2 = (0.0, 0.0, 0.0)
-
 
 def compose(a: Pose2, b: Pose2) -> Pose2:
     """``a (+) b``: the pose b, given in frame a, expressed in a's parent frame."""
@@ -31,98 +28,64 @@ def inverse(a: Pose2) -> Pose2:
     return (-(c * a[0] + s * a[1]), s * a[0] - c * a[1], -a[2])
 
 
-def scaled(d: Pose2, f: float) -> Pose2:
-    """A fraction of an increment (linear: increments are a few millimetres)."""
-    return (d[0] * f, d[1] * f, d[2] * f)
-
-
-class Increment(NamedTuple):
-    t_start_ns: int
-    t_end_ns: int
-    delta: Pose2  # body-frame motion from t_start to t_end, in the body frame at t_start
-
-
 class OdometryHistory:
-    """The increments of the last ``horizon_ns``; the newest one ends at ``t_last_ns``."""
+    """The increments of the last ``horizon_ns``; the newest one ends at ``t_last_ns``.
 
-    def __init__(self, horizon_ns: int) -> None:
+    Kept in arrays (oldest first, the live ones at ``[first, end)``), which the compiled
+    ``kernels.poses_at`` walks: each scan asks where the robot was at each of its beacon beams."""
+
+    def __init__(self, horizon_ns: int, capacity: int = 64) -> None:
         if horizon_ns <= 0:
             raise ValueError(f"OdometryHistory horizon must be positive, got {horizon_ns} ns")
         self.horizon_ns = horizon_ns
-        self._items: deque[Increment] = deque()
+        self._t_start = np.empty(capacity, dtype=np.int64)
+        self._t_end = np.empty(capacity, dtype=np.int64)
+        self._delta = np.empty((capacity, 3))  # body-frame motion over the increment, in its start frame
+        self._first = self._end = 0
+
+    def __len__(self) -> int:
+        return self._end - self._first
 
     @property
     def t_last_ns(self) -> int | None:
-        return self._items[-1].t_end_ns if self._items else None
+        return int(self._t_end[self._end - 1]) if self._end > self._first else None
 
     def append(self, t_start_ns: int, t_end_ns: int, delta: Pose2) -> None:
         if t_end_ns <= t_start_ns:
             raise ValueError(f"odometry increment must span positive time, got {t_start_ns}..{t_end_ns} ns")
-        self._items.append(Increment(t_start_ns, t_end_ns, delta))
-        while self._items and self._items[0].t_end_ns < t_end_ns - self.horizon_ns:
-            self._items.popleft()
+        if self._end == self._t_end.shape[0]:
+            self._make_room()
+        i = self._end
+        self._t_start[i], self._t_end[i], self._delta[i] = t_start_ns, t_end_ns, delta
+        self._end = i + 1
+        oldest_kept = t_end_ns - self.horizon_ns
+        while self._t_end[self._first] < oldest_kept:
+            self._first += 1
+
+    def _make_room(self) -> None:
+        """Move the live increments to the front; grow the arrays if they are mostly live."""
+        n = self._end - self._first
+        cap = self._t_end.shape[0]
+        if n > cap // 2:
+            cap *= 2
+        live = slice(self._first, self._end)
+        t_start, t_end, delta = self._t_start[live].copy(), self._t_end[live].copy(), self._delta[live].copy()
+        self._t_start = np.empty(cap, dtype=np.int64)
+        self._t_end = np.empty(cap, dtype=np.int64)
+        self._delta = np.empty((cap, 3))
+        self._t_start[:n], self._t_end[:n], self._delta[:n] = t_start, t_end, delta
+        self._first, self._end = 0, n
 
     def pose_at(self, t_ns: int) -> Pose2 | None:
         """The body's pose at ``t_ns`` in the body frame at ``t_last_ns``; None if older than the memory.
 
         A time after the newest reading is extrapolated at the newest increment's rate."""
-        if not self._items:
-            return None
-        last = self._items[-1]
-        if t_ns >= last.t_end_ns:
-            f = (t_ns - last.t_end_ns) / (last.t_end_ns - last.t_start_ns)
-            return scaled(last.delta, f)
-        pose = IDENTITY  # body at the end of the increment being walked, in the newest body frame
-        for inc in reversed(self._items):
-            start = compose(pose, inverse(inc.delta))  # body at inc.t_start_ns
-            if t_ns >= inc.t_start_ns:
-                f = (t_ns - inc.t_start_ns) / (inc.t_end_ns - inc.t_start_ns)
-                return compose(start, scaled(inc.delta, f))
-            pose = start
-        return None
+        x, y, yaw = self.poses_at(np.array([t_ns], dtype=np.int64))[0]
+        return None if math.isnan(x) else (float(x), float(y), float(yaw))
 
     def poses_at(self, t_ns: np.ndarray) -> np.ndarray:
         """``pose_at`` for many times at once, ``(K, 3)``; rows older than the memory are NaN.
 
         Walks back only as far as the oldest time asked for (a scan needs ~4 increments)."""
-        out = np.full((t_ns.shape[0], 3), np.nan)
-        if not self._items or t_ns.size == 0:
-            return out
-        last = self._items[-1]
-        ahead = t_ns >= last.t_end_ns
-        if ahead.any():
-            f = (t_ns[ahead] - last.t_end_ns) / (last.t_end_ns - last.t_start_ns)
-            out[ahead] = f[:, None] * np.asarray(last.delta)
-        oldest = int(t_ns.min())
-        pose = IDENTITY
-        starts_t: list[int] = []
-        ends_t: list[int] = []
-        starts: list[Pose2] = []
-        deltas: list[Pose2] = []
-        for inc in reversed(self._items):
-            start = compose(pose, inverse(inc.delta))
-            starts_t.append(inc.t_start_ns)
-            ends_t.append(inc.t_end_ns)
-            starts.append(start)
-            deltas.append(inc.delta)
-            pose = start
-            if inc.t_start_ns <= oldest:
-                break
-        # Knots run newest to oldest; flip so that searchsorted sees ascending start times.
-        t0 = np.asarray(starts_t[::-1], dtype=np.int64)
-        t1 = np.asarray(ends_t[::-1], dtype=np.int64)
-        p0 = np.asarray(starts[::-1])
-        dd = np.asarray(deltas[::-1])
-        inside = ~ahead & (t_ns >= t0[0])
-        if inside.any():
-            tq = t_ns[inside]
-            k = np.searchsorted(t0, tq, side="right") - 1
-            f = ((tq - t0[k]) / (t1[k] - t0[k]))[:, None]
-            part = dd[k] * f  # (K, 3) fraction of the increment
-            c, s = np.cos(p0[k, 2]), np.sin(p0[k, 2])
-            out_inside = np.empty((tq.shape[0], 3))
-            out_inside[:, 0] = p0[k, 0] + c * part[:, 0] - s * part[:, 1]
-            out_inside[:, 1] = p0[k, 1] + s * part[:, 0] + c * part[:, 1]
-            out_inside[:, 2] = p0[k, 2] + part[:, 2]
-            out[inside] = out_inside
-        return out
+        return kernels.poses_at(np.asarray(t_ns, dtype=np.int64), self._t_start, self._t_end, self._delta,
+                                self._first, self._end)

@@ -15,8 +15,9 @@ The filter is a set of small functions over a particle array ``(N, 3)`` of
   offset from our generator.
 - ``estimate``: weighted mean and covariance.
 
-Everything is vectorized over particles; no function reads a clock or the
-global RNG. Parameters live in ``ParticleFilterConfig``.
+Per-particle arithmetic runs in compiled loops (``kernels``: numpy calls on
+500 particles cost more in dispatch than in work); the random draws are made
+here, from the caller's generator. No function reads a clock or the global RNG. Parameters live in ``ParticleFilterConfig``.
 """
 from __future__ import annotations
 
@@ -26,7 +27,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import kernels
+
 TWO_PI = 2.0 * math.pi
+_NO_SLIP = np.empty(0)  # motion_model's slip draws when none is made
 
 
 @dataclass(frozen=True)
@@ -103,7 +107,11 @@ class BeaconObservations(NamedTuple):
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
-    """Wrap to [-pi, pi] (arrays or floats); rint is ten times faster than a float modulo."""
+    """Wrap to [-pi, pi] (arrays or floats); rint is ten times faster than a float modulo.
+
+    A Python float takes Python's round (half to even, like rint): numpy on a scalar costs 1.5 us."""
+    if type(a) is float:
+        return a - TWO_PI * round(a * (1.0 / TWO_PI))
     return a - TWO_PI * np.rint(a * (1.0 / TWO_PI))
 
 
@@ -126,41 +134,37 @@ def motion_model(
     dyaw_rad: float,
     config: ParticleFilterConfig,
     rng: np.random.Generator,
+    readings: int = 1,
+    noise_gain: float = 1.0,
 ) -> np.ndarray:
     """Apply a body-frame odometry increment to every particle, each with its own noise.
 
     The increment is rotated into the field frame at the mid-increment heading
     (second-order accurate for an arc). A ``odom_slip_fraction`` of the particles,
-    drawn anew each reading, moves by only a uniform random part of the increment
+    drawn anew each call, moves by only a uniform random part of the increment
     (the wheels slipped).
+    ``readings``: how many odometry readings the increment composes. The noise
+    figures are per reading; an increment of ``n`` readings gets ``n`` times the
+    sigma of its average reading, i.e. noise in proportion to the motion (as
+    AMCL's odometry model), plus ``n`` floors. ``noise_gain`` multiplies all of it.
     The slip draw is skipped at rest, so that a robot standing still costs no extra."""
+    if readings < 1:
+        raise ValueError(f"motion_model: readings must be >= 1, got {readings}")
     n = particles.shape[0]
-    dist_m = math.hypot(dx_m, dy_m)
-    sigma_t = config.odom_trans_sigma_per_m * dist_m + config.odom_floor_sigma_m
+    per = 1.0 / readings
+    dist_m = math.hypot(dx_m, dy_m) * per
+    spread = readings * noise_gain
+    sigma_t = (config.odom_trans_sigma_per_m * dist_m + config.odom_floor_sigma_m) * spread
     sigma_r = (
         config.odom_yaw_sigma_per_m * dist_m
-        + config.odom_yaw_sigma_per_rad * abs(dyaw_rad)
+        + config.odom_yaw_sigma_per_rad * abs(dyaw_rad) * per
         + config.odom_floor_sigma_rad
-    )
+    ) * spread
     noise = rng.standard_normal((n, 3))  # (N, 3)
+    slip_u = _NO_SLIP
     if config.odom_slip_fraction > 0.0 and (dist_m > 0.0 or dyaw_rad != 0.0):
-        u = rng.random(n)  # (N,)
-        # u < f: slipped, keep the part u / f in [0, 1) of the reported motion.
-        part = np.where(u < config.odom_slip_fraction, u * (1.0 / config.odom_slip_fraction), 1.0)
-        ndx = dx_m * part + sigma_t * noise[:, 0]
-        ndy = dy_m * part + sigma_t * noise[:, 1]
-        ndyaw = dyaw_rad * part + sigma_r * noise[:, 2]
-    else:
-        ndx = dx_m + sigma_t * noise[:, 0]
-        ndy = dy_m + sigma_t * noise[:, 1]
-        ndyaw = dyaw_rad + sigma_r * noise[:, 2]
-    mid = particles[:, 2] + 0.5 * ndyaw
-    c, s = np.cos(mid), np.sin(mid)
-    out = np.empty_like(particles)
-    out[:, 0] = particles[:, 0] + c * ndx - s * ndy
-    out[:, 1] = particles[:, 1] + s * ndx + c * ndy
-    out[:, 2] = wrap_angle(particles[:, 2] + ndyaw)
-    return out
+        slip_u = rng.random(n)  # (N,) u < f: slipped, keep the part u / f in [0, 1) of the reported motion
+    return kernels.move(particles, noise, slip_u, dx_m, dy_m, dyaw_rad, sigma_t, sigma_r, config.odom_slip_fraction)
 
 
 def select_beacon_beams(
@@ -169,41 +173,8 @@ def select_beacon_beams(
     """Indices of the retroreflective returns in a foxglove LaserScan (range 0 = no return)."""
     if intensities.shape != ranges_m.shape:
         raise ValueError(f"LaserScan has {ranges_m.shape[0]} ranges but {intensities.shape[0]} intensities")
-    bright = (
-        (intensities >= config.beacon_min_intensity)
-        & (ranges_m >= config.scan_min_range_m)
-        & (ranges_m <= config.scan_max_range_m)
-    )
-    return np.flatnonzero(bright)
-
-
-def beam_ages_s(idx: np.ndarray, n_beams: int, config: ParticleFilterConfig) -> np.ndarray:
-    """How long before the scan's stamp (its end) each beam was taken: beam i at (n-1-i)/n of a turn."""
-    return config.scan_period_s * (n_beams - 1 - idx) / n_beams
-
-
-def _runs(
-    idx: np.ndarray, range_m: np.ndarray, n: int, config: ParticleFilterConfig
-) -> tuple[np.ndarray, np.ndarray]:
-    """Split sorted bright-beam indices into runs of neighbouring beams, joining across beam 0.
-
-    Returns ``order`` (positions into ``idx`` such that every run is contiguous) and the
-    start of each run in that order."""
-    breaks = (np.diff(idx) > 1 + config.cluster_max_gap_beams) | (
-        np.abs(np.diff(range_m)) > config.cluster_max_range_jump_m
-    )
-    starts = np.concatenate(([0], np.flatnonzero(breaks) + 1))
-    order = np.arange(idx.size)
-    # The scan is a circle: a beacon straddling beam 0 shows up as a last and a first run.
-    if starts.size > 1:
-        last = starts[-1]
-        gap = idx[0] + n - idx[-1]
-        jump = abs(range_m[0] - range_m[-1])
-        if gap <= 1 + config.cluster_max_gap_beams and jump <= config.cluster_max_range_jump_m:
-            tail = idx.size - last
-            order = np.roll(order, tail)  # the last run now leads, followed by the first
-            starts = np.concatenate(([0], starts[1:-1] + tail))
-    return order, starts
+    return kernels.bright_beams(ranges_m, intensities, config.beacon_min_intensity, config.scan_min_range_m,
+                                config.scan_max_range_m)
 
 
 def cluster_beacon_beams(
@@ -228,28 +199,14 @@ def cluster_beacon_beams(
     degrees near by), which would pull the filter off by centimetres. (A return in
     front of the cluster's edge is no sign of that: the table border stands in front
     of every beacon.)
-    Vectorized over clusters (reduceat), no Python loop per cluster."""
-    if idx.size == 0:
-        return BeaconObservations(np.empty(0), np.empty(0))
-    order, starts = _runs(idx, range_m, n_beams, config)
-    beams, r, b = idx[order], range_m[order], bearing_rad[order]
-    counts = np.diff(np.append(starts, beams.size))  # (M,)
-    label = np.repeat(np.arange(starts.size), counts)  # (K,) cluster of each beam
-    first_b = b[starts][label]
-    rel = wrap_angle(b - first_b)  # contiguous across +-pi within a cluster
-    centre_rel = np.add.reduceat(rel, starts) / counts  # (M,)
-    phi = rel - centre_rel[label]
-    across = r * np.sin(phi)
-    radius = config.beacon_radius_m
-    d_beam = r * np.cos(phi) + np.sqrt(np.maximum(radius * radius - across * across, 0.0))
-    d = np.add.reduceat(d_beam, starts) / counts  # (M,)
-    width_beams = (beams[starts + counts - 1] - beams[starts]) % n_beams + 1
-    span_beams = 2.0 * np.arcsin(np.minimum(1.0, radius / np.maximum(d, radius))) / abs(beam_step_rad)
-    # Wider: a reflective wall, not a beacon. Narrower: a beacon partly hidden.
-    keep = width_beams <= span_beams + config.cluster_extra_width_beams
-    keep &= width_beams >= span_beams - config.cluster_missing_width_beams
-    bearing = wrap_angle(b[starts] + centre_rel)
-    return BeaconObservations(d[keep], bearing[keep])
+    Neighbouring means: at most ``cluster_max_gap_beams`` lost beams apart and no range jump over
+    ``cluster_max_range_jump_m``; the scan is a circle, so a beacon straddling beam 0 is one cluster.
+    One compiled loop (``kernels.cluster_beams``)."""
+    out = kernels.cluster_beams(
+        np.asarray(idx, dtype=np.int64), range_m, bearing_rad, n_beams, beam_step_rad, config.cluster_max_gap_beams,
+        config.cluster_max_range_jump_m, config.beacon_radius_m, config.cluster_extra_width_beams,
+        config.cluster_missing_width_beams)
+    return BeaconObservations(out[0], out[1])
 
 
 def gate_observations(
@@ -267,11 +224,7 @@ def gate_observations(
     if obs.range_m.size == 0:
         return obs
     p = np.atleast_2d(np.asarray(poses, dtype=np.float64))  # (P, 3)
-    a = p[:, 2:3] + obs.bearing_rad[None, :]  # (P, M)
-    wx = p[:, 0:1] + obs.range_m[None, :] * np.cos(a)
-    wy = p[:, 1:2] + obs.range_m[None, :] * np.sin(a)
-    d2 = (wx[..., None] - beacons_xy[None, None, :, 0]) ** 2 + (wy[..., None] - beacons_xy[None, None, :, 1]) ** 2
-    keep = d2.min(axis=(0, 2)) <= config.beacon_gate_m**2  # (M,)  (P, M, B) -> nearest over poses and beacons
+    keep = kernels.gate(p, obs.range_m, obs.bearing_rad, beacons_xy, config.beacon_gate_m)
     return BeaconObservations(obs.range_m[keep], obs.bearing_rad[keep])
 
 
@@ -287,46 +240,30 @@ def beacon_log_likelihood(
     Each particle associates each observation with the known beacon that explains
     it best (nearest in Mahalanobis distance); an observation no beacon explains
     within ``beacon_outlier_sigmas`` counts as an outlier of constant likelihood.
-    Arrays are laid out (M, B, N), particles last, so every operation runs over
-    contiguous memory (twice as fast as particles first)."""
+    One compiled loop over particles (``kernels``)."""
     if range_m.size == 0:
         return np.zeros(particles.shape[0])
-    dx = beacons_xy[:, 0:1] - particles[:, 0][None, :]  # (B, N)
-    dy = beacons_xy[:, 1:2] - particles[:, 1][None, :]  # (B, N)
-    pred_r = np.sqrt(dx * dx + dy * dy)  # (B, N)
-    pred_b = np.arctan2(dy, dx) - particles[:, 2][None, :]  # (B, N)
-    inv_sigma_r = 1.0 / (config.beacon_range_sigma_m + config.beacon_range_sigma_per_m * range_m)  # (M,)
-    er = (range_m[:, None, None] - pred_r[None]) * inv_sigma_r[:, None, None]  # (M, B, N)
-    eb = bearing_rad[:, None, None] - pred_b[None]  # (M, B, N)
-    eb -= TWO_PI * np.rint(eb * (1.0 / TWO_PI))
-    eb *= 1.0 / config.beacon_bearing_sigma_rad
-    q = er * er
-    q += eb * eb  # squared Mahalanobis distance
-    best = np.minimum(q.min(axis=1), config.beacon_outlier_sigmas**2)  # (M, N)
-    return -0.5 * best.sum(axis=0)
+    return kernels.beacon_log_likelihood(
+        particles, range_m, bearing_rad, beacons_xy, config.beacon_range_sigma_m,
+        config.beacon_range_sigma_per_m, config.beacon_bearing_sigma_rad, config.beacon_outlier_sigmas)
 
 
 def camera_log_likelihood(
     particles: np.ndarray, pose: tuple[float, float, float], config: ParticleFilterConfig
 ) -> np.ndarray:
     """Log-likelihood of a camera marker pose of this robot (already moved to the present)."""
-    ex = (particles[:, 0] - pose[0]) / config.camera_sigma_xy_m
-    ey = (particles[:, 1] - pose[1]) / config.camera_sigma_xy_m
-    eyaw = wrap_angle(particles[:, 2] - pose[2]) / config.camera_sigma_yaw_rad
-    floor = -0.5 * config.camera_outlier_sigmas**2
-    return np.maximum(-0.5 * (ex * ex + ey * ey + eyaw * eyaw), floor)
+    return kernels.camera_log_likelihood(
+        particles, float(pose[0]), float(pose[1]), float(pose[2]),
+        config.camera_sigma_xy_m, config.camera_sigma_yaw_rad, config.camera_outlier_sigmas)
 
 
 def reweight(weights: np.ndarray, log_likelihood: np.ndarray) -> np.ndarray:
     """Bayes' rule in the log domain (stable when every likelihood is tiny)."""
-    logw = np.log(np.maximum(weights, 1e-300)) + log_likelihood
-    logw -= logw.max()
-    w = np.exp(logw)
-    return w / w.sum()
+    return kernels.reweight(weights, log_likelihood)
 
 
 def effective_sample_size(weights: np.ndarray) -> float:
-    return float(1.0 / np.add.reduce(weights * weights))
+    return float(1.0 / kernels.sum_of_squares(weights))
 
 
 def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -335,47 +272,20 @@ def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.nda
     Same algorithm (N strata, one random offset, index i = first j with
     ``(u + i)/N < cumsum(w)[j]``), but the offset comes from our generator: filterpy's
     draws from numpy's global RNG, which a deterministic consumer must not touch.
-    Vectorized with searchsorted instead of filterpy's Python loop; a test checks it
-    gives filterpy's indices for the same offset."""
-    n = weights.shape[0]
-    positions = (rng.random() + np.arange(n)) / n
-    cumulative = np.cumsum(weights)
-    cumulative[-1] = 1.0  # guard against rounding leaving the last position past the end
-    return np.searchsorted(cumulative, positions, side="right").astype(np.intp)
+    filterpy's loop, compiled (``kernels.systematic_indexes``); a test checks it gives
+    filterpy's indices for the same offset."""
+    return kernels.systematic_indexes(weights, rng.random())
 
 
 def roughen(particles: np.ndarray, config: ParticleFilterConfig, rng: np.random.Generator) -> np.ndarray:
     """Jitter a freshly resampled set in proportion to its own spread."""
     if config.roughening_k <= 0.0:
         return particles
-    n = particles.shape[0]
-    d = particles - particles[0]
-    d[:, 2] = wrap_angle(d[:, 2])  # spread of yaw measured across the +-pi seam
-    spread = d.max(axis=0) - d.min(axis=0)  # (3,)
-    sigma = config.roughening_k * spread * n ** (-1.0 / 3.0)
-    out = particles + rng.standard_normal((n, 3)) * sigma
-    out[:, 2] = wrap_angle(out[:, 2])
-    return out
-
-
-def estimate_mean(particles: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """Weighted mean pose ``(3,)``, circular mean for yaw."""
-    mean = np.empty(3)
-    # Plain sums (pairwise, in numpy's loops) rather than BLAS dot: the same bits on every run.
-    # add.reduce is what np.sum calls, without its argument handling (a third of this function).
-    total = np.add.reduce
-    yaw = particles[:, 2]
-    mean[0] = total(weights * particles[:, 0])
-    mean[1] = total(weights * particles[:, 1])
-    mean[2] = math.atan2(total(weights * np.sin(yaw)), total(weights * np.cos(yaw)))
-    return mean
+    return kernels.roughen(particles, rng.standard_normal(particles.shape), config.roughening_k)
 
 
 def estimate(particles: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Weighted mean pose (circular mean for yaw) and its 3x3 covariance."""
-    mean = estimate_mean(particles, weights)
-    d = particles - mean  # (N, 3)
-    d[:, 2] = wrap_angle(d[:, 2])
-    # einsum without optimize stays in numpy's own loops (no threaded BLAS): bit-stable.
-    cov = np.einsum("ni,nj->ij", d * weights[:, None], d)
-    return mean, cov
+    # Two calls: a kernel returning both as a tuple costs twice as much (boxing the tuple).
+    mean = kernels.weighted_mean(particles, weights)
+    return mean, kernels.weighted_covariance(particles, weights, mean)

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kernels
 from . import particle_filter as pf
 
 
@@ -96,7 +97,7 @@ def average_likelihood(weights: np.ndarray, log_likelihood: np.ndarray, n_obs: i
 
     The log-likelihoods are 0 for a perfect fit (the filter's likelihoods are
     unnormalized Gaussians), so this is in (0, 1]."""
-    return float(np.sum(weights * np.exp(log_likelihood * (1.0 / max(n_obs, 1)))))
+    return float(kernels.average_likelihood(weights, log_likelihood, 1.0 / max(n_obs, 1)))
 
 
 def injection_fraction(
@@ -114,10 +115,13 @@ def camera_innovation_chi2(
     mean: np.ndarray, cov: np.ndarray, pose: tuple[float, float, float], config: pf.ParticleFilterConfig
 ) -> float:
     """Squared Mahalanobis distance of a camera pose from the estimate (x, y, yaw)."""
-    d = np.array([pose[0] - mean[0], pose[1] - mean[1], float(pf.wrap_angle(pose[2] - mean[2]))])
-    s = cov + np.diag([config.camera_sigma_xy_m**2, config.camera_sigma_xy_m**2, config.camera_sigma_yaw_rad**2])
-    # The estimate's covariance plus the sensor's noise is positive definite: solve, no inverse.
-    return float(d @ np.linalg.solve(s, d))
+    d = np.array([pose[0] - mean[0], pose[1] - mean[1], float(pf.wrap_angle(float(pose[2] - mean[2])))])
+    s = cov.copy()
+    s[0, 0] += config.camera_sigma_xy_m**2
+    s[1, 1] += config.camera_sigma_xy_m**2
+    s[2, 2] += config.camera_sigma_yaw_rad**2
+    # The estimate's covariance plus the sensor's noise is positive definite: Cholesky, no inverse.
+    return float(kernels.mahalanobis2_3(d, s))
 
 
 def inject(

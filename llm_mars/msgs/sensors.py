@@ -19,7 +19,10 @@ class WheelOdometry(SimEvent):
 
 
 class PoseCovariance(SimEvent):
-    """The uncertainty of the pose estimate published at the same time on /{robot}/pose_estimate."""
+    """The uncertainty of the pose estimates on /{robot}/pose_estimate from this time on.
+
+    Published with an estimate (same time) when the filter has changed since the last one; the
+    estimates in between have this covariance (the filter's at its last update)."""
 
     TOPIC = "/{robot}/pose_estimate/covariance"
     SCHEMA = "llm_mars.PoseCovariance"

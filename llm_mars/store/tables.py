@@ -76,8 +76,9 @@ def _pose_table(name: str, doc: str, kind: str, extra_cols: tuple[Column, ...] =
 _TRUTH_AT = (
     f"LEFT JOIN (SELECT t_ns, robot, json_transform(json, {_j(_POSE)}) AS j FROM ev WHERE kind = 'TruthPose') tr "
     "ON tr.t_ns = p.t_ns AND tr.robot = p.robot "
-    f"LEFT JOIN (SELECT t_ns, robot, json_transform(json, {_j({'covariance': ['DOUBLE'], 'effective_particles': 'DOUBLE'})})"
-    " AS c FROM ev WHERE kind = 'PoseCovariance') cv ON cv.t_ns = p.t_ns AND cv.robot = p.robot"
+    f"ASOF LEFT JOIN (SELECT t_ns, robot, json_transform(json, {_j({'covariance': ['DOUBLE'], 'effective_particles': 'DOUBLE'})})"
+    # A covariance is published when it changes: an estimate has the latest one at or before it.
+    " AS c FROM ev WHERE kind = 'PoseCovariance') cv ON cv.robot = p.robot AND cv.t_ns <= p.t_ns"
 )
 _TR_YAW = _YAW.replace("j.pose", "tr.j.pose")
 
@@ -114,10 +115,11 @@ TABLES: tuple[Table, ...] = (
     _pose_table("poses", "True poses of every robot (/truth/{robot}/pose).", "TruthPose"),
     _pose_table(
         "estimates",
-        "Pose estimates of our robots (/{robot}/pose_estimate), with the covariance published with them and the "
-        "error against the true pose logged at the same instant (NULL where there is none).",
+        "Pose estimates of our robots (/{robot}/pose_estimate), with the filter's covariance at that time (the latest "
+        "published at or before it: it is published when it changes) and the error against the true pose logged at "
+        "the same instant (NULL where there is none).",
         "PoseEstimated",
-        (Column("var_x_m2", "DOUBLE", "variance of x [m^2] (PoseCovariance at the same t_ns), or NULL"),
+        (Column("var_x_m2", "DOUBLE", "variance of x [m^2] (the latest PoseCovariance at or before t_ns), or NULL"),
          Column("var_y_m2", "DOUBLE", "variance of y [m^2], or NULL"),
          Column("var_yaw_rad2", "DOUBLE", "variance of yaw [rad^2], or NULL"),
          Column("effective_particles", "DOUBLE", "effective particle count, or NULL"),

@@ -13,6 +13,7 @@ from llm_mars.localization.consumer import (
     LocalizationError,
     start_pose,
 )
+from llm_mars.localization.odom_history import compose
 from llm_mars.localization.synthetic import SyntheticConfig, generate
 from llm_mars.log.record import Record, make_record
 from llm_mars.msgs.foxglove import LaserScan, LogLine, Pose, PoseEstimated, Timestamp
@@ -87,12 +88,21 @@ def test_one_robot_estimates_do_not_depend_on_the_other_robots_records(offset_dr
     assert len(mine(both)) == len(mine(alone))
 
 
-def test_publishes_pose_and_covariance_once_per_odometry_reading(offset_drive):
+def test_publishes_a_pose_per_odometry_reading_and_the_covariance_when_it_changes(offset_drive):
     out = fold(LocalizationConsumer(), offset_drive.run, offset_drive.records)
     odom = [r for r in offset_drive.records if isinstance(r.event, WheelOdometry)]
     poses = [(e, r) for e, r in out if isinstance(e, PoseEstimated)]
     covs = [(e, r) for e, r in out if isinstance(e, PoseCovariance)]
-    assert len(poses) == len(covs) == len(odom)
+    assert len(poses) == len(odom)
+    for robot in ("black_samurai", "orange_shogun"):
+        pose_t = [e.stamp_ns() for e, r in poses if r == robot]
+        cov_t = [e.t_ns for e, r in covs if r == robot]
+        # With the first estimate, then with estimates, after each update of the filter (scans at 10 Hz,
+        # camera at 5 Hz): never two alike in a row.
+        assert cov_t[0] == pose_t[0] and set(cov_t) <= set(pose_t)
+        assert len(pose_t) / 4 <= len(cov_t) < len(pose_t) / 1.5
+        mine = [e for e, r in covs if r == robot]
+        assert all(a.covariance != b.covariance for a, b in zip(mine, mine[1:]))
     e, robot = poses[0]
     assert e.frame_id == "field"
     assert e.topic(robot) == f"/{robot}/pose_estimate"
@@ -192,3 +202,27 @@ def test_laser_mount_offset_is_applied(declared_mount, max_error_m):
         assert error < max_error_m, error
     else:
         assert error > 0.05, error  # ignoring the mount puts the robot where its laser is
+
+
+def test_particles_move_for_a_beacon_update_or_after_four_readings(offset_drive):
+    """Odometry waits (at most four readings) and the estimate published meanwhile is the filter's
+    estimate moved by the waiting odometry; a beacon update first applies it."""
+    consumer = LocalizationConsumer(LocalizationConfig(use_camera=False))
+    state = consumer.initial(offset_drive.run)
+    f = state.filters["black_samurai"]
+    moved_at: list[str] = []
+    for rec in offset_drive.records:
+        before = f.particles
+        state, out = consumer.step(state, rec)
+        if f.particles is not before:
+            moved_at.append(type(rec.event).__name__)
+        assert f.pending_readings <= 4
+        for event, robot in out:
+            if isinstance(event, PoseEstimated) and robot == "black_samurai":
+                np.testing.assert_allclose(event.xy_yaw(), f.pose_now(), atol=1e-12)
+                if f.pending is not None:
+                    np.testing.assert_allclose(event.xy_yaw()[:2], compose(f.mean_pose, f.pending)[:2], atol=1e-12)
+    # Scans (10 Hz) move them, every fourth reading: odometry never has to.
+    assert moved_at.count("LaserScan") > 70 and moved_at.count("WheelOdometry") == 0
+    with pytest.raises(ValueError, match="motion_update_readings"):
+        LocalizationConfig(motion_update_readings=0)

@@ -205,3 +205,56 @@ def test_beacon_half_hidden_behind_a_robot_is_dropped():
     idx = pf.select_beacon_beams(ranges, inten, CFG)
     step = 2 * math.pi / 360
     assert pf.cluster_beacon_beams(idx, ranges[idx], idx * step, 360, step, CFG).range_m.size == 0
+
+
+def test_odometry_history_outgrows_its_arrays_without_losing_an_increment():
+    """A small first capacity makes the memory move its live increments to the front and grow:
+    it must answer exactly as one that never had to."""
+    rng = np.random.default_rng(4)
+    small, big = OdometryHistory(500_000_000, capacity=4), OdometryHistory(500_000_000, capacity=1024)
+    t = 0
+    for _ in range(300):
+        dt = int(rng.integers(20_000_000, 30_000_000))
+        delta = tuple(float(v) for v in rng.normal(0.0, 0.01, 3))
+        small.append(t, t + dt, delta)
+        big.append(t, t + dt, delta)
+        t += dt
+    assert len(small) == len(big) <= 21  # 0.5 s of 20-30 ms increments
+    asked = t - rng.integers(-20_000_000, 700_000_000, size=50)
+    np.testing.assert_array_equal(small.poses_at(asked), big.poses_at(asked))
+    assert small.pose_at(t - 600_000_000) is None and small.t_last_ns == t
+
+
+def test_beacon_likelihood_is_the_association_formula():
+    """The compiled likelihood against the formula written out over (observation, beacon, particle)."""
+    rng = np.random.default_rng(5)
+    beacons = np.array([(-0.094, 0.05), (-0.094, 1.95), (2.094, 1.0)])
+    truth = np.array([1.0, 1.2, 0.4])
+    particles = np.vstack([truth + rng.normal(0.0, 0.03, (300, 3)),
+                           np.column_stack([rng.uniform(0, 2, 200), rng.uniform(0, 3, 200),
+                                            rng.uniform(-math.pi, math.pi, 200)])])
+    d = beacons[[0, 2]] - truth[:2]
+    r = np.hypot(d[:, 0], d[:, 1]) + np.array([0.01, -0.02])
+    b = np.arctan2(d[:, 1], d[:, 0]) - truth[2] + np.array([-0.01, 0.005])
+    got = pf.beacon_log_likelihood(particles, r, b, beacons, CFG)
+    dx = beacons[:, 0:1] - particles[:, 0]  # (B, N)
+    dy = beacons[:, 1:2] - particles[:, 1]
+    er = (r[:, None, None] - np.hypot(dx, dy)) / (CFG.beacon_range_sigma_m + CFG.beacon_range_sigma_per_m * r)[:, None, None]
+    eb = pf.wrap_angle(b[:, None, None] - (np.arctan2(dy, dx) - particles[:, 2])) / CFG.beacon_bearing_sigma_rad
+    want = -0.5 * np.minimum((er * er + eb * eb).min(axis=1), CFG.beacon_outlier_sigmas**2).sum(axis=0)
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+    assert got[:300].mean() > got[300:].mean() + 5  # near the truth is far likelier
+
+
+def test_motion_over_several_readings_spreads_in_proportion():
+    """An increment of n readings: n times the average reading's sigma, times the gain."""
+    particles = np.zeros((40000, 3))
+    cfg = pf.ParticleFilterConfig(odom_slip_fraction=0.0)
+    one = pf.motion_model(particles, 0.02, 0.0, 0.0, cfg, np.random.default_rng(6))
+    four = pf.motion_model(particles, 0.08, 0.0, 0.0, cfg, np.random.default_rng(6), readings=4, noise_gain=2.0)
+    sigma_one = cfg.odom_trans_sigma_per_m * 0.02 + cfg.odom_floor_sigma_m
+    assert one[:, 1].std() == pytest.approx(sigma_one, rel=0.02)
+    assert four[:, 1].std() == pytest.approx(8 * sigma_one, rel=0.02)
+    assert four[:, 0].mean() == pytest.approx(0.08, abs=1e-4)
+    with pytest.raises(ValueError, match="readings must be >= 1"):
+        pf.motion_model(particles, 0.0, 0.0, 0.0, cfg, np.random.default_rng(0), readings=0)
