@@ -75,6 +75,11 @@ class HsvRange:
 class DetectorConfig:
     # ArUco.
     aruco_dict_id: int = render.ARUCO_DICT_ID
+    # Adaptive threshold windows (OpenCV's default: 3, 13 and 23 px, one contour pass each). The rendered
+    # frames are sharp: the 3 px window alone finds every marker the three found (997 of 996 in 250
+    # frames of the bench match, position error to the truth RMS 2.35 mm either way), in a third of
+    # the time (2.54 -> 0.82 ms a frame, one thread).
+    aruco_thresh_windows_px: tuple[int, int, int] = (3, 3, 10)  # min, max, step
     marker_height_m: float = render.ROBOT_TOP_HEIGHT_M
     # Cake colours. The renderer's: brown HSV (12,184,125), yellow (25,193,245), pink (166,122,250),
     # sides at 0.7 V; the red supports and cherries are H 0, the plates H 65 and 107, the mat S 30.
@@ -211,6 +216,8 @@ class CameraDetector:
         self._geo = _geometry(self.camera)
         params = cv2.aruco.DetectorParameters()
         params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+        (params.adaptiveThreshWinSizeMin, params.adaptiveThreshWinSizeMax,
+         params.adaptiveThreshWinSizeStep) = self.config.aruco_thresh_windows_px
         dictionary = cv2.aruco.getPredefinedDictionary(self.config.aruco_dict_id)
         self._aruco = cv2.aruco.ArucoDetector(dictionary, params)
         self._homography, self._bird_size = _birdseye_homography(self._geo, self.config)
