@@ -4,7 +4,8 @@ With 500 particles every numpy call costs more in dispatch than in arithmetic:
 the filter's ~40 array operations per odometry reading took ~140 us, which
 capped a localization replay at ~32x real time. Each kernel here is one loop
 over the particles that does what those calls did, in the same order of
-operations, so a replay runs at >= 100x.
+operations (with the particles moved in steps of readings, ``consumer``, a
+replay runs at >= 100x).
 
 Why numba and not hand-fused numpy: fusing cannot remove the per-call floor
 (~1.5 us x the calls a step needs); compiling the loop can. The random draws
@@ -17,8 +18,8 @@ of the same build. The last bits may differ from numpy's (its sin/cos/exp and
 its pairwise sums are other code): the golden corpus records what these give.
 
 ``cache=True`` keeps the compiled code in ``__pycache__`` (or numba's user
-cache where that is not writable): compiling all of them takes a few seconds,
-once per install.
+cache where that is not writable): compiling all of them takes ~8 s here, once
+per install; loading them from the cache ~0.4 s.
 """
 from __future__ import annotations
 
