@@ -287,6 +287,10 @@ class TreeGenerator:
             if guide is not None:
                 logits = guide.adjust(logits, ids)
             nxt = int(torch.argmax(logits))
+            if matcher is not None and not torch.isfinite(logits[nxt]):
+                # A tokenizer without some word the grammar needs (a base built from a small corpus).
+                raise RuntimeError(f"the grammar allows no token of this vocabulary after {self._decode_words(ids)!r}:"
+                                   f" the tokenizer lacks a word it needs")
             if matcher is not None and not matcher.accept_token(nxt):
                 raise RuntimeError(f"grammar rejected token {nxt} it allowed")  # cannot happen: masked
             if nxt == eos:

@@ -20,11 +20,19 @@ from .program import PROGRAM_KEYWORDS, tokenize_words
 SPECIAL_TOKENS: tuple[str, ...] = ("<pad>", "<unk>", "<bos>", "<eos>", "<team>", "<cmd>", "<out>", "<ctx>", "<q>",
                                    "<ans>")
 PRE_TOKEN_PATTERN = r"[^\W\d_]+|\d|[^\w\s]|_"
-# Always in the vocabulary, whatever the corpus: digits and the program's words.
+# Always in the vocabulary, whatever the corpus: digits and the program's words (and the queries', below).
 BASE_WORDS: tuple[str, ...] = tuple("0123456789") + tuple("()|:;,.!?'-#_+") + (
     "stack", "plate", "opponent", "support", "waypoint", "basket", "home", "center", "brown", "yellow", "pink",
     "blue", "green", "south", "north", "legendary", "any", "retry", "fallback", "green", "blue",
 )
+
+
+def query_words() -> tuple[str, ...]:
+    """Every word of the qa queries (``qa.query_text.QUERIES``): the qa grammar can only be followed word
+    by word if all of them are tokens, whatever a (small) corpus happened to contain."""
+    from ..qa.query_text import QUERIES
+
+    return tuple(dict.fromkeys(w for text in sorted(QUERIES.values()) for w in tokenize_words(text)))
 
 
 def build_tokenizer(corpus: Iterable[str], min_frequency: int = 3) -> PreTrainedTokenizerFast:
@@ -32,7 +40,7 @@ def build_tokenizer(corpus: Iterable[str], min_frequency: int = 3) -> PreTrained
     for text in corpus:
         counts.update(tokenize_words(text))
     vocab: dict[str, int] = {}
-    for tok in SPECIAL_TOKENS + PROGRAM_KEYWORDS + BASE_WORDS:
+    for tok in SPECIAL_TOKENS + PROGRAM_KEYWORDS + BASE_WORDS + query_words():
         vocab.setdefault(tok, len(vocab))
     for word, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])):
         if n >= min_frequency and word not in vocab:

@@ -30,3 +30,13 @@ def test_python_word_split_matches_the_tokenizer() -> None:
     vocab = tok.get_vocab()
     expected = [w if w in vocab else "<unk>" for w in tokenize_words(text)]
     assert tok.convert_ids_to_tokens(tok(text, add_special_tokens=False)["input_ids"]) == expected
+
+
+def test_every_query_word_is_a_token_whatever_the_corpus() -> None:
+    """The qa grammar is followed word by word: a base built from a few samples must still spell every query."""
+    from llm_mars.qa.query_text import QUERIES
+
+    tok = build_tokenizer(["Black Samurai, take the brown stack 1."])
+    unk = tok.unk_token_id
+    for text in QUERIES.values():
+        assert unk not in tok.encode(text, add_special_tokens=False), text
