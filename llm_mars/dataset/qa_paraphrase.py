@@ -363,6 +363,39 @@ ROUND_3_KERNELS: dict[tuple[str, str], Kernel] = {
         ("the number of {noun} of {a} compared with {b}{when}", "which of {a} and {b} {verb} the most {noun}{when}"),
         ("{a} or {b}, more {noun}{when}?", "Compare {noun}: {a}, {b}{when}.")),
 }
+# A fourth set (session 11): yes/no forms of counts and states ("Did {robot} collide with anything?"),
+# which the adapter read as other types; written before the qa adapter was continued on them.
+ROUND_4_KERNELS: dict[tuple[str, str], Kernel] = {
+    ("count", "collisions"): (
+        ("Did {robot} collide with anything{when}?", "Has {robot} crashed into anything{when}?",
+         "Did {robot} hit another robot{when}?", "Was {robot} in a crash{when}?"),
+        ("whether {robot} collided with anything{when}", "if {robot} crashed{when}"),
+        ("{robot} crashed{when}?", "{robot} any collisions{when}?")),
+    ("count", "cakes_stolen"): (
+        ("Did {robot} steal any cakes{when}?", "Has {robot} taken cakes from the opponents{when}?"),
+        ("whether {robot} stole cakes{when}",),
+        ("{robot} steals{when}?",)),
+    ("count", "failures"): (
+        ("Did any action of {robot} fail{when}?", "Has {robot} had any failures{when}?"),
+        ("whether {robot} had failures{when}",),
+        ("{robot} any failures{when}?",)),
+    ("count", "unsorted_cakes"): (
+        ("Did {robot} place any cakes that are not legendary{when}?", "Has {robot} built cakes off the recipe{when}?"),
+        ("whether {robot} made non-legendary cakes{when}",),
+        ("{robot} off-recipe cakes{when}?",)),
+    ("count", "sorted_cakes"): (
+        ("Has {robot} made any legendary cakes{when}?", "Did {robot} finish a cake in recipe order{when}?"),
+        ("whether {robot} built legendary cakes{when}",),
+        ("{robot} any legendary cakes{when}?",)),
+    ("state", "estimate"): (
+        ("What score did {robot} say we would reach{when}?", "Has {robot} called out a score{when}?"),
+        ("whether {robot} announced a score{when}",),
+        ("{robot} announcement{when}?",)),
+    ("state", "tree_status"): (
+        ("Is {robot} done{when}?", "Has {robot} finished{when}?"),
+        ("whether {robot} is done{when}",),
+        ("{robot} finished{when}?",)),
+}
 LEAD_INS: tuple[str, ...] = ("Tell me", "Can you tell me", "Could you tell me", "I'd like to know", "I want to know",
                              "Do you know", "Please tell me", "Let me know", "I wonder", "Show me",
                              "Report", "Give me", "I need to know", "Check", "Find out", "Explain",
@@ -390,12 +423,19 @@ def _typo(rng: np.random.Generator, text: str, protect: set[str]) -> str:
     words[i] = w[:j] + w[j + 1] + w[j] + w[j + 2:]
     return " ".join(words)
 
+ROUNDS: tuple[dict[tuple[str, str], Kernel], ...] = (KERNELS, MORE_KERNELS, ROUND_3_KERNELS, ROUND_4_KERNELS)
+
+
+def kernel(key: tuple[str, str]) -> Kernel:
+    """Every round's wordings of one question type, direct, indirect and terse."""
+    forms = [k.get(key, ((), (), ())) for k in ROUNDS]
+    return tuple(sum((f[i] for f in forms), ()) for i in range(3))  # type: ignore[return-value]
+
 
 def paraphrase(rng: np.random.Generator, key: tuple[str, str], slots: dict[str, str],
                time_phrase: str | None) -> str:
     """One wording of question type ``key`` with its slots filled; ``time_phrase`` like "at 40 s" or None."""
-    direct, indirect, terse = (a + b + c for a, b, c in zip(KERNELS[key], MORE_KERNELS.get(key, ((), (), ())),
-                                                           ROUND_3_KERNELS.get(key, ((), (), ()))))
+    direct, indirect, terse = kernel(key)
     form = float(rng.random())
     front_time = time_phrase is not None and rng.random() < 0.3
     when = "" if time_phrase is None or front_time else " " + time_phrase

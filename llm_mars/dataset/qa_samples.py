@@ -272,10 +272,10 @@ def _normal_template(t: str) -> str:
 def training_templates() -> frozenset[str]:
     """Every whole wording a training family can produce (A, B, and the engine's direct and terse forms),
     normalised: a held-out question with one of these templates is not a new wording."""
-    from .qa_paraphrase import KERNELS, MORE_KERNELS, ROUND_3_KERNELS
+    from .qa_paraphrase import ROUNDS
 
     out = {_normal_template(t) for fams in FAMILIES.values() for fam in fams[:2] for t in fam}
-    for kernels in (KERNELS, MORE_KERNELS, ROUND_3_KERNELS):
+    for kernels in ROUNDS:
         out |= {_normal_template(t) for direct, _, terse in kernels.values() for t in direct + terse}
     out |= {_normal_template(t) for letter in TRAINING_FILE_FAMILIES for ts in blind_family(letter).values() for t in ts}
     return frozenset(out)

@@ -428,6 +428,54 @@ def continue_bt(base_dir: str, out_dir: str, init_adapter: str | None = None, ma
                                             max_minutes=max_minutes, **kw))  # type: ignore[arg-type]
 
 
+def average_adapters(folders: Sequence[str | Path], out_dir: str | Path) -> dict[str, object]:
+    """An adapter whose every tensor is the mean of the same tensor of ``folders`` (a "model soup",
+    Wortsman et al. 2022): for a continuation and its parent, often better than either.
+
+    The adapters must be of one kind, on one base, with the same tensors (names, shapes, dtypes) and
+    the same adapter_config.json. Not peft's ``add_weighted_adapter``: it combines LoRA matrices only,
+    and these adapters also carry trained embedding rows (``new_token_rows``). Mean in float32, stored
+    in the adapters' dtype."""
+    import shutil
+
+    from safetensors.torch import load_file, save_file
+
+    roots = [Path(f) for f in folders]
+    if len(roots) < 2:
+        raise ValueError(f"average_adapters: give at least two adapter folders, got {len(roots)}")
+    infos = [_read_info(r) for r in roots]
+    for key in ("kind", "base_hash"):
+        values = {str(i.get(key)) for i in infos}
+        if len(values) != 1:
+            raise ValueError(f"average_adapters: the adapters differ in {key} ({sorted(values)}): {roots}")
+    def config_key(root: Path) -> str:  # peft writes target_modules from a set: their order varies
+        raw = json.loads((root / "adapter_config.json").read_text())
+        return json.dumps({k: sorted(v) if isinstance(v, list) and all(isinstance(x, str) for x in v) else v
+                           for k, v in raw.items()}, sort_keys=True)
+
+    configs = {config_key(r) for r in roots}
+    if len(configs) != 1:
+        raise ValueError(f"average_adapters: the adapters' adapter_config.json differ: {roots}")
+    tensors = [load_file(r / "adapter_model.safetensors") for r in roots]
+    first = tensors[0]
+    for r, t in zip(roots[1:], tensors[1:]):
+        if t.keys() != first.keys() or any(t[k].shape != first[k].shape or t[k].dtype != first[k].dtype for k in t):
+            raise ValueError(f"average_adapters: {r} does not have {roots[0]}'s tensors (names, shapes, dtypes)")
+    mean = {k: (sum(t[k].float() for t in tensors) / len(tensors)).to(first[k].dtype) for k in first}
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    save_file(mean, str(out / "adapter_model.safetensors"), metadata={"format": "pt"})
+    shutil.copy(roots[0] / "adapter_config.json", out / "adapter_config.json")
+    # Totals: the largest of the parents' (a continuation's own totals already cover its parent's training).
+    totals = {k: max(float(i.get(k, i.get(k.removeprefix("total_"), 0.0))) for i in infos)  # type: ignore[arg-type]
+              for k in ("total_steps", "total_minutes")}
+    info = {"kind": infos[0]["kind"], "base_hash": infos[0]["base_hash"], "averaged_from": infos,
+            "total_steps": int(totals["total_steps"]), "total_minutes": totals["total_minutes"],
+            "hash": folder_hash(out)}
+    _write_info(out, info)
+    return info
+
+
 def install_weights(run_dir: str | Path, target: str | Path | None = None) -> dict[str, str]:
     """Copy a run's base/, bt/, qa/ into the package's shipped model folder; returns their hashes."""
     import shutil

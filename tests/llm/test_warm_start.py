@@ -57,3 +57,30 @@ def test_warm_start_schedule_decays_to_zero() -> None:
     assert _lr_at(0, 100, 10, 1e-3, 0.0) == pytest.approx(1e-4)
     assert _lr_at(100, 100, 10, 1e-3, 0.0) == pytest.approx(0.0)
     assert _lr_at(100, 100, 10, 1e-3) == pytest.approx(1e-4)  # the default keeps a tenth
+
+
+def test_averaged_adapter_is_the_mean_of_its_parents_and_refuses_a_mismatch(tiny_model: dict[str, Path],
+                                                                         tmp_path: Path):
+    import shutil
+
+    import torch
+    from safetensors.torch import save_file
+
+    from llm_mars.llm.train import average_adapters
+
+    qa = tiny_model["qa"]
+    tripled = tmp_path / "qa3"
+    shutil.copytree(qa, tripled)
+    t = load_file(qa / "adapter_model.safetensors")
+    save_file({k: (v.float() * 3).to(v.dtype) for k, v in t.items()}, str(tripled / "adapter_model.safetensors"))
+    info = average_adapters([qa, tripled], tmp_path / "avg")
+    avg = load_file(tmp_path / "avg" / "adapter_model.safetensors")
+    for k, v in t.items():
+        torch.testing.assert_close(avg[k].float(), (v.float() * 2).to(v.dtype).float(), rtol=1e-3, atol=1e-3)
+    assert info["kind"] == "qa" and [p["hash"] for p in info["averaged_from"]][0] == json.loads(
+        (qa / "train_info.json").read_text())["hash"]
+    assert json.loads((tmp_path / "avg" / "train_info.json").read_text())["hash"] == info["hash"]
+    with pytest.raises(ValueError, match="differ in kind"):
+        average_adapters([qa, tiny_model["bt"]], tmp_path / "bad")
+    with pytest.raises(ValueError, match="at least two"):
+        average_adapters([qa], tmp_path / "bad")

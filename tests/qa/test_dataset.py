@@ -11,7 +11,7 @@ from llm_mars.dataset.qa_samples import (
     ADDED_TYPES, COMPARE_WORDS, FAMILIES, QAConfig, blind_family, family_d, generate_qa_samples, make_sample,
     query_robot, samples_from_matches, write_jsonl,
 )
-from llm_mars.dataset.qa_paraphrase import KERNELS, MORE_KERNELS, ROUND_3_KERNELS
+from llm_mars.dataset.qa_paraphrase import KERNELS, ROUNDS
 from llm_mars.qa.context import contexts_at
 from llm_mars.qa.query_text import parse_query
 from llm_mars.qa.grader import grade, truth
@@ -140,13 +140,15 @@ def test_blind_family_d_covers_every_question_type_and_is_only_drawn_on_request(
 def test_no_engine_wording_is_a_held_out_template():
     blind = {t.lower().rstrip("?. ") for ts in family_d().values() for t in ts}
     for key in KERNELS:
-        engine = {k for kernels in (KERNELS, MORE_KERNELS, ROUND_3_KERNELS) for form in kernels.get(key, ())
-                  for k in form}
+        engine = {k for kernels in ROUNDS for form in kernels.get(key, ()) for k in form}
         assert not {t.lower().rstrip("?. ") for t in FAMILIES[key][2]} & {k.lower().rstrip("?. ") for k in engine}, key
-        # The wordings added after the first evaluation on D must not be D's (the first set was written before).
-        added = {k.lower().rstrip("?. ") for kernels in (MORE_KERNELS, ROUND_3_KERNELS)
-                 for form in kernels.get(key, ()) for k in form}
+        # The wordings added after the first evaluation on D must not be D's (the first set was written before),
+        # and the fourth round's none of E's or F's either.
+        added = {k.lower().rstrip("?. ") for kernels in ROUNDS[1:] for form in kernels.get(key, ()) for k in form}
         assert not blind & added, key
+        later = {t.lower().rstrip("?. ") for letter in ("E", "F") for ts in blind_family(letter).values() for t in ts}
+        fourth = {k.lower().rstrip("?. ") for form in ROUNDS[3].get(key, ()) for k in form}
+        assert not later & fourth, key
 
 
 @pytest.mark.parametrize("letter", ["T", "U"])
