@@ -17,7 +17,8 @@ The filter is a set of small functions over a particle array ``(N, 3)`` of
 
 Per-particle arithmetic runs in compiled loops (``kernels``: numpy calls on
 500 particles cost more in dispatch than in work); the random draws are made
-here, from the caller's generator. No function reads a clock or the global RNG. Parameters live in ``ParticleFilterConfig``.
+here, from the caller's generator. No function reads a clock or the global
+RNG. Parameters live in ``ParticleFilterConfig``.
 """
 from __future__ import annotations
 
