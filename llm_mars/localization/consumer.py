@@ -274,14 +274,10 @@ class LocalizationConsumer:
             raise LocalizationError(
                 f"{topic}: need >= 2 beams and one intensity per range, got {n} and {intensities.shape[0]}"
             )
-        idx = pf.select_beacon_beams(ranges, intensities, cfg)
-        if idx.size == 0:
+        sightings = self._sightings(f, scan, ranges, intensities)
+        if sightings.shape[1] == 0:
             return
-        step_rad = (scan.end_angle - scan.start_angle) / (n - 1)
-        r = ranges[idx]
-        b = scan.start_angle + idx * step_rad
-        r, b = self._to_robot_now(f, scan, idx, n, r, b)
-        obs = pf.cluster_beacon_beams(idx, r, b, n, step_rad, cfg)
+        obs = pf.BeaconObservations(sightings[0], sightings[1])
         # Gated from the estimate now (where the beams were brought), before the particles move there.
         seed = f.camera_pose_now
         mean = f.pose_now()
@@ -334,24 +330,23 @@ class LocalizationConsumer:
         f.camera_fit.w_fast = f.camera_fit.w_slow
         return True
 
-    def _to_robot_now(
-        self, f: RobotFilter, scan: LaserScan, idx: np.ndarray, n: int, r: np.ndarray, b: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Beam returns as seen from the robot's centre at the filter's time (range, bearing).
+    def _sightings(self, f: RobotFilter, scan: LaserScan, ranges: np.ndarray, intensities: np.ndarray) -> np.ndarray:
+        """The scan's beacon sightings from the robot's centre at the filter's time, ``(2, M)`` range and bearing
+        (``kernels.beacon_sightings``: ``select_beacon_beams``, deskew, mount, ``cluster_beacon_beams``).
 
         Two moves: from the laser's mount (``scan.pose``, identity on our robots) to the
         robot's centre, and (deskew) from where the robot was when each beam was taken
         to where it is now. The scan turns for 0.1 s while the robot moves up to 8 cm:
         without the second a beacon seen at the start of the turn is off by that much."""
+        cfg = self.config.filter
         mount = scan.pose
-        mx, my, myaw = mount.position.x, mount.position.y, mount.orientation.yaw()
-        if self.config.filter.deskew:
-            times_ns = kernels.beam_times_ns(idx, n, self.config.filter.scan_period_s, scan.stamp_ns())
-            then = f.history.poses_at(times_ns)  # (K, 3) body-then in body-now; NaN: no memory
-        else:
-            then = np.zeros((idx.size, 3))
-        out = kernels.beams_to_robot_now(r, b, then, mx, my, myaw)
-        return out[0], out[1]
+        h = f.history
+        return kernels.beacon_sightings(
+            ranges, intensities, scan.start_angle, scan.end_angle, scan.stamp_ns(), mount.position.x,
+            mount.position.y, mount.orientation.yaw(), cfg.deskew, cfg.scan_period_s, *h.arrays(),
+            cfg.beacon_min_intensity, cfg.scan_min_range_m, cfg.scan_max_range_m, cfg.cluster_max_gap_beams,
+            cfg.cluster_max_range_jump_m, cfg.beacon_radius_m, cfg.cluster_extra_width_beams,
+            cfg.cluster_missing_width_beams)
 
     def _on_camera(self, state: LocalizationState, det: CameraDetections) -> None:
         cfg = self.config.filter

@@ -476,3 +476,34 @@ def systematic_indexes(weights: np.ndarray, offset: float) -> np.ndarray:
             j += 1
         out[i] = j
     return out
+
+
+@njit(cache=True)
+def beacon_sightings(
+    ranges: np.ndarray, intensities: np.ndarray, start_angle: float, end_angle: float, stamp_ns: int,
+    mx: float, my: float, myaw: float, deskew: bool, scan_period_s: float,
+    t_start: np.ndarray, t_end: np.ndarray, delta: np.ndarray, first: int, end: int,
+    min_intensity: float, min_range_m: float, max_range_m: float, max_gap_beams: int, max_range_jump_m: float,
+    radius_m: float, extra_width_beams: float, missing_width_beams: float,
+) -> np.ndarray:
+    """One scan's beacon sightings, ``(2, M)`` ranges and bearings from the robot's centre at the
+    odometry memory's newest time: the bright beams, each brought from where the robot was when it
+    was taken (``deskew``, the memory's ``poses_at``) and from the laser's mount, clustered. The
+    consumer's path through the functions above in one call (a scan is 10 Hz per robot)."""
+    n = ranges.shape[0]
+    idx = bright_beams(ranges, intensities, min_intensity, min_range_m, max_range_m)
+    if idx.shape[0] == 0:
+        return np.empty((2, 0))
+    step_rad = (end_angle - start_angle) / (n - 1)
+    r = np.empty(idx.shape[0])
+    b = np.empty(idx.shape[0])
+    for i in range(idx.shape[0]):
+        r[i] = ranges[idx[i]]
+        b[i] = start_angle + idx[i] * step_rad
+    if deskew:
+        then = poses_at(beam_times_ns(idx, n, scan_period_s, stamp_ns), t_start, t_end, delta, first, end)
+    else:
+        then = np.zeros((idx.shape[0], 3))
+    now = beams_to_robot_now(r, b, then, mx, my, myaw)
+    return cluster_beams(idx, now[0], now[1], n, step_rad, max_gap_beams, max_range_jump_m, radius_m,
+                         extra_width_beams, missing_width_beams)

@@ -76,6 +76,10 @@ class OdometryHistory:
         self._t_start[:n], self._t_end[:n], self._delta[:n] = t_start, t_end, delta
         self._first, self._end = 0, n
 
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, int]:
+        """(t_start, t_end, delta, first, end): the live increments are ``[first, end)`` (compiled callers)."""
+        return self._t_start, self._t_end, self._delta, self._first, self._end
+
     def pose_at(self, t_ns: int) -> Pose2 | None:
         """The body's pose at ``t_ns`` in the body frame at ``t_last_ns``; None if older than the memory.
 
@@ -87,5 +91,4 @@ class OdometryHistory:
         """``pose_at`` for many times at once, ``(K, 3)``; rows older than the memory are NaN.
 
         Walks back only as far as the oldest time asked for (a scan needs ~4 increments)."""
-        return kernels.poses_at(np.asarray(t_ns, dtype=np.int64), self._t_start, self._t_end, self._delta,
-                                self._first, self._end)
+        return kernels.poses_at(np.asarray(t_ns, dtype=np.int64), *self.arrays())
