@@ -81,5 +81,4 @@ class LiveConsumers:
                 self._to_sink(derived)
                 if self.on_derived is not None:
                     self.on_derived(derived)
-                if self._route(derived.topic):
-                    self._feed(derived)
+                self._feed(derived)

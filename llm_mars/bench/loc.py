@@ -20,7 +20,6 @@ Goal (issue #5): RMSE <= 2 cm and <= 2 deg for both robots over 100 s matches; u
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import asdict
 from typing import Any
@@ -88,7 +87,9 @@ def _timing(repeats: int) -> dict[str, Any]:
         state, _ = consumer.step(state, rec)
         step.append(time.perf_counter_ns() - t0)
     filter_update = [a + b for a, b in zip(predict, scan)]
-    clusters = pf.cluster_beacon_beams(*_scan_beams(scan_rec.event, cfg), cfg)  # type: ignore[arg-type]
+    scan_event = scan_rec.event
+    assert isinstance(scan_event, LaserScan)
+    clusters = consumer._sightings(f, scan_event, np.asarray(scan_event.ranges), np.asarray(scan_event.intensities))
     return {
         "particles": cfg.n_particles,
         "repeats": repeats,
@@ -100,17 +101,9 @@ def _timing(repeats: int) -> dict[str, Any]:
                                      "p99_ms": round(float(np.percentile(scan_cpu, 99)) / 1e6, 4)},
         "camera_update": _stats_ms(camera),
         "consumer_odometry_step_with_events": _stats_ms(step),
-        "beacon_clusters_in_timed_scan": int(clusters.range_m.size),
+        "beacon_clusters_in_timed_scan": int(clusters.shape[1]),
         "goal_update_ms": GOAL_UPDATE_MS,
     }
-
-
-def _scan_beams(scan: LaserScan, cfg: pf.ParticleFilterConfig) -> tuple:
-    ranges = np.asarray(scan.ranges)
-    idx = pf.select_beacon_beams(ranges, np.asarray(scan.intensities), cfg)
-    n = ranges.size
-    step = (scan.end_angle - scan.start_angle) / (n - 1)
-    return idx, ranges[idx], scan.start_angle + idx * step, n, step
 
 
 def accuracy(

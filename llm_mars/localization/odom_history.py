@@ -17,6 +17,7 @@ from . import kernels
 
 Pose2 = tuple[float, float, float]  # (x_m, y_m, yaw_rad)
 
+
 def compose(a: Pose2, b: Pose2) -> Pose2:
     """``a (+) b``: the pose b, given in frame a, expressed in a's parent frame."""
     c, s = math.cos(a[2]), math.sin(a[2])

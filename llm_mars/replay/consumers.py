@@ -131,9 +131,8 @@ class ReplayResult:
         }
 
 
-def _event_hash(topic: str, event: Event, stamp_ns: int | None = None) -> bytes:
-    stamp = event.stamp_ns() if stamp_ns is None else stamp_ns
-    return b"%s\0%d\0%s\n" % (topic.encode(), stamp, encode(event))
+def _event_hash(topic: str, event: Event, stamp_ns: int) -> bytes:
+    return b"%s\0%d\0%s\n" % (topic.encode(), stamp_ns, encode(event))
 
 
 def _first_divergence(recorded: dict[str, list[Record]], derived: dict[str, list[Record]]) -> Divergence | None:
