@@ -235,7 +235,9 @@ def cmd_chat(args: argparse.Namespace) -> int:
 # -- replay / sql / view / eval -------------------------------------------------------------------
 def cmd_replay(args: argparse.Namespace) -> int:
     names = [n.strip() for n in args.consumers.split(",") if n.strip()]
-    if len(args.log) > 1 or args.backend != "local" or args.workers is not None:
+    # One log here: --workers is how many processes its replay may use (perception's workers, a robot's
+    # localization per process); several logs (or Ray) are spread over the workers, one replay each.
+    if len(args.log) > 1 or args.backend != "local":
         from .batch.backend import BatchError, BatchTaskError
         from .replay.many import replay_adapters_many, replay_many
 

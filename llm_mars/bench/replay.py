@@ -10,7 +10,8 @@ is not part of any figure.
 Each registry consumer is replayed alone, then the sets a user runs:
 ``perception,localization`` (``llm-mars replay``'s default, what a match runs
 live) and every consumer together. Per replay: the best wall time of the
-repeats, its CPU time (process time: OpenCV's threads count too, which is why
+repeats, its CPU time (this process's and its children's: OpenCV's threads,
+perception's workers and localization's forked parts count too, which is why
 CPU can exceed wall), the real-time factors of both, and the records fed. The
 set is verified against the log once (outside the timing). ``meets_goal`` is the
 worst wall-clock factor over these real-log replays.
@@ -20,6 +21,7 @@ The peer is the plain way for the cheapest consumer: ``LogReader.records()``
 """
 from __future__ import annotations
 
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -39,13 +41,19 @@ SEED = 1
 LIVE_SET = ("perception", "localization")
 
 
+def _cpu_s() -> float:
+    """CPU time of this process and of its children that have ended (a replay's workers and forked parts)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def _timed(repeats: int, fn: Callable[[], Any]) -> tuple[float, float, Any]:
     """(best wall s, CPU s of that run, result) over the repeats."""
     best: tuple[float, float, Any] = (float("inf"), 0.0, None)
     for _ in range(repeats):
-        t, c = time.perf_counter(), time.process_time()
+        t, c = time.perf_counter(), _cpu_s()
         out = fn()
-        wall, cpu = time.perf_counter() - t, time.process_time() - c
+        wall, cpu = time.perf_counter() - t, _cpu_s() - c
         if wall < best[0]:
             best = (wall, cpu, out)
     return best
@@ -57,6 +65,28 @@ def _replay_figures(log: Path, names: tuple[str, ...], repeats: int) -> dict[str
     return {"wall_s": round(wall, 4), "cpu_s": round(cpu, 4),
             "realtime_factor": round(res.sim_span_s / wall, 1), "cpu_realtime_factor": round(res.sim_span_s / cpu, 1),
             "records_in": res.records_in, "derived": sum(res.derived_counts.values())}
+
+
+def _perception_floor(log: Path, span_s: float, repeats: int) -> dict[str, Any]:
+    """What perception cannot go below here: OpenCV's JPEG decoding and ArUco marker detection of every
+    frame (the detector's own settings and threads), before any cake is looked for."""
+    import base64
+
+    import cv2
+    import numpy as np
+
+    from ..perception.detect import decode_jpeg, default_detector
+
+    jpegs = [base64.b64decode(r.event.data) for r in LogReader(log).records(topics=["/camera/image/compressed"])]
+    aruco = default_detector()._aruco
+    decode_s, _, frames = _timed(repeats, lambda: [decode_jpeg(j) for j in jpegs])
+    grays = [cv2.cvtColor(f, cv2.COLOR_BGR2GRAY) for f in frames]
+    aruco_s, _, _ = _timed(repeats, lambda: [aruco.detectMarkers(g) for g in grays])
+    n = max(len(jpegs), 1)
+    return {"frames": len(jpegs), "jpeg_decode_ms": round(decode_s / n * 1e3, 3),
+            "aruco_ms": round(aruco_s / n * 1e3, 3), "bytes_per_frame": int(np.mean([len(j) for j in jpegs])),
+            "max_realtime_factor": round(span_s / (decode_s + aruco_s), 1),
+            "what": "decoding and marker detection alone (no cakes, no log): no perception replay is faster here"}
 
 
 def run(quick: bool = False) -> dict[str, Any]:
@@ -98,6 +128,8 @@ def run(quick: bool = False) -> dict[str, Any]:
         result["peer_plain_fold_dead_reckoning"] = {
             "wall_s": round(wall, 4), "realtime_factor": round(span / wall, 1),
             "what": "LogReader.records() (all decoded) + consumers.fold"}
+        if "perception" in names:
+            result["perception_floor"] = _perception_floor(log, check.sim_span_s, repeats)
     factors = {**{n: f["realtime_factor"] for n, f in result["consumers"].items()},
                **{s: f["realtime_factor"] for s, f in result["sets"].items()}}
     worst = min(factors, key=factors.__getitem__)

@@ -40,8 +40,8 @@ import numpy as np
 from ..consumers import Emitted
 from ..log.record import Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS
-from ..msgs.foxglove import LaserScan, PoseEstimated
-from ..msgs.perception import CameraDetections
+from ..msgs.foxglove import LaserScan, Pose, PoseEstimated, Timestamp
+from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import PoseCovariance, WheelOdometry
 from ..sim.field import Field, load_field
@@ -179,6 +179,23 @@ def _estimate_events(robot: str, t_ns: int, f: RobotFilter) -> Emitted:
     return [(estimate, robot), (covariance, robot)]
 
 
+def _beacon_scan(pose: Pose2, beacons_xy: np.ndarray, t_ns: int, cfg: pf.ParticleFilterConfig,
+                 n_beams: int = 360) -> LaserScan:
+    """A scan from ``pose`` (laser at the robot's centre) that sees every beacon: the beams across each
+    beacon's width return its distance, brightly; the others nothing (``warm_up``)."""
+    ranges, intensities = [0.0] * n_beams, [0.0] * n_beams
+    step = 2.0 * math.pi / n_beams
+    for bx, by in beacons_xy:
+        d = math.hypot(bx - pose[0], by - pose[1])
+        bearing = math.atan2(by - pose[1], bx - pose[0]) - pose[2]
+        half = math.asin(min(1.0, cfg.beacon_radius_m / d))
+        for i in range(n_beams):
+            if abs(float(pf.wrap_angle(i * step - bearing))) < half:
+                ranges[i], intensities[i] = d - cfg.beacon_radius_m, 1000.0
+    return LaserScan(timestamp=Timestamp.from_ns(t_ns), frame_id="laser", pose=Pose.planar(0.0, 0.0, 0.0),
+                     start_angle=0.0, end_angle=step * (n_beams - 1), ranges=ranges, intensities=intensities)
+
+
 def _maybe_resample(f: RobotFilter, cfg: pf.ParticleFilterConfig) -> None:
     if pf.effective_sample_size(f.weights) < cfg.resample_ess_ratio * f.weights.shape[0]:
         idx = pf.systematic_resample(f.weights, f.rng)
@@ -193,9 +210,52 @@ class LocalizationConsumer:
     # What ``step`` reads: a replay decodes only these (camera frames and true poses are most of a log).
     input_topics: tuple[str, ...] = (WheelOdometry.TOPIC, LaserScan.TOPIC, CameraDetections.TOPIC)
 
-    def __init__(self, config: LocalizationConfig | None = None, field_: Field | None = None) -> None:
+    def __init__(self, config: LocalizationConfig | None = None, field_: Field | None = None,
+                 robot: str | None = None) -> None:
+        """``robot``: estimate that robot's pose only (one of ``config.robots``; see ``parts``)."""
         self.config = config or LocalizationConfig()
         self.field = field_ or load_field()
+        if robot is not None and robot not in self.config.robots:
+            raise ValueError(f"LocalizationConsumer: robot {robot!r} is not one of {self.config.robots}")
+        self.robot = robot
+        if robot is not None:
+            self.input_topics = tuple(t.replace("{robot}", robot) for t in self.input_topics)
+            self.derived_topics = tuple(t.replace("{robot}", robot) for t in self.derived_topics)
+
+    def parts(self) -> list[LocalizationConsumer]:
+        """One consumer per robot (``replay.split`` folds them side by side): a robot's filter reads its own
+        odometry and scans and its own marker, and draws from its own child stream, so the parts
+        together emit what this consumer does."""
+        if self.robot is not None:
+            return [self]
+        return [LocalizationConsumer(self.config, self.field, robot) for robot in self.config.robots]
+
+    def warm_up(self) -> None:
+        """Load the compiled kernels now (numba compiles or loads each at its first call) by folding a
+        made-up second through a throwaway state: odometry, scans that see the beacons, a marker.
+        A replay that folds the robots in forked children (``replay.split``) calls it first, so that
+        each child does not load them again (~0.4 s); a test checks a real fold then loads nothing."""
+        run = RunStarted(t_ns=0, run_id="warm-up", seed=0, team="blue", opponents="none", config={},
+                         package_version="")
+        state = self.initial(run)
+        robot = self.robot or self.config.robots[0]
+        cfg, step_ns, speed = self.config.filter, int(self.config.odom_period_s * NS_PER_S), 0.2
+        x0, y0, yaw0 = state.filters[robot].mean_pose
+        for k in range(1, 41):
+            t = k * step_ns
+            odom = WheelOdometry(t_ns=t, robot=robot, dx_m=speed * self.config.odom_period_s, dy_m=0.0, dyaw_rad=0.0,
+                                 vx_mps=speed, vy_mps=0.0, wz_radps=0.0)
+            state, _ = self.step(state, Record(odom.topic(robot), t, odom))
+            pose = (x0 + math.cos(yaw0) * speed * t / NS_PER_S, y0 + math.sin(yaw0) * speed * t / NS_PER_S, yaw0)
+            if k % 4 == 0:
+                scan = _beacon_scan(pose, state.beacons_xy, t, cfg)
+                state, _ = self.step(state, Record(scan.topic(robot), t, scan))
+            if k % 8 == 0:  # a marker off by 30 cm: the gate and the re-seeding run too
+                marker_id = next(m for m, r in state.marker_robot.items() if r == robot)
+                marker = MarkerDetection(marker_id=marker_id, robot=robot, x_m=pose[0] + 0.3 * (k % 16 == 0),
+                                         y_m=pose[1], yaw_rad=pose[2])
+                det = CameraDetections(t_ns=t, frame_t_ns=t - step_ns, markers=[marker], cakes=[])
+                state, _ = self.step(state, Record(det.topic(None), t, det))
 
     def initial(self, run: RunStarted) -> LocalizationState:
         cfg = self.config
@@ -203,6 +263,8 @@ class LocalizationConsumer:
         horizon_ns = int(cfg.filter.history_s * NS_PER_S)
         filters: dict[str, RobotFilter] = {}
         for robot, rng in zip(cfg.robots, children):
+            if self.robot is not None and robot != self.robot:
+                continue  # its child stream is still spawned: a part's robot draws what it draws in the whole
             start = start_pose(self.field, robot, run.team)
             particles, weights = pf.initial_particles(start, cfg.filter, rng)
             filters[robot] = f = RobotFilter(particles, weights, rng, OdometryHistory(horizon_ns))

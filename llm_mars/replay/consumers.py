@@ -12,6 +12,10 @@ A consumer may declare ``input_topics`` (topic templates it reads); when every
 replayed consumer does, only those topics are decoded, which is most of the
 cost of a replay. Without it, every record is decoded and fed.
 
+Neither changes what is derived: perception can work ahead in worker processes
+(``replay.ahead``), and localization replayed alone folds each robot in a forked
+process (``replay.split``); tests check both against the fold in line.
+
 ``verify=True`` compares, topic by topic, every derived event with the
 recorded one at the same position, and reports the earliest divergence in
 simulation time: a differing field, a missing event or an extra one.
@@ -22,7 +26,7 @@ import gc
 import hashlib
 import os
 import time
-from collections import defaultdict
+from collections import Counter, defaultdict
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,6 +45,7 @@ from ..msgs.run import RunStarted
 from .ahead import MIN_RECORDS as AHEAD_MIN_RECORDS, AheadConsumer, runs_ahead
 from .diff import first_difference, format_pair
 from .registry import make_consumer
+from .split import MIN_RECORDS as SPLIT_MIN_RECORDS, can_fork, parts_of, run_forked
 
 
 class ReplayError(ValueError):
@@ -85,6 +90,7 @@ class ReplayResult:
     recorded_counts: dict[str, int] = field(default_factory=dict)  # topic -> recorded events (verify)
     divergence: Divergence | None = None
     outcomes: dict[str, Any] = field(default_factory=dict)  # consumer -> result(state), for those that have one
+    records_in_by_topic: dict[str, int] = field(default_factory=dict)
     # A cut log (recovered): the time after which some topic's messages are missing, where the replay ended.
     cut_at_ns: int | None = None
 
@@ -122,7 +128,7 @@ class ReplayResult:
         d = self.divergence
         return {
             "log_path": self.log_path, "consumers": list(self.consumers), "out_path": self.out_path,
-            "records_in": self.records_in, "derived_counts": self.derived_counts,
+            "records_in": self.records_in, "records_in_by_topic": self.records_in_by_topic, "derived_counts": self.derived_counts,
             "derived_hashes": self.derived_hashes, "sim_span_s": self.sim_span_s, "wall_s": self.wall_s,
             "realtime_factor": self.realtime_factor, "verified": self.verified, "ok": self.ok,
             "recorded_counts": self.recorded_counts,
@@ -188,8 +194,10 @@ def replay_consumers(
     """Re-run the named consumers (registry.CONSUMERS) over a log; optionally write and verify their output.
 
     ``topics`` limits the recorded topics fed to the consumers (RunStarted is always fed); ``out_path``
-    gets RunStarted and the derived events of the window. ``workers``: processes a stateless consumer
-    (perception) may work ahead in (``ahead``; default: one per core; 1: none, all in this process).
+    gets RunStarted and the derived events of the window. ``workers``: processes the replay may use
+    (default: one per core; 1: none, all in this process): a stateless consumer (perception) works
+    ahead in that many (``ahead``); a lone consumer made of per-robot parts (localization) folds each
+    part in a forked child (``split``).
     """
     started = time.perf_counter()
     with _collector_paused():
@@ -237,14 +245,79 @@ def _replay(
     for i, a in ahead.items():
         a.start(run, commands)
         consumers[i] = a
+    parts = [] if ahead or out_path is not None else _parts_to_split(consumers, reader, workers)
     try:
-        result = _replay_fold(log_path, reader, run, consumer_names, consumers, ahead, start_ns, end_ns, topics,
-                              out_path, verify)
+        if parts:
+            result = _replay_split(log_path, run, consumer_names[0], consumers[0], parts, start_ns, end_ns,
+                                   topics, verify)
+        else:
+            result = _replay_fold(log_path, reader, run, consumer_names, consumers, ahead, start_ns, end_ns,
+                                  topics, out_path, verify)
         result.cut_at_ns = cut_at_ns
         return result
     finally:
         for a in ahead.values():
             a.close()
+
+
+def _input_count(reader: LogReader, consumer: Any) -> int:
+    """How many records of the log are on the consumer's input topics (the summary's message counts)."""
+    summary = reader.summary
+    if summary is None or summary.statistics is None:
+        return 0
+    counts = summary.statistics.channel_message_counts
+    is_input = topic_regex(consumer.input_topics).match
+    return sum(counts.get(cid, 0) for cid, ch in summary.channels.items() if is_input(ch.topic))
+
+
+def _parts_to_split(consumers: list[Any], reader: LogReader, workers: int | None) -> list[Any]:
+    """A lone consumer's parts, to replay side by side in forked children (``replay.split``): when more
+    than one process may be used and this one can fork, the consumer has parts and no ``result`` (a
+    part's state stays in its child), and the log has enough records for it. An output log is
+    written in line (its same-time events keep the fold's order)."""
+    n = workers if workers is not None else (os.cpu_count() or 1)
+    if n < 2 or len(consumers) != 1 or not can_fork() or callable(getattr(consumers[0], "result", None)):
+        return []
+    parts = parts_of(consumers[0])
+    if not parts or _input_count(reader, consumers[0]) < SPLIT_MIN_RECORDS:
+        return []
+    return parts
+
+
+def _replay_split(
+    log_path: str | os.PathLike[str], run: RunStarted, name: str, consumer: Any, parts: list[Any],
+    start_ns: int | None, end_ns: int | None, topics: Iterable[str] | None, verify: bool,
+) -> ReplayResult:
+    """``_replay_fold`` of each part in a forked child, merged: every derived topic is one part's."""
+    warm_up = getattr(consumer, "warm_up", None)
+    if callable(warm_up):
+        warm_up()  # loaded here once, not in every child
+    results: list[ReplayResult] = run_forked([
+        lambda part=part: _replay_fold(log_path, LogReader(log_path), run, [name], [part], {}, start_ns, end_ns,
+                                       topics, None, verify)
+        for part in parts
+    ])
+    first = results[0]
+    merged = ReplayResult(
+        log_path=str(log_path), consumers=(name,), out_path=None,
+        records_in=0, derived_counts={}, derived_hashes={}, sim_span_s=first.sim_span_s, wall_s=0.0,
+    )
+    for r in results:
+        for topic, count in r.records_in_by_topic.items():  # a topic several parts read counts once
+            merged.records_in_by_topic[topic] = count
+        merged.derived_counts.update(r.derived_counts)
+        merged.derived_hashes.update(r.derived_hashes)
+        merged.recorded_counts.update(r.recorded_counts)
+    merged.records_in = sum(merged.records_in_by_topic.values())
+    for d in (merged.records_in_by_topic, merged.derived_counts, merged.derived_hashes, merged.recorded_counts):
+        ordered = sorted(d.items())
+        d.clear()
+        d.update(ordered)
+    if verify:
+        merged.verified = True
+        found = [r.divergence for r in results if r.divergence is not None]
+        merged.divergence = min(found, key=lambda d: (d.t_ns, d.topic)) if found else None
+    return merged
 
 
 def _ahead(names: Sequence[str], consumers: list[Any], reader: LogReader,
@@ -254,10 +327,8 @@ def _ahead(names: Sequence[str], consumers: list[Any], reader: LogReader,
     meanwhile, and none of them derives what they read. (Alone, perception in line already keeps
     every core busy with OpenCV's threads: workers only add their start.)"""
     n = workers if workers is not None else (os.cpu_count() or 1)
-    summary = reader.summary
-    if n < 2 or len(consumers) < 2 or summary is None or summary.statistics is None:
+    if n < 2 or len(consumers) < 2:
         return {}
-    counts = summary.statistics.channel_message_counts
     out: dict[int, AheadConsumer] = {}
     for i, (name, consumer) in enumerate(zip(names, consumers)):
         if not runs_ahead(consumer):
@@ -265,9 +336,8 @@ def _ahead(names: Sequence[str], consumers: list[Any], reader: LogReader,
         others = {t for j, c in enumerate(consumers) if j != i for t in c.derived_topics}
         if others & set(consumer.input_topics):
             continue
-        is_input = topic_regex(consumer.input_topics).match
-        records = sum(counts.get(cid, 0) for cid, ch in summary.channels.items() if is_input(ch.topic))
-        if records >= AHEAD_MIN_RECORDS:
+        if _input_count(reader, consumer) >= AHEAD_MIN_RECORDS:
+            is_input = topic_regex(consumer.input_topics).match
             out[i] = AheadConsumer(name, consumer, lambda topic, m=is_input: m(topic) is not None, n)
     return out
 
@@ -351,7 +421,8 @@ def _replay_fold(
         _write(out_path, run, out)
     result = ReplayResult(
         log_path=str(log_path), consumers=tuple(consumer_names), out_path=None if out_path is None else str(out_path),
-        records_in=len(inputs), derived_counts={t: len(v) for t, v in sorted(derived.items())},
+        records_in=len(inputs), records_in_by_topic=dict(sorted(Counter(r.topic for r in inputs).items())),
+        derived_counts={t: len(v) for t, v in sorted(derived.items())},
         derived_hashes={t: h.hexdigest() for t, h in sorted(hashes.items())}, sim_span_s=span, wall_s=0.0,
     )
     if verify:

@@ -19,3 +19,6 @@ def test_quick_replay_bench_measures_each_consumer_and_the_sets_on_a_real_log() 
                 + [f["realtime_factor"] for f in result["sets"].values()])
     assert result["worst"]["realtime_factor"] == worst
     assert result["meets_goal"] == (worst >= replay.GOAL_REALTIME_FACTOR)
+    floor = result["perception_floor"]
+    assert floor["frames"] == result["log"]["camera_frames"]
+    assert floor["jpeg_decode_ms"] > 0 and floor["aruco_ms"] > 0 and floor["max_realtime_factor"] > 0

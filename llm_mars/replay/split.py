@@ -1,0 +1,133 @@
+"""A consumer that is one fold per robot, replayed as one forked process per robot.
+
+Localization keeps a particle filter per robot, and each filter reads only its
+robot's odometry and scans (and the camera's detections, for its own marker),
+drawing from its own child of the run's generator: the fold over both robots is
+two independent folds. A consumer says so with ``parts()``: consumers that
+each fold a share of it, with concrete ``input_topics`` and ``derived_topics``
+(``/black_samurai/odom``, not ``/{robot}/odom``), no two deriving the same
+topic, such that the parts together derive what the whole does. A replay of
+that consumer alone then replays each part in a child process, over its own
+topics, exactly as it would replay it here (the same ``_replay_fold``: reading,
+folding, hashing, verifying), and merges the children's results: each derived
+topic comes from one part, so its count, hash and first divergence are that
+part's. A test checks the merged result against the replay in line.
+
+Forked, not spawned: a part's work is a fraction of a second, and a fresh
+interpreter takes about that to import numpy, numba and the models. Forking is
+only safe while no other thread runs, so a replay splits nothing when one does
+or when processes cannot fork. The consumer's ``warm_up()`` runs here first, so
+that the compiled kernels are loaded once in this process rather than in every
+child of every replay.
+
+Each child sends back one pickle on a pipe, ``("ok", result)`` or ``("error",
+exception)`` (its traceback, if the exception does not pickle), and ends with
+``os._exit`` so that nothing of this process (buffers, atexit hooks) runs
+twice. If several parts fail, the first part's error is raised.
+"""
+from __future__ import annotations
+
+import os
+import pickle
+import struct
+import sys
+import threading
+import traceback
+from typing import Any, Callable, Sequence
+
+from ..consumers import Consumer
+
+# Fewer input records than this (a few seconds of odometry): replayed in line, forking costs more.
+MIN_RECORDS = 2000
+
+_LENGTH = struct.Struct("<Q")
+
+
+class SplitWorkerError(RuntimeError):
+    """A part's process ended without answering (killed, or a crash below Python)."""
+
+
+def parts_of(consumer: Consumer) -> list[Consumer]:
+    """The consumer's parts, if it has more than one and they derive disjoint, concrete topics."""
+    make = getattr(consumer, "parts", None)
+    parts = list(make()) if callable(make) else []
+    topics = [t for p in parts for t in p.derived_topics]
+    if len(parts) < 2 or len(set(topics)) < len(topics) or any("{" in t for t in topics):
+        return []
+    return parts
+
+
+def can_fork() -> bool:
+    """Whether forking this process is safe now: POSIX fork, and no other Python thread running."""
+    return hasattr(os, "fork") and sys.platform.startswith("linux") and threading.active_count() == 1
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def _read_all(fd: int) -> bytes:
+    chunks = []
+    while chunk := os.read(fd, 1 << 20):
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def _child(task: Callable[[], Any], fd: int) -> None:
+    try:
+        answer: tuple[str, Any] = ("ok", task())
+    except Exception as e:  # raised in the replay as the part raised it
+        answer = ("error", e)
+    try:
+        data = pickle.dumps(answer, protocol=pickle.HIGHEST_PROTOCOL)
+    except Exception:  # an exception that does not pickle: its traceback instead
+        data = pickle.dumps(("error", RuntimeError(traceback.format_exc())), protocol=pickle.HIGHEST_PROTOCOL)
+    _write_all(fd, _LENGTH.pack(len(data)) + data)
+
+
+def _reap(pid: int, fd: int) -> int:
+    """Close the pipe and wait for the child (killed first if still running: the replay stopped early)."""
+    os.close(fd)
+    done, status = os.waitpid(pid, os.WNOHANG)
+    if done == 0:
+        os.kill(pid, 9)
+        _, status = os.waitpid(pid, 0)
+    return os.waitstatus_to_exitcode(status)
+
+
+def run_forked(tasks: Sequence[Callable[[], Any]]) -> list[Any]:
+    """Each task's result, each computed in a forked child of this process (all at once)."""
+    children: list[tuple[int, int]] = []
+    try:
+        for task in tasks:
+            read_fd, write_fd = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # the child: nothing may escape into the caller's code
+                code = 0
+                try:
+                    os.close(read_fd)
+                    _child(task, write_fd)
+                except BaseException:  # noqa: BLE001
+                    code = 1
+                finally:
+                    os._exit(code)
+            os.close(write_fd)
+            children.append((pid, read_fd))
+        answers = []
+        for pid, fd in children:
+            data = _read_all(fd)  # until the child closes its end: it has answered, or died
+            answers.append(pickle.loads(data[_LENGTH.size:]) if len(data) > _LENGTH.size else None)
+    finally:
+        statuses = [_reap(pid, fd) for pid, fd in children]
+    out = []
+    for answer, status in zip(answers, statuses):
+        if answer is None:
+            raise SplitWorkerError(f"a replay's forked part ended (exit status {status}) before answering; "
+                                   "its error, if any, is on stderr above")
+        kind, value = answer
+        if kind == "error":
+            raise value
+        out.append(value)
+    return out
