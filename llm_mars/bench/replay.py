@@ -73,20 +73,29 @@ def _perception_floor(log: Path, span_s: float, repeats: int) -> dict[str, Any]:
     import base64
 
     import cv2
-    import numpy as np
 
     from ..perception.detect import decode_jpeg, default_detector
 
     jpegs = [base64.b64decode(r.event.data) for r in LogReader(log).records(topics=["/camera/image/compressed"])]
     aruco = default_detector()._aruco
-    decode_s, _, frames = _timed(repeats, lambda: [decode_jpeg(j) for j in jpegs])
-    grays = [cv2.cvtColor(f, cv2.COLOR_BGR2GRAY) for f in frames]
-    aruco_s, _, _ = _timed(repeats, lambda: [aruco.detectMarkers(g) for g in grays])
+
+    def one_pass() -> tuple[float, float]:
+        # Frame by frame, as the consumer does (decoding them all first would time page faults instead).
+        decode_s = aruco_s = 0.0
+        for j in jpegs:
+            t0 = time.perf_counter()
+            frame = decode_jpeg(j)
+            t1 = time.perf_counter()
+            aruco.detectMarkers(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY))
+            decode_s, aruco_s = decode_s + t1 - t0, aruco_s + time.perf_counter() - t1
+        return decode_s, aruco_s
+
+    decode_s, aruco_s = min((one_pass() for _ in range(repeats)), key=sum)
     n = max(len(jpegs), 1)
     return {"frames": len(jpegs), "jpeg_decode_ms": round(decode_s / n * 1e3, 3),
-            "aruco_ms": round(aruco_s / n * 1e3, 3), "bytes_per_frame": int(np.mean([len(j) for j in jpegs])),
+            "aruco_ms": round(aruco_s / n * 1e3, 3), "bytes_per_frame": sum(map(len, jpegs)) // n,
             "max_realtime_factor": round(span_s / (decode_s + aruco_s), 1),
-            "what": "decoding and marker detection alone (no cakes, no log): no perception replay is faster here"}
+            "what": "decoding and marker detection alone, frame by frame (no cakes, no log): perception in line is slower"}
 
 
 def run(quick: bool = False) -> dict[str, Any]:
