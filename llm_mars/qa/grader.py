@@ -240,7 +240,7 @@ def truth_location(q: Query, ctx: QAContext) -> Truth:
             return Truth(q.kind, q.subject, (("polarity", "no"),), tuple(allowed),
                          f"{_cap(robot_words(name))} has not been seen.")
         return Truth(q.kind, q.subject, (("place", o.place),), tuple(allowed + [_n(o.t_s), _n(o.seen)]),
-                     f"{_cap(robot_words(name))} was last seen near {place_words(o.place)} at {o.t_s:.1f} s.")
+                     f"{_cap(robot_words(name))} was last seen near {_near(o.place)} at {o.t_s:.1f} s.")
     who, robots, who_facts = _subject(q, ctx)
     required: list[Fact] = []
     allowed = who_facts + _time_facts(q, ctx)
@@ -253,8 +253,14 @@ def truth_location(q: Query, ctx: QAContext) -> Truth:
         required.append(("place", r.place))
         if r.x_m is not None and r.y_m is not None:
             allowed += [_n(r.x_m), _n(r.y_m)]
-        parts.append(f"{robot_words(r.name)} is near {place_words(r.place)}")
+        parts.append(f"{robot_words(r.name)} is near {_near(r.place)}")
     return Truth(q.kind, q.subject, tuple(required), tuple(allowed), _cap(f"{_when(q, ctx)}{'; '.join(parts)}."))
+
+
+def _near(place: str) -> str:
+    """A place after "near": the basket takes its article (numbered places, waypoints and stacks read as names)."""
+    words = place_words(place)
+    return "the basket" if words == "basket" else words
 
 
 def truth_why_failed(q: Query, ctx: QAContext) -> Truth:
