@@ -155,7 +155,7 @@ class TreeGenerator:
     def __init__(self, base_path: str | Path | None = None, bt_adapter: str | Path | None = None,
                  qa_adapter: str | Path | None = None, decoding: DecodingConfig = DecodingConfig(),
                  threads: int | None = 1) -> None:
-        from transformers import AutoModelForCausalLM, AutoTokenizer
+        from transformers import AutoTokenizer
 
         if threads is not None:
             # One thread: at this model size more threads only add synchronisation (measured 2-3x slower
@@ -171,7 +171,7 @@ class TreeGenerator:
             raise FileNotFoundError(f"no model at {self.base_path} (config.json missing)")
         self.decoding = decoding
         self.tok = AutoTokenizer.from_pretrained(str(self.base_path))
-        model = AutoModelForCausalLM.from_pretrained(str(self.base_path), dtype=torch.float32)
+        model = _load_base(self.base_path, quiet=self.base_path == root / "base")
         self.base_hash = folder_hash(self.base_path)
         self.model_id = f"{self.base_path.name}@{self.base_hash[:8]}"
         self.adapters: dict[str, tuple[str, str]] = {}  # name -> (path, hash)
@@ -406,6 +406,22 @@ class TreeGenerator:
 
 
 _DEFAULT: TreeGenerator | None = None
+
+
+def _load_base(path: Path, quiet: bool) -> Any:
+    """The causal LM at ``path``. ``quiet``: without transformers' weight-loading bar (the shipped model's
+    39 tensors load in a millisecond: the bar only flashes across every command's output)."""
+    from transformers import AutoModelForCausalLM
+    from transformers.utils import logging as hf_logging
+
+    shown = hf_logging.is_progress_bar_enabled()
+    if quiet:
+        hf_logging.disable_progress_bar()
+    try:
+        return AutoModelForCausalLM.from_pretrained(str(path), dtype=torch.float32)
+    finally:
+        if quiet and shown:
+            hf_logging.enable_progress_bar()
 
 
 def load_default_model() -> TreeGenerator:
