@@ -10,7 +10,9 @@ import importlib
 import os
 import platform
 import sys
-from typing import Any
+from typing import Any, Iterable, Iterator, TypeVar
+
+T = TypeVar("T")
 
 
 def machine() -> dict[str, Any]:
@@ -60,12 +62,20 @@ def speed_reference() -> dict[str, float]:
     return {"python_ms": best_ms(python_work), "numpy_ms": best_ms(numpy_work), "jpeg_ms": best_ms(jpeg_work)}
 
 
+def steps(items: Iterable[T], desc: str, total: int | None = None) -> Iterator[T]:
+    """``items`` with a progress bar on stderr (a bench runs for minutes): shown on a terminal only,
+    so ``--json`` output and logs stay clean; never part of a figure."""
+    from tqdm import tqdm
+
+    return iter(tqdm(items, desc=desc, total=total, leave=False, file=sys.stderr, disable=None))
+
+
 def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
     """Each bench's figures under its name. One bench run alone raises its errors; in a run of several
     (``bench all``) a bench that fails is recorded as ``{"status": "failed", "error": ...}`` and the
     others still run, so one missing prerequisite (e.g. no shipped model) does not cost every figure."""
     results: dict[str, Any] = {"machine": {**machine(), "speed_before": speed_reference()}}
-    for name in names:
+    for name in steps(names, "benches") if len(names) > 1 else names:
         try:
             module = importlib.import_module(f"{__name__}.{name}")
         except ModuleNotFoundError as e:

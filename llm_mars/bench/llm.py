@@ -15,6 +15,7 @@ from ..bt.library import robot_library
 from ..bt.validate import validate_document
 from ..bt.xml import parse_document
 from ..dataset.bt_samples import DatasetConfig, generate_samples
+from . import steps
 
 # The seed paper (LLM-MARS, Lykov et al. 2023): Falcon-7B with two LoRA adapters.
 PEER = {"name": "LLM-MARS (Lykov et al. 2023)", "task_integration_avg_1_to_6": 0.7928,
@@ -43,7 +44,7 @@ def run(quick: bool = False) -> dict[str, Any]:
     latency: dict[str, dict[str, float]] = {}
     tokens = seconds = 0.0
     valid = total = 0
-    for n, items in chosen.items():
+    for n, items in steps(chosen.items(), "commands by task count", total=len(chosen)):
         times = []
         for s in items:
             out = gen.generate(str(s["command"]), team=str(s["team"]))  # type: ignore[arg-type]

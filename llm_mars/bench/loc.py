@@ -36,6 +36,7 @@ from llm_mars.msgs.run import RunStarted
 from llm_mars.msgs.sensors import WheelOdometry
 from llm_mars.localization import particle_filter as pf
 from llm_mars.localization import recovery as rc
+from llm_mars.bench import steps
 
 GOAL_POS_RMSE_M = 0.02
 GOAL_YAW_RMSE_DEG = 2.0
@@ -228,7 +229,7 @@ WITHOUT_RECOVERY = LocalizationConfig(
 
 
 def _matches(seeds: tuple[int, ...], duration_s: float) -> dict[str, Any]:
-    per_seed = [_match(seed, duration_s) for seed in seeds]
+    per_seed = [_match(seed, duration_s) for seed in steps(seeds, "localization: matches")]
     worst: dict[str, dict[str, float]] = {}
     for m in per_seed:
         for robot, e in m["live"].items():

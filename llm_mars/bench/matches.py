@@ -15,6 +15,7 @@ from typing import Any
 from ..eval.safety import SafetyConfig, judge_collisions
 from ..log.record import ListSink
 from ..match import OUR_ROBOTS, MatchSpec, run_match, shipped_strategy
+from . import steps
 
 MATCHES = 20
 QUICK_MATCHES = 2
@@ -43,7 +44,7 @@ def play_one(seed: int, opponents: str = OPPONENTS, strategy: str | None = None)
 
 def safety(n: int, opponents: str = OPPONENTS) -> dict[str, Any]:
     """Seeds 1..n: our robots' collisions (all, and those where our robot moved into the obstacle)."""
-    matches = [play_one(seed, opponents) for seed in range(1, n + 1)]
+    matches = [play_one(seed, opponents) for seed in steps(range(1, n + 1), f"matches vs {opponents}")]
     fault = [c for m in matches for c in m["our_fault"]]
     team = "blue"
     return {

@@ -34,6 +34,7 @@ from ..replay.consumers import ReplayResult, replay_consumers
 from ..replay.dead_reckoning import DeadReckoningConsumer
 from ..replay.registry import CONSUMERS, available_consumers
 from .match_log import BENCH_ITEM, record_match
+from . import steps
 
 GOAL_REALTIME_FACTOR = 100.0
 MATCH_S, QUICK_MATCH_S = 100.0, 6.0
@@ -117,10 +118,11 @@ def run(quick: bool = False) -> dict[str, Any]:
         result["log"] = {"mb": round(log.stat().st_size / 1e6, 2), "messages": len(batch.topics),
                          "camera_frames": batch.topics.count("/camera/image/compressed"),
                          "scans": sum(1 for t in batch.topics if t.endswith("/scan"))}
-        result["consumers"] = {n: _replay_figures(log, (n,), repeats) for n in names}
+        result["consumers"] = {n: _replay_figures(log, (n,), repeats) for n in steps(names, "replaying consumers")}
         live_set = tuple(n for n in LIVE_SET if n in names)
         sets = {",".join(live_set): live_set, "all": names}
-        result["sets"] = {label: _replay_figures(log, s, repeats) for label, s in sets.items()}
+        result["sets"] = {label: _replay_figures(log, s, repeats)
+                          for label, s in steps(sets.items(), "replaying sets", total=len(sets))}
         check = replay_consumers(log, list(live_set), verify=True)
         result["sets"][",".join(live_set)]["verify_ok"] = check.ok
 

@@ -25,6 +25,7 @@ from typing import Any
 from ..msgs.base import Event
 from ..sim.config import CameraConfig, SimConfig
 from ..sim.demo import run_demo_match
+from . import steps
 
 
 class _TopicCounter:
@@ -87,7 +88,7 @@ def _one(config: SimConfig, mcap_path: str | None) -> dict[str, Any]:
 
 def _best_of(repeats: int, config: SimConfig, mcap_path: str | None) -> dict[str, Any]:
     """The figures of the run with the least wall time, with every run's wall time."""
-    runs = [_one(config, mcap_path) for _ in range(repeats)]
+    runs = [_one(config, mcap_path) for _ in steps(range(repeats), "simulated matches")]
     best = dict(min(runs, key=lambda r: r["wall_s"]))
     best["runs_wall_s"] = [r["wall_s"] for r in runs]
     best["median_wall_s"] = round(statistics.median(best["runs_wall_s"]), 3)

@@ -22,6 +22,7 @@ from typing import Any
 from .match_log import record_match
 from ..store.index import update_index
 from ..store.query import connect, sql
+from . import steps
 
 GOALS = {"index_100_logs_s": 30.0, "typical_query_ms": 200.0, "noop_reindex_s": 1.0}
 
@@ -62,7 +63,8 @@ def run(quick: bool = False) -> dict[str, Any]:
                               "goals": GOALS}
     with tempfile.TemporaryDirectory() as d:
         root = Path(d) / "logs"
-        sources = [record_match(Path(d) / f"src{i}.mcap", match_s, seed=i + 1) for i in range(distinct)]
+        sources = [record_match(Path(d) / f"src{i}.mcap", match_s, seed=i + 1)
+                   for i in steps(range(distinct), "recording matches")]
         root.mkdir(parents=True)
         for i in range(n_logs):
             shutil.copy(sources[i % distinct], root / f"match_{i:03d}.mcap")
