@@ -48,7 +48,7 @@ from ..msgs.foxglove import CompressedImage
 from ..msgs.perception import CakeDetection, CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted
 from ..sim.field import load_field
-from . import render
+from . import kernels, render
 from .render import CameraModel
 
 COLOR_NAMES: tuple[str, ...] = ("brown", "yellow", "pink")
@@ -228,7 +228,6 @@ class CameraDetector:
         self._layer_tops_m = np.arange(1, cfg.max_layers + 1) * cfg.layer_thickness_m  # (H,)
         self._ring_roi = _unit_ring(12, cfg.layer_radius_m)
         self._ring_hull = _unit_ring(24, cfg.layer_radius_m)
-        self._kernel3 = np.ones((3, 3), np.uint8)
         robots = load_field().raw["robots"]
         self._marker_robot = {int(spec["marker_id"]): name for name, spec in robots.items()}
 
@@ -255,7 +254,9 @@ class CameraDetector:
         The same thresholds as one ``cv2.inRange`` per colour and kind, computed by lookup
         instead: the colours' hue ranges are disjoint, so hue alone names the colour (one
         LUT), and that colour's S and V limits are looked up per pixel and compared. Six
-        three-channel range tests over the frame cost three times as much."""
+        three-channel range tests over the frame cost three times as much. (The detector
+        runs the same tests in one compiled pass, ``kernels.table_masks``; this is their
+        definition, which a test holds it to.)"""
         h, s, v = cv2.split(cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV))
         hue, known, s_min, v_min, v_max = self._hue_luts
         color = cv2.LUT(h, hue)  # 0: no colour's hue, else 1 + colour index
@@ -269,12 +270,21 @@ class CameraDetector:
 
     def _table_masks(self, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``_masks`` over the part of the frame the bird's-eye view reads (``_mask_box``), zero elsewhere:
-        the pixels are thresholded one by one, so those masks are the frame's there, for a third less."""
+        the pixels are thresholded one by one, so those masks are the frame's there, for a third less.
+        One compiled pass over the HSV pixels (``kernels.table_masks``) instead of eleven OpenCV calls."""
         x0, y0, x1, y1 = self._mask_box
-        labels = np.zeros(bgr.shape[:2], np.uint8)
-        cake = np.zeros(bgr.shape[:2], np.uint8)
-        labels[y0:y1, x0:x1], cake[y0:y1, x0:x1] = self._masks(bgr[y0:y1, x0:x1])
-        return labels, cake
+        hsv = np.empty(bgr.shape, np.uint8)
+        hsv[y0:y1, x0:x1] = cv2.cvtColor(bgr[y0:y1, x0:x1], cv2.COLOR_BGR2HSV)
+        return self._hsv_masks(hsv, self._mask_box)
+
+    def _roi_cake_mask(self, bgr: np.ndarray) -> np.ndarray:
+        """The cake-pixel mask of a part of the frame (a region of interest past ``_mask_box``)."""
+        h, w = bgr.shape[:2]
+        return self._hsv_masks(cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV), (0, 0, w, h))[1]
+
+    def _hsv_masks(self, hsv: np.ndarray, box: tuple[int, int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+        hue, _, s_min, v_min, v_max = self._hue_luts
+        return kernels.table_masks(hsv, box, hue, s_min, v_min, v_max, self.config.cake_v_min)
 
     def detect_cakes(self, bgr: np.ndarray) -> list[CakeDetection]:
         cfg = self.config
@@ -306,16 +316,12 @@ class CameraDetector:
         return sorted(out, key=lambda c: (round(c.y_m, 3), round(c.x_m, 3)))
 
     def _top_color(self, bird_labels: np.ndarray, u: float, v: float, r_px: float) -> tuple[str, float]:
-        h, w = bird_labels.shape
-        x0, x1 = max(int(u - r_px), 0), min(int(u + r_px) + 1, w)
-        y0, y1 = max(int(v - r_px), 0), min(int(v + r_px) + 1, h)
-        patch = bird_labels[y0:y1, x0:x1]
-        gy, gx = np.ogrid[y0:y1, x0:x1]  # broadcast: the same grid without building it
-        inside = (gx - u) ** 2 + (gy - v) ** 2 <= r_px * r_px
-        counts = np.bincount(patch[inside], minlength=len(self.config.hsv) + 1)[1:]
-        total = max(int(inside.sum()), 1)
-        best = int(np.argmax(counts))
-        return self.config.hsv[best][0], float(counts[best]) / total
+        """The majority top colour inside the circle, and the share of the circle's pixels it covers."""
+        n_labels = len(self.config.hsv) + 1
+        counts = kernels.disc_counts(bird_labels, u, v, r_px, n_labels)
+        total = max(int(counts[n_labels]), 1)
+        best = int(np.argmax(counts[1:n_labels]))
+        return self.config.hsv[best][0], float(counts[1 + best]) / total
 
     def _layers(
         self, cake_mask: np.ndarray, bgr: np.ndarray, ref_point: tuple[float, float, float]
@@ -343,27 +349,19 @@ class CameraDetector:
         if bx0 <= x0 and by0 <= y0 and x1 <= bx1 and y1 <= by1:
             observed = cake_mask[y0:y1, x0:x1]
         else:  # a cake at the table's edge: its ROI reaches past the masked part of the frame
-            observed = self._masks(bgr[y0:y1, x0:x1])[1]
-        shape = observed.shape
+            observed = self._roi_cake_mask(bgr[y0:y1, x0:x1])
         # Predicted silhouettes (0/1): the hull of the bottom and top discs (24 points each).
         hull_px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_hull).reshape(-1, 3))
         hull_px = (hull_px - np.array((x0, y0), dtype=np.float64)).reshape(tops.size, -1, 2).astype(np.float32)
-        preds = []
-        for pts in hull_px:
-            mask = np.zeros(shape, np.uint8)
+        preds = np.zeros((tops.size, *observed.shape), np.uint8)
+        for pred, pts in zip(preds, hull_px):
             hull = cv2.convexHull(pts)[:, 0, :]
-            cv2.fillPoly(mask, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
-            preds.append(mask)
-        # Only pixels some hypothesis could explain count: a neighbouring cake in the ROI is not evidence.
-        union_of_preds = preds[0]
-        for pred in preds[1:]:
-            union_of_preds = cv2.bitwise_or(union_of_preds, pred)
-        region = cv2.dilate(union_of_preds, self._kernel3)
-        observed = cv2.bitwise_and(observed, region)
+            cv2.fillPoly(pred, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
+        # Only pixels some hypothesis could explain count (within a pixel of one): a neighbouring cake
+        # in the ROI is not evidence. Intersections and unions of all hypotheses in one compiled pass.
+        counts = kernels.silhouette_counts(preds, observed)
         best_k, best_iou, best_p = 1, -1.0, hyps[0][1:]
-        for (k, x, y, z), pred in zip(hyps, preds):
-            inter = cv2.countNonZero(cv2.bitwise_and(pred, observed))
-            union = cv2.countNonZero(cv2.bitwise_or(pred, observed))
+        for (k, x, y, z), (inter, union) in zip(hyps, counts.tolist()):
             iou = inter / union if union else 0.0
             if iou > best_iou:
                 best_k, best_iou, best_p = k, iou, (x, y, z)

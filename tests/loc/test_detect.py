@@ -168,3 +168,53 @@ def test_masks_of_the_table_only_give_the_detections_of_the_whole_frame():
         ref = (cake.x_m, cake.y_m, table.config.birdseye_plane_z_m)
         table._mask_box = (0, 0, 1, 1)
         assert table._layers(np.zeros_like(cake_mask), bgr, ref) == whole._layers(cake_mask, bgr, ref)
+
+
+def test_compiled_masks_are_the_lookup_masks(detector):
+    """``kernels.table_masks`` (what the detector runs) gives ``_masks`` inside the box and zero outside."""
+    from llm_mars.perception.detect import decode_jpeg
+
+    bgr = decode_jpeg(render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(5)))
+    x0, y0, x1, y1 = detector._mask_box
+    labels, cake = detector._table_masks(bgr)
+    want_labels, want_cake = detector._masks(bgr[y0:y1, x0:x1])
+    assert labels.shape == cake.shape == bgr.shape[:2]
+    assert np.array_equal(labels[y0:y1, x0:x1], want_labels) and np.array_equal(cake[y0:y1, x0:x1], want_cake)
+    labels[y0:y1, x0:x1] = 0
+    cake[y0:y1, x0:x1] = 0
+    assert not labels.any() and not cake.any()
+    assert np.array_equal(detector._roi_cake_mask(bgr[40:200, 10:300]), detector._masks(bgr[40:200, 10:300])[1])
+
+
+def test_compiled_disc_counts_are_the_grid_definition():
+    from llm_mars.perception import kernels
+
+    rng = np.random.default_rng(6)
+    labels = rng.integers(0, 4, (60, 80), dtype=np.uint8)
+    for u, v, r in [*rng.uniform((-5, -5, 0.5), (85, 65, 14), (200, 3)).tolist(), (0.0, 0.0, 3.0), (79.5, 59.5, 9.0)]:
+        h, w = labels.shape
+        x0, x1 = max(int(u - r), 0), min(int(u + r) + 1, w)
+        y0, y1 = max(int(v - r), 0), min(int(v + r) + 1, h)
+        gy, gx = np.ogrid[y0:y1, x0:x1]
+        inside = (gx - u) ** 2 + (gy - v) ** 2 <= r * r
+        want = np.bincount(labels[y0:y1, x0:x1][inside], minlength=4)
+        got = kernels.disc_counts(labels, u, v, r, 4)
+        assert got[:4].tolist() == want.tolist() and got[4] == int(inside.sum())
+
+
+def test_compiled_silhouette_counts_are_the_opencv_chain():
+    """Intersection and union of each prediction with the observed pixels within a pixel of any prediction,
+    as the detector computed them with dilate, bitwise_and/or and countNonZero."""
+    import cv2
+
+    from llm_mars.perception import kernels
+
+    rng = np.random.default_rng(7)
+    for _ in range(30):
+        h, w = rng.integers(1, 40, 2)
+        preds = (rng.random((3, h, w)) < rng.uniform(0.0, 0.4)).astype(np.uint8)
+        observed = (rng.random((h, w)) < 0.5).astype(np.uint8)
+        union = preds[0] | preds[1] | preds[2]
+        seen = cv2.bitwise_and(observed, cv2.dilate(union, np.ones((3, 3), np.uint8)))
+        want = [(cv2.countNonZero(cv2.bitwise_and(p, seen)), cv2.countNonZero(cv2.bitwise_or(p, seen))) for p in preds]
+        assert [tuple(c) for c in kernels.silhouette_counts(preds, observed).tolist()] == want
