@@ -15,8 +15,8 @@ part's. A test checks the merged result against the replay in line.
 
 Forked, not spawned: a part's work is a fraction of a second, and a fresh
 interpreter takes about that to import numpy, numba and the models. Forking is
-only safe while no other thread runs, so a replay splits nothing when one does
-or when processes cannot fork. The consumer's ``warm_up()`` runs here first, so
+only safe while no other thread runs (tqdm's monitor aside), so a replay splits
+nothing when one does or when processes cannot fork. The consumer's ``warm_up()`` runs here first, so
 that the compiled kernels are loaded once in this process rather than in every
 child of every replay.
 
@@ -57,9 +57,20 @@ def parts_of(consumer: Consumer) -> list[Consumer]:
     return parts
 
 
+def _harmless(thread: threading.Thread) -> bool:
+    """tqdm's monitor (any progress bar starts it): a daemon asleep on an Event, touching only tqdm's bars,
+    which a child never uses."""
+    kind = type(thread)
+    return thread.daemon and kind.__name__ == "TMonitor" and kind.__module__.startswith("tqdm")
+
+
 def can_fork() -> bool:
-    """Whether forking this process is safe now: POSIX fork, and no other Python thread running."""
-    return hasattr(os, "fork") and sys.platform.startswith("linux") and threading.active_count() == 1
+    """Whether forking this process is safe now: POSIX fork, and no other Python thread running (but
+    tqdm's monitor)."""
+    if not (hasattr(os, "fork") and sys.platform.startswith("linux")):
+        return False
+    me = threading.current_thread()
+    return all(t is me or _harmless(t) for t in threading.enumerate())
 
 
 def _write_all(fd: int, data: bytes) -> None:

@@ -21,11 +21,6 @@ GOLDEN = Path(__file__).resolve().parents[2] / "replay" / "team_patrol_seed1.mca
 @pytest.fixture
 def forked(monkeypatch) -> list[int]:
     """Split from the first record, and count the parts forked."""
-    from tqdm import tqdm
-
-    if tqdm.monitor is not None:  # a progress bar in an earlier test left tqdm's thread running: no fork
-        tqdm.monitor.exit()
-        tqdm.monitor = None
     monkeypatch.setattr(consumers, "SPLIT_MIN_RECORDS", 1)
     counts: list[int] = []
     real = split.run_forked
@@ -113,6 +108,16 @@ def test_an_output_log_another_consumer_or_a_running_thread_replays_in_line(tmp_
         stop.set()
         thread.join()
     assert forked == []
+
+
+def test_a_progress_bar_does_not_stop_the_split(forked):
+    from tqdm import tqdm
+
+    with tqdm(total=1, disable=True) as bar:  # starts tqdm's monitor thread, even disabled
+        bar.update()
+        assert tqdm.monitor is None or split.can_fork() is True
+        replay_consumers(GOLDEN, ["localization"], workers=2)
+    assert forked == [2]
 
 
 def test_parts_derive_disjoint_concrete_topics():
