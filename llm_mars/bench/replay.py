@@ -96,7 +96,8 @@ def _perception_floor(log: Path, span_s: float, repeats: int) -> dict[str, Any]:
     return {"frames": len(jpegs), "jpeg_decode_ms": round(decode_s / n * 1e3, 3),
             "aruco_ms": round(aruco_s / n * 1e3, 3), "bytes_per_frame": sum(map(len, jpegs)) // n,
             "max_realtime_factor": round(span_s / (decode_s + aruco_s), 1),
-            "what": "decoding and marker detection alone, frame by frame (no cakes, no log): perception in line is slower"}
+            "what": "decoding and marker detection alone, frame by frame (no cakes, no log): "
+                    "perception in line is slower"}
 
 
 def run(quick: bool = False) -> dict[str, Any]:

@@ -128,8 +128,9 @@ class ReplayResult:
         d = self.divergence
         return {
             "log_path": self.log_path, "consumers": list(self.consumers), "out_path": self.out_path,
-            "records_in": self.records_in, "records_in_by_topic": self.records_in_by_topic, "derived_counts": self.derived_counts,
-            "derived_hashes": self.derived_hashes, "sim_span_s": self.sim_span_s, "wall_s": self.wall_s,
+            "records_in": self.records_in, "records_in_by_topic": self.records_in_by_topic,
+            "derived_counts": self.derived_counts, "derived_hashes": self.derived_hashes,
+            "sim_span_s": self.sim_span_s, "wall_s": self.wall_s,
             "realtime_factor": self.realtime_factor, "verified": self.verified, "ok": self.ok,
             "recorded_counts": self.recorded_counts,
             "cut_at_s": None if self.cut_at_ns is None else self.cut_at_ns / NS_PER_S,

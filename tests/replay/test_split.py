@@ -151,7 +151,8 @@ from llm_mars.localization import kernels
 from llm_mars.localization.consumer import LocalizationConsumer
 from llm_mars.replay import replay_consumers
 def loaded():
-    return {{n: list(d.signatures) for n, d in vars(kernels).items() if isinstance(d, numba.core.registry.CPUDispatcher)}}
+    return {{n: list(d.signatures) for n, d in vars(kernels).items()
+            if isinstance(d, numba.core.registry.CPUDispatcher)}}
 LocalizationConsumer().warm_up()
 before = loaded()
 assert before["beacon_sightings"] and before["roughen"] and before["mahalanobis2_3"], before
