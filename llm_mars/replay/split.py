@@ -98,19 +98,23 @@ def _child(task: Callable[[], Any], fd: int) -> None:
     _write_all(fd, _LENGTH.pack(len(data)) + data)
 
 
-def _reap(pid: int, fd: int) -> int:
-    """Close the pipe and wait for the child (killed first if still running: the replay stopped early)."""
+def _reap(pid: int, fd: int, answered: bool) -> int:
+    """Close the pipe and wait for the child: it has closed its end (``answered``: it is exiting), or the
+    replay stopped early (an interrupt) and it is killed first."""
     os.close(fd)
-    done, status = os.waitpid(pid, os.WNOHANG)
-    if done == 0:
-        os.kill(pid, 9)
-        _, status = os.waitpid(pid, 0)
+    if not answered:
+        try:
+            os.kill(pid, 9)
+        except ProcessLookupError:
+            pass
+    _, status = os.waitpid(pid, 0)
     return os.waitstatus_to_exitcode(status)
 
 
 def run_forked(tasks: Sequence[Callable[[], Any]]) -> list[Any]:
     """Each task's result, each computed in a forked child of this process (all at once)."""
     children: list[tuple[int, int]] = []
+    answers: list[Any] = []  # the children's, in order, as far as read
     try:
         for task in tasks:
             read_fd, write_fd = os.pipe()
@@ -126,12 +130,11 @@ def run_forked(tasks: Sequence[Callable[[], Any]]) -> list[Any]:
                     os._exit(code)
             os.close(write_fd)
             children.append((pid, read_fd))
-        answers = []
         for pid, fd in children:
             data = _read_all(fd)  # until the child closes its end: it has answered, or died
             answers.append(pickle.loads(data[_LENGTH.size:]) if len(data) > _LENGTH.size else None)
     finally:
-        statuses = [_reap(pid, fd) for pid, fd in children]
+        statuses = [_reap(pid, fd, answered=i < len(answers)) for i, (pid, fd) in enumerate(children)]
     out = []
     for answer, status in zip(answers, statuses):
         if answer is None:
