@@ -193,16 +193,15 @@ def _rings(x: np.ndarray, y: np.ndarray, tops_m: np.ndarray, ring: np.ndarray) -
 
 def _hue_luts(cfg: DetectorConfig) -> tuple[np.ndarray, ...]:
     """Lookup tables for ``CameraDetector._masks``: hue -> 1 + colour index (0: no colour's hue);
-    and, by that label, 255 for a colour (0 for none) and the colour's S minimum and lit-top V
-    minimum and maximum."""
+    and, by that label, the colour's S minimum and lit-top V minimum and maximum."""
     hue = np.zeros(256, np.uint8)
-    known, s_min, v_min, v_max = (np.zeros(256, np.uint8) for _ in range(4))
+    s_min, v_min, v_max = (np.zeros(256, np.uint8) for _ in range(3))
     for i, (name, rng) in enumerate(cfg.hsv):
         if hue[rng.h_min : rng.h_max + 1].any():
             raise ValueError(f"DetectorConfig.hsv: the hue range of {name!r} overlaps another colour's")
         hue[rng.h_min : rng.h_max + 1] = i + 1
-        known[i + 1], s_min[i + 1], v_min[i + 1], v_max[i + 1] = 255, rng.s_min, rng.top_v_min, rng.top_v_max
-    return hue, known, s_min, v_min, v_max
+        s_min[i + 1], v_min[i + 1], v_max[i + 1] = rng.s_min, rng.top_v_min, rng.top_v_max
+    return hue, s_min, v_min, v_max
 
 
 @dataclass
@@ -248,47 +247,25 @@ class CameraDetector:
 
     # -- cakes ------------------------------------------------------------------------------------
 
-    def _masks(self, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Top label image (0 none, 1 + colour index) and the mask of any cake pixel.
+    def _masks(self, bgr: np.ndarray, box: tuple[int, int, int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Top label image (0 none, 1 + colour index) and the 0/1 mask of any cake pixel, over ``box``
+        (x0, y0, x1, y1; default the whole frame), zero elsewhere.
 
-        The same thresholds as one ``cv2.inRange`` per colour and kind, computed by lookup
-        instead: the colours' hue ranges are disjoint, so hue alone names the colour (one
-        LUT), and that colour's S and V limits are looked up per pixel and compared. Six
-        three-channel range tests over the frame cost three times as much. (The detector
-        runs the same tests in one compiled pass, ``kernels.table_masks``; this is their
-        definition, which a test holds it to.)"""
-        h, s, v = cv2.split(cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV))
-        hue, known, s_min, v_min, v_max = self._hue_luts
-        color = cv2.LUT(h, hue)  # 0: no colour's hue, else 1 + colour index
-        has_s = cv2.bitwise_and(cv2.LUT(color, known), cv2.compare(s, cv2.LUT(color, s_min), cv2.CMP_GE))
-        cake = cv2.bitwise_and(has_s, cv2.compare(v, self.config.cake_v_min, cv2.CMP_GE))
-        lit = cv2.bitwise_and(cv2.compare(v, cv2.LUT(color, v_min), cv2.CMP_GE),
-                              cv2.compare(v, cv2.LUT(color, v_max), cv2.CMP_LE))
-        top = cv2.bitwise_and(has_s, lit)
-        labels = cv2.bitwise_and(color, top)  # top is 0/255: the colour where it is 255, else 0
-        return labels, cake >> 7
-
-    def _table_masks(self, bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``_masks`` over the part of the frame the bird's-eye view reads (``_mask_box``), zero elsewhere:
-        the pixels are thresholded one by one, so those masks are the frame's there, for a third less.
-        One compiled pass over the HSV pixels (``kernels.table_masks``) instead of eleven OpenCV calls."""
-        x0, y0, x1, y1 = self._mask_box
-        hsv = np.empty(bgr.shape, np.uint8)
-        hsv[y0:y1, x0:x1] = cv2.cvtColor(bgr[y0:y1, x0:x1], cv2.COLOR_BGR2HSV)
-        return self._hsv_masks(hsv, self._mask_box)
-
-    def _roi_cake_mask(self, bgr: np.ndarray) -> np.ndarray:
-        """The cake-pixel mask of a part of the frame (a region of interest past ``_mask_box``)."""
+        The thresholds of one ``cv2.inRange`` per colour and kind (a test holds them to it), in one
+        compiled pass over the HSV pixels (``kernels.table_masks``): the colours' hue ranges are
+        disjoint, so hue alone names the colour, whose S and V limits are then compared. The pixels
+        are thresholded one by one, so the masks over a box are the frame's there: the detector
+        thresholds only the part the bird's-eye view reads (``_mask_box``), a third less."""
         h, w = bgr.shape[:2]
-        return self._hsv_masks(cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV), (0, 0, w, h))[1]
-
-    def _hsv_masks(self, hsv: np.ndarray, box: tuple[int, int, int, int]) -> tuple[np.ndarray, np.ndarray]:
-        hue, _, s_min, v_min, v_max = self._hue_luts
-        return kernels.table_masks(hsv, box, hue, s_min, v_min, v_max, self.config.cake_v_min)
+        x0, y0, x1, y1 = box if box is not None else (0, 0, w, h)
+        hsv = np.empty(bgr.shape, np.uint8)  # read only inside the box
+        hsv[y0:y1, x0:x1] = cv2.cvtColor(bgr[y0:y1, x0:x1], cv2.COLOR_BGR2HSV)
+        hue, s_min, v_min, v_max = self._hue_luts
+        return kernels.table_masks(hsv, (x0, y0, x1, y1), hue, s_min, v_min, v_max, self.config.cake_v_min)
 
     def detect_cakes(self, bgr: np.ndarray) -> list[CakeDetection]:
         cfg = self.config
-        labels, cake_mask = self._table_masks(bgr)
+        labels, cake_mask = self._masks(bgr, self._mask_box)
         bird_labels = cv2.warpPerspective(labels, self._homography, self._bird_size, flags=cv2.INTER_NEAREST)
         top = cv2.GaussianBlur(cv2.compare(bird_labels, 0, cv2.CMP_GT), (5, 5), 1.5)  # 0/255 where a top is
         res = cfg.birdseye_res_m
@@ -349,7 +326,7 @@ class CameraDetector:
         if bx0 <= x0 and by0 <= y0 and x1 <= bx1 and y1 <= by1:
             observed = cake_mask[y0:y1, x0:x1]
         else:  # a cake at the table's edge: its ROI reaches past the masked part of the frame
-            observed = self._roi_cake_mask(bgr[y0:y1, x0:x1])
+            observed = self._masks(bgr[y0:y1, x0:x1])[1]
         # Predicted silhouettes (0/1): the hull of the bottom and top discs (24 points each).
         hull_px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_hull).reshape(-1, 3))
         hull_px = (hull_px - np.array((x0, y0), dtype=np.float64)).reshape(tops.size, -1, 2).astype(np.float32)

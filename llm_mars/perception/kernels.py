@@ -4,7 +4,8 @@ Each replaces a chain of small OpenCV/numpy calls over the same pixels (a
 lookup, a comparison, a mask operation each) with one pass, and computes exactly
 what the chain did: the same comparisons on the same integers, the same float64
 arithmetic in the same order (no fastmath), so the detections do not change (a
-test compares them with the OpenCV chains). ``cache=True``: compiled once per
+test compares each with its OpenCV chain, the masks with one ``cv2.inRange`` per
+colour and kind). ``cache=True``: compiled once per
 install, loaded afterwards.
 """
 from __future__ import annotations
@@ -16,10 +17,11 @@ from numba import njit
 @njit(cache=True)
 def table_masks(hsv: np.ndarray, box: tuple[int, int, int, int], hue_label: np.ndarray, s_min: np.ndarray,
                 v_min: np.ndarray, v_max: np.ndarray, cake_v_min: int) -> tuple[np.ndarray, np.ndarray]:
-    """``CameraDetector._masks`` over ``box`` (x0, y0, x1, y1) of an HSV frame, zero elsewhere: the top
-    label (0 none, 1 + colour index) and the 0/1 mask of any cake pixel. A pixel's hue names its
-    colour (``hue_label``, 0: none); it is a cake pixel with that colour's saturation and the
-    cake brightness, a top pixel when its brightness is also in the colour's lit range."""
+    """The colour masks over ``box`` (x0, y0, x1, y1) of an HSV frame, zero elsewhere: the top label
+    (0 none, 1 + colour index) and the 0/1 mask of any cake pixel (``CameraDetector._masks``). A
+    pixel's hue names its colour (``hue_label``, 0: none); it is a cake pixel with that colour's
+    saturation and the cake brightness, a top pixel when its brightness is also in the colour's lit
+    range."""
     h, w = hsv.shape[0], hsv.shape[1]
     labels = np.zeros((h, w), np.uint8)
     cake = np.zeros((h, w), np.uint8)

@@ -138,16 +138,28 @@ def _masks_by_in_range(detector: CameraDetector, bgr: np.ndarray) -> tuple[np.nd
     return labels, (cake > 0).astype(np.uint8)
 
 
-def test_lookup_masks_are_the_in_range_masks(detector):
+def test_compiled_masks_are_the_in_range_masks(detector):
+    """``_masks`` (``kernels.table_masks``) gives one cv2.inRange per colour and kind: over the whole frame,
+    and over a box, the frame's masks there and zero elsewhere."""
     from llm_mars.perception.detect import decode_jpeg
 
-    jpeg = render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(3))
-    bgr = decode_jpeg(jpeg)
-    labels, cake = detector._masks(bgr)
-    want_labels, want_cake = _masks_by_in_range(detector, bgr)
-    assert labels.dtype == want_labels.dtype and cake.dtype == want_cake.dtype
-    assert np.array_equal(labels, want_labels) and np.array_equal(cake, want_cake)
-    assert labels.any() and cake.any()
+    for seed in (3, 5):
+        bgr = decode_jpeg(render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(seed)))
+        labels, cake = detector._masks(bgr)
+        want_labels, want_cake = _masks_by_in_range(detector, bgr)
+        assert labels.dtype == want_labels.dtype and cake.dtype == want_cake.dtype
+        assert np.array_equal(labels, want_labels) and np.array_equal(cake, want_cake)
+        assert labels.any() and cake.any()
+        x0, y0, x1, y1 = detector._mask_box
+        labels, cake = detector._masks(bgr, detector._mask_box)
+        assert labels.shape == cake.shape == bgr.shape[:2]
+        assert np.array_equal(labels[y0:y1, x0:x1], want_labels[y0:y1, x0:x1])
+        assert np.array_equal(cake[y0:y1, x0:x1], want_cake[y0:y1, x0:x1])
+        labels[y0:y1, x0:x1] = 0
+        cake[y0:y1, x0:x1] = 0
+        assert not labels.any() and not cake.any()
+        roi = bgr[40:200, 10:300]
+        assert np.array_equal(detector._masks(roi)[1], _masks_by_in_range(detector, roi)[1])
 
 
 def test_masks_of_the_table_only_give_the_detections_of_the_whole_frame():
@@ -168,22 +180,6 @@ def test_masks_of_the_table_only_give_the_detections_of_the_whole_frame():
         ref = (cake.x_m, cake.y_m, table.config.birdseye_plane_z_m)
         table._mask_box = (0, 0, 1, 1)
         assert table._layers(np.zeros_like(cake_mask), bgr, ref) == whole._layers(cake_mask, bgr, ref)
-
-
-def test_compiled_masks_are_the_lookup_masks(detector):
-    """``kernels.table_masks`` (what the detector runs) gives ``_masks`` inside the box and zero outside."""
-    from llm_mars.perception.detect import decode_jpeg
-
-    bgr = decode_jpeg(render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(5)))
-    x0, y0, x1, y1 = detector._mask_box
-    labels, cake = detector._table_masks(bgr)
-    want_labels, want_cake = detector._masks(bgr[y0:y1, x0:x1])
-    assert labels.shape == cake.shape == bgr.shape[:2]
-    assert np.array_equal(labels[y0:y1, x0:x1], want_labels) and np.array_equal(cake[y0:y1, x0:x1], want_cake)
-    labels[y0:y1, x0:x1] = 0
-    cake[y0:y1, x0:x1] = 0
-    assert not labels.any() and not cake.any()
-    assert np.array_equal(detector._roi_cake_mask(bgr[40:200, 10:300]), detector._masks(bgr[40:200, 10:300])[1])
 
 
 def test_compiled_disc_counts_are_the_grid_definition():
