@@ -54,13 +54,15 @@ def runs_ahead(consumer: Consumer) -> bool:
     return bool(getattr(consumer, "stateless", False)) and bool(getattr(consumer, "input_topics", None))
 
 
-def _send(pipe: IO[bytes], obj: Any) -> None:
+def send_message(pipe: IO[bytes], obj: Any) -> None:
+    """One message: its pickle's length (4 bytes, little-endian), then the pickle. Nothing is written if
+    ``obj`` does not pickle."""
     data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     pipe.write(_LENGTH.pack(len(data)))
     pipe.write(data)
 
 
-def _receive(pipe: IO[bytes]) -> Any | None:
+def receive_message(pipe: IO[bytes]) -> Any | None:
     """The next message, or None at the end of the stream."""
     head = pipe.read(_LENGTH.size)
     if len(head) < _LENGTH.size:
@@ -86,9 +88,9 @@ class _Worker:
         """Send the setup and the records from a thread: the pipe fills while results wait to be read."""
         def write() -> None:
             try:
-                _send(self._requests, self._setup)
+                send_message(self._requests, self._setup)
                 for record in records:
-                    _send(self._requests, record)
+                    send_message(self._requests, record)
                 self._requests.close()
             except (BrokenPipeError, ValueError):  # the worker ended (an error), or close() came first
                 pass
@@ -97,7 +99,7 @@ class _Worker:
         self._feeder.start()
 
     def result(self) -> Emitted:
-        answer = _receive(self._answers)
+        answer = receive_message(self._answers)
         if answer is None:
             code = self.proc.wait()
             raise AheadWorkerError(f"a replay worker ended (exit code {code}) before answering; "
@@ -170,7 +172,7 @@ class AheadConsumer:
 
 def _serve(requests: IO[bytes], answers: IO[bytes]) -> None:
     """The worker's side: the setup, then one answer per record until the requests end."""
-    setup = _receive(requests)
+    setup = receive_message(requests)
     if setup is None:
         return
     from .registry import make_consumer
@@ -180,18 +182,18 @@ def _serve(requests: IO[bytes], answers: IO[bytes]) -> None:
     cv2 = sys.modules.get("cv2")
     if cv2 is not None:
         cv2.setNumThreads(1)  # one core per worker; OpenCV's threads would contend with the others
-    while (record := _receive(requests)) is not None:
+    while (record := receive_message(requests)) is not None:
         try:
             _, out = consumer.step(None, record)
         except Exception as e:  # raised in the replay as the consumer raised it
             where = traceback.format_exc()
             try:
-                _send(answers, ("error", e))  # pickled before anything is written
+                send_message(answers, ("error", e))  # pickled before anything is written
             except Exception:  # an exception that does not pickle: its traceback instead
-                _send(answers, ("error", RuntimeError(where)))
+                send_message(answers, ("error", RuntimeError(where)))
             answers.flush()
             return
-        _send(answers, ("ok", out))
+        send_message(answers, ("ok", out))
         answers.flush()
 
 

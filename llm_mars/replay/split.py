@@ -20,27 +20,25 @@ nothing when one does or when processes cannot fork. The consumer's ``warm_up()`
 that the compiled kernels are loaded once in this process rather than in every
 child of every replay.
 
-Each child sends back one pickle on a pipe, ``("ok", result)`` or ``("error",
-exception)`` (its traceback, if the exception does not pickle), and ends with
+Each child sends back one message on a pipe (``replay.ahead``'s: a length and a
+pickle), ``("ok", result)`` or ``("error", exception)`` (its traceback, if the
+exception does not pickle), and ends with
 ``os._exit`` so that nothing of this process (buffers, atexit hooks) runs
 twice. If several parts fail, the first part's error is raised.
 """
 from __future__ import annotations
 
 import os
-import pickle
-import struct
 import sys
 import threading
 import traceback
-from typing import Any, Callable, Sequence
+from typing import IO, Any, Callable, Sequence
 
 from ..consumers import Consumer
+from .ahead import receive_message, send_message
 
 # Fewer input records than this (a few seconds of odometry): replayed in line, forking costs more.
 MIN_RECORDS = 2000
-
-_LENGTH = struct.Struct("<Q")
 
 
 class SplitWorkerError(RuntimeError):
@@ -73,35 +71,22 @@ def can_fork() -> bool:
     return all(t is me or _harmless(t) for t in threading.enumerate())
 
 
-def _write_all(fd: int, data: bytes) -> None:
-    view = memoryview(data)
-    while view:
-        view = view[os.write(fd, view):]
-
-
-def _read_all(fd: int) -> bytes:
-    chunks = []
-    while chunk := os.read(fd, 1 << 20):
-        chunks.append(chunk)
-    return b"".join(chunks)
-
-
 def _child(task: Callable[[], Any], fd: int) -> None:
-    try:
-        answer: tuple[str, Any] = ("ok", task())
-    except Exception as e:  # raised in the replay as the part raised it
-        answer = ("error", e)
-    try:
-        data = pickle.dumps(answer, protocol=pickle.HIGHEST_PROTOCOL)
-    except Exception:  # an exception that does not pickle: its traceback instead
-        data = pickle.dumps(("error", RuntimeError(traceback.format_exc())), protocol=pickle.HIGHEST_PROTOCOL)
-    _write_all(fd, _LENGTH.pack(len(data)) + data)
+    with os.fdopen(fd, "wb") as pipe:
+        try:
+            answer: tuple[str, Any] = ("ok", task())
+        except Exception as e:  # raised in the replay as the part raised it
+            answer = ("error", e)
+        try:
+            send_message(pipe, answer)
+        except Exception:  # an exception that does not pickle: its traceback instead
+            send_message(pipe, ("error", RuntimeError(traceback.format_exc())))
 
 
-def _reap(pid: int, fd: int, answered: bool) -> int:
-    """Close the pipe and wait for the child: it has closed its end (``answered``: it is exiting), or the
-    replay stopped early (an interrupt) and it is killed first."""
-    os.close(fd)
+def _reap(pid: int, pipe: IO[bytes], answered: bool) -> int:
+    """Close the pipe and wait for the child: it has answered (it is exiting), or the replay stopped
+    early (an interrupt) and it is killed first."""
+    pipe.close()
     if not answered:
         try:
             os.kill(pid, 9)
@@ -113,7 +98,7 @@ def _reap(pid: int, fd: int, answered: bool) -> int:
 
 def run_forked(tasks: Sequence[Callable[[], Any]]) -> list[Any]:
     """Each task's result, each computed in a forked child of this process (all at once)."""
-    children: list[tuple[int, int]] = []
+    children: list[tuple[int, IO[bytes]]] = []
     answers: list[Any] = []  # the children's, in order, as far as read
     try:
         for task in tasks:
@@ -129,12 +114,11 @@ def run_forked(tasks: Sequence[Callable[[], Any]]) -> list[Any]:
                 finally:
                     os._exit(code)
             os.close(write_fd)
-            children.append((pid, read_fd))
-        for pid, fd in children:
-            data = _read_all(fd)  # until the child closes its end: it has answered, or died
-            answers.append(pickle.loads(data[_LENGTH.size:]) if len(data) > _LENGTH.size else None)
+            children.append((pid, os.fdopen(read_fd, "rb")))
+        for pid, pipe in children:
+            answers.append(receive_message(pipe))  # None: the child ended without answering
     finally:
-        statuses = [_reap(pid, fd, answered=i < len(answers)) for i, (pid, fd) in enumerate(children)]
+        statuses = [_reap(pid, pipe, answered=i < len(answers)) for i, (pid, pipe) in enumerate(children)]
     out = []
     for answer, status in zip(answers, statuses):
         if answer is None:
