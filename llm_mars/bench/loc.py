@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from llm_mars.bench import steps
 from llm_mars.consumers import fold
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
 from llm_mars.localization.synthetic import SyntheticConfig, generate
@@ -36,7 +37,6 @@ from llm_mars.msgs.run import RunStarted
 from llm_mars.msgs.sensors import WheelOdometry
 from llm_mars.localization import particle_filter as pf
 from llm_mars.localization import recovery as rc
-from llm_mars.bench import steps
 
 GOAL_POS_RMSE_M = 0.02
 GOAL_YAW_RMSE_DEG = 2.0

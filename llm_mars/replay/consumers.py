@@ -298,22 +298,16 @@ def _replay_split(
                                        topics, None, verify)
         for part in parts
     ])
-    first = results[0]
+
+    def union(field_name: str) -> dict[str, Any]:
+        return dict(sorted({k: v for r in results for k, v in getattr(r, field_name).items()}.items()))
+
+    by_topic = union("records_in_by_topic")  # a topic several parts read counts once
     merged = ReplayResult(
-        log_path=str(log_path), consumers=(name,), out_path=None,
-        records_in=0, derived_counts={}, derived_hashes={}, sim_span_s=first.sim_span_s, wall_s=0.0,
+        log_path=str(log_path), consumers=(name,), out_path=None, records_in=sum(by_topic.values()),
+        records_in_by_topic=by_topic, derived_counts=union("derived_counts"), derived_hashes=union("derived_hashes"),
+        recorded_counts=union("recorded_counts"), sim_span_s=results[0].sim_span_s, wall_s=0.0,
     )
-    for r in results:
-        for topic, count in r.records_in_by_topic.items():  # a topic several parts read counts once
-            merged.records_in_by_topic[topic] = count
-        merged.derived_counts.update(r.derived_counts)
-        merged.derived_hashes.update(r.derived_hashes)
-        merged.recorded_counts.update(r.recorded_counts)
-    merged.records_in = sum(merged.records_in_by_topic.values())
-    for d in (merged.records_in_by_topic, merged.derived_counts, merged.derived_hashes, merged.recorded_counts):
-        ordered = sorted(d.items())
-        d.clear()
-        d.update(ordered)
     if verify:
         merged.verified = True
         found = [r.divergence for r in results if r.divergence is not None]
