@@ -57,6 +57,11 @@ def _check_in(value: str | None, allowed: tuple[str, ...], what: str) -> str | N
 class TaskBase(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
     robot: TaskRobot = "any"
+    # Indices (in the item's task list) of tasks that must be done before this one is, by either robot:
+    # "put a cherry on it once Black Samurai's cake is there".
+    after: tuple[int, ...] = ()
+    # Done by this match time: "be home before 90 s".
+    before_s: float | None = Field(default=None, gt=0.0, le=100.0)
 
 
 class TakeLayers(TaskBase):
@@ -86,6 +91,9 @@ class BuildCake(TaskBase):
     plate: str | None = None
     recipe: Literal["legendary", "any"] = "any"
     layers: int | None = Field(default=None, ge=1, le=9)
+    # The cake's layers from the bottom, as the command gives them ("brown, then yellow, pink on top"):
+    # the cake's lowest layers are these colours in this order.
+    layer_colors: tuple[Color, ...] | None = Field(default=None, min_length=1, max_length=9)
 
     @field_validator("plate")
     @classmethod
@@ -96,6 +104,9 @@ class BuildCake(TaskBase):
     def _consistent(self) -> BuildCake:
         if self.recipe == "legendary" and self.layers is not None and self.layers < 3:
             raise ValueError("a legendary cake has at least 3 layers")
+        if self.recipe == "legendary" and self.layer_colors is not None and \
+                tuple(self.layer_colors[:3]) != ("brown", "yellow", "pink")[:len(self.layer_colors)]:
+            raise ValueError("a legendary cake is brown, yellow, pink from the bottom")
         return self
 
 
@@ -173,7 +184,10 @@ class FunnyAction(TaskBase):
 
 
 class EstimateScore(TaskBase):
+    """The robot announced a score estimate (that very value, when the command gives one)."""
+
     type: Literal["estimate_score"]
+    value: int | None = Field(default=None, ge=0, le=999)
 
 
 class Wait(TaskBase):
@@ -200,15 +214,25 @@ class Setup(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
     opponent_cakes: dict[str, list[Color]] = {}
+    own_cakes: dict[str, list[Color]] = {}  # cakes already standing on our plates ("the cake on plate 2")
 
     @field_validator("opponent_cakes")
     @classmethod
     def _cakes(cls, v: dict[str, list[str]]) -> dict[str, list[str]]:
-        for plate, layers in v.items():
-            _check_in(plate, _opponent_plates(), "opponent plate")
-            if not 1 <= len(layers) <= 3:
-                raise ValueError(f"cake on {plate} must have 1 to 3 layers, has {len(layers)}")
-        return v
+        return _check_cakes(v, _opponent_plates(), "opponent plate")
+
+    @field_validator("own_cakes")
+    @classmethod
+    def _own(cls, v: dict[str, list[str]]) -> dict[str, list[str]]:
+        return _check_cakes(v, _own_plates(), "own plate")
+
+
+def _check_cakes(v: dict[str, list[str]], plates: tuple[str, ...], what: str) -> dict[str, list[str]]:
+    for plate, layers in v.items():
+        _check_in(plate, plates, what)
+        if not 1 <= len(layers) <= 3:
+            raise ValueError(f"cake on {plate} must have 1 to 3 layers, has {len(layers)}")
+    return v
 
 
 _ID_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -223,7 +247,38 @@ class BenchItem(BaseModel):
     seed: int = 0
     order: Literal["any", "sequence"] = "any"
     tasks: list[Task] = Field(min_length=1)
+    # Tasks the operator asked for and then took back ("no, scratch that"): a tree that does one
+    # of them does work nobody wants, counted against its precision.
+    retracted: list[Task] = []
     setup: Setup | None = None
+    tags: tuple[str, ...] = ()  # free labels for reporting by kind ("plain", "noisy")
+
+    @model_validator(mode="after")
+    def _after(self) -> BenchItem:
+        n = len(self.tasks)
+        for i, t in enumerate(self.tasks):
+            for j in t.after:
+                if not 0 <= j < n or j == i:
+                    raise ValueError(f"tasks[{i}].after: {j} is not the index of another task (0..{n - 1})")
+        # No cycles: a task cannot wait, directly or not, for itself.
+        state: dict[int, int] = {}
+
+        def visit(i: int) -> None:
+            state[i] = 1
+            for j in self.tasks[i].after:
+                if state.get(j) == 1:
+                    raise ValueError(f"tasks[{i}].after: a cycle through task {j}")
+                if j not in state:
+                    visit(j)
+            state[i] = 2
+
+        for i in range(n):
+            if i not in state:
+                visit(i)
+        for i, t in enumerate(self.retracted):
+            if t.after:
+                raise ValueError(f"retracted[{i}].after: a retracted task has no order")
+        return self
 
     @field_validator("id")
     @classmethod
@@ -313,3 +368,19 @@ def shipped_bench_path(name: str = "seed60") -> Path:
 
 __all__ = ["BenchItem", "BenchFormatError", "Setup", "Task", "TaskBase", "TASK_TYPES", "load_bench", "parse_item",
            "shipped_bench_path", "COLORS"]
+
+
+if __name__ == "__main__":  # python -m llm_mars.eval.bench_format FILE...: check files, count items
+    import sys
+
+    for arg in sys.argv[1:]:
+        try:
+            loaded = load_bench(arg)
+        except (BenchFormatError, OSError) as e:
+            print(e, file=sys.stderr)
+            raise SystemExit(2) from None
+        counts: dict[int, int] = {}
+        for it in loaded:
+            counts[it.n_tasks] = counts.get(it.n_tasks, 0) + 1
+        print(f"{arg}: {len(loaded)} items ok; by task count: "
+              + ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())))

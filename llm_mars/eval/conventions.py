@@ -77,3 +77,29 @@ from ..sim.config import OPPONENT_MODES  # noqa: E402,F401
 # When the sim reports no ActionOutcome "wait", Wait nodes' transitions (RUNNING -> SUCCESS)
 # give the waits: a NodeTransitioned whose node_name or node_type is one of these.
 WAIT_NODE_NAMES: frozenset[str] = frozenset({"Wait"})
+
+# ActionOutcome.action of the mechanisms that work on game elements: a robot standing still while one
+# of them runs is at work there, not visiting the place.
+MECHANISM_ACTIONS: frozenset[str] = frozenset({
+    "take_stack", "restack", "place_cake", "collect_cherries", "drop_cherry", "fill_basket", "steal_cake",
+})
+# Nodes whose success means "the robot got where it was sent".
+GOTO_NODE_TYPES: frozenset[str] = frozenset({"GoTo", "GoToPoint", "ReturnHome"})
+
+_ANNOUNCED_RE = re.compile(r"announced (-?\d+)")
+
+
+def announced_value(params: dict, reason: str | None) -> int | None:
+    """The value a succeeded announce_score announced: its reason says it ("announced 42"), else its params."""
+    m = _ANNOUNCED_RE.search(reason or "")
+    if m:
+        return int(m.group(1))
+    v = params.get("estimate")
+    return int(v) if isinstance(v, (int, float)) and v >= 0 else None
+
+
+def setup_layer_ids(plate: str, colors: tuple[str, ...] | list[str], ours: bool) -> list[str]:
+    """The ids the simulator gives the layers of a cake standing on ``plate`` (absolute) at the start."""
+    team, number = plate.split("_")[1], plate.rsplit("_", 1)[1]
+    tag = f"pre_{team}_{number}" if ours else f"pre_{number}"
+    return [f"layer_{c}_{tag}_{k}" for k, c in enumerate(colors)]

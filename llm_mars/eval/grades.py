@@ -45,58 +45,122 @@ MAX_CANDIDATES = 8  # per task; earliest first. Keeps the search small (tasks pe
 _SEARCH_BUDGET = 200_000
 
 
+@dataclass(frozen=True)
+class Constraints:
+    """What orders the tasks of an item, besides each occurrence serving one task.
+
+    ``sequence``: each robot's tasks are done in their listed order. ``after[i]``: the tasks
+    that must be done before task i (by either robot). ``deadline[i]``: task i done by then
+    (same unit as ``Occurrence.order``). ``cross_robot``: whether two robots' orders compare
+    (times in a match do; positions in two trees do not, so a tree is only held to the
+    orders within itself).
+    """
+
+    sequence: bool = False
+    after: tuple[tuple[int, ...], ...] = ()
+    deadline: tuple[int | None, ...] = ()
+    cross_robot: bool = True
+
+
+def _processing_order(n: int, after: Sequence[Sequence[int]]) -> list[int]:
+    """Listed order, except that a task comes after the tasks it waits for (stable topological sort)."""
+    preds = [set(after[i]) if i < len(after) else set() for i in range(n)]
+    done: list[int] = []
+    left = list(range(n))
+    while left:
+        for i in left:
+            if preds[i] <= set(done):
+                done.append(i)
+                left.remove(i)
+                break
+        else:  # a cycle: the format forbids it; keep the listed order for what is left
+            done.extend(left)
+            break
+    return done
+
+
 def assign(
     candidates: Sequence[Sequence[Occurrence]],
-    sequence: bool,
+    sequence: bool | Constraints,
 ) -> list[Occurrence | None]:
     """For each task the occurrence assigned to it (None: failed), passing as many tasks as possible.
 
-    Tasks are taken in listed order. Under ``sequence`` a robot's chosen occurrences must
-    have non-decreasing ``order`` in that listed order; a failed task constrains nothing.
+    Under the constraints (``Constraints``; a bare bool is ``sequence``), a task's occurrence
+    counts at an effective moment: its ``order``, or later while a state holds (``until``).
+    That moment may not come before a task it must follow, nor after one that must follow
+    it; a failed task constrains nothing, except that a task waiting for it fails too.
     Ties between equally good assignments go to the first found, with candidates tried
     earliest first, so the result is deterministic.
     """
-    cands = [sorted(c, key=lambda o: (o.order, o.robot, str(o.key)))[:MAX_CANDIDATES] for c in candidates]
+    c = sequence if isinstance(sequence, Constraints) else Constraints(sequence=bool(sequence))
+    cands = [sorted(x, key=lambda o: (o.order, o.robot, str(o.key)))[:MAX_CANDIDATES] for x in candidates]
     n = len(cands)
+    after = [tuple(c.after[i]) if i < len(c.after) else () for i in range(n)]
+    deadline = [c.deadline[i] if i < len(c.deadline) else None for i in range(n)]
+    order = _processing_order(n, after)
     best: list[Occurrence | None] = [None] * n
     best_count = -1
     chosen: list[Occurrence | None] = [None] * n
+    eff: list[int | None] = [None] * n
+    decided = [False] * n
     used: set[Hashable] = set()
-    last: dict[str, int] = {}
     steps = 0
 
-    def search(i: int, count: int) -> bool:
+    def comparable(a: Occurrence, b: Occurrence) -> bool:
+        return c.cross_robot or a.robot == b.robot
+
+    def moment(i: int, occ: Occurrence) -> int | None:
+        """The earliest moment occ can count for task i given the tasks decided so far; None: it can't."""
+        low, high = occ.order, occ.order if occ.until is None else occ.until
+        for j in after[i]:
+            if chosen[j] is None:
+                return None  # waits for a task that was not done
+            if comparable(occ, chosen[j]):  # type: ignore[arg-type]
+                low = max(low, eff[j])  # type: ignore[type-var]
+        if c.sequence:
+            for k in range(n):
+                o = chosen[k]
+                if o is None or o.robot != occ.robot:
+                    continue
+                if k < i:
+                    low = max(low, eff[k])  # type: ignore[type-var]
+                elif k > i:
+                    high = min(high, eff[k])  # type: ignore[type-var]
+        for k in range(n):  # tasks decided already that wait for this one
+            o = chosen[k]
+            if o is not None and i in after[k] and comparable(occ, o):
+                high = min(high, eff[k])  # type: ignore[type-var]
+        if deadline[i] is not None:
+            high = min(high, deadline[i])  # type: ignore[type-var]
+        return low if low <= high else None
+
+    def search(p: int, count: int) -> bool:
         nonlocal best, best_count, steps
         steps += 1
-        if count + (n - i) <= best_count or steps > _SEARCH_BUDGET:
+        if count + (n - p) <= best_count or steps > _SEARCH_BUDGET:
             return False
-        if i == n:
+        if p == n:
             best, best_count = list(chosen), count
             return count == n  # perfect: stop searching
+        i = order[p]
+        decided[i] = True
         for occ in cands[i]:
             if occ.key in used:
                 continue
-            at = occ.order
-            if sequence and at < last.get(occ.robot, -1):
-                if occ.until is None or last[occ.robot] > occ.until:
-                    continue
-                at = last[occ.robot]  # the state still held then
-            prev = last.get(occ.robot)
+            at = moment(i, occ)
+            if at is None:
+                continue
             used.add(occ.key)
-            chosen[i] = occ
-            if sequence:
-                last[occ.robot] = at
-            done = search(i + 1, count + 1)
+            chosen[i], eff[i] = occ, at
+            done = search(p + 1, count + 1)
             used.discard(occ.key)
-            chosen[i] = None
-            if sequence:
-                if prev is None:
-                    last.pop(occ.robot, None)
-                else:
-                    last[occ.robot] = prev
+            chosen[i], eff[i] = None, None
             if done:
+                decided[i] = False
                 return True
-        return search(i + 1, count)
+        found = search(p + 1, count)
+        decided[i] = False
+        return found
 
     search(0, 0)
     return best
@@ -105,19 +169,36 @@ def assign(
 def grades_from(
     types: Sequence[str],
     candidates: Sequence[Sequence[Occurrence]],
-    sequence: bool,
+    sequence: bool | Constraints,
     why_not: Sequence[str],
 ) -> list[TaskGrade]:
     """TaskGrades from the best assignment; ``why_not[i]`` explains a failed task i."""
-    chosen = assign(candidates, sequence)
+    return grades_and_assignment(types, candidates, sequence, why_not)[0]
+
+
+def grades_and_assignment(
+    types: Sequence[str],
+    candidates: Sequence[Sequence[Occurrence]],
+    sequence: bool | Constraints,
+    why_not: Sequence[str],
+) -> tuple[list[TaskGrade], list[Occurrence | None]]:
+    """TaskGrades and the occurrence chosen for each task (None: failed)."""
+    c = sequence if isinstance(sequence, Constraints) else Constraints(sequence=bool(sequence))
+    chosen = assign(candidates, c)
     out = []
     for i, (t, occ) in enumerate(zip(types, chosen)):
         if occ is None:
             reason = why_not[i]
             if candidates[i]:
-                reason = "out of order or used by another task" if sequence else "used by another task"
+                waits = [j for j in (c.after[i] if i < len(c.after) else ()) if chosen[j] is None]
+                if waits:
+                    reason = f"waits for task {', '.join(map(str, waits))}, which was not done"
+                elif c.sequence or c.after or any(d is not None for d in c.deadline):
+                    reason = "out of order, too late, or used by another task"
+                else:
+                    reason = "used by another task"
                 reason += f" ({len(candidates[i])} candidate(s): {candidates[i][0].detail})"
             out.append(TaskGrade(i, t, False, detail=reason))
         else:
             out.append(TaskGrade(i, t, True, occ.robot, occ.order, occ.detail))
-    return out
+    return out, chosen

@@ -11,6 +11,7 @@ from llm_mars.eval.bench_format import BenchItem
 from llm_mars.eval.structural import flatten
 from llm_mars.log.record import ListSink
 from llm_mars.msgs.bt import TreeGenerated
+from llm_mars.msgs.bt import NodeTransitioned
 from llm_mars.msgs.foxglove import Pose, Timestamp, TruthPose
 from llm_mars.msgs.run import MatchEnded, RunStarted
 from llm_mars.msgs.world import ActionOutcome, ElementChanged
@@ -82,6 +83,19 @@ class Log:
     def at(self, t: float, robot: str, place: str) -> None:
         self.pose(t, robot, *self.f.position(place, self.team))  # type: ignore[arg-type]
 
+    def stop(self, t0: float, t1: float, robot: str, x: float, y: float) -> None:
+        """The robot stands still at (x, y) from t0 to t1: truth samples every 0.1 s."""
+        t = t0
+        while t <= t1 + 1e-9:
+            self.pose(t, robot, x, y)
+            t += 0.1
+
+    def arrive(self, t: float, robot: str, place: str, node: str = "GoTo") -> None:
+        """The robot reaches the place and its GoTo-type node succeeds there."""
+        self.at(t, robot, place)
+        self.sink.write(NodeTransitioned(t_ns=int(t * S), robot=robot, node_id="0/0", node_name=node,
+                                         node_type=node, previous="RUNNING", status="SUCCESS"))
+
     def end(self, t: float = 100.0) -> None:
         self.sink.write(MatchEnded(t_ns=int(t * S), reason="time_up", scores={}, breakdown={}))
 
@@ -139,16 +153,19 @@ def fake_match(item: BenchItem, trees: Mapping[str, str]) -> Log:
                 log.at(t, robot, plate)
                 log.place(t, robot, plate, held.pop(0), (0.1 * k, 0.1 * k))
             elif n == "CollectCherries":
+                log.at(t, robot, p["support"])
                 got = log.collect(t, robot, p["support"], int(p.get("count", "10")))
                 cherries += [c for c in got if c not in cherries]
             elif n == "DropCherry":
+                log.at(t, robot, p["plate"])
                 k = cakes_on.get(p["plate"], 1) - 1
                 log.cherry_on(t, robot, p["plate"], cherries.pop(0), (0.1 * k, 0.1 * k))
             elif n == "FillBasket":
+                log.at(t, robot, "basket")
                 log.basket(t, robot, cherries)
                 cherries = []
             elif n in ("GoTo", "ReturnHome"):
-                log.at(t, robot, p.get("place", "home"))
+                log.arrive(t, robot, p.get("place", "home"), n)
             elif n == "FunnyAction":
                 log.action(t, t + 1, robot, "funny_action")
             elif n == "AnnounceScore":

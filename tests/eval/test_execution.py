@@ -133,13 +133,14 @@ def test_steal_moves_a_preplaced_opponent_cake_onto_our_plate():
                {"type": "steal_cake", "from_plate": "opponent_plate_4"},
                {"type": "steal_cake", "robot": B},
                {"type": "build_cake", "plate": "plate_1", "recipe": "legendary"}], setup=setup)
-    assert passed(it, log) == [True, False, False, True]
+    # The stolen cake is legendary, but nobody built it: a steal is not a build.
+    assert passed(it, log) == [True, False, False, False]
 
 
 def test_go_to_uses_the_true_pose_within_tolerance_and_home_is_checked_at_the_end():
     log = Log()
-    log.pose(1.0, O, 1.0, 1.45)  # 5 cm from the centre
-    log.pose(2.0, O, 0.5, 0.9)  # 15 cm from wp_1: not there
+    log.stop(1.0, 2.5, O, 1.0, 1.45)  # stood 5 cm from the centre for 1.5 s
+    log.stop(3.0, 4.5, O, 0.5, 0.9)  # 15 cm from wp_1: not there
     log.at(5.0, O, "home")
     log.at(6.0, B, "wp_3")  # black left home
     log.end()

@@ -49,7 +49,7 @@ def test_grader_passes_what_the_real_simulator_did_and_fails_what_it_did_not():
     do(O, "funny_action")
     do(O, "announce_score")
     put(O, "center")
-    for _ in range(5):
+    for _ in range(120):  # stands there over a second: it went there
         sim.step()
     sim.end()
     item = parse_item({"id": "x", "command": "c", "tasks": [
