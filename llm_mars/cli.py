@@ -114,7 +114,7 @@ def cmd_schemas_export(args: argparse.Namespace) -> int:
 def cmd_match(args: argparse.Namespace) -> int:
     from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy
 
-    spec = MatchSpec(seed=args.seed, team=args.team, opponents=args.opponents)
+    spec = MatchSpec(seed=args.seed, team=args.team, opponents=args.opponents, end_when_done=args.until_done)
     kwargs: dict[str, Any] = {}
     if args.tree:
         trees = load_tree_arguments(args.tree)
@@ -332,15 +332,18 @@ def cmd_eval(args: argparse.Namespace) -> int:
     bench = args.bench or str(shipped_bench_path())
     try:
         if args.logs:
-            summary = regrade_logs(args.logs, bench, out_dir=args.out)
+            summary = regrade_logs(args.logs, bench, out_dir=args.out, test_set=args.test_set)
         else:
             with _backend(args) as backend:
                 if args.trees:
-                    summary = evaluate(bench, args.out, trees_dir=args.trees, simulate=MatchSimulate(), backend=backend)
+                    summary = evaluate(bench, args.out, trees_dir=args.trees,
+                                       simulate=MatchSimulate(until_done=args.until_done), backend=backend,
+                                       test_set=args.test_set)
                 else:
                     trees = ModelTrees(args.base_model, args.bt_adapter)
-                    summary = evaluate(bench, args.out, generator=trees, simulate=MatchSimulate(trees),
-                                       backend=backend)
+                    summary = evaluate(bench, args.out, generator=trees,
+                                       simulate=MatchSimulate(trees, until_done=args.until_done),
+                                       backend=backend, test_set=args.test_set)
     except (BatchError, BatchTaskError) as e:
         raise UserError(str(e)) from None
     if args.json:
@@ -454,6 +457,8 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--command", dest="operator_command", default=None, help="an operator command for the model")
     m.add_argument("--base-model", default=None)
     m.add_argument("--bt-adapter", default=None)
+    m.add_argument("--until-done", action="store_true",
+                   help="without opponents, end once every tree is done (default: the full 100 s)")
     m.add_argument("--json", action="store_true")
     m.set_defaults(func=cmd_match)
 
@@ -523,6 +528,10 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true")
     e.add_argument("--base-model", default=None)
     e.add_argument("--bt-adapter", default=None)
+    e.add_argument("--until-done", action="store_true",
+                   help="end matches without opponents once the trees are done (default: every match 100 s)")
+    e.add_argument("--test-set", action="store_true",
+                   help="a frozen test set: the report counts failures by type instead of listing items")
     e.add_argument("--qa", action="store_true",
                    help="grade answers to held-out questions about the logs in --logs (a folder or one log; "
                         "default: record the evaluation matches) instead of trees")

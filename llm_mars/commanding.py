@@ -32,8 +32,10 @@ def match_provenance(g: Any) -> dict[str, Any]:
     """run_match's keyword arguments that record which model, adapter and decoding wrote the trees."""
     from .msgs.run import ModelRef
 
+    # The task program goes with the decoding record: what the model wrote, beside how it was decoded.
+    decoding = {**dict(g.decoding), "program": g.program} if getattr(g, "program", None) else dict(g.decoding)
     prov = Generation(model_id=g.model_id, base_hash=g.base_hash, adapter_id=g.adapter_id,
-                      adapter_hash=g.adapter_hash, decoding=dict(g.decoding))
+                      adapter_hash=g.adapter_hash, decoding=decoding)
     return {"generation": {robot: prov for robot in g.trees},
             "base_model": ModelRef(id=g.model_id, hash=g.base_hash),
             "adapters": (ModelRef(id=g.adapter_id, hash=g.adapter_hash),)}

@@ -62,9 +62,12 @@ class MatchSpec:
     team: str = "blue"
     opponents: str = "patrol"
     opponent_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    end_when_done: bool = True  # end once every tree is done (only without opponents: they keep playing)
+    # Every match lasts the rules' 100 s, with or without opponents, so that "home at the end" means the
+    # same thing in each; True ends a match without opponents once every tree is done (--until-done).
+    end_when_done: bool = False
     run_id: str | None = None
     duration_s: float = 100.0  # the rules' 100 s; shorter for golden logs and smoke tests
+    own_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
 
 @dataclass
@@ -79,7 +82,8 @@ class MatchResult:
 def run_id_for(spec: MatchSpec, trees: dict[str, str], command: str | None) -> str:
     """Deterministic: the same seed, setup, trees and command give the same run id."""
     blob = json.dumps({"spec": [spec.seed, spec.team, spec.opponents, sorted(spec.opponent_cakes.items()),
-                                *([spec.duration_s] if spec.duration_s != 100.0 else [])],
+                                *([spec.duration_s] if spec.duration_s != 100.0 else []),
+                                *([sorted(spec.own_cakes.items())] if spec.own_cakes else [])],
                        "trees": sorted(trees.items()), "command": command}, sort_keys=True, default=list)
     return f"run-{spec.seed}-{hashlib.sha256(blob.encode()).hexdigest()[:10]}"
 
@@ -87,6 +91,7 @@ def run_id_for(spec: MatchSpec, trees: dict[str, str], command: str | None) -> s
 def sim_config(spec: MatchSpec) -> SimConfig:
     return SimConfig(seed=spec.seed, team=spec.team, opponents=spec.opponents,  # type: ignore[arg-type]
                      opponent_cakes={k: tuple(v) for k, v in spec.opponent_cakes.items()},
+                     own_cakes={k: tuple(v) for k, v in spec.own_cakes.items()},
                      match_duration_s=spec.duration_s)
 
 

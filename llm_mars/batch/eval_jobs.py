@@ -41,10 +41,23 @@ class ModelTrees:
 
         return worker_cache(self.key, load)
 
+    def warm_up(self) -> bool:
+        """Load the model in this process if it is not loaded yet; True when this call loaded it."""
+        from .worker import worker_cached
+
+        if worker_cached(self.key):
+            return False
+        self.model()
+        return True
+
     def __call__(self, command: str, team: str) -> dict[str, str]:
         g = self.model().generate(command, team=team)
         _LAST[(self.key, command, team)] = g
         return dict(g.trees)
+
+    def last_program(self, command: str, team: str) -> str | None:
+        g = _LAST.get((self.key, command, team))
+        return None if g is None else g.program
 
     def provenance(self, item: BenchItem) -> dict[str, Any]:
         """run_match's model keyword arguments for the trees last generated for the item's command."""
@@ -59,9 +72,10 @@ class MatchSimulate:
     """simulate(item, trees, log_path): the real match (eval.simulate), provenance from ``trees_from``."""
 
     trees_from: ModelTrees | None = None
+    until_done: bool = False  # without opponents, end once the trees are done (default: the full 100 s)
 
     def __call__(self, item: BenchItem, trees: Mapping[str, str], log_path: Path) -> None:
         from ..eval.simulate import match_simulator
 
         provenance = self.trees_from.provenance if self.trees_from is not None else None
-        return match_simulator(provenance)(item, trees, log_path)
+        return match_simulator(provenance, self.until_done)(item, trees, log_path)

@@ -27,6 +27,11 @@ def worker_cache(key: Hashable, load: Callable[[], V]) -> V:
     return _CACHE[key]
 
 
+def worker_cached(key: Hashable) -> bool:
+    """Whether ``key`` is loaded in this process already."""
+    return key in _CACHE
+
+
 def worker_info(key: Hashable) -> dict[str, Any]:
     """This process's id and how many times it loaded ``key`` (a task can return it: how loads spread)."""
     return {"pid": os.getpid(), "loads": _LOADS.get(key, 0), "cached": key in _CACHE}

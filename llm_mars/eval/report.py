@@ -30,6 +30,19 @@ class ItemResult:
     structural: list[TaskGrade] = field(default_factory=list)
     execution: list[TaskGrade] | None = None  # None: not simulated
     log: str | None = None
+    program: str | None = None  # the task program the model wrote (None: trees given by hand)
+    extras: list[Any] = field(default_factory=list)  # execution.Extra: done, not asked for
+    retracted: list[Any] = field(default_factory=list)  # execution.Extra: asked, taken back, done
+    tags: list[str] = field(default_factory=list)
+
+    @property
+    def precision_pct(self) -> float | None:
+        """Asked tasks done over everything done (asked, unasked, retracted), by execution."""
+        if self.execution is None:
+            return None
+        passed = sum(g.passed for g in self.execution)
+        total = passed + len(self.extras) + len(self.retracted)
+        return round(100.0 * passed / total, 2) if total else None
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -39,6 +52,12 @@ class ItemResult:
             "execution_pct": _pct(self.execution) if self.execution is not None else None,
             "structural": [g.to_json() for g in self.structural],
             "execution": [g.to_json() for g in self.execution] if self.execution is not None else None,
+            "tasks_done": [g.index for g in self.execution if g.passed] if self.execution is not None else None,
+            "extra_tasks": [e.to_json() for e in self.extras],
+            "retracted_done": [e.to_json() for e in self.retracted],
+            "precision_pct": self.precision_pct,
+            "program": self.program,
+            "tags": self.tags,
             "log": self.log,
         }
 
@@ -53,7 +72,8 @@ def _mean(xs: Sequence[float]) -> float | None:
     return round(sum(xs) / len(xs), 2) if xs else None
 
 
-def summarize(results: Sequence[ItemResult], bench: str = "", source: str = "") -> dict[str, Any]:
+def summarize(results: Sequence[ItemResult], bench: str = "", source: str = "",
+              test_set: bool = False) -> dict[str, Any]:
     """The JSON summary: per item, per task count, average over 1..6, valid-tree rate, latency."""
     by_count: dict[str, Any] = {}
     measures = ("structural", "execution")
@@ -71,9 +91,19 @@ def summarize(results: Sequence[ItemResult], bench: str = "", source: str = "") 
         grades = [g for r in results for g in (getattr(r, m) or [])]
         overall[m] = _pct(grades) if all(getattr(r, m) is not None for r in results) else None
     lat = [r.latency_s for r in results if r.latency_s is not None]
+    simulated = [r for r in results if r.execution is not None]
+    done = sum(g.passed for r in simulated for g in r.execution or [])
+    extra = sum(len(r.extras) for r in simulated)
+    retracted = sum(len(r.retracted) for r in simulated)
+    precision = {
+        "pct": round(100.0 * done / (done + extra + retracted), 2) if simulated and done + extra + retracted else None,
+        "tasks_done": done, "extra_tasks": extra, "retracted_done": retracted,
+        "items_with_extra_work": sum(1 for r in simulated if r.extras or r.retracted),
+    }
     return {
         "bench": bench,
         "source": source,
+        "test_set": test_set,
         "items": len(results),
         "tasks": sum(r.n_tasks for r in results),
         "valid_tree_rate_pct": round(100.0 * sum(r.valid for r in results) / len(results), 2) if results else None,
@@ -82,6 +112,7 @@ def summarize(results: Sequence[ItemResult], bench: str = "", source: str = "") 
         "by_task_count": by_count,
         "average_1_6_pct": avg,
         "overall_pct": overall,
+        "precision": precision,
         "seed_average_pct": SEED_AVERAGE_PCT,
         "per_item": [r.to_json() for r in results],
     }
@@ -111,15 +142,21 @@ def markdown(summary: dict[str, Any]) -> str:
     lines.append(f"| **average 1..6** | | **{_fmt(a['structural'])}** | **{_fmt(a['execution'])}** "
                  f"| {s['seed_average_pct']:.2f}% |")
     lat = s["latency_s"]
+    p = s.get("precision") or {}
     lines += [
         "",
-        f"Valid trees: {_fmt(s['valid_tree_rate_pct'])}. Generation latency: "
+        f"Valid trees: {_fmt(s['valid_tree_rate_pct'])}. Generation latency (model loading excluded"
+        + (f"; it took {s['model_load_s']} s once" if s.get("model_load_s") is not None else "") + "): "
         + (f"mean {lat['mean']} s, median {lat['median']} s, max {lat['max']} s over {lat['n']} commands."
            if lat["n"] else "not measured (trees given)."),
-        "",
-        "## Tasks that failed",
-        "",
     ]
+    if p.get("pct") is not None:
+        lines += ["", f"Precision (execution): {_fmt(p['pct'])}: {p['tasks_done']} asked tasks done, "
+                  f"{p['extra_tasks']} done that nobody asked for, {p['retracted_done']} done after the operator "
+                  f"took them back ({p['items_with_extra_work']} commands with such work)."]
+    if s.get("test_set"):
+        return "\n".join(lines + ["", _failure_counts(s)]) + "\n"
+    lines += ["", "## Tasks that failed", ""]
     failed = 0
     for it in s["per_item"]:
         rows = []
@@ -137,6 +174,22 @@ def markdown(summary: dict[str, Any]) -> str:
     if not failed:
         lines.append("None.")
     return "\n".join(lines) + "\n"
+
+
+def _failure_counts(summary: dict[str, Any]) -> str:
+    """A test set's failures as counts by measure and task type: its items are never read one by one."""
+    counts: dict[tuple[str, str], int] = {}
+    invalid = 0
+    for it in summary["per_item"]:
+        invalid += not it["valid"]
+        for m in ("structural", "execution"):
+            for g in it[m] or []:
+                if not g["passed"]:
+                    counts[(m, g["type"])] = counts.get((m, g["type"]), 0) + 1
+    rows = ["## Failures (counts: a test set's items are not listed)", "", f"Invalid trees: {invalid}.", "",
+            "| measure | task type | failed |", "|---|---|---|"]
+    rows += [f"| {m} | {t} | {n} |" for (m, t), n in sorted(counts.items())]
+    return "\n".join(rows)
 
 
 def plot(summary: dict[str, Any], path: Path) -> None:

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
 from ..log.record import Record
 from ..msgs.bt import TreeGenerated
 from .bench_format import TEAM_ROBOTS, BenchItem, load_bench, shipped_bench_path
-from .execution import ExecutionConfig, grade_execution
+from .execution import ExecutionConfig, execution_report
 from .grades import TaskGrade
 from .report import ItemResult, summarize, write_report
 from .structural import TreeParseError, grade_structural, trees_from_document, validate
@@ -42,6 +42,23 @@ GENERATION_FILE = "generation.json"
 
 class EvalInputError(ValueError):
     """Inputs an evaluation cannot run on (no trees source, a missing folder)."""
+
+
+def _progress_bar(total: int):
+    """Items done and the running accuracy, on a terminal only (logs and pytest output stay clean)."""
+    import sys
+
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc="eval", unit="cmd", disable=not sys.stderr.isatty(), file=sys.stderr)
+
+
+def _running(results: Sequence[ItemResult]) -> str:
+    def pct(m: str) -> str:
+        gs = [g for r in results for g in (getattr(r, m) or [])]
+        return f"{100.0 * sum(g.passed for g in gs) / len(gs):.1f}%" if gs else "-"
+
+    return f"structural {pct('structural')} execution {pct('execution')}"
 
 
 def reference_trees_dir() -> Path:
@@ -84,11 +101,15 @@ def grade_item(
     problems = list(_check_trees(trees, validate_fn) if problems is None else problems)
     valid = not problems
     structural = grade_structural(item, trees) if valid else _all_failed(item, "invalid tree")
-    execution = None
-    if records is not None:
-        execution = grade_execution(item, records, config) if valid else _all_failed(item, "invalid tree")
+    execution, extras, retracted = None, [], []
+    if records is not None and valid:
+        rep = execution_report(item, records, config)
+        execution, extras, retracted = rep.grades, rep.extras, rep.retracted
+    elif records is not None:
+        execution = _all_failed(item, "invalid tree")
     return ItemResult(item.id, item.command, item.n_tasks, [t.type for t in item.tasks], valid, problems,
-                      structural=structural, execution=execution)
+                      structural=structural, execution=execution, extras=extras, retracted=retracted,
+                      tags=list(item.tags))
 
 
 def _select(items: list[BenchItem], ids: Sequence[str] | None) -> list[BenchItem]:
@@ -135,16 +156,26 @@ def run_item_job(job: ItemJob) -> ItemDone:
     """Generate (timed), check, simulate and grade one item; the same code for every backend."""
     item = job.item
     latency = None
+    load_s = None
+    program = None
     problems = job.problems
     if job.trees is not None:
         trees: Mapping[str, str] = job.trees
     else:
+        # Loading the model is not generating: it is timed on its own, once per process.
+        warm_up = getattr(job.generator, "warm_up", None)
+        if callable(warm_up):
+            t0 = job.clock()
+            loaded = warm_up()
+            load_s = round(job.clock() - t0, 4) if loaded else None
         t0 = job.clock()
         try:
             trees = dict(job.generator(item.command, item.team))  # type: ignore[misc]
         except Exception as e:  # a generator that fails is an invalid tree for this command, not a crash
             trees, problems = {}, [f"generator failed: {type(e).__name__}: {e}"]
         latency = round(job.clock() - t0, 4)
+        last = getattr(job.generator, "last_program", None)
+        program = last(item.command, item.team) if callable(last) else None
     if problems is None:
         problems = _check_trees(trees, job.validate_fn)
     records = None
@@ -166,7 +197,9 @@ def run_item_job(job: ItemJob) -> ItemDone:
     result = grade_item(item, trees, records, problems, job.validate_fn, job.config)
     result.latency_s = latency
     result.log = log_path.name if simulated else None
-    return ItemDone(result, {"latency_s": latency, "problems": problems}, log_bytes)
+    result.program = program_from_records(records or []) or program
+    return ItemDone(result, {"latency_s": latency, "problems": problems, "model_load_s": load_s,
+                             "program": result.program}, log_bytes)
 
 
 def _hand_trees(trees_dir: Path, item: BenchItem) -> tuple[dict[str, str], list[str] | None]:
@@ -192,6 +225,7 @@ def evaluate(
     config: ExecutionConfig = ExecutionConfig(),
     clock: Callable[[], float] = time.perf_counter,
     backend: "Backend | None" = None,
+    test_set: bool = False,
 ) -> dict[str, Any]:
     """Evaluate a benchmark; writes logs/, summary.json, report.md and accuracy.png to out_dir.
 
@@ -224,16 +258,32 @@ def evaluate(
         done = backend.imap(run_item_job, jobs, desc="eval")
     generation: dict[str, Any] = {}
     results: list[ItemResult] = []
+    bar = _progress_bar(len(items))
     for item, d in zip(items, done):
         if d.log_bytes is not None:
             (logs / f"{item.id}.mcap").write_bytes(d.log_bytes)
         results.append(d.result)
         generation[item.id] = d.generation
+        bar.update(1)
+        bar.set_postfix_str(_running(results))
+    bar.close()
     (logs / GENERATION_FILE).write_text(json.dumps(generation, indent=1, sort_keys=True) + "\n")
     source = str(trees_dir) if trees_dir is not None else "generator"
-    summary = summarize(results, bench=str(bench_path), source=source)
+    summary = summarize(results, bench=str(bench_path), source=source, test_set=test_set)
+    loads = [g["model_load_s"] for g in generation.values() if g.get("model_load_s") is not None]
+    summary["model_load_s"] = max(loads) if loads else None
     write_report(summary, out)
     return summary
+
+
+def program_from_records(records: Iterable[Record]) -> str | None:
+    """The task program the model wrote for the trees of a match (None: trees given by hand)."""
+    for r in records:
+        if isinstance(r.event, TreeGenerated) and r.event.robot in TEAM_ROBOTS:
+            program = r.event.decoding.get("program")
+            if isinstance(program, str):
+                return program
+    return None
 
 
 def trees_from_records(records: Iterable[Record]) -> dict[str, str]:
@@ -254,6 +304,7 @@ def regrade_logs(
     read_records: ReadRecords = _default_reader,
     validate_fn: Validate = validate,
     config: ExecutionConfig = ExecutionConfig(),
+    test_set: bool = False,
 ) -> dict[str, Any]:
     """Grade recorded runs again from their logs (``<id>.mcap``) alone; writes the report when out_dir is given.
 
@@ -275,9 +326,10 @@ def regrade_logs(
             records = list(read_records(path))
             res = grade_item(item, trees_from_records(records), records, None, validate_fn, config)
             res.log = path.name
+            res.program = program_from_records(records)
         res.latency_s = meta.get("latency_s")
         results.append(res)
-    summary = summarize(results, bench=str(bench_path), source=f"logs {logs}")
+    summary = summarize(results, bench=str(bench_path), source=f"logs {logs}", test_set=test_set)
     if out_dir is not None:
         write_report(summary, Path(out_dir))
     return summary

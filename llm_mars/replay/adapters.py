@@ -138,6 +138,7 @@ def _resimulate(run: RunStarted, command: CommandReceived, generator: Any, out: 
     sim = run.config.get("sim", {})
     spec = MatchSpec(seed=run.seed, team=run.team, opponents=run.opponents,
                      opponent_cakes={k: tuple(v) for k, v in sim.get("opponent_cakes", {}).items()},
+                     own_cakes={k: tuple(v) for k, v in sim.get("own_cakes", {}).items()},
                      duration_s=float(sim.get("match_duration_s", 100.0)), run_id=f"{run.run_id}-replay")
     g = generator.generate(command.text, team=run.team)
     _, path = play_to_log(spec, dict(g.trees), out=out, command=command.text,

@@ -27,7 +27,7 @@ GOLDEN = (
     ("team_patrol_seed1.mcap", MatchSpec(seed=1, opponents="patrol", duration_s=6.0),
      lambda: {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")},
      "shipped two-robot strategy, patrol opponents, first 6 s"),
-    ("goto_funny_seed2.mcap", MatchSpec(seed=2, opponents="none"),
+    ("goto_funny_seed2.mcap", MatchSpec(seed=2, opponents="none", end_when_done=True),
      lambda: {"black_samurai": SHORT_TREE},
      "Black Samurai drives to wp_3 and does the funny action; ends when its tree is done"),
 )

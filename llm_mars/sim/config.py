@@ -108,6 +108,8 @@ class SimConfig:
     # Cakes already on opponent plates at the start, named from our team's viewpoint:
     # {"opponent_plate_1": ("brown", "yellow", "pink")}. Used by stealing tasks.
     opponent_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    # Cakes already standing on our plates at the start ({"plate_2": ("brown",)}): "the cake on plate 2".
+    own_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     baskets_present: bool = True
 
     def __post_init__(self) -> None:
@@ -125,6 +127,11 @@ class SimConfig:
                 raise SimConfigError(f"opponent_cakes: {plate!r} is not opponent_plate_1..{n_plates}")
             if not 1 <= len(colors) <= 3 or any(c not in COLORS for c in colors):
                 raise SimConfigError(f"opponent_cakes[{plate!r}]: 1..3 layers of {COLORS}, got {colors!r}")
+        for plate, colors in self.own_cakes.items():
+            if not plate.startswith("plate_") or plate.split("_", 1)[1] not in {str(i) for i in range(1, n_plates + 1)}:
+                raise SimConfigError(f"own_cakes: {plate!r} is not plate_1..{n_plates}")
+            if not 1 <= len(colors) <= 3 or any(c not in COLORS for c in colors):
+                raise SimConfigError(f"own_cakes[{plate!r}]: 1..3 layers of {COLORS}, got {colors!r}")
 
     @property
     def duration_ns(self) -> int:
@@ -134,4 +141,8 @@ class SimConfig:
         """JSON-able form (for RunStarted.config)."""
         d = asdict(self)
         d["opponent_cakes"] = {k: list(v) for k, v in self.opponent_cakes.items()}
+        if self.own_cakes:
+            d["own_cakes"] = {k: list(v) for k, v in self.own_cakes.items()}
+        else:  # logs of matches without them stay as they were
+            del d["own_cakes"]
         return d

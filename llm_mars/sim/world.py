@@ -137,6 +137,12 @@ def build_world(config: SimConfig, field_: Field, spawn_opponents: bool) -> Worl
         layers = [f"layer_{c}_pre_{plate.rsplit('_', 1)[1]}_{k}" for k, c in enumerate(colors)]
         assert all(c in COLORS for c in colors)
         world.cakes.append(Cake(world.new_cake_id(), layers, None, px, py, plate))
+    for rel_plate, colors in sorted(config.own_cakes.items()):
+        plate = field_.absolute_name(rel_plate, team)
+        px, py = field_.plates[plate]
+        # The grader (eval.conventions.setup_layer_ids) knows these ids: they say the layers stood there.
+        layers = [f"layer_{c}_pre_{team}_{plate.rsplit('_', 1)[1]}_{k}" for k, c in enumerate(colors)]
+        world.cakes.append(Cake(world.new_cake_id(), layers, None, px, py, plate))
     return world
 
 
