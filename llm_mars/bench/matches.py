@@ -1,9 +1,11 @@
-"""Benchmark: the shipped strategy in seeded matches, for safety and score.
+"""Benchmark: seeded matches for safety and score, of the shipped strategy and of model-written trees.
 
 Plays ``llm_mars/data/strategies/legendary_team.xml`` (both robots) against contest opponents
-(they go for our elements, on our side) over seeds 1..N (N = 20, quick: 2) and counts our robots'
+(they go for our elements, on our side) over seeds 1..N (N = 20, quick: 2), and the trees the default
+model writes for ``MODEL_COMMANDS`` (each over its share of the same seeds), and counts our robots'
 collisions, split by ``llm_mars.eval.safety``: the ones where OUR robot drove into the obstacle
-(the safety figure; the goal is 0) and the others (hit by an opponent, brushed while standing).
+(the safety figure; the goal is 0), the ones whose blame cannot be told (reported apart, never as
+"not ours") and the others (hit by an opponent, brushed while standing).
 Also each match's score and wall time. Times are wall clock of this machine, measured here only.
 """
 from __future__ import annotations
@@ -22,12 +24,28 @@ QUICK_MATCHES = 2
 OPPONENTS = "contest"
 
 
-def play_one(seed: int, opponents: str = OPPONENTS, strategy: str | None = None) -> dict[str, Any]:
-    """One match of the shipped strategy; its score, judged collisions and wall time."""
+# Commands whose trees the model writes for the safety figure: both robots busy across the field and
+# sent home, the situations where our robots meet each other and the opponents.
+MODEL_COMMANDS: tuple[str, ...] = (
+    "Black Samurai, build a legendary cake on plate 1 and go home; Orange Shogun, fill the basket with "
+    "cherries and be home before the end.",
+    "Orange Shogun, build a legendary cake on plate 4, then return home. Black Samurai, go to the center "
+    "and do the funny action.",
+    "Black Samurai, collect cherries from the south support and fill the basket; Orange Shogun, build a "
+    "legendary cake on plate 2 and return home.",
+    "Both robots go home at the end. Black Samurai, build a legendary cake on plate 3; Orange Shogun, go "
+    "to waypoint 4 and announce our score.",
+)
+
+
+def play_one(seed: int, opponents: str = OPPONENTS, strategy: str | None = None,
+             trees: dict[str, str] | None = None, duration_s: float = 100.0) -> dict[str, Any]:
+    """One match of the shipped strategy (or of given trees); its score, judged collisions and wall time."""
     xml = strategy if strategy is not None else shipped_strategy()
     sink = ListSink()
     t0 = time.perf_counter()
-    result = run_match(MatchSpec(seed=seed, opponents=opponents), {r: xml for r in OUR_ROBOTS}, sink)
+    result = run_match(MatchSpec(seed=seed, opponents=opponents, duration_s=duration_s),
+                       trees if trees is not None else {r: xml for r in OUR_ROBOTS}, sink)
     wall_s = time.perf_counter() - t0
     collisions = judge_collisions(sink.records)
     return {
@@ -39,17 +57,34 @@ def play_one(seed: int, opponents: str = OPPONENTS, strategy: str | None = None)
         "collisions": len(collisions),
         "our_fault": [{"t_s": c.t_ns / 1e9, "robot": c.robot, "other": c.other,
                        "approach_mps": round(c.approach_mps, 3)} for c in collisions if c.ours_at_fault],
+        "undecided": [{"t_s": c.t_ns / 1e9, "robot": c.robot, "other": c.other}
+                      for c in collisions if c.undecided],
     }
 
 
-def safety(n: int, opponents: str = OPPONENTS) -> dict[str, Any]:
-    """Seeds 1..n: our robots' collisions (all, and those where our robot moved into the obstacle)."""
-    matches = [play_one(seed, opponents) for seed in steps(range(1, n + 1), f"matches vs {opponents}")]
+def _model_trees(commands: tuple[str, ...]) -> list[dict[str, str]]:
+    from ..llm.generate import load_default_model
+
+    model = load_default_model()
+    return [dict(model.generate(c, team="blue").trees) for c in commands]
+
+
+def safety(n: int, opponents: str = OPPONENTS, trees: list[dict[str, str]] | None = None,
+           desc: str = "", duration_s: float = 100.0) -> dict[str, Any]:
+    """Seeds 1..n: our robots' collisions (all, those where our robot moved into the obstacle, undecided).
+
+    With ``trees``, match k plays ``trees[k % len(trees)]`` instead of the shipped strategy.
+    """
+    seeds = list(range(1, n + 1))
+    matches = [play_one(seed, opponents, trees=None if trees is None else trees[k % len(trees)],
+                        duration_s=duration_s)
+               for k, seed in enumerate(steps(seeds, desc or f"matches vs {opponents}"))]
     fault = [c for m in matches for c in m["our_fault"]]
     team = "blue"
     return {
         "matches": n,
         "our_fault_collisions": len(fault),
+        "undecided_collisions": sum(len(m["undecided"]) for m in matches),
         "our_fault_by_obstacle": dict(sorted(Counter(
             c["other"] if c["other"] in ("border",) or c["other"].startswith("support") else
             ("teammate" if c["other"] in OUR_ROBOTS else "opponent") for c in fault).items())),
@@ -64,6 +99,13 @@ def safety(n: int, opponents: str = OPPONENTS) -> dict[str, Any]:
 def run(quick: bool = False) -> dict[str, Any]:
     n = QUICK_MATCHES if quick else MATCHES
     out = safety(n)
+    from ..llm import default_model_available
+
+    if default_model_available():
+        commands = MODEL_COMMANDS[:1] if quick else MODEL_COMMANDS
+        model = safety(n, trees=_model_trees(commands), desc=f"model trees vs {OPPONENTS}")
+        model["commands"] = list(commands)
+        out["model_trees"] = model
     out["goal_our_fault_collisions"] = 0
     out["config"] = {"matches": n, "seeds": [1, n], "opponents": OPPONENTS, "strategy": "legendary_team.xml",
                      "team": "blue", "safety": SafetyConfig().__dict__}

@@ -39,6 +39,9 @@ class Collision:
     y_m: float
     approach_mps: float  # our robot's speed toward the obstacle just before the contact
     ours_at_fault: bool
+    # The blame could not be told (too few truth samples before the contact, or no direction to the
+    # obstacle): reported as such, never counted as "not ours".
+    undecided: bool = False
 
 
 def _direction(field: Field, x: float, y: float, other: str,
@@ -83,12 +86,14 @@ def judge_collisions(records: Iterable[Record], field: Field | None = None, ours
             # the contact step may already be in the last sample: use the samples before it
             window = [s for s in before if s[0] >= t - config.window_ns - 1]
             approach = 0.0
+            undecided = True
             if len(window) >= 2:
                 (t0, x0, y0), (t1, x1, y1) = window[0], window[-1]
                 u = _direction(f, x1, y1, event.other, truth)
                 if u is not None and t1 > t0:
                     dt = (t1 - t0) / 1e9
                     approach = ((x1 - x0) * u[0] + (y1 - y0) * u[1]) / dt
+                    undecided = False
             out.append(Collision(t, event.robot, event.other, event.x_m, event.y_m, approach,
-                                 approach > config.approach_mps))
+                                 not undecided and approach > config.approach_mps, undecided))
     return out

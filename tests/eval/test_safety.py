@@ -62,3 +62,26 @@ def test_no_collision_of_our_doing_in_20_contest_matches_of_the_shipped_strategy
 
     result = safety(20, "contest")
     assert result["our_fault_collisions"] == 0, [m["our_fault"] for m in result["per_match"] if m["our_fault"]]
+
+
+def test_a_collision_whose_blame_cannot_be_told_is_undecided_not_innocent() -> None:
+    sink = ListSink()
+    # No truth of our robot before the contact: nothing says whether it drove into the obstacle.
+    sink.write(CollisionDetected(t_ns=500_000_000, robot="black_samurai", other="opponent_2", x_m=1.0, y_m=1.0))
+    judged = judge_collisions(sink.records)
+    assert [(c.ours_at_fault, c.undecided) for c in judged] == [(False, True)]
+    decided = ListSink()
+    _approach(decided, "black_samurai", (0.5, 0.35), (0.0, -0.4), 500_000_000)
+    decided.write(CollisionDetected(t_ns=500_000_000, robot="black_samurai", other="border", x_m=0.5, y_m=0.15))
+    assert [(c.ours_at_fault, c.undecided) for c in judge_collisions(decided.records)] == [(True, False)]
+
+
+def test_the_safety_bench_runs_given_trees_through_its_whole_path() -> None:
+    from llm_mars.bench.matches import safety
+
+    trees = {r: f'<root BTCPP_format="4"><BehaviorTree ID="{r}"><Sequence><GoTo place="center"/></Sequence>'
+                f'</BehaviorTree></root>' for r in ("black_samurai", "orange_shogun")}
+    out = safety(1, trees=[trees], duration_s=3.0)
+    assert out["matches"] == 1 and out["per_match"][0]["trees"]
+    assert {"our_fault_collisions", "undecided_collisions", "all_collisions_of_ours"} <= set(out)
+    assert out["undecided_collisions"] == sum(len(m["undecided"]) for m in out["per_match"])
