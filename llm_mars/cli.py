@@ -419,7 +419,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 # -- bench ----------------------------------------------------------------------------------------
-BENCHES = ("log", "sim", "bt", "loc", "nav", "matches", "llm", "replay", "sql", "eval")
+BENCHES = ("log", "sim", "bt", "loc", "nav", "matches", "llm", "replay", "sql", "eval", "reference")
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

@@ -343,6 +343,8 @@ def check_reference_trees(
     out_dir: str | os.PathLike[str],
     simulate: Simulate | None = None,
     read_records: ReadRecords = _default_reader,
+    ids: Sequence[str] | None = None,
+    backend: "Backend | None" = None,
 ) -> dict[str, Any]:
     """The shipped benchmark's items that have reference trees, evaluated with those trees.
 
@@ -350,4 +352,4 @@ def check_reference_trees(
     (``summary["overall_pct"]``).
     """
     return evaluate(shipped_bench_path(), out_dir, trees_dir=reference_trees_dir(), simulate=simulate,
-                    ids=reference_tree_ids(), read_records=read_records)
+                    ids=reference_tree_ids() if ids is None else ids, read_records=read_records, backend=backend)
