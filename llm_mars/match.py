@@ -62,9 +62,10 @@ class MatchSpec:
     team: str = "blue"
     opponents: str = "patrol"
     opponent_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    # Every match lasts the rules' 100 s, with or without opponents, so that "home at the end" means the
-    # same thing in each; True ends a match without opponents once every tree is done (--until-done).
-    end_when_done: bool = False
+    # True ends a match without opponents once every tree is done (opponents keep playing, so a match
+    # with them always runs its 100 s). `llm-mars match` and `llm-mars eval` pass False unless
+    # --until-done: every match they play lasts the rules' 100 s, so "home at the end" means one thing.
+    end_when_done: bool = True
     run_id: str | None = None
     duration_s: float = 100.0  # the rules' 100 s; shorter for golden logs and smoke tests
     own_cakes: dict[str, tuple[str, ...]] = field(default_factory=dict)

@@ -57,12 +57,13 @@ def write_bench(folder: Path, n: int) -> tuple[Path, Path]:
 def _timed_eval(backend: Backend, bench: Path, trees: Path, out: Path, warm: Path, repeats: int) -> float:
     """The best of ``repeats`` timed runs after a warm-up: the machine may be shared, the minimum is
     the run least disturbed by others."""
-    evaluate(warm, out.with_name(out.name + "_warm"), trees_dir=trees, simulate=MatchSimulate(),
+    evaluate(warm, out.with_name(out.name + "_warm"), trees_dir=trees,
+             simulate=MatchSimulate(until_done=True),
              backend=backend)
     best = float("inf")
     for _ in range(repeats):
         t0 = time.perf_counter()
-        evaluate(bench, out, trees_dir=trees, simulate=MatchSimulate(), backend=backend)
+        evaluate(bench, out, trees_dir=trees, simulate=MatchSimulate(until_done=True), backend=backend)
         best = min(best, time.perf_counter() - t0)
     return best
 

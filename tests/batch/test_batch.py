@@ -42,8 +42,8 @@ def evaluations(tmp_path_factory, ray_backend, local_backend):
     gen = helpers.HandGenerator()
     runs = {}
     for name, backend in (("local", local_backend), ("ray", ray_backend)):
-        runs[name] = (root / name, evaluate(bench, root / name, generator=gen, simulate=MatchSimulate(),
-                                            backend=backend))
+        runs[name] = (root / name, evaluate(bench, root / name, generator=gen,
+                                            simulate=MatchSimulate(until_done=True), backend=backend))
     return runs
 
 
@@ -74,7 +74,7 @@ def test_eval_on_ray_and_on_the_local_pool_gives_identical_reports_and_byte_iden
 
 def test_parallel_eval_matches_the_serial_path_report_for_report(evaluations, tmp_path):
     bench, trees = helpers.write_bench(tmp_path / "in")
-    serial = evaluate(bench, tmp_path / "serial", trees_dir=trees, simulate=MatchSimulate())
+    serial = evaluate(bench, tmp_path / "serial", trees_dir=trees, simulate=MatchSimulate(until_done=True))
     _, ray = evaluations["ray"]
     keys = ("by_task_count", "average_1_6_pct", "overall_pct", "valid_tree_rate_pct", "tasks", "items")
     assert {k: serial[k] for k in keys} == {k: ray[k] for k in keys}
