@@ -423,7 +423,7 @@ BENCHES = ("log", "sim", "bt", "loc", "nav", "matches", "llm", "replay", "sql", 
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import run_benches
+    from .bench import failed_benches, run_benches
 
     names = list(BENCHES) if args.name == "all" else [args.name]
     results = run_benches(names, quick=args.quick)
@@ -433,6 +433,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         Path(args.output).write_text(text + "\n")
     if args.json or not args.output:
         print(text)
+    failed = failed_benches(results)
+    if failed:  # the figures that ran are printed; the run still says it did not all work
+        print(f"benches failed: {', '.join(failed)}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -102,7 +102,6 @@ def assign(
     best_count = -1
     chosen: list[Occurrence | None] = [None] * n
     eff: list[int | None] = [None] * n
-    decided = [False] * n
     used: set[Hashable] = set()
     steps = 0
 
@@ -143,7 +142,6 @@ def assign(
             best, best_count = list(chosen), count
             return count == n  # perfect: stop searching
         i = order[p]
-        decided[i] = True
         for occ in cands[i]:
             if occ.key in used:
                 continue
@@ -156,11 +154,8 @@ def assign(
             used.discard(occ.key)
             chosen[i], eff[i] = None, None
             if done:
-                decided[i] = False
                 return True
-        found = search(p + 1, count)
-        decided[i] = False
-        return found
+        return search(p + 1, count)
 
     search(0, 0)
     return best
