@@ -542,10 +542,15 @@ class ExecutionGrader:
         for tk in s.takes:
             if tk.robot in TEAM_ROBOTS and tk.source is not None and (cv.is_stack(tk.source) or cv.is_support(tk.source)):
                 takes.setdefault((tk.robot, tk.source), []).append(tk)
+        # A take or collection that fed nothing is unasked work only when the command asked for nothing
+        # made of such elements: a failed attempt at an asked cake or basket is counted once, as that task.
+        asked = {t.type for t in self.item.tasks}
         for (robot, src), tks in takes.items():
             if any(tk.element_id in consumed for tk in tks):
                 continue
             kind = "take_layers" if cv.is_stack(src) else "collect_cherries"
+            if asked & (_LAYER_TASKS if kind == "take_layers" else _CHERRY_TASKS):
+                continue
             key = ("take", robot, src) if kind == "take_layers" else ("collect", robot, src)
             out.append(_Done(kind, robot, tks[0].t_ns, key, f"{robot} took {len(tks)} from {src} for nothing asked"))
         for el, r in s.rest.items():
@@ -633,6 +638,8 @@ def _why_not(task: TaskBase) -> str:
     }[task.type]
 
 
+_LAYER_TASKS = frozenset({"take_layers", "build_cake", "steal_cake"})
+_CHERRY_TASKS = frozenset({"collect_cherries", "fill_basket", "cherry_on_cake"})
 _ANY_WAIT = None  # set below: a wait task with no duration, to list every wait done
 
 

@@ -88,7 +88,7 @@ def assign(
     Under the constraints (``Constraints``; a bare bool is ``sequence``), a task's occurrence
     counts at an effective moment: its ``order``, or later while a state holds (``until``).
     That moment may not come before a task it must follow, nor after one that must follow
-    it; a failed task constrains nothing, except that a task waiting for it fails too.
+    it; a failed task constrains nothing.
     Ties between equally good assignments go to the first found, with candidates tried
     earliest first, so the result is deterministic.
     """
@@ -112,9 +112,9 @@ def assign(
         """The earliest moment occ can count for task i given the tasks decided so far; None: it can't."""
         low, high = occ.order, occ.order if occ.until is None else occ.until
         for j in after[i]:
-            if chosen[j] is None:
-                return None  # waits for a task that was not done
-            if comparable(occ, chosen[j]):  # type: ignore[arg-type]
+            # A task that was not done constrains nothing (as under "sequence"): its failure is counted
+            # once, not again in every task said to follow it.
+            if chosen[j] is not None and comparable(occ, chosen[j]):  # type: ignore[arg-type]
                 low = max(low, eff[j])  # type: ignore[type-var]
         if c.sequence:
             for k in range(n):
@@ -185,10 +185,7 @@ def grades_and_assignment(
         if occ is None:
             reason = why_not[i]
             if candidates[i]:
-                waits = [j for j in (c.after[i] if i < len(c.after) else ()) if chosen[j] is None]
-                if waits:
-                    reason = f"waits for task {', '.join(map(str, waits))}, which was not done"
-                elif c.sequence or c.after or any(d is not None for d in c.deadline):
+                if c.sequence or c.after or any(d is not None for d in c.deadline):
                     reason = "out of order, too late, or used by another task"
                 else:
                     reason = "used by another task"

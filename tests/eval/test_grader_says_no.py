@@ -226,3 +226,23 @@ def test_a_cake_standing_on_our_plate_at_the_start_takes_a_cherry_but_is_not_a_b
 def test_the_format_refuses_what_cannot_be_graded(bad, where):
     with pytest.raises(BenchFormatError, match=where.replace("[", r"\[").replace("]", r"\]")):
         parse_item({"id": "x", "command": "c", "tasks": [bad]})
+
+
+def test_a_task_that_was_not_done_is_counted_once_not_again_in_what_follows_it():
+    it = item([{"type": "build_cake", "robot": B, "plate": "plate_4"},
+               {"type": "funny_action", "robot": B, "after": [0]}])
+    log = Log()
+    log.action(90.0, 91.0, B, "funny_action")  # "finish with the funny action": the cake never came
+    log.end()
+    assert passed(it, log) == [False, True]
+
+
+def test_a_take_for_an_asked_cake_that_failed_is_not_unasked_work():
+    it = item([{"type": "build_cake", "robot": B, "plate": "plate_4"}])
+    log = Log()
+    log.take_stack(2.0, B, "stack_brown_1")  # took, never placed
+    log.end()
+    rep = execution_report(it, log.records)
+    assert [g.passed for g in rep.grades] == [False] and rep.extras == []
+    unasked = item([{"type": "funny_action", "robot": B}])
+    assert [e.type for e in execution_report(unasked, log.records).extras] == ["take_layers"]
