@@ -1,7 +1,7 @@
 """A small stand-alone generator of localization inputs: robots driving waypoints, with noisy sensors.
 
 It exists so the filter can be tested and benchmarked without the simulator.
-Noise defaults follow the sensor-realism note (/work/shared/reference/eurobot2023.md)
+Noise defaults follow the sensor-realism note (shared/reference/eurobot2023.md beside the project)
 and are never kinder than it: odometry 1.5 % of distance and 1 deg/m heading drift
 with occasional slips; a 360-beam LiDAR at 10 Hz, turning in 0.1 s while the robot
 moves, range noise 1 cm + 1 %, 3 % of beams lost; camera marker poses at 5 Hz,
