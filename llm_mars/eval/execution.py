@@ -21,8 +21,8 @@ from ..msgs.run import MatchEnded, RunStarted
 from ..msgs.world import ActionOutcome, ElementChanged
 from ..sim.field import LEGENDARY_RECIPE, Team, load_field, other_team
 from . import conventions as cv
-from .bench_format import TEAM_ROBOTS, BenchItem, TaskBase
-from .grades import Constraints, Occurrence, TaskGrade, grades_and_assignment
+from .bench_format import TEAM_ROBOTS, BenchItem, TaskBase, Wait
+from .grades import Constraints, Occurrence, TaskGrade, grades_and_assignment, precision_pct
 
 NS_PER_S = 1_000_000_000
 
@@ -57,10 +57,7 @@ class ExecutionReport:
 
     @property
     def precision_pct(self) -> float | None:
-        """Tasks passed over everything done: the asked tasks done plus the unasked and retracted work."""
-        passed = sum(g.passed for g in self.grades)
-        total = passed + len(self.extras) + len(self.retracted)
-        return round(100.0 * passed / total, 2) if total else None
+        return precision_pct(sum(g.passed for g in self.grades), len(self.extras) + len(self.retracted))
 
 
 def setup_cakes(item: BenchItem) -> list[tuple[str, list[str], tuple[str, ...]]]:
@@ -140,8 +137,7 @@ class ExecState:
     wait_nodes: list[tuple[str, int, int]] = field(default_factory=list)  # (robot, start, end) from transitions
     _wait_open: dict[tuple[str, str], int] = field(default_factory=dict)
     poses: dict[str, tuple[float, float, int]] = field(default_factory=dict)
-    visits: dict[tuple[str, str], list[int]] = field(default_factory=dict)  # (robot, place) -> entry times
-    _inside: dict[tuple[str, str], bool] = field(default_factory=dict)
+    visits: dict[tuple[str, str], list[int]] = field(default_factory=dict)  # (robot, place) -> times it stopped there
     home_since: dict[str, int | None] = field(default_factory=dict)
     left_home: dict[str, bool] = field(default_factory=dict)  # the robot was outside the home zone once
     # Where each layer came from: "stack:<name>" taken from a stack by our robot, "plate:<name>" taken
@@ -152,7 +148,6 @@ class ExecState:
     announced: list[tuple[str, int, int | None]] = field(default_factory=list)  # (robot, t_ns, value)
     mech_starts: dict[str, list[int]] = field(default_factory=dict)  # robot -> starts of mechanism actions
     stays: dict[tuple[str, str], list[int]] = field(default_factory=dict)  # (robot, place) -> [enter, rest_since]
-    goto_ok: list[tuple[str, int]] = field(default_factory=list)  # (robot, t_ns) a GoTo-type node succeeded
 
 
 class ExecutionGrader:
@@ -274,7 +269,6 @@ class ExecutionGrader:
                 visits = s.visits.setdefault(key, [])
                 if not busy and (not visits or visits[-1] < stay[0]):
                     visits.append(stay[1])  # arrived and stayed: counts from when it came to rest
-            s._inside[key] = inside
         hx, hy = self._home
         h = self.config.home_half_size_m
         at_home = abs(x - hx) <= h and abs(y - hy) <= h
@@ -502,7 +496,7 @@ class ExecutionGrader:
         why = [self.why_not(state, t) for t in self.item.tasks]
         grades, chosen = grades_and_assignment([t.type for t in self.item.tasks], cands, self.constraints(), why)
         used = {o.key for o in chosen if o is not None}
-        consumed = self._consumed(state, chosen)
+        consumed = self._consumed(state)
         retracted = []
         for t in self.item.retracted:
             done = [o for o in self.candidates(state, t) if o.key not in used]
@@ -516,7 +510,7 @@ class ExecutionGrader:
         return self.report(state).grades
 
     # -- precision: what was done -------------------------------------------------------------------
-    def _consumed(self, s: ExecState, chosen: list[Occurrence | None]) -> set:
+    def _consumed(self, s: ExecState) -> set:
         """Elements that ended in a result counted on its own (a cake, the basket, a cherry on a cake):
         taking or collecting them was the means of that result, not extra work."""
         out: set = set()
@@ -553,9 +547,10 @@ class ExecutionGrader:
                 continue
             key = ("take", robot, src) if kind == "take_layers" else ("collect", robot, src)
             out.append(_Done(kind, robot, tks[0].t_ns, key, f"{robot} took {len(tks)} from {src} for nothing asked"))
+        ours = self._our_cakes(s, None)
         for el, r in s.rest.items():
             if r.place and r.place.startswith("on_cake:") and r.robot in TEAM_ROBOTS:
-                for k, c in enumerate(self._our_cakes(s, None)):
+                for c in ours:
                     if c["plate"] == r.place.split(":", 1)[1] and \
                             math.hypot(c["x_m"] - r.x_m, c["y_m"] - r.y_m) <= cv.CHERRY_ON_CAKE_RADIUS_M:
                         out.append(_Done("cherry_on_cake", r.robot, r.t_ns, ("cherry_on", c["plate"], c["n"]),
@@ -640,18 +635,15 @@ def _why_not(task: TaskBase) -> str:
 
 _LAYER_TASKS = frozenset({"take_layers", "build_cake", "steal_cake"})
 _CHERRY_TASKS = frozenset({"collect_cherries", "fill_basket", "cherry_on_cake"})
-_ANY_WAIT = None  # set below: a wait task with no duration, to list every wait done
+# A wait of at least a second: every such wait done, for the unasked work (shorter ones are a tree's pauses).
+_ANY_WAIT = Wait(type="wait", seconds=1.0)
 
 
 def grade_execution(
     item: BenchItem, records: Iterable[Record], config: ExecutionConfig = ExecutionConfig()
 ) -> list[TaskGrade]:
     """Execution grade of each task from a match's records (in log-time order)."""
-    grader = ExecutionGrader(item, config)
-    state = grader.initial(None)
-    for r in records:
-        state, _ = grader.step(state, r)
-    return grader.result(state)
+    return execution_report(item, records, config).grades
 
 
 def execution_report(
@@ -664,11 +656,3 @@ def execution_report(
         state, _ = grader.step(state, r)
     return grader.report(state)
 
-
-def _any_wait() -> TaskBase:
-    from .bench_format import Wait
-
-    return Wait(type="wait", seconds=1.0)
-
-
-_ANY_WAIT = _any_wait()

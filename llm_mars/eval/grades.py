@@ -41,6 +41,12 @@ class TaskGrade:
                 "order": self.order, "detail": self.detail}
 
 
+def precision_pct(done: int, unasked: int) -> float | None:
+    """Asked tasks done over everything done: the asked ones plus the unasked and the retracted work."""
+    total = done + unasked
+    return round(100.0 * done / total, 2) if total else None
+
+
 MAX_CANDIDATES = 8  # per task; earliest first. Keeps the search small (tasks per item are few).
 _SEARCH_BUDGET = 200_000
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Sequence
 
-from .grades import TaskGrade
+from .grades import TaskGrade, precision_pct
 
 SEED_AVERAGE_PCT = 79.28  # LLM-MARS (Lykov et al. 2023): task integration over 60 commands, by hand
 TASK_COUNTS = (1, 2, 3, 4, 5, 6)
@@ -40,9 +40,7 @@ class ItemResult:
         """Asked tasks done over everything done (asked, unasked, retracted), by execution."""
         if self.execution is None:
             return None
-        passed = sum(g.passed for g in self.execution)
-        total = passed + len(self.extras) + len(self.retracted)
-        return round(100.0 * passed / total, 2) if total else None
+        return precision_pct(sum(g.passed for g in self.execution), len(self.extras) + len(self.retracted))
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -96,7 +94,7 @@ def summarize(results: Sequence[ItemResult], bench: str = "", source: str = "",
     extra = sum(len(r.extras) for r in simulated)
     retracted = sum(len(r.retracted) for r in simulated)
     precision = {
-        "pct": round(100.0 * done / (done + extra + retracted), 2) if simulated and done + extra + retracted else None,
+        "pct": precision_pct(done, extra + retracted) if simulated else None,
         "tasks_done": done, "extra_tasks": extra, "retracted_done": retracted,
         "items_with_extra_work": sum(1 for r in simulated if r.extras or r.retracted),
     }
