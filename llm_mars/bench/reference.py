@@ -24,7 +24,7 @@ def run(quick: bool = False) -> dict[str, Any]:
             LocalBackend(min(2, default_workers())) as backend:
         summary = check_reference_trees(tmp, simulate=MatchSimulate(), ids=ids, backend=backend)
     failed = [{"id": it["id"], "index": g["index"], "type": g["type"], "detail": g["detail"]}
-              for it in summary["per_item"] for m in ("execution",) for g in it[m] or [] if not g["passed"]]
+              for it in summary["per_item"] for g in it["execution"] or [] if not g["passed"]]
     return {
         "items": summary["items"], "tasks": summary["tasks"],
         "structural_pct": summary["overall_pct"]["structural"],

@@ -120,18 +120,8 @@ class SimConfig:
         if self.dt_ns <= 0 or self.match_duration_s <= 0:
             raise SimConfigError("SimConfig.dt_ns and match_duration_s must be positive")
         n_plates = len(load_field().raw["plates"]) // 2
-        for plate, colors in self.opponent_cakes.items():
-            if not plate.startswith("opponent_plate_") or plate.rsplit("_", 1)[1] not in {
-                str(i) for i in range(1, n_plates + 1)
-            }:
-                raise SimConfigError(f"opponent_cakes: {plate!r} is not opponent_plate_1..{n_plates}")
-            if not 1 <= len(colors) <= 3 or any(c not in COLORS for c in colors):
-                raise SimConfigError(f"opponent_cakes[{plate!r}]: 1..3 layers of {COLORS}, got {colors!r}")
-        for plate, colors in self.own_cakes.items():
-            if not plate.startswith("plate_") or plate.split("_", 1)[1] not in {str(i) for i in range(1, n_plates + 1)}:
-                raise SimConfigError(f"own_cakes: {plate!r} is not plate_1..{n_plates}")
-            if not 1 <= len(colors) <= 3 or any(c not in COLORS for c in colors):
-                raise SimConfigError(f"own_cakes[{plate!r}]: 1..3 layers of {COLORS}, got {colors!r}")
+        _check_cakes("opponent_cakes", self.opponent_cakes, "opponent_plate_", n_plates)
+        _check_cakes("own_cakes", self.own_cakes, "plate_", n_plates)
 
     @property
     def duration_ns(self) -> int:
@@ -146,3 +136,12 @@ class SimConfig:
         else:  # logs of matches without them stay as they were
             del d["own_cakes"]
         return d
+
+
+def _check_cakes(what: str, cakes: dict[str, tuple[str, ...]], prefix: str, n_plates: int) -> None:
+    """Cakes standing at the start: team-relative plates ``<prefix>1..n`` with 1..3 known layers each."""
+    for plate, colors in cakes.items():
+        if not plate.startswith(prefix) or plate[len(prefix):] not in {str(i) for i in range(1, n_plates + 1)}:
+            raise SimConfigError(f"{what}: {plate!r} is not {prefix}1..{n_plates}")
+        if not 1 <= len(colors) <= 3 or any(c not in COLORS for c in colors):
+            raise SimConfigError(f"{what}[{plate!r}]: 1..3 layers of {COLORS}, got {colors!r}")

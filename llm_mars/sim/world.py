@@ -131,17 +131,15 @@ def build_world(config: SimConfig, field_: Field, spawn_opponents: bool) -> Worl
     world = World(field_, team, robots, stacks, supports, [], {"blue": [], "green": []},
                   {"blue": 0, "green": 0}, [], {"blue": False, "green": False},
                   {"blue": None, "green": None}, config.baskets_present)
-    for rel_plate, colors in sorted(config.opponent_cakes.items()):
+    # Cakes standing at the start. The grader (eval.conventions.setup_layer_ids) knows these ids: they
+    # say the layers stood there. Opponent plates keep the ids without the team (logs stay as they were).
+    standing = [(rel, colors, "") for rel, colors in sorted(config.opponent_cakes.items())]
+    standing += [(rel, colors, f"{team}_") for rel, colors in sorted(config.own_cakes.items())]
+    for rel_plate, colors, tag in standing:
         plate = field_.absolute_name(rel_plate, team)
         px, py = field_.plates[plate]
-        layers = [f"layer_{c}_pre_{plate.rsplit('_', 1)[1]}_{k}" for k, c in enumerate(colors)]
+        layers = [f"layer_{c}_pre_{tag}{plate.rsplit('_', 1)[1]}_{k}" for k, c in enumerate(colors)]
         assert all(c in COLORS for c in colors)
-        world.cakes.append(Cake(world.new_cake_id(), layers, None, px, py, plate))
-    for rel_plate, colors in sorted(config.own_cakes.items()):
-        plate = field_.absolute_name(rel_plate, team)
-        px, py = field_.plates[plate]
-        # The grader (eval.conventions.setup_layer_ids) knows these ids: they say the layers stood there.
-        layers = [f"layer_{c}_pre_{team}_{plate.rsplit('_', 1)[1]}_{k}" for k, c in enumerate(colors)]
         world.cakes.append(Cake(world.new_cake_id(), layers, None, px, py, plate))
     return world
 

@@ -3,6 +3,8 @@ ElementChanged/ActionOutcome conventions shows here. Robots are put at each plac
 (no navigation) so the test stays fast."""
 from __future__ import annotations
 
+import pytest
+
 from llm_mars.eval.bench_format import parse_item
 from llm_mars.eval.execution import grade_execution
 from llm_mars.log.record import ListSink
@@ -72,3 +74,24 @@ def test_grader_passes_what_the_real_simulator_did_and_fails_what_it_did_not():
     ]})
     grades = grade_execution(item, sink.records)
     assert [g.passed for g in grades] == [True] * 11 + [False] * 4, [g.detail for g in grades]
+
+
+def test_cakes_standing_at_the_start_have_the_ids_and_places_the_grader_expects():
+    from llm_mars.eval.execution import setup_cakes
+    from llm_mars.sim.config import SimConfigError
+    from llm_mars.sim.field import load_field
+    from llm_mars.sim.world import build_world
+
+    setup = {"opponent_cakes": {"opponent_plate_2": ["brown", "yellow"]}, "own_cakes": {"plate_2": ["pink"]}}
+    for team in ("blue", "green"):
+        it = parse_item({"id": "x", "command": "c", "team": team, "tasks": [{"type": "funny_action"}],
+                         "setup": setup})
+        cfg = SimConfig(team=team, opponent_cakes={"opponent_plate_2": ("brown", "yellow")},
+                        own_cakes={"plate_2": ("pink",)})
+        world = build_world(cfg, load_field(), False)
+        assert sorted((c.plate, tuple(c.layers)) for c in world.cakes) == \
+            sorted((plate, tuple(ids)) for plate, ids, _ in setup_cakes(it))
+    with pytest.raises(SimConfigError, match="own_cakes: 'plate_9' is not plate_1..5"):
+        SimConfig(own_cakes={"plate_9": ("pink",)})
+    with pytest.raises(SimConfigError, match="opponent_cakes"):
+        SimConfig(opponent_cakes={"opponent_plate_1": ("red",)})
