@@ -46,6 +46,25 @@ _STEAL = re.compile(r"\bsteal|\bsnatch|\bmove their|\btake their", re.I)
 _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
                      r"(?:[ ,!]+(?:thanks|thank you|please|asap|quickly|now))*$", re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
+# A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
+# question ("Can you build a cake on plate 2?") is one.
+_QUESTION = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|what|what's|whats|where|why|when|who|"
+                       r"which|are|is|isn't|did|do|does|have|has|hows|how's|were|was|any news)\b", re.I)
+_REQUEST = re.compile(r"\b(?:can|could|would|will)\s+(?:you|u)\b", re.I)
+_ASIDE = re.compile(r"^(?:never ?mind|nvm|doesn'?t matter|does not matter|no matter|anyway|whatever|forget it|"
+                    r"dont answer that|don't answer that)\b", re.I)
+
+
+def _aside(body: str) -> bool:
+    """A sentence that gives no order: a question in passing, or "never mind", "anyway"."""
+    from .generate import DOMAIN_WORDS
+    from .program import tokenize_words
+
+    if _REQUEST.search(body):
+        return False
+    if _QUESTION.match(body) and (body.rstrip().endswith("?") or not _ROBOT.search(body)):
+        return True
+    return bool(_ASIDE.match(body)) and not any(w in DOMAIN_WORDS for w in tokenize_words(body))
 
 
 def _last_robot(text: str) -> str | None:
@@ -68,9 +87,13 @@ def split_command(command: str) -> list[str]:
     sentences = [s.strip() for s in _SENTENCE_END.split(command.strip()) if s.strip()]
     parts: list[str] = []
     scene = ""
+    asides = 0
     for sentence in sentences:
         body = sentence.rstrip(".;!? ")
         if not body:
+            continue
+        if _aside(body) and len(sentences) > 1:
+            asides += 1
             continue
         if _sets_the_scene(body):
             scene += sentence.rstrip(";") + (" " if sentence[-1] in ".!?" else ". ")
@@ -86,7 +109,7 @@ def split_command(command: str) -> list[str]:
         parts.append(scene + body + ".")
         scene = ""
     if len(parts) <= 1:
-        return [command.strip()]
+        return [scene + parts[0] if parts else command.strip()] if asides else [command.strip()]
     if scene:  # the scene was set last ("..., good luck!"): it belongs to the last part
         parts[-1] = f"{parts[-1]} {scene.strip()}"
     return parts

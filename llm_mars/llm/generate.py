@@ -28,6 +28,7 @@ from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
+from .normalize import Normalized, normalize_command
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import Program, ProgramError, format_program, parse_program, tokenize_words
 
@@ -61,6 +62,7 @@ class DecodingConfig:
     max_answer_tokens: int = 24
     coverage: bool = True  # coverage-guided decoding of programs (coverage.py; word-level tokenizer only)
     decompose: bool = True  # a command of several sentences is read sentence by sentence (decompose.py)
+    normalize: bool = True  # misspellings, aliases and number words mapped to the model's words (normalize.py)
 
 
 @dataclass
@@ -335,6 +337,8 @@ class TreeGenerator:
             raise ValueError(f"team must be 'blue' or 'green', got {team!r}")
         t0 = time.perf_counter()
         self._use("bt")
+        norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
+        text = norm.text
         parts = split_command(text) if self.decoding.decompose else [text]
         try:
             read = [self._read_program(part, team) for part in parts]
@@ -351,12 +355,16 @@ class TreeGenerator:
                     "forced_continuations": sum(r.forced for r in read), "max_new_tokens": self.max_new_tokens,
                     "grammar_sha": hashlib.sha256(grammars.encode()).hexdigest()[:12],
                     "format": "task-program-v1", "expansion": "llm_mars.llm.expand",
-                    "decompose": self.decoding.decompose, "parts": len(parts)}
+                    "decompose": self.decoding.decompose, "parts": len(parts), "normalize": self.decoding.normalize}
+        extras: dict[str, Any] = {"parts": parts} if len(parts) > 1 else {}
+        if norm.edits:  # what the model read, in the log beside the operator's own words
+            decoding["normalized"] = norm.text
+            extras["edits"] = [e.as_dict() for e in norm.edits]
         return Generation(trees=exp.trees, document=exp.document, program=format_program(prog),
                           tasks=[t.as_dict() for t in exp.program.tasks()], model_id=self.model_id,
                           base_hash=self.base_hash, adapter_id="bt" if path else "", adapter_hash=ahash,
                           decoding=decoding, latency_s=latency, n_tokens=sum(r.n_tokens for r in read),
-                          raw_output=" | ".join(r.raw for r in read), extras={"parts": parts} if len(parts) > 1 else {})
+                          raw_output=" | ".join(r.raw for r in read), extras=extras)
 
     def _read_program(self, text: str, team: Team) -> _ReadProgram:
         """The program the bt adapter writes for one command (or one part of one)."""

@@ -1,0 +1,132 @@
+"""An operator's self-corrections, applied before the model reads the command.
+
+Operators correct themselves as they type: "build a cake on plate 2, no scratch
+that, plate 4", "collect eight cherries. No, make that five.", "grab the pink
+stack, no wait, the yellow one", "wait five seconds. Actually, forget the
+waiting." The model never saw such text in training and would build both
+cakes; the retracted value is work nobody wants. ``resolve_corrections``
+rewrites the command as the operator meant it:
+
+- a marker ("no", "nah", "uh no", "actually", "scratch that", "wait no",
+  "make that", "I mean", ...) followed by a value replaces the last value of
+  the same kind said before it: a plate (or a list of plates) by a plate, a
+  number by a number, a colour by a colour;
+- "forget / cancel / skip / drop the X" removes the last clause about X.
+
+A marker followed by anything else is left as it is (the model reads it). Pure
+and deterministic; each change is returned as (before, after).
+"""
+from __future__ import annotations
+
+import re
+
+_NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|fifteen|twenty|thirty|forty|"
+              "fifty|sixty|seventy|eighty|ninety")
+_NUM = rf"(?:\d+|(?:twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety)(?:[ -](?:one|two|three|four|five|six|" \
+       rf"seven|eight|nine))?|{_NUM_WORDS})"
+_COLOR = r"(?:brown|yellow|pink)"
+_KIND = r"(?:plates?|waypoints?|wp|stacks?)"
+# "plate one, three layers": the three counts layers; it is not the list's next plate.
+_NOT_A_COUNT = r"(?!\s*-?\s*(?:layers?|cherr\w*|sec\w*|s\b|points?|pts|times|of\b))"
+_FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
+# What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
+_MARKER = re.compile(
+    r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^)" + _FILLER +
+    r"(?P<m>(?:no+|nah|nope)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:scratch that|make (?:that|it)|i mean|sorry)?|"
+    r"actually[,.]?\s*(?:no[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"
+    r"scratch that|wait[,.]?\s*no|i mean|correction:?|make (?:that|it)|rather|change (?:that|it) to|"
+    r"(?=(?:forget|cancel|skip) (?:the|that|about)))"
+    r"[,.:!]?\s*(?:to\s+)?" + _FILLER, re.I)
+_CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
+_JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
+_VALUE = re.compile(
+    rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
+    rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
+    rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:one|ones|stack|stacks|layers?))?", re.I)
+_FORGET = re.compile(r"^(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?"
+                     r"(?P<what>[a-z]+)", re.I)
+# What a forgotten noun is about, as the clause says it ("the waiting" is "wait 5 seconds").
+_ABOUT = {"waiting": "wait", "wait": "wait", "pause": "wait", "cherries": "cherr", "cherry": "cherr",
+          "basket": "basket", "funny": "funny", "dance": "funny", "show": "funny", "cake": "cake", "steal": "steal",
+          "stealing": "steal", "estimate": "estimat|announc", "announcement": "announc", "score": "estimat|announc",
+          "home": "home", "waypoint": "waypoint|wp", "stack": "stack", "layers": "layer"}
+
+
+def _last(pattern: str, text: str) -> re.Match[str] | None:
+    found = None
+    for m in re.finditer(pattern, text, re.I):
+        found = m
+    return found
+
+
+def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | None:
+    """``before`` with its last value of the kind ``value`` holds replaced: (new text, old, new)."""
+    if value.group("kind"):
+        kind = value.group("kind").lower().rstrip("s")
+        kinds = {"plate": r"plates?", "waypoint": r"waypoints?", "wp": r"wp", "stack": r"stacks?"}[kind]
+        old = _last(rf"\b(?:{kinds})\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})*", before)
+        new = f"{kind} {value.group('nums')}"
+        if old is None:
+            return None
+    elif value.group("num"):
+        old = _last(rf"(?<![\w_]){_NUM}(?![\w_])", before)
+        new = value.group("num")
+        if old is None:
+            return None
+    else:
+        old = _last(rf"\b{_COLOR}s?\b", before)
+        new = value.group("color").lower()
+        if old is None:
+            return None
+    return before[:old.start()] + new + before[old.end():], old.group(0), new
+
+
+def _drop_clause(before: str, about: str) -> tuple[str, str] | None:
+    """``before`` without its last clause mentioning ``about``: (new text, the clause dropped)."""
+    bounds = [0] + [m.end() for m in re.finditer(r"[.;!?]\s*|,\s*(?:then\s+|and\s+)?|\s+then\s+|\s+and\s+", before)]
+    for start, end in reversed(list(zip(bounds, bounds[1:] + [len(before)]))):
+        if re.search(about, before[start:end], re.I):
+            return (before[:start] + before[end:]).rstrip(" ,;") + ("." if before[start:end].rstrip()[-1:] == "."
+                                                                    and start else ""), before[start:end].strip()
+    return None
+
+
+def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
+    """The command with its self-corrections applied, and each change as (before, after)."""
+    changes: list[tuple[str, str]] = []
+    pos = 0
+    while True:
+        m = _MARKER.search(text, pos)
+        if m is None:
+            return text, changes
+        rest = text[m.end():]
+        before = text[:m.start()]
+        value = _VALUE.match(rest)
+        forget = _FORGET.match(rest)
+        done = None
+        if value is not None and before.strip():
+            replaced = _replace_value(before, value)
+            if replaced is not None:
+                new_before, old, new = replaced
+                tail = rest[value.end():]
+                # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
+                said_again = re.match(r"[^,.;!?]*", tail).group(0)
+                if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(
+                        said_again.strip()):
+                    tail = tail[len(said_again):]
+                done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
+        elif forget is not None and before.strip():
+            what = forget.group("what").lower()
+            dropped = _drop_clause(before, _ABOUT.get(what, re.escape(what[:5])))
+            if dropped is not None:
+                new_before, clause = dropped
+                end = _CLAUSE_END.search(rest, forget.end())
+                tail = rest[end.end():].lstrip(" ,") if end is not None else ""
+                done = (new_before + (" " if tail else "") + tail, f"{clause} ... {m.group(0).strip()} "
+                        f"{forget.group(0)}", "")
+        if done is None:
+            pos = m.end()
+            continue
+        text, said, new = done
+        changes.append((said, new))
+        pos = 0

@@ -1,0 +1,240 @@
+"""Operator words -> the words the model knows, before it reads a command.
+
+The model's tokenizer is word-level: a word it was not built from is ``<unk>``,
+and its meaning is lost ("smaurai", "sponge at the bottom", "goto"). The
+normaliser rewrites a command in three passes, each recorded as an ``Edit``:
+
+1. aliases (``data/lexicon.json``, kept as data beside ``field.json``): whole
+   phrases an operator uses for a field name ("the middle of the table" ->
+   "center", "icing" -> "pink", "the dispenser on our side" -> "support_blue");
+2. spelling: a word of four letters or more that is neither a lexicon word nor
+   a common English one (wordfreq's frequency table: "your" and "seal" are
+   words, "smaurai" and "legendry" are not) becomes the one lexicon word within
+   a small edit distance (optimal string alignment, so a swap of two letters is
+   one edit; one edit up to six letters, two beyond) that keeps its first
+   letter; a word with two equally close candidates is left alone, and digits
+   are never touched;
+3. numbers: a number said in words next to what it counts or names ("plate
+   four", "plates one and three", "forty two points") becomes digits, as the
+   program writes them; "one" in "the other one", "one by one" stays a word.
+
+It is a pure function of the text and the team: the same command always reads
+the same, live and in evaluation.
+"""
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Callable
+
+from rapidfuzz.distance import OSA, Indel
+from rapidfuzz.process import extract
+from wordfreq import zipf_frequency
+
+from .corrections import resolve_corrections
+from .places import resolve_places
+from .references import resolve_references
+
+_DATA = Path(__file__).resolve().parent.parent / "data" / "lexicon.json"
+_WORD = re.compile(r"[^\W\d_]+")
+# Zipf frequency (log10 per billion words) from which a word is English as it stands: "wanna" 5.0, "icing"
+# 3.5, "goto" 3.1; typos sit below ("neer" 2.1, "legendry" 1.3, "smaurai" 0).
+COMMON_ZIPF = 3.0
+
+_UNITS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+          "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
+          "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19}
+_TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70, "eighty": 80,
+         "ninety": 90}
+_ORDINAL = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5}
+# Nouns a number names ("plate four") and nouns it counts ("four cherries").
+_NAMED_BY = ("plate", "plates", "stack", "stacks", "waypoint", "wp", "number", "#")
+_COUNTING = ("cherry", "cherries", "seconds", "second", "secs", "sec", "s", "points", "point", "pts", "times",
+             "tries", "attempts", "layers", "layer", "cakes", "of them", "of those", "of the cherries")
+# A deadline or a wait: "home before ninety", "b4 eighty", "wait ten".
+_BEFORE_NUMBER = ("before", "by", "b4", "until", "under", "within", "wait", "for", "least", "most", "exactly",
+                  "make it", "make that")
+_SCORE_VERBS = ("announce", "announces", "estimate", "declare", "say", "predict", "guess")
+_NUMBER_WORD = "|".join(sorted(list(_UNITS) + list(_TENS), key=len, reverse=True))
+_NUMBER = rf"(?:(?:{'|'.join(_TENS)})(?:[ -](?:{'|'.join(k for k in _UNITS if 0 < _UNITS[k] < 10)}))?|{_NUMBER_WORD})"
+_LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
+
+
+@dataclass(frozen=True)
+class Edit:
+    kind: str  # alias | spelling | number
+    before: str
+    after: str
+
+    def as_dict(self) -> dict[str, str]:
+        return {"kind": self.kind, "before": self.before, "after": self.after}
+
+
+@dataclass(frozen=True)
+class Normalized:
+    text: str
+    edits: tuple[Edit, ...] = ()
+
+
+@dataclass(frozen=True)
+class Lexicon:
+    aliases: tuple[tuple[str, str], ...]  # (phrase, replacement), longest phrase first
+    targets: tuple[str, ...]  # the words a misspelt word may become
+    known: frozenset[str]  # words never corrected (the targets, the keep list), beside common English
+
+
+def load_lexicon(path: Path = _DATA) -> Lexicon:
+    """The lexicon file, and the task words of the command check (``generate.DOMAIN_WORDS``) as targets."""
+    from .generate import DOMAIN_WORDS
+
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as e:
+        raise ValueError(f"{path}: cannot read the normaliser's lexicon ({e})") from None
+    aliases = data.get("aliases", {})
+    if not isinstance(aliases, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in aliases.items()):
+        raise ValueError(f"{path}: 'aliases' must map phrases to replacements")
+    # One-word aliases are targets too: "dispencer" -> "dispenser", which the next alias pass reads.
+    one_word = {k.lower() for k in aliases if _WORD.fullmatch(k)}
+    targets = sorted(set(DOMAIN_WORDS) | {w.lower() for w in data.get("words", [])} | one_word)
+    known = frozenset(targets) | frozenset(w.lower() for w in data.get("keep", [])) | frozenset(_UNITS) | frozenset(_TENS)
+    ordered = tuple(sorted(((k.lower(), v) for k, v in aliases.items()), key=lambda kv: (-len(kv[0]), kv[0])))
+    return Lexicon(ordered, tuple(targets), known)
+
+
+@lru_cache(maxsize=4)
+def _alias_patterns(aliases: tuple[tuple[str, str], ...]) -> tuple[tuple[re.Pattern[str], str], ...]:
+    return tuple((re.compile(r"(?<![\w-])" + re.escape(k) + r"(?![\w-])", re.I), v) for k, v in aliases)
+
+
+def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str:
+    if not lex.aliases:
+        return text
+    their = "green" if team == "blue" else "blue"
+    # Longest phrase first, each over the whole text: "the middle of the table" is "center", not "the
+    # center of the table" (a single alternation would take the leftmost match, "the middle").
+    for pattern, replacement in _alias_patterns(lex.aliases):
+        after = replacement.replace("{our}", team).replace("{their}", their)
+
+        def sub(m: re.Match[str], after: str = after) -> str:
+            edits.append(Edit("alias", m.group(0), after))
+            return after
+
+        text = pattern.sub(sub, text)
+    return text
+
+
+def correct_word(word: str, lex: Lexicon) -> str | None:
+    """The lexicon word a misspelt word stands for, or None (known, too short, none close, or a tie)."""
+    low = word.lower()
+    if len(low) < 4 or low in lex.known or zipf_frequency(low, "en") >= COMMON_ZIPF:
+        return None
+    limit = 1 if len(low) <= 6 else 2
+    found = extract(low, lex.targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
+    if not found:
+        return None
+    # A typo rarely hits the first letter (or it swaps the first two): "your" is not "four", nor "wear"
+    # "near". Two candidates equally close: the word is left as it is.
+    found = [(w, d) for w, d, _ in found if w[0] == low[0] or (w[:2] == low[1::-1])]
+    if not found:
+        return None
+    best = min(d for _, d in found)
+    winners = sorted({w for w, d in found if d == best})
+    if len(winners) > 1:
+        # A letter dropped or doubled is a likelier typo than one replaced: "stak" is "stack", not "stay".
+        indel = {w: Indel.distance(low, w) for w in winners}
+        winners = [w for w in winners if indel[w] == min(indel.values())]
+    return winners[0] if len(winners) == 1 else None
+
+
+def _correct_spelling(text: str, lex: Lexicon, edits: list[Edit]) -> str:
+    def sub(m: re.Match[str]) -> str:
+        fixed = correct_word(m.group(0), lex)
+        if fixed is None:
+            return m.group(0)
+        edits.append(Edit("spelling", m.group(0), fixed))
+        return fixed
+
+    return _WORD.sub(sub, text)
+
+
+def number_value(words: str) -> int | None:
+    """"four" -> 4, "forty two"/"forty-two" -> 42; None for anything else."""
+    parts = re.split(r"[ -]+", words.strip().lower())
+    if len(parts) == 1:
+        return _UNITS.get(parts[0], _TENS.get(parts[0]))
+    if len(parts) == 2 and parts[0] in _TENS and 0 < _UNITS.get(parts[1], 0) < 10:
+        return _TENS[parts[0]] + _UNITS[parts[1]]
+    return None
+
+
+def _numbers_to_digits(text: str, edits: list[Edit]) -> str:
+    def digits(m: re.Match[str]) -> str:
+        value = number_value(m.group(0))
+        if value is None:
+            return m.group(0)
+        edits.append(Edit("number", m.group(0), str(value)))
+        return str(value)
+
+    number = re.compile(_NUMBER, re.I)
+    # "plate four", "plates one and three", "stack number two": the nouns a number names, then a list.
+    named = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER}(?:{_LIST_SEP}{_NUMBER})*)\b", re.I)
+    text = named.sub(lambda m: m.group(1) + number.sub(digits, m.group(2)), text)
+    # "four cherries", "forty two points", "five seconds", "three times".
+    counting = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
+    text = counting.sub(digits, text)
+    # "announce forty two", "estimate sixty".
+    said = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+)?)({_NUMBER})\b", re.I)
+    text = said.sub(lambda m: m.group(1) + number.sub(digits, m.group(2)), text)
+    # "home before ninety", "wait ten", "at least eight".
+    preceded = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
+    # ("one" is left: "one by one", "wait for one of them".)
+    text = preceded.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else
+                        m.group(1) + number.sub(digits, m.group(2)), text)
+    # "their 4th plate" -> "their plate 4".
+    nth = re.compile(r"\b(\d)\s*(?:st|nd|rd|th)\s+(plate|stack)\b", re.I)
+
+    def nth_sub(m: re.Match[str]) -> str:
+        after = f"{m.group(2)} {m.group(1)}"
+        edits.append(Edit("number", m.group(0), after))
+        return after
+
+    text = nth.sub(nth_sub, text)
+    # "the second plate", "their third plate" -> "plate 2": the form the program writes.
+    ordinal = re.compile(r"\b(first|second|third|fourth|fifth)\s+(plate|stack)\b", re.I)
+
+    def ordinal_sub(m: re.Match[str]) -> str:
+        after = f"{m.group(2)} {_ORDINAL[m.group(1).lower()]}"
+        edits.append(Edit("number", m.group(0), after))
+        return after
+
+    return ordinal.sub(ordinal_sub, text)
+
+
+@lru_cache(maxsize=1)
+def default_lexicon() -> Lexicon:
+    return load_lexicon()
+
+
+def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = None) -> Normalized:
+    """The command in the words the model knows, and what was changed (see the module doc)."""
+    lex = lexicon if lexicon is not None else default_lexicon()
+    edits: list[Edit] = []
+    out = _apply_aliases(text, lex, team, edits)
+    out = _correct_spelling(out, lex, edits)
+    out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
+    out = _rewrite(resolve_corrections, out, "correction", edits)
+    out = _numbers_to_digits(out, edits)
+    out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
+    out = _rewrite(resolve_references, out, "reference", edits)
+    return Normalized(out, tuple(edits))
+
+
+def _rewrite(step: Callable[[str], tuple[str, list[tuple[str, str]]]], text: str, kind: str,
+             edits: list[Edit]) -> str:
+    out, changes = step(text)
+    edits.extend(Edit(kind, before, after) for before, after in changes)
+    return out

@@ -1,0 +1,95 @@
+"""Places an operator names by what is near them, resolved on the field map.
+
+"the pink stack by the basket", "the yellow one closest to plate 3", "their plate
+that's closest to our home", "the dispenser at the north end", "the support on
+the green side": the model knows stacks, plates and supports by their names. Each
+such phrase becomes the named place nearest to the landmark it mentions, from
+``field.json`` and the team (our home and plates are team-relative), in the words
+the model was trained on ("the pink stack 3", "their plate 4", "the north
+support"). A phrase whose landmark is not on the map is left as it is.
+"""
+from __future__ import annotations
+
+import math
+import re
+
+from ..sim.field import Field, Team, load_field
+
+_COLOR = r"(?P<color>brown|yellow|pink)"
+_NEAR = r"(?:by|near|next to|closest to|nearest to|nearest|closest|beside|close to|right by|at|up by|near to)"
+_LANDMARK = (r"(?:the\s+|our\s+|my\s+)?(?P<landmark>home|basket|center|plate\s+\d|plate_\d|start|"
+             r"(?:north|south|blue|green)\s+support|support_(?:north|south|blue|green))")
+_STACK_NEAR = re.compile(
+    rf"\b(?:the\s+)?(?:{_COLOR}\s+)?(?P<noun>stacks?|ones?|layers?|pile)?\s*(?:that'?s\s+|that is\s+|which is\s+)?"
+    rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
+_OPP_PLATE_NEAR = re.compile(
+    rf"\b(?:their|the opponents?'?s?|the enemy'?s?|the other team'?s)\s+plate\s+(?:that'?s\s+|that is\s+|which is\s+)?"
+    rf"(?:in the corner\s+)?{_NEAR}\s+{_LANDMARK}\b", re.I)
+_SUPPORT_SIDE = re.compile(
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|one)\s+(?:on|at|by)\s+the\s+(?P<side>blue|green)\s+"
+    r"(?:side|edge)\b|"
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|one)\s+(?:at|on|by)\s+the\s+"
+    r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side)\b", re.I)
+_ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
+
+
+def _landmark_xy(field: Field, landmark: str, team: Team) -> tuple[float, float] | None:
+    name = re.sub(r"\s+", "_", landmark.lower())
+    if name == "start":
+        name = "home"
+    if re.fullmatch(r"(north|south|blue|green)_support", name):
+        name = "support_" + name.split("_")[0]
+    try:
+        return field.position(name, team)
+    except (KeyError, ValueError):
+        return None
+
+
+def _nearest(candidates: dict[str, tuple[float, float]], xy: tuple[float, float]) -> str:
+    return min(sorted(candidates), key=lambda n: math.dist(candidates[n], xy))
+
+
+def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -> tuple[str, list[tuple[str, str]]]:
+    """The command with landmark-relative places named; each change as (before, after)."""
+    field = field or load_field()
+    changes: list[tuple[str, str]] = []
+
+    def stack(m: re.Match[str]) -> str:
+        color = m.group("color")
+        if color is None and m.group("noun") is None:
+            return m.group(0)  # "by home" alone names no stack
+        if color is None:
+            # "the layers from the stack next to our home": the colour said just before, in the clause.
+            before = re.findall(r"\b(brown|yellow|pink)\b", m.string[max(0, m.start() - 40):m.start()], re.I)
+            if not before and m.group("noun").lower().startswith("one"):
+                return m.group(0)
+            color = before[-1] if before else None
+        xy = _landmark_xy(field, m.group("landmark"), team)
+        if xy is None:
+            return m.group(0)
+        stacks = {n: tuple(s["xy"]) for n, s in field.stacks.items() if color is None or s["color"] == color.lower()}
+        name = _nearest(stacks, xy)
+        _, c, n = name.split("_")
+        said = f"the {c} stack {n}"
+        changes.append((m.group(0), said))
+        return said
+
+    def opp_plate(m: re.Match[str]) -> str:
+        xy = _landmark_xy(field, m.group("landmark"), team)
+        if xy is None:
+            return m.group(0)
+        plates = {f"opponent_plate_{k}": field.position(f"opponent_plate_{k}", team) for k in range(1, 6)}
+        said = f"their plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
+        changes.append((m.group(0), said))
+        return said
+
+    def support(m: re.Match[str]) -> str:
+        side = m.group("side")
+        said = f"the {side.lower() if side else _ENDS[m.group('end').lower()]} support"
+        changes.append((m.group(0), said))
+        return said
+
+    text = _OPP_PLATE_NEAR.sub(opp_plate, text)
+    text = _SUPPORT_SIDE.sub(support, text)
+    text = _STACK_NEAR.sub(stack, text)
+    return text, changes

@@ -1,0 +1,103 @@
+"""What an operator says by reference, spelt out before the model reads it.
+
+- A recipe given by its layers: "with sponge at the bottom, then cream, icing on
+  top", "brown, yellow, pink", "brown then yellow, pink on top" is the legendary
+  recipe (brown at the bottom, yellow in the middle, pink on top), which the
+  program names ``legendary``; the layers become that word.
+- "do the same on plate 4" repeats the last order said with a plate, on plate 4:
+  "build a legendary cake on plate 5, then do the same on plate 3" is two cakes.
+
+Pure and deterministic; each change is returned as (before, after).
+"""
+from __future__ import annotations
+
+import re
+
+_COLOR = r"(?:brown|yellow|pink)"
+# Words that may sit between the colours of a recipe said by its layers.
+_GLUE = (r"(?:\s+|\s*(?:,|\band\b|\bthen\b|\bat\b|\bon\b|\bthe\b|\bbottom\b|\btop\b|\bin\b|\bmiddle\b|\bcenter\b|"
+         r"\bnext\b|\bover\b|\babove\b|\bit\b|\blayers?\b|\bfirst\b|\bsecond\b|\bthird\b|\blast\b|\bfinally\b|"
+         r"\bwith\b|\bas\b|\bbase\b|\b-+\b|/|>)\s*)*")
+_RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{_GLUE}\b(?P<b>{_COLOR})\b{_GLUE}"
+                     rf"\b(?P<c>{_COLOR})\b(?:\s+(?:on|at)\s+(?:the\s+)?(?:top|bottom))?(?:\s+like always)?", re.I)
+_POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:at|on|in)\s+(?:the\s+)?(?P<where>bottom|top|middle)",
+                       re.I)
+_SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+thing)?\s+(?:on|for|at|with)\s+"
+                   r"(?P<plate>(?:our\s+)?plate\s+\d)", re.I)
+_PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*", re.I)
+_LEAD = re.compile(r"^\s*(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)?\s*[,:]?\s*"
+                   r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
+                   r"should|must)[, ]+)*", re.I)
+
+
+def _legendary_order(span: str, colors: list[str]) -> bool:
+    """The three colours of the span make the legendary recipe: said bottom to top, or placed so."""
+    if sorted(colors) != ["brown", "pink", "yellow"]:
+        return False
+    where = {m.group("color").lower(): m.group("where").lower() for m in _POSITION.finditer(span)}
+    if not where:
+        return colors == ["brown", "yellow", "pink"]
+    return where.get("brown", "bottom") == "bottom" and where.get("pink", "top") == "top" and \
+        where.get("yellow", "middle") == "middle"
+
+
+def _recipes(text: str, changes: list[tuple[str, str]]) -> str:
+    out = text
+    for m in reversed(list(_RECIPE.finditer(text))):
+        colors = [m.group(k).lower() for k in "abc"]
+        if not _legendary_order(m.group(0), colors):
+            continue
+        clause_start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?", ":"))
+        ends = [i for i in (text.find(s, m.end()) for s in (".", ";", "!", "?")) if i >= 0]
+        sentence = text[clause_start + 1:min(ends) if ends else len(text)]
+        if not re.search(r"\b(?:cakes?|plates?)\b", sentence, re.I) or \
+                re.match(r"\s*(?:stacks?|layers?)\b", text[m.end():], re.I):
+            continue  # colours of stacks to take, not a cake's layers
+        if re.search(r"\b(?:grab|take|pick|get|fetch|collect|load|bring)\w*\s+(?:up\s+)?(?:the\s+)?$",
+                     text[clause_start + 1:m.start()], re.I):
+            continue
+        clause = out[clause_start + 1:m.start()]
+        cake = re.search(r"\b(an?\s+)?(?:\d+\s*-?\s*layers?\s+)?cakes?\b(?!.*\bcakes?\b)", clause, re.I)
+        if cake is not None and not re.search(r"legendary", clause, re.I):
+            # "build a cake on plate 3 with brown ..., pink on top" -> "build a legendary cake on plate 3"
+            at = clause_start + 1 + cake.start()
+            word = "a legendary cake" if cake.group(1) else "legendary " + cake.group(0)
+            new = out[:at] + word + out[at + len(cake.group(0)):m.start()].rstrip(" ,") + out[m.end():]
+            changes.append((m.group(0), "legendary"))
+            out = new
+        else:
+            said = "legendary" if re.search(r"legendary", clause, re.I) or cake else "a legendary cake"
+            changes.append((m.group(0), said))
+            out = out[:m.start()] + said + out[m.end():]
+    return out
+
+
+def _same(text: str, changes: list[tuple[str, str]]) -> str:
+    while True:
+        m = _SAME.search(text)
+        if m is None:
+            return text
+        before = text[:m.start()]
+        # The last order with a plate: from the start of its clause to its end, robot and ordering words dropped.
+        plates = list(_PLATE.finditer(before))
+        if not plates:
+            return text
+        last = plates[-1]
+        start = max(before.rfind(s, 0, last.start()) for s in (".", ";", "!", "?", ":")) + 1
+        end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, last.end())
+        order = before[start:end.start() if end else len(before)]
+        cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
+        order = order[:cut.start()] if cut else order
+        order = _LEAD.sub("", order).strip(" ,")
+        if not order:
+            return text
+        repeated = _PLATE.sub(m.group("plate").replace("our ", ""), order)
+        changes.append((m.group(0), repeated))
+        text = text[:m.start()] + repeated + text[m.end():]
+
+
+def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    text = _recipes(text, changes)
+    text = _same(text, changes)
+    return text, changes

@@ -1,0 +1,100 @@
+"""The command normaliser: spelling, aliases, numbers, corrections, places and references."""
+from __future__ import annotations
+
+import pytest
+
+from llm_mars.llm.corrections import resolve_corrections
+from llm_mars.llm.decompose import split_command
+from llm_mars.llm.normalize import correct_word, default_lexicon, normalize_command, number_value
+from llm_mars.llm.places import resolve_places
+from llm_mars.llm.references import resolve_references
+
+
+@pytest.mark.parametrize("typo,word", [("smaurai", "samurai"), ("legendry", "legendary"), ("shgun", "shogun"),
+                                       ("baskit", "basket"), ("secnds", "seconds"), ("stak", "stack"),
+                                       ("dispencer", "dispenser"), ("yelow", "yellow"), ("neer", "near")])
+def test_misspelt_words_become_lexicon_words(typo: str, word: str) -> None:
+    assert correct_word(typo, default_lexicon()) == word
+
+
+@pytest.mark.parametrize("word", ["your", "seal", "math", "form", "wanna", "cake", "icing", "hold"])
+def test_english_words_and_ties_are_left_alone(word: str) -> None:
+    # "your" is one edit from "four", "seal" from "steal", "math" from "match": words as they stand.
+    assert correct_word(word, default_lexicon()) is None
+
+
+def test_numbers_are_never_touched_and_number_words_become_digits_only_where_they_count() -> None:
+    out = normalize_command("shogun, plates one and three, then the other one waits five seconds; 42 points").text
+    assert out == "shogun, plates 1 and 3, then the other one waits 5 seconds; 42 points"
+    assert normalize_command("announce forty-two").text == "announce 42"
+    assert normalize_command("be home b4 ninety").text == "be home b4 90"
+    assert normalize_command("the two of you, one by one").text == "the two of you, one by one"
+    assert number_value("seventy three") == 73 and number_value("plate") is None
+
+
+def test_aliases_are_team_relative_and_longest_first() -> None:
+    assert normalize_command("go to the middle of the table").text == "go to the center"
+    assert normalize_command("cherries from the dispenser on our side", "green").text == \
+        "cherries from the support_green"
+    assert normalize_command("cherries from the dispenser on their side", "green").text == \
+        "cherries from the support_blue"
+    n = normalize_command("samuri goto home")
+    assert n.text == "samurai go to home"
+    assert [(e.kind, e.before, e.after) for e in n.edits] == [("alias", "goto", "go to"),
+                                                              ("spelling", "samuri", "samurai")]
+
+
+@pytest.mark.parametrize("said,meant", [
+    ("build a cake on plate 2, no scratch that, plate 4", "build a cake on plate 4"),
+    ("put it on plate 4, um, no, plate 2, then put a cherry on it", "put it on plate 2, then put a cherry on it"),
+    ("legendary on plates 4 and 2, wait no just plate 4, then go home", "legendary on plate 4, then go home"),
+    ("collect 8 cherries from the north support. No, make that five.", "collect five cherries from the north support."),
+    ("grab the pink stack, no wait the yellow one, then go", "grab the yellow stack, then go"),
+    ("go to waypoint two.. uh no, four", "go to waypoint four"),
+    ("wait 5 seconds, then go home. Actually, forget the waiting.", "go home"),
+])
+def test_self_corrections_keep_what_the_operator_meant(said: str, meant: str) -> None:
+    text, changes = resolve_corrections(said)
+    assert text == meant and changes
+
+
+@pytest.mark.parametrize("said", ["no one goes home", "collect cherries, no opponent near", "build a cake on plate 2"])
+def test_no_correction_without_a_marker_and_a_value(said: str) -> None:
+    assert resolve_corrections(said) == (said, [])
+
+
+def test_places_by_landmark_are_the_nearest_of_their_kind() -> None:
+    text, _ = resolve_places("take the pink stack by the basket, then the yellow one closest to plate 3", "blue")
+    assert text == "take the pink stack 3, then the yellow stack 1"
+    # Green plays the mirrored half: the pink stack by its home is stack 4.
+    assert resolve_places("take the pink stack next to home", "green")[0] == "take the pink stack 4"
+    assert resolve_places("steal from their plate thats closest to our home", "blue")[0] == \
+        "steal from their plate 4"
+    assert resolve_places("cherries from the support at the bottom end", "blue")[0] == "cherries from the south support"
+    assert resolve_places("be home by 90 s", "blue") == ("be home by 90 s", [])
+
+
+def test_a_recipe_said_by_its_layers_is_legendary_only_in_the_legendary_order() -> None:
+    said = "build a cake on plate 3 with sponge at the bottom, then cream, and icing on top."
+    assert normalize_command(said).text == "build a legendary cake on plate 3."
+    assert resolve_references("build a cake on plate 3, pink at the bottom, then yellow, brown on top")[1] == []
+    assert resolve_references("take brown, then yellow, then pink stacks")[1] == []
+
+
+def test_do_the_same_repeats_the_last_order_with_a_plate() -> None:
+    text, _ = resolve_references("Black Samurai, build a legendary cake on plate 5, and Orange Shogun, do the same "
+                                 "on plate 3. Then go home.")
+    assert text == ("Black Samurai, build a legendary cake on plate 5, and Orange Shogun, build a legendary cake on "
+                    "plate 3. Then go home.")
+
+
+def test_questions_in_passing_are_no_orders() -> None:
+    assert split_command("How are we doing? Anyway, Samurai, go home.") == ["Anyway, Samurai, go home."]
+    assert split_command("samurai go home. how many pts we got rn?") == ["samurai go home."]
+    assert split_command("Can you build a cake on plate 2?") == ["Can you build a cake on plate 2?"]
+
+
+def test_normalising_twice_changes_nothing_more() -> None:
+    said = "ok so samuri pls fill teh baskit, ten cherrys. shogn goto the middle of the field"
+    once = normalize_command(said).text
+    assert normalize_command(once).text == once
