@@ -99,7 +99,7 @@ def _domain_words() -> frozenset[str]:
     deliver leave assemble restack create stack stacks layer layers cake cakes cherry cherries basket plate plates
     support supports home base zone steal snatch move go drive head navigate travel return park finish funny
     disguise costume action score estimate announce predict declare points wait pause sleep idle hold stay
-    legendary recipe brown yellow pink north south blue green center centre middle waypoint wp opponent enemy
+    legendary recipe brown yellow pink fill north south blue green center centre middle waypoint wp opponent enemy
     retry attempts tries seconds sec time left remain robot robots samurai shogun both someone""".split())
     for names in ROBOT_NAMES.values():
         for n in names:
@@ -136,7 +136,8 @@ def check_command(command: object) -> str:
     if controls > 0.05 * len(text):
         raise CommandRefused("looks like binary data (control characters)")
     words = tokenize_words(text)
-    if not any(w in DOMAIN_WORDS for w in words):
+    if not any(w in DOMAIN_WORDS for w in words) and \
+            not any(w in DOMAIN_WORDS for w in tokenize_words(normalize_command(text).text)):  # "fil teh baskit"
         raise CommandRefused("no task, place or robot recognised in the command")
     return text
 

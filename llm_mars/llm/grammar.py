@@ -41,6 +41,8 @@ class ValueSet:
     typed: tuple[tuple[str, frozenset[int]], ...] = ()  # (kind, numbers of that kind), see typed_numbers
     untyped: frozenset[int] = frozenset()  # numbers said at least once as of no kind
     stacks: tuple[tuple[str, frozenset[int]], ...] = ()  # (colour, the only numbers its stacks may take)
+    types: frozenset[str] | None = None  # task types the command gives a word for (task_types)
+    wrappers: frozenset[str] | None = None  # wrappers it gives a word for
 
     def for_slot(self, kind: str) -> frozenset[int] | None:
         """The numbers a slot of this kind may take: those said as of its kind and those said as of no
@@ -194,6 +196,48 @@ def _number_kinds(command: str) -> list[tuple[int, set[str]]]:
     return [(value, k) for (value, _, _), k in zip(spans, kinds)]
 
 
+# Words without which a command does not ask for a task of a type (or a wrapper): the grammar then leaves
+# that type out. A small model reading operator language writes tasks for words of another role ("10
+# cherries" became a cherry on a cake, "one of their cakes" a wait 1, an unasked funny action); a task
+# the command gives no word for is such an invention. Each list holds the coverage cues' words and more.
+_TYPE_WORDS: dict[str, re.Pattern[str]] = {
+    "take_layers": re.compile(r"\b(?:take|takes|taking|took|grab\w*|pick\w*|fetch\w*|get|gets|getting|load\w*|"
+                              r"collect\w*|gather\w*|bring\w*|stacks?|layers?|brown|yellow|pink|restack\w*)\b"),
+    "build_cake": re.compile(r"\b(?:build\w*|built|make|makes|making|made|bake\w*|cakes?|assembl\w*|creat\w*|"
+                             r"legendary|put\w*|plac\w*|drop\w*|deliver\w*|stack\w*|layers?|plates?|set|sets)\b"),
+    "cherry_on_cake": re.compile(r"\bcherr\w*|\bcrown\w*|\bon top\b|\btop (?:it|them|each|both)\b|\bput one on\b|"
+                                 r"\bdrop one on\b"),
+    "collect_cherries": re.compile(r"\bcherr\w*|\bsupports?\b|\brack\b|\bdispens\w*"),
+    "fill_basket": re.compile(r"\bbaskets?\b"),
+    "steal_cake": re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*|\bpinch\w*|"
+                             r"\b(?:their|theirs|there|opponents?'?s?|enemy|enemies|other team'?s?|them|they)\b"),
+    "go_to": re.compile(r"\b(?:go|goes|going|went|drive\w*|head\w*|move\w*|navigat\w*|travel\w*|park\w*|"
+                        r"visit\w*|stay\w*|stand\w*|center|centre|middle|waypoints?|wp|come|comes|roll\w*|reach\w*|"
+                        r"get to|over to|position\w*|wait there|stop at|go to)\b"),
+    "return_home": re.compile(r"\b(?:home|base|back|return\w*|end zone|start zone|home zone|start)\b"),
+    "funny_action": re.compile(r"\b(?:funny|fun|show|dance\w*|disguise\w*|costume\w*|party|celebrat\w*|"
+                               r"trick\w*|victory|wave|hat)\b"),
+    "estimate_score": re.compile(r"\b(?:estimat\w*|announc\w*|scor\w*|points?|pts|predict\w*|declar\w*|guess\w*|"
+                                 r"tell\w*|say|says|report\w*|call out|display\w*)\b"),
+    "wait": re.compile(r"\b(?:wait\w*|paus\w*|sleep\w*|idle\w*|hold\w*|stay\w*|still|linger\w*|rest|break|"
+                       r"breather|moment|nothing|stop for|stand by|freeze)\b"),
+}
+_WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
+    "retry": re.compile(r"\b(?:retry\w*|again|tries|try|attempts?|times|until|keep|persist\w*|twice|thrice|"
+                        r"insist\w*|repeat\w*)\b"),
+    "fallback": re.compile(r"\b(?:if|fails?|failing|failed|else|otherwise|instead|cant|can't|cannot|unable|"
+                           r"fallback|backup|alternativ\w*|or)\b"),
+    "if_time_left": re.compile(r"\b(?:time|left|remain\w*|enough|spare)\b"),
+}
+
+
+def task_types(command: str) -> tuple[frozenset[str], frozenset[str]]:
+    """The task types and the wrappers the command gives a word for (``_TYPE_WORDS``)."""
+    low = " ".join(tokenize_words(command.replace("_", " ")))
+    return (frozenset(t for t, words in _TYPE_WORDS.items() if words.search(low)),
+            frozenset(w for w, words in _WRAPPER_WORDS.items() if words.search(low)))
+
+
 def command_values(command: str, team: str | None = None) -> ValueSet:
     """Values the command mentions, including those it names only by relation ("our support", "near home").
 
@@ -214,9 +258,10 @@ def command_values(command: str, team: str | None = None) -> ValueSet:
     if any(w == "home" and {"by", "near", "next", "beside", "closest", "nearest"} & set(seq[max(0, i - 3):i])
            for i, w in enumerate(seq)):
         typed = {**typed, "stack": typed.get("stack", frozenset()) | beside_home}  # "the yellow stack by home"
+    types, wrappers = task_types(command)
     return ValueSet(frozenset(numbers), colors or None, frozenset(supports) or None,
                     tuple(sorted(typed.items())), untyped_numbers(command),
-                    tuple(sorted(stack_numbers(command).items())))
+                    tuple(sorted(stack_numbers(command).items())), types or None, wrappers)
 
 
 def _alts(literals: list[str]) -> str:
@@ -256,22 +301,24 @@ def program_ebnf(values: ValueSet = FULL) -> str:
     rules = {
         "root": f'entry (" ;" entry){{0,{MAX_ITEMS - 1}}}',
         "entry": '(" black_samurai" | " orange_shogun" | " any" | " both") item',
-        "item": "task | retry | fallback | timeleft",
+        "item": " | ".join(["task"] + [rule for w, rule in (("retry", "retry"), ("fallback", "fallback"),
+                                                             ("if_time_left", "timeleft"))
+                                        if values.wrappers is None or w in values.wrappers]),
         "retry": f'" retry" nretry " (" task (" ;" task){{0,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',
         "fallback": f'" fallback" " (" task (" ;" task){{1,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',
         "timeleft": f'" if_time_left" nsec " (" task (" ;" task){{0,{MAX_TASKS_PER_WRAPPER - 1}}} " )"',
-        "task": " | ".join([
-            '" take_layers" (color | stack)',
-            '" build_cake" plate (" legendary" | " any")',
-            '" cherry_on_cake" plate',
-            f'" collect_cherries" support?{count}',
-            f'" fill_basket"{count}',
-            '" steal_cake" " opponent" plate plate',
-            '" go_to" place',
-            '" return_home"', '" funny_action"',
-            '" estimate_score" nscore?',
-            '" wait" nsec',
-        ]),
+        "task": " | ".join(rule for t, rule in (
+            ("take_layers", '" take_layers" (color | stack)'),
+            ("build_cake", '" build_cake" plate (" legendary" | " any")'),
+            ("cherry_on_cake", '" cherry_on_cake" plate'),
+            ("collect_cherries", f'" collect_cherries" support?{count}'),
+            ("fill_basket", f'" fill_basket"{count}'),
+            ("steal_cake", '" steal_cake" " opponent" plate plate'),
+            ("go_to", '" go_to" place'),
+            ("return_home", '" return_home"'), ("funny_action", '" funny_action"'),
+            ("estimate_score", '" estimate_score" nscore?'),
+            ("wait", '" wait" nsec'),
+        ) if values.types is None or t in values.types),
         "color": _words(values.colors, COLORS),
         "stack": '" stack" ' + _stack_alternatives(values),
         "plate": '" plate" nplate',
