@@ -205,10 +205,10 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
                               r"collect\w*|gather\w*|bring\w*|stacks?|layers?|brown|yellow|pink|restack\w*)\b"),
     "build_cake": re.compile(r"\b(?:build\w*|built|make|makes|making|made|bake\w*|cakes?|assembl\w*|creat\w*|"
                              r"legendary|put\w*|plac\w*|drop\w*|deliver\w*|stack\w*|layers?|plates?|set|sets)\b"),
-    "cherry_on_cake": re.compile(r"\bcherr\w*|\bcrown\w*|\bon top\b|\btop (?:it|them|each|both)\b|\bput one on\b|"
-                                 r"\bdrop one on\b"),
+    "cherry_on_cake": re.compile(r"\bcherr\w*|\bcrown\w*|\bon top\b|\btop (?:it|them|each|both)\b|"
+                                 r"\b(?:put|puts|drop|drops|place|places|add|adds|stick|sticks) one on\b|\bon the cake\b"),
     "collect_cherries": re.compile(r"\bcherr\w*|\bsupports?\b|\brack\b|\bdispens\w*"),
-    "fill_basket": re.compile(r"\bbaskets?\b"),
+    "fill_basket": re.compile(r"\bbaskets?\b|\bbaset\b"),
     "steal_cake": re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*|\bpinch\w*|"
                              r"\b(?:their|theirs|there|opponents?'?s?|enemy|enemies|other team'?s?|them|they)\b"),
     "go_to": re.compile(r"\b(?:go|goes|going|went|drive\w*|head\w*|move\w*|navigat\w*|travel\w*|park\w*|"
@@ -220,7 +220,7 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
     "estimate_score": re.compile(r"\b(?:estimat\w*|announc\w*|scor\w*|points?|pts|predict\w*|declar\w*|guess\w*|"
                                  r"tell\w*|say|says|report\w*|call out|display\w*)\b"),
     "wait": re.compile(r"\b(?:wait\w*|paus\w*|sleep\w*|idle\w*|hold\w*|stay\w*|still|linger\w*|rest|break|"
-                       r"breather|moment|nothing|stop for|stand by|freeze)\b"),
+                       r"breather|moment|nothing|stops? for|stand by|freeze|hod on|hang on|w[aiu]t)\b"),
 }
 _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
     "retry": re.compile(r"\b(?:retry\w*|again|tries|try|attempts?|times|until|keep|persist\w*|twice|thrice|"
@@ -231,10 +231,18 @@ _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
 }
 
 
+# Types a command names in too many ways to list (a place alone is a go_to: "bs - to plate 1"; "harvest
+# the north side" collects cherries): always admitted.
+_ALWAYS = frozenset({"go_to", "take_layers", "build_cake", "collect_cherries", "return_home"})
+
+
 def task_types(command: str) -> tuple[frozenset[str], frozenset[str]]:
-    """The task types and the wrappers the command gives a word for (``_TYPE_WORDS``)."""
-    low = " ".join(tokenize_words(command.replace("_", " ")))
-    return (frozenset(t for t, words in _TYPE_WORDS.items() if words.search(low)),
+    """The task types and the wrappers the command gives a word for (``_TYPE_WORDS``), misspelt or not."""
+    from .normalize import normalize_command
+
+    low = " ".join(tokenize_words(command.replace("_", " ")) + ["|"] +
+                   tokenize_words(normalize_command(command).text.replace("_", " ")))
+    return (_ALWAYS | frozenset(t for t, words in _TYPE_WORDS.items() if words.search(low)),
             frozenset(w for w, words in _WRAPPER_WORDS.items() if words.search(low)))
 
 
