@@ -113,12 +113,14 @@ class _Perceived:
         self.pose = dict(start)
         self.opponents: dict[str, tuple[int, float, float]] = {}  # robot -> (t_ns, x, y)
         self.velocity: dict[str, tuple[float, float]] = {}  # robot -> (vx, vy) from the last two sightings
+        self.cakes: list[tuple[float, float]] | None = None  # cakes in the camera's last frame (None: no frame)
 
     def __call__(self, record: Record) -> None:
         event = record.event
         if isinstance(event, PoseEstimated) and record.robot in self.pose:
             self.pose[record.robot] = event.xy_yaw()  # type: ignore[index]
         elif isinstance(event, CameraDetections):
+            self.cakes = [(c.x_m, c.y_m) for c in event.cakes]
             for m in event.markers:
                 if m.robot is not None and m.robot not in self.pose:
                     prev = self.opponents.get(m.robot)
@@ -199,7 +201,8 @@ class MatchRunner:
         for i, robot in enumerate(OUR_ROBOTS):
             nav = Navigator(self.nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
             contexts[robot] = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
-                                              (lambda r=robot: perceived.others(r, sim.now_ns, radius)))
+                                              (lambda r=robot: perceived.others(r, sim.now_ns, radius)),
+                                              lambda: perceived.cakes)
         built = _build_trees(trees, contexts, sim)
 
         self.sim, self._contexts = sim, contexts

@@ -86,6 +86,10 @@ class RobotContext(Protocol):
 
     def claimed_by(self, element: str) -> str | None: ...
 
+    def cakes_seen(self) -> list[tuple[float, float]] | None:
+        """Field positions of the cakes the overhead camera saw in its last frame (None: no frame yet)."""
+        ...
+
 
 class TeamClaims:
     """The team blackboard for claims, shared by the team's robot contexts (when no sim provides one)."""
@@ -375,11 +379,34 @@ class FillBasket(RobotAction):
         return d if isinstance(d, str) else [d, Act("fill_basket", (("count", count),))]
 
 
+def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
+    """The nearest opponent plate where the camera's last frame shows a cake, or why there is none."""
+    seen = ctx.cakes_seen()
+    if seen is None:
+        return Busy("no camera frame yet")
+    half = float(ctx.field.raw["plate_size_m"]) / 2
+    x, y, _ = ctx.pose()
+    plates = []
+    for k in range(1, len(ctx.field.plates) // 2 + 1):
+        name = f"opponent_plate_{k}"
+        px, py = ctx.field.position(name, ctx.team)
+        if any(abs(cx - px) <= half and abs(cy - py) <= half for cx, cy in seen):
+            plates.append((math.hypot(px - x, py - y), name))
+    return min(plates)[1] if plates else "no cake seen on their plates"
+
+
 class StealCake(RobotAction):
+    """Take a cake from an opponent plate (``any``: the nearest one where the camera sees a cake) and put it
+    on one of ours."""
+
     def plan(self) -> list[Step] | str:
         src, dst = str(self.get_input("from_plate")), str(self.get_input("to_plate"))
         if not _gripper_free(self.ctx):
             return "grippers full"
+        if src == "any":
+            src = plate_with_a_cake_seen(self.ctx)
+            if isinstance(src, Busy) or not src.startswith("opponent_plate_"):
+                return src
         a, b = self.place(src), self.place(dst)
         if isinstance(a, str):
             return a

@@ -48,7 +48,9 @@ def robot_node_specs() -> tuple[NodeSpec, ...]:
         NodeSpec("FillBasket", "Action", (PortSpec("count", "int", required=False, default="0",
                                                    description="0: all held cherries"),),
                  "Drive to our basket and put cherries in it."),
-        NodeSpec("StealCake", "Action", (PortSpec("from_plate", choices=c["opponent_plate"]),
+        NodeSpec("StealCake", "Action", (PortSpec("from_plate", choices=c["opponent_plate"] + ("any",),
+                                                  description="any: the nearest of their plates where the "
+                                                              "camera sees a cake"),
                                          PortSpec("to_plate", choices=c["own_plate"])),
                  "Take a cake from an opponent's plate and put it on one of ours."),
         NodeSpec("ReturnHome", "Action", (), "Drive into our home zone."),

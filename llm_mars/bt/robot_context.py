@@ -22,7 +22,8 @@ TICK_PERIOD_NS = 100_000_000  # trees tick at 10 Hz
 
 class SimRobotContext:
     def __init__(self, sim: Simulation, robot: str, navigator: Navigator, pose_fn: Callable[[], Pose],
-                 others_fn: Callable[[], list[tuple[float, float, float]]]) -> None:
+                 others_fn: Callable[[], list[tuple[float, float, float]]],
+                 cakes_fn: Callable[[], list[tuple[float, float]] | None] = lambda: None) -> None:
         self.sim = sim
         self.robot = robot
         self.team = sim.team
@@ -30,6 +31,7 @@ class SimRobotContext:
         self.navigator = navigator
         self._pose_fn = pose_fn
         self._others_fn = others_fn
+        self._cakes_fn = cakes_fn
         self._goal: tuple[float, float, float | None] | None = None
         self._nav: tuple[str, str | None] = ("running", None)
 
@@ -117,3 +119,6 @@ class SimRobotContext:
 
     def claimed_by(self, element: str) -> str | None:
         return self.sim.claimed_by(element)
+
+    def cakes_seen(self) -> list[tuple[float, float]] | None:
+        return self._cakes_fn()

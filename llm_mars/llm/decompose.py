@@ -113,3 +113,108 @@ def split_command(command: str) -> list[str]:
     if scene:  # the scene was set last ("..., good luck!"): it belongs to the last part
         parts[-1] = f"{parts[-1]} {scene.strip()}"
     return parts
+
+
+# ---------------------------------------------------------------- clauses
+# A long sentence of an operator holds several orders: "Samurai, collect 10 cherries, put 9 in the basket,
+# then go home, but before that do the funny action." The model reads short orders best, so a part is cut
+# into clauses at ordering words and at a comma or "and" before an order's verb; each clause carries the
+# robot said last. A clause that refers back with "it" ("steal their cake and put it on plate 2", "go to
+# plate 1 and build it") stays with the clause before it: alone it would lose what "it" is.
+_VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|grab|grabs|pick|picks|collect|"
+          r"collects|fill|fills|go|goes|drive|drives|head|heads|return|returns|come|comes|steal|steals|nick|do|"
+          r"does|perform|performs|announce|announces|estimate|estimates|say|says|tell|wait|waits|pause|pauses|"
+          r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|move|moves|"
+          r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand")
+_ROBOT_SAID = r"(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|bs|os|the black robot|the orange robot)"
+_CLAUSE_CUT = re.compile(
+    rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
+    rf"when done|followed by|but first|but before that|before that|and at the end|at the end)\b[\s,:]*|"
+    rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
+    re.I)
+# "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
+# so that the teammate's name does not take the order.
+_TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{_ROBOT_SAID}(?:'s|s)?\s+"
+                            rf"(?:cakes?\s+(?:is|are|has been|have been)\s+|has\s+|is\s+)?"
+                            rf"(?:there|ready|done|finished|built|standing|delivered it|put [a-z ]+ down|[a-z]+ed)\b",
+                            re.I)
+_IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been)\s+"
+                          r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
+_ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{_ROBOT_SAID}\s*[,:]?\s*$", re.I)
+_POSSESSIVE = re.compile(rf"\b{_ROBOT_SAID}(?:'s|s)\b", re.I)
+_FIRST = re.compile(r"^\s*(?:but\s+)?(?:first|before that|but before that)\b", re.I)
+_LAST = re.compile(r"^\s*(?:and\s+)?(?:finally|at the end|finish (?:with|by))\b|\b(?:at the end|to finish|"
+                   r"last of all)\s*[.!]?\s*$", re.I)
+_BACK_REFERENCE = re.compile(r"\b(?:it|there)\b", re.I)
+_CUE_WORDS = re.compile(r"^\s*(?:and then|then|after that|afterwards|and after that|and finally|finally|next|"
+                        r"once done|when done|followed by|but first|but before that|before that|and at the end|"
+                        r"at the end)\b[\s,:]*", re.I)
+_BOTH = re.compile(r"\b(?:both|you two|u two|the two of you|each of you|each of u|everyone|all of you)\b", re.I)
+
+
+def _cut(part: str) -> list[tuple[str, str]]:
+    """(ordering words, clause) pairs of a part, in order."""
+    pieces: list[tuple[str, str]] = []
+    pos, cue = 0, ""
+    for m in _CLAUSE_CUT.finditer(part):
+        if m.start() <= pos and pieces:
+            continue
+        pieces.append((cue, part[pos:m.start()]))
+        cue, pos = m.group(0).strip(" ,;:"), m.end()
+    pieces.append((cue, part[pos:]))
+    pieces = [(c, re.sub(r"\s+(?:and|n|&)\s*$", "", p.strip(" ,;"))) for c, p in pieces]
+    return [(c, p) for c, p in pieces if p.strip(" ,;.")]
+
+
+def split_clauses(part: str) -> list[str]:
+    """The orders of one part (a sentence with its robot, from split_command), each as a short command,
+    those introduced by "but first" / "before that" moved in front of the order before them, and those by
+    "finally" / "at the end" behind the robot's others."""
+    from .generate import DOMAIN_WORDS
+    from .program import tokenize_words
+
+    pieces = _cut(_IT_IS_THERE.sub("", _TEAMMATE_WAIT.sub("", part)).rstrip("."))
+    if len(pieces) <= 1:
+        return [part]
+    merged: list[tuple[str, str]] = []
+    vocative = ""
+    for cue, clause in pieces:
+        if _ONLY_A_NAME.match(clause):  # "Samurai, go home": the name goes with the order after it
+            vocative = clause.strip(" ,:") + ", "
+            continue
+        clause, vocative = vocative + clause, ""
+        words = tokenize_words(clause)
+        refers_back = bool(_BACK_REFERENCE.search(clause)) and not re.search(r"\bcherr", clause, re.I)
+        if merged and (refers_back or not any(w in DOMAIN_WORDS for w in words) or len(words) < 2):
+            last_cue, last = merged[-1]
+            merged[-1] = (last_cue, f"{last} {cue + ' ' if cue else ''}and {clause}" if not cue else
+                          f"{last}, {cue} {clause}")
+            continue
+        merged.append((cue, clause))
+    if len(merged) <= 1:
+        return [part]
+    clauses: list[tuple[str, str, str | None]] = []  # (cue, clause, robot)
+    robot: str | None = None
+    both = False
+    for cue, clause in merged:
+        named = _last_robot(_POSSESSIVE.sub("", clause))
+        if named is not None:
+            robot, both = named, False
+        elif _BOTH.search(clause):
+            robot, both = None, True
+        who = "Both robots" if both and named is None and not _BOTH.search(clause) else \
+            (_SAY[robot] if named is None and robot is not None and not _BOTH.search(clause) else None)
+        text = f"{who}, {clause}" if who else clause
+        clauses.append((cue, text, "both" if both else robot))
+    order: list[tuple[str, str, str | None]] = []
+    for cue, text, who in clauses:
+        if _FIRST.match(cue) and order:
+            # Before the robot's previous order (the one this "but first" is about).
+            at = max((i for i, (_, _, w) in enumerate(order) if w == who), default=len(order) - 1)
+            order.insert(at, (cue, text, who))
+        else:
+            order.append((cue, text, who))
+    last = [c for c in order if _LAST.match(c[0]) or _LAST.search(c[1])]
+    order = [c for c in order if c not in last] + last
+    return [text.rstrip(".") + "." for _, text, _ in order]

@@ -25,14 +25,18 @@ from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
 from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)
 from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
-from .decompose import split_command
+from .decompose import split_clauses, split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
 from .normalize import Normalized, normalize_command
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
-from .program import Program, ProgramError, format_program, parse_program, tokenize_words
+from .program import Program, ProgramError, format_program, open_steals, parse_program, tokenize_words
 
 MAX_COMMAND_CHARS = 4000
+# A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.
+_THEIR_PLATE = re.compile(r"\b(?:their|opponents?'?s?|enemy|other team'?s?|opponent)[\s_]+(?:home[\s_]+)?"
+                          r"plates?[\s_#]+(?:number\s+)?(?:\d|one|two|three|four|five)\b|\bplate\s+\d\s+of theirs\b",
+                          re.I)
 _DIGIT_GAP = re.compile(r"(?<=\d) (?=\d)")
 _DECIMAL = re.compile(r"(?<=\d) \. (?=\d)")
 _BEFORE_PUNCT = re.compile(r" (?=[.,;:!?')])")
@@ -62,6 +66,7 @@ class DecodingConfig:
     max_answer_tokens: int = 24
     coverage: bool = True  # coverage-guided decoding of programs (coverage.py; word-level tokenizer only)
     decompose: bool = True  # a command of several sentences is read sentence by sentence (decompose.py)
+    clauses: bool = True  # ... and each sentence order by order (decompose.split_clauses)
     normalize: bool = True  # misspellings, aliases and number words mapped to the model's words (normalize.py)
 
 
@@ -341,12 +346,18 @@ class TreeGenerator:
         norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
         text = norm.text
         parts = split_command(text) if self.decoding.decompose else [text]
-        try:
-            read = [self._read_program(part, team) for part in parts]
-        except CommandRefused:
-            if len(parts) == 1:
-                raise
-            parts, read = [text], [self._read_program(text, team)]  # a part alone holds no command
+        if self.decoding.decompose and self.decoding.clauses:
+            parts = [clause for part in parts for clause in split_clauses(part)]
+        read, kept = [], []
+        for part in parts:
+            try:
+                read.append(self._read_program(part, team))
+                kept.append(part)
+            except CommandRefused:
+                continue  # a part that holds no order ("ok you two listen.")
+        if not read:
+            parts, read = [text], [self._read_program(text, team)]
+        parts = kept if read and kept else parts
         prog = Program(tuple(item for r in read for item in r.program.items))
         exp = expand_program(prog, team)
         latency = time.perf_counter() - t0
@@ -356,7 +367,7 @@ class TreeGenerator:
                     "forced_continuations": sum(r.forced for r in read), "max_new_tokens": self.max_new_tokens,
                     "grammar_sha": hashlib.sha256(grammars.encode()).hexdigest()[:12],
                     "format": "task-program-v1", "expansion": "llm_mars.llm.expand",
-                    "decompose": self.decoding.decompose, "parts": len(parts), "normalize": self.decoding.normalize}
+                    "decompose": self.decoding.decompose, "clauses": self.decoding.clauses, "parts": len(parts), "normalize": self.decoding.normalize}
         extras: dict[str, Any] = {"parts": parts} if len(parts) > 1 else {}
         if norm.edits:  # what the model read, in the log beside the operator's own words
             decoding["normalized"] = norm.text
@@ -393,6 +404,8 @@ class TreeGenerator:
         except ProgramError as e:
             # Without a grammar, or a program the model's positions ran out in: say so, not a broken tree.
             raise CommandRefused(f"the model's program does not parse ({e}): {raw!r}") from None
+        if not _THEIR_PLATE.search(text):
+            prog = open_steals(prog)
         return _ReadProgram(prog, ebnf, guide is not None, guide.forced if guide is not None else 0, len(ids) + 1, raw)
 
     def read_query(self, question: str) -> Query:

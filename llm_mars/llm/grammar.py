@@ -203,8 +203,12 @@ def _number_kinds(command: str) -> list[tuple[int, set[str]]]:
 _TYPE_WORDS: dict[str, re.Pattern[str]] = {
     "take_layers": re.compile(r"\b(?:take|takes|taking|took|grab\w*|pick\w*|fetch\w*|get|gets|getting|load\w*|"
                               r"collect\w*|gather\w*|bring\w*|stacks?|layers?|brown|yellow|pink|restack\w*)\b"),
-    "build_cake": re.compile(r"\b(?:build\w*|built|make|makes|making|made|bake\w*|cakes?|assembl\w*|creat\w*|"
-                             r"legendary|put\w*|plac\w*|drop\w*|deliver\w*|stack\w*|layers?|plates?|set|sets)\b"),
+    # Not "the cake" alone: "steal the cake ... and bring it to plate 3", "a cherry on the cake on plate 2"
+    # name a cake that stands somewhere, and the model wrote a build for them.
+    "build_cake": re.compile(r"\b(?:build\w*|built|make|makes|making|made|bake\w*|assembl\w*|creat\w*|legendary|"
+                             r"deliver\w*|stack\w*|restack\w*|layers?|leave|leaves|recipe|genoise|"
+                             r"put (?:it|them|those|these) (?:down )?(?:on|onto)|set (?:it|them) down)\b|"
+                             r"\b(?:an?|another|one|two|three|\d) (?:\w+ )?cakes?\b|(?<!their )(?<!of )\bcakes\b"),
     "cherry_on_cake": re.compile(r"\bcherr\w*|\bcrown\w*|\bon top\b|\btop (?:it|them|each|both)\b|"
                                  r"\b(?:put|puts|drop|drops|place|places|add|adds|stick|sticks) one on\b|\bon the cake\b"),
     "collect_cherries": re.compile(r"\bcherr\w*|\bsupports?\b|\brack\b|\bdispens\w*"),
@@ -222,6 +226,14 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
     "wait": re.compile(r"\b(?:wait\w*|paus\w*|sleep\w*|idle\w*|hold\w*|stay\w*|still|linger\w*|rest|break|"
                        r"breather|moment|nothing|stops? for|stand by|freeze|hod on|hang on|w[aiu]t)\b"),
 }
+# Words that build a cake where no cake is being stolen ("take yellow, then take it to plate 4", "set the cake
+# down on plate 2", "bs - cake on plate 2"); in a steal ("steal their cake and bring it to plate 3") they
+# move the stolen cake.
+_BUILD_UNLESS_STEAL = re.compile(r"\b(?:take|takes|drop|drops|put|puts|bring|brings|place|places|carry|carries|"
+                                 r"move|moves|get|gets)\s+(?:it|them|(?:the\s+)?(?:brown|yellow|pink))\b|\bsets?\s+the\s+\w+\s+d\w*n\b|"
+                                 r"\bcakes?\s+(?:on|at|onto|to)\s+(?:our\s+)?plate\b|\bthe\s+c\w{1,4}\s+(?:on|at)\b")
+_STEALING = re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*|"
+                       r"\b(?:their|theirs|there|opponents?'?s?|enemy|other team'?s?)\s+(?:\w+\s+)?(?:cakes?|plates?)\b")
 _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
     "retry": re.compile(r"\b(?:retry\w*|again|tries|try|attempts?|times|until|keep|persist\w*|twice|thrice|"
                         r"insist\w*|repeat\w*)\b"),
@@ -233,7 +245,7 @@ _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
 
 # Types a command names in too many ways to list (a place alone is a go_to: "bs - to plate 1"; "harvest
 # the north side" collects cherries): always admitted.
-_ALWAYS = frozenset({"go_to", "take_layers", "build_cake", "collect_cherries", "return_home"})
+_ALWAYS = frozenset({"go_to", "take_layers", "collect_cherries", "return_home"})
 
 
 def task_types(command: str) -> tuple[frozenset[str], frozenset[str]]:
@@ -242,7 +254,9 @@ def task_types(command: str) -> tuple[frozenset[str], frozenset[str]]:
 
     low = " ".join(tokenize_words(command.replace("_", " ")) + ["|"] +
                    tokenize_words(normalize_command(command).text.replace("_", " ")))
-    return (_ALWAYS | frozenset(t for t, words in _TYPE_WORDS.items() if words.search(low)),
+    build = bool(_BUILD_UNLESS_STEAL.search(low)) and not _STEALING.search(low)
+    return (_ALWAYS | frozenset(t for t, words in _TYPE_WORDS.items() if words.search(low)) |
+            (frozenset({"build_cake"}) if build else frozenset()),
             frozenset(w for w, words in _WRAPPER_WORDS.items() if words.search(low)))
 
 
@@ -321,7 +335,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
             ("cherry_on_cake", '" cherry_on_cake" plate'),
             ("collect_cherries", f'" collect_cherries" support?{count}'),
             ("fill_basket", f'" fill_basket"{count}'),
-            ("steal_cake", '" steal_cake" " opponent" plate plate'),
+            ("steal_cake", '" steal_cake" (" opponent" plate | " any") plate'),
             ("go_to", '" go_to" place'),
             ("return_home", '" return_home"'), ("funny_action", '" funny_action"'),
             ("estimate_score", '" estimate_score" nscore?'),

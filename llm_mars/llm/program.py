@@ -70,7 +70,7 @@ class Task:
 
     def as_eval(self) -> dict[str, object]:
         """The benchmark file's task form (eval/bench_format.py): flat, only the fields it grades."""
-        params = {k: v for k, v in self.params.items() if k in _EVAL_FIELDS.get(self.type, ())}
+        params = {k: v for k, v in self.params.items() if k in _EVAL_FIELDS.get(self.type, ()) and v != "any"}
         return {"type": self.type, "robot": self.robot, **params}
 
 
@@ -104,6 +104,16 @@ class Program:
         """The items of one assignee, in order (for a robot: its own and the "both" ones)."""
         return tuple(_assigned(it, robot) for who, it in self.items
                      if who == robot or (who == "both" and robot in ROBOTS))
+
+
+def open_steals(prog: Program) -> Program:
+    """The program with each steal taking from whichever of their plates holds a cake (``any``): for a command
+    that names none of their plates, the plate number the model wrote would be a guess."""
+    def steal(t: Task) -> Task:
+        return Task(t.robot, t.type, {**t.params, "from_plate": "any"}) if t.type == "steal_cake" else t
+
+    return Program(tuple((who, steal(it) if isinstance(it, Task) else
+                          Wrapper(it.kind, it.value, tuple(steal(t) for t in it.tasks))) for who, it in prog.items))
 
 
 def _assigned(it: Item, robot: str) -> Item:
@@ -267,9 +277,13 @@ def _parse_task(r: _Reader, robot: str) -> Task:
         if (n := r.maybe_number(1, 10)) is not None:
             p["count"] = n
     elif kind == "steal_cake":
-        r.take("opponent")
-        r.take("plate")
-        p["from_plate"] = f"opponent_plate_{r.number(1, N_PLATES)}"
+        if r.peek() == "any":  # no plate of theirs said: the robot takes a cake it sees on one
+            r.take("any")
+            p["from_plate"] = "any"
+        else:
+            r.take("opponent")
+            r.take("plate")
+            p["from_plate"] = f"opponent_plate_{r.number(1, N_PLATES)}"
         p["to_plate"] = r.own_plate()
     elif kind == "go_to":
         p["place"] = r.place()

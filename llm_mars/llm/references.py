@@ -96,8 +96,35 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         text = text[:m.start()] + repeated + text[m.end():]
 
 
+# "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
+# ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list.
+_CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
+                           r"(?P<it>it|them|each of them|both of them|top|that(?:\s+same)?\s+cake|the same cake|"
+                           r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes)"
+                           r"(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
+_OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
+                         re.I)
+
+
+def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
+    def sub(m: re.Match[str]) -> str:
+        lists = list(_OUR_PLATES.finditer(text, 0, m.start()))
+        if not lists:
+            return m.group(0)
+        numbers = re.findall(r"\d", lists[-1].group(1))
+        every = re.search(r"each|both|them", m.group("it"), re.I)
+        plates = numbers if every else numbers[-1:]
+        said = f"{m.group('what')} on the cake on plate {plates[0]}" if len(plates) == 1 else \
+            f"{m.group('what')} on the cakes on plates {' and '.join(plates)}"
+        changes.append((m.group(0), said))
+        return said
+
+    return _CHERRY_ON_IT.sub(sub, text)
+
+
 def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     text = _recipes(text, changes)
     text = _same(text, changes)
+    text = _cherry_on_it(text, changes)
     return text, changes

@@ -137,6 +137,7 @@ class FakeRobot:
         self.grippers: list[list[str]] = [[], [], []]
         self.cherries = 0
         self.cakes: dict[str, int] = {}
+        self.seen: list[tuple[float, float]] | None = None  # cakes_seen(): what the camera shows
         self._goal: tuple[float, float, float | None] | None = None
         self._drive_left = 0
         self._handle: FakeHandle | None = None
@@ -238,6 +239,9 @@ class FakeRobot:
 
     def claimed_by(self, element: str) -> str | None:
         return self.claims.claimed_by(element)
+
+    def cakes_seen(self) -> list[tuple[float, float]] | None:
+        return self.seen
 
 
 def robot_tree(ctx: FakeRobot, text: str, tree_id: str | None = None) -> tuple[Tree, TransitionRecorder]:

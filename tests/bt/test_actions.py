@@ -91,6 +91,23 @@ def test_steal_cake_goes_to_both_plates():
                        ("start", "place_cake")]
 
 
+def test_an_open_steal_takes_from_the_nearest_of_their_plates_where_the_camera_sees_a_cake():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)  # at (0.2, 2.7), near their plate 4 (0.225, 1.875)
+    ctx.seen = [(0.23, 0.22), (0.21, 1.88), (1.0, 1.5)]  # on their plates 2 and 4, and one in the middle
+    tree, _ = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log[:2] == [("goal", (0.225, 1.875)), ("start", "steal_cake")]
+
+
+def test_an_open_steal_fails_when_no_cake_is_seen_and_waits_for_a_first_frame():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    tree, rec = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert tree.tick_once() == "RUNNING" and ctx.log == []  # no camera frame yet
+    ctx.seen = [(1.0, 1.5)]  # a cake, but on none of their plates
+    assert tree.tick_once() == "FAILURE"
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no cake seen on their plates"]
+
+
 def test_conditions_read_the_robot_state():
     ctx = FakeRobot()
     ctx.grippers[0] = ["brown", "yellow"]
