@@ -80,8 +80,40 @@ def run(quick: bool = False) -> dict[str, Any]:
             result["seed60"] = {k: v for k, v in bench.items() if k != "rows"}
         except FileNotFoundError:
             result["seed60"] = None
+        result["sets"] = benchmark_sets()
         result["accuracy_eval_s"] = time.perf_counter() - t0
     return result
+
+
+# The benchmark files and what they are: development sets were looked at while choosing rules, data and
+# weights; the test set never was (its figures are aggregates only).
+BENCH_SETS: tuple[tuple[str, str], ...] = (("seed60", "development"), ("operators", "development"),
+                                           ("opdev90", "development"), ("blind120", "test"))
+
+
+def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS) -> dict[str, Any]:
+    """Structural task integration of the shipped model's trees on each benchmark file, by role (the
+    execution figures need matches: ``llm-mars eval --bench FILE``; README lists them)."""
+    import tempfile
+    from pathlib import Path
+
+    from ..batch.eval_jobs import ModelTrees
+    from ..eval.runner import evaluate
+
+    here = Path(__file__).resolve().parent.parent / "data" / "bench"
+    out: dict[str, Any] = {}
+    for name, role in steps(names, "benchmark sets", total=len(names)):
+        path = here / f"{name}.jsonl"
+        if not path.exists():
+            out[name] = None
+            continue
+        with tempfile.TemporaryDirectory() as tmp:
+            s = evaluate(path, tmp, generator=ModelTrees(), test_set=role == "test")
+        out[name] = {"role": role, "items": s["items"], "tasks": s["tasks"],
+                     "structural_avg_1_6_pct": s["average_1_6_pct"]["structural"],
+                     "structural_by_task_count": {k: v["structural"] for k, v in s["by_task_count"].items()},
+                     "valid_tree_rate_pct": s["valid_tree_rate_pct"]}
+    return out
 
 
 ASK_QUESTIONS = ("How many cherries has Orange Shogun collected?", "Why did Black Samurai stop at 40 s?",
