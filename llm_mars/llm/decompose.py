@@ -45,7 +45,11 @@ _SCENE = re.compile(r"^(we\b|we're|they\b|their\b|the opponents?\b|opponents?\b|
 _STEAL = re.compile(r"\bsteal|\bsnatch|\bmove their|\btake their", re.I)
 _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
                      r"(?:[ ,!]+(?:thanks|thank you|please|asap|quickly|now))*$", re.I)
+# "a cherry on each of them", "both cakes": "each" and "both" of things, not of robots.
+_NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|the\s+plates|plates|"
+                         r"his|her|its|their|samurai'?s|shogun'?s)\b|\b(?:each|both)\s+(?:cake|plate)s?\b", re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
+_BEFORE_THAT = re.compile(r"^(?:but\s+)?before that\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
 _QUESTION = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|what|what's|whats|where|why|when|who|"
@@ -101,12 +105,19 @@ def split_command(command: str) -> list[str]:
         if parts and (_POLITE.match(body) or len(body.split()) < 2):
             parts[-1] = f"{parts[-1][:-1]}, {body}."
             continue
-        unnamed = not _ROBOT.search(body) and not _ANYONE.search(body)
+        other = _THE_OTHER.match(body)
+        if parts and other and _last_robot(parts[-1]) is not None:
+            robot = "orange_shogun" if _last_robot(parts[-1]) == "black_samurai" else "black_samurai"
+            body = f"{_SAY[robot]}, {body[other.end():].lstrip(' ,')}"
+        unnamed = not _ROBOT.search(_POSSESSIVE.sub("", _TEAMMATE_WAIT.sub("", body))) and not _ANYONE.search(_NOT_ROBOTS.sub("", body))
         if parts and (unnamed or _PRONOUN_START.match(body)):
             robot = _last_robot(parts[-1])
             if robot is not None:
                 body = f"{_SAY[robot]}, {body[0].lower()}{body[1:]}"
-        parts.append(scene + body + ".")
+        if parts and _BEFORE_THAT.match(body):
+            parts.insert(len(parts) - 1, scene + body + ".")  # "... at the end. Before that, X": X first
+        else:
+            parts.append(scene + body + ".")
         scene = ""
     if len(parts) <= 1:
         return [scene + parts[0] if parts else command.strip()] if asides else [command.strip()]
@@ -141,12 +152,15 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the
                             re.I)
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been)\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
+_THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:the\s+other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
 _ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{_ROBOT_SAID}\s*[,:]?\s*$", re.I)
 _POSSESSIVE = re.compile(rf"\b{_ROBOT_SAID}(?:'s|s)\b", re.I)
 _FIRST = re.compile(r"^\s*(?:but\s+)?(?:first|before that|but before that)\b", re.I)
 _LAST = re.compile(r"^\s*(?:and\s+)?(?:finally|at the end|finish (?:with|by))\b|\b(?:at the end|to finish|"
                    r"last of all)\s*[.!]?\s*$", re.I)
-_BACK_REFERENCE = re.compile(r"\b(?:it|there)\b", re.I)
+_BACK_REFERENCE = re.compile(r"\b(?:it|there)\b|^\s*(?:and\s+)?(?:put|puts|bring|brings|carry|carries|move|moves|place|"
+                             r"places|drop|drops|take|takes|deliver|delivers|set|sets)\s+(?:it\s+|them\s+)?"
+                             r"(?:down\s+)?(?:to|on|onto|over|into|in)\b", re.I)
 _CUE_WORDS = re.compile(r"^\s*(?:and then|then|after that|afterwards|and after that|and finally|finally|next|"
                         r"once done|when done|followed by|but first|but before that|before that|and at the end|"
                         r"at the end)\b[\s,:]*", re.I)
@@ -174,9 +188,13 @@ def split_clauses(part: str) -> list[str]:
     from .generate import DOMAIN_WORDS
     from .program import tokenize_words
 
-    pieces = _cut(_IT_IS_THERE.sub("", _TEAMMATE_WAIT.sub("", part)).rstrip("."))
+    scene, body = "", part
+    if (cut := body.rfind(". ", 0, len(body) - 1)) >= 0:  # "We're green. Samurai, ...": the scene stays whole
+        scene, body = body[:cut + 2], body[cut + 2:]
+    body = _IT_IS_THERE.sub("", _TEAMMATE_WAIT.sub("", body)).lstrip(" ,")
+    pieces = _cut(body.rstrip("."))
     if len(pieces) <= 1:
-        return [part]
+        return [scene + body]
     merged: list[tuple[str, str]] = []
     vocative = ""
     for cue, clause in pieces:
@@ -193,11 +211,15 @@ def split_clauses(part: str) -> list[str]:
             continue
         merged.append((cue, clause))
     if len(merged) <= 1:
-        return [part]
+        return [scene + body]
     clauses: list[tuple[str, str, str | None]] = []  # (cue, clause, robot)
     robot: str | None = None
     both = False
     for cue, clause in merged:
+        other = _THE_OTHER.match(clause)
+        if other and robot is not None:
+            robot = "orange_shogun" if robot == "black_samurai" else "black_samurai"
+            clause = f"{_SAY[robot]}, {clause[other.end():].lstrip(' ,')}"
         named = _last_robot(_POSSESSIVE.sub("", clause))
         if named is not None:
             robot, both = named, False
@@ -217,4 +239,5 @@ def split_clauses(part: str) -> list[str]:
             order.append((cue, text, who))
     last = [c for c in order if _LAST.match(c[0]) or _LAST.search(c[1])]
     order = [c for c in order if c not in last] + last
-    return [text.rstrip(".") + "." for _, text, _ in order]
+    out = [text.rstrip(".") + "." for _, text, _ in order]
+    return [scene + out[0]] + out[1:] if scene else out

@@ -224,7 +224,7 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
     "estimate_score": re.compile(r"\b(?:estimat\w*|announc\w*|scor\w*|points?|pts|predict\w*|declar\w*|guess\w*|"
                                  r"tell\w*|say|says|report\w*|call out|display\w*)\b"),
     "wait": re.compile(r"\b(?:wait\w*|paus\w*|sleep\w*|idle\w*|hold\w*|stay\w*|still|linger\w*|rest|break|"
-                       r"breather|moment|nothing|stops? for|stand by|freeze|hod on|hang on|w[aiu]t)\b"),
+                       r"breather|moment|nothing|stops? for|stand by|freeze|hod on|hang on)\b"),
 }
 # Words that build a cake where no cake is being stolen ("take yellow, then take it to plate 4", "set the cake
 # down on plate 2", "bs - cake on plate 2"); in a steal ("steal their cake and bring it to plate 3") they
@@ -237,8 +237,9 @@ _STEALING = re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|
 _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
     "retry": re.compile(r"\b(?:retry\w*|again|tries|try|attempts?|times|until|keep|persist\w*|twice|thrice|"
                         r"insist\w*|repeat\w*)\b"),
-    "fallback": re.compile(r"\b(?:if|fails?|failing|failed|else|otherwise|instead|cant|can't|cannot|unable|"
-                           r"fallback|backup|alternativ\w*|or)\b"),
+    # Not "or" or "else" alone ("everyone else is busy", "one or two").
+    "fallback": re.compile(r"\b(?:if|fails?|failing|failed|otherwise|instead|cant|can't|cannot|unable|fallback|"
+                           r"falling back|backup|alternativ\w*|or else|if not)\b|,\s*else\b"),
     "if_time_left": re.compile(r"\b(?:time|left|remain\w*|enough|spare)\b"),
 }
 

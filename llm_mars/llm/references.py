@@ -16,7 +16,7 @@ import re
 _COLOR = r"(?:brown|yellow|pink)"
 # Words that may sit between the colours of a recipe said by its layers.
 _GLUE = (r"(?:\s+|\s*(?:,|\band\b|\bthen\b|\bat\b|\bon\b|\bthe\b|\bbottom\b|\btop\b|\bin\b|\bmiddle\b|\bcenter\b|"
-         r"\bnext\b|\bover\b|\babove\b|\bit\b|\blayers?\b|\bfirst\b|\bsecond\b|\bthird\b|\blast\b|\bfinally\b|"
+         r"\bnext\b|\bover\b|\babove\b|\bthan\b|\bit\b|\blayers?\b|\bfirst\b|\bsecond\b|\bthird\b|\blast\b|\bfinally\b|"
          r"\bwith\b|\bas\b|\bbase\b|\b-+\b|/|>)\s*)*")
 _RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{_GLUE}\b(?P<b>{_COLOR})\b{_GLUE}"
                      rf"\b(?P<c>{_COLOR})\b(?:\s+(?:on|at)\s+(?:the\s+)?(?:top|bottom))?(?:\s+like always)?", re.I)
@@ -100,7 +100,8 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 # ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|each of them|both of them|top|that(?:\s+same)?\s+cake|the same cake|"
-                           r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes)"
+                           r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes|"
+                           r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?|(?:his|her|ur|your|its) (?:own )?cakes?)"
                            r"(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
                          re.I)
