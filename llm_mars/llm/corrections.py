@@ -32,7 +32,7 @@ _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
 # What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
 _MARKER = re.compile(
     r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^)" + _FILLER +
-    r"(?P<m>(?:no+|nah|nope)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:scratch that|make (?:that|it)|i mean|sorry)?|"
+    r"(?P<m>(?:no+|nah|nope)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
     r"actually[,.]?\s*(?:no[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"
     r"scratch that|wait[,.]?\s*no|i mean|correction:?|make (?:that|it)|rather|change (?:that|it) to|"
     r"(?=(?:forget|cancel|skip) (?:the|that|about)))"

@@ -54,6 +54,10 @@ _BEFORE_THAT = re.compile(r"^(?:but\s+)?before that\b", re.I)
 # question ("Can you build a cake on plate 2?") is one.
 _QUESTION = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|what|what's|whats|where|why|when|who|"
                        r"which|are|is|isn't|did|do|does|have|has|hows|how's|were|was|any news)\b", re.I)
+# Without its "?", only these open a question ("how we lookin btw"): "when X is done, ...", "do the funny
+# action", "are you two ready to ..." are orders.
+_INTERROGATIVE = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|hows|how's|what|what's|whats|where|why|"
+                            r"who)\b", re.I)
 _REQUEST = re.compile(r"\b(?:can|could|would|will)\s+(?:you|u)\b", re.I)
 _ASIDE = re.compile(r"^(?:never ?mind|nvm|doesn'?t matter|does not matter|no matter|anyway|whatever|forget it|"
                     r"dont answer that|don't answer that)\b", re.I)
@@ -66,7 +70,8 @@ def _aside(body: str) -> bool:
 
     if _REQUEST.search(body):
         return False
-    if _QUESTION.match(body) and (body.rstrip().endswith("?") or not _ROBOT.search(body)):
+    if _QUESTION.match(body) and (body.rstrip().endswith("?") or
+                                   (_INTERROGATIVE.match(body) and not _ROBOT.search(body))):
         return True
     return bool(_ASIDE.match(body)) and not any(w in DOMAIN_WORDS for w in tokenize_words(body))
 
@@ -142,7 +147,7 @@ _CLAUSE_CUT = re.compile(
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end)\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
     re.I)
 # "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
 # so that the teammate's name does not take the order.

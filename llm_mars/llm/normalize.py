@@ -194,6 +194,15 @@ def _numbers_to_digits(text: str, edits: list[Edit]) -> str:
     # ("one" is left: "one by one", "wait for one of them".)
     text = preceded.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else
                         m.group(1) + number.sub(digits, m.group(2)), text)
+    # "say 80 points", "tell them 55 pts": an announcement.
+    say = re.compile(r"\b(?:say|says|tell|tells|call|calls|shout)\s+(?:them\s+|us\s+|out\s+)?(\d+)\s+(?:points?|pts)\b", re.I)
+
+    def say_sub(m: re.Match[str]) -> str:
+        after = f"announce {m.group(1)} points"
+        edits.append(Edit("number", m.group(0), after))
+        return after
+
+    text = say.sub(say_sub, text)
     # "their 4th plate" -> "their plate 4".
     nth = re.compile(r"\b(\d)\s*(?:st|nd|rd|th)\s+(plate|stack)\b", re.I)
 

@@ -30,6 +30,9 @@ _SUPPORT_SIDE = re.compile(
     r"(?:side|edge)\b|"
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|one)\s+(?:at|on|by)\s+the\s+"
     r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side)\b", re.I)
+_SUPPORT_NEAR = re.compile(
+    rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
+    rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
 _ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
 
 
@@ -89,6 +92,16 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         changes.append((m.group(0), said))
         return said
 
+    def support_near(m: re.Match[str]) -> str:
+        xy = _landmark_xy(field, m.group("landmark"), team)
+        if xy is None:
+            return m.group(0)
+        supports = {n: field.position(n, team) for n in field.supports}
+        said = f"the {_nearest(supports, xy)[len('support_'):]} support"
+        changes.append((m.group(0), said))
+        return said
+
+    text = _SUPPORT_NEAR.sub(support_near, text)
     text = _OPP_PLATE_NEAR.sub(opp_plate, text)
     text = _SUPPORT_SIDE.sub(support, text)
     text = _STACK_NEAR.sub(stack, text)

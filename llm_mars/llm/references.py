@@ -115,16 +115,37 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         numbers = re.findall(r"\d", lists[-1].group(1))
         every = re.search(r"each|both|them", m.group("it"), re.I)
         plates = numbers if every else numbers[-1:]
-        said = f"{m.group('what')} on the cake on plate {plates[0]}" if len(plates) == 1 else \
-            f"{m.group('what')} on the cakes on plates {' and '.join(plates)}"
+        said = f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
+            f", then put a cherry on the cake on plate {p}" for p in plates[1:])
         changes.append((m.group(0), said))
         return said
 
     return _CHERRY_ON_IT.sub(sub, text)
 
 
+_BUILD_IT_THERE = re.compile(r"\b(?:go|drive|head|move)\s+to\s+(?:our\s+)?plate\s+(\d)\s*(?:,|and|then|n)\s*(?:then\s+)?"
+                             r"(build|make|bake)\s+it\b", re.I)
+_LAYERS_OF_A_STACK = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+layers\s+(?:from|at|off|of)\s+(?:the\s+)?\1\s+stack\s+(\d)\b",
+                                re.I)
+
+
+def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
+    def build(m: re.Match[str]) -> str:
+        said = f"{m.group(2)} a cake on plate {m.group(1)}"
+        changes.append((m.group(0), said))
+        return said
+
+    def layers(m: re.Match[str]) -> str:
+        said = f"the {m.group(1).lower()} stack {m.group(2)}"
+        changes.append((m.group(0), said))
+        return said
+
+    return _LAYERS_OF_A_STACK.sub(layers, _BUILD_IT_THERE.sub(build, text))
+
+
 def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
+    text = _spelt_out(text, changes)
     text = _recipes(text, changes)
     text = _same(text, changes)
     text = _cherry_on_it(text, changes)
