@@ -362,10 +362,17 @@ class CollectCherries(RobotAction):
 
 
 class DropCherry(RobotAction):
+    """Drop a cherry on the cake on a plate; with no cake seen there yet (the teammate still building it),
+    wait for one, up to ``BUSY_PATIENCE_S``."""
+
+    BUSY_PATIENCE_S = 45.0  # a teammate's legendary cake: three stacks, a restack and the drive
+
     def plan(self) -> list[Step] | str:
         plate = str(self.get_input("plate"))
         if self.ctx.held_cherries() <= 0:
             return "no cherries held"
+        if not _cake_seen_on(self.ctx, plate):
+            return Busy(f"no cake seen on {plate} yet")
         d = self.place(plate)
         return d if isinstance(d, str) else [d, Act("drop_cherry", (("plate", plate),))]
 
@@ -377,6 +384,15 @@ class FillBasket(RobotAction):
             return "no cherries held"
         d = self.place("basket")
         return d if isinstance(d, str) else [d, Act("fill_basket", (("count", count),))]
+
+
+def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
+    seen = ctx.cakes_seen()
+    if seen is None:
+        return True  # no camera: the mechanism finds out
+    half = float(ctx.field.raw["plate_size_m"]) / 2
+    px, py = ctx.field.position(plate, ctx.team)
+    return any(abs(cx - px) <= half and abs(cy - py) <= half for cx, cy in seen)
 
 
 def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:

@@ -108,6 +108,27 @@ def test_an_open_steal_fails_when_no_cake_is_seen_and_waits_for_a_first_frame():
     assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no cake seen on their plates"]
 
 
+def test_a_cherry_waits_for_the_teammates_cake_to_be_seen_on_the_plate():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries = 3
+    ctx.seen = []  # the camera shows no cake on plate 2 yet
+    tree, _ = robot_tree(ctx, doc('<DropCherry plate="plate_2"/>'))
+    assert tree.tick_once() == "RUNNING" and tree.tick_once() == "RUNNING" and ctx.log == []
+    ctx.seen = [(1.77, 0.23)]  # the teammate put it down
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log == [("goal", (1.775, 0.225)), ("start", "drop_cherry")]
+
+
+def test_a_cherry_for_a_cake_that_never_comes_fails_after_the_patience():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries, ctx.seen = 3, []
+    tree, rec = robot_tree(ctx, doc('<DropCherry plate="plate_2"/>'))
+    assert tree.tick_once() == "RUNNING"
+    ctx.time_left -= 46.0
+    assert tree.tick_once() == "FAILURE"
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no cake seen on plate_2 yet for 45 s"]
+
+
 def test_conditions_read_the_robot_state():
     ctx = FakeRobot()
     ctx.grippers[0] = ["brown", "yellow"]
