@@ -42,10 +42,13 @@ class ChatRunner:
 
     def __init__(self, seed: int = 0, opponents: str = "patrol", team: str = "blue", logs_dir: str = "logs",
                  generate: Generate | None = None, play_out_on_quit: bool = False,
-                 answerer: Answerer | None = None, duration_s: float = 100.0) -> None:
+                 answerer: Answerer | None = None, duration_s: float = 100.0,
+                 clarify: Callable[[str, str], Any] | None = None) -> None:
         self.seed, self.opponents, self.team, self.logs_dir = seed, opponents, team, Path(logs_dir)
         self.duration_s = duration_s  # the rules' 100 s; shorter for smoke tests
         self.generate = generate  # None: the shipped model (commanding.generate_for_match)
+        self.clarify = clarify  # (command, team) -> a Clarification to ask back, or None (llm/clarify.py)
+        self._asked: tuple[str, Any] | None = None  # the command waiting for the answer to our question
         self.play_out_on_quit = play_out_on_quit
         self.session = ChatSession(records=[], sink=None, command_handler=self.command, end_handler=self.end,
                                    answerer=answerer)
@@ -60,6 +63,16 @@ class ChatRunner:
 
     # --- the command path -------------------------------------------------------------------------
     def command(self, text: str) -> str:
+        from .llm.generate import CommandRefused
+
+        if self.clarify is not None:
+            asked = self.clarify(text, self.team)
+            if asked is not None:
+                self._asked = (text, asked)
+                return f"one question first: {asked.question} (answer it, or say 'go on' for my best guess)"
+        return self._command(text)
+
+    def _command(self, text: str) -> str:
         from .llm.generate import CommandRefused
 
         try:
@@ -99,6 +112,12 @@ class ChatRunner:
         return reply
 
     def reply(self, line: str) -> str | None:
+        if self._asked is not None and line.strip():
+            from .llm.clarify import apply_answer
+
+            text, asked = self._asked
+            self._asked = None
+            return "[command] " + self._command(apply_answer(text, asked, line) or text)
         replies = chat([line], self.session)
         return replies[0] if replies else None
 
@@ -173,9 +192,16 @@ class ChatRunner:
 
 def run_chat(stdin: IO[str], stdout: IO[str], seed: int = 0, opponents: str = "patrol", team: str = "blue",
              logs_dir: str = "logs", play_out_on_quit: bool = False, answerer: Answerer | None = None,
-             generate: Generate | None = None) -> int:
+             generate: Generate | None = None, clarify: bool = True) -> int:
+    """The chat loop. ``clarify``: with the shipped model, ask back about an unknown word or place."""
+    ask_back = None
+    if clarify and generate is None:
+        def ask_back(text: str, team: str) -> Any:  # the model loads with the first command, not before
+            from .llm.generate import load_default_model
+
+            return load_default_model().clarification(text, team)
     runner = ChatRunner(seed, opponents, team, logs_dir, generate=generate, play_out_on_quit=play_out_on_quit,
-                        answerer=answerer)
+                        answerer=answerer, clarify=ask_back)
     interactive = stdin.isatty()
     try:
         if interactive:

@@ -164,9 +164,13 @@ def _generator(base_model: str | None, bt_adapter: str | None = None, qa_adapter
 def cmd_generate(args: argparse.Namespace) -> int:
     from .llm.generate import CommandRefused, check_command
 
+    text, asked = args.text, None
     try:
-        check_command(args.text)  # refuse an unusable command before paying for the model
-        g = _generator(args.base_model, args.bt_adapter).generate(args.text, team=args.team)
+        check_command(text)  # refuse an unusable command before paying for the model
+        model = _generator(args.base_model, args.bt_adapter)
+        if not args.no_clarify:
+            text, asked = _clarified(model, text, args.team)
+        g = model.generate(text, team=args.team)
     except CommandRefused as e:
         raise UserError(str(e)) from None
     if args.out:
@@ -176,7 +180,8 @@ def cmd_generate(args: argparse.Namespace) -> int:
             (out / f"{robot}.xml").write_text(xml)
         (out / "team.xml").write_text(g.document)
     if args.json:
-        _print_json({"program": g.program, "tasks": g.tasks, "trees": g.trees, "latency_s": g.latency_s,
+        _print_json({"command": text, "asked": asked, "program": g.program, "tasks": g.tasks, "trees": g.trees,
+                     "latency_s": g.latency_s,
                      "model_id": g.model_id, "base_hash": g.base_hash, "adapter_id": g.adapter_id,
                      "adapter_hash": g.adapter_hash, "decoding": g.decoding})
     elif not args.out:
@@ -186,6 +191,24 @@ def cmd_generate(args: argparse.Namespace) -> int:
         print(f"wrote {', '.join(f'{r}.xml' for r in g.trees)} and team.xml to {args.out} "
               f"({g.latency_s:.2f} s): {g.program}")
     return 0
+
+
+def _clarified(model: Any, text: str, team: str) -> tuple[str, str | None]:
+    """The command after one question back (llm/clarify.py), asked on the terminal; without one (a pipe, a
+    script) the question goes to stderr and the best guess is taken."""
+    from .llm.clarify import apply_answer
+
+    asked = model.clarification(text, team)
+    if asked is None:
+        return text, None
+    if not sys.stdin.isatty():
+        print(f"[clarify] {asked.question} (no terminal to answer: taking the best guess)", file=sys.stderr)
+        return text, asked.question
+    try:
+        answer = input(f"{asked.question} > ")
+    except EOFError:
+        answer = ""
+    return apply_answer(text, asked, answer) or text, asked.question
 
 
 # -- ask / chat -----------------------------------------------------------------------------------
@@ -229,7 +252,8 @@ def cmd_chat(args: argparse.Namespace) -> int:
 
         answerer = answer_from_facts
     return run_chat(sys.stdin, sys.stdout, seed=args.seed, opponents=args.opponents, team=args.team,
-                    logs_dir=args.logs, play_out_on_quit=args.play_out_on_quit, answerer=answerer)
+                    logs_dir=args.logs, play_out_on_quit=args.play_out_on_quit, answerer=answerer,
+                    clarify=not args.no_clarify)
 
 
 # -- replay / sql / view / eval -------------------------------------------------------------------
@@ -473,6 +497,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--base-model", default=None)
     g.add_argument("--bt-adapter", default=None)
     g.add_argument("--json", action="store_true")
+    g.add_argument("--no-clarify", action="store_true",
+                   help="never ask back about an unknown word or place: take the best guess")
     g.set_defaults(func=cmd_generate)
 
     a = sub.add_parser("ask", help="ask a question about a recorded match")
@@ -499,6 +525,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--answerer", default=None, choices=["qa", "reference"],
                    help="who answers questions (default: the qa adapter when the shipped model has one, "
                         "else the reference answerer)")
+    c.add_argument("--no-clarify", action="store_true",
+                   help="never ask back about an unknown word or place: take the best guess")
     c.set_defaults(func=cmd_chat)
 
     r = sub.add_parser("replay", help="re-run consumers or a new adapter over a recorded log")

@@ -134,3 +134,18 @@ def test_quit_leaves_the_chat_as_ctrl_d_does(tmp_path):
 ])
 def test_route_knows_the_end_of_the_match(text, expected):
     assert route(text) == expected
+
+
+def test_an_unknown_word_is_asked_about_and_the_answer_completes_the_order(tmp_path):
+    from llm_mars.llm.clarify import Clarification
+
+    def clarify(text: str, team: str):
+        return Clarification("I don't know the word 'glorbs': what do you mean by it?", "glorbs", "unknown_word") \
+            if "glorbs" in text else None
+
+    chat = runner(tmp_path, clarify=clarify)
+    asked = chat.reply("take the brown glorbs")
+    assert "I don't know the word 'glorbs'" in asked and chat.match is None  # nothing played on a guess
+    done = chat.reply("layers")
+    assert done.startswith("[command] started match run-3-")  # "take the brown layers" was read
+    chat.close()

@@ -155,6 +155,7 @@ class _ReadProgram:
     forced: int
     n_tokens: int
     raw: str
+    confidence: float = 1.0  # the lowest probability of a token the model chose
 
 
 class TreeGenerator:
@@ -281,6 +282,7 @@ class TreeGenerator:
         bitmask = xgr.allocate_token_bitmask(1, self._vocab_size) if matcher is not None else None
         whole = self._whole_words(ebnf) if matcher is not None and self.word_level else None
         eos = self.tok.eos_token_id
+        self.last_probs: list[float] = []
         out = self.model(input_ids=torch.tensor([prompt]), use_cache=True, logits_to_keep=1)
         past = out.cache
         logits = out.logits[0, -1]  # (V,)
@@ -295,6 +297,9 @@ class TreeGenerator:
             if guide is not None:
                 logits = guide.adjust(logits, ids)
             nxt = int(torch.argmax(logits))
+            # The chosen token's probability among those the grammar and the guide left: how sure the model
+            # was where it had a choice (clarify.py asks back when it was not).
+            self.last_probs.append(float(torch.softmax(logits.float(), dim=-1)[nxt]))
             if matcher is not None and not torch.isfinite(logits[nxt]):
                 # A tokenizer without some word the grammar needs (a base built from a small corpus).
                 raise RuntimeError(f"the grammar allows no token of this vocabulary after {self._decode_words(ids)!r}:"
@@ -336,6 +341,14 @@ class TreeGenerator:
             return None
         return program_ebnf(command_values(command, team) if mode == "per_command" else FULL)
 
+    def clarification(self, command: str, team: Team = "blue") -> Any:
+        """The question to ask back about a command before reading it (clarify.py), or None."""
+        from .clarify import clarification
+
+        vocabulary = frozenset(self._id_words) if self.word_level else frozenset()
+        return clarification(command, team, vocabulary) if self.word_level else \
+            clarification(command, team, frozenset(tokenize_words(command)))
+
     def generate(self, command: object, team: Team = "blue") -> Generation:
         """Trees for the command. Raises CommandRefused for input that holds no command."""
         text = check_command(command)
@@ -369,6 +382,8 @@ class TreeGenerator:
                     "format": "task-program-v1", "expansion": "llm_mars.llm.expand",
                     "decompose": self.decoding.decompose, "clauses": self.decoding.clauses, "parts": len(parts), "normalize": self.decoding.normalize}
         extras: dict[str, Any] = {"parts": parts} if len(parts) > 1 else {}
+        extras["confidence"] = min(r.confidence for r in read)
+        extras["parts_confidence"] = [round(r.confidence, 4) for r in read]
         if norm.edits:  # what the model read, in the log beside the operator's own words
             decoding["normalized"] = norm.text
             extras["edits"] = [e.as_dict() for e in norm.edits]
@@ -406,7 +421,8 @@ class TreeGenerator:
             raise CommandRefused(f"the model's program does not parse ({e}): {raw!r}") from None
         if not _THEIR_PLATE.search(text):
             prog = open_steals(prog)
-        return _ReadProgram(prog, ebnf, guide is not None, guide.forced if guide is not None else 0, len(ids) + 1, raw)
+        return _ReadProgram(prog, ebnf, guide is not None, guide.forced if guide is not None else 0, len(ids) + 1, raw,
+                            min(self.last_probs, default=1.0))
 
     def read_query(self, question: str) -> Query:
         """The query the qa adapter reads the question as (greedy, under the query grammar)."""
