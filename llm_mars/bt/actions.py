@@ -14,6 +14,7 @@ simulation and the navigator, tests bind it to a fake.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
@@ -178,9 +179,15 @@ class RobotAction(StatefulActionNode):
 
     # --- lifecycle -----------------------------------------------------------------------------
     BUSY_PATIENCE_S = 20.0
+    # A drive that fails (the goal occupied by a robot, no path past one) is planned again after a pause in
+    # match time, doubled each time: robots move, and a blocked spot is often free a second later.
+    NAV_RETRIES = 0
+    NAV_BACKOFF_S = 1.0
 
     def on_start(self) -> str:
         self._busy_since_left: float | None = None
+        self._nav_failures = 0
+        self._retry_at_left: float | None = None
         return self._start()
 
     def _start(self) -> str:
@@ -203,6 +210,11 @@ class RobotAction(StatefulActionNode):
         return self._advance()
 
     def on_running(self) -> str:
+        if self._retry_at_left is not None:  # a drive failed: plan again once the pause is over
+            if self.ctx.time_left_s() > self._retry_at_left:
+                return RUNNING
+            self._retry_at_left = None
+            return self._start()
         if self._busy_since_left is not None and not self._steps:  # still waiting for a teammate
             return self._start()
         return self._advance()
@@ -226,7 +238,15 @@ class RobotAction(StatefulActionNode):
                     return RUNNING
                 if status != "arrived":
                     self.ctx.stop()
-                    return self._end(FAILURE, why or "navigation failed")
+                    pause = self.NAV_BACKOFF_S * 2 ** self._nav_failures
+                    if self._nav_failures < self.NAV_RETRIES and self.ctx.time_left_s() > pause:
+                        self._nav_failures += 1
+                        self._retry_at_left = self.ctx.time_left_s() - pause
+                        self._release()  # a re-plan may choose another spot or element
+                        self._steps, self._i = [], 0
+                        return RUNNING
+                    tries = f" ({self._nav_failures + 1} tries)" if self._nav_failures else ""
+                    return self._end(FAILURE, (why or "navigation failed") + tries)
             else:
                 if self._handle is None:
                     self._handle = self.ctx.start_action(step.name, dict(step.params))
@@ -242,6 +262,7 @@ class RobotAction(StatefulActionNode):
                 if self._i < self._planned:
                     self._done_reason = last_reason
                 if self._i == len(self._steps) - 1:
+                    self._last_reason = last_reason
                     self._steps += self.follow_up()
                 if self._i == len(self._steps) - 1:
                     self._i += 1
@@ -253,6 +274,8 @@ class RobotAction(StatefulActionNode):
 # --- the actions ---------------------------------------------------------------------------------
 
 class GoTo(RobotAction):
+    NAV_RETRIES = 3
+
     def plan(self) -> list[Step] | str:
         d = self.place(str(self.get_input("place")))
         return d if isinstance(d, str) else [d]
@@ -317,6 +340,8 @@ class Restack(RobotAction):
 
 
 class PlaceCake(RobotAction):
+    NAV_RETRIES = 3
+
     def plan(self) -> list[Step] | str:
         plate = str(self.get_input("plate"))
         if _layer_count(self.ctx) == 0:
@@ -366,6 +391,7 @@ class DropCherry(RobotAction):
     wait for one, up to ``BUSY_PATIENCE_S``."""
 
     BUSY_PATIENCE_S = 45.0  # a teammate's legendary cake: three stacks, a restack and the drive
+    NAV_RETRIES = 3
 
     def plan(self) -> list[Step] | str:
         plate = str(self.get_input("plate"))
@@ -378,8 +404,43 @@ class DropCherry(RobotAction):
 
 
 class FillBasket(RobotAction):
+    """Put the held cherries in the basket. With a ``count`` to reach, cherries that missed the basket (the
+    mechanism reports "8 of 10 in the basket") are made up for: another trip to a support and back, at most
+    ``TRIPS`` times, while a support the teammate has not claimed has cherries."""
+
+    NAV_RETRIES = 3
+    TRIPS = 2
+
+    def follow_up(self) -> list[Step]:
+        m = re.match(r"(\d+) of \d+ in the basket", self._last_reason or "")
+        self._in_basket += int(m.group(1)) if m else 0
+        short = self._count - self._in_basket
+        if self._count <= 0 or short <= 0 or self._trips >= self.TRIPS:
+            return []
+        me = self.ctx.robot
+        supports = [s for s in sorted(self.ctx.field.supports)
+                    if self.ctx.support_remaining(s) > 0 and self.ctx.claimed_by(s) in (None, me)]
+        if not supports:
+            return []
+        bx, by = self.ctx.field.position("basket", self.ctx.team)
+        near = min(supports, key=lambda s: math.dist(self.ctx.field.position(s, self.ctx.team), (bx, by)))
+        to_support, to_basket = self.place(near), self.place("basket")
+        if isinstance(to_support, str) or isinstance(to_basket, str):
+            return []
+        self._trips += 1
+        take = min(int(self.ctx.field.robot["cherry_capacity"]), short + 1)  # one more: another may miss
+        return [to_support, Act("collect_cherries", (("support", near), ("count", take))), to_basket,
+                Act("fill_basket", (("count", 0),))]
+
+    def success_reason(self, last: str | None) -> str | None:
+        if self._trips == 0:
+            return last
+        return f"{self._in_basket} of {self._count} in the basket ({self._trips} more " \
+               f"{'trip' if self._trips == 1 else 'trips'})"
+
     def plan(self) -> list[Step] | str:
         count = int(self.get_input("count"))
+        self._count, self._in_basket, self._trips = count, 0, 0
         if self.ctx.held_cherries() <= 0:
             return "no cherries held"
         d = self.place("basket")
@@ -455,6 +516,8 @@ class ReturnHome(RobotAction):
     """Drive to a free parking spot in the home zone: one a teammate has not claimed, and far
     enough from the spots teammates claimed that both robots fit (the end zone counts only then).
     The spot stays claimed after arriving: the robot is parked there."""
+
+    NAV_RETRIES = 4
 
     def plan(self) -> list[Step] | str:
         spots = home_spots(self.ctx.field, self.ctx.team)

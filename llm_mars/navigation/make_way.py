@@ -169,12 +169,31 @@ class MakeWay:
                 y.phase = "returning"
                 ctx.navigate_to(y.origin[0], y.origin[1], y.origin[2])
             elif goal_clear and other_done:
+                spot = self._home_spot(ctx, origin, other.pose()[:2])
+                if spot is not None:  # it stood in its end zone: park on the spot the teammate left free
+                    y.origin, y.phase = (spot[0], spot[1], y.origin[2]), "returning"
+                    ctx.navigate_to(spot[0], spot[1], y.origin[2])
+                    return
                 self._yields.pop(robot)
                 self._event(robot, t_ns, "succeeded", f"{y.for_robot} ended its tree on that spot", y)
         elif y.phase == "returning" and status == "arrived":
             self._yields.pop(robot)
             ctx.stop()
             self._event(robot, t_ns, "succeeded", "back where it stood", y)
+
+    def _home_spot(self, ctx: SimRobotContext, origin: Point, teammate: Point) -> Point | None:
+        """When ``origin`` is in the robot's home zone: the zone's parking spot that fits beside the teammate
+        standing there (the end zone counts only with both robots in), else None."""
+        from ..bt.actions import HOME_SPOT_SPACING_M, home_spots
+
+        hx, hy = ctx.field.position("home", ctx.team)
+        half = float(ctx.field.raw["plate_size_m"]) / 2
+        if abs(origin[0] - hx) > half or abs(origin[1] - hy) > half:
+            return None
+        for _, x, y in home_spots(ctx.field, ctx.team):
+            if _dist((x, y), teammate) >= HOME_SPOT_SPACING_M and _dist((x, y), origin) > 0.05:
+                return (x, y)
+        return None
 
     def _event(self, robot: str, t_ns: int, phase: str, reason: str | None, y: _Yield,
                spot: Point | None = None) -> None:

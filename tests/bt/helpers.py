@@ -138,6 +138,8 @@ class FakeRobot:
         self.cherries = 0
         self.cakes: dict[str, int] = {}
         self.seen: list[tuple[float, float]] | None = None  # cakes_seen(): what the camera shows
+        self.basket = 0  # cherries in our basket
+        self.basket_misses = 0  # cherries that will miss the basket, first come
         self._goal: tuple[float, float, float | None] | None = None
         self._drive_left = 0
         self._handle: FakeHandle | None = None
@@ -208,7 +210,12 @@ class FakeRobot:
         elif h.name == "drop_cherry":
             self.cherries -= 1
         elif h.name == "fill_basket":
-            self.cherries = 0
+            n = self.cherries if not int(p.get("count", 0)) else min(self.cherries, int(p["count"]))
+            missed = min(n, self.basket_misses)  # the first deliveries' misses, as the mechanism reports them
+            self.basket_misses -= missed
+            self.basket += n - missed
+            h.reason = f"{n - missed} of {n} in the basket"
+            self.cherries -= n
 
     def held_layers(self) -> list[list[str]]:
         return [list(g) for g in self.grippers]

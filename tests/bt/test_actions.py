@@ -38,9 +38,26 @@ def test_mechanism_and_navigation_failures_give_their_reasons():
     assert run_robot(ctx, tree)[0] == "FAILURE"
     assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["a layer slipped"]
     ctx = FakeRobot(fail_drive="blocked by opponent_1")
-    tree, rec = robot_tree(ctx, doc('<GoTo place="center"/>'))
+    tree, rec = robot_tree(ctx, doc('<TakeStack stack="stack_pink_3"/>'))
     assert run_robot(ctx, tree)[0] == "FAILURE"
     assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["blocked by opponent_1"]
+
+
+def test_a_blocked_drive_is_planned_again_after_pauses_in_match_time_then_fails_with_its_reason():
+    ctx = FakeRobot(fail_drive="goal occupied by robot at (1.00, 1.50)")
+    tree, rec = robot_tree(ctx, doc('<GoTo place="center"/>'))
+    statuses, goals = [], 0
+    for _ in range(40):  # 0.5 s of match time a tick: pauses of 1, 2 and 4 s between the four tries
+        statuses.append(tree.tick_once())
+        ctx.step()
+        ctx.time_left -= 0.5
+        if statuses[-1] != "RUNNING":
+            break
+    assert statuses[-1] == "FAILURE"
+    assert sum(1 for kind, _ in ctx.log if kind == "goal") == 4
+    assert 14 <= len(statuses) <= 20  # 1 + 2 + 4 s of pauses at 0.5 s a tick, and the drives
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == [
+        "goal occupied by robot at (1.00, 1.50) (4 tries)"]
 
 
 def test_a_teammate_cannot_take_a_claimed_stack():
@@ -240,3 +257,21 @@ def test_it_gives_up_when_the_support_stays_claimed():
     assert tree.tick_once() == "FAILURE"
     assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == [
         "support_south is claimed by black_samurai for 20 s"]
+
+
+def test_cherries_that_missed_the_basket_are_made_up_for_with_another_trip():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries, ctx.basket_misses = 10, 2  # two of the ten miss the basket
+    tree, rec = robot_tree(ctx, doc('<FillBasket count="10"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.basket == 11  # 8, then 3 (one more than short: another might have missed)
+    assert [a for kind, a in ctx.log if kind == "start"] == ["fill_basket", "collect_cherries", "fill_basket"]
+    assert [t.reason for t in rec.transitions if t.status == "SUCCESS"] == ["11 of 10 in the basket (1 more trip)"]
+
+
+def test_all_cherries_in_the_basket_need_no_other_trip():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries = 6
+    tree, _ = robot_tree(ctx, doc('<FillBasket count="6"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.basket == 6 and [a for kind, a in ctx.log if kind == "start"] == ["fill_basket"]

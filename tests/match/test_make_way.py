@@ -50,11 +50,15 @@ def test_it_comes_back_where_it_stood_once_the_spot_is_free(onto_the_shoguns_sta
 
 
 def test_a_robot_still_running_its_tree_is_not_moved():
-    # Orange Shogun waits on plate 3 inside its own tree: it is busy, so it stays; the samurai gives up.
+    # Orange Shogun waits on plate 3 inside its own tree: it is busy, so it stays while it waits; the
+    # samurai's drive to the plate is planned again after pauses, and once the wait is over the shogun
+    # makes way and the cake goes down.
     sink = play({"black_samurai": tree("black_samurai", '<TakeLayers color="brown"/><PlaceCake plate="plate_3"/>'),
                  "orange_shogun": tree("orange_shogun", '<Wait seconds="12"/>')})
-    assert outcomes(sink, "orange_shogun", "make_way") == []
-    assert not [e for e in outcomes(sink, "black_samurai", "place_cake") if e.phase == "succeeded"]
+    moves = outcomes(sink, "orange_shogun", "make_way")
+    assert moves and all(e.t_ns >= 12_000_000_000 for e in moves)
+    placed = [e for e in outcomes(sink, "black_samurai", "place_cake") if e.phase == "succeeded"]
+    assert placed and placed[0].t_ns > moves[0].t_ns
 
 
 def test_two_robots_parking_at_home_do_not_make_way_for_each_other():
