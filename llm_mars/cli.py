@@ -354,6 +354,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
         return _eval_qa(args)
     args.out = args.out or "out/eval"
     bench = args.bench or str(shipped_bench_path())
+    if args.noise is not None:
+        bench = str(_noisy_bench(bench, args.noise, Path(args.out)))
     try:
         if args.logs:
             summary = regrade_logs(args.logs, bench, out_dir=args.out, test_set=args.test_set)
@@ -376,6 +378,22 @@ def cmd_eval(args: argparse.Namespace) -> int:
         print((Path(args.out) / "report.md").read_text())
         print(f"report: {Path(args.out) / 'report.md'}, plot: {Path(args.out) / 'accuracy.png'}")
     return 0
+
+
+def _noisy_bench(bench: str, seed: int, out: Path) -> Path:
+    """The benchmark with one typo in each content word of every command (eval/noise.py), beside the report."""
+    from .eval.noise import noisy
+
+    out.mkdir(parents=True, exist_ok=True)
+    lines = Path(bench).read_text().splitlines()
+    rows = []
+    for i, line in enumerate(line for line in lines if line.strip()):
+        item = json.loads(line)
+        item["command"] = noisy(item["command"], seed, i)
+        rows.append(json.dumps(item, ensure_ascii=False))
+    path = out / f"{Path(bench).stem}.noise{seed}.jsonl"
+    path.write_text("\n".join(rows) + "\n")
+    return path
 
 
 def _eval_qa(args: argparse.Namespace) -> int:
@@ -554,6 +572,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("eval", help="grade trees on a benchmark (by executing them)")
     e.add_argument("--bench", required=False, default=None)
+    e.add_argument("--noise", type=int, default=None, metavar="SEED",
+                   help="one seeded typo in each content word of every command (written beside the report)")
     e.add_argument("--trees", default=None)
     e.add_argument("--logs", default=None)
     e.add_argument("--out", default=None, help="report folder (default out/eval, with --qa out/eval-qa)")

@@ -84,6 +84,7 @@ class Lexicon:
     aliases: tuple[tuple[str, str], ...]  # (phrase, replacement), longest phrase first
     targets: tuple[str, ...]  # the words a misspelt word may become
     known: frozenset[str]  # words never corrected (the targets, the keep list), beside common English
+    task_words: tuple[str, ...] = ()  # the command check's task words (generate.DOMAIN_WORDS) of 4+ letters
 
 
 def load_lexicon(path: Path = _DATA) -> Lexicon:
@@ -102,7 +103,7 @@ def load_lexicon(path: Path = _DATA) -> Lexicon:
     targets = sorted(set(DOMAIN_WORDS) | {w.lower() for w in data.get("words", [])} | one_word)
     known = frozenset(targets) | frozenset(w.lower() for w in data.get("keep", [])) | frozenset(_UNITS) | frozenset(_TENS)
     ordered = tuple(sorted(((k.lower(), v) for k, v in aliases.items()), key=lambda kv: (-len(kv[0]), kv[0])))
-    return Lexicon(ordered, tuple(targets), known)
+    return Lexicon(ordered, tuple(targets), known, tuple(sorted(w for w in DOMAIN_WORDS if len(w) >= 4)))
 
 
 @lru_cache(maxsize=4)
@@ -127,13 +128,33 @@ def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str
     return text
 
 
-def correct_word(word: str, lex: Lexicon) -> str | None:
-    """The lexicon word a misspelt word stands for, or None (known, too short, none close, or a tie)."""
+# Before a number, a word is one of these, even when the typo made it English ("plat 3", "plage 2", "walt 5").
+_BEFORE_A_NUMBER = ("plate", "plates", "stack", "stacks", "waypoint", "wait", "announce", "estimate")
+# Three-letter typos of task words ("hme", "cae", "gra"), when no English word: corrected to task words only.
+RARE_ZIPF = 2.5
+
+
+def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | None:
+    """The lexicon word a misspelt word stands for, or None (known, too short, none close, or a tie).
+    ``before_number``: the word stands before a number, where only the words that name one are candidates."""
     low = word.lower()
-    if len(low) < 4 or low in lex.known or zipf_frequency(low, "en") >= COMMON_ZIPF:
+    if before_number and low not in _BEFORE_A_NUMBER and len(low) >= 3:
+        found = extract(low, _BEFORE_A_NUMBER, scorer=OSA.distance, score_cutoff=1, limit=None)
+        found = [w for w, _, _ in found if w[0] == low[0]]
+        if len(found) == 1:
+            return found[0]
+    if low in lex.known:
         return None
-    limit = 1 if len(low) <= 6 else 2
-    found = extract(low, lex.targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
+    if len(low) == 3:
+        if zipf_frequency(low, "en") >= RARE_ZIPF:
+            return None
+        targets: tuple[str, ...] | list[str] = lex.task_words
+        limit = 1
+    elif len(low) < 3 or zipf_frequency(low, "en") >= COMMON_ZIPF:
+        return None
+    else:
+        targets, limit = lex.targets, (1 if len(low) <= 5 else 2)
+    found = extract(low, targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
     if not found:
         return None
     # A typo rarely hits the first letter (or it swaps the first two): "your" is not "four", nor "wear"
@@ -152,7 +173,7 @@ def correct_word(word: str, lex: Lexicon) -> str | None:
 
 def _correct_spelling(text: str, lex: Lexicon, edits: list[Edit]) -> str:
     def sub(m: re.Match[str]) -> str:
-        fixed = correct_word(m.group(0), lex)
+        fixed = correct_word(m.group(0), lex, before_number=bool(re.match(r"\s*#?\s*\d", text[m.end():])))
         if fixed is None:
             return m.group(0)
         edits.append(Edit("spelling", m.group(0), fixed))
