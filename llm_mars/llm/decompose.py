@@ -49,7 +49,7 @@ _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
 _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|the\s+plates|plates|"
                          r"his|her|its|their|samurai'?s|shogun'?s)\b|\b(?:each|both)\s+(?:cake|plate)s?\b", re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
-_BEFORE_THAT = re.compile(r"^(?:but\s+)?before that\b", re.I)
+_BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before that|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
 _QUESTION = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|what|what's|whats|where|why|when|who|"
@@ -145,7 +145,7 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
 _ROBOT_SAID = r"(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|bs|os|the black robot|the orange robot)"
 _CLAUSE_CUT = re.compile(
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
-    rf"when done|followed by|but first|but before that|before that|and at the end|at the end)\b[\s,:]*|"
+    rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
     rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
     re.I)
@@ -158,6 +158,7 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been)\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
 _THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:the\s+other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
+_ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){_ROBOT_SAID}\s*$", re.I)
 _ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{_ROBOT_SAID}\s*[,:]?\s*$", re.I)
 _POSSESSIVE = re.compile(rf"\b{_ROBOT_SAID}(?:'s|s)\b", re.I)
 _FIRST = re.compile(r"^\s*(?:but\s+)?(?:first|before that|but before that)\b", re.I)
@@ -179,6 +180,9 @@ def _cut(part: str) -> list[tuple[str, str]]:
     for m in _CLAUSE_CUT.finditer(part):
         if m.start() <= pos and pieces:
             continue
+        if _ROBOT_PAIR.search(part[pos:m.start()]) and re.match(rf"\s*(?:and|n|&)\s+{_ROBOT_SAID}\b", m.group(0) +
+                                                                 part[m.end():m.end() + 20], re.I):
+            continue  # "samurai and shogun, ...": both robots, one order
         pieces.append((cue, part[pos:m.start()]))
         cue, pos = m.group(0).strip(" ,;:"), m.end()
     pieces.append((cue, part[pos:]))

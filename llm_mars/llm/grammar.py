@@ -234,6 +234,9 @@ _BUILD_UNLESS_STEAL = re.compile(r"\b(?:take|takes|drop|drops|put|puts|bring|bri
                                  r"\bcakes?\s+(?:on|at|onto|to)\s+(?:our\s+)?plate\b|\bthe\s+c\w{1,4}\s+(?:on|at)\b")
 _STEALING = re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*|"
                        r"\b(?:their|theirs|there|opponents?'?s?|enemy|other team'?s?)\s+(?:\w+\s+)?(?:cakes?|plates?)\b")
+# "put a cherry on the cake on plate 2", "drop one on the cake there": a cake that stands, not one to build.
+_CHERRY_ON = re.compile(r"\b(?:cherr\w*|one|it)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?the\s+(?:\w+\s+)?cakes?"
+                        r"(?:\s+(?:on|at)\s+(?:our\s+)?plate(?:\s+\d)?)?\b")
 _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
     "retry": re.compile(r"\b(?:retry\w*|again|tries|try|attempts?|times|until|keep|persist\w*|twice|thrice|"
                         r"insist\w*|repeat\w*)\b"),
@@ -255,7 +258,8 @@ def task_types(command: str) -> tuple[frozenset[str], frozenset[str]]:
 
     low = " ".join(tokenize_words(command.replace("_", " ")) + ["|"] +
                    tokenize_words(normalize_command(command).text.replace("_", " ")))
-    build = bool(_BUILD_UNLESS_STEAL.search(low)) and not _STEALING.search(low)
+    rest = _CHERRY_ON.sub(" ", low)  # "a cherry on the cake on plate 2" names a cake that stands
+    build = bool(_BUILD_UNLESS_STEAL.search(rest)) and not _STEALING.search(rest)
     return (_ALWAYS | frozenset(t for t, words in _TYPE_WORDS.items() if words.search(low)) |
             (frozenset({"build_cake"}) if build else frozenset()),
             frozenset(w for w, words in _WRAPPER_WORDS.items() if words.search(low)))

@@ -129,6 +129,11 @@ _LAYERS_OF_A_STACK = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+layers\s+(?
                                 re.I)
 
 
+# "collect ten cherries, put nine in the basket and the last one on the cake": a cherry.
+_ONE_CHERRY = re.compile(r"\b(put|drop|place|stick|add|set)\s+(?:the\s+last\s+one|the\s+other\s+one|one|the\s+last)\s+"
+                         r"(on|onto|atop)\b", re.I)
+
+
 def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     def build(m: re.Match[str]) -> str:
         said = f"{m.group(2)} a cake on plate {m.group(1)}"
@@ -140,7 +145,15 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
         changes.append((m.group(0), said))
         return said
 
-    return _LAYERS_OF_A_STACK.sub(layers, _BUILD_IT_THERE.sub(build, text))
+    def cherry(m: re.Match[str]) -> str:
+        if not re.search(r"\bcherr", text[:m.start()], re.I):
+            return m.group(0)
+        said = f"{m.group(1)} a cherry {m.group(2)}"
+        changes.append((m.group(0), said))
+        return said
+
+    text = _LAYERS_OF_A_STACK.sub(layers, _BUILD_IT_THERE.sub(build, text))
+    return _ONE_CHERRY.sub(cherry, text)
 
 
 def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
