@@ -198,11 +198,12 @@ class MatchRunner:
         perceived = _Perceived({r: sim.truth_pose(r) for r in OUR_ROBOTS})  # the known start pose, nothing later
         radius = float(sim.field.robot["radius_m"])
         contexts = {}
+        team_cakes: list[str] = []  # plates our robots put a cake on: the team's memory
         for i, robot in enumerate(OUR_ROBOTS):
             nav = Navigator(self.nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
             contexts[robot] = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
                                               (lambda r=robot: perceived.others(r, sim.now_ns, radius)),
-                                              lambda: perceived.cakes)
+                                              lambda: perceived.cakes, team_cakes)
         built = _build_trees(trees, contexts, sim)
 
         self.sim, self._contexts = sim, contexts

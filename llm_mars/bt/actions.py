@@ -91,6 +91,13 @@ class RobotContext(Protocol):
         """Field positions of the cakes the overhead camera saw in its last frame (None: no frame yet)."""
         ...
 
+    def cakes_placed(self) -> list[str]:
+        """The plates our robots put a cake on (the team's memory: a robot standing over its cake hides it
+        from the camera)."""
+        ...
+
+    def remember_cake(self, plate: str) -> None: ...
+
 
 class TeamClaims:
     """The team blackboard for claims, shared by the team's robot contexts (when no sim provides one)."""
@@ -259,6 +266,8 @@ class RobotAction(StatefulActionNode):
                         return self._end(SUCCESS, self.success_reason(self._done_reason))
                     return self._end(FAILURE, h.reason or f"{step.name} {h.status}")
                 last_reason = h.reason
+                if step.name == "place_cake":
+                    self.ctx.remember_cake(str(dict(step.params)["plate"]))
                 if self._i < self._planned:
                     self._done_reason = last_reason
                 if self._i == len(self._steps) - 1:
@@ -448,6 +457,9 @@ class FillBasket(RobotAction):
 
 
 def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
+    """A cake on the plate, as the robots know it: the camera shows one there, or one of ours put it there."""
+    if plate in ctx.cakes_placed():
+        return True
     seen = ctx.cakes_seen()
     if seen is None:
         return True  # no camera: the mechanism finds out
@@ -494,12 +506,13 @@ class StealCake(RobotAction):
 
 # Parking spots in the home plate's square (0.45 m), as offsets (toward the nearer x border, toward
 # the nearer y border) from the plate's centre, in order of preference. The end zone needs BOTH
-# robots in, and two 0.3 m robots do not fit on the centre: A (deep in the corner, 3.5 cm from both
-# borders) pairs with B (the opposite corner of the square, 0.354 m away), C with D. A comes first
+# robots in, and two 0.3 m robots do not fit on the centre: A (deep in the corner, 2.5 cm from both
+# borders) pairs with B (the opposite corner of the square, 0.354 m away, 2.5 cm inside its edges: the
+# navigator stops within 2 cm of a goal), C with D. A comes first
 # as it leaves the nearby stack (stack_pink_3 / stack_pink_4) reachable for a teammate still at work.
 HOME_SPOTS: tuple[tuple[str, float, float], ...] = (
-    ("home_spot_a", 0.04, 0.04), ("home_spot_b", -0.21, -0.21),
-    ("home_spot_c", -0.21, 0.04), ("home_spot_d", 0.04, -0.21),
+    ("home_spot_a", 0.05, 0.05), ("home_spot_b", -0.20, -0.20),
+    ("home_spot_c", -0.20, 0.05), ("home_spot_d", 0.05, -0.20),
 )
 HOME_SPOT_SPACING_M = 0.35  # two parked robots' centres at least this far apart (navigator goal margin)
 

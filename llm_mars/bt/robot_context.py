@@ -23,7 +23,8 @@ TICK_PERIOD_NS = 100_000_000  # trees tick at 10 Hz
 class SimRobotContext:
     def __init__(self, sim: Simulation, robot: str, navigator: Navigator, pose_fn: Callable[[], Pose],
                  others_fn: Callable[[], list[tuple[float, float, float]]],
-                 cakes_fn: Callable[[], list[tuple[float, float]] | None] = lambda: None) -> None:
+                 cakes_fn: Callable[[], list[tuple[float, float]] | None] = lambda: None,
+                 team_cakes: list[str] | None = None) -> None:
         self.sim = sim
         self.robot = robot
         self.team = sim.team
@@ -32,6 +33,7 @@ class SimRobotContext:
         self._pose_fn = pose_fn
         self._others_fn = others_fn
         self._cakes_fn = cakes_fn
+        self._team_cakes = team_cakes if team_cakes is not None else []  # shared by the team's contexts
         self._goal: tuple[float, float, float | None] | None = None
         self._nav: tuple[str, str | None] = ("running", None)
 
@@ -122,3 +124,9 @@ class SimRobotContext:
 
     def cakes_seen(self) -> list[tuple[float, float]] | None:
         return self._cakes_fn()
+
+    def cakes_placed(self) -> list[str]:
+        return list(self._team_cakes)
+
+    def remember_cake(self, plate: str) -> None:
+        self._team_cakes.append(plate)

@@ -99,14 +99,26 @@ class MakeWay:
 
     # ---- inside --------------------------------------------------------------------------------------
     def _blocked_teammate(self, robot: str, at: Point) -> tuple[str, Point] | None:
-        """A teammate driving to a goal that ``at`` blocks, and that goal."""
+        """A teammate driving to a goal that ``at`` blocks, and that goal. A robot parked on one of the end
+        zone's spots blocks no teammate heading for another one: the spots are laid out for two robots,
+        and their spacing is within the estimates' noise of the blocking radius."""
         for other, octx in self.contexts.items():
             if other == robot:
                 continue
             goal = octx.active_goal
             if goal is not None and _dist(at, goal) < self.config.block_radius_m:
+                if self._parked_beside(self.contexts[robot], at, goal):
+                    continue
                 return other, goal
         return None
+
+    def _parked_beside(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
+        from ..bt.actions import home_spots
+
+        spots = [(x, y) for _, x, y in home_spots(ctx.field, ctx.team)]
+        near = [i for i, p in enumerate(spots) if _dist(p, at) <= 0.05]
+        aimed = [i for i, p in enumerate(spots) if _dist(p, goal) <= 0.01]
+        return bool(near) and bool(aimed) and near[0] != aimed[0]
 
     def _maybe_start(self, robot: str, ctx: SimRobotContext, t_ns: int, origin: Pose | None = None) -> None:
         """Leave for a yield spot if this robot blocks a teammate's goal (``origin``: a yield already under

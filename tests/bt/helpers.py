@@ -139,6 +139,7 @@ class FakeRobot:
         self.cakes: dict[str, int] = {}
         self.seen: list[tuple[float, float]] | None = None  # cakes_seen(): what the camera shows
         self.basket = 0  # cherries in our basket
+        self.placed: list[str] = []  # remember_cake()
         self.basket_misses = 0  # cherries that will miss the basket, first come
         self._goal: tuple[float, float, float | None] | None = None
         self._drive_left = 0
@@ -249,6 +250,12 @@ class FakeRobot:
 
     def cakes_seen(self) -> list[tuple[float, float]] | None:
         return self.seen
+
+    def cakes_placed(self) -> list[str]:
+        return list(self.placed)
+
+    def remember_cake(self, plate: str) -> None:
+        self.placed.append(plate)
 
 
 def robot_tree(ctx: FakeRobot, text: str, tree_id: str | None = None) -> tuple[Tree, TransitionRecorder]:

@@ -178,12 +178,12 @@ def test_two_robots_returning_home_park_on_separate_spots_that_both_fit_the_zone
     ta, _ = robot_tree(a, doc("<ReturnHome/>"))
     tb, _ = robot_tree(b, doc("<ReturnHome/>"))
     assert run_robot(a, ta)[0] == "SUCCESS" and run_robot(b, tb)[0] == "SUCCESS"
-    assert a.xy == pytest.approx((0.185, 2.815)) and b.xy == pytest.approx((0.435, 2.565))
+    assert a.xy == pytest.approx((0.175, 2.825)) and b.xy == pytest.approx((0.425, 2.575))
     dist = ((a.xy[0] - b.xy[0]) ** 2 + (a.xy[1] - b.xy[1]) ** 2) ** 0.5
     assert dist >= 0.35  # both fit, with room for the navigator
     for r in (a, b):
         assert in_home_zone(a.field, "blue", *r.xy)
-        assert abs(r.xy[0] - 0.225) <= 0.225 and abs(r.xy[1] - 2.775) <= 0.225  # on the plate's square
+        assert abs(r.xy[0] - 0.225) <= 0.2 + 1e-9 and abs(r.xy[1] - 2.775) <= 0.2 + 1e-9  # 2.5 cm inside the square: the navigator stops within 2 cm
     # the spots stay claimed once parked; green's are mirrored about x = 1
     assert {claims.claimed_by("home_spot_a"), claims.claimed_by("home_spot_b")} == {"black_samurai", "orange_shogun"}
     green = home_spots(a.field, "green")
@@ -275,3 +275,14 @@ def test_all_cherries_in_the_basket_need_no_other_trip():
     tree, _ = robot_tree(ctx, doc('<FillBasket count="6"/>'))
     assert run_robot(ctx, tree)[0] == "SUCCESS"
     assert ctx.basket == 6 and [a for kind, a in ctx.log if kind == "start"] == ["fill_basket"]
+
+
+def test_a_cake_the_robot_put_down_itself_needs_no_camera_to_take_a_cherry():
+    # Standing over its own cake, the robot hides it from the camera: it remembers putting it there.
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.grippers[0] = ["brown"] * 3
+    ctx.cherries, ctx.seen = 3, []
+    tree, _ = robot_tree(ctx, doc('<Sequence><PlaceCake plate="plate_2"/><DropCherry plate="plate_2"/></Sequence>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert [a for kind, a in ctx.log if kind == "start"] == ["place_cake", "drop_cherry"]
+    assert ctx.placed == ["plate_2"]
