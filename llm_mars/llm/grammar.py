@@ -243,7 +243,9 @@ _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
     # Not "or" or "else" alone ("everyone else is busy", "one or two").
     "fallback": re.compile(r"\b(?:if|fails?|failing|failed|otherwise|instead|cant|can't|cannot|unable|fallback|"
                            r"falling back|backup|alternativ\w*|or else|if not)\b|,\s*else\b"),
-    "if_time_left": re.compile(r"\b(?:time|left|remain\w*|enough|spare)\b"),
+    # Time left in the match, not "the top-left corner".
+    "if_time_left": re.compile(r"\b(?:seconds?|secs?|s|more|time)\s+(?:are\s+|is\s+)?(?:left|remain\w*)\b|"
+                               r"\bremain\w*|\bof time\b|\benough time\b|\btime left\b|\bspare\b"),
 }
 
 

@@ -99,7 +99,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 # "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
 # ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
-                           r"(?P<it>it|them|each of them|both of them|top|that(?:\s+same)?\s+cake|the same cake|"
+                           r"(?P<it>it|them|each of them|both of them|each|both|all of them|top|that(?:\s+same)?\s+cake|the same cake|"
                            r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes|"
                            r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?|(?:his|her|ur|your|its) (?:own )?cakes?)"
                            r"(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
@@ -113,7 +113,11 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if not lists:
             return m.group(0)
         numbers = re.findall(r"\d", lists[-1].group(1))
-        every = re.search(r"each|both|them", m.group("it"), re.I)
+        every = re.search(r"each|both|them|all", m.group("it"), re.I)
+        if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
+            start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
+            numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
+                                         for n in re.findall(r"\d", lst.group(1))))
         plates = numbers if every else numbers[-1:]
         said = f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
             f", then put a cherry on the cake on plate {p}" for p in plates[1:])
