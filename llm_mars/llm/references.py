@@ -117,7 +117,7 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
             start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
             numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
-                                         for n in re.findall(r"\d", lst.group(1))))
+                                         for n in re.findall(r"\d", lst.group(1)))) or numbers
         plates = numbers if every else numbers[-1:]
         said = f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
             f", then put a cherry on the cake on plate {p}" for p in plates[1:])

@@ -98,3 +98,8 @@ def test_normalising_twice_changes_nothing_more() -> None:
     said = "ok so samuri pls fill teh baskit, ten cherrys. shogn goto the middle of the field"
     once = normalize_command(said).text
     assert normalize_command(once).text == once
+
+
+def test_a_cherry_on_each_after_a_plate_said_in_an_earlier_sentence_names_that_plate() -> None:
+    text, _ = resolve_references("Build a cake on plate 3. Then put a cherry on each.")
+    assert text == "Build a cake on plate 3. Then put a cherry on the cake on plate 3."
