@@ -63,8 +63,6 @@ class ChatRunner:
 
     # --- the command path -------------------------------------------------------------------------
     def command(self, text: str) -> str:
-        from .llm.generate import CommandRefused
-
         if self.clarify is not None:
             asked = self.clarify(text, self.team)
             if asked is not None:
@@ -194,14 +192,13 @@ def run_chat(stdin: IO[str], stdout: IO[str], seed: int = 0, opponents: str = "p
              logs_dir: str = "logs", play_out_on_quit: bool = False, answerer: Answerer | None = None,
              generate: Generate | None = None, clarify: bool = True) -> int:
     """The chat loop. ``clarify``: with the shipped model, ask back about an unknown word or place."""
-    ask_back = None
-    if clarify and generate is None:
-        def ask_back(text: str, team: str) -> Any:  # the model loads with the first command, not before
-            from .llm.generate import load_default_model
+    def ask_back(text: str, team: str) -> Any:  # the model loads with the first command, not before
+        from .llm.generate import load_default_model
 
-            return load_default_model().clarification(text, team)
+        return load_default_model().clarification(text, team)
+
     runner = ChatRunner(seed, opponents, team, logs_dir, generate=generate, play_out_on_quit=play_out_on_quit,
-                        answerer=answerer, clarify=ask_back)
+                        answerer=answerer, clarify=ask_back if clarify and generate is None else None)
     interactive = stdin.isatty()
     try:
         if interactive:

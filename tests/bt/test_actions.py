@@ -46,7 +46,7 @@ def test_mechanism_and_navigation_failures_give_their_reasons():
 def test_a_blocked_drive_is_planned_again_after_pauses_in_match_time_then_fails_with_its_reason():
     ctx = FakeRobot(fail_drive="goal occupied by robot at (1.00, 1.50)")
     tree, rec = robot_tree(ctx, doc('<GoTo place="center"/>'))
-    statuses, goals = [], 0
+    statuses = []
     for _ in range(40):  # 0.5 s of match time a tick: pauses of 1, 2 and 4 s between the four tries
         statuses.append(tree.tick_once())
         ctx.step()
