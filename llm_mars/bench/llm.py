@@ -91,7 +91,7 @@ BENCH_SETS: tuple[tuple[str, str], ...] = (("seed60", "development"), ("operator
                                            ("opdev90", "development"), ("blind120", "test"))
 
 
-def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS) -> dict[str, Any]:
+def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any = None) -> dict[str, Any]:
     """Structural task integration of the shipped model's trees on each benchmark file, by role (the
     execution figures need matches: ``llm-mars eval --bench FILE``; README lists them)."""
     import tempfile
@@ -100,7 +100,7 @@ def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS) -> dict[str,
     from ..batch.eval_jobs import ModelTrees
     from ..eval.runner import evaluate
 
-    here = Path(__file__).resolve().parent.parent / "data" / "bench"
+    here = Path(folder) if folder is not None else Path(__file__).resolve().parent.parent / "data" / "bench"
     out: dict[str, Any] = {}
     for name, role in steps(names, "benchmark sets", total=len(names)):
         path = here / f"{name}.jsonl"
