@@ -35,6 +35,7 @@ from rapidfuzz.process import extract
 from wordfreq import zipf_frequency
 
 from .corrections import resolve_corrections
+from .edits import recorded
 from .places import resolve_places
 from .references import resolve_references
 
@@ -192,56 +193,45 @@ def number_value(words: str) -> int | None:
     return None
 
 
-def _numbers_to_digits(text: str, edits: list[Edit]) -> str:
-    def digits(m: re.Match[str]) -> str:
-        value = number_value(m.group(0))
-        if value is None:
-            return m.group(0)
-        edits.append(Edit("number", m.group(0), str(value)))
-        return str(value)
+_NUMBER_RE = re.compile(_NUMBER, re.I)
+# "plate four", "plates one and three", "stack number two": the nouns a number names, then a list.
+_NAMED = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER}(?:{_LIST_SEP}{_NUMBER})*)\b", re.I)
+# "four cherries", "forty two points", "five seconds", "three times".
+_COUNTED = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
+# "announce forty two", "estimate sixty".
+_ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+)?)({_NUMBER})\b",
+                        re.I)
+# "home before ninety", "wait ten", "at least eight".
+_PRECEDED = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
+# "say 80 points", "tell them 55 pts": an announcement.
+_SAY = re.compile(r"\b(?:say|says|tell|tells|call|calls|shout)\s+(?:them\s+|us\s+|out\s+)?(\d+)\s+(?:points?|pts)\b", re.I)
+# "their 4th plate" -> "their plate 4".
+_NTH = re.compile(r"\b(\d)\s*(?:st|nd|rd|th)\s+(plate|stack)\b", re.I)
+# "the second plate", "their third plate" -> "plate 2": the form the program writes.
+_ORDINAL_OF = re.compile(r"\b(first|second|third|fourth|fifth)\s+(plate|stack)\b", re.I)
 
-    number = re.compile(_NUMBER, re.I)
-    # "plate four", "plates one and three", "stack number two": the nouns a number names, then a list.
-    named = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER}(?:{_LIST_SEP}{_NUMBER})*)\b", re.I)
-    text = named.sub(lambda m: m.group(1) + number.sub(digits, m.group(2)), text)
-    # "four cherries", "forty two points", "five seconds", "three times".
-    counting = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
-    text = counting.sub(digits, text)
-    # "announce forty two", "estimate sixty".
-    said = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+)?)({_NUMBER})\b", re.I)
-    text = said.sub(lambda m: m.group(1) + number.sub(digits, m.group(2)), text)
-    # "home before ninety", "wait ten", "at least eight".
-    preceded = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
+
+def _numbers_to_digits(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+
+    def value(m: re.Match[str]) -> str | None:
+        n = number_value(m.group(0))
+        return None if n is None else str(n)
+
+    digits = recorded(value, changes)
+
+    def in_tail(m: re.Match[str]) -> str:  # the number words after a lead-in ("plates ", "announce ")
+        return m.group(1) + _NUMBER_RE.sub(digits, m.group(2))
+
+    text = _NAMED.sub(in_tail, text)
+    text = _COUNTED.sub(digits, text)
+    text = _ANNOUNCED.sub(in_tail, text)
     # ("one" is left: "one by one", "wait for one of them".)
-    text = preceded.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else
-                        m.group(1) + number.sub(digits, m.group(2)), text)
-    # "say 80 points", "tell them 55 pts": an announcement.
-    say = re.compile(r"\b(?:say|says|tell|tells|call|calls|shout)\s+(?:them\s+|us\s+|out\s+)?(\d+)\s+(?:points?|pts)\b", re.I)
-
-    def say_sub(m: re.Match[str]) -> str:
-        after = f"announce {m.group(1)} points"
-        edits.append(Edit("number", m.group(0), after))
-        return after
-
-    text = say.sub(say_sub, text)
-    # "their 4th plate" -> "their plate 4".
-    nth = re.compile(r"\b(\d)\s*(?:st|nd|rd|th)\s+(plate|stack)\b", re.I)
-
-    def nth_sub(m: re.Match[str]) -> str:
-        after = f"{m.group(2)} {m.group(1)}"
-        edits.append(Edit("number", m.group(0), after))
-        return after
-
-    text = nth.sub(nth_sub, text)
-    # "the second plate", "their third plate" -> "plate 2": the form the program writes.
-    ordinal = re.compile(r"\b(first|second|third|fourth|fifth)\s+(plate|stack)\b", re.I)
-
-    def ordinal_sub(m: re.Match[str]) -> str:
-        after = f"{m.group(2)} {_ORDINAL[m.group(1).lower()]}"
-        edits.append(Edit("number", m.group(0), after))
-        return after
-
-    return ordinal.sub(ordinal_sub, text)
+    text = _PRECEDED.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else in_tail(m), text)
+    text = _SAY.sub(recorded(lambda m: f"announce {m.group(1)} points", changes), text)
+    text = _NTH.sub(recorded(lambda m: f"{m.group(2)} {m.group(1)}", changes), text)
+    text = _ORDINAL_OF.sub(recorded(lambda m: f"{m.group(2)} {_ORDINAL[m.group(1).lower()]}", changes), text)
+    return text, changes
 
 
 @lru_cache(maxsize=1)
@@ -257,7 +247,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _correct_spelling(out, lex, edits)
     out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
     out = _rewrite(resolve_corrections, out, "correction", edits)
-    out = _numbers_to_digits(out, edits)
+    out = _rewrite(_numbers_to_digits, out, "number", edits)
     out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
     out = _rewrite(resolve_references, out, "reference", edits)
     return Normalized(out, tuple(edits))

@@ -14,6 +14,7 @@ import math
 import re
 
 from ..sim.field import Field, Team, load_field
+from .edits import recorded
 
 _COLOR = r"(?P<color>brown|yellow|pink)"
 _NEAR = r"(?:by|near|next to|closest to|nearest to|nearest|closest|beside|close to|right by|at|up by|near to)"
@@ -57,52 +58,43 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
     field = field or load_field()
     changes: list[tuple[str, str]] = []
 
-    def stack(m: re.Match[str]) -> str:
+    def stack(m: re.Match[str]) -> str | None:
         color = m.group("color")
         if color is None and m.group("noun") is None:
-            return m.group(0)  # "by home" alone names no stack
+            return None  # "by home" alone names no stack
         if color is None:
             # "the layers from the stack next to our home": the colour said just before, in the clause.
             before = re.findall(r"\b(brown|yellow|pink)\b", m.string[max(0, m.start() - 40):m.start()], re.I)
             if not before and m.group("noun").lower().startswith("one"):
-                return m.group(0)
+                return None
             color = before[-1] if before else None
         xy = _landmark_xy(field, m.group("landmark"), team)
         if xy is None:
-            return m.group(0)
+            return None
         stacks = {n: tuple(s["xy"]) for n, s in field.stacks.items() if color is None or s["color"] == color.lower()}
-        name = _nearest(stacks, xy)
-        _, c, n = name.split("_")
-        said = f"the {c} stack {n}"
-        changes.append((m.group(0), said))
-        return said
+        _, c, n = _nearest(stacks, xy).split("_")
+        return f"the {c} stack {n}"
 
-    def opp_plate(m: re.Match[str]) -> str:
+    def opp_plate(m: re.Match[str]) -> str | None:
         xy = _landmark_xy(field, m.group("landmark"), team)
         if xy is None:
-            return m.group(0)
+            return None
         plates = {f"opponent_plate_{k}": field.position(f"opponent_plate_{k}", team) for k in range(1, 6)}
-        said = f"their plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
-        changes.append((m.group(0), said))
-        return said
+        return f"their plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
 
     def support(m: re.Match[str]) -> str:
         side = m.group("side")
-        said = f"the {side.lower() if side else _ENDS[m.group('end').lower()]} support"
-        changes.append((m.group(0), said))
-        return said
+        return f"the {side.lower() if side else _ENDS[m.group('end').lower()]} support"
 
-    def support_near(m: re.Match[str]) -> str:
+    def support_near(m: re.Match[str]) -> str | None:
         xy = _landmark_xy(field, m.group("landmark"), team)
         if xy is None:
-            return m.group(0)
+            return None
         supports = {n: field.position(n, team) for n in field.supports}
-        said = f"the {_nearest(supports, xy)[len('support_'):]} support"
-        changes.append((m.group(0), said))
-        return said
+        return f"the {_nearest(supports, xy)[len('support_'):]} support"
 
-    text = _SUPPORT_NEAR.sub(support_near, text)
-    text = _OPP_PLATE_NEAR.sub(opp_plate, text)
-    text = _SUPPORT_SIDE.sub(support, text)
-    text = _STACK_NEAR.sub(stack, text)
+    text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)
+    text = _OPP_PLATE_NEAR.sub(recorded(opp_plate, changes), text)
+    text = _SUPPORT_SIDE.sub(recorded(support, changes), text)
+    text = _STACK_NEAR.sub(recorded(stack, changes), text)
     return text, changes

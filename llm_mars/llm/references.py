@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import re
 
+from .edits import recorded
+
 _COLOR = r"(?:brown|yellow|pink)"
 # Words that may sit between the colours of a recipe said by its layers.
 _GLUE = (r"(?:\s+|\s*(?:,|\band\b|\bthen\b|\bat\b|\bon\b|\bthe\b|\bbottom\b|\btop\b|\bin\b|\bmiddle\b|\bcenter\b|"
@@ -108,10 +110,10 @@ _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\b
 
 
 def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
-    def sub(m: re.Match[str]) -> str:
+    def cherry_plates(m: re.Match[str]) -> str | None:
         lists = list(_OUR_PLATES.finditer(text, 0, m.start()))
         if not lists:
-            return m.group(0)
+            return None
         numbers = re.findall(r"\d", lists[-1].group(1))
         every = re.search(r"each|both|them|all", m.group("it"), re.I)
         if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
@@ -119,12 +121,10 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
             numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
                                          for n in re.findall(r"\d", lst.group(1)))) or numbers
         plates = numbers if every else numbers[-1:]
-        said = f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
+        return f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
             f", then put a cherry on the cake on plate {p}" for p in plates[1:])
-        changes.append((m.group(0), said))
-        return said
 
-    return _CHERRY_ON_IT.sub(sub, text)
+    return _CHERRY_ON_IT.sub(recorded(cherry_plates, changes), text)
 
 
 _BUILD_IT_THERE = re.compile(r"\b(?:go|drive|head|move)\s+to\s+(?:our\s+)?plate\s+(\d)\s*(?:,|and|then|n)\s*(?:then\s+)?"
@@ -140,24 +140,16 @@ _ONE_CHERRY = re.compile(r"\b(put|drop|place|stick|add|set)\s+(?:the\s+last\s+on
 
 def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     def build(m: re.Match[str]) -> str:
-        said = f"{m.group(2)} a cake on plate {m.group(1)}"
-        changes.append((m.group(0), said))
-        return said
+        return f"{m.group(2)} a cake on plate {m.group(1)}"
 
     def layers(m: re.Match[str]) -> str:
-        said = f"the {m.group(1).lower()} stack {m.group(2)}"
-        changes.append((m.group(0), said))
-        return said
+        return f"the {m.group(1).lower()} stack {m.group(2)}"
 
-    def cherry(m: re.Match[str]) -> str:
-        if not re.search(r"\bcherr", text[:m.start()], re.I):
-            return m.group(0)
-        said = f"{m.group(1)} a cherry {m.group(2)}"
-        changes.append((m.group(0), said))
-        return said
+    def cherry(m: re.Match[str]) -> str | None:
+        return f"{m.group(1)} a cherry {m.group(2)}" if re.search(r"\bcherr", text[:m.start()], re.I) else None
 
-    text = _LAYERS_OF_A_STACK.sub(layers, _BUILD_IT_THERE.sub(build, text))
-    return _ONE_CHERRY.sub(cherry, text)
+    text = _LAYERS_OF_A_STACK.sub(recorded(layers, changes), _BUILD_IT_THERE.sub(recorded(build, changes), text))
+    return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
 
 def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
