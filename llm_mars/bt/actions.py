@@ -456,16 +456,19 @@ class FillBasket(RobotAction):
         return d if isinstance(d, str) else [d, Act("fill_basket", (("count", count),))]
 
 
+def _seen_on(ctx: RobotContext, plate: str, seen: list[tuple[float, float]]) -> bool:
+    """One of the cakes ``seen`` stands on the plate's square."""
+    half = float(ctx.field.raw["plate_size_m"]) / 2
+    px, py = ctx.field.position(plate, ctx.team)
+    return any(abs(cx - px) <= half and abs(cy - py) <= half for cx, cy in seen)
+
+
 def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
     """A cake on the plate, as the robots know it: the camera shows one there, or one of ours put it there."""
     if plate in ctx.cakes_placed():
         return True
     seen = ctx.cakes_seen()
-    if seen is None:
-        return True  # no camera: the mechanism finds out
-    half = float(ctx.field.raw["plate_size_m"]) / 2
-    px, py = ctx.field.position(plate, ctx.team)
-    return any(abs(cx - px) <= half and abs(cy - py) <= half for cx, cy in seen)
+    return True if seen is None else _seen_on(ctx, plate, seen)  # no camera: the mechanism finds out
 
 
 def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
@@ -473,14 +476,10 @@ def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
     seen = ctx.cakes_seen()
     if seen is None:
         return Busy("no camera frame yet")
-    half = float(ctx.field.raw["plate_size_m"]) / 2
     x, y, _ = ctx.pose()
-    plates = []
-    for k in range(1, len(ctx.field.plates) // 2 + 1):
-        name = f"opponent_plate_{k}"
-        px, py = ctx.field.position(name, ctx.team)
-        if any(abs(cx - px) <= half and abs(cy - py) <= half for cx, cy in seen):
-            plates.append((math.hypot(px - x, py - y), name))
+    plates = [(math.dist(ctx.field.position(name, ctx.team), (x, y)), name)
+              for name in (f"opponent_plate_{k}" for k in range(1, len(ctx.field.plates) // 2 + 1))
+              if _seen_on(ctx, name, seen)]
     return min(plates)[1] if plates else "no cake seen on their plates"
 
 

@@ -196,6 +196,9 @@ def _number_kinds(command: str) -> list[tuple[int, set[str]]]:
     return [(value, k) for (value, _, _), k in zip(spans, kinds)]
 
 
+# Verbs of stealing: they admit a steal, and tell "bring it to plate 3" after one from a delivery to build.
+_STEAL_VERBS = r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*"
+
 # Words without which a command does not ask for a task of a type (or a wrapper): the grammar then leaves
 # that type out. A small model reading operator language writes tasks for words of another role ("10
 # cherries" became a cherry on a cake, "one of their cakes" a wait 1, an unasked funny action); a task
@@ -213,7 +216,7 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
                                  r"\b(?:put|puts|drop|drops|place|places|add|adds|stick|sticks) one on\b|\bon the cake\b"),
     "collect_cherries": re.compile(r"\bcherr\w*|\bsupports?\b|\brack\b|\bdispens\w*"),
     "fill_basket": re.compile(r"\bbaskets?\b|\bbaset\b"),
-    "steal_cake": re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*|\bpinch\w*|"
+    "steal_cake": re.compile(_STEAL_VERBS + r"|\bpinch\w*|"
                              r"\b(?:their|theirs|there|opponents?'?s?|enemy|enemies|other team'?s?|them|they)\b"),
     "go_to": re.compile(r"\b(?:go|goes|going|went|drive\w*|head\w*|move\w*|navigat\w*|travel\w*|park\w*|"
                         r"visit\w*|stay\w*|stand\w*|center|centre|middle|waypoints?|wp|come|comes|roll\w*|reach\w*|"
@@ -232,7 +235,7 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
 _BUILD_UNLESS_STEAL = re.compile(r"\b(?:take|takes|drop|drops|put|puts|bring|brings|place|places|carry|carries|"
                                  r"move|moves|get|gets)\s+(?:it|them|(?:the\s+)?(?:brown|yellow|pink))\b|\bsets?\s+the\s+\w+\s+d\w*n\b|"
                                  r"\bcakes?\s+(?:on|at|onto|to)\s+(?:our\s+)?plate\b|\bthe\s+c\w{1,4}\s+(?:on|at)\b")
-_STEALING = re.compile(r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*|"
+_STEALING = re.compile(_STEAL_VERBS + r"|"
                        r"\b(?:their|theirs|there|opponents?'?s?|enemy|other team'?s?)\s+(?:\w+\s+)?(?:cakes?|plates?)\b")
 # "put a cherry on the cake on plate 2", "drop one on the cake there": a cake that stands, not one to build.
 _CHERRY_ON = re.compile(r"\b(?:cherr\w*|one|it)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?the\s+(?:\w+\s+)?cakes?"

@@ -239,6 +239,9 @@ def default_lexicon() -> Lexicon:
     return load_lexicon()
 
 
+# Cached: one command is normalised by the command check, by each part's grammar and by the clarifier,
+# and a pure function of its arguments need not run again.
+@lru_cache(maxsize=4096)
 def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = None) -> Normalized:
     """The command in the words the model knows, and what was changed (see the module doc)."""
     lex = lexicon if lexicon is not None else default_lexicon()
