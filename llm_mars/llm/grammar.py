@@ -200,8 +200,8 @@ def _number_kinds(command: str) -> list[tuple[int, set[str]]]:
 _STEAL_VERBS = r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*"
 
 # Words without which a command does not ask for a task of a type (or a wrapper): the grammar then leaves
-# that type out. A small model reading operator language writes tasks for words of another role ("10
-# cherries" became a cherry on a cake, "one of their cakes" a wait 1, an unasked funny action); a task
+# that type out. A small model reading operator language writes tasks for words of another role ("one
+# of their cakes" became a wait 1, "everyone else" a fallback; an unasked funny action); a task
 # the command gives no word for is such an invention. Each list holds the coverage cues' words and more.
 _TYPE_WORDS: dict[str, re.Pattern[str]] = {
     "take_layers": re.compile(r"\b(?:take|takes|taking|took|grab\w*|pick\w*|fetch\w*|get|gets|getting|load\w*|"

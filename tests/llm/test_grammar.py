@@ -259,3 +259,13 @@ def test_a_repeated_amount_is_a_stutter_unless_the_amount_is_said_twice():
     assert not _said_twice(command_cues("travel to way point 4 and wait there for 8 s and somebody will hold on "
                                         "for twenty seconds"), entry)
     assert _said_twice(command_cues("wait there 20 seconds, then hold still for twenty seconds"), entry)
+
+
+def test_a_task_type_the_command_gives_no_word_for_is_left_out_of_its_grammar() -> None:
+    ebnf = program_ebnf(command_values("Black Samurai, while everyone else is busy, collect 10 cherries and go home"))
+    assert _accepts(ebnf, "black_samurai collect_cherries 10 ; black_samurai return_home")  # the control
+    assert not _accepts(ebnf, "black_samurai collect_cherries 10 ; black_samurai funny_action")
+    assert not _accepts(ebnf, "black_samurai fallback ( collect_cherries 10 ; return_home )")
+    steal = program_ebnf(command_values("Orange Shogun, steal the cake from their plate 2 and bring it to plate 3"))
+    assert _accepts(steal, "orange_shogun steal_cake opponent plate 2 plate 3")
+    assert not _accepts(steal, "orange_shogun steal_cake opponent plate 2 plate 3 ; orange_shogun build_cake plate 3 any")
