@@ -219,9 +219,11 @@ def cmd_ask(args: argparse.Namespace) -> int:
 
         reading = start(args.question)  # the shipped model reads the question in a child, before the imports
     try:
-        from .qa.ask import ask
+        from .qa.ask import ask, default_answerer
 
         answerer = None
+        if args.answerer == "qa" and reading is None:
+            answerer = default_answerer()
         if args.answerer == "reference":
             from .qa.reference import answer_from_facts
 
@@ -396,8 +398,59 @@ def _noisy_bench(bench: str, seed: int, out: Path) -> Path:
     return path
 
 
+def _eval_qa_blind(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from .eval.qa_blind import AnswerOut, evaluate_blind, load_items, record_blind_logs, write_blind_report
+    from .eval.qa_truth import read_records
+
+    items = load_items(args.bench)
+    out = Path(args.out or f"out/eval-qa/{Path(args.bench).stem}")
+    if args.logs:
+        root = Path(args.logs)
+        paths = sorted(root.glob("*.mcap")) if root.is_dir() else [root]
+        if not paths:
+            raise UserError(f"no .mcap logs in {root}")
+    else:
+        print(f"recording the blind-question matches into {out.parent / 'blind-logs'} (reused when there)",
+              file=sys.stderr)
+        paths = record_blind_logs(out.parent / "blind-logs")
+    logs = [(p.name, read_records(p)) for p in paths]
+    if args.answerer == "typed":
+        from .qa.answer import reply
+        from .qa.timeline import fold_timeline
+
+        timelines = {name: fold_timeline(records) for name, records in logs}
+
+        def answer(name: str, question: str) -> AnswerOut:
+            r = reply(question, timelines[name])
+            return AnswerOut(r.text, r.query)
+    else:
+        from .qa.ask import ask, default_answerer
+        from .qa.reference import REFERENCE
+
+        fn = REFERENCE if args.answerer == "reference" else default_answerer()
+        by_name = {p.name: p for p in paths}
+
+        def answer(name: str, question: str) -> AnswerOut:
+            return AnswerOut(ask(by_name[name], question, answerer=fn).answer)
+    bar = tqdm(total=len(items) * len(logs), desc="answers", disable=not sys.stderr.isatty())
+    result = evaluate_blind(items, logs, answer, progress=lambda i, n: bar.update(1))
+    bar.close()
+    report = write_blind_report(result, out, args.test_set, Path(args.bench).name)
+    if args.json:
+        _print_json({k: v for k, v in result.items() if k != "wrong"})
+    else:
+        print(report.read_text())
+        print(f"report: {report}")
+    return 0
+
+
 def _eval_qa(args: argparse.Namespace) -> int:
     from tqdm import tqdm
+
+    if args.bench:
+        return _eval_qa_blind(args)
 
     from .qa.evaluate import HELD_OUT, QAEvalConfig, evaluate_qa, record_eval_logs, write_report
     from .qa.reference import REFERENCE
@@ -526,10 +579,11 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--at", type=float, default=None, help="seconds into the match")
     a.add_argument("--qa-adapter", default=None)
     a.add_argument("--base-model", default=None, help="with --qa-adapter: the base it was trained on")
-    a.add_argument("--answerer", default="qa", choices=["qa", "reference"],
-                   help="qa (default): the language model's qa adapter reads the question into a query, "
-                        "answered from the context's facts (99.0%% right on held-out wordings, "
-                        "docs/eval-qa/); reference: the keyword parser reads it instead")
+    a.add_argument("--answerer", default="typed", choices=["typed", "qa", "reference"],
+                   help="typed (default): the question is read into a typed query (measure, kind, subject, "
+                        "time) executed over the log's events, or declined with the reason; qa: the language "
+                        "model's qa adapter reads it into one of the closed list of context queries; "
+                        "reference: the keyword parser of that list reads it")
     a.add_argument("--json", action="store_true")
     a.set_defaults(func=cmd_ask)
 
@@ -587,7 +641,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--qa", action="store_true",
                    help="grade answers to held-out questions about the logs in --logs (a folder or one log; "
                         "default: record the evaluation matches) instead of trees")
-    e.add_argument("--answerer", default="qa", choices=["qa", "reference"], help="with --qa: who answers")
+    e.add_argument("--answerer", default="typed", choices=["typed", "qa", "reference"],
+                   help="with --qa: who answers (typed: the default answerer of ask)")
     e.add_argument("--qa-adapter", default=None, help="with --qa: a qa adapter folder (default: the shipped one)")
     e.add_argument("--questions", type=int, default=400, help="with --qa: how many questions")
     e.add_argument("--seed", type=int, default=0, help="with --qa: which questions")
@@ -656,6 +711,8 @@ def main(argv: list[str] | None = None) -> int:
         return 128 + 13  # killed by SIGPIPE, as a shell reports it
     except (LogError, UserError, OSError, ValueError) as e:
         print(f"llm-mars {args.command}: error: {e}", file=sys.stderr)
+        if getattr(args, "json", False):  # a script reading --json gets the error as JSON too
+            _print_json({"error": str(e), "command": args.command, "exit_code": EXIT_USAGE})
         return EXIT_USAGE
     except KeyboardInterrupt:
         return 130

@@ -122,8 +122,9 @@ ASK_QUESTIONS = ("How many cherries has Orange Shogun collected?", "Why did Blac
 
 
 def _ask_latency(gen: Any, quick: bool) -> dict[str, Any]:
-    """``ask`` on a real 100 s match log (camera, scans): in a process that holds the model (chat, a
-    service), and as a fresh ``llm-mars ask`` command (Python, onnxruntime and the model loaded each time)."""
+    """``ask`` on a real 100 s match log (camera, scans), with the default (typed) answerer and with the
+    qa adapter: in a process that holds everything (chat, a service), and as a fresh ``llm-mars ask``
+    command (Python and, for the adapter, onnxruntime and the model loaded each time)."""
     import os
     import subprocess
     import sys
@@ -135,35 +136,40 @@ def _ask_latency(gen: Any, quick: bool) -> dict[str, Any]:
 
     with tempfile.TemporaryDirectory() as tmp:
         log = record_match(Path(tmp) / "match.mcap", match_s=20.0 if quick else 100.0)
-        answerer = gen.qa_answerer()
-        ask(log, ASK_QUESTIONS[0], answerer=answerer)  # warm-up: the first read of a file
-        warm = []
-        for q in ASK_QUESTIONS * (1 if quick else 3):
-            t0 = time.perf_counter()
-            ask(log, q, answerer=answerer)
-            warm.append(time.perf_counter() - t0)
-        resident = {q: ask(log, q, answerer=answerer).answer for q in ASK_QUESTIONS}
         # Bytecode as after `pip install` (which compiles it): a machine that forbids writing it
-        # (PYTHONDONTWRITEBYTECODE) would compile llm_mars' sources in every process (~0.1 s here).
+        # (PYTHONDONTWRITEBYTECODE) would compile llm_mars' sources in every process.
         env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
         env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
 
-        def fresh(q: str) -> tuple[float, str]:
-            t0 = time.perf_counter()
-            done = subprocess.run([sys.executable, "-m", "llm_mars.cli", "ask", str(log), q, "--answerer", "qa"],
-                                  check=True, capture_output=True, text=True, env=env)
-            return time.perf_counter() - t0, done.stdout.strip()
+        def measure(answerer: Any, cli: list[str]) -> dict[str, Any]:
+            ask(log, ASK_QUESTIONS[0], answerer=answerer)  # warm-up: the first read of a file
+            warm = []
+            for q in ASK_QUESTIONS * (1 if quick else 3):
+                t0 = time.perf_counter()
+                ask(log, q, answerer=answerer)
+                warm.append(time.perf_counter() - t0)
+            resident = {q: ask(log, q, answerer=answerer).answer for q in ASK_QUESTIONS}
 
-        fresh(ASK_QUESTIONS[0])  # writes the bytecode
-        cold, same = [], 0
-        for q in ASK_QUESTIONS * (1 if quick else 2):
-            seconds, answer = fresh(q)
-            cold.append(seconds)
-            same += answer == resident[q]
+            def fresh(q: str) -> tuple[float, str]:
+                t0 = time.perf_counter()
+                done = subprocess.run([sys.executable, "-m", "llm_mars.cli", "ask", str(log), q, *cli],
+                                      check=True, capture_output=True, text=True, env=env)
+                return time.perf_counter() - t0, done.stdout.strip()
+
+            fresh(ASK_QUESTIONS[0])  # writes the bytecode
+            cold, same = [], 0
+            for q in ASK_QUESTIONS * (1 if quick else 2):
+                seconds, answer = fresh(q)
+                cold.append(seconds)
+                same += answer == resident[q]
+            return {"resident_median_s": statistics.median(warm), "resident_max_s": max(warm),
+                    "fresh_command_median_s": statistics.median(cold), "fresh_command_max_s": max(cold),
+                    "fresh_command_runs": len(cold), "fresh_answers_same_as_resident": f"{same}/{len(cold)}"}
+
         return {"log_mb": round(log.stat().st_size / 1e6, 1), "match_s": 20.0 if quick else 100.0,
-                "model_resident_median_s": statistics.median(warm), "model_resident_max_s": max(warm),
-                "fresh_command_median_s": statistics.median(cold), "fresh_command_max_s": max(cold),
-                "fresh_command_runs": len(cold), "fresh_answers_same_as_resident": f"{same}/{len(cold)}",
+                "typed": measure(None, []), "qa_adapter": measure(gen.qa_answerer(), ["--answerer", "qa"]),
                 "goal_s": 1.0,
-                "note": "model_resident: ask() with the qa adapter loaded (chat, a service); fresh_command: "
-                        "`llm-mars ask LOG Q --answerer qa` as a new process, bytecode cached"}
+                "note": "typed: the default answerer (the question read into a typed query over the log's "
+                        "events); qa_adapter: the qa adapter reading it into the closed list of context "
+                        "queries; resident: ask() in a process that holds everything (chat, a service); "
+                        "fresh_command: `llm-mars ask LOG Q` as a new process, bytecode cached"}

@@ -32,7 +32,6 @@ from typing import Callable
 
 from rapidfuzz.distance import OSA, Indel
 from rapidfuzz.process import extract
-from wordfreq import zipf_frequency
 
 from .corrections import resolve_corrections
 from .edits import recorded
@@ -127,6 +126,15 @@ def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str
 
         text = pattern.sub(sub, text)
     return text
+
+
+@lru_cache(maxsize=8192)
+def zipf_frequency(word: str, lang: str = "en") -> float:
+    """wordfreq's frequency of a word (log10 per billion words + 9), imported on first use: its tables
+    take a fifth of a second to load, and most texts have no word outside the lexicons."""
+    from wordfreq import zipf_frequency as zipf
+
+    return zipf(word, lang)
 
 
 # Before a number, a word is one of these, even when the typo made it English ("plat 3", "plage 2", "walt 5").

@@ -1,6 +1,9 @@
-"""Ask a question about a recorded match: read the log, build the context, answer.
+"""Ask a question about a recorded match: read the log, answer from what it holds.
 
-``ask(log_path, question)`` infers the robot and the time from the question
+``ask(log_path, question)`` reads the question into a typed query (reading.py), folds the log's
+events into a timeline (timeline.py) and executes the query over it (queries.py): the default, the
+"typed" answerer, which declines what no log answers. With an ``answerer`` given, the closed list
+of context queries is used instead: it infers the robot and the time from the question
 ("why did Orange Shogun stop at 40 s?" -> orange_shogun, 40 s) unless given,
 reads only the topics the context needs, folds them up to that time and hands
 (context, question) to the answerer. An answerer reads the question into a
@@ -29,7 +32,11 @@ from ..msgs.perception import CameraDetections
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from .answer import TYPED, reply
 from .context import PoseThinner, build_context
+from .queries import NEEDS_POSES, members
+from .reading import read_question as read_typed
+from .timeline import fold_timeline, timeline_topics
 from .questions import Query, QuestionError, parse_question
 from .read_ahead import ReadAhead
 from .facts import QAContext
@@ -49,6 +56,8 @@ class AskResult:
     kind: str | None  # the question kind read from the question (None: not recognised)
     answerer: str  # "qa" (the LM adapter) or "reference" (the deterministic reference answerer)
     context_hash: str  # sha256 of the context text, first 16 hex digits (AnswerGiven.context_hash)
+    query: str | None = None  # what was answered, in the query language (typed answerer)
+    declined: str | None = None  # why the question was not answered (typed answerer)
 
 
 def context_topics(available: set[str]) -> list[str]:
@@ -159,16 +168,48 @@ def past_the_record(query: Query | None, at_s: float | None, last_ns: int,
     return query, last_s, note
 
 
-def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = None, at_s: float | None = None,
-        answerer: Answerer | None = None, read_ahead: ReadAhead | None = None) -> AskResult:
-    """Answer a question about the match in a log (see module doc). ``read_ahead``: the shipped model
-    reading this question in a child process (the CLI's, read_ahead.py), collected once the log is read."""
+def _check_args(question: str, robot: str | None, at_s: float | None) -> None:
     if not isinstance(question, str) or not question.strip():
         raise ValueError("ask: empty question")
     if robot is not None and robot not in OUR_ROBOTS:
         raise ValueError(f"ask: robot must be one of {', '.join(OUR_ROBOTS)}, got {robot!r}")
     if at_s is not None and not (math.isfinite(at_s) and at_s >= 0):
         raise ValueError(f"ask: the time asked about must be a number of seconds >= 0, got {at_s}")
+
+
+def ask_typed(log_path: str | os.PathLike[str], question: str, robot: str | None = None,
+              at_s: float | None = None) -> AskResult:
+    """Answer with the typed reader: the question read into a query, executed over the log's timeline."""
+    _check_args(question, robot, at_s)
+    reading = read_typed(question)
+    q0 = reading.query
+    poses = () if q0 is None or q0.kind not in NEEDS_POSES else members(robot or q0.subject)
+    reader = LogReader(log_path)
+    records = reader.records(topics=timeline_topics(log_topics(reader), poses=poses))
+    if not any(isinstance(r.event, RunStarted) for r in records):
+        raise NotALogError(str(log_path), f"no RunStarted on {RunStarted.TOPIC}: not the log of an LLM-MARS match")
+    tl = fold_timeline(records)
+    if reader.recovered:
+        tl.ended_ns = None  # a cut log's match did not end where it stops: its facts do
+    out = reply(question, tl, robot, at_s, "the match log ends at")
+    text = out.text
+    if reader.recovered:
+        text = (f"(Based on a recovered log: the match log was cut off, its facts end at "
+                f"{tl.last_ns / NS_PER_S:.1f} s.) " + text)
+    q = out.query
+    where = q.text() if q is not None else f"declined: {out.declined}"
+    return AskResult(text, where, (q.subject if q is not None and q.subject in OUR_ROBOTS else None),
+                     q.at_s if q is not None else None, reader.recovered, q.measure if q is not None else None,
+                     TYPED, context_hash(where), q.text() if q is not None else None, out.declined)
+
+
+def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = None, at_s: float | None = None,
+        answerer: Answerer | None = None, read_ahead: ReadAhead | None = None) -> AskResult:
+    """Answer a question about the match in a log (see module doc). ``read_ahead``: the shipped model
+    reading this question in a child process (the CLI's, read_ahead.py), collected once the log is read."""
+    if answerer is None and read_ahead is None:
+        return ask_typed(log_path, question, robot, at_s)
+    _check_args(question, robot, at_s)
     reader = LogReader(log_path)
     topics = context_topics(log_topics(reader))
     everything: list[Record] | None = None

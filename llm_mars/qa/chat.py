@@ -16,11 +16,13 @@ from dataclasses import dataclass, field
 from typing import Callable, Iterable, Sequence
 
 from ..log.record import EventSink, Record
-from ..msgs.base import NS_PER_S
+from ..msgs.base import NS_PER_S, OUR_ROBOTS
 from ..msgs.operator import AnswerGiven, QuestionAsked
-from .ask import (Answerer, answer_read, answerer_name, context_hash, default_answerer, past_the_record,
+from .ask import (Answerer, answer_read, answerer_name, context_hash, past_the_record,
                   read_question)
+from .answer import TYPED, reply
 from .context import build_context
+from .timeline import fold_timeline
 from .reference import REFERENCE_ADAPTER
 
 Route = str  # "command" | "end" | "question"
@@ -84,7 +86,7 @@ class ChatSession:
     sink: EventSink | None = None
     command_handler: Callable[[str], str] | None = None
     end_handler: Callable[[str], str] | None = None  # "end the match": plays the rest out or stops it
-    answerer: Answerer | None = None  # None: the qa adapter if installed, else the reference answerer
+    answerer: Answerer | None = None  # None: the typed answerer (as `ask`); else a reader of the closed list
     adapter_hash: str = ""
     next_question_id: int = 1
     transcript: list[tuple[str, str]] = field(default_factory=list)  # (utterance, reply)
@@ -94,8 +96,29 @@ def _now_ns(records: Sequence[Record]) -> int:
     return max((r.log_time_ns for r in records), default=0)
 
 
+def _answer_typed(session: ChatSession, question: str) -> str:
+    # The same path as `ask`: the question read into a typed query over the match's timeline so far.
+    now_ns = _now_ns(session.records)
+    records = list(session.records)  # a snapshot: the fold must not see the QuestionAsked it causes
+    tl = fold_timeline(records)
+    out = reply(question, tl, recorded_word="the match is at")
+    at_s = out.query.at_s if out.query is not None else None
+    at_ns = now_ns if at_s is None else min(int(round(at_s * NS_PER_S)), now_ns)
+    qid = session.next_question_id
+    session.next_question_id += 1
+    robot = out.query.subject if out.query is not None and out.query.subject in OUR_ROBOTS else None
+    what = out.query.text() if out.query is not None else f"declined: {out.declined}"
+    if session.sink is not None:
+        session.sink.write(QuestionAsked(t_ns=now_ns, question_id=qid, text=question, robot=robot, at_ns=at_ns))
+        session.sink.write(AnswerGiven(t_ns=now_ns, question_id=qid, text=out.text, adapter=TYPED, adapter_hash="",
+                                       context_hash=context_hash(what)))
+    return f"[question] {out.text}"
+
+
 def _answer(session: ChatSession, question: str) -> str:
-    fn = session.answerer if session.answerer is not None else default_answerer()
+    if session.answerer is None:
+        return _answer_typed(session, question)
+    fn = session.answerer
     name = answerer_name(fn)
     query, robot, at_s = read_question(question, answerer=fn)
     now_ns = _now_ns(session.records)

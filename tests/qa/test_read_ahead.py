@@ -31,10 +31,10 @@ def test_the_command_answers_as_the_model_does_in_process(log_path):
     if default_answerer().name != "qa":
         pytest.skip("no shipped qa model")
     for q in QUESTIONS:
-        done = _cli("ask", str(log_path), q, "--json")
+        done = _cli("ask", str(log_path), q, "--json", "--answerer", "qa")
         assert done.returncode == 0, done.stderr
         fresh = json.loads(done.stdout)
-        here = ask(log_path, q)
+        here = ask(log_path, q, answerer=default_answerer())
         assert (fresh["answer"], fresh["answerer"], fresh["kind"]) == (here.answer, "qa", here.kind), q
 
 
