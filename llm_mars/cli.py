@@ -241,6 +241,10 @@ def cmd_ask(args: argparse.Namespace) -> int:
         print(result.answer)
         where = f"{result.robot or 'team'} at {result.at_s:.1f} s" if result.at_s is not None else \
             f"{result.robot or 'team'} at the end"
+        if result.query is not None:
+            where = f"query: {result.query}"
+        elif result.declined is not None:
+            where = "declined"
         print(f"({where}; answered by {result.answerer})", file=sys.stderr)
     return 0
 

@@ -108,6 +108,7 @@ def evaluate_blind(items: Sequence[dict[str, Any]], logs: Sequence[tuple[str, Se
     by_style: dict[str, Counter] = defaultdict(Counter)
     by_q: dict[str, Counter] = defaultdict(Counter)
     exact = Counter()
+    reads = False  # whether the answerer says what it read (the typed one does)
     wrong: list[dict[str, Any]] = []
     total = len(items) * len(logs)
     done = 0
@@ -125,6 +126,7 @@ def evaluate_blind(items: Sequence[dict[str, Any]], logs: Sequence[tuple[str, Se
             by_style[style]["right"] += right
             by_q[q]["n"] += 1
             by_q[q]["right"] += right
+            reads = reads or out.query is not None
             if out.query is not None or q == "unanswerable":
                 exact["n"] += 1
                 exact["right"] += out.query == expected_query(item["spec"])
@@ -145,7 +147,7 @@ def evaluate_blind(items: Sequence[dict[str, Any]], logs: Sequence[tuple[str, Se
                      for s, c in sorted(by_style.items())},
         "adversarial_declined": (adv["right"] / adv["n"]) if adv["n"] else None,
         "by_q": {q: {"n": c["n"], "right": c["right"]} for q, c in sorted(by_q.items())},
-        "exact_query": exact["right"] / exact["n"] if exact["n"] else None,
+        "exact_query": exact["right"] / exact["n"] if exact["n"] and reads else None,
         "wrong": wrong,
     }
 

@@ -60,4 +60,7 @@ def reply(question: str, tl: Timeline, robot: str | None = None, at_s: float | N
         ans = execute(q, tl)
     except QueryError as e:
         return declined(str(e), reading.normalized)
-    return Reply(note + ans.text, q, None, ans.value, reading.normalized)
+    echo = ""
+    if reading.spelling:  # a guess at the words: say which, so a wrong guess shows
+        echo = " (I read " + ", ".join(f'"{w}" as "{c}"' for w, c in reading.spelling[:3]) + ".)"
+    return Reply(note + ans.text + echo, q, None, ans.value, reading.normalized)

@@ -34,7 +34,7 @@ from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from .answer import TYPED, reply
 from .context import PoseThinner, build_context
-from .queries import NEEDS_POSES, members
+from .queries import NEEDS_POSES, OPPONENTS, members
 from .reading import read_question as read_typed
 from .timeline import fold_timeline, timeline_topics
 from .questions import Query, QuestionError, parse_question
@@ -183,7 +183,9 @@ def ask_typed(log_path: str | os.PathLike[str], question: str, robot: str | None
     _check_args(question, robot, at_s)
     reading = read_typed(question)
     q0 = reading.query
-    poses = () if q0 is None or q0.kind not in NEEDS_POSES else members(robot or q0.subject)
+    poses: tuple[str, ...] = ()
+    if q0 is not None and q0.kind in NEEDS_POSES:
+        poses = members(robot or q0.subject) + (OPPONENTS if q0.kind == "closest_opponent" else ())
     reader = LogReader(log_path)
     records = reader.records(topics=timeline_topics(log_topics(reader), poses=poses))
     if not any(isinstance(r.event, RunStarted) for r in records):

@@ -16,6 +16,7 @@ answer names what it answered (the subject, the time), so a question read wrongl
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Callable
 
@@ -33,12 +34,15 @@ STREAMS: tuple[str, ...] = ("cherries_collected", "cherries_in_basket", "cherrie
                             "funny_action", "announce")
 STATES: tuple[str, ...] = ("cherries_held", "layers_held")
 # Queries that read where the robots were (the recorded poses, most of a log's bytes).
-NEEDS_POSES: frozenset[str] = frozenset({"home", "home_at_end", "end_zone", "pose"})
+NEEDS_POSES: frozenset[str] = frozenset({"home", "home_at_end", "end_zone", "pose", "closest_opponent"})
 # (end_zone: a why-question about the end-zone points looks at both robots: its subject is the team)
 MEASURES: tuple[str, ...] = ("count", "first", "last", "yesno", "value", "list", "why", "status", "doing", "where",
                              "compare", "winner")
 VALUES: tuple[str, ...] = ("score", "score_part", "margin", "estimate", "estimate_error", "match_end", "plate_cake",
-                           "plate_cherry", "plates_with_cake", "home_at_end", "collided_with", "end_zone")
+                           "plate_cherry", "plates_with_cake", "home_at_end", "collided_with", "end_zone",
+                           "basket_counter", "closest_opponent", "tasks_done", "failures", "robot_points")
+BASKET_POINTS = 5  # Eurobot 2023: a basket present on the field is worth 5, a right counter 5 more
+COUNTER_POINTS = 5
 
 
 class QueryError(ValueError):
@@ -433,10 +437,96 @@ def _value(tl: Timeline, q: Query, at_ns: int) -> Answer:
         if not hits:
             return Answer(f"No: {name(q.subject)} hit nothing{_when(q)}.", [], q)
         return Answer(f"Yes: {name(q.subject)} hit {', '.join(o.replace('_', ' ') for o in hits)}.", hits, q)
+    if k in _MORE_VALUES:
+        return _MORE_VALUES[k](tl, q, at_ns)
     raise QueryError(f"kind {k!r} has no value (values: {', '.join(VALUES)})")
 
 
-def _reason_words(reason: str) -> str:
+def _basket_counter(tl: Timeline, q: Query, at_ns: int) -> Answer:
+    # The referee's basket points are 5 for the basket, 1 a cherry and 5 for a counter that shows
+    # the number in it: what is left after the first two says whether the counter was right.
+    n = len([t for t in stream(tl, "cherries_in_basket", "team") if t <= at_ns])
+    _, parts = score_at(tl, tl.team, at_ns)
+    basket = int(parts.get("basket", 0))
+    if n == 0:
+        return Answer(f"No: our basket has no cherries{_when(q)}, so the counter earns nothing.", False, q)
+    right = basket - BASKET_POINTS - n >= COUNTER_POINTS
+    return Answer(f"{'Yes' if right else 'No'}: the basket holds {_n(n, 'cherry', 'cherries')} and the counter "
+                  f"{'shows that number' if right else 'does not show it'} ({basket} basket points{_when(q)}).",
+                  right, q)
+
+
+def _closest_opponent(tl: Timeline, q: Query, at_ns: int) -> Answer:
+    robot = q.subject if q.subject in OUR_ROBOTS else None
+    robots = (robot,) if robot else OUR_ROBOTS
+    best: tuple[float, int, str, str] | None = None
+    for r in robots:
+        for p in tl.poses.get(r, []):
+            if p.t_ns > at_ns:
+                break
+            for o in OPPONENTS:
+                op = pose_at(tl.poses.get(o, []), p.t_ns)
+                if op is None:
+                    continue
+                d = ((p.x_m - op.x_m) ** 2 + (p.y_m - op.y_m) ** 2) ** 0.5
+                if best is None or d < best[0]:
+                    best = (d, p.t_ns, r, o)
+    if best is None:
+        return Answer("No opponent's position was recorded beside ours.", None, q)
+    d, t, r, o = best
+    return Answer(f"The closest {name(o)} came to {name(r)} was {d:.2f} m (centre to centre), at {_s(t)}.",
+                  round(d, 2), q)
+
+
+def _tasks_done(tl: Timeline, q: Query, at_ns: int) -> Answer:
+    # A tree's tasks are its root's children: a task done is a child that ended SUCCESS.
+    parts = []
+    for r in members(q.subject) if q.subject not in OPPONENTS + ("opponents",) else ():
+        root = tl.roots.get(r)
+        if root is None:
+            parts.append(f"{name(r)} had no tree")
+            continue
+        last: dict[str, str] = {}
+        for tr in tl.transitions.get(r, []):
+            if tr.t_ns > at_ns:
+                break
+            if tr.node_id.startswith(root + "/") and "/" not in tr.node_id[len(root) + 1:] and tr.status != "IDLE":
+                last[tr.node_id] = tr.status
+        done = sum(1 for v in last.values() if v == "SUCCESS")
+        failed = sum(1 for v in last.values() if v == "FAILURE")
+        parts.append(f"{name(r)} finished {done} of the {len(last)} tasks it started" + (f" ({failed} failed)" if failed else ""))
+    if not parts:
+        return Answer("The opponents' tasks are not recorded: they run no tree of ours.", None, q)
+    return Answer("; ".join(parts) + f"{_when(q)}.", None, q)
+
+
+def _failure_list(tl: Timeline, q: Query, at_ns: int) -> Answer:
+    fails = [f for f in failures(tl, q.subject) if f[0] <= at_ns]
+    if not fails:
+        return Answer(f"No: nothing failed for {name(q.subject)}{_when(q)}.", [], q)
+    items = [f"{name(r)}'s {a.replace('_', ' ')} at {_s(t)} ({_reason_words(why or 'no reason logged', tl)})"
+             for t, r, a, why in fails[:5]]
+    more = f", and {len(fails) - 5} more" if len(fails) > 5 else ""
+    return Answer(f"Yes: {_n(len(fails), 'failed action')}: " + "; ".join(items) + more + ".", len(fails), q)
+
+
+def _robot_points(tl: Timeline, q: Query, at_ns: int) -> Answer:
+    total, _ = score_at(tl, tl.team, at_ns)
+    return Answer(f"The referee counts points per team, not per robot: our team has {total} points{_when(q)}.",
+                  total, q)
+
+
+_MORE_VALUES: dict[str, Callable[[Timeline, Query, int], Answer]] = {
+    "basket_counter": _basket_counter, "closest_opponent": _closest_opponent, "tasks_done": _tasks_done,
+    "failures": _failure_list, "robot_points": _robot_points,
+}
+
+
+def _reason_words(reason: str, tl: Timeline | None = None) -> str:
+    """A logged reason in the operator's words: field names team-relative ("plate_green_1" -> "their plate 1")."""
+    if tl is not None:
+        reason = re.sub(rf"\bplate_{tl.their_team}_(\d)", r"their plate \1", reason)
+        reason = re.sub(rf"\bplate_{tl.team}_(\d)", r"plate \1", reason)
     return reason.replace("_", " ")
 
 
@@ -461,7 +551,7 @@ def _why(tl: Timeline, q: Query, at_ns: int) -> Answer:
     target = _target_of(tl, robot, action, t)
     on = f" on {target.replace('_', ' ')}" if target else ""
     return Answer(f"{name(robot)}'s {action.replace('_', ' ')}{on} failed at {_s(t)}: "
-                  f"{_reason_words(reason or 'no reason was logged')}.", reason, q)
+                  f"{_reason_words(reason or 'no reason was logged', tl)}.", reason, q)
 
 
 _STATUS_WORDS = {"running": "still running", "success": "succeeded", "failure": "failed", "not_started": "not started",

@@ -36,6 +36,7 @@ class Reading:
     query: Query | None
     declined: str | None = None  # why it cannot be answered (None: it was read)
     normalized: str = ""
+    spelling: tuple[tuple[str, str], ...] = ()  # misspelt words read as others: the answer says so
 
 
 def _decline(why: str, normalized: str = "") -> Reading:
@@ -165,14 +166,24 @@ _NICKNAME_ORANGE = re.compile(r"\borange\b(?!\s+shogun)")
 
 def normalize_question(text: str) -> str:
     """Lowercase, shorthand and nicknames to field words, misspellings corrected, number words as digits."""
+    return normalized_with_spelling(text)[0]
+
+
+def normalized_with_spelling(text: str) -> tuple[str, tuple[tuple[str, str], ...]]:
+    """The normalised question and the misspellings corrected in it (word, correction)."""
     lex, aliases = qa_lexicon()
     low = " " + " ".join(text.lower().replace("_", " ").replace("’", "'").split()) + " "
     low = re.sub(r"(\d)(?=[a-z])", r"\1 ", low)  # "40s" -> "40 s", "@40s"
     low = low.replace("@", " at ")
 
+    fixed: list[tuple[str, str]] = []
+
     def fix(m: re.Match[str]) -> str:
         w = m.group(0)
-        return correct_word(w, lex) or w
+        c = correct_word(w, lex)
+        if c:
+            fixed.append((w, c))
+        return c or w
 
     low = re.sub(r"\b(samurai|shogun|black|orange)s\b", r"\1's", low)  # "blacks last failure"
     for _ in range(2):  # an alias may need a corrected word ("samuri" -> "samurai" -> the robot)
@@ -185,7 +196,7 @@ def normalize_question(text: str) -> str:
         low = re.sub(r"\b(black samurai|orange shogun)(?: \1\b)+", r"\1", low)
     low = _number_words(low)
     low = _AT_THE_END.sub(" at the end ", low)
-    return " ".join(low.split())
+    return " ".join(low.split()), tuple(fixed)
 
 
 # "when the match ended" says the time asked about, not that the question asks when.
@@ -326,6 +337,16 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
     """The query of a normalised question, most specific reading first (None: no reading fits)."""
     plate = _PLATE_N.search(low)
     plate_n = plate.group(1) if plate and not _has(low, r"\btheir plates?|\bopponents?'? plates?") else None
+    if _has(low, r"\bcounter\b|\bcount(?:ed)? (?:right|correctly)\b"):
+        return Query("yesno", "basket_counter", "team", at_s)
+    if _has(low, r"\bclosest\b|\bnearest\b|\bhow close\b|\bin (?:the|its|our) way\b|\bblock\w*|\bget in the way\b"):
+        return Query("value", "closest_opponent", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+    if _has(low, r"\btasks?\b|\border(?:s|ed)?\b|\bcommand(?:s|ed)?\b|\binstructions?\b") and \
+            _has(low, r"\bcomplet\w*|\bfinish\w*|\bdone\b|\bdid\b|\bhow many\b|\bcarr\w* out\b|\baccomplish\w*"):
+        return Query("value", "tasks_done", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+    if _has(low, r"\b(?:did )?(?:anything|something|stuff) (?:go|went) wrong\b|\bany (?:problems?|issues?|trouble)\b|"
+                 r"\bwhat went wrong\b") and not _has(low, r"\bwhy\b|\blast\b"):
+        return Query("list", "failures", subject if subject != "opponents" else "team", at_s)
     if _has(low, r"\bwhy\b|\breason\b|\bwhat went wrong\b|\bcause[ds]?\b|\bhow come\b|\bexplain\b"):
         if _has(low, r"\bend zone\b|\bhome\b|\bparking\b") and _has(low, r"\bpoints?\b|\bbonus\b|\bmiss\w*|\bno\b|\bnot\b|\bdidn't\b"):
             return Query("why", "end_zone", "team", at_s)
@@ -375,6 +396,8 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
         for part, pattern in _PARTS:
             if pattern.search(low) and not (part == "cake_layers" and _has(low, r"\btotal\b|\boverall\b")):
                 return Query("value", "score_part", "team", at_s, part)
+        if subject in ("black_samurai", "orange_shogun"):
+            return Query("value", "robot_points", subject, at_s)
         return Query("value", "score", "team", at_s)
     kind = _count_kind(low)
     if kind is None:
@@ -412,7 +435,7 @@ def read_question(text: str) -> Reading:
     why = unanswerable_reason(text)
     if why:
         return _decline(why)
-    low = normalize_question(text)
+    low, spelling = normalized_with_spelling(text)
     why = entity_reason(low)
     if why:
         return _decline(why, low)
@@ -421,4 +444,4 @@ def read_question(text: str) -> Reading:
     query = read_query(low, at_s, subject, named)
     if query is None:
         return _decline("I could not tell what it asks about the match", low)
-    return Reading(query, None, low)
+    return Reading(query, None, low, spelling)

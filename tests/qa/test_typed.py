@@ -217,3 +217,43 @@ def test_every_measure_executes_on_an_empty_match():
               Query("where", "pose", "black_samurai"), Query("compare", "cherries_collected"),
               Query("winner", "score"), Query("value", "estimate_error"), Query("value", "home_at_end")):
         assert execute(q, tl).text
+
+
+def test_a_navigation_failure_is_a_failed_action_of_the_tree():
+    recs = match_records() + [_tr(80 * S, "orange_shogun", "0/0", "ReturnHome", "IDLE", "RUNNING"),
+                              _tr(81 * S, "orange_shogun", "0/0", "ReturnHome", "RUNNING", "FAILURE", "no path to home")]
+    tl = fold_timeline(sorted(recs, key=lambda r: r.log_time_ns))
+    assert ans("how many actions did orange shogun fail", tl).value == 1
+    assert "no path to home" in ans("why did the shogun fail", tl).text
+    assert "no path to home" in ans("why did we miss the end zone points", tl).text
+    listed = ans("did anything go wrong", tl)
+    assert listed.text.startswith("Yes: 2 failed actions") and "the cherry slipped" in listed.text
+
+
+def test_doing_outside_the_tree_is_the_mechanism_that_runs():
+    recs = match_records() + [_act(61 * S, "black_samurai", "make_way", "started")]
+    tl = fold_timeline(sorted(recs, key=lambda r: r.log_time_ns))
+    assert "make way" in ans("what was black samurai doing at 62 s", tl).text
+
+
+def test_a_time_after_an_early_end_is_answered_as_the_match_ended():
+    recs = [r for r in match_records() if r.log_time_ns <= 60 * S]
+    end = MatchEnded(t_ns=60 * S, reason="all_trees_done", scores={"blue": 11, "green": 5}, breakdown={})
+    tl = fold_timeline(recs + [make_record(end)])
+    a = ans("what was our score at 80 s", tl)
+    assert a.value == 11 and "ended at 60.0 s" in a.text
+    assert ans("what was our score at 150 s", tl).query is None  # no match lasts that long
+
+
+def test_a_corrected_word_is_echoed(tl):
+    a = ans("how many cheries did black samurai colect", tl)
+    assert a.value == 2 and '"cheries" as "cherries"' in a.text
+
+
+def test_counter_closest_tasks_and_points_per_robot(tl):
+    assert ans("was the basket counter right", tl).text.startswith("No: our basket has no cherries")
+    a = ans("how close did an opponent get to black samurai", tl)
+    assert a.text.startswith("No opponent's position")  # no opponent pose in this match
+    assert "finished 2 of the 3 tasks it started (1 failed)" in ans("how many tasks did black samurai complete", tl).text
+    p = ans("how many points did black samurai score", tl)
+    assert "per team" in p.text and p.value == 11
