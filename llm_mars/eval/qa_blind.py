@@ -161,7 +161,8 @@ def write_blind_report(result: dict[str, Any], out_dir: str | Path, test_set: bo
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     pct = (lambda v: "n/a" if v is None else f"{100 * v:.1f}%")
     lines = [f"# QA on blind-written questions ({source}{', test set' if test_set else ', development set'})", "",
-             f"{result['questions']} questions x {len(result['logs'])} matches; answerable graded: {result['graded']}", "",
+             f"{result['questions']} questions x {len(result['logs'])} matches; answerable graded: {result['graded']}. "
+             f"Made by `llm-mars eval --qa --bench llm_mars/data/bench/{source}{' --test-set' if test_set else ''}`.", "",
              f"- right: **{pct(result['accuracy'])}** (answerable questions, graded by the value each asks)",
              f"- adversarial declined: {pct(result['adversarial_declined'])}",
              f"- exact query (typed reading equal to the spec's): {pct(result['exact_query'])}", "",

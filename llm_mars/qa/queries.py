@@ -36,8 +36,8 @@ STATES: tuple[str, ...] = ("cherries_held", "layers_held")
 # Queries that read where the robots were (the recorded poses, most of a log's bytes).
 NEEDS_POSES: frozenset[str] = frozenset({"home", "home_at_end", "end_zone", "pose", "closest_opponent"})
 # (end_zone: a why-question about the end-zone points looks at both robots: its subject is the team)
-MEASURES: tuple[str, ...] = ("count", "first", "last", "yesno", "value", "list", "why", "status", "doing", "where",
-                             "compare", "winner")
+MEASURES: tuple[str, ...] = ("count", "first", "last", "yesno", "value", "list", "why", "status", "doing", "next",
+                             "where", "compare", "winner")
 VALUES: tuple[str, ...] = ("score", "score_part", "margin", "estimate", "estimate_error", "match_end", "plate_cake",
                            "plate_cherry", "plates_with_cake", "home_at_end", "collided_with", "end_zone",
                            "basket_counter", "closest_opponent", "tasks_done", "failures", "robot_points")
@@ -544,7 +544,9 @@ def _why(tl: Timeline, q: Query, at_ns: int) -> Answer:
             causes.append(f"{name(r)} was not in the home zone at the end"
                           + (f" (its {fails[-1][2].replace('_', ' ')} failed: {fails[-1][3]})" if fails else ""))
         return Answer("No end-zone points: " + "; ".join(causes) + ".", out, q)
-    fails = [f for f in failures(tl, q.subject) if f[0] <= at_ns]
+    # "why did it stop at 40 s": the failure is logged up to a tick or so after the moment asked about
+    slack = NS_PER_S if q.at_s is not None else 0
+    fails = [f for f in failures(tl, q.subject) if f[0] <= at_ns + slack]
     if not fails:
         return Answer(f"Nothing failed: {name(q.subject)} had no failed action{_when(q)}.", None, q)
     t, robot, action, reason = fails[-1]
@@ -605,6 +607,40 @@ def _snake(node_type: str) -> str:
     return "".join("_" + c.lower() if c.isupper() else c for c in node_type).lstrip("_")
 
 
+def _next(tl: Timeline, q: Query, at_ns: int) -> Answer:
+    """The action leaf the robot's tree runs after the current one: the next in execution order that
+    has not run and whose Sequence or Fallback is not over."""
+    from .context import _key_value, parse_tree
+
+    robot = q.subject if q.subject in OUR_ROBOTS else OUR_ROBOTS[0]
+    trees = [t for t in tl.trees.get(robot, []) if t.t_ns <= at_ns]
+    when = "at the end" if q.at_s is None else f"at {_s(at_ns)}"
+    tree = parse_tree(trees[-1].xml) if trees else None
+    if tree is None:
+        return Answer(f"{name(robot)} had no tree {when}, so nothing comes next.", None, q)
+    status: dict[str, str] = {}
+    ran: set[str] = set()
+    for tr in tl.transitions.get(robot, []):
+        if tr.t_ns > at_ns:
+            break
+        if tr.t_ns >= trees[-1].t_ns and tr.status != "IDLE":
+            status[tr.node_id] = tr.status
+            ran.add(tr.node_id)
+    if status.get(tl.roots.get(robot, "0")) in ("SUCCESS", "FAILURE"):
+        return Answer(f"Nothing: {name(robot)}'s tree had finished {when}.", None, q)
+    running = [n for n in tree.leaves if status.get(n) == "RUNNING"]
+    start = tree.leaves.index(running[-1]) + 1 if running else 0
+    for n in tree.leaves[start:]:
+        ancestors = ["/".join(n.split("/")[:k]) for k in range(1, n.count("/") + 1)]
+        if n in ran or any(status.get(a) in ("SUCCESS", "FAILURE") for a in ancestors):
+            continue
+        node = tree.nodes[n]
+        target = _key_value(node)
+        words = _ACTION_WORDS.get(node.type_name, node.type_name).format(t=(target or "its target").replace("_", " "))
+        return Answer(f"Next, {name(robot)} is {words} (after what it runs {when}).", node.type_name, q)
+    return Answer(f"Nothing: {name(robot)} has no action left to run in its tree {when}.", None, q)
+
+
 def _target_of(tl: Timeline, robot: str, node_type: str, at_ns: int) -> str | None:
     # The latest outcome of this action to start by then carries what it acts on (a GoTo logs none).
     action, found = (_snake(node_type) if node_type[:1].isupper() else node_type), None
@@ -655,7 +691,7 @@ def _winner(tl: Timeline, q: Query, at_ns: int) -> Answer:
 
 _EXECUTORS: dict[str, Callable[[Timeline, Query, int], Answer]] = {
     "count": _count, "first": _first_or_last, "last": _first_or_last, "yesno": _yesno, "value": _value,
-    "list": _value, "why": _why, "status": _status, "doing": _doing, "where": _where, "compare": _compare,
+    "list": _value, "why": _why, "status": _status, "doing": _doing, "next": _next, "where": _where, "compare": _compare,
     "winner": _winner,
 }
 

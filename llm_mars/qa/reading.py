@@ -101,7 +101,9 @@ def _english_share(words: list[str], lex: Lexicon) -> float:
     if not words:
         return 0.0
     unknown = [w for w in words if w not in lex.known]
-    foreign = sum(1 for w in unknown if _foreign(w))
+    # Too few unknown words to be another language: the tables (a second to load) are not needed.
+    enough = len([w for w in unknown if len(w) >= 3]) >= max(2, len(words) / 3)
+    foreign = sum(1 for w in unknown if _foreign(w)) if enough else 0
     if foreign >= 2 and foreign >= len(words) / 3:
         return 0.0
     good = sum(1 for w in words if w in lex.known or zipf_frequency(w, "en") >= 2.5 or correct_word(w, lex))
@@ -323,7 +325,10 @@ def _stream_kind(low: str) -> str | None:
 def _count_kind(low: str) -> tuple[str, str | None] | None:
     """What a count or yes/no question is about: a stream, or a held state (with its colour)."""
     colour = _COLOUR.search(low)
-    holding = _has(low, _HOLD) and not _has(low, r"\bha(?:ve|s|d) (?:\w+ )?(?:taken|collected|placed|put|picked|got|grabbed|stolen|made|built)\b")
+    # "has ... collected" is a count of what was done; "has ... now", "holding", "carrying" what is held.
+    explicit = _has(low, r"\bhold\w*|\bheld\b|\bcarr\w*|\bon board\b|\bloaded\b|\bin (?:its|the|his) grip\w*")
+    done = _has(low, r"\b(?:taken|collected|placed|put|picked|got|grabbed|stolen|made|built|gathered|dropped|took)\b")
+    holding = explicit or (_has(low, _HOLD) and not done)
     if _has(low, r"\blayers?\b") and (holding or colour or not _has(low, r"\bplates?\b")):
         if not _has(low, r"\bstacks?\b") or holding:
             return "layers_held", colour.group(1) if colour else None
@@ -371,6 +376,9 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
             return Query("value", "match_end", "team", None)
     if _has(low, r"\btree\b|\bbt\b|\bstatus\b|\bbehaviou?r\b|\bstate of\b|\bmission\b|\bprogram\b"):
         return Query("status", "tree", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+    if _has(low, r"\b(?:do|doing|does|did) next\b|\bnext (?:action|task|step|move|thing)\b|\bcomes? next\b|"
+                 r"\bup next\b|\bafter (?:that|this|the current)\b|\bwhat(?: is|'s) next\b|\bplanned next\b"):
+        return Query("next", "action", subject, at_s)
     if _has(low, r"\bdoing\b|\bdoin\b|\bup to\b(?! \d)|\bbusy\b|\bperform\w*|\bworking on\b|\bwhat action\b|\bwhich action\b|\bwhat task\b|\bengaged in\b|\bin the middle of\b"):
         return Query("doing", "action", subject, at_s)
     if _has(low, r"\bwhere\b|\blocation\b|\bposition\b|\bwhereabouts\b"):

@@ -110,6 +110,9 @@ def ans(question, tl):
     ("how many pink layers is black holding at 10 s", Query("count", "layers_held", "black_samurai", 10.0, "pink")),
     ("Were both robots in the home zone when the match ended?", Query("value", "home_at_end", "team")),
     ("how many stacks did the enemy take", Query("count", "stacks_taken", "opponents")),
+    ("How many cherries has Black Samurai collected?", Query("count", "cherries_collected", "black_samurai")),
+    ("How many cherries has Black Samurai got on board?", Query("count", "cherries_held", "black_samurai")),
+    ("What will Black Samurai do next?", Query("next", "action", "black_samurai")),
 ])
 def test_questions_read_into_their_query(question, query):
     assert read_question(question).query == query
@@ -257,3 +260,18 @@ def test_counter_closest_tasks_and_points_per_robot(tl):
     assert "finished 2 of the 3 tasks it started (1 failed)" in ans("how many tasks did black samurai complete", tl).text
     p = ans("how many points did black samurai score", tl)
     assert "per team" in p.text and p.value == 11
+
+
+def test_next_is_the_leaf_after_the_running_one():
+    recs = match_records()
+    xml = ('<root BTCPP_format="4" main_tree_to_execute="black_samurai"><BehaviorTree ID="black_samurai"><Sequence>'
+           '<TakeStack stack="stack_pink_1"/><PlaceCake plate="plate_1"/><DropCherry plate="plate_1"/>'
+           '</Sequence></BehaviorTree></root>')
+    recs = [r for r in recs if not (r.topic == "/black_samurai/bt/tree")]
+    recs.append(make_record(TreeGenerated(t_ns=0, robot="black_samurai", command_id=1, xml=xml, model_id="m",
+                                          base_hash="b", adapter_id="bt", adapter_hash="a", decoding={}),
+                            "black_samurai"))
+    tl = fold_timeline(sorted(recs, key=lambda r: r.log_time_ns))
+    assert "placing a cake on plate 1" in ans("what will black samurai do next at 3 s", tl).text
+    assert "putting a cherry" in ans("what will black samurai do next at 10 s", tl).text
+    assert ans("what will black samurai do next", tl).text.startswith("Nothing")
