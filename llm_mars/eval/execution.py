@@ -93,7 +93,10 @@ def cake_builds(cake: dict[str, Any], task: TaskBase) -> bool:
 @dataclass(frozen=True)
 class ExecutionConfig:
     go_to_tolerance_m: float = 0.1  # the robot's true centre this close to the place: it went there
-    home_half_size_m: float = 0.225  # home zone: the home plate's square (450 mm)
+    # The home zone as the referee counts the end-zone points (sim.scoring.in_home_zone): the robot's
+    # centre within the home plate's square widened by its radius, i.e. the robot stands on the plate.
+    # Two robots parked side by side, clear of the borders, fit in no narrower square.
+    home_half_size_m: float = 0.225 + 0.15
     wait_slack_s: float = 0.15  # a wait may end one tick (0.1 s) early
     # go_to: the robot stopped there. Passing through at speed is not going there; standing still this
     # long within the tolerance, with no mechanism at work, is (or a GoTo node succeeding there).

@@ -12,6 +12,7 @@ time is short.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 from ..bt.library import robot_library
@@ -128,12 +129,19 @@ _MECHANISMS = ("TakeStack", "TakeLayers", "Restack", "PlaceCake", "CollectCherri
                "StealCake", "FunnyAction", "AnnounceScore")
 
 
+RETRY_PAUSE_MS = 1000  # simulation time between two attempts: a teammate on the plate has moved on
+
+
 def _with_retries(node: str) -> str:
-    """A mechanism action under RetryUntilSuccessful: a slipped layer or a missed cherry is tried again."""
+    """A mechanism action under RetryUntilSuccessful: a slipped layer or a missed cherry is tried again,
+    after a pause (RetryUntilSuccessful alone ticks the next attempt in the same tick, as in BT.CPP, so a
+    blocker that lasts a moment would use up every attempt at once)."""
     name = node[1:].split(" ", 1)[0].rstrip("/>")
     if name not in _MECHANISMS:
         return node
-    return f'<RetryUntilSuccessful num_attempts="{MECHANISM_RETRIES}">{node}</RetryUntilSuccessful>'
+    pause = f'<ForceFailure><Sleep msec="{RETRY_PAUSE_MS}"/></ForceFailure>'
+    return (f'<RetryUntilSuccessful num_attempts="{MECHANISM_RETRIES}"><Fallback>{node}{pause}</Fallback>'
+            f'</RetryUntilSuccessful>')
 
 
 def _retrying(nodes: list[str]) -> list[str]:
@@ -160,13 +168,56 @@ def item_xml(it: Task | Wrapper, held: _Held, team: Team) -> str:
     raise ValueError(f"unknown wrapper {it.kind!r}")
 
 
+FAILED_TASKS = "failed_tasks"  # the blackboard entry that counts a robot's failed tasks
+# Tasks a robot does where it stands: said after "go home", they are done at home.
+_IN_PLACE = frozenset({"funny_action", "estimate_score", "wait"})
+
+
+def _homeward(it: Task | Wrapper) -> bool:
+    return any(t.type == "return_home" for t in (it.tasks if isinstance(it, Wrapper) else (it,)))
+
+
+def _in_place(it: Task | Wrapper) -> bool:
+    return all(t.type in _IN_PLACE for t in (it.tasks if isinstance(it, Wrapper) else (it,)))
+
+
+def home_last(items: tuple[Task | Wrapper, ...]) -> tuple[Task | Wrapper, ...]:
+    """The robot's items with going home after every task that drives elsewhere: being home is the
+    state the match ends in (the referee's end zone), so a task given after it (a task of the other
+    robot's sentence, handed over) is done first. What is done in place stays after it."""
+    homes = [i for i, it in enumerate(items) if _homeward(it)]
+    if not homes:
+        return items
+    last = homes[-1]
+    after = items[last + 1:]
+    driving = tuple(it for it in after if not _in_place(it))
+    if not driving:
+        return items
+    # Only the last "go home" moves: an earlier one is a visit home on the way ("go home, then ...").
+    return items[:last] + driving + (items[last],) + tuple(it for it in after if _in_place(it))
+
+
+_OPEN_TAG = re.compile(r"^<([^\s/>]+)([^>]*?)(/?)>")
+
+
+def _counted(xml: str) -> str:
+    """A task's subtree whose FAILURE adds one to FAILED_TASKS (BT.CPP's _onFailure post-condition)."""
+    return _OPEN_TAG.sub(lambda m: f'<{m.group(1)}{m.group(2)} _onFailure="{FAILED_TASKS}+=1"{m.group(3)}>',
+                         xml, count=1)
+
+
 def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team) -> str:
-    """The root node of one robot's tree (compact XML)."""
+    """The root node of one robot's tree (compact XML).
+
+    A task that fails does not stop the ones after it (ForceSuccess), and is counted
+    (``FAILED_TASKS``): the last node fails the tree when any task failed, so the tree's status, the
+    log and the answers about it say that a task was not done."""
     if not items:
         return "<AlwaysSuccess/>"
     held = _Held()
-    parts = [f"<ForceSuccess>{item_xml(it, held, team)}</ForceSuccess>" for it in items]
-    return "<Sequence>" + "".join(parts) + "</Sequence>"
+    parts = [f"<ForceSuccess>{_counted(item_xml(it, held, team))}</ForceSuccess>" for it in home_last(items)]
+    return (f'<Sequence><Script code="{FAILED_TASKS}:=0"/>' + "".join(parts)
+            + f'<ScriptCondition code="{FAILED_TASKS}==0"/></Sequence>')
 
 
 def expand_program(prog: Program, team: Team = "blue") -> Expansion:

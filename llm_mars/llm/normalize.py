@@ -152,24 +152,19 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         found = [w for w, _, _ in found if w[0] == low[0]]
         if len(found) == 1:
             return found[0]
-    if low in lex.known:
+    if low in lex.known or len(low) < 3:
         return None
     if len(low) == 3:
-        if zipf_frequency(low, "en") >= RARE_ZIPF:
-            return None
         targets: tuple[str, ...] | list[str] = lex.task_words
-        limit = 1
-    elif len(low) < 3 or zipf_frequency(low, "en") >= COMMON_ZIPF:
-        return None
+        limit, common = 1, RARE_ZIPF
     else:
-        targets, limit = lex.targets, (1 if len(low) <= 5 else 2)
+        targets, limit, common = lex.targets, (1 if len(low) <= 5 else 2), COMMON_ZIPF
     found = extract(low, targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
-    if not found:
-        return None
     # A typo rarely hits the first letter (or it swaps the first two): "your" is not "four", nor "wear"
     # "near". Two candidates equally close: the word is left as it is.
     found = [(w, d) for w, d, _ in found if w[0] == low[0] or (w[:2] == low[1::-1])]
-    if not found:
+    # An English word is no typo ("your", "hat"): asked last, as the frequency table is slow to load.
+    if not found or zipf_frequency(low, "en") >= common:
         return None
     best = min(d for _, d in found)
     winners = sorted({w for w, d in found if d == best})

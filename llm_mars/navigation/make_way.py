@@ -11,7 +11,12 @@ tree tick:
 2. B drives to the free spot nearest to it that is clear of A's goal and of A's straight way there;
 3. once A has a goal elsewhere (or none) and is clear of where B stood, B drives back there (its end
    zone, often: leaving it for good would cost the team its end-zone points). If A's tree ends with A
-   standing there, B stays where it is: nothing is left to wait for.
+   standing there, B parks on the end zone's other spot when it stood in the end zone, else it stays
+   where it is: nothing is left to wait for.
+
+The end zone's corner spot is walled in by the borders on two sides: a robot parked anywhere on the
+zone's open side leaves no way into it, so it makes way too (the spots beside each other are laid out
+for two robots, and a robot parked on one blocks no teammate heading for another one, except that).
 
 Each yield is logged as B's ActionOutcome "make_way" (started, then succeeded, failed or halted) with
 the robot it made way for. Decisions use the robots' estimated poses only, and no random draws: the same
@@ -30,6 +35,7 @@ if TYPE_CHECKING:
     from ..bt.robot_context import SimRobotContext
 
 ACTION = "make_way"
+ESTIMATE_SLACK_M = 0.03  # how far a parked teammate's estimated pose may be from the spot it parked on
 Point = tuple[float, float]
 
 
@@ -43,6 +49,7 @@ class MakeWayConfig:
     spot_angles: int = 24  # candidate spots per ring
     clear_of_way_m: float = 0.5  # a spot this close to A's straight way to its goal is in the way (the
     # planner keeps 0.38 m from robots: a spot nearer leaves A no corridor)
+    corner_way_m: float = 0.6  # a robot this near the end zone's corner spot closes the way into it
 
 
 Pose = tuple[float, float, float]
@@ -106,11 +113,23 @@ class MakeWay:
             if other == robot:
                 continue
             goal = octx.active_goal
-            if goal is not None and _dist(at, goal) < self.config.block_radius_m:
+            if goal is None:
+                continue
+            if _dist(at, goal) < self.config.block_radius_m:
                 if self._parked_beside(self.contexts[robot], at, goal):
                     continue
                 return other, goal
+            if self._walls_in(self.contexts[robot], at, goal):
+                return other, goal
         return None
+
+    def _walls_in(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
+        """The goal is the end zone's corner spot and this robot stands in the zone's open side: the borders
+        close the corner's other sides, so the robot's inflated body leaves no way in."""
+        from ..bt.actions import home_spots
+
+        corner = home_spots(ctx.field, ctx.team)[0]
+        return _dist((corner[1], corner[2]), goal) <= 0.01 and _dist(at, goal) < self.config.corner_way_m
 
     def _parked_beside(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
         from ..bt.actions import home_spots
@@ -118,7 +137,8 @@ class MakeWay:
         spots = [(x, y) for _, x, y in home_spots(ctx.field, ctx.team)]
         near = [i for i, p in enumerate(spots) if _dist(p, at) <= 0.05]
         aimed = [i for i, p in enumerate(spots) if _dist(p, goal) <= 0.01]
-        return bool(near) and bool(aimed) and near[0] != aimed[0]
+        # Not the corner spot (the first): a robot parked beside it walls it in (``_walls_in``).
+        return bool(near) and bool(aimed) and near[0] != aimed[0] and aimed[0] != 0
 
     def _maybe_start(self, robot: str, ctx: SimRobotContext, t_ns: int, origin: Pose | None = None) -> None:
         """Leave for a yield spot if this robot blocks a teammate's goal (``origin``: a yield already under
@@ -177,7 +197,7 @@ class MakeWay:
             goal = other.active_goal
             origin = y.origin[:2]
             goal_clear = goal is None or _dist(goal, origin) >= self.config.block_radius_m
-            if goal_clear and _dist(other.pose()[:2], origin) >= self.config.block_radius_m:
+            if goal_clear and _dist(other.pose()[:2], origin) >= self.config.block_radius_m - ESTIMATE_SLACK_M:
                 y.phase = "returning"
                 ctx.navigate_to(y.origin[0], y.origin[1], y.origin[2])
             elif goal_clear and other_done:
@@ -202,10 +222,10 @@ class MakeWay:
         half = float(ctx.field.raw["plate_size_m"]) / 2
         if abs(origin[0] - hx) > half or abs(origin[1] - hy) > half:
             return None
-        for _, x, y in home_spots(ctx.field, ctx.team):
-            if _dist((x, y), teammate) >= HOME_SPOT_SPACING_M and _dist((x, y), origin) > 0.05:
-                return (x, y)
-        return None
+        # The teammate parked on a spot by its estimate, a few cm off: the spot farthest from it that fits.
+        free = [(x, y) for _, x, y in home_spots(ctx.field, ctx.team)
+                if _dist((x, y), teammate) >= HOME_SPOT_SPACING_M - ESTIMATE_SLACK_M]
+        return max(free, key=lambda p: _dist(p, teammate)) if free else None
 
     def _event(self, robot: str, t_ns: int, phase: str, reason: str | None, y: _Yield,
                spot: Point | None = None) -> None:

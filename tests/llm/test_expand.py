@@ -10,7 +10,9 @@ from llm_mars.eval.structural import grade_structural
 from llm_mars.llm.expand import expand_program
 from llm_mars.llm.program import parse_program
 
-BUILTINS = {"Sequence", "Fallback", "ForceSuccess", "RetryUntilSuccessful", "AlwaysSuccess"}
+BUILTINS = {"Sequence", "Fallback", "ForceSuccess", "ForceFailure", "RetryUntilSuccessful", "AlwaysSuccess", "Sleep",
+            "Script", "ScriptCondition"}
+BOOKKEEPING = {"Sleep", "Script", "ScriptCondition"}  # pauses between attempts, the failed-task count
 
 
 def test_expansion_is_valid_bt_cpp_v4_over_the_library() -> None:
@@ -39,7 +41,7 @@ def test_expanded_trees_pass_the_structural_grader_on_their_own_tasks() -> None:
 def test_legendary_cake_takes_missing_colours_then_restacks() -> None:
     exp = expand_program(parse_program("black_samurai take_layers stack yellow 2 ; black_samurai build_cake plate 3 legendary"))
     leaves = [el.tag for el in ET.fromstring(exp.trees["black_samurai"]).find("BehaviorTree").iter()
-              if len(el) == 0]
+              if len(el) == 0 and el.tag not in BOOKKEEPING]
     assert leaves == ["TakeStack", "TakeLayers", "TakeLayers", "Restack", "PlaceCake"]
 
 
@@ -51,7 +53,7 @@ def test_wrappers_expand_to_retry_fallback_and_time_guard() -> None:
     assert tree.find(".//RetryUntilSuccessful").get("num_attempts") == "3"  # type: ignore[union-attr]
     alternatives = list(tree.find(".//Fallback"))  # type: ignore[arg-type]
     assert [c.tag for c in alternatives] == ["RetryUntilSuccessful", "RetryUntilSuccessful"]
-    assert [c[0].get("color") for c in alternatives] == ["pink", "brown"]  # each mechanism retried on a slip
+    assert [c[0][0].get("color") for c in alternatives] == ["pink", "brown"]  # each mechanism retried on a slip
     assert tree.find(".//TimeLeft").get("seconds") == "20"  # type: ignore[union-attr]
 
 
@@ -61,7 +63,8 @@ def test_a_second_legendary_cake_is_placed_from_the_same_restack() -> None:
                                        "black_samurai build_cake plate 2 legendary ; "
                                        "black_samurai build_cake plate 4 legendary ; "
                                        "black_samurai build_cake plate 5 legendary"))
-    leaves = [el for el in ET.fromstring(exp.trees["black_samurai"]).find("BehaviorTree").iter() if len(el) == 0]
+    leaves = [el for el in ET.fromstring(exp.trees["black_samurai"]).find("BehaviorTree").iter()
+              if len(el) == 0 and el.tag not in BOOKKEEPING]
     names = [(el.tag, el.get("plate") or el.get("color")) for el in leaves]
     assert names == [("TakeLayers", "brown"), ("TakeLayers", "yellow"), ("TakeLayers", "pink"), ("Restack", None),
                      ("PlaceCake", "plate_1"), ("PlaceCake", "plate_2"), ("PlaceCake", "plate_4"),
@@ -75,10 +78,42 @@ def test_mechanism_actions_are_retried_and_driving_is_not() -> None:
     parents = {c: p for p in tree.iter() for c in p}  # type: ignore[union-attr]
     goto, funny = tree.find(".//GoTo"), tree.find(".//FunnyAction")  # type: ignore[union-attr]
     assert parents[goto].tag == "ForceSuccess"
-    assert parents[funny].tag == "RetryUntilSuccessful" and parents[funny].get("num_attempts") == "3"
+    retry = parents[parents[funny]]
+    assert retry.tag == "RetryUntilSuccessful" and retry.get("num_attempts") == "3"
+    # between two attempts a pause in simulation time: the next attempt is not in the same tick
+    pause = parents[funny].find("ForceFailure/Sleep")
+    assert parents[funny].tag == "Fallback" and pause is not None and int(pause.get("msec")) >= 500
 
 
-def test_robot_without_tasks_gets_an_idle_tree() -> None:
-    exp = expand_program(parse_program("black_samurai return_home"))
-    tree = ET.fromstring(exp.trees["orange_shogun"]).find("BehaviorTree")
-    assert [c.tag for c in tree] == ["AlwaysSuccess"]  # type: ignore[union-attr]
+def test_going_home_comes_after_the_tasks_that_drive_elsewhere() -> None:
+    from llm_mars.llm.expand import home_last
+
+    prog = parse_program("black_samurai return_home ; black_samurai go_to center ; black_samurai funny_action")
+    items = prog.robot_items("black_samurai")
+    assert [t.type for t in home_last(items)] == ["go_to", "return_home", "funny_action"]
+    kept = parse_program("black_samurai go_to center ; black_samurai return_home ; black_samurai funny_action")
+    assert home_last(kept.robot_items("black_samurai")) == kept.robot_items("black_samurai")
+
+
+def test_a_failed_task_fails_the_tree_and_the_next_task_still_runs() -> None:
+    from llm_mars.bt.runtime import ManualClock
+    from tests.bt.helpers import FakeRobot, robot_factory
+
+    exp = expand_program(parse_program("black_samurai funny_action ; black_samurai go_to center"))
+
+    def run(ctx: FakeRobot) -> str:
+        clock = ManualClock()
+        tree = robot_factory(ctx).create_tree_from_text(exp.trees["black_samurai"], clock=clock)  # type: ignore[arg-type]
+        for _ in range(2000):
+            status = tree.tick_once()
+            if status != "RUNNING":
+                return status
+            ctx.step()
+            clock.advance(100_000_000)  # a tick of the match: the pause between attempts passes
+        return status
+
+    failing = FakeRobot(fail_actions={"funny_action": "the disguise jammed"})
+    assert run(failing) == "FAILURE"  # three attempts failed: the tree says so
+    assert [e for e in failing.log if e == ("start", "funny_action")] == [("start", "funny_action")] * 3
+    assert ("goal", (1.0, 1.5)) in failing.log  # and the next task was still done
+    assert run(FakeRobot()) == "SUCCESS"  # the control

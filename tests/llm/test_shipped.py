@@ -23,6 +23,8 @@ def test_shipped_model_writes_the_tree_of_a_simple_command() -> None:
     out = gen.generate("Black Samurai, take stack pink 2, then go home.")
     doc = out.trees["black_samurai"]
     load_document(doc, robot_library())
-    leaves = [(el.tag, dict(el.attrib)) for el in ET.fromstring(doc).find("BehaviorTree").iter() if len(el) == 0]
+    leaves = [(el.tag, {k: v for k, v in el.attrib.items() if k != "_onFailure"})
+              for el in ET.fromstring(doc).find("BehaviorTree").iter()
+              if len(el) == 0 and el.tag not in ("Script", "ScriptCondition", "Sleep")]
     assert leaves == [("TakeStack", {"stack": "stack_pink_2"}), ("ReturnHome", {})]
     assert out.adapter_id == "bt" and len(out.base_hash) == 16
