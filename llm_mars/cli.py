@@ -54,7 +54,9 @@ def cmd_log_info(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(info.to_json())
         return 0
-    if info.recovered:
+    if info.recovered and getattr(info, "being_written", False):
+        print(f"{info.path}: still being written (a match in progress); showing what its closed chunks hold")
+    elif info.recovered:
         print(f"{info.path}: unfinished file (crashed or cut); showing what its closed chunks hold")
     if info.complete_until_ns is not None:  # a cut file, or the file `log recover` made of one
         print(f"complete:  every topic up to {info.complete_until_ns / 1e9:.3f} s (later, only the topics "

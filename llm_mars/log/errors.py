@@ -25,3 +25,7 @@ class EmptyLogError(LogError):
 
 class CorruptLogError(LogError):
     """An MCAP file whose records or messages do not decode."""
+
+
+class LogInUseError(LogError):
+    """A log another process is writing: a second writer is refused, and nothing is truncated."""

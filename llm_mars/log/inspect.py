@@ -29,6 +29,7 @@ class LogInfo:
     metadata: dict[str, dict[str, str]]
     run: dict[str, Any] | None
     complete_until_ns: int | None = None  # a cut file: every topic's messages are all here up to this time
+    being_written: bool = False  # unfinished because a match is still writing it (its writer holds the lock)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -55,6 +56,7 @@ def log_info(path: str | os.PathLike[str]) -> LogInfo:
     return LogInfo(
         path=str(path),
         recovered=reader.recovered,
+        being_written=reader.being_written,
         message_count=n,
         start_ns=start,
         end_ns=end,

@@ -22,7 +22,7 @@ from ..msgs.run import RunStarted
 from .codec import DecodeError, decode
 from .errors import CorruptLogError, EmptyLogError, LogNotFoundError, NotALogError
 from .record import Record
-from .writer import chunk_group
+from .writer import being_written, chunk_group
 
 if TYPE_CHECKING:
     from .bulk import RawBatch
@@ -135,12 +135,15 @@ def _describe(e: Exception) -> str:
 
 
 class LogReader:
-    """A log on disk. ``recovered`` is True when the file was not finished and was scanned instead."""
+    """A log on disk. ``recovered`` is True when the file was not finished and was scanned instead;
+    ``being_written`` when that is because a writer is still at it (a match in progress)."""
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
         _check_file(self.path)
         self.recovered = not _has_footer(self.path)
+        # Unfinished because a match is still writing it (its writer holds the lock), not because it died.
+        self.being_written = self.recovered and being_written(self.path)
         self._scan: _Scan | None = None
         self.summary: Summary | None = None  # a finished file's summary (read once: every read uses it)
         if not self.recovered:

@@ -7,6 +7,7 @@ at most that much of the match (the closed chunks are on disk and
 """
 from __future__ import annotations
 
+import fcntl
 import os
 from pathlib import Path
 from typing import IO
@@ -18,6 +19,7 @@ from ..msgs.base import NS_PER_S, Event
 from ..msgs.foxglove import CompressedImage
 from ..msgs.run import RunStarted
 from .codec import MESSAGE_ENCODING, PROFILE, SCHEMA_ENCODING, encode, json_schema_bytes
+from .errors import LogInUseError
 from .lean_mcap import LeanWriter
 
 LIBRARY = f"llm-mars {__version__}"
@@ -26,6 +28,36 @@ LIBRARY = f"llm-mars {__version__}"
 # Bulky topics most readers skip get chunks of their own (lean_mcap.py): camera frames (60% of a log's
 # bytes) and LiDAR scans (20%). A reader of the other topics then decompresses a fifth of the file.
 _CAMERA_GROUP, _SCAN_GROUP = 1, 2
+
+
+def open_exclusive(path: str | os.PathLike[str]) -> IO[bytes]:
+    """The file opened for writing with an exclusive lock held until it is closed: a second writer
+    given the same path (two matches with one ``--out``) is refused before it truncates anything, and
+    a reader can tell a log being written from one whose writer died (``being_written``)."""
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)  # not O_TRUNC: the lock comes first
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise LogInUseError(str(path), "another process is writing this log; give another path") from None
+    os.ftruncate(fd, 0)
+    return os.fdopen(fd, "wb")
+
+
+def being_written(path: str | os.PathLike[str]) -> bool:
+    """Whether a writer holds the log's lock now (a match still running), as opposed to a file whose
+    writer is gone (finished, or crashed and cut)."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)  # closing drops the shared lock too
+    return False
 
 
 def chunk_group(topic: str) -> int:
@@ -54,7 +86,7 @@ class LogWriter:
     ) -> None:
         if isinstance(path, (str, os.PathLike)):
             Path(path).parent.mkdir(parents=True, exist_ok=True)
-            self._stream: IO[bytes] = open(path, "wb")
+            self._stream: IO[bytes] = open_exclusive(path)
             self._owns_stream = True
         else:
             self._stream = path

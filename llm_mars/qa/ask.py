@@ -177,6 +177,19 @@ def _check_args(question: str, robot: str | None, at_s: float | None) -> None:
         raise ValueError(f"ask: the time asked about must be a number of seconds >= 0, got {at_s}")
 
 
+def log_note(reader: LogReader, last_ns: int) -> str:
+    """What an answer says first about a log that is not one whole finished match."""
+    if reader.being_written:
+        return f"(The match is still being recorded: its facts so far end at {last_ns / NS_PER_S:.1f} s.) "
+    if reader.recovered:
+        return f"(Based on a recovered log: the match log was cut off, its facts end at {last_ns / NS_PER_S:.1f} s.) "
+    complete = reader.complete_until_ns()
+    if complete is not None:  # the file `log recover` made of a cut one
+        return (f"(This log was recovered from a cut file: every topic is complete up to "
+                f"{complete / NS_PER_S:.1f} s, and nothing after {last_ns / NS_PER_S:.1f} s was kept.) ")
+    return ""
+
+
 def ask_typed(log_path: str | os.PathLike[str], question: str, robot: str | None = None,
               at_s: float | None = None) -> AskResult:
     """Answer with the typed reader: the question read into a query, executed over the log's timeline."""
@@ -194,10 +207,7 @@ def ask_typed(log_path: str | os.PathLike[str], question: str, robot: str | None
     if reader.recovered:
         tl.ended_ns = None  # a cut log's match did not end where it stops: its facts do
     out = reply(question, tl, robot, at_s, "the match log ends at")
-    text = out.text
-    if reader.recovered:
-        text = (f"(Based on a recovered log: the match log was cut off, its facts end at "
-                f"{tl.last_ns / NS_PER_S:.1f} s.) " + text)
+    text = log_note(reader, tl.last_ns) + out.text
     q = out.query
     where = q.text() if q is not None else f"declined: {out.declined}"
     return AskResult(text, where, (q.subject if q is not None and q.subject in OUR_ROBOTS else None),

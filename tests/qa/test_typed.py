@@ -275,3 +275,31 @@ def test_next_is_the_leaf_after_the_running_one():
     assert "placing a cake on plate 1" in ans("what will black samurai do next at 3 s", tl).text
     assert "putting a cherry" in ans("what will black samurai do next at 10 s", tl).text
     assert ans("what will black samurai do next", tl).text.startswith("Nothing")
+
+
+def test_ask_says_when_its_log_is_cut_recovered_or_still_written(tmp_path):
+    from llm_mars.log.recover import recover_log
+    from llm_mars.log.writer import LogWriter
+    from llm_mars.qa.ask import ask
+
+    records = match_records()
+    whole = tmp_path / "whole.mcap"
+    with LogWriter(whole) as w:
+        for r in records:
+            w.write(r.event, r.topic.split("/")[2] if r.topic.startswith("/truth/") else None)
+    assert ask(whole, "what was our final score").answer == "Our score is 11 points."
+    data = whole.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 2 // 3])
+    assert ask(cut, "what was our score").answer.startswith("(Based on a recovered log: the match log was cut off")
+    fixed = tmp_path / "fixed.mcap"
+    recover_log(cut, fixed)
+    assert ask(fixed, "what was our score").answer.startswith("(This log was recovered from a cut file")
+    live = tmp_path / "live.mcap"
+    w = LogWriter(live)
+    for r in records[:40]:
+        w.write(r.event, r.topic.split("/")[2] if r.topic.startswith("/truth/") else None)
+    try:  # the writer closed a chunk at each whole second of the first 20 s; it holds the file still
+        assert ask(live, "what was our score").answer.startswith("(The match is still being recorded")
+    finally:
+        w.close()
