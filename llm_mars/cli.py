@@ -331,7 +331,7 @@ def cmd_sql(args: argparse.Namespace) -> int:
     from .store.query import sql
 
     try:
-        print(sql(args.query, logs_dir=args.logs, fmt=args.format))
+        print(sql(args.query, logs_dir=args.logs, fmt=args.format, timeout_s=args.timeout))
     except StoreError as e:
         raise UserError(str(e)) from None
     return 0
@@ -628,6 +628,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("query")
     s.add_argument("--logs", default="logs")
     s.add_argument("--format", default="table", choices=["table", "csv", "json"])
+    s.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS",
+                   help="stop a query that runs longer (default 60; Ctrl-C stops one too)")
     s.set_defaults(func=cmd_sql)
 
     e = sub.add_parser("eval", help="grade trees on a benchmark (by executing them)")

@@ -15,6 +15,8 @@ import io
 import json
 import os
 import shutil
+import threading
+import time
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -87,6 +89,11 @@ def connect(logs_dir: str | os.PathLike[str] = "logs", *, update: bool = True) -
     if not tables_dir.is_dir():
         raise StoreError(f"{logs_dir}: no index yet (run `llm-mars sql` without --no-update, or update_index)")
     con = duckdb.connect(":memory:")
+    # DuckDB may read and write its spill directory whatever allowed_directories says; by default that
+    # is ".tmp" in the working directory, which would let a query read the files there.
+    spill = index_dir_for(logs_dir).resolve() / "spill"
+    spill.mkdir(parents=True, exist_ok=True)
+    con.execute("SET temp_directory = ?", [str(spill)])
     con.execute("SET allowed_directories = ?", [[str(tables_dir) + os.sep]])
     con.execute("SET enable_external_access = false")
     for table in ALL_TABLES:
@@ -103,22 +110,54 @@ class QueryResult:
     rows: list[tuple[Any, ...]]
 
 
+DEFAULT_TIMEOUT_S = 60.0  # a query over a hundred logs takes well under a second
+
+
 def run_query(query: str, logs_dir: str | os.PathLike[str] = "logs", *, update: bool = True,
-              con: duckdb.DuckDBPyConnection | None = None) -> QueryResult:
+              con: duckdb.DuckDBPyConnection | None = None, timeout_s: float = DEFAULT_TIMEOUT_S) -> QueryResult:
     statement = check_read_only(query)
     own = con is None
     con = con or connect(logs_dir, update=update)
     try:
-        try:
-            cursor = con.execute(statement)
-            rows = cursor.fetchall()
-        except duckdb.Error as e:
-            raise QueryError(f"{type(e).__name__}: {e}") from None
-        description = cursor.description or []
+        rows, description = _bounded(con, statement, timeout_s)
         return QueryResult([d[0] for d in description], [str(d[1]) for d in description], rows)
     finally:
         if own:
             con.close()
+
+
+def _bounded(con: duckdb.DuckDBPyConnection, statement: str, timeout_s: float) -> tuple[list[tuple[Any, ...]], list]:
+    """Run a statement in a worker thread, interrupted after ``timeout_s`` or on Ctrl-C: DuckDB holds no
+    Python lock while it works, so the main thread stays free to stop it (an unbounded recursive CTE,
+    a range of a trillion rows)."""
+    out: dict[str, Any] = {}
+
+    def work() -> None:
+        try:
+            cursor = con.execute(statement)
+            out["rows"], out["description"] = cursor.fetchall(), cursor.description or []
+        except duckdb.Error as e:
+            out["error"] = e
+
+    worker = threading.Thread(target=work, name="llm-mars-sql", daemon=True)
+    worker.start()
+    deadline = time.monotonic() + timeout_s
+    try:
+        while worker.is_alive():
+            worker.join(0.05)
+            if worker.is_alive() and time.monotonic() > deadline:
+                con.interrupt()
+                worker.join()
+                raise QueryError(f"the query ran longer than {timeout_s:g} s and was stopped "
+                                 f"(--timeout SECONDS allows more)")
+    except KeyboardInterrupt:
+        con.interrupt()
+        worker.join()
+        raise
+    if "error" in out:
+        e = out["error"]
+        raise QueryError(f"{type(e).__name__}: {e}") from None
+    return out["rows"], out["description"]
 
 
 def _jsonable(value: Any) -> Any:
@@ -178,8 +217,8 @@ def format_result(result: QueryResult, fmt: str = "table", *, max_rows: int = 20
 
 
 def sql(query: str, logs_dir: str | os.PathLike[str] = "logs", fmt: str = "table", *, update: bool = True,
-        max_rows: int = 200) -> str:
+        max_rows: int = 200, timeout_s: float = DEFAULT_TIMEOUT_S) -> str:
     """Run one read-only SQL statement over the runs in ``logs_dir``; the result as a table, CSV or JSON."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
-    return format_result(run_query(query, logs_dir, update=update), fmt, max_rows=max_rows)
+    return format_result(run_query(query, logs_dir, update=update, timeout_s=timeout_s), fmt, max_rows=max_rows)

@@ -190,6 +190,26 @@ def test_the_connection_cannot_touch_files_outside_the_index(logs, tmp_path):
     con.close()
 
 
+def test_the_working_directory_spill_folder_is_not_readable(logs, tmp_path, monkeypatch):
+    # DuckDB's default spill folder is ".tmp" in the working directory, which it may always read.
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / ".tmp").mkdir()
+    (tmp_path / ".tmp" / "secret.txt").write_text("secret")
+    for query in ("SELECT * FROM read_text('.tmp/secret.txt')", f"SELECT * FROM glob('{tmp_path}/.tmp/*')"):
+        with pytest.raises(QueryError, match="disabled by configuration"):
+            sql(query, logs)
+    assert "1" in sql("SELECT 1 AS one", logs)  # the control
+
+
+def test_a_query_that_runs_too_long_is_stopped(logs):
+    with pytest.raises(QueryError, match="ran longer than 0.5 s"):
+        sql("SELECT count(*) FROM range(1000000000000)", logs, timeout_s=0.5)
+    with pytest.raises(QueryError, match="ran longer"):
+        sql("WITH RECURSIVE t(n) AS (SELECT 1 UNION ALL SELECT n + 1 FROM t) SELECT count(*) FROM t", logs,
+            timeout_s=0.5)
+    assert "3" in sql("SELECT count(*) FROM range(3)", logs, timeout_s=0.5)  # a quick one is not
+
+
 def test_formats(logs):
     text = sql("SELECT path, score FROM runs ORDER BY path", logs, "table")
     assert "path" in text and "a.mcap" in text and text.rstrip().endswith("3 rows")
