@@ -330,10 +330,16 @@ def cmd_sql(args: argparse.Namespace) -> int:
     from .store.errors import StoreError
     from .store.query import sql
 
+    from .store.index import indexed_logs
+
     try:
         print(sql(args.query, logs_dir=args.logs, fmt=args.format, timeout_s=args.timeout))
     except StoreError as e:
         raise UserError(str(e)) from None
+    # A file of the folder that could not be indexed is in no view: say so, or its rows are silently missing.
+    for entry in sorted(indexed_logs(args.logs), key=lambda e: e.path):
+        if entry.error is not None:
+            print(f"llm-mars sql: {entry.path} is not in the views: {entry.error}", file=sys.stderr)
     return 0
 
 

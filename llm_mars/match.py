@@ -443,6 +443,20 @@ def play_to_log(
     run_id = spec.run_id or run_id_for(spec, trees, kwargs.get("command"))
     path = Path(out) if out is not None else Path(logs_dir) / f"{run_id}.mcap"
     spec = MatchSpec(**{**spec.__dict__, "run_id": run_id})
+    check_trees(trees)  # before the file is opened: a refused tree leaves no empty log behind
     with LogWriter(path) as log:
         result = run_match(spec, trees, log, **kwargs)
     return result, path
+
+
+def check_trees(trees: dict[str, str]) -> None:
+    """Raise the error a match would for a tree that does not load over the robots' node library
+    (an unknown node, a bad port, a wrong number of children) or a robot that is not ours."""
+    from .bt.library import robot_library
+    from .bt.validate import load_document
+
+    _check_robots(trees)
+    library = robot_library()
+    for robot in OUR_ROBOTS:
+        if robot in trees:
+            load_document(trees[robot], library)
