@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 from functools import lru_cache
+from typing import Any
 
 from pydantic import ValidationError
 
@@ -23,7 +24,9 @@ class DecodeError(ValueError):
 
 
 def encode(event: Event) -> bytes:
-    return event.__pydantic_serializer__.to_json(event)
+    # An unset optional field is left out rather than written as null: the channel's schema (one type
+    # per field, as Foxglove reads it) then holds every message as it is.
+    return event.__pydantic_serializer__.to_json(event, exclude_none=True)
 
 
 @lru_cache(maxsize=4096)
@@ -53,10 +56,37 @@ def json_schema(event_type: type[Event]) -> dict:
     Classes that share a schema name (PoseEstimated and TruthPose are both
     foxglove.PoseInFrame) produce the same document.
     """
-    schema = event_type.model_json_schema()
+    raw = event_type.model_json_schema()
+    schema = _plain(raw, raw.get("$defs", {}))
     schema["title"] = event_type.SCHEMA
     schema.pop("description", None)
     return schema
+
+
+def _plain(node: Any, defs: dict[str, Any], depth: int = 0) -> Any:
+    """A schema in the subset viewers read: every ``$ref`` inlined (no ``$defs``), and an optional field
+    (pydantic's ``anyOf [T, null]``) written as T. Foxglove's JSON-schema reader takes each field's
+    ``type`` and knows neither references nor unions, so it refused every channel that had them."""
+    if depth > 32:
+        raise ValueError("a recursive event model has no plain JSON Schema")
+    if isinstance(node, list):
+        return [_plain(x, defs, depth + 1) for x in node]
+    if not isinstance(node, dict):
+        return node
+    if "$ref" in node:
+        target = defs[node["$ref"].rsplit("/", 1)[-1]]
+        rest = {k: v for k, v in node.items() if k != "$ref"}
+        return {**_plain(target, defs, depth + 1), **_plain(rest, defs, depth + 1)}
+    options = node.get("anyOf")
+    if options is not None:
+        kept = [o for o in options if o != {"type": "null"}]
+        if len(kept) == 1:
+            rest = {k: v for k, v in node.items() if k != "anyOf"}
+            return {**_plain(kept[0], defs, depth + 1), **_plain(rest, defs, depth + 1)}
+    out = {k: _plain(v, defs, depth + 1) for k, v in node.items() if k != "$defs"}
+    if out.get("type") == "object" and "properties" not in out:
+        out["properties"] = {}  # a free-form mapping (params, config): Foxglove reads every object's properties
+    return out
 
 
 @lru_cache(maxsize=None)

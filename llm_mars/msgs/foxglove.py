@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from .base import NS_PER_S, Event
 
@@ -112,7 +112,8 @@ class CompressedImage(StampedFoxglove):
     TOPIC = "/camera/image/compressed"
     SCHEMA = "foxglove.CompressedImage"
     frame_id: str
-    data: str  # base64 of the JPEG bytes
+    # base64 of the JPEG bytes; the schema says so, and Foxglove's image panel decodes it as bytes
+    data: str = Field(json_schema_extra={"contentEncoding": "base64"})
     format: str  # "jpeg"
 
 

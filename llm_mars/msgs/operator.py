@@ -19,7 +19,7 @@ class QuestionAsked(SimEvent):
     SCHEMA = "llm_mars.QuestionAsked"
     question_id: int
     text: str
-    robot: str | None  # None: the team
+    robot: str | None = None  # None: the team
     at_ns: int  # the moment of the match the question is about
 
 

@@ -14,8 +14,8 @@ class ElementChanged(SimEvent):
     element_id: str  # e.g. "layer_brown_1_2", "cherry_left_7"
     kind: Literal["layer", "cherry"]
     change: str  # "taken", "placed", "dropped", "in_basket", "on_cake"
-    place: str | None  # a field name ("plate_blue_1", "stack_brown_1", "basket_blue") or None
-    holder: str | None  # robot holding it, or None
+    place: str | None = None  # a field name ("plate_blue_1", "stack_brown_1", "basket_blue") or None
+    holder: str | None = None  # robot holding it, or None
     x_m: float
     y_m: float
     robot: str | None = None  # who caused the change

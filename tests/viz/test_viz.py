@@ -82,17 +82,32 @@ def test_scan_points_lie_on_the_table_border_when_the_estimate_is_good(exported)
     assert len(scan) == 60 and all(near_border)
 
 
-def test_foxglove_layout_names_our_topics():
+def _layout_topics(node):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if isinstance(k, str) and k.startswith("/"):
+                yield k
+            yield from _layout_topics(v)
+    elif isinstance(node, list):
+        for v in node:
+            yield from _layout_topics(v)
+    elif isinstance(node, str) and node.startswith("/"):
+        yield node.split("{")[0].split(".")[0]
+
+
+def test_foxglove_layout_shows_only_topics_a_match_log_has(tmp_path):
+    from llm_mars.bench.match_log import record_match
+    from llm_mars.log.reader import LogReader
+
     layout = json.loads(Path(foxglove_layout_path()).read_text())
     panels = layout["configById"]
-    kinds = {key.split("!")[0]: cfg for key, cfg in panels.items()}
-    assert set(kinds) == {"3D", "Image", "Plot", "RosOut", "RawMessages"}
-    assert {"/black_samurai/pose_estimate", "/orange_shogun/pose_estimate",
-            "/truth/black_samurai/pose"} <= set(kinds["3D"]["topics"])
-    assert kinds["Image"]["imageMode"]["imageTopic"] == "/camera/image/compressed"
-    assert [p["value"] for p in kinds["Plot"]["paths"]] == ['/score{team=="blue"}.total', '/score{team=="green"}.total']
-    assert kinds["RosOut"]["topicToRender"] == "/rosout"
-    assert kinds["RawMessages"]["topicPath"] == "/operator/command"
+    kinds = {key.split("!")[0] for key in panels}
+    assert kinds == {"3D", "Image", "Plot", "RawMessages"}
+    log_topics = set(LogReader(record_match(tmp_path / "m.mcap", match_s=1.0)).topics())
+    named = set(_layout_topics(panels))
+    assert {"/black_samurai/pose_estimate", "/truth/black_samurai/pose", "/camera/image/compressed", "/score",
+            "/operator/answer"} <= named
+    assert named <= log_topics | {"/operator/answer"}, named - log_topics  # answers come once a question is asked
 
     def leaves(node):
         return [node] if isinstance(node, str) else leaves(node["first"]) + leaves(node["second"])
