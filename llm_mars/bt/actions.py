@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
 from ..sim.field import Field, Team, UnknownPlaceError
@@ -98,6 +98,34 @@ class RobotContext(Protocol):
 
     def remember_cake(self, plate: str) -> None: ...
 
+    def ledger(self) -> TeamLedger:
+        """The team's record of what its robots' actions did (shared by the team's contexts)."""
+        ...
+
+
+@dataclass
+class TeamLedger:
+    """What the team believes it has scored, kept from its own actions' outcomes: the layers a robot
+    set down (what its grippers held before and after), the cherries it dropped on a cake or counted
+    into the basket, the funny action done. The announced estimate comes from this, never from the
+    referee's count: a slipped layer the robot did not notice is a point it believes it has."""
+
+    cakes: dict[str, list[str]] = field(default_factory=dict)  # plate -> colours set down, bottom to top
+    cherries_on: set[str] = field(default_factory=set)  # plates whose cake got a cherry
+    basket: int = 0  # cherries counted into the basket (what the counter is set to)
+    funny: bool = False
+
+    def estimate(self, fld: Field) -> int:
+        """The points these earn under the rules, and the end zone's: a team that announces its score
+        is about to go home (the referee counts the end zone at the end)."""
+        from ..sim.scoring import cake_points
+
+        rules = fld.raw["scoring"]
+        total = sum(cake_points(fld, colours, plate in self.cherries_on) for plate, colours in self.cakes.items())
+        total += int(rules["basket_present"]) + self.basket * int(rules["per_basket_cherry"])
+        total += int(rules["counter_correct"]) if self.basket > 0 else 0  # it set the counter to its count
+        return total + (int(rules["funny_action"]) if self.funny else 0) + int(rules["end_zone"])
+
 
 class TeamClaims:
     """The team blackboard for claims, shared by the team's robot contexts (when no sim provides one)."""
@@ -147,6 +175,7 @@ class RobotAction(StatefulActionNode):
         self._i = 0
         self._handle: ActionHandleLike | None = None
         self._claimed: list[str] = []
+        self._before: tuple[list[list[str]], int] = ([], 0)  # what it held when its mechanism started
 
     # --- what a subclass says ------------------------------------------------------------------
     def plan(self) -> list[Step] | str:
@@ -256,6 +285,7 @@ class RobotAction(StatefulActionNode):
                     return self._end(FAILURE, (why or "navigation failed") + tries)
             else:
                 if self._handle is None:
+                    self._before = (self.ctx.held_layers(), self.ctx.held_cherries())
                     self._handle = self.ctx.start_action(step.name, dict(step.params))
                 h = self._handle
                 if h.status == "running":
@@ -268,6 +298,7 @@ class RobotAction(StatefulActionNode):
                 last_reason = h.reason
                 if step.name == "place_cake":
                     self.ctx.remember_cake(str(dict(step.params)["plate"]))
+                self._record(step)
                 if self._i < self._planned:
                     self._done_reason = last_reason
                 if self._i == len(self._steps) - 1:
@@ -278,6 +309,23 @@ class RobotAction(StatefulActionNode):
                     return self._end(SUCCESS, self.success_reason(last_reason))
             self._i += 1
         return self._end(SUCCESS, None)
+
+
+    def _record(self, step: Act) -> None:
+        """Keep in the team's ledger what a mechanism that succeeded did, by what this robot holds."""
+        book = self.ctx.ledger()
+        layers, cherries = self._before
+        params = dict(step.params)
+        if step.name == "place_cake":
+            after = self.ctx.held_layers()
+            set_down = [c for i, g in enumerate(layers) for c in g if i >= len(after) or not after[i]]
+            book.cakes.setdefault(str(params["plate"]), []).extend(set_down)
+        elif step.name == "drop_cherry":
+            book.cherries_on.add(str(params["plate"]))
+        elif step.name == "fill_basket":
+            book.basket += max(0, cherries - self.ctx.held_cherries())
+        elif step.name == "funny_action":
+            book.funny = True
 
 
 # --- the actions ---------------------------------------------------------------------------------
@@ -560,8 +608,12 @@ class FunnyAction(RobotAction):
 
 
 class AnnounceScore(RobotAction):
+    """Announce the estimate given, or (-1) the team's own: the points its ledger holds."""
+
     def plan(self) -> list[Step] | str:
-        return [Act("announce_score", (("estimate", int(self.get_input("estimate"))),))]
+        given = int(self.get_input("estimate"))
+        value = given if given >= 0 else self.ctx.ledger().estimate(self.ctx.field)
+        return [Act("announce_score", (("estimate", value),))]
 
 
 class Wait(RobotAction):

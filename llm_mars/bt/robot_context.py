@@ -11,9 +11,8 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from ..navigation.navigator import Navigator
-from ..sim.demo import END_ZONE_POINTS
 from ..sim.simulation import Simulation
-from .actions import ActionHandleLike
+from .actions import ActionHandleLike, TeamLedger
 
 Pose = tuple[float, float, float]
 NAV_STAGE_ID = 501  # our robots' navigators: default_rng([seed, NAV_STAGE_ID, robot index]) (match.run_match)
@@ -24,7 +23,7 @@ class SimRobotContext:
     def __init__(self, sim: Simulation, robot: str, navigator: Navigator, pose_fn: Callable[[], Pose],
                  others_fn: Callable[[], list[tuple[float, float, float]]],
                  cakes_fn: Callable[[], list[tuple[float, float]] | None] = lambda: None,
-                 team_cakes: list[str] | None = None) -> None:
+                 team_cakes: list[str] | None = None, ledger: TeamLedger | None = None) -> None:
         self.sim = sim
         self.robot = robot
         self.team = sim.team
@@ -34,6 +33,7 @@ class SimRobotContext:
         self._others_fn = others_fn
         self._cakes_fn = cakes_fn
         self._team_cakes = team_cakes if team_cakes is not None else []  # shared by the team's contexts
+        self._ledger = ledger if ledger is not None else TeamLedger()  # shared too
         self._goal: tuple[float, float, float | None] | None = None
         self._nav: tuple[str, str | None] = ("running", None)
 
@@ -84,8 +84,8 @@ class SimRobotContext:
     # --- mechanisms -----------------------------------------------------------------------------
     def start_action(self, name: str, params: dict[str, Any]) -> ActionHandleLike:
         if name == "announce_score" and int(params.get("estimate", -1)) < 0:
-            # The robot's own estimate: points earned so far plus the end zone it is about to score.
-            params = {"estimate": self.sim.score_estimate(self.team) + END_ZONE_POINTS}
+            # The team's own estimate (AnnounceScore gives it; a direct caller may leave it to us).
+            params = {"estimate": self._ledger.estimate(self.field)}
         return self.sim.start_action(self.robot, name, **params)
 
     def halt_action(self) -> None:
@@ -130,3 +130,6 @@ class SimRobotContext:
 
     def remember_cake(self, plate: str) -> None:
         self._team_cakes.append(plate)
+
+    def ledger(self) -> TeamLedger:
+        return self._ledger

@@ -17,6 +17,7 @@ from typing import Any, Iterable
 from ..log.record import Record
 from ..msgs.bt import NodeTransitioned
 from ..msgs.foxglove import TruthPose
+from ..msgs.base import NS_PER_S
 from ..msgs.run import MatchEnded, RunStarted
 from ..msgs.world import ActionOutcome, ElementChanged
 from ..sim.field import LEGENDARY_RECIPE, Team, load_field, other_team
@@ -24,7 +25,6 @@ from . import conventions as cv
 from .bench_format import TEAM_ROBOTS, BenchItem, TaskBase, Wait
 from .grades import Constraints, Occurrence, TaskGrade, grades_and_assignment, precision_pct
 
-NS_PER_S = 1_000_000_000
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Consumers by name, resolved lazily: a stage that has not landed yet gives a clear error, not an ImportError.
+"""Consumers by name, resolved lazily: a consumer whose module is missing gives a clear error, not an ImportError.
 
 A factory builds the consumer for one log: most need nothing from it, the
 execution grader needs the benchmark item the log's command came from.
@@ -49,10 +49,10 @@ def _load(spec: ConsumerSpec) -> type:
     try:
         module = importlib.import_module(spec.module)
     except ModuleNotFoundError as e:
-        # Only a missing module of the stage itself means "not landed"; a missing dependency inside is a bug.
+        # Only the consumer's own module missing means "unavailable"; a missing dependency inside it is a bug.
         if e.name and (spec.module == e.name or spec.module.startswith(e.name + ".")):
             raise ConsumerUnavailableError(
-                f"consumer {spec.name!r} is not available yet (module {spec.module} is not in this checkout)"
+                f"consumer {spec.name!r} is not available (module {spec.module} is not installed)"
             ) from None
         raise
     cls = getattr(module, spec.attribute, None)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from llm_mars.bt.actions import TeamClaims, robot_factory
+from llm_mars.bt.actions import TeamClaims, TeamLedger, robot_factory
 from llm_mars.bt.factory import BehaviorTreeFactory
 from llm_mars.bt.nodes import FAILURE, RUNNING, SUCCESS, ConditionNode, StatefulActionNode, SyncActionNode
 from llm_mars.bt.observe import TransitionRecorder
@@ -140,6 +140,8 @@ class FakeRobot:
         self.seen: list[tuple[float, float]] | None = None  # cakes_seen(): what the camera shows
         self.basket = 0  # cherries in our basket
         self.placed: list[str] = []  # remember_cake()
+        self.book = TeamLedger()  # ledger()
+        self.params_of: dict[str, dict[str, Any]] = {}  # the last parameters each mechanism was started with
         self.basket_misses = 0  # cherries that will miss the basket, first come
         self._goal: tuple[float, float, float | None] | None = None
         self._drive_left = 0
@@ -167,6 +169,7 @@ class FakeRobot:
 
     def start_action(self, name: str, params: dict[str, Any]) -> FakeHandle:
         self.log.append(("start", name))
+        self.params_of[name] = dict(params)
         h = FakeHandle(name, params, self.act_ticks)
         if name in self.fail_actions:
             h.outcome, h.reason = "failed", self.fail_actions[name]
@@ -256,6 +259,12 @@ class FakeRobot:
 
     def remember_cake(self, plate: str) -> None:
         self.placed.append(plate)
+
+    def ledger(self) -> TeamLedger:
+        return self.book
+
+    def last_params(self, name: str) -> dict[str, Any]:
+        return self.params_of[name]
 
 
 def robot_tree(ctx: FakeRobot, text: str, tree_id: str | None = None) -> tuple[Tree, TransitionRecorder]:

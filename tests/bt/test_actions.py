@@ -286,3 +286,24 @@ def test_a_cake_the_robot_put_down_itself_needs_no_camera_to_take_a_cherry():
     assert run_robot(ctx, tree)[0] == "SUCCESS"
     assert [a for kind, a in ctx.log if kind == "start"] == ["place_cake", "drop_cherry"]
     assert ctx.placed == ["plate_2"]
+
+
+def test_the_announced_estimate_is_the_teams_own_ledger_not_the_referees_count():
+    # A legendary cake set down with a cherry, 5 cherries counted into the basket, the funny action:
+    # 3 layers + 4 legendary + 3 cherry, 5 basket + 5 cherries + 5 counter, 5 funny, 15 end zone = 45.
+    ctx = FakeRobot()
+    ctx.grippers = [["brown", "yellow", "pink"], [], []]
+    ctx.cherries = 6
+    body = ('<Sequence><PlaceCake plate="plate_1"/><DropCherry plate="plate_1"/><FillBasket count="5"/>'
+            '<FunnyAction/><AnnounceScore estimate="-1"/></Sequence>')
+    tree, _ = robot_tree(ctx, doc(body))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    book = ctx.ledger()
+    assert book.cakes == {"plate_1": ["brown", "yellow", "pink"]} and book.cherries_on == {"plate_1"}
+    assert book.basket == 5 and book.funny
+    assert [p for n, p in ctx.log if n == "start" and p == "announce_score"]
+    assert ctx.last_params("announce_score")["estimate"] == 45
+    given = FakeRobot()
+    tree, _ = robot_tree(given, doc('<AnnounceScore estimate="42"/>'))
+    run_robot(given, tree)
+    assert given.last_params("announce_score")["estimate"] == 42  # a value the operator gave stays

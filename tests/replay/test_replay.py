@@ -143,7 +143,7 @@ def test_later_consumers_see_what_earlier_ones_derived(log, test_consumers):
 def test_a_consumer_that_has_not_landed_gives_a_clear_error(log, monkeypatch):
     monkeypatch.setitem(registry.CONSUMERS, "qa_context",
                         registry.ConsumerSpec("qa_context", "llm_mars.not_written_yet", "Consumer", "test"))
-    with pytest.raises(ConsumerUnavailableError, match="consumer 'qa_context' is not available yet"):
+    with pytest.raises(ConsumerUnavailableError, match="consumer 'qa_context' is not available"):
         replay_consumers(log, ["qa_context"])
     with pytest.raises(ConsumerUnavailableError, match="unknown consumer 'nope'"):
         replay_consumers(log, ["nope"])
