@@ -96,7 +96,8 @@ def _as_node(tree_id: str, src: TreeSource) -> NodeDef:
 
 
 def write_document(trees: Mapping[str, TreeSource], library: Library, main_tree: str | None = None) -> str:
-    """A strict v4 document: one <BehaviorTree> per entry, then the library's <TreeNodesModel>.
+    """A strict v4 document: one <BehaviorTree> per entry, then the library's <TreeNodesModel>; with
+    several trees, ``main_tree_to_execute`` (the first tree unless ``main_tree`` names another).
 
     A tree is given as its root node's XML (compact or explicit), a <BehaviorTree> element,
     a whole document holding a tree of that ID, or a parsed NodeDef/TreeDef. v3 input is
@@ -106,6 +107,10 @@ def write_document(trees: Mapping[str, TreeSource], library: Library, main_tree:
         raise DocumentError("write_document needs at least one tree")
     if main_tree is not None and main_tree not in trees:
         raise DocumentError(f"main tree '{main_tree}' is not among the trees ({', '.join(trees)})")
+    if main_tree is None and len(trees) > 1:
+        # BehaviorTree.CPP refuses a file of several trees that names none to execute; the first is
+        # the one a reader without a choice would run (each robot's loader picks its own by ID).
+        main_tree = next(iter(trees))
     head = '<root BTCPP_format="4"'
     if main_tree is not None:
         head += f' main_tree_to_execute="{_attr(main_tree)}"'

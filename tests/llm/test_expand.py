@@ -117,3 +117,13 @@ def test_a_failed_task_fails_the_tree_and_the_next_task_still_runs() -> None:
     assert [e for e in failing.log if e == ("start", "funny_action")] == [("start", "funny_action")] * 3
     assert ("goal", (1.0, 1.5)) in failing.log  # and the next task was still done
     assert run(FakeRobot()) == "SUCCESS"  # the control
+
+
+def test_the_combined_document_names_a_main_tree_as_bt_cpp_requires() -> None:
+    # BehaviorTree.CPP 4.10 refuses a file of several trees without main_tree_to_execute.
+    exp = expand_program(parse_program("black_samurai return_home ; orange_shogun funny_action"))
+    root = ET.fromstring(exp.document)
+    assert root.get("main_tree_to_execute") == "black_samurai"
+    assert [t.get("ID") for t in root.findall("BehaviorTree")] == ["black_samurai", "orange_shogun"]
+    single = ET.fromstring(exp.trees["orange_shogun"])
+    assert single.get("main_tree_to_execute") is None  # one tree: nothing to choose

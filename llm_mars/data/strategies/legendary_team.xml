@@ -3,7 +3,7 @@
      our plate 2. Work stops with 15 s (18 s) left; both do the funny action and park in the home zone:
      black_samurai by the basket, orange_shogun (which waits until 14 s are left, out of the way) beside
      it, 0.48 m apart. black_samurai announces its estimate. -->
-<root BTCPP_format="4">
+<root BTCPP_format="4" main_tree_to_execute="black_samurai">
   <BehaviorTree ID="black_samurai">
     <Sequence>
       <ReactiveFallback>
