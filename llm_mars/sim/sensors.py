@@ -11,8 +11,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..msgs.base import NS_PER_S
-from ..msgs.foxglove import CompressedImage, LaserScan, Pose, Timestamp, TruthPose
+from ..msgs.base import NS_PER_S, Event
+from ..msgs.foxglove import (CompressedImage, FrameTransform, LaserScan, Pose, Quaternion, Timestamp, TruthPose,
+                             Vector3)
 from ..msgs.sensors import WheelOdometry
 from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data, frame_noise
 from .config import LidarConfig, OdometryConfig
@@ -95,6 +96,7 @@ class WheelOdometryModel:
 # ------------------------------------------------------------------ lidar
 
 _SENSOR_AT_ORIGIN = Pose.planar(0.0, 0.0, 0.0)  # the scan's frame is the robot's (a frozen model: shared)
+FIELD_FRAME = "field"  # frame F, the one poses and paths are given in
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,9 +118,26 @@ class LidarShot:
         ranges, intensities = self.geometry.drawn_returns(self.t_ns, self.scans, self.rng)
         return ranges.tolist(), intensities.tolist()
 
-    def events(self, returns: tuple[list[list[float]], list[list[float]]]) -> list[tuple[LaserScan, str]]:
+    def events(self, returns: tuple[list[list[float]], list[list[float]]]) -> list[tuple[Event, str | None]]:
+        """The scans (each on its robot's topic), then the transforms that place their frames (on /tf)."""
         robots = tuple(robot for robot, _, _ in self.scans)
-        return list(zip(laser_scans(self.t_ns, self.geometry.config, robots, returns), robots))
+        scans: list[tuple[Event, str | None]] = list(zip(laser_scans(self.t_ns, self.geometry.config, robots, returns),
+                                                         robots))
+        return scans + [(tf, None) for tf in laser_frames(self.t_ns, self.scans)]
+
+
+def laser_frames(t_end_ns: int, scans: tuple[tuple[str, tuple[np.ndarray, ...], np.ndarray], ...]) -> list[FrameTransform]:
+    """field -> <robot>/laser at the end of each scan, from the pose the scan was taken at: what a viewer
+    (Foxglove's 3D panel) needs to place a scan. For viewers only, like /truth: no robot reads /tf."""
+    stamp = Timestamp.from_ns(t_end_ns)
+    out = []
+    for robot, history, _ in scans:
+        times, xs, ys, yaws = history[:4]
+        t = float(t_end_ns)
+        x, y, yaw = (float(np.interp(t, times, v)) for v in (xs, ys, yaws))
+        out.append(FrameTransform(timestamp=stamp, parent_frame_id=FIELD_FRAME, child_frame_id=f"{robot}/laser",
+                                  translation=Vector3(x=x, y=y, z=0.0), rotation=Quaternion.from_yaw(yaw)))
+    return out
 
 
 def laser_scans(t_end_ns: int, config: LidarConfig, robots: tuple[str, ...],
@@ -154,7 +173,7 @@ class LidarModel:
                   scans: list[tuple[str, tuple[np.ndarray, ...], np.ndarray]]) -> list[LaserScan]:
         """Scans of several robots ending at the same time, as ``scan`` gives them one by one."""
         shot = self.shot(t_end_ns, scans)
-        return [event for event, _ in shot.events(shot.develop())]
+        return [event for event, _ in shot.events(shot.develop()) if isinstance(event, LaserScan)]
 
     def shot(self, t_end_ns: int, scans: list[tuple[str, tuple[np.ndarray, ...], np.ndarray]]) -> LidarShot:
         """The scans' shot: their rays, and this LiDAR's generator for their draws."""

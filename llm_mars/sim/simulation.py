@@ -301,8 +301,9 @@ class Simulation:
             if self._write_shot is not None:
                 self._write_shot(self._lidar.shot(t, scans))
             else:
-                for (name, _, _), scan in zip(scans, self._lidar.scan_many(t, scans)):
-                    self._write(scan, name)
+                shot = self._lidar.shot(t, scans)
+                for event, robot in shot.events(shot.develop()):  # the scans, then their frames on /tf
+                    self._write(event, robot)
         elif kind == "camera":
             if self._write_shot is not None:
                 self._write_shot(camera_shot(t, self.world, self._rng_camera))

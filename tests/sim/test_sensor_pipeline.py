@@ -152,9 +152,12 @@ def test_the_generators_of_two_lidars_are_each_drawn_in_their_own_order_in_the_w
         for _ in range(3):
             for model in models:
                 ahead.write_shot(model.shot(200_000_000, [rays]))
-    got = [encode(r.event) for r in sink.records]
+    got = [encode(r.event) for r in sink.records if isinstance(r.event, LaserScan)]
     assert got == expected
     assert len(set(got)) == 6  # the same rays six times: only the draws tell the scans apart
+    frames = [r for r in sink.records if r.topic == "/tf"]  # each scan's frame placed for viewers
+    assert len(frames) == 6 and frames[0].event.child_frame_id == "black_samurai/laser"
+    assert (frames[0].event.translation.x, frames[0].event.translation.y) == pytest.approx((0.6, 0.5))
 
 
 def test_at_the_end_this_process_draws_the_newest_frames_while_the_worker_draws_the_oldest():
