@@ -266,8 +266,10 @@ def parse_document(text: str) -> Document:
     fmt = root.attrs.get("BTCPP_format")
     warnings: list[str] = []
     if fmt is None:
-        warnings.append("no BTCPP_format attribute: read as format 3 and converted to 4")
-        fmt = "3"
+        # BehaviorTree.CPP 4 reads such a file as format 4 and warns; reading it as 3 would turn literal
+        # SubTree ports into remaps (first="stack_pink_3" -> {stack_pink_3}).
+        warnings.append("no BTCPP_format attribute: read as format 4 (give BTCPP_format=\"3\" for a v3 file)")
+        fmt = "4"
     elif fmt not in ("3", "4"):
         raise DocumentError(f"unsupported BTCPP_format '{fmt}' (expected 3 or 4)", root.line)
     v3 = fmt == "3"

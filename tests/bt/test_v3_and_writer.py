@@ -25,7 +25,7 @@ def test_v3_sequence_star_and_parallel_thresholds_become_v4():
 
 
 def test_v3_subtree_remapping_becomes_braced_and_shared_blackboard_becomes_autoremap():
-    text = ('<root main_tree_to_execute="main"><BehaviorTree ID="main"><Sequence>'
+    text = ('<root BTCPP_format="3" main_tree_to_execute="main"><BehaviorTree ID="main"><Sequence>'
             '<SubTree ID="sub" goal="move_goal"/><SubTree ID="sub" __shared_blackboard="true"/>'
             '<SubTreePlus ID="sub" goal="{g}" __autoremap="1"/></Sequence></BehaviorTree>'
             '<BehaviorTree ID="sub"><AlwaysSuccess/></BehaviorTree></root>')
@@ -34,7 +34,17 @@ def test_v3_subtree_remapping_becomes_braced_and_shared_blackboard_becomes_autor
     assert (a.subtree_id, a.attrs) == ("sub", {"goal": "{move_goal}"})
     assert b.attrs == {"_autoremap": "true"}
     assert (c.type_name, c.attrs) == ("SubTree", {"goal": "{g}", "_autoremap": "1"})
-    assert d.warnings[0].startswith("no BTCPP_format attribute")
+    assert d.warnings[0].startswith("BTCPP_format 3")
+
+
+def test_a_file_without_a_version_is_read_as_format_4_with_a_warning():
+    # As BehaviorTree.CPP 4.10 does: a literal SubTree port stays a literal, not a remap.
+    text = ('<root main_tree_to_execute="main"><BehaviorTree ID="main">'
+            '<SubTree ID="sub" first="stack_pink_3"/></BehaviorTree>'
+            '<BehaviorTree ID="sub"><AlwaysSuccess/></BehaviorTree></root>')
+    d = load_document(text)
+    assert d.trees["main"].root.attrs == {"first": "stack_pink_3"}
+    assert d.warnings[0].startswith("no BTCPP_format attribute: read as format 4")
 
 
 def test_converted_v3_tree_runs_with_v4_semantics():
