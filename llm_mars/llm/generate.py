@@ -28,7 +28,8 @@ from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_clauses, split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
-from .normalize import Normalized, normalize_command
+from .language import not_english
+from .normalize import Normalized, default_lexicon, normalize_command, zipf_frequency
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import Program, ProgramError, format_program, open_steals, parse_program, tokenize_words
 
@@ -116,6 +117,31 @@ def _domain_words() -> frozenset[str]:
 DOMAIN_WORDS = _domain_words()
 
 
+# "Red Ninja, go home", "Opponent 1: take the stack": the name a command is addressed to, at its start.
+_VOCATIVE = re.compile(r"^\s*(?:hey\s+|ok\s+|okay\s+)?((?:[A-Z][a-z]+|opponents?|the opponents?|their robots?)"
+                       r"(?:\s+(?:[A-Z][a-z]+|#?\d))?)\s*[,:]")
+_OPPONENT = re.compile(r"(?:the\s+)?opponents?(?:\s+#?\d)?|their robots?")
+_OURS = frozenset({"black", "samurai", "orange", "shogun", "team", "robots", "robot", "both", "everyone", "guys",
+                   "all", "you", "bots"})
+
+
+def _unknown_robot(name: str) -> bool:
+    """A name that is none of ours nor a word of address: "Red Ninja", "Silver Ronin" (a rare word in it)."""
+    from rapidfuzz.distance import Indel
+
+    words = name.lower().split()
+    if set(words) & _OURS or any(w.isdigit() or w.startswith("#") for w in words):
+        return False
+    # A misspelt name of ours ("Orangge Shgoun") is ours: the normaliser reads it later.
+    if any(Indel.normalized_similarity(w, ours) >= 0.6 for w in words for ours in ("samurai", "shogun", "orange",
+                                                                                      "black")):
+        return False
+    known = DOMAIN_WORDS | default_lexicon().known
+    # Two words neither lexicon knows, not both everyday words ("Good Morning, ..." is a greeting).
+    return (len(words) == 2 and not set(words) & known
+            and min(zipf_frequency(w, "en") for w in words) < 5.0)
+
+
 def check_command(command: object) -> str:
     """The command as text, or CommandRefused saying why it is not one."""
     if isinstance(command, (bytes, bytearray)):
@@ -140,6 +166,16 @@ def check_command(command: object) -> str:
     controls = sum(1 for ch in text if (ord(ch) < 32 and ch not in "\t\n\r") or ch == "\ufffd")
     if controls > 0.05 * len(text):
         raise CommandRefused("looks like binary data (control characters)")
+    why = not_english(text, DOMAIN_WORDS | default_lexicon().known)
+    if why:
+        raise CommandRefused(f"{why}: I understand commands in English")
+    addressed = _VOCATIVE.match(text)
+    if addressed:
+        name = addressed.group(1)
+        if _OPPONENT.fullmatch(name.lower()):
+            raise CommandRefused(f"{name!r} is not ours to command: our robots are Black Samurai and Orange Shogun")
+        if _unknown_robot(name):
+            raise CommandRefused(f"there is no robot called {name!r}: our robots are Black Samurai and Orange Shogun")
     words = tokenize_words(text)
     if not any(w in DOMAIN_WORDS for w in words) and \
             not any(w in DOMAIN_WORDS for w in tokenize_words(normalize_command(text).text)):  # "fil teh baskit"

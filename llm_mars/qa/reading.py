@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
+from ..llm.language import OTHER_SCRIPT, foreign_word
 from ..llm.normalize import Lexicon, correct_word, number_value, zipf_frequency
 from .queries import Query
 
@@ -72,11 +73,6 @@ _UNKNOWABLE = re.compile(r"\bweather\b|\btemperature\b|\bfeel(?:s|ing|ings)?\b|\
                          r"\bwill (?:we|they|it|our)\b|\b20[2-9]\d\b|\bfinal of\b|\bfavou?rite\b|\bmeaning of\b|"
                          r"\bsponsor\w*|\bprice\b|\bcost\b|\bweigh\w*|\bbattery\b|\boperator\b|\bcoach\b|\bjudges?\b",
                          re.I)
-_OTHER_SCRIPT = re.compile(r"[^\x00-\x7f\u2018\u2019\u201c\u201d\u2013\u2014\u00b0\u00e9\u00e8]")
-# A word is of another language when it is far more frequent there than in English ("combien",
-# "viele", "quel"); compared only for words outside the lexicons, so an English question loads no table.
-_OTHER_LANGUAGES = ("fr", "es", "de", "it", "pt", "nl")
-FOREIGN_MARGIN_ZIPF = 1.5
 _BAD_COLOUR = re.compile(r"\b(purple|violet|red|green|blue|white|silver|gold|grey|gray)\s+"
                          r"(stacks?|layers?|cherr\w*|cakes?|plates?|baskets?|teams?)\b")
 _TEAM_COLOURS = frozenset({"blue", "green"})
@@ -88,22 +84,13 @@ _TITLE_PAIR = re.compile(r"(?<![.?!]\s)(?<!^)\b([A-Z][a-z]+)\s+([A-Z][a-z]+)\b")
 _OUR_NAMES = frozenset({"black", "samurai", "orange", "shogun", "eurobot", "opponent"})
 
 
-def _foreign(word: str) -> bool:
-    # Not a word of one or two letters ("y/n", "w/"), nor one common in English too ("door", "plus").
-    if len(word) < 3:
-        return False
-    en = zipf_frequency(word, "en")
-    other = max(zipf_frequency(word, lang) for lang in _OTHER_LANGUAGES)
-    return en < 3.5 and other >= 3.0 and other - en >= FOREIGN_MARGIN_ZIPF
-
-
 def _english_share(words: list[str], lex: Lexicon) -> float:
     if not words:
         return 0.0
     unknown = [w for w in words if w not in lex.known]
     # Too few unknown words to be another language: the tables (a second to load) are not needed.
     enough = len([w for w in unknown if len(w) >= 3]) >= max(2, len(words) / 3)
-    foreign = sum(1 for w in unknown if _foreign(w)) if enough else 0
+    foreign = sum(1 for w in unknown if foreign_word(w)) if enough else 0
     if foreign >= 2 and foreign >= len(words) / 3:
         return 0.0
     good = sum(1 for w in words if w in lex.known or zipf_frequency(w, "en") >= 2.5 or correct_word(w, lex))
@@ -115,7 +102,7 @@ def unanswerable_reason(text: str) -> str | None:
     lex, _ = qa_lexicon()
     if len(text) > MAX_CHARS:
         return f"the message is {len(text)} characters long: ask one question at a time (at most {MAX_CHARS})"
-    if _OTHER_SCRIPT.search(text):
+    if OTHER_SCRIPT.search(text):
         return "it is not in English: I read questions in English only"
     if _CODE.search(text):
         return "it holds code or a query: I answer questions about the match, not code (`llm-mars sql` runs queries)"

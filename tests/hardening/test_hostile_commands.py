@@ -269,3 +269,27 @@ def test_refusals_name_the_problem(command: Any, words: str) -> None:
     with pytest.raises(CommandRefused) as info:
         check_command(command)
     assert words in info.value.reason.lower()
+
+
+@pytest.mark.parametrize("command, refusal", [
+    ("Orange Shogun, ramasse dix cerises et mets-les dans le panier", "not in English"),
+    ("Schwarzer Samurai, fahr nach Hause und nimm den Kuchen", "not in English"),
+    ("Black Samurai, va à la maison et ramasse les cerises", "not in English"),
+    ("Opponent 1, go home", "not ours to command"),
+    ("Red Ninja, take the brown stack 1", "no robot called 'Red Ninja'"),
+])
+def test_commands_not_in_english_or_not_for_our_robots_are_refused(command, refusal):
+    from llm_mars.llm.generate import CommandRefused, check_command
+
+    with pytest.raises(CommandRefused, match=refusal):
+        check_command(command)
+
+
+@pytest.mark.parametrize("command", [
+    "Orangge Shgoun, go home", "Good Morning, robots, build a cake on plate 2", "Okay Team, go home",
+    "ok so samuri pls fill teh baskit, ten cherrys",
+])
+def test_english_commands_to_our_robots_pass_the_check(command):
+    from llm_mars.llm.generate import check_command
+
+    assert check_command(command) == command
