@@ -114,12 +114,16 @@ def cmd_schemas_export(args: argparse.Namespace) -> int:
 
 # -- match ----------------------------------------------------------------------------------------
 def cmd_match(args: argparse.Namespace) -> int:
-    from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy
+    from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy, tree_id_warnings
 
     spec = MatchSpec(seed=args.seed, team=args.team, opponents=args.opponents, end_when_done=args.until_done)
     kwargs: dict[str, Any] = {}
+    if args.tree and args.operator_command is not None:
+        raise UserError("--tree and --command both given: run hand-written trees or a command, not both")
     if args.tree:
         trees = load_tree_arguments(args.tree)
+        for warning in tree_id_warnings(trees):
+            print(f"llm-mars match: warning: {warning}", file=sys.stderr)
         source = "trees " + ", ".join(args.tree)
     else:
         from .commanding import default_command, generate_for_match
@@ -131,7 +135,7 @@ def cmd_match(args: argparse.Namespace) -> int:
         else:
             from .llm.generate import CommandRefused, check_command
 
-            text = args.operator_command or default_command()
+            text = default_command() if args.operator_command is None else args.operator_command
             try:
                 check_command(text)
             except CommandRefused as e:

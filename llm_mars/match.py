@@ -402,7 +402,7 @@ def load_tree_arguments(pairs: list[str]) -> dict[str, str]:
             robot, path = pair.split("=", 1)
             robots = [robot.strip()]
         else:
-            path, robots = pair, list(OUR_ROBOTS)
+            path, robots = pair, list(OUR_ROBOTS)  # a team document: it must hold a tree for each robot
         p = Path(path)
         if not p.is_file():
             raise FileNotFoundError(f"--tree {pair}: no such file {path}")
@@ -411,11 +411,28 @@ def load_tree_arguments(pairs: list[str]) -> dict[str, str]:
         except UnicodeDecodeError as e:
             raise ValueError(f"--tree {pair}: {path} is not a UTF-8 text file (byte {e.start}): "
                              "give a BehaviorTree.CPP XML document") from None
+        if "=" not in pair:
+            ids = set(document_tree_ids(text))
+            missing = [r for r in OUR_ROBOTS if r not in ids]
+            if missing:
+                raise ValueError(f"--tree {pair}: the file has no tree with ID {missing[0]!r}: name the robot it is "
+                                 f"for (--tree {OUR_ROBOTS[0]}={path}), or give a team document with a tree per robot")
         for robot in robots:
             if robot not in OUR_ROBOTS:
                 raise ValueError(f"--tree {pair}: unknown robot {robot!r} (ours: {', '.join(OUR_ROBOTS)})")
             trees[robot] = text
     return trees
+
+
+def tree_id_warnings(trees: dict[str, str]) -> list[str]:
+    """A file given for one robot whose tree is named after the other robot (and not after this one)."""
+    out = []
+    for robot, xml in trees.items():
+        ids = set(document_tree_ids(xml))
+        others = [r for r in OUR_ROBOTS if r != robot and r in ids]
+        if robot not in ids and others:
+            out.append(f"the tree given for {robot} is named {others[0]!r}: {robot} runs it anyway (the main tree)")
+    return out
 
 
 def document_tree_ids(xml: str) -> list[str]:

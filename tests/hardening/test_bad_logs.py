@@ -259,7 +259,8 @@ def test_a_reader_that_leaves_early_ends_the_command_quietly(short_log: Path) ->
 
 
 @pytest.mark.parametrize("content, pair, words", [
-    (b"<root><BehaviorTree ID='x'><TakeCak/></BehaviorTree></root>", "{f}", "unknown node 'TakeCak'"),
+    (b"<root><BehaviorTree ID='x'><TakeCak/></BehaviorTree></root>", "black_samurai={f}", "unknown node 'TakeCak'"),
+    (b"<root><BehaviorTree ID='x'><ReturnHome/></BehaviorTree></root>", "{f}", "no tree with ID 'black_samurai'"),
     (b"\x00\xff\xfe binary", "{f}", "not a UTF-8 text file"),
     (b"<root", "{f}", "malformed XML"),
     (None, "{tmp}/no_such.xml", "no such file"),

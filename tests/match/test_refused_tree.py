@@ -19,3 +19,27 @@ def test_a_refused_tree_leaves_no_log_and_keeps_an_old_one(tmp_path):
     with pytest.raises(BTError):
         play_to_log(MatchSpec(seed=0), {"black_samurai": BAD}, out=out)
     assert out.read_bytes() == b"an older log"
+
+
+def test_a_tree_file_for_both_robots_must_hold_a_tree_for_each(tmp_path):
+    from llm_mars.match import load_tree_arguments, tree_id_warnings
+
+    one = tmp_path / "one.xml"
+    one.write_text('<root BTCPP_format="4"><BehaviorTree ID="orange_shogun"><ReturnHome/></BehaviorTree></root>')
+    with pytest.raises(ValueError, match="no tree with ID 'black_samurai': name the robot"):
+        load_tree_arguments([str(one)])
+    trees = load_tree_arguments([f"black_samurai={one}"])
+    assert tree_id_warnings(trees) == ["the tree given for black_samurai is named 'orange_shogun': black_samurai "
+                                       "runs it anyway (the main tree)"]
+    assert tree_id_warnings(load_tree_arguments([f"orange_shogun={one}"])) == []  # the control
+
+
+def test_match_refuses_an_empty_command_and_trees_with_a_command(tmp_path):
+    from llm_mars.cli import main
+
+    tree = tmp_path / "t.xml"
+    tree.write_text('<root BTCPP_format="4"><BehaviorTree ID="black_samurai"><ReturnHome/></BehaviorTree></root>')
+    assert main(["match", "--command", "", "--out", str(tmp_path / "a.mcap")]) == 2
+    assert main(["match", "--tree", f"black_samurai={tree}", "--command", "go home",
+                 "--out", str(tmp_path / "b.mcap")]) == 2
+    assert not (tmp_path / "a.mcap").exists() and not (tmp_path / "b.mcap").exists()
