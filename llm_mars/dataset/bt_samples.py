@@ -91,7 +91,7 @@ def _sample_task(rng: np.random.Generator, kind: str, robot: str, like: Task | N
         p["to_plate"] = f"plate_{int(rng.integers(1, N_PLATES + 1))}"
     elif kind == "go_to":
         # A stack twice as often as another place: "go to the brown stack 1" must not read as taking it,
-        # and next to the take_layers orders that name a stack, one in seven was too few (session 10).
+        # and next to the take_layers orders that name a stack, one in seven was too few.
         u = int(rng.integers(8))
         n = int(rng.integers(1, N_PLATES + 1))
         stack = f"stack_{color}_{min(n, N_STACKS)}"

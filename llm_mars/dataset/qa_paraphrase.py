@@ -363,7 +363,7 @@ ROUND_3_KERNELS: dict[tuple[str, str], Kernel] = {
         ("the number of {noun} of {a} compared with {b}{when}", "which of {a} and {b} {verb} the most {noun}{when}"),
         ("{a} or {b}, more {noun}{when}?", "Compare {noun}: {a}, {b}{when}.")),
 }
-# A fourth set (session 11): yes/no forms of counts and states ("Did {robot} collide with anything?"),
+# A fourth set: yes/no forms of counts and states ("Did {robot} collide with anything?"),
 # which the adapter read as other types; written before the qa adapter was continued on them.
 ROUND_4_KERNELS: dict[tuple[str, str], Kernel] = {
     ("count", "collisions"): (

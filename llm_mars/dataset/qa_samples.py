@@ -46,7 +46,7 @@ STAGE_ID = 702
 # A, B: fixed templates (train); P: the paraphrase engine (qa_paraphrase.py, train); C: fixed templates
 # held out; D, E and F: held out, each written blind by someone who never saw A, B, C or P
 # (data/qa_family_<letter>.json), drawn only when asked for (the QA evaluation), never by the dataset.
-# C and D were looked at while the engine was extended, and E's errors were published with session 2's
+# C and D were looked at while the engine was extended, and E's errors were published with an earlier
 # report (development sets since); F was written afterwards and is never looked at: the final test.
 SPLIT_OF_FAMILY = {"A": "train", "B": "train", "P": "train", "T": "train", "U": "train", "W": "train",
                    "C": "test", "D": "test", "E": "test", "F": "test"}
@@ -54,9 +54,9 @@ BLIND_FAMILIES = ("D", "E", "F")  # data/qa_family_<letter>.json, each written b
 # T and U: training wordings written the same way (independently, each by a writer who saw no other family),
 # less any that equals a held-out template (C, D, E or F), so no held-out question is ever a training one.
 # W: team questions with "we" or no subject ("How many cherries did we put in the basket?"), drawn for team
-# points only; without them a question naming no robot read as one about the score (session 8).
+# points only; without them a question naming no robot read as one about the score.
 TRAINING_FILE_FAMILIES = ("T", "U", "W")
-# Question types added after D, E, F, T and U were written (session 10: "How many cakes have we placed?",
+# Question types added after D, E, F, T and U were written ("How many cakes have we placed?",
 # "What is on plate 3?"); those families do not word them, so such a draw is asked with a family of the same
 # split (C for a held-out one, P for a training one). W words both.
 ADDED_TYPES: frozenset[str] = frozenset({"count.cakes_placed", "state.plate"})

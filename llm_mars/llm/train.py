@@ -505,7 +505,7 @@ def write_qa_onnx(model_root: str | Path) -> Path:
     return export_qa_onnx(TreeGenerator(root / "base", root / "bt", root / "qa"), root / ONNX_NAME)
 
 
-def main_default(out_root: str = "/tmp/lm_run", base_minutes: float = 30.0, bt_minutes: float = 6.0,
+def main_default(out_root: str = "out/lm_run", base_minutes: float = 30.0, bt_minutes: float = 6.0,
                  qa_minutes: float = 4.0) -> None:
     """The run that made the shipped weights (see llm_mars/data/model/*/train_info.json)."""
     root = Path(out_root)

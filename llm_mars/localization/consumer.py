@@ -75,7 +75,7 @@ class LocalizationConfig:
     motion_update_readings: int = 4
     # The noise of such a composed increment, times this. Moving once per 0.1 s loses the spread each
     # reading's yaw error adds as it turns the readings after it, and the set gets too narrow. Synthetic
-    # 8 s drives (session 11; max over 4 seeds / mean RMS): with camera, moving at every reading 1.54 /
+    # 8 s drives (max over 4 seeds / mean RMS): with camera, moving at every reading 1.54 /
     # 0.52 cm, every 4th at gain 1: 1.73 / 0.55 cm, at 2: 1.48 / 0.48 cm; beacons only (green) 1.38 /
     # 0.84, 2.03 / 0.77, 1.43 / 0.58 cm.
     motion_noise_gain: float = 2.0

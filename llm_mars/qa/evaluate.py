@@ -35,7 +35,7 @@ from .questions import Query
 STAGE_ID = 703  # the evaluation's own RNG stream (the dataset uses 702)
 HELD_OUT = ("C", "D", "E", "F")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split
 # C: fixed templates; D, E, F: written blind. C and D were looked at while the training wordings were
-# extended, E's errors were published (session 2); F never was looked at: it is the final test.
+# extended, E's errors were published; F never was looked at: it is the final test.
 FINAL_TEST = frozenset({"F"})  # never looked at: its wrong answers are not written to reports
 FAMILY_ROLE = {"C": "held-out templates (development)", "D": "written blind (development)",
                "E": "written blind (development since its errors were published)",

@@ -42,7 +42,7 @@ def test_family_split_keeps_a_quarter_for_test() -> None:
 
 def test_taking_layers_to_a_plate_is_said_as_one_phrase_or_with_it_and_means_take_then_place() -> None:
     """"put brown stack 1 on plate 3" / "take brown stack 1 and put it on plate 3": take_layers, then
-    build_cake of any recipe on that plate (before session 9 such orders were read as a cherry or a go_to)."""
+    build_cake of any recipe on that plate (such orders were once read as a cherry or a go_to)."""
     samples = generate_samples(DatasetConfig(n_samples=600, seed=2))
     families = {f.split("#")[0] for s in samples for f in s["families"]}  # type: ignore[union-attr]
     assert {"deliver/stack", "deliver/color", "deliver_after_take"} <= families
@@ -64,7 +64,7 @@ def test_taking_layers_to_a_plate_is_said_as_one_phrase_or_with_it_and_means_tak
 
 
 def test_a_stack_is_a_quarter_of_the_places_to_go_to() -> None:
-    """Going to a stack is drawn twice as often as another place (session 10: "go to the brown stack 1" was
+    """Going to a stack is drawn twice as often as another place ("go to the brown stack 1" was
     read as taking it, next to the many take_layers orders that name a stack)."""
     samples = generate_samples(DatasetConfig(n_samples=1500, seed=5))
     places = [str(t["params"]["place"]) for s in samples for t in s["tasks"] if t["type"] == "go_to"]  # type: ignore
