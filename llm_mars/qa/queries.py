@@ -548,7 +548,10 @@ def _why(tl: Timeline, q: Query, at_ns: int) -> Answer:
     slack = NS_PER_S if q.at_s is not None else 0
     fails = [f for f in failures(tl, q.subject) if f[0] <= at_ns + slack]
     if not fails:
-        return Answer(f"Nothing failed: {name(q.subject)} had no failed action{_when(q)}.", None, q)
+        text = f"Nothing failed: {name(q.subject)} had no failed action{_when(q)}."
+        if q.subject in OUR_ROBOTS and q.at_s is not None:  # "why did it stop at 40 s?": what it was doing
+            text += " " + _doing(tl, Query("doing", "action", q.subject, q.at_s), at_ns).text
+        return Answer(text, None, q)
     t, robot, action, reason = fails[-1]
     target = _target_of(tl, robot, action, t)
     on = f" on {target.replace('_', ' ')}" if target else ""
@@ -584,7 +587,10 @@ def _doing(tl: Timeline, q: Query, at_ns: int) -> Answer:
         outside = _mechanism_running(tl, robot, at_ns)
         if outside is not None:  # making way for its teammate: an action no tree node runs
             return Answer(f"{name(robot)} was {outside.replace('_', ' ')} {when} (outside its tree).", outside, q)
-        return Answer(f"{name(robot)} was doing nothing (idle) {when}.", None, q)
+        status = tree_status(tl, robot, at_ns)
+        why = {"success": ": its tree had succeeded", "failure": ": its tree had failed",
+               "no_tree": ": it was given no tree"}.get(status, "")
+        return Answer(f"{name(robot)} was doing nothing (idle) {when}{why}.", None, q)
     target = _target_of(tl, robot, tr.node_type, at_ns)
     words = _ACTION_WORDS.get(tr.node_type, tr.node_type).format(t=(target or "its target").replace("_", " "))
     return Answer(f"{name(robot)} was {words} {when} (since {_s(tr.t_ns)}).", tr.node_type, q)

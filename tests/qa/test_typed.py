@@ -303,3 +303,8 @@ def test_ask_says_when_its_log_is_cut_recovered_or_still_written(tmp_path):
         assert ask(live, "what was our score").answer.startswith("(The match is still being recorded")
     finally:
         w.close()
+
+
+def test_why_at_a_time_with_nothing_failed_says_what_the_robot_was_doing(tl):
+    a = ans("why did black samurai stop at 3 s", tl)
+    assert a.text.startswith("Nothing failed") and "taking stack pink 1 at 3.0 s" in a.text
