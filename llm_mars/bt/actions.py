@@ -102,6 +102,10 @@ class RobotContext(Protocol):
         """The team's record of what its robots' actions did (shared by the team's contexts)."""
         ...
 
+    def others(self) -> list[tuple[float, float, float]]:
+        """The other robots as this robot perceives them: (x, y, radius)."""
+        ...
+
 
 @dataclass
 class TeamLedger:
@@ -561,6 +565,7 @@ HOME_SPOTS: tuple[tuple[str, float, float], ...] = (
     ("home_spot_a", 0.05, 0.05), ("home_spot_b", -0.20, -0.20),
     ("home_spot_c", -0.20, 0.05), ("home_spot_d", 0.05, -0.20),
 )
+PARKED_M = 0.04  # a robot this near a home spot stands on it (the plate's centre, 7 cm off, is no spot)
 HOME_SPOT_SPACING_M = 0.35  # two parked robots' centres at least this far apart (navigator goal margin)
 
 
@@ -583,10 +588,17 @@ class ReturnHome(RobotAction):
         spots = home_spots(self.ctx.field, self.ctx.team)
         me = self.ctx.robot
         taken = [(x, y) for name, x, y in spots if self.ctx.claimed_by(name) not in (None, me)]
+        # A robot standing on a spot holds it, claim or not (a teammate that made way into the corner).
+        standing = [(ox, oy) for ox, oy, _ in self.ctx.others()
+                    if any(math.hypot(ox - x, oy - y) <= PARKED_M for _, x, y in spots)]
         for name, x, y in spots:
-            if self.ctx.claimed_by(name) not in (None, me):
+            if self.ctx.claimed_by(name) not in (None, me) or any(math.hypot(x - ox, y - oy) <= PARKED_M
+                                                                for ox, oy in standing):
                 continue
             if any(math.hypot(x - tx, y - ty) < HOME_SPOT_SPACING_M for tx, ty in taken):
+                continue
+            # A robot seen standing is where its estimate says, a few cm from the spot it parked on.
+            if any(math.hypot(x - ox, y - oy) < HOME_SPOT_SPACING_M - PARKED_M for ox, oy in standing):
                 continue
             for other, _, _ in spots:  # one spot per robot: drop an earlier one of mine
                 if other != name and self.ctx.claimed_by(other) == me:

@@ -59,7 +59,7 @@ Pose = tuple[float, float, float]
 class _Yield:
     for_robot: str
     origin: Pose  # where it stood, and goes back to
-    phase: str  # "leaving" | "waiting" | "returning"
+    phase: str  # "leaving" | "waiting" | "returning" | "parking"
 
 
 def _dist(a: Point, b: Point) -> float:
@@ -148,6 +148,15 @@ class MakeWay:
         if blocked is None:
             return
         other, goal = blocked
+        corner = self._corner_for(ctx, (x, y), goal) if origin is None else None
+        if corner is not None:
+            # It stands in the end zone the teammate heads for the corner of: it takes the corner itself,
+            # the teammate's ReturnHome plans again and parks on the open side (both fit there, in that order).
+            self._yields[robot] = _Yield(other, (corner[0], corner[1], yaw), "parking")
+            ctx.stop()
+            ctx.navigate_to(corner[0], corner[1], None)
+            self._event(robot, t_ns, "started", f"parking in the corner spot for {other}", self._yields[robot], corner)
+            return
         spot = self._spot(robot, ctx, other, goal)
         if spot is None:
             return  # nowhere to go: the teammate's navigator reports the blocked goal
@@ -157,6 +166,18 @@ class MakeWay:
         ctx.navigate_to(spot[0], spot[1], None)
         if origin is None:
             self._event(robot, t_ns, "started", f"clearing the way for {other}", state, spot)
+
+    def _corner_for(self, ctx: SimRobotContext, at: Point, goal: Point) -> Point | None:
+        """The end zone's corner spot, when the teammate's goal is it and this robot stands in the zone."""
+        from ..bt.actions import home_spots
+
+        _, cx, cy = home_spots(ctx.field, ctx.team)[0]
+        hx, hy = ctx.field.position("home", ctx.team)
+        half = float(ctx.field.raw["plate_size_m"]) / 2
+        in_zone = abs(at[0] - hx) <= half and abs(at[1] - hy) <= half
+        if in_zone and _dist((cx, cy), goal) <= 0.01 and _dist(at, (cx, cy)) > 0.02:
+            return cx, cy
+        return None
 
     def _spot(self, robot: str, ctx: SimRobotContext, other: str, goal: Point) -> Point | None:
         cfg = self.config
@@ -180,6 +201,13 @@ class MakeWay:
 
     def _advance(self, robot: str, ctx: SimRobotContext, y: _Yield, t_ns: int, other_done: bool) -> None:
         status, reason = ctx.nav_state
+        if y.phase == "parking":
+            if status in ("arrived", "failed"):
+                self._yields.pop(robot)
+                ctx.stop()
+                self._event(robot, t_ns, "succeeded" if status == "arrived" else "failed",
+                            "parked in the corner spot" if status == "arrived" else reason, y)
+            return
         if y.phase in ("leaving", "returning") and status == "failed":
             self._yields.pop(robot)
             ctx.stop()

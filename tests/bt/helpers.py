@@ -141,6 +141,7 @@ class FakeRobot:
         self.basket = 0  # cherries in our basket
         self.placed: list[str] = []  # remember_cake()
         self.book = TeamLedger()  # ledger()
+        self.other_robots: list[tuple[float, float, float]] = []  # others(): (x, y, radius) as perceived
         self.params_of: dict[str, dict[str, Any]] = {}  # the last parameters each mechanism was started with
         self.basket_misses = 0  # cherries that will miss the basket, first come
         self._goal: tuple[float, float, float | None] | None = None
@@ -262,6 +263,9 @@ class FakeRobot:
 
     def ledger(self) -> TeamLedger:
         return self.book
+
+    def others(self) -> list[tuple[float, float, float]]:
+        return list(self.other_robots)
 
     def last_params(self, name: str) -> dict[str, Any]:
         return self.params_of[name]
