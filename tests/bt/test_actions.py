@@ -307,3 +307,18 @@ def test_the_announced_estimate_is_the_teams_own_ledger_not_the_referees_count()
     tree, _ = robot_tree(given, doc('<AnnounceScore estimate="42"/>'))
     run_robot(given, tree)
     assert given.last_params("announce_score")["estimate"] == 42  # a value the operator gave stays
+
+
+def test_return_home_skips_a_spot_a_robot_is_seen_standing_on():
+    from llm_mars.bt.actions import home_spots
+
+    ctx = FakeRobot()
+    (_, ax, ay), (_, bx, by) = home_spots(ctx.field, "blue")[:2]
+    ctx.other_robots = [(ax + 0.01, ay - 0.01, 0.15)]  # a teammate parked on the corner spot, its estimate a cm off
+    tree, _ = robot_tree(ctx, doc("<ReturnHome/>"))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.xy == pytest.approx((bx, by))  # the open-side spot: the corner is taken
+    free = FakeRobot()
+    tree, _ = robot_tree(free, doc("<ReturnHome/>"))
+    run_robot(free, tree)
+    assert free.xy == pytest.approx((ax, ay))  # the control: nobody there, the corner first
