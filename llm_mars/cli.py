@@ -414,6 +414,15 @@ def _noisy_bench(bench: str, seed: int, out: Path) -> Path:
     return path
 
 
+def _given_logs(logs: str) -> list[Path]:
+    """--logs: a folder's .mcap logs, or one log."""
+    root = Path(logs)
+    paths = sorted(root.glob("*.mcap")) if root.is_dir() else [root]
+    if not paths:
+        raise UserError(f"no .mcap logs in {root}")
+    return paths
+
+
 def _eval_qa_blind(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -423,10 +432,7 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
     items = load_items(args.bench)
     out = Path(args.out or f"out/eval-qa/{Path(args.bench).stem}")
     if args.logs:
-        root = Path(args.logs)
-        paths = sorted(root.glob("*.mcap")) if root.is_dir() else [root]
-        if not paths:
-            raise UserError(f"no .mcap logs in {root}")
+        paths = _given_logs(args.logs)
     else:
         print(f"recording the blind-question matches into {out.parent / 'blind-logs'} (reused when there)",
               file=sys.stderr)
@@ -473,10 +479,7 @@ def _eval_qa(args: argparse.Namespace) -> int:
 
     out = Path(args.out or "out/eval-qa")
     if args.logs:
-        root = Path(args.logs)
-        logs = sorted(root.glob("*.mcap")) if root.is_dir() else [root]
-        if not logs:
-            raise UserError(f"no .mcap logs in {root}")
+        logs = _given_logs(args.logs)
     else:
         print(f"recording the evaluation matches into {out / 'logs'} (reused when there)", file=sys.stderr)
         logs = record_eval_logs(out / "logs")
