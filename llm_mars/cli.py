@@ -103,6 +103,14 @@ def cmd_log_recover(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_log_export(args: argparse.Namespace) -> int:
+    from .bt.btlog import export_btlogs
+
+    for path in export_btlogs(args.log, args.btlog):  # BTError (a ValueError) names the log: exit 2
+        print(path)
+    return 0
+
+
 # -- schemas --------------------------------------------------------------------------------------
 def cmd_schemas_export(args: argparse.Namespace) -> int:
     from .log.schemas import export_schemas
@@ -677,7 +685,7 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("-o", "--out", default="match.rrd")
     v.set_defaults(func=cmd_view)
 
-    lg = sub.add_parser("log", help="inspect, check and recover logs")
+    lg = sub.add_parser("log", help="inspect, check, recover and export logs")
     lsub = lg.add_subparsers(dest="log_command", required=True, metavar="ACTION")
     li = lsub.add_parser("info", help="run metadata, topics, counts, time range")
     li.add_argument("log")
@@ -692,6 +700,11 @@ def build_parser() -> argparse.ArgumentParser:
     lr.add_argument("output")
     lr.add_argument("--json", action="store_true")
     lr.set_defaults(func=cmd_log_recover)
+    lx = lsub.add_parser("export", help="write each robot's tree and node transitions as a Groot2 .btlog")
+    lx.add_argument("log")
+    lx.add_argument("--btlog", required=True, metavar="DIR",
+                    help="folder for <robot>.btlog (BT.CPP 4.10's FileLogger2 format; Groot2: File > Load log)")
+    lx.set_defaults(func=cmd_log_export)
 
     t = sub.add_parser("train", help="make the dataset, train the base model and the adapters")
     t.add_argument("stage", choices=["dataset", "base", "bt", "qa"])
