@@ -58,6 +58,9 @@ def cmd_log_info(args: argparse.Namespace) -> int:
         print(f"{info.path}: still being written (a match in progress); showing what its closed chunks hold")
     elif info.recovered:
         print(f"{info.path}: unfinished file (crashed or cut); showing what its closed chunks hold")
+    if info.damaged:
+        print(f"{info.path}: damaged file: {len(info.damaged)} chunk(s) do not read; showing what the other chunks "
+              f"hold (`llm-mars log recover {info.path} FIXED.mcap` keeps them and records the gaps)")
     if info.complete_until_ns is not None:  # a cut file, or the file `log recover` made of one
         print(f"complete:  every topic up to {info.complete_until_ns / 1e9:.3f} s (later, only the topics "
               "whose chunks were closed before the cut)")
@@ -69,6 +72,10 @@ def cmd_log_info(args: argparse.Namespace) -> int:
     start = (info.start_ns or 0) / 1e9
     end = (info.end_ns or 0) / 1e9
     print(f"messages:  {info.message_count}   time {start:.3f} s .. {end:.3f} s ({info.duration_s:.3f} s)")
+    for gap in info.gaps:  # what that time range and the counts below leave out
+        where = "a damaged chunk of this file" if gap in info.damaged else "skipped by log recover"
+        print(f"gap:       {gap.describe()}; {where}")
+        print(f"           missing topics: {', '.join(gap.topics) if gap.topics else 'unknown'}")
     width = max((len(t) for t in info.topics), default=5)
     print(f"{'topic'.ljust(width)}  {'count':>8}  schema")
     for topic, t in info.topics.items():
@@ -81,14 +88,17 @@ def cmd_log_check(args: argparse.Namespace) -> int:
 
     result = check_log(args.log)
     if args.json:
-        _print_json({"path": result.path, "ok": result.ok, "messages_checked": result.messages_checked,
-                     "problems": result.problems})
+        _print_json(result.to_json())
     elif result.ok:
-        print(f"{result.path}: ok, {result.messages_checked} messages checked")
+        lacks = f"; the file records {len(result.gaps)} gap(s)" if result.gaps else ""
+        print(f"{result.path}: ok, {result.messages_checked} messages checked{lacks}")
     else:
         print(f"{result.path}: {result.first_problem}")
         if len(result.problems) > 1:
             print(f"({len(result.problems) - 1} more problems)")
+    if not args.json:
+        for note in result.notes:  # a sound file that lacks part of the match says what it lacks
+            print(f"  {note}")
     return 0 if result.ok else 1
 
 
@@ -97,7 +107,7 @@ def cmd_log_recover(args: argparse.Namespace) -> int:
 
     report = recover_log(args.input, args.output)
     if args.json:
-        _print_json(report.__dict__)
+        _print_json(report.to_json())
     else:
         print(f"{args.output}: {report.summary_line()}")
     return 0
@@ -342,16 +352,16 @@ def cmd_sql(args: argparse.Namespace) -> int:
     from .store.errors import StoreError
     from .store.query import sql
 
-    from .store.index import indexed_logs
+    from .store.index import index_warnings
 
     try:
         print(sql(args.query, logs_dir=args.logs, fmt=args.format, timeout_s=args.timeout))
     except StoreError as e:
         raise UserError(str(e)) from None
-    # A file of the folder that could not be indexed is in no view: say so, or its rows are silently missing.
-    for entry in sorted(indexed_logs(args.logs), key=lambda e: e.path):
-        if entry.error is not None:
-            print(f"llm-mars sql: {entry.path} is not in the views: {entry.error}", file=sys.stderr)
+    # A log that could not be indexed is in no view, and one read in part lacks rows: say so, or the answer is
+    # silently short by them.
+    for line in index_warnings(args.logs):
+        print(f"llm-mars sql: warning: {line}", file=sys.stderr)
     return 0
 
 

@@ -17,13 +17,15 @@ import struct
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import BinaryIO
 
 from mcap.reader import make_reader
 from mcap.records import ChunkIndex
 from mcap.summary import Summary
 
-from .errors import CorruptLogError
+from .errors import DamagedChunkError
 from .reader import LogReader
+from .record import LogGap
 
 _OP_MESSAGE = 0x05
 _OP_MESSAGE_INDEX = 0x07
@@ -71,11 +73,12 @@ def _decompress(compression: str, data: bytes, size: int) -> bytes:
 
 
 def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | None = None,
-               ordered: bool = True) -> RawBatch | None:
+               ordered: bool = True, damaged: dict[int, LogGap] | None = None) -> RawBatch | None:
     """Read the chunks through the summary's chunk index, keeping the messages of the ``wanted`` topics
     (None: all); None where the file does not allow it. ``summary``: the file's, if already read.
     A chunk holding none of them is skipped. ``ordered=False``: in file order (chunk groups one after
-    another), for a reader to which order means nothing."""
+    another), for a reader to which order means nothing. A damaged chunk raises DamagedChunkError, or,
+    given ``damaged``, is put there (its offset -> the gap it leaves) and the other chunks are read."""
     with open(path, "rb") as f:
         if summary is None:
             try:
@@ -105,7 +108,13 @@ def _fast_scan(path: Path, wanted: set[str] | None = None, summary: Summary | No
             body = f.read(index.chunk_length + (index.message_index_length if indexed else 0))
             if len(body) < index.chunk_length:
                 return None
-            buf = _chunk_records(path, index.chunk_start_offset, body)
+            try:
+                buf = _chunk_records(path, index.chunk_start_offset, body)
+            except DamagedChunkError as e:
+                if damaged is None:
+                    raise
+                damaged[index.chunk_start_offset] = gap_of_chunk(f, index, channel_topic, e.reason)
+                continue
             if indexed:
                 offsets = _wanted_offsets(body, index, keep)
                 if offsets is None:
@@ -153,12 +162,39 @@ def _chunk_records(path: Path, offset: int, body: bytes) -> bytes:
     try:
         buf = _decompress(compression, body[start : start + records_len], size)
     except Exception as e:  # zstd/lz4 errors on damaged bytes
-        raise CorruptLogError(str(path), f"damaged chunk at byte {offset} ({type(e).__name__}: {e})") from None
+        raise DamagedChunkError(str(path), offset, f"{type(e).__name__}: {e}" if str(e) else type(e).__name__) \
+            from None
     if crc != 0 and zlib.crc32(buf) != crc:
         # The index path of LogReader checks CRCs too: garbage never reaches the catalog.
-        raise CorruptLogError(str(path), f"damaged chunk at byte {offset} (CRC mismatch); `llm-mars log recover` "
-                                         "keeps every other chunk")
+        raise DamagedChunkError(str(path), offset, "CRC mismatch")
     return buf
+
+
+def gap_of_chunk(f: BinaryIO, index: ChunkIndex, channel_topic: dict[int, str], reason: str) -> LogGap:
+    """The gap a damaged chunk leaves, from its chunk index (times, channels, size; these are in the
+    summary, not in the damaged bytes) and the message index records after it (how many messages)."""
+    topics = sorted({channel_topic[c] for c in index.message_index_offsets if c in channel_topic})
+    unknown = sorted(c for c in index.message_index_offsets if c not in channel_topic)
+    return LogGap(start_ns=index.message_start_time, end_ns=index.message_end_time, topics=topics,
+                  channel_ids=unknown, messages=_indexed_count(f, index), bytes=index.chunk_length,
+                  offset=index.chunk_start_offset, reason=reason)
+
+
+def _indexed_count(f: BinaryIO, index: ChunkIndex) -> int | None:
+    """How many messages the chunk's message index records count (None: they are not readable)."""
+    if not index.message_index_offsets or index.message_index_length <= 0:
+        return None
+    f.seek(index.chunk_start_offset + index.chunk_length)
+    body = f.read(index.message_index_length)
+    n, pos = 0, 0
+    while pos < len(body):
+        # Message index record: opcode u8, length u64, channel id u16, records (u32 byte length, then pairs).
+        if pos + 15 > len(body) or body[pos] != _OP_MESSAGE_INDEX:
+            return None
+        length = _U64(body, pos + 1)[0]
+        n += _U32(body, pos + 11)[0] // 16
+        pos += 9 + length
+    return n if pos == len(body) else None
 
 
 def _wanted_offsets(body: bytes, index: ChunkIndex, keep: set[int]) -> list[int] | None:

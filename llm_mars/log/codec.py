@@ -2,6 +2,8 @@
 
 Encoding is JSON (message encoding "json", schema encoding "jsonschema"), which
 is what Foxglove reads for its well-known schemas and what DuckDB can query.
+Metadata records (a map of strings, per MCAP) are typed too: ``encode_metadata``
+writes a model's fields as strings, ``decode_metadata`` reads them back.
 """
 from __future__ import annotations
 
@@ -9,7 +11,7 @@ import json
 from functools import lru_cache
 from typing import Any
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from ..msgs.base import Event
 from ..msgs.registry import EVENT_TYPES, UnknownTopicError, type_for_topic
@@ -47,6 +49,35 @@ def decode(topic: str, data: bytes) -> Event:
         first = e.errors()[0]
         where = ".".join(str(p) for p in first["loc"]) or "<message>"
         raise DecodeError(f"{event_type.__name__} on {topic}: {where}: {first['msg']}") from None
+
+
+def encode_metadata(model: BaseModel) -> dict[str, str]:
+    """A metadata model as an MCAP metadata map: a text field as it is, any other as its JSON (an integer
+    as its digits, a list as a JSON array); an unset optional field is left out."""
+    out: dict[str, str] = {}
+    for name, value in model.model_dump(mode="json", exclude_none=True).items():
+        out[name] = value if isinstance(value, str) else json.dumps(value, separators=(",", ":"))
+    return out
+
+
+def decode_metadata(model_type: type[BaseModel], values: dict[str, str], where: str = "metadata") -> Any:
+    """``encode_metadata`` undone; DecodeError names ``where`` and the field that does not read."""
+    fields: dict[str, Any] = {}
+    for name, text in values.items():
+        field = model_type.model_fields.get(name)
+        if field is not None and field.annotation is not str:
+            try:
+                fields[name] = json.loads(text)
+            except ValueError:
+                raise DecodeError(f"{where}: field {name} is not JSON: {text[:40]!r}") from None
+        else:
+            fields[name] = text  # unknown fields are refused by the model below
+    try:
+        return model_type.model_validate(fields)
+    except ValidationError as e:
+        first = e.errors()[0]
+        at = ".".join(str(p) for p in first["loc"]) or "<metadata>"
+        raise DecodeError(f"{where}: {model_type.__name__}: {at}: {first['msg']}") from None
 
 
 @lru_cache(maxsize=None)
@@ -94,9 +125,18 @@ def json_schema_bytes(event_type: type[Event]) -> bytes:
     return json.dumps(json_schema(event_type), sort_keys=True, separators=(",", ":")).encode()
 
 
+def metadata_types() -> tuple[type[BaseModel], ...]:
+    """The typed metadata records a log may hold (``NAME``: the record's name, ``SCHEMA``: its schema)."""
+    from .record import LogGap
+
+    return (LogGap,)
+
+
 def schema_documents() -> dict[str, dict]:
-    """Schema name -> JSON Schema, for every event type."""
+    """Schema name -> JSON Schema, for every event type and every typed metadata record."""
     docs: dict[str, dict] = {}
     for event_type in EVENT_TYPES:
         docs.setdefault(event_type.SCHEMA, json_schema(event_type))
+    for metadata_type in metadata_types():
+        docs.setdefault(metadata_type.SCHEMA, json_schema(metadata_type))  # type: ignore[arg-type]
     return docs

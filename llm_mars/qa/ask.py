@@ -177,17 +177,38 @@ def _check_args(question: str, robot: str | None, at_s: float | None) -> None:
         raise ValueError(f"ask: the time asked about must be a number of seconds >= 0, got {at_s}")
 
 
-def log_note(reader: LogReader, last_ns: int) -> str:
-    """What an answer says first about a log that is not one whole finished match."""
+def log_note(reader: LogReader, last_ns: int, at_ns: int | None = None) -> str:
+    """What an answer says first about a log that is not one whole finished match; ``at_ns``: the time the
+    question is about (None: the whole match, up to its end), which a gap in the log may precede."""
+    gaps = gap_note(reader, at_ns)
     if reader.being_written:
-        return f"(The match is still being recorded: its facts so far end at {last_ns / NS_PER_S:.1f} s.) "
+        return f"(The match is still being recorded: its facts so far end at {last_ns / NS_PER_S:.1f} s.) " + gaps
     if reader.recovered:
-        return f"(Based on a recovered log: the match log was cut off, its facts end at {last_ns / NS_PER_S:.1f} s.) "
+        return (f"(Based on a recovered log: the match log was cut off, its facts end at "
+                f"{last_ns / NS_PER_S:.1f} s.) " + gaps)
     complete = reader.complete_until_ns()
     if complete is not None:  # the file `log recover` made of a cut one
         return (f"(This log was recovered from a cut file: every topic is complete up to "
-                f"{complete / NS_PER_S:.1f} s, and nothing after {last_ns / NS_PER_S:.1f} s was kept.) ")
-    return ""
+                f"{complete / NS_PER_S:.1f} s, and nothing after {last_ns / NS_PER_S:.1f} s was kept.) " + gaps)
+    return gaps
+
+
+def gap_note(reader: LogReader, at_ns: int | None) -> str:
+    """The caveat of an answer about a time in or after a gap of the log (what `log recover` skipped):
+    the events of that stretch are not in the log, so the answer cannot count them. "" when there is
+    none, or every gap is after the time asked about."""
+    gaps = [g for g in reader.gaps() if at_ns is None or g.start_ns <= at_ns]
+    if not gaps:
+        return ""
+    spans = ", ".join(f"{g.start_ns / NS_PER_S:.3f}-{g.end_ns / NS_PER_S:.3f} s" for g in gaps)
+    topics = len({t for g in gaps for t in g.topics})
+    counts = [g.messages for g in gaps]
+    lost = f"{sum(counts)} messages" if None not in counts else "messages"  # type: ignore[arg-type]
+    inside = at_ns is not None and any(g.start_ns <= at_ns <= g.end_ns for g in gaps)
+    when = ("the time asked about falls in it, so the answer is from what was logged before it"
+            if inside else "what happened then is not in it, and the answer cannot take it into account")
+    return (f"(Part of this match is missing from the log: {spans}, {lost} on {topics} topics, lost with a "
+            f"damaged chunk; {when}.) ")
 
 
 def ask_typed(log_path: str | os.PathLike[str], question: str, robot: str | None = None,
@@ -207,8 +228,9 @@ def ask_typed(log_path: str | os.PathLike[str], question: str, robot: str | None
     if reader.recovered:
         tl.ended_ns = None  # a cut log's match did not end where it stops: its facts do
     out = reply(question, tl, robot, at_s, "the match log ends at")
-    text = log_note(reader, tl.last_ns) + out.text
     q = out.query
+    asked_s = q.at_s if q is not None and q.at_s is not None else at_s
+    text = log_note(reader, tl.last_ns, None if asked_s is None else int(round(asked_s * NS_PER_S))) + out.text
     where = q.text() if q is not None else f"declined: {out.declined}"
     return AskResult(text, where, (q.subject if q is not None and q.subject in OUR_ROBOTS else None),
                      q.at_s if q is not None else None, reader.recovered, q.measure if q is not None else None,
@@ -235,6 +257,7 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     if query is not None and query.kind == "compare":
         robot = None
     at_ns = None if at_s is None else int(round(at_s * NS_PER_S))
+    asked_ns = at_ns  # the time the question names (a gap's caveat is about it, not the slack below)
     if at_ns is not None and query is not None and query.kind == "why_failed":
         at_ns += WHY_SLACK_NS
     end_ns = None if at_ns is None else at_ns + 1
@@ -255,6 +278,7 @@ def ask(log_path: str | os.PathLike[str], question: str, robot: str | None = Non
     ctx = build_context(records, robot, at_ns).to_xml()
     name = answerer_name(fn)
     answer = note + answer_read(fn, query, ctx, question)
+    answer = gap_note(reader, asked_ns) + answer
     if reader.recovered:
         last_s = last_ns / NS_PER_S
         answer = (f"(Based on a recovered log: the match log was cut off, its facts end at {last_s:.1f} s.) "

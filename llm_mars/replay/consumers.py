@@ -37,7 +37,7 @@ from ..live import LiveConsumers
 from ..log.codec import DecodeError, decode, encode
 from ..log.errors import CorruptLogError
 from ..log.reader import LogReader
-from ..log.record import Record, make_record
+from ..log.record import LogGap, Record, make_record
 from ..log.writer import LogWriter
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.operator import CommandReceived
@@ -93,6 +93,27 @@ class ReplayResult:
     records_in_by_topic: dict[str, int] = field(default_factory=dict)
     # A cut log (recovered): the time after which some topic's messages are missing, where the replay ended.
     cut_at_ns: int | None = None
+    gaps: tuple[LogGap, ...] = ()  # stretches the log lacks (damaged chunks `log recover` skipped)
+
+    @property
+    def gap_explains(self) -> bool | None:
+        """Whether the log's gaps explain the divergence: one starts at or before it (the replay had no
+        input there, or the log has no record of what it derived). None: no divergence, or no gap."""
+        if self.divergence is None or not self.gaps:
+            return None
+        return any(g.start_ns <= self.divergence.t_ns for g in self.gaps)
+
+    def gap_line(self) -> str:
+        spans = ", ".join(f"{g.span()} ({g.messages if g.messages is not None else 'unknown'} messages on "
+                          f"{len(g.topics)} topics)" for g in self.gaps)
+        assert self.divergence is not None
+        at = f"{self.divergence.t_ns / NS_PER_S:.3f} s"
+        if self.gap_explains:
+            return (f"the log has gaps, lost with damaged chunks: {spans}; the divergence at {at} is in or after "
+                    "one, which explains it: the replay had none of the gap's inputs, and the log none of what "
+                    "was derived in it")
+        return (f"the log has gaps, lost with damaged chunks: {spans}; all after the divergence at {at}, so they "
+                "do not explain it")
 
     @property
     def ok(self) -> bool | None:
@@ -116,7 +137,8 @@ class ReplayResult:
             return head
         if self.divergence is None:
             return head + f"\nverify: ok ({derived} events on {len(self.derived_counts)} topics match the log)"
-        return head + "\nverify: DIVERGES: " + self.divergence.message()
+        diverges = head + "\nverify: DIVERGES: " + self.divergence.message()
+        return diverges + "\n" + self.gap_line() if self.gaps else diverges
 
     def count_lines(self) -> list[str]:
         """'topic: recorded N, replayed M' per derived topic (verify)."""
@@ -134,6 +156,7 @@ class ReplayResult:
             "realtime_factor": self.realtime_factor, "verified": self.verified, "ok": self.ok,
             "recorded_counts": self.recorded_counts,
             "cut_at_s": None if self.cut_at_ns is None else self.cut_at_ns / NS_PER_S,
+            "gaps": [g.model_dump() for g in self.gaps], "gap_explains": self.gap_explains,
             "divergence": None if d is None else {**d.__dict__, "message": d.message()},
         }
 
@@ -255,6 +278,7 @@ def _replay(
             result = _replay_fold(log_path, reader, run, consumer_names, consumers, ahead, start_ns, end_ns,
                                   topics, out_path, verify)
         result.cut_at_ns = cut_at_ns
+        result.gaps = reader.gaps()
         return result
     finally:
         for a in ahead.values():

@@ -35,7 +35,9 @@ from ..log.errors import LogError
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
 from .errors import StoreError
-from ..log.bulk import RawBatch, scan_messages
+from ..log.bulk import RawBatch
+from ..log.reader import LogReader
+from ..log.record import LogGap
 from .tables import ALL_TABLES, RUNS, definitions_hash
 
 INDEX_DIRNAME = ".llm_mars_index"
@@ -55,6 +57,8 @@ class IndexedLog:
     messages: int
     recovered: bool
     error: str | None = None  # not indexed: why (the log is retried once it changes)
+    gaps: int = 0  # rows of the gaps view: damaged chunks skipped or recorded
+    partial: str | None = None  # indexed, but the log lacks part of its match: what (sql warns with it)
 
 
 @dataclass
@@ -204,6 +208,44 @@ _EMPTY_STAGE = pa.table({"topic": pa.array([], pa.string()), "kind": pa.array([]
                          "json": pa.array([], pa.string())})
 
 
+def _stage_gaps(gaps: list[tuple[LogGap, str]]) -> pa.Table:
+    """The log's gaps (each with its source: recorded or damaged) as the Arrow table ``gp`` is made of."""
+    return pa.table({
+        "start_ns": pa.array([g.start_ns for g, _ in gaps], pa.int64()),
+        "end_ns": pa.array([g.end_ns for g, _ in gaps], pa.int64()),
+        "topics": pa.array([list(g.topics) for g, _ in gaps], pa.list_(pa.string())),
+        "messages": pa.array([g.messages for g, _ in gaps], pa.int64()),
+        "bytes": pa.array([g.bytes for g, _ in gaps], pa.int64()),
+        "offset_bytes": pa.array([g.offset for g, _ in gaps], pa.int64()),
+        "reason": pa.array([g.reason for g, _ in gaps], pa.string()),
+        "source": pa.array([source for _, source in gaps], pa.string()),
+    })
+
+
+def partial_reason(reader: LogReader, gaps: list[tuple[LogGap, str]]) -> str | None:
+    """Why a log's rows are not its whole match, in a few words (None: they are)."""
+    parts = []
+    if reader.being_written:
+        parts.append("still being written (what its closed chunks hold so far)")
+    elif reader.recovered:
+        complete = reader.complete_until_ns()
+        parts.append("unfinished file (crashed or cut): what its closed chunks hold"
+                     + (f", every topic up to {complete / 1e9:.3f} s" if complete is not None else ""))
+    else:
+        complete = reader.complete_until_ns()
+        if complete is not None:
+            parts.append(f"recovered from a cut file: every topic complete up to {complete / 1e9:.3f} s only")
+    for source, what in (("damaged", "damaged chunk(s) not indexed"),
+                         ("recorded", "gap(s) recorded by log recover")):
+        mine = [g for g, s in gaps if s == source]
+        if mine:
+            spans = ", ".join(g.span() for g in mine)
+            counts = [g.messages for g in mine]
+            lost = f", {sum(counts)} messages" if None not in counts else ""  # type: ignore[arg-type]
+            parts.append(f"{len(mine)} {what} ({spans}{lost}; see the gaps view)")
+    return "; ".join(parts) or None
+
+
 def _run_id(batch: RawBatch) -> str | None:
     for topic, data in zip(batch.topics, batch.data):
         if topic == RunStarted.TOPIC:
@@ -234,18 +276,23 @@ class _Writer:
                          "COMPRESSION_LEVEL 1)")
         os.replace(tmp, dest)
 
-    def _stage_view(self, stage: pa.Table, run_id: str | None, log_id: str) -> None:
+    def _stage_view(self, stage: pa.Table, run_id: str | None, log_id: str, gaps: pa.Table) -> None:
         self.con.register("ev_raw", stage)
+        self.con.register("gp_raw", gaps)
         self.con.execute(
             f"CREATE OR REPLACE TEMP VIEW ev AS SELECT {_literal(run_id)}::VARCHAR AS run_id, "
             f"{_literal(log_id)}::VARCHAR AS log_id, topic, kind, robot, t_ns, json FROM ev_raw"
+        )
+        self.con.execute(
+            f"CREATE OR REPLACE TEMP VIEW gp AS SELECT {_literal(run_id)}::VARCHAR AS run_id, "
+            f"{_literal(log_id)}::VARCHAR AS log_id, * FROM gp_raw"
         )
 
     def ensure_empty(self) -> None:
         missing = [t for t in ALL_TABLES if not (self.tables_dir / t.name / f"{EMPTY_NAME}.parquet").exists()]
         if not missing:
             return
-        self._stage_view(_EMPTY_STAGE, None, "")
+        self._stage_view(_EMPTY_STAGE, None, "", _stage_gaps([]))
         for table in missing:
             (self.tables_dir / table.name).mkdir(parents=True, exist_ok=True)
             self._copy(f"SELECT * FROM ({self._sql(table, None)}) LIMIT 0",
@@ -261,11 +308,12 @@ class _Writer:
             sql = sql.replace("{" + key + "}", _literal(values.get(key)))
         return sql
 
-    def write_log(self, batch: RawBatch, entry: IndexedLog) -> None:
-        self._stage_view(_stage(batch), entry.run_id or entry.log_id, entry.log_id)
+    def write_log(self, batch: RawBatch, entry: IndexedLog, gaps: list[tuple[LogGap, str]]) -> None:
+        self._stage_view(_stage(batch), entry.run_id or entry.log_id, entry.log_id, _stage_gaps(gaps))
         for table in ALL_TABLES:
             self._copy(self._sql(table, entry), self.tables_dir / table.name / f"{entry.log_id}.parquet")
         self.con.unregister("ev_raw")
+        self.con.unregister("gp_raw")
 
 
 def _remove_log_files(tables_dir: Path, log_id: str) -> None:
@@ -308,14 +356,20 @@ def _index_one(job: _Job) -> tuple[IndexedLog, bool]:
         return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False), True
     _remove_log_files(Path(tables_dir), log_id)  # a changed log: its old tables go, even if it cannot be read now
     try:
-        batch = scan_messages(path, ordered=False)  # rows of a table: their order means nothing
+        # salvage: a damaged chunk is left out (a row of the gaps view), the log's other chunks are indexed
+        reader = LogReader(path, salvage=True)
+        batch = reader.in_order(None, ordered=False)  # rows of a table: their order means nothing
+        gaps = sorted([(g, "recorded") for g in reader.recorded_gaps()]
+                      + [(g, "damaged") for g in reader.damaged], key=lambda gs: (gs[0].start_ns, gs[0].offset))
+        partial = partial_reason(reader, gaps)
     except LogError as e:
         return IndexedLog(rel, log_id, size, mtime_ns, digest, None, 0, False, error=e.problem), False
     if _WORKER_WRITER is None or str(_WORKER_WRITER.tables_dir) != tables_dir:
         _WORKER_WRITER = _Writer(Path(tables_dir))
-    entry = IndexedLog(rel, log_id, size, mtime_ns, digest, _run_id(batch), len(batch.topics), batch.recovered)
+    entry = IndexedLog(rel, log_id, size, mtime_ns, digest, _run_id(batch), len(batch.topics), batch.recovered,
+                       gaps=len(gaps), partial=partial)
     try:
-        _WORKER_WRITER.write_log(batch, entry)
+        _WORKER_WRITER.write_log(batch, entry, gaps)
     except (duckdb.Error, ValueError) as e:  # ValueError: UnicodeDecodeError of non-UTF-8 bytes
         # Messages that are not the JSON of our events (a foreign or damaged file): the log is left out,
         # with the reason, like a file that is not a log; its half-written tables go with it.
@@ -419,3 +473,16 @@ def update_index(logs_dir: str | os.PathLike[str] = "logs", *, rebuild: bool = F
 def indexed_logs(logs_dir: str | os.PathLike[str] = "logs") -> list[IndexedLog]:
     """What the index holds now (empty when there is no index yet)."""
     return list((_load_manifest(index_dir_for(logs_dir)) or {}).values())
+
+
+def index_warnings(logs_dir: str | os.PathLike[str] = "logs") -> list[str]:
+    """One line per log of the folder whose rows are not its whole match: left out of the views (it cannot
+    be read), or in them only in part (cut, damaged chunks, gaps recorded by log recover). A query's
+    answer is silently short by those logs' rows otherwise."""
+    lines = []
+    for entry in sorted(indexed_logs(logs_dir), key=lambda e: e.path):
+        if entry.error is not None:
+            lines.append(f"{entry.path} is not in the views: {entry.error}")
+        elif entry.partial is not None:
+            lines.append(f"{entry.path} is in the views only in part: {entry.partial}")
+    return lines

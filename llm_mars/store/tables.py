@@ -2,9 +2,11 @@
 
 Indexing stages a log's messages as ``ev(run_id, log_id, topic, kind, robot,
 t_ns, json)`` (kind is the event class name, robot the robot named in the
-topic) and writes each query's result to Parquet. The same definitions, with
-their column descriptions, produce VIEWS.md, and a test checks that the two
-agree.
+topic), and what the log lacks as ``gp(run_id, log_id, start_ns, end_ns,
+topics, messages, bytes, offset_bytes, reason, source)`` (one row per gap,
+``log.record.LogGap``), and writes each query's result to Parquet. The same
+definitions, with their column descriptions, produce VIEWS.md, and a test
+checks that the two agree.
 """
 from __future__ import annotations
 
@@ -222,6 +224,7 @@ RUNS = Table(
         Column("score_green", "BIGINT", "green's final score"),
         Column("messages", "BIGINT", "messages in the log"),
         Column("recovered", "BOOLEAN", "the log was unfinished (crashed run): what its closed chunks hold"),
+        Column("gaps", "BIGINT", "stretches the log lacks (rows of `gaps`: damaged chunks); 0 for a whole log"),
         Column("sha256", "VARCHAR", "content hash of the log file"),
         Column("size_bytes", "BIGINT", "file size"),
     ),
@@ -250,12 +253,36 @@ SELECT {{run_id}} AS run_id, {{log_id}} AS log_id, {{path}} AS path,
        CASE WHEN (SELECT j.team FROM rs) = 'green' THEN fin.green ELSE fin.blue END AS score,
        CASE WHEN (SELECT j.team FROM rs) = 'green' THEN fin.blue ELSE fin.green END AS opponent_score,
        fin.blue AS score_blue, fin.green AS score_green,
-       (SELECT n FROM span) AS messages, {{recovered}} AS recovered, {{sha256}} AS sha256, {{size}}::BIGINT AS size_bytes
+       (SELECT n FROM span) AS messages, {{recovered}} AS recovered, (SELECT count(*) FROM gp) AS gaps,
+       {{sha256}} AS sha256, {{size}}::BIGINT AS size_bytes
 FROM fin
 """,
 )
 
-ALL_TABLES: tuple[Table, ...] = (RUNS, *TABLES)
+GAPS = Table(
+    "gaps",
+    "What each log lacks: one row per damaged chunk, whose messages are in no other view. `recorded`: skipped by "
+    "`llm-mars log recover` and recorded in the file it wrote (a `gap` metadata record); `damaged`: a chunk of the "
+    "log itself that does not read (the index holds the others). A log with no gap has no row.",
+    (
+        Column("run_id", "VARCHAR", "run id of the log"),
+        Column("log_id", "VARCHAR", "stable id of the log file; join key"),
+        Column("start_ns", "BIGINT", "log time of the first message lost [ns]"),
+        Column("end_ns", "BIGINT", "log time of the last message lost [ns] (inclusive)"),
+        Column("start_s", "DOUBLE", "start_ns [s]"),
+        Column("end_s", "DOUBLE", "end_ns [s]"),
+        Column("topics", "VARCHAR[]", "the topics that lost messages (sorted; empty where no channel is known)"),
+        Column("messages", "BIGINT", "messages lost (from the chunk's message index), or NULL where not known"),
+        Column("bytes", "BIGINT", "size of the lost chunk in the damaged file [bytes]"),
+        Column("offset_bytes", "BIGINT", "where that chunk starts in the damaged file"),
+        Column("reason", "VARCHAR", "why it did not read (CRC mismatch, the decompressor's error)"),
+        Column("source", "VARCHAR", "recorded or damaged"),
+    ),
+    "SELECT run_id, log_id, start_ns, end_ns, start_ns / 1e9 AS start_s, end_ns / 1e9 AS end_s, topics, messages, "
+    "bytes, offset_bytes, reason, source FROM gp ORDER BY start_ns, offset_bytes",
+)
+
+ALL_TABLES: tuple[Table, ...] = (RUNS, *TABLES, GAPS)
 
 
 def definitions_hash() -> str:
@@ -283,6 +310,11 @@ SHOW, SUMMARIZE, EXPLAIN of those); INSERT, UPDATE, DELETE, COPY, ATTACH, CREATE
 INSTALL, LOAD, PRAGMA, SET, EXPORT, CALL and the rest are refused, named, before anything runs
 (DuckDB's own parser decides). The connection itself is in memory, can read files under the index
 only, and its configuration is locked.
+
+A log that cannot be read is in no view, and one read only in part (cut, with damaged chunks, or
+recovered by `llm-mars log recover` with gaps) is in the views with what it holds; `llm-mars sql`
+names each such log on stderr after the result. What a log lacks is in `gaps`, one row per lost
+chunk: `SELECT r.path, g.start_s, g.end_s, g.messages FROM runs r JOIN gaps g USING (log_id)`.
 
 Times are simulation time: `t_ns` (integer nanoseconds, the log time) and `t_s` (seconds).
 Every view has `run_id` and `log_id`; join on `log_id` (the same run logged twice has one

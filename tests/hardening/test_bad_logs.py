@@ -8,8 +8,9 @@ CDR), and MCAPs with our topics but messages that are not our events.
 
 - Unusable files: exit code 2 and one line `llm-mars CMD: error: PATH: what is wrong`.
 - Cut files (no footer): read as far as their closed chunks go, and said so.
-- A damaged chunk in a finished file: readers refuse with "damaged chunk"; `log check` names it;
-  `log recover` skips it and keeps every other chunk.
+- A damaged chunk in a finished file: `ask`, `replay` and `view` refuse with "damaged chunk"; `log info`
+  describes the other chunks and names the gap; `log check` names it; `log recover` skips it, keeps every
+  other chunk and records the gap (tests/hardening/test_gaps.py follows the gap through every reader).
 - Foreign MCAP files: `log check` fails naming the unknown topic; `ask`, `replay`, `view` refuse.
 Most cases run the CLI in this process (fast); a few run `python -m llm_mars` as users do.
 """
@@ -149,10 +150,12 @@ def test_cut_files_are_read_as_far_as_they_go_and_say_so(bad: dict[str, Path], k
 def test_a_damaged_chunk_is_refused_named_and_skipped_by_recover(bad: dict[str, Path], short_log: Path,
                                                                  tmp_path: Path) -> None:
     path = bad["damaged_chunk"]
-    for command in ("info", "ask", "replay", "view"):
+    for command in ("ask", "replay", "view"):
         r = run_cli(_argv(command, path, tmp_path))
-        assert_clear_error(r, "log" if command == "info" else command, path)
-        assert "damaged chunk" in r.err
+        assert_clear_error(r, command, path)
+        assert "damaged chunk" in r.err and "log recover" in r.err
+    info = run_cli(_argv("info", path, tmp_path))  # what the other chunks hold, and the gap
+    assert info.code == 0 and "damaged file: 1 chunk(s) do not read" in info.out and "gap:" in info.out, info.out
     check = run_cli(["log", "check", str(path)])
     assert check.code == 1 and "damaged" in check.out
     rec = run_cli(["log", "recover", str(path), str(tmp_path / "r.mcap")])
@@ -194,13 +197,16 @@ def test_sql_over_a_folder_of_bad_logs_answers_from_the_good_ones(bad: dict[str,
     paths = set(r.out.split()[1:])
     assert "good.mcap" in paths
     assert {f"{k}.mcap" for k in CUT} <= paths  # cut logs are indexed from what they hold
-    assert not paths & {f"{k}.mcap" for k in ("empty", "text", "random", "png", "damaged_chunk",
-                                              "foreign_binary")}
+    assert "damaged_chunk.mcap" in paths  # the chunks that read; the damaged one is a row of gaps
+    assert not paths & {f"{k}.mcap" for k in ("empty", "text", "random", "png", "foreign_binary")}
     from llm_mars.store.index import indexed_logs
 
     failed = {Path(e.path).name: e.error for e in indexed_logs(logs) if e.error}
-    assert "damaged chunk" in failed["damaged_chunk.mcap"] and "not an MCAP file" in failed["text.mcap"]
-    assert "foreign_binary.mcap" in failed
+    assert "not an MCAP file" in failed["text.mcap"] and "foreign_binary.mcap" in failed
+    warned = {line.split(" ", 3)[3].split(" ", 1)[0]: line for line in r.err.splitlines()}  # one line per log
+    assert set(warned) == set(failed) | {f"{k}.mcap" for k in (*CUT, "damaged_chunk")}, r.err
+    assert "is in the views only in part: 1 damaged chunk(s) not indexed" in warned["damaged_chunk.mcap"]
+    assert "unfinished file" in warned["cut_half.mcap"] and "is not in the views" in warned["text.mcap"]
 
 
 @pytest.mark.parametrize("logs_arg, words", [("no_such_folder", "no such logs folder"),

@@ -207,6 +207,34 @@ def test_a_cut_file_says_up_to_when_every_topic_is_complete(tmp_path):
     assert not fixed.recovered and fixed.complete_until_ns() == 1_800_000_000 and len(fixed.records()) == len(kept)
 
 
+def test_a_cut_file_with_a_damaged_chunk_records_its_gap_from_the_scan(tmp_path):
+    """No summary to ask: the damaged chunk's times come from its header, its topics and count from the
+    message index records the writer put after it. `log recover` keeps both marks: the cut and the gap."""
+    full = tmp_path / "full.mcap"
+    write_match_like(full, seconds=4.0)
+    with open(full, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    second, last = chunks[1], chunks[-1]
+    data = bytearray(full.read_bytes()[: last.chunk_start_offset + last.chunk_length])  # cut: no summary
+    for i in range(second.chunk_start_offset + second.chunk_length // 2, second.chunk_start_offset
+                   + second.chunk_length // 2 + 32):
+        data[i] ^= 0xFF
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(bytes(data))
+    lost = [r for r in read_records(full) if second.message_start_time <= r.log_time_ns <= second.message_end_time]
+    reader = LogReader(cut)
+    assert reader.recovered and len(reader.damaged) == 1
+    gap = reader.damaged[0]
+    assert (gap.start_ns, gap.end_ns, gap.messages) == (second.message_start_time, second.message_end_time,
+                                                        len(lost))
+    assert gap.topics == sorted({r.topic for r in lost}) and gap.offset == second.chunk_start_offset
+    assert gap.bytes == second.chunk_length
+    report = recover_log(cut, tmp_path / "fixed.mcap")
+    fixed = LogReader(tmp_path / "fixed.mcap")
+    assert report.gaps == (gap,) and fixed.gaps() == (gap,) and fixed.damaged == ()
+    assert fixed.complete_until_ns() is not None and check_log(tmp_path / "fixed.mcap").ok
+
+
 def test_same_events_written_twice_give_byte_identical_files():
     blobs = []
     for _ in range(2):
