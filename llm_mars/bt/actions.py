@@ -397,7 +397,8 @@ class Restack(RobotAction):
     def plan(self) -> list[Step] | str:
         if _layer_count(self.ctx) == 0:
             return "no layers held"
-        return [Act("restack")]
+        recipe = str(self.get_input("recipe") or "")
+        return [Act("restack", (("recipe", recipe),))] if recipe else [Act("restack")]
 
 
 class PlaceCake(RobotAction):

@@ -38,8 +38,10 @@ def robot_node_specs() -> tuple[NodeSpec, ...]:
                  "Drive to a cake stack and grip its layers with a free gripper."),
         NodeSpec("TakeLayers", "Action", (PortSpec("color", choices=c["color"]),),
                  "Take the nearest available stack of a colour."),
-        NodeSpec("Restack", "Action", (),
-                 "Re-stack the held layers into legendary cakes (brown, yellow, pink from the bottom)."),
+        NodeSpec("Restack", "Action", (PortSpec("recipe", required=False, default="",
+                                                description="colours from the bottom, e.g. brown;pink "
+                                                            "(empty: legendary, brown;yellow;pink)"),),
+                 "Re-stack the held layers into cakes of a recipe (legendary unless told)."),
         NodeSpec("PlaceCake", "Action", (plate,), "Drive to a plate and put down the best held cake."),
         NodeSpec("CollectCherries", "Action", (PortSpec("support", choices=c["support"]),
                                                PortSpec("count", "int", required=False, default="10")),

@@ -125,16 +125,26 @@ def _take_load(color: str) -> tuple[str, ...]:
     return (color,) * min(int(f.robot["layers_per_gripper"]), int(f.raw["layer"]["per_stack"]))
 
 
-def _restacked(loads: tuple[tuple[str, ...], ...]) -> tuple[tuple[str, ...], ...]:
-    """Restack's loads: as many legendary cakes as every colour allows, the other layers packed after
-    them; unchanged (the sorter refuses) without all three colours."""
+def _restacked(loads: tuple[tuple[str, ...], ...], recipe: tuple[str, ...] = LEGENDARY_RECIPE
+               ) -> tuple[tuple[str, ...], ...]:
+    """Restack's loads: as many cakes of the recipe (legendary unless the node says) as the held layers
+    allow, the other layers packed after them; unchanged (the sorter refuses) when a colour is short."""
     layers = [c for load in loads for c in load]
-    if not set(LEGENDARY_RECIPE) <= set(layers):
+    if not recipe or any(layers.count(c) < recipe.count(c) for c in recipe):
         return loads
-    n = min(layers.count(c) for c in LEGENDARY_RECIPE)
-    rest = [c for c in LEGENDARY_RECIPE for _ in range(layers.count(c) - n)]
+    n = min(layers.count(c) // recipe.count(c) for c in set(recipe))
+    order = tuple(dict.fromkeys(recipe + LEGENDARY_RECIPE))
+    rest = [c for c in order for _ in range(layers.count(c) - n * recipe.count(c))]
     per = int(load_field().robot["layers_per_gripper"])
-    return tuple([LEGENDARY_RECIPE] * n + [tuple(rest[i:i + per]) for i in range(0, len(rest), per)])
+    return tuple([tuple(recipe)] * n + [tuple(rest[i:i + per]) for i in range(0, len(rest), per)])
+
+
+def _recipe(step: Step) -> tuple[str, ...]:
+    """A Restack's recipe port (colours from the bottom, ";"-separated), legendary when empty; () when it
+    names a colour the game lacks (the sorter refuses it)."""
+    value = step.ports.get("recipe", "") or ""
+    colours = tuple(value.split(";")) if value else LEGENDARY_RECIPE
+    return colours if all(c in LEGENDARY_RECIPE for c in colours) and len(colours) <= 3 else ()
 
 
 def _best_load(loads: tuple[tuple[str, ...], ...]) -> int | None:
@@ -170,7 +180,7 @@ def _after(h: Holding, step: Step) -> Holding:
     if color:
         return replace(h, loads=h.loads + (_take_load(color),))
     if step.name == "Restack":
-        return replace(h, loads=_restacked(h.loads))
+        return replace(h, loads=_restacked(h.loads, _recipe(step)))
     if _places_cake(step):
         best = _best_load(h.loads)
         return h if best is None else replace(h, loads=h.loads[:best] + h.loads[best + 1:])
@@ -731,6 +741,8 @@ def _match(task: TaskBase, steps: list[Step], i: int, team: Team, collect_for_ch
             return None
         cake = held.loads[best]
         if task.recipe == "legendary" and cake[:len(LEGENDARY_RECIPE)] != LEGENDARY_RECIPE:
+            return None
+        if task.layer_colors is not None and cake[:len(task.layer_colors)] != tuple(task.layer_colors):
             return None
         if len(cake) < (task.layers or 1):
             return None

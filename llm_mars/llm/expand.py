@@ -33,6 +33,8 @@ class _Held:
     n_takes: int = 0  # gripper loads held (cakes to place)
     cherries: int = 0
     legendary: int = 0  # legendary cakes held (after a Restack), placed before anything else
+    sorted_recipe: tuple[str, ...] = ()  # the recipe of the last Restack to another recipe ...
+    sorted_n: int = 0  # ... and how many of its cakes are still held
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,8 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
         held.colours.add(str(p["color"]))
         held.n_takes = min(GRIPPERS, held.n_takes + 1)
         return [_node("TakeStack", stack=p["stack"])] if p.get("stack") else [_node("TakeLayers", color=p["color"])]
+    if t.type == "build_cake" and p.get("colors"):
+        return _recipe_cake_nodes(t, tuple(str(p["colors"]).split()), held)
     if t.type == "build_cake":
         out: list[str] = []
         if p.get("recipe") == "legendary" and held.legendary == 0:
@@ -104,8 +108,11 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
             need = want if want > 0 else 10
             out.append(_node("CollectCherries", support=_nearest_support("basket", team), count=need))
             held.cherries = min(10, held.cherries + need)
-        held.cherries = max(0, held.cherries - want) if want > 0 else 0
-        return out + [_node("FillBasket", count=want)]
+        # No count said ("collect ten cherries and basket them"): every cherry the plan collected is meant
+        # for the basket, so that many is the count FillBasket makes up for when some miss.
+        count = want if want > 0 else held.cherries
+        held.cherries = max(0, held.cherries - count)
+        return out + [_node("FillBasket", count=count)]
     if t.type == "steal_cake":
         return [_node("StealCake", from_plate=p["from_plate"], to_plate=p["to_plate"])]
     if t.type == "go_to":
@@ -121,8 +128,30 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
     raise ValueError(f"no expansion for task type {t.type!r}")
 
 
+def _recipe_cake_nodes(t: Task, colours: tuple[str, ...], held: _Held) -> list[str]:
+    """A cake of given layers ("brown at the bottom, pink on top"): a stack of each colour, the sorter set
+    to that recipe (every gripper then holds such a cake: the next ones only need placing), the cake put
+    down. One colour needs no sorter: that stack's layers are the cake."""
+    place = _node("PlaceCake", plate=t.params["plate"])
+    if held.sorted_recipe == colours and held.sorted_n > 0:
+        held.sorted_n -= 1
+        held.n_takes = max(0, held.n_takes - 1)
+        return [place]
+    distinct = tuple(dict.fromkeys(colours))
+    out = [_node("TakeLayers", color=c) for c in distinct if c not in held.colours]
+    held.n_takes = min(GRIPPERS, held.n_takes + len(out))
+    if len(distinct) > 1:
+        out.append(_node("Restack", recipe=";".join(colours)))
+        layers_per_colour = min(3 * GRIPPERS, 3 * held.n_takes) // len(distinct)  # a stack holds three layers
+        held.sorted_recipe, held.sorted_n = colours, max(0, min(held.n_takes, layers_per_colour) - 1)
+    held.colours.clear()
+    held.legendary = 0
+    held.n_takes = max(0, held.n_takes - 1)
+    return out + [place]
+
+
 def _copy(h: _Held) -> _Held:
-    return _Held(set(h.colours), h.n_takes, h.cherries, h.legendary)
+    return _Held(set(h.colours), h.n_takes, h.cherries, h.legendary, h.sorted_recipe, h.sorted_n)
 
 
 _MECHANISMS = ("TakeStack", "TakeLayers", "Restack", "PlaceCake", "CollectCherries", "DropCherry", "FillBasket",

@@ -32,6 +32,7 @@ from .language import not_english
 from .normalize import Normalized, default_lexicon, normalize_command, zipf_frequency
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import Program, ProgramError, format_program, open_steals, parse_program, tokenize_words
+from .recipes import apply_recipes, cut_recipes
 
 MAX_COMMAND_CHARS = 4000
 # A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.
@@ -394,20 +395,27 @@ class TreeGenerator:
         self._use("bt")
         norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
         text = norm.text
-        parts = split_command(text) if self.decoding.decompose else [text]
-        if self.decoding.decompose and self.decoding.clauses:
-            parts = [clause for part in parts for clause in split_clauses(part)]
-        read, kept = [], []
-        for part in parts:
-            try:
-                read.append(self._read_program(part, team))
+        sentences = split_command(text) if self.decoding.decompose else [text]
+        read, kept, programs = [], [], []
+        for sentence in sentences:
+            # A recipe said by its layers is read by rule, and the model reads the sentence without it.
+            sentence, recipes = cut_recipes(sentence) if self.decoding.normalize else (sentence, [])
+            clauses = split_clauses(sentence) if self.decoding.decompose and self.decoding.clauses else [sentence]
+            items = []
+            for part in clauses:
+                try:
+                    r = self._read_program(part, team)
+                except CommandRefused:
+                    continue  # a part that holds no order ("ok you two listen.")
+                read.append(r)
                 kept.append(part)
-            except CommandRefused:
-                continue  # a part that holds no order ("ok you two listen.")
+                items.extend(r.program.items)
+            programs.append(apply_recipes(Program(tuple(items)), recipes))
+        parts = kept
         if not read:
             parts, read = [text], [self._read_program(text, team)]
-        parts = kept if read and kept else parts
-        prog = Program(tuple(item for r in read for item in r.program.items))
+            programs = [read[0].program]
+        prog = Program(tuple(item for p in programs for item in p.items))
         exp = expand_program(prog, team)
         latency = time.perf_counter() - t0
         path, ahash = self.adapters.get("bt", ("", ""))

@@ -26,6 +26,7 @@ ASSIGNEES: tuple[str, ...] = ROBOTS + ("any", "both")
 COLORS: tuple[str, ...] = ("brown", "yellow", "pink")
 SUPPORTS: tuple[str, ...] = ("blue", "green", "south", "north")
 RECIPES: tuple[str, ...] = ("legendary", "any")
+MAX_RECIPE_LAYERS = 3  # "build_cake plate 2 layers brown pink": colours from the bottom
 N_PLATES = 5
 N_STACKS = 4
 N_WAYPOINTS = 4
@@ -70,7 +71,10 @@ class Task:
 
     def as_eval(self) -> dict[str, object]:
         """The benchmark file's task form (eval/bench_format.py): flat, only the fields it grades."""
-        params = {k: v for k, v in self.params.items() if k in _EVAL_FIELDS.get(self.type, ()) and v != "any"}
+        params: dict[str, object] = {k: v for k, v in self.params.items()
+                                     if k in _EVAL_FIELDS.get(self.type, ()) and v != "any"}
+        if self.type == "build_cake" and self.params.get("colors"):
+            params["layer_colors"] = str(self.params["colors"]).split()
         return {"type": self.type, "robot": self.robot, **params}
 
 
@@ -151,6 +155,8 @@ def format_task(t: Task) -> str:
     if t.type == "take_layers":
         return f"take_layers {place_words(str(p['stack']))}" if p.get("stack") else f"take_layers {p['color']}"
     if t.type == "build_cake":
+        if p.get("colors"):  # a recipe said by its layers: "brown at the bottom, pink on top"
+            return f"build_cake {_plate_words(str(p['plate']))} layers {p['colors']}"
         return f"build_cake {_plate_words(str(p['plate']))} {p.get('recipe', 'any')}"
     if t.type == "cherry_on_cake":
         return f"cherry_on_cake {_plate_words(str(p['plate']))}"
@@ -265,7 +271,14 @@ def _parse_task(r: _Reader, robot: str) -> Task:
             p["color"] = r.take(*COLORS)
     elif kind == "build_cake":
         p["plate"] = r.own_plate()
-        p["recipe"] = r.take(*RECIPES)
+        if r.peek() == "layers":
+            r.take("layers")
+            colors = [r.take(*COLORS)]
+            while len(colors) < MAX_RECIPE_LAYERS and r.peek() in COLORS:
+                colors.append(r.take(*COLORS))
+            p["recipe"], p["colors"] = "any", " ".join(colors)
+        else:
+            p["recipe"] = r.take(*RECIPES)
     elif kind == "cherry_on_cake":
         p["plate"] = r.own_plate()
     elif kind == "collect_cherries":

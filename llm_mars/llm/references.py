@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 
 from .edits import recorded
+from .recipes import RECIPE_PATTERN
 
 _COLOR = r"(?:brown|yellow|pink)"
 # Words that may sit between the colours of a recipe said by its layers.
@@ -24,10 +25,13 @@ _RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{
                      rf"\b(?P<c>{_COLOR})\b(?:\s+(?:on|at)\s+(?:the\s+)?(?:top|bottom))?(?:\s+like always)?", re.I)
 _POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:at|on|in)\s+(?:the\s+)?(?P<where>bottom|top|middle)",
                        re.I)
-_SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+thing)?\s+(?:on|for|at|with)\s+"
-                   r"(?P<plate>(?:our\s+)?plate\s+\d)", re.I)
-_PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*", re.I)
-_LEAD = re.compile(r"^\s*(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)?\s*[,:]?\s*"
+_SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here))*\s*,?\s+"
+                   r"(?:(?:but|only|just)\s+)?(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plate\s+\d)", re.I)
+_RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
+# A plate said for an order; "on our home" is the home plate (the alias of "home plate").
+_PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
+_LEAD = re.compile(r"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please)[, ]+)*"
+                   r"(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)?\s*[,:]?\s*"
                    r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
                    r"should|must)[, ]+)*", re.I)
 
@@ -74,11 +78,36 @@ def _recipes(text: str, changes: list[tuple[str, str]]) -> str:
     return out
 
 
+_ROBOT = re.compile(r"\b(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\b", re.I)
+_ADDRESS = re.compile(r"\s*(?:(?:and|then|now|ok|so|um+|uh+)[, ]+)*(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os|you)"
+                      r"\s*[,:]?\s*(?:(?:you|u|will|should|can|pls|please|just|now)[, ]+)*", re.I)
+
+
+def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
+    """ "Samurai, build a cake on plate 4, then a cherry on it. Shogun, same again on plate 2": every order
+    said to the robot before, from its name to this sentence, on the new plate (None: not so said)."""
+    start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
+    if not _ADDRESS.fullmatch(text[start:m.start()]):
+        return None
+    names = list(_ROBOT.finditer(text, 0, start))
+    if not names:
+        return None
+    block = text[names[-1].end():start].strip(" ,:;.!?")
+    if not _PLATE.search(block) or len(block.split()) < 3:
+        return None
+    return _PLATE.sub(m.group("plate").replace("our ", ""), block)
+
+
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
     while True:
         m = _SAME.search(text)
         if m is None:
             return text
+        whole = _same_as_teammate(text, m)
+        if whole is not None:
+            changes.append((m.group(0), whole))
+            text = text[:m.start()] + whole + text[m.end():]
+            continue
         before = text[:m.start()]
         # The last order with a plate: from the start of its clause to its end, robot and ordering words dropped.
         plates = list(_PLATE.finditer(before))
@@ -86,7 +115,8 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
             return text
         last = plates[-1]
         start = max(before.rfind(s, 0, last.start()) for s in (".", ";", "!", "?", ":")) + 1
-        end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, last.end())
+        recipe = _RECIPE_AFTER.match(before, last.end())  # "on plate 4 with brown at the bottom and pink on top"
+        end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, recipe.end() if recipe else last.end())
         order = before[start:end.start() if end else len(before)]
         cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
         order = order[:cut.start()] if cut else order

@@ -117,33 +117,42 @@ class Mechanisms:
 
         return check() or (c.take_stack_s, apply)
 
-    def _plan_restack(self, robot: RobotState):
+    def _plan_restack(self, robot: RobotState, recipe: str = ""):
+        """Sort the held layers into cakes of ``recipe`` (colours bottom to top, ";"-separated; the
+        legendary recipe when empty): as many such cakes as the held layers allow, the rest packed after."""
         c = self.config
+        colours = tuple(recipe.split(";")) if recipe else LEGENDARY_RECIPE
+        legendary = colours == LEGENDARY_RECIPE
 
         def check() -> str | None:
+            if any(col not in LEGENDARY_RECIPE for col in colours) or not 1 <= len(colours) <= 3:
+                return f"unknown recipe {recipe!r}"
             held = [layer_color(l) for g in robot.grippers for l in g.layers]
             if not held:
                 return "no layers held"
-            missing = [col for col in LEGENDARY_RECIPE if col not in held]
-            return f"no legendary cake possible: missing {', '.join(missing)}" if missing else None
+            missing = [col for col in dict.fromkeys(colours) if held.count(col) < colours.count(col)]
+            what = "legendary cake" if legendary else f"{'/'.join(colours)} cake"
+            return f"no {what} possible: missing {', '.join(missing)}" if missing else None
 
         def apply() -> tuple[bool, str | None]:
             if (why := check()) is not None:
                 return False, why
             if self._slips(c.p_restack_jam):
                 return False, "the sorter jammed"
-            by_color = {col: [l for g in robot.grippers for l in g.layers if layer_color(l) == col]
-                        for col in LEGENDARY_RECIPE}
+            order = tuple(dict.fromkeys(colours + LEGENDARY_RECIPE))
+            by_color = {col: [l for g in robot.grippers for l in g.layers if layer_color(l) == col] for col in order}
             cherries = [g.cherry for g in robot.grippers if g.cherry is not None]
-            n = min(len(v) for v in by_color.values())
-            loads = [[by_color[col][k] for col in LEGENDARY_RECIPE] for k in range(n)]
-            rest = [l for col in LEGENDARY_RECIPE for l in by_color[col][n:]]
+            n = min(len(by_color[col]) // colours.count(col) for col in set(colours))
+            loads = []
+            for _ in range(n):
+                loads.append([by_color[col].pop(0) for col in colours])
+            rest = [l for col in order for l in by_color[col]]
             per = int(self.world.field.robot["layers_per_gripper"])
             loads += [rest[i:i + per] for i in range(0, len(rest), per)]
             for i, g in enumerate(robot.grippers):
                 g.layers = loads[i] if i < len(loads) else []
                 g.cherry = cherries.pop(0) if cherries and g.layers else None
-            return True, f"{n} legendary"
+            return True, f"{n} legendary" if legendary else f"{n} {'/'.join(colours)}"
 
         n_layers = robot.held_layer_count()
         return check() or (c.restack_base_s + c.restack_per_layer_s * n_layers, apply)

@@ -140,3 +140,16 @@ def test_reference_tree_is_valid_and_reaches_100_percent_structurally(item_id):
     assert validate(path.read_text()) == []
     grades = grade_structural(it, load_tree_file(path))
     assert [g.detail for g in grades if not g.passed] == []
+
+
+def test_a_cake_said_by_its_layers_needs_those_layers_from_the_bottom():
+    task = {"type": "build_cake", "robot": "orange_shogun", "plate": "plate_3", "layer_colors": ["brown", "pink"]}
+    takes = '<TakeLayers color="brown"/><TakeLayers color="pink"/>'
+    sorted_ = doc(orange=f'<Sequence>{takes}<Restack recipe="brown;pink"/><PlaceCake plate="plate_3"/></Sequence>')
+    one_colour = doc(orange='<Sequence><TakeLayers color="brown"/><PlaceCake plate="plate_3"/></Sequence>')
+    unsorted = doc(orange=f'<Sequence>{takes}<PlaceCake plate="plate_3"/></Sequence>')
+    upside_down = doc(orange=f'<Sequence>{takes}<Restack recipe="pink;brown"/><PlaceCake plate="plate_3"/></Sequence>')
+    assert passed(item([task]), sorted_) == [True]
+    assert passed(item([task]), one_colour) == [False]
+    assert passed(item([task]), unsorted) == [False]
+    assert passed(item([task]), upside_down) == [False]

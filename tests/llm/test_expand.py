@@ -127,3 +127,13 @@ def test_the_combined_document_names_a_main_tree_as_bt_cpp_requires() -> None:
     assert [t.get("ID") for t in root.findall("BehaviorTree")] == ["black_samurai", "orange_shogun"]
     single = ET.fromstring(exp.trees["orange_shogun"])
     assert single.get("main_tree_to_execute") is None  # one tree: nothing to choose
+
+
+def test_a_basket_said_without_a_count_gets_what_the_plan_collected_so_misses_are_made_up():
+    def fill_count(program: str) -> str:
+        root = ET.fromstring(expand_program(parse_program(program)).trees["black_samurai"])
+        return next(n.get("count") for n in root.iter("FillBasket"))
+
+    assert fill_count("black_samurai collect_cherries support blue 10 ; black_samurai fill_basket") == "10"
+    assert fill_count("black_samurai collect_cherries support blue 6 ; black_samurai fill_basket 4") == "4"
+    assert fill_count("black_samurai fill_basket") == "10"  # nothing held: ten collected for it

@@ -128,3 +128,18 @@ def test_actuator_failures_reproducible_by_seed():
     assert a == b
     assert ("failed", "a layer slipped") in a + _failures(4) + _failures(5)
     assert any(_failures(s) != a for s in (4, 5, 6))
+
+
+def test_restack_to_a_recipe_sorts_every_gripper_into_that_cake_and_refuses_a_missing_colour():
+    sim, _ = make_sim()
+    for stack in ("stack_pink_3", "stack_brown_3"):
+        _at(sim, stack)
+        assert finish(sim, R, "take_stack", stack=stack).status == "succeeded"
+    missing = finish(sim, R, "restack", recipe="yellow;pink")
+    assert (missing.status, missing.reason) == ("failed", "no yellow/pink cake possible: missing yellow")
+    assert finish(sim, R, "restack", recipe="brown;pink").status == "succeeded"
+    assert sim.held_layers(R) == [["brown", "pink"]] * 3
+    _at(sim, "plate_5")
+    assert finish(sim, R, "place_cake", plate="plate_5").status == "succeeded"
+    assert [c[1] for c in sim.plate_cakes("plate_5")] == [("brown", "pink")]
+    assert finish(sim, R, "restack", recipe="brown;blue").reason == "unknown recipe 'brown;blue'"

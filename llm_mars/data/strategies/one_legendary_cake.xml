@@ -62,7 +62,8 @@
       <MetadataFields><Metadata description="SUCCESS when no cake stands on the plate."/></MetadataFields>
     </Condition>
     <Action ID="Restack">
-      <MetadataFields><Metadata description="Re-stack the held layers into legendary cakes (brown, yellow, pink from the bottom)."/></MetadataFields>
+      <input_port name="recipe" type="std::string" default="">colours from the bottom, e.g. brown;pink (empty: legendary, brown;yellow;pink)</input_port>
+      <MetadataFields><Metadata description="Re-stack the held layers into cakes of a recipe (legendary unless told)."/></MetadataFields>
     </Action>
     <Action ID="ReturnHome">
       <MetadataFields><Metadata description="Drive into our home zone."/></MetadataFields>

@@ -1,0 +1,103 @@
+"""A cake's recipe said by its layers, read out of a sentence before the model reads it.
+
+"build a cake on plate 4 with brown at the bottom and pink on top", "2 layers, yellow bottom pink
+top, on plate 2", "cream at the bottom, then sponge, then icing on top": the program language has
+no words for such a recipe that the model was taught, and a small model turns the colours into
+takes of stacks. So the recipe is cut out of the sentence (the model reads "build a cake on plate
+4") and given to that sentence's cakes afterwards (``apply_recipes``): the cakes on the plates said
+next to it, or every cake of the sentence when it names no plate.
+
+The legendary order (brown, yellow, pink from the bottom) is left to ``references``, which names it
+``legendary``. Colours of stacks to take ("grab the brown and yellow layers") are no recipe.
+Pure and deterministic.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from ..sim.field import LEGENDARY_RECIPE
+from .program import MAX_RECIPE_LAYERS, Program, Task, Wrapper
+
+_COLOR = r"(?:brown|yellow|pink)"
+# Where a colour sits in the cake, said after it ("brown at the bottom", "pink on top", "yellow bottom").
+_WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+)?(?P<w{i}>bottom|botom|bottem|base|top|middle|first|"
+          r"last)(?:\s+of\s+(?:it|the\s+cake))?)?")
+_JOIN = r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the)\s+)?"
+RECIPE_PATTERN = (
+    r"(?:\b(?:each\s+)?with\s+(?:a\s+|an\s+)?)?\b(?P<c0>{c})\b(?:\s+layers?)?{w0}".format(c=_COLOR, w0=_WHERE.format(i=0, color=_COLOR))
+    + "".join(r"(?:{j}\b(?P<c{i}>{c})\b(?:\s+layers?)?{w})?".format(j=_JOIN, c=_COLOR, i=i,
+                                                                  w=_WHERE.format(i=i, color=_COLOR))
+              for i in range(1, MAX_RECIPE_LAYERS)))
+_RECIPE = re.compile(RECIPE_PATTERN, re.I)
+_CAKE_WORDS = re.compile(r"\b(?:cakes?|build\w*|bild|make|bake\w*|layers?|plates?)\b", re.I)
+# Colours of stacks to pick up: "grab brown n yellow layers", "the pink stack", "yellow layers from stack 2".
+_TAKE_BEFORE = re.compile(r"\b(?:grab\w*|take\w*|pick\w*|get|gets|fetch\w*|collect\w*|load\w*|bring\w*)\s+(?:up\s+)?"
+                          r"(?:the\s+|some\s+|all\s+)?(?:\w+\s+)?$", re.I)
+_STACK_AFTER = re.compile(r"\s*(?:stacks?|ones?|pile|layers?\s+(?:from|off|at|of|by|next|near|beside))\b", re.I)
+_PLATES = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|n)\s*\d)*)|\b(home)\b", re.I)
+_RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "top": 2, "last": 2}
+
+
+@dataclass(frozen=True)
+class Recipe:
+    colours: tuple[str, ...]  # bottom to top
+    plates: tuple[str, ...]  # the plates of ours it is said for ("plate_2"); () = every cake of the sentence
+
+
+def _ordered(m: re.Match[str]) -> tuple[str, ...]:
+    said = [(m.group(f"c{i}").lower(), (m.group(f"w{i}") or "").lower()) for i in range(MAX_RECIPE_LAYERS)
+            if m.group(f"c{i}")]
+    ranked = sorted(range(len(said)), key=lambda k: (_RANK.get(said[k][1], 1), k))
+    return tuple(said[k][0] for k in ranked)
+
+
+def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
+    before = [p for p in _PLATES.finditer(sentence, 0, start)]
+    after = [p for p in _PLATES.finditer(sentence, end)]
+    m = before[-1] if before else after[0] if after else None
+    if m is None:
+        return ()
+    if m.group(2):
+        return ("plate_5",)  # the home plate
+    return tuple(f"plate_{d}" for d in re.findall(r"\d", m.group(1)))
+
+
+def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
+    """The sentence without the recipes said by layers in it, and those recipes."""
+    if not _CAKE_WORDS.search(sentence):
+        return sentence, []
+    # "a brown sponge layer" reads "brown brown layer" once sponge is named by its colour: one layer.
+    sentence = re.sub(rf"\b({_COLOR})\s+\1\b", r"\1", sentence, flags=re.I)
+    out, recipes = sentence, []
+    for m in reversed(list(_RECIPE.finditer(sentence))):
+        colours = _ordered(m)
+        positioned = any(m.group(f"w{i}") for i in range(MAX_RECIPE_LAYERS))
+        if len(colours) < 2 and not positioned:
+            continue  # "a brown cake", "the pink one": a colour, not a recipe said by its layers
+        if _TAKE_BEFORE.search(sentence[:m.start()]) or _STACK_AFTER.match(sentence, m.end()):
+            continue
+        recipes.append(Recipe(colours, _plates_near(sentence, m.start(), m.end())))
+        rest = out[m.end():].lstrip(" ,")
+        out = (out[:m.start()].rstrip(" ,") + ("" if not rest or not rest[0].isalnum() else ", ") + rest).strip()
+    return out, recipes[::-1]
+
+
+def _with_recipe(t: Task, recipes: list[Recipe]) -> Task:
+    if t.type != "build_cake":
+        return t
+    for r in recipes:
+        if not r.plates or t.params.get("plate") in r.plates:
+            if r.colours == LEGENDARY_RECIPE:
+                return Task(t.robot, t.type, {**t.params, "recipe": "legendary"})
+            return Task(t.robot, t.type, {**t.params, "recipe": "any", "colors": " ".join(r.colours)})
+    return t
+
+
+def apply_recipes(prog: Program, recipes: list[Recipe]) -> Program:
+    """The sentence's program with its cakes built to the recipes said beside them."""
+    if not recipes:
+        return prog
+    return Program(tuple((who, _with_recipe(it, recipes) if isinstance(it, Task) else
+                          Wrapper(it.kind, it.value, tuple(_with_recipe(t, recipes) for t in it.tasks)))
+                         for who, it in prog.items))
