@@ -52,25 +52,27 @@ _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
 _BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before that|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
-_QUESTION = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|what|what's|whats|where|why|when|who|"
+_QUESTION = re.compile(r"^(?:(?:uh+|um+|so|ok(?:ay)?|hey|btw|and|oh|also|by the way|just curious|out of curiosity)[, ]*)*(?:how|what|what's|whats|where|why|when|who|"
                        r"which|are|is|isn't|did|do|does|have|has|hows|how's|were|was|any news)\b", re.I)
 # Without its "?", only these open a question ("how we lookin btw"): "when X is done, ...", "do the funny
 # action", "are you two ready to ..." are orders.
 _INTERROGATIVE = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|hows|how's|what|what's|whats|where|why|"
                             r"who)\b", re.I)
-_REQUEST = re.compile(r"\b(?:can|could|would|will)\s+(?:you|u)\b", re.I)
+_REQUEST = re.compile(r"\b(?:can|cn|could|would|will|wud|wld)\s+(?:you|u|ya)\b|\b(?:are|r)\s+(?:you|u)\s+able\b|"
+                      r"\bis it possible\b|\b(?:do|would) (?:you|u) mind\b|\bplease\b|\bpls\b|\bplz\b", re.I)
 _ASIDE = re.compile(r"^(?:never ?mind|nvm|doesn'?t matter|does not matter|no matter|anyway|whatever|forget it|"
                     r"dont answer that|don't answer that)\b", re.I)
 
 
-def _aside(body: str) -> bool:
-    """A sentence that gives no order: a question in passing, or "never mind", "anyway"."""
+def _aside(body: str, asked: bool = False) -> bool:
+    """A sentence that gives no order: a question in passing, or "never mind", "anyway". ``asked``: the
+    sentence ended with a question mark."""
     from .generate import DOMAIN_WORDS
     from .program import tokenize_words
 
     if _REQUEST.search(body):
         return False
-    if _QUESTION.match(body) and (body.rstrip().endswith("?") or
+    if _QUESTION.match(body) and (asked or body.rstrip().endswith("?") or
                                    (_INTERROGATIVE.match(body) and not _ROBOT.search(body))):
         return True
     return bool(_ASIDE.match(body)) and not any(w in DOMAIN_WORDS for w in tokenize_words(body))
@@ -101,7 +103,7 @@ def split_command(command: str) -> list[str]:
         body = sentence.rstrip(".;!? ")
         if not body:
             continue
-        if _aside(body) and len(sentences) > 1:
+        if _aside(body, sentence.endswith("?")) and len(sentences) > 1:
             asides += 1
             continue
         if _sets_the_scene(body):

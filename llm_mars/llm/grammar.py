@@ -212,8 +212,12 @@ _TYPE_WORDS: dict[str, re.Pattern[str]] = {
                              r"deliver\w*|stack\w*|restack\w*|layers?|leave|leaves|recipe|genoise|"
                              r"put (?:it|them|those|these) (?:down )?(?:on|onto)|set (?:it|them) down)\b|"
                              r"\b(?:an?|another|one|two|three|\d) (?:\w+ )?cakes?\b|(?<!their )(?<!of )\bcakes\b"),
-    "cherry_on_cake": re.compile(r"\bcherr\w*|\bcrown\w*|\bon top\b|\btop (?:it|them|each|both)\b|"
-                                 r"\b(?:put|puts|drop|drops|place|places|add|adds|stick|sticks) one on\b|\bon the cake\b"),
+    # A cherry said to go somewhere ("a cherry on it", "cherries onto plates 1 and 3"): not a cherry alone,
+    # which the model read as a cherry on plate 1 in "fill the basket with ten cherries".
+    "cherry_on_cake": re.compile(r"\bcherr\w*(?:\s+(?!(?:from|frm|in|into|out|off)\b)\S+){0,3}?\s+(?:on|onto|atop|to|for)\b|"
+                                 r"\bcrown\w*|\bon top\b|\btop (?:it|them|each|both)\b|\bcherr\w*\s+(?:it|them|each|both)\b|"
+                                 r"\b(?:put|puts|drop|drops|place|places|add|adds|stick|sticks) one on\b|\bon the cake\b|"
+                                 r"\b(?:with|and) (?:a )?cherr\w*\b|\bcherr\w*\s+(?:on\s+)?(?:plates?|cakes?)\b"),
     "collect_cherries": re.compile(r"\bcherr\w*|\bsupports?\b|\brack\b|\bdispens\w*"),
     "fill_basket": re.compile(r"\bbaskets?\b|\bbaset\b"),
     "steal_cake": re.compile(_STEAL_VERBS + r"|\bpinch\w*|"

@@ -51,3 +51,12 @@ def test_the_shipped_generator_reads_a_long_command_part_by_part():
     assert out.extras["parts"] == ["Black Samurai, go to waypoint 3.", "Orange Shogun, do the funny action."]
     robots = {t["robot"] for t in out.tasks}
     assert robots == {"black_samurai", "orange_shogun"}
+
+
+def test_a_question_in_passing_is_no_order_and_a_request_put_as_a_question_is_one():
+    order = "Orange Shogun, build a cake on plate 3."
+    for aside in ("Is that something you can manage in under a minute?", "By the way, why does it wobble?",
+                  "How long does picking up layers take?"):
+        assert split_command(f"{order} {aside}") == [order]
+    assert split_command(f"{order} Can you go home after?") == [order, "Orange Shogun, can you go home after."]
+    assert split_command(f"{order} Are you able to go home after?")[1:] == ["Orange Shogun, are you able to go home after."]

@@ -269,3 +269,13 @@ def test_a_task_type_the_command_gives_no_word_for_is_left_out_of_its_grammar() 
     steal = program_ebnf(command_values("Orange Shogun, steal the cake from their plate 2 and bring it to plate 3"))
     assert _accepts(steal, "orange_shogun steal_cake opponent plate 2 plate 3")
     assert not _accepts(steal, "orange_shogun steal_cake opponent plate 2 plate 3 ; orange_shogun build_cake plate 3 any")
+
+
+def test_a_cherry_only_counted_is_no_cherry_on_a_cake():
+    from llm_mars.llm.grammar import task_types
+
+    for said in ("fill the basket with ten cherries", "collect 5 cherries from the north support"):
+        assert "cherry_on_cake" not in task_types(said)[0]
+    for said in ("then put a cherry on it", "a cherry on the cake on plate 2", "cherries onto plates 1 and 3",
+                 "top it with a cherry", "build a cake with a cherry"):
+        assert "cherry_on_cake" in task_types(said)[0], said
