@@ -408,8 +408,10 @@ class PlaceCake(RobotAction):
         plate = str(self.get_input("plate"))
         if _layer_count(self.ctx) == 0:
             return "no cake held"
+        recipe = str(self.get_input("recipe") or "")
         d = self.place(plate)
-        return d if isinstance(d, str) else [d, Act("place_cake", (("plate", plate),))]
+        params = (("plate", plate),) + ((("recipe", recipe),) if recipe else ())
+        return d if isinstance(d, str) else [d, Act("place_cake", params)]
 
 
 class CollectCherries(RobotAction):

@@ -42,7 +42,10 @@ def robot_node_specs() -> tuple[NodeSpec, ...]:
                                                 description="colours from the bottom, e.g. brown;pink "
                                                             "(empty: legendary, brown;yellow;pink)"),),
                  "Re-stack the held layers into cakes of a recipe (legendary unless told)."),
-        NodeSpec("PlaceCake", "Action", (plate,), "Drive to a plate and put down the best held cake."),
+        NodeSpec("PlaceCake", "Action", (plate, PortSpec("recipe", required=False, default="",
+                                                         description="the held cake to put down: its colours "
+                                                                     "from the bottom, e.g. brown;pink")),
+                 "Drive to a plate and put down the best held cake (or the one of a recipe)."),
         NodeSpec("CollectCherries", "Action", (PortSpec("support", choices=c["support"]),
                                                PortSpec("count", "int", required=False, default="10")),
                  "Drive to a cherry support and suck up cherries into the collector."),

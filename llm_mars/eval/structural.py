@@ -147,12 +147,19 @@ def _recipe(step: Step) -> tuple[str, ...]:
     return colours if all(c in LEGENDARY_RECIPE for c in colours) and len(colours) <= 3 else ()
 
 
-def _best_load(loads: tuple[tuple[str, ...], ...]) -> int | None:
-    """The load PlaceCake puts down: the one that scores most (the first of equals), None when empty."""
-    if not loads:
-        return None
+def _best_load(loads: tuple[tuple[str, ...], ...], want: tuple[str, ...] = ()) -> int | None:
+    """The load PlaceCake puts down: the one that scores most (the first of equals) among those whose lowest
+    layers are ``want`` (the node's recipe port), None when there is none."""
     f = load_field()
-    return max(range(len(loads)), key=lambda i: (cake_points(f, list(loads[i]), False), -i))
+    fitting = [i for i in range(len(loads)) if loads[i][:len(want)] == want]
+    if not fitting:
+        return None
+    return max(fitting, key=lambda i: (cake_points(f, list(loads[i]), False), -i))
+
+
+def _place_recipe(step: Step) -> tuple[str, ...]:
+    value = step.ports.get("recipe", "") or ""
+    return tuple(value.split(";")) if value else ()
 
 
 def _collected(step: Step) -> float:
@@ -182,7 +189,7 @@ def _after(h: Holding, step: Step) -> Holding:
     if step.name == "Restack":
         return replace(h, loads=_restacked(h.loads, _recipe(step)))
     if _places_cake(step):
-        best = _best_load(h.loads)
+        best = _best_load(h.loads, _place_recipe(step))
         return h if best is None else replace(h, loads=h.loads[:best] + h.loads[best + 1:])
     if step.name == "CollectCherries":
         return replace(h, cherries=min(load_field().robot["cherry_capacity"], h.cherries + _collected(step)))
@@ -736,7 +743,7 @@ def _match(task: TaskBase, steps: list[Step], i: int, team: Team, collect_for_ch
         plate = s.ports.get("plate")
         if s.name != "PlaceCake" or not _own_plate(plate) or task.plate not in (None, plate):
             return None
-        best = _best_load(held.loads)
+        best = _best_load(held.loads, _place_recipe(s))
         if best is None:
             return None
         cake = held.loads[best]

@@ -132,7 +132,7 @@ def _recipe_cake_nodes(t: Task, colours: tuple[str, ...], held: _Held) -> list[s
     """A cake of given layers ("brown at the bottom, pink on top"): a stack of each colour, the sorter set
     to that recipe (every gripper then holds such a cake: the next ones only need placing), the cake put
     down. One colour needs no sorter: that stack's layers are the cake."""
-    place = _node("PlaceCake", plate=t.params["plate"])
+    place = _node("PlaceCake", plate=t.params["plate"], recipe=";".join(colours))
     if held.sorted_recipe == colours and held.sorted_n > 0:
         held.sorted_n -= 1
         held.n_takes = max(0, held.n_takes - 1)

@@ -287,11 +287,11 @@ def command_values(command: str, team: str | None = None) -> ValueSet:
         supports |= {"blue", "green"}  # "the support on our side" is the team's colour
     numbers = command_numbers(command)
     beside_home = frozenset({3, 4}) if team not in ("blue", "green") else frozenset({3 if team == "blue" else 4})
-    if "home" in words and words & {"stack", "stacks", "layers", "one"}:
-        numbers |= beside_home  # the yellow and pink stacks beside the home plate
+    if words & {"home", "basket"} and words & {"stack", "stacks", "layers", "one"}:
+        numbers |= beside_home  # the yellow and pink stacks beside the home plate and the basket
     typed = typed_numbers(command)
     seq = tokenize_words(command)
-    if any(w == "home" and {"by", "near", "next", "beside", "closest", "nearest"} & set(seq[max(0, i - 3):i])
+    if any(w in ("home", "basket") and {"by", "near", "next", "beside", "closest", "nearest"} & set(seq[max(0, i - 3):i])
            for i, w in enumerate(seq)):
         typed = {**typed, "stack": typed.get("stack", frozenset()) | beside_home}  # "the yellow stack by home"
     types, wrappers = task_types(command)

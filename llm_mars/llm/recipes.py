@@ -36,6 +36,7 @@ _TAKE_BEFORE = re.compile(r"\b(?:grab\w*|take\w*|pick\w*|get|gets|fetch\w*|colle
                           r"(?:the\s+|some\s+|all\s+)?(?:\w+\s+)?$", re.I)
 _STACK_AFTER = re.compile(r"\s*(?:stacks?|ones?|pile|layers?\s+(?:from|off|at|of|by|next|near|beside))\b", re.I)
 _PLATES = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|n)\s*\d)*)|\b(home)\b", re.I)
+_LAYERS_AFTER_PLATE = re.compile(r"(\bplates?\s+\d)\s*,?\s*\d\s*-?\s*layers?\b(?!\s+(?:from|of|off)\b)", re.I)
 _RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "top": 2, "last": 2}
 
 
@@ -80,6 +81,8 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
         recipes.append(Recipe(colours, _plates_near(sentence, m.start(), m.end())))
         rest = out[m.end():].lstrip(" ,")
         out = (out[:m.start()].rstrip(" ,") + ("" if not rest or not rest[0].isalnum() else ", ") + rest).strip()
+    # "cake on plate 1, 2 layers": a count of layers said right after the plate reads as another plate.
+    out = _LAYERS_AFTER_PLATE.sub(r"\1", out)
     return out, recipes[::-1]
 
 

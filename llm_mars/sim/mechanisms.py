@@ -157,9 +157,15 @@ class Mechanisms:
         n_layers = robot.held_layer_count()
         return check() or (c.restack_base_s + c.restack_per_layer_s * n_layers, apply)
 
-    def _plan_place_cake(self, robot: RobotState, plate: str):
+    def _plan_place_cake(self, robot: RobotState, plate: str, recipe: str = ""):
+        """Put down the best held cake, or with ``recipe`` (colours from the bottom, ";"-separated) the best
+        held cake whose lowest layers are those."""
         c = self.config
         absolute = self._resolve(robot, plate)
+        want = tuple(recipe.split(";")) if recipe else ()
+
+        def fits(g: GripperLoad) -> bool:
+            return bool(g.layers) and tuple(layer_color(l) for l in g.layers[:len(want)]) == want
 
         def check() -> str | None:
             if absolute not in self.world.field.plates:
@@ -170,6 +176,8 @@ class Mechanisms:
                 return why
             if not any(g.layers for g in robot.grippers):
                 return "no cake held"
+            if want and not any(fits(g) for g in robot.grippers):
+                return f"no {'/'.join(want)} cake held"
             if len(self._plate_cakes(absolute)) >= len(PLATE_SLOTS_M):
                 return f"{absolute} is full"
             return None
@@ -180,7 +188,7 @@ class Mechanisms:
             if self._slips(c.p_layer_slip):
                 return False, "the cake slipped in the gripper"
             f = self.world.field
-            g = max((g for g in robot.grippers if g.layers),
+            g = max((g for g in robot.grippers if g.layers and (not want or fits(g))),
                     key=lambda g: cake_points(f, [layer_color(l) for l in g.layers], g.cherry is not None))
             x, y = self._free_slot(absolute)
             cake = Cake(self.world.new_cake_id(), g.layers, g.cherry, x, y, absolute)

@@ -47,7 +47,7 @@ def test_a_recipe_cake_takes_each_colour_once_sorts_and_the_next_such_cake_is_on
     leaves = [line.strip() for line in doc.splitlines() if line.strip().startswith(("<TakeLayers", "<Restack",
                                                                                     "<PlaceCake"))]
     assert leaves == ['<TakeLayers color="brown"/>', '<TakeLayers color="pink"/>', '<Restack recipe="brown;pink"/>',
-                      '<PlaceCake plate="plate_2"/>', '<PlaceCake plate="plate_4"/>']
+                      '<PlaceCake plate="plate_2" recipe="brown;pink"/>', '<PlaceCake plate="plate_4" recipe="brown;pink"/>']
 
 
 def test_do_the_same_said_to_the_teammate_repeats_every_order_said_to_the_first_robot():

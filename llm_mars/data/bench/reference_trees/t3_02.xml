@@ -54,7 +54,8 @@
     </Condition>
     <Action ID="PlaceCake">
       <input_port name="plate" type="std::string">a plate, e.g. plate_2</input_port>
-      <MetadataFields><Metadata description="Drive to a plate and put down the best held cake."/></MetadataFields>
+      <input_port name="recipe" type="std::string" default="">the held cake to put down: its colours from the bottom, e.g. brown;pink</input_port>
+      <MetadataFields><Metadata description="Drive to a plate and put down the best held cake (or the one of a recipe)."/></MetadataFields>
     </Action>
     <Condition ID="PlateFree">
       <input_port name="plate" type="std::string">a plate, e.g. plate_2</input_port>
