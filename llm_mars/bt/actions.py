@@ -570,6 +570,11 @@ HOME_SPOTS: tuple[tuple[str, float, float], ...] = (
 )
 PARKED_M = 0.04  # a robot this near a home spot stands on it (the plate's centre, 7 cm off, is no spot)
 HOME_SPOT_SPACING_M = 0.35  # two parked robots' centres at least this far apart (navigator goal margin)
+# Other parking points: a grid over the zone, the robot's centre at most this far from the plate's centre on
+# each axis (the referee counts the centre within the plate's half-size plus the radius, 0.375 m).
+ZONE_GRID_M = 0.05
+ZONE_GRID_STEPS = 6
+WALL_CLEARANCE_M = 0.03
 
 
 def home_spots(field: Field, team: Team) -> list[tuple[str, float, float]]:
@@ -600,8 +605,9 @@ class ReturnHome(RobotAction):
                 continue
             if any(math.hypot(x - tx, y - ty) < HOME_SPOT_SPACING_M for tx, ty in taken):
                 continue
-            # A robot seen standing is where its estimate says, a few cm from the spot it parked on.
-            if any(math.hypot(x - ox, y - oy) < HOME_SPOT_SPACING_M - PARKED_M for ox, oy in standing):
+            # A robot seen near the spot, parked or not (a few cm off the spot it parked on, or where it made
+            # way): there is no room beside it. Its estimate may be off by the slack.
+            if any(math.hypot(x - ox, y - oy) < HOME_SPOT_SPACING_M - PARKED_M for ox, oy, _ in self.ctx.others()):
                 continue
             for other, _, _ in spots:  # one spot per robot: drop an earlier one of mine
                 if other != name and self.ctx.claimed_by(other) == me:
@@ -609,7 +615,31 @@ class ReturnHome(RobotAction):
             if self.claim(name) is not None:
                 continue
             return [Drive(x, y)]
-        return "no free spot in the home zone"
+        return self._elsewhere_in_zone(spots, standing) or "no free spot in the home zone"
+
+    def _elsewhere_in_zone(self, spots: list[tuple[str, float, float]],
+                           standing: list[tuple[float, float]]) -> list[Step] | None:
+        """A spot off the named ones, when a robot parked a few cm from its spot leaves none of them far
+        enough: any point of the zone, deepest first, clear of the robots seen and the spots claimed."""
+        f, me = self.ctx.field, self.ctx.robot
+        hx, hy = f.position("home", self.ctx.team)
+        r = float(f.robot["radius_m"])
+        claimed = [(x, y) for name, x, y in spots if self.ctx.claimed_by(name) not in (None, me)]
+        robots = [(ox, oy) for ox, oy, _ in self.ctx.others()]
+        steps = [i * ZONE_GRID_M for i in range(-ZONE_GRID_STEPS, ZONE_GRID_STEPS + 1)]
+        points = sorted(((hx + dx, hy + dy) for dx in steps for dy in steps),
+                        key=lambda p: (math.hypot(p[0] - hx, p[1] - hy), p))
+        for x, y in points:
+            if not (r + WALL_CLEARANCE_M <= x <= f.width_m - r - WALL_CLEARANCE_M
+                    and r + WALL_CLEARANCE_M <= y <= f.length_m - r - WALL_CLEARANCE_M):
+                continue
+            if any(math.hypot(x - ox, y - oy) < HOME_SPOT_SPACING_M for ox, oy in robots + claimed + standing):
+                continue
+            name = f"home_spot_{round((x - hx) * 100):+d}_{round((y - hy) * 100):+d}"
+            if self.claim(name) is not None:
+                continue
+            return [Drive(x, y)]
+        return None
 
     def _end(self, status: str, reason: str | None) -> str:
         if status == SUCCESS:  # keep the spot: parked

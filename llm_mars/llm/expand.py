@@ -161,15 +161,24 @@ _MECHANISMS = ("TakeStack", "TakeLayers", "Restack", "PlaceCake", "CollectCherri
 RETRY_PAUSE_MS = 1000  # simulation time between two attempts: a teammate on the plate has moved on
 
 
+# Going home fails while the teammate or an opponent stands where a robot would park: tried again, later.
+HOME_RETRIES = 5
+HOME_RETRY_PAUSE_MS = 2000
+
+
 def _with_retries(node: str) -> str:
     """A mechanism action under RetryUntilSuccessful: a slipped layer or a missed cherry is tried again,
     after a pause (RetryUntilSuccessful alone ticks the next attempt in the same tick, as in BT.CPP, so a
     blocker that lasts a moment would use up every attempt at once)."""
     name = node[1:].split(" ", 1)[0].rstrip("/>")
-    if name not in _MECHANISMS:
+    if name == "ReturnHome":
+        attempts, pause_ms = HOME_RETRIES, HOME_RETRY_PAUSE_MS
+    elif name in _MECHANISMS:
+        attempts, pause_ms = MECHANISM_RETRIES, RETRY_PAUSE_MS
+    else:
         return node
-    pause = f'<ForceFailure><Sleep msec="{RETRY_PAUSE_MS}"/></ForceFailure>'
-    return (f'<RetryUntilSuccessful num_attempts="{MECHANISM_RETRIES}"><Fallback>{node}{pause}</Fallback>'
+    pause = f'<ForceFailure><Sleep msec="{pause_ms}"/></ForceFailure>'
+    return (f'<RetryUntilSuccessful num_attempts="{attempts}"><Fallback>{node}{pause}</Fallback>'
             f'</RetryUntilSuccessful>')
 
 

@@ -195,9 +195,27 @@ def test_return_home_fails_with_a_reason_when_teammates_hold_the_spots():
     claims.claim("orange_shogun", "home_spot_a")
     claims.claim("opponent_1", "home_spot_c")  # (a third robot of ours, say) holds the other pair
     ctx = FakeRobot(claims=claims)
+    ctx.other_robots = [(0.30, 2.50, 0.15)]  # ... and a fourth stands in the rest of the zone
     tree, rec = robot_tree(ctx, doc("<ReturnHome/>"))
     assert run_robot(ctx, tree)[0] == "FAILURE"
     assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no free spot in the home zone"]
+
+
+def test_return_home_parks_off_the_named_spots_when_a_robot_parked_beside_its_spot_leaves_none():
+    """The teammate stands 5 cm off spot A toward spot B: B is too close to it, and so are C and D; a point
+    deeper in the open side of the zone is free, and the end zone counts it."""
+    import math
+
+    from llm_mars.bt.actions import home_spots
+    from llm_mars.sim.scoring import in_home_zone
+
+    a = FakeRobot()
+    _, ax, ay = home_spots(a.field, "blue")[0]
+    a.other_robots = [(ax + 0.035, ay - 0.035, 0.15)]
+    tree, _ = robot_tree(a, doc("<ReturnHome/>"))
+    assert run_robot(a, tree)[0] == "SUCCESS"
+    assert in_home_zone(a.field, "blue", *a.xy)
+    assert math.hypot(a.xy[0] - ax - 0.035, a.xy[1] - ay + 0.035) >= 0.35
 
 
 class MissingCollector(FakeRobot):
