@@ -32,11 +32,11 @@ _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
 # What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
 _MARKER = re.compile(
     r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^)" + _FILLER +
-    r"(?P<m>(?:no+|nah|nope)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
+    r"(?P<m>(?:no+|nah|nope|negative)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
     r"actually[,.]?\s*(?:no[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"
     r"scratch that|wait[,.]?\s*no|i mean|correction:?|make (?:that|it)|rather|change (?:that|it) to|"
     r"(?=(?:forget|cancel|skip) (?:the|that|about)))"
-    r"[,.:!]?\s*(?:to\s+)?" + _FILLER, re.I)
+    r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
 _CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
 _JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 _VALUE = re.compile(

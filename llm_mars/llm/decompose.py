@@ -71,7 +71,8 @@ def _aside(body: str, asked: bool = False) -> bool:
     from .program import tokenize_words
 
     if _REQUEST.search(body):
-        return False
+        # "Can you build a cake on plate 2?" is an order; "can you hear me?" asks for no task.
+        return asked and not any(w in DOMAIN_WORDS for w in tokenize_words(_ROBOT.sub(" ", body)))
     if _QUESTION.match(body) and (asked or body.rstrip().endswith("?") or
                                    (_INTERROGATIVE.match(body) and not _ROBOT.search(body))):
         return True
@@ -99,12 +100,14 @@ def split_command(command: str) -> list[str]:
     parts: list[str] = []
     scene = ""
     asides = 0
+    addressed: str | None = None
     for sentence in sentences:
         body = sentence.rstrip(".;!? ")
         if not body:
             continue
         if _aside(body, sentence.endswith("?")) and len(sentences) > 1:
             asides += 1
+            addressed = _last_robot(body) or addressed  # "Samurai, can you hear me? Wait 4 seconds."
             continue
         if _sets_the_scene(body):
             scene += sentence.rstrip(";") + (" " if sentence[-1] in ".!?" else ". ")
@@ -121,6 +124,8 @@ def split_command(command: str) -> list[str]:
             robot = _last_robot(parts[-1])
             if robot is not None:
                 body = f"{_SAY[robot]}, {body[0].lower()}{body[1:]}"
+        elif not parts and unnamed and addressed is not None:
+            body = f"{_SAY[addressed]}, {body[0].lower()}{body[1:]}"
         if parts and _BEFORE_THAT.match(body):
             parts.insert(len(parts) - 1, scene + body + ".")  # "... at the end. Before that, X": X first
         else:

@@ -214,8 +214,21 @@ _NTH = re.compile(r"\b(\d)\s*(?:st|nd|rd|th)\s+(plate|stack)\b", re.I)
 _ORDINAL_OF = re.compile(r"\b(first|second|third|fourth|fifth)\s+(plate|stack)\b", re.I)
 
 
+# "a hundred and ten points", "one hundred twenty": scores past 99.
+_HUNDRED = re.compile(rf"\b(?:a|one|1)\s+hundred(?:\s+(?:and\s+)?(?P<rest>{_NUMBER}|\d{{1,2}}))?\b", re.I)
+
+
+def _hundreds(m: re.Match[str]) -> str | None:
+    rest = m.group("rest")
+    if rest is None:
+        return "100"
+    n = int(rest) if rest.isdigit() else number_value(rest)
+    return None if n is None or not 0 <= n < 100 else str(100 + n)
+
+
 def _numbers_to_digits(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
+    text = _HUNDRED.sub(recorded(_hundreds, changes), text)
 
     def value(m: re.Match[str]) -> str | None:
         n = number_value(m.group(0))

@@ -23,7 +23,10 @@ _COLOR = r"(?:brown|yellow|pink)"
 # Where a colour sits in the cake, said after it ("brown at the bottom", "pink on top", "yellow bottom").
 _WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+)?(?P<w{i}>bottom|botom|bottem|base|top|middle|first|"
           r"last)(?:\s+of\s+(?:it|the\s+cake))?)?")
-_JOIN = r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the)\s+)?"
+_JOIN = (r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|\bunder\b|\bbelow\b|"
+         r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the)\s+)?")
+# "pink over brown", "pink on top of brown": said from the top down.
+_TOP_DOWN = re.compile(r"^\S+(?:\s+layers?)?\s+(?:over|above|atop|on top of|on)\s", re.I)
 RECIPE_PATTERN = (
     r"(?:\b(?:each\s+)?with\s+(?:a\s+|an\s+)?)?\b(?P<c0>{c})\b(?:\s+layers?)?{w0}".format(c=_COLOR, w0=_WHERE.format(i=0, color=_COLOR))
     + "".join(r"(?:{j}\b(?P<c{i}>{c})\b(?:\s+layers?)?{w})?".format(j=_JOIN, c=_COLOR, i=i,
@@ -49,6 +52,8 @@ class Recipe:
 def _ordered(m: re.Match[str]) -> tuple[str, ...]:
     said = [(m.group(f"c{i}").lower(), (m.group(f"w{i}") or "").lower()) for i in range(MAX_RECIPE_LAYERS)
             if m.group(f"c{i}")]
+    if _TOP_DOWN.match(m.group(0)[m.start("c0") - m.start():]):
+        said.reverse()
     ranked = sorted(range(len(said)), key=lambda k: (_RANK.get(said[k][1], 1), k))
     return tuple(said[k][0] for k in ranked)
 

@@ -60,3 +60,8 @@ def test_a_question_in_passing_is_no_order_and_a_request_put_as_a_question_is_on
         assert split_command(f"{order} {aside}") == [order]
     assert split_command(f"{order} Can you go home after?") == [order, "Orange Shogun, can you go home after."]
     assert split_command(f"{order} Are you able to go home after?")[1:] == ["Orange Shogun, are you able to go home after."]
+
+
+def test_a_robot_named_in_a_question_in_passing_is_the_one_the_next_order_is_for():
+    assert split_command("Black Samurai, can you hear me? Wait 4 seconds, then go home.") == \
+        ["Black Samurai, wait 4 seconds, then go home."]

@@ -103,3 +103,12 @@ def test_normalising_twice_changes_nothing_more() -> None:
 def test_a_cherry_on_each_after_a_plate_said_in_an_earlier_sentence_names_that_plate() -> None:
     text, _ = resolve_references("Build a cake on plate 3. Then put a cherry on each.")
     assert text == "Build a cake on plate 3. Then put a cherry on the cake on plate 3."
+
+
+def test_hundreds_and_a_negative_correction():
+    from llm_mars.llm.normalize import normalize_command
+
+    assert "announce 110 points" in normalize_command("somebody announce a hundred and ten points").text
+    assert "announce 100 points" in normalize_command("announce one hundred points").text
+    fixed = normalize_command("priority one is a legendary cake on plate 2. Negative, use plate 3.").text
+    assert "plate 3" in fixed and "plate 2" not in fixed

@@ -56,3 +56,9 @@ def test_do_the_same_said_to_the_teammate_repeats_every_order_said_to_the_first_
     assert "Shogun, legendary cake on plate 4. Then a cherry on the cake on plate 4. Then both" in text
     text, _ = resolve_references("build a legendary cake on plate 5, then do the same on plate 3")
     assert text == "build a legendary cake on plate 5, then build a legendary cake on plate 3"
+
+
+def test_a_recipe_said_from_the_top_down_is_read_bottom_up():
+    for said in ("build a cake on plate 1 with pink over brown.", "build a cake on plate 1, pink on top of brown.",
+                 "build a cake on plate 1, brown under pink."):
+        assert cut_recipes(said)[1] == [Recipe(("brown", "pink"), ("plate_1",))], said
