@@ -2,8 +2,9 @@
 
 ``run(quick)`` loads the shipped model (base + bt + qa), generates trees for
 held-out commands of 1..6 tasks (phrasings never trained on), and times
-adapter switches. Full mode also reports held-out accuracy and, when the
-benchmark file exists, seed60 structural task integration.
+adapter switches, and a fresh ``llm-mars generate`` process beside the same
+command generated in process. Full mode also reports held-out accuracy and,
+when the benchmark file exists, seed60 structural task integration.
 """
 from __future__ import annotations
 
@@ -64,12 +65,14 @@ def run(quick: bool = False) -> dict[str, Any]:
         "adapter_switch_median_ms": 1000 * statistics.median(switches),
         "valid_tree_rate": valid / max(1, total),
         "model": {"model_id": gen.model_id, "base_hash": gen.base_hash,
-                  "adapters": {k: v[1] for k, v in gen.adapters.items()}},
+                  "adapters": {k: v[1] for k, v in gen.adapters.items()},
+                  "backend": "onnxruntime" if getattr(gen, "session", None) is not None else "torch"},
         "decoding": {"strategy": "greedy", "grammar": gen.decoding.grammar,
                      "max_new_tokens": gen.max_new_tokens, "threads": 1},
         "config": {"quick": quick, "commands_per_task_count": per_n, "split": "test", "data_seed": 123},
         "peer": PEER,
     }
+    result["generate_fresh"] = fresh_generate(gen, runs=3 if quick else 5)
     result["ask"] = _ask_latency(gen, quick)
     if not quick:
         t0 = time.perf_counter()
@@ -114,6 +117,54 @@ def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any 
                      "structural_by_task_count": {k: v["structural"] for k, v in s["by_task_count"].items()},
                      "valid_tree_rate_pct": s["valid_tree_rate_pct"]}
     return out
+
+
+FRESH_COMMAND = "Black Samurai, build a legendary cake on plate 2"
+
+
+def _fresh_env(tmp: str) -> dict[str, str]:
+    """The environment of a fresh command: bytecode as after `pip install` (which compiles it); a machine
+    that forbids writing it (PYTHONDONTWRITEBYTECODE) would compile llm_mars' sources in every process."""
+    import os
+    from pathlib import Path
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
+    return env
+
+
+def fresh_generate(gen: Any, runs: int = 5, command: str = FRESH_COMMAND) -> dict[str, Any]:
+    """``llm-mars generate COMMAND`` as a new process (Python, the model and its runtime loaded each time:
+    what an operator waits for per order), median of ``runs`` after one that writes the bytecode, beside
+    the same command's generation in this process (the model resident)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    resident = []
+    for _ in range(max(3, runs)):
+        out = gen.generate(command)
+        resident.append(out.latency_s)
+    with tempfile.TemporaryDirectory() as tmp:
+        env = _fresh_env(tmp)
+
+        def once() -> tuple[float, str]:
+            t0 = time.perf_counter()
+            done = subprocess.run([sys.executable, "-m", "llm_mars.cli", "generate", "--json", "--no-clarify",
+                                   command], check=True, capture_output=True, text=True, env=env)
+            import json
+
+            return time.perf_counter() - t0, str(json.loads(done.stdout)["program"])
+
+        once()  # writes the bytecode
+        walls, programs = zip(*(once() for _ in range(runs)))
+    return {"command": command, "fresh_command_median_s": statistics.median(walls),
+            "fresh_command_max_s": max(walls), "fresh_command_runs": runs,
+            "resident_median_s": statistics.median(resident),
+            "same_program_as_resident": all(p == out.program for p in programs), "goal_s": 1.5,
+            "note": "fresh_command: `llm-mars generate --json --no-clarify COMMAND` as a new process, bytecode "
+                    "cached (wall time: interpreter, imports, model load, decoding, trees); resident: "
+                    "generate() in a process that holds the model"}
 
 
 ASK_QUESTIONS = ("How many cherries has Orange Shogun collected?", "Why did Black Samurai stop at 40 s?",

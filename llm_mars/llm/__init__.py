@@ -25,7 +25,7 @@ _EXPORTS = {
 
 
 def default_model_dir() -> Path:
-    """Where the shipped weights live (llm_mars/data/model): base/, bt/, qa/ and qa.onnx."""
+    """Where the shipped weights live (llm_mars/data/model): base/, bt/, qa/, qa.onnx and bt.onnx."""
     return Path(str(resources.files("llm_mars.data").joinpath("model")))
 
 

@@ -27,11 +27,14 @@ from __future__ import annotations
 import re
 from collections import Counter
 from dataclasses import dataclass, field
-
-import torch
+from typing import Any
 
 from .grammar import COLORS, misspelt, number_values, typed_numbers
 from .program import TASK_TYPES, WRAPPERS
+
+# Next-token logits: a torch tensor (the torch decoder) or a numpy array (onnx_bt.py); both index, compare and
+# argmax alike (the first maximum on ties).
+Logits = Any
 
 _CUES: dict[str, re.Pattern[str]] = {
     "funny_action": re.compile(r"\bfunny\b|\bdisguise\b|\bcostume\b"),
@@ -339,10 +342,10 @@ class CoverageGuide:
         self.forced = 0
         self.want: set[str] | None = None  # task types the forced entry may take
 
-    def adjust(self, logits: torch.Tensor, so_far: list[int]) -> torch.Tensor:
+    def adjust(self, logits: Logits, so_far: list[int]) -> Logits:
         banned = self.bans.get(tuple(so_far))
         if banned:
-            keep = logits.clone()
+            keep = _copy(logits)
             keep[list(banned)] = float("-inf")
             if bool((keep > float("-inf")).any()):
                 logits = keep
@@ -353,9 +356,9 @@ class CoverageGuide:
             self._check_stutter(out, so_far)
         return out
 
-    def _check_stutter(self, logits: torch.Tensor, so_far: list[int]) -> None:
+    def _check_stutter(self, logits: Logits, so_far: list[int]) -> None:
         """Raise Stutter when the token chosen ends an entry equal to the one before it."""
-        nxt = int(torch.argmax(logits))
+        nxt = int(logits.argmax())
         if nxt != self.eos and self.words[nxt] not in _BOUNDARIES:
             return
         words = [self.words[i] for i in so_far]
@@ -370,7 +373,7 @@ class CoverageGuide:
         if where:
             raise Stutter(tuple(so_far[:where[-1]]), so_far[where[-1]])
 
-    def _adjust(self, logits: torch.Tensor, so_far: list[int]) -> torch.Tensor:
+    def _adjust(self, logits: Logits, so_far: list[int]) -> Logits:
         words = [self.words[i] for i in so_far]
         allowed = logits > float("-inf")
         if self.want is not None and any(bool(allowed[i]) for i in self.task_ids.values()):
@@ -380,7 +383,7 @@ class CoverageGuide:
             self.want = None
             return logits
         if self.want is not None and self.wrapper_ids:
-            logits = logits.clone()
+            logits = _copy(logits)
             logits[self.wrapper_ids] = float("-inf")  # a forced entry is one plain task
         if words and words[-1] in ("plate", "waypoint"):
             return self._steer_number(logits, words, words[-1])
@@ -389,13 +392,13 @@ class CoverageGuide:
             digits = [i for i in self.digit_ids.values() if bool(allowed[i])]
             if digits:
                 return _only(logits, digits)
-        if int(torch.argmax(logits)) == self.eos and self.forced < _MAX_FORCED:
+        if int(logits.argmax()) == self.eos and self.forced < _MAX_FORCED:
             types, nums = missing(self.cues, words)
             want = set(types) | {t for slot in nums for t in _TAKES[slot]}
-            others = allowed.clone()
+            others = _copy(allowed)
             others[self.eos] = False
             if want and bool(others.any()):
-                logits = logits.clone()
+                logits = _copy(logits)
                 logits[self.eos] = float("-inf")
                 self.forced += 1
                 self.want = want
@@ -408,7 +411,7 @@ class CoverageGuide:
         written = {n for before, n in _numbers_written(words) if before == "estimate_score"}
         return any(n not in written for n in said)
 
-    def _steer_steal(self, logits: torch.Tensor, words: list[str]) -> torch.Tensor | None:
+    def _steer_steal(self, logits: Logits, words: list[str]) -> Logits | None:
         """A steal's plates from the steal cues: each of their plates named once, in order, to the plate of
         ours said after it; None where the cues say nothing of this slot."""
         cues = self.cues
@@ -424,7 +427,7 @@ class CoverageGuide:
         ids = [self.digit_ids[d] for d in keep if d in self.digit_ids and bool(logits[self.digit_ids[d]] > float("-inf"))]
         return _only(logits, ids) if ids else None
 
-    def _steer_number(self, logits: torch.Tensor, words: list[str], slot: str) -> torch.Tensor:
+    def _steer_number(self, logits: Logits, words: list[str], slot: str) -> Logits:
         if slot == "plate" and self.cues.steal_from and _current_task(words) == "steal_cake":
             steered = self._steer_steal(logits, words)
             if steered is not None:
@@ -437,7 +440,7 @@ class CoverageGuide:
         # Only a repeat within one task type gives way ("plates 1 and 2": build 2, build 2 -> build 2,
         # build 1); "build on plate 2 and top it with a cherry" uses plate 2 twice, by two task types.
         used = _numbers_used(words, _current_task(words))[slot]
-        best = int(torch.argmax(logits))
+        best = int(logits.argmax())
         chosen = next((d for d, i in self.digit_ids.items() if i == best), None)
         if chosen is None or mentioned[chosen] == 0 or used[chosen] < mentioned[chosen]:
             return logits
@@ -462,7 +465,12 @@ def _numbers_written(words: list[str]) -> list[tuple[str, int]]:
     return out
 
 
-def _only(logits: torch.Tensor, keep: list[int]) -> torch.Tensor:
-    out = torch.full_like(logits, float("-inf"))
+def _copy(x: Logits) -> Logits:
+    return x.clone() if hasattr(x, "clone") else x.copy()
+
+
+def _only(logits: Logits, keep: list[int]) -> Logits:
+    out = _copy(logits)
+    out[:] = float("-inf")
     out[keep] = logits[keep]
     return out

@@ -6,7 +6,8 @@ together (peft ``set_adapter`` switches in milliseconds), and decodes greedily
 with a KV cache under an xgrammar grammar of the task program, built per
 command (``grammar.command_values``): every output parses and expands into a
 valid tree. Every Generation records the base and adapter hashes and the
-decoding settings.
+decoding settings. torch loads only with such a model: the shipped one runs
+through onnxruntime (onnx_bt.py, ``load_default_model``), writing the same programs.
 """
 from __future__ import annotations
 
@@ -16,8 +17,6 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-
-import torch
 
 from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
@@ -49,6 +48,19 @@ def detokenize(words: list[str]) -> str:
     text = _DIGIT_GAP.sub("", " ".join(words))
     text = _DECIMAL.sub(".", _DIGIT_GAP.sub("", text))
     return _BEFORE_PUNCT.sub("", text).replace("( ", "(").replace(" _ ", "_")
+
+
+def _no_grad(fn: Any) -> Any:
+    """``torch.no_grad()`` as a decorator that imports torch when called, not when this module loads."""
+    import functools
+
+    @functools.wraps(fn)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        import torch
+
+        with torch.no_grad():
+            return fn(*args, **kwargs)
+    return run
 
 
 class CommandRefused(ValueError):
@@ -201,6 +213,7 @@ class TreeGenerator:
     def __init__(self, base_path: str | Path | None = None, bt_adapter: str | Path | None = None,
                  qa_adapter: str | Path | None = None, decoding: DecodingConfig = DecodingConfig(),
                  threads: int | None = 1) -> None:
+        import torch
         from transformers import AutoTokenizer
 
         if threads is not None:
@@ -305,9 +318,10 @@ class TreeGenerator:
         return hit
 
     # ------------------------------------------------------------ decoding
-    @torch.no_grad()
+    @_no_grad
     def _greedy(self, prompt: list[int], max_new: int, ebnf: str | None,
                 guide: CoverageGuide | None = None) -> list[int]:
+        import torch
         import xgrammar as xgr
 
         if self._max_positions is not None:
@@ -357,6 +371,8 @@ class TreeGenerator:
         """Tokens that are whole words of the grammar. xgrammar matches bytes, so it also admits a word
         token that is only a prefix of a literal (" s" of " score"), after which no token fits: a dead end
         an undertrained model can walk into. With a word-level tokenizer every literal is one token."""
+        import torch
+
         hit = self._word_masks.get(ebnf)
         if hit is None:
             words = set(re.findall(r'" ([^"\s]+)"', ebnf)) | {str(d) for d in range(10)}
@@ -493,6 +509,7 @@ _DEFAULT: TreeGenerator | None = None
 def _load_base(path: Path, quiet: bool) -> Any:
     """The causal LM at ``path``. ``quiet``: without transformers' weight-loading bar (the shipped model's
     39 tensors load in a millisecond: the bar only flashes across every command's output)."""
+    import torch
     from transformers import AutoModelForCausalLM
     from transformers.utils import logging as hf_logging
 
@@ -507,8 +524,12 @@ def _load_base(path: Path, quiet: bool) -> Any:
 
 
 def load_default_model() -> TreeGenerator:
-    """The shipped base + bt + qa adapters (llm_mars/data/model), loaded once per process."""
+    """The shipped base + bt + qa adapters (llm_mars/data/model), loaded once per process: through
+    onnxruntime, without importing torch, when the folder's bt.onnx was exported from the weights beside
+    it (onnx_bt.py: the same programs), else on torch."""
     global _DEFAULT
     if _DEFAULT is None:
-        _DEFAULT = TreeGenerator()
+        from .onnx_bt import shipped_generator
+
+        _DEFAULT = shipped_generator() or TreeGenerator()
     return _DEFAULT

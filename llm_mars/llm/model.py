@@ -10,8 +10,10 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from transformers import LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+if TYPE_CHECKING:  # transformers (and torch) load only to build a model: the prompt builders need neither
+    from transformers import LlamaForCausalLM, PreTrainedTokenizerFast
 
 from .hashing import folder_hash  # noqa: F401  (re-exported: callers import it from here)
 
@@ -29,6 +31,8 @@ class ModelConfig:
 
 
 def build_model(cfg: ModelConfig, tok: PreTrainedTokenizerFast) -> LlamaForCausalLM:
+    from transformers import LlamaConfig, LlamaForCausalLM
+
     conf = LlamaConfig(
         vocab_size=len(tok), hidden_size=cfg.hidden_size, intermediate_size=cfg.intermediate_size,
         num_hidden_layers=cfg.num_layers, num_attention_heads=cfg.num_heads, num_key_value_heads=cfg.num_heads,

@@ -493,6 +493,7 @@ def install_weights(run_dir: str | Path, target: str | Path | None = None) -> di
         shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("README.md"))
         hashes[name] = folder_hash(dest / name)
     write_qa_onnx(dest)
+    write_bt_onnx(dest)
     return hashes
 
 
@@ -503,6 +504,16 @@ def write_qa_onnx(model_root: str | Path) -> Path:
 
     root = Path(model_root)
     return export_qa_onnx(TreeGenerator(root / "base", root / "bt", root / "qa"), root / ONNX_NAME)
+
+
+def write_bt_onnx(model_root: str | Path) -> Path:
+    """Export the bt adapter of a model folder (base/, bt/) to model_root/bt.onnx (see onnx_bt.py): what
+    ``load_default_model`` runs without torch while its hashes match the folders."""
+    from .generate import TreeGenerator
+    from .onnx_bt import BT_ONNX_NAME, export_bt_onnx
+
+    root = Path(model_root)
+    return export_bt_onnx(TreeGenerator(root / "base", root / "bt"), root / BT_ONNX_NAME)
 
 
 def main_default(out_root: str = "out/lm_run", base_minutes: float = 30.0, bt_minutes: float = 6.0,
