@@ -49,6 +49,9 @@ _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
 _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|the\s+plates|plates|"
                          r"his|her|its|their|samurai'?s|shogun'?s)\b|\b(?:each|both)\s+(?:cake|plate)s?\b", re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
+# A sentence addressed at its end ("Drive to waypoint four and wait there, Black Samurai"): every clause of it is
+# that robot's, so the name goes in front, where the clause reading carries it to each clause.
+_TRAILING_ROBOT = re.compile(r"^(?P<body>.+?),\s*(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*$", re.I)
 _BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before that|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
@@ -101,10 +104,16 @@ def split_command(command: str) -> list[str]:
     scene = ""
     asides = 0
     addressed: str | None = None
+    moved = False  # a robot named at a sentence's end was put in front
     for sentence in sentences:
         body = sentence.rstrip(".;!? ")
         if not body:
             continue
+        trailing = _TRAILING_ROBOT.match(body)
+        if trailing and not _ROBOT.match(body):  # "Drive to waypoint 4, then wait, Black Samurai."
+            said = trailing.group("body")
+            body = f"{trailing.group('robot')}, {said[0].lower()}{said[1:]}"
+            moved = True
         if _aside(body, sentence.endswith("?")) and len(sentences) > 1:
             asides += 1
             addressed = _last_robot(body) or addressed  # "Samurai, can you hear me? Wait 4 seconds."
@@ -132,7 +141,7 @@ def split_command(command: str) -> list[str]:
             parts.append(scene + body + ".")
         scene = ""
     if len(parts) <= 1:
-        return [scene + parts[0] if parts else command.strip()] if asides else [command.strip()]
+        return [scene + parts[0] if parts else command.strip()] if asides or moved else [command.strip()]
     if scene:  # the scene was set last ("..., good luck!"): it belongs to the last part
         parts[-1] = f"{parts[-1]} {scene.strip()}"
     return parts

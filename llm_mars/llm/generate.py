@@ -30,7 +30,8 @@ from .grammar import FULL, command_values, program_ebnf
 from .language import not_english
 from .normalize import Normalized, default_lexicon, normalize_command, zipf_frequency
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
-from .program import Program, ProgramError, format_program, open_steals, parse_program, tokenize_words
+from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
+                      tokenize_words)
 from .recipes import apply_recipes, cut_recipes
 
 MAX_COMMAND_CHARS = 4000
@@ -431,7 +432,7 @@ class TreeGenerator:
         if not read:
             parts, read = [text], [self._read_program(text, team)]
             programs = [read[0].program]
-        prog = Program(tuple(item for p in programs for item in p.items))
+        prog = drop_repeated_takes(Program(tuple(item for p in programs for item in p.items)))
         exp = expand_program(prog, team)
         latency = time.perf_counter() - t0
         path, ahash = self.adapters.get("bt", ("", ""))

@@ -110,6 +110,25 @@ class Program:
                      if who == robot or (who == "both" and robot in ROBOTS))
 
 
+def drop_repeated_takes(prog: Program) -> Program:
+    """The program without a take the model wrote twice: the same stack taken again right after (a stack's
+    layers all go into one gripper: the second take finds it empty), or a take by colour beside a take of
+    that colour's named stack ("take the yellow layers from yellow stack 2" is one take)."""
+    out: list[tuple[str, Item]] = []
+    for who, it in prog.items:
+        prev = out[-1] if out else None
+        if isinstance(it, Task) and it.type == "take_layers" and prev is not None and prev[0] == who \
+                and isinstance(prev[1], Task) and prev[1].type == "take_layers" \
+                and prev[1].params.get("color") == it.params.get("color"):
+            a, b = prev[1].params.get("stack"), it.params.get("stack")
+            if a == b or a is None or b is None:
+                if a is None and b is not None:
+                    out[-1] = (who, it)  # keep the named stack
+                continue
+        out.append((who, it))
+    return Program(tuple(out))
+
+
 def open_steals(prog: Program) -> Program:
     """The program with each steal taking from whichever of their plates holds a cake (``any``): for a command
     that names none of their plates, the plate number the model wrote would be a guess."""

@@ -38,7 +38,8 @@ _CAKE_WORDS = re.compile(r"\b(?:cakes?|build\w*|bild|make|bake\w*|layers?|plates
 _TAKE_BEFORE = re.compile(r"\b(?:grab\w*|take\w*|pick\w*|get|gets|fetch\w*|collect\w*|load\w*|bring\w*)\s+(?:up\s+)?"
                           r"(?:the\s+|some\s+|all\s+)?(?:\w+\s+)?$", re.I)
 _STACK_AFTER = re.compile(r"\s*(?:stacks?|ones?|pile|layers?\s+(?:from|off|at|of|by|next|near|beside))\b", re.I)
-_PLATES = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|n)\s*\d)*)|\b(home)\b", re.I)
+_PLATES = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|n)\s*\d)*)|(?<=\bon )(?:our\s+)?(home)\b|"
+                     r"(?<=\bat )(?:our\s+)?(home)\b", re.I)
 _LAYERS_AFTER_PLATE = re.compile(r"(\bplates?\s+\d)\s*,?\s*\d\s*-?\s*layers?\b(?!\s+(?:from|of|off)\b)", re.I)
 _RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "top": 2, "last": 2}
 
@@ -59,12 +60,15 @@ def _ordered(m: re.Match[str]) -> tuple[str, ...]:
 
 
 def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
+    """The plates said nearest the recipe in its sentence, before or after it."""
     before = [p for p in _PLATES.finditer(sentence, 0, start)]
     after = [p for p in _PLATES.finditer(sentence, end)]
-    m = before[-1] if before else after[0] if after else None
-    if m is None:
+    near = ([(start - before[-1].end(), before[-1])] if before else []) + \
+        ([(after[0].start() - end, after[0])] if after else [])
+    if not near:
         return ()
-    if m.group(2):
+    m = min(near, key=lambda dm: dm[0])[1]
+    if m.group(1) is None:
         return ("plate_5",)  # the home plate
     return tuple(f"plate_{d}" for d in re.findall(r"\d", m.group(1)))
 
@@ -85,7 +89,7 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
             continue
         recipes.append(Recipe(colours, _plates_near(sentence, m.start(), m.end())))
         rest = out[m.end():].lstrip(" ,")
-        out = (out[:m.start()].rstrip(" ,") + ("" if not rest or not rest[0].isalnum() else ", ") + rest).strip()
+        out = (out[:m.start()].rstrip(" ,") + ("" if not rest or not rest[0].isalnum() else " ") + rest).strip()
     # "cake on plate 1, 2 layers": a count of layers said right after the plate reads as another plate.
     out = _LAYERS_AFTER_PLATE.sub(r"\1", out)
     return out, recipes[::-1]

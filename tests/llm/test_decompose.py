@@ -65,3 +65,9 @@ def test_a_question_in_passing_is_no_order_and_a_request_put_as_a_question_is_on
 def test_a_robot_named_in_a_question_in_passing_is_the_one_the_next_order_is_for():
     assert split_command("Black Samurai, can you hear me? Wait 4 seconds, then go home.") == \
         ["Black Samurai, wait 4 seconds, then go home."]
+
+
+def test_a_robot_named_at_the_end_of_a_sentence_is_put_in_front_of_it():
+    assert split_command("Put a cherry on the cake on plate 4, then announce 42 points, Orange Shogun.") == \
+        ["Orange Shogun, put a cherry on the cake on plate 4, then announce 42 points."]
+    assert split_command("Black Samurai, go home, Orange Shogun.") == ["Black Samurai, go home, Orange Shogun."]

@@ -71,3 +71,20 @@ def test_an_any_task_goes_to_the_robot_an_earlier_task_left_what_it_needs():
     assert robots("any take_layers brown ; any build_cake plate 1 any") == ["black_samurai"] * 2
     # A cherry for another plate is not tied to that builder.
     assert robots("any build_cake plate 2 any ; any cherry_on_cake plate 4") == ["black_samurai", "orange_shogun"]
+
+
+def test_a_take_written_twice_is_written_once():
+    from llm_mars.llm.program import drop_repeated_takes, format_program, parse_program
+
+    def once(text: str) -> str:
+        return format_program(drop_repeated_takes(parse_program(text)))
+
+    assert once("orange_shogun take_layers stack pink 2 ; orange_shogun take_layers stack pink 2") == \
+        "orange_shogun take_layers stack pink 2"
+    assert once("orange_shogun take_layers yellow ; orange_shogun take_layers stack yellow 2") == \
+        "orange_shogun take_layers stack yellow 2"
+    # Two stacks of one colour, two robots, or another task between: all kept.
+    for kept in ("orange_shogun take_layers stack pink 2 ; orange_shogun take_layers stack pink 4",
+                 "orange_shogun take_layers pink ; black_samurai take_layers pink",
+                 "orange_shogun take_layers pink ; orange_shogun wait 2 ; orange_shogun take_layers pink"):
+        assert once(kept) == kept
