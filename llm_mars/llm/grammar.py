@@ -204,8 +204,9 @@ _STEAL_VERBS = r"\bsteal\w*|\bstole\w*|\bsnatch\w*|\bnick\w*|\bswipe\w*|\bnab\w*
 # of their cakes" became a wait 1, "everyone else" a fallback; an unasked funny action); a task
 # the command gives no word for is such an invention. Each list holds the coverage cues' words and more.
 _TYPE_WORDS: dict[str, re.Pattern[str]] = {
-    "take_layers": re.compile(r"\b(?:take|takes|taking|took|grab\w*|pick\w*|fetch\w*|get|gets|getting|load\w*|"
-                              r"collect\w*|gather\w*|bring\w*|stacks?|layers?|brown|yellow|pink|restack\w*)\b"),
+    # Layers are named by their colour or their stack ("grab the brown ones", "stack 2"); a take with neither
+    # ("get cherries", "take a cake from them") is another task.
+    "take_layers": re.compile(r"\b(?:stacks?|layers?|brown|yellow|pink|restack\w*|piles?|sponges?|cream|icing)\b"),
     # Not "the cake" alone: "steal the cake ... and bring it to plate 3", "a cherry on the cake on plate 2"
     # name a cake that stands somewhere, and the model wrote a build for them.
     "build_cake": re.compile(r"\b(?:build\w*|built|make|makes|making|made|bake\w*|assembl\w*|creat\w*|legendary|"
@@ -258,7 +259,7 @@ _WRAPPER_WORDS: dict[str, re.Pattern[str]] = {
 
 # Types a command names in too many ways to list (a place alone is a go_to: "bs - to plate 1"; "harvest
 # the north side" collects cherries): always admitted.
-_ALWAYS = frozenset({"go_to", "take_layers", "collect_cherries", "return_home"})
+_ALWAYS = frozenset({"go_to", "collect_cherries", "return_home"})
 
 
 def task_types(command: str) -> tuple[frozenset[str], frozenset[str]]:

@@ -279,3 +279,12 @@ def test_a_cherry_only_counted_is_no_cherry_on_a_cake():
     for said in ("then put a cherry on it", "a cherry on the cake on plate 2", "cherries onto plates 1 and 3",
                  "top it with a cherry", "build a cake with a cherry"):
         assert "cherry_on_cake" in task_types(said)[0], said
+
+
+def test_a_take_of_layers_needs_a_colour_or_a_stack_said():
+    from llm_mars.llm.grammar import task_types
+
+    for said in ("get 5 cherries from the north support", "take a cake from their plates and bring it to plate 2"):
+        assert "take_layers" not in task_types(said)[0], said
+    for said in ("grab the pink ones", "take stack 2", "pick up the layers by home"):
+        assert "take_layers" in task_types(said)[0], said
