@@ -193,6 +193,9 @@ class RobotAction(StatefulActionNode):
         """The reason a success reports (by default the last mechanism's)."""
         return last
 
+    def step_done(self, step: Act) -> None:
+        """Called when one of its mechanisms succeeded (what the robot now holds may change the next plan)."""
+
     # --- helpers -------------------------------------------------------------------------------
     def place(self, name: str) -> Drive | str:
         try:
@@ -303,6 +306,7 @@ class RobotAction(StatefulActionNode):
                 if step.name == "place_cake":
                     self.ctx.remember_cake(str(dict(step.params)["plate"]))
                 self._record(step)
+                self.step_done(step)
                 if self._i < self._planned:
                     self._done_reason = last_reason
                 if self._i == len(self._steps) - 1:
@@ -493,8 +497,10 @@ class FillBasket(RobotAction):
             return []
         self._trips += 1
         take = min(int(self.ctx.field.robot["cherry_capacity"]), short + 1)  # one more: another may miss
+        # Only the cherries still short go in: the others held are for the tasks after this one (a cherry
+        # on a cake), and the one collected spare stays held.
         return [to_support, Act("collect_cherries", (("support", near), ("count", take))), to_basket,
-                Act("fill_basket", (("count", 0),))]
+                Act("fill_basket", (("count", short),))]
 
     def success_reason(self, last: str | None) -> str | None:
         if self._trips == 0:
@@ -540,10 +546,20 @@ def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
 
 class StealCake(RobotAction):
     """Take a cake from an opponent plate (``any``: the nearest one where the camera sees a cake) and put it
-    on one of ours."""
+    on one of ours. A cake taken and not yet put down (the way to our plate was blocked) is only delivered
+    when the node runs again: stealing another would leave the first one in the grippers."""
+
+    NAV_RETRIES = 3
+
+    def step_done(self, step: Act) -> None:
+        if step.name in ("steal_cake", "place_cake"):
+            self._carrying = step.name == "steal_cake"
 
     def plan(self) -> list[Step] | str:
         src, dst = str(self.get_input("from_plate")), str(self.get_input("to_plate"))
+        if getattr(self, "_carrying", False) and _layer_count(self.ctx) > 0:
+            b = self.place(dst)
+            return b if isinstance(b, str) else [b, Act("place_cake", (("plate", dst),))]
         if not _gripper_free(self.ctx):
             return "grippers full"
         if src == "any":

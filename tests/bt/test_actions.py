@@ -282,9 +282,18 @@ def test_cherries_that_missed_the_basket_are_made_up_for_with_another_trip():
     ctx.cherries, ctx.basket_misses = 10, 2  # two of the ten miss the basket
     tree, rec = robot_tree(ctx, doc('<FillBasket count="10"/>'))
     assert run_robot(ctx, tree)[0] == "SUCCESS"
-    assert ctx.basket == 11  # 8, then 3 (one more than short: another might have missed)
+    # 8, then the 2 short (3 collected: one more than short, another might miss; the spare stays held)
+    assert ctx.basket == 10 and ctx.cherries == 1
     assert [a for kind, a in ctx.log if kind == "start"] == ["fill_basket", "collect_cherries", "fill_basket"]
-    assert [t.reason for t in rec.transitions if t.status == "SUCCESS"] == ["11 of 10 in the basket (1 more trip)"]
+    assert [t.reason for t in rec.transitions if t.status == "SUCCESS"] == ["10 of 10 in the basket (1 more trip)"]
+
+
+def test_making_up_for_a_miss_keeps_the_cherries_held_for_later_tasks():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries, ctx.basket_misses = 8, 1  # six for the basket, two for cakes; one of the six misses
+    tree, _ = robot_tree(ctx, doc('<FillBasket count="6"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.basket == 6 and ctx.cherries == 3  # the two for the cakes and the spare
 
 
 def test_all_cherries_in_the_basket_need_no_other_trip():
@@ -340,3 +349,28 @@ def test_return_home_skips_a_spot_a_robot_is_seen_standing_on():
     tree, _ = robot_tree(free, doc("<ReturnHome/>"))
     run_robot(free, tree)
     assert free.xy == pytest.approx((ax, ay))  # the control: nobody there, the corner first
+
+
+class BlockedOnce(FakeRobot):
+    """The first drive to ``blocked`` fails (a robot stands on the plate); match time passes each step."""
+
+    blocked: tuple[float, float] = (0.0, 0.0)
+    failed_once: bool = False
+
+    def navigate_to(self, x_m: float, y_m: float, yaw_rad: float | None) -> tuple[str, str | None]:
+        if (round(x_m, 3), round(y_m, 3)) == self.blocked and not self.failed_once:
+            self.failed_once = True
+            return "failed", "no path"
+        return super().navigate_to(x_m, y_m, yaw_rad)
+
+    def step(self) -> None:
+        self.time_left -= 0.1
+        super().step()
+
+
+def test_a_stolen_cake_whose_way_home_was_blocked_is_delivered_not_stolen_again():
+    ctx = BlockedOnce(drive_ticks=0, act_ticks=1)
+    ctx.blocked = tuple(round(v, 3) for v in ctx.field.position("plate_5", "blue"))
+    tree, rec = robot_tree(ctx, doc('<StealCake from_plate="opponent_plate_2" to_plate="plate_5"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert [a for kind, a in ctx.log if kind == "start"] == ["steal_cake", "place_cake"]
