@@ -524,12 +524,22 @@ def _seen_on(ctx: RobotContext, plate: str, seen: list[tuple[float, float]]) -> 
     return any(abs(cx - px) <= half and abs(cy - py) <= half for cx, cy in seen)
 
 
+# A robot this near a plate's centre may hide the plate's cake from the overhead camera with its own body.
+OCCLUDES_M = 0.3
+
+
 def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
-    """A cake on the plate, as the robots know it: the camera shows one there, or one of ours put it there."""
+    """A cake on the plate, as the robots know it: the camera shows one there, or one of ours put it there.
+    A robot standing at the plate may be what hides the cake (a cake that stood there before the match,
+    next to the support it collected from): it goes, and the mechanism finds out."""
     if plate in ctx.cakes_placed():
         return True
     seen = ctx.cakes_seen()
-    return True if seen is None else _seen_on(ctx, plate, seen)  # no camera: the mechanism finds out
+    if seen is None:
+        return True  # no camera: the mechanism finds out
+    x, y, _ = ctx.pose()
+    px, py = ctx.field.position(plate, ctx.team)
+    return _seen_on(ctx, plate, seen) or math.hypot(x - px, y - py) <= OCCLUDES_M
 
 
 def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:

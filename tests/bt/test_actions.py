@@ -136,6 +136,16 @@ def test_a_cherry_waits_for_the_teammates_cake_to_be_seen_on_the_plate():
     assert ctx.log == [("goal", (1.775, 0.225)), ("start", "drop_cherry")]
 
 
+def test_a_robot_standing_at_the_plate_does_not_wait_for_a_cake_its_own_body_may_hide():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries, ctx.seen = 3, []
+    px, py = ctx.field.position("plate_1", "blue")
+    ctx.xy = (px + 0.08, py - 0.05)  # beside the south support, over plate 1's edge
+    tree, _ = robot_tree(ctx, doc('<DropCherry plate="plate_1"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ("start", "drop_cherry") in ctx.log
+
+
 def test_a_cherry_for_a_cake_that_never_comes_fails_after_the_patience():
     ctx = FakeRobot(drive_ticks=0, act_ticks=1)
     ctx.cherries, ctx.seen = 3, []
