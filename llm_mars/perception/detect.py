@@ -2,10 +2,10 @@
 
 Robots. ``cv2.aruco.ArucoDetector`` (DICT_4X4_50, sub-pixel corner refinement)
 finds each marker's four corners. The marker lies flat on the robot's top at a
-known height (``render.ROBOT_TOP_HEIGHT_M``), so each corner's pixel ray is
+known height (``sim.camera.ROBOT_TOP_HEIGHT_M``), so each corner's pixel ray is
 intersected with that plane: the four field points give the robot's centre (their
 mean) and heading (TL, TR are on the robot's forward side; see
-``render.marker_corners_field``). With a known plane this is exact up to corner
+``sim.camera.marker_corners_field``). With a known plane this is exact up to corner
 noise, and better conditioned than a per-marker solvePnP at the grazing angles of
 the far field.
 
@@ -47,9 +47,10 @@ from ..msgs.base import NS_PER_S, Event
 from ..msgs.foxglove import CompressedImage
 from ..msgs.perception import CakeDetection, CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted
+from ..sim.camera import (ARUCO_DICT_ID, CAMERA, LAYER_RADIUS_M, LAYER_THICKNESS_M, ROBOT_TOP_HEIGHT_M,
+                          CameraModel)
 from ..sim.field import load_field
-from . import kernels, render
-from .render import CameraModel
+from . import kernels
 
 COLOR_NAMES: tuple[str, ...] = ("brown", "yellow", "pink")
 
@@ -74,13 +75,13 @@ class HsvRange:
 @dataclass(frozen=True)
 class DetectorConfig:
     # ArUco.
-    aruco_dict_id: int = render.ARUCO_DICT_ID
+    aruco_dict_id: int = ARUCO_DICT_ID
     # Adaptive threshold windows (OpenCV's default: 3, 13 and 23 px, one contour pass each). The rendered
     # frames are sharp: the 3 px window alone finds every marker the three found (997 of 996 in 250
     # frames of the bench match, position error to the truth RMS 2.35 mm either way), in a third of
     # the time (2.54 -> 0.82 ms a frame, one thread).
     aruco_thresh_windows_px: tuple[int, int, int] = (3, 3, 10)  # min, max, step
-    marker_height_m: float = render.ROBOT_TOP_HEIGHT_M
+    marker_height_m: float = ROBOT_TOP_HEIGHT_M
     # Cake colours. The renderer's: brown HSV (12,184,125), yellow (25,193,245), pink (166,122,250),
     # sides at 0.7 V; the red supports and cherries are H 0, the plates H 65 and 107, the mat S 30.
     hsv: tuple[tuple[str, HsvRange], ...] = (
@@ -90,8 +91,8 @@ class DetectorConfig:
     )
     cake_v_min: int = 50  # any cake pixel, lit or shaded
     # Cake geometry (rules: 120 mm layers, 20 mm thick, at most 3 counted).
-    layer_radius_m: float = render.LAYER_RADIUS_M
-    layer_thickness_m: float = render.LAYER_THICKNESS_M
+    layer_radius_m: float = LAYER_RADIUS_M
+    layer_thickness_m: float = LAYER_THICKNESS_M
     max_layers: int = 3
     # Bird's-eye view for the Hough transform.
     birdseye_plane_z_m: float = 0.04
@@ -209,7 +210,7 @@ class CameraDetector:
     """Stateless detection of markers and cakes in one frame (holds only precomputed geometry)."""
 
     config: DetectorConfig = field(default_factory=DetectorConfig)
-    camera: CameraModel = render.CAMERA
+    camera: CameraModel = CAMERA
 
     def __post_init__(self) -> None:
         self._geo = _geometry(self.camera)

@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .._child import child_env
-from ..perception.render import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data
+from .camera import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data
 from .lidar_rays import LidarGeometry
 
 if TYPE_CHECKING:

@@ -14,7 +14,7 @@ from llm_mars.log.record import Record, make_record
 from llm_mars.msgs.foxglove import CompressedImage, LogLine, PoseEstimated, Timestamp
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.perception.detect import CameraDetector, DetectionError, PerceptionConsumer, default_detector
-from llm_mars.perception.render import CameraScene, SceneCake, SceneRobot, render_frame
+from llm_mars.sim.camera import CameraScene, SceneCake, SceneRobot, render_frame
 from llm_mars.sim.field import load_field
 
 ROBOTS = (

@@ -186,7 +186,7 @@ def _camera_log(path: Path, seconds: float) -> None:
 
     from llm_mars.msgs import CompressedImage, RunStarted
     from llm_mars.perception.detect import PerceptionConsumer
-    from llm_mars.perception.render import CameraScene, SceneRobot, render_frame
+    from llm_mars.sim.camera import CameraScene, SceneRobot, render_frame
 
     perception, rng = PerceptionConsumer(), np.random.default_rng(5)
     with LogWriter(path) as w:

@@ -5,7 +5,7 @@ import numpy as np
 
 from llm_mars.log.codec import encode
 from llm_mars.msgs.foxglove import LaserScan
-from llm_mars.perception.render import (CAMERA, CameraScene, SceneCake, SceneRobot, draw_image, frame_noise,
+from llm_mars.sim.camera import (CAMERA, CameraScene, SceneCake, SceneRobot, draw_image, frame_noise,
                                         marker_corners_field, render_image, _robot_points)
 from llm_mars.sim.lidar_rays import _uniform_into
 

@@ -10,7 +10,7 @@ from llm_mars.log.codec import encode
 from llm_mars.log.record import ListSink
 from llm_mars.msgs.foxglove import CompressedImage, LaserScan
 from llm_mars.msgs.run import MatchEnded
-from llm_mars.perception.render import FrameNoise
+from llm_mars.sim.camera import FrameNoise
 from llm_mars.sim.sensor_worker import SensorWorker, SensorWorkerError
 from llm_mars.sim.config import CameraConfig, LidarConfig, SimConfig
 from llm_mars.sim.field import load_field

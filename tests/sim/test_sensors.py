@@ -8,7 +8,7 @@ import numpy as np
 
 from llm_mars.msgs.foxglove import CompressedImage, LaserScan, TruthPose
 from llm_mars.msgs.sensors import WheelOdometry
-from llm_mars.perception.render import ARUCO_DICT_ID, CAMERA, marker_corners_field
+from llm_mars.sim.camera import ARUCO_DICT_ID, CAMERA, marker_corners_field
 from llm_mars.sim.demo import DeadReckoning
 
 from .simkit import make_sim, teleport
