@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from . import __version__
+from .names import OUR_ROBOTS
 
 EXIT_USAGE = 2
 
@@ -148,7 +149,7 @@ def cmd_match(args: argparse.Namespace) -> int:
         from .llm import default_model_available
 
         if args.operator_command is None and args.base_model is None and not default_model_available():
-            trees = {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")}
+            trees = {r: shipped_strategy() for r in OUR_ROBOTS}
             source = "the shipped strategy legendary_team.xml (no default model is shipped yet)"
         else:
             from .llm.generate import CommandRefused, check_command

@@ -33,6 +33,7 @@ from .msgs.foxglove import PathPlanned, Pose, PoseEstimated, Timestamp
 from .msgs.operator import CommandReceived
 from .msgs.perception import CameraDetections
 from .msgs.run import ModelRef, RunStarted
+from .names import OUR_ROBOTS
 from .navigation.make_way import MakeWay
 from .navigation.navigator import Navigator, NavigatorConfig
 from .perception.detect import PerceptionConsumer
@@ -40,7 +41,6 @@ from .sim import scoring
 from .sim.config import SimConfig
 from .sim.simulation import Simulation
 
-OUR_ROBOTS = ("black_samurai", "orange_shogun")
 OPPONENT_MEMORY_NS = 1_000_000_000  # an opponent not seen for this long is no longer avoided
 SETTLE_NS = 500_000_000  # after every tree is done, let the world settle before ending early
 

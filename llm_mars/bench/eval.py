@@ -25,6 +25,7 @@ from ..batch.backend import Backend, LocalBackend, default_workers
 from ..batch.eval_jobs import MatchSimulate
 from ..batch.ray_backend import RayBackend, ray_available
 from ..eval.runner import evaluate
+from ..names import OUR_ROBOTS
 
 _PLACES = ("wp_1", "wp_2", "wp_3", "wp_4", "center")
 _SEQ = '<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
@@ -39,7 +40,7 @@ def write_bench(folder: Path, n: int) -> tuple[Path, Path]:
     lines, trees = [], folder / "trees"
     trees.mkdir(parents=True, exist_ok=True)
     for i in range(n):
-        robot = ("black_samurai", "orange_shogun")[i % 2]
+        robot = OUR_ROBOTS[i % 2]
         place = _PLACES[i % len(_PLACES)]
         tasks: list[dict[str, Any]] = [{"type": "go_to", "robot": robot, "place": place}]
         body = f'<GoTo place="{place}"/>'

@@ -37,6 +37,7 @@ from llm_mars.msgs.run import RunStarted
 from llm_mars.msgs.sensors import WheelOdometry
 from llm_mars.localization import particle_filter as pf
 from llm_mars.localization import recovery as rc
+from llm_mars.names import OUR_ROBOTS
 
 GOAL_POS_RMSE_M = 0.02
 GOAL_YAW_RMSE_DEG = 2.0
@@ -152,7 +153,7 @@ MODES: dict[str, LocalizationConfig] = {
 
 
 def _synthetic(duration_s: float) -> dict[str, Any]:
-    cfg = SyntheticConfig(duration_s=duration_s, robots=("black_samurai", "orange_shogun"), seed=2023)
+    cfg = SyntheticConfig(duration_s=duration_s, robots=OUR_ROBOTS, seed=2023)
     syn = generate(cfg)
     return {
         "source": "llm_mars.localization.synthetic (camera marker poses drawn directly, not rendered)",
@@ -187,7 +188,7 @@ def _match(seed: int, duration_s: float) -> dict[str, Any]:
     from llm_mars.match import DEFAULT_STRATEGY, MatchSpec, run_match, shipped_strategy
     from llm_mars.msgs.world import CollisionDetected
 
-    trees = {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")}
+    trees = {r: shipped_strategy() for r in OUR_ROBOTS}
     sink = _UntilSink(None if duration_s >= 100.0 else int(duration_s * 1e9))
     t0 = time.perf_counter()
     try:
@@ -202,7 +203,7 @@ def _match(seed: int, duration_s: float) -> dict[str, Any]:
     live = [(r.event, r.robot) for r in records if isinstance(r.event, PoseEstimated)]
     contacts: dict[str, dict[str, int]] = {}
     for r in records:
-        if isinstance(r.event, CollisionDetected) and r.event.robot in ("black_samurai", "orange_shogun"):
+        if isinstance(r.event, CollisionDetected) and r.event.robot in OUR_ROBOTS:
             per = contacts.setdefault(r.event.robot, {})
             per[r.event.other] = per.get(r.event.other, 0) + 1
     t0 = time.perf_counter()

@@ -15,10 +15,11 @@ from typing import Iterator
 
 import numpy as np
 
-from ..llm.program import (COLORS, N_PLATES, N_STACKS, N_WAYPOINTS, ROBOTS, SUPPORTS, Item, Program, Task, Wrapper,
+from ..llm.program import (COLORS, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS, Item, Program, Task, Wrapper,
                            format_program)
+from ..names import OUR_ROBOTS, ROBOT_NAMES
 from .paraphrase import (ANAPHORA_TEMPLATES, ANY_TEMPLATES, CLOSERS, CONTEXT_SENTENCES, CONTINUE_3RD_TEMPLATES,
-                         CONTINUE_TEMPLATES, DELIVER_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS, ROBOT_NAMES,
+                         CONTINUE_TEMPLATES, DELIVER_TEMPLATES, GROUP_JOINERS, JOINERS, OPENERS,
                          SUBJECT_3RD_TEMPLATES, SUBJECT_TEMPLATES, TASK_TEMPLATES, TEAM_SENTENCES, TERSE_TEMPLATES,
                          WRAPPER_TEMPLATES, Phraser, third_person)
 
@@ -156,7 +157,7 @@ def sample_strategy(rng: np.random.Generator, cfg: DatasetConfig) -> list[Clause
     while left > 0:
         chunk += 1
         u = rng.random()
-        robot = "any" if u < cfg.p_any else ROBOTS[int(rng.integers(2))]
+        robot = "any" if u < cfg.p_any else OUR_ROBOTS[int(rng.integers(2))]
         kind = str(rng.choice(types, p=weights))
         if left >= 2 and kind in BOTH_TYPES and rng.random() < cfg.p_both * 4:
             clauses.append(Clause("both", _sample_task(rng, kind, "both"), None, chunk))
@@ -351,7 +352,7 @@ def render_command(ph: Phraser, clauses: list[Clause], grouped: bool, families: 
     """
     if grouped:
         order = {"black_samurai": 0, "orange_shogun": 1, "any": 2, "both": 3}
-        first = ROBOTS[int(ph.rng.integers(2))]
+        first = OUR_ROBOTS[int(ph.rng.integers(2))]
         if first == "orange_shogun":
             order["black_samurai"], order["orange_shogun"] = 1, 0
         clauses = sorted(clauses, key=lambda c: order[c.robot])  # stable: keeps per-robot order

@@ -20,17 +20,6 @@ NUMBER_WORDS: dict[int, str] = {
 }
 ORDINALS: dict[int, str] = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
 
-ROBOT_NAMES: dict[str, tuple[str, ...]] = {
-    "black_samurai": ("black samurai", "the black samurai", "samurai", "the samurai", "bs", "black",
-                      "the black robot", "black_samurai", "Black Samurai", "BS"),
-    "orange_shogun": ("orange shogun", "the orange shogun", "shogun", "the shogun", "os", "orange",
-                      "the orange robot", "orange_shogun", "Orange Shogun", "OS"),
-    "any": ("someone", "one of the robots", "either robot", "any robot", "whichever robot is free",
-            "somebody", "one robot", "a robot"),
-    "both": ("both robots", "both", "the two robots", "everyone", "all robots", "each robot",
-             "both of you", "the team"),
-}
-
 # Task phrasings: imperative verb phrases with slots. Key = task variant.
 TASK_TEMPLATES: dict[str, tuple[str, ...]] = {
     "take_layers/color": (

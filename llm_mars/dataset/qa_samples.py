@@ -32,6 +32,7 @@ from ..msgs.perception import CameraDetections
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from ..names import OPPONENTS, OUR_ROBOTS
 from ..qa.context import contexts_at
 from ..qa.grader import truth
 from ..qa.query_text import about_team, query_text
@@ -287,7 +288,7 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
     given), a wording, the truth."""
     t_ns = int(_pick(rng, times_ns))  # type: ignore[arg-type]
     team_ctx = bool(rng.random() < 0.4)
-    robot = None if team_ctx else str(_pick(rng, ("black_samurai", "orange_shogun")))
+    robot = None if team_ctx else str(_pick(rng, OUR_ROBOTS))
     keys = [k for k in FAMILIES if team_ctx or k not in TEAM_ONLY]
     kind = str(_pick(rng, sorted({k for k, _ in keys})))  # kinds evenly, then a subject of the kind
     subject = str(_pick(rng, [s for k, s in keys if k == kind]))
@@ -323,12 +324,12 @@ def make_sample(rng: np.random.Generator, contexts: dict, times_ns: list[int], m
         param = str(_pick(rng, PLATE_NUMBERS))
         slots["plate"] = str(_pick(rng, PLATE_SAYINGS)).format(n=param)
     elif subject == "opponent" and kind == "location":
-        param = str(_pick(rng, ("opponent_1", "opponent_2")))
+        param = str(_pick(rng, OPPONENTS))
         slots["opp"] = str(_pick(rng, ROBOT_SAYINGS[param]))
     elif kind == "compare":
         q_subject = str(_pick(rng, tuple(COMPARE_WORDS)))
         slots["verb"], slots["inf"], slots["noun"] = COMPARE_WORDS[q_subject]
-        a, b = ("black_samurai", "orange_shogun") if rng.random() < 0.5 else ("orange_shogun", "black_samurai")
+        a, b = OUR_ROBOTS if rng.random() < 0.5 else OUR_ROBOTS[::-1]
         slots["a"], slots["b"] = str(_pick(rng, ROBOT_SAYINGS[a])), str(_pick(rng, ROBOT_SAYINGS[b]))
     if letter == "P":
         question = paraphrase(rng, (kind, subject), slots, when.strip() or None)

@@ -28,7 +28,6 @@ from .conventions import OPPONENT_MODES
 
 Color = Literal["brown", "yellow", "pink"]
 TaskRobot = Literal["black_samurai", "orange_shogun", "any"]
-TEAM_ROBOTS: tuple[str, ...] = ("black_samurai", "orange_shogun")
 
 
 class BenchFormatError(ValueError):

@@ -20,9 +20,10 @@ from ..msgs.foxglove import TruthPose
 from ..msgs.base import NS_PER_S
 from ..msgs.run import MatchEnded, RunStarted
 from ..msgs.world import ActionOutcome, ElementChanged
+from ..names import OUR_ROBOTS
 from ..sim.field import LEGENDARY_RECIPE, Team, load_field, other_team
 from . import conventions as cv
-from .bench_format import TEAM_ROBOTS, BenchItem, TaskBase, Wait
+from .bench_format import BenchItem, TaskBase, Wait
 from .grades import Constraints, Occurrence, TaskGrade, grades_and_assignment, precision_pct
 
 
@@ -189,7 +190,7 @@ class ExecutionGrader:
         if isinstance(ev, ElementChanged):
             self._element(state, ev)
         elif isinstance(ev, ActionOutcome):
-            if ev.robot in TEAM_ROBOTS:
+            if ev.robot in OUR_ROBOTS:
                 state.actions.append(ev)
                 if ev.phase == "started" and ev.action in cv.MECHANISM_ACTIONS:
                     state.mech_starts.setdefault(ev.robot, []).append(ev.t_ns)
@@ -197,7 +198,7 @@ class ExecutionGrader:
                     state.announced.append((ev.robot, ev.t_ns, cv.announced_value(ev.params, ev.reason)))
         elif isinstance(ev, TruthPose):
             robot = record.robot
-            if robot in TEAM_ROBOTS:
+            if robot in OUR_ROBOTS:
                 self._pose(state, robot, ev)
         elif isinstance(ev, NodeTransitioned):
             self._transition(state, ev)
@@ -222,7 +223,7 @@ class ExecutionGrader:
                 s.takes.append(_Take(ev.t_ns, who, ev.element_id, ev.kind, source))
             f = load_field()
             opp = {f.plate_name(other_team(s.team), i) for i in range(1, len(f.plates) // 2 + 1)}
-            if ev.kind == "layer" and source in opp and who in TEAM_ROBOTS:
+            if ev.kind == "layer" and source in opp and who in OUR_ROBOTS:
                 s.stolen[ev.element_id] = (source, who, ev.t_ns)  # type: ignore[arg-type]
                 key = (who, source, ev.t_ns)
                 if key not in s.steal_takes:  # what stood there when this steal began
@@ -231,7 +232,7 @@ class ExecutionGrader:
                 s.steal_takes[key][0].append(ev.element_id)
             elif ev.kind == "layer":
                 s.stolen.pop(ev.element_id, None)
-            if ev.kind == "layer" and who in TEAM_ROBOTS and source is not None:
+            if ev.kind == "layer" and who in OUR_ROBOTS and source is not None:
                 if cv.is_stack(source):
                     s.provenance[ev.element_id] = "stack:" + source
                 elif cv.is_plate(source) and not s.provenance.get(ev.element_id, "").startswith("stack:"):
@@ -282,9 +283,9 @@ class ExecutionGrader:
             s.home_since[robot] = t
 
     def _transition(self, s: ExecState, ev: NodeTransitioned) -> None:
-        if ev.robot in TEAM_ROBOTS and ev.status == "SUCCESS" and ev.node_type in cv.GOTO_NODE_TYPES:
+        if ev.robot in OUR_ROBOTS and ev.status == "SUCCESS" and ev.node_type in cv.GOTO_NODE_TYPES:
             self._arrived(s, ev.robot, ev.t_ns)
-        if ev.robot not in TEAM_ROBOTS or not ({ev.node_name, ev.node_type} & cv.WAIT_NODE_NAMES):
+        if ev.robot not in OUR_ROBOTS or not ({ev.node_name, ev.node_type} & cv.WAIT_NODE_NAMES):
             return
         key = (ev.robot, ev.node_id)
         if ev.status == "RUNNING" and key not in s._wait_open:
@@ -328,7 +329,7 @@ class ExecutionGrader:
             for k, c in enumerate(clusters):
                 top = c[-1][1]
                 built = [(el, r) for el, r in c if s.provenance.get(el, "").startswith("stack:")
-                         and r.robot in TEAM_ROBOTS]
+                         and r.robot in OUR_ROBOTS]
                 cakes.append({"plate": plate, "n": k, "layers": [s.colors.get(el, "?") for el, _ in c],
                               "elements": [el for el, _ in c], "robot": top.robot, "t_ns": top.t_ns,
                               "x_m": c[0][1].x_m, "y_m": c[0][1].y_m,
@@ -339,7 +340,7 @@ class ExecutionGrader:
 
     def candidates(self, s: ExecState, task: TaskBase) -> list[Occurrence]:
         """Everything in the match that accomplishes the task, with who and when."""
-        robots = TEAM_ROBOTS if task.robot == "any" else (task.robot,)
+        robots = OUR_ROBOTS if task.robot == "any" else (task.robot,)
         check = getattr(self, f"_c_{task.type}", None)
         if check is None:
             raise ValueError(f"no execution check for task type {task.type!r}")
@@ -537,7 +538,7 @@ class ExecutionGrader:
                                  f"{st['robot']} moved the cake of {st['from']} to {st['to']}"))
         takes: dict[tuple[str, str], list[_Take]] = {}
         for tk in s.takes:
-            if tk.robot in TEAM_ROBOTS and tk.source is not None and (cv.is_stack(tk.source) or cv.is_support(tk.source)):
+            if tk.robot in OUR_ROBOTS and tk.source is not None and (cv.is_stack(tk.source) or cv.is_support(tk.source)):
                 takes.setdefault((tk.robot, tk.source), []).append(tk)
         # A take or collection that fed nothing is unasked work only when the command asked for nothing
         # made of such elements: a failed attempt at an asked cake or basket is counted once, as that task.
@@ -552,7 +553,7 @@ class ExecutionGrader:
             out.append(_Done(kind, robot, tks[0].t_ns, key, f"{robot} took {len(tks)} from {src} for nothing asked"))
         ours = self._our_cakes(s, None)
         for el, r in s.rest.items():
-            if r.place and r.place.startswith("on_cake:") and r.robot in TEAM_ROBOTS:
+            if r.place and r.place.startswith("on_cake:") and r.robot in OUR_ROBOTS:
                 for c in ours:
                     if c["plate"] == r.place.split(":", 1)[1] and \
                             math.hypot(c["x_m"] - r.x_m, c["y_m"] - r.y_m) <= cv.CHERRY_ON_CAKE_RADIUS_M:
@@ -560,7 +561,7 @@ class ExecutionGrader:
                                          f"{r.robot} put a cherry on the cake on {c['plate']}"))
                         break
         if not any(t.type == "fill_basket" for t in self.item.tasks):
-            inside = [r for r in s.rest.values() if r.place and r.place.startswith("in_basket:") and r.robot in TEAM_ROBOTS]
+            inside = [r for r in s.rest.values() if r.place and r.place.startswith("in_basket:") and r.robot in OUR_ROBOTS]
             if inside:
                 last = max(inside, key=lambda r: r.t_ns)
                 out.append(_Done("fill_basket", last.robot or "", last.t_ns, ("basket", "extra"),
@@ -570,7 +571,7 @@ class ExecutionGrader:
                 out.append(_Done("funny_action", a.robot, a.t_ns, ("action", k), f"{a.robot} did the funny action"))
         for k, (robot, t, v) in enumerate(s.announced):
             out.append(_Done("estimate_score", robot, t, ("announce", k), f"{robot} announced {v}"))
-        for o in self._c_wait(s, _ANY_WAIT, TEAM_ROBOTS):
+        for o in self._c_wait(s, _ANY_WAIT, OUR_ROBOTS):
             out.append(_Done("wait", o.robot, o.order, o.key, o.detail))
         return out
 
@@ -578,7 +579,7 @@ class ExecutionGrader:
     def why_not(self, s: ExecState, task: TaskBase) -> str:
         base = _why_not(task)
         f = load_field()
-        robots = TEAM_ROBOTS if task.robot == "any" else (task.robot,)
+        robots = OUR_ROBOTS if task.robot == "any" else (task.robot,)
         if task.type == "build_cake":
             cakes = self._our_cakes(s, None)
             if not cakes:

@@ -38,6 +38,7 @@ from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import TruthPose
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from ..names import OPPONENTS
 from ..sim.field import COLORS, load_field, other_team
 from ..sim.scoring import BREAKDOWN_KEYS, in_home_zone
 
@@ -55,7 +56,6 @@ EVENTS: tuple[str, ...] = (
     "collision",
 )
 SPEC_FIELDS: frozenset[str] = frozenset({"q", "robot", "at", "plate", "color", "part", "event", "side"})
-OPPONENTS: tuple[str, ...] = tuple(r for r in ROBOTS if r not in OUR_ROBOTS)
 ROBOT_GROUPS: dict[str, tuple[str, ...]] = {
     "team": OUR_ROBOTS, "opponents": OPPONENTS, **{r: (r,) for r in ROBOTS},
 }

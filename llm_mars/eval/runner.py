@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
 
 from ..log.record import Record
 from ..msgs.bt import TreeGenerated
-from .bench_format import TEAM_ROBOTS, BenchItem, load_bench, shipped_bench_path
+from ..names import OUR_ROBOTS
+from .bench_format import BenchItem, load_bench, shipped_bench_path
 from .execution import ExecutionConfig, execution_report
 from .grades import TaskGrade
 from .report import ItemResult, summarize, write_report
@@ -78,9 +79,9 @@ def _default_reader(path: Path) -> Iterable[Record]:
 
 def _check_trees(trees: Mapping[str, str], validate_fn: Validate) -> list[str]:
     problems: list[str] = []
-    if not any(r in trees for r in TEAM_ROBOTS):
-        return [f"no tree for {' or '.join(TEAM_ROBOTS)}"]
-    for xml in dict.fromkeys(trees[r] for r in TEAM_ROBOTS if r in trees):
+    if not any(r in trees for r in OUR_ROBOTS):
+        return [f"no tree for {' or '.join(OUR_ROBOTS)}"]
+    for xml in dict.fromkeys(trees[r] for r in OUR_ROBOTS if r in trees):
         problems.extend(validate_fn(xml))
     return problems
 
@@ -279,7 +280,7 @@ def evaluate(
 def program_from_records(records: Iterable[Record]) -> str | None:
     """The task program the model wrote for the trees of a match (None: trees given by hand)."""
     for r in records:
-        if isinstance(r.event, TreeGenerated) and r.event.robot in TEAM_ROBOTS:
+        if isinstance(r.event, TreeGenerated) and r.event.robot in OUR_ROBOTS:
             program = r.event.decoding.get("program")
             if isinstance(program, str):
                 return program
@@ -290,7 +291,7 @@ def trees_from_records(records: Iterable[Record]) -> dict[str, str]:
     """The last TreeGenerated document per robot of ours."""
     trees: dict[str, str] = {}
     for r in records:
-        if isinstance(r.event, TreeGenerated) and r.event.robot in TEAM_ROBOTS:
+        if isinstance(r.event, TreeGenerated) and r.event.robot in OUR_ROBOTS:
             trees[r.event.robot] = r.event.xml
     return trees
 

@@ -19,9 +19,9 @@ from typing import Iterable
 from ..log.record import Record
 from ..msgs.foxglove import TruthPose
 from ..msgs.world import CollisionDetected
+from ..names import OUR_ROBOTS
 from ..sim.field import Field, load_field
 
-OURS = ("black_samurai", "orange_shogun")
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ def _direction(field: Field, x: float, y: float, other: str,
     return (dx / n, dy / n) if n > 1e-9 else None
 
 
-def judge_collisions(records: Iterable[Record], field: Field | None = None, ours: tuple[str, ...] = OURS,
+def judge_collisions(records: Iterable[Record], field: Field | None = None, ours: tuple[str, ...] = OUR_ROBOTS,
                      config: SafetyConfig = SafetyConfig()) -> list[Collision]:
     """Our robots' collisions in a match's records, each judged (see the module docstring)."""
     f = field if field is not None else load_field()

@@ -27,9 +27,10 @@ from ..bt.builtins import PRE_CONDITIONS, V3_NODE_RENAMES, builtin_node_specs
 from ..bt.library import robot_library
 from ..bt.nodes import FAILURE, SKIPPED, SUCCESS
 from ..bt.script import compile_script, to_bool
+from ..names import OUR_ROBOTS
 from ..sim.field import COLORS, LEGENDARY_RECIPE, Team, load_field
 from ..sim.scoring import cake_points
-from .bench_format import TEAM_ROBOTS, BenchItem, TaskBase
+from .bench_format import BenchItem, TaskBase
 from .grades import Occurrence, TaskGrade, grades_from
 
 _BUILTIN_KINDS = {s.name: s.kind for s in builtin_node_specs()}
@@ -93,7 +94,7 @@ def main_tree_id(root: ET.Element, robot: str) -> str | None:
     main = root.get("main_tree_to_execute")
     if main in trees:
         return main
-    others = [t for t in trees if t not in TEAM_ROBOTS]
+    others = [t for t in trees if t not in OUR_ROBOTS]
     return others[0] if len(trees) == 1 and others else None
 
 
@@ -605,7 +606,7 @@ def flatten(xml: str, robot: str) -> list[Step]:
     return _walk(xml, robot)[0]
 
 
-def validate(xml: str, robots: Sequence[str] = TEAM_ROBOTS) -> list[str]:
+def validate(xml: str, robots: Sequence[str] = OUR_ROBOTS) -> list[str]:
     """Problems that stop the document from loading (empty: valid), found by the BT parser (llm_mars.bt)
     against the robot library, plus: the document must hold a tree for one of our robots."""
     from ..bt.errors import BTError
@@ -626,7 +627,7 @@ def validate(xml: str, robots: Sequence[str] = TEAM_ROBOTS) -> list[str]:
     return problems
 
 
-def light_validate(xml: str, robots: Sequence[str] = TEAM_ROBOTS) -> list[str]:
+def light_validate(xml: str, robots: Sequence[str] = OUR_ROBOTS) -> list[str]:
     """The same question answered by this module's own light walk (no BT parser): known nodes,
     child counts, ports and their values, SubTree targets."""
     try:
@@ -805,7 +806,7 @@ def structural_candidates(
 ) -> list[Occurrence]:
     """The steps that accomplish the task. ``held_by_robot`` gives what each robot holds before each of
     its steps (as the tree walk found it); without it the steps are taken as one run in their order."""
-    robots = TEAM_ROBOTS if task.robot == "any" else (task.robot,)
+    robots = OUR_ROBOTS if task.robot == "any" else (task.robot,)
     out = []
     for robot in robots:
         steps = steps_by_robot.get(robot, [])
@@ -821,7 +822,7 @@ def structural_candidates(
 def trees_from_document(xml: str) -> dict[str, str]:
     """A document with one BehaviorTree per robot, as {robot: document} (the same text for each)."""
     root = _parse(xml)
-    return {r: xml for r in TEAM_ROBOTS if main_tree_id(root, r) == r}
+    return {r: xml for r in OUR_ROBOTS if main_tree_id(root, r) == r}
 
 
 def grade_structural(
@@ -833,7 +834,7 @@ def grade_structural(
     fails every task (the caller reports validity separately).
     """
     try:
-        walks = {r: _walk(x, r) for r, x in trees.items() if r in TEAM_ROBOTS}
+        walks = {r: _walk(x, r) for r, x in trees.items() if r in OUR_ROBOTS}
     except TreeParseError as e:
         return [TaskGrade(i, t.type, False, detail=f"tree unreadable: {e}") for i, t in enumerate(item.tasks)]
     steps = {r: w[0] for r, w in walks.items()}

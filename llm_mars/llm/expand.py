@@ -17,8 +17,9 @@ from dataclasses import dataclass, field
 
 from ..bt.library import robot_library
 from ..bt.writer import write_document
+from ..names import OUR_ROBOTS
 from ..sim.field import COLORS, Team, load_field
-from .program import ROBOTS, Program, Task, Wrapper, allocate_any
+from .program import Program, Task, Wrapper, allocate_any
 
 CHERRIES_FOR_ONE_DROP = 3  # collected when a cherry is needed and none is held: a margin for misses
 GRIPPERS = 3  # each holds one stack's load: after a Restack of brown + yellow + pink, three legendary cakes
@@ -262,6 +263,6 @@ def expand_program(prog: Program, team: Team = "blue") -> Expansion:
     """Per-robot documents (each with the TreeNodesModel) and one document with both trees."""
     allocated = allocate_any(prog)
     lib = robot_library()
-    roots = {r: robot_tree_xml(allocated.robot_items(r), team) for r in ROBOTS}
-    trees = {r: write_document({r: roots[r]}, lib) for r in ROBOTS}
+    roots = {r: robot_tree_xml(allocated.robot_items(r), team) for r in OUR_ROBOTS}
+    trees = {r: write_document({r: roots[r]}, lib) for r in OUR_ROBOTS}
     return Expansion(allocated, trees, write_document(roots, lib))

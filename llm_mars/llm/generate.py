@@ -113,7 +113,7 @@ class Generation:
 
 def _domain_words() -> frozenset[str]:
     """Words that show a text is about the robots' work: task verbs and nouns, places, values, robot names."""
-    from ..dataset.paraphrase import ROBOT_NAMES
+    from ..names import ROBOT_NAMES
 
     words = set("""take grab pick fetch collect get load bring gather harvest empty build make put place drop set
     deliver leave assemble restack create stack stacks layer layers cake cakes cherry cherries basket plate plates

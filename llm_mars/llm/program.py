@@ -21,8 +21,9 @@ import unicodedata
 from dataclasses import dataclass, field
 from typing import Union
 
-ROBOTS: tuple[str, ...] = ("black_samurai", "orange_shogun")
-ASSIGNEES: tuple[str, ...] = ROBOTS + ("any", "both")
+from ..names import OUR_ROBOTS
+
+ASSIGNEES: tuple[str, ...] = OUR_ROBOTS + ("any", "both")
 COLORS: tuple[str, ...] = ("brown", "yellow", "pink")
 SUPPORTS: tuple[str, ...] = ("blue", "green", "south", "north")
 RECIPES: tuple[str, ...] = ("legendary", "any")
@@ -48,7 +49,7 @@ _EVAL_FIELDS: dict[str, tuple[str, ...]] = {
 
 # Tokens of the program language that are not plain English words: the tokenizer
 # keeps each of them as one token.
-PROGRAM_KEYWORDS: tuple[str, ...] = ROBOTS + TASK_TYPES + ("if_time_left",)  # "any", "both" are words
+PROGRAM_KEYWORDS: tuple[str, ...] = OUR_ROBOTS + TASK_TYPES + ("if_time_left",)  # "any", "both" are words
 
 _KEYWORD_ALT = "|".join(sorted(PROGRAM_KEYWORDS, key=len, reverse=True))
 _TOKEN_RE = re.compile(r"(?<!\w)(?:" + _KEYWORD_ALT + r")(?!\w)|[^\W\d_]+|\d|[^\w\s]|_")
@@ -100,14 +101,14 @@ class Program:
         """Every task, in order; a "both" item counts once per robot."""
         out: list[Task] = []
         for who, it in self.items:
-            for robot in (ROBOTS if who == "both" else (who,)):
+            for robot in (OUR_ROBOTS if who == "both" else (who,)):
                 out.extend(_assigned(it, robot).tasks if isinstance(it, Wrapper) else (_assigned(it, robot),))
         return out
 
     def robot_items(self, robot: str) -> tuple[Item, ...]:
         """The items of one assignee, in order (for a robot: its own and the "both" ones)."""
         return tuple(_assigned(it, robot) for who, it in self.items
-                     if who == robot or (who == "both" and robot in ROBOTS))
+                     if who == robot or (who == "both" and robot in OUR_ROBOTS))
 
 
 def drop_repeated_takes(prog: Program) -> Program:
@@ -394,20 +395,20 @@ def allocate_any(prog: Program) -> Program:
     Counts start from every task the command gave a robot by name (or to both), then grow
     as "any" items are given out in order.
     """
-    counts = {r: 0 for r in ROBOTS}
+    counts = {r: 0 for r in OUR_ROBOTS}
     for who, it in prog.items:
-        for r in (ROBOTS if who == "both" else (who,) if who in ROBOTS else ()):
+        for r in (OUR_ROBOTS if who == "both" else (who,) if who in OUR_ROBOTS else ()):
             counts[r] += len(it.tasks) if isinstance(it, Wrapper) else 1
     out: list[tuple[str, Item]] = []
     for who, it in prog.items:
         if who == "any":
             first = it.tasks[0] if isinstance(it, Wrapper) else it
             earlier = Program(tuple(out)).tasks()  # what is allocated so far, each task with its robot
-            robot = _depends_on(first, earlier) or min(ROBOTS, key=lambda r: (counts[r], ROBOTS.index(r)))
+            robot = _depends_on(first, earlier) or min(OUR_ROBOTS, key=lambda r: (counts[r], OUR_ROBOTS.index(r)))
             counts[robot] += len(it.tasks) if isinstance(it, Wrapper) else 1
             out.append((robot, _assigned(it, robot)))
         elif who == "both":
-            out += [(r, _assigned(it, r)) for r in ROBOTS]
+            out += [(r, _assigned(it, r)) for r in OUR_ROBOTS]
         else:
             out.append((who, it))
     return Program(tuple(out))

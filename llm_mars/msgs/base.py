@@ -11,9 +11,7 @@ from typing import ClassVar
 
 from pydantic import BaseModel, ConfigDict
 
-from ..names import OUR_ROBOTS, ROBOTS  # noqa: F401 (re-exported: events name their robots)
-
-NS_PER_S = 1_000_000_000
+from ..names import NS_PER_S, OUR_ROBOTS, ROBOTS  # noqa: F401 (re-exported: events name their robots and times)
 
 
 class Event(BaseModel):

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..msgs.base import NS_PER_S
+from ..names import OPPONENTS
 from .queries import Query, QueryError, execute
 from .reading import SUGGESTIONS, read_question
 from .timeline import Timeline
@@ -43,7 +44,7 @@ def reply(question: str, tl: Timeline, robot: str | None = None, at_s: float | N
     if reading.query is None:
         return declined(reading.declined or "I could not read it", reading.normalized)
     q = reading.query
-    if robot is not None and q.subject not in ("opponents", "opponent_1", "opponent_2"):
+    if robot is not None and q.subject not in ("opponents",) + OPPONENTS:
         q = replace(q, subject=robot)
     if at_s is not None:
         q = replace(q, at_s=at_s)

@@ -25,13 +25,13 @@ from ..msgs.perception import CameraDetections
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from ..names import OPPONENTS
 from ..sim.field import LEGENDARY_RECIPE, load_field, other_team
 from ..sim.scoring import in_home_zone
 from . import conventions as cv
 from .facts import (COLORS, SCORE_KEYS, ActionRef, Failure, OpponentFacts, PlateCake, QAContext, RobotFacts,
                     TeamFacts)
 
-OPPONENTS: tuple[str, ...] = ("opponent_1", "opponent_2")
 MAX_FAILURES = 2  # failures written per robot (the latest)
 MAX_TREE_LEAVES = 12  # the compact tree stops after this many leaves
 MOVING_MPS = 0.05  # faster than this: the robot is driving

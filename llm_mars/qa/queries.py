@@ -20,10 +20,9 @@ import re
 from dataclasses import dataclass
 from typing import Callable
 
-from ..msgs.base import NS_PER_S, OUR_ROBOTS
+from ..names import NS_PER_S, OPPONENTS, OUR_ROBOTS
 from .timeline import Timeline, pose_at, running_action, tree_status
 
-OPPONENTS: tuple[str, ...] = ("opponent_1", "opponent_2")
 SUBJECTS: tuple[str, ...] = ("team",) + OUR_ROBOTS + ("opponents",) + OPPONENTS
 COLORS: tuple[str, ...] = ("brown", "yellow", "pink")
 SCORE_PARTS: tuple[str, ...] = ("cake_layers", "legendary", "cake_cherries", "basket", "end_zone", "funny_action",

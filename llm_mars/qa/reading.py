@@ -22,6 +22,7 @@ from pathlib import Path
 
 from ..llm.language import OTHER_SCRIPT, foreign_word
 from ..llm.normalize import Lexicon, correct_word, number_value, zipf_frequency
+from ..names import OPPONENTS, OUR_ROBOTS
 from .queries import Query
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "qa_lexicon.json"
@@ -250,8 +251,8 @@ _ROBOT_PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = (
 def subject_of(low: str) -> tuple[str, list[str]]:
     """The subject (the first robot named, else the opponents or the team) and every robot named."""
     named = [r for r, p in _ROBOT_PATTERNS if p.search(low)]
-    ours = [r for r in named if r in ("black_samurai", "orange_shogun")]
-    single_opp = [r for r in named if r in ("opponent_1", "opponent_2")]
+    ours = [r for r in named if r in OUR_ROBOTS]
+    single_opp = [r for r in named if r in OPPONENTS]
     if len(ours) == 1:
         return ours[0], named
     if len(ours) == 2:
@@ -332,10 +333,10 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
     if _has(low, r"\bcounter\b|\bcount(?:ed)? (?:right|correctly)\b"):
         return Query("yesno", "basket_counter", "team", at_s)
     if _has(low, r"\bclosest\b|\bnearest\b|\bhow close\b|\bin (?:the|its|our) way\b|\bblock\w*|\bget in the way\b"):
-        return Query("value", "closest_opponent", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+        return Query("value", "closest_opponent", subject if subject in OUR_ROBOTS else "team", at_s)
     if _has(low, r"\btasks?\b|\border(?:s|ed)?\b|\bcommand(?:s|ed)?\b|\binstructions?\b") and \
             _has(low, r"\bcomplet\w*|\bfinish\w*|\bdone\b|\bdid\b|\bhow many\b|\bcarr\w* out\b|\baccomplish\w*"):
-        return Query("value", "tasks_done", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+        return Query("value", "tasks_done", subject if subject in OUR_ROBOTS else "team", at_s)
     if _has(low, r"\b(?:did )?(?:anything|something|stuff) (?:go|went) wrong\b|\bany (?:problems?|issues?|trouble)\b|"
                  r"\bwhat went wrong\b") and not _has(low, r"\bwhy\b|\blast\b"):
         return Query("list", "failures", subject if subject != "opponents" else "team", at_s)
@@ -362,7 +363,7 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
         if _has(low, _WHEN + r"|\bhow long\b|\bduration\b|\bsecs?\b|\bseconds\b") and not _has(low, r"\bscore\b|\bpoints?\b|\bhome\b|\bzone\b|\bplate|\bcherr|\bcake|\bstack|\blayer|\bhold|\bcarr"):
             return Query("value", "match_end", "team", None)
     if _has(low, r"\btree\b|\bbt\b|\bstatus\b|\bbehaviou?r\b|\bstate of\b|\bmission\b|\bprogram\b"):
-        return Query("status", "tree", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+        return Query("status", "tree", subject if subject in OUR_ROBOTS else "team", at_s)
     if _has(low, r"\b(?:do|doing|does|did) next\b|\bnext (?:action|task|step|move|thing)\b|\bcomes? next\b|"
                  r"\bup next\b|\bafter (?:that|this|the current)\b|\bwhat(?: is|'s) next\b|\bplanned next\b"):
         return Query("next", "action", subject, at_s)
@@ -382,16 +383,16 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
         return Query("value", "plate_cake", "team", at_s, plate_n)
     if _has(low, r"\bhome\b|\bend zone\b|\bhome zone\b|\bbase\b|\bparked\b|\bparking\b|"
                  r"\b(?:get|got|make it|made it|come|came|go|went) back\b") and not _has(low, r"\bpoints?\b|\bscore\b|\bbonus\b"):
-        return Query("value", "home_at_end", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+        return Query("value", "home_at_end", subject if subject in OUR_ROBOTS else "team", at_s)
     scoreish = _has(low, r"\bpoint\w*|\bscor\w*|\btally\b|\bbonus\b|\bwhat did .* (?:earn|gain|get|bring)\w*\b.*\bus\b|"
                          r"\bearn\w*|\bworth\b")
     if scoreish:
-        if subject in ("opponents", "opponent_1", "opponent_2") and not _has(low, r"\bour\b|\bwe\b|\bus\b"):
+        if subject in ("opponents",) + OPPONENTS and not _has(low, r"\bour\b|\bwe\b|\bus\b"):
             return Query("value", "score", "opponents", at_s)
         for part, pattern in _PARTS:
             if pattern.search(low) and not (part == "cake_layers" and _has(low, r"\btotal\b|\boverall\b")):
                 return Query("value", "score_part", "team", at_s, part)
-        if subject in ("black_samurai", "orange_shogun"):
+        if subject in OUR_ROBOTS:
             return Query("value", "robot_points", subject, at_s)
         return Query("value", "score", "team", at_s)
     kind = _count_kind(low)
@@ -399,7 +400,7 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
         return None
     k, colour = kind
     if _has(low, r"\bwho\b.*\bmore\b|\bwhich (?:robot|one|bot)\b|\bmore\b.*\bor\b|\bcompare\b"):
-        return Query("compare", k, "team" if subject not in ("opponents", "opponent_1", "opponent_2") else "opponents", at_s, colour)
+        return Query("compare", k, "team" if subject not in ("opponents",) + OPPONENTS else "opponents", at_s, colour)
     if k == "collisions" and _has(low, r"\b(?:with )?what\b|\bwhat did\b.*\bhit\b|\bwhat .* into\b") and not _has(low, _COUNT):
         return Query("value", "collided_with", subject, at_s)
     if not _has(low, _COUNT) and _has(low, _YESNO):
@@ -407,7 +408,7 @@ def read_query(low: str, at_s: float | None, subject: str, named: list[str]) -> 
             return Query("yesno", k, subject, at_s, colour)
         return Query("yesno", k, subject, at_s)
     if k == "home":
-        return Query("value", "home_at_end", subject if subject in ("black_samurai", "orange_shogun") else "team", at_s)
+        return Query("value", "home_at_end", subject if subject in OUR_ROBOTS else "team", at_s)
     return Query("count", k, subject, at_s, colour)
 
 

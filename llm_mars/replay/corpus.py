@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from ..match import MatchSpec, play_to_log, shipped_strategy
+from ..names import OUR_ROBOTS
 from .golden import record_golden
 
 CONSUMERS = ("perception", "localization")
@@ -25,7 +26,7 @@ SHORT_TREE = """<root BTCPP_format="4">
 # (file name, spec, trees, note): a few seconds each keeps the corpus to a few MB (camera frames dominate).
 GOLDEN = (
     ("team_patrol_seed1.mcap", MatchSpec(seed=1, opponents="patrol", duration_s=6.0),
-     lambda: {r: shipped_strategy() for r in ("black_samurai", "orange_shogun")},
+     lambda: {r: shipped_strategy() for r in OUR_ROBOTS},
      "shipped two-robot strategy, patrol opponents, first 6 s"),
     ("goto_funny_seed2.mcap", MatchSpec(seed=2, opponents="none", end_when_done=True),
      lambda: {"black_samurai": SHORT_TREE},

@@ -12,7 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .world import OPPONENT_NAMES, RobotState
+from ..names import OPPONENTS
+from .world import RobotState
 
 if TYPE_CHECKING:
     from .simulation import Simulation
@@ -217,11 +218,11 @@ def make_opponents(mode: str, team: str, rng: np.random.Generator) -> list[Oppon
     if mode == "none":
         return []
     if mode == "static":
-        return [StaticOpponent(name, rng) for name in OPPONENT_NAMES]
+        return [StaticOpponent(name, rng) for name in OPPONENTS]
     them = "green" if team == "blue" else "blue"
     if mode == "patrol":
         routes = {"opponent_1": [(1.5, 2.25), (1.15, 1.9)], "opponent_2": [(1.5, 0.75), (1.15, 1.1)]}
-        return [PatrolOpponent(name, rng, _mirror(routes[name], them)) for name in OPPONENT_NAMES]
+        return [PatrolOpponent(name, rng, _mirror(routes[name], them)) for name in OPPONENTS]
     if mode == "contest":
         shared: set[str] = set()
         return [ContestOpponent("opponent_1", rng, shared),

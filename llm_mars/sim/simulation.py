@@ -18,13 +18,14 @@ from ..log.record import EventSink
 from ..msgs.foxglove import Timestamp
 from ..msgs.run import MatchEnded, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from ..names import OUR_ROBOTS
 from . import scoring
 from .config import STAGE_IDS, SimConfig
 from .field import Field, load_field, other_team
 from .mechanisms import ACTION_NAMES, ActionHandle, Mechanisms, UnknownActionError
 from .opponents import make_opponents
 from .sensors import LidarModel, WheelOdometryModel, camera_event, camera_shot, truth_event
-from .world import OUR_NAMES, build_world, integrate, layer_color, resolve_collisions
+from .world import build_world, integrate, layer_color, resolve_collisions
 
 
 CONTACT_MEMORY_NS = 500_000_000  # a contact seen again within this time is the same collision
@@ -65,7 +66,7 @@ class Simulation:
                                      self.score_estimate)
         self._actions: dict[str, ActionHandle] = {}
         self._odometry = {name: WheelOdometryModel(name, config.odometry, rng["odometry"],
-                                                   self._pose(name), 0) for name in OUR_NAMES}
+                                                   self._pose(name), 0) for name in OUR_ROBOTS}
         self._lidar = LidarModel(config.lidar, self.field, self.team, rng["lidar"])
         self._opponents = make_opponents(config.opponents, self.team, rng["opponents"])
         keep = int(config.lidar.scan_time_s * 1e9 / config.dt_ns) + 3
@@ -95,7 +96,7 @@ class Simulation:
 
     @property
     def our_robots(self) -> tuple[str, ...]:
-        return OUR_NAMES
+        return OUR_ROBOTS
 
     def _robot(self, robot: str):
         try:
@@ -291,7 +292,7 @@ class Simulation:
         elif kind == "lidar":
             others_all = [(n, (r.x_m, r.y_m, r.limits.radius_m)) for n, r in self.world.robots.items()]
             scans = []
-            for name in OUR_NAMES:
+            for name in OUR_ROBOTS:
                 hist = np.array(self._history[name], dtype=np.float64)
                 yaw = hist[:, 3]
                 if np.abs(np.diff(yaw)).max(initial=0.0) >= math.pi:  # np.unwrap changes nothing otherwise

@@ -11,11 +11,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..names import OPPONENTS, OUR_ROBOTS
 from .config import RobotLimits, SimConfig
 from .field import COLORS, Field, Team, other_team
 
-OUR_NAMES: tuple[str, ...] = ("black_samurai", "orange_shogun")
-OPPONENT_NAMES: tuple[str, ...] = ("opponent_1", "opponent_2")
 LAYER_RADIUS_M = 0.06
 
 
@@ -108,16 +107,16 @@ def build_world(config: SimConfig, field_: Field, spawn_opponents: bool) -> Worl
     team = config.team
     them = other_team(team)
     robots: dict[str, RobotState] = {}
-    names = OUR_NAMES + (OPPONENT_NAMES if spawn_opponents else ())
+    names = OUR_ROBOTS + (OPPONENTS if spawn_opponents else ())
     for name in names:
         spec = field_.raw["robots"][name]
-        robot_team: Team = team if name in OUR_NAMES else them
+        robot_team: Team = team if name in OUR_ROBOTS else them
         x, y = field_.plates[field_.plate_name(robot_team, int(spec["start_plate"]))]
         yaw = float(spec["start_yaw_rad"])
         # field.json writes start yaws for the default sides (ours blue, theirs green); mirror about x = 1
-        if robot_team != ("blue" if name in OUR_NAMES else "green"):
+        if robot_team != ("blue" if name in OUR_ROBOTS else "green"):
             yaw = math.atan2(math.sin(yaw), -math.cos(yaw))
-        limits = config.limits if name in OUR_NAMES else config.opponent_limits
+        limits = config.limits if name in OUR_ROBOTS else config.opponent_limits
         n = int(field_.robot["grippers"])
         robots[name] = RobotState(name, robot_team, limits, x, y, yaw, grippers=[GripperLoad() for _ in range(n)])
     stacks = {
