@@ -13,12 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-NUMBER_WORDS: dict[int, str] = {
-    0: "zero", 1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
-    9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 15: "fifteen", 20: "twenty", 30: "thirty",
-    40: "forty", 50: "fifty", 60: "sixty", 70: "seventy", 80: "eighty", 90: "ninety",
-}
-ORDINALS: dict[int, str] = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
+from ..text.words import NUMBER_WORDS, ORDINALS
 
 # Task phrasings: imperative verb phrases with slots. Key = task variant.
 TASK_TEMPLATES: dict[str, tuple[str, ...]] = {

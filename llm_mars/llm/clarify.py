@@ -20,7 +20,8 @@ from dataclasses import dataclass
 
 from wordfreq import zipf_frequency
 
-from .normalize import COMMON_ZIPF, normalize_command
+from ..text.words import COMMON_ZIPF
+from .normalize import normalize_command
 from .program import N_PLATES, N_STACKS, N_WAYPOINTS, tokenize_words
 
 _KEEP_GUESS = re.compile(r"^\s*(?:yes|y|yeah|yep|ok|okay|go on|go ahead|fine|whatever|never mind|nvm|skip)\s*[.!]*\s*$",

@@ -22,13 +22,14 @@ from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
 from ..sim.field import Team
+from ..text.language import not_english
+from ..text.words import zipf_frequency
 from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)
 from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_clauses, split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
-from .language import not_english
-from .normalize import Normalized, default_lexicon, normalize_command, zipf_frequency
+from .normalize import Normalized, default_lexicon, normalize_command
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
                       tokenize_words)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from ..dataset.paraphrase import NUMBER_WORDS, ORDINALS
+from ..text.words import NUMBER_WORDS, ORDINALS
 from .program import (COLORS, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS,
                       tokenize_words)
 

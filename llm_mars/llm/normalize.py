@@ -30,9 +30,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-from rapidfuzz.distance import OSA, Indel
-from rapidfuzz.process import extract
-
+from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value
 from .corrections import resolve_corrections
 from .edits import recorded
 from .places import resolve_places
@@ -40,15 +38,6 @@ from .references import resolve_references
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "lexicon.json"
 _WORD = re.compile(r"[^\W\d_]+")
-# Zipf frequency (log10 per billion words) from which a word is English as it stands: "wanna" 5.0, "icing"
-# 3.5, "goto" 3.1; typos sit below ("neer" 2.1, "legendry" 1.3, "smaurai" 0).
-COMMON_ZIPF = 3.0
-
-_UNITS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
-          "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
-          "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19}
-_TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70, "eighty": 80,
-         "ninety": 90}
 _ORDINAL = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5}
 # Nouns a number names ("plate four") and nouns it counts ("four cherries").
 _NAMED_BY = ("plate", "plates", "stack", "stacks", "waypoint", "wp", "number", "#")
@@ -58,8 +47,8 @@ _COUNTING = ("cherry", "cherries", "seconds", "second", "secs", "sec", "s", "poi
 _BEFORE_NUMBER = ("before", "by", "b4", "until", "under", "within", "wait", "for", "least", "most", "exactly",
                   "make it", "make that")
 _SCORE_VERBS = ("announce", "announces", "estimate", "declare", "say", "predict", "guess")
-_NUMBER_WORD = "|".join(sorted(list(_UNITS) + list(_TENS), key=len, reverse=True))
-_NUMBER = rf"(?:(?:{'|'.join(_TENS)})(?:[ -](?:{'|'.join(k for k in _UNITS if 0 < _UNITS[k] < 10)}))?|{_NUMBER_WORD})"
+_NUMBER_WORD = "|".join(sorted(list(UNITS) + list(TENS), key=len, reverse=True))
+_NUMBER = rf"(?:(?:{'|'.join(TENS)})(?:[ -](?:{'|'.join(k for k in UNITS if 0 < UNITS[k] < 10)}))?|{_NUMBER_WORD})"
 _LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
 
 
@@ -79,14 +68,6 @@ class Normalized:
     edits: tuple[Edit, ...] = ()
 
 
-@dataclass(frozen=True)
-class Lexicon:
-    aliases: tuple[tuple[str, str], ...]  # (phrase, replacement), longest phrase first
-    targets: tuple[str, ...]  # the words a misspelt word may become
-    known: frozenset[str]  # words never corrected (the targets, the keep list), beside common English
-    task_words: tuple[str, ...] = ()  # the command check's task words (generate.DOMAIN_WORDS) of 4+ letters
-
-
 def load_lexicon(path: Path = _DATA) -> Lexicon:
     """The lexicon file, and the task words of the command check (``generate.DOMAIN_WORDS``) as targets."""
     from .generate import DOMAIN_WORDS
@@ -101,7 +82,7 @@ def load_lexicon(path: Path = _DATA) -> Lexicon:
     # One-word aliases are targets too: "dispencer" -> "dispenser", which the next alias pass reads.
     one_word = {k.lower() for k in aliases if _WORD.fullmatch(k)}
     targets = sorted(set(DOMAIN_WORDS) | {w.lower() for w in data.get("words", [])} | one_word)
-    known = frozenset(targets) | frozenset(w.lower() for w in data.get("keep", [])) | frozenset(_UNITS) | frozenset(_TENS)
+    known = frozenset(targets) | frozenset(w.lower() for w in data.get("keep", [])) | frozenset(UNITS) | frozenset(TENS)
     ordered = tuple(sorted(((k.lower(), v) for k, v in aliases.items()), key=lambda kv: (-len(kv[0]), kv[0])))
     return Lexicon(ordered, tuple(targets), known, tuple(sorted(w for w in DOMAIN_WORDS if len(w) >= 4)))
 
@@ -128,53 +109,6 @@ def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str
     return text
 
 
-@lru_cache(maxsize=8192)
-def zipf_frequency(word: str, lang: str = "en") -> float:
-    """wordfreq's frequency of a word (log10 per billion words + 9), imported on first use: its tables
-    take a fifth of a second to load, and most texts have no word outside the lexicons."""
-    from wordfreq import zipf_frequency as zipf
-
-    return zipf(word, lang)
-
-
-# Before a number, a word is one of these, even when the typo made it English ("plat 3", "plage 2", "walt 5").
-_BEFORE_A_NUMBER = ("plate", "plates", "stack", "stacks", "waypoint", "wait", "announce", "estimate")
-# Three-letter typos of task words ("hme", "cae", "gra"), when no English word: corrected to task words only.
-RARE_ZIPF = 2.5
-
-
-def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | None:
-    """The lexicon word a misspelt word stands for, or None (known, too short, none close, or a tie).
-    ``before_number``: the word stands before a number, where only the words that name one are candidates."""
-    low = word.lower()
-    if before_number and low not in _BEFORE_A_NUMBER and len(low) >= 3:
-        found = extract(low, _BEFORE_A_NUMBER, scorer=OSA.distance, score_cutoff=1, limit=None)
-        found = [w for w, _, _ in found if w[0] == low[0]]
-        if len(found) == 1:
-            return found[0]
-    if low in lex.known or len(low) < 3:
-        return None
-    if len(low) == 3:
-        targets: tuple[str, ...] | list[str] = lex.task_words
-        limit, common = 1, RARE_ZIPF
-    else:
-        targets, limit, common = lex.targets, (1 if len(low) <= 5 else 2), COMMON_ZIPF
-    found = extract(low, targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
-    # A typo rarely hits the first letter (or it swaps the first two): "your" is not "four", nor "wear"
-    # "near". Two candidates equally close: the word is left as it is.
-    found = [(w, d) for w, d, _ in found if w[0] == low[0] or (w[:2] == low[1::-1])]
-    # An English word is no typo ("your", "hat"): asked last, as the frequency table is slow to load.
-    if not found or zipf_frequency(low, "en") >= common:
-        return None
-    best = min(d for _, d in found)
-    winners = sorted({w for w, d in found if d == best})
-    if len(winners) > 1:
-        # A letter dropped or doubled is a likelier typo than one replaced: "stak" is "stack", not "stay".
-        indel = {w: Indel.distance(low, w) for w in winners}
-        winners = [w for w in winners if indel[w] == min(indel.values())]
-    return winners[0] if len(winners) == 1 else None
-
-
 def _correct_spelling(text: str, lex: Lexicon, edits: list[Edit]) -> str:
     def sub(m: re.Match[str]) -> str:
         fixed = correct_word(m.group(0), lex, before_number=bool(re.match(r"\s*#?\s*\d", text[m.end():])))
@@ -184,16 +118,6 @@ def _correct_spelling(text: str, lex: Lexicon, edits: list[Edit]) -> str:
         return fixed
 
     return _WORD.sub(sub, text)
-
-
-def number_value(words: str) -> int | None:
-    """"four" -> 4, "forty two"/"forty-two" -> 42; None for anything else."""
-    parts = re.split(r"[ -]+", words.strip().lower())
-    if len(parts) == 1:
-        return _UNITS.get(parts[0], _TENS.get(parts[0]))
-    if len(parts) == 2 and parts[0] in _TENS and 0 < _UNITS.get(parts[1], 0) < 10:
-        return _TENS[parts[0]] + _UNITS[parts[1]]
-    return None
 
 
 _NUMBER_RE = re.compile(_NUMBER, re.I)

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from ..llm.language import OTHER_SCRIPT, foreign_word
-from ..llm.normalize import Lexicon, correct_word, number_value, zipf_frequency
 from ..names import OPPONENTS, OUR_ROBOTS
+from ..text.language import OTHER_SCRIPT, foreign_word
+from ..text.words import Lexicon, correct_word, number_value, zipf_frequency
 from .queries import Query
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "qa_lexicon.json"

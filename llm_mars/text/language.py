@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from typing import Iterable
 
-from .normalize import zipf_frequency
+from .words import zipf_frequency
 
 OTHER_LANGUAGES: tuple[str, ...] = ("fr", "es", "de", "it", "pt", "nl")
 FOREIGN_MARGIN_ZIPF = 1.5  # how much more frequent elsewhere (log10) makes a word foreign

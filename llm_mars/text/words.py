@@ -1,0 +1,98 @@
+"""An operator's words, as both readers of text need them: the command normaliser (llm/normalize.py)
+and the question reader (qa/reading.py).
+
+Word frequencies (wordfreq), spelling correction against a lexicon (edit distances, rapidfuzz), number
+words and their values. Pure functions of their arguments; no data files are read here (each reader
+loads its own lexicon).
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+from rapidfuzz.distance import OSA, Indel
+from rapidfuzz.process import extract
+
+# Zipf frequency (log10 per billion words) from which a word is English as it stands: "wanna" 5.0, "icing"
+# 3.5, "goto" 3.1; typos sit below ("neer" 2.1, "legendry" 1.3, "smaurai" 0).
+COMMON_ZIPF = 3.0
+
+UNITS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+         "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
+         "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19}
+TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70, "eighty": 80,
+        "ninety": 90}
+# The number words the training data's paraphrases write ("plate four", "forty points") and the ordinals
+# ("our second plate"); the command grammar accepts them where the program has a number.
+NUMBER_WORDS: dict[int, str] = {
+    0: "zero", 1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
+    9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 15: "fifteen", 20: "twenty", 30: "thirty",
+    40: "forty", 50: "fifty", 60: "sixty", 70: "seventy", 80: "eighty", 90: "ninety",
+}
+ORDINALS: dict[int, str] = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
+
+
+@dataclass(frozen=True)
+class Lexicon:
+    aliases: tuple[tuple[str, str], ...]  # (phrase, replacement), longest phrase first
+    targets: tuple[str, ...]  # the words a misspelt word may become
+    known: frozenset[str]  # words never corrected (the targets, the keep list), beside common English
+    task_words: tuple[str, ...] = ()  # the command check's task words (generate.DOMAIN_WORDS) of 4+ letters
+
+
+@lru_cache(maxsize=8192)
+def zipf_frequency(word: str, lang: str = "en") -> float:
+    """wordfreq's frequency of a word (log10 per billion words + 9), imported on first use: its tables
+    take a fifth of a second to load, and most texts have no word outside the lexicons."""
+    from wordfreq import zipf_frequency as zipf
+
+    return zipf(word, lang)
+
+
+# Before a number, a word is one of these, even when the typo made it English ("plat 3", "plage 2", "walt 5").
+_BEFORE_A_NUMBER = ("plate", "plates", "stack", "stacks", "waypoint", "wait", "announce", "estimate")
+# Three-letter typos of task words ("hme", "cae", "gra"), when no English word: corrected to task words only.
+RARE_ZIPF = 2.5
+
+
+def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | None:
+    """The lexicon word a misspelt word stands for, or None (known, too short, none close, or a tie).
+    ``before_number``: the word stands before a number, where only the words that name one are candidates."""
+    low = word.lower()
+    if before_number and low not in _BEFORE_A_NUMBER and len(low) >= 3:
+        found = extract(low, _BEFORE_A_NUMBER, scorer=OSA.distance, score_cutoff=1, limit=None)
+        found = [w for w, _, _ in found if w[0] == low[0]]
+        if len(found) == 1:
+            return found[0]
+    if low in lex.known or len(low) < 3:
+        return None
+    if len(low) == 3:
+        targets: tuple[str, ...] | list[str] = lex.task_words
+        limit, common = 1, RARE_ZIPF
+    else:
+        targets, limit, common = lex.targets, (1 if len(low) <= 5 else 2), COMMON_ZIPF
+    found = extract(low, targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
+    # A typo rarely hits the first letter (or it swaps the first two): "your" is not "four", nor "wear"
+    # "near". Two candidates equally close: the word is left as it is.
+    found = [(w, d) for w, d, _ in found if w[0] == low[0] or (w[:2] == low[1::-1])]
+    # An English word is no typo ("your", "hat"): asked last, as the frequency table is slow to load.
+    if not found or zipf_frequency(low, "en") >= common:
+        return None
+    best = min(d for _, d in found)
+    winners = sorted({w for w, d in found if d == best})
+    if len(winners) > 1:
+        # A letter dropped or doubled is a likelier typo than one replaced: "stak" is "stack", not "stay".
+        indel = {w: Indel.distance(low, w) for w in winners}
+        winners = [w for w in winners if indel[w] == min(indel.values())]
+    return winners[0] if len(winners) == 1 else None
+
+
+def number_value(words: str) -> int | None:
+    """"four" -> 4, "forty two"/"forty-two" -> 42; None for anything else."""
+    parts = re.split(r"[ -]+", words.strip().lower())
+    if len(parts) == 1:
+        return UNITS.get(parts[0], TENS.get(parts[0]))
+    if len(parts) == 2 and parts[0] in TENS and 0 < UNITS.get(parts[1], 0) < 10:
+        return TENS[parts[0]] + UNITS[parts[1]]
+    return None
