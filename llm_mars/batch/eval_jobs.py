@@ -1,8 +1,9 @@
-"""Picklable tree sources and simulators for ``evaluate(..., backend=...)``.
+"""The evaluation's tree sources and simulators, picklable for ``evaluate(..., backend=...)``.
 
-``eval.simulate.match_simulator`` returns a closure: right for one process, but it
-cannot be sent to a worker. These are the picklable tree source and simulator: a task carries only the model's
-paths, and each worker loads the model once (``batch.worker.worker_cache``).
+``match_simulator`` plays a benchmark item's trees in a real match, into its log; it returns a closure:
+right for one process, but it cannot be sent to a worker. ``ModelTrees`` and ``MatchSimulate`` are the
+picklable tree source and simulator: a task carries only the model's paths, and each worker loads the
+model once (``batch.worker.worker_cache``).
 The trees, the provenance recorded in TreeGenerated and the match are the same
 as the closures give, so a parallel evaluation logs what a serial one logs.
 """
@@ -10,14 +11,42 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Mapping
 
 from ..eval.bench_format import BenchItem
 from .worker import worker_cache
 
+if TYPE_CHECKING:
+    from ..match import MatchSpec
+
 # (model key, command, team) -> the Generation last made for it in this process: generation and match
 # of an item run in the same task, hence the same process, so the match can record its provenance.
 _LAST: dict[tuple[Any, str, str], Any] = {}
+
+
+def spec_for(item: BenchItem, until_done: bool = False) -> MatchSpec:
+    """The MatchSpec of a benchmark item (its seed, team, opponents and the cakes its setup places)."""
+    from ..match import MatchSpec
+
+    cakes = dict(item.setup.opponent_cakes) if item.setup is not None else {}
+    own = dict(item.setup.own_cakes) if item.setup is not None else {}
+    return MatchSpec(seed=item.seed, team=item.team, opponents=item.opponents,
+                     opponent_cakes={k: tuple(v) for k, v in cakes.items()},
+                     own_cakes={k: tuple(v) for k, v in own.items()}, end_when_done=until_done)
+
+
+def match_simulator(provenance: Callable[[BenchItem], dict[str, Any]] | None = None, until_done: bool = False):
+    """A Simulate callable; ``provenance(item)`` gives run_match's model keyword arguments (or none)."""
+
+    def simulate(item: BenchItem, trees: Mapping[str, str], log_path: Path) -> None:
+        from ..match import play_to_log
+
+        extra = provenance(item) if provenance is not None else {}
+        play_to_log(spec_for(item, until_done), dict(trees), out=log_path, command=item.command,
+                    benchmark_item=item.model_dump(mode="json"), **extra)
+        return None  # the runner reads the log back: what is graded is what was recorded
+
+    return simulate
 
 
 @dataclass(frozen=True)
@@ -69,13 +98,11 @@ class ModelTrees:
 
 @dataclass(frozen=True)
 class MatchSimulate:
-    """simulate(item, trees, log_path): the real match (eval.simulate), provenance from ``trees_from``."""
+    """simulate(item, trees, log_path): the real match (``match_simulator``), provenance from ``trees_from``."""
 
     trees_from: ModelTrees | None = None
     until_done: bool = False  # without opponents, end once the trees are done (default: the full 100 s)
 
     def __call__(self, item: BenchItem, trees: Mapping[str, str], log_path: Path) -> None:
-        from ..eval.simulate import match_simulator
-
         provenance = self.trees_from.provenance if self.trees_from is not None else None
         return match_simulator(provenance, self.until_done)(item, trees, log_path)

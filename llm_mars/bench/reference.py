@@ -32,5 +32,5 @@ def run(quick: bool = False) -> dict[str, Any]:
         "precision_pct": summary["precision"]["pct"],
         "failed_tasks": failed,
         "goal_pct": 100.0,
-        "config": {"items": ids, "simulator": "real (eval.simulate), 100 s matches"},
+        "config": {"items": ids, "simulator": "real (batch.eval_jobs.match_simulator), 100 s matches"},
     }

@@ -8,12 +8,9 @@ from __future__ import annotations
 
 import re
 
-# ElementChanged.change values.
-TAKEN: frozenset[str] = frozenset({"taken"})  # a robot picked the element up (layer from a stack/plate, cherry)
-PLACED: frozenset[str] = frozenset({"placed"})  # a layer put down (on a plate: part of a cake there)
-DROPPED: frozenset[str] = frozenset({"dropped"})  # lost on the field: no longer held, counts nowhere
-IN_BASKET: frozenset[str] = frozenset({"in_basket"})  # a cherry put into a basket
-ON_CAKE: frozenset[str] = frozenset({"on_cake"})  # a cherry put on top of a cake
+# ElementChanged.change values and the colour in a layer's id: defined with the event (msgs/world.py),
+# where the QA context's conventions take them too.
+from ..msgs.world import DROPPED, IN_BASKET, ON_CAKE, PLACED, TAKEN, layer_color  # noqa: F401
 
 # ActionOutcome.action for the task types graded from action outcomes.
 ACTION_FUNNY = "funny_action"
@@ -29,15 +26,6 @@ CHERRY_ON_CAKE_RADIUS_M = 0.08
 
 # Layers of a cake are reported bottom first: placement events of one cake are in
 # record order bottom -> top (events of equal t_ns keep their write order in the log).
-
-_LAYER_COLOR_RE = re.compile(r"^layer_(brown|yellow|pink)(?:_|$)")
-
-
-def layer_color(element_id: str) -> str | None:
-    """A layer's colour from its id (``layer_brown_1_2`` -> brown), None when the id does not say."""
-    m = _LAYER_COLOR_RE.match(element_id)
-    return m.group(1) if m else None
-
 
 _LAYER_STACK_RE = re.compile(r"^layer_(brown|yellow|pink)_(\d+)(?:_|$)")
 _CHERRY_SUPPORT_RE = re.compile(r"^cherry_(blue|green|south|north)(?:_|$)")

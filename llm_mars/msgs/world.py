@@ -1,9 +1,25 @@
 """What happened in the world: game elements, actions, collisions."""
 from __future__ import annotations
 
+import re
 from typing import Any, Literal
 
 from .base import SimEvent
+
+# ElementChanged.change values, as the readers of a log (graders, the QA context) test them.
+TAKEN: frozenset[str] = frozenset({"taken"})  # a robot picked the element up (layer from a stack/plate, cherry)
+PLACED: frozenset[str] = frozenset({"placed"})  # a layer put down (on a plate: part of a cake there)
+DROPPED: frozenset[str] = frozenset({"dropped"})  # lost on the field: no longer held, counts nowhere
+IN_BASKET: frozenset[str] = frozenset({"in_basket"})  # a cherry put into a basket
+ON_CAKE: frozenset[str] = frozenset({"on_cake"})  # a cherry put on top of a cake
+
+_LAYER_COLOR_RE = re.compile(r"^layer_(brown|yellow|pink)(?:_|$)")
+
+
+def layer_color(element_id: str) -> str | None:
+    """A layer's colour from its id (``layer_brown_1_2`` -> brown), None when the id does not say."""
+    m = _LAYER_COLOR_RE.match(element_id)
+    return m.group(1) if m else None
 
 
 class ElementChanged(SimEvent):

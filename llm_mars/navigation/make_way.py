@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 
 from ..log.record import EventSink
 from ..msgs.world import ActionOutcome
+from .home import HOME_SPOT_SPACING_M, home_spots
 
 if TYPE_CHECKING:
     from ..bt.robot_context import SimRobotContext
@@ -126,14 +127,10 @@ class MakeWay:
     def _walls_in(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
         """The goal is the end zone's corner spot and this robot stands in the zone's open side: the borders
         close the corner's other sides, so the robot's inflated body leaves no way in."""
-        from ..bt.actions import home_spots
-
         corner = home_spots(ctx.field, ctx.team)[0]
         return _dist((corner[1], corner[2]), goal) <= 0.01 and _dist(at, goal) < self.config.corner_way_m
 
     def _parked_beside(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
-        from ..bt.actions import home_spots
-
         spots = [(x, y) for _, x, y in home_spots(ctx.field, ctx.team)]
         near = [i for i, p in enumerate(spots) if _dist(p, at) <= 0.05]
         aimed = [i for i, p in enumerate(spots) if _dist(p, goal) <= 0.01]
@@ -169,8 +166,6 @@ class MakeWay:
 
     def _corner_for(self, ctx: SimRobotContext, at: Point, goal: Point) -> Point | None:
         """The end zone's corner spot, when the teammate's goal is it and this robot stands in the zone."""
-        from ..bt.actions import home_spots
-
         _, cx, cy = home_spots(ctx.field, ctx.team)[0]
         hx, hy = ctx.field.position("home", ctx.team)
         half = float(ctx.field.raw["plate_size_m"]) / 2
@@ -244,8 +239,6 @@ class MakeWay:
     def _home_spot(self, ctx: SimRobotContext, origin: Point, teammate: Point) -> Point | None:
         """When ``origin`` is in the robot's home zone: the zone's parking spot that fits beside the teammate
         standing there (the end zone counts only with both robots in), else None."""
-        from ..bt.actions import HOME_SPOT_SPACING_M, home_spots
-
         hx, hy = ctx.field.position("home", ctx.team)
         half = float(ctx.field.raw["plate_size_m"]) / 2
         if abs(origin[0] - hx) > half or abs(origin[1] - hy) > half:

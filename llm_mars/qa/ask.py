@@ -21,7 +21,6 @@ from pathlib import Path
 from dataclasses import dataclass, replace
 from typing import Callable
 
-from ..llm import default_model_available, default_model_dir
 from ..log.errors import NotALogError
 from ..log.reader import LogReader
 from ..log.record import Record
@@ -88,6 +87,9 @@ def default_answerer() -> QueryAnswerer:
     ``llm-mars ask`` answers in well under a second), else on torch with the whole model."""
     global _DEFAULT_ANSWERER
     if _DEFAULT_ANSWERER is None:
+        # The model is a runtime choice of the answerer, not a dependency of qa: imported on first use.
+        from ..llm import default_model_available, default_model_dir
+
         try:
             if not default_model_available():
                 # No shipped weights: say so without importing torch and transformers (~5 s per `ask`).

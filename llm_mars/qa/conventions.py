@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import re
 
-from ..eval.conventions import DROPPED, IN_BASKET, ON_CAKE, PLACED, TAKEN, layer_color
+from ..msgs.world import DROPPED, IN_BASKET, ON_CAKE, PLACED, TAKEN, layer_color
 
 __all__ = [
     "DROPPED", "IN_BASKET", "ON_CAKE", "PLACED", "TAKEN", "layer_color", "ACTION_FUNNY", "ACTION_ANNOUNCE",
