@@ -76,7 +76,8 @@ def run(quick: bool = False) -> dict[str, Any]:
     t_ours_mix = _time(lambda: holder.__setitem__("mix", ours_write(events)))
     t_raw_mix = _time(lambda: holder.__setitem__("rawmix", raw_write(payloads)))
 
-    import tempfile, os
+    import os
+    import tempfile
 
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "mix.mcap")

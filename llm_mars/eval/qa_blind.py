@@ -159,7 +159,10 @@ def write_blind_report(result: dict[str, Any], out_dir: str | Path, test_set: bo
     summary = {k: v for k, v in result.items() if k != "wrong"}
     summary.update(source=source, test_set=test_set, wrong=len(result["wrong"]))
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    pct = (lambda v: "n/a" if v is None else f"{100 * v:.1f}%")
+
+    def pct(v: float | None) -> str:
+        return "n/a" if v is None else f"{100 * v:.1f}%"
+
     lines = [f"# QA on blind-written questions ({source}{', test set' if test_set else ', development set'})", "",
              f"{result['questions']} questions x {len(result['logs'])} matches; answerable graded: {result['graded']}. "
              f"Made by `llm-mars eval --qa --bench llm_mars/data/bench/{source}{' --test-set' if test_set else ''}`.", "",

@@ -16,7 +16,7 @@ import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
@@ -34,6 +34,9 @@ from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
                       tokenize_words)
 from .recipes import apply_recipes, cut_recipes
+
+if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_model)
+    import torch
 
 MAX_COMMAND_CHARS = 4000
 # A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.

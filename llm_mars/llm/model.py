@@ -9,7 +9,6 @@ Loss is on what follows <out> / <ans> only.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # transformers (and torch) load only to build a model: the prompt builders need neither

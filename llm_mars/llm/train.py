@@ -113,9 +113,9 @@ def collate(batch: Sequence[Example], pad_id: int, max_len: int) -> dict[str, to
     ids = torch.full((len(seqs), n), pad_id, dtype=torch.long)  # (B, T)
     lab = torch.full((len(seqs), n), IGNORE_INDEX, dtype=torch.long)
     mask = torch.zeros((len(seqs), n), dtype=torch.long)
-    for i, (s, l) in enumerate(zip(seqs, labels)):
+    for i, (s, y) in enumerate(zip(seqs, labels)):
         ids[i, : len(s)] = torch.tensor(s)
-        lab[i, : len(l)] = torch.tensor(l)
+        lab[i, : len(y)] = torch.tensor(y)
         mask[i, : len(s)] = 1
     return {"input_ids": ids, "attention_mask": mask, "labels": lab}
 

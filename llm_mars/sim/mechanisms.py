@@ -127,7 +127,7 @@ class Mechanisms:
         def check() -> str | None:
             if any(col not in LEGENDARY_RECIPE for col in colours) or not 1 <= len(colours) <= 3:
                 return f"unknown recipe {recipe!r}"
-            held = [layer_color(l) for g in robot.grippers for l in g.layers]
+            held = [layer_color(layer) for g in robot.grippers for layer in g.layers]
             if not held:
                 return "no layers held"
             missing = [col for col in dict.fromkeys(colours) if held.count(col) < colours.count(col)]
@@ -140,13 +140,14 @@ class Mechanisms:
             if self._slips(c.p_restack_jam):
                 return False, "the sorter jammed"
             order = tuple(dict.fromkeys(colours + LEGENDARY_RECIPE))
-            by_color = {col: [l for g in robot.grippers for l in g.layers if layer_color(l) == col] for col in order}
+            by_color = {col: [layer for g in robot.grippers for layer in g.layers if layer_color(layer) == col]
+                        for col in order}
             cherries = [g.cherry for g in robot.grippers if g.cherry is not None]
             n = min(len(by_color[col]) // colours.count(col) for col in set(colours))
             loads = []
             for _ in range(n):
                 loads.append([by_color[col].pop(0) for col in colours])
-            rest = [l for col in order for l in by_color[col]]
+            rest = [layer for col in order for layer in by_color[col]]
             per = int(self.world.field.robot["layers_per_gripper"])
             loads += [rest[i:i + per] for i in range(0, len(rest), per)]
             for i, g in enumerate(robot.grippers):
@@ -165,7 +166,7 @@ class Mechanisms:
         want = tuple(recipe.split(";")) if recipe else ()
 
         def fits(g: GripperLoad) -> bool:
-            return bool(g.layers) and tuple(layer_color(l) for l in g.layers[:len(want)]) == want
+            return bool(g.layers) and tuple(layer_color(layer) for layer in g.layers[:len(want)]) == want
 
         def check() -> str | None:
             if absolute not in self.world.field.plates:
@@ -189,7 +190,7 @@ class Mechanisms:
                 return False, "the cake slipped in the gripper"
             f = self.world.field
             g = max((g for g in robot.grippers if g.layers and (not want or fits(g))),
-                    key=lambda g: cake_points(f, [layer_color(l) for l in g.layers], g.cherry is not None))
+                    key=lambda g: cake_points(f, [layer_color(layer) for layer in g.layers], g.cherry is not None))
             x, y = self._free_slot(absolute)
             cake = Cake(self.world.new_cake_id(), g.layers, g.cherry, x, y, absolute)
             self.world.cakes.append(cake)

@@ -188,7 +188,7 @@ def camera_scene(world: World) -> CameraScene:
     robots = tuple(SceneRobot(int(markers[r.name]["marker_id"]), r.x_m, r.y_m, r.yaw_rad)
                    for r in sorted(world.robots.values(), key=lambda r: r.name))
     cakes = [SceneCake(float(world.field.stacks[s]["xy"][0]), float(world.field.stacks[s]["xy"][1]),
-                       tuple(layer_color(l) for l in layers))
+                       tuple(layer_color(layer) for layer in layers))
              for s, layers in world.stacks.items() if layers]
     cakes += [SceneCake(k.x_m, k.y_m, tuple(k.colors), k.cherry is not None) for k in world.cakes if k.layers]
     return CameraScene(robots, tuple(cakes))

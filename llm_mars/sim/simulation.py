@@ -118,7 +118,7 @@ class Simulation:
 
     def held_layers(self, robot: str) -> list[list[str]]:
         """Colours per gripper, bottom -> top."""
-        return [[layer_color(l) for l in g.layers] for g in self._robot(robot).grippers]
+        return [[layer_color(layer) for layer in g.layers] for g in self._robot(robot).grippers]
 
     def held_cherries(self, robot: str) -> int:
         return len(self._robot(robot).cherries)

@@ -44,7 +44,7 @@ class Cake:
 
     @property
     def colors(self) -> list[str]:
-        return [layer_color(l) for l in self.layers]
+        return [layer_color(layer) for layer in self.layers]
 
 
 @dataclass

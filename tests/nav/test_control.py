@@ -51,7 +51,10 @@ def test_heading_loop_turns_the_short_way_and_is_rate_limited() -> None:
 def test_speed_toward_a_robot_drops_with_clearance_and_stops_at_3_5cm() -> None:
     v = np.array([0.8, 0.0])
     other = (1.0, 0.0, 0.15)
-    gap = lambda g: np.array([1.0 - 0.3 - g, 0.0])  # our position for a given clearance
+
+    def gap(g: float) -> np.ndarray:  # our position for a given clearance
+        return np.array([1.0 - 0.3 - g, 0.0])
+
     assert limit_near_robots(v, gap(0.6), [other], CFG).tolist() == pytest.approx([0.8, 0.0])
     half = limit_near_robots(v, gap(0.2675), [other], CFG)  # half way from 0.5 to 0.035
     assert half[0] == pytest.approx(0.4)
