@@ -42,6 +42,20 @@ def _check_model_folders(args: argparse.Namespace) -> None:
             raise UserError(f"{option} {value}: not a {what} folder ({marker} missing)")
 
 
+def _check_out_file(option: str, value: str | None, example: str) -> None:
+    """An option naming a file to write: a folder (or a file where its folder should be) is told at once,
+    before a match or a model runs for nothing."""
+    if value is None:
+        return
+    path = Path(value)
+    if path.is_dir():
+        raise UserError(f"{option} {value}: is a folder; give the path of the file to write "
+                        f"(e.g. {path / example})")
+    parent = next((p for p in path.parents if p.exists()), None)
+    if parent is not None and not parent.is_dir():
+        raise UserError(f"{option} {value}: {parent} is a file, not a folder")
+
+
 def _print_json(obj: Any) -> None:
     print(json.dumps(obj, indent=2, sort_keys=True, default=str))
 
@@ -134,6 +148,7 @@ def cmd_schemas_export(args: argparse.Namespace) -> int:
 def cmd_match(args: argparse.Namespace) -> int:
     from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy, tree_id_warnings
 
+    _check_out_file("--out", args.out, "match.mcap")  # a folder is no log path: say so before the match runs
     spec = MatchSpec(seed=args.seed, team=args.team, opponents=args.opponents, end_when_done=args.until_done)
     kwargs: dict[str, Any] = {}
     if args.tree and args.operator_command is not None:
@@ -324,6 +339,7 @@ def _replay_many(args: argparse.Namespace, names: list[str], replay_adapters_man
 
 def _replay_one(args: argparse.Namespace, names: list[str]) -> int:
     log = args.log[0]
+    _check_out_file("--out", args.out, "replayed.mcap")
     if args.bt_adapter or args.qa_adapter:
         from .replay.adapters import replay_with_adapters
 
@@ -543,11 +559,26 @@ def cmd_train(args: argparse.Namespace) -> int:
     else:
         base = args.base_model or "out/model/base"
         if not Path(base, "config.json").is_file():
-            raise UserError(f"no base model at {base}: run `llm-mars train base` first or give --base-model")
+            raise UserError(_no_base_message(base, args.stage))
         fn = train.train_bt if args.stage == "bt" else train.train_qa
         info = fn(base, out, max_minutes=minutes or 5.0, seed=args.seed)
     _print_json(info)
     return 0
+
+
+def _no_base_message(base: str, stage: str) -> str:
+    """What to do without a base model to train an adapter on: the shipped one, where installed, or train one."""
+    from .llm import default_model_available, default_model_dir
+
+    if default_model_available():
+        shipped = default_model_dir() / "base"
+        try:
+            shipped = shipped.relative_to(Path.cwd())
+        except ValueError:
+            pass
+        return (f"no base model at {base}: the shipped base is {shipped} (`llm-mars train {stage} --base-model "
+                f"{shipped}`), or run `llm-mars train base` to train one there")
+    return f"no base model at {base}: run `llm-mars train base` to train one there, or give --base-model FOLDER"
 
 
 # -- bench ----------------------------------------------------------------------------------------
@@ -555,16 +586,20 @@ BENCHES = ("log", "sim", "bt", "loc", "nav", "matches", "llm", "replay", "sql", 
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import failed_benches, run_benches
+    from .bench import failed_benches, run_benches, summary_text
 
+    _check_out_file("--output", args.output, "bench.json")
     names = list(BENCHES) if args.name == "all" else [args.name]
     results = run_benches(names, quick=args.quick)
     text = json.dumps(results, indent=2, sort_keys=True)
     if args.output:
         Path(args.output).parent.mkdir(parents=True, exist_ok=True)
         Path(args.output).write_text(text + "\n")
-    if args.json or not args.output:
+    if args.json:
         print(text)
+    else:  # to read: the figures as lines (--json prints them whole, -o writes them whole)
+        print(summary_text(results))
+        print(f"figures as JSON: {args.output}" if args.output else "(--json prints the figures as JSON)")
     failed = failed_benches(results)
     if failed:  # the figures that ran are printed; the run still says it did not all work
         print(f"benches failed: {', '.join(failed)}", file=sys.stderr)
@@ -588,7 +623,8 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--seed", type=int, default=0)
     m.add_argument("--opponents", default="patrol", choices=["none", "static", "patrol", "contest"])
     m.add_argument("--team", default="blue", choices=["blue", "green"])
-    m.add_argument("--out", default=None, help="log path (default logs/<run id>.mcap)")
+    m.add_argument("--out", default=None, metavar="FILE.mcap",
+                   help="the log file to write (a file path, not a folder; default logs/<run id>.mcap)")
     m.add_argument("--tree", action="append", default=[], metavar="ROBOT=XML", help="a robot's tree file")
     m.add_argument("--command", dest="operator_command", default=None, help="an operator command for the model")
     m.add_argument("--base-model", default=None)
@@ -719,22 +755,23 @@ def build_parser() -> argparse.ArgumentParser:
     t = sub.add_parser("train", help="make the dataset, train the base model and the adapters")
     t.add_argument("stage", choices=["dataset", "base", "bt", "qa"])
     t.add_argument("--out", default=None)
-    t.add_argument("--minutes", type=float, default=None)
+    t.add_argument("--minutes", type=float, default=None,
+                   help="time budget (default: base 30, bt and qa 5); the progress bar's ETA follows it")
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--base-model", default=None, help="base model folder for bt/qa (default out/model/base)")
     t.set_defaults(func=cmd_train)
 
-    b = sub.add_parser("bench", help="benchmarks, written as JSON")
+    b = sub.add_parser("bench", help="benchmarks: each figure beside its peer (a summary; --json for JSON)")
     b.add_argument("name", choices=[*BENCHES, "all"])
-    b.add_argument("--json", action="store_true")
-    b.add_argument("-o", "--output", default=None)
+    b.add_argument("--json", action="store_true", help="print the figures as JSON instead of the summary")
+    b.add_argument("-o", "--output", default=None, metavar="FILE.json", help="also write the figures as JSON")
     b.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
     b.set_defaults(func=cmd_bench)
 
     sc = sub.add_parser("schemas", help="JSON Schemas of the event models")
     ssub = sc.add_subparsers(dest="schemas_command", required=True, metavar="ACTION")
-    se = ssub.add_parser("export")
-    se.add_argument("--out", default="schemas")
+    se = ssub.add_parser("export", help="write one JSON Schema file per event model")
+    se.add_argument("--out", default="schemas", metavar="DIR", help="folder to write them to (default schemas/)")
     se.set_defaults(func=cmd_schemas_export)
     return p
 

@@ -96,3 +96,49 @@ def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
 def failed_benches(results: dict[str, Any]) -> list[str]:
     """Names of the benches of a ``run_benches`` result that failed."""
     return [name for name, r in results.items() if isinstance(r, dict) and r.get("status") == "failed"]
+
+
+def summary_text(results: dict[str, Any], width: int = 110) -> str:
+    """A ``run_benches`` result as text to read: one line per figure (nested keys joined by dots), each
+    bench under its name, the machine last. ``--json`` prints the figures whole."""
+    lines: list[str] = []
+    for name, figures in results.items():
+        if name == "machine":
+            continue
+        lines.append(name)
+        rows = list(_flatten(figures)) if isinstance(figures, dict) else [("", _cell(figures))]
+        key_width = min(max((len(k) for k, _ in rows), default=0), 48)
+        for key, value in rows:
+            line = f"  {key.ljust(key_width)}  {value}"
+            lines.append(line if len(line) <= width else line[: width - 3] + "...")
+    m = results.get("machine", {})
+    speed = "; ".join(f"speed {when.split('_')[1]}: " + ", ".join(f"{k.removesuffix('_ms')} {v} ms"
+                                                                 for k, v in m[when].items())
+                      for when in ("speed_before", "speed_after") if isinstance(m.get(when), dict))
+    lines.append(f"machine: {m.get('cpus')} CPUs, {m.get('processor')}, python {m.get('python')}"
+                 + (f"; {speed}" if speed else ""))
+    return "\n".join(lines)
+
+
+def _flatten(d: dict[str, Any], prefix: str = "", depth: int = 0) -> Iterator[tuple[str, str]]:
+    for key, value in d.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict) and value and depth < 3:
+            yield from _flatten(value, path + ".", depth + 1)
+        else:
+            yield path, _cell(value)
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, bool) or value is None:
+        return str(value).lower() if isinstance(value, bool) else "-"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, (list, tuple)):
+        if all(not isinstance(v, (dict, list, tuple)) for v in value):
+            shown = ", ".join(_cell(v) for v in value[:8])
+            return shown + (f", ... ({len(value)} in all)" if len(value) > 8 else "")
+        return f"[{len(value)} entries: see --json]"
+    if isinstance(value, dict):
+        return "{...}: see --json" if value else "{}"
+    return " ".join(str(value).split())

@@ -35,7 +35,7 @@ class DamagedChunkError(CorruptLogError):
     """A chunk whose bytes do not decompress or fail their CRC: its messages cannot be read, the others can."""
 
     def __init__(self, path: str, offset: int, reason: str) -> None:
-        super().__init__(path, f"damaged chunk at byte {offset} ({reason}); `llm-mars log recover IN OUT` "
-                               "keeps every other chunk and records the gap")
+        super().__init__(path, f"damaged chunk at byte {offset} ({reason}); `llm-mars log recover {path} "
+                               "FIXED.mcap` keeps every other chunk and records the gap")
         self.offset = offset
         self.reason = reason

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import io
 import os
+import struct
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, BinaryIO, Callable, Iterable, Iterator
 
 from mcap.data_stream import ReadDataStream
+from mcap.exceptions import EndOfFile
 from mcap.opcode import Opcode
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, MessageIndex, Metadata, Schema
@@ -53,6 +55,7 @@ class _Scan:
     messages: list[Message] = field(default_factory=list)
     metadata: list[Metadata] = field(default_factory=list)
     stopped_by: str | None = None  # why the scan ended early
+    ran_out: bool = False  # it ended because the bytes did (a record cut by the end of the file)
     gaps: list[LogGap] = field(default_factory=list)  # chunks skipped: their CRC or compression is broken
     last_chunk_end_ns: dict[int, int] = field(default_factory=dict)  # chunk group -> its last whole chunk's end
     by_index: int = 0  # chunks past where the scan stopped, read where the file's summary says they are
@@ -86,6 +89,9 @@ def _check_file(path: Path) -> None:
         raise EmptyLogError(str(path), "empty file (0 bytes), not an MCAP log")
     with open(path, "rb") as f:
         head = f.read(len(MCAP_MAGIC))
+    if head != MCAP_MAGIC and size < len(MCAP_MAGIC) and MCAP_MAGIC.startswith(head):
+        raise CorruptLogError(str(path), f"cut short: the file is {size} bytes, not even the MCAP magic it "
+                                         "starts with; no complete chunk, nothing to read or recover")
     if head != MCAP_MAGIC:
         raise NotALogError(str(path), f"not an MCAP file (starts with {head[:8]!r}, expected the MCAP magic)")
 
@@ -151,6 +157,7 @@ def scan_records(path: Path) -> _Scan:
                     scan.last_chunk_end_ns[group] = max(scan.last_chunk_end_ns.get(group, end), end)
         except Exception as e:  # a cut file ends in any of struct.error, EndOfFile, McapError...
             scan.stopped_by = _describe(e)
+            scan.ran_out = isinstance(e, (EndOfFile, struct.error))
         if scan.stopped_by is not None and _has_footer(path):
             _read_the_rest(f, scan, seen)
     scan.messages.extend(m for m in orphans if m.channel_id in scan.channels)
@@ -229,6 +236,19 @@ def _read_the_rest(f: BinaryIO, scan: _Scan, seen: set[int]) -> None:
     scan.metadata.extend(m for m in indexed if (m.name, m.metadata) not in have)
 
 
+def _nothing_readable(path: Path, scan: _Scan, in_progress: bool) -> str:
+    """Why an unfinished file holds nothing: a match just started, a file cut before its first chunk
+    closed, or bytes after the magic that are no MCAP records."""
+    if in_progress:
+        return ("still being written and no complete chunk yet (a match closes its first after one second "
+                "of play); try again in a moment")
+    if scan.ran_out:
+        return (f"cut short: the file ends at byte {path.stat().st_size} with no complete chunk, so it holds no "
+                "messages (`llm-mars log recover` keeps only complete chunks: nothing to recover)")
+    return (f"not a readable MCAP log: no complete chunk, and its records stop making sense near the start "
+            f"({scan.stopped_by})")
+
+
 def _damage(e: Exception) -> str:
     """Why a chunk did not read, worded as the fast scan words it (bulk.py)."""
     return "CRC mismatch" if isinstance(e, CRCValidationError) else _describe(e)
@@ -267,9 +287,7 @@ class LogReader:
         if self.recovered:
             self._scan = scan_records(self.path)
             if not self._scan.messages and not self._scan.channels:
-                raise CorruptLogError(
-                    str(self.path), f"unfinished MCAP file with no complete chunk ({self._scan.stopped_by})"
-                )
+                raise CorruptLogError(str(self.path), _nothing_readable(self.path, self._scan, self.being_written))
 
     # -- raw access (recover and check use it) ---------------------------------------------
     def raw_messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
@@ -315,8 +333,8 @@ class LogReader:
                     yield RawMessage(channel.topic, schema.name if schema else "", message.log_time, message.data,
                                      message.sequence)
             except Exception as e:
-                raise CorruptLogError(str(self.path), f"damaged chunk ({_describe(e)}); `llm-mars log recover` "
-                                      "keeps every other chunk") from None
+                raise CorruptLogError(str(self.path), f"damaged chunk ({_describe(e)}); `llm-mars log recover "
+                                      f"{self.path} FIXED.mcap` keeps every other chunk") from None
 
     def _metadata_records(self) -> list[Metadata]:
         if self._scan is not None:

@@ -19,7 +19,7 @@ from ..msgs.base import NS_PER_S, Event
 from ..msgs.foxglove import CompressedImage
 from ..msgs.run import RunStarted
 from .codec import MESSAGE_ENCODING, PROFILE, SCHEMA_ENCODING, encode, json_schema_bytes
-from .errors import LogInUseError
+from .errors import LogError, LogInUseError
 from .lean_mcap import LeanWriter
 
 LIBRARY = f"llm-mars {__version__}"
@@ -34,6 +34,8 @@ def open_exclusive(path: str | os.PathLike[str]) -> IO[bytes]:
     """The file opened for writing with an exclusive lock held until it is closed: a second writer
     given the same path (two matches with one ``--out``) is refused before it truncates anything, and
     a reader can tell a log being written from one whose writer died (``being_written``)."""
+    if Path(path).is_dir():
+        raise LogError(str(path), "is a directory; a log is written to a file: give a file path (NAME.mcap)")
     fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)  # not O_TRUNC: the lock comes first
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -85,7 +87,10 @@ class LogWriter:
         compression: str = "zstd",
     ) -> None:
         if isinstance(path, (str, os.PathLike)):
-            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            parent = Path(path).parent
+            if parent.exists() and not parent.is_dir():
+                raise LogError(str(path), f"{parent} is a file, not a folder to write the log in")
+            parent.mkdir(parents=True, exist_ok=True)
             self._stream: IO[bytes] = open_exclusive(path)
             self._owns_stream = True
         else:

@@ -330,8 +330,9 @@ SELECT run_id, robot, avg(error_m) AS mean_error_m, max(error_m) AS max_error_m
 FROM estimates GROUP BY ALL ORDER BY mean_error_m DESC;
 -- which nodes fail, and why
 SELECT node_name, reason, count(*) AS n FROM transitions WHERE status = 'FAILURE' GROUP BY ALL ORDER BY n DESC;
--- messages per topic in one run
-SELECT topic, count(*) FROM events WHERE run_id = 'run-0001' GROUP BY topic ORDER BY 2 DESC;
+-- messages per topic in one run (a run id is run-<seed>-<10 hex digits>; this one is
+-- replay/team_patrol_seed1.mcap's, and `SELECT run_id, path FROM runs` lists them all)
+SELECT topic, count(*) FROM events WHERE run_id = 'run-1-58a84dddf1' GROUP BY topic ORDER BY 2 DESC;
 ```
 
 From the command line: `llm-mars sql` (see `llm-mars sql --help`).
