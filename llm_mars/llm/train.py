@@ -179,6 +179,8 @@ def _train_loop(model: torch.nn.Module, examples: list[Example], pad_id: int, ma
         value = loss.item()
         ema = value if math.isnan(ema) else 0.98 * ema + 0.02 * value
         step += 1
+        if step % 10 == 0:  # the bar's total (so its ETA) is what the time budget allows at the pace so far
+            bar.total = _steps_in_budget(step, (time.monotonic() - start) / 60.0, max_minutes, max_steps)
         bar.update(1)
         if step % 100 == 0:
             rate = tokens / max(1e-9, time.monotonic() - start)
@@ -187,10 +189,20 @@ def _train_loop(model: torch.nn.Module, examples: list[Example], pad_id: int, ma
         if on_checkpoint and (time.monotonic() - last_ckpt) / 60.0 >= checkpoint_minutes:
             on_checkpoint(step, ema)
             last_ckpt = time.monotonic()
+    bar.total = step  # the budget ended it (or the steps did): the bar ends full
+    bar.refresh()
     bar.close()
     minutes = (time.monotonic() - start) / 60.0
     return {"steps": step, "loss_ema": ema, "minutes": minutes, "tokens": tokens,
             "tokens_per_s": tokens / max(1e-9, minutes * 60)}
+
+
+def _steps_in_budget(step: int, elapsed_min: float, max_minutes: float, max_steps: int) -> int:
+    """The steps a run will make: the step budget, or fewer where the time budget ends it first at the pace
+    of the ``step`` steps done in ``elapsed_min``."""
+    if elapsed_min <= 0:
+        return max_steps
+    return max(step, min(max_steps, int(step * max_minutes / elapsed_min)))
 
 
 def _write_info(path: Path, info: dict[str, object]) -> None:
