@@ -190,31 +190,47 @@ def _failure_counts(summary: dict[str, Any]) -> str:
     return "\n".join(rows)
 
 
-def plot(summary: dict[str, Any], path: Path) -> None:
-    """Both measures by task count with the seed's average as a horizontal line (PNG)."""
+# Each measure a little to one side of its task count, in its own marker and line: where both are equal
+# (often: 100% at small counts) both still show.
+_MEASURE_STYLE = {"structural": {"dx": -0.07, "marker": "o", "linestyle": "-", "fillstyle": "full"},
+                  "execution": {"dx": 0.07, "marker": "s", "linestyle": "--", "fillstyle": "none"}}
+
+
+def accuracy_figure(summary: dict[str, Any]) -> Any:
+    """Both measures by task count with the seed's average as a horizontal line, each task count's
+    number of commands (n) under it: a matplotlib Figure."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(6.4, 4.0), dpi=110)
+    fig = Figure(figsize=(6.4, 4.2), dpi=110)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     xs = list(TASK_COUNTS)
-    for m, style in (("structural", "o-"), ("execution", "s-")):
+    for m, style in _MEASURE_STYLE.items():
         ys = [summary["by_task_count"][str(n)][m] for n in xs]
         if any(y is not None for y in ys):
-            pts = [(x, y) for x, y in zip(xs, ys) if y is not None]
+            pts = [(x + style["dx"], y) for x, y in zip(xs, ys) if y is not None]
             avg = summary["average_1_6_pct"][m]
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=f"{m} (avg {avg:.1f}%)")
-    ax.axhline(SEED_AVERAGE_PCT, color="grey", linestyle="--", label=f"seed LLM-MARS avg {SEED_AVERAGE_PCT}%")
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=style["marker"],
+                    linestyle=style["linestyle"], fillstyle=style["fillstyle"], markersize=7,
+                    label=f"{m} (avg {avg:.1f}%)")
+    ax.axhline(SEED_AVERAGE_PCT, color="grey", linestyle=":", label=f"seed LLM-MARS avg {SEED_AVERAGE_PCT}%")
     ax.set_xticks(xs)
-    ax.set_xlabel("tasks in the command")
+    ax.set_xticklabels([f"{n}\nn={summary['by_task_count'][str(n)].get('items', 0)}" for n in xs])
+    ax.set_xlim(xs[0] - 0.5, xs[-1] + 0.5)
+    ax.set_xlabel("tasks in the command (n: commands with that many tasks)")
     ax.set_ylabel("tasks integrated [%]")
     ax.set_ylim(0, 105)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower left")
     ax.set_title("Task integration accuracy by command length")
     fig.tight_layout()
-    fig.savefig(path)
+    return fig
+
+
+def plot(summary: dict[str, Any], path: Path) -> None:
+    """accuracy_figure as a PNG."""
+    accuracy_figure(summary).savefig(path)
 
 
 def write_report(summary: dict[str, Any], out_dir: Path) -> dict[str, Path]:
