@@ -21,12 +21,12 @@ from typing import Any
 from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
-from ..sim.field import Team
+from ..sim.field import Team, load_field
 from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)
 from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_clauses, split_command
 from .expand import expand_program
-from .grammar import FULL, command_values, program_ebnf
+from .grammar import FULL, command_values, program_ebnf, typed_numbers
 from .language import not_english
 from .normalize import Normalized, default_lexicon, normalize_command, zipf_frequency
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
@@ -35,6 +35,11 @@ from .program import (Program, ProgramError, drop_repeated_takes, format_program
 from .recipes import apply_recipes, cut_recipes
 
 MAX_COMMAND_CHARS = 4000
+# More tasks than a 100 s match can hold: such a command is a list to split, not an order (the model also
+# repeats itself past its training's lengths).
+MAX_COMMAND_TASKS = 20
+MATCH_S = int(load_field().raw["match_duration_s"])
+_NEGATIVE_TIME = re.compile(r"(?<![\w.])-\s*\d+(?:\.\d+)?\s*(?:s|sec|secs|seconds?)\b", re.I)
 # A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.
 _THEIR_PLATE = re.compile(r"\b(?:their|opponents?'?s?|enemy|other team'?s?|opponent)[\s_]+(?:home[\s_]+)?"
                           r"plates?[\s_#]+(?:number\s+)?(?:\d|one|two|three|four|five)\b|\bplate\s+\d\s+of theirs\b",
@@ -154,6 +159,16 @@ def _unknown_robot(name: str) -> bool:
     # Two words neither lexicon knows, not both everyday words ("Good Morning, ..." is a greeting).
     return (len(words) == 2 and not set(words) & known
             and min(zipf_frequency(w, "en") for w in words) < 5.0)
+
+
+def _check_times(text: str) -> None:
+    """A wait or a deadline the match cannot hold is refused with the value, not read as another number."""
+    negative = _NEGATIVE_TIME.search(text)
+    if negative:
+        raise CommandRefused(f"{negative.group(0)!r}: a time cannot be negative")
+    long = sorted(n for n in typed_numbers(text).get("sec", ()) if n > MATCH_S)
+    if long:
+        raise CommandRefused(f"{long[-1]} s is longer than the match ({MATCH_S} s)")
 
 
 def check_command(command: object) -> str:
@@ -412,6 +427,7 @@ class TreeGenerator:
         self._use("bt")
         norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
         text = norm.text
+        _check_times(text)
         sentences = split_command(text) if self.decoding.decompose else [text]
         read, kept, programs = [], [], []
         for sentence in sentences:
@@ -433,6 +449,9 @@ class TreeGenerator:
             parts, read = [text], [self._read_program(text, team)]
             programs = [read[0].program]
         prog = drop_repeated_takes(Program(tuple(item for p in programs for item in p.items)))
+        if len(prog.tasks()) > MAX_COMMAND_TASKS:
+            raise CommandRefused(f"the command asks for {len(prog.tasks())} tasks; one command holds at most "
+                                 f"{MAX_COMMAND_TASKS} (a match lasts {MATCH_S} s): give the rest in a later order")
         exp = expand_program(prog, team)
         latency = time.perf_counter() - t0
         path, ahash = self.adapters.get("bt", ("", ""))

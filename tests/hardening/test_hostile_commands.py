@@ -293,3 +293,16 @@ def test_english_commands_to_our_robots_pass_the_check(command):
     from llm_mars.llm.generate import check_command
 
     assert check_command(command) == command
+
+
+@pytest.mark.parametrize("command, refusal", [
+    ("Samurai, wait -5 seconds then go home", "cannot be negative"),
+    ("Samurai, wait 99999 seconds then go home", "99999 s is longer than the match"),
+    ("Black Samurai, " + "go to waypoint 1, then go to waypoint 2, " * 11 + "then go home.",
+     "23 tasks; one command holds at most 20"),
+])
+def test_times_the_match_cannot_hold_and_too_many_tasks_are_refused_not_rewritten(tree_generator, command, refusal):
+    with pytest.raises(CommandRefused, match=refusal):
+        tree_generator.generate(command)
+    assert tree_generator.generate("Samurai, wait 5 seconds then go home").program == \
+        "black_samurai wait 5 ; black_samurai return_home"
