@@ -39,6 +39,10 @@ MAX_COMMAND_CHARS = 4000
 # repeats itself past its training's lengths).
 MAX_COMMAND_TASKS = 20
 MATCH_S = int(load_field().raw["match_duration_s"])
+# SQL, shell and script text pasted as a command: its words ("drop", "table") are field words too.
+_CODE = re.compile(r"\b(?:drop|create|alter|truncate)\s+table\b|\bselect\b.+\bfrom\b|\binsert\s+into\b|"
+                   r"\bdelete\s+from\b|;\s*--|^\s*'\s*;|<\s*script\b|\brm\s+-rf\b|\bimport\s+os\b|"
+                   r"\b__import__\b|\$\(|`[^`]+`", re.I)
 _NEGATIVE_TIME = re.compile(r"(?<![\w.])-\s*\d+(?:\.\d+)?\s*(?:s|sec|secs|seconds?)\b", re.I)
 # A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.
 _THEIR_PLATE = re.compile(r"\b(?:their|opponents?'?s?|enemy|other team'?s?|opponent)[\s_]+(?:home[\s_]+)?"
@@ -195,6 +199,8 @@ def check_command(command: object) -> str:
     controls = sum(1 for ch in text if (ord(ch) < 32 and ch not in "\t\n\r") or ch == "\ufffd")
     if controls > 0.05 * len(text):
         raise CommandRefused("looks like binary data (control characters)")
+    if _CODE.search(text):
+        raise CommandRefused("this looks like code or SQL, not an order to the robots")
     why = not_english(text, DOMAIN_WORDS | default_lexicon().known)
     if why:
         raise CommandRefused(f"{why}: I understand commands in English")

@@ -277,6 +277,7 @@ def test_refusals_name_the_problem(command: Any, words: str) -> None:
     ("Black Samurai, va à la maison et ramasse les cerises", "not in English"),
     ("Opponent 1, go home", "not ours to command"),
     ("Red Ninja, take the brown stack 1", "no robot called 'Red Ninja'"),
+    ("'; DROP TABLE runs; --", "code or SQL"), ("SELECT * FROM runs", "code or SQL"),
 ])
 def test_commands_not_in_english_or_not_for_our_robots_are_refused(command, refusal):
     from llm_mars.llm.generate import CommandRefused, check_command
