@@ -26,7 +26,7 @@ from . import default_model_dir  # noqa: F401 (re-exported: train and tests impo
 from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
 from .decompose import split_clauses, split_command
 from .expand import expand_program
-from .grammar import FULL, command_values, program_ebnf, typed_numbers
+from .grammar import FULL, command_values, program_ebnf
 from .language import not_english
 from .normalize import Normalized, default_lexicon, normalize_command, zipf_frequency
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
@@ -43,6 +43,9 @@ MATCH_S = int(load_field().raw["match_duration_s"])
 _CODE = re.compile(r"\b(?:drop|create|alter|truncate)\s+table\b|\bselect\b.+\bfrom\b|\binsert\s+into\b|"
                    r"\bdelete\s+from\b|;\s*--|^\s*'\s*;|<\s*script\b|\brm\s+-rf\b|\bimport\s+os\b|"
                    r"\b__import__\b|\$\(|`[^`]+`", re.I)
+# A time said with its unit ("99999 seconds", "120 s") or as a wait ("wait 500"): read from the text, where
+# "b4 90" stays two words (the word tokens join digits).
+_TIME = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)\s*(?:s|sec|secs|seconds?)\b|\bwait(?:\s+for)?\s+(\d+(?:\.\d+)?)\b", re.I)
 _NEGATIVE_TIME = re.compile(r"(?<![\w.])-\s*\d+(?:\.\d+)?\s*(?:s|sec|secs|seconds?)\b", re.I)
 # A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.
 _THEIR_PLATE = re.compile(r"\b(?:their|opponents?'?s?|enemy|other team'?s?|opponent)[\s_]+(?:home[\s_]+)?"
@@ -170,7 +173,8 @@ def _check_times(text: str) -> None:
     negative = _NEGATIVE_TIME.search(text)
     if negative:
         raise CommandRefused(f"{negative.group(0)!r}: a time cannot be negative")
-    long = sorted(n for n in typed_numbers(text).get("sec", ()) if n > MATCH_S)
+    said = [float(m.group(1) or m.group(2)) for m in _TIME.finditer(text)]
+    long = sorted(int(n) for n in said if n > MATCH_S)
     if long:
         raise CommandRefused(f"{long[-1]} s is longer than the match ({MATCH_S} s)")
 
