@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
-from ..sim.field import Team
+from ..sim.field import Team, load_field
 from ..text.language import not_english
 from ..text.words import zipf_frequency
 from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)
@@ -39,6 +39,18 @@ if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_mo
     import torch
 
 MAX_COMMAND_CHARS = 4000
+# More tasks than a 100 s match can hold: such a command is a list to split, not an order (the model also
+# repeats itself past its training's lengths).
+MAX_COMMAND_TASKS = 20
+MATCH_S = int(load_field().raw["match_duration_s"])
+# SQL, shell and script text pasted as a command: its words ("drop", "table") are field words too.
+_CODE = re.compile(r"\b(?:drop|create|alter|truncate)\s+table\b|\bselect\b.+\bfrom\b|\binsert\s+into\b|"
+                   r"\bdelete\s+from\b|;\s*--|^\s*'\s*;|<\s*script\b|\brm\s+-rf\b|\bimport\s+os\b|"
+                   r"\b__import__\b|\$\(|`[^`]+`", re.I)
+# A time said with its unit ("99999 seconds", "120 s") or as a wait ("wait 500"): read from the text, where
+# "b4 90" stays two words (the word tokens join digits).
+_TIME = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)\s*(?:s|sec|secs|seconds?)\b|\bwait(?:\s+for)?\s+(\d+(?:\.\d+)?)\b", re.I)
+_NEGATIVE_TIME = re.compile(r"(?<![\w.])-\s*\d+(?:\.\d+)?\s*(?:s|sec|secs|seconds?)\b", re.I)
 # A plate of theirs named by number ("their plate 2", "opponent_plate_4"): a steal from it; else from any.
 _THEIR_PLATE = re.compile(r"\b(?:their|opponents?'?s?|enemy|other team'?s?|opponent)[\s_]+(?:home[\s_]+)?"
                           r"plates?[\s_#]+(?:number\s+)?(?:\d|one|two|three|four|five)\b|\bplate\s+\d\s+of theirs\b",
@@ -160,6 +172,17 @@ def _unknown_robot(name: str) -> bool:
             and min(zipf_frequency(w, "en") for w in words) < 5.0)
 
 
+def _check_times(text: str) -> None:
+    """A wait or a deadline the match cannot hold is refused with the value, not read as another number."""
+    negative = _NEGATIVE_TIME.search(text)
+    if negative:
+        raise CommandRefused(f"{negative.group(0)!r}: a time cannot be negative")
+    said = [float(m.group(1) or m.group(2)) for m in _TIME.finditer(text)]
+    long = sorted(int(n) for n in said if n > MATCH_S)
+    if long:
+        raise CommandRefused(f"{long[-1]} s is longer than the match ({MATCH_S} s)")
+
+
 def check_command(command: object) -> str:
     """The command as text, or CommandRefused saying why it is not one."""
     if isinstance(command, (bytes, bytearray)):
@@ -184,6 +207,8 @@ def check_command(command: object) -> str:
     controls = sum(1 for ch in text if (ord(ch) < 32 and ch not in "\t\n\r") or ch == "\ufffd")
     if controls > 0.05 * len(text):
         raise CommandRefused("looks like binary data (control characters)")
+    if _CODE.search(text):
+        raise CommandRefused("this looks like code or SQL, not an order to the robots")
     why = not_english(text, DOMAIN_WORDS | default_lexicon().known)
     if why:
         raise CommandRefused(f"{why}: I understand commands in English")
@@ -416,6 +441,7 @@ class TreeGenerator:
         self._use("bt")
         norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
         text = norm.text
+        _check_times(text)
         sentences = split_command(text) if self.decoding.decompose else [text]
         read, kept, programs = [], [], []
         for sentence in sentences:
@@ -437,6 +463,9 @@ class TreeGenerator:
             parts, read = [text], [self._read_program(text, team)]
             programs = [read[0].program]
         prog = drop_repeated_takes(Program(tuple(item for p in programs for item in p.items)))
+        if len(prog.tasks()) > MAX_COMMAND_TASKS:
+            raise CommandRefused(f"the command asks for {len(prog.tasks())} tasks; one command holds at most "
+                                 f"{MAX_COMMAND_TASKS} (a match lasts {MATCH_S} s): give the rest in a later order")
         exp = expand_program(prog, team)
         latency = time.perf_counter() - t0
         path, ahash = self.adapters.get("bt", ("", ""))

@@ -277,6 +277,7 @@ def test_refusals_name_the_problem(command: Any, words: str) -> None:
     ("Black Samurai, va à la maison et ramasse les cerises", "not in English"),
     ("Opponent 1, go home", "not ours to command"),
     ("Red Ninja, take the brown stack 1", "no robot called 'Red Ninja'"),
+    ("'; DROP TABLE runs; --", "code or SQL"), ("SELECT * FROM runs", "code or SQL"),
 ])
 def test_commands_not_in_english_or_not_for_our_robots_are_refused(command, refusal):
     from llm_mars.llm.generate import CommandRefused, check_command
@@ -293,3 +294,16 @@ def test_english_commands_to_our_robots_pass_the_check(command):
     from llm_mars.llm.generate import check_command
 
     assert check_command(command) == command
+
+
+@pytest.mark.parametrize("command, refusal", [
+    ("Samurai, wait -5 seconds then go home", "cannot be negative"),
+    ("Samurai, wait 99999 seconds then go home", "99999 s is longer than the match"),
+    ("Black Samurai, " + "go to waypoint 1, then go to waypoint 2, " * 11 + "then go home.",
+     "23 tasks; one command holds at most 20"),
+])
+def test_times_the_match_cannot_hold_and_too_many_tasks_are_refused_not_rewritten(tree_generator, command, refusal):
+    with pytest.raises(CommandRefused, match=refusal):
+        tree_generator.generate(command)
+    assert tree_generator.generate("Samurai, wait 5 seconds then go home").program == \
+        "black_samurai wait 5 ; black_samurai return_home"
