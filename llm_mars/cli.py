@@ -150,6 +150,10 @@ def cmd_match(args: argparse.Namespace) -> int:
     from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy, tree_id_warnings
 
     _check_out_file("--out", args.out, "match.mcap")  # a folder is no log path: say so before the match runs
+    if args.out and not args.force and Path(args.out).is_file() and Path(args.out).stat().st_size > 0:
+        # A log named by hand is a record someone kept: another run does not replace it unasked.
+        raise UserError(f"--out {args.out}: the file exists (a log of another run?); give another path, "
+                        f"or --force to replace it")
     spec = MatchSpec(seed=args.seed, team=args.team, opponents=args.opponents, end_when_done=args.until_done)
     kwargs: dict[str, Any] = {}
     if args.tree and args.operator_command is not None:
@@ -626,6 +630,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--team", default="blue", choices=["blue", "green"])
     m.add_argument("--out", default=None, metavar="FILE.mcap",
                    help="the log file to write (a file path, not a folder; default logs/<run id>.mcap)")
+    m.add_argument("--force", action="store_true", help="replace the --out file if it exists")
     m.add_argument("--tree", action="append", default=[], metavar="ROBOT=XML", help="a robot's tree file")
     m.add_argument("--command", dest="operator_command", default=None, help="an operator command for the model")
     m.add_argument("--base-model", default=None)

@@ -43,3 +43,18 @@ def test_match_refuses_an_empty_command_and_trees_with_a_command(tmp_path):
     assert main(["match", "--tree", f"black_samurai={tree}", "--command", "go home",
                  "--out", str(tmp_path / "b.mcap")]) == 2
     assert not (tmp_path / "a.mcap").exists() and not (tmp_path / "b.mcap").exists()
+
+
+def test_match_does_not_replace_a_log_named_by_hand_unless_forced(tmp_path, capsys):
+    from llm_mars.cli import main
+
+    kept = tmp_path / "kept.mcap"
+    kept.write_bytes(b"a log someone kept")
+    assert main(["match", "--seed", "0", "--until-done", "--opponents", "none", "--out", str(kept)]) == 2
+    assert "the file exists" in capsys.readouterr().err and kept.read_bytes() == b"a log someone kept"
+    tree = tmp_path / "t.xml"
+    tree.write_text('<root BTCPP_format="4"><BehaviorTree ID="black_samurai"><AlwaysSuccess/></BehaviorTree>'
+                    '<BehaviorTree ID="orange_shogun"><AlwaysSuccess/></BehaviorTree></root>')
+    assert main(["match", "--tree", str(tree), "--until-done", "--opponents", "none", "--out", str(kept),
+                 "--force"]) == 0
+    assert kept.read_bytes()[:8] != b"a log so"
