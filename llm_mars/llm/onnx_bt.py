@@ -46,35 +46,16 @@ def export_bt_onnx(generator: Any, out_path: str | Path) -> Path:
     does not touch them) are stored as such and widened in the graph, and the output projection, tied
     to the embedding, is the embedding transposed rather than a second copy: onnxruntime folds both
     at load, so the graph computes what it did with float32 copies, at 8 MB instead of 10."""
-    import copy
-
     import torch
 
-    from .model import is_word_level
+    from .onnx_qa import merged_last_logits
 
-    if "bt" not in generator.adapters:
-        raise ValueError("the model has no bt adapter to export")
-    if not is_word_level(generator.tok):
-        raise ValueError("only our word-level model is exported (a generic model's bt runs on torch)")
-    model = copy.deepcopy(generator.model)
-    model.set_adapter("bt")
-    merged = model.merge_and_unload(adapter_names=["bt"]).eval()
-
-    class LastLogits(torch.nn.Module):
-        def __init__(self, m: torch.nn.Module) -> None:
-            super().__init__()
-            self.m = m
-
-        def forward(self, ids: torch.Tensor) -> torch.Tensor:
-            # Explicit mask and positions: the default mask builder uses an op ONNX lacks (aten::diff).
-            pos = torch.arange(ids.shape[1]).unsqueeze(0)
-            return self.m(input_ids=ids, attention_mask=torch.ones_like(ids), position_ids=pos,
-                          use_cache=False).logits[:, -1, :]
+    merged = merged_last_logits(generator, "bt")
 
     out = Path(out_path)
     example = torch.tensor([generator._bt_prompt("Black Samurai, take stack pink 2, then go home.", "blue")])
     with torch.no_grad():
-        torch.onnx.export(LastLogits(merged), (example,), str(out), input_names=["input_ids"],
+        torch.onnx.export(merged, (example,), str(out), input_names=["input_ids"],
                           output_names=["logits"], dynamic_axes={"input_ids": {1: "tokens"}}, opset_version=17,
                           dynamo=False)
     meta = {"base_hash": generator.base_hash, "bt_adapter_hash": generator.adapters["bt"][1], "format": FORMAT}

@@ -26,22 +26,22 @@ from ..qa.questions import Query, QuestionError
 ONNX_NAME = "qa.onnx"
 
 
-def export_qa_onnx(generator: Any, out_path: str | Path) -> Path:
-    """Write the generator's base + qa adapter, merged, as an ONNX graph (input_ids -> last logits)."""
+def merged_last_logits(generator: Any, adapter: str) -> Any:
+    """The generator's base with ``adapter`` merged in (peft ``merge_and_unload``, on a copy), as a torch module
+    from input_ids to the last position's logits: what the ONNX exports of both adapters trace."""
     import copy
 
-    import onnx
     import torch
 
     from .model import is_word_level
 
-    if "qa" not in generator.adapters:
-        raise ValueError("the model has no qa adapter to export")
+    if adapter not in generator.adapters:
+        raise ValueError(f"the model has no {adapter} adapter to export")
     if not is_word_level(generator.tok):
-        raise ValueError("only our word-level model is exported (a generic model's qa runs on torch)")
+        raise ValueError(f"only our word-level model is exported (a generic model's {adapter} runs on torch)")
     model = copy.deepcopy(generator.model)
-    model.set_adapter("qa")
-    merged = model.merge_and_unload(adapter_names=["qa"]).eval()
+    model.set_adapter(adapter)
+    merged = model.merge_and_unload(adapter_names=[adapter]).eval()
 
     class LastLogits(torch.nn.Module):
         def __init__(self, m: torch.nn.Module) -> None:
@@ -54,10 +54,20 @@ def export_qa_onnx(generator: Any, out_path: str | Path) -> Path:
             return self.m(input_ids=ids, attention_mask=torch.ones_like(ids), position_ids=pos,
                           use_cache=False).logits[:, -1, :]
 
+    return LastLogits(merged)
+
+
+def export_qa_onnx(generator: Any, out_path: str | Path) -> Path:
+    """Write the generator's base + qa adapter, merged, as an ONNX graph (input_ids -> last logits)."""
+    import onnx
+    import torch
+
+    merged = merged_last_logits(generator, "qa")
+
     out = Path(out_path)
     example = torch.tensor([generator._qa_prompt("How many cherries does Orange Shogun hold?")])
     with torch.no_grad():
-        torch.onnx.export(LastLogits(merged), (example,), str(out), input_names=["input_ids"],
+        torch.onnx.export(merged, (example,), str(out), input_names=["input_ids"],
                           output_names=["logits"], dynamic_axes={"input_ids": {1: "tokens"}}, opset_version=17,
                           dynamo=False)
     graph = onnx.load(str(out))

@@ -38,6 +38,12 @@ def _event_type(topic: str) -> type[Event]:
     return type_for_topic(topic)[0]
 
 
+def _first_error(e: ValidationError, whole: str) -> str:
+    """The first problem pydantic found: "field.path: message" (``whole`` where it is about the whole value)."""
+    first = e.errors()[0]
+    return f"{'.'.join(str(p) for p in first['loc']) or whole}: {first['msg']}"
+
+
 def decode(topic: str, data: bytes) -> Event:
     try:
         event_type = _event_type(topic)
@@ -46,9 +52,7 @@ def decode(topic: str, data: bytes) -> Event:
     try:
         return event_type.model_validate_json(data)
     except ValidationError as e:
-        first = e.errors()[0]
-        where = ".".join(str(p) for p in first["loc"]) or "<message>"
-        raise DecodeError(f"{event_type.__name__} on {topic}: {where}: {first['msg']}") from None
+        raise DecodeError(f"{event_type.__name__} on {topic}: {_first_error(e, '<message>')}") from None
 
 
 def encode_metadata(model: BaseModel) -> dict[str, str]:
@@ -75,9 +79,7 @@ def decode_metadata(model_type: type[BaseModel], values: dict[str, str], where: 
     try:
         return model_type.model_validate(fields)
     except ValidationError as e:
-        first = e.errors()[0]
-        at = ".".join(str(p) for p in first["loc"]) or "<metadata>"
-        raise DecodeError(f"{where}: {model_type.__name__}: {at}: {first['msg']}") from None
+        raise DecodeError(f"{where}: {model_type.__name__}: {_first_error(e, '<metadata>')}") from None
 
 
 @lru_cache(maxsize=None)
