@@ -180,12 +180,26 @@ class FallbackNode(ControlNode):
 
 
 class ReactiveSequenceNode(ControlNode):
-    """Re-ticks every child from the first; a RUNNING child halts all the others."""
+    """Re-ticks every child from the first; a RUNNING child halts all the others.
 
-    __slots__ = ()
+    As in BT.CPP 4.10, only one child may ever return RUNNING while the node runs: a second
+    asynchronous child that starts RUNNING (the first finished, is ticked again each tick) is an
+    error, raised at that tick ("only a single child can return RUNNING")."""
+
+    __slots__ = ("_running_child",)
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._running_child = -1
+
+    def halt(self) -> None:
+        self._running_child = -1
+        ControlNode.halt(self)
 
     def tick(self) -> str:
         all_skipped = True
+        if self.status == IDLE:
+            self._running_child = -1
         if self.status != RUNNING:
             self.set_status(RUNNING)
         children = self.children
@@ -197,6 +211,11 @@ class ReactiveSequenceNode(ControlNode):
                 for i in range(len(children)):
                     if i != index:
                         self.halt_child(i)
+                if self._running_child == -1:
+                    self._running_child = index
+                elif self._running_child != index:
+                    raise BTRuntimeError("ReactiveSequence: only a single child can return RUNNING "
+                                         f"(child {self._running_child + 1} did, now child {index + 1})", self.path)
                 return RUNNING
             if s == FAILURE:
                 self.reset_children()
@@ -413,6 +432,8 @@ class WhileDoElseNode(ControlNode):
             else:
                 s = FAILURE
         else:
+            # BT.CPP resets (halts) the children first, then refuses the IDLE it would return.
+            self.reset_children()
             raise BTRuntimeError(f"WhileDoElse: its condition returned {cond}", self.path)
         if s == RUNNING:
             return RUNNING

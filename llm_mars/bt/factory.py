@@ -216,6 +216,9 @@ class _Build:
         self.tree = tree
         self.nodes = nodes
         self.observers = observers
+        # (blackboard, key) -> (port type, node) of the first port that used the entry: BT.CPP fixes an
+        # entry's type at its first strongly typed use and refuses another at load time.
+        self.entry_types: dict[tuple[int, str], tuple[str, str]] = {}
 
     def node(self, d: NodeDef, bb: Blackboard, prefix: str, tree_id: str) -> N.TreeNode:
         spec = self.f._specs.get(d.type_name)
@@ -240,6 +243,7 @@ class _Build:
         self.nodes.append(n)
         if d.type_name != "SubTree":
             self._ports(n, d, spec, tree_id)
+            self._entry_types(d, spec, bb, tree_id)
         self._conditions(n, d, tree_id)
         if isinstance(n, D.SubTreeNode):
             n.child = self._subtree(n, d, bb, tree_id)
@@ -279,6 +283,22 @@ class _Build:
             return compile_script(text)
         except ScriptSyntaxError as e:
             raise ScriptSyntaxError(e.message, d.line, tree_id, d.path) from None
+
+    def _entry_types(self, d: NodeDef, spec: NodeSpec, bb: Blackboard, tree_id: str) -> None:
+        """Each blackboard entry keeps the type of the first port that used it (BT.CPP 4.10's XML parser:
+        two strongly typed ports of different types on one entry fail the tree's creation, unless the entry
+        was first a string, which converts to anything; an ``any`` port takes every type)."""
+        for p in spec.ports:
+            raw = d.attrs.get(p.name)
+            if raw is None or not is_blackboard_pointer(raw) or p.type == "any":
+                continue
+            key = pointer_key(raw, p.name)
+            owner, k = bb._owner(key, creating=True)
+            first = self.entry_types.setdefault((id(owner), k), (p.type, f"'{p.name}' of '{d.type_name}'"))
+            if first[0] != p.type and first[0] != "std::string":
+                raise TreeError(f"blackboard entry '{key}' was first used as {first[0]} (port {first[1]}) and now as "
+                                f"{p.type} (port '{p.name}' of '{d.type_name}'): an entry keeps one type",
+                                d.line, tree_id, d.path)
 
     @staticmethod
     def _ports(n: N.TreeNode, d: NodeDef, spec: NodeSpec, tree_id: str) -> None:

@@ -81,7 +81,8 @@ class Tree:
             self._wake_up = False
             wake_ups += 1
             status = root.execute_tick()
-        self._wake_up = False
+        # A wake-up asked in a tick that ended the root stays pending, as BT.CPP's signal does (it is read
+        # only while the root runs): the next tick_once re-ticks at once if the root is RUNNING again.
         return self._after_tick(status)
 
     def tick_exactly_once(self) -> str:

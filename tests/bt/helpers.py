@@ -71,10 +71,21 @@ class Once(StatefulActionNode):
         return SUCCESS
 
 
+class WakeOnce(SyncActionNode):
+    """Asks for a wake-up at its first tick only (as SequenceWithMemory does after a child done at once)."""
+
+    def tick(self) -> str:
+        if not self.bb.get("woke", False):
+            self.bb.set("woke", True)
+            self.emit_wake_up()
+        return SUCCESS
+
+
 def test_factory() -> BehaviorTreeFactory:
     f = BehaviorTreeFactory()
     f.register_action("Busy", Busy)
     f.register_action("Count", Count)
+    f.register_action("WakeOnce", WakeOnce)
     f.register_condition("Flag", Flag)
     f.register_action("Once", Once)
     return f

@@ -127,6 +127,18 @@ def test_reactive_sequence_reticks_the_condition_and_halts_the_running_child():
     assert halted[-1].previous == "RUNNING" and halted[-1].reason == "halted"
 
 
+def test_reactive_sequence_refuses_a_second_child_returning_running():
+    # Two async children: once the first is done the second runs, and BT.CPP 4.10 throws
+    # "only a single child can return RUNNING" at that tick.
+    tree, _ = make_tree('<ReactiveSequence><Busy name="a" ticks="1"/><Busy name="b" ticks="3"/></ReactiveSequence>')
+    assert tree.tick_once() == "RUNNING"  # a runs
+    with pytest.raises(BTRuntimeError, match="only a single child can return RUNNING"):
+        tree.tick_once()  # a done, b starts RUNNING
+    # The control: one async child after conditions runs to its end, and a fresh start may pick another.
+    ok, _ = make_tree('<ReactiveSequence><Flag key="go"/><Busy name="b" ticks="2"/></ReactiveSequence>', {"go": True})
+    assert [ok.tick_once() for _ in range(3)] == ["RUNNING", "RUNNING", "SUCCESS"]
+
+
 def test_reactive_fallback_halts_running_child_when_an_earlier_child_succeeds():
     tree, _ = make_tree('<ReactiveFallback><Flag key="stop"/><Busy name="b" ticks="5"/></ReactiveFallback>',
                         {"stop": False})
@@ -221,6 +233,44 @@ def test_while_do_else_does_not_re_execute_an_action_used_as_condition():
     tree, _ = make_tree('<WhileDoElse><Once name="cond"/><Busy name="do" ticks="3"/></WhileDoElse>')
     assert [tree.tick_once() for _ in range(4)] == ["RUNNING", "RUNNING", "RUNNING", "SUCCESS"]
     assert calls("cond", "start") == 1  # it keeps returning its old SUCCESS while the branch runs
+
+
+def test_while_do_else_halts_its_running_branch_before_refusing_a_skipped_condition():
+    # BT.CPP resets its children (halting the running branch), then throws on the IDLE it would return.
+    tree, _ = make_tree('<WhileDoElse><RunOnce><AlwaysSuccess/></RunOnce><Busy name="do" ticks="5"/>'
+                        '<Busy name="else" ticks="5"/></WhileDoElse>')
+    assert tree.tick_once() == "RUNNING"
+    with pytest.raises(BTRuntimeError, match="WhileDoElse: its condition returned SKIPPED"):
+        tree.tick_once()
+    assert calls("do", "halted") == 1
+    assert tree.root.children[1].status == "IDLE"
+
+
+# --- the wake-up signal ------------------------------------------------------------------------------
+
+def test_a_wake_up_asked_in_a_tick_that_ended_the_root_is_kept_for_the_next_tick_once():
+    # BT.CPP reads the signal only while the root is RUNNING, and reading it clears it: one asked in a tick
+    # where the root finished re-ticks the root at once in the next tickOnce that finds it RUNNING.
+    body = ('<Fallback><Sequence><Flag key="first"/><WakeOnce/></Sequence>'
+            '<Busy name="b" ticks="3"/></Fallback>')
+    tree, _ = make_tree(body, {"first": True})
+    assert tree.tick_once() == "SUCCESS"
+    tree.blackboard["first"] = False
+    assert tree.tick_once() == "RUNNING"
+    assert calls("b", "start") == 1 and calls("b", "running") == 1  # ticked twice: the kept wake-up
+    assert tree.tick_once() == "RUNNING"
+    assert calls("b", "running") == 2  # consumed: once per tick again
+
+
+def test_tick_exactly_once_leaves_a_wake_up_for_the_next_tick_once():
+    tree, _ = make_tree('<Fallback><Sequence><Flag key="first"/><WakeOnce/></Sequence>'
+                        '<Busy name="b" ticks="3"/></Fallback>', {"first": True})
+    assert tree.tick_exactly_once() == "SUCCESS"
+    tree.blackboard["first"] = False
+    assert tree.tick_exactly_once() == "RUNNING"  # never reads the signal
+    assert calls("b", "running") == 0
+    assert tree.tick_once() == "RUNNING"
+    assert calls("b", "running") == 2  # this tick, and once more on the signal still pending
 
 
 # --- decorators --------------------------------------------------------------------------------------
@@ -433,3 +483,22 @@ def test_on_success_and_on_failure_scripts_run_after_completion():
                         '<Count key="b" _onSuccess="done := b * 10" _post="post := 1"/></Fallback>')
     assert tree.tick_once() == "SUCCESS"
     assert tree.blackboard["failed"] is True and tree.blackboard["done"] == 10 and tree.blackboard["post"] == 1
+
+
+# --- blackboard entry types --------------------------------------------------------------------------
+
+def test_an_entry_used_by_ports_of_two_types_fails_the_tree_creation():
+    # BT.CPP 4.10's XML parser: "the port [n] was initially created with type [int] and, later type
+    # [unsigned] was used somewhere else".
+    from llm_mars.bt.errors import TreeError
+
+    with pytest.raises(TreeError, match=r"entry '\{?n\}?' was first used as int .* now as unsigned"):
+        make_tree('<Sequence><Busy ticks="{n}"/><Sleep msec="{n}"/></Sequence>', {"n": 1})
+
+
+def test_an_entry_keeps_its_type_across_ports_and_a_string_entry_converts():
+    tree, _ = make_tree('<Sequence><Busy ticks="{n}"/><Repeat num_cycles="{n}"><Count/></Repeat></Sequence>',
+                        {"n": 2})  # int and int
+    assert tree.tick_while_running(10) == "SUCCESS"
+    # A string first: BT.CPP converts a string entry to the type a later port reads.
+    make_tree('<Sequence><Count key="{n}"/><Sleep msec="{n}"/></Sequence>', {"n": "5"})
