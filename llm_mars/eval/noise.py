@@ -14,6 +14,8 @@ import re
 
 import numpy as np
 
+from ..text.words import KEYBOARD_NEIGHBOURS
+
 NOISE_STAGE_ID = 907
 _WORD = re.compile(r"(?<![\w_])[A-Za-z]{4,}(?![\w_])")
 _FUNCTION_WORDS = frozenset("""
@@ -21,15 +23,7 @@ _FUNCTION_WORDS = frozenset("""
     also just only over some once each both than very much more most such same other about after before
     while until where which would could should must shall here make sure please thanks okay alright
 """.split())
-_KEYBOARD = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
-_NEIGHBOURS: dict[str, str] = {}
-for row_i, row in enumerate(_KEYBOARD):
-    for col, ch in enumerate(row):
-        near = [row[j] for j in (col - 1, col + 1) if 0 <= j < len(row)]
-        for other in (row_i - 1, row_i + 1):
-            if 0 <= other < len(_KEYBOARD):
-                near += [_KEYBOARD[other][j] for j in (col - 1, col, col + 1) if 0 <= j < len(_KEYBOARD[other])]
-        _NEIGHBOURS[ch] = "".join(near)
+_NEIGHBOURS = KEYBOARD_NEIGHBOURS
 
 
 def typo(word: str, rng: np.random.Generator) -> str:

@@ -52,6 +52,13 @@ _NUMBER = rf"(?:(?:{'|'.join(TENS)})(?:[ -](?:{'|'.join(k for k in UNITS if 0 < 
 _LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
 
 
+# Frequencies below which a typed word near a lexicon word is taken for a slip (3 letters; 4 and more): above
+# the question reader's, as an order's rare words are slips far more often than meant ("hoe" 3.25, "garb" 3.0,
+# while "came" 5.5, "back" 5.6 stay words).
+TYPED_RARE_ZIPF = 3.3
+TYPED_COMMON_ZIPF = 3.4
+
+
 @dataclass(frozen=True)
 class Edit:
     kind: str  # alias | spelling | number
@@ -84,7 +91,11 @@ def load_lexicon(path: Path = _DATA) -> Lexicon:
     targets = sorted(set(DOMAIN_WORDS) | {w.lower() for w in data.get("words", [])} | one_word)
     known = frozenset(targets) | frozenset(w.lower() for w in data.get("keep", [])) | frozenset(UNITS) | frozenset(TENS)
     ordered = tuple(sorted(((k.lower(), v) for k, v in aliases.items()), key=lambda kv: (-len(kv[0]), kv[0])))
-    return Lexicon(ordered, tuple(targets), known, tuple(sorted(w for w in DOMAIN_WORDS if len(w) >= 4)))
+    # Typed orders: a slip that makes a rare English word ("hoe", "tak", "garb") is still taken for one.
+    # Three-letter slips become task words, or the lexicon's four-letter words ("fou" four, "rac" rack).
+    short = sorted({w for w in DOMAIN_WORDS if len(w) >= 4} | {w for w in targets if len(w) == 4})
+    return Lexicon(ordered, tuple(targets), known, tuple(short),
+                   rare_zipf=TYPED_RARE_ZIPF, common_zipf=TYPED_COMMON_ZIPF, typing_ties=True)
 
 
 @lru_cache(maxsize=4)

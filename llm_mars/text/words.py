@@ -38,7 +38,13 @@ class Lexicon:
     aliases: tuple[tuple[str, str], ...]  # (phrase, replacement), longest phrase first
     targets: tuple[str, ...]  # the words a misspelt word may become
     known: frozenset[str]  # words never corrected (the targets, the keep list), beside common English
-    task_words: tuple[str, ...] = ()  # the command check's task words (generate.DOMAIN_WORDS) of 4+ letters
+    task_words: tuple[str, ...] = ()  # the words a three-letter slip may become (the task words of 4+ letters)
+    # Frequencies from which a word counts as English as it stands (3 letters; 4 and more): a lexicon for
+    # typed orders sets them higher, where a slip that makes a rare word ("hoe", "garb") is still a slip.
+    rare_zipf: float = 2.5
+    common_zipf: float = COMMON_ZIPF
+    # Ties between equally close targets broken by the typing slip (a neighbouring key, a word cut short).
+    typing_ties: bool = False
 
 
 @lru_cache(maxsize=8192)
@@ -69,9 +75,9 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         return None
     if len(low) == 3:
         targets: tuple[str, ...] | list[str] = lex.task_words
-        limit, common = 1, RARE_ZIPF
+        limit, common = 1, lex.rare_zipf
     else:
-        targets, limit, common = lex.targets, (1 if len(low) <= 5 else 2), COMMON_ZIPF
+        targets, limit, common = lex.targets, (1 if len(low) <= 5 else 2), lex.common_zipf
     found = extract(low, targets, scorer=OSA.distance, score_cutoff=limit, limit=None)
     # A typo rarely hits the first letter (or it swaps the first two): "your" is not "four", nor "wear"
     # "near". Two candidates equally close: the word is left as it is.
@@ -81,11 +87,58 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         return None
     best = min(d for _, d in found)
     winners = sorted({w for w, d in found if d == best})
+    if len(winners) > 1 and lex.typing_ties:
+        # A shorthand and the word it stands for are one candidate ("blck": "blk" is "black").
+        alias = dict(lex.aliases)
+        winners = sorted({alias[w].lower() if alias.get(w, "").lower() in winners else w for w in winners})
     if len(winners) > 1:
         # A letter dropped or doubled is a likelier typo than one replaced: "stak" is "stack", not "stay".
         indel = {w: Indel.distance(low, w) for w in winners}
         winners = [w for w in winners if indel[w] == min(indel.values())]
+    if len(winners) > 1 and lex.typing_ties:
+        # A letter replaced by its neighbour on the keyboard ("pimk" is "pink", not "pick"); then the word
+        # it begins like for longest ("baske" is "basket", not "base").
+        keyed = [w for w in winners if _neighbour_slip(low, w)]
+        winners = keyed or winners
+        prefix = {w: _common_prefix(low, w) for w in winners}
+        winners = [w for w in winners if prefix[w] == max(prefix.values())]
     return winners[0] if len(winners) == 1 else None
+
+
+KEYBOARD_ROWS = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
+
+
+def _keyboard_neighbours() -> dict[str, str]:
+    out: dict[str, str] = {}
+    for row_i, row in enumerate(KEYBOARD_ROWS):
+        for col, ch in enumerate(row):
+            near = [row[j] for j in (col - 1, col + 1) if 0 <= j < len(row)]
+            for other in (row_i - 1, row_i + 1):
+                if 0 <= other < len(KEYBOARD_ROWS):
+                    near += [KEYBOARD_ROWS[other][j] for j in (col - 1, col, col + 1)
+                             if 0 <= j < len(KEYBOARD_ROWS[other])]
+            out[ch] = "".join(near)
+    return out
+
+
+KEYBOARD_NEIGHBOURS: dict[str, str] = _keyboard_neighbours()  # a letter -> the keys around it (QWERTY)
+
+
+def _neighbour_slip(typed: str, word: str) -> bool:
+    """Whether ``typed`` is ``word`` with one letter replaced by a key next to it."""
+    if len(typed) != len(word):
+        return False
+    diff = [(a, b) for a, b in zip(typed, word) if a != b]
+    return len(diff) == 1 and diff[0][0] in KEYBOARD_NEIGHBOURS.get(diff[0][1], "")
+
+
+def _common_prefix(a: str, b: str) -> int:
+    n = 0
+    for x, y in zip(a, b):
+        if x != y:
+            break
+        n += 1
+    return n
 
 
 def number_value(words: str) -> int | None:

@@ -112,3 +112,24 @@ def test_hundreds_and_a_negative_correction():
     assert "announce 100 points" in normalize_command("announce one hundred points").text
     fixed = normalize_command("priority one is a legendary cake on plate 2. Negative, use plate 3.").text
     assert "plate 3" in fixed and "plate 2" not in fixed
+
+
+@pytest.mark.parametrize("typo,word", [
+    ("pimk", "pink"),  # a neighbouring key, not "pick"
+    ("baske", "basket"),  # cut short, not "base"
+    ("blck", "black"),  # "blk" (a shorthand of black) is the same candidate
+    ("hoe", "home"), ("garb", "grab"), ("tak", "take"),  # a slip that makes a rare word is still a slip
+    ("botto", "bottom"), ("sidde", "side"), ("fou", "four"),
+])
+def test_typing_slips_of_an_order_are_read_as_the_word_meant(typo: str, word: str) -> None:
+    assert correct_word(typo, default_lexicon()) == word
+
+
+def test_the_question_readers_lexicon_keeps_the_stricter_rules() -> None:
+    from llm_mars.text.words import Lexicon
+
+    strict = Lexicon(aliases=(), targets=("home", "pink", "pick", "grab"), known=frozenset(),
+                     task_words=("home", "pink", "pick", "grab"))
+    assert correct_word("hoe", strict) is None and correct_word("garb", strict) is None
+    assert correct_word("pimk", strict) is None  # a tie, left alone
+    assert correct_word("hme", strict) == "home"
