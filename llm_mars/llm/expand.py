@@ -36,6 +36,7 @@ class _Held:
     legendary: int = 0  # legendary cakes held (after a Restack), placed before anything else
     sorted_recipe: tuple[str, ...] = ()  # the recipe of the last Restack to another recipe ...
     sorted_n: int = 0  # ... and how many of its cakes are still held
+    later_collects: int = 0  # cherries the robot's later collect tasks take, by the counts they say
 
 
 @dataclass(frozen=True)
@@ -98,7 +99,10 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
         held.cherries -= 1
         return out + [_node("DropCherry", plate=p["plate"])]
     if t.type == "collect_cherries":
-        count = int(p.get("count", 10))
+        # No count said: as many as the collector holds, less the room that later collects with a count
+        # need ("collect cherries, then six from the north rack": a full collector could take none there).
+        capacity = int(load_field().robot["cherry_capacity"])
+        count = int(p.get("count", max(1, capacity - held.cherries - held.later_collects)))
         held.cherries = min(10, held.cherries + count)
         # No support named: the one on our side of the field.
         return [_node("CollectCherries", support=p.get("support", f"support_{team}"), count=count)]
@@ -254,7 +258,13 @@ def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team) -> str:
     if not items:
         return "<AlwaysSuccess/>"
     held = _Held()
-    parts = [f"<ForceSuccess>{_counted(item_xml(it, held, team))}</ForceSuccess>" for it in home_last(items)]
+    ordered = home_last(items)
+    counts = [sum(int(t.params["count"]) for t in (it.tasks if isinstance(it, Wrapper) else (it,))
+                  if t.type == "collect_cherries" and "count" in t.params) for it in ordered]
+    parts = []
+    for i, it in enumerate(ordered):
+        held.later_collects = sum(counts[i + 1:])
+        parts.append(f"<ForceSuccess>{_counted(item_xml(it, held, team))}</ForceSuccess>")
     return (f'<Sequence><Script code="{FAILED_TASKS}:=0"/>' + "".join(parts)
             + f'<ScriptCondition code="{FAILED_TASKS}==0"/></Sequence>')
 

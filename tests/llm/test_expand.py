@@ -137,3 +137,19 @@ def test_a_basket_said_without_a_count_gets_what_the_plan_collected_so_misses_ar
     assert fill_count("black_samurai collect_cherries support blue 10 ; black_samurai fill_basket") == "10"
     assert fill_count("black_samurai collect_cherries support blue 6 ; black_samurai fill_basket 4") == "4"
     assert fill_count("black_samurai fill_basket") == "10"  # nothing held: ten collected for it
+
+
+def test_a_collect_without_a_count_leaves_room_for_a_later_collect_that_says_one() -> None:
+    # "get some cherries, then six from the north rack": a full collector would take none at the north rack.
+    import re
+
+    from llm_mars.llm.expand import expand_program
+    from llm_mars.llm.program import parse_program
+
+    tree = expand_program(parse_program("orange_shogun collect_cherries ; orange_shogun collect_cherries support "
+                                        "north 6 ; orange_shogun fill_basket")).trees["orange_shogun"]
+    assert re.findall(r'<CollectCherries support="(\w+)" count="(\d+)"', tree) == [("support_blue", "4"),
+                                                                                  ("support_north", "6")]
+    assert '<FillBasket count="10"' in tree  # every cherry collected goes in
+    alone = expand_program(parse_program("orange_shogun collect_cherries")).trees["orange_shogun"]
+    assert 'count="10"' in alone  # nothing after it: a full collector
