@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .grammar import COLORS, misspelt, number_values, typed_numbers
-from .program import TASK_TYPES, WRAPPERS
+from .program import NONE, TASK_TYPES, WRAPPERS
 
 # Next-token logits: a torch tensor (the torch decoder) or a numpy array (onnx_bt.py); both index, compare and
 # argmax alike (the first maximum on ties).
@@ -341,6 +341,7 @@ class CoverageGuide:
         self.digit_ids = {d: self.ids[str(d)] for d in range(10) if str(d) in self.ids}
         self.forced = 0
         self.want: set[str] | None = None  # task types the forced entry may take
+        self.none_id = self.ids.get(NONE)
 
     def adjust(self, logits: Logits, so_far: list[int]) -> Logits:
         banned = self.bans.get(tuple(so_far))
@@ -375,6 +376,10 @@ class CoverageGuide:
 
     def _adjust(self, logits: Logits, so_far: list[int]) -> Logits:
         words = [self.words[i] for i in so_far]
+        if not words and self.none_id is not None and any(missing(self.cues, [])):
+            # A clause with a plain cue ("basket", "funny", a plate number) holds an order: not ``none``.
+            logits = _copy(logits)
+            logits[self.none_id] = float("-inf")
         allowed = logits > float("-inf")
         if self.want is not None and any(bool(allowed[i]) for i in self.task_ids.values()):
             keep = [self.task_ids[t] for t in self.want if t in self.task_ids and bool(allowed[self.task_ids[t]])]

@@ -454,6 +454,8 @@ class TreeGenerator:
                     r = self._read_program(part, team)
                 except CommandRefused:
                     continue  # a part that holds no order ("ok you two listen.")
+                if not r.program.items:
+                    continue  # the model read no order in it ("none": "Samurai, radio check.")
                 read.append(r)
                 kept.append(part)
                 items.extend(r.program.items)
@@ -463,6 +465,8 @@ class TreeGenerator:
             parts, read = [text], [self._read_program(text, team)]
             programs = [read[0].program]
         prog = drop_repeated_takes(Program(tuple(item for p in programs for item in p.items)))
+        if not prog.items:
+            raise CommandRefused("no order for the robots found in the command")
         if len(prog.tasks()) > MAX_COMMAND_TASKS:
             raise CommandRefused(f"the command asks for {len(prog.tasks())} tasks; one command holds at most "
                                  f"{MAX_COMMAND_TASKS} (a match lasts {MATCH_S} s): give the rest in a later order")

@@ -19,7 +19,7 @@ import re
 from dataclasses import dataclass
 
 from ..text.words import NUMBER_WORDS, ORDINALS
-from .program import (COLORS, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, SUPPORTS,
+from .program import (COLORS, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, NONE, SUPPORTS,
                       tokenize_words)
 
 _WORD_NUMBERS = {w: n for n, w in NUMBER_WORDS.items()} | {w: n for n, w in ORDINALS.items()} | {
@@ -336,7 +336,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
     said = dict(values.typed).get("count", frozenset()) | values.untyped
     count = " ncount?" if n is None or any(1 <= v <= 10 for v in said) else ""
     rules = {
-        "root": f'entry (" ;" entry){{0,{MAX_ITEMS - 1}}}',
+        "root": f'(entry (" ;" entry){{0,{MAX_ITEMS - 1}}}) | " {NONE}"',
         "entry": '(" black_samurai" | " orange_shogun" | " any" | " both") item',
         "item": " | ".join(["task"] + [rule for w, rule in (("retry", "retry"), ("fallback", "fallback"),
                                                              ("if_time_left", "timeleft"))

@@ -34,6 +34,8 @@ N_WAYPOINTS = 4
 MAX_ITEMS = 16  # tasks or wrapped groups in one program
 MAX_TASKS_PER_WRAPPER = 3
 MAX_NUMBER = 999
+# The whole program of a clause that gives no order: an aside, a greeting, a remark ("ok you two, listen").
+NONE = "none"
 
 # Task types of the evaluation (eval/bench_format.py uses the same names).
 TASK_TYPES: tuple[str, ...] = (
@@ -207,6 +209,9 @@ def format_item(it: Item) -> str:
 
 
 def format_program(prog: Program) -> str:
+    """The program's text; ``none`` for a part of a command that holds no task ("Samurai, radio check.")."""
+    if not prog.items:
+        return NONE
     return " ; ".join(f"{who} {format_item(it)}" for who, it in prog.items)
 
 
@@ -354,6 +359,8 @@ def _parse_item(r: _Reader, robot: str) -> Item:
 def parse_program(text: str | list[str]) -> Program:
     """Parse a program (text or word tokens); raises ProgramError saying where it is wrong."""
     tokens = tokenize_words(text) if isinstance(text, str) else [t for t in text if t not in ("<eos>",)]
+    if tokens == [NONE]:
+        return Program(())
     r = _Reader(tokens)
     items: list[tuple[str, Item]] = []
     while True:

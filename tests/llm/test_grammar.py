@@ -288,3 +288,16 @@ def test_a_take_of_layers_needs_a_colour_or_a_stack_said():
         assert "take_layers" not in task_types(said)[0], said
     for said in ("grab the pink ones", "take stack 2", "pick up the layers by home"):
         assert "take_layers" in task_types(said)[0], said
+
+
+def test_none_is_barred_where_the_clause_plainly_asks_for_a_task():
+    import numpy as np
+
+    from llm_mars.llm.coverage import CoverageGuide, command_cues
+
+    words = ["<eos>", ";", "black_samurai", "none", "fill_basket"]
+    logits = np.array([0.0, 0.0, 1.0, 5.0, 0.0])  # the model would write "none"
+    asks = CoverageGuide(command_cues("Samurai, into the basket with them"), words, eos_id=0).adjust(logits, [])
+    assert np.isinf(asks[3]) and int(asks.argmax()) == 2
+    aside = CoverageGuide(command_cues("Samurai, radio check"), words, eos_id=0).adjust(logits, [])
+    assert int(aside.argmax()) == 3  # no cue: an aside may be "none"

@@ -88,3 +88,15 @@ def test_a_take_written_twice_is_written_once():
                  "orange_shogun take_layers pink ; black_samurai take_layers pink",
                  "orange_shogun take_layers pink ; orange_shogun wait 2 ; orange_shogun take_layers pink"):
         assert once(kept) == kept
+
+
+def test_none_is_the_program_of_a_clause_without_an_order() -> None:
+    from llm_mars.llm.ebnf import grammar
+    from llm_mars.llm.grammar import command_values, program_ebnf, program_model_text
+
+    assert parse_program("none").items == () and format_program(parse_program("none")) == "none"
+    with pytest.raises(ProgramError):
+        parse_program("none ; black_samurai return_home")  # none is a whole program, never an item
+    g = grammar(program_ebnf(command_values("Samurai, radio check.")))
+    assert None in g.consume(g.start(), program_model_text("none"))
+    assert not g.consume(g.start(), program_model_text("none ; black_samurai return_home"))

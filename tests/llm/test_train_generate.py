@@ -89,3 +89,19 @@ def test_answers_are_detokenized() -> None:
 
     assert detokenize("at 3 1 . 5 s , black samurai holds 1 0 cherries .".split()) == \
         "at 31.5 s, black samurai holds 10 cherries."
+
+
+def test_clauses_read_as_none_add_no_task_and_a_command_of_none_is_refused(gen: TreeGenerator,
+                                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    from llm_mars.llm.generate import _ReadProgram
+    from llm_mars.llm.program import parse_program
+
+    def read(text: str, team: str) -> _ReadProgram:
+        prog = "none" if "radio" in text.lower() else "black_samurai return_home"
+        return _ReadProgram(parse_program(prog), None, False, 0, 2, prog)
+
+    monkeypatch.setattr(gen, "_read_program", read)
+    out = gen.generate("Samurai, radio check. Samurai, go home.")
+    assert out.program == "black_samurai return_home" and out.extras.get("parts") is None  # one part kept
+    with pytest.raises(CommandRefused, match="no order"):
+        gen.generate("Samurai, radio check.")
