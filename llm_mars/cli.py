@@ -565,8 +565,11 @@ def cmd_train(args: argparse.Namespace) -> int:
         base = args.base_model or "out/model/base"
         if not Path(base, "config.json").is_file():
             raise UserError(_no_base_message(base, args.stage))
-        fn = train.train_bt if args.stage == "bt" else train.train_qa
-        info = fn(base, out, max_minutes=minutes or 5.0, seed=args.seed)
+        if args.stage == "bt":
+            info = train.continue_bt(base, out, init_adapter=args.bt_adapter, max_minutes=minutes or 5.0,
+                                     seed=args.seed, written=tuple(args.written or ()))
+        else:
+            info = train.train_qa(base, out, max_minutes=minutes or 5.0, seed=args.seed)
     _print_json(info)
     return 0
 
@@ -765,6 +768,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="time budget (default: base 30, bt and qa 5); the progress bar's ETA follows it")
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--base-model", default=None, help="base model folder for bt/qa (default out/model/base)")
+    t.add_argument("--bt-adapter", default=None, metavar="DIR",
+                   help="bt: continue training this adapter folder (default: a fresh LoRA)")
+    t.add_argument("--written", nargs="+", default=None, metavar="FILE.jsonl",
+                   help="bt: also learn from these commands written by people (benchmark format), read clause by "
+                        "clause (llm_mars/data/train/ holds the shipped adapter's)")
     t.set_defaults(func=cmd_train)
 
     b = sub.add_parser("bench", help="benchmarks: each figure beside its peer (a summary; --json for JSON)")

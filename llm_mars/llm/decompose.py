@@ -82,6 +82,11 @@ def _aside(body: str, asked: bool = False) -> bool:
     return bool(_ASIDE.match(body)) and not any(w in DOMAIN_WORDS for w in tokenize_words(body))
 
 
+def robots_named(text: str) -> set[str]:
+    """The robots a text names ("Samurai", "the orange one" aside: by name or initials)."""
+    return {robot for robot, pattern in _ROBOT_WORDS if re.search(rf"\b(?:{pattern})\b", text, re.I)}
+
+
 def _last_robot(text: str) -> str | None:
     """The robot named last in a text (the subject of its last clause, usually)."""
     found = None

@@ -69,6 +69,10 @@ class AdapterTrainConfig:
     # Also learn the embedding rows a vocabulary extension added to the base (vocab.new_rows; peft's
     # trainable tokens: only those rows are stored in the adapter).
     new_token_rows: bool = False
+    # bt: commands written by people (benchmark-format JSONL), cut into clause samples
+    # (dataset/written_samples.py) and added to the generated ones, each ``written_repeat`` times.
+    written: tuple[str, ...] = ()
+    written_repeat: int = 3
 
 
 @dataclass(frozen=True)
@@ -339,9 +343,13 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)
     model, tok = load_base(cfg.base_dir)
+    written_stats: dict[str, object] = {}
     if cfg.kind == "bt":
         samples = (read_jsonl(cfg.data_path) if cfg.data_path else
                    generate_samples(DatasetConfig(n_samples=cfg.n_samples, seed=cfg.data_seed, split="train")))
+        if cfg.written:
+            clause_samples, written_stats = written_bt_samples(cfg.written, cfg.base_dir, cfg.init_adapter)
+            samples = list(samples) + clause_samples * cfg.written_repeat
         examples = bt_examples(tok, samples)
     elif cfg.kind == "qa":
         raw = (read_jsonl(cfg.data_path) if cfg.data_path else
@@ -375,6 +383,8 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
     out.mkdir(parents=True, exist_ok=True)
     pm.save_pretrained(str(out), safe_serialization=True)
     _fp16_adapter(out)
+    if written_stats:
+        stats = {**stats, "written": written_stats}  # type: ignore[dict-item]
     info: dict[str, object] = {"kind": cfg.kind, "config": asdict(cfg), **stats,
                                "base_hash": folder_hash(cfg.base_dir), "n_examples": len(examples),
                                "hash": folder_hash(out)}
@@ -387,6 +397,27 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
         info["total_minutes"] = float(parent.get("total_minutes", parent.get("minutes", 0.0))) + float(stats["minutes"])  # type: ignore[arg-type]
     _write_info(out, info)
     return info
+
+
+def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None) -> tuple[list[dict[str, object]],
+                                                                                       dict[str, object]]:
+    """Clause samples of the benchmark-format files ``paths``, aligned with the guesses of the bt adapter
+    being continued (``adapter`` on ``base_dir``; the shipped model when None), and the alignment's counts."""
+    from dataclasses import asdict as as_dict
+
+    from ..dataset.written_samples import Stats, written_samples
+    from ..eval.bench_format import load_bench
+    from .generate import TreeGenerator, load_default_model
+
+    items: list[dict[str, object]] = []
+    for path in paths:
+        load_bench(path)  # a malformed file is refused here, with its line and field
+        items += [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]
+    reader = TreeGenerator(base_dir, adapter) if adapter is not None else load_default_model()
+    reader._use("bt")
+    stats = Stats()
+    samples = written_samples(items, lambda clause, team: reader._read_program(clause, team).program, stats)
+    return samples, {"files": [Path(p).name for p in paths], **as_dict(stats)}
 
 
 def _lora_with_new_rows(model: PreTrainedModel, cfg: AdapterTrainConfig, targets: list[str] | None,

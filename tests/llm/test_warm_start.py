@@ -84,3 +84,24 @@ def test_averaged_adapter_is_the_mean_of_its_parents_and_refuses_a_mismatch(tiny
         average_adapters([qa, tiny_model["bt"]], tmp_path / "bad")
     with pytest.raises(ValueError, match="at least two"):
         average_adapters([qa], tmp_path / "bad")
+
+
+def test_bt_training_on_written_commands_records_their_alignment(tiny_model: dict[str, Path],
+                                                                 tmp_path: Path) -> None:
+    # The smoke test of `train bt --written`: two written commands, read by the adapter being continued.
+    written = tmp_path / "w.jsonl"
+    items = [{"id": "w_1_01", "command": "Samurai, go home.", "team": "blue", "opponents": "none", "seed": 1,
+              "order": "any", "tasks": [{"type": "return_home", "robot": "black_samurai"}], "retracted": [],
+              "setup": {}, "tags": ["plain"]},
+             {"id": "w_1_02", "command": "Shogun, build a cake on plate 2.", "team": "green", "opponents": "none",
+              "seed": 2, "order": "any", "tasks": [{"type": "build_cake", "robot": "orange_shogun",
+                                                     "plate": "plate_2"}],
+              "retracted": [], "setup": {}, "tags": ["plain"]}]
+    written.write_text("".join(json.dumps(i) + "\n" for i in items))
+    out = tmp_path / "bt"
+    info = continue_bt(str(tiny_model["base"]), str(out), init_adapter=str(tiny_model["bt"]), max_steps=1,
+                       n_samples=8, batch_size=4, written=(str(written),), written_repeat=2)
+    assert info["written"]["commands"] == 2 and info["written"]["files"] == ["w.jsonl"]
+    assert info["n_examples"] == 8 + 2 * info["written"]["samples"] + 2 * info["written"]["none_samples"]
+    saved = json.loads((out / "train_info.json").read_text())
+    assert saved["config"]["written"] == [str(written)] and saved["written"] == info["written"]
