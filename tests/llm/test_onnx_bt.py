@@ -90,7 +90,8 @@ def test_the_torch_free_matcher_admits_what_xgrammar_and_the_whole_word_mask_adm
                 assert sorted(ours.allowed()) == want
                 if not want:
                     break
-                token = rng.choice(want)
+                # "none" ends a program at its first word: walks take it only where nothing else is allowed.
+                token = rng.choice([t for t in want if gen._id_words[t] != "none"] or want)
                 assert ours.accept(token) and theirs.accept_token(token)
                 if token == eos:
                     break
