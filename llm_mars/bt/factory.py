@@ -242,8 +242,7 @@ class _Build:
         n.bb = bb
         self.nodes.append(n)
         if d.type_name != "SubTree":
-            self._ports(n, d, spec, tree_id)
-            self._entry_types(d, spec, bb, tree_id)
+            self._ports(n, d, spec, bb, tree_id)
         self._conditions(n, d, tree_id)
         if isinstance(n, D.SubTreeNode):
             n.child = self._subtree(n, d, bb, tree_id)
@@ -284,24 +283,21 @@ class _Build:
         except ScriptSyntaxError as e:
             raise ScriptSyntaxError(e.message, d.line, tree_id, d.path) from None
 
-    def _entry_types(self, d: NodeDef, spec: NodeSpec, bb: Blackboard, tree_id: str) -> None:
-        """Each blackboard entry keeps the type of the first port that used it (BT.CPP 4.10's XML parser:
-        two strongly typed ports of different types on one entry fail the tree's creation, unless the entry
-        was first a string, which converts to anything; an ``any`` port takes every type)."""
-        for p in spec.ports:
-            raw = d.attrs.get(p.name)
-            if raw is None or not is_blackboard_pointer(raw) or p.type == "any":
-                continue
-            key = pointer_key(raw, p.name)
-            owner, k = bb._owner(key, creating=True)
-            first = self.entry_types.setdefault((id(owner), k), (p.type, f"'{p.name}' of '{d.type_name}'"))
-            if first[0] != p.type and first[0] != "std::string":
-                raise TreeError(f"blackboard entry '{key}' was first used as {first[0]} (port {first[1]}) and now as "
-                                f"{p.type} (port '{p.name}' of '{d.type_name}'): an entry keeps one type",
-                                d.line, tree_id, d.path)
+    def _entry_type(self, key: str, p: PortSpec, d: NodeDef, bb: Blackboard, tree_id: str) -> None:
+        """A blackboard entry keeps the type of the first port that used it (BT.CPP 4.10's XML parser: two
+        strongly typed ports of different types on one entry fail the tree's creation, unless the entry was
+        first a string, which converts to anything; an ``any`` port takes every type)."""
+        if p.type == "any":
+            return
+        owner, k = bb._owner(key, creating=True)
+        first = self.entry_types.setdefault((id(owner), k), (p.type, f"'{p.name}' of '{d.type_name}'"))
+        if first[0] != p.type and first[0] != "std::string":
+            raise TreeError(f"blackboard entry '{key}' was first used as {first[0]} (port {first[1]}) and now as "
+                            f"{p.type} (port '{p.name}' of '{d.type_name}'): an entry keeps one type",
+                            d.line, tree_id, d.path)
 
-    @staticmethod
-    def _ports(n: N.TreeNode, d: NodeDef, spec: NodeSpec, tree_id: str) -> None:
+    def _ports(self, n: N.TreeNode, d: NodeDef, spec: NodeSpec, bb: Blackboard, tree_id: str) -> None:
+        entries: list[tuple[str, PortSpec]] = []  # checked once every literal value has converted
         for p in spec.ports:
             conv = CONVERTERS.get(p.type)
             raw = d.attrs.get(p.name)
@@ -311,6 +307,7 @@ class _Build:
                 continue
             if is_blackboard_pointer(raw):
                 key = pointer_key(raw, p.name)
+                entries.append((key, p))
                 n._inputs[p.name] = (True, key, conv)
                 if p.direction != "input":
                     n._outputs[p.name] = key
@@ -322,6 +319,8 @@ class _Build:
             except ValueError:
                 raise PortValueError(f"port '{p.name}' of '{d.type_name}': '{raw}' is not a {p.type}",
                                      d.line, tree_id, d.path) from None
+        for key, p in entries:
+            self._entry_type(key, p, d, bb, tree_id)
 
     @staticmethod
     def _conditions(n: N.TreeNode, d: NodeDef, tree_id: str) -> None:

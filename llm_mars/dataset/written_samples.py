@@ -28,14 +28,13 @@ import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from ..llm.decompose import robots_named, split_clauses, split_command
+from ..llm.decompose import robots_named
 from ..llm.ebnf import grammar
-from ..llm.generate import CommandRefused, check_command
+from ..llm.generate import CommandRefused, check_command, sentence_parts
 from ..llm.grammar import command_values, program_ebnf, program_model_text
 from ..llm.normalize import normalize_command
 from ..llm.coverage import command_cues, missing
 from ..llm.program import MAX_ITEMS, NONE, Program, Task, format_program
-from ..llm.recipes import cut_recipes
 from ..names import OUR_ROBOTS
 
 # Words of an order in a clause the alignment left empty: the order was likely aligned elsewhere (a correction,
@@ -105,11 +104,9 @@ def gold_task(task: Mapping[str, object]) -> Task | None:
 
 def clauses(command: str, team: str) -> list[str]:
     """The parts of a command the adapter reads, in order, as ``TreeGenerator.generate`` cuts them."""
-    text = normalize_command(command, team).text
     out = []
-    for sentence in split_command(text):
-        sentence, _ = cut_recipes(sentence)
-        for part in split_clauses(sentence):
+    for parts, _ in sentence_parts(normalize_command(command, team).text):
+        for part in parts:
             try:
                 check_command(part)
             except CommandRefused:

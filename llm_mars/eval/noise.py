@@ -23,9 +23,6 @@ _FUNCTION_WORDS = frozenset("""
     also just only over some once each both than very much more most such same other about after before
     while until where which would could should must shall here make sure please thanks okay alright
 """.split())
-_NEIGHBOURS = KEYBOARD_NEIGHBOURS
-
-
 def typo(word: str, rng: np.random.Generator) -> str:
     """The word with one typo (never the first letter: people rarely miss it)."""
     i = int(rng.integers(1, len(word)))
@@ -37,7 +34,7 @@ def typo(word: str, rng: np.random.Generator) -> str:
     if kind == 2:
         return word[:i] + word[i] + word[i:]  # double
     low = word[i].lower()
-    near = _NEIGHBOURS.get(low, low)
+    near = KEYBOARD_NEIGHBOURS.get(low, low)
     ch = near[int(rng.integers(0, len(near)))]
     return word[:i] + (ch.upper() if word[i].isupper() else ch) + word[i + 1:]  # a neighbouring key
 

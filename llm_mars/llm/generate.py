@@ -33,7 +33,7 @@ from .normalize import Normalized, default_lexicon, normalize_command
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
                       tokenize_words)
-from .recipes import apply_recipes, cut_recipes
+from .recipes import Recipe, apply_recipes, cut_recipes
 
 if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_model)
     import torch
@@ -224,6 +224,16 @@ def check_command(command: object) -> str:
             not any(w in DOMAIN_WORDS for w in tokenize_words(normalize_command(text).text)):  # "fil teh baskit"
         raise CommandRefused("no task, place or robot recognised in the command")
     return text
+
+
+def sentence_parts(text: str, decoding: DecodingConfig = DecodingConfig()) -> list[tuple[list[str], list[Recipe]]]:
+    """What the model reads of a (normalised) command: sentence by sentence, its clauses, and the recipes said
+    by their layers that were cut out of it (read by rule and given to the sentence's cakes afterwards)."""
+    out = []
+    for sentence in (split_command(text) if decoding.decompose else [text]):
+        sentence, recipes = cut_recipes(sentence) if decoding.normalize else (sentence, [])
+        out.append((split_clauses(sentence) if decoding.decompose and decoding.clauses else [sentence], recipes))
+    return out
 
 
 @dataclass(frozen=True)
@@ -442,12 +452,8 @@ class TreeGenerator:
         norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
         text = norm.text
         _check_times(text)
-        sentences = split_command(text) if self.decoding.decompose else [text]
         read, kept, programs = [], [], []
-        for sentence in sentences:
-            # A recipe said by its layers is read by rule, and the model reads the sentence without it.
-            sentence, recipes = cut_recipes(sentence) if self.decoding.normalize else (sentence, [])
-            clauses = split_clauses(sentence) if self.decoding.decompose and self.decoding.clauses else [sentence]
+        for clauses, recipes in sentence_parts(text, self.decoding):
             items = []
             for part in clauses:
                 try:

@@ -409,10 +409,8 @@ def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None)
     from ..eval.bench_format import load_bench
     from .generate import TreeGenerator, load_default_model
 
-    items: list[dict[str, object]] = []
-    for path in paths:
-        load_bench(path)  # a malformed file is refused here, with its line and field
-        items += [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]
+    # Read through the benchmark format: a malformed file is refused here, with its line and field.
+    items = [item.model_dump(mode="json", exclude_none=True) for path in paths for item in load_bench(path)]
     reader = TreeGenerator(base_dir, adapter) if adapter is not None else load_default_model()
     reader._use("bt")
     stats = Stats()

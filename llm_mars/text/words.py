@@ -17,6 +17,8 @@ from rapidfuzz.process import extract
 # Zipf frequency (log10 per billion words) from which a word is English as it stands: "wanna" 5.0, "icing"
 # 3.5, "goto" 3.1; typos sit below ("neer" 2.1, "legendry" 1.3, "smaurai" 0).
 COMMON_ZIPF = 3.0
+# Three-letter typos of task words ("hme", "cae", "gra"), when no English word: corrected to task words only.
+RARE_ZIPF = 2.5
 
 UNITS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
          "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
@@ -41,7 +43,7 @@ class Lexicon:
     task_words: tuple[str, ...] = ()  # the words a three-letter slip may become (the task words of 4+ letters)
     # Frequencies from which a word counts as English as it stands (3 letters; 4 and more): a lexicon for
     # typed orders sets them higher, where a slip that makes a rare word ("hoe", "garb") is still a slip.
-    rare_zipf: float = 2.5
+    rare_zipf: float = RARE_ZIPF
     common_zipf: float = COMMON_ZIPF
     # Ties between equally close targets broken by the typing slip (a neighbouring key, a word cut short).
     typing_ties: bool = False
@@ -58,8 +60,6 @@ def zipf_frequency(word: str, lang: str = "en") -> float:
 
 # Before a number, a word is one of these, even when the typo made it English ("plat 3", "plage 2", "walt 5").
 _BEFORE_A_NUMBER = ("plate", "plates", "stack", "stacks", "waypoint", "wait", "announce", "estimate")
-# Three-letter typos of task words ("hme", "cae", "gra"), when no English word: corrected to task words only.
-RARE_ZIPF = 2.5
 
 
 def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | None:
@@ -89,7 +89,7 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
     winners = sorted({w for w, d in found if d == best})
     if len(winners) > 1 and lex.typing_ties:
         # A shorthand and the word it stands for are one candidate ("blck": "blk" is "black").
-        alias = dict(lex.aliases)
+        alias = _alias_map(lex.aliases)
         winners = sorted({alias[w].lower() if alias.get(w, "").lower() in winners else w for w in winners})
     if len(winners) > 1:
         # A letter dropped or doubled is a likelier typo than one replaced: "stak" is "stack", not "stay".
@@ -103,6 +103,11 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         prefix = {w: _common_prefix(low, w) for w in winners}
         winners = [w for w in winners if prefix[w] == max(prefix.values())]
     return winners[0] if len(winners) == 1 else None
+
+
+@lru_cache(maxsize=8)
+def _alias_map(aliases: tuple[tuple[str, str], ...]) -> dict[str, str]:
+    return dict(aliases)
 
 
 KEYBOARD_ROWS = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
