@@ -772,7 +772,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="bt: continue training this adapter folder (default: a fresh LoRA)")
     t.add_argument("--written", nargs="+", default=None, metavar="FILE.jsonl",
                    help="bt: also learn from these commands written by people (benchmark format), read clause by "
-                        "clause (llm_mars/data/train/ holds 720 such commands)")
+                        "clause (llm_mars/data/train/ holds 1440 such commands)")
     t.set_defaults(func=cmd_train)
 
     b = sub.add_parser("bench", help="benchmarks: each figure beside its peer (a summary; --json for JSON)")
