@@ -7,6 +7,10 @@ collisions, split by ``llm_mars.eval.safety``: the ones where OUR robot drove in
 (the safety figure; the goal is 0), the ones whose blame cannot be told (reported apart, never as
 "not ours") and the others (hit by an opponent, brushed while standing).
 Also each match's score and wall time. Times are wall clock of this machine, measured here only.
+
+``home``: the trees the model writes for ``HOME_COMMANDS`` (each sends both robots home) over seeds
+1..N, contest and patrol opponents in turn: in how many (robot, match) pairs the robot stands in the
+home zone at the end (the referee's end-zone rule; the goal is >= 95%), and our robots' collisions.
 """
 from __future__ import annotations
 
@@ -17,6 +21,9 @@ from typing import Any
 from ..eval.safety import SafetyConfig, judge_collisions
 from ..log.record import ListSink
 from ..match import OUR_ROBOTS, MatchSpec, run_match, shipped_strategy
+from ..msgs.foxglove import TruthPose
+from ..sim.field import load_field
+from ..sim.scoring import in_home_zone
 from . import steps
 
 MATCHES = 20
@@ -38,6 +45,33 @@ MODEL_COMMANDS: tuple[str, ...] = (
 )
 
 
+# Commands that send both robots home, with work across the field first: the end of the match is where
+# a robot is pushed out of the zone by its teammate or held up by an opponent.
+HOME_COMMANDS: tuple[str, ...] = (
+    "Black Samurai, build a legendary cake on plate 1 and go home; Orange Shogun, fill the basket with "
+    "cherries and be home before the end.",
+    "Orange Shogun, build a legendary cake on plate 4. Black Samurai, go to the center and do the funny "
+    "action. Both of you, be home at the end.",
+    "Black Samurai, collect cherries from the south support and fill the basket, then go home; Orange "
+    "Shogun, build a legendary cake on plate 2 and return home.",
+    "Both robots go home at the end. Black Samurai, build a legendary cake on plate 3; Orange Shogun, go "
+    "to waypoint 4 and announce our score.",
+)
+HOME_OPPONENTS = ("contest", "patrol")
+GOAL_HOME_PCT = 95.0
+
+
+def _home_at_end(records: list[Any], team: str) -> dict[str, bool]:
+    """Each robot of ours: its last true pose lies in the home zone (how the referee scores the end zone)."""
+    last: dict[str, tuple[float, float]] = {}
+    for r in records:
+        if isinstance(r.event, TruthPose) and r.robot in OUR_ROBOTS:
+            x, y, _ = r.event.xy_yaw()
+            last[r.robot] = (x, y)
+    field = load_field()
+    return {robot: robot in last and in_home_zone(field, team, *last[robot]) for robot in OUR_ROBOTS}
+
+
 def play_one(seed: int, opponents: str = OPPONENTS, strategy: str | None = None,
              trees: dict[str, str] | None = None, duration_s: float = 100.0) -> dict[str, Any]:
     """One match of the shipped strategy (or of given trees); its score, judged collisions and wall time."""
@@ -49,6 +83,8 @@ def play_one(seed: int, opponents: str = OPPONENTS, strategy: str | None = None,
     wall_s = time.perf_counter() - t0
     collisions = judge_collisions(sink.records)
     return {
+        "opponents": opponents,
+        "home": _home_at_end(sink.records, "blue"),
         "seed": seed,
         "score": result.scores,
         "end_reason": result.end_reason,
@@ -96,6 +132,28 @@ def safety(n: int, opponents: str = OPPONENTS, trees: list[dict[str, str]] | Non
     }
 
 
+def home(n: int, trees: list[dict[str, str]], desc: str = "") -> dict[str, Any]:
+    """Seeds 1..n, match k playing ``trees[k % len(trees)]`` against ``HOME_OPPONENTS[k % 2]``: both robots
+    are sent home by every command, so every (robot, match) pair counts."""
+    matches = [play_one(seed, HOME_OPPONENTS[k % len(HOME_OPPONENTS)], trees=trees[k % len(trees)])
+               for k, seed in enumerate(steps(range(1, n + 1), desc or "home bench", total=n))]
+    pairs = [(m["seed"], robot, at_home) for m in matches for robot, at_home in m["home"].items()]
+    fault = [c for m in matches for c in m["our_fault"]]
+    return {
+        "matches": n,
+        "opponents": list(HOME_OPPONENTS),
+        "home_pairs": len(pairs),
+        "home_at_end": sum(ok for _, _, ok in pairs),
+        "home_at_end_pct": round(100.0 * sum(ok for _, _, ok in pairs) / len(pairs), 1) if pairs else None,
+        "goal_home_pct": GOAL_HOME_PCT,
+        "not_home": [{"seed": seed, "robot": robot} for seed, robot, ok in pairs if not ok],
+        "our_fault_collisions": len(fault),
+        "our_fault": [{"seed": m["seed"], **c} for m in matches for c in m["our_fault"]],
+        "trees_failed": sum(status != "SUCCESS" for m in matches for status in m["trees"].values()),
+        "per_match": matches,
+    }
+
+
 def run(quick: bool = False) -> dict[str, Any]:
     n = QUICK_MATCHES if quick else MATCHES
     out = safety(n)
@@ -106,6 +164,9 @@ def run(quick: bool = False) -> dict[str, Any]:
         model = safety(n, trees=_model_trees(commands), desc=f"model trees vs {OPPONENTS}")
         model["commands"] = list(commands)
         out["model_trees"] = model
+        home_commands = HOME_COMMANDS[:1] if quick else HOME_COMMANDS
+        out["home"] = home(n, _model_trees(home_commands), desc="model trees sent home")
+        out["home"]["commands"] = list(home_commands)
     out["goal_our_fault_collisions"] = 0
     out["config"] = {"matches": n, "seeds": [1, n], "opponents": OPPONENTS, "strategy": "legendary_team.xml",
                      "team": "blue", "safety": SafetyConfig().__dict__}

@@ -8,6 +8,9 @@ turns the omni-wheel base toward the goal's yaw independently of translation.
 The speed limit only cuts the velocity component *toward* each nearby robot, proportional to the
 clearance left (full speed above ``slow_clearance_m``, zero at ``stop_clearance_m``), so the robot
 can still back off or slide past a robot it is close to instead of freezing next to it.
+Sliding past a robot must not turn the robot into a wall: near a border or a support, the cut may
+not add motion toward it (``wall``: the direction of the nearest static obstacle and the speed
+toward it the path itself asked for).
 """
 from __future__ import annotations
 
@@ -120,8 +123,9 @@ def clearance_to(pos: np.ndarray, other: OtherRobot, robot_radius_m: float) -> f
 
 
 def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobot],
-                      cfg: ControlConfig) -> np.ndarray:
-    """Cap the velocity component toward each robot by the clearance left to it."""
+                      cfg: ControlConfig, wall: tuple[np.ndarray, float] | None = None) -> np.ndarray:
+    """Cap the velocity component toward each robot by the clearance left to it (and, with ``wall``
+    = (unit vector toward the nearest static obstacle, allowed speed toward it), toward that too)."""
     out = np.array(v, dtype=float)
     span = cfg.slow_clearance_m - cfg.stop_clearance_m
     limits: list[tuple[np.ndarray, float]] = []
@@ -134,6 +138,10 @@ def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobo
         if n <= 1e-9:
             continue
         limits.append((d / n, cfg.max_speed_mps * min(max((gap - cfg.stop_clearance_m) / span, 0.0), 1.0)))
+    if not limits:
+        return out
+    if wall is not None:
+        limits.append(wall)
     # Cutting the motion toward one robot can turn it toward another (between two robots): project
     # onto each limit in turn until all hold; standing still always does.
     for _ in range(8):

@@ -79,6 +79,10 @@ class NavigatorConfig:
     corner_accel_mps2: float = 1.0
     corner_min_speed_mps: float = 0.1
     corner_decel_mps2: float = 0.8
+    # Within this of the planner's inflation of a border or support [m], slowing down for a robot may
+    # not add motion toward that obstacle: the cut that lets the robot slide past an opponent once
+    # slid it into support_blue at 0.36 m/s.
+    wall_band_m: float = 0.1
 
 
 _STOP = (0.0, 0.0, 0.0)
@@ -259,7 +263,7 @@ class Navigator:
         speed_now = float(np.hypot(*v))
         if speed_now > corner:
             v = v * (corner / speed_now)
-        v_lim = limit_near_robots(v, pos, others, self.config.control)
+        v_lim = limit_near_robots(v, pos, others, self.config.control, self._wall(pos, v))
         v_lim = slew_limit(v_lim, self._last_v, self.config.control.max_command_accel_mps2, dt_s)
         speed = float(np.hypot(*v))
         # Slow the reference clock as much as the robot was slowed (near a robot, or while the command
@@ -270,6 +274,23 @@ class Navigator:
         wz = self.tracker.yaw_rate(yaw, target_yaw, dt_s)
         vx_b, vy_b = world_to_body(float(v_lim[0]), float(v_lim[1]), yaw)
         return NavCommand(vx_b, vy_b, wz, "running", None)
+
+    def _wall(self, pos: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float] | None:
+        """Near a border or a support (within ``wall_band_m`` of the planner's inflation): the direction
+        toward it (down the static clearance field) and the speed toward it that ``v`` already has."""
+        grid = self.grid
+        band = grid.config.static_inflation_m + self.config.wall_band_m
+        h = 2.0 * grid.config.resolution_m
+        probe = pos + np.array([[0.0, 0.0], [h, 0.0], [-h, 0.0], [0.0, h], [0.0, -h]])
+        c = grid.static_clearance(probe)
+        if float(c[0]) >= band:
+            return None
+        down = -np.array([float(c[1] - c[2]), float(c[3] - c[4])])
+        n = float(np.hypot(*down))
+        if n <= 1e-9:
+            return None
+        u = down / n
+        return u, max(float(v @ u), 0.0)
 
     def _corner_speed_limit(self, s_m: float) -> float:
         """The speed [m/s] allowed at path position s_m so the coming vertices can be turned."""

@@ -68,3 +68,20 @@ def test_moving_away_or_sideways_from_a_close_robot_is_allowed() -> None:
     assert limit_near_robots(np.array([0.0, 0.5]), pos, [other], CFG).tolist() == pytest.approx([0.0, 0.5])
     diag = limit_near_robots(np.array([0.4, 0.4]), pos, [other], CFG)
     assert diag.tolist() == pytest.approx([0.0, 0.4])  # only the component toward it is cut
+
+
+def test_sliding_past_a_robot_adds_no_motion_toward_a_wall() -> None:
+    # The robot drives +y along a wall at x = 0 (toward -x); a robot ahead and to the right: the cut
+    # toward it alone would leave a slide toward the wall, with the wall limit it may not.
+    pos = np.array([0.2, 1.2])
+    other = (0.5, 1.45, 0.15)
+    v = np.array([0.0, 0.4])
+    free = limit_near_robots(v, pos, [other], CFG)
+    assert free[0] < -0.05  # the projection alone turns the robot into the wall
+    wall = (np.array([-1.0, 0.0]), 0.0)
+    held = limit_near_robots(v, pos, [other], CFG, wall)
+    assert held[0] >= -1e-9
+    toward = np.array([other[0] - pos[0], other[1] - pos[1]])
+    assert float(held @ toward) <= float(free @ toward) + 1e-9  # still no faster toward the robot
+    # Without a robot to slow for, the wall limit changes nothing (the path's own motion stands).
+    assert limit_near_robots(np.array([-0.3, 0.4]), pos, [], CFG, wall).tolist() == pytest.approx([-0.3, 0.4])
