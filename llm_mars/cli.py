@@ -164,7 +164,7 @@ def cmd_match(args: argparse.Namespace) -> int:
             print(f"llm-mars match: warning: {warning}", file=sys.stderr)
         source = "trees " + ", ".join(args.tree)
     else:
-        from .commanding import default_command, generate_for_match
+        from .match.commanding import default_command, generate_for_match
         from .llm import default_model_available
 
         if args.operator_command is None and args.base_model is None and not default_model_available():
@@ -294,7 +294,7 @@ def cmd_ask(args: argparse.Namespace) -> int:
 
 
 def cmd_chat(args: argparse.Namespace) -> int:
-    from .chat_session import run_chat
+    from .match.chat import run_chat
 
     answerer = None  # the session's default
     if args.answerer == "reference":

@@ -90,7 +90,7 @@ class ModelTrees:
 
     def provenance(self, item: BenchItem) -> dict[str, Any]:
         """run_match's model keyword arguments for the trees last generated for the item's command."""
-        from ..commanding import match_provenance
+        from ..match.commanding import match_provenance
 
         g = _LAST.get((self.key, item.command, item.team))
         return {} if g is None else match_provenance(g)

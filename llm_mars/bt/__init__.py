@@ -8,8 +8,9 @@
 
 Modules: xml (parse, v3 -> v4), validate, builtins (built-in node specs), nodes/controls/decorators
 (execution), runtime (Tree, observers, clock), factory, script (BT.CPP scripting), blackboard,
-observe (events), writer (TreeNodesModel, documents), btlog (Groot2 .btlog), actions (robot nodes),
-robot_context (binding to the simulation and the navigator; import it explicitly).
+observe (events), writer (TreeNodesModel, documents), btlog (Groot2 .btlog), actions (robot nodes).
+The binding of the robot nodes to the simulation and the navigator is the live loop's
+(llm_mars.match.robot_context).
 
 The names below load their module on first use (llm_mars._lazy): reading a tree's XML
 (``llm_mars.bt.xml``, what the QA context needs) does not import the runtime.

@@ -8,8 +8,8 @@ reason of the NodeTransitioned event. A halt cancels the drive or halts the mech
 drops the node's claims. Stacks and supports are claimed on the team's shared claims
 before a robot drives to them, so two robots never go for the same one.
 
-The nodes only talk to a ``RobotContext`` (below); robot_context.py binds it to the
-simulation and the navigator, tests bind it to a fake.
+The nodes only talk to a ``RobotContext`` (below); llm_mars.match.robot_context binds it to
+the simulation and the navigator, tests bind it to a fake.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Where our robots park in their home zone: the spots, in order of preference, for a team.
 
-ReturnHome (bt/actions.py) drives to a free one; making way (make_way.py) moves a parked teammate between them.
+ReturnHome (bt/actions.py) drives to a free one; making way (match/make_way.py) moves a parked teammate between them.
 """
 from __future__ import annotations
 

@@ -197,7 +197,7 @@ EVAL_MATCHES: tuple[tuple[int, str, str | None], ...] = (
 
 def record_eval_logs(out_dir: str | Path, matches: Sequence[tuple[int, str, str | None]] = EVAL_MATCHES) -> list[Path]:
     """Record (or reuse, when already there) the logs of the default evaluation matches."""
-    from ..commanding import default_command, generate_for_match
+    from ..match.commanding import default_command, generate_for_match
     from ..match import MatchSpec, play_to_log
 
     out = Path(out_dir)

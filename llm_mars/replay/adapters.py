@@ -132,7 +132,7 @@ def replay_with_adapters(
 
 
 def _resimulate(run: RunStarted, command: CommandReceived, generator: Any, out: str | os.PathLike[str]) -> RunSummary:
-    from ..commanding import match_provenance
+    from ..match.commanding import match_provenance
     from ..match import MatchSpec, play_to_log
 
     sim = run.config.get("sim", {})

@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
 from ..consumers import topic_regex
-from ..live import LiveConsumers
+from ..match.live import LiveConsumers
 from ..log.codec import DecodeError, decode, encode
 from ..log.errors import CorruptLogError
 from ..log.reader import LogReader
@@ -424,7 +424,7 @@ def _replay_fold(
         a.submit([r for r in inputs if a.is_input(r.topic)])
     collected = _DerivedCollector(start_ns, end_ns)
     derived, hashes, out = collected.derived, collected.hashes, collected.out
-    # The same mechanism as a live match (llm_mars.live): derived events go on to every consumer, and
+    # The same mechanism as a live match (llm_mars.match.live): derived events go on to every consumer, and
     # one stamped in the future (camera detections) waits until the stream reaches its time.
     live = LiveConsumers(collected, run, consumers)
     for record in inputs:

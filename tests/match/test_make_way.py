@@ -1,4 +1,4 @@
-"""An idle teammate standing on a goal makes way, then comes back when it can (navigation/make_way.py)."""
+"""An idle teammate standing on a goal makes way, then comes back when it can (match/make_way.py)."""
 from __future__ import annotations
 
 import pytest

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from llm_mars.consumers import reads_topic
-from llm_mars.live import LiveConsumers
+from llm_mars.match.live import LiveConsumers
 from llm_mars.log.record import ListSink, make_record
 from llm_mars.msgs.run import RunStarted
 from llm_mars.msgs.sensors import PoseCovariance, WheelOdometry

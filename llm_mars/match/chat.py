@@ -14,12 +14,12 @@ import traceback
 from pathlib import Path
 from typing import IO, Any, Callable
 
-from .log.record import ListSink
-from .log.writer import LogWriter
-from .match import MatchRunner, MatchSpec, run_id_for
-from .msgs.base import Event
-from .qa.ask import Answerer
-from .qa.chat import ChatSession, chat, is_quit
+from ..log.record import ListSink
+from ..log.writer import LogWriter
+from .runner import MatchRunner, MatchSpec, run_id_for
+from ..msgs.base import Event
+from ..qa.ask import Answerer
+from ..qa.chat import ChatSession, chat, is_quit
 
 # command, team -> (robot -> tree XML, run_match's provenance keywords): commanding.generate_for_match
 Generate = Callable[[str, str], tuple[dict[str, str], dict[str, Any]]]
@@ -71,7 +71,7 @@ class ChatRunner:
         return self._command(text)
 
     def _command(self, text: str) -> str:
-        from .llm.generate import CommandRefused
+        from ..llm.generate import CommandRefused
 
         try:
             trees, kwargs = self._generate(text)
@@ -111,7 +111,7 @@ class ChatRunner:
 
     def reply(self, line: str) -> str | None:
         if self._asked is not None and line.strip():
-            from .llm.clarify import apply_answer
+            from ..llm.clarify import apply_answer
 
             text, asked = self._asked
             self._asked = None
@@ -193,7 +193,7 @@ def run_chat(stdin: IO[str], stdout: IO[str], seed: int = 0, opponents: str = "p
              generate: Generate | None = None, clarify: bool = True) -> int:
     """The chat loop. ``clarify``: with the shipped model, ask back about an unknown word or place."""
     def ask_back(text: str, team: str) -> Any:  # the model loads with the first command, not before
-        from .llm.generate import load_default_model
+        from ..llm.generate import load_default_model
 
         return load_default_model().clarification(text, team)
 

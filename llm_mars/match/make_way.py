@@ -30,10 +30,10 @@ from typing import TYPE_CHECKING
 
 from ..log.record import EventSink
 from ..msgs.world import ActionOutcome
-from .home import HOME_SPOT_SPACING_M, home_spots
+from ..navigation.home import HOME_SPOT_SPACING_M, home_spots
 
 if TYPE_CHECKING:
-    from ..bt.robot_context import SimRobotContext
+    from .robot_context import SimRobotContext
 
 ACTION = "make_way"
 ESTIMATE_SLACK_M = 0.03  # how far a parked teammate's estimated pose may be from the spot it parked on

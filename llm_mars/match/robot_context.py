@@ -12,7 +12,7 @@ from typing import Any, Callable
 
 from ..navigation.navigator import Navigator
 from ..sim.simulation import Simulation
-from .actions import ActionHandleLike, TeamLedger
+from ..bt.actions import ActionHandleLike, TeamLedger
 
 Pose = tuple[float, float, float]
 NAV_STAGE_ID = 501  # our robots' navigators: default_rng([seed, NAV_STAGE_ID, robot index]) (match.run_match)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from .match import Generation
+from .runner import Generation
 
 DEFAULT_COMMAND = ("Black Samurai, build two legendary cakes on plates 1 and 2; "
                    "Orange Shogun, fill the basket with cherries and be home before the end")
@@ -17,7 +17,7 @@ def default_command() -> str:
 def generate_for_match(command: str, team: str = "blue", base_model: str | None = None,
                        bt_adapter: str | None = None) -> tuple[dict[str, str], dict[str, Any]]:
     """Trees for both robots and the run_match keyword arguments that record their provenance."""
-    from .llm.generate import TreeGenerator, load_default_model
+    from ..llm.generate import TreeGenerator, load_default_model
 
     if base_model is None and bt_adapter is None:
         generator = load_default_model()
@@ -30,7 +30,7 @@ def generate_for_match(command: str, team: str = "blue", base_model: str | None 
 
 def match_provenance(g: Any) -> dict[str, Any]:
     """run_match's keyword arguments that record which model, adapter and decoding wrote the trees."""
-    from .msgs.run import ModelRef
+    from ..msgs.run import ModelRef
 
     # The task program goes with the decoding record: what the model wrote, beside how it was decoded.
     decoding = {**dict(g.decoding), "program": g.program} if getattr(g, "program", None) else dict(g.decoding)

@@ -19,27 +19,27 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
-from .bt.observe import EventEmitter
-from .bt.robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, SimRobotContext
-from .bt.actions import TeamLedger, robot_factory
-from .bt.runtime import Tree
-from .bt.xml import parse_document
+from .. import __version__
+from ..bt.observe import EventEmitter
+from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, SimRobotContext
+from ..bt.actions import TeamLedger, robot_factory
+from ..bt.runtime import Tree
+from ..bt.xml import parse_document
 from .live import LiveConsumers
-from .localization.consumer import LocalizationConsumer
-from .log.record import EventSink, Record
-from .msgs.bt import TreeGenerated
-from .msgs.foxglove import PathPlanned, Pose, PoseEstimated, Timestamp
-from .msgs.operator import CommandReceived
-from .msgs.perception import CameraDetections
-from .msgs.run import ModelRef, RunStarted
-from .names import OUR_ROBOTS
-from .navigation.make_way import MakeWay
-from .navigation.navigator import Navigator, NavigatorConfig
-from .perception.detect import PerceptionConsumer
-from .sim import scoring
-from .sim.config import SimConfig
-from .sim.simulation import Simulation
+from ..localization.consumer import LocalizationConsumer
+from ..log.record import EventSink, Record
+from ..msgs.bt import TreeGenerated
+from ..msgs.foxglove import PathPlanned, Pose, PoseEstimated, Timestamp
+from ..msgs.operator import CommandReceived
+from ..msgs.perception import CameraDetections
+from ..msgs.run import ModelRef, RunStarted
+from ..names import OUR_ROBOTS
+from .make_way import MakeWay
+from ..navigation.navigator import Navigator, NavigatorConfig
+from ..perception.detect import PerceptionConsumer
+from ..sim import scoring
+from ..sim.config import SimConfig
+from ..sim.simulation import Simulation
 
 OPPONENT_MEMORY_NS = 1_000_000_000  # an opponent not seen for this long is no longer avoided
 SETTLE_NS = 500_000_000  # after every tree is done, let the world settle before ending early
@@ -456,7 +456,7 @@ def play_to_log(
     **kwargs: Any,
 ) -> tuple[MatchResult, Path]:
     """Run a match into an MCAP log (default ``logs/<run id>.mcap``); returns the result and the path."""
-    from .log.writer import LogWriter
+    from ..log.writer import LogWriter
 
     run_id = spec.run_id or run_id_for(spec, trees, kwargs.get("command"))
     path = Path(out) if out is not None else Path(logs_dir) / f"{run_id}.mcap"
@@ -470,8 +470,8 @@ def play_to_log(
 def check_trees(trees: dict[str, str]) -> None:
     """Raise the error a match would for a tree that does not load over the robots' node library
     (an unknown node, a bad port, a wrong number of children) or a robot that is not ours."""
-    from .bt.library import robot_library
-    from .bt.validate import load_document
+    from ..bt.library import robot_library
+    from ..bt.validate import load_document
 
     _check_robots(trees)
     library = robot_library()

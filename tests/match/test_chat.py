@@ -5,7 +5,7 @@ import io
 
 import pytest
 
-from llm_mars.chat_session import ChatRunner, run_chat
+from llm_mars.match.chat import ChatRunner, run_chat
 from llm_mars.cli import main
 from llm_mars.llm.generate import CommandRefused
 from llm_mars.log import check_log, read_records
