@@ -627,68 +627,6 @@ def validate(xml: str, robots: Sequence[str] = OUR_ROBOTS) -> list[str]:
     return problems
 
 
-def light_validate(xml: str, robots: Sequence[str] = OUR_ROBOTS) -> list[str]:
-    """The same question answered by this module's own light walk (no BT parser): known nodes,
-    child counts, ports and their values, SubTree targets."""
-    try:
-        root = _parse(xml)
-    except TreeParseError as e:
-        return [str(e)]
-    lib = robot_library()
-    trees = _trees(root)
-    problems: list[str] = []
-    if not trees:
-        problems.append("no <BehaviorTree>")
-    if not any(main_tree_id(root, r) for r in robots):
-        problems.append(f"no tree for any of {', '.join(robots)}")
-    for tid, bt in trees.items():
-        if not tid and len(trees) > 1:
-            problems.append("a <BehaviorTree> without ID in a document with several trees")
-        if len(bt) != 1:
-            problems.append(f"tree {tid!r} has {len(bt)} children, needs exactly 1")
-        for el in bt.iter():
-            if el is bt:
-                continue
-            problems.extend(_check_node(el, tid, trees, lib))
-    return problems
-
-
-def _check_node(el: ET.Element, tid: str, trees: Mapping[str, ET.Element], lib) -> list[str]:  # noqa: ANN001
-    name = _node_name(el)
-    where = f"tree {tid!r}: <{el.tag}{' ID=' + repr(name) if el.tag in _EXPLICIT else ''}>"
-    n = len(el)
-    if name == "SubTree" or el.tag == "SubTree":
-        return [] if el.get("ID") in trees else [f"{where}: SubTree to unknown tree {el.get('ID')!r}"]
-    if name in CONTROLS:
-        return [] if n >= 1 else [f"{where}: a control node needs at least 1 child"]
-    if name in DECORATORS:
-        return [] if n == 1 else [f"{where}: a decorator needs exactly 1 child, has {n}"]
-    if name in BUILTIN_LEAVES:
-        return [] if n == 0 else [f"{where}: a leaf has no children"]
-    if name not in lib:
-        return [f"{where}: unknown node {name!r}"]
-    spec = lib[name]
-    out = [] if n == 0 else [f"{where}: a leaf has no children"]
-    attrs = {k: v for k, v in el.attrib.items() if k not in _META_ATTRS and not k.startswith("_")}
-    for k, v in attrs.items():
-        port = spec.port(k)
-        if port is None:
-            out.append(f"{where}: unknown port {k!r}")
-        elif v.startswith("{") and v.endswith("}"):
-            continue  # a blackboard entry: checked at run time
-        elif port.choices and v not in port.choices:
-            out.append(f"{where}: port {k}={v!r} is not one of the allowed values")
-        elif port.type in ("int", "double", "unsigned"):
-            try:
-                float(v) if port.type == "double" else int(v)
-            except ValueError:
-                out.append(f"{where}: port {k}={v!r} is not a {port.type}")
-    for p in spec.ports:
-        if p.required and p.name not in attrs:
-            out.append(f"{where}: missing required port {p.name!r}")
-    return out
-
-
 # -- task patterns ---------------------------------------------------------------------------------
 
 def _num(v: str | None, default: float) -> float | None:

@@ -6,7 +6,7 @@ import pytest
 
 from llm_mars.eval.bench_format import load_bench, parse_item, shipped_bench_path
 from llm_mars.eval.runner import load_tree_file, reference_tree_ids, reference_trees_dir
-from llm_mars.eval.structural import flatten, grade_structural, light_validate, validate
+from llm_mars.eval.structural import flatten, grade_structural, validate
 
 
 def doc(black: str = "<AlwaysSuccess/>", orange: str = "<AlwaysSuccess/>", extra: str = "") -> str:
@@ -114,13 +114,14 @@ def test_goto_point_near_a_place_counts_and_home_is_team_relative():
 def test_unreadable_tree_fails_every_task_and_is_invalid():
     it = item([TAKE_B])
     assert passed(it, "<root><BehaviorTree") == [False]
-    assert validate("<root><BehaviorTree") and light_validate("<root><BehaviorTree")
+    assert validate("<root><BehaviorTree")
 
 
-def test_validators_agree_on_unknown_nodes_and_missing_ports():
+def test_validate_names_unknown_nodes_and_missing_ports():
     bad = doc('<Sequence><TakeStak stack="stack_brown_1"/><GoTo/></Sequence>')
-    assert len(validate(bad)) == 2 and len(light_validate(bad)) == 2
-    assert validate(doc()) == [] and light_validate(doc()) == []
+    problems = validate(bad)
+    assert len(problems) == 2 and any("TakeStak" in p for p in problems) and any("place" in p for p in problems)
+    assert validate(doc()) == []
 
 
 # -- reference trees ------------------------------------------------------------------------------
