@@ -37,11 +37,6 @@ def worker_info(key: Hashable) -> dict[str, Any]:
     return {"pid": os.getpid(), "loads": _LOADS.get(key, 0), "cached": key in _CACHE}
 
 
-def clear_worker_cache() -> None:
-    _CACHE.clear()
-    _LOADS.clear()
-
-
 _FINGERPRINT: str | None = None
 _CODE_SUFFIXES = (".py", ".json", ".jsonl", ".xml")  # code and the data it reads; not model weights
 

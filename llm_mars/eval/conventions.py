@@ -55,10 +55,6 @@ def is_support(place: str | None) -> bool:
     return place is not None and place.startswith("support_")
 
 
-def is_basket(place: str | None) -> bool:
-    return place is not None and place.startswith("basket_")
-
-
 # Opponent behaviours a benchmark item may ask for: the simulator's opponent modes.
 from ..sim.config import OPPONENT_MODES  # noqa: E402,F401
 

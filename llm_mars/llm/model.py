@@ -8,7 +8,7 @@ Loss is on what follows <out> / <ans> only.
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # transformers (and torch) load only to build a model: the prompt builders need neither
@@ -82,7 +82,3 @@ def target_ids(tok: PreTrainedTokenizerFast, text: str, program: bool = False) -
     if eos is None:
         raise ValueError("the tokenizer has no eos token; generation could not stop")
     return list(tok(text, add_special_tokens=False)["input_ids"]) + [eos]
-
-
-def config_dict(cfg: ModelConfig) -> dict[str, object]:
-    return asdict(cfg)

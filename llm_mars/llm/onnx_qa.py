@@ -78,13 +78,6 @@ def export_qa_onnx(generator: Any, out_path: str | Path) -> Path:
     return out
 
 
-def onnx_meta(path: str | Path) -> dict[str, str]:
-    import onnxruntime as ort
-
-    sess = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
-    return dict(json.loads(sess.get_modelmeta().custom_metadata_map.get("llm_mars", "{}")))
-
-
 class OnnxQueryReader:
     """question -> Query with the exported qa graph (no torch)."""
 
@@ -134,4 +127,3 @@ def shipped_reader(root: str | Path) -> tuple[OnnxQueryReader, str] | None:
     if reader.meta.get("qa_adapter_hash") != qa_hash or reader.meta.get("base_hash") != folder_hash(root / "base"):
         return None  # an export of other weights: the torch path reads the folders themselves
     return reader, qa_hash
-

@@ -65,9 +65,3 @@ def save_tokenizer(tok: PreTrainedTokenizerFast, path: str | Path) -> None:
 
 def load_tokenizer(path: str | Path) -> PreTrainedTokenizerFast:
     return PreTrainedTokenizerFast.from_pretrained(str(path))
-
-
-def decode_words(tok: PreTrainedTokenizerFast, ids: list[int]) -> list[str]:
-    """Token ids -> word tokens (no detokenizer joining), specials dropped except <unk>."""
-    words = tok.convert_ids_to_tokens(ids)
-    return [w for w in words if w not in SPECIAL_TOKENS or w == "<unk>"]

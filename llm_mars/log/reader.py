@@ -22,7 +22,6 @@ from mcap.records import Channel, Chunk, Message, MessageIndex, Metadata, Schema
 from mcap.stream_reader import CRCValidationError, StreamReader, breakup_chunk
 from mcap.summary import Summary
 
-from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
 from .codec import DecodeError, decode, decode_metadata
 from .errors import CorruptLogError, EmptyLogError, LogNotFoundError, NotALogError
@@ -454,11 +453,3 @@ def read_records(
     end_ns: int | None = None,
 ) -> list[Record]:
     return LogReader(path).records(topics, start_ns, end_ns)
-
-
-def known_topic(topic: str) -> bool:
-    try:
-        type_for_topic(topic)
-        return True
-    except UnknownTopicError:
-        return False

@@ -74,7 +74,3 @@ def type_for_topic(topic: str) -> tuple[type[Event], str | None]:
         if m:
             return event_type, m.groupdict().get("robot")
     raise UnknownTopicError(f"no event type is recorded on topic {topic!r}")
-
-
-def schema_name_for(event_type: type[Event]) -> str:
-    return event_type.SCHEMA
