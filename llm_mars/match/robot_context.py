@@ -8,6 +8,8 @@ robots the camera saw, never ground truth.
 """
 from __future__ import annotations
 
+import math
+import re
 from typing import Any, Callable
 
 from ..navigation.navigator import Navigator
@@ -15,6 +17,71 @@ from ..sim.simulation import Simulation
 from ..bt.actions import ActionHandleLike, TeamLedger
 
 Pose = tuple[float, float, float]
+# A cake the camera shows this near a stack's centre is the stack (the detector's error is ~1 cm).
+STACK_SEEN_M = 0.05
+# A robot this near a stack may hide it from the overhead camera (bt.actions.OCCLUDES_M for plates).
+STACK_OCCLUDED_M = 0.3
+_COLLECTED = re.compile(r"(\d+) of (\d+) collected")
+
+
+class ElementMemory:
+    """The team's knowledge of the stacks and the supports, shared by its robot contexts.
+
+    Kept from the team's own mechanism outcomes (every started action is watched until it ends) and
+    from the camera's frames; the world's counts are never read."""
+
+    def __init__(self, field: Any) -> None:
+        self.field = field
+        self.layers = {s: int(field.raw["layer"]["per_stack"]) for s in field.stacks}
+        self.cherries = {s: int(field.raw["cherry"]["per_support"]) for s in field.supports}
+        self.seen: set[str] = set()  # stacks the camera has shown at their place
+        self._open: list[tuple[str, dict[str, Any], ActionHandleLike, int]] = []
+
+    def watch(self, name: str, params: dict[str, Any], handle: ActionHandleLike, held_cherries: int) -> None:
+        if name in ("take_stack", "collect_cherries"):
+            self._open.append((name, dict(params), handle, held_cherries))
+
+    def settle(self) -> None:
+        """Learn from every watched action that has ended."""
+        still = []
+        for name, params, handle, held in self._open:
+            if handle.status == "running":
+                still.append((name, params, handle, held))
+                continue
+            reason = handle.reason or ""
+            if name == "take_stack":
+                stack = str(params["stack"])
+                if reason == f"{stack} is empty":
+                    self.layers[stack] = 0
+                elif handle.status == "succeeded":  # a gripper takes up to its load off the top
+                    per = int(self.field.robot["layers_per_gripper"])
+                    self.layers[stack] = max(0, self.layers.get(stack, 0) - per)
+            else:
+                support = str(params["support"])
+                m = _COLLECTED.fullmatch(reason)
+                if m is not None:  # "3 of 4 collected": four left the support, one missed the collector
+                    self.cherries[support] = max(0, self.cherries.get(support, 0) - int(m.group(2)))
+                elif reason == f"{support} is empty":
+                    self.cherries[support] = 0
+                elif reason == "every cherry missed the collector":
+                    want = min(int(params.get("count", 10)), int(self.field.robot["cherry_capacity"]) - held)
+                    self.cherries[support] = max(0, self.cherries.get(support, 0) - max(want, 0))
+        self._open = still
+
+    def look(self, cakes: list[tuple[float, float]] | None, robots: list[tuple[float, float]]) -> None:
+        """A camera frame's cakes: a stack shown is known to stand; one shown before and missing now,
+        with no robot near enough to hide it, was taken."""
+        if cakes is None:
+            return
+        for stack, spec in self.field.stacks.items():
+            if self.layers[stack] <= 0:
+                continue
+            sx, sy = (float(v) for v in spec["xy"])
+            if any(math.hypot(cx - sx, cy - sy) <= STACK_SEEN_M for cx, cy in cakes):
+                self.seen.add(stack)
+            elif stack in self.seen and not any(math.hypot(rx - sx, ry - sy) <= STACK_OCCLUDED_M
+                                                 for rx, ry in robots):
+                self.layers[stack] = 0
 NAV_STAGE_ID = 501  # our robots' navigators: default_rng([seed, NAV_STAGE_ID, robot index]) (match.run_match)
 TICK_PERIOD_NS = 100_000_000  # trees tick at 10 Hz
 
@@ -23,7 +90,8 @@ class SimRobotContext:
     def __init__(self, sim: Simulation, robot: str, navigator: Navigator, pose_fn: Callable[[], Pose],
                  others_fn: Callable[[], list[tuple[float, float, float]]],
                  cakes_fn: Callable[[], list[tuple[float, float]] | None] = lambda: None,
-                 team_cakes: list[str] | None = None, ledger: TeamLedger | None = None) -> None:
+                 team_cakes: list[str] | None = None, ledger: TeamLedger | None = None,
+                 memory: ElementMemory | None = None) -> None:
         self.sim = sim
         self.robot = robot
         self.team = sim.team
@@ -34,6 +102,7 @@ class SimRobotContext:
         self._cakes_fn = cakes_fn
         self._team_cakes = team_cakes if team_cakes is not None else []  # shared by the team's contexts
         self._ledger = ledger if ledger is not None else TeamLedger()  # shared too
+        self.memory = memory if memory is not None else ElementMemory(sim.field)  # shared too
         self._goal: tuple[float, float, float | None] | None = None
         self._nav: tuple[str, str | None] = ("running", None)
 
@@ -86,7 +155,10 @@ class SimRobotContext:
         if name == "announce_score" and int(params.get("estimate", -1)) < 0:
             # The team's own estimate (AnnounceScore gives it; a direct caller may leave it to us).
             params = {"estimate": self._ledger.estimate(self.field)}
-        return self.sim.start_action(self.robot, name, **params)
+        held = self.held_cherries()
+        handle = self.sim.start_action(self.robot, name, **params)
+        self.memory.watch(name, params, handle, held)
+        return handle
 
     def halt_action(self) -> None:
         self.sim.halt_action(self.robot)
@@ -101,14 +173,21 @@ class SimRobotContext:
     def time_left_s(self) -> float:
         return self.sim.time_left_s()
 
+    def _known(self) -> ElementMemory:
+        x, y, _ = self.pose()
+        self.memory.settle()
+        self.memory.look(self.cakes_seen(), [(x, y)] + [(ox, oy) for ox, oy, _ in self.others()])
+        return self.memory
+
     def stack_remaining(self, stack: str) -> int:
-        return self.sim.stack_remaining(stack)
+        return self._known().layers.get(stack, 0)
 
     def support_remaining(self, support: str) -> int:
-        return self.sim.support_remaining(support)
+        return self._known().cherries.get(support, 0)
 
     def available_stacks(self, color: str) -> list[str]:
-        return self.sim.available_stacks(color)
+        known = self._known()
+        return [s for s, spec in self.field.stacks.items() if spec["color"] == color and known.layers[s] > 0]
 
     def plate_cakes(self, plate: str) -> list[tuple[str, tuple[str, ...], bool]]:
         return self.sim.plate_cakes(plate, self.team)

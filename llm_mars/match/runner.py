@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import __version__
 from ..bt.observe import EventEmitter
-from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, SimRobotContext
+from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, ElementMemory, SimRobotContext
 from ..bt.actions import TeamLedger, robot_factory
 from ..bt.runtime import Tree
 from ..bt.xml import parse_document
@@ -200,11 +200,12 @@ class MatchRunner:
         contexts = {}
         team_cakes: list[str] = []  # plates our robots put a cake on: the team's memory
         ledger = TeamLedger()  # what the team believes it scored: its estimate, not the referee's count
+        memory = ElementMemory(sim.field)  # what the team knows is left in the stacks and supports
         for i, robot in enumerate(OUR_ROBOTS):
             nav = Navigator(self.nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
             contexts[robot] = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
                                               (lambda r=robot: perceived.others(r, sim.now_ns, radius)),
-                                              lambda: perceived.cakes, team_cakes, ledger)
+                                              lambda: perceived.cakes, team_cakes, ledger, memory)
         built = _build_trees(trees, contexts, sim)
 
         self.sim, self._contexts = sim, contexts

@@ -89,3 +89,26 @@ def test_match_end_emits_final_scores_with_breakdown():
     assert type(ended).__name__ == "MatchEnded"
     assert ended.t_ns == 50_000_000 and ended.reason == "time_up"
     assert ended.scores["blue"] == 10 and ended.breakdown["blue"]["funny_action"] == 5
+
+
+def test_a_cake_lost_unseen_makes_the_teams_estimate_wrong_and_the_bonus_follows_its_error():
+    from llm_mars.bt.actions import TeamLedger
+
+    # The team set down a legendary cake with a cherry, counted 5 into the basket, and is home: its ledger.
+    book = TeamLedger(cakes={"plate_1": ["brown", "yellow", "pink"]}, cherries_on={"plate_1"}, basket=5)
+    sim, _ = make_sim()
+    w = sim.world
+    hx, hy = w.field.plates["plate_blue_5"]
+    w.robots["black_samurai"].x_m, w.robots["black_samurai"].y_m = hx, hy
+    w.robots["orange_shogun"].x_m, w.robots["orange_shogun"].y_m = hx + 0.3, hy - 0.3
+    w.baskets["blue"] = [f"cherry_t_{k}" for k in range(5)]
+    w.counters["blue"] = 5
+    w.announced["blue"] = book.estimate(w.field)
+    _cake_on(w, "plate_blue_1", ["brown", "yellow", "pink"], cherry=True)
+    exact = scoring.breakdown(w, "blue", final=True)
+    w.cakes.clear()  # the cake is knocked off the plate where no camera or mechanism of ours saw it
+    lost = scoring.breakdown(w, "blue", final=True)
+    truth_exact = sum(v for k, v in exact.items() if k != "estimate")
+    truth_lost = sum(v for k, v in lost.items() if k != "estimate")
+    assert w.announced["blue"] == truth_exact != truth_lost  # the robots still believe in the cake
+    assert exact["estimate"] == 20 and lost["estimate"] == 20 - (truth_exact - truth_lost) < exact["estimate"]
