@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING
 from ..log.record import EventSink
 from ..msgs.world import ActionOutcome
 from ..navigation.home import HOME_SPOT_SPACING_M, home_spots
+from ..sim.scoring import in_home_zone
 
 if TYPE_CHECKING:
     from .robot_context import SimRobotContext
@@ -151,6 +152,10 @@ class MakeWay:
             # the teammate's ReturnHome plans again and parks on the open side (both fit there, in that order).
             self._yields[robot] = _Yield(other, (corner[0], corner[1], yaw), "parking")
             ctx.stop()
+            # Its parking spot is left to the teammate: a claim kept on it would leave that one no spot.
+            for name, _, _ in home_spots(ctx.field, ctx.team):
+                if ctx.claimed_by(name) == robot:
+                    ctx.release(name)
             ctx.navigate_to(corner[0], corner[1], None)
             self._event(robot, t_ns, "started", f"parking in the corner spot for {other}", self._yields[robot], corner)
             return
@@ -167,9 +172,9 @@ class MakeWay:
     def _corner_for(self, ctx: SimRobotContext, at: Point, goal: Point) -> Point | None:
         """The end zone's corner spot, when the teammate's goal is it and this robot stands in the zone."""
         _, cx, cy = home_spots(ctx.field, ctx.team)[0]
-        hx, hy = ctx.field.position("home", ctx.team)
-        half = float(ctx.field.raw["plate_size_m"]) / 2
-        in_zone = abs(at[0] - hx) <= half and abs(at[1] - hy) <= half
+        # In the end zone as the referee counts it: a robot parked on the open-side spot a few cm off (the
+        # navigator's tolerance and its estimate) may stand past the plate's own edge.
+        in_zone = in_home_zone(ctx.field, ctx.team, at[0], at[1])
         if in_zone and _dist((cx, cy), goal) <= 0.01 and _dist(at, (cx, cy)) > 0.02:
             return cx, cy
         return None
@@ -200,6 +205,8 @@ class MakeWay:
             if status in ("arrived", "failed"):
                 self._yields.pop(robot)
                 ctx.stop()
+                if status == "arrived":
+                    ctx.claim(home_spots(ctx.field, ctx.team)[0][0])  # parked on it (the teammate may hold it yet)
                 self._event(robot, t_ns, "succeeded" if status == "arrived" else "failed",
                             "parked in the corner spot" if status == "arrived" else reason, y)
             return

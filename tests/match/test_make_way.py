@@ -67,3 +67,23 @@ def test_two_robots_parking_at_home_do_not_make_way_for_each_other():
                  "orange_shogun": tree("orange_shogun", "<ReturnHome/>")})
     assert outcomes(sink, "orange_shogun", "make_way") == outcomes(sink, "black_samurai", "make_way") == []
     assert [e for e in outcomes(sink, "orange_shogun") if e.phase == "failed"] == []
+
+
+def test_a_teammate_parked_on_the_open_side_takes_the_corner_and_leaves_its_spot_to_the_other():
+    # Black Samurai holds the corner spot (parked there first), leaves, and comes back; Orange Shogun parked
+    # on the open-side spot meanwhile, walling the corner in: it takes the corner itself and gives up its
+    # own spot's claim, so the samurai's ReturnHome parks there and both end in the end zone.
+    from llm_mars.sim.field import load_field
+    from llm_mars.sim.scoring import in_home_zone
+
+    sink = ListSink()
+    result = run_match(MatchSpec(seed=2, opponents="none", duration_s=60.0),
+                       {"black_samurai": tree("black_samurai", '<ReturnHome/><GoTo place="wp_2"/><ReturnHome/>'),
+                        "orange_shogun": tree("orange_shogun", "<ReturnHome/>")}, sink)
+    assert result.tree_status == {"black_samurai": "SUCCESS", "orange_shogun": "SUCCESS"}
+    way = outcomes(sink, "orange_shogun", "make_way")
+    assert [(e.phase, e.reason) for e in way] == [("started", "parking in the corner spot for black_samurai"),
+                                                  ("succeeded", "parked in the corner spot")]
+    for robot in ("black_samurai", "orange_shogun"):
+        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
+        assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot
