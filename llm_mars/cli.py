@@ -259,11 +259,11 @@ def _clarified(model: Any, text: str, team: str) -> tuple[str, str | None]:
 def cmd_ask(args: argparse.Namespace) -> int:
     reading = None
     if args.answerer == "qa" and not args.qa_adapter and args.question.strip():
-        from .qa.read_ahead import start
+        from .app.read_ahead import start
 
         reading = start(args.question)  # the shipped model reads the question in a child, before the imports
     try:
-        from .qa.ask import ask, default_answerer
+        from .app.ask import ask, default_answerer
 
         answerer = None
         if args.answerer == "qa" and reading is None:
@@ -402,10 +402,10 @@ def _backend(args: argparse.Namespace):
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
+    from .app.eval_runner import evaluate, regrade_logs
     from .batch.backend import BatchError, BatchTaskError
     from .batch.eval_jobs import MatchSimulate, ModelTrees
     from .eval.bench_format import shipped_bench_path
-    from .eval.runner import evaluate, regrade_logs
 
     if args.qa:
         return _eval_qa(args)
@@ -465,7 +465,8 @@ def _given_logs(logs: str) -> list[Path]:
 def _eval_qa_blind(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from .eval.qa_blind import AnswerOut, evaluate_blind, load_items, record_blind_logs, write_blind_report
+    from .app.qa_blind_eval import record_blind_logs, write_blind_report
+    from .eval.qa_blind import AnswerOut, evaluate_blind, load_items
     from .eval.qa_truth import read_records
 
     items = load_items(args.bench)
@@ -487,7 +488,7 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
             r = reply(question, timelines[name])
             return AnswerOut(r.text, r.query)
     else:
-        from .qa.ask import ask, default_answerer
+        from .app.ask import ask, default_answerer
         from .qa.reference import REFERENCE
 
         fn = REFERENCE if args.answerer == "reference" else default_answerer()
@@ -513,7 +514,7 @@ def _eval_qa(args: argparse.Namespace) -> int:
     if args.bench:
         return _eval_qa_blind(args)
 
-    from .qa.evaluate import HELD_OUT, QAEvalConfig, evaluate_qa, record_eval_logs, write_report
+    from .app.qa_eval import HELD_OUT, QAEvalConfig, evaluate_qa, record_eval_logs, write_report
     from .qa.reference import REFERENCE
 
     out = Path(args.out or "out/eval-qa")
@@ -525,7 +526,7 @@ def _eval_qa(args: argparse.Namespace) -> int:
     if args.answerer == "reference":
         answerer = REFERENCE
     elif args.qa_adapter is None:
-        from .qa.ask import default_answerer
+        from .app.ask import default_answerer
 
         answerer = default_answerer()  # the shipped qa adapter (its ONNX export when it matches)
     else:

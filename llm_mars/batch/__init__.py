@@ -4,10 +4,10 @@
 - ``backend.LocalBackend(workers=None)``: a process pool on this machine (the default)
 - ``ray_backend.RayBackend(address=None, num_cpus=None, shared_fs=False)``: one Ray task per task
 - ``worker.worker_cache(key, load)``: what a worker loads once (a model) and keeps for its tasks
-- ``eval_jobs.ModelTrees / MatchSimulate``: picklable tree source and match for ``eval.runner.evaluate``
+- ``eval_jobs.ModelTrees / MatchSimulate``: picklable tree source and match for ``app.eval_runner.evaluate``
   (``eval_jobs.match_simulator``: the same match as a closure, for one process)
 
-Jobs that take a backend: ``eval.runner.evaluate(..., backend=)``, ``replay.many.replay_many``,
+Jobs that take a backend: ``app.eval_runner.evaluate(..., backend=)``, ``replay.many.replay_many``,
 ``replay.many.replay_adapters_many``, ``dataset.qa_samples.generate_qa_dataset(..., backend=)``.
 See README.md here for running on a Ray cluster.
 """

@@ -21,10 +21,10 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..app.eval_runner import evaluate
 from ..batch.backend import Backend, LocalBackend, default_workers
 from ..batch.eval_jobs import MatchSimulate
 from ..batch.ray_backend import RayBackend, ray_available
-from ..eval.runner import evaluate
 from ..names import OUR_ROBOTS
 
 _PLACES = ("wp_1", "wp_2", "wp_3", "wp_4", "center")

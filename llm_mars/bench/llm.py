@@ -100,8 +100,8 @@ def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any 
     import tempfile
     from pathlib import Path
 
+    from ..app.eval_runner import evaluate
     from ..batch.eval_jobs import ModelTrees
-    from ..eval.runner import evaluate
 
     here = Path(folder) if folder is not None else Path(__file__).resolve().parent.parent / "data" / "bench"
     out: dict[str, Any] = {}
@@ -182,7 +182,7 @@ def _ask_latency(gen: Any, quick: bool) -> dict[str, Any]:
     import tempfile
     from pathlib import Path
 
-    from ..qa.ask import ask
+    from ..app.ask import ask
     from .match_log import record_match
 
     with tempfile.TemporaryDirectory() as tmp:

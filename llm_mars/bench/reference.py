@@ -11,9 +11,9 @@ from __future__ import annotations
 import tempfile
 from typing import Any
 
+from ..app.eval_runner import check_reference_trees, reference_tree_ids
 from ..batch.backend import LocalBackend, default_workers
 from ..batch.eval_jobs import MatchSimulate
-from ..eval.runner import check_reference_trees, reference_tree_ids
 
 QUICK_ITEMS = 2
 

@@ -1,10 +1,11 @@
-"""Task integration accuracy: benchmark format, structural and execution graders, runner, report.
+"""Task integration accuracy: benchmark format, structural and execution graders, the summary.
 
 - ``bench_format.load_bench(path) -> list[BenchItem]``
 - ``structural.grade_structural(item, trees) -> list[TaskGrade]`` (static, on the XML)
 - ``execution.ExecutionGrader`` (a Consumer) / ``grade_execution(item, records) -> list[TaskGrade]``
-- ``runner.evaluate(bench, out_dir, trees_dir=|generator=, simulate=)``, ``runner.regrade_logs(logs, bench)``
-- ``report.summarize / write_report`` (summary.json, report.md, accuracy.png)
+- ``report.summarize(results) -> dict`` (the JSON summary)
+
+Running a benchmark and writing its report are the application's: app/eval_runner.py, app/eval_report.py.
 
 What the execution grader assumes about the simulator's events is all in ``conventions``.
 """

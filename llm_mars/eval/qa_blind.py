@@ -7,8 +7,9 @@ by qa_truth, code that shares nothing with the answering code. Adversarial items
 the answer declines. Beside the grade, the exact-query rate says how often the typed reader read
 the question as its spec means (``expected_query``): a right answer from a wrong reading is luck.
 
-``evaluate_blind(items, logs, answer)`` returns the figures; ``record_blind_logs`` records the
-matches the questions are asked of (seeded, with commands of every kind of task).
+``evaluate_blind(items, logs, answer)`` returns the figures; ``BLIND_MATCHES`` are the matches the
+questions are asked of (seeded, with commands of every kind of task), recorded by app/qa_blind_eval.py,
+which writes the report too.
 """
 from __future__ import annotations
 
@@ -150,40 +151,3 @@ def evaluate_blind(items: Sequence[dict[str, Any]], logs: Sequence[tuple[str, Se
         "exact_query": exact["right"] / exact["n"] if exact["n"] and reads else None,
         "wrong": wrong,
     }
-
-
-def write_blind_report(result: dict[str, Any], out_dir: str | Path, test_set: bool, source: str) -> Path:
-    """report.md and summary.json; a test set's wrong answers are counted by quantity, never listed."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    summary = {k: v for k, v in result.items() if k != "wrong"}
-    summary.update(source=source, test_set=test_set, wrong=len(result["wrong"]))
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
-
-    def pct(v: float | None) -> str:
-        return "n/a" if v is None else f"{100 * v:.1f}%"
-
-    lines = [f"# QA on blind-written questions ({source}{', test set' if test_set else ', development set'})", "",
-             f"{result['questions']} questions x {len(result['logs'])} matches; answerable graded: {result['graded']}. "
-             f"Made by `llm-mars eval --qa --bench llm_mars/data/bench/{source}{' --test-set' if test_set else ''}`.", "",
-             f"- right: **{pct(result['accuracy'])}** (answerable questions, graded by the value each asks)",
-             f"- adversarial declined: {pct(result['adversarial_declined'])}",
-             f"- exact query (typed reading equal to the spec's): {pct(result['exact_query'])}", "",
-             "| style | graded | right |", "|---|---|---|"]
-    lines += [f"| {s} | {c['n']} | {pct(c['accuracy'])} |" for s, c in result["by_style"].items()]
-    lines += ["", "| quantity | graded | wrong |", "|---|---|---|"]
-    lines += [f"| {q} | {c['n']} | {c['n'] - c['right']} |" for q, c in result["by_q"].items()]
-    if not test_set and result["wrong"]:
-        lines += ["", "## Wrong answers", ""]
-        lines += [f"- `{w['id']}` {w['log']}: **{w['question']}** spec {json.dumps(w['spec'])} truth {w['truth']} "
-                  f"got: {w['answer']}" for w in result["wrong"]]
-    path = out / "report.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
-
-def record_blind_logs(out_dir: str | Path) -> list[Path]:
-    """Record (or reuse) the logs of the matches the blind questions are asked of."""
-    from ..qa.evaluate import record_eval_logs
-
-    return record_eval_logs(out_dir, BLIND_MATCHES)

@@ -18,7 +18,7 @@ from ..log.record import ListSink
 from ..log.writer import LogWriter
 from .runner import MatchRunner, MatchSpec, run_id_for
 from ..msgs.base import Event
-from ..qa.ask import Answerer
+from ..qa.answering import Answerer
 from ..qa.chat import ChatSession, chat, is_quit
 
 # command, team -> (robot -> tree XML, run_match's provenance keywords): commanding.generate_for_match

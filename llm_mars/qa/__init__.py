@@ -5,7 +5,7 @@ facts.py     the context's facts and their compact XML text (QAContext.to_xml / 
 questions.py question kinds and the keyword parser (parse_question -> Query)
 grader.py    the true answer per kind (truth) and the automatic grader (grade)
 reference.py the deterministic reference answerer (answer_from_facts)
-ask.py       ask(log_path, question, ...) -> AskResult
+answering.py an answerer's reading of a question and its answer over a context (asking a log: app/ask.py)
 chat.py      route(utterance) and the dialogue loop chat(input_lines, session)
 synthetic.py a small hand-built match as Records, for tests and QA data
 conventions.py / vocab.py  how the sim names things; how facts are said and found in text

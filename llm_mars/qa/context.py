@@ -5,7 +5,8 @@ then ``step(state, record)`` for every record in log-time order; it derives no
 events of its own. ``snapshot(state, robot)`` turns what it has seen into a
 ``QAContext`` for one robot (with its tree) or for the team (robot=None, both
 robots without trees, team totals). ``build_context`` does the whole fold up to
-a time. The pose is the robot's own estimate (PoseEstimated), never the truth.
+a time; ``context_topics`` says which of a log's topics it needs. The pose is
+the robot's own estimate (PoseEstimated), never the truth.
 How the simulator names things is in conventions.py.
 """
 from __future__ import annotations
@@ -18,7 +19,7 @@ from typing import Iterable
 from ..bt.errors import BTError
 from ..bt.xml import NodeDef, parse_document
 from ..log.record import Record
-from ..msgs.base import NS_PER_S, OUR_ROBOTS
+from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import PoseEstimated
 from ..msgs.perception import CameraDetections
@@ -501,6 +502,18 @@ def _now_and_next(s: QAState, r: _RobotState) -> tuple[ActionRef | None, ActionR
         node = tree.nodes[n]
         return now, ActionRef(node.type_name, _key_value(node))
     return now, None
+
+
+def context_topics(available: set[str]) -> list[str]:
+    """The topics a QA context is folded from, of those a log has; odometry only where a robot has no pose
+    estimate."""
+    fixed = [RunStarted.TOPIC, MatchEnded.TOPIC, ScoreChanged.TOPIC, ElementChanged.TOPIC, CameraDetections.TOPIC]
+    per_robot = [TreeGenerated.TOPIC, NodeTransitioned.TOPIC, ActionOutcome.TOPIC, CollisionDetected.TOPIC]
+    topics = fixed + [t.format(robot=r) for t in per_robot for r in ROBOTS]
+    for r in OUR_ROBOTS:
+        pose = PoseEstimated.TOPIC.format(robot=r)
+        topics.append(pose if pose in available else WheelOdometry.TOPIC.format(robot=r))
+    return [t for t in topics if t in available]
 
 
 def build_context(records: Iterable[Record], robot: str | None = None, at_ns: int | None = None) -> QAContext:

@@ -5,10 +5,10 @@ import json
 
 import pytest
 
+from llm_mars.app.eval_runner import evaluate
 from llm_mars.batch import BatchError, BatchTaskError, LocalBackend, RayBackend, make_backend, ray_available
 from llm_mars.batch.eval_jobs import MatchSimulate
 from llm_mars.dataset.qa_samples import generate_qa_dataset
-from llm_mars.eval.runner import evaluate
 from llm_mars.replay.many import replay_many
 
 from . import helpers

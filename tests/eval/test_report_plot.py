@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from llm_mars.eval.report import TASK_COUNTS, accuracy_figure, plot
+from llm_mars.app.eval_report import accuracy_figure, plot
+from llm_mars.eval.report import TASK_COUNTS
 
 
 def _summary(items: dict[int, int]) -> dict:

@@ -4,9 +4,7 @@ import json
 
 import pytest
 
-from llm_mars.eval.bench_format import load_bench, shipped_bench_path
-from llm_mars.eval.report import SEED_AVERAGE_PCT
-from llm_mars.eval.runner import (
+from llm_mars.app.eval_runner import (
     EvalInputError,
     check_reference_trees,
     evaluate,
@@ -14,6 +12,8 @@ from llm_mars.eval.runner import (
     reference_trees_dir,
     regrade_logs,
 )
+from llm_mars.eval.bench_format import load_bench, shipped_bench_path
+from llm_mars.eval.report import SEED_AVERAGE_PCT
 
 from .fakes import fake_simulate
 

@@ -189,7 +189,7 @@ def test_gap_metadata_round_trips_and_a_bad_one_is_named() -> None:
 
 
 def test_ask_with_an_answerer_gives_the_same_caveat(damaged: dict[str, Path], gap: LogGap) -> None:
-    from llm_mars.qa.ask import ask
+    from llm_mars.app.ask import ask
     from llm_mars.qa.reference import REFERENCE
 
     span = f"{gap.start_ns / 1e9:.3f}-{gap.end_ns / 1e9:.3f} s"

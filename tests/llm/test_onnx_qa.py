@@ -8,9 +8,9 @@ import pytest
 
 pytest.importorskip("onnxruntime")
 
+from llm_mars.app import ask as ask_module  # noqa: E402
 from llm_mars.llm.generate import TreeGenerator  # noqa: E402
 from llm_mars.llm.onnx_qa import OnnxQueryReader, export_qa_onnx  # noqa: E402
-from llm_mars.qa import ask as ask_module  # noqa: E402
 
 QUESTIONS = ("How many cherries does Orange Shogun hold?", "Where was opponent 2 at 40 s?",
              "Who collected more cherries, Black Samurai or Orange Shogun?", "why did the samurai stop",

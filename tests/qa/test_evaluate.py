@@ -5,9 +5,9 @@ import json
 
 import pytest
 
+from llm_mars.app.qa_eval import QAEvalConfig, evaluate_qa, write_report
 from llm_mars.log import LogWriter
 from llm_mars.log.errors import NotALogError
-from llm_mars.qa.evaluate import QAEvalConfig, evaluate_qa, write_report
 from llm_mars.qa.questions import Query
 from llm_mars.qa.reference import REFERENCE, QueryAnswerer
 from llm_mars.qa.synthetic import synthetic_match
@@ -65,7 +65,7 @@ def test_a_file_that_is_no_match_log_is_named(tmp_path):
 def test_the_final_test_family_wrong_answers_are_counted_not_written(tmp_path):
     import json
 
-    from llm_mars.qa.evaluate import write_report
+    from llm_mars.app.qa_eval import write_report
 
     err = {"question": "Q?", "expected": "a", "got": "b"}
     result = {"answerer": "qa", "questions": 2, "families": ["E", "F"], "logs": [], "by_kind": {},

@@ -8,8 +8,8 @@ import threading
 
 import pytest
 
-from llm_mars.qa import read_ahead
-from llm_mars.qa.ask import ask, default_answerer
+from llm_mars.app import read_ahead
+from llm_mars.app.ask import ask, default_answerer
 from llm_mars.qa.questions import Query, QuestionError
 from tests.qa.records import write_hand_log
 
@@ -39,7 +39,7 @@ def test_the_command_answers_as_the_model_does_in_process(log_path):
 
 
 def test_a_child_left_uncollected_is_stopped():
-    script = ("from llm_mars.qa import read_ahead; r = read_ahead.start('What is the score?'); "
+    script = ("from llm_mars.app import read_ahead; r = read_ahead.start('What is the score?'); "
               "print(r is not None); r is not None and r.close(); print('closed')")
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr

@@ -280,7 +280,7 @@ def test_next_is_the_leaf_after_the_running_one():
 def test_ask_says_when_its_log_is_cut_recovered_or_still_written(tmp_path):
     from llm_mars.log.recover import recover_log
     from llm_mars.log.writer import LogWriter
-    from llm_mars.qa.ask import ask
+    from llm_mars.app.ask import ask
 
     records = match_records()
     whole = tmp_path / "whole.mcap"

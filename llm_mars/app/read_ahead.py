@@ -23,8 +23,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from .questions import Query
-    from .reference import QueryAnswerer
+    from ..qa.questions import Query
+    from ..qa.reference import QueryAnswerer
 
 # Modules whose threads or global state a forked child must not inherit half-way (a fresh CLI has none).
 _NOT_FRESH = ("onnxruntime", "torch", "transformers")
@@ -54,7 +54,7 @@ class ReadAhead:
             return None
         if kind != "query":
             return None
-        from .reference import QueryAnswerer
+        from ..qa.reference import QueryAnswerer
 
         adapter_hash, query = value
         return QueryAnswerer("qa", _Read(self.question, query), adapter_hash)
@@ -80,7 +80,7 @@ class _Read:
     query: Query | None
 
     def __call__(self, question: str) -> Query:
-        from .questions import QuestionError
+        from ..qa.questions import QuestionError
 
         if question != self.question:
             raise ValueError(f"read ahead for {self.question!r}, asked {question!r}")
@@ -119,7 +119,7 @@ def _read_in_child(question: str) -> tuple[str, Any]:
     the child is done before the parent has read the log."""
     from ..llm import default_model_available, default_model_dir
     from ..llm.onnx_qa import shipped_reader
-    from .questions import QuestionError
+    from ..qa.questions import QuestionError
 
     found = shipped_reader(default_model_dir()) if default_model_available() else None
     if found is None:

@@ -1,47 +1,38 @@
 """Ask a question about a recorded match: read the log, answer from what it holds.
 
-``ask(log_path, question)`` reads the question into a typed query (reading.py), folds the log's
-events into a timeline (timeline.py) and executes the query over it (queries.py): the default, the
-"typed" answerer, which declines what no log answers. With an ``answerer`` given, the closed list
+``ask(log_path, question)`` reads the question into a typed query (qa/reading.py), folds the log's
+events into a timeline (qa/timeline.py) and executes the query over it (qa/queries.py): the default,
+the "typed" answerer, which declines what no log answers. With an ``answerer`` given, the closed list
 of context queries is used instead: it infers the robot and the time from the question
 ("why did Orange Shogun stop at 40 s?" -> orange_shogun, 40 s) unless given,
 reads only the topics the context needs, folds them up to that time and hands
 (context, question) to the answerer. An answerer reads the question into a
-query and answers it from the context's facts (reference.QueryAnswerer): the
-LM's qa adapter reads it when one is installed, else the keyword parser of the
+query and answers it from the context's facts (qa/answering.py): the
+LM's qa adapter reads it when one is installed (``default_answerer``), else the keyword parser of the
 reference answerer, labelled as such in the result. A log whose writer never finished is read as far as it goes and the
 answer says so.
 """
 from __future__ import annotations
 
-import hashlib
 import math
 import os
+from dataclasses import dataclass
 from pathlib import Path
-from dataclasses import dataclass, replace
-from typing import Callable
 
 from ..log.errors import NotALogError
 from ..log.reader import LogReader
 from ..log.record import Record
-from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
-from ..msgs.bt import NodeTransitioned, TreeGenerated
-from ..msgs.foxglove import PoseEstimated
-from ..msgs.perception import CameraDetections
-from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
-from ..msgs.sensors import WheelOdometry
-from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
-from .answer import TYPED, reply
-from .context import PoseThinner, build_context
-from .queries import NEEDS_POSES, OPPONENTS, members
-from .reading import read_question as read_typed
-from .timeline import fold_timeline, timeline_topics
-from .questions import Query, QuestionError, parse_question
+from ..msgs.base import NS_PER_S, OUR_ROBOTS
+from ..msgs.run import RunStarted
+from ..qa.answer import TYPED, reply
+from ..qa.answering import Answerer, answer_read, answerer_name, context_hash, past_the_record, read_question
+from ..qa.context import PoseThinner, build_context, context_topics
+from ..qa.queries import NEEDS_POSES, OPPONENTS, members
+from ..qa.reading import read_question as read_typed
+from ..qa.reference import REFERENCE, QueryAnswerer
+from ..qa.timeline import fold_timeline, timeline_topics
 from .read_ahead import ReadAhead
-from .facts import QAContext
-from .reference import REFERENCE, QueryAnswerer, answer_query
 
-Answerer = Callable[[str, str], str]
 WHY_SLACK_NS = NS_PER_S  # "why did it stop at 40 s": the failure is logged up to a tick or so later
 
 
@@ -57,17 +48,6 @@ class AskResult:
     context_hash: str  # sha256 of the context text, first 16 hex digits (AnswerGiven.context_hash)
     query: str | None = None  # what was answered, in the query language (typed answerer)
     declined: str | None = None  # why the question was not answered (typed answerer)
-
-
-def context_topics(available: set[str]) -> list[str]:
-    """The topics a QA context is folded from; odometry only where a robot has no pose estimate."""
-    fixed = [RunStarted.TOPIC, MatchEnded.TOPIC, ScoreChanged.TOPIC, ElementChanged.TOPIC, CameraDetections.TOPIC]
-    per_robot = [TreeGenerated.TOPIC, NodeTransitioned.TOPIC, ActionOutcome.TOPIC, CollisionDetected.TOPIC]
-    topics = fixed + [t.format(robot=r) for t in per_robot for r in ROBOTS]
-    for r in OUR_ROBOTS:
-        pose = PoseEstimated.TOPIC.format(robot=r)
-        topics.append(pose if pose in available else WheelOdometry.TOPIC.format(robot=r))
-    return [t for t in topics if t in available]
 
 
 def log_topics(reader: LogReader) -> set[str]:
@@ -87,7 +67,7 @@ def default_answerer() -> QueryAnswerer:
     ``llm-mars ask`` answers in well under a second), else on torch with the whole model."""
     global _DEFAULT_ANSWERER
     if _DEFAULT_ANSWERER is None:
-        # The model is a runtime choice of the answerer, not a dependency of qa: imported on first use.
+        # Imported on first use: the typed and the reference answerers run without the model's code.
         from ..llm import default_model_available, default_model_dir
 
         try:
@@ -114,60 +94,6 @@ def _torch_answerer() -> QueryAnswerer:
     if "qa" not in getattr(model, "adapters", {}):
         raise FileNotFoundError("the shipped model has no qa adapter")
     return model.qa_answerer()
-
-
-def answerer_name(answerer: Answerer) -> str:
-    """The adapter name AnswerGiven records for an answerer ("reference", "qa", ...)."""
-    return str(getattr(answerer, "name", None) or getattr(answerer, "adapter_name", "qa"))
-
-
-def context_hash(context: str) -> str:
-    return hashlib.sha256(context.encode()).hexdigest()[:16]
-
-
-def read_question(question: str, robot: str | None = None, at_s: float | None = None,
-                  answerer: Answerer | None = None) -> tuple[Query | None, str | None, float | None]:
-    """The query (None when unreadable) and the robot and time to build the context for.
-
-    The answerer's own reader tells the query (a comparison or the score is about the team);
-    an answerer without one is read with the keyword parser."""
-    read = getattr(answerer, "read", None)
-    if read is not None:
-        query: Query | None = read(question)
-    else:
-        try:
-            query = parse_question(question)
-        except QuestionError:
-            query = None
-    if robot is None and query is not None and query.kind != "compare":
-        robot = query.robot
-    if at_s is None and query is not None:
-        at_s = query.at_s
-    return query, robot, at_s
-
-
-def answer_read(answerer: Answerer, query: Query | None, context: QAContext | str, question: str) -> str:
-    """The answer to a question whose query ``read_question`` already read: an answerer with its own
-    reader is not run a second time (for the qa adapter that is a second pass of the model)."""
-    if query is not None and hasattr(answerer, "read"):
-        return answer_query(query, context)
-    return answerer(context if isinstance(context, str) else context.to_xml(), question)
-
-
-def past_the_record(query: Query | None, at_s: float | None, last_ns: int,
-                    nothing_after: str) -> tuple[Query | None, float | None, str]:
-    """A question about a time after the last record is answered at that record's time, and says so:
-    "at 140 s" in a 100 s match must not read as if something had been seen at 140 s. ``nothing_after``
-    says why nothing is there ("the match log ends at", "the match is at"); returns the query and time to answer
-    and the note to put before the answer ("" when the time was recorded)."""
-    if at_s is None or at_s * NS_PER_S <= last_ns:
-        return query, at_s, ""
-    last_s = last_ns / NS_PER_S
-    note = (f"({nothing_after[:1].upper()}{nothing_after[1:]} {last_s:.1f} s, before {at_s:.1f} s: "
-            "this is the latest there is.) ")
-    if query is not None and query.at_s is not None:
-        query = replace(query, at_s=last_s)
-    return query, last_s, note
 
 
 def _check_args(question: str, robot: str | None, at_s: float | None) -> None:

@@ -5,7 +5,7 @@ the team); a question is drawn from a HELD-OUT paraphrase family (letters the
 qa adapter never trained on, dataset.qa_samples.FAMILIES); the answerer answers
 it the way ``ask`` does (it reads the question, the robot and time the question
 names pick the context, the query is answered from the context's facts); the
-grader (grader.grade) compares the answer's facts with the truth computed from
+grader (qa.grader.grade) compares the answer's facts with the truth computed from
 the log for the question as it was meant, and flags invented facts.
 
 ``evaluate_qa(answerer, logs)`` returns the figures; ``write_report`` writes
@@ -27,10 +27,11 @@ from ..log.reader import LogReader
 from ..log.record import Record
 from ..msgs.base import NS_PER_S
 from ..msgs.run import RunStarted
-from .ask import Answerer, answer_read, answerer_name, context_topics, log_topics, read_question
-from .context import contexts_at
-from .grader import grade, truth
-from .questions import Query
+from ..qa.answering import Answerer, answer_read, answerer_name, read_question
+from ..qa.context import context_topics, contexts_at
+from ..qa.grader import grade, truth
+from ..qa.questions import Query
+from .ask import log_topics
 
 STAGE_ID = 703  # the evaluation's own RNG stream (the dataset uses 702)
 HELD_OUT = ("C", "D", "E", "F")  # qa_samples.SPLIT_OF_FAMILY: the letters of the test split

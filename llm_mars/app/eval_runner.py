@@ -19,14 +19,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
 
+from ..eval.bench_format import BenchItem, load_bench, shipped_bench_path
+from ..eval.execution import ExecutionConfig, execution_report
+from ..eval.grades import TaskGrade
+from ..eval.report import ItemResult, summarize
+from ..eval.structural import TreeParseError, grade_structural, trees_from_document, validate
 from ..log.record import Record
 from ..msgs.bt import TreeGenerated
 from ..names import OUR_ROBOTS
-from .bench_format import BenchItem, load_bench, shipped_bench_path
-from .execution import ExecutionConfig, execution_report
-from .grades import TaskGrade
-from .report import ItemResult, summarize, write_report
-from .structural import TreeParseError, grade_structural, trees_from_document, validate
+from .eval_report import write_report
 
 if TYPE_CHECKING:
     from ..batch.backend import Backend
