@@ -599,7 +599,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     _check_out_file("--output", args.output, "bench.json")
     names = list(BENCHES) if args.name == "all" else [args.name]
-    results = run_benches(names, quick=args.quick)
+    if args.seed is not None and "llm" not in names:
+        raise UserError("--seed is the data seed of the llm bench's held-out phrasings: give it with `bench llm`")
+    options = {"llm": {"seed": args.seed}} if args.seed is not None else {}
+    results = run_benches(names, quick=args.quick, options=options)
     text = json.dumps(results, indent=2, sort_keys=True)
     if args.output:
         Path(args.output).parent.mkdir(parents=True, exist_ok=True)
@@ -781,6 +784,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print the figures as JSON instead of the summary")
     b.add_argument("-o", "--output", default=None, metavar="FILE.json", help="also write the figures as JSON")
     b.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
+    b.add_argument("--seed", type=int, default=None, metavar="N",
+                   help="llm: the data seed of the generated held-out phrasings (default 123)")
     b.set_defaults(func=cmd_bench)
 
     sc = sub.add_parser("schemas", help="JSON Schemas of the event models")

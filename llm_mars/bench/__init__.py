@@ -70,7 +70,8 @@ def steps(items: Iterable[T], desc: str, total: int | None = None) -> Iterator[T
     return iter(tqdm(items, desc=desc, total=total, leave=False, file=sys.stderr, disable=None))
 
 
-def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
+def run_benches(names: list[str], quick: bool = False, options: dict[str, dict[str, Any]] | None = None
+                ) -> dict[str, Any]:
     """Each bench's figures under its name. One bench run alone raises its errors; in a run of several
     (``bench all``) a bench that fails is recorded as ``{"status": "failed", "error": ...}`` and the
     others still run, so one missing prerequisite (e.g. no shipped model) does not cost every figure."""
@@ -78,13 +79,7 @@ def run_benches(names: list[str], quick: bool = False) -> dict[str, Any]:
     for name in steps(names, "benches") if len(names) > 1 else names:
         try:
             module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as e:
-            if e.name != f"{__name__}.{name}":
-                raise
-            results[name] = {"status": "not available yet"}
-            continue
-        try:
-            results[name] = module.run(quick=quick)
+            results[name] = module.run(quick=quick, **(options or {}).get(name, {}))
         except Exception as e:
             if len(names) == 1:
                 raise

@@ -28,13 +28,16 @@ def _pct(values: list[float], q: float) -> float:
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
 
 
-def run(quick: bool = False) -> dict[str, Any]:
+HELDOUT_SEED = 123  # the generated held-out phrasings README reports (another: `bench llm --seed N`)
+
+
+def run(quick: bool = False, seed: int = HELDOUT_SEED) -> dict[str, Any]:
     from ..llm.evaluate import evaluate_bench, evaluate_samples
     from ..llm.generate import load_default_model
 
     gen = load_default_model()
     per_n = 3 if quick else 20
-    samples = generate_samples(DatasetConfig(n_samples=per_n * 40, seed=123, split="test"))
+    samples = generate_samples(DatasetConfig(n_samples=per_n * 40, seed=seed, split="test"))
     chosen: dict[int, list[dict[str, object]]] = {n: [] for n in range(1, 7)}
     for s in samples:
         n = int(s["n_tasks"])  # type: ignore[arg-type]
@@ -69,7 +72,7 @@ def run(quick: bool = False) -> dict[str, Any]:
                   "backend": "onnxruntime" if getattr(gen, "session", None) is not None else "torch"},
         "decoding": {"strategy": "greedy", "grammar": gen.decoding.grammar,
                      "max_new_tokens": gen.max_new_tokens, "threads": 1},
-        "config": {"quick": quick, "commands_per_task_count": per_n, "split": "test", "data_seed": 123},
+        "config": {"quick": quick, "commands_per_task_count": per_n, "split": "test", "data_seed": seed},
         "peer": PEER,
     }
     result["generate_fresh"] = fresh_generate(gen, runs=3 if quick else 5)

@@ -58,7 +58,7 @@ def _load(spec: ConsumerSpec) -> type:
     cls = getattr(module, spec.attribute, None)
     if cls is None:
         raise ConsumerUnavailableError(
-            f"consumer {spec.name!r} is not available yet ({spec.module} has no {spec.attribute})"
+            f"consumer {spec.name!r} is not available: {spec.module} has no {spec.attribute}"
         )
     return cls
 

@@ -23,7 +23,7 @@ def _cli(argv: list[str], monkeypatch: pytest.MonkeyPatch) -> str:
     import llm_mars.bench as bench
     from llm_mars.cli import main
 
-    monkeypatch.setattr(bench, "run_benches", lambda names, quick=False: json.loads(json.dumps(RESULTS)))
+    monkeypatch.setattr(bench, "run_benches", lambda names, quick=False, options=None: json.loads(json.dumps(RESULTS)))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main(argv) == 0
