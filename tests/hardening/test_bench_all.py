@@ -30,8 +30,8 @@ def test_a_failing_bench_is_recorded_and_the_others_still_run(monkeypatch: pytes
     results = bench.run_benches(["bad", "good", "no_such_bench"], quick=True)
     assert results["good"] == {"ours_per_s": 10.0, "peer_per_s": 5.0, "quick": True}
     assert results["bad"]["status"] == "failed" and "no model at" in results["bad"]["error"]
-    assert results["no_such_bench"] == {"status": "not available yet"}
-    assert bench.failed_benches(results) == ["bad"]
+    assert results["no_such_bench"]["status"] == "failed"
+    assert bench.failed_benches(results) == ["bad", "no_such_bench"]
     assert results["machine"]["cpus"] >= 1
 
 
