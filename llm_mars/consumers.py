@@ -11,9 +11,9 @@ from __future__ import annotations
 import re
 from typing import Any, Callable, Iterable, Protocol
 
-from .log.record import Record
 from .msgs.base import Event
 from .msgs.run import RunStarted
+from .record import Record
 
 Emitted = list[tuple[Event, str | None]]  # derived events with the robot for their topic
 

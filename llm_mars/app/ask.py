@@ -21,7 +21,6 @@ from pathlib import Path
 
 from ..log.errors import NotALogError
 from ..log.reader import LogReader
-from ..log.record import Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS
 from ..msgs.run import RunStarted
 from ..qa.answer import TYPED, reply
@@ -31,6 +30,7 @@ from ..qa.queries import NEEDS_POSES, OPPONENTS, members
 from ..qa.reading import read_question as read_typed
 from ..qa.reference import REFERENCE, QueryAnswerer
 from ..qa.timeline import fold_timeline, timeline_topics
+from ..record import Record
 from .read_ahead import ReadAhead
 
 WHY_SLACK_NS = NS_PER_S  # "why did it stop at 40 s": the failure is logged up to a tick or so later

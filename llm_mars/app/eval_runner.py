@@ -24,9 +24,9 @@ from ..eval.execution import ExecutionConfig, execution_report
 from ..eval.grades import TaskGrade
 from ..eval.report import ItemResult, summarize
 from ..eval.structural import TreeParseError, grade_structural, trees_from_document, validate
-from ..log.record import Record
 from ..msgs.bt import TreeGenerated
 from ..names import OUR_ROBOTS
+from ..record import Record
 from .eval_report import write_report
 
 if TYPE_CHECKING:

@@ -24,13 +24,13 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..log.reader import LogReader
-from ..log.record import Record
 from ..msgs.base import NS_PER_S
 from ..msgs.run import RunStarted
 from ..qa.answering import Answerer, answer_read, answerer_name, read_question
 from ..qa.context import context_topics, contexts_at
 from ..qa.grader import grade, truth
 from ..qa.questions import Query
+from ..record import Record
 from .ask import log_topics
 
 STAGE_ID = 703  # the evaluation's own RNG stream (the dataset uses 702)

@@ -30,7 +30,6 @@ from llm_mars.bench import steps
 from llm_mars.consumers import fold
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
 from llm_mars.localization.synthetic import SyntheticConfig, generate
-from llm_mars.log.record import Record
 from llm_mars.msgs.foxglove import LaserScan, PoseEstimated, TruthPose
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.msgs.run import RunStarted
@@ -38,6 +37,7 @@ from llm_mars.msgs.sensors import WheelOdometry
 from llm_mars.localization import particle_filter as pf
 from llm_mars.localization import recovery as rc
 from llm_mars.names import OUR_ROBOTS
+from llm_mars.record import Record
 
 GOAL_POS_RMSE_M = 0.02
 GOAL_YAW_RMSE_DEG = 2.0
@@ -171,7 +171,7 @@ class _UntilSink:
     """A ListSink that stops the match once simulation time passes ``end_ns``."""
 
     def __init__(self, end_ns: int | None) -> None:
-        from llm_mars.log.record import ListSink
+        from llm_mars.record import ListSink
 
         self.inner = ListSink()
         self.end_ns = end_ns

@@ -19,10 +19,10 @@ from collections import Counter
 from typing import Any
 
 from ..eval.safety import SafetyConfig, judge_collisions
-from ..log.record import ListSink
+from ..field import load_field
 from ..match import OUR_ROBOTS, MatchSpec, run_match, shipped_strategy
 from ..msgs.foxglove import TruthPose
-from ..sim.field import load_field
+from ..record import ListSink
 from ..sim.scoring import in_home_zone
 from . import steps
 

@@ -17,9 +17,9 @@ from dataclasses import asdict, replace
 
 import numpy as np
 
+from llm_mars.field import load_field
 from llm_mars.navigation.grid import GridConfig, OccupancyGrid
 from llm_mars.navigation.rrt_star import RRTStarConfig, path_length, plan
-from llm_mars.sim.field import load_field
 
 SEED = 2023
 PAIRS = 50

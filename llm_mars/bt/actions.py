@@ -18,8 +18,8 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
+from ..field import Field, Team, UnknownPlaceError
 from ..navigation.home import HOME_SPOT_SPACING_M, home_spots
-from ..sim.field import Field, Team, UnknownPlaceError
 from .factory import BehaviorTreeFactory
 from .library import robot_node_specs
 from .nodes import FAILURE, RUNNING, SUCCESS, ConditionNode, StatefulActionNode, TreeNode

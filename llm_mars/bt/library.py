@@ -2,11 +2,11 @@
 
 Each action drives where it needs to go by itself (TakeStack goes to the stack,
 then grips), so one task of a command is one node of the tree: short trees are
-what a small model writes reliably. Names of places follow sim.field.
+what a small model writes reliably. Names of places follow llm_mars.field.
 """
 from __future__ import annotations
 
-from ..sim.field import COLORS, load_field
+from ..field import COLORS, load_field
 from .spec import Library, NodeSpec, PortSpec
 
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..log.record import EventSink
 from ..msgs.bt import NodeTransitioned, TreeTicked
+from ..record import EventSink
 from .nodes import FAILURE, SKIPPED, SUCCESS, TreeNode
 from .runtime import Tree, TreeObserver
 

@@ -24,7 +24,6 @@ from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
 
-from ..log.record import Record, make_record
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import PoseEstimated
@@ -38,6 +37,7 @@ from ..qa.grader import truth
 from ..qa.query_text import about_team, query_text
 from ..qa.questions import PLATE_NUMBERS, Query, who_and_when
 from ..qa.synthetic import synthetic_match
+from ..record import Record, make_record
 from .qa_paraphrase import paraphrase
 
 if TYPE_CHECKING:

@@ -5,7 +5,7 @@ A line reads ``{"id", "command", "team", "opponents", "seed", "order", "tasks",
 out means "any". The models are strict: an unknown task type, an unknown
 parameter or a place outside the field's vocabulary is an error that names the
 file, the line and the field. Place names are the team-relative names of
-``sim.field`` (``plate_2``, ``opponent_plate_1``, ``basket``, ``home``; stacks,
+``llm_mars.field`` (``plate_2``, ``opponent_plate_1``, ``basket``, ``home``; stacks,
 supports and waypoints by their absolute names).
 
 Optional ``setup`` prepares the table before the match:
@@ -23,7 +23,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError, field_validator, model_validator
 
-from ..sim.field import COLORS, load_field
+from ..field import COLORS, load_field
 from .conventions import OPPONENT_MODES
 
 Color = Literal["brown", "yellow", "pink"]

@@ -14,14 +14,14 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Iterable
 
-from ..log.record import Record
+from ..field import LEGENDARY_RECIPE, Team, load_field, other_team
 from ..msgs.bt import NodeTransitioned
 from ..msgs.foxglove import TruthPose
 from ..msgs.base import NS_PER_S
 from ..msgs.run import MatchEnded, RunStarted
 from ..msgs.world import ActionOutcome, ElementChanged
 from ..names import OUR_ROBOTS
-from ..sim.field import LEGENDARY_RECIPE, Team, load_field, other_team
+from ..record import Record
 from . import conventions as cv
 from .bench_format import BenchItem, TaskBase, Wait
 from .grades import Constraints, Occurrence, TaskGrade, grades_and_assignment, precision_pct

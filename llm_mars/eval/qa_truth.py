@@ -31,15 +31,15 @@ import re
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Sequence
 
+from ..field import COLORS, load_field, other_team
 from ..log.reader import LogReader
-from ..log.record import Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import TruthPose
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..names import OPPONENTS
-from ..sim.field import COLORS, load_field, other_team
+from ..record import Record
 from ..sim.scoring import BREAKDOWN_KEYS, in_home_zone
 
 KINDS: tuple[str, ...] = (

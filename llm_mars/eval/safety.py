@@ -16,11 +16,11 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Iterable
 
-from ..log.record import Record
+from ..field import Field, load_field
 from ..msgs.foxglove import TruthPose
 from ..msgs.world import CollisionDetected
 from ..names import OUR_ROBOTS
-from ..sim.field import Field, load_field
+from ..record import Record
 
 
 

@@ -27,8 +27,8 @@ from ..bt.builtins import PRE_CONDITIONS, V3_NODE_RENAMES, builtin_node_specs
 from ..bt.library import robot_library
 from ..bt.nodes import FAILURE, SKIPPED, SUCCESS
 from ..bt.script import compile_script, to_bool
+from ..field import COLORS, LEGENDARY_RECIPE, Team, load_field
 from ..names import OUR_ROBOTS
-from ..sim.field import COLORS, LEGENDARY_RECIPE, Team, load_field
 from ..sim.scoring import cake_points
 from .bench_format import BenchItem, TaskBase
 from .grades import Occurrence, TaskGrade, grades_from

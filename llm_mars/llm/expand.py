@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 
 from ..bt.library import robot_library
 from ..bt.writer import write_document
+from ..field import COLORS, Team, load_field
 from ..names import OUR_ROBOTS
-from ..sim.field import COLORS, Team, load_field
 from .program import Program, Task, Wrapper, allocate_any
 
 CHERRIES_FOR_ONE_DROP = 3  # collected when a cherry is needed and none is held: a margin for misses

@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..field import Team, load_field
 from ..qa.query_text import parse_query, query_ebnf
 from ..qa.questions import Query, QuestionError
 from ..qa.reference import QueryAnswerer
-from ..sim.field import Team, load_field
 from ..text.language import not_english
 from ..text.words import zipf_frequency
 from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)

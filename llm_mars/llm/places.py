@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import re
 
-from ..sim.field import Field, Team, load_field
+from ..field import Field, Team, load_field
 from .edits import recorded
 
 _COLOR = r"(?P<color>brown|yellow|pink)"

@@ -16,7 +16,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from ..sim.field import LEGENDARY_RECIPE
+from ..field import LEGENDARY_RECIPE
 from .program import MAX_RECIPE_LAYERS, Program, Task, Wrapper
 
 _COLOR = r"(?:brown|yellow|pink)"

@@ -38,13 +38,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..consumers import Emitted
-from ..log.record import Record
+from ..field import Field, load_field
 from ..msgs.base import NS_PER_S, OUR_ROBOTS
 from ..msgs.foxglove import LaserScan, Pose, PoseEstimated, Timestamp
 from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import PoseCovariance, WheelOdometry
-from ..sim.field import Field, load_field
+from ..record import Record
 from . import kernels
 from . import particle_filter as pf
 from . import recovery as rc

@@ -23,13 +23,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..log.record import Record, make_record
+from ..field import Field, load_field
 from ..msgs.base import NS_PER_S
 from ..msgs.foxglove import LaserScan, Pose, Timestamp, TruthPose
 from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import WheelOdometry
-from ..sim.field import Field, load_field
+from ..record import Record, make_record
 from .consumer import start_pose
 from .odom_history import compose, inverse
 from .particle_filter import wrap_angle

@@ -15,7 +15,6 @@ _WHERE = {
     "NotALogError": "errors",
     "CheckResult": "inspect", "LogInfo": "inspect", "check_log": "inspect", "log_info": "inspect",
     "LogReader": "reader", "read_records": "reader",
-    "EventSink": "record", "ListSink": "record", "Record": "record", "make_record": "record",
     "RecoverReport": "recover", "recover_log": "recover",
     "LogWriter": "writer",
 }
@@ -25,7 +24,6 @@ if TYPE_CHECKING:
     from .errors import CorruptLogError, EmptyLogError, LogError, LogNotFoundError, NotALogError
     from .inspect import CheckResult, LogInfo, check_log, log_info
     from .reader import LogReader, read_records
-    from .record import EventSink, ListSink, Record, make_record
     from .recover import RecoverReport, recover_log
     from .writer import LogWriter
 

@@ -24,8 +24,8 @@ from mcap.records import ChunkIndex
 from mcap.summary import Summary
 
 from .errors import DamagedChunkError
+from .gaps import LogGap
 from .reader import LogReader
-from .record import LogGap
 
 _OP_MESSAGE = 0x05
 _OP_MESSAGE_INDEX = 0x07

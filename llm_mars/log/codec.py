@@ -129,7 +129,7 @@ def json_schema_bytes(event_type: type[Event]) -> bytes:
 
 def metadata_types() -> tuple[type[BaseModel], ...]:
     """The typed metadata records a log may hold (``NAME``: the record's name, ``SCHEMA``: its schema)."""
-    from .record import LogGap
+    from .gaps import LogGap
 
     return (LogGap,)
 

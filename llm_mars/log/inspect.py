@@ -9,8 +9,8 @@ from typing import Any
 from ..msgs.registry import UnknownTopicError, type_for_topic
 from .codec import DecodeError, decode
 from .errors import CorruptLogError, DamagedChunkError
+from .gaps import LogGap
 from .reader import LogReader, scan_records
-from .record import LogGap
 
 
 @dataclass(frozen=True)

@@ -23,9 +23,10 @@ from mcap.stream_reader import CRCValidationError, StreamReader, breakup_chunk
 from mcap.summary import Summary
 
 from ..msgs.run import RunStarted
+from ..record import Record
 from .codec import DecodeError, decode, decode_metadata
 from .errors import CorruptLogError, EmptyLogError, LogNotFoundError, NotALogError
-from .record import LogGap, Record
+from .gaps import LogGap
 from .writer import being_written, chunk_group
 
 if TYPE_CHECKING:
@@ -33,7 +34,7 @@ if TYPE_CHECKING:
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 RECOVERED_METADATA = "recovered"  # written by `log recover` into the file it makes of a cut one
-GAP_METADATA = LogGap.NAME  # one per chunk `log recover` skipped, in the file it writes (record.LogGap)
+GAP_METADATA = LogGap.NAME  # one per chunk `log recover` skipped, in the file it writes (gaps.LogGap)
 
 
 @dataclass(frozen=True)

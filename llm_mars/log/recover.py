@@ -2,7 +2,7 @@
 
 What could not be kept is written into the new file, so that it never reads as whole: a cut file's
 ``recovered`` metadata says up to when every topic is complete, and each damaged chunk skipped is a
-``gap`` metadata record (record.LogGap: its topics, its time range, how many messages and bytes).
+``gap`` metadata record (gaps.LogGap: its topics, its time range, how many messages and bytes).
 MCAP metadata rather than a message on a topic: a gap is about the file, not an event of the match,
 so the timeline every consumer folds stays the one the match logged, and any MCAP reader lists it.
 """
@@ -16,8 +16,8 @@ from typing import Any
 from mcap.writer import CompressionType, Writer
 
 from .codec import PROFILE, encode_metadata
+from .gaps import LogGap
 from .reader import GAP_METADATA, RECOVERED_METADATA, LogReader, scan_records
-from .record import LogGap
 from .writer import LIBRARY
 
 

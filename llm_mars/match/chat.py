@@ -14,8 +14,8 @@ import traceback
 from pathlib import Path
 from typing import IO, Any, Callable
 
-from ..log.record import ListSink
 from ..log.writer import LogWriter
+from ..record import ListSink
 from .runner import MatchRunner, MatchSpec, run_id_for
 from ..msgs.base import Event
 from ..qa.answering import Answerer

@@ -12,9 +12,9 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from ..consumers import Consumer, reads_topic
-from ..log.record import EventSink, Record, make_record
 from ..msgs.base import Event
 from ..msgs.run import RunStarted
+from ..record import EventSink, Record, make_record
 
 
 class LiveConsumers:

@@ -28,9 +28,9 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..log.record import EventSink
 from ..msgs.world import ActionOutcome
 from ..navigation.home import HOME_SPOT_SPACING_M, home_spots
+from ..record import EventSink
 from ..sim.scoring import in_home_zone
 
 if TYPE_CHECKING:

@@ -27,7 +27,6 @@ from ..bt.runtime import Tree
 from ..bt.xml import parse_document
 from .live import LiveConsumers
 from ..localization.consumer import LocalizationConsumer
-from ..log.record import EventSink, Record
 from ..msgs.bt import TreeGenerated
 from ..msgs.foxglove import PathPlanned, Pose, PoseEstimated, Timestamp
 from ..msgs.operator import CommandReceived
@@ -37,6 +36,7 @@ from ..names import OUR_ROBOTS
 from .make_way import MakeWay
 from ..navigation.navigator import Navigator, NavigatorConfig
 from ..perception.detect import PerceptionConsumer
+from ..record import EventSink, Record
 from ..sim import scoring
 from ..sim.config import SimConfig
 from ..sim.simulation import Simulation

@@ -19,7 +19,7 @@ from typing import Sequence
 
 import numpy as np
 
-from llm_mars.sim.field import Field
+from llm_mars.field import Field
 
 Point = tuple[float, float]
 OtherRobot = tuple[float, float, float]  # (x_m, y_m, radius_m) of a robot that is not us

@@ -4,7 +4,7 @@ ReturnHome (bt/actions.py) drives to a free one; making way (match/make_way.py) 
 """
 from __future__ import annotations
 
-from ..sim.field import Field, Team
+from ..field import Field, Team
 
 # Parking spots in the home plate's square (0.45 m), as offsets (toward the nearer x border, toward
 # the nearer y border) from the plate's centre, in order of preference. The end zone needs BOTH

@@ -17,6 +17,7 @@ from typing import Literal, Sequence
 
 import numpy as np
 
+from llm_mars.field import Field, load_field
 from llm_mars.navigation.control import (
     ControlConfig,
     PathTracker,
@@ -28,7 +29,6 @@ from llm_mars.navigation.control import (
 from llm_mars.navigation.grid import GridConfig, OccupancyGrid, OtherRobot, Point
 from llm_mars.navigation.rrt_star import RRTStarConfig, plan
 from llm_mars.navigation.trajectory import MinJerkProfile, Polyline, TrajectoryConfig, min_jerk_profile
-from llm_mars.sim.field import Field, load_field
 
 NavStatus = Literal["running", "arrived", "failed"]
 

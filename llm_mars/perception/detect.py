@@ -42,14 +42,14 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from ..log.record import Record
+from ..field import load_field
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.foxglove import CompressedImage
 from ..msgs.perception import CakeDetection, CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted
+from ..record import Record
 from ..sim.camera import (ARUCO_DICT_ID, CAMERA, LAYER_RADIUS_M, LAYER_THICKNESS_M, ROBOT_TOP_HEIGHT_M,
                           CameraModel)
-from ..sim.field import load_field
 from . import kernels
 
 COLOR_NAMES: tuple[str, ...] = ("brown", "yellow", "pink")

@@ -15,9 +15,9 @@ import re
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Sequence
 
-from ..log.record import EventSink, Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS
 from ..msgs.operator import AnswerGiven, QuestionAsked
+from ..record import EventSink, Record
 from .answer import TYPED, reply
 from .answering import Answerer, answer_read, answerer_name, context_hash, past_the_record, read_question
 from .context import build_context

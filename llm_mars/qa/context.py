@@ -18,7 +18,7 @@ from typing import Iterable
 
 from ..bt.errors import BTError
 from ..bt.xml import NodeDef, parse_document
-from ..log.record import Record
+from ..field import LEGENDARY_RECIPE, load_field, other_team
 from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import PoseEstimated
@@ -27,7 +27,7 @@ from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..names import OPPONENTS
-from ..sim.field import LEGENDARY_RECIPE, load_field, other_team
+from ..record import Record
 from ..sim.scoring import in_home_zone
 from . import conventions as cv
 from .facts import (COLORS, SCORE_KEYS, ActionRef, Failure, OpponentFacts, PlateCake, QAContext, RobotFacts,

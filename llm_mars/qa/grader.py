@@ -18,8 +18,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from ..field import LEGENDARY_RECIPE
 from ..msgs.base import OUR_ROBOTS
-from ..sim.field import LEGENDARY_RECIPE
 from .facts import COLORS, ActionRef, PlateCake, QAContext, RobotFacts, TeamFacts
 from .questions import COUNT_SUBJECTS, Query, QuestionError
 from .vocab import (

@@ -197,7 +197,7 @@ def collisions(tl: Timeline, subject: str) -> list[tuple[int, str, str]]:
 
 
 def _home_centre(tl: Timeline, team: str) -> tuple[float, float, float]:
-    from ..sim.field import load_field  # the field map is data; imported where it is used
+    from ..field import load_field  # the field map is data; imported where it is used
 
     f = load_field()
     cx, cy = f.plates[f.home_plate(team)]  # type: ignore[arg-type]

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..log.record import ListSink, Record, make_record
+from ..field import Field, load_field
 from ..msgs.base import NS_PER_S
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import Pose, PoseEstimated, Timestamp
@@ -22,7 +22,7 @@ from ..msgs.operator import CommandReceived
 from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
-from ..sim.field import Field, load_field
+from ..record import ListSink, Record, make_record
 from ..sim.scoring import cake_parts
 from .context import start_pose
 

@@ -11,12 +11,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Iterable
 
-from ..log.record import Record
 from ..msgs.base import NS_PER_S, OUR_ROBOTS
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import PoseEstimated, TruthPose
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from ..record import Record
 from .conventions import is_action_node
 
 POSE_STEP_NS = NS_PER_S // 10  # pose samples kept: one a tick is as fine as any question asks

@@ -15,11 +15,11 @@ from pathlib import Path
 from typing import Any
 
 from ..log.reader import LogReader
-from ..log.record import Record
 from ..msgs.base import NS_PER_S
 from ..msgs.bt import TreeGenerated
 from ..msgs.operator import AnswerGiven, CommandReceived, QuestionAsked
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
+from ..record import Record
 
 
 class AdapterReplayError(ValueError):

@@ -37,8 +37,8 @@ from typing import IO, Any, Callable, Sequence
 
 from .._child import child_env
 from ..consumers import Consumer, Emitted
-from ..log.record import Record
 from ..msgs.run import RunStarted
+from ..record import Record
 
 # Fewer input records than this (13 s of camera frames): not worth starting workers (~0.4 s of imports each).
 MIN_RECORDS = 64

@@ -36,12 +36,13 @@ from ..consumers import topic_regex
 from ..match.live import LiveConsumers
 from ..log.codec import DecodeError, decode, encode
 from ..log.errors import CorruptLogError
+from ..log.gaps import LogGap
 from ..log.reader import LogReader
-from ..log.record import LogGap, Record, make_record
 from ..log.writer import LogWriter
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.operator import CommandReceived
 from ..msgs.run import RunStarted
+from ..record import Record, make_record
 from .ahead import MIN_RECORDS as AHEAD_MIN_RECORDS, AheadConsumer, runs_ahead
 from .diff import first_difference, format_pair
 from .registry import make_consumer

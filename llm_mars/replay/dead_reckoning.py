@@ -10,12 +10,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..log.record import Record
+from ..field import load_field
 from ..msgs.base import OUR_ROBOTS, Event
 from ..msgs.foxglove import Pose, PoseEstimated, Timestamp
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import WheelOdometry
-from ..sim.field import load_field
+from ..record import Record
 
 Pose2 = tuple[float, float, float]  # x_m, y_m, yaw_rad in the field frame
 

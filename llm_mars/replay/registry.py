@@ -10,9 +10,9 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 from ..consumers import Consumer
-from ..log.record import Record
 from ..msgs.operator import CommandReceived
 from ..msgs.run import RunStarted
+from ..record import Record
 
 
 class ConsumerUnavailableError(LookupError, ValueError):  # ValueError: the CLI prints it as one line

@@ -33,7 +33,7 @@ from functools import cached_property, lru_cache
 import cv2
 import numpy as np
 
-from .field import load_field
+from ..field import load_field
 
 ARUCO_DICT_ID: int = cv2.aruco.DICT_4X4_50
 MARKER_SIZE_M: float = 0.18

@@ -10,7 +10,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any, Literal
 
-from .field import COLORS, Team, load_field
+from ..field import COLORS, Team, load_field
 
 OpponentMode = Literal["none", "static", "patrol", "contest"]
 OPPONENT_MODES: tuple[str, ...] = ("none", "static", "patrol", "contest")

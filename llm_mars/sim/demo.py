@@ -11,10 +11,10 @@ import math
 import os
 from dataclasses import dataclass, field
 
-from ..log.record import EventSink
 from ..msgs.base import Event
 from ..msgs.run import RunStarted
 from ..msgs.sensors import WheelOdometry
+from ..record import EventSink
 from .config import SimConfig
 from .mechanisms import ActionHandle
 from .simulation import Simulation

@@ -13,8 +13,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..field import Field
 from .config import LidarConfig
-from .field import Field
 
 
 def support_boxes(f: Field) -> np.ndarray:

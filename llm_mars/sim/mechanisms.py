@@ -14,8 +14,8 @@ from typing import Any, Literal
 
 import numpy as np
 
+from ..field import LEGENDARY_RECIPE, UnknownPlaceError, other_team
 from .config import MechanismConfig
-from .field import LEGENDARY_RECIPE, UnknownPlaceError, other_team
 from .scoring import cake_points
 from .world import Cake, GripperLoad, RobotState, World, layer_color
 

@@ -6,7 +6,7 @@ Rules and values: reference/eurobot2023.md, numbers from field.json "scoring".
 """
 from __future__ import annotations
 
-from .field import LEGENDARY_RECIPE, Field
+from ..field import LEGENDARY_RECIPE, Field
 from .world import LAYER_RADIUS_M, Cake, World
 
 BREAKDOWN_KEYS: tuple[str, ...] = (

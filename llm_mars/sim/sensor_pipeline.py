@@ -23,8 +23,8 @@ from __future__ import annotations
 import traceback
 from collections import deque
 
-from ..log.record import EventSink
 from ..msgs.base import Event
+from ..record import EventSink
 from .sensor_worker import SensorWorker, SensorWorkerError, answer_of
 from .sensors import CameraShot, LidarShot
 

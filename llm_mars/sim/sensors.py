@@ -11,13 +11,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..field import Field
 from ..msgs.base import NS_PER_S, Event
 from ..msgs.foxglove import (CompressedImage, FrameTransform, LaserScan, Pose, Quaternion, Timestamp, TruthPose,
                              Vector3)
 from ..msgs.sensors import WheelOdometry
 from .camera import CameraScene, FrameNoise, SceneCake, SceneRobot, frame_data, frame_noise
 from .config import LidarConfig, OdometryConfig
-from .field import Field
 from .lidar_rays import LidarGeometry, beam_layout
 from .world import World, layer_color
 

@@ -14,14 +14,14 @@ from typing import Callable
 
 import numpy as np
 
-from ..log.record import EventSink
+from ..field import Field, load_field, other_team
 from ..msgs.foxglove import Timestamp
 from ..msgs.run import MatchEnded, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..names import OUR_ROBOTS
+from ..record import EventSink
 from . import scoring
 from .config import STAGE_IDS, SimConfig
-from .field import Field, load_field, other_team
 from .mechanisms import ACTION_NAMES, ActionHandle, Mechanisms, UnknownActionError
 from .opponents import make_opponents
 from .sensors import LidarModel, WheelOdometryModel, camera_event, camera_shot, truth_event

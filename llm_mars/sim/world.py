@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..field import COLORS, Field, Team, other_team
 from ..names import OPPONENTS, OUR_ROBOTS
 from .config import RobotLimits, SimConfig
-from .field import COLORS, Field, Team, other_team
 
 LAYER_RADIUS_M = 0.06
 

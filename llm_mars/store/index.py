@@ -36,8 +36,8 @@ from ..msgs.registry import UnknownTopicError, type_for_topic
 from ..msgs.run import RunStarted
 from .errors import StoreError
 from ..log.bulk import RawBatch
+from ..log.gaps import LogGap
 from ..log.reader import LogReader
-from ..log.record import LogGap
 from .tables import ALL_TABLES, RUNS, definitions_hash
 
 INDEX_DIRNAME = ".llm_mars_index"

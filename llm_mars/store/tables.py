@@ -4,7 +4,7 @@ Indexing stages a log's messages as ``ev(run_id, log_id, topic, kind, robot,
 t_ns, json)`` (kind is the event class name, robot the robot named in the
 topic), and what the log lacks as ``gp(run_id, log_id, start_ns, end_ns,
 topics, messages, bytes, offset_bytes, reason, source)`` (one row per gap,
-``log.record.LogGap``), and writes each query's result to Parquet. The same
+``log.gaps.LogGap``), and writes each query's result to Parquet. The same
 definitions, with their column descriptions, produce VIEWS.md, and a test
 checks that the two agree.
 """

@@ -34,13 +34,13 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ..field import Field, load_field
 from ..log.reader import LogReader
 from ..msgs.bt import NodeTransitioned
 from ..msgs.foxglove import CompressedImage, LaserScan, LogLine, PoseEstimated, TruthPose
 from ..msgs.operator import AnswerGiven, CommandReceived, QuestionAsked
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import CollisionDetected, ElementChanged
-from ..sim.field import Field, load_field
 
 APP_ID = "llm_mars"
 TIMELINE = "sim_time"

@@ -10,7 +10,7 @@ from llm_mars.bt.nodes import FAILURE, RUNNING, SUCCESS, ConditionNode, Stateful
 from llm_mars.bt.observe import TransitionRecorder
 from llm_mars.bt.runtime import ManualClock, Tree
 from llm_mars.bt.spec import PortSpec
-from llm_mars.sim.field import load_field
+from llm_mars.field import load_field
 
 CALLS: list[tuple[str, str]] = []  # (node name, event) across a test; reset by make_tree
 

@@ -15,10 +15,10 @@ from llm_mars.bt.runtime import ManualClock
 from llm_mars.bt.xml import parse_document
 from llm_mars.cli import main
 from llm_mars.log import LogWriter, read_records
-from llm_mars.log.record import ListSink
 from llm_mars.match import MatchRunner, MatchSpec, play_to_log
 from llm_mars.msgs import RunStarted
 from llm_mars.msgs.bt import NodeTransitioned, TreeGenerated, TreeTicked
+from llm_mars.record import ListSink
 
 from .helpers import make_tree
 

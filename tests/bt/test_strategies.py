@@ -51,7 +51,7 @@ def _run_team(time_left_after: int | None = None, max_ticks: int = 400) -> tuple
 
 
 def _in_home_zone(xy: tuple[float, float]) -> bool:
-    from llm_mars.sim.field import load_field
+    from llm_mars.field import load_field
     from llm_mars.sim.scoring import in_home_zone
     return in_home_zone(load_field(), "blue", *xy)
 

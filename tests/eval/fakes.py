@@ -9,13 +9,13 @@ from typing import Mapping
 
 from llm_mars.eval.bench_format import BenchItem
 from llm_mars.eval.structural import flatten
-from llm_mars.log.record import ListSink
+from llm_mars.field import LEGENDARY_RECIPE, load_field
 from llm_mars.msgs.bt import TreeGenerated
 from llm_mars.msgs.bt import NodeTransitioned
 from llm_mars.msgs.foxglove import Pose, Timestamp, TruthPose
 from llm_mars.msgs.run import MatchEnded, RunStarted
 from llm_mars.msgs.world import ActionOutcome, ElementChanged
-from llm_mars.sim.field import LEGENDARY_RECIPE, load_field
+from llm_mars.record import ListSink
 
 S = 1_000_000_000
 

@@ -6,7 +6,7 @@ from collections import Counter
 import pytest
 
 from llm_mars.eval.bench_format import TASK_TYPES, BenchFormatError, load_bench, parse_item, shipped_bench_path
-from llm_mars.sim.field import load_field
+from llm_mars.field import load_field
 
 
 def _write(tmp_path, lines):

@@ -5,13 +5,13 @@ from __future__ import annotations
 import pytest
 
 from llm_mars.eval.qa_truth import KINDS, QUANTITIES, Truth, check, read_records, truth
-from llm_mars.log.record import Record, make_record
 from llm_mars.log.writer import LogWriter
 from llm_mars.msgs.base import NS_PER_S
 from llm_mars.msgs.bt import NodeTransitioned, TreeGenerated
 from llm_mars.msgs.foxglove import Pose, Timestamp, TruthPose
 from llm_mars.msgs.run import MatchEnded, RunStarted, ScoreChanged
 from llm_mars.msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from llm_mars.record import Record, make_record
 
 B, O, OPP1 = "black_samurai", "orange_shogun", "opponent_1"
 PARTS = ("cake_layers", "legendary", "cake_cherries", "basket", "end_zone", "funny_action", "estimate")

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import pytest
 
-from llm_mars.log.record import ListSink
 from llm_mars.msgs.foxglove import Pose, Timestamp, TruthPose
 from llm_mars.msgs.world import CollisionDetected
 from llm_mars.eval.safety import judge_collisions
+from llm_mars.record import ListSink
 
 PERIOD_NS = 25_000_000  # TruthPose at 40 Hz
 

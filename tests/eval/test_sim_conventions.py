@@ -7,7 +7,7 @@ import pytest
 
 from llm_mars.eval.bench_format import parse_item
 from llm_mars.eval.execution import grade_execution
-from llm_mars.log.record import ListSink
+from llm_mars.record import ListSink
 from llm_mars.sim.config import CameraConfig, MechanismConfig, SimConfig
 from llm_mars.sim.simulation import Simulation
 
@@ -78,8 +78,8 @@ def test_grader_passes_what_the_real_simulator_did_and_fails_what_it_did_not():
 
 def test_cakes_standing_at_the_start_have_the_ids_and_places_the_grader_expects():
     from llm_mars.eval.execution import setup_cakes
+    from llm_mars.field import load_field
     from llm_mars.sim.config import SimConfigError
-    from llm_mars.sim.field import load_field
     from llm_mars.sim.world import build_world
 
     setup = {"opponent_cakes": {"opponent_plate_2": ["brown", "yellow"]}, "own_cakes": {"plate_2": ["pink"]}}

@@ -15,8 +15,8 @@ import pytest
 
 from llm_mars.log import LogReader, check_log, log_info, recover_log
 from llm_mars.log.codec import DecodeError, decode_metadata, encode_metadata
+from llm_mars.log.gaps import LogGap
 from llm_mars.log.reader import GAP_METADATA
-from llm_mars.log.record import LogGap
 from llm_mars.log.writer import chunk_group
 
 from .conftest import run_cli

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 from llm_mars.consumers import fold
+from llm_mars.field import load_field
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
 from llm_mars.localization.synthetic import SyntheticConfig, generate
-from llm_mars.log.record import Record, make_record
 from llm_mars.msgs.foxglove import CompressedImage, LogLine, PoseEstimated, Timestamp
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.perception.detect import CameraDetector, DetectionError, PerceptionConsumer, default_detector
+from llm_mars.record import Record, make_record
 from llm_mars.sim.camera import CameraScene, SceneCake, SceneRobot, render_frame
-from llm_mars.sim.field import load_field
 
 ROBOTS = (
     SceneRobot(1, 0.225, 2.775, -1.5708),  # black_samurai at its start

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from llm_mars.consumers import fold
+from llm_mars.field import load_field
 from llm_mars.localization.consumer import (
     LocalizationConfig,
     LocalizationConsumer,
@@ -15,10 +16,9 @@ from llm_mars.localization.consumer import (
 )
 from llm_mars.localization.odom_history import compose
 from llm_mars.localization.synthetic import SyntheticConfig, generate
-from llm_mars.log.record import Record, make_record
 from llm_mars.msgs.foxglove import LaserScan, LogLine, Pose, PoseEstimated, Timestamp
 from llm_mars.msgs.sensors import PoseCovariance, WheelOdometry
-from llm_mars.sim.field import load_field
+from llm_mars.record import Record, make_record
 
 
 def _errors(syn, out, robot):

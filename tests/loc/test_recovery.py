@@ -11,9 +11,9 @@ from llm_mars.localization import particle_filter as pf
 from llm_mars.localization import recovery as rc
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
 from llm_mars.localization.synthetic import SyntheticConfig, generate
-from llm_mars.log.record import Record
 from llm_mars.msgs.foxglove import PoseEstimated
 from llm_mars.msgs.perception import CameraDetections
+from llm_mars.record import Record
 
 ROBOTS = ("black_samurai", "orange_shogun")
 # What the filter was before recovery: no slip hypotheses, no re-seeding.

@@ -9,7 +9,7 @@ sim_demo = pytest.importorskip("llm_mars.sim.demo")
 
 from llm_mars.bench.loc import accuracy, errors  # noqa: E402
 from llm_mars.localization.consumer import LocalizationConfig  # noqa: E402
-from llm_mars.log.record import ListSink  # noqa: E402
+from llm_mars.record import ListSink  # noqa: E402
 from llm_mars.sim.config import SimConfig  # noqa: E402
 
 
@@ -38,11 +38,11 @@ def test_robot_moved_by_hand_in_the_simulator_is_found_again():
     from llm_mars.localization import particle_filter as pf
     from llm_mars.localization import recovery as rc
     from llm_mars.localization.consumer import LocalizationConsumer
-    from llm_mars.log.record import make_record
     from llm_mars.msgs.foxglove import PoseEstimated
     from llm_mars.msgs.run import RunStarted
     from llm_mars.msgs.world import CollisionDetected
     from llm_mars.perception.detect import PerceptionConsumer
+    from llm_mars.record import make_record
     from llm_mars.sim.simulation import Simulation
 
     sink = ListSink()

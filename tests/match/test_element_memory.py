@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from llm_mars.field import load_field
 from llm_mars.match.robot_context import ElementMemory
-from llm_mars.sim.field import load_field
 
 FIELD = load_field()
 

@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import pytest
 
-from llm_mars.log.record import ListSink
 from llm_mars.match import MatchSpec, run_match
 from llm_mars.msgs import ActionOutcome
+from llm_mars.record import ListSink
 
 
 def tree(robot: str, body: str) -> str:
@@ -73,7 +73,7 @@ def test_a_teammate_parked_on_the_open_side_takes_the_corner_and_leaves_its_spot
     # Black Samurai holds the corner spot (parked there first), leaves, and comes back; Orange Shogun parked
     # on the open-side spot meanwhile, walling the corner in: it takes the corner itself and gives up its
     # own spot's claim, so the samurai's ReturnHome parks there and both end in the end zone.
-    from llm_mars.sim.field import load_field
+    from llm_mars.field import load_field
     from llm_mars.sim.scoring import in_home_zone
 
     sink = ListSink()

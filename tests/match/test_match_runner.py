@@ -4,9 +4,9 @@ from __future__ import annotations
 import pytest
 
 from llm_mars.log import LogWriter, check_log, read_records
-from llm_mars.log.record import ListSink
 from llm_mars.match import MatchRunner, MatchSpec
 from llm_mars.msgs import CommandReceived, MatchEnded, RunStarted, TreeGenerated, TreeTicked, TruthPose
+from llm_mars.record import ListSink
 from llm_mars.replay.consumers import replay_consumers
 
 SPEC = MatchSpec(seed=3, opponents="patrol")

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from llm_mars.bt.actions import robot_factory
 from llm_mars.match.robot_context import SimRobotContext
-from llm_mars.log.record import ListSink
 from llm_mars.msgs.world import ActionOutcome
+from llm_mars.record import ListSink
 from llm_mars.sim.config import SimConfig
 from llm_mars.sim.demo import END_ZONE_POINTS
 from llm_mars.sim.simulation import Simulation

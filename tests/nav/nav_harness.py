@@ -13,9 +13,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from llm_mars.field import load_field
 from llm_mars.navigation.control import body_to_world
 from llm_mars.navigation.navigator import NavCommand, Navigator
-from llm_mars.sim.field import load_field
 
 DT_NS = 10_000_000
 RADIUS_M = 0.15

@@ -3,8 +3,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from llm_mars.field import load_field
 from llm_mars.navigation.grid import GridConfig, GridError, OccupancyGrid
-from llm_mars.sim.field import load_field
 
 
 @pytest.fixture(scope="module")

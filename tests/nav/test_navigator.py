@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from llm_mars.field import load_field
 from llm_mars.navigation.navigator import NavigationError, Navigator, NavigatorConfig
-from llm_mars.sim.field import load_field
 from tests.nav.nav_harness import drive
 
 

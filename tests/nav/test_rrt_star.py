@@ -3,9 +3,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from llm_mars.field import load_field
 from llm_mars.navigation.grid import OccupancyGrid
 from llm_mars.navigation.rrt_star import RRTStarConfig, path_length, plan, shortcut
-from llm_mars.sim.field import load_field
 
 
 @pytest.fixture()

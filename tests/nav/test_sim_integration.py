@@ -10,10 +10,10 @@ import math
 
 import numpy as np
 
-from llm_mars.log.record import ListSink
 from llm_mars.msgs.sensors import WheelOdometry
 from llm_mars.msgs.world import CollisionDetected
 from llm_mars.navigation.navigator import NavCommand, Navigator, NavigatorConfig
+from llm_mars.record import ListSink
 from llm_mars.sim.config import CameraConfig, SimConfig
 from llm_mars.sim.simulation import Simulation
 

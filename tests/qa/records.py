@@ -1,11 +1,11 @@
 """A tiny hand-written match for QA tests: every fact in it is known by construction."""
 from __future__ import annotations
 
-from llm_mars.log.record import ListSink, Record
 from llm_mars.msgs import (
     ActionOutcome, CameraDetections, CollisionDetected, ElementChanged, MarkerDetection, MatchEnded, NodeTransitioned,
     Pose, PoseEstimated, RunStarted, ScoreChanged, Timestamp, TreeGenerated, TruthPose,
 )
+from llm_mars.record import ListSink, Record
 
 S = 1_000_000_000
 TREE = ('<root BTCPP_format="4"><BehaviorTree ID="MainTree"><Sequence>'

@@ -5,11 +5,11 @@ import pytest
 from llm_mars.consumers import fold
 from llm_mars.llm.program import tokenize_words
 from llm_mars.msgs import ActionOutcome, ElementChanged, RunStarted, WheelOdometry
-from llm_mars.log.record import Record, make_record
 from llm_mars.qa.context import QAContextBuilder, UnknownRobotError, build_context, contexts_at, relative_text
 from llm_mars.qa.facts import ActionRef, ContextFormatError, PlateCake, QAContext
 from llm_mars.qa.reference import REFERENCE
 from llm_mars.qa.synthetic import synthetic_match
+from llm_mars.record import Record, make_record
 from tests.qa.records import S, hand_match
 
 
@@ -116,7 +116,7 @@ def test_relative_names_and_errors():
 
 
 def test_poses_are_folded_at_10_hz_and_a_thinned_read_gives_the_same_context():
-    from llm_mars.log.record import make_record
+    from llm_mars.record import make_record
     from llm_mars.msgs import Pose, PoseEstimated, Timestamp
     from llm_mars.qa.context import PoseThinner, build_context
     from tests.qa.records import hand_match

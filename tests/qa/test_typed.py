@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import pytest
 
-from llm_mars.log.record import make_record
 from llm_mars.msgs.base import NS_PER_S
 from llm_mars.msgs.bt import NodeTransitioned, TreeGenerated
 from llm_mars.msgs.foxglove import Pose, Timestamp, TruthPose
@@ -13,6 +12,7 @@ from llm_mars.qa.answer import DECLINE, reply
 from llm_mars.qa.queries import Query, execute
 from llm_mars.qa.reading import normalize_question, read_question, time_of
 from llm_mars.qa.timeline import fold_timeline
+from llm_mars.record import make_record
 
 S = NS_PER_S
 PARTS = dict(cake_layers=0, legendary=0, cake_cherries=0, basket=5, end_zone=0, funny_action=0, estimate=0)

@@ -3,9 +3,9 @@ from __future__ import annotations
 
 from llm_mars.llm.generate import TreeGenerator
 from llm_mars.log import LogReader, LogWriter, read_records
-from llm_mars.log.record import ListSink
 from llm_mars.match import Generation, MatchSpec, run_match
 from llm_mars.msgs import AnswerGiven, QuestionAsked, TreeGenerated
+from llm_mars.record import ListSink
 from llm_mars.replay.adapters import replay_with_adapters
 
 COMMAND = "Black Samurai, go to waypoint 3 and do the funny action."

@@ -3,9 +3,9 @@ from __future__ import annotations
 
 from llm_mars.consumers import reads_topic
 from llm_mars.match.live import LiveConsumers
-from llm_mars.log.record import ListSink, make_record
 from llm_mars.msgs.run import RunStarted
 from llm_mars.msgs.sensors import PoseCovariance, WheelOdometry
+from llm_mars.record import ListSink, make_record
 
 RUN = RunStarted(t_ns=0, run_id="r", seed=1, team="blue", opponents="none", config={}, package_version="0.1.0")
 

@@ -5,8 +5,9 @@ from pathlib import Path
 
 import pytest
 
-from llm_mars.log import LogReader, LogWriter, make_record
+from llm_mars.log import LogReader, LogWriter
 from llm_mars.msgs import LogLine, Pose, PoseEstimated, Timestamp
+from llm_mars.record import make_record
 from llm_mars.replay import ConsumerUnavailableError, ReplayError, replay_consumers
 from llm_mars.replay import registry
 from llm_mars.replay.dead_reckoning import DeadReckoningConfig, DeadReckoningConsumer

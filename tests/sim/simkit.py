@@ -1,7 +1,7 @@
 """Helpers for the simulator tests."""
 from __future__ import annotations
 
-from llm_mars.log.record import ListSink
+from llm_mars.record import ListSink
 from llm_mars.sim.config import CameraConfig, MechanismConfig, SimConfig
 from llm_mars.sim.simulation import Simulation
 

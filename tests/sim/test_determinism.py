@@ -1,7 +1,7 @@
 from __future__ import annotations
 
-from llm_mars.log.record import ListSink
 from llm_mars.msgs.run import MatchEnded
+from llm_mars.record import ListSink
 from llm_mars.sim.config import CameraConfig, SimConfig
 from llm_mars.sim.demo import run_demo_match
 

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
+from llm_mars.field import load_field
 from llm_mars.sim import scoring
-from llm_mars.sim.field import load_field
 from llm_mars.sim.world import Cake
 
 from .simkit import make_sim

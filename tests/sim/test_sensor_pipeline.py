@@ -6,14 +6,14 @@ from contextlib import nullcontext
 import numpy as np
 import pytest
 
+from llm_mars.field import load_field
 from llm_mars.log.codec import encode
-from llm_mars.log.record import ListSink
 from llm_mars.msgs.foxglove import CompressedImage, LaserScan
 from llm_mars.msgs.run import MatchEnded
+from llm_mars.record import ListSink
 from llm_mars.sim.camera import FrameNoise
 from llm_mars.sim.sensor_worker import SensorWorker, SensorWorkerError
 from llm_mars.sim.config import CameraConfig, LidarConfig, SimConfig
-from llm_mars.sim.field import load_field
 from llm_mars.sim.demo import run_demo_match
 from llm_mars.sim.sensor_pipeline import SensorPipeline
 from llm_mars.sim.sensors import CameraShot, LidarModel, camera_image, camera_scene

@@ -4,6 +4,9 @@ The numbers live in ``data/field.json``; this module loads them once and answers
 "where is plate_2 for the green team?". Names in commands and trees are relative
 to the team for plates, the basket and home (``plate_1`` is our plate 1,
 ``opponent_plate_1`` theirs); stacks, supports and waypoints have absolute names.
+
+A module with no imports of the package: the simulator, the robot stack, the graders and the
+language model read the same table, and none of them needs the simulator for it.
 """
 from __future__ import annotations
 
