@@ -271,11 +271,22 @@ def evaluate(
     bar.close()
     (logs / GENERATION_FILE).write_text(json.dumps(generation, indent=1, sort_keys=True) + "\n")
     source = str(trees_dir) if trees_dir is not None else "generator"
-    summary = summarize(results, bench=str(bench_path), source=source, test_set=test_set)
+    summary = summarize(results, bench=shown_path(bench_path), source=source, test_set=test_set)
     loads = [g["model_load_s"] for g in generation.values() if g.get("model_load_s") is not None]
     summary["model_load_s"] = max(loads) if loads else None
     write_report(summary, out)
     return summary
+
+
+def shown_path(path: str | os.PathLike[str]) -> str:
+    """A benchmark file as a report names it: a shipped one by its place in the package
+    (``llm_mars/data/bench/seed60.jsonl``), so a report says nothing of the machine it ran on."""
+    p = Path(path)
+    package = Path(__file__).resolve().parents[1]
+    try:
+        return str(p.resolve().relative_to(package.parent))
+    except ValueError:
+        return str(path)
 
 
 def program_from_records(records: Iterable[Record]) -> str | None:
@@ -331,7 +342,7 @@ def regrade_logs(
             res.program = program_from_records(records)
         res.latency_s = meta.get("latency_s")
         results.append(res)
-    summary = summarize(results, bench=str(bench_path), source=f"logs {logs}", test_set=test_set)
+    summary = summarize(results, bench=shown_path(bench_path), source=f"logs {logs}", test_set=test_set)
     if out_dir is not None:
         write_report(summary, Path(out_dir))
     return summary

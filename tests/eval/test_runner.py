@@ -110,3 +110,11 @@ def test_structural_only_without_a_simulator_and_input_errors(tmp_path):
     with pytest.raises(EvalInputError, match="no benchmark items with id nope"):
         evaluate(bench, tmp_path / "o3", trees_dir=reference_trees_dir(), ids=["nope"])
     assert len(load_bench(bench)) == 2
+
+
+def test_a_shipped_benchmark_is_named_by_its_place_in_the_package_not_the_machine():
+    from llm_mars.app.eval_runner import shown_path
+    from llm_mars.eval.bench_format import shipped_bench_path
+
+    assert shown_path(shipped_bench_path()) == "llm_mars/data/bench/seed60.jsonl"
+    assert shown_path("elsewhere/my_bench.jsonl") == "elsewhere/my_bench.jsonl"
