@@ -138,17 +138,18 @@ def home(n: int, trees: list[dict[str, str]], desc: str = "") -> dict[str, Any]:
     matches = [play_one(seed, HOME_OPPONENTS[k % len(HOME_OPPONENTS)], trees=trees[k % len(trees)])
                for k, seed in enumerate(steps(range(1, n + 1), desc or "home bench", total=n))]
     pairs = [(m["seed"], robot, at_home) for m in matches for robot, at_home in m["home"].items()]
-    fault = [c for m in matches for c in m["our_fault"]]
+    home_n = sum(ok for _, _, ok in pairs)
+    fault = [{"seed": m["seed"], **c} for m in matches for c in m["our_fault"]]
     return {
         "matches": n,
         "opponents": list(HOME_OPPONENTS),
         "home_pairs": len(pairs),
-        "home_at_end": sum(ok for _, _, ok in pairs),
-        "home_at_end_pct": round(100.0 * sum(ok for _, _, ok in pairs) / len(pairs), 1) if pairs else None,
+        "home_at_end": home_n,
+        "home_at_end_pct": round(100.0 * home_n / len(pairs), 1) if pairs else None,
         "goal_home_pct": GOAL_HOME_PCT,
         "not_home": [{"seed": seed, "robot": robot} for seed, robot, ok in pairs if not ok],
         "our_fault_collisions": len(fault),
-        "our_fault": [{"seed": m["seed"], **c} for m in matches for c in m["our_fault"]],
+        "our_fault": fault,
         "trees_failed": sum(status != "SUCCESS" for m in matches for status in m["trees"].values()),
         "per_match": matches,
     }

@@ -5,6 +5,11 @@ navigator drives it (``drive()`` every 10 ms world step), mechanisms and queries
 Simulation, claims to the simulation's team claims. Its pose and the obstacles it avoids come
 from callables: ``llm_mars.match.run_match`` passes the live localization's estimate and the
 robots the camera saw, never ground truth.
+
+What is left in a stack or a support is what the team knows (``ElementMemory``), not the world's
+count: the rules' starting contents, less what its own mechanisms took or found empty, and a stack
+the camera once showed and no longer shows (with no robot there to hide it) is gone, an opponent
+took it. A stack the camera never resolved stays as remembered until a mechanism finds it empty.
 """
 from __future__ import annotations
 
@@ -12,11 +17,14 @@ import math
 import re
 from typing import Any, Callable
 
+from ..bt.actions import ActionHandleLike, TeamLedger
+from ..field import Field
 from ..navigation.navigator import Navigator
 from ..sim.simulation import Simulation
-from ..bt.actions import ActionHandleLike, TeamLedger
 
 Pose = tuple[float, float, float]
+NAV_STAGE_ID = 501  # our robots' navigators: default_rng([seed, NAV_STAGE_ID, robot index]) (match.run_match)
+TICK_PERIOD_NS = 100_000_000  # trees tick at 10 Hz
 # A cake the camera shows this near a stack's centre is the stack (the detector's error is ~1 cm).
 STACK_SEEN_M = 0.05
 # A robot this near a stack may hide it from the overhead camera (bt.actions.OCCLUDES_M for plates).
@@ -30,7 +38,7 @@ class ElementMemory:
     Kept from the team's own mechanism outcomes (every started action is watched until it ends) and
     from the camera's frames; the world's counts are never read."""
 
-    def __init__(self, field: Any) -> None:
+    def __init__(self, field: Field) -> None:
         self.field = field
         self.layers = {s: int(field.raw["layer"]["per_stack"]) for s in field.stacks}
         self.cherries = {s: int(field.raw["cherry"]["per_support"]) for s in field.supports}
@@ -82,8 +90,6 @@ class ElementMemory:
             elif stack in self.seen and not any(math.hypot(rx - sx, ry - sy) <= STACK_OCCLUDED_M
                                                  for rx, ry in robots):
                 self.layers[stack] = 0
-NAV_STAGE_ID = 501  # our robots' navigators: default_rng([seed, NAV_STAGE_ID, robot index]) (match.run_match)
-TICK_PERIOD_NS = 100_000_000  # trees tick at 10 Hz
 
 
 class SimRobotContext:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -123,9 +123,11 @@ def clearance_to(pos: np.ndarray, other: OtherRobot, robot_radius_m: float) -> f
 
 
 def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobot],
-                      cfg: ControlConfig, wall: tuple[np.ndarray, float] | None = None) -> np.ndarray:
-    """Cap the velocity component toward each robot by the clearance left to it (and, with ``wall``
-    = (unit vector toward the nearest static obstacle, allowed speed toward it), toward that too)."""
+                      cfg: ControlConfig,
+                      wall: Callable[[], tuple[np.ndarray, float] | None] | None = None) -> np.ndarray:
+    """Cap the velocity component toward each robot by the clearance left to it (and, where some robot
+    is that near, toward the nearest static obstacle too: ``wall()`` gives the unit vector toward it and
+    the speed allowed toward it, or None away from every obstacle)."""
     out = np.array(v, dtype=float)
     span = cfg.slow_clearance_m - cfg.stop_clearance_m
     limits: list[tuple[np.ndarray, float]] = []
@@ -140,8 +142,9 @@ def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobo
         limits.append((d / n, cfg.max_speed_mps * min(max((gap - cfg.stop_clearance_m) / span, 0.0), 1.0)))
     if not limits:
         return out
-    if wall is not None:
-        limits.append(wall)
+    near_wall = wall() if wall is not None else None
+    if near_wall is not None:
+        limits.append(near_wall)
     # Cutting the motion toward one robot can turn it toward another (between two robots): project
     # onto each limit in turn until all hold; standing still always does.
     for _ in range(8):

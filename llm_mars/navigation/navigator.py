@@ -263,7 +263,7 @@ class Navigator:
         speed_now = float(np.hypot(*v))
         if speed_now > corner:
             v = v * (corner / speed_now)
-        v_lim = limit_near_robots(v, pos, others, self.config.control, self._wall(pos, v))
+        v_lim = limit_near_robots(v, pos, others, self.config.control, lambda: self._wall(pos, v))
         v_lim = slew_limit(v_lim, self._last_v, self.config.control.max_command_accel_mps2, dt_s)
         speed = float(np.hypot(*v))
         # Slow the reference clock as much as the robot was slowed (near a robot, or while the command

@@ -78,7 +78,8 @@ def test_sliding_past_a_robot_adds_no_motion_toward_a_wall() -> None:
     v = np.array([0.0, 0.4])
     free = limit_near_robots(v, pos, [other], CFG)
     assert free[0] < -0.05  # the projection alone turns the robot into the wall
-    wall = (np.array([-1.0, 0.0]), 0.0)
+    def wall():
+        return np.array([-1.0, 0.0]), 0.0
     held = limit_near_robots(v, pos, [other], CFG, wall)
     assert held[0] >= -1e-9
     toward = np.array([other[0] - pos[0], other[1] - pos[1]])
