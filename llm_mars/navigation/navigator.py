@@ -80,8 +80,8 @@ class NavigatorConfig:
     corner_min_speed_mps: float = 0.1
     corner_decel_mps2: float = 0.8
     # Within this of the planner's inflation of a border or support [m], slowing down for a robot may
-    # not add motion toward that obstacle: the cut that lets the robot slide past an opponent once
-    # slid it into support_blue at 0.36 m/s.
+    # not add motion toward that obstacle: what the cut leaves of the velocity (a slide past the
+    # robot) can point into the border or support the robot is passing.
     wall_band_m: float = 0.1
 
 
