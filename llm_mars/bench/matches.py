@@ -8,6 +8,9 @@ collisions, split by ``llm_mars.eval.safety``: the ones where OUR robot drove in
 "not ours") and the others (hit by an opponent, brushed while standing).
 Also each match's score and wall time. Times are wall clock of this machine, measured here only.
 
+``default_command``: the README's main match, the trees the model writes for the default command
+against patrol opponents, over seeds 0..N-1 (the match a new user runs first): our robots' collisions.
+
 ``home``: the trees the model writes for ``HOME_COMMANDS`` (each sends both robots home) over seeds
 1..N, contest and patrol opponents in turn: in how many (robot, match) pairs the robot stands in the
 home zone at the end (the referee's end-zone rule; the goal is >= 95%), and our robots' collisions.
@@ -21,6 +24,7 @@ from typing import Any
 from ..eval.safety import SafetyConfig, judge_collisions
 from ..field import load_field
 from ..match import OUR_ROBOTS, MatchSpec, run_match, shipped_strategy
+from ..match.commanding import default_command
 from ..msgs.foxglove import TruthPose
 from ..record import ListSink
 from ..sim.scoring import in_home_zone
@@ -58,6 +62,7 @@ HOME_COMMANDS: tuple[str, ...] = (
     "to waypoint 4 and announce our score.",
 )
 HOME_OPPONENTS = ("contest", "patrol")
+DEFAULT_OPPONENTS = "patrol"  # as in the README's main command
 GOAL_HOME_PCT = 95.0
 
 
@@ -106,12 +111,13 @@ def _model_trees(commands: tuple[str, ...]) -> list[dict[str, str]]:
 
 
 def safety(n: int, opponents: str = OPPONENTS, trees: list[dict[str, str]] | None = None,
-           desc: str = "", duration_s: float = 100.0) -> dict[str, Any]:
-    """Seeds 1..n: our robots' collisions (all, those where our robot moved into the obstacle, undecided).
+           desc: str = "", duration_s: float = 100.0, first_seed: int = 1) -> dict[str, Any]:
+    """Seeds first_seed..first_seed+n-1: our robots' collisions (all, those where our robot moved into the
+    obstacle, undecided).
 
     With ``trees``, match k plays ``trees[k % len(trees)]`` instead of the shipped strategy.
     """
-    seeds = list(range(1, n + 1))
+    seeds = list(range(first_seed, first_seed + n))
     matches = [play_one(seed, opponents, trees=None if trees is None else trees[k % len(trees)],
                         duration_s=duration_s)
                for k, seed in enumerate(steps(seeds, desc or f"matches vs {opponents}"))]
@@ -165,6 +171,10 @@ def run(quick: bool = False) -> dict[str, Any]:
         model = safety(n, trees=_model_trees(commands), desc=f"model trees vs {OPPONENTS}")
         model["commands"] = list(commands)
         out["model_trees"] = model
+        default = safety(n, DEFAULT_OPPONENTS, trees=_model_trees((default_command(),)), first_seed=0,
+                         desc=f"default command vs {DEFAULT_OPPONENTS}")
+        default["command"] = default_command()
+        out["default_command"] = default
         home_commands = HOME_COMMANDS[:1] if quick else HOME_COMMANDS
         out["home"] = home(n, _model_trees(home_commands), desc="model trees sent home")
         out["home"]["commands"] = list(home_commands)

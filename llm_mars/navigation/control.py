@@ -5,9 +5,13 @@ the tracking loop corrects the position error split into cross-track (PID: it is
 systematic drift, e.g. odometry bias, builds up) and along-track (PD) parts. The heading loop
 turns the omni-wheel base toward the goal's yaw independently of translation.
 
-The speed limit only cuts the velocity component *toward* each nearby robot, proportional to the
-clearance left (full speed above ``slow_clearance_m``, zero at ``stop_clearance_m``), so the robot
-can still back off or slide past a robot it is close to instead of freezing next to it.
+The speed limit only cuts the velocity component *toward* each nearby robot, so the robot can still
+back off or slide past a robot it is close to instead of freezing next to it. The speed allowed
+toward a robot is what can still be braked away in half the clearance left above
+``stop_clearance_m`` (the other robot may be driving toward us and brake too): sqrt(a * gap) at the
+approach deceleration ``approach_decel_mps2``. A limit proportional to the gap instead asks for a
+deceleration proportional to the closing speed, more than the command's slew allows when two robots
+drive at each other, and they touch.
 Sliding past a robot must not turn the robot into a wall: near a border or a support, the cut may
 not add motion toward it (``wall``: the direction of the nearest static obstacle and the speed
 toward it the path itself asked for).
@@ -43,10 +47,24 @@ class ControlConfig:
     # the wheels slip (the simulator models it), and a pose estimate that updates in steps (40 Hz
     # odometry, 10 ms control) would otherwise turn into command jitter at the limit.
     max_command_accel_mps2: float = 1.2
-    slow_clearance_m: float = 0.5  # below this clearance to a robot, slow down toward it [m]
     # At or below this clearance, no motion toward it [m]; under the grid's goal margin for robots
     # (0.045 m), so a goal beside a robot can be reached.
     stop_clearance_m: float = 0.035
+    # The braking the speed limit near a robot plans with: under the command's acceleration bound, so
+    # the slewed command can follow the limit while the teammate's pose (updated at the odometry rate)
+    # or an opponent's sighting lags the truth [m/s^2].
+    approach_decel_mps2: float = 0.9
+
+    def speed_toward(self, gap_m: float) -> float:
+        """The speed allowed toward a robot this far away (disc to disc) [m/s]: stopping from it at
+        ``approach_decel_mps2`` takes at most half the clearance left above the stop clearance."""
+        left = gap_m - self.stop_clearance_m
+        return 0.0 if left <= 0.0 else min(self.max_speed_mps, math.sqrt(self.approach_decel_mps2 * left))
+
+    @property
+    def slow_clearance_m(self) -> float:
+        """The clearance to a robot under which the speed toward it is limited [m]."""
+        return self.stop_clearance_m + self.max_speed_mps ** 2 / self.approach_decel_mps2
 
 
 class Pid:
@@ -129,17 +147,17 @@ def limit_near_robots(v: np.ndarray, pos: np.ndarray, others: Sequence[OtherRobo
     is that near, toward the nearest static obstacle too: ``wall()`` gives the unit vector toward it and
     the speed allowed toward it, or None away from every obstacle)."""
     out = np.array(v, dtype=float)
-    span = cfg.slow_clearance_m - cfg.stop_clearance_m
+    slow = cfg.slow_clearance_m
     limits: list[tuple[np.ndarray, float]] = []
     for other in others:
         gap = clearance_to(pos, other, cfg.robot_radius_m)
-        if gap >= cfg.slow_clearance_m:
+        if gap >= slow:
             continue
         d = np.array([other[0] - pos[0], other[1] - pos[1]])
         n = float(np.hypot(*d))
         if n <= 1e-9:
             continue
-        limits.append((d / n, cfg.max_speed_mps * min(max((gap - cfg.stop_clearance_m) / span, 0.0), 1.0)))
+        limits.append((d / n, cfg.speed_toward(gap)))
     if not limits:
         return out
     near_wall = wall() if wall is not None else None

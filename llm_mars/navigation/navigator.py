@@ -263,8 +263,13 @@ class Navigator:
         speed_now = float(np.hypot(*v))
         if speed_now > corner:
             v = v * (corner / speed_now)
-        v_lim = limit_near_robots(v, pos, others, self.config.control, lambda: self._wall(pos, v))
+        wall = lambda: self._wall(pos, v)  # noqa: E731
+        v_lim = limit_near_robots(v, pos, others, self.config.control, wall)
         v_lim = slew_limit(v_lim, self._last_v, self.config.control.max_command_accel_mps2, dt_s)
+        # Braking for a robot is not slewed: the slew smooths the path's own changes, but a robot may
+        # come nearer faster than the slew lets the command fall (both driving at each other, a re-plan
+        # turning toward it), and the limit must hold on what is sent.
+        v_lim = limit_near_robots(v_lim, pos, others, self.config.control, wall)
         speed = float(np.hypot(*v))
         # Slow the reference clock as much as the robot was slowed (near a robot, or while the command
         # ramps up): the reference then waits for the robot instead of running ahead of it. At zero

@@ -85,3 +85,15 @@ def test_the_safety_bench_runs_given_trees_through_its_whole_path() -> None:
     assert out["matches"] == 1 and out["per_match"][0]["trees"]
     assert {"our_fault_collisions", "undecided_collisions", "all_collisions_of_ours"} <= set(out)
     assert out["undecided_collisions"] == sum(len(m["undecided"]) for m in out["per_match"])
+
+
+@pytest.mark.parametrize("seed", [0, 2])
+def test_the_readme_match_starts_without_our_robots_touching(seed: int) -> None:
+    # The default command sends both robots across the start plates at once (a stack on the one's way,
+    # cherries beyond on the other's): they meet head-on in the first seconds.
+    from llm_mars.bench.matches import _model_trees, safety
+    from llm_mars.match.commanding import default_command
+
+    out = safety(1, "patrol", trees=_model_trees((default_command(),)), duration_s=5.0, first_seed=seed)
+    assert out["per_match"][0]["seed"] == seed
+    assert out["all_collisions_of_ours"] == 0, out["per_match"][0]

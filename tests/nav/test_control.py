@@ -12,6 +12,7 @@ from llm_mars.navigation.control import (
     PidGains,
     body_to_world,
     limit_near_robots,
+    slew_limit,
     world_to_body,
     wrap_angle,
 )
@@ -48,17 +49,48 @@ def test_heading_loop_turns_the_short_way_and_is_rate_limited() -> None:
     assert wrap_angle(3 * math.pi) == pytest.approx(-math.pi)
 
 
-def test_speed_toward_a_robot_drops_with_clearance_and_stops_at_3_5cm() -> None:
+def test_speed_toward_a_robot_is_what_half_the_clearance_can_brake_away() -> None:
     v = np.array([0.8, 0.0])
     other = (1.0, 0.0, 0.15)
 
     def gap(g: float) -> np.ndarray:  # our position for a given clearance
         return np.array([1.0 - 0.3 - g, 0.0])
 
-    assert limit_near_robots(v, gap(0.6), [other], CFG).tolist() == pytest.approx([0.8, 0.0])
-    half = limit_near_robots(v, gap(0.2675), [other], CFG)  # half way from 0.5 to 0.035
-    assert half[0] == pytest.approx(0.4)
+    assert limit_near_robots(v, gap(0.8), [other], CFG).tolist() == pytest.approx([0.8, 0.0])
+    near = limit_near_robots(v, gap(0.2), [other], CFG)
+    assert near[0] == pytest.approx(math.sqrt(CFG.approach_decel_mps2 * (0.2 - CFG.stop_clearance_m)))
+    # stopping from that speed at the planned deceleration takes half the clearance left
+    assert near[0] ** 2 / (2 * CFG.approach_decel_mps2) == pytest.approx((0.2 - CFG.stop_clearance_m) / 2)
     assert limit_near_robots(v, gap(0.03), [other], CFG).tolist() == pytest.approx([0.0, 0.0])
+    # continuous where the limit starts
+    assert CFG.speed_toward(CFG.slow_clearance_m) == pytest.approx(CFG.max_speed_mps)
+
+
+def _closest_gap(cfg: ControlConfig) -> float:
+    """Two robots driving at each other at full speed, each slowing for the other through the speed
+    limit and the command's slew bound, each seeing the other's pose one odometry period late."""
+    dt, lag = 0.01, 3
+    pos = [np.array([0.0, 0.0]), np.array([2.0, 0.0])]
+    want = [np.array([0.8, 0.0]), np.array([-0.8, 0.0])]
+    vel = [w.copy() for w in want]
+    seen = [[p.copy()] * lag for p in pos]
+    closest = 9.0
+    for _ in range(600):
+        for i in (0, 1):
+            other = seen[1 - i][0]
+            v = limit_near_robots(want[i], pos[i], [(other[0], other[1], 0.15)], cfg)
+            vel[i] = slew_limit(v, vel[i], cfg.max_command_accel_mps2, dt)
+        for i in (0, 1):
+            pos[i] = pos[i] + vel[i] * dt
+            seen[i] = seen[i][1:] + [pos[i].copy()]
+        closest = min(closest, float(np.hypot(*(pos[1] - pos[0]))) - 0.3)
+    return closest
+
+
+def test_two_robots_driving_at_each_other_stop_apart() -> None:
+    assert _closest_gap(CFG) > 0.01
+    # the limit's deceleration is what makes it: planned with more than the slew allows, they touch
+    assert _closest_gap(ControlConfig(approach_decel_mps2=4.0)) <= 0.0
 
 
 def test_moving_away_or_sideways_from_a_close_robot_is_allowed() -> None:
@@ -74,7 +106,7 @@ def test_sliding_past_a_robot_adds_no_motion_toward_a_wall() -> None:
     # The robot drives +y along a wall at x = 0 (toward -x); a robot ahead and to the right: the cut
     # toward it alone would leave a slide toward the wall, with the wall limit it may not.
     pos = np.array([0.2, 1.2])
-    other = (0.5, 1.45, 0.15)
+    other = (0.45, 1.4, 0.15)
     v = np.array([0.0, 0.4])
     free = limit_near_robots(v, pos, [other], CFG)
     assert free[0] < -0.05  # the projection alone turns the robot into the wall
