@@ -11,7 +11,9 @@ rewrites the command as the operator meant it:
   "make that", "I mean", ...) followed by a value replaces the last value of
   the same kind said before it: a plate (or a list of plates) by a plate, a
   number by a number, a colour by a colour;
-- "forget / cancel / skip / drop the X" removes the last clause about X.
+- "forget / cancel / skip / drop the X" removes the last clause about X;
+- "no wait, Shogun does that", "give that job to Samurai", "no, make it Shogun": the robot named last
+  before the marker becomes that robot.
 
 A marker followed by anything else is left as it is (the model reads it). Pure
 and deterministic; each change is returned as (before, after).
@@ -43,6 +45,15 @@ _VALUE = re.compile(
     rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:one|ones|stack|stacks|layers?))?", re.I)
+_ROBOT = r"(?:black\s+samurai|orange\s+shogun|samurai|shogun|bs|os)"
+# "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
+# said before goes to the other robot.
+_TO_ROBOT = re.compile(
+    rf"^(?:let\s+|have\s+)?(?P<a>{_ROBOT})\s+(?:does|do|will do|should do|can do|takes?|gets?|handles?)\s+"
+    rf"(?:that|it|this)(?:\s+(?:one|job|task|instead))*\b|"
+    rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{_ROBOT})\b(?:\s+instead\b)?|"
+    rf"^(?P<c>{_ROBOT})\s*,?\s*not\s+{_ROBOT}\b|"
+    rf"^(?P<d>{_ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
 _FORGET = re.compile(r"^(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?"
                      r"(?P<what>[a-z]+)", re.I)
 # What a forgotten noun is about, as the clause says it ("the waiting" is "wait 5 seconds").
@@ -115,6 +126,13 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
                         said_again.strip()):
                     tail = tail[len(said_again):]
                 done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
+        elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{_ROBOT}\b", before)):
+            name = next(g for g in robot.groups() if g)
+            tail = rest[robot.end():].lstrip(" ,")
+            tail = re.sub(r"^[.;!]\s*", "", tail) if before.rstrip()[-1:] in ".;!" else tail
+            new_before = before[:old.start()] + name + before[old.end():]
+            done = (new_before.rstrip() + (" " if tail and not tail.startswith((".", ";", ",")) else "") + tail,
+                    f"{old.group(0)} ... {m.group(0).strip()} {robot.group(0)}", name)
         elif forget is not None and before.strip():
             what = forget.group("what").lower()
             dropped = _drop_clause(before, _ABOUT.get(what, re.escape(what[:5])))

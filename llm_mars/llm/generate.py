@@ -34,6 +34,7 @@ from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
                       tokenize_words)
 from .recipes import Recipe, apply_recipes, cut_recipes
+from .references import resolve_program_references
 
 if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_model)
     import torch
@@ -452,9 +453,9 @@ class TreeGenerator:
         norm = normalize_command(text, team) if self.decoding.normalize else Normalized(text)
         text = norm.text
         _check_times(text)
-        read, kept, programs = [], [], []
+        read, kept, sentences = [], [], []
         for clauses, recipes in sentence_parts(text, self.decoding):
-            items = []
+            first = len(kept)
             for part in clauses:
                 try:
                     r = self._read_program(part, team)
@@ -464,8 +465,10 @@ class TreeGenerator:
                     continue  # the model read no order in it ("none": "Samurai, radio check.")
                 read.append(r)
                 kept.append(part)
-                items.extend(r.program.items)
-            programs.append(apply_recipes(Program(tuple(items)), recipes))
+            sentences.append((first, len(kept), recipes))
+        resolved = resolve_program_references([(part, r.program.items) for part, r in zip(kept, read)])
+        programs = [apply_recipes(Program(tuple(it for items in resolved[a:b] for it in items)), recipes)
+                    for a, b, recipes in sentences]
         parts = kept
         if not read:
             parts, read = [text], [self._read_program(text, team)]

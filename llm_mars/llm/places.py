@@ -26,11 +26,14 @@ _STACK_NEAR = re.compile(
 _OPP_PLATE_NEAR = re.compile(
     rf"\b(?:their|the opponents?'?s?|the enemy'?s?|the other team'?s)\s+plate\s+(?:that'?s\s+|that is\s+|which is\s+)?"
     rf"(?:in the corner\s+)?{_NEAR}\s+{_LANDMARK}\b", re.I)
+# "the rack on the west wall", "the holder on our side of the table": the side by colour, compass (the
+# field's x runs west to east, blue on the west) or team.
 _SUPPORT_SIDE = re.compile(
-    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|one)\s+(?:on|at|by)\s+the\s+(?P<side>blue|green)\s+"
-    r"(?:side|edge)\b|"
-    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|one)\s+(?:at|on|by)\s+the\s+"
-    r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side)\b", re.I)
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:on|at|by|along)\s+(?:the\s+)?"
+    r"(?P<side>blue|green|our|their|west|east)\s+(?:side|edge|wall)(?:\s+of\s+the\s+(?:table|field|board))?\b|"
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:at|on|by|along)\s+the\s+"
+    r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side|wall)\b", re.I)
+_SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
@@ -83,8 +86,12 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         return f"their plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
 
     def support(m: re.Match[str]) -> str:
-        side = m.group("side")
-        return f"the {side.lower() if side else _ENDS[m.group('end').lower()]} support"
+        side = (m.group("side") or "").lower()
+        if side in ("our", "their"):
+            named = team if side == "our" else ("green" if team == "blue" else "blue")
+        else:
+            named = _SIDES[side] if side else _ENDS[m.group("end").lower()]
+        return f"the {named} support"
 
     def support_near(m: re.Match[str]) -> str | None:
         xy = _landmark_xy(field, m.group("landmark"), team)

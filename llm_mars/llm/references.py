@@ -12,8 +12,12 @@ Pure and deterministic; each change is returned as (before, after).
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
+from dataclasses import replace
 
+from ..names import OUR_ROBOTS
 from .edits import recorded
+from .program import Item, Task, Wrapper
 from .recipes import RECIPE_PATTERN
 
 _COLOR = r"(?:brown|yellow|pink)"
@@ -98,6 +102,13 @@ def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     return _PLATE.sub(m.group("plate").replace("our ", ""), block)
 
 
+def _joined(before: str, said: str, after: str) -> str:
+    """The repeated order put where "same" was, a word apart from the words around it (the match may
+    start right after a name: "Shogun same on plate 4")."""
+    gap = " " if before and not before[-1].isspace() else ""
+    return before + gap + said + after
+
+
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
     while True:
         m = _SAME.search(text)
@@ -106,7 +117,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         whole = _same_as_teammate(text, m)
         if whole is not None:
             changes.append((m.group(0), whole))
-            text = text[:m.start()] + whole + text[m.end():]
+            text = _joined(text[:m.start()], whole, text[m.end():])
             continue
         before = text[:m.start()]
         # The last order with a plate: from the start of its clause to its end, robot and ordering words dropped.
@@ -125,7 +136,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
             return text
         repeated = _PLATE.sub(m.group("plate").replace("our ", ""), order)
         changes.append((m.group(0), repeated))
-        text = text[:m.start()] + repeated + text[m.end():]
+        text = _joined(text[:m.start()], repeated, text[m.end():])
 
 
 # "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
@@ -133,7 +144,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|each of them|both of them|each|both|all of them|top|that(?:\s+same)?\s+cake|the same cake|"
                            r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes|"
-                           r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?|(?:his|her|ur|your|its) (?:own )?cakes?)"
+                           r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?)"
                            r"(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
                          re.I)
@@ -189,3 +200,79 @@ def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _same(text, changes)
     text = _cherry_on_it(text, changes)
     return text, changes
+
+
+# ---------------------------------------------------------------- in the programs read
+# A clause read alone loses what "it" was: "build a cake on plate 3" and "then put a cherry on it" are two
+# clauses, and the second's plate is the model's guess. A cherry whose clause names no plate goes on the
+# cake placed last before it (built, or stolen to a plate of ours); "your own cake", and a cherry for
+# both robots ("each of you, a cherry on your cake"), on each robot's own last cake. Cherries collected
+# with no support said, right after driving to one ("go to the north rack and take six there"), come
+# from that support.
+_SAYS_A_PLATE = re.compile(r"\bplates?\s+\d|\bhome\s+plate\b|\b\d(?:st|nd|rd|th)?\s+plate\b", re.I)
+# "put one on the cake on plate 2", "a cherry on the cake already on plate 1": a cherry on a cake that stands
+# there, which the model, seeing a cake and a plate, may read as a cake to build.
+_ON_A_CAKE = re.compile(r"\bcherr\w*|\b(?:put|place|drop|stick|add|set)\w*\s+(?:it|one|them|the last one)\s+"
+                        r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
+_BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
+                          r"legendary|recipe|brown|yellow|pink)\b", re.I)
+_STAYS = ("wait", "estimate_score", "collect_cherries")  # tasks done where the robot stands
+_SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
+_OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
+
+
+def _cake_plate(task: Task) -> str | None:
+    if task.type == "build_cake":
+        plate = task.params.get("plate")
+    elif task.type == "steal_cake":
+        plate = task.params.get("to_plate")
+    else:
+        return None
+    return str(plate) if plate and plate != "any" else None
+
+
+def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, Item]]]]) -> list[list[tuple[str, Item]]]:
+    """The items of each (clause, items) part, a cherry said without a plate put on the cake before it and
+    cherries said without a support taken where the robot went.
+
+    Where nothing was said before, the model's reading stands (nothing better is known)."""
+    last_any: str | None = None
+    last_own: dict[str, str] = {}
+    last_support: dict[str, str | None] = {}  # robot -> the support its last go_to drove to
+    out: list[list[tuple[str, Item]]] = []
+    for text, items in parts:
+        free = not _SAYS_A_PLATE.search(text)
+        own = bool(_OWN_CAKE.search(text))
+        kept: list[tuple[str, Item]] = []
+        on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
+        cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
+        for who, item in items:
+            if on_a_cake and isinstance(item, Task) and item.type == "build_cake" and \
+                    item.params.get("plate") not in cherried:  # "a cake on plate 2 with a cherry": both
+                item = Task(item.robot, "cherry_on_cake", {"plate": item.params.get("plate", "plate_1")})
+            tasks = item.tasks if isinstance(item, Wrapper) else (item,)
+            cherry = isinstance(item, Task) and item.type == "cherry_on_cake" and free
+            there = last_support.get(who) if who != "both" else None
+            if isinstance(item, Task) and item.type == "collect_cherries" and "support" not in item.params and \
+                    there and not _SAYS_A_SUPPORT.search(text):
+                item = replace(item, params={**item.params, "support": there})
+            if cherry and who == "both" and len(set(last_own.get(r, last_any) for r in OUR_ROBOTS)) > 1:
+                kept.extend((r, replace(item, robot=r, params={**item.params, "plate": last_own.get(r, last_any)}))
+                            for r in OUR_ROBOTS)
+            elif cherry and last_any is not None:
+                plate = last_own.get(who, last_any) if who == "both" or own else last_any
+                kept.append((who, replace(item, params={**item.params, "plate": plate})))
+            else:
+                kept.append((who, item))
+            for task in tasks:
+                if task.type not in _STAYS:  # the robot drove elsewhere (or to a support)
+                    place = str(task.params.get("place", "")) if task.type == "go_to" else ""
+                    for r in (OUR_ROBOTS if who == "both" else (who,)):
+                        last_support[r] = place if place.startswith("support_") else None
+                plate = _cake_plate(task)
+                if plate is not None:
+                    last_any = plate
+                    for r in (OUR_ROBOTS if who == "both" else (who,)):
+                        last_own[r] = plate
+        out.append(kept)
+    return out

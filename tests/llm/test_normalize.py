@@ -133,3 +133,37 @@ def test_the_question_readers_lexicon_keeps_the_stricter_rules() -> None:
     assert correct_word("hoe", strict) is None and correct_word("garb", strict) is None
     assert correct_word("pimk", strict) is None  # a tie, left alone
     assert correct_word("hme", strict) == "home"
+
+
+@pytest.mark.parametrize("said,meant", [
+    ("Samurai, go take brown stack 4. No, Shogun does that one. Samurai, go home.",
+     "Shogun, go take brown stack 4. Samurai, go home."),
+    ("um samurai grab 5 cherries from the north rack, no wait, shogun does that. samurai go home",
+     "um shogun grab 5 cherries from the north rack. samurai go home"),
+    ("Shogun, pick up five cherries. No, scratch that, give that job to Samurai.", "Samurai, pick up five cherries."),
+    ("bs build a cake on plate 2. no, make it os.", "os build a cake on plate 2."),
+])
+def test_a_correction_that_names_the_other_robot_gives_it_the_order(said: str, meant: str) -> None:
+    text, changes = resolve_corrections(said)
+    assert text == meant and changes
+
+
+def test_supports_said_by_their_wall_or_side_of_the_table() -> None:
+    assert resolve_places("cherries from the holder on our side of the table", "green")[0] == \
+        "cherries from the green support"
+    assert resolve_places("cherries from the holder on their side", "green")[0] == "cherries from the blue support"
+    # compass sides are the field's: west is the blue side whoever we play
+    assert resolve_places("five from the rack on the west wall", "green")[0] == "five from the blue support"
+    assert resolve_places("five from the dispenser along the south wall", "blue")[0] == "five from the south support"
+
+
+def test_plates_said_as_the_operators_see_them() -> None:
+    assert normalize_command("build a cake on the mid-right plate").text == "build a cake on the plate 4"
+    assert normalize_command("build a cake on our middle left plate").text == "build a cake on our plate 3"
+    assert normalize_command("build it on the plate in our home corner").text == "build it on the plate 5"
+    assert normalize_command("steal a cake and bring it to our home").text == "steal a cake and bring it to plate 5"
+
+
+def test_the_same_said_right_after_a_name_keeps_the_name_a_word() -> None:
+    text, _ = resolve_references("samurai build legendary on plate 3. shogun same on plate 4.")
+    assert text == "samurai build legendary on plate 3. shogun build legendary on plate 4."

@@ -1,0 +1,59 @@
+"""What a clause read alone cannot know, taken from the clauses read before it."""
+from __future__ import annotations
+
+from llm_mars.llm.program import format_program, parse_program, Program
+from llm_mars.llm.references import resolve_program_references
+
+
+def _resolved(*parts: tuple[str, str]) -> str:
+    read = [(text, parse_program(program).items) for text, program in parts]
+    return format_program(Program(tuple(it for items in resolve_program_references(read) for it in items)))
+
+
+def test_a_cherry_said_without_a_plate_goes_on_the_cake_placed_last() -> None:
+    assert _resolved(("Samurai, build a cake on plate 3", "black_samurai build_cake plate 3 any"),
+                     ("Black Samurai, then put a cherry on it", "black_samurai cherry_on_cake plate 1")) == \
+        "black_samurai build_cake plate 3 any ; black_samurai cherry_on_cake plate 3"
+    # a stolen cake is placed on the plate it is brought to
+    assert _resolved(("Shogun, steal their cake from plate 2 to our plate 4", "orange_shogun steal_cake opponent plate 2 plate 4"),
+                     ("Samurai, a cherry on top", "black_samurai cherry_on_cake plate 1")) == \
+        "orange_shogun steal_cake opponent plate 2 plate 4 ; black_samurai cherry_on_cake plate 4"
+
+
+def test_a_cherry_whose_clause_names_a_plate_keeps_it() -> None:
+    assert _resolved(("Samurai, build a cake on plate 3", "black_samurai build_cake plate 3 any"),
+                     ("Black Samurai, a cherry on the cake on plate 2", "black_samurai cherry_on_cake plate 2")) == \
+        "black_samurai build_cake plate 3 any ; black_samurai cherry_on_cake plate 2"
+    # nothing placed before: the model's plate stands
+    assert _resolved(("Shogun, a cherry on it", "orange_shogun cherry_on_cake plate 1")) == \
+        "orange_shogun cherry_on_cake plate 1"
+
+
+def test_each_robot_on_its_own_cake() -> None:
+    assert _resolved(("Samurai builds on plate 1", "black_samurai build_cake plate 1 any"),
+                     ("Shogun builds on plate 2", "orange_shogun build_cake plate 2 any"),
+                     ("each of you puts a cherry on your own cake", "both cherry_on_cake plate 1")) == \
+        ("black_samurai build_cake plate 1 any ; orange_shogun build_cake plate 2 any ; "
+         "black_samurai cherry_on_cake plate 1 ; orange_shogun cherry_on_cake plate 2")
+
+
+def test_cherries_collected_where_the_robot_drove() -> None:
+    assert _resolved(("Shogun, drive to the north support", "orange_shogun go_to support north"),
+                     ("Orange Shogun, take six cherries there", "orange_shogun collect_cherries 6")) == \
+        "orange_shogun go_to support north ; orange_shogun collect_cherries support north 6"
+    # driven elsewhere since: no support is guessed
+    assert _resolved(("Shogun, go to the north support", "orange_shogun go_to support north"),
+                     ("Orange Shogun, go home", "orange_shogun return_home"),
+                     ("Orange Shogun, collect 5 cherries", "orange_shogun collect_cherries 5")) == \
+        "orange_shogun go_to support north ; orange_shogun return_home ; orange_shogun collect_cherries 5"
+
+
+def test_a_cherry_put_on_a_standing_cake_is_no_cake_to_build() -> None:
+    assert _resolved(("Orange Shogun, put one on the cake on plate 3", "orange_shogun build_cake plate 3 any")) == \
+        "orange_shogun cherry_on_cake plate 3"
+    # a cake said with its cherry is both; a cake to build stays one
+    assert _resolved(("Samurai, a cake on plate 2 with a cherry on top",
+                      "black_samurai build_cake plate 2 any ; black_samurai cherry_on_cake plate 2")) == \
+        "black_samurai build_cake plate 2 any ; black_samurai cherry_on_cake plate 2"
+    assert _resolved(("Samurai, build a cake on plate 2, cherries later", "black_samurai build_cake plate 2 any")) == \
+        "black_samurai build_cake plate 2 any"
