@@ -12,11 +12,12 @@ through onnxruntime (onnx_bt.py, ``load_default_model``), writing the same progr
 from __future__ import annotations
 
 import hashlib
+import math
 import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable, Protocol
 
 from ..field import Team, load_field
 from ..qa.query_text import parse_query, query_ebnf
@@ -65,19 +66,6 @@ def detokenize(words: list[str]) -> str:
     text = _DIGIT_GAP.sub("", " ".join(words))
     text = _DECIMAL.sub(".", _DIGIT_GAP.sub("", text))
     return _BEFORE_PUNCT.sub("", text).replace("( ", "(").replace(" _ ", "_")
-
-
-def _no_grad(fn: Any) -> Any:
-    """``torch.no_grad()`` as a decorator that imports torch when called, not when this module loads."""
-    import functools
-
-    @functools.wraps(fn)
-    def run(*args: Any, **kwargs: Any) -> Any:
-        import torch
-
-        with torch.no_grad():
-            return fn(*args, **kwargs)
-    return run
 
 
 class CommandRefused(ValueError):
@@ -236,6 +224,55 @@ def sentence_parts(text: str, decoding: DecodingConfig = DecodingConfig()) -> li
     return out
 
 
+class TokenConstraint(Protocol):
+    """A grammar's state during one decoding, as the greedy loop asks it: the mask, the step, the end."""
+
+    def mask(self, logits: Any) -> Any:
+        """The logits with every token the grammar does not allow next at -inf (a copy)."""
+
+    def accept(self, token: int) -> bool: ...
+
+    def is_terminated(self) -> bool: ...
+
+
+class _GrammarMask:
+    """The grammar on torch logits as xgrammar masks it, and for a word-level tokenizer the whole-word mask."""
+
+    def __init__(self, compiled: Any, vocab_size: int, whole: torch.Tensor | None) -> None:
+        import xgrammar as xgr
+
+        self._apply = xgr.apply_token_bitmask_inplace
+        self._matcher = xgr.GrammarMatcher(compiled)
+        self._bitmask = xgr.allocate_token_bitmask(1, vocab_size)
+        self._whole = whole
+
+    def mask(self, logits: torch.Tensor) -> torch.Tensor:
+        self._matcher.fill_next_token_bitmask(self._bitmask)
+        logits = logits.clone()
+        self._apply(logits, self._bitmask)
+        if self._whole is not None:
+            logits[~self._whole] = float("-inf")
+        return logits
+
+    def accept(self, token: int) -> bool:
+        return bool(self._matcher.accept_token(token))
+
+    def is_terminated(self) -> bool:
+        return bool(self._matcher.is_terminated())
+
+
+def _probability(logits: Any, token: int) -> float:
+    """The softmax of ``logits`` at ``token``, computed by the logits' own library (torch or numpy), so each
+    backend's confidence is what its own arithmetic gives."""
+    if hasattr(logits, "softmax"):  # a torch tensor
+        return float(logits.float().softmax(dim=-1)[token])
+    import numpy as np
+
+    with np.errstate(invalid="ignore", over="ignore"):
+        p = np.exp(logits.astype(np.float32) - logits.max())
+        return float(p[token] / p.sum())
+
+
 @dataclass(frozen=True)
 class _ReadProgram:
     program: Program
@@ -358,54 +395,68 @@ class TreeGenerator:
         return hit
 
     # ------------------------------------------------------------ decoding
-    @_no_grad
     def _greedy(self, prompt: list[int], max_new: int, ebnf: str | None,
                 guide: CoverageGuide | None = None) -> list[int]:
-        import torch
-        import xgrammar as xgr
-
+        """The constrained greedy loop of every backend: mask the next token's logits to what the grammar
+        allows, let the coverage guide steer, take the best, stop at the end token or where the grammar ends.
+        A backend supplies the model step (``_model_step``) and the grammar's mask on its logits
+        (``_constraint``); the loop works on torch tensors and numpy arrays alike."""
+        step = self._model_step()
         if self._max_positions is not None:
             if len(prompt) >= self._max_positions:
                 raise CommandRefused(f"the prompt is {len(prompt)} tokens long; the model takes at most "
                                      f"{self._max_positions} in all")
             max_new = min(max_new, self._max_positions - len(prompt))  # an unfinished program then fails to parse
-        matcher = xgr.GrammarMatcher(self._compiled(ebnf)) if ebnf is not None else None
-        bitmask = xgr.allocate_token_bitmask(1, self._vocab_size) if matcher is not None else None
-        whole = self._whole_words(ebnf) if matcher is not None and self.word_level else None
+        matcher = self._constraint(ebnf) if ebnf is not None else None
         eos = self.tok.eos_token_id
         self.last_probs: list[float] = []
-        out = self.model(input_ids=torch.tensor([prompt]), use_cache=True, logits_to_keep=1)
-        past = out.cache
-        logits = out.logits[0, -1]  # (V,)
+        logits = step(prompt)  # (V,)
         ids: list[int] = []
         for _ in range(max_new):
             if matcher is not None:
-                matcher.fill_next_token_bitmask(bitmask)
-                logits = logits.clone()
-                xgr.apply_token_bitmask_inplace(logits, bitmask)
-                if whole is not None:
-                    logits[~whole] = float("-inf")
+                logits = matcher.mask(logits)
             if guide is not None:
                 logits = guide.adjust(logits, ids)
-            nxt = int(torch.argmax(logits))
+            nxt = int(logits.argmax())
             # The chosen token's probability among those the grammar and the guide left: how sure the model
             # was where it had a choice (clarify.py asks back when it was not).
-            self.last_probs.append(float(torch.softmax(logits.float(), dim=-1)[nxt]))
-            if matcher is not None and not torch.isfinite(logits[nxt]):
+            self.last_probs.append(_probability(logits, nxt))
+            if matcher is not None and not math.isfinite(float(logits[nxt])):
                 # A tokenizer without some word the grammar needs (a base built from a small corpus).
                 raise RuntimeError(f"the grammar allows no token of this vocabulary after {self._decode_words(ids)!r}:"
                                    f" the tokenizer lacks a word it needs")
-            if matcher is not None and not matcher.accept_token(nxt):
+            if matcher is not None and not matcher.accept(nxt):
                 raise RuntimeError(f"grammar rejected token {nxt} it allowed")  # cannot happen: masked
             if nxt == eos:
                 break
             ids.append(nxt)
             if matcher is not None and matcher.is_terminated():
                 break
-            out = self.model(input_ids=torch.tensor([[nxt]]), cache=past, use_cache=True)
-            past = out.cache
-            logits = out.logits[0, -1]
+            logits = step([nxt])
         return ids
+
+    def _model_step(self) -> Callable[[list[int]], Any]:
+        """A fresh decoding's model step: the logits of the token after ``new`` (the prompt first, then each
+        token chosen), the KV cache holding what came before."""
+        import torch
+
+        past: Any = None
+        started = False
+
+        def step(new: list[int]) -> torch.Tensor:
+            nonlocal past, started
+            with torch.no_grad():
+                if started:
+                    out = self.model(input_ids=torch.tensor([new]), cache=past, use_cache=True)
+                else:
+                    out = self.model(input_ids=torch.tensor([new]), use_cache=True, logits_to_keep=1)
+                    started = True
+            past = out.cache
+            return out.logits[0, -1]  # (V,)
+        return step
+
+    def _constraint(self, ebnf: str) -> TokenConstraint:
+        return _GrammarMask(self._compiled(ebnf), self._vocab_size, self._whole_words(ebnf) if self.word_level else None)
 
     def _whole_words(self, ebnf: str) -> torch.Tensor:
         """Tokens that are whole words of the grammar. xgrammar matches bytes, so it also admits a word

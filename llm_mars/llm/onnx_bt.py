@@ -1,21 +1,22 @@
 """The bt adapter without torch: the base with the bt LoRA merged, exported to ONNX, run by onnxruntime.
 
-A fresh ``llm-mars generate`` spent most of its time importing torch,
-transformers and peft for a model of 2M parameters; decoding took a fraction
-of a second. So the shipped model folder carries ``bt.onnx`` beside
+Importing torch, transformers and peft costs a fresh ``llm-mars generate`` far
+more than decoding a program with a model of 2M parameters does. So the shipped
+model folder carries ``bt.onnx`` beside
 ``qa.onnx``: the bt adapter merged into the base (peft ``merge_and_unload``),
 exported once (``export_bt_onnx``; ``train.write_bt_onnx(folder)``, run beside
 the qa export when weights are installed, or ``python -m llm_mars.llm.onnx_bt``
 for the shipped folder), with the hashes of the base and the adapter it came
 from in its metadata.
 
-``OnnxTreeGenerator`` is a ``TreeGenerator`` whose greedy decoder runs that
-graph (the whole sequence each step, no KV cache: ~1 ms a token at this size)
-under a torch-free matcher of the same per-command grammar (ebnf.py, with
-xgrammar's semantics), the same whole-word mask and the same coverage guide
-(coverage.py works on numpy arrays as on tensors). Everything else, the
-prompt, the restarts after a stutter, reading the numbers and the program, is
-``TreeGenerator``'s own code. ``load_default_model`` uses it when the hashes
+``OnnxTreeGenerator`` is a ``TreeGenerator`` whose model step runs that graph
+(the whole sequence each step, no KV cache: the sequences of a program are
+short) under a torch-free matcher of the same per-command grammar (ebnf.py,
+with xgrammar's semantics) that also applies the same whole-word mask.
+Everything else is ``TreeGenerator``'s own code: the greedy loop
+(``TreeGenerator._greedy``) with its coverage guide (coverage.py works on numpy
+arrays as on tensors), the prompt, the restarts after a stutter, reading the
+numbers and the program. ``load_default_model`` uses it when the hashes
 match the shipped folders; a user's own model or adapter stays on torch. A
 test checks that both write the same programs for every benchmark command.
 """
@@ -25,13 +26,12 @@ import json
 import re
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
-from .coverage import CoverageGuide
 from .ebnf import TokenMatcher
-from .generate import CommandRefused, DecodingConfig, TreeGenerator
+from .generate import DecodingConfig, TreeGenerator
 from .hashing import folder_hash
 
 BT_ONNX_NAME = "bt.onnx"
@@ -148,6 +148,26 @@ def word_texts(ebnf: str, id_words: list[str], eos_id: int) -> dict[int, str]:
     return {i: " " + w for i, w in enumerate(id_words) if w in words and i != eos_id}
 
 
+class _WordMask:
+    """The torch-free matcher as the greedy loop's constraint: xgrammar's mask and the whole-word mask at once
+    (the grammar is asked only of whole words), on numpy logits."""
+
+    def __init__(self, matcher: TokenMatcher) -> None:
+        self._matcher = matcher
+
+    def mask(self, logits: np.ndarray) -> np.ndarray:
+        masked = np.full_like(logits, float("-inf"))
+        allowed = self._matcher.allowed()
+        masked[allowed] = logits[allowed]
+        return masked
+
+    def accept(self, token: int) -> bool:
+        return self._matcher.accept(token)
+
+    def is_terminated(self) -> bool:
+        return self._matcher.is_terminated()
+
+
 class OnnxTreeGenerator(TreeGenerator):
     """The shipped base + bt adapter through onnxruntime: ``generate`` as ``TreeGenerator`` does, no torch.
 
@@ -193,8 +213,19 @@ class OnnxTreeGenerator(TreeGenerator):
         self.active = name
         return time.perf_counter() - t0
 
-    def _logits(self, ids: list[int]) -> np.ndarray:
-        return self.session.run(None, {"input_ids": np.asarray([ids], dtype=np.int64)})[0][0]
+    def _model_step(self) -> Callable[[list[int]], np.ndarray]:
+        """The graph's step: the whole sequence each time (no KV cache), the last position's logits."""
+        if self.active != "bt":
+            raise RuntimeError("the ONNX generator decodes programs with the bt adapter only")
+        seq: list[int] = []
+
+        def step(new: list[int]) -> np.ndarray:
+            seq.extend(new)
+            return self.session.run(None, {"input_ids": np.asarray([seq], dtype=np.int64)})[0][0]  # (V,)
+        return step
+
+    def _constraint(self, ebnf: str) -> _WordMask:
+        return _WordMask(TokenMatcher(ebnf, self._token_texts(ebnf), self.tok.eos_token_id))
 
     def _token_texts(self, ebnf: str) -> dict[int, str]:
         hit = self._word_masks.get(ebnf)
@@ -204,47 +235,6 @@ class OnnxTreeGenerator(TreeGenerator):
                 self._word_masks.clear()
             self._word_masks[ebnf] = hit
         return hit
-
-    def _greedy(self, prompt: list[int], max_new: int, ebnf: str | None,
-                guide: CoverageGuide | None = None) -> list[int]:
-        """``TreeGenerator._greedy`` on numpy logits from the ONNX graph (same masks, guide, stops, errors)."""
-        if self.active != "bt":
-            raise RuntimeError("the ONNX generator decodes programs with the bt adapter only")
-        if self._max_positions is not None:
-            if len(prompt) >= self._max_positions:
-                raise CommandRefused(f"the prompt is {len(prompt)} tokens long; the model takes at most "
-                                     f"{self._max_positions} in all")
-            max_new = min(max_new, self._max_positions - len(prompt))
-        eos = self.tok.eos_token_id
-        matcher = TokenMatcher(ebnf, self._token_texts(ebnf), eos) if ebnf is not None else None
-        self.last_probs: list[float] = []
-        logits = self._logits(prompt)
-        ids: list[int] = []
-        for _ in range(max_new):
-            if matcher is not None:
-                # xgrammar's mask and the whole-word mask at once: the grammar is asked only of whole words.
-                masked = np.full_like(logits, float("-inf"))
-                allowed = matcher.allowed()
-                masked[allowed] = logits[allowed]
-                logits = masked
-            if guide is not None:
-                logits = guide.adjust(logits, ids)
-            nxt = int(logits.argmax())
-            with np.errstate(invalid="ignore", over="ignore"):
-                p = np.exp(logits.astype(np.float32) - logits.max())
-                self.last_probs.append(float(p[nxt] / p.sum()))
-            if matcher is not None and not np.isfinite(logits[nxt]):
-                raise RuntimeError(f"the grammar allows no token of this vocabulary after {self._decode_words(ids)!r}:"
-                                   f" the tokenizer lacks a word it needs")
-            if matcher is not None and not matcher.accept(nxt):
-                raise RuntimeError(f"grammar rejected token {nxt} it allowed")  # cannot happen: masked
-            if nxt == eos:
-                break
-            ids.append(nxt)
-            if matcher is not None and matcher.is_terminated():
-                break
-            logits = self._logits(prompt + ids)
-        return ids
 
     def read_query(self, question: str) -> Any:
         if self._qa is None:
