@@ -466,8 +466,8 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from .app.qa_blind_eval import record_blind_logs, write_blind_report
-    from .eval.qa_blind import AnswerOut, evaluate_blind, load_items
-    from .eval.qa_truth import read_records
+    from .app.eval_files import load_items, read_truth_records
+    from .eval.qa_blind import AnswerOut, evaluate_blind
 
     items = load_items(args.bench)
     out = Path(args.out or f"out/eval-qa/{Path(args.bench).stem}")
@@ -477,7 +477,7 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
         print(f"recording the blind-question matches into {out.parent / 'blind-logs'} (reused when there)",
               file=sys.stderr)
         paths = record_blind_logs(out.parent / "blind-logs")
-    logs = [(p.name, read_records(p)) for p in paths]
+    logs = [(p.name, read_truth_records(p)) for p in paths]
     if args.answerer == "typed":
         from .qa.answer import reply
         from .qa.timeline import fold_timeline

@@ -9,4 +9,5 @@ qa_eval.py       QA accuracy on held-out phrasings: evaluate_qa over logs, its r
 qa_blind_eval.py the blind QA evaluation's matches and report (the grading is eval/qa_blind.py's)
 eval_runner.py   a benchmark run: trees, a match per command, grades (evaluate, regrade_logs)
 eval_report.py   a benchmark run's summary.json, report.md and accuracy.png
+eval_files.py    the files eval's folds read: benchmarks, blind questions, a log's records for the truth
 """

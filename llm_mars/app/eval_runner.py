@@ -19,7 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
 
-from ..eval.bench_format import BenchItem, load_bench, shipped_bench_path
+from ..eval.bench_format import BenchItem, shipped_bench_path
+from .eval_files import load_bench
 from ..eval.execution import ExecutionConfig, execution_report
 from ..eval.grades import TaskGrade
 from ..eval.report import ItemResult, summarize

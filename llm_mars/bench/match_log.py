@@ -12,7 +12,8 @@ BENCH_ITEM = "t1_02"  # "Build one legendary cake on plate 3."
 
 
 def record_match(path: Path, match_s: float = 100.0, seed: int = 1) -> Path:
-    from ..eval.bench_format import load_bench, shipped_bench_path
+    from ..app.eval_files import load_bench
+    from ..eval.bench_format import shipped_bench_path
     from ..match import OUR_ROBOTS, MatchSpec, play_to_log, shipped_strategy
 
     item = next(i for i in load_bench(shipped_bench_path()) if i.id == BENCH_ITEM)

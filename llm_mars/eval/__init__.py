@@ -1,6 +1,6 @@
 """Task integration accuracy: benchmark format, structural and execution graders, the summary.
 
-- ``bench_format.load_bench(path) -> list[BenchItem]``
+- ``bench_format.parse_bench(text, source) -> list[BenchItem]`` (the file is read by app/eval_files.py)
 - ``structural.grade_structural(item, trees) -> list[TaskGrade]`` (static, on the XML)
 - ``execution.ExecutionGrader`` (a Consumer) / ``grade_execution(item, records) -> list[TaskGrade]``
 - ``report.summarize(results) -> dict`` (the JSON summary)

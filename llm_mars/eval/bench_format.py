@@ -16,7 +16,6 @@ stealing tasks have something to steal.
 from __future__ import annotations
 
 import json
-import os
 import re
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
@@ -335,26 +334,27 @@ def parse_item(obj: Any, path: str = "<item>", line: int = 1) -> BenchItem:
         raise BenchFormatError(path, line, _where(tuple(err["loc"])), msg) from None
 
 
-def load_bench(path: str | os.PathLike[str]) -> list[BenchItem]:
-    """All items of a JSONL benchmark file, in file order. Blank lines and ``//`` comment lines are skipped."""
-    p = Path(path)
+def parse_bench(text: str, source: str) -> list[BenchItem]:
+    """All items of a JSONL benchmark's text, in order (``source``, the file's name, is what errors name).
+    Blank lines and ``//`` comment lines are skipped. Reading the file is the application's
+    (``app.eval_files.load_bench``)."""
     items: list[BenchItem] = []
     seen: dict[str, int] = {}
-    for n, raw in enumerate(p.read_text(encoding="utf-8").splitlines(), start=1):
-        text = raw.strip()
-        if not text or text.startswith("//"):
+    for n, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("//"):
             continue
         try:
-            obj = json.loads(text)
+            obj = json.loads(line)
         except json.JSONDecodeError as e:
-            raise BenchFormatError(str(p), n, "", f"not JSON: {e.msg} at column {e.colno}") from None
-        item = parse_item(obj, str(p), n)
+            raise BenchFormatError(source, n, "", f"not JSON: {e.msg} at column {e.colno}") from None
+        item = parse_item(obj, source, n)
         if item.id in seen:
-            raise BenchFormatError(str(p), n, "id", f"duplicate id {item.id!r} (first on line {seen[item.id]})")
+            raise BenchFormatError(source, n, "id", f"duplicate id {item.id!r} (first on line {seen[item.id]})")
         seen[item.id] = n
         items.append(item)
     if not items:
-        raise BenchFormatError(str(p), 0, "", "no items")
+        raise BenchFormatError(source, 0, "", "no items")
     return items
 
 
@@ -365,21 +365,6 @@ def shipped_bench_path(name: str = "seed60") -> Path:
     return Path(str(resources.files("llm_mars.data").joinpath("bench", f"{name}.jsonl")))
 
 
-__all__ = ["BenchItem", "BenchFormatError", "Setup", "Task", "TaskBase", "TASK_TYPES", "load_bench", "parse_item",
+__all__ = ["BenchItem", "BenchFormatError", "Setup", "Task", "TaskBase", "TASK_TYPES", "parse_bench", "parse_item",
            "shipped_bench_path", "COLORS"]
 
-
-if __name__ == "__main__":  # python -m llm_mars.eval.bench_format FILE...: check files, count items
-    import sys
-
-    for arg in sys.argv[1:]:
-        try:
-            loaded = load_bench(arg)
-        except (BenchFormatError, OSError) as e:
-            print(e, file=sys.stderr)
-            raise SystemExit(2) from None
-        counts: dict[int, int] = {}
-        for it in loaded:
-            counts[it.n_tasks] = counts.get(it.n_tasks, 0) + 1
-        print(f"{arg}: {len(loaded)} items ok; by task count: "
-              + ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())))

@@ -16,7 +16,6 @@ from __future__ import annotations
 import json
 from collections import Counter, defaultdict
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from ..qa.queries import Query
@@ -48,20 +47,21 @@ class AnswerOut:
     query: Query | None = None  # the typed reading (None: declined, or an answerer without one)
 
 
-def load_items(path: str | Path) -> list[dict[str, Any]]:
-    """The items of a question file; raises ValueError naming the line of a bad one."""
+def parse_items(text: str, source: str) -> list[dict[str, Any]]:
+    """The items of a question file's text; raises ValueError naming the line of a bad one (``source``:
+    the file's name). Reading the file is the application's (``app.eval_files.load_items``)."""
     items = []
-    for i, line in enumerate(Path(path).read_text().splitlines(), 1):
+    for i, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:
             item = json.loads(line)
         except ValueError as e:
-            raise ValueError(f"{path}:{i}: not JSON ({e})") from None
+            raise ValueError(f"{source}:{i}: not JSON ({e})") from None
         if not isinstance(item, dict) or not {"question", "spec", "style"} <= set(item):
-            raise ValueError(f"{path}:{i}: an item needs question, style and spec")
+            raise ValueError(f"{source}:{i}: an item needs question, style and spec")
         if item["style"] not in STYLES:
-            raise ValueError(f"{path}:{i}: style {item['style']!r} is none of {', '.join(STYLES)}")
+            raise ValueError(f"{source}:{i}: style {item['style']!r} is none of {', '.join(STYLES)}")
         items.append(item)
     return items
 

@@ -9,7 +9,7 @@ shared the answerer's reading of the log would approve the answerer's mistakes.
 
 - ``truth(spec, records) -> Truth``: the value as of ``spec["at"]`` seconds (inclusive) or the end.
 - ``check(answer, truth) -> bool``: does the sentence state that value.
-- ``read_records(path)``: the records of the topics ``truth`` reads, from a log file.
+- ``TRUTH_TOPICS``: the topics ``truth`` reads (``app.eval_files.read_truth_records`` reads them from a log).
 - ``declined(answer)``: does the sentence decline to answer ("can't answer").
 
 Definitions that are a choice (each documented where it is made):
@@ -32,7 +32,6 @@ from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Sequence
 
 from ..field import COLORS, load_field, other_team
-from ..log.reader import LogReader
 from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS
 from ..msgs.bt import NodeTransitioned, TreeGenerated
 from ..msgs.foxglove import TruthPose
@@ -69,13 +68,10 @@ class Truth:
     kind: str
 
 
-def read_records(path: Any) -> list[Record]:
-    """Every record ``truth`` reads (and nothing heavy: no scans, images or odometry)."""
-    topics = ["/run/started", "/score", "/run/ended", "/world/elements"]
-    for robot in ROBOTS:
-        topics += [f"/{robot}/action", f"/{robot}/collision", f"/truth/{robot}/pose",
-                   f"/{robot}/bt/transition", f"/{robot}/bt/tree"]
-    return LogReader(path).records(topics=topics)
+# Every topic ``truth`` reads (and nothing heavy: no scans, images or odometry); app.eval_files reads a log's.
+TRUTH_TOPICS: tuple[str, ...] = ("/run/started", "/score", "/run/ended", "/world/elements") + tuple(
+    topic for robot in ROBOTS for topic in (f"/{robot}/action", f"/{robot}/collision", f"/truth/{robot}/pose",
+                                            f"/{robot}/bt/transition", f"/{robot}/bt/tree"))
 
 
 # ------------------------------------------------------------------ the spec

@@ -77,10 +77,11 @@ def evaluate_samples(gen: TreeGenerator, samples: Iterable[dict[str, object]]) -
 
 def evaluate_bench(gen: TreeGenerator, path: str | Path | None = None) -> dict[str, object]:
     """Structural task integration on a benchmark file (default: the shipped seed60)."""
-    from ..eval.bench_format import load_bench, shipped_bench_path
+    from ..eval.bench_format import parse_bench, shipped_bench_path
     from ..eval.structural import grade_structural
 
-    items = load_bench(path or shipped_bench_path("seed60"))
+    bench = Path(path or shipped_bench_path("seed60"))
+    items = parse_bench(bench.read_text(encoding="utf-8"), str(bench))
     by_n: dict[int, list[int]] = defaultdict(lambda: [0, 0, 0])  # commands, tasks, passed
     valid = 0
     rows: list[dict[str, object]] = []

@@ -406,11 +406,12 @@ def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None)
     from dataclasses import asdict as as_dict
 
     from ..dataset.written_samples import Stats, written_samples
-    from ..eval.bench_format import load_bench
+    from ..eval.bench_format import parse_bench
     from .generate import TreeGenerator, load_default_model
 
     # Read through the benchmark format: a malformed file is refused here, with its line and field.
-    items = [item.model_dump(mode="json", exclude_none=True) for path in paths for item in load_bench(path)]
+    items = [item.model_dump(mode="json", exclude_none=True) for path in paths
+             for item in parse_bench(Path(path).read_text(encoding="utf-8"), str(Path(path)))]
     reader = TreeGenerator(base_dir, adapter) if adapter is not None else load_default_model()
     reader._use("bt")
     stats = Stats()

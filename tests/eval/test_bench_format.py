@@ -5,7 +5,8 @@ from collections import Counter
 
 import pytest
 
-from llm_mars.eval.bench_format import TASK_TYPES, BenchFormatError, load_bench, parse_item, shipped_bench_path
+from llm_mars.app.eval_files import load_bench
+from llm_mars.eval.bench_format import TASK_TYPES, BenchFormatError, parse_item, shipped_bench_path
 from llm_mars.field import load_field
 
 

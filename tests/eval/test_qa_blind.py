@@ -7,7 +7,8 @@ import json
 import pytest
 
 from llm_mars.app.qa_blind_eval import write_blind_report
-from llm_mars.eval.qa_blind import AnswerOut, evaluate_blind, expected_query, load_items
+from llm_mars.app.eval_files import load_items
+from llm_mars.eval.qa_blind import AnswerOut, evaluate_blind, expected_query
 from llm_mars.qa.answer import reply
 from llm_mars.qa.timeline import fold_timeline
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from llm_mars.eval.qa_truth import KINDS, QUANTITIES, Truth, check, read_records, truth
+from llm_mars.app.eval_files import read_truth_records
+from llm_mars.eval.qa_truth import KINDS, QUANTITIES, Truth, check, truth
 from llm_mars.log.writer import LogWriter
 from llm_mars.msgs.base import NS_PER_S
 from llm_mars.msgs.bt import NodeTransitioned, TreeGenerated
@@ -553,7 +554,7 @@ def test_read_records_round_trip(tmp_path, match):
     with LogWriter(path) as log:
         for r in match:
             log.write(r.event, r.robot)
-    back = read_records(path)
+    back = read_truth_records(path)
     for q, params in ONE_SPEC_PER_Q.items():
         spec = {"q": q, **params}
         assert truth(spec, back) == truth(spec, match), spec

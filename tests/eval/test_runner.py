@@ -12,7 +12,8 @@ from llm_mars.app.eval_runner import (
     reference_trees_dir,
     regrade_logs,
 )
-from llm_mars.eval.bench_format import load_bench, shipped_bench_path
+from llm_mars.app.eval_files import load_bench
+from llm_mars.eval.bench_format import shipped_bench_path
 from llm_mars.eval.report import SEED_AVERAGE_PCT
 
 from .fakes import fake_simulate

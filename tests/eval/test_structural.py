@@ -5,7 +5,8 @@ from collections import Counter
 import pytest
 
 from llm_mars.app.eval_runner import load_tree_file, reference_tree_ids, reference_trees_dir
-from llm_mars.eval.bench_format import load_bench, parse_item, shipped_bench_path
+from llm_mars.app.eval_files import load_bench
+from llm_mars.eval.bench_format import parse_item, shipped_bench_path
 from llm_mars.eval.structural import flatten, grade_structural, validate
 
 

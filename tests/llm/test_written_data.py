@@ -5,7 +5,7 @@ import re
 from collections import Counter
 from pathlib import Path
 
-from llm_mars.eval.bench_format import load_bench
+from llm_mars.app.eval_files import load_bench
 
 DATA = Path(__file__).resolve().parents[2] / "llm_mars" / "data"
 
