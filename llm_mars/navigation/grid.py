@@ -161,21 +161,12 @@ class OccupancyGrid:
 
     def nearest_goal_point(self, x_m: float, y_m: float, max_shift_m: float) -> Point | None:
         """The cell centre nearest to (x, y), within ``max_shift_m``, that :meth:`goal_blocker` accepts."""
+        pts, dist = self._cells_around(x_m, y_m, max_shift_m)
         res = self.config.resolution_m
-        k = int(np.ceil(max_shift_m / res))
-        i0, j0 = int(x_m / res), int(y_m / res)
-        di, dj = np.meshgrid(np.arange(-k, k + 1), np.arange(-k, k + 1), indexing="ij")
-        i, j = (i0 + di).ravel(), (j0 + dj).ravel()
-        keep = (i >= 0) & (i < self.nx) & (j >= 0) & (j < self.ny)
-        pts = np.stack([(i[keep] + 0.5) * res, (j[keep] + 0.5) * res], axis=1)  # (M, 2)
-        dist = np.hypot(pts[:, 0] - x_m, pts[:, 1] - y_m)
         ok = (dist <= max_shift_m) & (self.static_clearance(pts) >= self.config.robot_radius_m + res / 2.0)
         if len(self.robots):
             ok &= np.all(self.robot_slack(pts) >= self.config.goal_robot_slack_m, axis=1)
-        if not ok.any():
-            return None
-        best = int(np.argmin(np.where(ok, dist, np.inf)))
-        return float(pts[best, 0]), float(pts[best, 1])
+        return _closest(pts, dist, ok)
 
     def goal_blocker(self, x_m: float, y_m: float) -> str | None:
         """What makes (x, y) unusable as a goal, or None.
@@ -202,6 +193,15 @@ class OccupancyGrid:
 
     def nearest_free_point(self, x_m: float, y_m: float, max_shift_m: float) -> Point | None:
         """The free cell centre (static obstacles and robots) nearest to (x, y) within ``max_shift_m``."""
+        pts, dist = self._cells_around(x_m, y_m, max_shift_m)
+        ok = (dist <= max_shift_m) & (self.static_clearance(pts) >= self.config.static_inflation_m)
+        if len(self.robots):
+            ok &= np.all(self.robot_slack(pts) >= 0.0, axis=1)
+        return _closest(pts, dist, ok)
+
+    def _cells_around(self, x_m: float, y_m: float, max_shift_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """The centres of the grid's cells in the square of half-side ``max_shift_m`` about (x, y), (M, 2),
+        and their distances to (x, y), (M,): the candidates of the nearest-point searches."""
         res = self.config.resolution_m
         k = int(np.ceil(max_shift_m / res))
         i0, j0 = int(x_m / res), int(y_m / res)
@@ -209,14 +209,7 @@ class OccupancyGrid:
         i, j = (i0 + di).ravel(), (j0 + dj).ravel()
         keep = (i >= 0) & (i < self.nx) & (j >= 0) & (j < self.ny)
         pts = np.stack([(i[keep] + 0.5) * res, (j[keep] + 0.5) * res], axis=1)  # (M, 2)
-        dist = np.hypot(pts[:, 0] - x_m, pts[:, 1] - y_m)
-        ok = (dist <= max_shift_m) & (self.static_clearance(pts) >= self.config.static_inflation_m)
-        if len(self.robots):
-            ok &= np.all(self.robot_slack(pts) >= 0.0, axis=1)
-        if not ok.any():
-            return None
-        best = int(np.argmin(np.where(ok, dist, np.inf)))
-        return float(pts[best, 0]), float(pts[best, 1])
+        return pts, np.hypot(pts[:, 0] - x_m, pts[:, 1] - y_m)
 
     # ---- segments ---------------------------------------------------------------------------------
     def segments_free(self, starts: np.ndarray, ends: np.ndarray, escape: bool = False,
@@ -295,3 +288,11 @@ class OccupancyGrid:
             cy = (np.arange(j0, j1) + 0.5) * res
             occ[i0:i1, j0:j1] |= np.hypot(cx[:, None] - x, cy[None, :] - y) < r
         return occ
+
+
+def _closest(pts: np.ndarray, dist: np.ndarray, ok: np.ndarray) -> Point | None:
+    """The nearest of the candidate points ``pts`` (M, 2) that ``ok`` (M,) accepts, or None."""
+    if not ok.any():
+        return None
+    best = int(np.argmin(np.where(ok, dist, np.inf)))
+    return float(pts[best, 0]), float(pts[best, 1])
