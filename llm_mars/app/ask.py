@@ -72,7 +72,7 @@ def default_answerer() -> QueryAnswerer:
 
         try:
             if not default_model_available():
-                # No shipped weights: say so without importing torch and transformers (~5 s per `ask`).
+                # No shipped weights: say so without importing torch and transformers (seconds of every `ask`).
                 raise FileNotFoundError("no shipped model")
             _DEFAULT_ANSWERER = _onnx_answerer(default_model_dir()) or _torch_answerer()
         except (ImportError, FileNotFoundError, OSError, ValueError):

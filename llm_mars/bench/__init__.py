@@ -28,9 +28,9 @@ def speed_reference() -> dict[str, float]:
     """How fast this machine is now, on a fixed piece of each kind of work the benches time (best of 5, ms):
     Python bytecode, small numpy operations, one JPEG encode of a camera-sized frame.
 
-    The machine is shared and its speed drifts by a third or more over minutes (the same code's `bench
-    sim` gave 34x and 59x in one session): read against these, two runs' figures tell the code's change
-    from the machine's. Taken before and after the benches."""
+    A shared machine's speed drifts over minutes, enough to hide or fake a change of the code: read
+    against these, two runs' figures tell the code's change from the machine's. Taken before and after
+    the benches."""
     import time
 
     import cv2

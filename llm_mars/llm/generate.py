@@ -294,8 +294,8 @@ class TreeGenerator:
         from transformers import AutoTokenizer
 
         if threads is not None:
-            # One thread: at this model size more threads only add synchronisation (measured 2-3x slower
-            # per token on a shared 2-core machine). This is process-wide, as torch's setting is.
+            # One thread: at this model size a token's work is too small to split, so more threads only add
+            # synchronisation (bench llm times it). This is process-wide, as torch's setting is.
             torch.set_num_threads(threads)
         root = default_model_dir()
         if base_path is None:
@@ -386,7 +386,7 @@ class TreeGenerator:
         return xgr.GrammarCompiler(info, max_threads=1)
 
     def _compiled(self, ebnf: str) -> Any:
-        # Per-command grammars repeat (same value sets); compiling is ~2-6 ms, a cache hit ~0.
+        # Per-command grammars repeat (same value sets): compile each once, not once per command.
         hit = self._grammar_cache.get(ebnf)
         if hit is None:
             if len(self._grammar_cache) >= 512:

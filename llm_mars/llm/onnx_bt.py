@@ -45,7 +45,7 @@ def export_bt_onnx(generator: Any, out_path: str | Path) -> Path:
     Tensors whose values are exactly half-precision numbers (the embedding and the norms: the adapter
     does not touch them) are stored as such and widened in the graph, and the output projection, tied
     to the embedding, is the embedding transposed rather than a second copy: onnxruntime folds both
-    at load, so the graph computes what it did with float32 copies, at 8 MB instead of 10."""
+    at load, so the graph computes what it did with float32 copies, in a smaller file."""
     import torch
 
     from .onnx_qa import merged_last_logits

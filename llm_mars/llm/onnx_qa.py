@@ -1,8 +1,8 @@
 """The qa adapter without torch: the base with the qa LoRA merged, exported to ONNX, run by onnxruntime.
 
 ``llm-mars ask`` is a fresh process per question. Importing torch, transformers
-and peft takes 3-5 s on this machine, against a budget of 1 s for the whole
-answer; onnxruntime and tokenizers load in a fraction of that. So the shipped
+and peft takes seconds, against a budget of 1 s for the whole answer;
+onnxruntime and tokenizers load in a fraction of that. So the shipped
 model folder carries ``qa.onnx``: the qa adapter merged into the base
 (peft ``merge_and_unload``), exported once (``export_qa_onnx``, run when
 weights are installed), with the hashes of the base and adapter it came from in

@@ -234,7 +234,7 @@ class LocalizationConsumer:
         """Load the compiled kernels now (numba compiles or loads each at its first call) by folding a
         made-up second through a throwaway state: odometry, scans that see the beacons, a marker.
         A replay that folds the robots in forked children (``replay.split``) calls it first, so that
-        each child does not load them again (~0.4 s); a test checks a real fold then loads nothing."""
+        each child does not load them again; a test checks a real fold then loads nothing."""
         run = RunStarted(t_ns=0, run_id="warm-up", seed=0, team="blue", opponents="none", config={},
                          package_version="")
         state = self.initial(run)

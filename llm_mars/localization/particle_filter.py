@@ -108,9 +108,10 @@ class BeaconObservations(NamedTuple):
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
-    """Wrap to [-pi, pi] (arrays or floats); rint is ten times faster than a float modulo.
+    """Wrap to [-pi, pi] (arrays or floats); rint, not a float modulo, which costs more.
 
-    A Python float takes Python's round (half to even, like rint): numpy on a scalar costs 1.5 us."""
+    A Python float takes Python's round (half to even, like rint): numpy's call overhead on a scalar
+    would outweigh the arithmetic."""
     if type(a) is float:
         return a - TWO_PI * round(a * (1.0 / TWO_PI))
     return a - TWO_PI * np.rint(a * (1.0 / TWO_PI))

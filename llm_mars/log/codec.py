@@ -34,7 +34,7 @@ def encode(event: Event) -> bytes:
 @lru_cache(maxsize=4096)
 def _event_type(topic: str) -> type[Event]:
     # A log has a few dozen topics and tens of thousands of messages: match each topic's
-    # template once, not once per message (the regex scan was a third of decoding).
+    # template once, not once per message (a regex scan per message would weigh on every decode).
     return type_for_topic(topic)[0]
 
 

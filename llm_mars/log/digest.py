@@ -6,7 +6,7 @@ import os
 
 
 def file_sha256(path: str | os.PathLike[str]) -> str:
-    """Hex sha256 of the file's bytes. ``hashlib.file_digest`` reads into one reused buffer: half the
-    time of hashing 1 MB blocks read one by one (a 27 MB match log: 23 ms against 45 ms)."""
+    """Hex sha256 of the file's bytes. ``hashlib.file_digest`` reads into one reused buffer, with no
+    new bytes object per block read: the index hashes every log it is shown."""
     with open(path, "rb") as f:
         return hashlib.file_digest(f, "sha256").hexdigest()

@@ -316,7 +316,7 @@ class LogReader:
         from .bulk import _fast_scan
 
         # Chunks walked with struct (CRCs checked): mcap's reader builds an object per record of every
-        # topic, ~8x slower, and a QA context or a consumer reads a few topics of a 27 MB log.
+        # topic, and a QA context or a consumer reads a few topics of a log that camera frames fill.
         batch = _fast_scan(self.path, wanted, self.summary, ordered, self._damaged if self.salvage else None)
         if batch is None and self.salvage:
             # A layout the fast scan does not take: salvage by scanning records (it skips damaged chunks).

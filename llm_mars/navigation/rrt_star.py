@@ -22,8 +22,8 @@ from llm_mars.navigation.grid import OccupancyGrid, Point
 @dataclass(frozen=True)
 class RRTStarConfig:
     max_iterations: int = 1500  # hard bound on samples [-]; no wall-clock bound (determinism)
-    # Samples kept on after the first path reaches the goal [-]. With 150 the path is 2-6 % (median)
-    # longer than after a 1500-sample refinement (bench nav), at ~15 ms CPU per blocked plan here.
+    # Samples kept on after the first path reaches the goal [-]: a few per cent longer paths than a
+    # refinement to max_iterations (bench nav compares them), for a plan that fits a control loop's replans.
     refine_iterations: int = 150
     step_m: float = 0.5  # steer distance [m]
     goal_bias: float = 0.15  # probability of sampling the goal itself [-]

@@ -204,7 +204,7 @@ def _opt(v: object) -> str:
 
 
 def _one_line(text: str) -> str:
-    # html.escape without quotes is xml.sax.saxutils.escape, minus its import of urllib (~30 ms of `ask`)
+    # html.escape without quotes is xml.sax.saxutils.escape, minus its import of urllib (a fresh `ask` pays it)
     return _html_escape(" ".join(text.split()), quote=False)
 
 

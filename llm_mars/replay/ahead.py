@@ -40,7 +40,7 @@ from ..consumers import Consumer, Emitted
 from ..msgs.run import RunStarted
 from ..record import Record
 
-# Fewer input records than this (13 s of camera frames): not worth starting workers (~0.4 s of imports each).
+# Fewer input records than this (13 s of camera frames): not worth starting workers (each imports the consumers).
 MIN_RECORDS = 64
 
 _LENGTH = struct.Struct("<I")

@@ -29,7 +29,7 @@ from .sensor_worker import SensorWorker, SensorWorkerError, answer_of
 from .sensors import CameraShot, LidarShot
 
 # Shots sent and not yet written before the match waits for the oldest: enough to play on through the
-# worker's start-up (~0.3 s, some 200 shots of match at 15 shots per simulated second), few enough to
+# worker's start-up (its imports, while the match makes many shots a simulated second), few enough to
 # bound what waits in memory.
 MAX_SHOTS_AHEAD = 1024
 

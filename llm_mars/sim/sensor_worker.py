@@ -113,7 +113,7 @@ class SensorWorker:
         if first:
             self._lidars[key] = (len(self._lidars), lidar.geometry, lidar.rng)  # held: their ids stay theirs
         number = self._lidars[key][0]
-        # Lists, not arrays: a dozen small arrays pickle ten times slower than their floats (exact either way).
+        # Lists, not arrays: each small array pickles with a header of its own, floats do not (exact either way).
         scans = [(robot, [a.tolist() for a in history], others.tolist()) for robot, history, others in lidar.scans]
         sources = (lidar.geometry, lidar.rng) if first else None
         return _message(b"L", pickle.dumps((number, sources, lidar.t_ns, scans), protocol=pickle.HIGHEST_PROTOCOL))

@@ -17,4 +17,4 @@ def test_bench_reports_both_rates_from_one_run():
     result = run(quick=True)
     assert result["peer"] == "py_trees 2.6" and result["config"]["nodes"] == 199
     assert abs(result["ratio"] - result["ticks_per_s"] / result["peer_ticks_per_s"]) < 0.01
-    assert result["ratio"] > 1.0  # measured ~7x on the dev machine
+    assert result["ratio"] > 1.0  # the goal: faster than py_trees on the same tree (bench bt holds the figure)

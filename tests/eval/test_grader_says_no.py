@@ -1,4 +1,4 @@
-"""The execution grader must be able to say no: each case that used to fool it, beside an honest control."""
+"""The execution grader must be able to say no: each case that would fool a lax grader, beside an honest control."""
 from __future__ import annotations
 
 import pytest

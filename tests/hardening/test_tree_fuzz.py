@@ -262,7 +262,7 @@ def test_the_generator_reaches_every_stage() -> None:
 
 
 @pytest.mark.parametrize("text, outcome", [
-    # A child that fails at once under an endless retry used to spin inside one tick_once forever.
+    # A child that fails at once under an endless retry must not spin inside one tick_once forever.
     ('<root BTCPP_format="4"><BehaviorTree ID="T"><RetryUntilSuccessful num_attempts="-1"><AlwaysFailure/>'
      '</RetryUntilSuccessful></BehaviorTree></root>', "ran:RUNNING"),
     ('<root BTCPP_format="4"><BehaviorTree ID="T"><Repeat num_cycles="-1"><AlwaysSuccess/></Repeat>'
