@@ -1,4 +1,5 @@
-"""A small hand-built match as Records, for QA tests and QA data before real logs exist.
+"""A small hand-built match as Records, for QA tests and the QA training data: every fact in it is known
+by construction, and it costs no simulator run (``dataset.qa_samples`` samples it beside real matches).
 
 Both robots run a Sequence tree; every action drives (PoseEstimated every 0.5 s
 along a straight line), then acts (ActionOutcome, ElementChanged), and the tree

@@ -1,7 +1,10 @@
 """Small synthetic match logs with the event kinds a real match writes.
 
-For tests and benchmarks of the replay, the SQL catalog and the viewer, until
-the match runner records real ones. Everything is drawn from
+For tests of the replay, the SQL catalog and the viewer. Unlike a real match
+(``match.play_to_log``), every value is known in closed form: the truth is a
+smooth loop, scans range to the bare table border from it, orange_shogun's
+last node fails, an operator question is asked and answered; so a test can
+say what a view or the viewer must show. Everything is drawn from
 ``default_rng([seed, STAGE_ID])``: the same config gives the same file
 contents. The pose estimates in the log are dead reckoning, folded live over
 the odometry, so ``replay_consumers(..., ["dead_reckoning"], verify=True)``
