@@ -4,85 +4,66 @@ from __future__ import annotations
 import pytest
 
 from llm_mars.msgs.base import NS_PER_S
-from llm_mars.msgs.bt import NodeTransitioned, TreeGenerated
-from llm_mars.msgs.foxglove import Pose, Timestamp, TruthPose
-from llm_mars.msgs.run import MatchEnded, RunStarted, ScoreChanged
-from llm_mars.msgs.world import ActionOutcome, CollisionDetected, ElementChanged
+from llm_mars.msgs.bt import TreeGenerated
+from llm_mars.msgs.run import MatchEnded
 from llm_mars.qa.answer import DECLINE, reply
 from llm_mars.qa.queries import Query, execute
 from llm_mars.qa.reading import normalize_question, read_question, time_of
 from llm_mars.qa.timeline import fold_timeline
 from llm_mars.record import make_record
+from tests.match_builder import Match
 
 S = NS_PER_S
-PARTS = dict(cake_layers=0, legendary=0, cake_cherries=0, basket=5, end_zone=0, funny_action=0, estimate=0)
+BASKET = 5  # the basket on the table: the points both teams start with
 
 
-def _score(t, team, total, **parts):
-    return ScoreChanged(t_ns=t, team=team, total=total, breakdown={**PARTS, **parts})
-
-
-def _pose(robot, t, x, y):
-    return make_record(TruthPose(timestamp=Timestamp.from_ns(t), frame_id="field", pose=Pose.planar(x, y, 0.0)), robot)
-
-
-def _el(t, eid, change, place, holder, robot):
-    kind = "layer" if eid.startswith("layer") else "cherry"
-    return make_record(ElementChanged(t_ns=t, element_id=eid, kind=kind, change=change, place=place, holder=holder,
-                                      x_m=0.5, y_m=0.5, robot=robot))
-
-
-def _act(t, robot, action, phase, reason=None, **params):
-    return make_record(ActionOutcome(t_ns=t, robot=robot, action=action, phase=phase, reason=reason, params=params),
-                       robot)
-
-
-def _tr(t, robot, node_id, node_type, previous, status, reason=None):
-    return make_record(NodeTransitioned(t_ns=t, robot=robot, node_id=node_id, node_name=node_type, node_type=node_type,
-                                        previous=previous, status=status, reason=reason), robot)
-
-
-def match_records():
+def typed_match() -> Match:
     """A 100 s match: Black Samurai takes a pink stack at 5 s and places a cake on plate 1 at 20 s,
     collects 2 cherries at 30 s and puts one on the cake at 40 s (which fails once before), bumps
     into Orange Shogun at 50 s; the opponents take one stack; both end home except the shogun."""
-    r = [make_record(RunStarted(t_ns=0, run_id="r", seed=1, team="blue", opponents="patrol", config={},
-                                package_version="0"))]
-    r += [make_record(_score(0, "blue", 5)), make_record(_score(0, "green", 5))]
+    m = Match(opponents="patrol")
+    m.score(0, "blue", basket=BASKET).score(0, "green", basket=BASKET)
     for robot in ("black_samurai", "orange_shogun"):
-        r.append(make_record(TreeGenerated(t_ns=0, robot=robot, command_id=1, xml="<root/>", model_id="m",
-                                           base_hash="b", adapter_id="bt", adapter_hash="a", decoding={}), robot))
-        r.append(_tr(0, robot, "0", "Sequence", "IDLE", "RUNNING"))
-    r.append(_tr(0, "black_samurai", "0/0", "TakeStack", "IDLE", "RUNNING"))
-    r.append(_act(2 * S, "black_samurai", "take_stack", "started", stack="stack_pink_1"))
-    r += [_el(5 * S, f"layer_pink_1_{i}", "taken", "stack_pink_1", "black_samurai", "black_samurai") for i in range(3)]
-    r.append(_act(5 * S, "black_samurai", "take_stack", "succeeded", stack="stack_pink_1"))
-    r.append(_tr(5 * S, "black_samurai", "0/0", "TakeStack", "RUNNING", "SUCCESS"))
-    r.append(_tr(5 * S, "black_samurai", "0/1", "PlaceCake", "IDLE", "RUNNING"))
-    r.append(_el(8 * S, "layer_brown_2_0", "taken", "stack_brown_2", "opponent_1", "opponent_1"))
-    r += [_el(20 * S, f"layer_pink_1_{i}", "placed", "plate_blue_1", None, "black_samurai") for i in range(3)]
-    r.append(_act(20 * S, "black_samurai", "place_cake", "succeeded", "cake_1", plate="plate_1"))
-    r.append(make_record(_score(20 * S, "blue", 8, cake_layers=3)))
-    r.append(_tr(20 * S, "black_samurai", "0/1", "PlaceCake", "RUNNING", "SUCCESS"))
-    r += [_el(30 * S, f"cherry_north_{i}", "taken", "support_north", "black_samurai", "black_samurai") for i in range(2)]
-    r.append(_tr(30 * S, "black_samurai", "0/2", "DropCherry", "IDLE", "RUNNING"))
-    r.append(_act(31 * S, "black_samurai", "drop_cherry", "started", plate="plate_1"))
-    r.append(_act(35 * S, "black_samurai", "drop_cherry", "failed", "the cherry slipped", plate="plate_1"))
-    r.append(_tr(35 * S, "black_samurai", "0/2", "DropCherry", "RUNNING", "FAILURE", "the cherry slipped"))
-    r.append(_el(40 * S, "cherry_north_0", "on_cake", "plate_blue_1", None, "black_samurai"))
-    r.append(make_record(_score(40 * S, "blue", 11, cake_layers=3, cake_cherries=3)))
-    for robot, other in (("black_samurai", "orange_shogun"), ("orange_shogun", "black_samurai")):
-        r.append(make_record(CollisionDetected(t_ns=50 * S, robot=robot, other=other, x_m=1.0, y_m=1.0), robot))
-    r.append(_tr(60 * S, "black_samurai", "0", "Sequence", "RUNNING", "SUCCESS"))
-    r.append(_tr(60 * S, "black_samurai", "0", "Sequence", "SUCCESS", "IDLE"))
+        m.add(TreeGenerated(t_ns=0, robot=robot, command_id=1, xml="<root/>", model_id="m", base_hash="b",
+                            adapter_id="bt", adapter_hash="a", decoding={}), robot)
+        m.node(0, robot, "0", "Sequence", "IDLE", "RUNNING")
+
+    def element(t: float, element_id: str, change: str, place: str | None, holder: str | None, robot: str) -> None:
+        m.element(t, element_id, change, place, holder, robot, x=0.5, y=0.5)
+
+    m.node(0, "black_samurai", "0/0", "TakeStack", "IDLE", "RUNNING")
+    m.action(2, "black_samurai", "take_stack", "started", stack="stack_pink_1")
+    for i in range(3):
+        element(5, f"layer_pink_1_{i}", "taken", "stack_pink_1", "black_samurai", "black_samurai")
+    m.action(5, "black_samurai", "take_stack", "succeeded", stack="stack_pink_1")
+    m.node(5, "black_samurai", "0/0", "TakeStack", "RUNNING", "SUCCESS")
+    m.node(5, "black_samurai", "0/1", "PlaceCake", "IDLE", "RUNNING")
+    element(8, "layer_brown_2_0", "taken", "stack_brown_2", "opponent_1", "opponent_1")
+    for i in range(3):
+        element(20, f"layer_pink_1_{i}", "placed", "plate_blue_1", None, "black_samurai")
+    m.action(20, "black_samurai", "place_cake", "succeeded", "cake_1", plate="plate_1")
+    m.score(20, "blue", basket=BASKET, cake_layers=3)
+    m.node(20, "black_samurai", "0/1", "PlaceCake", "RUNNING", "SUCCESS")
+    for i in range(2):
+        element(30, f"cherry_north_{i}", "taken", "support_north", "black_samurai", "black_samurai")
+    m.node(30, "black_samurai", "0/2", "DropCherry", "IDLE", "RUNNING")
+    m.action(31, "black_samurai", "drop_cherry", "started", plate="plate_1")
+    m.action(35, "black_samurai", "drop_cherry", "failed", "the cherry slipped", plate="plate_1")
+    m.node(35, "black_samurai", "0/2", "DropCherry", "RUNNING", "FAILURE", "the cherry slipped")
+    element(40, "cherry_north_0", "on_cake", "plate_blue_1", None, "black_samurai")
+    m.score(40, "blue", basket=BASKET, cake_layers=3, cake_cherries=3)
+    m.collision(50, "black_samurai", "orange_shogun").collision(50, "orange_shogun", "black_samurai")
+    m.node(60, "black_samurai", "0", "Sequence", "RUNNING", "SUCCESS")
+    m.node(60, "black_samurai", "0", "Sequence", "SUCCESS", "IDLE")
     # Black Samurai starts at home (plate_blue_5, x 0.225 y 2.775), leaves, comes back at 70 s.
-    r += [_pose("black_samurai", 0, 0.225, 2.775), _pose("black_samurai", 10 * S, 0.7, 1.0),
-          _pose("black_samurai", 70 * S, 0.3, 2.7)]
-    r += [_pose("orange_shogun", 0, 0.225, 1.125), _pose("orange_shogun", 90 * S, 1.0, 1.5)]
-    final = {**PARTS, "cake_layers": 3, "cake_cherries": 3}
-    r.append(make_record(MatchEnded(t_ns=100 * S, reason="time_up", scores={"blue": 11, "green": 6},
-                                    breakdown={"blue": final, "green": {**PARTS, "basket": 6}})))
-    return sorted(r, key=lambda rec: rec.log_time_ns)
+    m.pose(0, "black_samurai", 0.225, 2.775).pose(10, "black_samurai", 0.7, 1.0).pose(70, "black_samurai", 0.3, 2.7)
+    m.pose(0, "orange_shogun", 0.225, 1.125).pose(90, "orange_shogun", 1.0, 1.5)
+    return m.end(100, ours={"basket": BASKET, "cake_layers": 3, "cake_cherries": 3}, theirs={"basket": 6})
+
+
+def match_records():
+    """typed_match's records in log-time order."""
+    return sorted(typed_match().records, key=lambda rec: rec.log_time_ns)
 
 
 @pytest.fixture(scope="module")
@@ -223,9 +204,10 @@ def test_every_measure_executes_on_an_empty_match():
 
 
 def test_a_navigation_failure_is_a_failed_action_of_the_tree():
-    recs = match_records() + [_tr(80 * S, "orange_shogun", "0/0", "ReturnHome", "IDLE", "RUNNING"),
-                              _tr(81 * S, "orange_shogun", "0/0", "ReturnHome", "RUNNING", "FAILURE", "no path to home")]
-    tl = fold_timeline(sorted(recs, key=lambda r: r.log_time_ns))
+    m = typed_match()
+    m.node(80, "orange_shogun", "0/0", "ReturnHome", "IDLE", "RUNNING")
+    m.node(81, "orange_shogun", "0/0", "ReturnHome", "RUNNING", "FAILURE", "no path to home")
+    tl = fold_timeline(sorted(m.records, key=lambda r: r.log_time_ns))
     assert ans("how many actions did orange shogun fail", tl).value == 1
     assert "no path to home" in ans("why did the shogun fail", tl).text
     assert "no path to home" in ans("why did we miss the end zone points", tl).text
@@ -234,8 +216,8 @@ def test_a_navigation_failure_is_a_failed_action_of_the_tree():
 
 
 def test_doing_outside_the_tree_is_the_mechanism_that_runs():
-    recs = match_records() + [_act(61 * S, "black_samurai", "make_way", "started")]
-    tl = fold_timeline(sorted(recs, key=lambda r: r.log_time_ns))
+    m = typed_match().action(61, "black_samurai", "make_way", "started")
+    tl = fold_timeline(sorted(m.records, key=lambda r: r.log_time_ns))
     assert "make way" in ans("what was black samurai doing at 62 s", tl).text
 
 
