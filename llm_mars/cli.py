@@ -500,8 +500,13 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
     result = evaluate_blind(items, logs, answer, progress=lambda i, n: bar.update(1))
     bar.close()
     report = write_blind_report(result, out, args.test_set, Path(args.bench).name)
-    if args.json:
-        _print_json({k: v for k, v in result.items() if k != "wrong"})
+    return _show_report(report, {k: v for k, v in result.items() if k != "wrong"}, args.json)
+
+
+def _show_report(report: Path, figures: dict[str, Any], as_json: bool) -> int:
+    """A QA evaluation's figures as JSON, or its report and where it was written."""
+    if as_json:
+        _print_json(figures)
     else:
         print(report.read_text())
         print(f"report: {report}")
@@ -543,12 +548,7 @@ def _eval_qa(args: argparse.Namespace) -> int:
                          progress=lambda i, n: bar.update(1))
     bar.close()
     report = write_report(result, out)
-    if args.json:
-        _print_json({k: v for k, v in result.items() if k != "errors"})
-    else:
-        print(report.read_text())
-        print(f"report: {report}")
-    return 0
+    return _show_report(report, {k: v for k, v in result.items() if k != "errors"}, args.json)
 
 
 # -- train ----------------------------------------------------------------------------------------
