@@ -2,12 +2,11 @@
 
 Importing torch, transformers and peft costs a fresh ``llm-mars generate`` far
 more than decoding a program with a model of 2M parameters does. So the shipped
-model folder carries ``bt.onnx`` beside
-``qa.onnx``: the bt adapter merged into the base (peft ``merge_and_unload``),
-exported once (``export_bt_onnx``; ``train.write_bt_onnx(folder)``, run beside
-the qa export when weights are installed, or ``python -m llm_mars.llm.onnx_bt``
-for the shipped folder), with the hashes of the base and the adapter it came
-from in its metadata.
+model folder carries ``bt.onnx`` beside ``qa.onnx``: the bt adapter merged into
+the base (peft ``merge_and_unload``), exported once (``export_bt_onnx``;
+``train.write_bt_onnx(folder)``, run beside the qa export when weights are
+installed, or ``python -m llm_mars.llm.onnx_bt`` for the shipped folder), with
+the hashes of the base and the adapter it came from in its metadata.
 
 ``OnnxTreeGenerator`` is a ``TreeGenerator`` whose model step runs that graph
 (the whole sequence each step, no KV cache: the sequences of a program are
