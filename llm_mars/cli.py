@@ -466,8 +466,8 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from .app.qa_blind_eval import record_blind_logs, write_blind_report
-    from .eval.qa_blind import AnswerOut, evaluate_blind, load_items
-    from .eval.qa_truth import read_records
+    from .app.eval_files import load_items, read_truth_records
+    from .eval.qa_blind import AnswerOut, evaluate_blind
 
     items = load_items(args.bench)
     out = Path(args.out or f"out/eval-qa/{Path(args.bench).stem}")
@@ -477,7 +477,7 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
         print(f"recording the blind-question matches into {out.parent / 'blind-logs'} (reused when there)",
               file=sys.stderr)
         paths = record_blind_logs(out.parent / "blind-logs")
-    logs = [(p.name, read_records(p)) for p in paths]
+    logs = [(p.name, read_truth_records(p)) for p in paths]
     if args.answerer == "typed":
         from .qa.answer import reply
         from .qa.timeline import fold_timeline
@@ -500,8 +500,13 @@ def _eval_qa_blind(args: argparse.Namespace) -> int:
     result = evaluate_blind(items, logs, answer, progress=lambda i, n: bar.update(1))
     bar.close()
     report = write_blind_report(result, out, args.test_set, Path(args.bench).name)
-    if args.json:
-        _print_json({k: v for k, v in result.items() if k != "wrong"})
+    return _show_report(report, {k: v for k, v in result.items() if k != "wrong"}, args.json)
+
+
+def _show_report(report: Path, figures: dict[str, Any], as_json: bool) -> int:
+    """A QA evaluation's figures as JSON, or its report and where it was written."""
+    if as_json:
+        _print_json(figures)
     else:
         print(report.read_text())
         print(f"report: {report}")
@@ -543,12 +548,7 @@ def _eval_qa(args: argparse.Namespace) -> int:
                          progress=lambda i, n: bar.update(1))
     bar.close()
     report = write_report(result, out)
-    if args.json:
-        _print_json({k: v for k, v in result.items() if k != "errors"})
-    else:
-        print(report.read_text())
-        print(f"report: {report}")
-    return 0
+    return _show_report(report, {k: v for k, v in result.items() if k != "errors"}, args.json)
 
 
 # -- train ----------------------------------------------------------------------------------------
