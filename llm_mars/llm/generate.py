@@ -35,6 +35,7 @@ from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
 from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
                       tokenize_words)
 from .recipes import Recipe, apply_recipes, cut_recipes
+from .grounding import unsaid_dropped
 from .references import resolve_program_references
 
 if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_model)
@@ -517,7 +518,8 @@ class TreeGenerator:
                 read.append(r)
                 kept.append(part)
             sentences.append((first, len(kept), recipes))
-        resolved = resolve_program_references([(part, r.program.items) for part, r in zip(kept, read)])
+        resolved = resolve_program_references([(part, unsaid_dropped(part, r.program.items))
+                                               for part, r in zip(kept, read)])
         programs = [apply_recipes(Program(tuple(it for items in resolved[a:b] for it in items)), recipes)
                     for a, b, recipes in sentences]
         parts = kept

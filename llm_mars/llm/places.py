@@ -17,9 +17,12 @@ from ..field import Field, Team, load_field
 from .edits import recorded
 
 _COLOR = r"(?P<color>brown|yellow|pink)"
-_NEAR = r"(?:by|near|next to|closest to|nearest to|nearest|closest|beside|close to|right by|at|up by|near to)"
+_NEAR = r"(?:by|near|next to|closest to|nearest to|nearest|closest|beside|close to|right by|at|up by|near to|in)"
 _LANDMARK = (r"(?:the\s+|our\s+|my\s+)?(?P<landmark>home|basket|center|plate\s+\d|plate_\d|start|"
-             r"(?:north|south|blue|green)\s+support|support_(?:north|south|blue|green))")
+             r"(?:north|south|blue|green)\s+support|support_(?:north|south|blue|green)|"
+             r"(?:north|south)[- ]?(?:west|east)(?:\s+corner)?|sw\s+corner|nw\s+corner|se\s+corner|ne\s+corner)")
+# The table's corners by compass: x runs west to east, y south to north (field.json's frame).
+_CORNERS = {"sw": (0.0, 0.0), "nw": (0.0, 3.0), "se": (2.0, 0.0), "ne": (2.0, 3.0)}
 _STACK_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:{_COLOR}\s+)?(?P<noun>stacks?|ones?|layers?|pile)?\s*(?:that'?s\s+|that is\s+|which is\s+)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
@@ -37,10 +40,14 @@ _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
+_TWICE = re.compile(r"\b(brown|yellow|pink)\s+\1\b", re.I)
 _ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
 
 
 def _landmark_xy(field: Field, landmark: str, team: Team) -> tuple[float, float] | None:
+    corner = re.fullmatch(r"(north|south|n|s)[- ]?(west|east|w|e)?(?:\s+corner)?", landmark.lower())
+    if corner is not None and corner.group(2):
+        return _CORNERS[corner.group(1)[0] + corner.group(2)[0]]
     name = re.sub(r"\s+", "_", landmark.lower())
     if name == "start":
         name = "home"
@@ -100,6 +107,8 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         supports = {n: field.position(n, team) for n in field.supports}
         return f"the {_nearest(supports, xy)[len('support_'):]} support"
 
+    # "the pink icing pile" after the aliases: one colour said twice
+    text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
     text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)
     text = _OPP_PLATE_NEAR.sub(recorded(opp_plate, changes), text)
     text = _SUPPORT_SIDE.sub(recorded(support, changes), text)

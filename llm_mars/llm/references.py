@@ -29,8 +29,11 @@ _RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{
                      rf"\b(?P<c>{_COLOR})\b(?:\s+(?:on|at)\s+(?:the\s+)?(?:top|bottom))?(?:\s+like always)?", re.I)
 _POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:at|on|in)\s+(?:the\s+)?(?P<where>bottom|top|middle)",
                        re.I)
+_SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b",
+                           re.I)
 _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here))*\s*,?\s+"
-                   r"(?:(?:but|only|just)\s+)?(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plate\s+\d)", re.I)
+                   r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plate\s+\d)|"
+                   r"(?:from|at|with|on|using)\s+(?P<support>" + _SUPPORT_SAID.pattern + "))", re.I)
 _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
 _PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
@@ -87,6 +90,13 @@ _ADDRESS = re.compile(r"\s*(?:(?:and|then|now|ok|so|um+|uh+)[, ]+)*(?:(?:black\s
                       r"\s*[,:]?\s*(?:(?:you|u|will|should|can|pls|please|just|now)[, ]+)*", re.I)
 
 
+def _what_changes(m: re.Match[str]) -> tuple[re.Pattern[str], str]:
+    """What a "do the same" changes in the order it repeats: its plate, or its support."""
+    if m.group("plate"):
+        return _PLATE, m.group("plate").replace("our ", "")
+    return _SUPPORT_SAID, m.group("support")
+
+
 def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     """ "Samurai, build a cake on plate 4, then a cherry on it. Shogun, same again on plate 2": every order
     said to the robot before, from its name to this sentence, on the new plate (None: not so said)."""
@@ -97,9 +107,10 @@ def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     if not names:
         return None
     block = text[names[-1].end():start].strip(" ,:;.!?")
-    if not _PLATE.search(block) or len(block.split()) < 3:
+    said, new = _what_changes(m)
+    if not said.search(block) or len(block.split()) < 3:
         return None
-    return _PLATE.sub(m.group("plate").replace("our ", ""), block)
+    return said.sub(new, block)
 
 
 def _joined(before: str, said: str, after: str) -> str:
@@ -120,13 +131,15 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
             text = _joined(text[:m.start()], whole, text[m.end():])
             continue
         before = text[:m.start()]
-        # The last order with a plate: from the start of its clause to its end, robot and ordering words dropped.
-        plates = list(_PLATE.finditer(before))
+        said, new = _what_changes(m)
+        # The last order with a plate (a support): from the start of its clause to its end, robot and ordering
+        # words dropped.
+        plates = list(said.finditer(before))
         if not plates:
             return text
         last = plates[-1]
         start = max(before.rfind(s, 0, last.start()) for s in (".", ";", "!", "?", ":")) + 1
-        recipe = _RECIPE_AFTER.match(before, last.end())  # "on plate 4 with brown at the bottom and pink on top"
+        recipe = _RECIPE_AFTER.match(before, last.end()) if said is _PLATE else None  # "on plate 4, brown then pink"
         end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, recipe.end() if recipe else last.end())
         order = before[start:end.start() if end else len(before)]
         cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
@@ -134,7 +147,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         order = _LEAD.sub("", order).strip(" ,")
         if not order:
             return text
-        repeated = _PLATE.sub(m.group("plate").replace("our ", ""), order)
+        repeated = said.sub(new, order)
         changes.append((m.group(0), repeated))
         text = _joined(text[:m.start()], repeated, text[m.end():])
 
@@ -170,13 +183,19 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
 
 _BUILD_IT_THERE = re.compile(r"\b(?:go|drive|head|move)\s+to\s+(?:our\s+)?plate\s+(\d)\s*(?:,|and|then|n)\s*(?:then\s+)?"
                              r"(build|make|bake)\s+it\b", re.I)
-_LAYERS_OF_A_STACK = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+layers\s+(?:from|at|off|of)\s+(?:the\s+)?\1\s+stack\s+(\d)\b",
+_LAYERS_OF_A_STACK = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+(?:layers\s+)?(?:from|at|off|of)\s+(?:the\s+)?(?:\1\s+)?"
+                                r"stack\s+(\d)\b",
                                 re.I)
 
 
 # "collect ten cherries, put nine in the basket and the last one on the cake": a cherry.
 _ONE_CHERRY = re.compile(r"\b(put|drop|place|stick|add|set)\s+(?:the\s+last\s+one|the\s+other\s+one|one|the\s+last)\s+"
                          r"(on|onto|atop)\b", re.I)
+
+
+# "take brown 1, yellow 1, pink 1", "bs: pink 4 -> yellow 4": a stack by its colour and number.
+_COLOR_NUMBER = re.compile(r"(?<!\bstack )(?<!\bplate )\b(brown|yellow|pink)\s+([1-4])\b(?!\s*-?\s*(?:layers?|x\b|times|cherr|"
+                           r"sec|s\b|points?|pts|cakes?))", re.I)
 
 
 def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
@@ -190,6 +209,11 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
         return f"{m.group(1)} a cherry {m.group(2)}" if re.search(r"\bcherr", text[:m.start()], re.I) else None
 
     text = _LAYERS_OF_A_STACK.sub(recorded(layers, changes), _BUILD_IT_THERE.sub(recorded(build, changes), text))
+    def numbered(m: re.Match[str]) -> str:
+        said_the = re.search(r"\bthe\s+$", m.string[:m.start()], re.I)
+        return f"{'' if said_the else 'the '}{m.group(1).lower()} stack {m.group(2)}"
+
+    text = _COLOR_NUMBER.sub(recorded(numbered, changes), text)
     return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
 
@@ -208,7 +232,7 @@ def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
 # cake placed last before it (built, or stolen to a plate of ours); "your own cake", and a cherry for
 # both robots ("each of you, a cherry on your cake"), on each robot's own last cake. Cherries collected
 # with no support said, right after driving to one ("go to the north rack and take six there"), come
-# from that support.
+# from that support; "put them in the basket" after collecting five is five.
 _SAYS_A_PLATE = re.compile(r"\bplates?\s+\d|\bhome\s+plate\b|\b\d(?:st|nd|rd|th)?\s+plate\b", re.I)
 # "put one on the cake on plate 2", "a cherry on the cake already on plate 1": a cherry on a cake that stands
 # there, which the model, seeing a cake and a plate, may read as a cake to build.
@@ -216,6 +240,10 @@ _ON_A_CAKE = re.compile(r"\bcherr\w*|\b(?:put|place|drop|stick|add|set)\w*\s+(?:
                         r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
 _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
+_JUST_A_CHERRY = re.compile(r"\bcherr(?:y|ies)\b", re.I)
+_GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|take|takes|pick\w*|fetch\w*|gather\w*|"
+                           r"supports?|support_\w+|racks?|dispensers?|holders?|fill\w*|load\w*|from|frm|some|all|"
+                           r"many|few|several|more|[a-z]+teen|twenty|thirty|forty)\b", re.I)
 _STAYS = ("wait", "estimate_score", "collect_cherries")  # tasks done where the robot stands
 _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
 _OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
@@ -233,17 +261,24 @@ def _cake_plate(task: Task) -> str | None:
 
 def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, Item]]]]) -> list[list[tuple[str, Item]]]:
     """The items of each (clause, items) part, a cherry said without a plate put on the cake before it and
-    cherries said without a support taken where the robot went.
+    cherries said without a support taken where the robot went, a basket filled with what was collected.
 
     Where nothing was said before, the model's reading stands (nothing better is known)."""
     last_any: str | None = None
     last_own: dict[str, str] = {}
     last_support: dict[str, str | None] = {}  # robot -> the support its last go_to drove to
+    collected: dict[str, int | None] = {}  # robot -> the cherries it collected since it last filled the basket
     out: list[list[tuple[str, Item]]] = []
     for text, items in parts:
         free = not _SAYS_A_PLATE.search(text)
         own = bool(_OWN_CAKE.search(text))
         kept: list[tuple[str, Item]] = []
+        if last_any is not None and len(text.split()) <= 8 and _JUST_A_CHERRY.search(text) and \
+                not _GATHER_WORDS.search(text) and "?" not in text and items and not any(
+                isinstance(it, Task) and it.type == "cherry_on_cake" for _, it in items):
+            # "then cherry", "+ cherry", "cherry too": a cherry on the cake, read as a trip to fetch cherries
+            who = items[0][0]
+            items = [(who, Task(who, "cherry_on_cake", {"plate": "plate_1"}))]
         on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
         cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
         for who, item in items:
@@ -253,6 +288,9 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             tasks = item.tasks if isinstance(item, Wrapper) else (item,)
             cherry = isinstance(item, Task) and item.type == "cherry_on_cake" and free
             there = last_support.get(who) if who != "both" else None
+            if isinstance(item, Task) and item.type == "fill_basket" and "count" not in item.params and \
+                    not re.search(r"\d", text) and (held := collected.get(who)) is not None:
+                item = replace(item, params={**item.params, "count": held})
             if isinstance(item, Task) and item.type == "collect_cherries" and "support" not in item.params and \
                     there and not _SAYS_A_SUPPORT.search(text):
                 item = replace(item, params={**item.params, "support": there})
@@ -265,6 +303,12 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             else:
                 kept.append((who, item))
             for task in tasks:
+                for r in (OUR_ROBOTS if who == "both" else (who,)):
+                    if task.type == "collect_cherries":
+                        count = task.params.get("count")
+                        collected[r] = int(count) if count is not None else None
+                    elif task.type == "fill_basket":
+                        collected[r] = None
                 if task.type not in _STAYS:  # the robot drove elsewhere (or to a support)
                     place = str(task.params.get("place", "")) if task.type == "go_to" else ""
                     for r in (OUR_ROBOTS if who == "both" else (who,)):

@@ -167,3 +167,21 @@ def test_plates_said_as_the_operators_see_them() -> None:
 def test_the_same_said_right_after_a_name_keeps_the_name_a_word() -> None:
     text, _ = resolve_references("samurai build legendary on plate 3. shogun same on plate 4.")
     assert text == "samurai build legendary on plate 3. shogun build legendary on plate 4."
+
+
+def test_the_same_from_another_support_repeats_the_order_with_that_support() -> None:
+    text, _ = resolve_references("Samurai, collect 5 cherries from the support_blue and put them in the basket. "
+                                 "Shogun, do the same with the north support.")
+    assert text == ("Samurai, collect 5 cherries from the support_blue and put them in the basket. "
+                    "Shogun, collect 5 cherries from the north support and put them in the basket.")
+
+
+def test_stacks_said_by_colour_and_number_or_by_a_corner() -> None:
+    assert normalize_command("bs take brown 1 yellow 1 pink 1 n build legendary on plate 1").text == \
+        "bs take the brown stack 1 the yellow stack 1 the pink stack 1 n build legendary on plate 1"
+    assert normalize_command("os yellow frm stack 4 then plate 2").text == "os the yellow stack 4 then plate 2"
+    # a count of layers, a plate, a stack already named: no stack made up
+    assert normalize_command("build brown 2 layers on plate 2, then take the pink stack 1").text == \
+        "build brown 2 layers on plate 2, then take the pink stack 1"
+    assert normalize_command("take the icing pile near the south-west corner").text == "take the pink stack 1"
+    assert normalize_command("take the cream stack in the north-east corner", "green").text == "take the yellow stack 4"

@@ -57,3 +57,27 @@ def test_a_cherry_put_on_a_standing_cake_is_no_cake_to_build() -> None:
         "black_samurai build_cake plate 2 any ; black_samurai cherry_on_cake plate 2"
     assert _resolved(("Samurai, build a cake on plate 2, cherries later", "black_samurai build_cake plate 2 any")) == \
         "black_samurai build_cake plate 2 any"
+
+
+def test_a_basket_filled_with_them_holds_what_was_collected() -> None:
+    assert _resolved(("Samurai, collect 3 cherries from the south support", "black_samurai collect_cherries support south 3"),
+                     ("Black Samurai, put them in the basket", "black_samurai fill_basket")) == \
+        "black_samurai collect_cherries support south 3 ; black_samurai fill_basket 3"
+    # a count said stands; a robot that collected nothing (or said no count) fills with what it holds
+    assert _resolved(("Samurai, collect 3 cherries", "black_samurai collect_cherries 3"),
+                     ("Black Samurai, put 2 in the basket", "black_samurai fill_basket 2")) == \
+        "black_samurai collect_cherries 3 ; black_samurai fill_basket 2"
+    assert _resolved(("Samurai, collect cherries", "black_samurai collect_cherries"),
+                     ("Orange Shogun, fill the basket", "orange_shogun fill_basket")) == \
+        "black_samurai collect_cherries ; orange_shogun fill_basket"
+
+
+def test_a_cherry_said_alone_after_a_cake_is_a_cherry_on_it() -> None:
+    assert _resolved(("Samurai, legendary on plate 3", "black_samurai build_cake plate 3 legendary"),
+                     ("Black Samurai, then cherry", "black_samurai go_to basket")) == \
+        "black_samurai build_cake plate 3 legendary ; black_samurai cherry_on_cake plate 3"
+    # cherries to gather are no cherry on a cake
+    assert _resolved(("Samurai, legendary on plate 3", "black_samurai build_cake plate 3 legendary"),
+                     ("Black Samurai, then grab cherries from the north support",
+                      "black_samurai collect_cherries support north")) == \
+        "black_samurai build_cake plate 3 legendary ; black_samurai collect_cherries support north"

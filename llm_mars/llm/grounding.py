@@ -1,0 +1,65 @@
+"""Tasks the model wrote that its clause never asked for.
+
+A small model reading one clause sometimes writes, beside what the clause says, a task its training
+commands often held there: a trip home at the end ("... then put a cherry on it" -> ... ; return_home),
+a drive to the place of a take ("take yellow from stack 4" -> go_to stack 4 ; take_layers ...), which
+the take makes anyway. The
+extra trip costs match time the asked tasks needed and is work nobody ordered. A trip home or a drive
+is kept only when its clause says one (a word for home, a word of motion), and so for cherries, waits
+and the plate of a cake.
+
+Pure: the same clause and items give the same items.
+"""
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+
+from .program import Item, Task
+
+_HOME_SAID = re.compile(r"\b(?:home|base|end\s*zone|start(?:ing)?\s+(?:zone|area|corner)|zone|back|return\w*|"
+                        r"corner|park\w*|garage|finish line)\b|\bhme\b|\bhom\b", re.I)
+_MOTION_SAID = re.compile(r"\b(?:go|goes|going|gone|went|drive\w*|drove|head\w*|move\w*|moving|visit\w*|park\w*|"
+                          r"travel\w*|navigat\w*|come|comes|coming|stand\w*|stop\w*|reach\w*|roll\w*|run|runs|"
+                          r"wander\w*|swing\w*|cruise\w*|sit|sits|stay\w*|hang\w*|get (?:to|over|there)|be (?:at|by|on|in|there)|"
+                          r"pop over|over to|goto|waypoints?|wp\s*\d|wp_\d|cent(?:er|re)|middle)\b|->|>", re.I)
+
+
+_CHERRIES_SAID = re.compile(r"\bch[a-z]*r|\bcher|\bsupports?\b|support_|\brack|\bdispens|\bholder|\bbasket|\bbskt|"
+                            r"\bfrom\b|\bfrm\b|\bcollect", re.I)
+_WAIT_SAID = re.compile(r"\bwait|\bpaus|\bhold|\bsec|\d+\s*s\b|\bidle|\bstay|\bsit\b|\bnothing|\brest\b|\bchill|"
+                        r"\brelax|\bbreak\b|\bmoment|\bmin(?:ute)?s?\b", re.I)
+_PLATES_SAID = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|or|then|n)\s*\d)*)", re.I)
+
+
+def _places(task: Task) -> set[str]:
+    """Where a task is done (the drive there is part of it)."""
+    if task.type == "fill_basket":
+        return {"basket"}
+    keys = ("stack", "support", "plate", "from_plate", "to_plate")
+    return {str(task.params[k]) for k in keys if k in task.params}
+
+
+def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
+    if task.type == "return_home":
+        return bool(_HOME_SAID.search(text))
+    if task.type == "go_to":
+        return bool(_MOTION_SAID.search(text)) or str(task.params.get("place")) not in worked_at
+    if task.type == "collect_cherries":
+        return bool(_CHERRIES_SAID.search(text))
+    if task.type == "wait":
+        return bool(_WAIT_SAID.search(text))
+    if task.type == "build_cake" and plates:
+        return str(task.params.get("plate", "")).rsplit("_", 1)[-1] in plates
+    return True
+
+
+def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[str, Item], ...]:
+    """The items of a clause without a lone task the clause does not say: a trip home with no word for
+    one, a drive with no word of motion to where another of its tasks is done anyway, cherries collected or a wait with no word for them, a cake on a plate other than the
+    clause's ("build a two-layer cake on plate 5" -> plate 2 beside plate 5). A task inside a retry or
+    fallback is the model's reading of a wrapper that was said, and stays."""
+    plates = {d for m in _PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
+    worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
+    kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))
+    return kept if kept else tuple(items)
