@@ -168,7 +168,7 @@ _CLAUSE_CUT = re.compile(
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*,\s*(?={_ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
     re.I)
 # "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
 # so that the teammate's name does not take the order.

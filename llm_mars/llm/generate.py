@@ -36,7 +36,7 @@ from .program import (Program, ProgramError, drop_repeated_takes, format_program
                       tokenize_words)
 from .recipes import Recipe, apply_recipes, cut_recipes
 from .grounding import unsaid_dropped
-from .references import resolve_program_references
+from .references import repeats_for_another_robot, resolve_program_references
 
 if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_model)
     import torch
@@ -512,8 +512,10 @@ class TreeGenerator:
                 try:
                     r = self._read_program(part, team)
                 except CommandRefused:
-                    continue  # a part that holds no order ("ok you two listen.")
-                if not r.program.items:
+                    if not repeats_for_another_robot(part) or not kept:
+                        continue  # a part that holds no order ("ok you two listen.")
+                    r = _ReadProgram(Program(()), None, False, 0, 0, "")  # "os too": filled from the last part
+                if not r.program.items and not (repeats_for_another_robot(part) and kept):
                     continue  # the model read no order in it ("none": "Samurai, radio check.")
                 read.append(r)
                 kept.append(part)

@@ -32,7 +32,7 @@ _POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:at|on|in)\s+
 _SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b",
                            re.I)
 _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here))*\s*,?\s+"
-                   r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plate\s+\d)|"
+                   r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
                    r"(?:from|at|with|on|using)\s+(?P<support>" + _SUPPORT_SAID.pattern + "))", re.I)
 _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
@@ -62,20 +62,24 @@ def _recipes(text: str, changes: list[tuple[str, str]]) -> str:
             continue
         clause_start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?", ":"))
         ends = [i for i in (text.find(s, m.end()) for s in (".", ";", "!", "?")) if i >= 0]
-        sentence = text[clause_start + 1:min(ends) if ends else len(text)]
+        # the cake may be said before a colon: "build a cake on plate 1: brown at the bottom, ..."
+        sentence_start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?"))
+        sentence = text[sentence_start + 1:min(ends) if ends else len(text)]
         if not re.search(r"\b(?:cakes?|plates?)\b", sentence, re.I) or \
                 re.match(r"\s*(?:stacks?|layers?)\b", text[m.end():], re.I):
             continue  # colours of stacks to take, not a cake's layers
         if re.search(r"\b(?:grab|take|pick|get|fetch|collect|load|bring)\w*\s+(?:up\s+)?(?:the\s+)?$",
                      text[clause_start + 1:m.start()], re.I):
             continue
+        if text[clause_start:clause_start + 1] == ":" and not text[clause_start + 1:m.start()].strip():
+            clause_start = sentence_start  # the recipe after a colon: the cake is said before it
         clause = out[clause_start + 1:m.start()]
         cake = re.search(r"\b(an?\s+)?(?:\d+\s*-?\s*layers?\s+)?cakes?\b(?!.*\bcakes?\b)", clause, re.I)
         if cake is not None and not re.search(r"legendary", clause, re.I):
             # "build a cake on plate 3 with brown ..., pink on top" -> "build a legendary cake on plate 3"
             at = clause_start + 1 + cake.start()
             word = "a legendary cake" if cake.group(1) else "legendary " + cake.group(0)
-            new = out[:at] + word + out[at + len(cake.group(0)):m.start()].rstrip(" ,") + out[m.end():]
+            new = out[:at] + word + out[at + len(cake.group(0)):m.start()].rstrip(" ,:") + out[m.end():]
             changes.append((m.group(0), "legendary"))
             out = new
         else:
@@ -93,7 +97,7 @@ _ADDRESS = re.compile(r"\s*(?:(?:and|then|now|ok|so|um+|uh+)[, ]+)*(?:(?:black\s
 def _what_changes(m: re.Match[str]) -> tuple[re.Pattern[str], str]:
     """What a "do the same" changes in the order it repeats: its plate, or its support."""
     if m.group("plate"):
-        return _PLATE, m.group("plate").replace("our ", "")
+        return _PLATE, "plate " + re.findall(r"\d", m.group("plate"))[0]
     return _SUPPORT_SAID, m.group("support")
 
 
@@ -147,7 +151,9 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         order = _LEAD.sub("", order).strip(" ,")
         if not order:
             return text
-        repeated = said.sub(new, order)
+        numbers = re.findall(r"\d", m.group("plate")) if m.group("plate") else [None]
+        # "then do the same on plate 2 and plate 3": the order once for each plate
+        repeated = ", then ".join(said.sub(new if n is None else f"plate {n}", order) for n in numbers)
         changes.append((m.group(0), repeated))
         text = _joined(text[:m.start()], repeated, text[m.end():])
 
@@ -155,7 +161,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 # "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
 # ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
-                           r"(?P<it>it|them|each of them|both of them|each|both|all of them|top|that(?:\s+same)?\s+cake|the same cake|"
+                           r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|"
                            r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes|"
                            r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?)"
                            r"(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
@@ -240,6 +246,14 @@ _ON_A_CAKE = re.compile(r"\bcherr\w*|\b(?:put|place|drop|stick|add|set)\w*\s+(?:
                         r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
 _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
+_ROBOT_NAMES = (("black_samurai", r"(?:black\s+)?samurai|bs"), ("orange_shogun", r"(?:orange\s+)?shogun|os"))
+_TOO = re.compile(r"(?:and\s+|n\s+)?(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*,?\s*"
+                  r"(?:too|as well|also|the same|same)\s*[.!]*", re.I)
+# "Samurai builds a legendary cake on plate 2 and Shogun builds one on plate 4": that recipe again.
+_ONE_LIKE_IT = re.compile(r"\b(?:one|another|same)\b", re.I)
+_RECIPE_SAID = re.compile(r"\b(?:legendary|layers?|any|anything|whatever|colou?rs?|brown|yellow|pink|recipe)\b", re.I)
+_ON_EACH = re.compile(r"\bon\s+(?:each|both|all|every)(?:\s+(?:of\s+)?(?:them|those|these|the|our)?\s*(?:cakes?|ones?|plates?)?)?\b",
+                      re.I)
 _JUST_A_CHERRY = re.compile(r"\bcherr(?:y|ies)\b", re.I)
 _GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|take|takes|pick\w*|fetch\w*|gather\w*|"
                            r"supports?|support_\w+|racks?|dispensers?|holders?|fill\w*|load\w*|from|frm|some|all|"
@@ -259,6 +273,17 @@ def _cake_plate(task: Task) -> str | None:
     return str(plate) if plate and plate != "any" else None
 
 
+def repeats_for_another_robot(text: str) -> bool:
+    """The clause only hands the orders just said to another robot ("os too", "and Shogun as well")."""
+    return _TOO.fullmatch(text.strip()) is not None
+
+
+def _for_robot(item: Item, robot: str) -> Item:
+    if isinstance(item, Wrapper):
+        return replace(item, tasks=tuple(replace(t, robot=robot) for t in item.tasks))
+    return replace(item, robot=robot)
+
+
 def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, Item]]]]) -> list[list[tuple[str, Item]]]:
     """The items of each (clause, items) part, a cherry said without a plate put on the cake before it and
     cherries said without a support taken where the robot went, a basket filled with what was collected.
@@ -269,7 +294,14 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
     last_support: dict[str, str | None] = {}  # robot -> the support its last go_to drove to
     collected: dict[str, int | None] = {}  # robot -> the cherries it collected since it last filled the basket
     out: list[list[tuple[str, Item]]] = []
+    last_cake: Task | None = None  # the last cake to build, whose recipe "one on plate 4" repeats
+    cakes: list[str] = []  # plates a cake was placed on, in the order said
     for text, items in parts:
+        too = _TOO.fullmatch(text.strip())
+        if too and out and out[-1] and not any(who == "both" for who, _ in out[-1]):
+            # "bs home b4 90, os too": the orders just said, for the robot named now
+            robot = next(r for r, pattern in _ROBOT_NAMES if re.fullmatch(pattern, too.group("robot"), re.I))
+            items = [(robot, _for_robot(it, robot)) for _, it in out[-1]]
         free = not _SAYS_A_PLATE.search(text)
         own = bool(_OWN_CAKE.search(text))
         kept: list[tuple[str, Item]] = []
@@ -279,12 +311,28 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             # "then cherry", "+ cherry", "cherry too": a cherry on the cake, read as a trip to fetch cherries
             who = items[0][0]
             items = [(who, Task(who, "cherry_on_cake", {"plate": "plate_1"}))]
+        cherries = [(who, it) for who, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"]
+        if free and cherries and len(cakes) > 1 and _ON_EACH.search(text):
+            # "then cherries on both", "a cherry on each of those cakes": every cake placed so far ("both":
+            # the last two), by whoever the cherry was given to
+            who = cherries[0][0]
+            plates = cakes[-2:] if re.search(r"\bboth\b", _ON_EACH.search(text).group(0), re.I) else cakes
+            items = [it for it in items if it not in cherries] + [
+                (who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
+            free = False
         on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
         cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
         for who, item in items:
             if on_a_cake and isinstance(item, Task) and item.type == "build_cake" and \
                     item.params.get("plate") not in cherried:  # "a cake on plate 2 with a cherry": both
                 item = Task(item.robot, "cherry_on_cake", {"plate": item.params.get("plate", "plate_1")})
+            if isinstance(item, Task) and item.type == "build_cake" and last_cake is not None and \
+                    _ONE_LIKE_IT.search(text) and not _RECIPE_SAID.search(text) and \
+                    item.params.get("recipe") == "any" and "colors" not in item.params:
+                recipe = {k: v for k, v in last_cake.params.items() if k in ("recipe", "colors")}
+                item = replace(item, params={**item.params, **recipe})
+            if isinstance(item, Task) and item.type == "build_cake":
+                last_cake = item
             tasks = item.tasks if isinstance(item, Wrapper) else (item,)
             cherry = isinstance(item, Task) and item.type == "cherry_on_cake" and free
             there = last_support.get(who) if who != "both" else None
@@ -316,6 +364,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
                 plate = _cake_plate(task)
                 if plate is not None:
                     last_any = plate
+                    cakes = [p for p in cakes if p != plate] + [plate]
                     for r in (OUR_ROBOTS if who == "both" else (who,)):
                         last_own[r] = plate
         out.append(kept)

@@ -100,11 +100,6 @@ def test_normalising_twice_changes_nothing_more() -> None:
     assert normalize_command(once).text == once
 
 
-def test_a_cherry_on_each_after_a_plate_said_in_an_earlier_sentence_names_that_plate() -> None:
-    text, _ = resolve_references("Build a cake on plate 3. Then put a cherry on each.")
-    assert text == "Build a cake on plate 3. Then put a cherry on the cake on plate 3."
-
-
 def test_hundreds_and_a_negative_correction():
     from llm_mars.llm.normalize import normalize_command
 
@@ -185,3 +180,8 @@ def test_stacks_said_by_colour_and_number_or_by_a_corner() -> None:
         "build brown 2 layers on plate 2, then take the pink stack 1"
     assert normalize_command("take the icing pile near the south-west corner").text == "take the pink stack 1"
     assert normalize_command("take the cream stack in the north-east corner", "green").text == "take the yellow stack 4"
+
+
+def test_a_recipe_after_a_colon_makes_the_cake_before_it_legendary() -> None:
+    assert normalize_command("build a cake on plate 1: brown at the bottom, yellow in the middle, pink on top.").text \
+        == "build a legendary cake on plate 1."

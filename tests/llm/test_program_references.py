@@ -81,3 +81,31 @@ def test_a_cherry_said_alone_after_a_cake_is_a_cherry_on_it() -> None:
                      ("Black Samurai, then grab cherries from the north support",
                       "black_samurai collect_cherries support north")) == \
         "black_samurai build_cake plate 3 legendary ; black_samurai collect_cherries support north"
+
+
+def test_another_robot_too_repeats_the_orders_just_said() -> None:
+    assert _resolved(("bs home b4 90", "black_samurai return_home"), ("os too", "orange_shogun wait 1")) == \
+        "black_samurai return_home ; orange_shogun return_home"
+
+
+def test_one_on_another_plate_is_the_cake_said_before() -> None:
+    assert _resolved(("Samurai builds a legendary cake on plate 2", "black_samurai build_cake plate 2 legendary"),
+                     ("Shogun builds one on plate 4", "orange_shogun build_cake plate 4 any")) == \
+        "black_samurai build_cake plate 2 legendary ; orange_shogun build_cake plate 4 legendary"
+    # a recipe said for it stands
+    assert _resolved(("Samurai builds a legendary cake on plate 2", "black_samurai build_cake plate 2 legendary"),
+                     ("Shogun builds one of any layers on plate 4", "orange_shogun build_cake plate 4 any")) == \
+        "black_samurai build_cake plate 2 legendary ; orange_shogun build_cake plate 4 any"
+
+
+def test_a_cherry_on_each_or_both_goes_on_every_cake_placed() -> None:
+    assert _resolved(("Samurai, steal from their plate 1 to our plate 2", "black_samurai steal_cake opponent plate 1 plate 2"),
+                     ("Black Samurai, then the same from their plate 2 to our plate 3",
+                      "black_samurai steal_cake opponent plate 2 plate 3"),
+                     ("Shogun, put a cherry on each of those cakes", "orange_shogun cherry_on_cake plate 3")) == \
+        ("black_samurai steal_cake opponent plate 1 plate 2 ; black_samurai steal_cake opponent plate 2 plate 3 ; "
+         "orange_shogun cherry_on_cake plate 2 ; orange_shogun cherry_on_cake plate 3")
+    # one cake placed: "each" is that one
+    assert _resolved(("Build a cake on plate 3", "any build_cake plate 3 any"),
+                     ("Then put a cherry on each", "any cherry_on_cake plate 1")) == \
+        "any build_cake plate 3 any ; any cherry_on_cake plate 3"
