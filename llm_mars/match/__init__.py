@@ -11,26 +11,23 @@ Below it, ``bt/`` and ``navigation/`` know nothing of the simulator; this packag
 """
 from __future__ import annotations
 
-from ..names import OUR_ROBOTS
-from .runner import (
-    DEFAULT_STRATEGY,
-    Generation,
-    MatchResult,
-    MatchRunner,
-    MatchSpec,
-    check_trees,
-    document_tree_ids,
-    load_tree_arguments,
-    play_to_log,
-    run_id_for,
-    run_match,
-    shipped_strategy,
-    sim_config,
-    tree_id_warnings,
-)
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "DEFAULT_STRATEGY", "Generation", "MatchResult", "MatchRunner", "MatchSpec", "OUR_ROBOTS", "check_trees",
+from .._lazy import lazy_exports
+
+# Imported on first use: a worker process that runs one module of this package (camera_ahead) must not
+# pay for the runner and everything it imports.
+_WHERE = {name: "runner" for name in (
+    "DEFAULT_STRATEGY", "Generation", "MatchResult", "MatchRunner", "MatchSpec", "check_trees",
     "document_tree_ids", "load_tree_arguments", "play_to_log", "run_id_for", "run_match", "shipped_strategy",
-    "sim_config", "tree_id_warnings",
-]
+    "sim_config", "tree_id_warnings")}
+_WHERE["OUR_ROBOTS"] = "runner"
+
+__all__ = sorted(_WHERE)
+
+if TYPE_CHECKING:
+    from ..names import OUR_ROBOTS
+    from .runner import (DEFAULT_STRATEGY, Generation, MatchResult, MatchRunner, MatchSpec, check_trees,
+                         document_tree_ids, load_tree_arguments, play_to_log, run_id_for, run_match,
+                         shipped_strategy, sim_config, tree_id_warnings)
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -25,6 +25,7 @@ from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, ElementMemory, SimRobot
 from ..bt.actions import TeamLedger, robot_factory
 from ..bt.runtime import Tree
 from ..bt.xml import parse_document
+from .camera_ahead import CameraAhead, worth_it
 from .live import LiveConsumers
 from ..localization.consumer import LocalizationConsumer
 from ..msgs.bt import TreeGenerated
@@ -153,10 +154,14 @@ class MatchRunner:
     one-segment case: start, play to the end, finish.
     """
 
-    def __init__(self, spec: MatchSpec, sink: EventSink, nav_config: NavigatorConfig = NavigatorConfig()) -> None:
+    def __init__(self, spec: MatchSpec, sink: EventSink, nav_config: NavigatorConfig = NavigatorConfig(),
+                 camera_ahead: bool | None = None) -> None:
         self.spec = spec
         self.sink = sink
         self.nav_config = nav_config
+        # Camera frames drawn and read in a child process (camera_ahead.py); None: where it pays. The log
+        # is the same either way.
+        self.camera_ahead = camera_ahead
         self.run_id = ""
         self.commands = 0  # CommandReceived events written so far (the last one's command_id)
         self.sim: Simulation | None = None
@@ -188,13 +193,40 @@ class MatchRunner:
                                  "trees": {r: hashlib.sha256(x.encode()).hexdigest()[:16] for r, x in trees.items()}},
                          package_version=__version__, base_model=base_model, adapters=list(adapters))
         runner = self
+        perception = PerceptionConsumer()
+        ahead = self.camera_ahead
+        if ahead is None:
+            ahead = worth_it(spec.duration_s, cfg.camera.enabled)
+        camera = CameraAhead(perception) if ahead and cfg.camera.enabled else None  # it imports meanwhile
 
         class _Tee:
             def write(self, event, robot=None):  # the simulation writes through the live consumers
                 assert runner._live is not None
                 runner._live.write(event, robot)
 
-        sim = Simulation(cfg, _Tee())  # writes nothing until its first step
+        tee = _Tee()
+        if camera is not None:  # the simulation hands its camera shots over instead of drawing them
+            tee.write_camera_shot = lambda shot: runner._live.write_camera_shot(shot)  # type: ignore[attr-defined,union-attr]
+        try:
+            sim, contexts, built, perceived = self._set_up(cfg, tee, trees)
+        except BaseException:
+            if camera is not None:
+                camera.close()
+            raise
+        self.sim, self._contexts = sim, contexts
+        self._last_path = {robot: [] for robot in contexts}
+        self.sink.write(run)
+        self._write_command(self.sink, 0, trees, command, generation, benchmark_item)
+        self._live = LiveConsumers(self.sink, run, [perception, LocalizationConsumer()], on_derived=perceived,
+                                   camera=camera)
+        self._make_way = MakeWay(contexts, self._live)
+        self._install(built)
+
+    def _set_up(self, cfg: SimConfig, tee: Any, trees: dict[str, str]
+                ) -> tuple[Simulation, dict[str, SimRobotContext], dict[str, Tree], _Perceived]:
+        """The world, what the robots perceive, their contexts and their trees (nothing written yet)."""
+        spec = self.spec
+        sim = Simulation(cfg, tee)  # writes nothing until its first step
         perceived = _Perceived({r: sim.truth_pose(r) for r in OUR_ROBOTS})  # the known start pose, nothing later
         radius = float(sim.field.robot["radius_m"])
         contexts = {}
@@ -207,15 +239,7 @@ class MatchRunner:
                                               (lambda r=robot: perceived.others(r, sim.now_ns, radius)),
                                               lambda: perceived.cakes, team_cakes, ledger, memory)
         built = _build_trees(trees, contexts, sim)
-
-        self.sim, self._contexts = sim, contexts
-        self._last_path = {robot: [] for robot in contexts}
-        self.sink.write(run)
-        self._write_command(self.sink, 0, trees, command, generation, benchmark_item)
-        self._live = LiveConsumers(self.sink, run, [PerceptionConsumer(), LocalizationConsumer()],
-                                   on_derived=perceived)
-        self._make_way = MakeWay(contexts, self._live)
-        self._install(built)
+        return sim, contexts, built, perceived
 
     def replace_trees(self, trees: dict[str, str], *, command: str | None = None,
                       generation: dict[str, Generation] | None = None) -> None:
@@ -245,7 +269,10 @@ class MatchRunner:
 
         Returns "paused", or the end reason ("time_up"). A match paused here goes on at the next call
         (after replace_trees, or as it is)."""
-        return self._play(pause_when_done=True, end_when_done=False)
+        outcome = self._play(pause_when_done=True, end_when_done=False)
+        assert self._live is not None
+        self._live.settle()  # the log holds everything so far, for questions asked during the pause
+        return outcome
 
     def finish(self, play_out: bool = True) -> MatchResult:
         """End the match: play the rest (to the end of time; without opponents and with
@@ -318,8 +345,20 @@ class MatchRunner:
         if not self._flushed:  # what the consumers still hold comes after MatchEnded, as it always has
             self._flushed = True
             self._live.flush()
+            self.close()
         return MatchResult(run_id=self.run_id, scores=sim.end("time_up"), end_reason=sim.end_reason or "time_up",
                            end_s=sim.now_ns / 1e9, tree_status=dict(self.status))
+
+    def close(self) -> None:
+        """End the camera child, if any, once the log holds every frame taken (a match that failed keeps
+        what it wrote, as without the child). Idempotent; ``finish`` does it."""
+        live = self._live
+        if live is None or live.camera is None:
+            return
+        try:
+            live.settle()
+        finally:
+            live.camera.close()
 
     def _write_command(self, sink: EventSink, t_ns: int, trees: dict[str, str], command: str | None,
                        generation: dict[str, Generation] | None, benchmark_item: dict[str, Any] | None) -> None:
@@ -338,7 +377,8 @@ class MatchRunner:
 
     def _install(self, built: dict[str, Tree]) -> None:
         for robot, tree in built.items():
-            tree.add_observer(EventEmitter(self.sink, robot))
+            assert self._live is not None
+            tree.add_observer(EventEmitter(self._live.log, robot))  # behind a held frame, in order
             self._bt[robot] = tree
             self.status[robot] = "RUNNING"
         self._done_since = None
@@ -385,14 +425,22 @@ def run_match(
     base_model: ModelRef | None = None,
     adapters: tuple[ModelRef, ...] = (),
     nav_config: NavigatorConfig = NavigatorConfig(),
+    camera_ahead: bool | None = None,
 ) -> MatchResult:
     """Play one match. ``trees`` maps a robot to the BT.CPP document it runs (its tree has the
     robot's ID, or is the document's main tree). A robot without a tree stays where it is.
-    One segment of a MatchRunner: started, played out, finished."""
-    runner = MatchRunner(spec, sink, nav_config)
+    One segment of a MatchRunner: started, played out, finished. ``camera_ahead``: as MatchRunner's."""
+    runner = MatchRunner(spec, sink, nav_config, camera_ahead)
     runner.start(trees, command=command, generation=generation, benchmark_item=benchmark_item,
                  base_model=base_model, adapters=adapters)
-    return runner.finish()
+    try:
+        return runner.finish()
+    except BaseException:
+        try:
+            runner.close()  # the log keeps the frames taken before the failure
+        except Exception:
+            pass  # the failure in flight is the one to see
+        raise
 
 
 def load_tree_arguments(pairs: list[str]) -> dict[str, str]:

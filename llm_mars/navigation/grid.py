@@ -21,6 +21,8 @@ import numpy as np
 
 from llm_mars.field import Field
 
+from . import kernels
+
 Point = tuple[float, float]
 OtherRobot = tuple[float, float, float]  # (x_m, y_m, radius_m) of a robot that is not us
 
@@ -94,7 +96,7 @@ class OccupancyGrid:
         self._flat_clearance = self.clearance_m.ravel()
         self.robots = np.zeros((0, 3))  # (R, 3): x, y, inflated radius [m]
         self._robot_list: list[tuple[float, float, float]] = []
-        self._fractions: dict[int, np.ndarray] = {}  # sample fractions along a segment, by count
+        self._fractions: dict[int, np.ndarray] = {}  # (n,) sample fractions along a segment, by count
 
     # ---- dynamic obstacles ----------------------------------------------------------------------
     def set_robots(self, others: Sequence[OtherRobot]) -> None:
@@ -229,16 +231,35 @@ class OccupancyGrid:
         ``static=False`` checks the robots only (a planned path is already clear of the static part,
         and re-sampling it at other points could flip cells on the inflation boundary).
         """
-        starts = np.asarray(starts, dtype=float).reshape(-1, 2)
-        ends = np.asarray(ends, dtype=float).reshape(-1, 2)
+        starts = np.ascontiguousarray(starts, dtype=float).reshape(-1, 2)
+        ends = np.ascontiguousarray(ends, dtype=float).reshape(-1, 2)
         if len(starts) == 0:
             return np.zeros(0, dtype=bool)
+        t = self._sample_fractions(starts, ends)
+        return kernels.segments_free(starts, ends, t, self._flat_clearance, self.nx, self.ny,
+                                     self.config.resolution_m, self.config.static_inflation_m, self.robots,
+                                     escape, static)
+
+    def _sample_fractions(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+        """Sample fractions along the segments (n,): <= 1 cell spacing on the longest."""
         d = ends - starts
         longest = math.sqrt(float(np.max(np.einsum("ki,ki->k", d, d))))
         n = max(2, int(math.ceil(longest / self.config.resolution_m)) + 1)
         t = self._fractions.get(n)
         if t is None:
-            t = self._fractions[n] = np.linspace(0.0, 1.0, n)[None, :, None]  # (1, n, 1)
+            t = self._fractions[n] = np.linspace(0.0, 1.0, n)
+        return t
+
+    def _segments_free_numpy(self, starts: np.ndarray, ends: np.ndarray, escape: bool = False,
+                             static: bool = True) -> np.ndarray:
+        """``segments_free`` as one numpy expression over every sample: the reference the compiled
+        kernel (``kernels.segments_free``) is held to."""
+        starts = np.asarray(starts, dtype=float).reshape(-1, 2)
+        ends = np.asarray(ends, dtype=float).reshape(-1, 2)
+        if len(starts) == 0:
+            return np.zeros(0, dtype=bool)
+        d = ends - starts
+        t = self._sample_fractions(starts, ends)[None, :, None]  # (1, n, 1)
         pts = starts[:, None, :] + t * d[:, None, :]  # (K, n, 2)
         ok = np.ones(len(starts), dtype=bool)
         if static:

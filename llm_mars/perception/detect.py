@@ -390,6 +390,11 @@ class PerceptionConsumer:
         default = self.config.detector == DetectorConfig()
         self._detector = default_detector() if default else CameraDetector(self.config.detector)
 
+    @property
+    def latency_ns(self) -> int:
+        """How much later than its frame a detection is stamped."""
+        return int(round(self.config.latency_s * NS_PER_S))
+
     def initial(self, run: RunStarted) -> None:
         return None
 
@@ -406,7 +411,7 @@ class PerceptionConsumer:
         markers, cakes = self._detector.detect(jpeg)
         frame_t = event.stamp_ns()
         det = CameraDetections(
-            t_ns=frame_t + int(round(self.config.latency_s * NS_PER_S)),
+            t_ns=frame_t + self.latency_ns,
             frame_t_ns=frame_t,
             markers=markers,
             cakes=cakes,

@@ -52,6 +52,9 @@ class Simulation:
         # (sensor_pipeline.py): it declares that nothing it is given steers the match. Any other sink gets
         # each frame and scan made here, in its step.
         self._write_shot = getattr(sink, "write_shot", None)
+        # A sink that offers write_camera_shot takes camera shots only (the live consumers' camera child,
+        # match/camera_ahead.py): it puts each frame, and what is derived from it, in its place.
+        self._write_camera_shot = getattr(sink, "write_camera_shot", None) or self._write_shot
         self.field = field or load_field()
         self.team = config.team
         self.world = build_world(config, self.field, spawn_opponents=config.opponents != "none")
@@ -306,8 +309,8 @@ class Simulation:
                 for event, robot in shot.events(shot.develop()):  # the scans, then their frames on /tf
                     self._write(event, robot)
         elif kind == "camera":
-            if self._write_shot is not None:
-                self._write_shot(camera_shot(t, self.world, self._rng_camera))
+            if self._write_camera_shot is not None:
+                self._write_camera_shot(camera_shot(t, self.world, self._rng_camera))
             else:
                 self._write(camera_event(t, self.world, self._rng_camera))
 

@@ -95,3 +95,28 @@ def test_escape_lets_a_robot_inside_inflation_move_away_but_not_closer(grid: Occ
 def test_bad_robot_input_is_a_typed_error(grid: OccupancyGrid) -> None:
     with pytest.raises(GridError, match="radius_m >= 0"):
         grid.set_robots([(1.0, 1.0, -0.1)])
+
+
+def test_the_compiled_segment_check_answers_as_the_numpy_reference():
+    """kernels.segments_free against OccupancyGrid._segments_free_numpy: random moves on and off the
+    table, short and long, through robots, with and without escape and the static part."""
+    grid = OccupancyGrid(load_field())
+    rng = np.random.default_rng(5)
+    checked = blocked = 0
+    for trial in range(300):
+        grid.set_robots([(float(rng.uniform(0, 2)), float(rng.uniform(0, 3)), 0.15)
+                         for _ in range(int(rng.integers(0, 4)))])
+        k = int(rng.integers(1, 8))
+        starts = np.column_stack([rng.uniform(-0.1, 2.1, k), rng.uniform(-0.1, 3.1, k)])
+        if trial % 2:
+            ends = starts + rng.normal(0.0, 0.3, (k, 2))
+        else:
+            ends = np.column_stack([rng.uniform(0.0, 2.0, k), rng.uniform(0.0, 3.0, k)])
+        for escape in (False, True):
+            for static in (False, True):
+                got = grid.segments_free(starts, ends, escape=escape, static=static)
+                want = grid._segments_free_numpy(starts, ends, escape=escape, static=static)
+                assert got.tolist() == want.tolist()
+                checked += k
+                blocked += int((~want).sum())
+    assert 0.2 * checked < blocked < 0.9 * checked  # both answers are well represented
