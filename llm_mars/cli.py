@@ -591,7 +591,7 @@ def _no_base_message(base: str, stage: str) -> str:
 
 
 # -- bench ----------------------------------------------------------------------------------------
-BENCHES = ("log", "sim", "bt", "loc", "nav", "matches", "llm", "replay", "sql", "eval", "reference")
+BENCHES = ("log", "sim", "live", "bt", "loc", "nav", "matches", "llm", "replay", "sql", "eval", "reference")
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
