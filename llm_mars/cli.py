@@ -148,7 +148,9 @@ def cmd_schemas_export(args: argparse.Namespace) -> int:
 # -- match ----------------------------------------------------------------------------------------
 def cmd_match(args: argparse.Namespace) -> int:
     from .match import MatchSpec, load_tree_arguments, play_to_log, shipped_strategy, tree_id_warnings
+    from .match.camera_ahead import start_early
 
+    start_early()  # the camera child imports while this process imports the match and writes the trees
     _check_out_file("--out", args.out, "match.mcap")  # a folder is no log path: say so before the match runs
     if args.out and not args.force and Path(args.out).is_file() and Path(args.out).stat().st_size > 0:
         # A log named by hand is a record someone kept: another run does not replace it unasked.

@@ -42,6 +42,7 @@ _PIPE_BYTES = 1 << 20  # a frame's answer is ~100 KB: the child writes it whole,
 
 # A match shorter than this ends about when the child has imported (~0.5 s): the frames are made in line.
 MIN_MATCH_S = 20.0
+MATCH_S_DEFAULT = 100.0  # the rules' match, what `llm-mars match` plays
 
 
 def worth_it(match_s: float, camera_enabled: bool) -> bool:
@@ -54,6 +55,28 @@ def worth_it(match_s: float, camera_enabled: bool) -> bool:
     except AttributeError:
         cores = os.cpu_count() or 1
     return cores >= 2
+
+
+_started: list[CameraAhead] = []  # a child started ahead of its match (``start_early``), not yet taken
+
+
+def start_early() -> None:
+    """Start a camera child now, for the next match of this process to take (``take_or_start``): it
+    imports while this process imports the match and the model writes the trees. Nothing happens
+    where a child would not pay (``worth_it`` for a full match)."""
+    if not _started and worth_it(MATCH_S_DEFAULT, True):
+        _started.append(CameraAhead(PerceptionConsumer()))
+
+
+def take_or_start(perception: PerceptionConsumer) -> CameraAhead:
+    """The child started early, if it serves this perception's config; else a new one."""
+    while _started:
+        child = _started.pop()
+        if child.perception.config == perception.config:
+            child.perception = perception
+            return child
+        child.close()
+    return CameraAhead(perception)
 
 
 class Ticket:
@@ -164,7 +187,8 @@ class CameraAhead:
 
 
 def _end(proc: subprocess.Popen[bytes]) -> None:
-    """Close the child's pipes and reap it (it finishes the frame in hand, or is killed)."""
+    """Close the child's pipes and reap it: it ends at the end of its requests, after the frame in hand;
+    a child still importing (a match that never started) is killed."""
     for pipe in (proc.stdin, proc.stdout):
         try:
             if pipe is not None:
@@ -172,7 +196,7 @@ def _end(proc: subprocess.Popen[bytes]) -> None:
         except OSError:
             pass
     try:
-        proc.wait(timeout=2.0)
+        proc.wait(timeout=0.2)
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()

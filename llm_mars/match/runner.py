@@ -25,7 +25,7 @@ from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, ElementMemory, SimRobot
 from ..bt.actions import TeamLedger, robot_factory
 from ..bt.runtime import Tree
 from ..bt.xml import parse_document
-from .camera_ahead import CameraAhead, worth_it
+from .camera_ahead import take_or_start, worth_it
 from .live import LiveConsumers
 from ..localization.consumer import LocalizationConsumer
 from ..msgs.bt import TreeGenerated
@@ -197,7 +197,7 @@ class MatchRunner:
         ahead = self.camera_ahead
         if ahead is None:
             ahead = worth_it(spec.duration_s, cfg.camera.enabled)
-        camera = CameraAhead(perception) if ahead and cfg.camera.enabled else None  # it imports meanwhile
+        camera = take_or_start(perception) if ahead and cfg.camera.enabled else None  # it imports meanwhile
 
         class _Tee:
             def write(self, event, robot=None):  # the simulation writes through the live consumers

@@ -38,6 +38,7 @@ import base64
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Any
 
 import cv2
 import numpy as np
@@ -53,6 +54,9 @@ from ..sim.camera import (ARUCO_DICT_ID, CAMERA, LAYER_RADIUS_M, LAYER_THICKNESS
 from . import kernels
 
 COLOR_NAMES: tuple[str, ...] = ("brown", "yellow", "pink")
+# Bird's-eye centres whose layer hypotheses are kept: a match finds ~150 distinct ones (cakes stay put
+# between moves); past this many (a long run over many logs) the store starts again.
+_LAYER_CACHE_SIZE = 2048
 
 
 class DetectionError(ValueError):
@@ -230,6 +234,7 @@ class CameraDetector:
         self._ring_hull = _unit_ring(24, cfg.layer_radius_m)
         robots = load_field().raw["robots"]
         self._marker_robot = {int(spec["marker_id"]): name for name, spec in robots.items()}
+        self._layer_cache: dict[tuple[float, ...], Any] = {}  # ``_layer_hypotheses`` by point and frame size
 
     # -- robots -----------------------------------------------------------------------------------
 
@@ -304,37 +309,17 @@ class CameraDetector:
     def _layers(
         self, cake_mask: np.ndarray, bgr: np.ndarray, ref_point: tuple[float, float, float]
     ) -> tuple[int, tuple[float, float, float]]:
-        """The layer count whose predicted silhouette best matches the cake pixels; the top's field point.
-
-        All hypotheses at once: one projection for the ROI's rings, one for the silhouettes'
-        (eight cakes a frame made this a third of the detector when done point set by point set)."""
-        cfg, geo = self.config, self._geo
-        c = geo.centre
-        ray = np.asarray(ref_point) - c
-        tops = self._layer_tops_m  # (H,) k layers' top heights
-        p = c + ((tops - c[2]) / ray[2])[:, None] * ray  # (H, 3) where the ray crosses each top
-        hyps = [(k + 1, float(p[k, 0]), float(p[k, 1]), float(tops[k])) for k in range(tops.size)]
-        # One ROI holding every hypothesis' silhouette: its bottom and top rings (12 points each).
-        px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_roi).reshape(-1, 3))
-        m = cfg.layer_roi_margin_px
-        h, w = cake_mask.shape
-        x0, y0 = max(int(np.floor(px[:, 0].min())) - m, 0), max(int(np.floor(px[:, 1].min())) - m, 0)
-        x1, y1 = min(int(np.ceil(px[:, 0].max())) + m + 1, w), min(int(np.ceil(px[:, 1].max())) + m + 1, h)
-        if x1 <= x0 or y1 <= y0:
+        """The layer count whose predicted silhouette best matches the cake pixels; the top's field point."""
+        hyps, box, preds = self._layer_hypotheses(ref_point, cake_mask.shape[:2])
+        if box is None:
             _, x, y, z = hyps[0]
             return 1, (x, y, z)
+        x0, y0, x1, y1 = box
         bx0, by0, bx1, by1 = self._mask_box
         if bx0 <= x0 and by0 <= y0 and x1 <= bx1 and y1 <= by1:
             observed = cake_mask[y0:y1, x0:x1]
         else:  # a cake at the table's edge: its ROI reaches past the masked part of the frame
             observed = self._masks(bgr[y0:y1, x0:x1])[1]
-        # Predicted silhouettes (0/1): the hull of the bottom and top discs (24 points each).
-        hull_px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_hull).reshape(-1, 3))
-        hull_px = (hull_px - np.array((x0, y0), dtype=np.float64)).reshape(tops.size, -1, 2).astype(np.float32)
-        preds = np.zeros((tops.size, *observed.shape), np.uint8)
-        for pred, pts in zip(preds, hull_px):
-            hull = cv2.convexHull(pts)[:, 0, :]
-            cv2.fillPoly(pred, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
         # Only pixels some hypothesis could explain count (within a pixel of one): a neighbouring cake
         # in the ROI is not evidence. Intersections and unions of all hypotheses in one compiled pass.
         counts = kernels.silhouette_counts(preds, observed)
@@ -344,6 +329,51 @@ class CameraDetector:
             if iou > best_iou:
                 best_k, best_iou, best_p = k, iou, (x, y, z)
         return best_k, best_p
+
+    def _layer_hypotheses(self, ref_point: tuple[float, float, float], frame_hw: tuple[int, int]) -> tuple[
+            list[tuple[int, float, float, float]], tuple[int, int, int, int] | None, np.ndarray]:
+        """For a circle's centre on the bird's-eye plane: each layer count's (k, x, y, top z), the image
+        region of a frame of ``frame_hw`` pixels holding every hypothesis' silhouette (None: off the
+        frame) and the silhouettes there (H, h, w) 0/1.
+
+        Geometry alone (the camera, the config, the point), so it is kept by point: a cake that
+        stays put is found at the same bird's-eye centre frame after frame, and its hypotheses are
+        not drawn again (``_LAYER_CACHE_SIZE``). All hypotheses at once: one projection for the
+        region's rings, one for the silhouettes' (eight cakes a frame made this a third of the
+        detector when done point set by point set)."""
+        key = (*ref_point, *frame_hw)
+        cached = self._layer_cache.get(key)
+        if cached is not None:
+            return cached
+        cfg, geo = self.config, self._geo
+        c = geo.centre
+        ray = np.asarray(ref_point) - c
+        tops = self._layer_tops_m  # (H,) k layers' top heights
+        p = c + ((tops - c[2]) / ray[2])[:, None] * ray  # (H, 3) where the ray crosses each top
+        hyps = [(k + 1, float(p[k, 0]), float(p[k, 1]), float(tops[k])) for k in range(tops.size)]
+        # One ROI holding every hypothesis' silhouette: its bottom and top rings (12 points each).
+        px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_roi).reshape(-1, 3))
+        m = cfg.layer_roi_margin_px
+        h, w = frame_hw
+        x0, y0 = max(int(np.floor(px[:, 0].min())) - m, 0), max(int(np.floor(px[:, 1].min())) - m, 0)
+        x1, y1 = min(int(np.ceil(px[:, 0].max())) + m + 1, w), min(int(np.ceil(px[:, 1].max())) + m + 1, h)
+        if x1 <= x0 or y1 <= y0:
+            out: tuple[list[tuple[int, float, float, float]], tuple[int, int, int, int] | None, np.ndarray] = (
+                hyps, None, np.zeros((0, 0, 0), np.uint8))
+        else:
+            # Predicted silhouettes (0/1): the hull of the bottom and top discs (24 points each).
+            hull_px = geo.camera.project(_rings(p[:, 0], p[:, 1], tops, self._ring_hull).reshape(-1, 3))
+            hull_px = (hull_px - np.array((x0, y0), dtype=np.float64)).reshape(tops.size, -1, 2).astype(np.float32)
+            preds = np.zeros((tops.size, y1 - y0, x1 - x0), np.uint8)
+            for pred, pts in zip(preds, hull_px):
+                hull = cv2.convexHull(pts)[:, 0, :]
+                cv2.fillPoly(pred, [np.round(hull * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
+            preds.flags.writeable = False  # shared by every frame that finds this centre
+            out = (hyps, (x0, y0, x1, y1), preds)
+        if len(self._layer_cache) >= _LAYER_CACHE_SIZE:
+            self._layer_cache.clear()
+        self._layer_cache[key] = out
+        return out
 
     # -- one frame --------------------------------------------------------------------------------
 

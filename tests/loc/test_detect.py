@@ -214,3 +214,16 @@ def test_compiled_silhouette_counts_are_the_opencv_chain():
         seen = cv2.bitwise_and(observed, cv2.dilate(union, np.ones((3, 3), np.uint8)))
         want = [(cv2.countNonZero(cv2.bitwise_and(p, seen)), cv2.countNonZero(cv2.bitwise_or(p, seen))) for p in preds]
         assert [tuple(c) for c in kernels.silhouette_counts(preds, observed).tolist()] == want
+
+
+def test_a_cake_found_again_at_the_same_centre_reuses_its_layer_geometry_and_reads_the_same():
+    """The layer hypotheses are kept by bird's-eye centre: frames of a table that did not move (other
+    noise each) read as a fresh detector reads each of them."""
+    kept = CameraDetector()
+    frames = [render_frame(CameraScene(ROBOTS, CAKES), np.random.default_rng(seed)) for seed in range(4)]
+    for jpeg in frames:
+        assert kept.detect(jpeg) == CameraDetector().detect(jpeg)
+    found = {k[:3] for k in kept._layer_cache}
+    cakes = len(kept.detect(frames[0])[1])  # a robot hides one of them
+    assert cakes >= len(CAKES) - 1
+    assert cakes <= len(found) < 4 * cakes  # the same centres, frame after frame, mostly

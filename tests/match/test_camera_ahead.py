@@ -67,6 +67,7 @@ def test_a_frame_submitted_while_the_child_is_busy_is_made_here():
 
 def _log(tmp_path, name: str, ahead: bool, monkeypatch=None, kill_after: int | None = None) -> bytes:
     if monkeypatch is not None:  # the child takes frames from the first one on (it has imported)
+        monkeypatch.setattr(camera_ahead, "_started", [])  # none started early by another test's command
         real_init = CameraAhead.__init__
 
         def ready_init(self, perception):
@@ -105,6 +106,21 @@ def test_a_child_that_dies_leaves_its_frames_to_this_process_and_the_log_unchang
     child = SEEN.pop("child")
     assert child.made_here >= 30 - 6
     assert with_child == without
+
+
+def test_a_child_started_early_is_taken_by_the_next_match_that_uses_its_config(monkeypatch):
+    monkeypatch.setattr(camera_ahead, "_started", [])
+    monkeypatch.setattr(camera_ahead, "worth_it", lambda match_s, camera_enabled: True)
+    camera_ahead.start_early()
+    early = camera_ahead._started[0]
+    camera_ahead.start_early()  # one is enough
+    assert camera_ahead._started == [early]
+    perception = PerceptionConsumer()
+    taken = camera_ahead.take_or_start(perception)
+    try:
+        assert taken is early and taken.perception is perception and camera_ahead._started == []
+    finally:
+        taken.close()
 
 
 def test_a_short_match_or_one_core_makes_its_frames_in_line(monkeypatch):
