@@ -90,6 +90,39 @@ def in_process_match(tmp: Path, runs: int, match_s: float = MATCH_S) -> dict[str
     return out
 
 
+def camera_floor(frames: int = 60) -> dict[str, Any]:
+    """CPU per camera frame of what the camera child does (draw, JPEG, decode, markers, cakes), on frames
+    of README's match setup, and what it puts under a match of 500 frames on two cores."""
+    import numpy as np
+
+    from ..perception.detect import PerceptionConsumer
+    from ..record import ListSink, make_record
+    from ..sim.config import SimConfig
+    from ..sim.sensors import camera_image, camera_shot
+    from ..sim.simulation import Simulation
+
+    sim = Simulation(SimConfig(seed=SEED, opponents=OPPONENTS), ListSink())
+    rng = np.random.default_rng([SEED, 0])  # the frames' noise; the figure does not depend on it
+    shots = []
+    for k in range(frames):
+        sim.run_until((k + 1) * 200_000_000)
+        shots.append(camera_shot(sim.now_ns, sim.world, rng))
+    perception = PerceptionConsumer()
+
+    def make(shot: Any) -> None:
+        perception.step(None, make_record(camera_image(shot.t_ns, shot.develop())))
+
+    make(shots[0])  # the kernels' caches loaded
+    best = float("inf")
+    for _ in range(3):
+        c0 = time.process_time()
+        for shot in shots:
+            make(shot)
+        best = min(best, (time.process_time() - c0) / frames)
+    return {"frame_ms": round(best * 1e3, 2), "frames_per_match": int(MATCH_S * 5),
+            "per_match_s": round(best * MATCH_S * 5, 2)}
+
+
 def run(quick: bool = False) -> dict[str, Any]:
     from ..llm.generate import load_default_model
     from .llm import fresh_generate
@@ -102,9 +135,20 @@ def run(quick: bool = False) -> dict[str, Any]:
         logs = [fresh.pop("log"), inside["camera_child"].pop("log"), inside["in_line"].pop("log")]
         same = len({_sha256(p) for p in logs}) == 1
         generate = fresh_generate(load_default_model(), runs=3 if quick else 5)
+    camera = camera_floor(20 if quick else 60)
+    # The match's CPU in line is the camera's frames and the rest; with the camera on one core and the
+    # rest on the other, a match takes at least the larger of the camera's share and half of the whole.
+    total_s = inside["in_line"]["cpu_s_median"]
+    floor_s = max(camera["per_match_s"], total_s / 2.0)
+    floor = {"camera": camera, "in_line_cpu_s": total_s, "wall_s": round(floor_s, 2),
+             "real_time_factor": round(MATCH_S / floor_s, 1),
+             "note": "a lower bound of the in-process match's wall time on two cores: the camera child's "
+                     "frames (drawn and read one after another) or half of all the match's CPU, whichever "
+                     "is more; the fresh command adds the imports, the model and the trees"}
     return {
         "fresh": fresh,
         "in_process": inside,
+        "floor": floor,
         "same_log_fresh_child_in_line": same,
         "generate_fresh": generate,
         "goal": {"real_time_factor": GOAL_REAL_TIME_FACTOR, "generate_s": GOAL_GENERATE_S},

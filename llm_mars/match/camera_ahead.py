@@ -8,7 +8,8 @@ JPEG and runs perception's own ``step`` on it while the match plays the next 100
 answer when the stream reaches the detections' time (``LiveConsumers.write_camera_shot`` holds the
 log's writes behind the frame meanwhile, so the log gets the same events in the same order).
 
-Drawing and reading a frame is ~10 ms of the match's own core otherwise; the child uses the other.
+Drawing and reading a frame is some 15 ms of the match's own core otherwise; the child draws on
+another. Where it does not pay (``worth_it``: two cores), frames are made in line, as before.
 A frame the child cannot take at once (it is still importing, or busy with the last frame) is made in
 this process when it is due, by the same functions: who made a frame never changes what it holds,
 so the log is the same whichever process made each frame.
@@ -42,19 +43,24 @@ _PIPE_BYTES = 1 << 20  # a frame's answer is ~100 KB: the child writes it whole,
 
 # A match shorter than this ends about when the child has imported (~0.5 s): the frames are made in line.
 MIN_MATCH_S = 20.0
+MIN_CORES = 3  # see worth_it
 MATCH_S_DEFAULT = 100.0  # the rules' match, what `llm-mars match` plays
 
 
 def worth_it(match_s: float, camera_enabled: bool) -> bool:
-    """Whether a live match gains by a camera child: POSIX (its pipe is polled with select), two cores
-    or more for this process, a camera, and a match long enough to pay for the child's start."""
+    """Whether a live match is likely to gain by a camera child: POSIX (its pipe is polled with select),
+    a camera, a match long enough to pay for the child's start, and three cores or more for this
+    process. On two cores the child and the match share them with everything else the machine runs:
+    there (``bench live``: the same match with the child and in line, and their CPU) the frames' 100 ms
+    of slack hold less work than a frame is, the child's pipes and imports cost CPU of their own, and the
+    match came out slower with the child than without."""
     if os.name != "posix" or not camera_enabled or match_s < MIN_MATCH_S:
         return False
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:
         cores = os.cpu_count() or 1
-    return cores >= 2
+    return cores >= MIN_CORES
 
 
 _started: list[CameraAhead] = []  # a child started ahead of its match (``start_early``), not yet taken

@@ -11,8 +11,8 @@ that same ``step`` in another process: the derived events are the same, and
 A consumer opts in with ``stateless = True`` (``initial`` returns None, ``step``
 reads nothing but the record, and only records on its ``input_topics`` give
 output). Live matches do not use this: there a frame's detections are needed
-100 ms of simulation after it was taken, a few milliseconds of wall time later,
-so nothing can be worked ahead.
+100 ms of simulation after it was taken, so a live match has one child draw and
+read each frame within that time instead (``match/camera_ahead.py``).
 
 The workers are ``python`` children running ``serve`` on pipes, not a
 ``multiprocessing`` pool: a spawned pool re-imports the caller's main module,

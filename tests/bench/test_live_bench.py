@@ -21,6 +21,12 @@ def test_the_in_process_match_is_timed_with_the_camera_child_and_in_line_and_log
     assert out["generate_resident_s"] > 0.0
 
 
+def test_the_camera_floor_is_the_cpu_of_a_frame_drawn_and_read_times_a_match_of_frames() -> None:
+    floor = live.camera_floor(frames=4)
+    assert floor["frames_per_match"] == 500 and 0.0 < floor["frame_ms"] < 1000.0
+    assert floor["per_match_s"] == pytest.approx(floor["frame_ms"] * 0.5, abs=0.01)
+
+
 def test_the_bench_reports_each_figure_beside_its_goal(tmp_path, monkeypatch) -> None:
     """run()'s figures and goals, with the measurements themselves stubbed (each is a 100 s match)."""
     def fake_fresh(tmp: Path, runs: int) -> dict:
@@ -31,10 +37,11 @@ def test_the_bench_reports_each_figure_beside_its_goal(tmp_path, monkeypatch) ->
         for name in ("child", "in_line"):
             (tmp / f"{name}.mcap").write_bytes(b"log" if name == "child" else b"other")
         return {"camera_child": {"real_time_factor": 20.0, "log": tmp / "child.mcap"},
-                "in_line": {"real_time_factor": 12.0, "log": tmp / "in_line.mcap"}}
+                "in_line": {"real_time_factor": 12.0, "cpu_s_median": 16.0, "log": tmp / "in_line.mcap"}}
 
     monkeypatch.setattr(live, "fresh_match", fake_fresh)
     monkeypatch.setattr(live, "in_process_match", fake_inside)
+    monkeypatch.setattr(live, "camera_floor", lambda frames: {"frame_ms": 14.0, "per_match_s": 7.0})
     monkeypatch.setattr("llm_mars.bench.llm.fresh_generate",
                         lambda gen, runs: {"fresh_command_median_s": 1.7, "fresh_command_runs": runs})
     result = live.run(quick=True)
@@ -42,5 +49,7 @@ def test_the_bench_reports_each_figure_beside_its_goal(tmp_path, monkeypatch) ->
     assert result["in_process"]["camera_child"] == {"real_time_factor": 20.0}
     assert result["same_log_fresh_child_in_line"] is False  # one log differs: said so
     assert result["generate_fresh"]["fresh_command_runs"] == 3
+    # Half of the in-line CPU (8 s) is more than the camera's 7 s: the floor is 8 s, 12.5x.
+    assert (result["floor"]["wall_s"], result["floor"]["real_time_factor"]) == (8.0, 12.5)
     assert result["goal"] == {"real_time_factor": 20.0, "generate_s": 1.5}
     assert result["meets_goal"] == {"match": True, "generate": False}

@@ -123,10 +123,10 @@ def test_a_child_started_early_is_taken_by_the_next_match_that_uses_its_config(m
         taken.close()
 
 
-def test_a_short_match_or_one_core_makes_its_frames_in_line(monkeypatch):
+def test_a_short_match_or_two_cores_make_the_frames_in_line(monkeypatch):
     assert not camera_ahead.worth_it(5.0, True)
     assert not camera_ahead.worth_it(100.0, False)
-    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0})
-    assert not camera_ahead.worth_it(100.0, True)
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1})
+    assert not camera_ahead.worth_it(100.0, True)  # two cores: the child and the match compete (bench live)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2})
     assert camera_ahead.worth_it(100.0, True)
