@@ -235,13 +235,13 @@ class OccupancyGrid:
         ends = np.ascontiguousarray(ends, dtype=float).reshape(-1, 2)
         if len(starts) == 0:
             return np.zeros(0, dtype=bool)
-        t = self._sample_fractions(starts, ends)
-        return kernels.segments_free(starts, ends, t, self._flat_clearance, self.nx, self.ny,
+        return kernels.segments_free(starts, ends, self._flat_clearance, self.nx, self.ny,
                                      self.config.resolution_m, self.config.static_inflation_m, self.robots,
                                      escape, static)
 
     def _sample_fractions(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """Sample fractions along the segments (n,): <= 1 cell spacing on the longest."""
+        """Sample fractions along the segments (n,): <= 1 cell spacing on the longest (the numpy reference's;
+        the kernel's are ``kernels.sample_fractions``)."""
         d = ends - starts
         longest = math.sqrt(float(np.max(np.einsum("ki,ki->k", d, d))))
         n = max(2, int(math.ceil(longest / self.config.resolution_m)) + 1)

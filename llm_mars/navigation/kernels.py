@@ -6,8 +6,8 @@ few segments of up to a few hundred samples, where numpy's per-call cost was mos
 every sample was checked even after the first one that blocks. This kernel answers the same
 question segment by segment and stops at the first blocking sample. It computes exactly what the
 numpy expression (``OccupancyGrid._segments_free_numpy``, kept as the reference) computes: the same
-sample points (start + t * (end - start), the same float64 operations in the same order, no
-fastmath), the same cell lookup (truncation, then clamping to the table), the same comparisons; a
+sample count and fractions (numpy's linspace), the same sample points (start + t * (end - start)),
+the same float64 operations in the same order (no fastmath), the same cell lookup (truncation, then clamping to the table), the same comparisons; a
 test holds the two to the same answers. ``cache=True``: compiled once per install, loaded afterwards.
 """
 from __future__ import annotations
@@ -19,12 +19,32 @@ from numba import njit
 
 
 @njit(cache=True)
-def segments_free(starts: np.ndarray, ends: np.ndarray, t: np.ndarray, flat_clearance: np.ndarray, nx: int,
-                  ny: int, resolution_m: float, inflation_m: float, robots: np.ndarray, escape: bool,
+def sample_fractions(starts: np.ndarray, ends: np.ndarray, resolution_m: float) -> np.ndarray:
+    """(n,): ``np.linspace(0, 1, n)`` for n samples at <= 1 cell spacing on the longest move (at least 2):
+    i * (1 / (n - 1)), and 1 exactly at the end, as numpy computes it."""
+    longest2 = 0.0
+    for k in range(starts.shape[0]):
+        dx, dy = ends[k, 0] - starts[k, 0], ends[k, 1] - starts[k, 1]
+        d2 = dx * dx + dy * dy
+        if d2 > longest2:
+            longest2 = d2
+    n = max(2, int(math.ceil(math.sqrt(longest2) / resolution_m)) + 1)
+    step = 1.0 / (n - 1)
+    t = np.empty(n)
+    for i in range(n - 1):
+        t[i] = i * step
+    t[n - 1] = 1.0
+    return t
+
+
+@njit(cache=True)
+def segments_free(starts: np.ndarray, ends: np.ndarray, flat_clearance: np.ndarray, nx: int, ny: int,
+                  resolution_m: float, inflation_m: float, robots: np.ndarray, escape: bool,
                   static: bool) -> np.ndarray:
-    """bool (K,): whether each move ``starts[k] -> ends[k]`` ((K, 2) each) is free at the sample fractions
-    ``t`` (n,), against the static clearance (flat (nx * ny,), metres) and the robots ((R, 3): x, y and
-    inflated radius), as ``OccupancyGrid.segments_free`` defines it."""
+    """bool (K,): whether each move ``starts[k] -> ends[k]`` ((K, 2) each) is free at its samples
+    (``sample_fractions``), against the static clearance (flat (nx * ny,), metres) and the robots ((R, 3):
+    x, y and inflated radius), as ``OccupancyGrid.segments_free`` defines it."""
+    t = sample_fractions(starts, ends, resolution_m)
     k_count, n, r_count = starts.shape[0], t.shape[0], robots.shape[0]
     out = np.ones(k_count, np.bool_)
     for k in range(k_count):

@@ -60,13 +60,14 @@ class _Tree:
         self.xy = np.zeros((capacity, 2))
         self.cost = np.zeros(capacity)
         self.parent = np.full(capacity, -1, dtype=np.int64)
-        self.children: list[list[int]] = [[] for _ in range(capacity)]
+        self.children: list[list[int]] = [[]]  # per node, grown as nodes are added (most plans use few)
         self.xy[0] = root
         self.n = 1
 
     def add(self, p: np.ndarray, parent: int, cost: float) -> int:
         k = self.n
         self.xy[k], self.parent[k], self.cost[k] = p, parent, cost
+        self.children.append([])
         self.children[parent].append(k)
         self.n += 1
         return k

@@ -120,3 +120,21 @@ def test_the_compiled_segment_check_answers_as_the_numpy_reference():
                 checked += k
                 blocked += int((~want).sum())
     assert 0.2 * checked < blocked < 0.9 * checked  # both answers are well represented
+
+
+def test_the_compiled_sample_fractions_are_numpys_linspace_over_the_longest_move():
+    from llm_mars.navigation import kernels
+
+    grid = OccupancyGrid(load_field())
+    rng = np.random.default_rng(9)
+    for k in (1, 2, 5):
+        for _ in range(200):
+            starts = rng.uniform(0.0, 3.0, (k, 2))
+            ends = starts + rng.normal(0.0, 0.4, (k, 2)) * rng.choice([0.0, 1.0], (k, 2))  # axis-aligned too
+            got = kernels.sample_fractions(starts, ends, grid.config.resolution_m)
+            want = grid._sample_fractions(starts, ends)
+            assert got.tobytes() == want.tobytes()
+    # Moves of whole numbers of cells, where a last bit would change the count.
+    for cells in (1, 7, 50, 123):
+        a, b = np.array([[0.5, 0.5]]), np.array([[0.5 + cells * 0.01, 0.5]])
+        assert kernels.sample_fractions(a, b, 0.01).tobytes() == grid._sample_fractions(a, b).tobytes()
