@@ -8,8 +8,8 @@ JPEG and runs perception's own ``step`` on it while the match plays the next 100
 answer when the stream reaches the detections' time (``LiveConsumers.write_camera_shot`` holds the
 log's writes behind the frame meanwhile, so the log gets the same events in the same order).
 
-Drawing and reading a frame is some 15 ms of the match's own core otherwise; the child draws on
-another. Where it does not pay (``worth_it``: two cores), frames are made in line, as before.
+Drawing and reading the frames is the largest share of a match's CPU; the child does it on another
+core. Where it does not pay (``worth_it``: two cores), frames are made in line, as before.
 A frame the child cannot take at once (it is still importing, or busy with the last frame) is made in
 this process when it is due, by the same functions: who made a frame never changes what it holds,
 so the log is the same whichever process made each frame.
@@ -41,7 +41,7 @@ from ..sim.sensors import CameraShot, camera_image
 _LENGTH = struct.Struct("<I")
 _PIPE_BYTES = 1 << 20  # a frame's answer is ~100 KB: the child writes it whole, without waiting for a read
 
-# A match shorter than this ends about when the child has imported (~0.5 s): the frames are made in line.
+# A match shorter than this ends about when the child has imported: the frames are made in line.
 MIN_MATCH_S = 20.0
 MIN_CORES = 3  # see worth_it
 MATCH_S_DEFAULT = 100.0  # the rules' match, what `llm-mars match` plays

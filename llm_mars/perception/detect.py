@@ -54,8 +54,8 @@ from ..sim.camera import (ARUCO_DICT_ID, CAMERA, LAYER_RADIUS_M, LAYER_THICKNESS
 from . import kernels
 
 COLOR_NAMES: tuple[str, ...] = ("brown", "yellow", "pink")
-# Bird's-eye centres whose layer hypotheses are kept: a match finds ~150 distinct ones (cakes stay put
-# between moves); past this many (a long run over many logs) the store starts again.
+# Bird's-eye centres whose layer hypotheses are kept: cakes stay put between moves, so a match finds far
+# fewer distinct ones than this; past this many (a long run over many logs) the store starts again.
 _LAYER_CACHE_SIZE = 2048
 
 
