@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value
+from .context_spelling import correct_in_context
 from .corrections import resolve_corrections
 from .edits import recorded
 from .places import resolve_places
@@ -199,6 +200,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     edits: list[Edit] = []
     out = _apply_aliases(text, lex, team, edits)
     out = _correct_spelling(out, lex, edits)
+    out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
     out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
     out = _rewrite(resolve_corrections, out, "correction", edits)
     out = _rewrite(_numbers_to_digits, out, "number", edits)
