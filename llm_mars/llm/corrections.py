@@ -49,7 +49,8 @@ _ROBOT = r"(?:black\s+samurai|orange\s+shogun|samurai|shogun|bs|os)"
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(
-    rf"^(?:let\s+|have\s+)?(?P<a>{_ROBOT})\s+(?:does|do|will do|should do|can do|takes?|gets?|handles?)\s+"
+    rf"^(?:let\s+|have\s+)?(?P<a>{_ROBOT})\s*,?\s+(?:u\s+|you\s+)?(?:does|do|will do|should do|can do|takes?|gets?|"
+    rf"handles?)\s+"
     rf"(?:that|it|this)(?:\s+(?:one|job|task|instead))*\b|"
     rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{_ROBOT})\b(?:\s+instead\b)?|"
     rf"^(?P<c>{_ROBOT})\s*,?\s*not\s+{_ROBOT}\b|"

@@ -165,6 +165,7 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
           r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand")
 _ROBOT_SAID = r"(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|bs|os|the black robot|the orange robot)"
 _CLAUSE_CUT = re.compile(
+    rf"\s*(?:->|→|=>)\s*|"  # "os -> 10 cherries north rack -> basket": an arrow is a "then"
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
@@ -234,7 +235,8 @@ def split_clauses(part: str) -> list[str]:
         clause, vocative = vocative + clause, ""
         words = tokenize_words(clause)
         refers_back = bool(_BACK_REFERENCE.search(clause)) and not re.search(r"\bcherr", clause, re.I)
-        if merged and (refers_back or not any(w in DOMAIN_WORDS for w in words) or len(words) < 2):
+        arrow = cue in ("->", "→", "=>")  # "... -> home": one word is a whole step
+        if merged and (refers_back or not any(w in DOMAIN_WORDS for w in words) or (len(words) < 2 and not arrow)):
             last_cue, last = merged[-1]
             merged[-1] = (last_cue, f"{last} {cue + ' ' if cue else ''}and {clause}" if not cue else
                           f"{last}, {cue} {clause}")

@@ -40,7 +40,7 @@ _PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+
 _LEAD = re.compile(r"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please)[, ]+)*"
                    r"(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)?\s*[,:]?\s*"
                    r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
-                   r"should|must)[, ]+)*", re.I)
+                   r"is going to|is gonna|gonna|should|must)[, ]+)*", re.I)
 
 
 def _legendary_order(span: str, colors: list[str]) -> bool:
@@ -164,7 +164,7 @@ _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|"
                            r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes|"
                            r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?)"
-                           r"(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
+                           r"\b(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
                          re.I)
 
@@ -246,6 +246,8 @@ _ON_A_CAKE = re.compile(r"\bcherr\w*|\b(?:put|place|drop|stick|add|set)\w*\s+(?:
                         r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
 _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
+_MOTION = re.compile(r"\b(?:go|goes|drive\w*|head\w*|move\w*|visit\w*|park\w*|travel\w*|navigat\w*|come|stand\w*|"
+                     r"stop\w*|reach\w*|roll\w*|wait\w*|stay\w*|be at|get to)\b", re.I)
 _ROBOT_NAMES = (("black_samurai", r"(?:black\s+)?samurai|bs"), ("orange_shogun", r"(?:orange\s+)?shogun|os"))
 _TOO = re.compile(r"(?:and\s+|n\s+)?(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*,?\s*"
                   r"(?:too|as well|also|the same|same)\s*[.!]*", re.I)
@@ -320,6 +322,12 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             items = [it for it in items if it not in cherries] + [
                 (who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
             free = False
+        if re.search(r"\bcakes?\b", text, re.I) and not re.search(r"\bcherr|\bsteal|\btheir\b|\bopponent|\benemy", text, re.I) \
+                and not _MOTION.search(text):
+            # "bs -> cake plate 3": a cake to build there, read as a drive to the plate
+            items = [(who, Task(it.robot, "build_cake", {"plate": str(it.params["place"]), "recipe": "any"}))
+                     if isinstance(it, Task) and it.type == "go_to" and str(it.params.get("place", "")).startswith("plate_")
+                     else (who, it) for who, it in items]
         on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
         cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
         for who, item in items:
@@ -342,7 +350,8 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             if isinstance(item, Task) and item.type == "collect_cherries" and "support" not in item.params and \
                     there and not _SAYS_A_SUPPORT.search(text):
                 item = replace(item, params={**item.params, "support": there})
-            if cherry and who == "both" and len(set(last_own.get(r, last_any) for r in OUR_ROBOTS)) > 1:
+            each_own = who == "both" or (who == "any" and own)  # "each will put a cherry on its own cake"
+            if cherry and each_own and len(set(last_own.get(r, last_any) for r in OUR_ROBOTS)) > 1:
                 kept.extend((r, replace(item, robot=r, params={**item.params, "plate": last_own.get(r, last_any)}))
                             for r in OUR_ROBOTS)
             elif cherry and last_any is not None:

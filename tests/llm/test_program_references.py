@@ -109,3 +109,9 @@ def test_a_cherry_on_each_or_both_goes_on_every_cake_placed() -> None:
     assert _resolved(("Build a cake on plate 3", "any build_cake plate 3 any"),
                      ("Then put a cherry on each", "any cherry_on_cake plate 1")) == \
         "any build_cake plate 3 any ; any cherry_on_cake plate 3"
+
+
+def test_a_cake_said_on_a_plate_without_a_verb_is_built_there() -> None:
+    assert _resolved(("bs, cake plate 3", "black_samurai go_to plate 3")) == "black_samurai build_cake plate 3 any"
+    # a drive said is a drive
+    assert _resolved(("bs, go to the cake on plate 3", "black_samurai go_to plate 3")) == "black_samurai go_to plate 3"
