@@ -205,9 +205,10 @@ class Stats:
     by_source: dict[str, int] = field(default_factory=dict)
 
 
-def written_samples(items: Iterable[Mapping[str, object]], read: Reader, stats: Stats | None = None
-                    ) -> list[dict[str, object]]:
-    """Clause-level samples ({"command", "team", "program", "source"}) from benchmark items."""
+def written_samples(items: Iterable[Mapping[str, object]], read: Reader, stats: Stats | None = None,
+                    asides: bool = True) -> list[dict[str, object]]:
+    """Clause-level samples ({"command", "team", "program", "source"}) from benchmark items; ``asides``:
+    with the clauses that give no order, as the program ``none``."""
     stats = stats if stats is not None else Stats()
     out: list[dict[str, object]] = []
     for item in items:
@@ -238,8 +239,8 @@ def written_samples(items: Iterable[Mapping[str, object]], read: Reader, stats: 
                 # A clause given none of the command's tasks whose guess is of types the command never asks
                 # for is an aside ("Samurai, radio check.", "thats all from me"): its program is ``none``.
                 # One with a plain cue is left out: decoding never writes ``none`` there (coverage.py).
-                if guess and not {g.type for g in guess} & said and not any(missing(command_cues(part), [])) \
-                        and not _TASK_WORDS.search(part):
+                if asides and guess and not {g.type for g in guess} & said and \
+                        not any(missing(command_cues(part), [])) and not _TASK_WORDS.search(part):
                     stats.none_samples += 1
                     out.append({"command": part, "team": team, "program": NONE,
                                 "source": str(item.get("id", "")).split("_")[0]})

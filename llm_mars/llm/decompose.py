@@ -166,6 +166,7 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
 _ROBOT_SAID = r"(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|bs|os|the black robot|the orange robot)"
 _CLAUSE_CUT = re.compile(
     rf"\s*(?:->|→|=>)\s*|"  # "os -> 10 cherries north rack -> basket": an arrow is a "then"
+    rf"\s+-\s+(?={_ROBOT_SAID}\b)|"  # "- bs: ... - os: ...": a list of orders by robot
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"

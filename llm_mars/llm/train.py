@@ -73,6 +73,8 @@ class AdapterTrainConfig:
     # (dataset/written_samples.py) and added to the generated ones, each ``written_repeat`` times.
     written: tuple[str, ...] = ()
     written_repeat: int = 3
+    # with the written clauses that give no order, learnt as the program ``none`` (an aside)
+    written_asides: bool = True
 
 
 @dataclass(frozen=True)
@@ -348,7 +350,8 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
         samples = (read_jsonl(cfg.data_path) if cfg.data_path else
                    generate_samples(DatasetConfig(n_samples=cfg.n_samples, seed=cfg.data_seed, split="train")))
         if cfg.written:
-            clause_samples, written_stats = written_bt_samples(cfg.written, cfg.base_dir, cfg.init_adapter)
+            clause_samples, written_stats = written_bt_samples(cfg.written, cfg.base_dir, cfg.init_adapter,
+                                                               asides=cfg.written_asides)
             samples = list(samples) + clause_samples * cfg.written_repeat
         examples = bt_examples(tok, samples)
     elif cfg.kind == "qa":
@@ -399,8 +402,8 @@ def train_adapter(cfg: AdapterTrainConfig) -> dict[str, object]:
     return info
 
 
-def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None) -> tuple[list[dict[str, object]],
-                                                                                       dict[str, object]]:
+def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None, asides: bool = True
+                       ) -> tuple[list[dict[str, object]], dict[str, object]]:
     """Clause samples of the benchmark-format files ``paths``, aligned with the guesses of the bt adapter
     being continued (``adapter`` on ``base_dir``; the shipped model when None), and the alignment's counts."""
     from dataclasses import asdict as as_dict
@@ -415,7 +418,8 @@ def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None)
     reader = TreeGenerator(base_dir, adapter) if adapter is not None else load_default_model()
     reader._use("bt")
     stats = Stats()
-    samples = written_samples(items, lambda clause, team: reader._read_program(clause, team).program, stats)
+    samples = written_samples(items, lambda clause, team: reader._read_program(clause, team).program, stats,
+                              asides=asides)
     return samples, {"files": [Path(p).name for p in paths], **as_dict(stats)}
 
 

@@ -69,6 +69,10 @@ def test_written_samples_correct_the_guess_mark_asides_and_refuse_a_crossed_robo
     assert built and all("wait" not in p for p in built)  # the guess's extra wait is not learnt
     assert all("funny_action" not in p for p in programs.values())
     assert stats.unaligned_clauses == 1 and stats.none_samples == 1 and stats.corrected >= 1
+    # without asides, the clause that gives no order teaches nothing
+    quiet = written_samples(items, read, Stats(), asides=False)
+    assert "none" not in {s["program"] for s in quiet}
+    assert [s for s in quiet if s["program"] != "none"] == [s for s in samples if s["program"] != "none"]
 
 
 def test_a_task_said_to_both_robots_is_not_learnt_as_one_robots() -> None:
