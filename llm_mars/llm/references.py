@@ -204,6 +204,11 @@ _COLOR_NUMBER = re.compile(r"(?<!\bstack )(?<!\bplate )\b(brown|yellow|pink)\s+(
                            r"sec|s\b|points?|pts|cakes?))", re.I)
 
 
+# "steal from their 2 to our 1": a plate by its number alone.
+_PLATE_BY_NUMBER = re.compile(r"\b(their|our|r)\s+([1-5])\b(?!\s*(?:-|cherr|chr|layers?|points?|pts|sec|s\b|robots?|of\b|cakes?|"
+                              r"stacks?|plates?|x\b|times))", re.I)
+
+
 def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     def build(m: re.Match[str]) -> str:
         return f"{m.group(2)} a cake on plate {m.group(1)}"
@@ -220,6 +225,7 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
         return f"{'' if said_the else 'the '}{m.group(1).lower()} stack {m.group(2)}"
 
     text = _COLOR_NUMBER.sub(recorded(numbered, changes), text)
+    text = _PLATE_BY_NUMBER.sub(recorded(lambda m: f"{m.group(1)} plate {m.group(2)}", changes), text)
     return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
 
@@ -242,7 +248,8 @@ def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
 _SAYS_A_PLATE = re.compile(r"\bplates?\s+\d|\bhome\s+plate\b|\b\d(?:st|nd|rd|th)?\s+plate\b", re.I)
 # "put one on the cake on plate 2", "a cherry on the cake already on plate 1": a cherry on a cake that stands
 # there, which the model, seeing a cake and a plate, may read as a cake to build.
-_ON_A_CAKE = re.compile(r"\bcherr\w*|\b(?:put|place|drop|stick|add|set)\w*\s+(?:it|one|them|the last one)\s+"
+_ON_A_CAKE = re.compile(r"\bcherr\w*|\bcakes?\s+(?:that\s+is\s+|that'?s\s+|which\s+is\s+)?already\b|"
+                        r"\b(?:1|one|it|them)\s+(?:on|onto)\s+(?:the|that|this)\s+cake\b|\b(?:put|place|drop|stick|add|set)\w*\s+(?:it|one|them|the last one)\s+"
                         r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
 _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)

@@ -185,3 +185,10 @@ def test_stacks_said_by_colour_and_number_or_by_a_corner() -> None:
 def test_a_recipe_after_a_colon_makes_the_cake_before_it_legendary() -> None:
     assert normalize_command("build a cake on plate 1: brown at the bottom, yellow in the middle, pink on top.").text \
         == "build a legendary cake on plate 1."
+
+
+def test_a_plate_said_by_its_number_alone_after_their_or_our() -> None:
+    assert normalize_command("bs go steal from their 2 to our 1").text == "bs go steal from their plate 2 to our plate 1"
+    # counts stay counts
+    assert normalize_command("our 2 robots go home, their 2 cakes are safe").text == \
+        "our 2 robots go home, their 2 cakes are safe"
