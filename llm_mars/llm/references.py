@@ -261,8 +261,8 @@ _TOO = re.compile(r"(?:and\s+|n\s+)?(?P<robot>(?:black\s+)?samurai|(?:orange\s+)
 # "Samurai builds a legendary cake on plate 2 and Shogun builds one on plate 4": that recipe again.
 _ONE_LIKE_IT = re.compile(r"\b(?:one|another|same)\b", re.I)
 _RECIPE_SAID = re.compile(r"\b(?:legendary|layers?|any|anything|whatever|colou?rs?|brown|yellow|pink|recipe)\b", re.I)
-_ON_EACH = re.compile(r"\bon\s+(?:each|both|all|every)(?:\s+(?:of\s+)?(?:them|those|these|the|our)?\s*(?:cakes?|ones?|plates?)?)?\b",
-                      re.I)
+_ON_EACH = re.compile(r"\bon\s+(?:each|both|all|every)(?:\s+(?:of\s+)?(?:them|those|these|the|our|his|her|"
+                      r"(?:black\s+)?samurai'?s?|(?:orange\s+)?shogun'?s?)?\s*(?:cakes?|ones?|plates?)?)?\b", re.I)
 _JUST_A_CHERRY = re.compile(r"\bcherr(?:y|ies)\b", re.I)
 _GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|take|takes|pick\w*|fetch\w*|gather\w*|"
                            r"supports?|support_\w+|racks?|dispensers?|holders?|fill\w*|load\w*|from|frm|some|all|"
