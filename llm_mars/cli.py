@@ -555,7 +555,7 @@ def _eval_qa(args: argparse.Namespace) -> int:
 
 # -- train ----------------------------------------------------------------------------------------
 def cmd_train(args: argparse.Namespace) -> int:
-    from .llm import train
+    from . import training as train
 
     out = args.out or {"dataset": "out/dataset", "base": "out/model/base", "bt": "out/model/bt",
                        "qa": "out/model/qa"}[args.stage]

@@ -15,7 +15,7 @@ from pathlib import Path  # noqa: E402
 import pytest  # noqa: E402
 
 from llm_mars.llm.model import ModelConfig  # noqa: E402
-from llm_mars.llm.train import BaseTrainConfig, train_bt, train_base, train_qa  # noqa: E402
+from llm_mars.training import BaseTrainConfig, train_bt, train_base, train_qa  # noqa: E402
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

@@ -1,4 +1,5 @@
-"""The language model: command -> compact task program -> BT.CPP trees; QA answers.
+"""The language model: command -> compact task program -> BT.CPP trees; QA answers (its training:
+llm_mars/training.py, above this package and the training data).
 
 Public API (imported lazily: torch loads only when a model is used):
     default_model_dir(), default_model_available()  the shipped weights' folder, and whether it holds any
@@ -7,7 +8,6 @@ Public API (imported lazily: torch loads only when a model is used):
         .generate(command, team="blue") -> Generation   raises CommandRefused
         .answer(context, question) -> str
         .set_adapter(name) -> seconds
-    train.build_dataset / train_base / train_bt / train_qa    fixed-budget training
 """
 from __future__ import annotations
 

@@ -274,12 +274,3 @@ def _session_meta(path: Path) -> tuple[dict[str, str], Any]:
     opts.intra_op_num_threads = 1
     sess = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
     return dict(json.loads(sess.get_modelmeta().custom_metadata_map.get("llm_mars", "{}"))), sess
-
-
-if __name__ == "__main__":
-    import sys
-
-    from . import default_model_dir
-    from .train import write_bt_onnx
-
-    print(write_bt_onnx(sys.argv[1] if len(sys.argv) > 1 else default_model_dir()))

@@ -56,7 +56,7 @@ def tree_generator(tmp_path_factory: pytest.TempPathFactory):
         print(f"hardening: using the shipped model in {default_model_dir()}")
         return load_default_model()
     from llm_mars.llm.model import ModelConfig
-    from llm_mars.llm.train import BaseTrainConfig, train_base, train_bt
+    from llm_mars.training import BaseTrainConfig, train_base, train_bt
 
     reason = (f"no shipped weights in {default_model_dir()}: the hostile-command tests use a tiny model "
               "trained in-test (refusals and validation are checked as with the shipped one)")

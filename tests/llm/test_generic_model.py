@@ -12,7 +12,7 @@ from llm_mars.bt.library import robot_library
 from llm_mars.bt.validate import load_document
 from llm_mars.dataset.bt_samples import DatasetConfig, generate_samples
 from llm_mars.llm.generate import TreeGenerator
-from llm_mars.llm.train import train_bt
+from llm_mars.training import train_bt
 
 
 @pytest.fixture(scope="module")

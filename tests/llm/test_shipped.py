@@ -10,7 +10,7 @@ from llm_mars.bt.validate import load_document
 from llm_mars.llm.generate import default_model_dir, load_default_model
 
 pytestmark = pytest.mark.skipif(not (default_model_dir() / "base" / "config.json").exists(),
-                                reason="no shipped weights in llm_mars/data/model (run llm_mars.llm.train)")
+                                reason="no shipped weights in llm_mars/data/model (run llm_mars.training)")
 
 
 def test_shipped_weights_fit_the_size_budget() -> None:

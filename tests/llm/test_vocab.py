@@ -6,7 +6,7 @@ import json
 import torch
 
 from llm_mars.llm.generate import TreeGenerator
-from llm_mars.llm.train import AdapterTrainConfig, load_base, train_adapter
+from llm_mars.training import AdapterTrainConfig, load_base, train_adapter
 from llm_mars.llm.vocab import extend_vocabulary, new_rows, unknown_words, vocabulary
 
 

@@ -8,7 +8,7 @@ import pytest
 from safetensors.torch import load_file
 
 from llm_mars.llm.model import folder_hash
-from llm_mars.llm.train import ContinueTrainConfig, _lr_at, continue_base, continue_bt
+from llm_mars.training import ContinueTrainConfig, _lr_at, continue_base, continue_bt
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +66,7 @@ def test_averaged_adapter_is_the_mean_of_its_parents_and_refuses_a_mismatch(tiny
     import torch
     from safetensors.torch import save_file
 
-    from llm_mars.llm.train import average_adapters
+    from llm_mars.training import average_adapters
 
     qa = tiny_model["qa"]
     tripled = tmp_path / "qa3"

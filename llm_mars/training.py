@@ -19,12 +19,12 @@ import torch
 from tqdm import tqdm
 from transformers import PreTrainedModel, PreTrainedTokenizerFast
 
-from ..dataset.bt_samples import DatasetConfig, generate_samples, read_jsonl, write_jsonl
-from ..dataset.qa_samples import QAConfig, generate_qa_samples
-from .model import (IGNORE_INDEX, ModelConfig, bt_prompt_ids, build_model, folder_hash, qa_prompt_ids,
+from .dataset.bt_samples import DatasetConfig, generate_samples, read_jsonl, write_jsonl
+from .dataset.qa_samples import QAConfig, generate_qa_samples
+from .llm.model import (IGNORE_INDEX, ModelConfig, bt_prompt_ids, build_model, folder_hash, qa_prompt_ids,
                     target_ids)
-from .tokenizer import build_tokenizer, save_tokenizer
-from .vocab import new_rows
+from .llm.tokenizer import build_tokenizer, save_tokenizer
+from .llm.vocab import new_rows
 
 LORA_TARGETS: tuple[str, ...] = ("q_proj", "k_proj", "v_proj", "o_proj", "gate_proj", "up_proj", "down_proj")
 
@@ -408,9 +408,9 @@ def written_bt_samples(paths: Sequence[str], base_dir: str, adapter: str | None,
     being continued (``adapter`` on ``base_dir``; the shipped model when None), and the alignment's counts."""
     from dataclasses import asdict as as_dict
 
-    from ..dataset.written_samples import Stats, written_samples
-    from ..eval.bench_format import parse_bench
-    from .generate import TreeGenerator, load_default_model
+    from .dataset.written_samples import Stats, written_samples
+    from .eval.bench_format import parse_bench
+    from .llm.generate import TreeGenerator, load_default_model
 
     # Read through the benchmark format: a malformed file is refused here, with its line and field.
     items = [item.model_dump(mode="json", exclude_none=True) for path in paths
@@ -526,7 +526,7 @@ def install_weights(run_dir: str | Path, target: str | Path | None = None) -> di
     """Copy a run's base/, bt/, qa/ into the package's shipped model folder; returns their hashes."""
     import shutil
 
-    from .generate import default_model_dir
+    from .llm.generate import default_model_dir
 
     dest = Path(target) if target is not None else default_model_dir()
     hashes = {}
@@ -545,8 +545,8 @@ def install_weights(run_dir: str | Path, target: str | Path | None = None) -> di
 
 def write_qa_onnx(model_root: str | Path) -> Path:
     """Export the qa adapter of a model folder (base/, bt/, qa/) to model_root/qa.onnx (see onnx_qa.py)."""
-    from .generate import TreeGenerator
-    from .onnx_qa import ONNX_NAME, export_qa_onnx
+    from .llm.generate import TreeGenerator
+    from .llm.onnx_qa import ONNX_NAME, export_qa_onnx
 
     root = Path(model_root)
     return export_qa_onnx(TreeGenerator(root / "base", root / "bt", root / "qa"), root / ONNX_NAME)
@@ -555,8 +555,8 @@ def write_qa_onnx(model_root: str | Path) -> Path:
 def write_bt_onnx(model_root: str | Path) -> Path:
     """Export the bt adapter of a model folder (base/, bt/) to model_root/bt.onnx (see onnx_bt.py): what
     ``load_default_model`` runs without torch while its hashes match the folders."""
-    from .generate import TreeGenerator
-    from .onnx_bt import BT_ONNX_NAME, export_bt_onnx
+    from .llm.generate import TreeGenerator
+    from .llm.onnx_bt import BT_ONNX_NAME, export_bt_onnx
 
     root = Path(model_root)
     return export_bt_onnx(TreeGenerator(root / "base", root / "bt"), root / BT_ONNX_NAME)
@@ -574,4 +574,10 @@ def main_default(out_root: str = "out/lm_run", base_minutes: float = 30.0, bt_mi
 if __name__ == "__main__":
     import sys
 
-    main_default(*(sys.argv[1:2] or []), *(float(a) for a in sys.argv[2:5]))
+    if sys.argv[1:2] == ["onnx"]:  # python -m llm_mars.training onnx [MODEL_DIR]: both exports again
+        from .llm import default_model_dir
+
+        folder = sys.argv[2] if len(sys.argv) > 2 else default_model_dir()
+        print(write_bt_onnx(folder), write_qa_onnx(folder))
+    else:
+        main_default(*(sys.argv[1:2] or []), *(float(a) for a in sys.argv[2:5]))
