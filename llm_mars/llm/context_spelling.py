@@ -62,7 +62,7 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
     for i, m in enumerate(matches):
         w = low[i]
         best = None
-        if len(w) >= 3 and not w.isdigit():
+        if len(w) >= 4 and not w.isdigit():  # "one", "for", "the": too short to tell a slip by
             before = low[i - 1] if i > 0 else None
             after = low[i + 1] if i + 1 < len(low) else None
             if _seen(pairs, before, w, after) == 0:

@@ -22,3 +22,9 @@ def test_the_normaliser_records_the_change_as_spelling() -> None:
     n = normalize_command("back samurai, build a came on plate 2")
     assert n.text == "black samurai, build a cake on plate 2"
     assert ("spelling", "came", "cake") in [(e.kind, e.before, e.after) for e in n.edits]
+
+
+def test_short_words_are_never_read_as_another() -> None:
+    # "one after another" is no slip of "once", however often "once after" was written
+    said = "Black Samurai, one after another: waypoint 3, then home"
+    assert correct_in_context(said, default_lexicon().targets) == (said, [])
