@@ -36,7 +36,7 @@ from .program import (Program, ProgramError, drop_repeated_takes, format_program
                       tokenize_words)
 from .recipes import Recipe, apply_recipes, cut_recipes
 from .grounding import unsaid_dropped
-from .references import repeats_for_another_robot, resolve_program_references
+from .clause_context import repeats_for_another_robot, resolve_program_references
 
 if TYPE_CHECKING:  # torch loads only with a model on torch (see load_default_model)
     import torch

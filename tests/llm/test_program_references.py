@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from llm_mars.llm.program import format_program, parse_program, Program
-from llm_mars.llm.references import resolve_program_references
+from llm_mars.llm.clause_context import resolve_program_references
 
 
 def _resolved(*parts: tuple[str, str]) -> str:

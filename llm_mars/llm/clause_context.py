@@ -1,0 +1,162 @@
+"""What a clause read alone cannot know, taken from the clauses read before it.
+
+The model reads a command one clause at a time (decompose.py), so "then put a cherry on it", "os too" or
+"take six cherries there" reach it without what "it", "too" and "there" point at. This pass runs over
+the programs of a command's clauses, in order, and fills that in from what the clauses before placed,
+collected or drove to. Pure and deterministic.
+"""
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import replace
+
+from ..names import OUR_ROBOTS
+from .program import Item, Task, Wrapper
+
+# A clause read alone loses what "it" was: "build a cake on plate 3" and "then put a cherry on it" are two
+# clauses, and the second's plate is the model's guess. A cherry whose clause names no plate goes on the
+# cake placed last before it (built, or stolen to a plate of ours); "your own cake", and a cherry for
+# both robots ("each of you, a cherry on your cake"), on each robot's own last cake. Cherries collected
+# with no support said, right after driving to one ("go to the north rack and take six there"), come
+# from that support; "put them in the basket" after collecting five is five.
+_SAYS_A_PLATE = re.compile(r"\bplates?\s+\d|\bhome\s+plate\b|\b\d(?:st|nd|rd|th)?\s+plate\b", re.I)
+# "put one on the cake on plate 2", "a cherry on the cake already on plate 1": a cherry on a cake that stands
+# there, which the model, seeing a cake and a plate, may read as a cake to build.
+_ON_A_CAKE = re.compile(r"\bcherr\w*|\bcakes?\s+(?:that\s+is\s+|that'?s\s+|which\s+is\s+)?already\b|"
+                        r"\b(?:1|one|it|them)\s+(?:on|onto)\s+(?:the|that|this)\s+cake\b|\b(?:put|place|drop|stick|add|set)\w*\s+(?:it|one|them|the last one)\s+"
+                        r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
+_BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
+                          r"legendary|recipe|brown|yellow|pink)\b", re.I)
+_MOTION = re.compile(r"\b(?:go|goes|drive\w*|head\w*|move\w*|visit\w*|park\w*|travel\w*|navigat\w*|come|stand\w*|"
+                     r"stop\w*|reach\w*|roll\w*|wait\w*|stay\w*|be at|get to)\b", re.I)
+_ROBOT_NAMES = (("black_samurai", r"(?:black\s+)?samurai|bs"), ("orange_shogun", r"(?:orange\s+)?shogun|os"))
+_TOO = re.compile(r"(?:and\s+|n\s+)?(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*,?\s*"
+                  r"(?:too|as well|also|the same|same)\s*[.!]*", re.I)
+# "Samurai builds a legendary cake on plate 2 and Shogun builds one on plate 4": that recipe again.
+_ONE_LIKE_IT = re.compile(r"\b(?:one|another|same)\b", re.I)
+_RECIPE_SAID = re.compile(r"\b(?:legendary|layers?|any|anything|whatever|colou?rs?|brown|yellow|pink|recipe)\b", re.I)
+_ON_EACH = re.compile(r"\bon\s+(?:each|both|all|every)(?:\s+(?:of\s+)?(?:them|those|these|the|our|his|her|"
+                      r"(?:black\s+)?samurai'?s?|(?:orange\s+)?shogun'?s?)?\s*(?:cakes?|ones?|plates?)?)?\b", re.I)
+_JUST_A_CHERRY = re.compile(r"\bcherr(?:y|ies)\b", re.I)
+_GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|take|takes|pick\w*|fetch\w*|gather\w*|"
+                           r"supports?|support_\w+|racks?|dispensers?|holders?|fill\w*|load\w*|from|frm|some|all|"
+                           r"many|few|several|more|[a-z]+teen|twenty|thirty|forty)\b", re.I)
+_STAYS = ("wait", "estimate_score", "collect_cherries")  # tasks done where the robot stands
+_SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
+_OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
+
+
+def _cake_plate(task: Task) -> str | None:
+    if task.type == "build_cake":
+        plate = task.params.get("plate")
+    elif task.type == "steal_cake":
+        plate = task.params.get("to_plate")
+    else:
+        return None
+    return str(plate) if plate and plate != "any" else None
+
+
+def repeats_for_another_robot(text: str) -> bool:
+    """The clause only hands the orders just said to another robot ("os too", "and Shogun as well")."""
+    return _TOO.fullmatch(text.strip()) is not None
+
+
+def _for_robot(item: Item, robot: str) -> Item:
+    if isinstance(item, Wrapper):
+        return replace(item, tasks=tuple(replace(t, robot=robot) for t in item.tasks))
+    return replace(item, robot=robot)
+
+
+def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, Item]]]]) -> list[list[tuple[str, Item]]]:
+    """The items of each (clause, items) part, a cherry said without a plate put on the cake before it and
+    cherries said without a support taken where the robot went, a basket filled with what was collected.
+
+    Where nothing was said before, the model's reading stands (nothing better is known)."""
+    last_any: str | None = None
+    last_own: dict[str, str] = {}
+    last_support: dict[str, str | None] = {}  # robot -> the support its last go_to drove to
+    collected: dict[str, int | None] = {}  # robot -> the cherries it collected since it last filled the basket
+    out: list[list[tuple[str, Item]]] = []
+    last_cake: Task | None = None  # the last cake to build, whose recipe "one on plate 4" repeats
+    cakes: list[str] = []  # plates a cake was placed on, in the order said
+    for text, items in parts:
+        too = _TOO.fullmatch(text.strip())
+        if too and out and out[-1] and not any(who == "both" for who, _ in out[-1]):
+            # "bs home b4 90, os too": the orders just said, for the robot named now
+            robot = next(r for r, pattern in _ROBOT_NAMES if re.fullmatch(pattern, too.group("robot"), re.I))
+            items = [(robot, _for_robot(it, robot)) for _, it in out[-1]]
+        free = not _SAYS_A_PLATE.search(text)
+        own = bool(_OWN_CAKE.search(text))
+        kept: list[tuple[str, Item]] = []
+        if last_any is not None and len(text.split()) <= 8 and _JUST_A_CHERRY.search(text) and \
+                not _GATHER_WORDS.search(text) and "?" not in text and items and not any(
+                isinstance(it, Task) and it.type == "cherry_on_cake" for _, it in items):
+            # "then cherry", "+ cherry", "cherry too": a cherry on the cake, read as a trip to fetch cherries
+            who = items[0][0]
+            items = [(who, Task(who, "cherry_on_cake", {"plate": "plate_1"}))]
+        cherries = [(who, it) for who, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"]
+        if free and cherries and len(cakes) > 1 and _ON_EACH.search(text):
+            # "then cherries on both", "a cherry on each of those cakes": every cake placed so far ("both":
+            # the last two), by whoever the cherry was given to
+            who = cherries[0][0]
+            plates = cakes[-2:] if re.search(r"\bboth\b", _ON_EACH.search(text).group(0), re.I) else cakes
+            items = [it for it in items if it not in cherries] + [
+                (who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
+            free = False
+        if re.search(r"\bcakes?\b", text, re.I) and not re.search(r"\bcherr|\bsteal|\btheir\b|\bopponent|\benemy", text, re.I) \
+                and not _MOTION.search(text):
+            # "bs -> cake plate 3": a cake to build there, read as a drive to the plate
+            items = [(who, Task(it.robot, "build_cake", {"plate": str(it.params["place"]), "recipe": "any"}))
+                     if isinstance(it, Task) and it.type == "go_to" and str(it.params.get("place", "")).startswith("plate_")
+                     else (who, it) for who, it in items]
+        on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
+        cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
+        for who, item in items:
+            if on_a_cake and isinstance(item, Task) and item.type == "build_cake" and \
+                    item.params.get("plate") not in cherried:  # "a cake on plate 2 with a cherry": both
+                item = Task(item.robot, "cherry_on_cake", {"plate": item.params.get("plate", "plate_1")})
+            if isinstance(item, Task) and item.type == "build_cake" and last_cake is not None and \
+                    _ONE_LIKE_IT.search(text) and not _RECIPE_SAID.search(text) and \
+                    item.params.get("recipe") == "any" and "colors" not in item.params:
+                recipe = {k: v for k, v in last_cake.params.items() if k in ("recipe", "colors")}
+                item = replace(item, params={**item.params, **recipe})
+            if isinstance(item, Task) and item.type == "build_cake":
+                last_cake = item
+            tasks = item.tasks if isinstance(item, Wrapper) else (item,)
+            cherry = isinstance(item, Task) and item.type == "cherry_on_cake" and free
+            there = last_support.get(who) if who != "both" else None
+            if isinstance(item, Task) and item.type == "fill_basket" and "count" not in item.params and \
+                    not re.search(r"\d", text) and (held := collected.get(who)) is not None:
+                item = replace(item, params={**item.params, "count": held})
+            if isinstance(item, Task) and item.type == "collect_cherries" and "support" not in item.params and \
+                    there and not _SAYS_A_SUPPORT.search(text):
+                item = replace(item, params={**item.params, "support": there})
+            each_own = who == "both" or (who == "any" and own)  # "each will put a cherry on its own cake"
+            if cherry and each_own and len(set(last_own.get(r, last_any) for r in OUR_ROBOTS)) > 1:
+                kept.extend((r, replace(item, robot=r, params={**item.params, "plate": last_own.get(r, last_any)}))
+                            for r in OUR_ROBOTS)
+            elif cherry and last_any is not None:
+                plate = last_own.get(who, last_any) if who == "both" or own else last_any
+                kept.append((who, replace(item, params={**item.params, "plate": plate})))
+            else:
+                kept.append((who, item))
+            for task in tasks:
+                for r in (OUR_ROBOTS if who == "both" else (who,)):
+                    if task.type == "collect_cherries":
+                        count = task.params.get("count")
+                        collected[r] = int(count) if count is not None else None
+                    elif task.type == "fill_basket":
+                        collected[r] = None
+                if task.type not in _STAYS:  # the robot drove elsewhere (or to a support)
+                    place = str(task.params.get("place", "")) if task.type == "go_to" else ""
+                    for r in (OUR_ROBOTS if who == "both" else (who,)):
+                        last_support[r] = place if place.startswith("support_") else None
+                plate = _cake_plate(task)
+                if plate is not None:
+                    last_any = plate
+                    cakes = [p for p in cakes if p != plate] + [plate]
+                    for r in (OUR_ROBOTS if who == "both" else (who,)):
+                        last_own[r] = plate
+        out.append(kept)
+    return out
