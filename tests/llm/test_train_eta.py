@@ -2,7 +2,7 @@
 time the step budget (thousands of steps) would take."""
 from __future__ import annotations
 
-from llm_mars.llm import train
+from llm_mars import training as train
 
 
 def test_steps_in_budget_follow_the_pace() -> None:
