@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 from ..names import OUR_ROBOTS
+from .decompose import robots_named
 from .program import Item, Task, Wrapper
 
 # A clause read alone loses what "it" was: "build a cake on plate 3" and "then put a cherry on it" are two
@@ -30,7 +31,6 @@ _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bak
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
 _MOTION = re.compile(r"\b(?:go|goes|drive\w*|head\w*|move\w*|visit\w*|park\w*|travel\w*|navigat\w*|come|stand\w*|"
                      r"stop\w*|reach\w*|roll\w*|wait\w*|stay\w*|be at|get to)\b", re.I)
-_ROBOT_NAMES = (("black_samurai", r"(?:black\s+)?samurai|bs"), ("orange_shogun", r"(?:orange\s+)?shogun|os"))
 _TOO = re.compile(r"(?:and\s+|n\s+)?(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*,?\s*"
                   r"(?:too|as well|also|the same|same)\s*[.!]*", re.I)
 # "Samurai builds a legendary cake on plate 2 and Shogun builds one on plate 4": that recipe again.
@@ -84,7 +84,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
         too = _TOO.fullmatch(text.strip())
         if too and out and out[-1] and not any(who == "both" for who, _ in out[-1]):
             # "bs home b4 90, os too": the orders just said, for the robot named now
-            robot = next(r for r, pattern in _ROBOT_NAMES if re.fullmatch(pattern, too.group("robot"), re.I))
+            (robot,) = robots_named(too.group("robot"))
             items = [(robot, _for_robot(it, robot)) for _, it in out[-1]]
         free = not _SAYS_A_PLATE.search(text)
         own = bool(_OWN_CAKE.search(text))
