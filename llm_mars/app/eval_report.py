@@ -48,6 +48,12 @@ def markdown(summary: dict[str, Any]) -> str:
         lines += ["", f"Precision (execution): {_fmt(p['pct'])}: {p['tasks_done']} asked tasks done, "
                   f"{p['extra_tasks']} done that nobody asked for, {p['retracted_done']} done after the operator "
                   f"took them back ({p['items_with_extra_work']} commands with such work)."]
+    asked = s.get("clarification")
+    if asked:
+        kinds = ", ".join(f"{k} {n}" for k, n in asked["by_kind"].items())
+        lines += ["", f"Clarification: `generate` would ask back before reading {asked['would_ask']} of "
+                  f"{asked['commands']} commands ({_fmt(asked['would_ask_pct'])}" + (f": {kinds}" if kinds else "")
+                  + "); evaluation reads every command as written."]
     if s.get("test_set"):
         return "\n".join(lines + ["", _failure_counts(s)]) + "\n"
     lines += ["", "## Tasks that failed", ""]

@@ -161,6 +161,7 @@ def run_item_job(job: ItemJob) -> ItemDone:
     latency = None
     load_s = None
     program = None
+    asked = None
     problems = job.problems
     if job.trees is not None:
         trees: Mapping[str, str] = job.trees
@@ -179,6 +180,9 @@ def run_item_job(job: ItemJob) -> ItemDone:
         latency = round(job.clock() - t0, 4)
         last = getattr(job.generator, "last_program", None)
         program = last(item.command, item.team) if callable(last) else None
+        # Evaluation takes the best guess; what `generate` would have asked back instead is counted.
+        ask = getattr(job.generator, "would_ask", None)
+        asked = ask(item.command, item.team) if callable(ask) else None
     if problems is None:
         problems = _check_trees(trees, job.validate_fn)
     records = None
@@ -202,7 +206,7 @@ def run_item_job(job: ItemJob) -> ItemDone:
     result.log = log_path.name if simulated else None
     result.program = program_from_records(records or []) or program
     return ItemDone(result, {"latency_s": latency, "problems": problems, "model_load_s": load_s,
-                             "program": result.program}, log_bytes)
+                             "program": result.program, "would_ask": asked}, log_bytes)
 
 
 def _hand_trees(trees_dir: Path, item: BenchItem) -> tuple[dict[str, str], list[str] | None]:
@@ -275,8 +279,23 @@ def evaluate(
     summary = summarize(results, bench=shown_path(bench_path), source=source, test_set=test_set)
     loads = [g["model_load_s"] for g in generation.values() if g.get("model_load_s") is not None]
     summary["model_load_s"] = max(loads) if loads else None
+    if generator is not None:
+        summary["clarification"] = clarification_summary(generation.values())
     write_report(summary, out)
     return summary
+
+
+def clarification_summary(generation: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
+    """How many commands ``generate`` would have asked about before reading (evaluation reads on),
+    by what it would have asked."""
+    kinds = [g.get("would_ask") for g in generation]
+    asked = [k for k in kinds if k]
+    by_kind: dict[str, int] = {}
+    for k in asked:
+        by_kind[k] = by_kind.get(k, 0) + 1
+    return {"would_ask": len(asked), "commands": len(kinds),
+            "would_ask_pct": round(100.0 * len(asked) / len(kinds), 2) if kinds else None,
+            "by_kind": dict(sorted(by_kind.items()))}
 
 
 def shown_path(path: str | os.PathLike[str]) -> str:

@@ -84,6 +84,11 @@ class ModelTrees:
         _LAST[(self.key, command, team)] = g
         return dict(g.trees)
 
+    def would_ask(self, command: str, team: str) -> str | None:
+        """What kind of question ``generate`` would ask back about the command (clarify.py), or None."""
+        asked = self.model().clarification(command, team)
+        return None if asked is None else str(asked.kind)
+
     def last_program(self, command: str, team: str) -> str | None:
         g = _LAST.get((self.key, command, team))
         return None if g is None else g.program

@@ -6,7 +6,10 @@ slips of "black", "steal", "take" and "cake": the word is one edit from a word o
 words beside it are often seen beside that word and never beside the typed one. Which words go
 together is counted over the commands people wrote to train the adapter (``data/train``): a typed
 word becomes the order word when its neighbours were seen with the order word at least
-``MIN_SEEN`` times, and never with the typed word.
+``MIN_SEEN`` times, and never with the typed word. The same reading settles what the word-by-word pass
+left: a word equally close to two order words, a three-letter slip that nobody writes ("pik stack",
+"tae the", "wit 5"; "for" and "one" are written, so they stand), and a word two slips from an order word
+("billd", itself short for "build"), which must be no English word and win by a clear margin.
 
 Pure: the counts are read once from the package's data; the same text gives the same result.
 """
@@ -20,10 +23,13 @@ from pathlib import Path
 
 from rapidfuzz.distance import OSA
 
+from ..text.words import zipf_frequency
+
 _TRAIN = Path(__file__).resolve().parent.parent / "data" / "train"
 _TOKEN = re.compile(r"[a-z]+|\d+", re.I)
 MIN_SEEN = 3  # times the neighbours were seen beside the order word
 MIN_WORD_COUNT = 20  # an order word is one the written commands use at least this often
+TWO_SLIP_ZIPF = 2.0  # a word rarer than this in English may be two slips from an order word
 
 
 @lru_cache(maxsize=1)
@@ -40,6 +46,12 @@ def _counts() -> tuple[Counter[tuple[str, str]], Counter[str]]:
     return pairs, words
 
 
+def written_counts(words: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
+    """How often the written commands use each of ``words`` (those they use), for the spelling pass's ties."""
+    _, counts = _counts()
+    return tuple((w, counts[w]) for w in words if counts[w])
+
+
 @lru_cache(maxsize=1)
 def _order_words(targets: tuple[str, ...]) -> tuple[str, ...]:
     _, words = _counts()
@@ -50,10 +62,23 @@ def _seen(pairs: Counter[tuple[str, str]], before: str | None, word: str, after:
     return (pairs[(before, word)] if before else 0) + (pairs[(word, after)] if after else 0)
 
 
+def _best_supported(pairs: Counter[tuple[str, str]], before: str | None, after: str | None,
+                    candidates: list[str], margin: int) -> str | None:
+    """The candidate the neighbours were seen beside most (at least ``MIN_SEEN`` times, and ``margin`` times
+    as often as the next), or None."""
+    scored = sorted(((_seen(pairs, before, d, after), d) for d in candidates), reverse=True)
+    if not scored or scored[0][0] < MIN_SEEN:
+        return None
+    if len(scored) > 1 and (scored[0][0] == scored[1][0] or scored[0][0] < margin * scored[1][0]):
+        return None
+    return scored[0][1]
+
+
 def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[tuple[str, str]]]:
-    """The text with each slip-made English word replaced by the order word its neighbours belong with;
-    each change as (before, after). ``targets``: the lexicon's order words."""
-    pairs, _ = _counts()
+    """The text with each slip the spelling pass left (an English word, a word equally close to two order
+    words, a three-letter slip) replaced by the order word its neighbours belong with; each change as
+    (before, after). ``targets``: the lexicon's order words."""
+    pairs, words = _counts()
     order_words = _order_words(targets)
     matches = list(_TOKEN.finditer(text))
     low = [m.group(0).lower() for m in matches]
@@ -62,18 +87,21 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
     for i, m in enumerate(matches):
         w = low[i]
         best = None
-        if len(w) >= 4 and not w.isdigit():  # "one", "for", "the": too short to tell a slip by
+        # A three-letter word only when the writers never use it: "for", "one", "let" are meant as typed,
+        # while "pik stack", "tae the" and "wit 5" are slips ("one after another" must not become "once").
+        if not w.isdigit() and (len(w) >= 4 or (len(w) == 3 and words[w] < MIN_SEEN)):
             before = low[i - 1] if i > 0 else None
             after = low[i + 1] if i + 1 < len(low) else None
             if _seen(pairs, before, w, after) == 0:
-                scored = [(_seen(pairs, before, d, after), d) for d in order_words
-                          if (d[0] == w[0] or d[:2] == w[1::-1]) and OSA.distance(w, d, score_cutoff=1) <= 1
-                          and d != w + "s" and w != d + "s"]  # a plural said is meant
-                scored = [s for s in scored if s[0] >= MIN_SEEN]
-                if scored:
-                    top = max(s for s, _ in scored)
-                    winners = [d for s, d in scored if s == top]
-                    best = winners[0] if len(winners) == 1 else None
+                near = [d for d in order_words
+                        if (d[0] == w[0] or d[:2] == w[1::-1]) and OSA.distance(w, d, score_cutoff=1) <= 1
+                        and d != w + "s" and w != d + "s"]  # a plural said is meant
+                best = _best_supported(pairs, before, after, near, margin=1)
+                # Two slips in one word ("billd" for "bild", itself short for "build"; "yeloe", "bastk"):
+                # only in a word nobody writes and no English one, and by a clear margin.
+                if best is None and len(w) >= 4 and words[w] < MIN_SEEN and zipf_frequency(w) < TWO_SLIP_ZIPF:
+                    far = [d for d in order_words if d[0] == w[0] and OSA.distance(w, d, score_cutoff=2) == 2]
+                    best = _best_supported(pairs, before, after, far, margin=3)
         if best is not None:
             word = m.group(0)
             new = best.capitalize() if word[:1].isupper() else best

@@ -12,8 +12,11 @@ normaliser rewrites a command in three passes, each recorded as an ``Edit``:
    words, "smaurai" and "legendry" are not) becomes the one lexicon word within
    a small edit distance (optimal string alignment, so a swap of two letters is
    one edit; one edit up to six letters, two beyond) that keeps its first
-   letter; a word with two equally close candidates is left alone, and digits
-   are never touched;
+   letter; of two equally close candidates, the one a single slip of a finger
+   makes the typed word from wins, then the one people wrote far more often
+   (counted over the written training commands), else the word is left alone
+   for the context pass (``context_spelling``: its neighbours decide, also for
+   three-letter slips and words two slips away); digits are never touched;
 3. numbers: a number said in words next to what it counts or names ("plate
    four", "plates one and three", "forty two points") becomes digits, as the
    program writes them; "one" in "the other one", "one by one" stays a word.
@@ -31,7 +34,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value
-from .context_spelling import correct_in_context
+from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
 from .places import resolve_places
@@ -96,7 +99,8 @@ def load_lexicon(path: Path = _DATA) -> Lexicon:
     # Three-letter slips become task words, or the lexicon's four-letter words ("fou" four, "rac" rack).
     short = sorted({w for w in DOMAIN_WORDS if len(w) >= 4} | {w for w in targets if len(w) == 4})
     return Lexicon(ordered, tuple(targets), known, tuple(short),
-                   rare_zipf=TYPED_RARE_ZIPF, common_zipf=TYPED_COMMON_ZIPF, typing_ties=True)
+                   rare_zipf=TYPED_RARE_ZIPF, common_zipf=TYPED_COMMON_ZIPF, typing_ties=True,
+                   counts=written_counts(tuple(targets)))
 
 
 @lru_cache(maxsize=4)

@@ -47,6 +47,9 @@ class Lexicon:
     common_zipf: float = COMMON_ZIPF
     # Ties between equally close targets broken by the typing slip (a neighbouring key, a word cut short).
     typing_ties: bool = False
+    # How often people wrote each target (word, count): of two equally close targets the one written far
+    # more often is the likelier meant ("plats" is "plate", "balck" "black", "baset" "basket").
+    counts: tuple[tuple[str, int], ...] = ()
 
 
 @lru_cache(maxsize=8192)
@@ -91,6 +94,13 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         # A shorthand and the word it stands for are one candidate ("blck": "blk" is "black").
         alias = _alias_map(lex.aliases)
         winners = sorted({alias[w].lower() if alias.get(w, "").lower() in winners else w for w in winners})
+    if len(winners) > 1 and lex.typing_ties:
+        # One slip of a finger (a letter dropped, doubled, a neighbouring key, two letters swapped) makes
+        # the typed word from some targets and not others: "wich" is "which" (h dropped), not "with".
+        slipped = [w for w in winners if one_slip(low, w)]
+        winners = slipped or winners
+    if len(winners) > 1 and lex.counts:
+        winners = _most_written(winners, _count_map(lex.counts))
     if len(winners) > 1:
         # A letter dropped or doubled is a likelier typo than one replaced: "stak" is "stack", not "stay".
         indel = {w: Indel.distance(low, w) for w in winners}
@@ -103,6 +113,21 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         prefix = {w: _common_prefix(low, w) for w in winners}
         winners = [w for w in winners if prefix[w] == max(prefix.values())]
     return winners[0] if len(winners) == 1 else None
+
+
+# A target wins a tie on how often it was written when it was written this many times more than any other.
+WRITTEN_RATIO = 3
+
+
+def _most_written(winners: list[str], counts: dict[str, int]) -> list[str]:
+    ranked = sorted(winners, key=lambda w: -counts.get(w, 0))
+    top, rest = counts.get(ranked[0], 0), counts.get(ranked[1], 0)
+    return ranked[:1] if top >= WRITTEN_RATIO * max(rest, 1) else winners
+
+
+@lru_cache(maxsize=8)
+def _count_map(counts: tuple[tuple[str, int], ...]) -> dict[str, int]:
+    return dict(counts)
 
 
 @lru_cache(maxsize=8)
@@ -135,6 +160,23 @@ def _neighbour_slip(typed: str, word: str) -> bool:
         return False
     diff = [(a, b) for a, b in zip(typed, word) if a != b]
     return len(diff) == 1 and diff[0][0] in KEYBOARD_NEIGHBOURS.get(diff[0][1], "")
+
+
+def one_slip(typed: str, word: str) -> bool:
+    """Whether ``typed`` is ``word`` with one slip of a finger: a letter dropped or doubled, two neighbouring
+    letters swapped, or a letter replaced by a key next to it."""
+    if len(typed) == len(word) - 1:
+        return any(word[:i] + word[i + 1:] == typed for i in range(len(word)))
+    if len(typed) == len(word) + 1:
+        return any(typed[:i] + typed[i + 1:] == word and typed[i] in (typed[i - 1:i] + typed[i + 1:i + 2])
+                   for i in range(len(typed)))
+    if len(typed) != len(word):
+        return False
+    diff = [i for i, (a, b) in enumerate(zip(typed, word)) if a != b]
+    if len(diff) == 2 and diff[1] == diff[0] + 1:
+        i = diff[0]
+        return typed[i] == word[i + 1] and typed[i + 1] == word[i]
+    return _neighbour_slip(typed, word)
 
 
 def _common_prefix(a: str, b: str) -> int:

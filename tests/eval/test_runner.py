@@ -119,3 +119,23 @@ def test_a_shipped_benchmark_is_named_by_its_place_in_the_package_not_the_machin
 
     assert shown_path(shipped_bench_path()) == "llm_mars/data/bench/seed60.jsonl"
     assert shown_path("elsewhere/my_bench.jsonl") == "elsewhere/my_bench.jsonl"
+
+
+def test_what_generate_would_ask_back_is_counted_by_kind(tmp_path):
+    bench = _bench(tmp_path, ["t1_05", "t1_06"])
+    good = (reference_trees_dir() / "t1_05.xml").read_text()
+
+    class Asking:
+        def __call__(self, command: str, team: str) -> dict[str, str]:
+            return {"black_samurai": good, "orange_shogun": good}
+
+        def would_ask(self, command: str, team: str) -> str | None:
+            return "unknown_word" if "funny" in command else None
+
+    summary = evaluate(bench, tmp_path / "out", generator=Asking())
+    assert summary["clarification"] == {"would_ask": 1, "commands": 2, "would_ask_pct": 50.0,
+                                        "by_kind": {"unknown_word": 1}}
+    assert "would ask back before reading 1 of 2 commands (50.0%: unknown_word 1)" in \
+        (tmp_path / "out" / "report.md").read_text()
+    plain = evaluate(bench, tmp_path / "o2", generator=lambda c, t: {"black_samurai": good})
+    assert plain["clarification"]["would_ask"] == 0 and plain["clarification"]["by_kind"] == {}

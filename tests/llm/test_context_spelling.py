@@ -24,7 +24,23 @@ def test_the_normaliser_records_the_change_as_spelling() -> None:
     assert ("spelling", "came", "cake") in [(e.kind, e.before, e.after) for e in n.edits]
 
 
-def test_short_words_are_never_read_as_another() -> None:
+def test_a_short_word_the_writers_use_is_never_read_as_another() -> None:
     # "one after another" is no slip of "once", however often "once after" was written
-    said = "Black Samurai, one after another: waypoint 3, then home"
-    assert correct_in_context(said, default_lexicon().targets) == (said, [])
+    targets = default_lexicon().targets
+    for said in ("Black Samurai, one after another: waypoint 3, then home", "wait for 5 seconds, let shogun go"):
+        assert correct_in_context(said, targets) == (said, [])
+
+
+def test_a_three_letter_slip_nobody_writes_is_read_by_its_neighbours() -> None:
+    targets = default_lexicon().targets
+    assert correct_in_context("samurai tae the pink layers", targets)[0] == "samurai take the pink layers"
+    assert correct_in_context("grab the layers from pik stack 4", targets)[0] == "grab the layers from pink stack 4"
+    # without neighbours that go with an order word, the word stays
+    assert correct_in_context("tae", targets) == ("tae", [])
+
+
+def test_two_slips_in_a_word_only_by_a_clear_margin_of_its_neighbours() -> None:
+    targets = default_lexicon().targets
+    assert correct_in_context("bs billd a cake on plate 1", targets)[0] == "bs build a cake on plate 1"
+    # an English word is never two slips away from an order word
+    assert correct_in_context("bs bald a cake on plate 1", targets)[0] == "bs bald a cake on plate 1"

@@ -115,6 +115,9 @@ def test_hundreds_and_a_negative_correction():
     ("blck", "black"),  # "blk" (a shorthand of black) is the same candidate
     ("hoe", "home"), ("garb", "grab"), ("tak", "take"),  # a slip that makes a rare word is still a slip
     ("botto", "bottom"), ("sidde", "side"), ("fou", "four"),
+    ("wich", "which"),  # one slip (h dropped) makes it from "which"; "with" needs a key far from "t"
+    ("plats", "plate"), ("balck", "black"), ("baset", "basket"),  # of two slips, the word written far more
+    ("wset", "west"), ("alredy", "already"),
 ])
 def test_typing_slips_of_an_order_are_read_as_the_word_meant(typo: str, word: str) -> None:
     assert correct_word(typo, default_lexicon()) == word
@@ -192,3 +195,14 @@ def test_a_plate_said_by_its_number_alone_after_their_or_our() -> None:
     # counts stay counts
     assert normalize_command("our 2 robots go home, their 2 cakes are safe").text == \
         "our 2 robots go home, their 2 cakes are safe"
+
+
+def test_one_slip_of_a_finger() -> None:
+    from llm_mars.text.words import one_slip
+
+    assert one_slip("plae", "plate") and one_slip("platte", "plate") and one_slip("palte", "plate")
+    assert one_slip("plste", "plate")  # s is next to a on the keyboard
+    assert one_slip("plaet", "plate") and not one_slip("pleta", "plate")  # neighbours swapped, not far ones
+    assert not one_slip("plmte", "plate")  # m is far from a
+    assert not one_slip("platpe", "plate")  # an added letter that doubles none
+    assert not one_slip("plate", "plate") and not one_slip("pl", "plate")
