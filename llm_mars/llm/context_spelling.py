@@ -23,7 +23,7 @@ from pathlib import Path
 
 from rapidfuzz.distance import OSA
 
-from ..text.words import zipf_frequency
+from ..text.words import TENS, UNITS, zipf_frequency
 
 _TRAIN = Path(__file__).resolve().parent.parent / "data" / "train"
 _TOKEN = re.compile(r"[a-z]+|\d+", re.I)
@@ -42,8 +42,17 @@ def _counts() -> tuple[Counter[tuple[str, str]], Counter[str]]:
                 continue
             tokens = _TOKEN.findall(str(json.loads(line)["command"]).lower())
             words.update(tokens)
-            pairs.update(zip(tokens, tokens[1:]))
+            classed = [_neighbour(t) for t in tokens]
+            pairs.update(zip(classed, classed[1:]))
     return pairs, words
+
+
+_NUMBER = "<number>"
+
+
+def _neighbour(token: str) -> str:
+    """A token as a neighbour: every number is one ("80 points", "eighty points" and "5 points" go together)."""
+    return _NUMBER if token.isdigit() or token in UNITS or token in TENS else token
 
 
 def written_counts(words: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
@@ -59,14 +68,26 @@ def _order_words(targets: tuple[str, ...]) -> tuple[str, ...]:
 
 
 def _seen(pairs: Counter[tuple[str, str]], before: str | None, word: str, after: str | None) -> int:
+    word = _neighbour(word)
     return (pairs[(before, word)] if before else 0) + (pairs[(word, after)] if after else 0)
+
+
+@lru_cache(maxsize=1)
+def _written_words() -> tuple[str, ...]:
+    """The words the written commands use more than by chance (at least ``MIN_SEEN`` times)."""
+    _, words = _counts()
+    return tuple(sorted(w for w, n in words.items() if n >= MIN_SEEN and w.isalpha()))
 
 
 def _best_supported(pairs: Counter[tuple[str, str]], before: str | None, after: str | None,
                     candidates: list[str], margin: int) -> str | None:
     """The candidate the neighbours were seen beside most (at least ``MIN_SEEN`` times, and ``margin`` times
     as often as the next), or None."""
-    scored = sorted(((_seen(pairs, before, d, after), d) for d in candidates), reverse=True)
+    # A word seen beside both neighbours beats one seen beside one of them, however often: "one of they
+    # cakes" is "of their cakes", though "of them" was written more often than "of their".
+    both = [d for d in candidates
+            if before and after and pairs[(before, _neighbour(d))] and pairs[(_neighbour(d), after)]]
+    scored = sorted(((_seen(pairs, before, d, after), d) for d in (both or candidates)), reverse=True)
     if not scored or scored[0][0] < MIN_SEEN:
         return None
     if len(scored) > 1 and (scored[0][0] == scored[1][0] or scored[0][0] < margin * scored[1][0]):
@@ -82,6 +103,7 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
     order_words = _order_words(targets)
     matches = list(_TOKEN.finditer(text))
     low = [m.group(0).lower() for m in matches]
+    near_by = [_neighbour(w) for w in low]
     changes: list[tuple[str, str]] = []
     out, pos = [], 0
     for i, m in enumerate(matches):
@@ -89,9 +111,9 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
         best = None
         # A three-letter word only when the writers never use it: "for", "one", "let" are meant as typed,
         # while "pik stack", "tae the" and "wit 5" are slips ("one after another" must not become "once").
-        if not w.isdigit() and (len(w) >= 4 or (len(w) == 3 and words[w] < MIN_SEEN)):
-            before = low[i - 1] if i > 0 else None
-            after = low[i + 1] if i + 1 < len(low) else None
+        if _neighbour(w) != _NUMBER and (len(w) >= 4 or (len(w) == 3 and words[w] < MIN_SEEN)):
+            before = near_by[i - 1] if i > 0 else None
+            after = near_by[i + 1] if i + 1 < len(low) else None
             if _seen(pairs, before, w, after) == 0:
                 near = [d for d in order_words
                         if (d[0] == w[0] or d[:2] == w[1::-1]) and OSA.distance(w, d, score_cutoff=1) <= 1
@@ -100,8 +122,14 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
                 # Two slips in one word ("billd" for "bild", itself short for "build"; "yeloe", "bastk"):
                 # only in a word nobody writes and no English one, and by a clear margin.
                 if best is None and len(w) >= 4 and words[w] < MIN_SEEN and zipf_frequency(w) < TWO_SLIP_ZIPF:
-                    far = [d for d in order_words if d[0] == w[0] and OSA.distance(w, d, score_cutoff=2) == 2]
-                    best = _best_supported(pairs, before, after, far, margin=3)
+                    far = [d for d in order_words if d[0] == w[0] and _neighbour(d) != _NUMBER
+                           and OSA.distance(w, d, score_cutoff=2) == 2]
+                    # Words people write that are one slip away compete: "anything is fien" is "fine",
+                    # which the neighbours know, not "five"; such a win leaves the word as typed.
+                    rivals = [d for d in _written_words() if d[0] == w[0] and d not in order_words
+                              and OSA.distance(w, d, score_cutoff=1) <= 1]
+                    best = _best_supported(pairs, before, after, far + rivals, margin=3) if far else None
+                    best = best if best in far else None
         if best is not None:
             word = m.group(0)
             new = best.capitalize() if word[:1].isupper() else best

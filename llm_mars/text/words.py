@@ -74,6 +74,13 @@ def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | 
         found = [w for w, _, _ in found if w[0] == low[0]]
         if len(found) == 1:
             return found[0]
+        if not found and lex.typing_ties and low not in lex.known and zipf_frequency(low, "en") < lex.common_zipf:
+            # Two slips in a word before a number ("stka 4": "stak" typed in a hurry, "plta 5") name it too,
+            # when only one of the words that take a number is that close.
+            far = extract(low, _BEFORE_A_NUMBER, scorer=OSA.distance, score_cutoff=2, limit=None)
+            far = [w for w, _, _ in far if w[0] == low[0] and w[-1] != "s"]
+            if len(far) == 1:
+                return far[0]
     if low in lex.known or len(low) < 3:
         return None
     if len(low) == 3:
