@@ -31,7 +31,7 @@ from ..consumers import fold
 from ..log.bulk import scan_messages
 from ..log.reader import LogReader
 from ..replay.consumers import ReplayResult, replay_consumers
-from ..replay.dead_reckoning import DeadReckoningConsumer
+from ..localization.dead_reckoning import DeadReckoningConsumer
 from ..replay.registry import CONSUMERS, available_consumers
 from .match_log import BENCH_ITEM, record_match
 from . import steps

@@ -31,7 +31,7 @@ class ConsumerSpec:
 CONSUMERS: dict[str, ConsumerSpec] = {
     spec.name: spec
     for spec in (
-        ConsumerSpec("dead_reckoning", "llm_mars.replay.dead_reckoning", "DeadReckoningConsumer",
+        ConsumerSpec("dead_reckoning", "llm_mars.localization.dead_reckoning", "DeadReckoningConsumer",
                      "odometry-only pose estimate (the baseline localization must beat)"),
         ConsumerSpec("perception", "llm_mars.perception.detect", "PerceptionConsumer",
                      "camera detections: ArUco robots, Hough cakes (/camera/detections)"),

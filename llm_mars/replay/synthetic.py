@@ -29,7 +29,7 @@ from ..msgs.run import MatchEnded, RunStarted, ScoreChanged, Team
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..record import make_record
-from .dead_reckoning import DeadReckoningConsumer, Pose2, start_pose
+from ..localization.dead_reckoning import DeadReckoningConsumer, Pose2, start_pose
 
 STAGE_ID = 90  # synthetic logs' stream in default_rng([seed, STAGE_ID])
 

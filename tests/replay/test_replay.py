@@ -10,7 +10,7 @@ from llm_mars.msgs import LogLine, Pose, PoseEstimated, Timestamp
 from llm_mars.record import make_record
 from llm_mars.replay import ConsumerUnavailableError, ReplayError, replay_consumers
 from llm_mars.replay import registry
-from llm_mars.replay.dead_reckoning import DeadReckoningConfig, DeadReckoningConsumer
+from llm_mars.localization.dead_reckoning import DeadReckoningConfig, DeadReckoningConsumer
 from llm_mars.replay.diff import first_difference, format_pair
 from llm_mars.replay.synthetic import SyntheticMatchConfig, synthetic_match_events, write_synthetic_match
 
