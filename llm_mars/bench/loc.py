@@ -14,8 +14,8 @@
   reckoning baseline (odometry only) and the filter without its recovery (what the
   filter did before augmented MCL; the robots' path is still the one the live
   filter drove, so this is the same sensor data, not the same match).
-- Accuracy over the localization package's synthetic generator (noise no kinder than
-  the reference note), modes beacons+camera, beacons only, camera only, odometry only.
+- Accuracy over the synthetic sensor generator, llm_mars.synthetic.sensors (noise no kinder
+  than the reference note), modes beacons+camera, beacons only, camera only, odometry only.
 Goal (issue #5): RMSE <= 2 cm and <= 2 deg for both robots over 100 s matches; update <= 1 ms.
 """
 from __future__ import annotations
@@ -29,7 +29,7 @@ import numpy as np
 from llm_mars.bench import steps
 from llm_mars.consumers import fold
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
-from llm_mars.localization.synthetic import SyntheticConfig, generate
+from llm_mars.synthetic.sensors import SyntheticConfig, generate
 from llm_mars.msgs.foxglove import LaserScan, PoseEstimated, TruthPose
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.msgs.run import RunStarted
@@ -156,7 +156,7 @@ def _synthetic(duration_s: float) -> dict[str, Any]:
     cfg = SyntheticConfig(duration_s=duration_s, robots=OUR_ROBOTS, seed=2023)
     syn = generate(cfg)
     return {
-        "source": "llm_mars.localization.synthetic (camera marker poses drawn directly, not rendered)",
+        "source": "llm_mars.synthetic.sensors (camera marker poses drawn directly, not rendered)",
         "duration_s": duration_s,
         "generator_config": asdict(cfg),
         "results": {name: accuracy(syn.run, syn.records[1:], c) for name, c in MODES.items()},

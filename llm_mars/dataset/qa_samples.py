@@ -1,7 +1,7 @@
 """QA samples from match records: {"context", "question", "answer", "kind", "family", "split", ...}.
 
 A match (Records: a real seeded demo match, or a synthetic one from
-qa.synthetic) is sampled at (robot or team, time) points; each point's context
+synthetic.qa_match) is sampled at (robot or team, time) points; each point's context
 is the QA context builder's text (qa.context), a question comes from a
 paraphrase family of its (kind, subject), the query is what the qa adapter
 learns to write for it (qa.query_text, "count cherries held"), and the answer
@@ -36,7 +36,7 @@ from ..qa.context import contexts_at
 from ..qa.grader import truth
 from ..qa.query_text import about_team, query_text
 from ..qa.questions import PLATE_NUMBERS, Query, who_and_when
-from ..qa.synthetic import synthetic_match
+from ..synthetic.qa_match import synthetic_match
 from ..record import Record, make_record
 from .qa_paraphrase import paraphrase
 

@@ -8,5 +8,4 @@
   ``/{robot}/pose_estimate`` and its covariance at 40 Hz).
 - ``dead_reckoning``: ``DeadReckoningConsumer``, the odometry-only estimate from the start pose: the
   baseline the filter must beat, and a small exact consumer for replay tests.
-- ``synthetic``: a stand-alone generator of noisy drives for tests and benchmarks.
 """

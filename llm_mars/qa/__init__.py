@@ -7,6 +7,5 @@ grader.py    the true answer per kind (truth) and the automatic grader (grade)
 reference.py the deterministic reference answerer (answer_from_facts)
 answering.py an answerer's reading of a question and its answer over a context (asking a log: app/ask.py)
 chat.py      route(utterance) and the dialogue loop chat(input_lines, session)
-synthetic.py a small hand-built match as Records, for tests and QA data
 conventions.py / vocab.py  how the sim names things; how facts are said and found in text
 """

@@ -10,7 +10,7 @@ import pytest
 from llm_mars.consumers import fold
 from llm_mars.field import load_field
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
-from llm_mars.localization.synthetic import SyntheticConfig, generate
+from llm_mars.synthetic.sensors import SyntheticConfig, generate
 from llm_mars.msgs.foxglove import CompressedImage, LogLine, PoseEstimated, Timestamp
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.perception.detect import CameraDetector, DetectionError, PerceptionConsumer, default_detector

@@ -15,7 +15,7 @@ from llm_mars.localization.consumer import (
     start_pose,
 )
 from llm_mars.localization.odom_history import compose
-from llm_mars.localization.synthetic import SyntheticConfig, generate
+from llm_mars.synthetic.sensors import SyntheticConfig, generate
 from llm_mars.msgs.foxglove import LaserScan, LogLine, Pose, PoseEstimated, Timestamp
 from llm_mars.msgs.sensors import PoseCovariance, WheelOdometry
 from llm_mars.record import Record, make_record

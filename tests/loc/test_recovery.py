@@ -10,7 +10,7 @@ from llm_mars.consumers import fold
 from llm_mars.localization import particle_filter as pf
 from llm_mars.localization import recovery as rc
 from llm_mars.localization.consumer import LocalizationConfig, LocalizationConsumer
-from llm_mars.localization.synthetic import SyntheticConfig, generate
+from llm_mars.synthetic.sensors import SyntheticConfig, generate
 from llm_mars.msgs.foxglove import PoseEstimated
 from llm_mars.msgs.perception import CameraDetections
 from llm_mars.record import Record

@@ -9,7 +9,7 @@ from llm_mars.log import LogWriter
 from llm_mars.msgs import AnswerGiven, QuestionAsked
 from llm_mars.qa.chat import ChatSession, chat, route
 from llm_mars.qa.reference import answer_from_facts
-from llm_mars.qa.synthetic import synthetic_match
+from llm_mars.synthetic.qa_match import synthetic_match
 from llm_mars.record import ListSink
 from tests.qa.records import S, hand_match, write_hand_log
 

@@ -8,7 +8,7 @@ from llm_mars.msgs import ActionOutcome, ElementChanged, RunStarted, WheelOdomet
 from llm_mars.qa.context import QAContextBuilder, UnknownRobotError, build_context, contexts_at, relative_text
 from llm_mars.qa.facts import ActionRef, ContextFormatError, PlateCake, QAContext
 from llm_mars.qa.reference import REFERENCE
-from llm_mars.qa.synthetic import synthetic_match
+from llm_mars.synthetic.qa_match import synthetic_match
 from llm_mars.record import Record, make_record
 from tests.qa.records import S, hand_match
 

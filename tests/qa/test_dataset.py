@@ -17,7 +17,7 @@ from llm_mars.qa.query_text import parse_query
 from llm_mars.qa.grader import grade, truth
 from llm_mars.qa.questions import QuestionError, parse_question
 from llm_mars.qa.reference import answer_from_facts, answer_query
-from llm_mars.qa.synthetic import synthetic_match
+from llm_mars.synthetic.qa_match import synthetic_match
 from tests.qa.records import S, hand_match
 
 

@@ -10,7 +10,7 @@ from llm_mars.log import LogWriter
 from llm_mars.log.errors import NotALogError
 from llm_mars.qa.questions import Query
 from llm_mars.qa.reference import REFERENCE, QueryAnswerer
-from llm_mars.qa.synthetic import synthetic_match
+from llm_mars.synthetic.qa_match import synthetic_match
 from tests.qa.records import hand_match
 
 

@@ -6,7 +6,7 @@ from llm_mars.qa.context import build_context
 from llm_mars.qa.grader import grade, truth
 from llm_mars.qa.questions import Query, QuestionError, at_time, parse_question
 from llm_mars.qa.reference import answer_from_facts
-from llm_mars.qa.synthetic import synthetic_match
+from llm_mars.synthetic.qa_match import synthetic_match
 from llm_mars.qa.vocab import extract_facts
 from tests.qa.records import S, hand_match
 

@@ -8,7 +8,7 @@ import pytest
 
 from llm_mars.replay import registry
 from llm_mars.replay.golden import GoldenManifestError, load_manifest, record_golden, verify_golden
-from llm_mars.replay.synthetic import SyntheticMatchConfig, write_synthetic_match
+from llm_mars.synthetic.match_log import SyntheticMatchConfig, write_synthetic_match
 
 REPO_REPLAY = Path(__file__).resolve().parents[2] / "replay"
 

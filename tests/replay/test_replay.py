@@ -12,7 +12,7 @@ from llm_mars.replay import ConsumerUnavailableError, ReplayError, replay_consum
 from llm_mars.replay import registry
 from llm_mars.localization.dead_reckoning import DeadReckoningConfig, DeadReckoningConsumer
 from llm_mars.replay.diff import first_difference, format_pair
-from llm_mars.replay.synthetic import SyntheticMatchConfig, synthetic_match_events, write_synthetic_match
+from llm_mars.synthetic.match_log import SyntheticMatchConfig, synthetic_match_events, write_synthetic_match
 
 DURATION_S = 4.0  # 160 odometry readings per robot
 

@@ -13,7 +13,7 @@ import pytest
 
 from llm_mars.log import LogReader
 from llm_mars.msgs import MatchEnded
-from llm_mars.replay.synthetic import SyntheticMatchConfig, write_synthetic_match
+from llm_mars.synthetic.match_log import SyntheticMatchConfig, write_synthetic_match
 from llm_mars.store import (
     QueryError, RefusedQueryError, StoreError, check_read_only, connect, indexed_logs, run_query, sql, update_index,
 )

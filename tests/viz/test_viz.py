@@ -11,7 +11,7 @@ from rerun.chunk import RrdReader
 from llm_mars.log import LogReader
 from llm_mars.msgs import CompressedImage, NodeTransitioned, ScoreChanged
 from llm_mars.localization.dead_reckoning import start_pose
-from llm_mars.replay.synthetic import SyntheticMatchConfig, write_synthetic_match
+from llm_mars.synthetic.match_log import SyntheticMatchConfig, write_synthetic_match
 from llm_mars.viz import foxglove_layout_path
 from llm_mars.viz.rerun_export import export_rerun
 

@@ -25,7 +25,7 @@ from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..record import ListSink, Record, make_record
 from ..sim.scoring import cake_parts
-from .context import start_pose
+from ..qa.context import start_pose
 
 STAGE_ID = 801
 SPEED_MPS = 0.5
@@ -105,6 +105,7 @@ def synthetic_match(seed: int = 0, team: str = "blue", duration_s: float = 100.0
     world = _World(team)
     w = _Writer(sink, world, rng)
     f = w.field
+    # "qa.synthetic": the driver's name in its records, kept so that they stay the same.
     sink.write(RunStarted(t_ns=0, run_id=f"synthetic-{seed}", seed=seed, team=team, opponents="patrol",  # type: ignore[arg-type]
                           config={"driver": "qa.synthetic"}, package_version="0"))
     sink.write(CommandReceived(t_ns=0, command_id=1, text="Black Samurai, build a legendary cake on plate 3; "

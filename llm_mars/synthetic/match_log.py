@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..localization.dead_reckoning import DeadReckoningConsumer, Pose2, start_pose
 from ..log.writer import LogWriter
 from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS, Event
 from ..msgs.bt import NodeTransitioned, TreeGenerated, TreeTicked
@@ -29,7 +30,6 @@ from ..msgs.run import MatchEnded, RunStarted, ScoreChanged, Team
 from ..msgs.sensors import WheelOdometry
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..record import make_record
-from ..localization.dead_reckoning import DeadReckoningConsumer, Pose2, start_pose
 
 STAGE_ID = 90  # synthetic logs' stream in default_rng([seed, STAGE_ID])
 

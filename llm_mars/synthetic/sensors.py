@@ -30,9 +30,9 @@ from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted, Team
 from ..msgs.sensors import WheelOdometry
 from ..record import Record, make_record
-from .consumer import start_pose
-from .odom_history import compose, inverse
-from .particle_filter import wrap_angle
+from ..localization.consumer import start_pose
+from ..localization.odom_history import compose, inverse
+from ..localization.particle_filter import wrap_angle
 
 DEFAULT_WAYPOINTS: dict[str, tuple[tuple[float, float], ...]] = {
     "black_samurai": ((0.6, 2.3), (1.3, 2.1), (1.5, 1.3), (0.9, 0.9), (0.5, 1.7), (0.4, 2.6)),
