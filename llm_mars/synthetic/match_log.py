@@ -24,12 +24,12 @@ from ..localization.dead_reckoning import DeadReckoningConsumer, Pose2, start_po
 from ..log.writer import LogWriter
 from ..msgs.base import NS_PER_S, OUR_ROBOTS, ROBOTS, Event
 from ..msgs.bt import NodeTransitioned, TreeGenerated, TreeTicked
-from ..msgs.foxglove import CompressedImage, LaserScan, LogLine, Pose, Timestamp, TruthPose
+from ..msgs.foxglove import CompressedImage, LogLine, Timestamp
 from ..msgs.operator import AnswerGiven, CommandReceived, QuestionAsked
-from ..msgs.run import MatchEnded, RunStarted, ScoreChanged, Team
-from ..msgs.sensors import WheelOdometry
+from ..msgs.run import MatchEnded, ScoreChanged, Team
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
 from ..record import make_record
+from .events import Timeline, laser_scan, run_started, truth_pose, wheel_odometry
 
 STAGE_ID = 90  # synthetic logs' stream in default_rng([seed, STAGE_ID])
 
@@ -55,6 +55,12 @@ _TREE_XML = (
     "</Sequence></BehaviorTree></root>"
 )
 _NODES = (("0/0", "GoTo"), ("0/1", "TakeStack"), ("0/2", "PlaceCake"))
+
+
+def _stamps(hz: float, end_ns: int, first_ns: int | None = None) -> range:
+    """Times of a stream at ``hz`` up to ``end_ns``: from ``first_ns``, by default one period in."""
+    period_ns = int(round(NS_PER_S / hz))
+    return range(period_ns if first_ns is None else first_ns, end_ns + 1, period_ns)
 
 
 def _truth(robot_index: int, start: Pose2, t_s: float) -> Pose2:
@@ -103,103 +109,87 @@ def _jpeg(rng: np.random.Generator, width: int = 64, height: int = 48) -> str:
 def synthetic_match_events(config: SyntheticMatchConfig = SyntheticMatchConfig()) -> list[tuple[Event, str | None]]:
     """The events of one synthetic match in log-time order, with the robot for each topic."""
     rng = np.random.default_rng([config.seed, STAGE_ID])
-    run_id = config.run_id or f"synthetic-{config.seed}"
     end_ns = int(round(config.duration_s * NS_PER_S))
-    out: list[tuple[int, int, Event, str | None]] = []
-
-    def add(t_ns: int, event: Event, robot: str | None = None) -> None:
-        out.append((t_ns, len(out), event, robot))
-
-    run = RunStarted(t_ns=0, run_id=run_id, seed=config.seed, team=config.team, opponents="patrol",
-                     config={"synthetic": True, "duration_s": config.duration_s}, package_version="synthetic")
-    add(0, run)
-    add(0, CommandReceived(t_ns=0, command_id=1, text="Black Samurai, build a cake on plate 1; Orange Shogun, go home"))
+    out = Timeline()
+    run = run_started(config.seed, config.team, "patrol", config.duration_s, config.run_id)
+    out.add(run)
+    out.add(CommandReceived(t_ns=0, command_id=1,
+                            text="Black Samurai, build a cake on plate 1; Orange Shogun, go home"))
     for robot in OUR_ROBOTS:
-        add(0, TreeGenerated(t_ns=0, robot=robot, command_id=1, xml=_TREE_XML, model_id="hand", base_hash="",
-                             adapter_id="", adapter_hash="", decoding={}))
-    add(0, LogLine(timestamp=Timestamp.from_ns(0), level=2, message="match started", name="llm_mars.sim",
-                   file="", line=0))
+        out.add(TreeGenerated(t_ns=0, robot=robot, command_id=1, xml=_TREE_XML, model_id="hand", base_hash="",
+                              adapter_id="", adapter_hash="", decoding={}))
+    out.add(LogLine(timestamp=Timestamp.from_ns(0), level=2, message="match started", name="llm_mars.sim",
+                    file="", line=0))
 
     team_of = {r: config.team if r in OUR_ROBOTS else ("green" if config.team == "blue" else "blue") for r in ROBOTS}
     starts = {r: start_pose(r, team_of[r]) for r in ROBOTS}
     for i, robot in enumerate(ROBOTS):
-        step_ns = int(round(NS_PER_S / config.truth_hz))
-        for t_ns in range(0, end_ns + 1, step_ns):
-            pose = _truth(i, starts[robot], t_ns / NS_PER_S)
-            add(t_ns, TruthPose(timestamp=Timestamp.from_ns(t_ns), frame_id="field", pose=Pose.planar(*pose)), robot)
+        for t_ns in _stamps(config.truth_hz, end_ns, first_ns=0):
+            out.add(truth_pose(t_ns, _truth(i, starts[robot], t_ns / NS_PER_S)), robot)
     for i, robot in enumerate(OUR_ROBOTS):
-        step_ns = int(round(NS_PER_S / config.odom_hz))
         prev = starts[robot]
-        for t_ns in range(step_ns, end_ns + 1, step_ns):
+        odom_ns = _stamps(config.odom_hz, end_ns)
+        for t_ns in odom_ns:
             pose = _truth(i, starts[robot], t_ns / NS_PER_S)
             dx, dy, dyaw = _body_delta(prev, pose)
             dx += float(rng.normal(0.0, config.odom_noise_m))
             dy += float(rng.normal(0.0, config.odom_noise_m))
-            dt = step_ns / NS_PER_S
-            add(t_ns, WheelOdometry(t_ns=t_ns, robot=robot, dx_m=dx, dy_m=dy, dyaw_rad=dyaw, vx_mps=dx / dt,
-                                    vy_mps=dy / dt, wz_radps=dyaw / dt))
+            out.add(wheel_odometry(t_ns, robot, dx, dy, dyaw, odom_ns.step / NS_PER_S))
             prev = pose
         if config.scan_hz > 0:
-            step_ns = int(round(NS_PER_S / config.scan_hz))
-            for t_ns in range(step_ns, end_ns + 1, step_ns):
+            for t_ns in _stamps(config.scan_hz, end_ns):
                 ranges = _scan_ranges(_truth(i, starts[robot], t_ns / NS_PER_S), config.scan_beams)
-                n = config.scan_beams
-                add(t_ns, LaserScan(timestamp=Timestamp.from_ns(t_ns), frame_id=f"{robot}/laser",
-                                    pose=Pose.planar(0.0, 0.0, 0.0), start_angle=0.0,
-                                    end_angle=2.0 * math.pi * (n - 1) / n, ranges=ranges, intensities=[30.0] * n),
-                    robot)
-        step_ns = int(round(NS_PER_S / config.tick_hz))
-        for k, t_ns in enumerate(range(step_ns, end_ns + 1, step_ns)):
-            add(t_ns, TreeTicked(t_ns=t_ns, robot=robot, tick=k + 1, status="RUNNING"))
+                out.add(laser_scan(t_ns, robot, ranges, [30.0] * config.scan_beams), robot)
+        tick_ns = _stamps(config.tick_hz, end_ns)
+        for k, t_ns in enumerate(tick_ns):
+            out.add(TreeTicked(t_ns=t_ns, robot=robot, tick=k + 1, status="RUNNING"))
         # Each node of the sequence runs for a third of the match.
         for j, (node_id, node_name) in enumerate(_NODES):
-            t_start = int(j * end_ns / 3) + step_ns
-            add(t_start, NodeTransitioned(t_ns=t_start, robot=robot, node_id=node_id, node_name=node_name,
-                                          node_type="Action", previous="IDLE", status="RUNNING"))
-            t_done = int((j + 1) * end_ns / 3) - step_ns
+            t_start = int(j * end_ns / 3) + tick_ns.step
+            out.add(NodeTransitioned(t_ns=t_start, robot=robot, node_id=node_id, node_name=node_name,
+                                     node_type="Action", previous="IDLE", status="RUNNING"))
+            t_done = int((j + 1) * end_ns / 3) - tick_ns.step
             status = "FAILURE" if (robot == "orange_shogun" and j == 2) else "SUCCESS"
-            add(t_done, NodeTransitioned(t_ns=t_done, robot=robot, node_id=node_id, node_name=node_name,
-                                         node_type="Action", previous="RUNNING", status=status,
-                                         reason="plate occupied" if status == "FAILURE" else None))
-            add(t_done, ActionOutcome(t_ns=t_done, robot=robot, action=node_name.lower(),
-                                      phase="failed" if status == "FAILURE" else "succeeded"))
+            out.add(NodeTransitioned(t_ns=t_done, robot=robot, node_id=node_id, node_name=node_name,
+                                     node_type="Action", previous="RUNNING", status=status,
+                                     reason="plate occupied" if status == "FAILURE" else None))
+            out.add(ActionOutcome(t_ns=t_done, robot=robot, action=node_name.lower(),
+                                  phase="failed" if status == "FAILURE" else "succeeded"))
     if config.camera_hz > 0:
-        step_ns = int(round(NS_PER_S / config.camera_hz))
-        for t_ns in range(0, end_ns + 1, step_ns):
-            add(t_ns, CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera", data=_jpeg(rng),
-                                      format="jpeg"))
+        for t_ns in _stamps(config.camera_hz, end_ns, first_ns=0):
+            out.add(CompressedImage(timestamp=Timestamp.from_ns(t_ns), frame_id="camera", data=_jpeg(rng),
+                                    format="jpeg"))
 
     # Layers taken and placed, the score rising with them.
     scores = {"blue": 0, "green": 0}
     for k in range(1, 10):
         t_ns = int(k * end_ns / 10)
         x, y = float(rng.uniform(0.3, 1.7)), float(rng.uniform(0.3, 2.7))
-        add(t_ns, ElementChanged(t_ns=t_ns, element_id=f"layer_brown_1_{k % 3}", kind="layer",
-                                 change="taken" if k % 2 else "placed", place="stack_brown_1" if k % 2 else
-                                 "plate_blue_1", holder="black_samurai" if k % 2 else None, x_m=x, y_m=y,
-                                 robot="black_samurai"))
+        out.add(ElementChanged(t_ns=t_ns, element_id=f"layer_brown_1_{k % 3}", kind="layer",
+                               change="taken" if k % 2 else "placed", place="stack_brown_1" if k % 2 else
+                               "plate_blue_1", holder="black_samurai" if k % 2 else None, x_m=x, y_m=y,
+                               robot="black_samurai"))
         for team in ("blue", "green"):
             gained = int(rng.integers(0, 4))
             if gained:
                 scores[team] += gained
-                add(t_ns, ScoreChanged(t_ns=t_ns, team=team, total=scores[team], breakdown={"layers": scores[team]}))
+                out.add(ScoreChanged(t_ns=t_ns, team=team, total=scores[team],
+                                     breakdown={"layers": scores[team]}))
     t_c = int(0.42 * end_ns)
-    add(t_c, CollisionDetected(t_ns=t_c, robot="orange_shogun", other="opponent_2", x_m=1.0, y_m=1.5))
+    out.add(CollisionDetected(t_ns=t_c, robot="orange_shogun", other="opponent_2", x_m=1.0, y_m=1.5))
     t_q = int(0.9 * end_ns)
-    add(t_q, QuestionAsked(t_ns=t_q, question_id=1, text="What is Black Samurai doing?", robot="black_samurai",
-                           at_ns=t_q))
-    add(t_q, AnswerGiven(t_ns=t_q, question_id=1, text="Placing a cake on plate 1.", adapter="qa",
-                         adapter_hash="", context_hash=""))
-    add(end_ns, MatchEnded(t_ns=end_ns, reason="time_up", scores=dict(scores),
-                           breakdown={t: {"layers": s} for t, s in scores.items()}))
+    out.add(QuestionAsked(t_ns=t_q, question_id=1, text="What is Black Samurai doing?", robot="black_samurai",
+                          at_ns=t_q))
+    out.add(AnswerGiven(t_ns=t_q, question_id=1, text="Placing a cake on plate 1.", adapter="qa",
+                        adapter_hash="", context_hash=""))
+    out.add(MatchEnded(t_ns=end_ns, reason="time_up", scores=dict(scores),
+                       breakdown={t: {"layers": s} for t, s in scores.items()}))
 
-    out.sort(key=lambda e: (e[0], e[1]))
-    events = [(event, robot) for _, _, event, robot in out]
     # The recorded estimates: dead reckoning folded live, in log order, as a match would do.
     consumer = DeadReckoningConsumer()
     state = consumer.initial(run)
     with_estimates: list[tuple[Event, str | None]] = []
-    for event, robot in events:
+    for event, robot in out.events():
         with_estimates.append((event, robot))
         state, emitted = consumer.step(state, make_record(event, robot))
         with_estimates.extend(emitted)

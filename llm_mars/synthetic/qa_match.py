@@ -23,8 +23,9 @@ from ..msgs.operator import CommandReceived
 from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import MatchEnded, RunStarted, ScoreChanged
 from ..msgs.world import ActionOutcome, CollisionDetected, ElementChanged
-from ..record import ListSink, Record, make_record
+from ..record import Record, make_record
 from ..sim.scoring import cake_parts
+from .events import Timeline
 from ..qa.context import start_pose
 
 STAGE_ID = 801
@@ -80,7 +81,7 @@ class _World:
 
 
 class _Writer:
-    def __init__(self, sink: ListSink, world: _World, rng: np.random.Generator) -> None:
+    def __init__(self, sink: Timeline, world: _World, rng: np.random.Generator) -> None:
         self.sink, self.world, self.rng = sink, world, rng
         self.field = load_field()
 
@@ -101,7 +102,7 @@ class _Writer:
 def synthetic_match(seed: int = 0, team: str = "blue", duration_s: float = 100.0) -> list[Record]:
     """Records of a small match in log-time order (ties in write order)."""
     rng = np.random.default_rng([seed, STAGE_ID])
-    sink = ListSink()
+    sink = Timeline()
     world = _World(team)
     w = _Writer(sink, world, rng)
     f = w.field
@@ -173,8 +174,7 @@ def synthetic_match(seed: int = 0, team: str = "blue", duration_s: float = 100.0
         if k % 2 == 0:
             markers.append(MarkerDetection(marker_id=7, robot="opponent_2", x_m=1.77, y_m=1.12, yaw_rad=3.1))
         sink.write(CameraDetections(t_ns=t, frame_t_ns=t - NS_PER_S // 10, markers=markers, cakes=[]))
-    records = sorted(sink.records, key=lambda r: r.log_time_ns)
-    records, final = _with_scores(records, team, f)
+    records, final = _with_scores(sink.records(), team, f)
     end_ns = int(duration_s * NS_PER_S)
     records.append(make_record(MatchEnded(t_ns=end_ns, reason="time_up", scores={team: sum(final.values())},
                                           breakdown={team: final})))
@@ -212,7 +212,7 @@ def _with_scores(records: list[Record], team: str, f: Field) -> tuple[list[Recor
 
 
 class _Transitions:
-    def __init__(self, sink: ListSink, robot: str) -> None:
+    def __init__(self, sink: Timeline, robot: str) -> None:
         self.sink, self.robot = sink, robot
 
     def write(self, t_ns: int, node_id: str, node: str, previous: str, status: str) -> None:

@@ -25,19 +25,22 @@ import numpy as np
 
 from ..field import Field, load_field
 from ..msgs.base import NS_PER_S
-from ..msgs.foxglove import LaserScan, Pose, Timestamp, TruthPose
+from ..msgs.foxglove import LaserScan
 from ..msgs.perception import CameraDetections, MarkerDetection
 from ..msgs.run import RunStarted, Team
-from ..msgs.sensors import WheelOdometry
-from ..record import Record, make_record
+from ..record import Record
 from ..localization.consumer import start_pose
 from ..localization.odom_history import compose, inverse
 from ..localization.particle_filter import wrap_angle
+from .events import Timeline, laser_scan, run_started, truth_pose, wheel_odometry
 
 DEFAULT_WAYPOINTS: dict[str, tuple[tuple[float, float], ...]] = {
     "black_samurai": ((0.6, 2.3), (1.3, 2.1), (1.5, 1.3), (0.9, 0.9), (0.5, 1.7), (0.4, 2.6)),
     "orange_shogun": ((0.6, 1.1), (1.1, 0.6), (1.65, 0.8), (1.4, 1.7), (0.8, 1.5), (0.35, 1.2)),
 }
+
+# The order of the topics logged at one instant (Timeline ranks).
+_ODOM, _SCAN, _CAMERA, _TRUTH = 0, 1, 2, 3
 
 
 @dataclass(frozen=True)
@@ -187,15 +190,7 @@ def _scan(
     intensity = np.where(on_beacon, rng.uniform(210.0, 255.0, n), rng.uniform(10.0, 55.0, n))
     intensity = np.where(seen, intensity, 0.0)
     t_ns = int(round(t_end_s * NS_PER_S))
-    return LaserScan(
-        timestamp=Timestamp.from_ns(t_ns),
-        frame_id=f"{robot}/laser",
-        pose=Pose.planar(0.0, 0.0, 0.0),
-        start_angle=0.0,
-        end_angle=2.0 * math.pi * (n - 1) / n,
-        ranges=[float(v) for v in ranges],
-        intensities=[float(v) for v in intensity],
-    )
+    return laser_scan(t_ns, robot, [float(v) for v in ranges], [float(v) for v in intensity])
 
 
 def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = None) -> SyntheticRun:
@@ -214,11 +209,9 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
     raw_beacons = field_.raw["beacons"]
     teams = ("blue", "green") if cfg.other_team_beacons else (cfg.team,)
     beacons = np.asarray([xy for t in teams for xy in raw_beacons[t]], dtype=np.float64)
-    run = RunStarted(
-        t_ns=0, run_id=f"synthetic-{cfg.seed}", seed=cfg.seed, team=cfg.team, opponents="none",
-        config={"synthetic": True, "duration_s": cfg.duration_s}, package_version="synthetic",
-    )
-    out: list[tuple[int, int, Record]] = [(0, 0, make_record(run))]
+    run = run_started(cfg.seed, cfg.team, "none", cfg.duration_s)
+    out = Timeline()
+    out.add(run)
     odom_every = int(round(1.0 / (cfg.odom_hz * dt)))
     scan_every = int(round(1.0 / (cfg.scan_hz * dt)))
     cam_every = int(round(1.0 / (cfg.camera_hz * dt)))
@@ -253,16 +246,10 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
                 if cfg.slip_burst_s is not None and cfg.slip_burst_s[0] <= t_s < cfg.slip_burst_s[1]:
                     burst = 1.0 + cfg.slip_burst_gain
                     mx, my, myaw = mx * burst, my * burst, myaw * burst
-                period = odom_every * dt
-                odom = WheelOdometry(
-                    t_ns=t_ns, robot=robot, dx_m=mx, dy_m=my, dyaw_rad=myaw,
-                    vx_mps=mx / period, vy_mps=my / period, wz_radps=myaw / period,
-                )
-                out.append((t_ns, 0, make_record(odom)))
-                tp = TruthPose(timestamp=Timestamp.from_ns(t_ns), frame_id="field", pose=Pose.planar(*now))
-                out.append((t_ns, 3, make_record(tp, robot)))
+                out.add(wheel_odometry(t_ns, robot, mx, my, myaw, odom_every * dt), rank=_ODOM)
+                out.add(truth_pose(t_ns, now), robot, rank=_TRUTH)
             if step % scan_every == 0:
-                out.append((t_ns, 1, make_record(_scan(cfg, rng, robot, t_s, truth, beacons), robot)))
+                out.add(_scan(cfg, rng, robot, t_s, truth, beacons), robot, rank=_SCAN)
         if step % cam_every == 0:
             pub_ns = t_ns + int(round(cfg.camera_delay_s * NS_PER_S))
             seen = []
@@ -279,8 +266,7 @@ def generate(cfg: SyntheticConfig = SyntheticConfig(), field_: Field | None = No
                     )
                 )
             det = CameraDetections(t_ns=pub_ns, frame_t_ns=t_ns, markers=seen, cakes=[])
-            out.append((pub_ns, 2, make_record(det)))
-    out.sort(key=lambda item: (item[0], item[1]))
+            out.add(det, rank=_CAMERA)
     times = np.round(np.arange(steps + 1) * dt * NS_PER_S)  # integer ns, exact in float64
     truth_rows = {r: np.column_stack((times, p)) for r, p in truth.items()}
-    return SyntheticRun(run=run, records=[rec for _, _, rec in out], truth=truth_rows)
+    return SyntheticRun(run=run, records=out.records(), truth=truth_rows)
