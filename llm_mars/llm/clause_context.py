@@ -14,6 +14,7 @@ from dataclasses import replace
 from ..names import OUR_ROBOTS
 from .decompose import robots_named
 from .program import Item, Task, Wrapper
+from .robot_words import NAMED, ROBOT_ALTERNATION
 
 # A clause read alone loses what "it" was: "build a cake on plate 3" and "then put a cherry on it" are two
 # clauses, and the second's plate is the model's guess. A cherry whose clause names no plate goes on the
@@ -31,13 +32,13 @@ _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bak
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
 _MOTION = re.compile(r"\b(?:go|goes|drive\w*|head\w*|move\w*|visit\w*|park\w*|travel\w*|navigat\w*|come|stand\w*|"
                      r"stop\w*|reach\w*|roll\w*|wait\w*|stay\w*|be at|get to)\b", re.I)
-_TOO = re.compile(r"(?:and\s+|n\s+)?(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*,?\s*"
+_TOO = re.compile(rf"(?:and\s+|n\s+)?(?P<robot>{ROBOT_ALTERNATION})\s*,?\s*"
                   r"(?:too|as well|also|the same|same)\s*[.!]*", re.I)
 # "Samurai builds a legendary cake on plate 2 and Shogun builds one on plate 4": that recipe again.
 _ONE_LIKE_IT = re.compile(r"\b(?:one|another|same)\b", re.I)
 _RECIPE_SAID = re.compile(r"\b(?:legendary|layers?|any|anything|whatever|colou?rs?|brown|yellow|pink|recipe)\b", re.I)
 _ON_EACH = re.compile(r"\bon\s+(?:each|both|all|every)(?:\s+(?:of\s+)?(?:them|those|these|the|our|his|her|"
-                      r"(?:black\s+)?samurai'?s?|(?:orange\s+)?shogun'?s?)?\s*(?:cakes?|ones?|plates?)?)?\b", re.I)
+                      + "|".join(rf"{named}'?s?" for named in NAMED) + r")?\s*(?:cakes?|ones?|plates?)?)?\b", re.I)
 _JUST_A_CHERRY = re.compile(r"\bcherr(?:y|ies)\b", re.I)
 _GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|take|takes|pick\w*|fetch\w*|gather\w*|"
                            r"supports?|support_\w+|racks?|dispensers?|holders?|fill\w*|load\w*|from|frm|some|all|"

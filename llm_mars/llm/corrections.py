@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import re
 
+from .robot_words import ROBOT
+
 _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|fifteen|twenty|thirty|forty|"
               "fifty|sixty|seventy|eighty|ninety")
 _NUM = rf"(?:\d+|(?:twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety)(?:[ -](?:one|two|three|four|five|six|" \
@@ -45,16 +47,15 @@ _VALUE = re.compile(
     rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:one|ones|stack|stacks|layers?))?", re.I)
-_ROBOT = r"(?:black\s+samurai|orange\s+shogun|samurai|shogun|bs|os)"
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(
-    rf"^(?:let\s+|have\s+)?(?P<a>{_ROBOT})\s*,?\s+(?:u\s+|you\s+)?(?:does|do|will do|should do|can do|takes?|gets?|"
+    rf"^(?:let\s+|have\s+)?(?P<a>{ROBOT})\s*,?\s+(?:u\s+|you\s+)?(?:does|do|will do|should do|can do|takes?|gets?|"
     rf"handles?)\s+"
     rf"(?:that|it|this)(?:\s+(?:one|job|task|instead))*\b|"
-    rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{_ROBOT})\b(?:\s+instead\b)?|"
-    rf"^(?P<c>{_ROBOT})\s*,?\s*not\s+{_ROBOT}\b|"
-    rf"^(?P<d>{_ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
+    rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{ROBOT})\b(?:\s+instead\b)?|"
+    rf"^(?P<c>{ROBOT})\s*,?\s*not\s+{ROBOT}\b|"
+    rf"^(?P<d>{ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
 _FORGET = re.compile(r"^(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?"
                      r"(?P<what>[a-z]+)", re.I)
 # What a forgotten noun is about, as the clause says it ("the waiting" is "wait 5 seconds").
@@ -127,7 +128,7 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
                         said_again.strip()):
                     tail = tail[len(said_again):]
                 done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
-        elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{_ROBOT}\b", before)):
+        elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)):
             name = next(g for g in robot.groups() if g)
             tail = rest[robot.end():].lstrip(" ,")
             tail = re.sub(r"^[.;!]\s*", "", tail) if before.rstrip()[-1:] in ".;!" else tail

@@ -28,12 +28,10 @@ from __future__ import annotations
 
 import re
 
-_ROBOT_WORDS: tuple[tuple[str, str], ...] = (
-    ("black_samurai", r"black[ _]samurai|samurai|bs|black"),
-    ("orange_shogun", r"orange[ _]shogun|shogun|os|orange"),
-)
+from .robot_words import FULL_NAME, NAMES_POSSESSIVE, ROBOT_ALTERNATION, ROBOT_SAID, ROBOTS, robot_words
+
+_ROBOT_WORDS: tuple[tuple[str, str], ...] = tuple((robot, robot_words(robot)) for robot in ROBOTS)
 _ROBOT = re.compile(r"\b(" + "|".join(p for _, p in _ROBOT_WORDS) + r")\b", re.I)
-_SAY = {"black_samurai": "Black Samurai", "orange_shogun": "Orange Shogun"}
 # Words that give a part to someone other than "the robot we were talking about".
 _ANYONE = re.compile(r"\b(either|any|anyone|whichever|whoever|anybody|someone|somebody|a robot|one of the|both|everyone|"
                      r"everybody|each|all robots|robots|one robot|team)\b", re.I)
@@ -47,11 +45,11 @@ _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
                      r"(?:[ ,!]+(?:thanks|thank you|please|asap|quickly|now))*$", re.I)
 # "a cherry on each of them", "both cakes": "each" and "both" of things, not of robots.
 _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|the\s+plates|plates|"
-                         r"his|her|its|their|samurai'?s|shogun'?s)\b|\b(?:each|both)\s+(?:cake|plate)s?\b", re.I)
+                         rf"his|her|its|their|{NAMES_POSSESSIVE})\b|\b(?:each|both)\s+(?:cake|plate)s?\b", re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
 # A sentence addressed at its end ("Drive to waypoint four and wait there, Black Samurai"): every clause of it is
 # that robot's, so the name goes in front, where the clause reading carries it to each clause.
-_TRAILING_ROBOT = re.compile(r"^(?P<body>.+?),\s*(?P<robot>(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\s*$", re.I)
+_TRAILING_ROBOT = re.compile(rf"^(?P<body>.+?),\s*(?P<robot>{ROBOT_ALTERNATION})\s*$", re.I)
 _BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before that|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
@@ -132,14 +130,14 @@ def split_command(command: str) -> list[str]:
         other = _THE_OTHER.match(body)
         if parts and other and _last_robot(parts[-1]) is not None:
             robot = "orange_shogun" if _last_robot(parts[-1]) == "black_samurai" else "black_samurai"
-            body = f"{_SAY[robot]}, {body[other.end():].lstrip(' ,')}"
+            body = f"{FULL_NAME[robot]}, {body[other.end():].lstrip(' ,')}"
         unnamed = not _ROBOT.search(_POSSESSIVE.sub("", _TEAMMATE_WAIT.sub("", body))) and not _ANYONE.search(_NOT_ROBOTS.sub("", body))
         if parts and (unnamed or _PRONOUN_START.match(body)):
             robot = _last_robot(parts[-1])
             if robot is not None:
-                body = f"{_SAY[robot]}, {body[0].lower()}{body[1:]}"
+                body = f"{FULL_NAME[robot]}, {body[0].lower()}{body[1:]}"
         elif not parts and unnamed and addressed is not None:
-            body = f"{_SAY[addressed]}, {body[0].lower()}{body[1:]}"
+            body = f"{FULL_NAME[addressed]}, {body[0].lower()}{body[1:]}"
         if parts and _BEFORE_THAT.match(body):
             parts.insert(len(parts) - 1, scene + body + ".")  # "... at the end. Before that, X": X first
         else:
@@ -163,27 +161,26 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
           r"does|perform|performs|announce|announces|estimate|estimates|say|says|tell|wait|waits|pause|pauses|"
           r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|move|moves|"
           r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand")
-_ROBOT_SAID = r"(?:black[ _]samurai|orange[ _]shogun|samurai|shogun|bs|os|the black robot|the orange robot)"
 _CLAUSE_CUT = re.compile(
     rf"\s*(?:->|→|=>)\s*|"  # "os -> 10 cherries north rack -> basket": an arrow is a "then"
-    rf"\s+-\s+(?={_ROBOT_SAID}\b)|"  # "- bs: ... - os: ...": a list of orders by robot
+    rf"\s+-\s+(?={ROBOT_SAID}\b)|"  # "- bs: ... - os: ...": a list of orders by robot
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={_ROBOT_SAID}\b)|\s*,\s*(?={_ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={_ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
     re.I)
 # "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
 # so that the teammate's name does not take the order.
-_TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{_ROBOT_SAID}(?:'s|s)?\s+"
+_TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}(?:'s|s)?\s+"
                             rf"(?:cakes?\s+(?:is|are|has been|have been)\s+|has\s+|is\s+)?"
                             rf"(?:there|ready|done|finished|built|standing|delivered it|put [a-z ]+ down|[a-z]+ed)\b",
                             re.I)
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been)\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
 _THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:the\s+other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
-_ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){_ROBOT_SAID}\s*$", re.I)
-_ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{_ROBOT_SAID}\s*[,:]?\s*$", re.I)
-_POSSESSIVE = re.compile(rf"\b{_ROBOT_SAID}(?:'s|s)\b", re.I)
+_ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
+_ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{ROBOT_SAID}\s*[,:]?\s*$", re.I)
+_POSSESSIVE = re.compile(rf"\b{ROBOT_SAID}(?:'s|s)\b", re.I)
 _FIRST = re.compile(r"^\s*(?:but\s+)?(?:first|before that|but before that)\b", re.I)
 _LAST = re.compile(r"^\s*(?:and\s+)?(?:finally|at the end|finish (?:with|by))\b|\b(?:at the end|to finish|"
                    r"last of all)\s*[.!]?\s*$", re.I)
@@ -203,7 +200,7 @@ def _cut(part: str) -> list[tuple[str, str]]:
     for m in _CLAUSE_CUT.finditer(part):
         if m.start() <= pos and pieces:
             continue
-        if _ROBOT_PAIR.search(part[pos:m.start()]) and re.match(rf"\s*(?:and|n|&)\s+{_ROBOT_SAID}\b", m.group(0) +
+        if _ROBOT_PAIR.search(part[pos:m.start()]) and re.match(rf"\s*(?:and|n|&)\s+{ROBOT_SAID}\b", m.group(0) +
                                                                  part[m.end():m.end() + 20], re.I):
             continue  # "samurai and shogun, ...": both robots, one order
         pieces.append((cue, part[pos:m.start()]))
@@ -252,14 +249,14 @@ def split_clauses(part: str) -> list[str]:
         other = _THE_OTHER.match(clause)
         if other and robot is not None:
             robot = "orange_shogun" if robot == "black_samurai" else "black_samurai"
-            clause = f"{_SAY[robot]}, {clause[other.end():].lstrip(' ,')}"
+            clause = f"{FULL_NAME[robot]}, {clause[other.end():].lstrip(' ,')}"
         named = _last_robot(_POSSESSIVE.sub("", clause))
         if named is not None:
             robot, both = named, False
         elif _BOTH.search(clause):
             robot, both = None, True
         who = "Both robots" if both and named is None and not _BOTH.search(clause) else \
-            (_SAY[robot] if named is None and robot is not None and not _BOTH.search(clause) else None)
+            (FULL_NAME[robot] if named is None and robot is not None and not _BOTH.search(clause) else None)
         text = f"{who}, {clause}" if who else clause
         clauses.append((cue, text, "both" if both else robot))
     order: list[tuple[str, str, str | None]] = []

@@ -17,6 +17,7 @@ import re
 
 from .edits import recorded
 from .recipes import RECIPE_PATTERN
+from .robot_words import NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
 
 _COLOR = r"(?:brown|yellow|pink)"
 # Words that may sit between the colours of a recipe said by its layers.
@@ -36,7 +37,7 @@ _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
 _PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
 _LEAD = re.compile(r"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please)[, ]+)*"
-                   r"(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)?\s*[,:]?\s*"
+                   rf"{ROBOT}?\s*[,:]?\s*"
                    r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
                    r"is going to|is gonna|gonna|should|must)[, ]+)*", re.I)
 
@@ -87,8 +88,8 @@ def _recipes(text: str, changes: list[tuple[str, str]]) -> str:
     return out
 
 
-_ROBOT = re.compile(r"\b(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os)\b", re.I)
-_ADDRESS = re.compile(r"\s*(?:(?:and|then|now|ok|so|um+|uh+)[, ]+)*(?:(?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os|you)"
+_ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
+_ADDRESS = re.compile(rf"\s*(?:(?:and|then|now|ok|so|um+|uh+)[, ]+)*(?:{ROBOT_ALTERNATION}|you)"
                       r"\s*[,:]?\s*(?:(?:you|u|will|should|can|pls|please|just|now)[, ]+)*", re.I)
 
 
@@ -160,8 +161,8 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 # ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|"
-                           r"this cake|the cake|(?:each|both) of (?:the|his|her|their|samurai'?s|shogun'?s|ur|your) cakes|"
-                           r"(?:each\s+)?(?:the\s+)?(?:samurai|shogun)'?s?\s+cakes?)"
+                           rf"this cake|the cake|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
+                           rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?)"
                            r"\b(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
                          re.I)
