@@ -30,6 +30,11 @@ _ON_A_CAKE = re.compile(r"\bcherr\w*|\bcakes?\s+(?:that\s+is\s+|that'?s\s+|which
                         r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
 _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
+# A drive said in words: without one, "bs -> cake plate 3" is a cake to build on plate 3, not a drive there.
+# Not grounding._MOTION_SAID, on purpose: that one (a drive the model wrote stays only if its clause says a
+# trip) counts an arrow, a waypoint or "the middle" as a trip, which here would keep the drive of
+# "bs -> cake plate 3"; and it has no "wait", which here means the robot is to be at the plate ("wait by
+# the cake on plate 3") but there says no drive of its own.
 _MOTION = re.compile(r"\b(?:go|goes|drive\w*|head\w*|move\w*|visit\w*|park\w*|travel\w*|navigat\w*|come|stand\w*|"
                      r"stop\w*|reach\w*|roll\w*|wait\w*|stay\w*|be at|get to)\b", re.I)
 _TOO = re.compile(rf"(?:and\s+|n\s+)?(?P<robot>{ROBOT_ALTERNATION})\s*,?\s*"

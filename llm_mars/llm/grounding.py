@@ -19,6 +19,8 @@ from .program import Item, Task
 
 _HOME_SAID = re.compile(r"\b(?:home|base|end\s*zone|start(?:ing)?\s+(?:zone|area|corner)|zone|back|return\w*|"
                         r"corner|park\w*|garage|finish line)\b|\bhme\b|\bhom\b", re.I)
+# Any way a clause says a trip, arrows and waypoints included: broader than clause_context._MOTION, and
+# without its "wait", on purpose (see there).
 _MOTION_SAID = re.compile(r"\b(?:go|goes|going|gone|went|drive\w*|drove|head\w*|move\w*|moving|visit\w*|park\w*|"
                           r"travel\w*|navigat\w*|come|comes|coming|stand\w*|stop\w*|reach\w*|roll\w*|run|runs|"
                           r"wander\w*|swing\w*|cruise\w*|sit|sits|stay\w*|hang\w*|get (?:to|over|there)|be (?:at|by|on|in|there)|"
