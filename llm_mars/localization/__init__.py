@@ -6,5 +6,6 @@
   pose, with a camera innovation gate: the filter finds its robot again after slip or a kidnapping.
 - ``consumer``: ``LocalizationConsumer`` (odometry + LiDAR beacons + camera markers ->
   ``/{robot}/pose_estimate`` and its covariance at 40 Hz).
-- ``synthetic``: a stand-alone generator of noisy drives for tests and benchmarks.
+- ``dead_reckoning``: ``DeadReckoningConsumer``, the odometry-only estimate from the start pose: the
+  baseline the filter must beat, and a small exact consumer for replay tests.
 """
