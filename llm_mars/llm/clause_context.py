@@ -11,6 +11,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import replace
 
+from ..field import load_field
 from ..names import OUR_ROBOTS
 from .decompose import robots_named
 from .program import Item, Task, Wrapper
@@ -53,6 +54,47 @@ _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
 _OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
 
 
+# "the plate you started from", "where u started", "ur own plate", "the plate ur standing on", "the plate
+# Shogun started on": the plate the robot starts the match on (field.json), which the model cannot know.
+_START_PLATE = re.compile(
+    rf"\b(?:the\s+)?plate\s+(?:that\s+|where\s+)?(?P<who>you|u|he|she|it|{ROBOT_ALTERNATION})\s+"
+    r"(?:started|start(?:ed)?\s+(?:from|on|at|in)|began|(?:is|are|r|were)?\s*stand(?:ing|s)?\s+on|"
+    r"(?:is|are|r)\s+on\s+now)\b|"
+    r"\b(?:where\s+(?:you|u|he|she|it)\s+(?:started|began|start(?:ed)?\s+from))\b|"
+    rf"\b(?P<owner>your|ur|his|her|its|(?:{ROBOT_ALTERNATION})'?s)\s+(?:own\s+|start(?:ing)?\s+)plate\b|"
+    r"\b(?:your|ur|his|her|its)\s+plate\b|"
+    r"\b(?:your|ur|his|her|its|the)\s+start(?:ing)?\s+(?:plate|spot|position|point)\b", re.I)
+_START_PLATES = {r: f"plate_{int(load_field().raw['robots'][r]['start_plate'])}" for r in OUR_ROBOTS}
+
+
+def _started_on(text: str, items: Sequence[tuple[str, Item]]) -> list[tuple[str, Item]]:
+    """The plate a clause names by where its robot started, put where the model guessed one."""
+    m = _START_PLATE.search(text)
+    if m is None or _SAYS_A_PLATE.search(text):
+        return list(items)
+    said = m.group("who") or m.group("owner") or ""
+    named = sorted(robots_named(said)) if said.lower() not in ("you", "u", "he", "she", "it", "your", "ur", "his",
+                                                               "her", "its", "") else []
+    out = []
+    for who, item in items:
+        robot = named[0] if len(named) == 1 else who
+        plate = _START_PLATES.get(robot)
+        if plate is not None and isinstance(item, Task):
+            if item.type in ("build_cake", "cherry_on_cake") and "plate" in item.params:
+                item = replace(item, params={**item.params, "plate": plate})
+            elif item.type == "steal_cake":
+                item = replace(item, params={**item.params, "to_plate": plate})
+            elif item.type == "go_to" and str(item.params.get("place", "")).startswith("plate_"):
+                item = replace(item, params={**item.params, "place": plate})
+            elif item.type == "return_home" and plate != f"plate_{_HOME}" and re.search(r"\bstart", m.group(0)):
+                item = Task(item.robot, "go_to", {"place": plate})  # "drive back to where you started"
+        out.append((who, item))
+    return out
+
+
+_HOME = int(load_field().raw["home_plate"])
+
+
 def _cake_plate(task: Task) -> str | None:
     if task.type == "build_cake":
         plate = task.params.get("plate")
@@ -92,7 +134,8 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             # "bs home b4 90, os too": the orders just said, for the robot named now
             (robot,) = robots_named(too.group("robot"))
             items = [(robot, _for_robot(it, robot)) for _, it in out[-1]]
-        free = not _SAYS_A_PLATE.search(text)
+        items = _started_on(text, items)
+        free = not _SAYS_A_PLATE.search(text) and not _START_PLATE.search(text)
         own = bool(_OWN_CAKE.search(text))
         kept: list[tuple[str, Item]] = []
         if last_any is not None and len(text.split()) <= 8 and _JUST_A_CHERRY.search(text) and \

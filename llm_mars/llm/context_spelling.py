@@ -23,7 +23,7 @@ from pathlib import Path
 
 from rapidfuzz.distance import OSA
 
-from ..text.words import TENS, UNITS, zipf_frequency
+from ..text.words import TENS, UNITS, one_slip, zipf_frequency
 
 _TRAIN = Path(__file__).resolve().parent.parent / "data" / "train"
 _TOKEN = re.compile(r"[a-z]+|\d+", re.I)
@@ -80,19 +80,44 @@ def _written_words() -> tuple[str, ...]:
 
 
 def _best_supported(pairs: Counter[tuple[str, str]], before: str | None, after: str | None,
-                    candidates: list[str], margin: int) -> str | None:
+                    candidates: list[str], margin: int, typed_is_written: bool = False) -> str | None:
     """The candidate the neighbours were seen beside most (at least ``MIN_SEEN`` times, and ``margin`` times
-    as often as the next), or None."""
-    # A word seen beside both neighbours beats one seen beside one of them, however often: "one of they
-    # cakes" is "of their cakes", though "of them" was written more often than "of their".
-    both = [d for d in candidates
-            if before and after and pairs[(before, _neighbour(d))] and pairs[(_neighbour(d), after)]]
-    scored = sorted(((_seen(pairs, before, d, after), d) for d in (both or candidates)), reverse=True)
+    as often as the next), or None.
+
+    A word seen beside both neighbours beats one seen beside one of them, however often: "one of they
+    cakes" is "of their cakes", though "of them" was written more often than "of their". A word people
+    write ("there", "they") is replaced only by one seen often beside each of its neighbours. Nor is a number word taken on one side ("stay put
+    there" is no "put 3"), as every number counts as one."""
+    def each_side(d: str, least: int) -> bool:
+        n = _neighbour(d)
+        return (before is None or pairs[(before, n)] >= least) and (after is None or pairs[(n, after)] >= least)
+
+    both = [d for d in candidates if before and after and each_side(d, 1)]
+    strict = [d for d in candidates if each_side(d, MIN_SEEN)]
+    pool = [d for d in (both or candidates)
+            if (not typed_is_written and _neighbour(d) != _NUMBER) or d in strict]
+    scored = sorted(((_seen(pairs, before, d, after), d) for d in pool), reverse=True)
     if not scored or scored[0][0] < MIN_SEEN:
         return None
     if len(scored) > 1 and (scored[0][0] == scored[1][0] or scored[0][0] < margin * scored[1][0]):
         return None
     return scored[0][1]
+
+
+# "brown than yellow", "and than back home": "then", but for a comparison ("more than", "later than").
+_THAN = re.compile(r"\b(?<!\w)(?P<prev>\w+)(?P<gap>[\s,]+)(?P<than>than)\b", re.I)
+_COMPARING = re.compile(r"(?:more|less|rather|other|fewer|\w{2,}er)$", re.I)
+
+
+def _then_for_than(text: str, changes: list[tuple[str, str]]) -> str:
+    def sub(m: re.Match[str]) -> str:
+        if _COMPARING.fullmatch(m.group("prev")):
+            return m.group(0)
+        new = "Then" if m.group("than")[0].isupper() else "then"
+        changes.append((m.group("than"), new))
+        return m.group("prev") + m.group("gap") + new
+
+    return _THAN.sub(sub, text)
 
 
 def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[tuple[str, str]]]:
@@ -115,10 +140,14 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
             before = near_by[i - 1] if i > 0 else None
             after = near_by[i + 1] if i + 1 < len(low) else None
             if _seen(pairs, before, w, after) == 0:
+                # An English word stands for an order word only by one slip of a finger ("seal" steal,
+                # "came" cake, "back" black), not by any letter changed ("care" is no "cake", "wall" no "will").
+                english = words[w] >= MIN_SEEN or zipf_frequency(w) >= TWO_SLIP_ZIPF
                 near = [d for d in order_words
                         if (d[0] == w[0] or d[:2] == w[1::-1]) and OSA.distance(w, d, score_cutoff=1) <= 1
-                        and d != w + "s" and w != d + "s"]  # a plural said is meant
-                best = _best_supported(pairs, before, after, near, margin=1)
+                        and d != w + "s" and w != d + "s"  # a plural said is meant
+                        and (not english or one_slip(w, d))]
+                best = _best_supported(pairs, before, after, near, margin=1, typed_is_written=words[w] >= MIN_SEEN)
                 # Two slips in one word ("billd" for "bild", itself short for "build"; "yeloe", "bastk"):
                 # only in a word nobody writes and no English one, and by a clear margin.
                 if best is None and len(w) >= 4 and words[w] < MIN_SEEN and zipf_frequency(w) < TWO_SLIP_ZIPF:
@@ -137,4 +166,4 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
             changes.append((word, new))
             pos = m.end()
     out.append(text[pos:])
-    return "".join(out), changes
+    return _then_for_than("".join(out), changes), changes

@@ -46,7 +46,7 @@ _JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+
 _VALUE = re.compile(
     rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
-    rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:one|ones|stack|stacks|layers?))?", re.I)
+    rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?", re.I)
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(

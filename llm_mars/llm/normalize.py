@@ -122,7 +122,11 @@ def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str
             return after
 
         text = pattern.sub(sub, text)
-    return text
+    # "carry it back to our home plate": the longer phrase "carry it back to our home" left "plate" behind
+    return _PLATE_TWICE.sub(r"\1", text)
+
+
+_PLATE_TWICE = re.compile(r"\b(plate \d) plate\b", re.I)
 
 
 def _correct_spelling(text: str, lex: Lexicon, edits: list[Edit]) -> str:

@@ -36,6 +36,16 @@ _SUPPORT_SIDE = re.compile(
     r"(?P<side>blue|green|our|their|west|east)\s+(?:side|edge|wall)(?:\s+of\s+the\s+(?:table|field|board))?\b|"
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:at|on|by|along)\s+the\s+"
     r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side|wall)\b", re.I)
+# "the dispenser at the far end", "the one on the end wall by home", "the rack in the center of the far end
+# wall", "the support at the basket end of the table", "the dispenser on the opposite long wall": home and
+# the basket are at the north end for both teams, so the far end is the south one; the long walls are the
+# teams' sides.
+_SUPPORT_END = re.compile(
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in\s+the\s+(?:center|middle)\s+of|on|"
+    r"at|by|along|against)\s+)?(?:the\s+)?(?:(?P<which>far|home|basket|our\s+home|our\s+basket|opposite)\s+)?"
+    r"(?P<long>long\s+)?(?:end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
+    r"(?:\s*,?\s*(?:(?:by|near|at|next\s+to|closest\s+to|nearest)\s+(?:the\s+|our\s+)?(?P<by>home|basket)(?:\s+end)?|"
+    r"(?:the\s+end\s+)?away\s+from\s+(?:the\s+|our\s+)?(?P<away>home|basket)))?\b", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
@@ -107,8 +117,23 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         supports = {n: field.position(n, team) for n in field.supports}
         return f"the {_nearest(supports, xy)[len('support_'):]} support"
 
+    def support_end(m: re.Match[str]) -> str | None:
+        if re.search(r"\b(?:brown|yellow|pink|stack|layers?|plate)\s*$", m.string[:m.start()], re.I):
+            return None  # "the yellow one at the far end" is a stack
+        which = (m.group("which") or "").lower().split()[-1:]
+        if m.group("long") or which == ["opposite"]:
+            if which != ["opposite"] or not m.group("long") and not re.search(r"wall|edge|side", m.group(0), re.I):
+                return None
+            return f"the {'green' if team == 'blue' else 'blue'} support"
+        if m.group("by") or which in (["home"], ["basket"]):
+            return "the north support"
+        if m.group("away") or which == ["far"]:
+            return "the south support"
+        return None
+
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
+    text = _SUPPORT_END.sub(recorded(support_end, changes), text)
     text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)
     text = _OPP_PLATE_NEAR.sub(recorded(opp_plate, changes), text)
     text = _SUPPORT_SIDE.sub(recorded(support, changes), text)

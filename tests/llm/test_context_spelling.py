@@ -44,3 +44,11 @@ def test_two_slips_in_a_word_only_by_a_clear_margin_of_its_neighbours() -> None:
     assert correct_in_context("bs billd a cake on plate 1", targets)[0] == "bs build a cake on plate 1"
     # an English word is never two slips away from an order word
     assert correct_in_context("bs bald a cake on plate 1", targets)[0] == "bs bald a cake on plate 1"
+
+
+def test_an_english_word_is_an_order_word_only_by_one_slip_of_a_finger() -> None:
+    targets = default_lexicon().targets
+    for said in ("Shogun, you take care of the cherries", "go to the dispenser on the opposite long wall, collect 10",
+                 "place a cherry on top", "then stick a cherry on it"):
+        assert correct_in_context(said, targets) == (said, []), said
+    assert correct_in_context("shogun tame the pink stack 3", targets)[0] == "shogun take the pink stack 3"

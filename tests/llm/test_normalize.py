@@ -155,6 +155,33 @@ def test_supports_said_by_their_wall_or_side_of_the_table() -> None:
     assert resolve_places("five from the dispenser along the south wall", "blue")[0] == "five from the south support"
 
 
+def test_supports_said_by_the_end_of_the_table_home_is_at() -> None:
+    # home and the basket are at the north end for both teams: the far end is the south one
+    for said, meant in (("ten from the dispenser in the center of the end wall by home", "north"),
+                        ("ten from the rack at the far end by our basket", "north"),
+                        ("ten from the support at the basket end of the table", "north"),
+                        ("ten from the dispenser at the far end of the table, the end away from home", "south"),
+                        ("ten from the one in the center of the far end wall", "south")):
+        assert resolve_places(said, "green")[0] == f"ten from the {meant} support", said
+    assert resolve_places("ten from the dispenser on the opposite long wall", "blue")[0] == "ten from the green support"
+    # a stack said by its colour is no support; an end not said names none
+    for said in ("take the yellow one at the far end", "ten from the one at the end"):
+        assert resolve_places(said, "blue")[0] == said
+
+
+def test_a_correction_by_colour_takes_the_plural_with_it() -> None:
+    assert normalize_command("shogun grab the yellow layers by home, no scratch that the pink ones, then wait 5").text \
+        == "shogun grab the pink stack 3, then wait 5"
+
+
+def test_aliases_leave_no_word_twice_and_then_is_read_for_than() -> None:
+    assert normalize_command("carry it back to our home plate").text == "carry it to plate 5"
+    assert normalize_command("announce fourty two").text == "announce 42"
+    assert normalize_command("samurai cake on plate 1, brown than yellow than pink").text == \
+        "samurai legendary cake on plate 1"
+    assert normalize_command("more than 5 cherries").text == "more than 5 cherries"
+
+
 def test_plates_said_as_the_operators_see_them() -> None:
     assert normalize_command("build a cake on the mid-right plate").text == "build a cake on the plate 4"
     assert normalize_command("build a cake on our middle left plate").text == "build a cake on our plate 3"

@@ -115,3 +115,24 @@ def test_a_cake_said_on_a_plate_without_a_verb_is_built_there() -> None:
     assert _resolved(("bs, cake plate 3", "black_samurai go_to plate 3")) == "black_samurai build_cake plate 3 any"
     # a drive said is a drive
     assert _resolved(("bs, go to the cake on plate 3", "black_samurai go_to plate 3")) == "black_samurai go_to plate 3"
+
+
+def test_the_plate_a_robot_started_on_is_its_start_plate() -> None:
+    assert _resolved(("Orange Shogun, build a cake on the plate you started from", "orange_shogun build_cake plate 2 any"),
+                     ("and put a cherry on it", "orange_shogun cherry_on_cake plate 1")) == \
+        "orange_shogun build_cake plate 3 any ; orange_shogun cherry_on_cake plate 3"
+    assert _resolved(("samurai, bring their cake to the plate shogun started on",
+                      "black_samurai steal_cake any plate 1")) == "black_samurai steal_cake any plate 3"
+    assert _resolved(("shogun build a cake on ur own plate", "orange_shogun build_cake plate 1 legendary")) == \
+        "orange_shogun build_cake plate 3 legendary"
+    assert _resolved(("Black Samurai, a cake on your plate", "black_samurai build_cake plate 2 any")) == \
+        "black_samurai build_cake plate 5 any"
+    # "drive back to where you started": Shogun's start is no home
+    assert _resolved(("shogun, then drive back to where u started", "orange_shogun return_home")) == \
+        "orange_shogun go_to plate 3"
+    assert _resolved(("samurai, then drive back to where u started", "black_samurai return_home")) == \
+        "black_samurai return_home"
+    # a plate said by number stands; a robot not known keeps the model's plate
+    assert _resolved(("shogun, build on plate 4, where you started", "orange_shogun build_cake plate 4 any")) == \
+        "orange_shogun build_cake plate 4 any"
+    assert _resolved(("build a cake on your plate", "any build_cake plate 2 any")) == "any build_cake plate 2 any"
