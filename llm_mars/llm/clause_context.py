@@ -50,6 +50,12 @@ _GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|tak
                            r"supports?|support_\w+|racks?|dispensers?|holders?|fill\w*|load\w*|from|frm|some|all|"
                            r"many|few|several|more|[a-z]+teen|twenty|thirty|forty)\b", re.I)
 _STAYS = ("wait", "estimate_score", "collect_cherries")  # tasks done where the robot stands
+_TO_A_STACK = re.compile(r"\b(?:(?:go|goes|drive|drives|head|heads|move|moves|park|parks|roll|rolls)\s+(?:over\s+|back\s+)?"
+                         r"(?:to|by|next\s+to|up\s+to)|goto)\s+(?:the\s+)?(?:brown|yellow|pink)\s+stack\b", re.I)
+_TAKE_SAID = re.compile(r"\b(?:take|takes|took|grab\w*|pick\w*|get|gets|collect\w*|nab\w*|fetch\w*|layers?|load\w*|"
+                        r"scoop\w*|lift\w*|bring\w*|carry\w*|empty|clear|use)\b", re.I)
+_ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\s+(?:on|onto|at)\s+(?:our\s+)?plate\s+\d",
+                         re.I)
 _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
 _OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
 
@@ -159,6 +165,18 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             items = [(who, Task(it.robot, "build_cake", {"plate": str(it.params["place"]), "recipe": "any"}))
                      if isinstance(it, Task) and it.type == "go_to" and str(it.params.get("place", "")).startswith("plate_")
                      else (who, it) for who, it in items]
+        if _TO_A_STACK.search(text) and not _TAKE_SAID.search(text):
+            # "goto the yellow stack next to home n sit there": a drive to the stack, read as a take from it
+            items = [(who, Task(it.robot, "go_to", {"place": str(it.params["stack"])}))
+                     if isinstance(it, Task) and it.type == "take_layers" and "stack" in it.params else (who, it)
+                     for who, it in items]
+        if last_cake is not None and _ANOTHER_ON.search(text) and not _MOTION.search(text):
+            # "build a cake on plate 3, then another one on plate 4": that cake again, read as a drive there
+            items = [(who, Task(it.robot, "build_cake", {**{k: v for k, v in last_cake.params.items() if k != "plate"},
+                                                         "plate": str(it.params["place"])}))
+                     if isinstance(it, Task) and it.type == "go_to" and str(it.params.get("place", "")).startswith("plate_")
+                     else (who, it) for who, it in items]
+            items = [pair for i, pair in enumerate(items) if pair not in items[:i]]  # the drive was read twice
         on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
         cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
         for who, item in items:

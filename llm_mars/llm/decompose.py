@@ -108,6 +108,7 @@ def split_command(command: str) -> list[str]:
     asides = 0
     addressed: str | None = None
     moved = False  # a robot named at a sentence's end was put in front
+    said_last: str | None = None  # the robot the sentences so far named last, in the order they were said
     for sentence in sentences:
         body = sentence.rstrip(".;!? ")
         if not body:
@@ -133,7 +134,9 @@ def split_command(command: str) -> list[str]:
             body = f"{FULL_NAME[robot]}, {body[other.end():].lstrip(' ,')}"
         unnamed = not _ROBOT.search(_POSSESSIVE.sub("", _TEAMMATE_WAIT.sub("", body))) and not _ANYONE.search(_NOT_ROBOTS.sub("", body))
         if parts and (unnamed or _PRONOUN_START.match(body)):
-            robot = _last_robot(parts[-1])
+            # the robot of the sentence said just before ("First, Shogun, ... . Then put a cherry on it"),
+            # which is not the part before when "first" or "before that" moved one
+            robot = said_last
             if robot is not None:
                 body = f"{FULL_NAME[robot]}, {body[0].lower()}{body[1:]}"
         elif not parts and unnamed and addressed is not None:
@@ -142,6 +145,7 @@ def split_command(command: str) -> list[str]:
             parts.insert(len(parts) - 1, scene + body + ".")  # "... at the end. Before that, X": X first
         else:
             parts.append(scene + body + ".")
+        said_last = _last_robot(body) or said_last
         scene = ""
     if len(parts) <= 1:
         return [scene + parts[0] if parts else command.strip()] if asides or moved else [command.strip()]

@@ -53,7 +53,7 @@ _BEFORE_NUMBER = ("before", "by", "b4", "until", "under", "within", "wait", "for
 _SCORE_VERBS = ("announce", "announces", "estimate", "declare", "say", "predict", "guess")
 _NUMBER_WORD = "|".join(sorted(list(UNITS) + list(TENS), key=len, reverse=True))
 _NUMBER = rf"(?:(?:{'|'.join(TENS)})(?:[ -](?:{'|'.join(k for k in UNITS if 0 < UNITS[k] < 10)}))?|{_NUMBER_WORD})"
-_LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
+_LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+n\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
 
 
 # Frequencies below which a typed word near a lexicon word is taken for a slip (3 letters; 4 and more): above

@@ -43,7 +43,7 @@ _SUPPORT_SIDE = re.compile(
 _SUPPORT_END = re.compile(
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in\s+the\s+(?:center|middle)\s+of|on|"
     r"at|by|along|against)\s+)?(?:the\s+)?(?:(?P<which>far|home|basket|our\s+home|our\s+basket|opposite)\s+)?"
-    r"(?P<long>long\s+)?(?:end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
+    r"(?P<long>long\s+)?(?P<noun>end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
     r"(?:\s*,?\s*(?:(?:by|near|at|next\s+to|closest\s+to|nearest)\s+(?:the\s+|our\s+)?(?P<by>home|basket)(?:\s+end)?|"
     r"(?:the\s+end\s+)?away\s+from\s+(?:the\s+|our\s+)?(?P<away>home|basket)))?\b", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
@@ -118,13 +118,17 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         return f"the {_nearest(supports, xy)[len('support_'):]} support"
 
     def support_end(m: re.Match[str]) -> str | None:
-        if re.search(r"\b(?:brown|yellow|pink|stack|layers?|plate)\s*$", m.string[:m.start()], re.I):
-            return None  # "the yellow one at the far end" is a stack
+        if re.search(r"\b(?:brown|yellow|pink|stack|layers?|plate)\s*$", m.string[:m.start()], re.I) or (
+                re.match(r"(?:the\s+)?one\b", m.group(0), re.I)
+                and not re.search(r"cherr|support|dispenser|rack|holder", m.string[max(0, m.start() - 80):m.start()], re.I)):
+            return None  # "the yellow one at the far end" is a stack, "the one on the opposite side" a plate
         which = (m.group("which") or "").lower().split()[-1:]
         if m.group("long") or which == ["opposite"]:
             if which != ["opposite"] or not m.group("long") and not re.search(r"wall|edge|side", m.group(0), re.I):
                 return None
             return f"the {'green' if team == 'blue' else 'blue'} support"
+        if m.group("noun").lower() not in ("end", "wall"):
+            return None  # "the far side", "the home side of the middle": no end of the table
         if m.group("by") or which in (["home"], ["basket"]):
             return "the north support"
         if m.group("away") or which == ["far"]:

@@ -71,3 +71,11 @@ def test_a_robot_named_at_the_end_of_a_sentence_is_put_in_front_of_it():
     assert split_command("Put a cherry on the cake on plate 4, then announce 42 points, Orange Shogun.") == \
         ["Orange Shogun, put a cherry on the cake on plate 4, then announce 42 points."]
     assert split_command("Black Samurai, go home, Orange Shogun.") == ["Black Samurai, go home, Orange Shogun."]
+
+
+def test_a_sentence_without_a_robot_continues_the_one_said_just_before() -> None:
+    from llm_mars.llm.decompose import split_command
+
+    parts = split_command("Okay, one more go. First, Shogun, grab one of their cakes and bring it to plate 3. "
+                          "Then put a cherry on it.")
+    assert parts[-1] == "Orange Shogun, then put a cherry on it."

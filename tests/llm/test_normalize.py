@@ -161,11 +161,12 @@ def test_supports_said_by_the_end_of_the_table_home_is_at() -> None:
                         ("ten from the rack at the far end by our basket", "north"),
                         ("ten from the support at the basket end of the table", "north"),
                         ("ten from the dispenser at the far end of the table, the end away from home", "south"),
-                        ("ten from the one in the center of the far end wall", "south")):
-        assert resolve_places(said, "green")[0] == f"ten from the {meant} support", said
+                        ("ten cherries from the one in the center of the far end wall", "south")):
+        assert resolve_places(said, "green")[0] == said.split(" from ")[0] + f" from the {meant} support", said
     assert resolve_places("ten from the dispenser on the opposite long wall", "blue")[0] == "ten from the green support"
     # a stack said by its colour is no support; an end not said names none
-    for said in ("take the yellow one at the far end", "ten from the one at the end"):
+    for said in ("take the yellow one at the far end", "ten from the one at the end",
+                 "a cake on our plate in the corner, the one on the opposite side from your start"):
         assert resolve_places(said, "blue")[0] == said
 
 

@@ -136,3 +136,20 @@ def test_the_plate_a_robot_started_on_is_its_start_plate() -> None:
     assert _resolved(("shogun, build on plate 4, where you started", "orange_shogun build_cake plate 4 any")) == \
         "orange_shogun build_cake plate 4 any"
     assert _resolved(("build a cake on your plate", "any build_cake plate 2 any")) == "any build_cake plate 2 any"
+
+
+def test_a_drive_to_a_stack_is_no_take_unless_a_take_is_said() -> None:
+    assert _resolved(("samurai goto the yellow stack 3 n sit there", "black_samurai take_layers stack yellow 3")) == \
+        "black_samurai go_to stack yellow 3"
+    assert _resolved(("samurai go to the yellow stack 3 and grab its layers",
+                      "black_samurai take_layers stack yellow 3")) == "black_samurai take_layers stack yellow 3"
+
+
+def test_another_one_on_a_plate_is_the_cake_before_it_again() -> None:
+    assert _resolved(("Shogun, build a legendary cake on plate 3", "orange_shogun build_cake plate 3 legendary"),
+                     ("then another one on plate 4", "orange_shogun go_to plate 4 ; orange_shogun go_to plate 4")) == \
+        "orange_shogun build_cake plate 3 legendary ; orange_shogun build_cake plate 4 legendary"
+    # said with a drive, it is a drive
+    assert _resolved(("Shogun, build a cake on plate 3", "orange_shogun build_cake plate 3 any"),
+                     ("then drive to another one on plate 4", "orange_shogun go_to plate 4")) == \
+        "orange_shogun build_cake plate 3 any ; orange_shogun go_to plate 4"
