@@ -46,6 +46,14 @@ _SUPPORT_END = re.compile(
     r"(?P<long>long\s+)?(?P<noun>end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
     r"(?:\s*,?\s*(?:(?:by|near|at|next\s+to|closest\s+to|nearest)\s+(?:the\s+|our\s+)?(?P<by>home|basket)(?:\s+end)?|"
     r"(?:the\s+end\s+)?away\s+from\s+(?:the\s+|our\s+)?(?P<away>home|basket)))?\b", re.I)
+# "our plate at the far end on our half", "their plate in the far corner on our side", "our plate along the
+# opposite long edge, the one nearer home", "their plate in the other corner at our home end": a plate by the
+# edge of the table it is on (our long edge, the opposite one) and the end (home's, the far one).
+_PLATE_BY_EDGE = re.compile(
+    r"\b(?P<owner>our|their|the\s+opponents?'?s?|the\s+other\s+team'?s|the\s+enemy'?s?)\s+plate\s+"
+    r"(?:that\s+(?:is|sits)\s+|which\s+is\s+)?(?P<desc>(?:in|at|on|along|by)\s+the\s+[^,.;!?]*?)"
+    r"(?P<tail>\s*,\s*the\s+one\s+(?:near(?:er|est)?|closer|closest)\s+(?:to\s+)?(?:the\s+|our\s+)?(?:home|basket)"
+    r"(?:\s+end)?)?(?=\s*(?:[,.;!?]|$|\b(?:and|then|n|put|bring|take|please|pls)\b))", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
@@ -135,8 +143,42 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             return "the south support"
         return None
 
+    def plate_by_edge(m: re.Match[str]) -> str | None:
+        desc = (m.group("desc") + (m.group("tail") or "")).lower()
+        ours_x = 0.0 if team == "blue" else field.width_m
+        theirs_x = field.width_m - ours_x
+        x = y = None
+        if re.search(r"\b(?:opposite|far|other|their)\s+(?:long\s+)?(?:edge|side|wall)\b|\btheir\s+(?:side|half)\b", desc):
+            x = theirs_x
+        elif re.search(r"\bour\s+(?:long\s+)?(?:edge|side|half|wall)\b|\bon\s+our\s+side\b", desc):
+            x = ours_x
+        if re.search(r"\bfar\s+(?:end|corner)\b|\baway\s+from\s+(?:our\s+)?home\b", desc):
+            y = 0.0
+        if re.search(r"\b(?:home|basket)\s+end\b|\b(?:near(?:er|est)?|closer|closest|by)\s+(?:to\s+)?(?:the\s+|our\s+)?"
+                     r"(?:home|basket)\b", desc):
+            y = field.length_m
+        if re.search(r"\bother\s+corner\b", desc) and y == field.length_m:
+            x = theirs_x  # our home is in the corner of our side at the home end
+        if re.search(r"\bdiagonally\s+opposite\s+(?:our\s+|the\s+)?(?:home|basket)\b", desc):
+            x, y = theirs_x, 0.0
+        if x is None and y is None:
+            return None
+        theirs = not m.group("owner").lower().startswith("our")
+        names = [f"{'opponent_' if theirs else ''}plate_{k}" for k in range(1, 6)]
+
+        def off(name: str) -> float:
+            px, py = field.position(name, team)
+            return (abs(px - x) if x is not None else 0.0) + (abs(py - y) if y is not None else 0.0)
+
+        ranked = sorted(names, key=off)
+        if off(ranked[1]) - off(ranked[0]) < 0.2:
+            return None  # two plates fit what was said (one long edge holds two of each team's)
+        k = ranked[0].rsplit("_", 1)[1]
+        return f"their plate {k}" if theirs else f"our plate {k}"
+
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
+    text = _PLATE_BY_EDGE.sub(recorded(plate_by_edge, changes), text)
     text = _SUPPORT_END.sub(recorded(support_end, changes), text)
     text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)
     text = _OPP_PLATE_NEAR.sub(recorded(opp_plate, changes), text)

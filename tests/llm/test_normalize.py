@@ -234,3 +234,15 @@ def test_one_slip_of_a_finger() -> None:
     assert not one_slip("plmte", "plate")  # m is far from a
     assert not one_slip("platpe", "plate")  # an added letter that doubles none
     assert not one_slip("plate", "plate") and not one_slip("pl", "plate")
+
+
+def test_plates_said_by_the_edge_and_end_of_the_table() -> None:
+    for said, team, meant in (
+            ("a cake on our plate at the far end on our half of the table.", "blue", "a cake on our plate 1."),
+            ("the cake on their plate in the far corner on our side.", "blue", "the cake on their plate 2."),
+            ("put it on our plate along the opposite long edge, the one nearer home.", "blue", "put it on our plate 4."),
+            ("from their plate in the other corner at our home end, then", "green", "from their plate 5, then"),
+            ("a cake on our plate in the far corner diagonally opposite our basket.", "green", "a cake on our plate 2.")):
+        assert resolve_places(said, team)[0] == meant, said
+    # one long edge holds two plates of each team: without an end, nothing is chosen
+    assert resolve_places("put it on our plate on our side.", "blue")[0] == "put it on our plate on our side."
