@@ -34,6 +34,19 @@ _WAIT_SAID = re.compile(r"\bwait|\bpaus|\bhold|\bsec|\d+\s*s\b|\bidle|\bstay|\bs
 _PLATES_SAID = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|or|then|n)\s*\d)*)", re.I)
 
 
+# Words that name a place of each kind (go_to's place, by its name's first part).
+_PLACE_SAID = {
+    "stack": re.compile(r"\bstacks?\b|\blayers?\b|\bpile|\bbrown|\byellow|\bpink|\bsponge|\bcream|\bicing", re.I),
+    "plate": re.compile(r"\bplates?\b|\bplt\b|\bcake|\bhome|\bstart", re.I),
+    "opponent": re.compile(r"\bplates?\b|\btheir|\bopponent|\benemy|\bcake", re.I),
+    "support": _CHERRIES_SAID,
+    "wp": re.compile(r"\bwaypoints?\b|\bwp\b|\bwp_?\d|\bpoint\b", re.I),
+    "center": re.compile(r"\bcent(?:er|re)\b|\bmiddle\b|\bmid\b", re.I),
+    "basket": re.compile(r"\bbasket|\bbskt", re.I),
+    "home": _HOME_SAID,
+}
+
+
 def _places(task: Task) -> set[str]:
     """Where a task is done (the drive there is part of it)."""
     if task.type == "fill_basket":
@@ -46,7 +59,13 @@ def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
     if task.type == "return_home":
         return bool(_HOME_SAID.search(text))
     if task.type == "go_to":
-        return bool(_MOTION_SAID.search(text)) or str(task.params.get("place")) not in worked_at
+        place = str(task.params.get("place"))
+        if _MOTION_SAID.search(text):
+            return True
+        # a drive said by its place alone ("Samurai, waypoint 3"), not one to a place the clause never names
+        # ("ok both of you listen up" -> both go_to stack pink 4)
+        named = _PLACE_SAID.get(place.split("_")[0])
+        return place not in worked_at and (named is None or bool(named.search(text)))
     if task.type == "collect_cherries":
         return bool(_CHERRIES_SAID.search(text))
     if task.type == "wait":
@@ -64,4 +83,9 @@ def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[
     plates = {d for m in _PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
     worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
     kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))
-    return kept if kept else tuple(items)
+    if kept:
+        return kept
+    if all(isinstance(it, Task) and it.type == "go_to" for _, it in items) and \
+            not any(p.search(text) for p in _PLACE_SAID.values()):
+        return ()  # drives in a clause that names no place at all ("ok both of you listen up")
+    return tuple(items)  # nothing better is known: the model's reading stands rather than an empty order

@@ -53,3 +53,13 @@ def test_a_drive_said_without_a_verb_to_a_place_no_other_task_goes_to_stays() ->
     assert _kept("Orange Shogun, then the north support, 2 cherries",
                  "orange_shogun go_to support north ; orange_shogun collect_cherries 2") == \
         "orange_shogun go_to support north ; orange_shogun collect_cherries 2"
+
+
+def test_a_drive_to_a_place_the_clause_never_names_is_dropped() -> None:
+    assert _kept("ok both of you listen up", "both go_to stack pink 4") == "none"  # the empty program
+    assert _kept("Samurai, first the pink stack, then plate 3",
+                 "black_samurai go_to stack pink 1 ; black_samurai go_to plate 3") == \
+        "black_samurai go_to stack pink 1 ; black_samurai go_to plate 3"
+    # beside a task it said, a drive to a place it does not name goes
+    assert _kept("Samurai, announce 40 points", "black_samurai go_to opponent plate 3 ; black_samurai estimate_score 40") \
+        == "black_samurai estimate_score 40"
