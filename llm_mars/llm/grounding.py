@@ -75,11 +75,47 @@ def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
     return True
 
 
+_MERGED = ("collect_cherries", "fill_basket", "build_cake")
+
+
+def _one_task(a: Task, b: Task, text: str) -> Task | None:
+    """Two tasks of one kind the model wrote side by side for one thing said ("collect_cherries support
+    north ; collect_cherries 10", "build_cake plate 5 any ; build_cake plate 5 legendary"), as one; None when
+    they are two things."""
+    if a.robot != b.robot or a.type != b.type or a.type not in _MERGED:
+        return None
+    if a.type == "build_cake":
+        if a.params.get("plate") != b.params.get("plate"):
+            return None
+        legendary = bool(re.search(r"\blegendary\b", text, re.I))
+        fits = [t for t in (a, b) if (t.params.get("recipe") == "legendary") == legendary] or [a]
+        return max(fits, key=lambda t: len(t.params))  # the one that says more ("layers yellow pink")
+    if any(a.params[k] != b.params[k] for k in a.params.keys() & b.params.keys()):
+        return None
+    if re.search(r"\b(?:then|and then|again|another|twice|more)\b", text, re.I):
+        return None  # "take 3 from the north rack, then 3 more": two collections
+    return Task(a.robot, a.type, {**a.params, **b.params})
+
+
+def _merged(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[str, Item], ...]:
+    out: list[tuple[str, Item]] = []
+    for who, item in items:
+        if out and isinstance(item, Task) and isinstance(out[-1][1], Task) and out[-1][0] == who:
+            one = _one_task(out[-1][1], item, text)  # type: ignore[arg-type]
+            if one is not None:
+                out[-1] = (who, one)
+                continue
+        out.append((who, item))
+    return tuple(out)
+
+
 def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[str, Item], ...]:
     """The items of a clause without a lone task the clause does not say: a trip home with no word for
     one, a drive with no word of motion to where another of its tasks is done anyway, cherries collected or a wait with no word for them, a cake on a plate other than the
     clause's ("build a two-layer cake on plate 5" -> plate 2 beside plate 5). A task inside a retry or
-    fallback is the model's reading of a wrapper that was said, and stays."""
+    fallback is the model's reading of a wrapper that was said, and stays. Two tasks of one kind written
+    side by side for one thing said are one (``_one_task``)."""
+    items = _merged(text, items)
     plates = {d for m in _PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
     worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
     kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))

@@ -63,3 +63,19 @@ def test_a_drive_to_a_place_the_clause_never_names_is_dropped() -> None:
     # beside a task it said, a drive to a place it does not name goes
     assert _kept("Samurai, announce 40 points", "black_samurai go_to opponent plate 3 ; black_samurai estimate_score 40") \
         == "black_samurai estimate_score 40"
+
+
+def test_one_thing_said_and_written_as_two_tasks_side_by_side_is_one() -> None:
+    assert _kept("shogun get cherries from the north support, ten pls",
+                 "orange_shogun collect_cherries support north ; orange_shogun collect_cherries 10") == \
+        "orange_shogun collect_cherries support north 10"
+    assert _kept("samurai make a cake on plate 5, any layers", "black_samurai build_cake plate 5 any ; "
+                 "black_samurai build_cake plate 5 legendary") == "black_samurai build_cake plate 5 any"
+    assert _kept("samurai a legendary cake on plate 5", "black_samurai build_cake plate 5 any ; "
+                 "black_samurai build_cake plate 5 legendary") == "black_samurai build_cake plate 5 legendary"
+    # two things: other values, or said twice
+    assert _kept("samurai cakes on plate 5 and 4", "black_samurai build_cake plate 5 any ; "
+                 "black_samurai build_cake plate 4 any") == "black_samurai build_cake plate 5 any ; black_samurai build_cake plate 4 any"
+    assert _kept("shogun take 3 cherries from the north rack, then 3 more", "orange_shogun collect_cherries support north 3 ; "
+                 "orange_shogun collect_cherries support north 3") == \
+        "orange_shogun collect_cherries support north 3 ; orange_shogun collect_cherries support north 3"
