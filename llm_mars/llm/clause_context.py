@@ -57,6 +57,10 @@ _TAKE_SAID = re.compile(r"\b(?:take|takes|took|grab\w*|pick\w*|get|gets|collect\
 _ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\s+(?:on|onto|at)\s+(?:our\s+)?plate\s+\d",
                          re.I)
 _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
+# "grab a cherry n put it on shogun's cake when it's there": a cherry on the cake the other robot placed.
+_ROBOTS_CAKE = re.compile(rf"\b(?P<owner>{ROBOT_ALTERNATION})(?:'s|s)?\s+cakes?\b", re.I)
+_PUT_IT_ON = re.compile(r"\b(?:put|stick|place|drop|add|set|pop)\w*\s+(?:it|one|1|a\s+cherry|the\s+cherry)\s+(?:on|onto|atop)\b",
+                        re.I)
 _OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
 
 
@@ -141,6 +145,13 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             (robot,) = robots_named(too.group("robot"))
             items = [(robot, _for_robot(it, robot)) for _, it in out[-1]]
         items = _started_on(text, items)
+        owner = _ROBOTS_CAKE.search(text)
+        if owner and _PUT_IT_ON.search(text) and items and not any(
+                isinstance(it, Task) and it.type == "cherry_on_cake" for _, it in items):
+            (whose,) = robots_named(owner.group("owner")) or ("",)
+            who = items[-1][0]
+            if whose in last_own and who in OUR_ROBOTS:
+                items = [*items, (who, Task(who, "cherry_on_cake", {"plate": last_own[whose]}))]
         free = not _SAYS_A_PLATE.search(text) and not _START_PLATE.search(text)
         own = bool(_OWN_CAKE.search(text))
         kept: list[tuple[str, Item]] = []

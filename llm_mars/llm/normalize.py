@@ -210,11 +210,22 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _correct_spelling(out, lex, edits)
     out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
     out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
+    out = _rewrite(_two_for_to, out, "alias", edits)
     out = _rewrite(resolve_corrections, out, "correction", edits)
     out = _rewrite(_numbers_to_digits, out, "number", edits)
     out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
     out = _rewrite(resolve_references, out, "reference", edits)
     return Normalized(out, tuple(edits))
+
+
+# "go 2 the south rack", "bring it 2 r plate 2": "to", as people type it (never a count: no noun follows).
+_TWO_FOR_TO = re.compile(r"\b(go|goes|going|drive|drives|head|heads|come|comes|get|gets|move|moves|back|over|it|them|"
+                         r"em)\s+2\s+(?=(?:the|our|r|their|there|home|hme|plate|plt|wp|waypoint|center|basket|it)\b)", re.I)
+
+
+def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    return _TWO_FOR_TO.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text), changes
 
 
 def _rewrite(step: Callable[[str], tuple[str, list[tuple[str, str]]]], text: str, kind: str,

@@ -208,6 +208,11 @@ _PLATE_BY_NUMBER = re.compile(r"\b(their|our|r)\s+([1-5])\b(?!\s*(?:-|cherr|chr|
                               r"stacks?|plates?|x\b|times))", re.I)
 
 
+# "the enemy's plate 1", "the opponents' plate 5": their plate, as the model reads it.
+_THEIR_PLATE = re.compile(r"\b(?:the\s+(?:enemy|enemies|opponents?|other\s+team|opposing\s+team)(?:'s|s'|'|s)?|"
+                          r"(?:enemy|opponent|other\s+team)(?:'s|s'|')|enemies'?|opponents')\s+(plates?\s+\d)\b", re.I)
+
+
 def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     def build(m: re.Match[str]) -> str:
         return f"{m.group(2)} a cake on plate {m.group(1)}"
@@ -225,6 +230,7 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
 
     text = _COLOR_NUMBER.sub(recorded(numbered, changes), text)
     text = _PLATE_BY_NUMBER.sub(recorded(lambda m: f"{m.group(1)} plate {m.group(2)}", changes), text)
+    text = _THEIR_PLATE.sub(recorded(lambda m: f"their {m.group(1)}", changes), text)
     return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
 

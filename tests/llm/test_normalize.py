@@ -246,3 +246,16 @@ def test_plates_said_by_the_edge_and_end_of_the_table() -> None:
         assert resolve_places(said, team)[0] == meant, said
     # one long edge holds two plates of each team: without an end, nothing is chosen
     assert resolve_places("put it on our plate on our side.", "blue")[0] == "put it on our plate on our side."
+
+
+def test_two_typed_for_to_after_a_motion() -> None:
+    assert normalize_command("shogun go 2 the middle n bring it 2 r plate 2").text == \
+        "shogun go to the center n bring it to our plate 2"
+    assert normalize_command("grab 2 the pink layers").text == "grab 2 the pink layers"  # a count stays
+
+
+def test_the_enemys_plate_is_their_plate() -> None:
+    assert normalize_command("steal the cake from the enemy's first plate to our plate 2").text == \
+        "steal the cake from their plate 1 to our plate 2"
+    assert normalize_command("go to the opponents' fifth plate").text == "go to their plate 5"
+    assert normalize_command("steal from opponent plate 3").text == "steal from opponent plate 3"  # the model's words

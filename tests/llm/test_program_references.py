@@ -153,3 +153,14 @@ def test_another_one_on_a_plate_is_the_cake_before_it_again() -> None:
     assert _resolved(("Shogun, build a cake on plate 3", "orange_shogun build_cake plate 3 any"),
                      ("then drive to another one on plate 4", "orange_shogun go_to plate 4")) == \
         "orange_shogun build_cake plate 3 any ; orange_shogun go_to plate 4"
+
+
+def test_a_cherry_put_on_the_other_robots_cake_goes_on_the_cake_it_placed() -> None:
+    assert _resolved(("shogun build a cake on plate 4", "orange_shogun build_cake plate 4 any"),
+                     ("samurai grab 1 cherry from the south support n put it on shogun cake when its there",
+                      "black_samurai collect_cherries support south 1")) == \
+        "orange_shogun build_cake plate 4 any ; black_samurai collect_cherries support south 1 ; " \
+        "black_samurai cherry_on_cake plate 4"
+    # no cake of that robot said before: nothing is added
+    assert _resolved(("samurai grab 1 cherry n put it on shogun's cake", "black_samurai collect_cherries 1")) == \
+        "black_samurai collect_cherries 1"
