@@ -44,3 +44,14 @@ class ListSink:
 
     def events(self, event_type: type[Event] | None = None) -> list[Event]:
         return [r.event for r in self.records if event_type is None or isinstance(r.event, event_type)]
+
+
+class TeeSink:
+    """Writes every event to each of its sinks, in order (a match's records kept in memory and in its log)."""
+
+    def __init__(self, *sinks: EventSink) -> None:
+        self.sinks = sinks
+
+    def write(self, event: Event, robot: str | None = None) -> None:
+        for sink in self.sinks:
+            sink.write(event, robot)

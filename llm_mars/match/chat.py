@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import IO, Any, Callable
 
 from ..log.writer import LogWriter
-from ..record import ListSink
+from ..record import ListSink, TeeSink
 from .runner import MatchRunner, MatchSpec, run_id_for
 from ..msgs.base import Event
 from ..qa.answering import Answerer
@@ -24,17 +24,6 @@ from ..qa.chat import ChatSession, chat, is_quit
 # command, team -> (robot -> tree XML, run_match's provenance keywords): commanding.generate_for_match
 Generate = Callable[[str, str], tuple[dict[str, str], dict[str, Any]]]
 _STOP_WORDS = ("stop", "abort", "now")  # "stop the match", "end it now": no playing out
-
-
-class _Tee:
-    """The match's records in memory (for questions) and in its log (for keeps)."""
-
-    def __init__(self, memory: ListSink, log: LogWriter) -> None:
-        self.memory, self.log = memory, log
-
-    def write(self, event: Event, robot: str | None = None) -> None:
-        self.memory.write(event, robot)
-        self.log.write(event, robot)
 
 
 class ChatRunner:
@@ -136,7 +125,7 @@ class ChatRunner:
         path = self.logs_dir / f"{run_id}.mcap"
         log = LogWriter(path)
         memory = ListSink()
-        sink = _Tee(memory, log)
+        sink = TeeSink(memory, log)  # in memory for questions, in the log for keeps
         match = MatchRunner(spec, sink)
         try:
             match.start(trees, **kwargs)

@@ -199,12 +199,14 @@ class MatchRunner:
             ahead = worth_it(spec.duration_s, cfg.camera.enabled)
         camera = take_or_start(perception) if ahead and cfg.camera.enabled else None  # it imports meanwhile
 
-        class _Tee:
-            def write(self, event, robot=None):  # the simulation writes through the live consumers
+        class _ToLive:
+            # The simulation is built before the live consumers it writes through (they need its robots):
+            # this sink forwards to them once they are there.
+            def write(self, event, robot=None):
                 assert runner._live is not None
                 runner._live.write(event, robot)
 
-        tee = _Tee()
+        tee = _ToLive()
         if camera is not None:  # the simulation hands its camera shots over instead of drawing them
             tee.write_camera_shot = lambda shot: runner._live.write_camera_shot(shot)  # type: ignore[attr-defined,union-attr]
         try:

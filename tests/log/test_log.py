@@ -398,3 +398,14 @@ def test_lean_writer_writes_the_same_bytes_as_mcaps_writer(monkeypatch):
     assert messages(ours) == messages(mcaps) and len(messages(ours)) == 500
     monkeypatch.setattr(lean_mcap, "ZSTD_LEVEL", 3)
     assert written(LeanWriter) == mcaps
+
+
+def test_a_tee_sink_writes_each_event_to_every_sink_in_order():
+    from llm_mars.msgs.run import MatchEnded
+    from llm_mars.record import ListSink, TeeSink
+
+    a, b = ListSink(), ListSink()
+    tee = TeeSink(a, b)
+    for t in (1, 2):
+        tee.write(MatchEnded(t_ns=t, reason="time_up", scores={"blue": 0}, breakdown={}))
+    assert [r.event.t_ns for r in a.records] == [r.event.t_ns for r in b.records] == [1, 2]
