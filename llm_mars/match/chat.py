@@ -17,7 +17,6 @@ from typing import IO, Any, Callable
 from ..log.writer import LogWriter
 from ..record import ListSink, TeeSink
 from .runner import MatchRunner, MatchSpec, run_id_for
-from ..msgs.base import Event
 from ..qa.answering import Answerer
 from ..qa.chat import ChatSession, chat, is_quit
 
