@@ -75,7 +75,7 @@ def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
     return True
 
 
-_MERGED = ("collect_cherries", "fill_basket", "build_cake")
+_MERGED = ("collect_cherries", "fill_basket", "build_cake", "cherry_on_cake")
 
 
 def _one_task(a: Task, b: Task, text: str) -> Task | None:
@@ -92,6 +92,8 @@ def _one_task(a: Task, b: Task, text: str) -> Task | None:
         return max(fits, key=lambda t: len(t.params))  # the one that says more ("layers yellow pink")
     if any(a.params[k] != b.params[k] for k in a.params.keys() & b.params.keys()):
         return None
+    if a.type == "cherry_on_cake":
+        return a if a.params == b.params else None  # a cake scores one cherry on top
     if re.search(r"\b(?:then|and then|again|another|twice|more)\b", text, re.I):
         return None  # "take 3 from the north rack, then 3 more": two collections
     return Task(a.robot, a.type, {**a.params, **b.params})

@@ -213,6 +213,13 @@ _THEIR_PLATE = re.compile(r"\b(?:the\s+(?:enemy|enemies|opponents?|other\s+team|
                           r"(?:enemy|opponent|other\s+team)(?:'s|s'|')|enemies'?|opponents')\s+(plates?\s+\d)\b", re.I)
 
 
+# "samurai, once shogun's cake is on plate 2, put a cherry on it": the cake is the one on plate 2, and the
+# order is Samurai's; a second robot's name would read as the order's robot.
+_ONCE_ROBOTS_CAKE = re.compile(rf"\b(once|when|after|as soon as)\s+(?:the\s+)?(?:{ROBOT_ALTERNATION})(?:'s|s)?\s+"
+                               r"(cake\s+(?:is|has\s+been|gets)\s+(?:on|at|there|done|finished|built|placed|standing|ready))",
+                               re.I)
+
+
 def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     def build(m: re.Match[str]) -> str:
         return f"{m.group(2)} a cake on plate {m.group(1)}"
@@ -231,6 +238,7 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     text = _COLOR_NUMBER.sub(recorded(numbered, changes), text)
     text = _PLATE_BY_NUMBER.sub(recorded(lambda m: f"{m.group(1)} plate {m.group(2)}", changes), text)
     text = _THEIR_PLATE.sub(recorded(lambda m: f"their {m.group(1)}", changes), text)
+    text = _ONCE_ROBOTS_CAKE.sub(recorded(lambda m: f"{m.group(1)} the {m.group(2)}", changes), text)
     return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
 

@@ -79,3 +79,12 @@ def test_one_thing_said_and_written_as_two_tasks_side_by_side_is_one() -> None:
     assert _kept("shogun take 3 cherries from the north rack, then 3 more", "orange_shogun collect_cherries support north 3 ; "
                  "orange_shogun collect_cherries support north 3") == \
         "orange_shogun collect_cherries support north 3 ; orange_shogun collect_cherries support north 3"
+
+
+def test_a_cherry_written_twice_on_one_cake_is_one() -> None:
+    assert _kept("samurai put a cherry on the cake on plate 2",
+                 "black_samurai cherry_on_cake plate 2 ; black_samurai cherry_on_cake plate 2") == \
+        "black_samurai cherry_on_cake plate 2"
+    assert _kept("samurai put a cherry on the cakes on plates 2 and 3",
+                 "black_samurai cherry_on_cake plate 2 ; black_samurai cherry_on_cake plate 3") == \
+        "black_samurai cherry_on_cake plate 2 ; black_samurai cherry_on_cake plate 3"

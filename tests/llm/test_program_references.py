@@ -164,3 +164,10 @@ def test_a_cherry_put_on_the_other_robots_cake_goes_on_the_cake_it_placed() -> N
     # no cake of that robot said before: nothing is added
     assert _resolved(("samurai grab 1 cherry n put it on shogun's cake", "black_samurai collect_cherries 1")) == \
         "black_samurai collect_cherries 1"
+
+
+def test_once_the_other_robots_cake_is_there_keeps_the_order_with_its_robot() -> None:
+    from llm_mars.llm.normalize import normalize_command
+
+    assert normalize_command("samurai once shoguns cake is on plate 2 put a cherry on it").text == \
+        "samurai once the cake is on plate 2 put a cherry on the cake on plate 2"
