@@ -86,8 +86,8 @@ def _best_supported(pairs: Counter[tuple[str, str]], before: str | None, after: 
 
     A word seen beside both neighbours beats one seen beside one of them, however often: "one of they
     cakes" is "of their cakes", though "of them" was written more often than "of their". A word people
-    write ("there", "they") is replaced only by one seen often beside each of its neighbours. Nor is a number word taken on one side ("stay put
-    there" is no "put 3"), as every number counts as one."""
+    write ("there", "they") is replaced only by one seen often beside each of its neighbours; nor is a
+    number word taken on one side ("stay put there" is no "put 3"), as every number counts as one."""
     def each_side(d: str, least: int) -> bool:
         n = _neighbour(d)
         return (before is None or pairs[(before, n)] >= least) and (after is None or pairs[(n, after)] >= least)
