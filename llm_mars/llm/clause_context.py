@@ -51,7 +51,8 @@ _GATHER_WORDS = re.compile(r"\d|\b(?:basket|bskt|collect\w*|grab\w*|get|gets|tak
                            r"many|few|several|more|[a-z]+teen|twenty|thirty|forty)\b", re.I)
 _STAYS = ("wait", "estimate_score", "collect_cherries")  # tasks done where the robot stands
 _TO_A_STACK = re.compile(r"\b(?:(?:go|goes|drive|drives|head|heads|move|moves|park|parks|roll|rolls)\s+(?:over\s+|back\s+)?"
-                         r"(?:to|by|next\s+to|up\s+to)|goto)\s+(?:the\s+)?(?:brown|yellow|pink)\s+stack\b", re.I)
+                         r"(?:to|by|next\s+to|up\s+to)|goto)\s+(?:the\s+)?(?:(?:brown|yellow|pink)\s+stack|stack\s+(?:brown|yellow|pink))\b",
+                         re.I)
 _TAKE_SAID = re.compile(r"\b(?:take|takes|took|grab\w*|pick\w*|get|gets|collect\w*|nab\w*|fetch\w*|layers?|load\w*|"
                         r"scoop\w*|lift\w*|bring\w*|carry\w*|empty|clear|use)\b", re.I)
 _ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\s+(?:on|onto|at)\s+(?:our\s+)?plate\s+\d",

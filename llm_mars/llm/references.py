@@ -32,7 +32,8 @@ _SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?
                            re.I)
 _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here))*\s*,?\s+"
                    r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
-                   r"(?:from|at|with|on|using)\s+(?P<support>" + _SUPPORT_SAID.pattern + "))", re.I)
+                   r"(?:(?:from|at|with|on|using)\s+|(?<=but ))(?P<support>" + _SUPPORT_SAID.pattern +
+                   r"|(?:blue|green|north|south)\s+support\b))", re.I)
 _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
 _PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
@@ -97,7 +98,8 @@ def _what_changes(m: re.Match[str]) -> tuple[re.Pattern[str], str]:
     """What a "do the same" changes in the order it repeats: its plate, or its support."""
     if m.group("plate"):
         return _PLATE, "plate " + re.findall(r"\d", m.group("plate"))[0]
-    return _SUPPORT_SAID, m.group("support")
+    support = m.group("support")
+    return _SUPPORT_SAID, support if re.match(r"the\s|support_", support, re.I) else "the " + support
 
 
 def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:

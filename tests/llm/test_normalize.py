@@ -259,3 +259,8 @@ def test_the_enemys_plate_is_their_plate() -> None:
         "steal the cake from their plate 1 to our plate 2"
     assert normalize_command("go to the opponents' fifth plate").text == "go to their plate 5"
     assert normalize_command("steal from opponent plate 3").text == "steal from opponent plate 3"  # the model's words
+
+
+def test_the_same_but_another_support_repeats_the_order_there() -> None:
+    assert normalize_command("shogun take 5 cherries from the south rack. samurai the same but north rack").text == \
+        "shogun take 5 cherries from the south support. samurai take 5 cherries from the north support"

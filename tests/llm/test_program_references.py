@@ -141,6 +141,8 @@ def test_the_plate_a_robot_started_on_is_its_start_plate() -> None:
 def test_a_drive_to_a_stack_is_no_take_unless_a_take_is_said() -> None:
     assert _resolved(("samurai goto the yellow stack 3 n sit there", "black_samurai take_layers stack yellow 3")) == \
         "black_samurai go_to stack yellow 3"
+    assert _resolved(("shogun, go to stack pink 3 please", "orange_shogun take_layers stack pink 3")) == \
+        "orange_shogun go_to stack pink 3"
     assert _resolved(("samurai go to the yellow stack 3 and grab its layers",
                       "black_samurai take_layers stack yellow 3")) == "black_samurai take_layers stack yellow 3"
 
