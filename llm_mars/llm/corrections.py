@@ -10,7 +10,7 @@ rewrites the command as the operator meant it:
 - a marker ("no", "nah", "uh no", "actually", "scratch that", "wait no",
   "make that", "I mean", ...) followed by a value replaces the last value of
   the same kind said before it: a plate (or a list of plates) by a plate, a
-  number by a number, a colour by a colour;
+  number by a number, a colour by a colour, a cherry support by a support;
 - "forget / cancel / skip / drop the X" removes the last clause about X;
 - "no wait, Shogun does that", "give that job to Samurai", "no, make it Shogun": the robot named last
   before the marker becomes that robot.
@@ -29,6 +29,10 @@ _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twel
 _NUM = rf"(?:\d+|(?:twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety)(?:[ -](?:one|two|three|four|five|six|" \
        rf"seven|eight|nine))?|{_NUM_WORDS})"
 _COLOR = r"(?:brown|yellow|pink)"
+# A cherry support as the command says it before the places are named ("the north support", "the one on our side").
+_SUPPORT = (r"(?:the\s+)?(?:(?:north|south|blue|green)\s+(?:support|one)\b|support_(?:north|south|blue|green)\b|"
+            r"(?:one|support|dispenser|rack)\s+(?:on|at|by|in)\s+(?:the\s+|our\s+|their\s+)?(?:[a-z]+\s+){0,3}?"
+            r"(?:side|end|wall|edge)\b(?:\s+(?:by|near|at)\s+(?:our\s+|the\s+)?(?:home|basket))?)")
 _KIND = r"(?:plates?|waypoints?|wp|stacks?)"
 # "plate one, three layers": the three counts layers; it is not the list's next plate.
 _NOT_A_COUNT = r"(?!\s*-?\s*(?:layers?|cherr\w*|sec\w*|s\b|points?|pts|times|of\b))"
@@ -46,7 +50,8 @@ _JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+
 _VALUE = re.compile(
     rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
-    rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?", re.I)
+    rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
+    rf"^{_JUST}(?P<support>{_SUPPORT})", re.I)
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(
@@ -86,6 +91,12 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
         new = value.group("num")
         if old is None:
             return None
+    elif value.group("support"):
+        old = _last(_SUPPORT, before)
+        if old is None:
+            return None
+        new = value.group("support")
+        new = "the " + new if old.group(0).lower().startswith("the ") and not new.lower().startswith("the ") else new
     else:
         old = _last(rf"\b{_COLOR}s?\b", before)
         new = value.group("color").lower()

@@ -264,3 +264,10 @@ def test_the_enemys_plate_is_their_plate() -> None:
 def test_the_same_but_another_support_repeats_the_order_there() -> None:
     assert normalize_command("shogun take 5 cherries from the south rack. samurai the same but north rack").text == \
         "shogun take 5 cherries from the south support. samurai take 5 cherries from the north support"
+
+
+def test_a_correction_names_another_support() -> None:
+    assert normalize_command("samurai grab 3 from the south support, no the north support").text == \
+        "samurai grab 3 from the north support"
+    assert normalize_command("samurai 10 cherries from the north dispenser.. actually no the one on our side. then home",
+                             "green").text == "samurai 10 cherries from the green support. then home"
