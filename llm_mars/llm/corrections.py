@@ -46,10 +46,11 @@ _MARKER = re.compile(
     r"(?=(?:forget|cancel|skip) (?:the|that|about)))"
     r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
 _CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
-_JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
+_JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 _VALUE = re.compile(
     rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
+    rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
     rf"^{_JUST}(?P<support>{_SUPPORT})", re.I)
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
@@ -91,6 +92,18 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
         new = value.group("num")
         if old is None:
             return None
+    elif value.group("scolor"):
+        # "take brown from stack 3.. no wait brown 4": the stack said last, and the colour said before it
+        old = _last(rf"\bstacks?\s+{_NUM}\b|\b{_COLOR}\s+[1-4]\b", before)
+        if old is None:
+            return None
+        colour = _last(rf"\b{_COLOR}\b", before[:old.end()])
+        new = f"stack {value.group('snum')}" if old.group(0).lower().startswith("stack") else \
+            f"{value.group('scolor').lower()} {value.group('snum')}"
+        out = before[:old.start()] + new + before[old.end():]
+        if colour is not None and colour.end() <= old.start():
+            out = out[:colour.start()] + value.group("scolor").lower() + out[colour.end():]
+        return out, old.group(0), new
     elif value.group("support"):
         old = _last(_SUPPORT, before)
         if old is None:
