@@ -46,9 +46,11 @@ _MARKER = re.compile(
     r"(?=(?:forget|cancel|skip) (?:the|that|about)))"
     r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
 _CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
-_JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
+_JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
+# "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
+_JUST_A_PLACE = r"(?:(?:just|only)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 _VALUE = re.compile(
-    rf"^{_JUST}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
+    rf"^{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
@@ -95,6 +97,11 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
     elif value.group("scolor"):
         # "take brown from stack 3.. no wait brown 4": the stack said last, and the colour said before it
         old = _last(rf"\bstacks?\s+{_NUM}\b|\b{_COLOR}\s+[1-4]\b", before)
+        said = _last(rf"\b{_COLOR}\b", before)
+        if said is not None and (old is None or said.start() >= old.end()):
+            # "the brown from stack 4, then the same but pink, i mean pink stack 4": the colour said last
+            new = f"{value.group('scolor').lower()} stack {value.group('snum')}"
+            return before[:said.start()] + new + before[said.end():], said.group(0), new
         if old is None:
             return None
         colour = _last(rf"\b{_COLOR}\b", before[:old.end()])

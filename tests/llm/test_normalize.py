@@ -279,3 +279,8 @@ def test_a_correction_names_another_stack_by_colour_and_number_or_their_plate() 
     assert normalize_command("shogun take the brown stack 3, no the yellow 2").text == "shogun take the yellow stack 2"
     assert normalize_command("then go to their plate 4. Hmm, no, their plate 5. Samurai, home").text == \
         "then go to their plate 5. Samurai, home"
+
+
+def test_a_colour_made_clear_by_its_stack_is_no_other_stack() -> None:
+    assert normalize_command("grab the brown from brown stack 4. then the same but pink, i mean pink stack 4").text \
+        .endswith("then the same but pink stack 4")
