@@ -76,6 +76,7 @@ _START_PLATE = re.compile(
     r"\b(?:your|ur|his|her|its)\s+plate\b|"
     r"\b(?:your|ur|his|her|its|the)\s+start(?:ing)?\s+(?:plate|spot|position|point)\b", re.I)
 _START_PLATES = {r: f"plate_{int(load_field().raw['robots'][r]['start_plate'])}" for r in OUR_ROBOTS}
+_HOME_PLATE = f"plate_{int(load_field().raw['home_plate'])}"
 
 
 def _started_on(text: str, items: Sequence[tuple[str, Item]]) -> list[tuple[str, Item]]:
@@ -83,9 +84,7 @@ def _started_on(text: str, items: Sequence[tuple[str, Item]]) -> list[tuple[str,
     m = _START_PLATE.search(text)
     if m is None or _SAYS_A_PLATE.search(text):
         return list(items)
-    said = m.group("who") or m.group("owner") or ""
-    named = sorted(robots_named(said)) if said.lower() not in ("you", "u", "he", "she", "it", "your", "ur", "his",
-                                                               "her", "its", "") else []
+    named = sorted(robots_named(m.group("who") or m.group("owner") or ""))  # a pronoun names none
     out = []
     for who, item in items:
         robot = named[0] if len(named) == 1 else who
@@ -97,13 +96,10 @@ def _started_on(text: str, items: Sequence[tuple[str, Item]]) -> list[tuple[str,
                 item = replace(item, params={**item.params, "to_plate": plate})
             elif item.type == "go_to" and str(item.params.get("place", "")).startswith("plate_"):
                 item = replace(item, params={**item.params, "place": plate})
-            elif item.type == "return_home" and plate != f"plate_{_HOME}" and re.search(r"\bstart", m.group(0)):
+            elif item.type == "return_home" and plate != _HOME_PLATE and re.search(r"\bstart", m.group(0)):
                 item = Task(item.robot, "go_to", {"place": plate})  # "drive back to where you started"
         out.append((who, item))
     return out
-
-
-_HOME = int(load_field().raw["home_plate"])
 
 
 def _cake_plate(task: Task) -> str | None:

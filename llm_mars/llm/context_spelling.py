@@ -105,7 +105,7 @@ def _best_supported(pairs: Counter[tuple[str, str]], before: str | None, after: 
 
 
 # "brown than yellow", "and than back home": "then", but for a comparison ("more than", "later than").
-_THAN = re.compile(r"\b(?<!\w)(?P<prev>\w+)(?P<gap>[\s,]+)(?P<than>than)\b", re.I)
+_THAN = re.compile(r"\b(?P<prev>\w+)(?P<gap>[\s,]+)(?P<than>than)\b", re.I)
 _COMPARING = re.compile(r"(?:more|less|rather|other|fewer|\w{2,}er)$", re.I)
 
 

@@ -108,6 +108,9 @@ def _alias_patterns(aliases: tuple[tuple[str, str], ...]) -> tuple[tuple[re.Patt
     return tuple((re.compile(r"(?<![\w-])" + re.escape(k) + r"(?![\w-])", re.I), v) for k, v in aliases)
 
 
+_PLATE_TWICE = re.compile(r"\b(plate \d) plate\b", re.I)
+
+
 def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str:
     if not lex.aliases:
         return text
@@ -124,9 +127,6 @@ def _apply_aliases(text: str, lex: Lexicon, team: str, edits: list[Edit]) -> str
         text = pattern.sub(sub, text)
     # "carry it back to our home plate": the longer phrase "carry it back to our home" left "plate" behind
     return _PLATE_TWICE.sub(r"\1", text)
-
-
-_PLATE_TWICE = re.compile(r"\b(plate \d) plate\b", re.I)
 
 
 def _correct_spelling(text: str, lex: Lexicon, edits: list[Edit]) -> str:
