@@ -18,9 +18,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from wordfreq import zipf_frequency
-
-from ..text.words import COMMON_ZIPF
+from ..text.words import COMMON_ZIPF, zipf_frequency
 from .normalize import normalize_command
 from .program import N_PLATES, N_STACKS, N_WAYPOINTS, tokenize_words
 

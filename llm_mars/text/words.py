@@ -14,6 +14,8 @@ from functools import lru_cache
 from rapidfuzz.distance import OSA, Indel
 from rapidfuzz.process import extract
 
+from .english_zipf import ZIPF_EN
+
 # Zipf frequency (log10 per billion words) from which a word is English as it stands: "wanna" 5.0, "icing"
 # 3.5, "goto" 3.1; typos sit below ("neer" 2.1, "legendry" 1.3, "smaurai" 0).
 COMMON_ZIPF = 3.0
@@ -54,8 +56,10 @@ class Lexicon:
 
 @lru_cache(maxsize=8192)
 def zipf_frequency(word: str, lang: str = "en") -> float:
-    """wordfreq's frequency of a word (log10 per billion words + 9), imported on first use: its tables
-    take a fifth of a second to load, and most texts have no word outside the lexicons."""
+    """wordfreq's frequency of a word (log10 per billion words + 9). The most frequent English words are
+    held in ``english_zipf``; wordfreq is imported for any other word, as its tables are slow to load."""
+    if lang == "en" and word in ZIPF_EN:
+        return ZIPF_EN[word]
     from wordfreq import zipf_frequency as zipf
 
     return zipf(word, lang)
