@@ -571,13 +571,30 @@ def main_default(out_root: str = "out/lm_run", base_minutes: float = 30.0, bt_mi
     print(train_qa(str(root / "base"), str(root / "qa"), max_minutes=qa_minutes, n_samples=6000, lr=2e-3), flush=True)
 
 
-if __name__ == "__main__":
-    import sys
+def _main(argv: list[str] | None = None) -> None:
+    import argparse
 
-    if sys.argv[1:2] == ["onnx"]:  # python -m llm_mars.training onnx [MODEL_DIR]: both exports again
+    parser = argparse.ArgumentParser(prog="python -m llm_mars.training",
+                                     description="the run that made the shipped weights, or both ONNX exports again")
+    sub = parser.add_subparsers(dest="action")
+    run = sub.add_parser("run", help="train the base and both adapters into OUT_ROOT")
+    run.add_argument("out_root", nargs="?", default="out/lm_run")
+    run.add_argument("--base-minutes", type=float, default=30.0)
+    run.add_argument("--bt-minutes", type=float, default=6.0)
+    run.add_argument("--qa-minutes", type=float, default=4.0)
+    onnx = sub.add_parser("onnx", help="export bt.onnx and qa.onnx of a model folder again")
+    onnx.add_argument("model_dir", nargs="?", default=None)
+    args = parser.parse_args(argv)
+    if args.action == "onnx":
         from .llm import default_model_dir
 
-        folder = sys.argv[2] if len(sys.argv) > 2 else default_model_dir()
+        folder = args.model_dir or default_model_dir()
         print(write_bt_onnx(folder), write_qa_onnx(folder))
+    elif args.action == "run":
+        main_default(args.out_root, args.base_minutes, args.bt_minutes, args.qa_minutes)
     else:
-        main_default(*(sys.argv[1:2] or []), *(float(a) for a in sys.argv[2:5]))
+        parser.print_help()
+
+
+if __name__ == "__main__":
+    _main()
