@@ -443,12 +443,15 @@ class ExecutionGrader:
 
     def _c_return_home(self, s: ExecState, task: TaskBase, robots: tuple[str, ...]) -> list[Occurrence]:
         # A robot that never left home did not return there: when the command sends it elsewhere too,
-        # being home at the end is only the job once it came back.
+        # being home at the end is only the job once it came back, or once it did some of that work
+        # (a place or a stack at the edge of the zone is reached without leaving it).
         out = []
         for robot in robots:
             since = s.home_since.get(robot)
             busy = any(t.robot == robot and t.type != "return_home" for t in self.item.tasks)
-            if since is not None and (s.left_home.get(robot, False) or not busy):
+            worked = any(r == robot for r, _ in s.visits) or any(
+                a.robot == robot and a.phase == "succeeded" for a in s.actions)
+            if since is not None and (s.left_home.get(robot, False) or worked or not busy):
                 out.append(Occurrence(robot, since, ("home", robot), f"{robot} home at the end", until=s.last_ns))
         return out
 

@@ -6,13 +6,14 @@ navigator waits for the goal to clear and fails ("goal occupied by robot at ..."
 move the idle one. Real teams settle this over their radio link; here the match runner does it, each
 tree tick:
 
-1. robot A drives to a goal (its navigator has one) and teammate B, whose tree is done, stands within
+1. robot A drives to a goal (its navigator has one, or its drive there failed less than
+   ``retry_within_s`` ago: it pauses, then plans again) and teammate B, whose tree is done, stands within
    ``block_radius_m`` of it;
 2. B drives to the free spot nearest to it that is clear of A's goal and of A's straight way there;
-3. once A has a goal elsewhere (or none) and is clear of where B stood, B drives back there (its end
-   zone, often: leaving it for good would cost the team its end-zone points). If A's tree ends with A
-   standing there, B parks on the end zone's other spot when it stood in the end zone, else it stays
-   where it is: nothing is left to wait for.
+3. once A has a goal elsewhere (or none) and is clear of where B stood, B drives back there (its end zone, often: leaving it for good would cost the team its end-zone
+   points). If A's tree ends with A standing there, B parks on the end zone's other spot when it stood
+   in the end zone (A, idle in the zone off its spots, first parks on the spot nearest it, so that the
+   other one fits beside it), else B stays where it is: nothing is left to wait for.
 
 The end zone's corner spot is walled in by the borders on two sides: a robot parked anywhere on the
 zone's open side leaves no way into it, so it makes way too (the spots beside each other are laid out
@@ -52,6 +53,9 @@ class MakeWayConfig:
     clear_of_way_m: float = 0.5  # a spot this close to A's straight way to its goal is in the way (the
     # planner keeps 0.38 m from robots: a spot nearer leaves A no corridor)
     corner_way_m: float = 0.6  # a robot this near the end zone's corner spot closes the way into it
+    # A failed drive's goal is still A's for this long: longer than the pauses a drive takes before it
+    # plans again (bt.actions: 1, 2, then 4 s), so that B neither misses it nor comes back in a pause.
+    retry_within_s: float = 4.5
 
 
 Pose = tuple[float, float, float]
@@ -62,6 +66,8 @@ class _Yield:
     for_robot: str
     origin: Pose  # where it stood, and goes back to
     phase: str  # "leaving" | "waiting" | "returning" | "parking"
+    spot: str | None = None  # parking: the end zone's spot it parks on (None: the corner spot)
+    clear_m: float = 0.0  # the teammate's goal this far from the origin leaves it free to come back to
 
 
 def _dist(a: Point, b: Point) -> float:
@@ -107,29 +113,38 @@ class MakeWay:
                 self._advance(robot, ctx, y, t_ns, tree_done.get(y.for_robot, False))
 
     # ---- inside --------------------------------------------------------------------------------------
-    def _blocked_teammate(self, robot: str, at: Point) -> tuple[str, Point] | None:
+    def _blocked_teammate(self, robot: str, at: Point) -> tuple[str, Point, float] | None:
         """A teammate driving to a goal that ``at`` blocks, and that goal. A robot parked on one of the end
         zone's spots blocks no teammate heading for another one: the spots are laid out for two robots,
         and their spacing is within the estimates' noise of the blocking radius."""
         for other, octx in self.contexts.items():
             if other == robot:
                 continue
-            goal = octx.active_goal
+            goal = self._goal_of(octx)
             if goal is None:
                 continue
             if _dist(at, goal) < self.config.block_radius_m:
                 if self._parked_beside(self.contexts[robot], at, goal):
                     continue
-                return other, goal
-            if self._walls_in(self.contexts[robot], at, goal):
-                return other, goal
+                return other, goal, self.config.block_radius_m
+            if self._walls_in(self.contexts[robot], at, goal) or self._closes_the_way(octx, at, goal):
+                return other, goal, self.config.corner_way_m
         return None
+
+    def _goal_of(self, ctx: SimRobotContext) -> Point | None:
+        """Where the robot drives, or is about to try again to."""
+        return ctx.active_goal or ctx.failed_goal(int(self.config.retry_within_s * 1e9))
 
     def _walls_in(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
         """The goal is the end zone's corner spot and this robot stands in the zone's open side: the borders
         close the corner's other sides, so the robot's inflated body leaves no way in."""
         corner = home_spots(ctx.field, ctx.team)[0]
         return _dist((corner[1], corner[2]), goal) <= 0.01 and _dist(at, goal) < self.config.corner_way_m
+
+    def _closes_the_way(self, octx: SimRobotContext, at: Point, goal: Point) -> bool:
+        """The teammate's planner finds no way to its goal and this robot stands near it: off the goal's
+        own spot, but where its inflated body closes the way in (an end zone's open side, by a wall)."""
+        return "no path" in (octx.nav_state[1] or "") and _dist(at, goal) < self.config.corner_way_m
 
     def _parked_beside(self, ctx: SimRobotContext, at: Point, goal: Point) -> bool:
         spots = [(x, y) for _, x, y in home_spots(ctx.field, ctx.team)]
@@ -145,7 +160,7 @@ class MakeWay:
         blocked = self._blocked_teammate(robot, (x, y))
         if blocked is None:
             return
-        other, goal = blocked
+        other, goal, clear_m = blocked
         corner = self._corner_for(ctx, (x, y), goal) if origin is None else None
         if corner is not None:
             # It stands in the end zone the teammate heads for the corner of: it takes the corner itself,
@@ -159,10 +174,10 @@ class MakeWay:
             ctx.navigate_to(corner[0], corner[1], None)
             self._event(robot, t_ns, "started", f"parking in the corner spot for {other}", self._yields[robot], corner)
             return
-        spot = self._spot(robot, ctx, other, goal)
+        spot = self._spot(robot, ctx, other, goal, clear_m)
         if spot is None:
             return  # nowhere to go: the teammate's navigator reports the blocked goal
-        state = _Yield(other, origin if origin is not None else (x, y, yaw), "leaving")
+        state = _Yield(other, origin if origin is not None else (x, y, yaw), "leaving", clear_m=clear_m)
         self._yields[robot] = state
         ctx.stop()
         ctx.navigate_to(spot[0], spot[1], None)
@@ -179,7 +194,7 @@ class MakeWay:
             return cx, cy
         return None
 
-    def _spot(self, robot: str, ctx: SimRobotContext, other: str, goal: Point) -> Point | None:
+    def _spot(self, robot: str, ctx: SimRobotContext, other: str, goal: Point, clear_m: float) -> Point | None:
         cfg = self.config
         here = ctx.pose()[:2]
         way_from = self.contexts[other].pose()[:2]
@@ -187,6 +202,8 @@ class MakeWay:
         grid.set_robots(ctx.others())
         best: tuple[float, Point] | None = None
         for r in cfg.spot_radii_m:
+            if r < clear_m:  # a spot that near would close the way again
+                continue
             for k in range(cfg.spot_angles):
                 a = 2.0 * math.pi * k / cfg.spot_angles
                 p = (goal[0] + r * math.cos(a), goal[1] + r * math.sin(a))
@@ -205,10 +222,11 @@ class MakeWay:
             if status in ("arrived", "failed"):
                 self._yields.pop(robot)
                 ctx.stop()
-                if status == "arrived":
-                    ctx.claim(home_spots(ctx.field, ctx.team)[0][0])  # parked on it (the teammate may hold it yet)
+                if status == "arrived":  # parked on it (the teammate may hold it yet)
+                    ctx.claim(y.spot or home_spots(ctx.field, ctx.team)[0][0])
                 self._event(robot, t_ns, "succeeded" if status == "arrived" else "failed",
-                            "parked in the corner spot" if status == "arrived" else reason, y)
+                            (f"parked on {y.spot}" if y.spot else "parked in the corner spot")
+                            if status == "arrived" else reason, y)
             return
         if y.phase in ("leaving", "returning") and status == "failed":
             self._yields.pop(robot)
@@ -224,9 +242,9 @@ class MakeWay:
                 self._maybe_start(robot, ctx, t_ns, origin=y.origin)
                 return
             other = self.contexts[y.for_robot]
-            goal = other.active_goal
             origin = y.origin[:2]
-            goal_clear = goal is None or _dist(goal, origin) >= self.config.block_radius_m
+            goal = self._goal_of(other)
+            goal_clear = goal is None or _dist(goal, origin) >= y.clear_m
             if goal_clear and _dist(other.pose()[:2], origin) >= self.config.block_radius_m - ESTIMATE_SLACK_M:
                 y.phase = "returning"
                 ctx.navigate_to(y.origin[0], y.origin[1], y.origin[2])
@@ -236,12 +254,38 @@ class MakeWay:
                     y.origin, y.phase = (spot[0], spot[1], y.origin[2]), "returning"
                     ctx.navigate_to(spot[0], spot[1], y.origin[2])
                     return
+                if self._park_teammate(y.for_robot, robot, origin, t_ns):
+                    return  # the teammate makes room in the end zone first
                 self._yields.pop(robot)
                 self._event(robot, t_ns, "succeeded", f"{y.for_robot} ended its tree on that spot", y)
         elif y.phase == "returning" and status == "arrived":
             self._yields.pop(robot)
             ctx.stop()
             self._event(robot, t_ns, "succeeded", "back where it stood", y)
+
+    def _park_teammate(self, idle: str, waiting: str, origin: Point, t_ns: int) -> bool:
+        """The teammate ``idle`` ended its tree in the end zone off its spots (at the basket, say), where
+        ``waiting`` stood and no spot fits beside it: it parks on the spot nearest it, whose partner is
+        left for ``waiting``. False when it is not in that case."""
+        ctx = self.contexts[idle]
+        if idle in self._yields or ctx.active_goal is not None:
+            return False
+        x, y, yaw = ctx.pose()
+        if not (in_home_zone(ctx.field, ctx.team, *origin) and in_home_zone(ctx.field, ctx.team, x, y)):
+            return False
+        spots = home_spots(ctx.field, ctx.team)
+        paired = [(name, sx, sy) for name, sx, sy in spots
+                  if any(_dist((sx, sy), (ox, oy)) >= HOME_SPOT_SPACING_M for _, ox, oy in spots)]
+        name, sx, sy = min(paired, key=lambda s: _dist((s[1], s[2]), (x, y)))
+        if _dist((sx, sy), (x, y)) <= ESTIMATE_SLACK_M:
+            return False  # on a spot already: nothing to gain
+        for spot, _, _ in spots:
+            if ctx.claimed_by(spot) == idle:
+                ctx.release(spot)
+        self._yields[idle] = _Yield(waiting, (sx, sy, yaw), "parking", spot=name)
+        ctx.navigate_to(sx, sy, None)
+        self._event(idle, t_ns, "started", f"parking on {name} for {waiting}", self._yields[idle], (sx, sy))
+        return True
 
     def _home_spot(self, ctx: SimRobotContext, origin: Point, teammate: Point) -> Point | None:
         """When ``origin`` is in the robot's home zone: the zone's parking spot that fits beside the teammate

@@ -111,6 +111,7 @@ class SimRobotContext:
         self.memory = memory if memory is not None else ElementMemory(sim.field)  # shared too
         self._goal: tuple[float, float, float | None] | None = None
         self._nav: tuple[str, str | None] = ("running", None)
+        self._failed_goal: tuple[float, float, int] | None = None  # (x, y, when the drive there failed)
 
     # --- motion ---------------------------------------------------------------------------------
     def pose(self) -> Pose:
@@ -120,9 +121,17 @@ class SimRobotContext:
         goal = (x_m, y_m, yaw_rad)
         if goal != self._goal:
             self._goal = goal
+            self._failed_goal = None
             self.navigator.set_goal(x_m, y_m, yaw_rad, self.sim.now_ns)
             self._nav = ("running", None)
         return self._nav
+
+    def failed_goal(self, within_ns: int) -> tuple[float, float] | None:
+        """Where the last drive failed to get to, if it failed less than ``within_ns`` ago and no drive
+        went elsewhere since: a drive that found its goal taken pauses, then plans again."""
+        if self._failed_goal is None or self.sim.now_ns - self._failed_goal[2] >= within_ns:
+            return None
+        return self._failed_goal[0], self._failed_goal[1]
 
     @property
     def active_goal(self) -> tuple[float, float] | None:
@@ -149,6 +158,8 @@ class SimRobotContext:
         self._nav = (cmd.status, cmd.reason)
         if cmd.status != "running":
             self.sim.set_velocity(self.robot, 0.0, 0.0, 0.0)
+        if cmd.status == "failed":
+            self._failed_goal = (self._goal[0], self._goal[1], self.sim.now_ns)
 
     def stop(self) -> None:
         self.navigator.cancel()

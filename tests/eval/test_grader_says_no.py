@@ -128,6 +128,23 @@ def test_home_without_moving_when_the_command_needs_a_move():
     assert passed(item([{"type": "return_home", "robot": B}]), log) == [True]
 
 
+def test_home_after_work_done_at_the_edge_of_the_zone():
+    # Green's pink stack 4 stands at the edge of green's end zone: a robot sent there and home reaches
+    # it without leaving the zone. It did go; one that did nothing else did not.
+    it = item([{"type": "go_to", "robot": B, "place": "stack_pink_4"}, {"type": "return_home", "robot": B}])
+    it = it.model_copy(update={"team": "green"})
+    stayed = Log(team="green")
+    stayed.at(0.0, B, "home")
+    stayed.end()
+    assert passed(it, stayed) == [False, False]
+    went = Log(team="green")
+    went.at(0.0, B, "home")
+    went.stop(3.0, 5.0, B, 1.775, 2.5)  # in the zone, within reach of the stack
+    went.at(9.0, B, "home")
+    went.end()
+    assert passed(it, went) == [True, True]
+
+
 def test_three_unrequested_tasks_cost_precision():
     it = item([{"type": "funny_action", "robot": B}])
     log = Log()

@@ -87,3 +87,50 @@ def test_a_teammate_parked_on_the_open_side_takes_the_corner_and_leaves_its_spot
     for robot in ("black_samurai", "orange_shogun"):
         last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
         assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot
+
+
+
+def _filling_the_basket_beside(shogun: str, samurai_first: str = "") -> tuple[ListSink, object]:
+    # The basket's throwing spot is in the end zone: a shogun parked there is in the samurai's way.
+    sink = ListSink()
+    result = run_match(MatchSpec(seed=2, opponents="none", duration_s=60.0),
+                       {"black_samurai": tree("black_samurai", samurai_first + '<CollectCherries support="support_blue" '
+                                                               'count="4"/><FillBasket count="3"/>'),
+                        "orange_shogun": tree("orange_shogun", shogun)}, sink)
+    return sink, result
+
+
+def _both_home(sink: ListSink) -> None:
+    from llm_mars.field import load_field
+    from llm_mars.sim.scoring import in_home_zone
+
+    for robot in ("black_samurai", "orange_shogun"):
+        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
+        assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot
+
+
+def test_a_robot_parked_where_it_closes_the_way_in_makes_way_once():
+    # The shogun parks beside the end zone's open side at once (the samurai still stands at home): not on
+    # the throwing spot, but its body closes the way in, and the samurai's planner finds no path. It
+    # makes way once, keeping far enough that the way stays open, and comes back after the throw.
+    sink, result = _filling_the_basket_beside("<ReturnHome/>")
+    assert result.tree_status == {"black_samurai": "SUCCESS", "orange_shogun": "SUCCESS"}
+    filled = [e for e in outcomes(sink, "black_samurai", "fill_basket") if e.phase == "succeeded"]
+    way = outcomes(sink, "orange_shogun", "make_way")
+    assert [e.phase for e in way] == ["started", "succeeded"] and way[1].reason == "back where it stood"
+    assert len(filled) == 1 and way[0].t_ns < filled[0].t_ns < way[1].t_ns
+    _both_home(sink)
+
+
+def test_a_teammate_that_ended_on_the_spot_off_the_parking_spots_parks_so_that_both_fit():
+    # The shogun parks on the corner spot, right by the throwing spot; the samurai ends its tree on the
+    # throwing spot, where no parking spot is left beside it: it parks on the corner spot itself, and
+    # the shogun takes the spot that fits beside it.
+    sink, result = _filling_the_basket_beside('<Wait seconds="3"/><ReturnHome/>', '<GoTo place="wp_2"/>')
+    assert result.tree_status == {"black_samurai": "SUCCESS", "orange_shogun": "SUCCESS"}
+    parked = outcomes(sink, "black_samurai", "make_way")
+    assert [(e.phase, e.reason) for e in parked] == [("started", "parking on home_spot_a for orange_shogun"),
+                                                     ("succeeded", "parked on home_spot_a")]
+    way = outcomes(sink, "orange_shogun", "make_way")
+    assert [e.phase for e in way] == ["started", "succeeded"] and way[1].t_ns > parked[1].t_ns
+    _both_home(sink)
