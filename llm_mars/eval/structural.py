@@ -5,7 +5,8 @@ using its registry of built-in node names and its script compiler: it flattens e
 robot's tree into the leaf nodes that can execute, in execution (depth-first)
 order, expanding SubTree references (with their port remapping) and literal
 ``Repeat num_cycles``, then matches each task type to a node pattern of
-``bt/library.py``. Order "sequence" compares positions in that order.
+``bt/library.py``. Order "sequence", and a task's ``after``, compare positions in that order (within
+one robot's tree: two trees' positions do not compare).
 
 Whether a leaf can execute follows BT.CPP 4: every node has a set of outcomes it
 may return (SUCCESS, FAILURE, SKIPPED; empty when it never completes), and a
@@ -31,7 +32,7 @@ from ..field import COLORS, LEGENDARY_RECIPE, Team, load_field
 from ..names import OUR_ROBOTS
 from ..sim.scoring import cake_points
 from .bench_format import BenchItem, TaskBase
-from .grades import Occurrence, TaskGrade, grades_from
+from .grades import Constraints, Occurrence, TaskGrade, grades_from
 
 _BUILTIN_KINDS = {s.name: s.kind for s in builtin_node_specs()}
 # BT.CPP 4 built-ins that the runtime leaves out (it rejects trees that use them); a generated
@@ -730,7 +731,12 @@ def _match(task: TaskBase, steps: list[Step], i: int, team: Team, collect_for_ch
     if t == "funny_action":
         return "FunnyAction" if s.name == "FunnyAction" else None
     if t == "estimate_score":
-        return "AnnounceScore" if s.name == "AnnounceScore" else None
+        if s.name != "AnnounceScore":
+            return None
+        # A value asked is the one announced; without one the node announces the team's own estimate.
+        want = getattr(task, "value", None)
+        said = _num(s.ports.get("estimate"), math.nan)
+        return "AnnounceScore" if want is None or said == want else None
     if t == "wait":
         secs = _num(s.ports.get("seconds"), math.nan) if s.name == "Wait" else None
         ok = secs is not None and not math.isnan(secs) and secs >= (task.seconds or 0.0) - 1e-9
@@ -779,4 +785,8 @@ def grade_structural(
     held = {r: w[1] for r, w in walks.items()}
     cands = [structural_candidates(t, steps, item.team, collect_for_cherry, held) for t in item.tasks]
     why = [f"no node for it in {'either tree' if t.robot == 'any' else t.robot + ' tree'}" for t in item.tasks]
-    return grades_from([t.type for t in item.tasks], cands, item.order == "sequence", why)
+    # A task said to follow others ("then put a cherry on it", "at the end") comes after them in the tree;
+    # positions in two trees do not compare, so the order is checked where one robot does both.
+    order = Constraints(sequence=item.order == "sequence", after=tuple(tuple(t.after) for t in item.tasks),
+                        cross_robot=False)
+    return grades_from([t.type for t in item.tasks], cands, order, why)

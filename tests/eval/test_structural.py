@@ -155,3 +155,26 @@ def test_a_cake_said_by_its_layers_needs_those_layers_from_the_bottom():
     assert passed(item([task]), one_colour) == [False]
     assert passed(item([task]), unsorted) == [False]
     assert passed(item([task]), upside_down) == [False]
+
+
+def test_an_asked_score_is_the_one_announced():
+    said = item([{"type": "estimate_score", "robot": "black_samurai", "value": 42}])
+    assert passed(said, doc('<AnnounceScore estimate="42"/>')) == [True]
+    assert passed(said, doc('<AnnounceScore estimate="20"/>')) == [False]
+    assert passed(said, doc("<AnnounceScore/>")) == [False]  # the team's own estimate, not 42
+    # No value asked: any announcement.
+    assert passed(item([{"type": "estimate_score", "robot": "black_samurai"}]), doc("<AnnounceScore/>")) == [True]
+
+
+def test_a_task_said_to_follow_another_comes_after_it_in_the_robots_tree():
+    # "Park in the middle, but first grab the yellow layers": the go_to follows the take.
+    it = item([{"type": "take_layers", "robot": "orange_shogun", "color": "yellow"},
+               {"type": "go_to", "robot": "orange_shogun", "place": "center", "after": [0]}])
+    first = '<Sequence><TakeStack stack="stack_yellow_3"/><GoTo place="center"/></Sequence>'
+    assert passed(it, doc(orange=first)) == [True, True]
+    backwards = '<Sequence><GoTo place="center"/><TakeStack stack="stack_yellow_3"/></Sequence>'
+    assert passed(it, doc(orange=backwards)) == [True, False]
+    # Two robots' trees do not order each other: the grade leaves that to the match.
+    other = item([{"type": "take_layers", "robot": "orange_shogun", "color": "yellow"},
+                  {"type": "go_to", "robot": "black_samurai", "place": "center", "after": [0]}])
+    assert passed(other, doc(black='<GoTo place="center"/>', orange='<TakeStack stack="stack_yellow_3"/>')) == [True, True]
