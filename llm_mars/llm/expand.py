@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
+from typing import Sequence
 
 from ..bt.library import robot_library
 from ..bt.writer import write_document
@@ -37,6 +38,9 @@ class _Held:
     sorted_recipe: tuple[str, ...] = ()  # the recipe of the last Restack to another recipe ...
     sorted_n: int = 0  # ... and how many of its cakes are still held
     later_collects: int = 0  # cherries the robot's later collect tasks take, by the counts they say
+    # Supports a collect task of the program empties: a cherry the plan fetches on its own comes from
+    # another one ("samurai, ten cherries from our rack; shogun, a cherry on your cake").
+    emptied: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -55,10 +59,22 @@ def _seq(children: list[str]) -> str:
     return children[0] if len(children) == 1 else "<Sequence>" + "".join(children) + "</Sequence>"
 
 
-def _nearest_support(target: str, team: Team) -> str:
+def _nearest_support(target: str, team: Team, avoid: frozenset[str] = frozenset()) -> str:
     f = load_field()
     tx, ty = f.position(target, team)
-    return min(f.supports, key=lambda s: (math.hypot(f.position(s, team)[0] - tx, f.position(s, team)[1] - ty), s))
+    left = [s for s in f.supports if s not in avoid] or list(f.supports)
+    return min(left, key=lambda s: (math.hypot(f.position(s, team)[0] - tx, f.position(s, team)[1] - ty), s))
+
+
+def emptied_supports(items: Sequence[Task | Wrapper], team: Team) -> frozenset[str]:
+    """The supports that collect tasks take every cherry of (a count of a support's load, or none said)."""
+    load = int(load_field().raw["cherry"]["per_support"])
+    out = set()
+    for it in items:
+        for task in it.tasks if isinstance(it, Wrapper) else (it,):
+            if task.type == "collect_cherries" and int(task.params.get("count", load)) >= load:
+                out.add(str(task.params.get("support", f"support_{team}")))
+    return frozenset(out)
 
 
 def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
@@ -93,7 +109,7 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
     if t.type == "cherry_on_cake":
         out = []
         if held.cherries <= 0:
-            support = _nearest_support(str(p["plate"]), team)
+            support = _nearest_support(str(p["plate"]), team, held.emptied)
             out.append(_node("CollectCherries", support=support, count=CHERRIES_FOR_ONE_DROP))
             held.cherries = CHERRIES_FOR_ONE_DROP
         held.cherries -= 1
@@ -111,7 +127,7 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
         out = []
         if held.cherries < max(1, want):
             need = want if want > 0 else 10
-            out.append(_node("CollectCherries", support=_nearest_support("basket", team), count=need))
+            out.append(_node("CollectCherries", support=_nearest_support("basket", team, held.emptied), count=need))
             held.cherries = min(10, held.cherries + need)
         # No count said ("collect ten cherries and basket them"): every cherry the plan collected is meant
         # for the basket, so that many is the count FillBasket makes up for when some miss.
@@ -249,7 +265,7 @@ def _counted(xml: str) -> str:
                          xml, count=1)
 
 
-def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team) -> str:
+def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: frozenset[str] = frozenset()) -> str:
     """The root node of one robot's tree (compact XML).
 
     A task that fails does not stop the ones after it (ForceSuccess), and is counted
@@ -257,7 +273,7 @@ def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team) -> str:
     log and the answers about it say that a task was not done."""
     if not items:
         return "<AlwaysSuccess/>"
-    held = _Held()
+    held = _Held(emptied=emptied)
     ordered = home_last(items)
     counts = [sum(int(t.params["count"]) for t in (it.tasks if isinstance(it, Wrapper) else (it,))
                   if t.type == "collect_cherries" and "count" in t.params) for it in ordered]
@@ -273,6 +289,7 @@ def expand_program(prog: Program, team: Team = "blue") -> Expansion:
     """Per-robot documents (each with the TreeNodesModel) and one document with both trees."""
     allocated = allocate_any(prog)
     lib = robot_library()
-    roots = {r: robot_tree_xml(allocated.robot_items(r), team) for r in OUR_ROBOTS}
+    emptied = emptied_supports([it for r in OUR_ROBOTS for it in allocated.robot_items(r)], team)
+    roots = {r: robot_tree_xml(allocated.robot_items(r), team, emptied) for r in OUR_ROBOTS}
     trees = {r: write_document({r: roots[r]}, lib) for r in OUR_ROBOTS}
     return Expansion(allocated, trees, write_document(roots, lib))

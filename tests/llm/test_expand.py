@@ -153,3 +153,20 @@ def test_a_collect_without_a_count_leaves_room_for_a_later_collect_that_says_one
     assert '<FillBasket count="10"' in tree  # every cherry collected goes in
     alone = expand_program(parse_program("orange_shogun collect_cherries")).trees["orange_shogun"]
     assert 'count="10"' in alone  # nothing after it: a full collector
+
+
+def test_a_cherry_fetched_for_a_cake_comes_from_a_support_no_task_empties() -> None:
+    import re
+
+    def supports(program: str, robot: str) -> list[str]:
+        return re.findall(r'<CollectCherries support="(\w+)"', expand_program(parse_program(program)).trees[robot])
+
+    # Alone, the cherry for plate 3 comes from the support nearest the plate: ours.
+    assert supports("orange_shogun cherry_on_cake plate 3", "orange_shogun") == ["support_blue"]
+    # The samurai takes all ten of ours: the shogun's cherry comes from the next nearest one.
+    prog = "black_samurai collect_cherries support blue 10 ; orange_shogun cherry_on_cake plate 3"
+    assert supports(prog, "orange_shogun") == ["support_south"]
+    assert supports("any collect_cherries ; orange_shogun cherry_on_cake plate 3", "orange_shogun")[-1] != "support_blue"
+    # A part of a support leaves the rest of it.
+    prog = "black_samurai collect_cherries support blue 4 ; orange_shogun cherry_on_cake plate 3"
+    assert supports(prog, "orange_shogun") == ["support_blue"]
