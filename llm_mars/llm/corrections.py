@@ -48,10 +48,12 @@ _MARKER = re.compile(
 _CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
 _JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
-_JUST_A_PLACE = r"(?:(?:just|only)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
+_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
+                 r"(?:on|onto|to|at|in)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?")
 _VALUE = re.compile(
     rf"^{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
-    rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b))|"
+    rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b|"
+    rf"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
     rf"^{_JUST}(?P<support>{_SUPPORT})", re.I)
@@ -71,6 +73,28 @@ _ABOUT = {"waiting": "wait", "wait": "wait", "pause": "wait", "cherries": "cherr
           "basket": "basket", "funny": "funny", "dance": "funny", "show": "funny", "cake": "cake", "steal": "steal",
           "stealing": "steal", "estimate": "estimat|announc", "announcement": "announc", "score": "estimat|announc",
           "home": "home", "waypoint": "waypoint|wp", "stack": "stack", "layers": "layer"}
+
+
+# "No, scratch plate 4, make it plate 3": the value taken back is said, then the one meant.
+_SCRATCH_NAMED = re.compile(
+    r"\s*[,.;!]*\s*(?:(?:no+|nah|oh|uh+|um+)[,.]?\s*)?scratch\s+(?:the\s+)?"
+    r"(?P<kind>plate|waypoint|stack)\s+(?P<old>\d)\s*[,.;:]?\s*(?:(?:make\s+(?:it|that)|use|go\s+with|do|it'?s)\s+)?"
+    r"(?:the\s+)?(?P=kind)\s+(?P<new>\d)(?:\s+instead)?\b", re.I)
+# "is enough" after a count said again: "ten cherries, nah eight is enough"
+_ENOUGH = re.compile(r"^\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b", re.I)
+
+
+def _scratch_named(text: str, changes: list[tuple[str, str]]) -> str:
+    while (m := _SCRATCH_NAMED.search(text)) is not None:
+        kind, old, new = m.group("kind").lower(), m.group("old"), m.group("new")
+        before = text[:m.start()]
+        said = _last(rf"\b{kind}s?\s+(?:\d\s*(?:,|and|&|or)\s*)*{old}\b", before)
+        if said is None:
+            return text
+        fixed = said.group(0)[:-1] + new
+        text = before[:said.start()] + fixed + before[said.end():] + text[m.end():]
+        changes.append((f"{said.group(0)} ... {m.group(0).strip()}", fixed))
+    return text
 
 
 def _last(pattern: str, text: str) -> re.Match[str] | None:
@@ -138,6 +162,7 @@ def _drop_clause(before: str, about: str) -> tuple[str, str] | None:
 def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with its self-corrections applied, and each change as (before, after)."""
     changes: list[tuple[str, str]] = []
+    text = _scratch_named(text, changes)
     pos = 0
     while True:
         m = _MARKER.search(text, pos)
@@ -153,6 +178,7 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             if replaced is not None:
                 new_before, old, new = replaced
                 tail = rest[value.end():]
+                tail = tail[_ENOUGH.match(tail).end():] if _ENOUGH.match(tail) else tail
                 # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
                 said_again = re.match(r"[^,.;!?]*", tail).group(0)
                 if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(
@@ -166,7 +192,8 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             new_before = before[:old.start()] + name + before[old.end():]
             done = (new_before.rstrip() + (" " if tail and not tail.startswith((".", ";", ",")) else "") + tail,
                     f"{old.group(0)} ... {m.group(0).strip()} {robot.group(0)}", name)
-        elif forget is not None and before.strip():
+        elif forget is not None and before.strip() and not re.search(r"\b(?:not|don'?t|never)\s*$", before, re.I):
+            # ("do not forget the cherry" keeps it)
             what = forget.group("what").lower()
             dropped = _drop_clause(before, _ABOUT.get(what, re.escape(what[:5])))
             if dropped is not None:

@@ -34,7 +34,7 @@ _ROBOT_WORDS: tuple[tuple[str, str], ...] = tuple((robot, robot_words(robot)) fo
 _ROBOT = re.compile(r"\b(" + "|".join(p for _, p in _ROBOT_WORDS) + r")\b", re.I)
 # Words that give a part to someone other than "the robot we were talking about".
 _ANYONE = re.compile(r"\b(either|any|anyone|whichever|whoever|anybody|someone|somebody|a robot|one of the|both|everyone|"
-                     r"everybody|each|all robots|robots|one robot|team)\b", re.I)
+                     r"everybody|each|all robots|robots|one robot|team|you two|u two|the two of you|all of you)\b", re.I)
 _PRONOUN_START = re.compile(r"^(?:(?:next|then|and then|later|after that|afterwards|and|also)[ ,]+)?"
                             r"(?:it|he|she)\b", re.I)
 _SCENE = re.compile(r"^(we\b|we're|they\b|their\b|the opponents?\b|opponents?\b|the other team|watch out|"
@@ -50,7 +50,7 @@ _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
 # A sentence addressed at its end ("Drive to waypoint four and wait there, Black Samurai"): every clause of it is
 # that robot's, so the name goes in front, where the clause reading carries it to each clause.
 _TRAILING_ROBOT = re.compile(rf"^(?P<body>.+?),\s*(?P<robot>{ROBOT_ALTERNATION})\s*$", re.I)
-_BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before that|first)\b", re.I)
+_BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before (?:that|this)|b4 (?:that|this)|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
 _QUESTION = re.compile(r"^(?:(?:uh+|um+|so|ok(?:ay)?|hey|btw|and|oh|also|by the way|just curious|out of curiosity)[, ]*)*(?:how|what|what's|whats|where|why|when|who|"
@@ -203,6 +203,10 @@ def _cut(part: str) -> list[tuple[str, str]]:
     pos, cue = 0, ""
     for m in _CLAUSE_CUT.finditer(part):
         if m.start() <= pos and pieces:
+            if _LAST.match(cue) and _FIRST.match(m.group(0).strip(" ,;:")):
+                # "the funny action at the end, but first ...": the end is the order before's; the next goes first
+                pieces[-1] = (pieces[-1][0], f"{pieces[-1][1]} {cue}")
+                cue, pos = m.group(0).strip(" ,;:"), m.end()
             continue
         if _ROBOT_PAIR.search(part[pos:m.start()]) and re.match(rf"\s*(?:and|n|&)\s+{ROBOT_SAID}\b", m.group(0) +
                                                                  part[m.end():m.end() + 20], re.I):

@@ -39,6 +39,7 @@ from .corrections import resolve_corrections
 from .edits import recorded
 from .places import resolve_places
 from .references import resolve_references
+from .robot_words import ROBOT, robots_in
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "lexicon.json"
 _WORD = re.compile(r"[^\W\d_]+")
@@ -211,6 +212,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
     out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
     out = _rewrite(_two_for_to, out, "alias", edits)
+    out = _rewrite(_list_items, out, "alias", edits)
     out = _rewrite(resolve_corrections, out, "correction", edits)
     out = _rewrite(_numbers_to_digits, out, "number", edits)
     out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
@@ -225,7 +227,80 @@ _TWO_FOR_TO = re.compile(r"\b(go|goes|going|drive|drives|head|heads|come|comes|g
 
 def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
-    return _TWO_FOR_TO.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text), changes
+    text = _TWO_FOR_TO.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text)
+    text = _TREE.sub(recorded(lambda m: f"{m.group(1) or ''}three", changes), text)
+    text = _SIT.sub(recorded(lambda m: f"wait {m.group(1)}", changes), text)
+    text = _AFTER_THEN.sub(recorded(lambda m: f"{m.group(1)} then ", changes), text)
+    text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
+    text = _EACH_ON.sub(recorded(_each_on, changes), text)
+    return _PAIR.sub(recorded(_pair, changes), text), changes
+
+
+# "samurai and shogun both go to the center", "Samurai and Shogun, go home": an order for both robots.
+_PAIR = re.compile(rf"(?:(?<=^)|(?<=[.,;:!?]\s)|(?<=\bthen\s)|(?<=\bfirst\s)|(?<=\bok\s)|(?<=\bso\s))(?:both\s+)?"
+                   rf"(?P<a>{ROBOT})\s+(?:and|&|n|\+)\s+(?P<b>{ROBOT})\s*(?:,\s*)?(?:both\s+)?(?=[^\W\d_])", re.I)
+
+
+def _pair(m: re.Match[str]) -> str | None:
+    return "both of you " if robots_in(m.group("a")) != robots_in(m.group("b")) else None
+
+
+# "both of you make one legendary cake each, Samurai on plate 5 and Shogun on plate 3": one order per robot.
+_EACH_ON = re.compile(
+    rf"(?:(?:both of you|you two|u two|each of you|both)\s+)?(?P<verb>make|makes|build|builds|bake|bakes)\s+"
+    rf"(?P<obj>(?:one|a|an)\s+(?:[^\W\d_]+\s+)?cake)\s+each\s*[,:]?\s*(?P<a>{ROBOT})\s+(?:on|at)\s+"
+    rf"(?P<pa>plate\s+(?:\d|{_NUMBER}))\s*(?:,\s*|\s+and\s+|\s*&\s*)+(?P<b>{ROBOT})\s+(?:on|at)\s+"
+    rf"(?P<pb>plate\s+(?:\d|{_NUMBER}))", re.I)
+
+
+def _each_on(m: re.Match[str]) -> str:
+    verb = m.group("verb").lower().rstrip("s") if m.group("verb").lower() != "makes" else "make"
+    return (f"{m.group('a')}, {verb} {m.group('obj')} on {m.group('pa')}, and {m.group('b')}, {verb} "
+            f"{m.group('obj')} on {m.group('pb')}")
+
+
+# "the cake of plate 2": the cake on it.
+_CAKE_OF = re.compile(r"\b(cakes?)\s+of\s+(?=(?:our\s+)?plate\s+(?:\d|one|two|three|four|five)\b)", re.I)
+
+
+# "wait ten seconds, after go to the middle": "after" for "afterwards" (a bare verb after it: no "after you X").
+_AFTER_THEN = re.compile(r"((?:[,;]|\band\b))\s*after\s+(?=(?:go|goes|goto|make|makes|do|"
+                         r"does|put|puts|take|takes|build|builds|collect|collects|bring|brings|come|comes|drive|"
+                         r"drives|steal|steals|fill|fills|wait|waits|announce|announces|grab|grabs)\b)", re.I)
+
+
+# "sit there ten sec", "hold still for 5 s": a wait, said with its time ("sit there" alone is a stay).
+_SIT = re.compile(rf"\b(?:sit|stay|hold|stand)\s+(?:there|tight|still|put)\s+(?:for\s+)?((?:\d+|{_NUMBER})\s*"
+                  r"(?:seconds?|secs?|s)\b)", re.I)
+
+
+# "plates one and tree", "tree cherries": "three" as it is said and typed (no tree grows on the table).
+_TREE = re.compile(rf"(\bplates?\s+(?:\d|{_NUMBER})(?:{_LIST_SEP}(?:\d|{_NUMBER}))*{_LIST_SEP})?\btree\b"
+                   r"(?(1)|(?=\s+(?:cherr\w*|layers?|floors?|seconds?|secs?|points?|pts|cakes?|times)\b))", re.I)
+# A numbered or bulleted list of orders ("1) samurai: legendary cake on pl 5 2) shogun ...", "- shogun: goto
+# the middle - shogun: wait there"): each item is a sentence of its own. A number is an item's only where
+# the numbers count up from 1 ("plates 1 and 3. Samurai, ..." ends a sentence).
+_TAKES_A_NUMBER = frozenset(_NAMED_BY + _BEFORE_NUMBER + _SCORE_VERBS + ("pl", "plt", "our", "their", "there", "on", "to"))
+_LIST_ITEM = re.compile(r"(?:^|(?<=\s))(?:\((?P<p>\d)\)|(?P<n>\d)[).]|-+|\u2022|\*)\s+(?=[^\W\d_])")
+
+
+def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    bullets, numbered = [], []
+    for m in _LIST_ITEM.finditer(text):
+        number = m.group("p") or m.group("n")
+        word = re.search(r"([^\W\d_]+)\W*$", text[:m.start()])
+        if number is None:
+            bullets.append(m)
+        elif int(number) == len(numbered) + 1 and not (word and word.group(1).lower() in _TAKES_A_NUMBER):
+            numbered.append(m)
+    items = sorted(bullets + (numbered if len(numbered) > 1 else []), key=lambda m: m.start())
+    for m in reversed(items):
+        before = text[:m.start()].rstrip()
+        new = "" if not before or before[-1] in ".;:!?," else ". "
+        changes.append((m.group(0), new))
+        text = before + new + (" " if new == "" and before else "") + text[m.end():]
+    return text, changes[::-1]
 
 
 def _rewrite(step: Callable[[str], tuple[str, list[tuple[str, str]]]], text: str, kind: str,

@@ -32,7 +32,7 @@ _OPP_PLATE_NEAR = re.compile(
 # "the rack on the west wall", "the holder on our side of the table": the side by colour, compass (the
 # field's x runs west to east, blue on the west) or team.
 _SUPPORT_SIDE = re.compile(
-    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:on|at|by|along)\s+(?:the\s+)?"
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:on|at|by|along|of)\s+(?:the\s+)?"
     r"(?P<side>blue|green|our|their|west|east)\s+(?:side|edge|wall)(?:\s+of\s+the\s+(?:table|field|board))?\b|"
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:at|on|by|along)\s+the\s+"
     r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side|wall)\b", re.I)
@@ -43,7 +43,7 @@ _SUPPORT_SIDE = re.compile(
 _SUPPORT_END = re.compile(
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in\s+the\s+(?:center|middle)\s+of|on|"
     r"at|by|along|against)\s+)?(?:the\s+)?(?:(?P<which>far|home|basket|our\s+home|our\s+basket|opposite)\s+)?"
-    r"(?P<long>long\s+)?(?P<noun>end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
+    r"(?P<long>long\s+)?(?P<short>short\s+)?(?P<noun>end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
     r"(?:\s*,?\s*(?:(?:by|near|at|next\s+to|closest\s+to|nearest)\s+(?:the\s+|our\s+)?(?P<by>home|basket)(?:\s+end)?|"
     r"(?:the\s+end\s+)?away\s+from\s+(?:the\s+|our\s+)?(?P<away>home|basket)))?\b", re.I)
 # "our plate at the far end on our half", "their plate in the far corner on our side", "our plate along the
@@ -54,6 +54,14 @@ _PLATE_BY_EDGE = re.compile(
     r"(?:that\s+(?:is|sits)\s+|which\s+is\s+)?(?P<desc>(?:in|at|on|along|by)\s+the\s+[^,.;!?]*?)"
     r"(?P<tail>\s*,\s*the\s+one\s+(?:near(?:er|est)?|closer|closest)\s+(?:to\s+)?(?:the\s+|our\s+)?(?:home|basket)"
     r"(?:\s+end)?)?(?=\s*(?:[,.;!?]|$|\b(?:and|then|n|put|bring|take|please|pls)\b))", re.I)
+# "their plate between our plate 3 and our home", "the one between plate 3 and home" (a plate named just
+# before says whose): the plate of that owner nearest the middle of the two places, lying between them.
+_PLATE_BETWEEN = re.compile(
+    r"\b(?:(?P<owner>our|their|the\s+opponents?'?s?|the\s+other\s+team'?s|the\s+enemy'?s?)\s+plate|the\s+one)\s+"
+    r"(?:that'?s\s+|that\s+is\s+|which\s+is\s+|right\s+|just\s+)*between\s+(?:the\s+|our\s+)?"
+    r"(?P<a>home|basket|plate\s+\d)\s+and\s+(?:the\s+|our\s+)?(?P<b>home|basket|plate\s+\d)\b", re.I)
+# "their corner plate on our side": a plate in a corner of the table, said before the noun.
+_CORNER_PLATE = re.compile(r"\b(?P<owner>our|their|there)\s+corner\s+plate\b(?=\s+(?:on|at|in|by)\s)", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
@@ -135,8 +143,8 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             if which != ["opposite"] or not m.group("long") and not re.search(r"wall|edge|side", m.group(0), re.I):
                 return None
             return f"the {'green' if team == 'blue' else 'blue'} support"
-        if m.group("noun").lower() not in ("end", "wall"):
-            return None  # "the far side", "the home side of the middle": no end of the table
+        if m.group("noun").lower() not in ("end", "wall") and not m.group("short"):
+            return None  # "the far side", "the home side of the middle": no end of the table (a short one is)
         if m.group("by") or which in (["home"], ["basket"]):
             return "the north support"
         if m.group("away") or which == ["far"]:
@@ -165,6 +173,9 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             return None
         theirs = not m.group("owner").lower().startswith("our")
         names = [f"{'opponent_' if theirs else ''}plate_{k}" for k in range(1, 6)]
+        if y is None and re.search(r"\bcorner\b", desc):  # a corner of the table: a plate at either end
+            names = [n for n in names if min(field.position(n, team)[1], field.length_m - field.position(n, team)[1])
+                     < float(field.raw["plate_size_m"])]
 
         def off(name: str) -> float:
             px, py = field.position(name, team)
@@ -176,8 +187,36 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         k = ranked[0].rsplit("_", 1)[1]
         return f"their plate {k}" if theirs else f"our plate {k}"
 
+    def plate_between(m: re.Match[str]) -> str | None:
+        owner = m.group("owner")
+        if owner is None:  # "the one between ...": whose plate was said just before
+            said = re.findall(r"\b(our|their|there|opponents?'?s?|enemy'?s?)\s+(?:\w+\s+){0,2}?plate\b",
+                              m.string[max(0, m.start() - 120):m.start()], re.I)
+            if not said:
+                return None
+            owner = said[-1]
+        theirs = not owner.lower().startswith("our")
+        a, b = (_landmark_xy(field, m.group(g), team) for g in ("a", "b"))
+        if a is None or b is None:
+            return None
+        names = [f"{'opponent_' if theirs else ''}plate_{k}" for k in range(1, 6)]
+
+        def off(name: str) -> float:  # from the segment a-b; inf when not between them
+            px, py = field.position(name, team)
+            dx, dy = b[0] - a[0], b[1] - a[1]
+            s = ((px - a[0]) * dx + (py - a[1]) * dy) / ((dx * dx + dy * dy) or 1.0)
+            return math.dist((px, py), (a[0] + s * dx, a[1] + s * dy)) if 0.0 < s < 1.0 else math.inf
+        ranked = sorted(names, key=off)
+        if off(ranked[0]) > 0.3 or off(ranked[1]) - off(ranked[0]) < 0.2:
+            return None
+        k = ranked[0].rsplit("_", 1)[1]
+        return f"their plate {k}" if theirs else f"our plate {k}"
+
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
+    text = _CORNER_PLATE.sub(recorded(lambda m: f"{'our' if m.group('owner').lower() == 'our' else 'their'} plate "
+                                               "in the corner", changes), text)
+    text = _PLATE_BETWEEN.sub(recorded(plate_between, changes), text)
     text = _PLATE_BY_EDGE.sub(recorded(plate_by_edge, changes), text)
     text = _SUPPORT_END.sub(recorded(support_end, changes), text)
     text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)

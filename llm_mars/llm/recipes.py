@@ -21,10 +21,11 @@ from .program import MAX_RECIPE_LAYERS, Program, Task, Wrapper
 
 _COLOR = r"(?:brown|yellow|pink)"
 # Where a colour sits in the cake, said after it ("brown at the bottom", "pink on top", "yellow bottom").
-_WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+)?(?P<w{i}>bottom|botom|bottem|base|top|middle|first|"
-          r"last)(?:\s+of\s+(?:it|the\s+cake))?)?")
+_WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:right|just|up|all\s+the\s+way)\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+(?:very\s+)?)?"
+          r"(?P<w{i}>bottom|botom|bottem|base|top|middle|center|centre|first|last)(?:\s+of\s+(?:it|the\s+cake))?)?")
 _JOIN = (r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|\bunder\b|\bbelow\b|"
-         r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the)\s+)?")
+         r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the|that|this|some)\s+)?"
+         r"(?:(?:nice|lovely|gorgeous|beautiful|delicious|sweet|fresh|tasty|yummy|fluffy|creamy|soft|thick)\s+)?")
 # "pink over brown", "pink on top of brown": said from the top down.
 _TOP_DOWN = re.compile(r"^\S+(?:\s+layers?)?\s+(?:over|above|atop|on top of|on)\s", re.I)
 RECIPE_PATTERN = (
@@ -41,7 +42,8 @@ _STACK_AFTER = re.compile(r"\s*(?:stacks?|ones?|pile|layers?\s+(?:from|off|at|of
 _PLATES = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|n)\s*\d)*)|(?<=\bon )(?:our\s+)?(home)\b|"
                      r"(?<=\bat )(?:our\s+)?(home)\b", re.I)
 _LAYERS_AFTER_PLATE = re.compile(r"(\bplates?\s+\d)\s*,?\s*\d\s*-?\s*layers?\b(?!\s+(?:from|of|off)\b)", re.I)
-_RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "top": 2, "last": 2}
+_RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "center": 1, "centre": 1, "top": 2,
+         "last": 2}
 
 
 @dataclass(frozen=True)

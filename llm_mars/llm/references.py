@@ -25,7 +25,8 @@ _GLUE = (r"(?:\s+|\s*(?:,|\band\b|\bthen\b|\bat\b|\bon\b|\bthe\b|\bbottom\b|\bto
          r"\bnext\b|\bover\b|\babove\b|\bthan\b|\bit\b|\blayers?\b|\bfirst\b|\bsecond\b|\bthird\b|\blast\b|\bfinally\b|"
          r"\bwith\b|\bas\b|\bbase\b|\b-+\b|/|>)\s*)*")
 _RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{_GLUE}\b(?P<b>{_COLOR})\b{_GLUE}"
-                     rf"\b(?P<c>{_COLOR})\b(?:\s+(?:on|at)\s+(?:the\s+)?(?:top|bottom))?(?:\s+like always)?", re.I)
+                     rf"\b(?P<c>{_COLOR})\b(?:\s+(?:right\s+|just\s+)?(?:(?:on|at)\s+(?:the\s+)?)?(?:top|bottom)\b)?"
+                     r"(?:\s+like always)?", re.I)
 _POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:at|on|in)\s+(?:the\s+)?(?P<where>bottom|top|middle)",
                        re.I)
 _SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b",
@@ -82,6 +83,10 @@ def _recipes(text: str, changes: list[tuple[str, str]]) -> str:
             new = out[:at] + word + out[at + len(cake.group(0)):m.start()].rstrip(" ,:") + out[m.end():]
             changes.append((m.group(0), "legendary"))
             out = new
+        elif re.search(r"\blegendary\s+cakes?\b", clause, re.I):
+            # "a legendary cake on plate 5, sponge bottom cream middle icing top": the layers say it again
+            changes.append((m.group(0), ""))
+            out = out[:m.start()].rstrip(" ,:") + out[m.end():]
         else:
             said = "legendary" if re.search(r"legendary", clause, re.I) or cake else "a legendary cake"
             changes.append((m.group(0), said))
@@ -146,6 +151,9 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         start = max(before.rfind(s, 0, last.start()) for s in (".", ";", "!", "?", ":")) + 1
         recipe = _RECIPE_AFTER.match(before, last.end()) if said is _PLATE else None  # "on plate 4, brown then pink"
         end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, recipe.end() if recipe else last.end())
+        there = re.compile(r"\s*(?:and|n)\s+[^.;!?,]*?\bthere\b").match(before, end.start()) if end else None
+        if there is not None:  # "go to plate 3 and make a cake there, then the same on plate 1": both
+            end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, there.end())
         order = before[start:end.start() if end else len(before)]
         cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
         order = order[:cut.start()] if cut else order
@@ -165,7 +173,7 @@ _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|"
                            rf"this cake|the cake|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
                            rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?)"
-                           r"\b(?!\s+(?:on|at)\s+(?:our\s+)?plate)", re.I)
+                           r"\b(?!\s+(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
                          re.I)
 
