@@ -33,7 +33,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value
+from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value, zipf_frequency
 from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
@@ -232,6 +232,8 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _SIT.sub(recorded(lambda m: f"wait {m.group(1)}", changes), text)
     text = _AFTER_THEN.sub(recorded(lambda m: f"{m.group(1)} then ", changes), text)
     text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
+    text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
+    text = _PLATE_SLOT.sub(recorded(_plate_number, changes), text)
     text = _EACH_ON.sub(recorded(_each_on, changes), text)
     return _PAIR.sub(recorded(_pair, changes), text), changes
 
@@ -259,6 +261,30 @@ def _each_on(m: re.Match[str]) -> str:
             f"{m.group('obj')} on {m.group('pb')}")
 
 
+# "plate treee", "plates one and trew": a plate's number typed two slips off ("three" is the only number word
+# of a plate that close); a word the lexicon knows or a common one ("plate then", "plate for") is no number.
+_PLATE_SLOT = re.compile(rf"\b(plates?\s+(?:(?:\d|{_NUMBER}){_LIST_SEP})*)([^\W\d_]{{3,6}})\b", re.I)
+_PLATE_NUMBERS = ("one", "two", "three", "four", "five")
+
+
+def _plate_number(m: re.Match[str]) -> str | None:
+    from rapidfuzz.distance import OSA
+
+    word = m.group(2).lower()
+    if word in _PLATE_NUMBERS or word in default_lexicon().known or zipf_frequency(word) >= 4.5:
+        return None  # "plate for me", "plate then": words meant as they are
+    far = {n: OSA.distance(word, n) for n in _PLATE_NUMBERS if n[0] == word[0]}
+    if not far:
+        return None
+    best = min(far.values())
+    winners = [n for n, d in far.items() if d == best]
+    if len(winners) != 1 or best > (1 if len(word) < 4 else 2):
+        return None
+    return m.group(1) + winners[0]
+
+
+# "got waypoint one", "got the middle of the field": "goto" with a slip, before a place (nothing is got there).
+_GOT_TO = re.compile(r"\bgot\s+(?=(?:the\s+|our\s+)?(?:waypoint|wp|home|center|centre|middle|basket)\b)", re.I)
 # "the cake of plate 2": the cake on it.
 _CAKE_OF = re.compile(r"\b(cakes?)\s+of\s+(?=(?:our\s+)?plate\s+(?:\d|one|two|three|four|five)\b)", re.I)
 

@@ -109,3 +109,15 @@ def test_both_robots_said_by_name_and_one_order_each():
     assert norm("put a cherry on samurai and shogun cakes") == "put a cherry on samurai and shogun cakes"
     # "you two" names both: the sentence does not go to the robot said before.
     assert split_command("shogun: a cake on plate 3. then you two go home")[1] == "then you two go home."
+
+
+def test_slips_in_place_words_and_plate_numbers():
+    assert norm("after that got waypoint one and wait") == "after that go to waypoint 1 and wait"
+    assert norm("we got the cake") == "we got the cake"  # nothing is got at a place word
+    assert norm("the pink layers from the stk next to home") == "the pink stack 3"
+    assert norm("ten cherries from the dispenser on the shor edge by home") == "10 cherries from the north support"
+    assert norm("shogun make a cake on plate treee") == "shogun make a cake on plate 3"
+    assert norm("cakes on plates one and trew") == "cakes on plates 1 and 3"
+    assert norm("put it on plate thee") == "put it on plate 3"
+    assert norm("go to plate then wait") == "go to plate then wait"  # a word meant as it is
+    assert norm("bring it to our plate tee") == "bring it to our plate tee"  # two and three as close: asked
