@@ -211,6 +211,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _correct_spelling(out, lex, edits)
     out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
     out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
+    out = _apply_aliases(out, lex, team, edits)  # ... and an alias another one ("r side rck": "our side rack")
     out = _rewrite(_two_for_to, out, "alias", edits)
     out = _rewrite(_list_items, out, "alias", edits)
     out = _rewrite(resolve_corrections, out, "correction", edits)

@@ -121,3 +121,9 @@ def test_slips_in_place_words_and_plate_numbers():
     assert norm("put it on plate thee") == "put it on plate 3"
     assert norm("go to plate then wait") == "go to plate then wait"  # a word meant as it is
     assert norm("bring it to our plate tee") == "bring it to our plate tee"  # two and three as close: asked
+
+
+def test_an_alias_made_by_another_alias_and_a_corrected_word():
+    # "r side" is "our side" and "rck" "rack": together "our side rack", ours.
+    assert norm("os get 1 chey frm r sife rck") == "os get 1 cherry from support_blue"
+    assert norm("os get 1 cherry frm r sife rck", "green") == "os get 1 cherry from support_green"
