@@ -289,7 +289,8 @@ def expand_program(prog: Program, team: Team = "blue") -> Expansion:
     """Per-robot documents (each with the TreeNodesModel) and one document with both trees."""
     allocated = allocate_any(prog)
     lib = robot_library()
-    emptied = emptied_supports([it for r in OUR_ROBOTS for it in allocated.robot_items(r)], team)
-    roots = {r: robot_tree_xml(allocated.robot_items(r), team, emptied) for r in OUR_ROBOTS}
+    items = {r: allocated.robot_items(r) for r in OUR_ROBOTS}
+    emptied = emptied_supports([it for r in OUR_ROBOTS for it in items[r]], team)
+    roots = {r: robot_tree_xml(items[r], team, emptied) for r in OUR_ROBOTS}
     trees = {r: write_document({r: roots[r]}, lib) for r in OUR_ROBOTS}
     return Expansion(allocated, trees, write_document(roots, lib))

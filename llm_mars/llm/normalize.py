@@ -33,13 +33,16 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
+from rapidfuzz.distance import OSA
+
 from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value, zipf_frequency
 from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
 from .places import resolve_places
 from .references import resolve_references
-from .robot_words import ROBOT, robots_in
+from .decompose import robots_named
+from .robot_words import ROBOT
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "lexicon.json"
 _WORD = re.compile(r"[^\W\d_]+")
@@ -245,7 +248,7 @@ _PAIR = re.compile(rf"(?:(?<=^)|(?<=[.,;:!?]\s)|(?<=\bthen\s)|(?<=\bfirst\s)|(?<
 
 
 def _pair(m: re.Match[str]) -> str | None:
-    return "both of you " if robots_in(m.group("a")) != robots_in(m.group("b")) else None
+    return "both of you " if robots_named(m.group("a")) != robots_named(m.group("b")) else None
 
 
 # "both of you make one legendary cake each, Samurai on plate 5 and Shogun on plate 3": one order per robot.
@@ -257,7 +260,7 @@ _EACH_ON = re.compile(
 
 
 def _each_on(m: re.Match[str]) -> str:
-    verb = m.group("verb").lower().rstrip("s") if m.group("verb").lower() != "makes" else "make"
+    verb = m.group("verb").lower().rstrip("s")  # "makes" -> "make"
     return (f"{m.group('a')}, {verb} {m.group('obj')} on {m.group('pa')}, and {m.group('b')}, {verb} "
             f"{m.group('obj')} on {m.group('pb')}")
 
@@ -269,8 +272,6 @@ _PLATE_NUMBERS = ("one", "two", "three", "four", "five")
 
 
 def _plate_number(m: re.Match[str]) -> str | None:
-    from rapidfuzz.distance import OSA
-
     word = m.group(2).lower()
     if word in _PLATE_NUMBERS or word in default_lexicon().known or zipf_frequency(word) >= 4.5:
         return None  # "plate for me", "plate then": words meant as they are
@@ -316,11 +317,12 @@ def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
     bullets, numbered = [], []
     for m in _LIST_ITEM.finditer(text):
         number = m.group("p") or m.group("n")
-        word = re.search(r"([^\W\d_]+)\W*$", text[:m.start()])
         if number is None:
             bullets.append(m)
-        elif int(number) == len(numbered) + 1 and not (word and word.group(1).lower() in _TAKES_A_NUMBER):
-            numbered.append(m)
+        elif int(number) == len(numbered) + 1:
+            word = re.search(r"([^\W\d_]+)\W*$", text[:m.start()])  # "on our 1.": a plate's number
+            if not (word and word.group(1).lower() in _TAKES_A_NUMBER):
+                numbered.append(m)
     items = sorted(bullets + (numbered if len(numbered) > 1 else []), key=lambda m: m.start())
     for m in reversed(items):
         before = text[:m.start()].rstrip()

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import Callable
 
 from ..field import Field, Team, load_field
 from .edits import recorded
@@ -87,6 +88,17 @@ def _landmark_xy(field: Field, landmark: str, team: Team) -> tuple[float, float]
 
 def _nearest(candidates: dict[str, tuple[float, float]], xy: tuple[float, float]) -> str:
     return min(sorted(candidates), key=lambda n: math.dist(candidates[n], xy))
+
+
+def _plate_said(names: list[str], off: Callable[[str], float], theirs: bool,
+                within_m: float = math.inf) -> str | None:
+    """The plate of ``names`` nearest what was said by ``off`` (metres), as a command names it ("their plate
+    4"); None when it is farther than ``within_m`` or another plate fits nearly as well (within 0.2 m)."""
+    ranked = sorted(names, key=off)
+    if off(ranked[0]) > within_m or len(ranked) > 1 and off(ranked[1]) - off(ranked[0]) < 0.2:
+        return None
+    k = ranked[0].rsplit("_", 1)[1]
+    return f"their plate {k}" if theirs else f"our plate {k}"
 
 
 def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -> tuple[str, list[tuple[str, str]]]:
@@ -181,11 +193,7 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             px, py = field.position(name, team)
             return (abs(px - x) if x is not None else 0.0) + (abs(py - y) if y is not None else 0.0)
 
-        ranked = sorted(names, key=off)
-        if off(ranked[1]) - off(ranked[0]) < 0.2:
-            return None  # two plates fit what was said (one long edge holds two of each team's)
-        k = ranked[0].rsplit("_", 1)[1]
-        return f"their plate {k}" if theirs else f"our plate {k}"
+        return _plate_said(names, off, theirs)  # one long edge holds two of each team's: then None
 
     def plate_between(m: re.Match[str]) -> str | None:
         owner = m.group("owner")
@@ -206,11 +214,7 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             dx, dy = b[0] - a[0], b[1] - a[1]
             s = ((px - a[0]) * dx + (py - a[1]) * dy) / ((dx * dx + dy * dy) or 1.0)
             return math.dist((px, py), (a[0] + s * dx, a[1] + s * dy)) if 0.0 < s < 1.0 else math.inf
-        ranked = sorted(names, key=off)
-        if off(ranked[0]) > 0.3 or off(ranked[1]) - off(ranked[0]) < 0.2:
-            return None
-        k = ranked[0].rsplit("_", 1)[1]
-        return f"their plate {k}" if theirs else f"our plate {k}"
+        return _plate_said(names, off, theirs, within_m=0.3)
 
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)

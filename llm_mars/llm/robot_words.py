@@ -8,8 +8,6 @@ pass puts them in its own pattern, with its own flags (all of them read case-ins
 """
 from __future__ import annotations
 
-import re
-
 # (robot, colour, name, initials)
 _WORDS: tuple[tuple[str, str, str, str], ...] = (
     ("black_samurai", "black", "samurai", "bs"),
@@ -43,9 +41,3 @@ def robot_words(robot: str) -> str:
 # A robot said as the subject of a clause, its id's underscore and "the black robot" included.
 ROBOT_SAID = ("(?:" + "|".join(rf"{colour}[ _]{name}" for _, colour, name, _ in _WORDS) + f"|{NAMES}|{INITIALS}|"
               + "|".join(f"the {colour} robot" for _, colour, _, _ in _WORDS) + ")")
-
-
-def robots_in(said: str) -> frozenset[str]:
-    """The robots a piece of text names by name, colour and name, or initials ("Samurai", "os")."""
-    return frozenset(robot for robot, colour, name, initials in _WORDS
-                     if re.search(rf"\b(?:(?:{colour}\s+)?{name}|{initials})\b", said, re.I))
