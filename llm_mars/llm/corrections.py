@@ -50,10 +50,13 @@ _JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
 _JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
                  r"(?:on|onto|to|at|in)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?")
+# "is enough" after a count said again: "ten cherries, nah eight is enough"
+_ENOUGH_SAID = r"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b"
+_ENOUGH = re.compile("^" + _ENOUGH_SAID, re.I)
 _VALUE = re.compile(
     rf"^{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b|"
-    rf"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b))|"
+    rf"{_ENOUGH_SAID}))|"
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
     rf"^{_JUST}(?P<support>{_SUPPORT})", re.I)
@@ -80,8 +83,6 @@ _SCRATCH_NAMED = re.compile(
     r"\s*[,.;!]*\s*(?:(?:no+|nah|oh|uh+|um+)[,.]?\s*)?scratch\s+(?:the\s+)?"
     r"(?P<kind>plate|waypoint|stack)\s+(?P<old>\d)\s*[,.;:]?\s*(?:(?:make\s+(?:it|that)|use|go\s+with|do|it'?s)\s+)?"
     r"(?:the\s+)?(?P=kind)\s+(?P<new>\d)(?:\s+instead)?\b", re.I)
-# "is enough" after a count said again: "ten cherries, nah eight is enough"
-_ENOUGH = re.compile(r"^\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b", re.I)
 
 
 def _scratch_named(text: str, changes: list[tuple[str, str]]) -> str:
@@ -178,7 +179,7 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             if replaced is not None:
                 new_before, old, new = replaced
                 tail = rest[value.end():]
-                tail = tail[_ENOUGH.match(tail).end():] if _ENOUGH.match(tail) else tail
+                tail = tail[enough.end():] if (enough := _ENOUGH.match(tail)) else tail
                 # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
                 said_again = re.match(r"[^,.;!?]*", tail).group(0)
                 if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(

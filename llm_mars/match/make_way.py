@@ -10,10 +10,11 @@ tree tick:
    ``retry_within_s`` ago: it pauses, then plans again) and teammate B, whose tree is done, stands within
    ``block_radius_m`` of it;
 2. B drives to the free spot nearest to it that is clear of A's goal and of A's straight way there;
-3. once A has a goal elsewhere (or none) and is clear of where B stood, B drives back there (its end zone, often: leaving it for good would cost the team its end-zone
-   points). If A's tree ends with A standing there, B parks on the end zone's other spot when it stood
-   in the end zone (A, idle in the zone off its spots, first parks on the spot nearest it, so that the
-   other one fits beside it), else B stays where it is: nothing is left to wait for.
+3. once A has a goal elsewhere (or none) and is clear of where B stood, B drives back there (its end
+   zone, often: leaving it for good would cost the team its end-zone points). If A's tree ends with A
+   standing there, B parks on the end zone's other spot when it stood in the end zone (A, idle in the
+   zone off its spots, first parks on the spot nearest it, so that the other one fits beside it), else
+   B stays where it is: nothing is left to wait for.
 
 The end zone's corner spot is walled in by the borders on two sides: a robot parked anywhere on the
 zone's open side leaves no way into it, so it makes way too (the spots beside each other are laid out
