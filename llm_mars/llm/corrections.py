@@ -10,7 +10,7 @@ rewrites the command as the operator meant it:
 - a marker ("no", "nah", "uh no", "actually", "scratch that", "wait no",
   "make that", "I mean", ...) followed by a value replaces the last value of
   the same kind said before it: a plate (or a list of plates) by a plate, a
-  number by a number, a colour by a colour, a cherry support by a support;
+  list of numbers by the list of plates said before it, a number by a number, a colour by a colour, a cherry support by a support;
 - "forget / cancel / skip / drop the X" removes the last clause about X;
 - "no wait, Shogun does that", "give that job to Samurai", "no, make it Shogun": the robot named last
   before the marker becomes that robot.
@@ -55,6 +55,7 @@ _ENOUGH_SAID = r"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay
 _ENOUGH = re.compile("^" + _ENOUGH_SAID, re.I)
 _VALUE = re.compile(
     rf"^{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
+    rf"^{_JUST}(?P<list>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})+)(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n)\b))|"
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b|"
     rf"{_ENOUGH_SAID}))|"
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
@@ -78,21 +79,27 @@ _ABOUT = {"waiting": "wait", "wait": "wait", "pause": "wait", "cherries": "cherr
           "home": "home", "waypoint": "waypoint|wp", "stack": "stack", "layers": "layer"}
 
 
-# "No, scratch plate 4, make it plate 3": the value taken back is said, then the one meant.
+# "No, scratch plate 4, make it plate 3", "scratch plate 4, shogun do plate 3": the value taken back is said,
+# then the one meant.
 _SCRATCH_NAMED = re.compile(
-    r"\s*[,.;!]*\s*(?:(?:no+|nah|oh|uh+|um+)[,.]?\s*)?scratch\s+(?:the\s+)?"
-    r"(?P<kind>plate|waypoint|stack)\s+(?P<old>\d)\s*[,.;:]?\s*(?:(?:make\s+(?:it|that)|use|go\s+with|do|it'?s)\s+)?"
-    r"(?:the\s+)?(?P=kind)\s+(?P<new>\d)(?:\s+instead)?\b", re.I)
+    r"\s*[,.;!]*\s*(?:(?:no+|nah|oh|uh+|um+|wait)[,.]?\s*)*scratch\s+(?:the\s+)?"
+    r"(?P<kind>plate|waypoint|stack)\s+(?P<old>\d|one|two|three|four|five)\s*[,.;:]?\s*(?:" + ROBOT + r"\s*,?\s*)?"
+    r"(?:(?:make\s+(?:it|that)|use|go\s+with|do|does|it'?s)\s+)?"
+    r"(?:the\s+)?(?P=kind)\s+(?P<new>\d|one|two|three|four|five)(?:\s+instead)?\b", re.I)
+_DIGIT_WORD = {"1": "one", "2": "two", "3": "three", "4": "four", "5": "five"}
 
 
 def _scratch_named(text: str, changes: list[tuple[str, str]]) -> str:
     while (m := _SCRATCH_NAMED.search(text)) is not None:
-        kind, old, new = m.group("kind").lower(), m.group("old"), m.group("new")
+        kind, old, new = m.group("kind").lower(), m.group("old").lower(), m.group("new")
         before = text[:m.start()]
-        said = _last(rf"\b{kind}s?\s+(?:\d\s*(?:,|and|&|or)\s*)*{old}\b", before)
+        word = _DIGIT_WORD.get(old, old)
+        digit = next((d for d, w in _DIGIT_WORD.items() if w == word), old)
+        said = _last(rf"\b{kind}s?\s+(?:{_NUM}\s*(?:,|and|&|or)\s*)*(?:{digit}|{word})\b", before)
         if said is None:
             return text
-        fixed = said.group(0)[:-1] + new
+        kept = said.group(0)[:said.group(0).lower().rfind(digit if said.group(0).endswith(digit) else word)]
+        fixed = kept + new
         text = before[:said.start()] + fixed + before[said.end():] + text[m.end():]
         changes.append((f"{said.group(0)} ... {m.group(0).strip()}", fixed))
     return text
@@ -114,6 +121,12 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
         new = f"{kind} {value.group('nums')}"
         if old is None:
             return None
+    elif value.group("list"):
+        # "plates one and three, no wait one and four": a list said again is the list of the kind said last
+        old = _last(rf"\b(?:plates?|waypoints?|wp|stacks?)\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})+", before)
+        if old is None:
+            return None
+        new = f"{old.group(0).split()[0]} {value.group('list')}"
     elif value.group("num"):
         old = _last(rf"(?<![\w_]){_NUM}(?![\w_])", before)
         new = value.group("num")

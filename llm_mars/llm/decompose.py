@@ -131,7 +131,7 @@ def split_command(command: str) -> list[str]:
         other = _THE_OTHER.match(body)
         if parts and other and _last_robot(parts[-1]) is not None:
             robot = "orange_shogun" if _last_robot(parts[-1]) == "black_samurai" else "black_samurai"
-            body = f"{FULL_NAME[robot]}, {body[other.end():].lstrip(' ,')}"
+            body = f"{FULL_NAME[robot]}, {body[other.end():].lstrip(' ,:')}"
         unnamed = not _ROBOT.search(_POSSESSIVE.sub("", _TEAMMATE_WAIT.sub("", body))) and not _ANYONE.search(_NOT_ROBOTS.sub("", body))
         if parts and (unnamed or _PRONOUN_START.match(body)):
             # the robot of the sentence said just before ("First, Shogun, ... . Then put a cherry on it"),
@@ -171,7 +171,7 @@ _CLAUSE_CUT = re.compile(
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=the other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
     re.I)
 # "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
 # so that the teammate's name does not take the order.
@@ -181,7 +181,7 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the
                             re.I)
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been)\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
-_THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:the\s+other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
+_THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:(?:the\s+)?other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
 _ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
 _ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{ROBOT_SAID}\s*[,:]?\s*$", re.I)
 _POSSESSIVE = re.compile(rf"\b{ROBOT_SAID}(?:'s|s)\b", re.I)
@@ -257,7 +257,7 @@ def split_clauses(part: str) -> list[str]:
         other = _THE_OTHER.match(clause)
         if other and robot is not None:
             robot = "orange_shogun" if robot == "black_samurai" else "black_samurai"
-            clause = f"{FULL_NAME[robot]}, {clause[other.end():].lstrip(' ,')}"
+            clause = f"{FULL_NAME[robot]}, {clause[other.end():].lstrip(' ,:')}"
         named = _last_robot(_POSSESSIVE.sub("", clause))
         if named is not None:
             robot, both = named, False

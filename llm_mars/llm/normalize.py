@@ -149,9 +149,9 @@ _NUMBER_RE = re.compile(_NUMBER, re.I)
 _NAMED = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER}(?:{_LIST_SEP}{_NUMBER})*)\b", re.I)
 # "four cherries", "forty two points", "five seconds", "three times".
 _COUNTED = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
-# "announce forty two", "estimate sixty".
-_ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+)?)({_NUMBER})\b",
-                        re.I)
+# "announce forty two", "estimate sixty", "estimate the score seventy".
+_ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+|"
+                       rf"(?:the\s+|our\s+)?score\s+(?:of\s+)?)?)({_NUMBER})\b", re.I)
 # "home before ninety", "wait ten", "at least eight".
 _PRECEDED = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
 # "say 80 points", "tell them 55 pts": an announcement.
@@ -231,6 +231,11 @@ _TWO_FOR_TO = re.compile(r"\b(go|goes|going|drive|drives|head|heads|come|comes|g
 
 def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
+    text = _ARROW.sub(recorded(lambda m: " to ", changes), text)
+    text = _REASON.sub(recorded(lambda m: "", changes), text)
+    text = _LAYERS_DIRECTED.sub(recorded(_layers_placed, changes), text)
+    text = _SLASHED_NUMBERS.sub(recorded(lambda m: re.sub(r"\s*/\s*", " and ", m.group(0)), changes), text)
+    text = _SLASHED_COLOURS.sub(recorded(lambda m: re.sub(r"\s*/\s*", ", ", m.group(0)), changes), text)
     text = _TWO_FOR_TO.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text)
     text = _TREE.sub(recorded(lambda m: f"{m.group(1) or ''}three", changes), text)
     text = _SIT.sub(recorded(lambda m: f"wait {m.group(1)}", changes), text)
@@ -238,6 +243,9 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
     text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
     text = _PLATE_SLOT.sub(recorded(_plate_number, changes), text)
+    text = _SOUNDS_LIKE.sub(recorded(_sounded_number, changes), text)
+    text = _TOO_MANY.sub(recorded(lambda m: "two", changes), text)
+    text = _TENS_SOUNDED.sub(recorded(lambda m: f"{m.group(1)} {_HOMOPHONES[m.group(2).lower()]}", changes), text)
     text = _EACH_ON.sub(recorded(_each_on, changes), text)
     return _PAIR.sub(recorded(_pair, changes), text), changes
 
@@ -283,6 +291,55 @@ def _plate_number(m: re.Match[str]) -> str | None:
     if len(winners) != 1 or best > (1 if len(word) < 4 else 2):
         return None
     return m.group(1) + winners[0]
+
+
+# "wait ten seconds first so that you do not get in Shogun's way": the reason for an order is no order (and
+# the robot it names is not the one ordered).
+_REASON = re.compile(r"\s*,?\s*\b(?:so\s+that|so\s+as\s+to|in\s+order\s+to)\b[^.,;:!?]*", re.I)
+
+
+# "brown, yellow, pink bottom to top", "pink/yellow/brown (top down)": a list of layers with the way it is read;
+# each colour gets its place in the cake, as recipes.py reads them.
+_LAYER = r"(?:brown|yellow|pink|sponge|cream|icing)"
+_LAYERS_DIRECTED = re.compile(
+    rf"\b(?P<run>{_LAYER}(?:\s*(?:,|/|\band\b|\bthen\b|\bto\b|->)?\s*{_LAYER}){{1,2}})\s*,?\s*\(?\s*(?:from\s+)?(?:the\s+)?"
+    r"(?P<first>bottom|top)(?:\s*(?:to|->|-+|up\s+to|down\s+to)\s*(?:the\s+)?(?:top|bottom)|[\s-]+(?:up|down)(?:wards?)?)\b", re.I)
+
+
+def _layers_placed(m: re.Match[str]) -> str:
+    colours = re.findall(_LAYER, m.group("run"), re.I)
+    if m.group("first").lower() == "top":
+        colours.reverse()
+    middle = "".join(f", then {c}" for c in colours[1:-1])
+    return f"{colours[0]} at the bottom{middle}, {colours[-1]} on top"
+
+
+# Terminal shorthand: "steal frm their plate 4 -> plate 3", "bottom->top", "plates 3/5", "brown/yellow/pink".
+_ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
+_SLASHED_NUMBERS = re.compile(rf"(?<![\w/])(?:\d|{_NUMBER})(?:\s*/\s*(?:\d|{_NUMBER}))+(?![\w/])", re.I)
+_SLASHED_COLOURS = re.compile(r"\b(?:brown|yellow|pink|sponge|cream|icing)(?:\s*/\s*(?:brown|yellow|pink|sponge|cream|"
+                              r"icing))+\b", re.I)
+
+
+# "plate too", "plates one and for", "waypoint won", "no wait one and for": a plate's or a waypoint's number as
+# speech-to-text writes it (after a number, only "and" with a number's sound). "to" and "for" are numbers there only where no place or person follows ("their plate to plate 3",
+# "a plate for me" keep them).
+_HOMOPHONES = {"too": "two", "to": "two", "won": "one", "for": "four", "fore": "four"}
+_SOUNDS_LIKE = re.compile(rf"\b((?:plates?|waypoints?|wp|stacks?)\s+(?:(?:\d|{_NUMBER}){_LIST_SEP})*|"
+                          rf"(?:\d|{_NUMBER})\s+and\s+(?=(?:too|won|fore?)\b))"
+                          r"(too|to|won|fore?)\b(?!\s*(?:\d|the|our|r|their|there|a|an|me|us|you|u|him|her|them|it|"
+                          r"plates?|home|basket|center|waypoint|wp|stack|support)\b)", re.I)
+
+
+def _sounded_number(m: re.Match[str]) -> str:
+    return m.group(1) + _HOMOPHONES[m.group(2).lower()]
+
+
+# "build too cakes": "two" before what it counts.
+_TOO_MANY = re.compile(r"\btoo\b(?=\s+(?:cakes|cherries|layers|seconds|secs|points|pts|plates)\b)", re.I)
+# "forty too points", "thirty for seconds": the units of a number as speech-to-text writes them.
+_TENS_SOUNDED = re.compile(rf"\b({'|'.join(TENS)})[ -](too|to|won|fore?)\b(?=\s+(?:points?|pts|seconds?|secs?|"
+                           r"cherries)\b)", re.I)
 
 
 # "got waypoint one", "got the middle of the field": "goto" with a slip, before a place (nothing is got there).

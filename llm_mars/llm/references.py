@@ -168,10 +168,11 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 
 
 # "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
-# ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list.
+# ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list;
+# "on the other one": the one other plate said before; "it" after "the first cake": the plate said first.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|"
-                           rf"this cake|the cake|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
+                           rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
                            rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?)"
                            r"\b(?!\s+(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
@@ -184,9 +185,23 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if not lists:
             return None
         numbers = re.findall(r"\d", lists[-1].group(1))
+        start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
+        if re.match(r"the other", m.group("it"), re.I):
+            if re.match(r"[^.;!?]{0,30}?\bplate\s+\d", text[m.end():], re.I):
+                return None  # "on the other cake as well, the one on plate 3": said
+            # "a cake on plate 5, then on plate 3 ... a cherry on it, then on the other one": the plate said
+            # before other than the last one
+            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
+            others = [n for n in said if n != numbers[-1]]
+            if len(others) != 1:
+                return None
+            numbers = others
+        elif re.search(r"\bfirst\s+cake\b", text[start:m.start()], re.I) and \
+                not _OUR_PLATES.search(text, start, m.start()):
+            # "once Shogun's first cake is down, put a cherry on it": the cake said first
+            numbers = re.findall(r"\d", lists[0].group(1))[:1]
         every = re.search(r"each|both|them|all", m.group("it"), re.I)
         if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
-            start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
             numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
                                          for n in re.findall(r"\d", lst.group(1)))) or numbers
         plates = numbers if every else numbers[-1:]
