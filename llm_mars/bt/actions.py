@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
 from ..field import Field, Team, UnknownPlaceError
+from ..names import OUR_ROBOTS
 from ..navigation.home import HOME_SPOT_SPACING_M, home_spots
 from .factory import BehaviorTreeFactory
 from .library import robot_node_specs
@@ -103,6 +104,10 @@ class RobotContext(Protocol):
         """The team's record of what its robots' actions did (shared by the team's contexts)."""
         ...
 
+    def team_link(self) -> TeamLink:
+        """What the robots tell each other over the team's radio (shared by the team's contexts)."""
+        ...
+
     def others(self) -> list[tuple[float, float, float]]:
         """The other robots as this robot perceives them: (x, y, radius)."""
         ...
@@ -132,6 +137,19 @@ class TeamLedger:
         return total + (int(rules["funny_action"]) if self.funny else 0) + int(rules["end_zone"])
 
 
+@dataclass
+class TeamLink:
+    """What each robot tells its teammate over the team's radio: that its tree is done, or that it waits
+    for the teammate (WaitForTeammate), so that nothing of its work is left but what comes at the end."""
+
+    done: dict[str, bool] = field(default_factory=dict)
+    waiting: set[str] = field(default_factory=set)
+    making_way: set[str] = field(default_factory=set)  # moved off a spot the teammate drives to
+
+    def only_the_end_left(self, robot: str) -> bool:
+        return self.done.get(robot, False) or robot in self.waiting
+
+
 class TeamClaims:
     """The team blackboard for claims, shared by the team's robot contexts (when no sim provides one)."""
 
@@ -154,6 +172,11 @@ class Drive:
     x_m: float
     y_m: float
     yaw_rad: float | None = None
+
+
+@dataclass(frozen=True)
+class StepAside(Drive):
+    """A drive out of the way of what the action waits for; once there, the action plans again."""
 
 
 @dataclass(frozen=True)
@@ -196,6 +219,11 @@ class RobotAction(StatefulActionNode):
 
     def step_done(self, step: Act) -> None:
         """Called when one of its mechanisms succeeded (what the robot now holds may change the next plan)."""
+
+    def wait_after(self, step: Act, reason: str | None) -> bool:
+        """Whether a mechanism's failure is one to wait out (plan again each tick, within the action's
+        patience) rather than the action's end; none is by default."""
+        return False
 
     # --- helpers -------------------------------------------------------------------------------
     def place(self, name: str) -> Drive | str:
@@ -272,6 +300,13 @@ class RobotAction(StatefulActionNode):
         self._handle = None
         self._release()
 
+    def _wait_again(self) -> str:
+        self._release()
+        self._steps, self._i, self._handle = [], 0, None
+        if self._busy_since_left is None:
+            self._busy_since_left = self.ctx.time_left_s()
+        return RUNNING
+
     def _advance(self) -> str:
         """Run steps until one is still running; finished steps lead straight to the next one."""
         while self._i < len(self._steps):
@@ -280,6 +315,8 @@ class RobotAction(StatefulActionNode):
                 status, why = self.ctx.navigate_to(step.x_m, step.y_m, step.yaw_rad)
                 if status == "running":
                     return RUNNING
+                if status == "arrived" and isinstance(step, StepAside):
+                    return self._wait_again()
                 if status != "arrived":
                     self.ctx.stop()
                     pause = self.NAV_BACKOFF_S * 2 ** self._nav_failures
@@ -302,6 +339,8 @@ class RobotAction(StatefulActionNode):
                 if h.status != "succeeded":
                     if self._i >= self._planned:  # a follow-up that did not work: the task itself did
                         return self._end(SUCCESS, self.success_reason(self._done_reason))
+                    if self.wait_after(step, h.reason):
+                        return self._wait_again()
                     return self._end(FAILURE, h.reason or f"{step.name} {h.status}")
                 last_reason = h.reason
                 if step.name == "place_cake":
@@ -457,15 +496,37 @@ class CollectCherries(RobotAction):
 
 class DropCherry(RobotAction):
     """Drop a cherry on the cake on a plate; with no cake seen there yet (the teammate still building it),
-    wait for one, up to ``BUSY_PATIENCE_S``."""
+    wait for one, up to ``BUSY_PATIENCE_S``. A robot that went to the plate and found no cake there (it
+    stood where it hid the plate from the camera) knows the plate empty: it waits for the cake to be seen or
+    put there by a teammate, within the same patience, rather than giving up on the first try."""
 
     BUSY_PATIENCE_S = 45.0  # a teammate's legendary cake: three stacks, a restack and the drive
     NAV_RETRIES = 3
+    ASIDE_M = 0.5  # from the plate's centre: clear of a robot putting a cake there
+
+    def __init__(self, ctx: RobotContext) -> None:
+        super().__init__(ctx)
+        self._found_empty: set[str] = set()
+
+    def wait_after(self, step: Act, reason: str | None) -> bool:
+        if step.name != "drop_cherry" or not (reason or "").startswith("no cake on"):
+            return False
+        self._found_empty.add(str(dict(step.params)["plate"]))
+        return True
 
     def plan(self) -> list[Step] | str:
         plate = str(self.get_input("plate"))
         if self.ctx.held_cherries() <= 0:
             return "no cherries held"
+        if plate in self._found_empty and not _cake_known_on(self.ctx, plate):
+            # off the plate, where the teammate can put the cake and the camera see it
+            x, y, _ = self.ctx.pose()
+            px, py = self.ctx.field.position(plate, self.ctx.team)
+            if math.hypot(x - px, y - py) < self.ASIDE_M - 0.05:
+                cx, cy = self.ctx.field.position("center", self.ctx.team)
+                d = math.hypot(cx - px, cy - py)
+                return [StepAside(px + (cx - px) * self.ASIDE_M / d, py + (cy - py) * self.ASIDE_M / d)]
+            return Busy(f"no cake on {plate} yet")
         if not _cake_seen_on(self.ctx, plate):
             return Busy(f"no cake seen on {plate} yet")
         d = self.place(plate)
@@ -527,6 +588,12 @@ def _seen_on(ctx: RobotContext, plate: str, seen: list[tuple[float, float]]) -> 
 
 # A robot this near a plate's centre may hide the plate's cake from the overhead camera with its own body.
 OCCLUDES_M = 0.3
+
+
+def _cake_known_on(ctx: RobotContext, plate: str) -> bool:
+    """A cake on the plate that the camera shows or one of ours put there (no benefit of the doubt)."""
+    seen = ctx.cakes_seen()
+    return plate in ctx.cakes_placed() or (seen is not None and _seen_on(ctx, plate, seen))
 
 
 def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
@@ -677,6 +744,38 @@ class Wait(RobotAction):
         return [Act("wait", (("seconds", seconds),))]
 
 
+class WaitForTeammate(StatefulActionNode):
+    """Wait until the teammate's tree is done (or the teammate waits too), or only ``until_left_s`` of the
+    match are left: what the operator said for the end ("finally, both of you do the funny action"), after
+    the work of both robots, and done before the match ends all the same."""
+
+    def __init__(self, ctx: RobotContext) -> None:
+        super().__init__()
+        self.ctx = ctx
+
+    def _teammate(self) -> str:
+        return next(r for r in OUR_ROBOTS if r != self.ctx.robot)
+
+    def _check(self) -> str:
+        link, mate = self.ctx.team_link(), self._teammate()
+        ending = self.ctx.time_left_s() <= float(self.get_input("until_left_s"))
+        if (link.only_the_end_left(mate) and self.ctx.robot not in link.making_way) or ending:
+            link.waiting.discard(self.ctx.robot)
+            self.reason = f"the match ends, {mate} still busy" if not link.only_the_end_left(mate) else f"{mate} done"
+            return SUCCESS
+        link.waiting.add(self.ctx.robot)
+        return RUNNING
+
+    def on_start(self) -> str:
+        return self._check()
+
+    def on_running(self) -> str:
+        return self._check()
+
+    def on_halted(self) -> None:
+        self.ctx.team_link().waiting.discard(self.ctx.robot)
+
+
 # --- the conditions ------------------------------------------------------------------------------
 
 class RobotCondition(ConditionNode):
@@ -737,7 +836,7 @@ ROBOT_NODE_CLASSES: dict[str, type[TreeNode]] = {
     "GoTo": GoTo, "GoToPoint": GoToPoint, "TakeStack": TakeStack, "TakeLayers": TakeLayers, "Restack": Restack,
     "PlaceCake": PlaceCake, "CollectCherries": CollectCherries, "DropCherry": DropCherry, "FillBasket": FillBasket,
     "StealCake": StealCake, "ReturnHome": ReturnHome, "FunnyAction": FunnyAction, "AnnounceScore": AnnounceScore,
-    "Wait": Wait, "HoldingLayers": HoldingLayers, "HoldingCherries": HoldingCherries, "TimeLeft": TimeLeft,
+    "Wait": Wait, "WaitForTeammate": WaitForTeammate, "HoldingLayers": HoldingLayers, "HoldingCherries": HoldingCherries, "TimeLeft": TimeLeft,
     "ElementAvailable": ElementAvailable, "PlateFree": PlateFree,
 }
 

@@ -265,21 +265,52 @@ def _counted(xml: str) -> str:
                          xml, count=1)
 
 
-def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: frozenset[str] = frozenset()) -> str:
+# Tasks of the match's end: the show, and the estimate of what the team scored.
+_AT_THE_END = frozenset({"funny_action", "estimate_score"})
+
+
+def _end_of_match(it: Task | Wrapper) -> bool:
+    return isinstance(it, Task) and it.type in _AT_THE_END
+
+
+def waits_for_teammate(prog: Program, robot: str) -> bool:
+    """The robot's tree ends with the show or the estimate, said after some of the teammate's work
+    ("..., Shogun steals their cake; finally both of you do the funny action"): it waits for the
+    teammate's tree first (WaitForTeammate), so that what is said for the end comes after both robots'
+    work, and the estimate counts it."""
+    mine = [i for i, (who, _) in enumerate(prog.items) if who in (robot, "both")]
+    if not mine or not _end_of_match(prog.items[mine[-1]][1]):
+        return False
+    first_end = mine[-1]
+    for i in reversed(mine[:-1]):
+        if not _end_of_match(prog.items[i][1]):
+            break
+        first_end = i
+    return any(who in OUR_ROBOTS and who != robot and not _end_of_match(it) for who, it in prog.items[:first_end])
+
+
+def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: frozenset[str] = frozenset(),
+                   wait_for_teammate: bool = False) -> str:
     """The root node of one robot's tree (compact XML).
 
     A task that fails does not stop the ones after it (ForceSuccess), and is counted
     (``FAILED_TASKS``): the last node fails the tree when any task failed, so the tree's status, the
-    log and the answers about it say that a task was not done."""
+    log and the answers about it say that a task was not done. With ``wait_for_teammate``, a
+    WaitForTeammate comes before the tasks of the match's end that close the tree."""
     if not items:
         return "<AlwaysSuccess/>"
     held = _Held(emptied=emptied)
     ordered = home_last(items)
     counts = [sum(int(t.params["count"]) for t in (it.tasks if isinstance(it, Wrapper) else (it,))
                   if t.type == "collect_cherries" and "count" in t.params) for it in ordered]
+    end = len(ordered)
+    while wait_for_teammate and end > 0 and _end_of_match(ordered[end - 1]):
+        end -= 1
     parts = []
     for i, it in enumerate(ordered):
         held.later_collects = sum(counts[i + 1:])
+        if i == end and wait_for_teammate:
+            parts.append(_node("WaitForTeammate"))
         parts.append(f"<ForceSuccess>{_counted(item_xml(it, held, team))}</ForceSuccess>")
     return (f'<Sequence><Script code="{FAILED_TASKS}:=0"/>' + "".join(parts)
             + f'<ScriptCondition code="{FAILED_TASKS}==0"/></Sequence>')
@@ -291,6 +322,6 @@ def expand_program(prog: Program, team: Team = "blue") -> Expansion:
     lib = robot_library()
     items = {r: allocated.robot_items(r) for r in OUR_ROBOTS}
     emptied = emptied_supports([it for r in OUR_ROBOTS for it in items[r]], team)
-    roots = {r: robot_tree_xml(items[r], team, emptied) for r in OUR_ROBOTS}
+    roots = {r: robot_tree_xml(items[r], team, emptied, waits_for_teammate(allocated, r)) for r in OUR_ROBOTS}
     trees = {r: write_document({r: roots[r]}, lib) for r in OUR_ROBOTS}
     return Expansion(allocated, trees, write_document(roots, lib))

@@ -97,6 +97,10 @@ class MakeWay:
         """Some robot is away from where it stood (the match is not settled while it is)."""
         return bool(self._yields)
 
+    def moving(self) -> frozenset[str]:
+        """The robots away from where they stood, making way."""
+        return frozenset(self._yields)
+
     def cancel(self, robot: str, t_ns: int) -> None:
         """The robot got a new tree: its yield ends where it is."""
         y = self._yields.pop(robot, None)

@@ -17,7 +17,7 @@ import math
 import re
 from typing import Any, Callable
 
-from ..bt.actions import ActionHandleLike, TeamLedger
+from ..bt.actions import ActionHandleLike, TeamLedger, TeamLink
 from ..field import Field
 from ..navigation.navigator import Navigator
 from ..sim.simulation import Simulation
@@ -97,7 +97,7 @@ class SimRobotContext:
                  others_fn: Callable[[], list[tuple[float, float, float]]],
                  cakes_fn: Callable[[], list[tuple[float, float]] | None] = lambda: None,
                  team_cakes: list[str] | None = None, ledger: TeamLedger | None = None,
-                 memory: ElementMemory | None = None) -> None:
+                 memory: ElementMemory | None = None, link: TeamLink | None = None) -> None:
         self.sim = sim
         self.robot = robot
         self.team = sim.team
@@ -109,6 +109,7 @@ class SimRobotContext:
         self._team_cakes = team_cakes if team_cakes is not None else []  # shared by the team's contexts
         self._ledger = ledger if ledger is not None else TeamLedger()  # shared too
         self.memory = memory if memory is not None else ElementMemory(sim.field)  # shared too
+        self._link = link if link is not None else TeamLink()  # shared too
         self._goal: tuple[float, float, float | None] | None = None
         self._nav: tuple[str, str | None] = ("running", None)
         self._failed_goal: tuple[float, float, int] | None = None  # (x, y, when the drive there failed)
@@ -229,3 +230,6 @@ class SimRobotContext:
 
     def ledger(self) -> TeamLedger:
         return self._ledger
+
+    def team_link(self) -> TeamLink:
+        return self._link

@@ -22,7 +22,7 @@ import numpy as np
 from .. import __version__
 from ..bt.observe import EventEmitter
 from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, ElementMemory, SimRobotContext
-from ..bt.actions import TeamLedger, robot_factory
+from ..bt.actions import TeamLedger, TeamLink, robot_factory
 from ..bt.runtime import Tree
 from ..bt.xml import parse_document
 from .camera_ahead import take_or_start, worth_it
@@ -170,6 +170,7 @@ class MatchRunner:
         self._contexts: dict[str, SimRobotContext] = {}
         self._live: LiveConsumers | None = None
         self._make_way: MakeWay | None = None
+        self._link = TeamLink()
         self._last_path: dict[str, list] = {}
         self._next_tick_ns = 0
         self._done_since: int | None = None
@@ -235,11 +236,12 @@ class MatchRunner:
         team_cakes: list[str] = []  # plates our robots put a cake on: the team's memory
         ledger = TeamLedger()  # what the team believes it scored: its estimate, not the referee's count
         memory = ElementMemory(sim.field)  # what the team knows is left in the stacks and supports
+        self._link = TeamLink()  # what the robots tell each other: whose tree is done
         for i, robot in enumerate(OUR_ROBOTS):
             nav = Navigator(self.nav_config, np.random.default_rng([spec.seed, NAV_STAGE_ID, i]), sim.field)
             contexts[robot] = SimRobotContext(sim, robot, nav, (lambda r=robot: perceived.pose[r]),
                                               (lambda r=robot: perceived.others(r, sim.now_ns, radius)),
-                                              lambda: perceived.cakes, team_cakes, ledger, memory)
+                                              lambda: perceived.cakes, team_cakes, ledger, memory, self._link)
         built = _build_trees(trees, contexts, sim)
         return sim, contexts, built, perceived
 
@@ -318,8 +320,12 @@ class MatchRunner:
                 for robot, tree in self._bt.items():
                     if self.status[robot] == "RUNNING":
                         self.status[robot] = tree.tick_once()
+                for robot in self._contexts:  # a robot without a tree has nothing left to do
+                    self._link.done[robot] = self.status.get(robot, "IDLE") != "RUNNING"
                 assert self._make_way is not None
-                self._make_way.update(sim.now_ns, {r: self.status.get(r, "IDLE") != "RUNNING" for r in self._contexts})
+                # A robot waiting for its teammate (WaitForTeammate) stands idle: it makes way like a robot done.
+                self._make_way.update(sim.now_ns, {r: self._link.only_the_end_left(r) for r in self._contexts})
+                self._link.making_way = set(self._make_way.moving())
                 settled = "RUNNING" not in self.status.values() and not self._make_way.active
                 if not settled:
                     self._done_since = None

@@ -47,7 +47,7 @@ ACTION_WORDS: dict[str, str] = {
     "Restack": "restacking layers", "PlaceCake": "placing a cake on", "CollectCherries": "collecting cherries at",
     "DropCherry": "dropping a cherry on", "FillBasket": "filling the basket", "StealCake": "stealing a cake from",
     "ReturnHome": "returning home", "FunnyAction": "doing the funny action", "AnnounceScore": "announcing the score",
-    "Wait": "waiting",
+    "Wait": "waiting", "WaitForTeammate": "waiting for its teammate",
 }
 _ACTION_PATTERNS: tuple[tuple[str, str], ...] = (  # most specific first; a span is claimed once
     (r"\bsteal\w*|\bstole\b", "StealCake"),
@@ -61,6 +61,7 @@ _ACTION_PATTERNS: tuple[tuple[str, str], ...] = (  # most specific first; a span
     (r"\b(?:tak\w*|took|grab\w*|pick\w*)\b[^.,;]{0,12}\blayers?\b", "TakeLayers"),
     (r"\b(?:tak\w*|took|grab\w*|pick\w*)\b[^.,;]{0,20}\bstack", "TakeStack"),
     (r"\b(?:return\w*|go\w*|head\w*|driv\w*|com\w*|back)\b[^.,;]{0,8}\bhome\b|\bback to base", "ReturnHome"),
+    (r"\bwait\w*\b[^.,;]{0,12}\b(?:teammate|partner|the other (?:one|robot)|samurai|shogun)\b", "WaitForTeammate"),
     (r"\bwait\w*", "Wait"),
     (r"\b(?:driv\w*|go\w*|head\w*|mov\w*)\b[^.,;]{0,6}\b(?:a|the) point\b|coordinates", "GoToPoint"),
     (r"\b(?:go|goes|going|went|driv\w*|head\w*|mov\w*|travel\w*)\b[^.,;]{0,4}\bto\b", "GoTo"),

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from llm_mars.bt.actions import TeamClaims, TeamLedger, robot_factory
+from llm_mars.bt.actions import TeamClaims, TeamLedger, TeamLink, robot_factory
 from llm_mars.bt.factory import BehaviorTreeFactory
 from llm_mars.bt.nodes import FAILURE, RUNNING, SUCCESS, ConditionNode, StatefulActionNode, SyncActionNode
 from llm_mars.bt.observe import TransitionRecorder
@@ -152,6 +152,7 @@ class FakeRobot:
         self.basket = 0  # cherries in our basket
         self.placed: list[str] = []  # remember_cake()
         self.book = TeamLedger()  # ledger()
+        self.link = TeamLink()  # team_link()
         self.other_robots: list[tuple[float, float, float]] = []  # others(): (x, y, radius) as perceived
         self.params_of: dict[str, dict[str, Any]] = {}  # the last parameters each mechanism was started with
         self.basket_misses = 0  # cherries that will miss the basket, first come
@@ -274,6 +275,9 @@ class FakeRobot:
 
     def ledger(self) -> TeamLedger:
         return self.book
+
+    def team_link(self) -> TeamLink:
+        return self.link
 
     def others(self) -> list[tuple[float, float, float]]:
         return list(self.other_robots)
