@@ -241,6 +241,7 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _SIT.sub(recorded(lambda m: f"wait {m.group(1)}", changes), text)
     text = _AFTER_THEN.sub(recorded(lambda m: f"{m.group(1)} then ", changes), text)
     text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
+    text = _ON_HOME.sub(recorded(lambda m: f"{m.group(1)} plate 5", changes), text)
     text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
     text = _PLATE_SLOT.sub(recorded(_plate_number, changes), text)
     text = _SOUNDS_LIKE.sub(recorded(_sounded_number, changes), text)
@@ -344,6 +345,8 @@ _TENS_SOUNDED = re.compile(rf"\b({'|'.join(TENS)})[ -](too|to|won|fore?)\b(?=\s+
 
 # "got waypoint one", "got the middle of the field": "goto" with a slip, before a place (nothing is got there).
 _GOT_TO = re.compile(r"\bgot\s+(?=(?:the\s+|our\s+)?(?:waypoint|wp|home|center|centre|middle|basket)\b)", re.I)
+# "build a cake on home", "put it on our home plate": the home plate is our plate 5.
+_ON_HOME = re.compile(r"\b((?:cakes?|it|one|them|that)\s+(?:on|onto))\s+(?:our\s+)?home\b(?!\s+(?:zone|base|area))", re.I)
 # "the cake of plate 2": the cake on it.
 _CAKE_OF = re.compile(r"\b(cakes?)\s+of\s+(?=(?:our\s+)?plate\s+(?:\d|one|two|three|four|five)\b)", re.I)
 

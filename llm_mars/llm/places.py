@@ -18,7 +18,7 @@ from ..field import Field, Team, load_field
 from .edits import recorded
 
 _COLOR = r"(?P<color>brown|yellow|pink)"
-_NEAR = r"(?:by|near|next to|closest to|nearest to|nearest|closest|beside|close to|right by|at|up by|near to|in(?=\s+(?:the\s+)?(?:north|south|sw|nw|se|ne)\b))"
+_NEAR = r"(?:(?:right|just|directly)\s+(?:by|near|next to|beside)|by|near|next to|closest to|nearest to|nearest|closest|beside|close to|at|up by|near to|in(?=\s+(?:the\s+)?(?:north|south|sw|nw|se|ne)\b))"
 _LANDMARK = (r"(?:the\s+|our\s+|my\s+)?(?P<landmark>home|basket|center|plate\s+\d|plate_\d|start|"
              r"(?:north|south|blue|green)\s+support|support_(?:north|south|blue|green)|"
              r"(?:north|south)[- ]?(?:west|east)(?:\s+corner)?|sw\s+corner|nw\s+corner|se\s+corner|ne\s+corner)")

@@ -96,3 +96,12 @@ def test_a_cherry_on_the_other_cake_and_on_the_first_cake():
     # Without "first", "it" is the cake said last.
     last = "shogun build a cake on plate 2, then one on plate 1. samurai once it is down put a cherry on it"
     assert resolve_references(last)[0].endswith("put a cherry on the cake on plate 1")
+
+
+def test_a_stack_right_next_to_a_place_and_a_cake_on_home():
+    assert norm("pick up the pink layers from the pink stack right next to home") == "pick up the pink stack 3"
+    assert norm("grab the pink layers just beside the basket") == "grab the pink stack 3"
+    assert norm("go right by the basket") == "go right by the basket"  # no stack: nothing to name
+    assert norm("samurai build a cake on home, 2 layers") == "samurai build a cake on plate 5, 2 layers"
+    assert norm("steal their cake and put it on our home plate") == "steal their cake and put it on plate 5"
+    assert norm("then go home") == "then go home"
