@@ -241,6 +241,8 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _SIT.sub(recorded(lambda m: f"wait {m.group(1)}", changes), text)
     text = _AFTER_THEN.sub(recorded(lambda m: f"{m.group(1)} then ", changes), text)
     text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
+    text = _FUNNY_SLIP.sub(recorded(_funny_slip, changes), text)
+    text = _AT_LAST.sub(recorded(lambda m: "at least ", changes), text)
     text = _ON_HOME.sub(recorded(lambda m: f"{m.group(1)} plate 5", changes), text)
     text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
     text = _PLATE_SLOT.sub(recorded(_plate_number, changes), text)
@@ -345,6 +347,19 @@ _TENS_SOUNDED = re.compile(rf"\b({'|'.join(TENS)})[ -](too|to|won|fore?)\b(?=\s+
 
 # "got waypoint one", "got the middle of the field": "goto" with a slip, before a place (nothing is got there).
 _GOT_TO = re.compile(r"\bgot\s+(?=(?:the\s+|our\s+)?(?:waypoint|wp|home|center|centre|middle|basket)\b)", re.I)
+# "do the fuy action", "the fun thing": the funny action, its first word short and slipped.
+_FUNNY_SLIP = re.compile(r"\b(f[a-z]{1,4})(?=\s+(?:action|thing|bit|show|dance)\b)", re.I)
+
+
+def _funny_slip(m: re.Match[str]) -> str | None:
+    word = m.group(1).lower()
+    if word == "funny" or (word != "fun" and (zipf_frequency(word) >= 3.0 or OSA.distance(word, "funny") > 2)):
+        return None
+    return "funny"
+
+
+# "get at last eight cherries": "at least", one letter off, before a count ("at last we are done" stays).
+_AT_LAST = re.compile(rf"\bat\s+last\s+(?=(?:\d+|{_NUMBER})\b)", re.I)
 # "build a cake on home", "put it on our home plate": the home plate is our plate 5.
 _ON_HOME = re.compile(r"\b((?:cakes?|it|one|them|that)\s+(?:on|onto))\s+(?:our\s+)?home\b(?!\s+(?:zone|base|area))", re.I)
 # "the cake of plate 2": the cake on it.

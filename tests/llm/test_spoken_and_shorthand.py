@@ -105,3 +105,16 @@ def test_a_stack_right_next_to_a_place_and_a_cake_on_home():
     assert norm("samurai build a cake on home, 2 layers") == "samurai build a cake on plate 5, 2 layers"
     assert norm("steal their cake and put it on our home plate") == "steal their cake and put it on plate 5"
     assert norm("then go home") == "then go home"
+
+
+def test_slips_in_questions_numbers_and_the_show():
+    # A question with its words slipped is still a question, and gives no order.
+    assert split_command(norm("hoows the scoree looling? w/e. OS: wait 2s then go to wp1")) == \
+        ["w/e.", "OS: wait 2s then go to wp1."]
+    assert norm("announce one hundrd and ten") == "announce 110"
+    assert norm("get at last eight cherries") == "get at least 8 cherries"
+    assert norm("at last we are done") == "at last we are done"
+    assert norm("steal the cake off their plate closet to our home") == "steal the cake off their plate 4"
+    assert norm("shogun do the fuy thing at the end") == "shogun do the funny thing at the end"
+    assert norm("do the fun action") == "do the funny action"
+    assert norm("the first action") == "the first action"  # a word of its own
