@@ -41,6 +41,7 @@ class _Held:
     # Supports a collect task of the program empties: a cherry the plan fetches on its own comes from
     # another one ("samurai, ten cherries from our rack; shogun, a cherry on your cake").
     emptied: frozenset[str] = frozenset()
+    emptied_by_others: frozenset[str] = frozenset()  # of those, the ones the teammate's tasks empty
 
 
 @dataclass(frozen=True)
@@ -66,15 +67,24 @@ def _nearest_support(target: str, team: Team, avoid: frozenset[str] = frozenset(
     return min(left, key=lambda s: (math.hypot(f.position(s, team)[0] - tx, f.position(s, team)[1] - ty), s))
 
 
-def emptied_supports(items: Sequence[Task | Wrapper], team: Team) -> frozenset[str]:
-    """The supports that collect tasks take every cherry of (a count of a support's load, or none said)."""
+def emptied_supports(robots_items: dict[str, Sequence[Task | Wrapper]], team: Team) -> dict[str, str]:
+    """The supports that the robots' tasks take every cherry of, each with the robot that does: a collect
+    of a support's load (or of no count said), and a basket of that many that no collect of the same robot
+    fed before it (its cherries come from the support nearest the basket)."""
     load = int(load_field().raw["cherry"]["per_support"])
-    out = set()
-    for it in items:
-        for task in it.tasks if isinstance(it, Wrapper) else (it,):
-            if task.type == "collect_cherries" and int(task.params.get("count", load)) >= load:
-                out.add(str(task.params.get("support", f"support_{team}")))
-    return frozenset(out)
+    out: dict[str, str] = {}
+    for robot, items in robots_items.items():
+        collected = 0
+        for it in items:
+            for task in it.tasks if isinstance(it, Wrapper) else (it,):
+                if task.type == "collect_cherries":
+                    count = int(task.params.get("count", load))
+                    collected += count
+                    if count >= load:
+                        out.setdefault(str(task.params.get("support", f"support_{team}")), robot)
+                elif task.type == "fill_basket" and int(task.params.get("count", 0)) >= load > collected:
+                    out.setdefault(_nearest_support("basket", team, frozenset(out)), robot)
+    return out
 
 
 def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
@@ -127,7 +137,8 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
         out = []
         if held.cherries < max(1, want):
             need = want if want > 0 else 10
-            out.append(_node("CollectCherries", support=_nearest_support("basket", team, held.emptied), count=need))
+            out.append(_node("CollectCherries", support=_nearest_support("basket", team, held.emptied_by_others),
+                             count=need))
             held.cherries = min(10, held.cherries + need)
         # No count said ("collect ten cherries and basket them"): every cherry the plan collected is meant
         # for the basket, so that many is the count FillBasket makes up for when some miss.
@@ -289,8 +300,8 @@ def waits_for_teammate(prog: Program, robot: str) -> bool:
     return any(who in OUR_ROBOTS and who != robot and not _end_of_match(it) for who, it in prog.items[:first_end])
 
 
-def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: frozenset[str] = frozenset(),
-                   wait_for_teammate: bool = False) -> str:
+def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: dict[str, str] | None = None,
+                   wait_for_teammate: bool = False, robot: str = "") -> str:
     """The root node of one robot's tree (compact XML).
 
     A task that fails does not stop the ones after it (ForceSuccess), and is counted
@@ -299,7 +310,8 @@ def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: froze
     WaitForTeammate comes before the tasks of the match's end that close the tree."""
     if not items:
         return "<AlwaysSuccess/>"
-    held = _Held(emptied=emptied)
+    emptied = emptied or {}
+    held = _Held(emptied=frozenset(emptied), emptied_by_others=frozenset(s for s, r in emptied.items() if r != robot))
     ordered = home_last(items)
     counts = [sum(int(t.params["count"]) for t in (it.tasks if isinstance(it, Wrapper) else (it,))
                   if t.type == "collect_cherries" and "count" in t.params) for it in ordered]
@@ -321,7 +333,7 @@ def expand_program(prog: Program, team: Team = "blue") -> Expansion:
     allocated = allocate_any(prog)
     lib = robot_library()
     items = {r: allocated.robot_items(r) for r in OUR_ROBOTS}
-    emptied = emptied_supports([it for r in OUR_ROBOTS for it in items[r]], team)
-    roots = {r: robot_tree_xml(items[r], team, emptied, waits_for_teammate(allocated, r)) for r in OUR_ROBOTS}
+    emptied = emptied_supports(items, team)
+    roots = {r: robot_tree_xml(items[r], team, emptied, waits_for_teammate(allocated, r), r) for r in OUR_ROBOTS}
     trees = {r: write_document({r: roots[r]}, lib) for r in OUR_ROBOTS}
     return Expansion(allocated, trees, write_document(roots, lib))

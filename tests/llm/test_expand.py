@@ -170,3 +170,12 @@ def test_a_cherry_fetched_for_a_cake_comes_from_a_support_no_task_empties() -> N
     # A part of a support leaves the rest of it.
     prog = "black_samurai collect_cherries support blue 4 ; orange_shogun cherry_on_cake plate 3"
     assert supports(prog, "orange_shogun") == ["support_blue"]
+    # Ten cherries for the basket come from the support nearest it and empty it: the teammate's cherry for
+    # the cake at home comes from another one, and the basket's own cherries still from the nearest.
+    prog = "black_samurai build_cake plate 5 legendary ; black_samurai cherry_on_cake plate 5 ; orange_shogun fill_basket 10"
+    assert supports(prog, "orange_shogun") == ["support_north"]
+    assert supports(prog, "black_samurai") not in (["support_north"], [])
+    # A basket fed by the robot's own collect before it takes nothing more from the support by the basket.
+    prog = ("black_samurai cherry_on_cake plate 5 ; orange_shogun collect_cherries support green 10 ; "
+            "orange_shogun fill_basket 10")
+    assert supports(prog, "black_samurai") == ["support_north"]
