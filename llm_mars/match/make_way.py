@@ -69,6 +69,7 @@ class _Yield:
     phase: str  # "leaving" | "waiting" | "returning" | "parking"
     spot: str | None = None  # parking: the end zone's spot it parks on (None: the corner spot)
     clear_m: float = 0.0  # the teammate's goal this far from the origin leaves it free to come back to
+    other_spot: bool = False  # returning to the end zone's other spot, its own being taken
 
 
 def _dist(a: Point, b: Point) -> float:
@@ -233,6 +234,13 @@ class MakeWay:
                             (f"parked on {y.spot}" if y.spot else "parked in the corner spot")
                             if status == "arrived" else reason, y)
             return
+        if y.phase == "returning" and status == "failed" and not y.other_spot:
+            # Its spot in the end zone is taken (the teammate parked on it): the other one fits beside.
+            spot = self._home_spot(ctx, y.origin[:2], self.contexts[y.for_robot].pose()[:2])
+            if spot is not None and _dist(spot, y.origin[:2]) > ESTIMATE_SLACK_M:
+                y.origin, y.other_spot = (spot[0], spot[1], y.origin[2]), True
+                ctx.navigate_to(spot[0], spot[1], y.origin[2])
+                return
         if y.phase in ("leaving", "returning") and status == "failed":
             self._yields.pop(robot)
             ctx.stop()

@@ -134,3 +134,20 @@ def test_a_teammate_that_ended_on_the_spot_off_the_parking_spots_parks_so_that_b
     way = outcomes(sink, "orange_shogun", "make_way")
     assert [e.phase for e in way] == ["started", "succeeded"] and way[1].t_ns > parked[1].t_ns
     _both_home(sink)
+
+
+def test_a_robot_whose_end_zone_spot_was_taken_while_it_made_way_parks_on_the_other_one():
+    # The samurai comes home while the shogun, home first, makes way; the spots change hands in the
+    # exchange, and the shogun, finding its own spot taken, takes the other one: both end in the zone.
+    from llm_mars.llm.expand import expand_program
+    from llm_mars.llm.program import parse_program
+
+    trees = expand_program(parse_program(
+        "orange_shogun go_to waypoint 1 ; orange_shogun collect_cherries support south 6 ; orange_shogun return_home ;"
+        " black_samurai steal_cake opponent plate 2 plate 1 ; black_samurai return_home")).trees
+    sink = ListSink()
+    run_match(MatchSpec(seed=9996, opponents="none", opponent_cakes={"opponent_plate_2": ("brown", "yellow")},
+                        end_when_done=False), trees, sink)
+    for robot in ("black_samurai", "orange_shogun"):
+        x, y, _ = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1].xy_yaw()
+        assert x < 0.45 and y > 2.55, (robot, x, y)  # in the blue end zone (plate 5's square)
