@@ -171,7 +171,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 # ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list;
 # "on the other one": the one other plate said before; "it" after "the first cake": the plate said first.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
-                           r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|"
+                           r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|th(?:at|is)\s+one|"
                            rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
                            rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?)"
                            r"\b(?!\s+(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
@@ -186,6 +186,9 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
             return None
         numbers = re.findall(r"\d", lists[-1].group(1))
         start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
+        if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
+                re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
+            return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
         if re.match(r"the other", m.group("it"), re.I):
             if re.match(r"[^.;!?]{0,30}?\bplate\s+\d", text[m.end():], re.I):
                 return None  # "on the other cake as well, the one on plate 3": said
@@ -267,10 +270,31 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
 
+# "shogun, a cake on plate 1, same recipe": the recipe of the cake said before, when that was legendary.
+_SAME_RECIPE = re.compile(r"\s*,?\s*(?:with\s+|using\s+)?(?:the\s+)?same\s+(?:recipe|layers|colou?rs|kind)\b"
+                          r"(?:\s+(?:as\s+(?:before|his|hers|that\s+one|the\s+other))\b)?", re.I)
+
+
+def _same_recipe(text: str, changes: list[tuple[str, str]]) -> str:
+    for m in reversed(list(_SAME_RECIPE.finditer(text))):
+        before = text[:m.start()]
+        start = max(before.rfind(s) for s in (".", ";", "!", "?", ")")) + 1
+        cake = list(re.finditer(r"\b(?:an?\s+)?(cakes?)\b", before[start:], re.I))
+        if not cake or not re.search(r"\blegendary\s+cakes?\b", before[:start], re.I) or \
+                re.search(r"\blegendary\b", before[start:], re.I):
+            continue
+        at = start + cake[-1].start(1)
+        new = before[:at] + "legendary " + before[at:] + text[m.end():]
+        changes.append((m.group(0).strip(" ,"), "legendary"))
+        text = new
+    return text
+
+
 def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     text = _spelt_out(text, changes)
     text = _recipes(text, changes)
+    text = _same_recipe(text, changes)
     text = _same(text, changes)
     text = _cherry_on_it(text, changes)
     return text, changes

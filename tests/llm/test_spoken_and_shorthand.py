@@ -118,3 +118,14 @@ def test_slips_in_questions_numbers_and_the_show():
     assert norm("shogun do the fuy thing at the end") == "shogun do the funny thing at the end"
     assert norm("do the fun action") == "do the funny action"
     assert norm("the first action") == "the first action"  # a word of its own
+
+
+def test_the_same_recipe_and_a_cherry_on_that_one():
+    said = "samurai legendary cake on plate 5. shogun cake on plate 1, same recipe. shogun cherry on that one too"
+    assert norm(said) == ("samurai legendary cake on plate 5. shogun legendary cake on plate 1. "
+                          "shogun cherry on the cake on plate 1 too")
+    # The recipe said before is no legendary one: nothing to copy.
+    assert "same recipe" in norm("samurai build a cake on plate 2. shogun, a cake on plate 3, same recipe")
+    # "that one" after a plate not said by number is left to what knows it.
+    assert norm("build a cake on plate 5. shogun, build a cake on the plate where you started, then put a "
+                "cherry on that one").endswith("put a cherry on that one")
