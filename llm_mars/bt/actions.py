@@ -23,6 +23,7 @@ from ..names import OUR_ROBOTS
 from ..navigation.home import HOME_SPOT_SPACING_M, home_spots
 from .factory import BehaviorTreeFactory
 from .library import robot_node_specs
+from .errors import BTRuntimeError
 from .nodes import FAILURE, RUNNING, SUCCESS, ConditionNode, StatefulActionNode, TreeNode
 from .spec import NodeSpec
 
@@ -145,6 +146,7 @@ class TeamLink:
     done: dict[str, bool] = field(default_factory=dict)
     waiting: set[str] = field(default_factory=set)
     making_way: set[str] = field(default_factory=set)  # moved off a spot the teammate drives to
+    cakes_planned: dict[str, frozenset[str]] = field(default_factory=dict)  # plates each tree puts a cake on
 
     def only_the_end_left(self, robot: str) -> bool:
         return self.done.get(robot, False) or robot in self.waiting
@@ -497,8 +499,9 @@ class CollectCherries(RobotAction):
 class DropCherry(RobotAction):
     """Drop a cherry on the cake on a plate; with no cake seen there yet (the teammate still building it),
     wait for one, up to ``BUSY_PATIENCE_S``. A robot that went to the plate and found no cake there (it
-    stood where it hid the plate from the camera) knows the plate empty: it waits for the cake to be seen or
-    put there by a teammate, within the same patience, rather than giving up on the first try."""
+    stood where it hid the plate from the camera) knows the plate empty: when the teammate's tree puts a cake
+    there, it waits off the plate for the cake to be seen or put down, within the same patience (counted
+    from the first find, across retries); when no tree of the team does, it fails as the mechanism said."""
 
     BUSY_PATIENCE_S = 45.0  # a teammate's legendary cake: three stacks, a restack and the drive
     NAV_RETRIES = 3
@@ -506,12 +509,18 @@ class DropCherry(RobotAction):
 
     def __init__(self, ctx: RobotContext) -> None:
         super().__init__(ctx)
-        self._found_empty: set[str] = set()
+        self._found_empty: dict[str, float] = {}  # plate -> the match time left when it was found empty
+
+    def _coming(self, plate: str) -> bool:
+        """The teammate's tree puts a cake on the plate (the team's radio: each robot knows the other's plan)."""
+        planned = self.ctx.team_link().cakes_planned
+        return any(plate in plates for robot, plates in planned.items() if robot != self.ctx.robot)
 
     def wait_after(self, step: Act, reason: str | None) -> bool:
-        if step.name != "drop_cherry" or not (reason or "").startswith("no cake on"):
+        plate = str(dict(step.params).get("plate", ""))
+        if step.name != "drop_cherry" or not (reason or "").startswith("no cake on") or not self._coming(plate):
             return False
-        self._found_empty.add(str(dict(step.params)["plate"]))
+        self._found_empty.setdefault(plate, self.ctx.time_left_s())
         return True
 
     def plan(self) -> list[Step] | str:
@@ -519,6 +528,8 @@ class DropCherry(RobotAction):
         if self.ctx.held_cherries() <= 0:
             return "no cherries held"
         if plate in self._found_empty and not _cake_known_on(self.ctx, plate):
+            if self._found_empty[plate] - self.ctx.time_left_s() > self.BUSY_PATIENCE_S:
+                return f"no cake on {plate} for {self.BUSY_PATIENCE_S:g} s"  # tried again: as long, no longer
             # off the plate, where the teammate can put the cake and the camera see it
             x, y, _ = self.ctx.pose()
             px, py = self.ctx.field.position(plate, self.ctx.team)
@@ -839,6 +850,21 @@ ROBOT_NODE_CLASSES: dict[str, type[TreeNode]] = {
     "Wait": Wait, "WaitForTeammate": WaitForTeammate, "HoldingLayers": HoldingLayers, "HoldingCherries": HoldingCherries, "TimeLeft": TimeLeft,
     "ElementAvailable": ElementAvailable, "PlateFree": PlateFree,
 }
+
+
+def cakes_planned(tree: Any) -> frozenset[str]:
+    """The plates a robot's tree puts a cake on (PlaceCake, StealCake's destination): what it tells its
+    teammate of its plan."""
+    plates = set()
+    for node in tree.nodes:
+        try:
+            if isinstance(node, PlaceCake):
+                plates.add(str(node.get_input("plate")))
+            elif isinstance(node, StealCake):
+                plates.add(str(node.get_input("to_plate")))
+        except BTRuntimeError:  # a port read from the blackboard, not set yet: not known ahead
+            continue
+    return frozenset(plates)
 
 
 def _builder(cls: Callable[[RobotContext], TreeNode], ctx: RobotContext) -> Callable[[], TreeNode]:

@@ -8,6 +8,7 @@ import pytest
 
 from llm_mars.match import MatchSpec, run_match
 from llm_mars.msgs import ActionOutcome
+from llm_mars.msgs.bt import NodeTransitioned
 from llm_mars.record import ListSink
 
 # Orange Shogun builds a legendary cake on plate 1 (about 17 s); Black Samurai collects one cherry at the
@@ -50,3 +51,17 @@ def test_it_waits_off_the_plate(match):
     waiting = [r.event.xy_yaw() for r in match.records if r.topic == "/truth/black_samurai/pose"
                and tried.t_ns + 3_000_000_000 <= r.log_time_ns <= placed.t_ns]
     assert waiting and min(math.hypot(x - px, y - py) for x, y, _ in waiting) > 0.4
+
+
+def test_no_wait_for_a_cake_no_tree_of_the_team_puts_there():
+    # The shogun builds on plate 2, not plate 1: the samurai's cherry for plate 1 fails when it finds the
+    # plate empty, as the mechanism says, instead of waiting for a cake nobody brings.
+    sink = ListSink()
+    run_match(MatchSpec(seed=2, opponents="none", duration_s=40.0),
+              {"orange_shogun": tree("orange_shogun", BUILD.replace("plate_1", "plate_2")),
+               "black_samurai": tree("black_samurai", CHERRY)}, sink)
+    drops = outcomes(sink, "black_samurai", "drop_cherry")
+    assert [e.phase for e in drops] == ["failed"] and drops[0].reason == "no cake on plate_blue_1"
+    ended = [e for e in sink.events(NodeTransitioned) if e.robot == "black_samurai" and e.node_name == "DropCherry"
+             and e.status == "FAILURE"]
+    assert ended and ended[0].t_ns == drops[0].t_ns
