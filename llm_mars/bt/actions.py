@@ -611,14 +611,11 @@ def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
     """A cake on the plate, as the robots know it: the camera shows one there, or one of ours put it there.
     A robot standing at the plate may be what hides the cake (a cake that stood there before the match,
     next to the support it collected from): it goes, and the mechanism finds out."""
-    if plate in ctx.cakes_placed():
-        return True
-    seen = ctx.cakes_seen()
-    if seen is None:
-        return True  # no camera: the mechanism finds out
+    if _cake_known_on(ctx, plate) or ctx.cakes_seen() is None:
+        return True  # (no camera: the mechanism finds out)
     x, y, _ = ctx.pose()
     px, py = ctx.field.position(plate, ctx.team)
-    return _seen_on(ctx, plate, seen) or math.hypot(x - px, y - py) <= OCCLUDES_M
+    return math.hypot(x - px, y - py) <= OCCLUDES_M
 
 
 def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
@@ -769,10 +766,11 @@ class WaitForTeammate(StatefulActionNode):
 
     def _check(self) -> str:
         link, mate = self.ctx.team_link(), self._teammate()
+        mate_done = link.only_the_end_left(mate)
         ending = self.ctx.time_left_s() <= float(self.get_input("until_left_s"))
-        if (link.only_the_end_left(mate) and self.ctx.robot not in link.making_way) or ending:
+        if (mate_done and self.ctx.robot not in link.making_way) or ending:
             link.waiting.discard(self.ctx.robot)
-            self.reason = f"the match ends, {mate} still busy" if not link.only_the_end_left(mate) else f"{mate} done"
+            self.reason = f"{mate} done" if mate_done else f"the match ends, {mate} still busy"
             return SUCCESS
         link.waiting.add(self.ctx.robot)
         return RUNNING

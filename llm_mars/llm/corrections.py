@@ -95,11 +95,10 @@ def _scratch_named(text: str, changes: list[tuple[str, str]]) -> str:
         before = text[:m.start()]
         word = _DIGIT_WORD.get(old, old)
         digit = next((d for d, w in _DIGIT_WORD.items() if w == word), old)
-        said = _last(rf"\b{kind}s?\s+(?:{_NUM}\s*(?:,|and|&|or)\s*)*(?:{digit}|{word})\b", before)
+        said = _last(rf"\b{kind}s?\s+(?:{_NUM}\s*(?:,|and|&|or)\s*)*(?P<n>{digit}|{word})\b", before)
         if said is None:
             return text
-        kept = said.group(0)[:said.group(0).lower().rfind(digit if said.group(0).endswith(digit) else word)]
-        fixed = kept + new
+        fixed = said.group(0)[:said.start("n") - said.start()] + new
         text = before[:said.start()] + fixed + before[said.end():] + text[m.end():]
         changes.append((f"{said.group(0)} ... {m.group(0).strip()}", fixed))
     return text

@@ -288,8 +288,8 @@ def waits_for_teammate(prog: Program, robot: str) -> bool:
     """The robot's tree ends with the show or the estimate, said after some of the teammate's work
     ("..., Shogun steals their cake; finally both of you do the funny action"): it waits for the
     teammate's tree first (WaitForTeammate), so that what is said for the end comes after both robots'
-    work, and the estimate counts it."""
-    mine = [i for i, (who, _) in enumerate(prog.items) if who in (robot, "both")]
+    work, and the estimate counts it. ``prog`` is allocated (``allocate_any``): every item has its robot."""
+    mine = [i for i, (who, _) in enumerate(prog.items) if who == robot]
     if not mine or not _end_of_match(prog.items[mine[-1]][1]):
         return False
     first_end = mine[-1]
@@ -297,7 +297,7 @@ def waits_for_teammate(prog: Program, robot: str) -> bool:
         if not _end_of_match(prog.items[i][1]):
             break
         first_end = i
-    return any(who in OUR_ROBOTS and who != robot and not _end_of_match(it) for who, it in prog.items[:first_end])
+    return any(who != robot and not _end_of_match(it) for who, it in prog.items[:first_end])
 
 
 def robot_tree_xml(items: tuple[Task | Wrapper, ...], team: Team, emptied: dict[str, str] | None = None,

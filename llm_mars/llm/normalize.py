@@ -40,6 +40,7 @@ from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
 from .places import resolve_places
+from .program import COLORS
 from .references import resolve_references
 from .decompose import robots_named
 from .robot_words import ROBOT
@@ -302,11 +303,12 @@ _REASON = re.compile(r"\s*,?\s*\b(?:so\s+that|so\s+as\s+to|in\s+order\s+to)\b[^.
 
 
 # "brown, yellow, pink bottom to top", "pink/yellow/brown (top down)": a list of layers with the way it is read;
-# each colour gets its place in the cake, as recipes.py reads them.
-_LAYER = r"(?:brown|yellow|pink|sponge|cream|icing)"
+# each colour gets its place in the cake, as recipes.py reads them. (It runs after the aliases, "sponge" is
+# brown by then, and after the arrows, "->" is "to".)
+_LAYER = "(?:" + "|".join(COLORS) + ")"
 _LAYERS_DIRECTED = re.compile(
-    rf"\b(?P<run>{_LAYER}(?:\s*(?:,|/|\band\b|\bthen\b|\bto\b|->)?\s*{_LAYER}){{1,2}})\s*,?\s*\(?\s*(?:from\s+)?(?:the\s+)?"
-    r"(?P<first>bottom|top)(?:\s*(?:to|->|-+|up\s+to|down\s+to)\s*(?:the\s+)?(?:top|bottom)|[\s-]+(?:up|down)(?:wards?)?)\b", re.I)
+    rf"\b(?P<run>{_LAYER}(?:\s*(?:,|/|\band\b|\bthen\b|\bto\b)?\s*{_LAYER}){{1,2}})\s*,?\s*\(?\s*(?:from\s+)?(?:the\s+)?"
+    r"(?P<first>bottom|top)(?:\s*(?:to|-+|up\s+to|down\s+to)\s*(?:the\s+)?(?:top|bottom)|[\s-]+(?:up|down)(?:wards?)?)\b", re.I)
 
 
 def _layers_placed(m: re.Match[str]) -> str:
@@ -320,8 +322,7 @@ def _layers_placed(m: re.Match[str]) -> str:
 # Terminal shorthand: "steal frm their plate 4 -> plate 3", "bottom->top", "plates 3/5", "brown/yellow/pink".
 _ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
 _SLASHED_NUMBERS = re.compile(rf"(?<![\w/])(?:\d|{_NUMBER})(?:\s*/\s*(?:\d|{_NUMBER}))+(?![\w/])", re.I)
-_SLASHED_COLOURS = re.compile(r"\b(?:brown|yellow|pink|sponge|cream|icing)(?:\s*/\s*(?:brown|yellow|pink|sponge|cream|"
-                              r"icing))+\b", re.I)
+_SLASHED_COLOURS = re.compile(rf"\b{_LAYER}(?:\s*/\s*{_LAYER})+\b", re.I)
 
 
 # "plate too", "plates one and for", "waypoint won", "no wait one and for": a plate's or a waypoint's number as

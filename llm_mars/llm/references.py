@@ -44,6 +44,11 @@ _LEAD = re.compile(r"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please)[, ]+)*"
                    r"is going to|is gonna|gonna|should|must)[, ]+)*", re.I)
 
 
+def _sentence_start(text: str, at: int, marks: str = ".;!?") -> int:
+    """Where the sentence (or the clause, with more marks) that holds position ``at`` starts."""
+    return max(text.rfind(mark, 0, at) for mark in marks) + 1
+
+
 def _legendary_order(span: str, colors: list[str]) -> bool:
     """The three colours of the span make the legendary recipe: said bottom to top, or placed so."""
     if sorted(colors) != ["brown", "pink", "yellow"]:
@@ -110,7 +115,7 @@ def _what_changes(m: re.Match[str]) -> tuple[re.Pattern[str], str]:
 def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     """ "Samurai, build a cake on plate 4, then a cherry on it. Shogun, same again on plate 2": every order
     said to the robot before, from its name to this sentence, on the new plate (None: not so said)."""
-    start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
+    start = _sentence_start(text, m.start())
     if not _ADDRESS.fullmatch(text[start:m.start()]):
         return None
     names = list(_ROBOT.finditer(text, 0, start))
@@ -148,7 +153,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         if not plates:
             return text
         last = plates[-1]
-        start = max(before.rfind(s, 0, last.start()) for s in (".", ";", "!", "?", ":")) + 1
+        start = _sentence_start(before, last.start(), ".;!?:")
         recipe = _RECIPE_AFTER.match(before, last.end()) if said is _PLATE else None  # "on plate 4, brown then pink"
         end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, recipe.end() if recipe else last.end())
         there = re.compile(r"\s*(?:and|n)\s+[^.;!?,]*?\bthere\b").match(before, end.start()) if end else None
@@ -185,7 +190,7 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if not lists:
             return None
         numbers = re.findall(r"\d", lists[-1].group(1))
-        start = max(text.rfind(s, 0, m.start()) for s in (".", ";", "!", "?")) + 1
+        start = _sentence_start(text, m.start())
         if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
                 re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
             return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
@@ -278,7 +283,7 @@ _SAME_RECIPE = re.compile(r"\s*,?\s*(?:with\s+|using\s+)?(?:the\s+)?same\s+(?:re
 def _same_recipe(text: str, changes: list[tuple[str, str]]) -> str:
     for m in reversed(list(_SAME_RECIPE.finditer(text))):
         before = text[:m.start()]
-        start = max(before.rfind(s) for s in (".", ";", "!", "?", ")")) + 1
+        start = _sentence_start(before, len(before), ".;!?)")
         cake = list(re.finditer(r"\b(?:an?\s+)?(cakes?)\b", before[start:], re.I))
         if not cake or not re.search(r"\blegendary\s+cakes?\b", before[:start], re.I) or \
                 re.search(r"\blegendary\b", before[start:], re.I):
