@@ -96,7 +96,8 @@ def run(quick: bool = False, seed: int = HELDOUT_SEED) -> dict[str, Any]:
 BENCH_SETS: tuple[tuple[str, str], ...] = (("seed60", "development"), ("operators", "development"),
                                            ("opdev90", "development"), ("dev144", "development"),
                                            ("dev90", "development"), ("dev90b", "development"),
-                                           ("dev90c", "development"), ("blind120", "test"))
+                                           ("dev90c", "development"), ("dev90d", "development"),
+                                           ("dev90e", "development"), ("blind120", "test"))
 
 
 def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any = None) -> dict[str, Any]:

@@ -146,6 +146,9 @@ class TeamLink:
     done: dict[str, bool] = field(default_factory=dict)
     waiting: set[str] = field(default_factory=set)
     making_way: set[str] = field(default_factory=set)  # moved off a spot the teammate drives to
+    # Waiting in place for something (a cake to put a cherry on, a support the teammate holds): standing
+    # idle, such a robot makes way like one whose tree is done (match/make_way.py).
+    standing_by: set[str] = field(default_factory=set)
     cakes_planned: dict[str, frozenset[str]] = field(default_factory=dict)  # plates each tree puts a cake on
 
     def only_the_end_left(self, robot: str) -> bool:
@@ -215,6 +218,11 @@ class RobotAction(StatefulActionNode):
         """Steps to add once the planned ones succeeded (a top-up, say); none by default."""
         return []
 
+    def follow_up_failed(self, step: Act, reason: str | None) -> list[Step]:
+        """Steps to try instead of a follow-up that failed (another trip, say); none by default: the task's
+        planned steps succeeded, and the action ends so."""
+        return []
+
     def success_reason(self, last: str | None) -> str | None:
         """The reason a success reports (by default the last mechanism's)."""
         return last
@@ -248,6 +256,7 @@ class RobotAction(StatefulActionNode):
 
     def _end(self, status: str, reason: str | None) -> str:
         self._release()
+        self.ctx.team_link().standing_by.discard(self.ctx.robot)
         self.reason = reason
         return status
 
@@ -265,8 +274,11 @@ class RobotAction(StatefulActionNode):
         return self._start()
 
     def _start(self) -> str:
-        plan = self.plan()
+        link = self.ctx.team_link()
+        # Moved off the teammate's way while it waited: it waits on until it is back where it stood.
+        plan = Busy("making way") if self.ctx.robot in link.making_way else self.plan()
         if isinstance(plan, Busy):
+            link.standing_by.add(self.ctx.robot)
             left = self.ctx.time_left_s()
             if self._busy_since_left is None:
                 self._busy_since_left = left
@@ -274,6 +286,7 @@ class RobotAction(StatefulActionNode):
                 self._steps = []
                 return RUNNING
             return self._end(FAILURE, f"{plan} for {self.BUSY_PATIENCE_S:g} s")
+        link.standing_by.discard(self.ctx.robot)
         if isinstance(plan, str):
             return self._end(FAILURE, plan)
         self._steps = plan
@@ -301,9 +314,11 @@ class RobotAction(StatefulActionNode):
             self.ctx.halt_action()
         self._handle = None
         self._release()
+        self.ctx.team_link().standing_by.discard(self.ctx.robot)
 
     def _wait_again(self) -> str:
         self._release()
+        self.ctx.team_link().standing_by.add(self.ctx.robot)
         self._steps, self._i, self._handle = [], 0, None
         if self._busy_since_left is None:
             self._busy_since_left = self.ctx.time_left_s()
@@ -340,6 +355,11 @@ class RobotAction(StatefulActionNode):
                 self._handle = None
                 if h.status != "succeeded":
                     if self._i >= self._planned:  # a follow-up that did not work: the task itself did
+                        more = self.follow_up_failed(step, h.reason)
+                        if more:
+                            self._steps = self._steps[:self._i + 1] + more
+                            self._i += 1
+                            continue
                         return self._end(SUCCESS, self.success_reason(self._done_reason))
                     if self.wait_after(step, h.reason):
                         return self._wait_again()
@@ -558,6 +578,10 @@ class FillBasket(RobotAction):
         short = self._count - self._in_basket
         if self._count <= 0 or short <= 0 or self._trips >= self.TRIPS:
             return []
+        if 0 < short <= self._spare:  # the spare collected on a trip (not those held for later tasks)
+            self._trips += 1
+            self._spare -= short
+            return [Act("fill_basket", (("count", short),))]
         me = self.ctx.robot
         supports = [s for s in sorted(self.ctx.field.supports)
                     if self.ctx.support_remaining(s) > 0 and self.ctx.claimed_by(s) in (None, me)]
@@ -570,10 +594,17 @@ class FillBasket(RobotAction):
             return []
         self._trips += 1
         take = min(int(self.ctx.field.robot["cherry_capacity"]), short + 1)  # one more: another may miss
+        self._spare = take - short
         # Only the cherries still short go in: the others held are for the tasks after this one (a cherry
         # on a cake), and the one collected spare stays held.
         return [to_support, Act("collect_cherries", (("support", near), ("count", take))), to_basket,
                 Act("fill_basket", (("count", short),))]
+
+    def follow_up_failed(self, step: Act, reason: str | None) -> list[Step]:
+        if step.name != "fill_basket" or reason != "every cherry missed the basket":
+            return []
+        self._last_reason = f"0 of {dict(step.params).get('count', 0)} in the basket"
+        return self.follow_up()
 
     def success_reason(self, last: str | None) -> str | None:
         if self._trips == 0:
@@ -583,7 +614,7 @@ class FillBasket(RobotAction):
 
     def plan(self) -> list[Step] | str:
         count = int(self.get_input("count"))
-        self._count, self._in_basket, self._trips = count, 0, 0
+        self._count, self._in_basket, self._trips, self._spare = count, 0, 0, 0
         if self.ctx.held_cherries() <= 0:
             return "no cherries held"
         d = self.place("basket")

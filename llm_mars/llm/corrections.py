@@ -29,8 +29,11 @@ _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twel
 _NUM = rf"(?:\d+|(?:twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety)(?:[ -](?:one|two|three|four|five|six|" \
        rf"seven|eight|nine))?|{_NUM_WORDS})"
 _COLOR = r"(?:brown|yellow|pink)"
+# A corner of the table as places.py reads it ("the bottom right", "the north-west one").
+_COMPASS = r"(?:(?:north|south)[- ]?(?:west|east)|(?:top|upper|bottom|lower)[- ]?(?:left|right))"
 # A cherry support as the command says it before the places are named ("the north support", "the one on our side").
 _SUPPORT = (r"(?:the\s+)?(?:(?:north|south|blue|green)\s+(?:support|one)\b|support_(?:north|south|blue|green)\b|"
+            r"(?:support|dispenser|rack)\s+(?:right\s+|just\s+)?(?:next\s+to|by|beside|near)\s+(?:u|you|me|us|him|her)\b|"
             r"(?:one|support|dispenser|rack)\s+(?:on|at|by|in)\s+(?:the\s+|our\s+|their\s+)?(?:[a-z]+\s+){0,3}?"
             r"(?:side|end|wall|edge)\b(?:\s+(?:by|near|at)\s+(?:our\s+|the\s+)?(?:home|basket))?)")
 _KIND = r"(?:plates?|waypoints?|wp|stacks?)"
@@ -39,28 +42,38 @@ _NOT_A_COUNT = r"(?!\s*-?\s*(?:layers?|cherr\w*|sec\w*|s\b|points?|pts|times|of\
 _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
 # What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
 _MARKER = re.compile(
-    r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^)" + _FILLER +
-    r"(?P<m>(?:no+|nah|nope|negative)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
+    r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^|(?<=\s))" + _FILLER +
+    r"(?P<m>(?:no+|nah|nope|negative)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
     r"actually[,.]?\s*(?:no[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"
-    r"scratch that|wait[,.]?\s*no|i mean|correction:?|make (?:that|it)|rather|change (?:that|it) to|"
-    r"(?=(?:forget|cancel|skip) (?:the|that|about)))"
+    r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no|i mean|correction:?|"
+    r"make (?:that|it)|rather|change (?:that|it) to|"
+    r"(?=(?:forget|cancel|skip) (?:the|that|about)|scratch the\b))"
     r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
 _CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
-_JUST = r"(?:(?:just|only)\s+)?(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
+# The verb said again with the value: "no wait say seventy", "scratch that, take them from the south one".
+_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|"
+               r"cherries))?(?:\s+(?:from|at|off))?)\s+)?")
+_JUST = rf"(?:(?:just|only)\s+)?{_VERB_AGAIN}(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
-_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
-                 r"(?:on|onto|to|at|in)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?")
+_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:not\s+[^,.;!?]{1,20},\s*)?(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
+                 r"(?:on|onto|to|at|in)\s+|(?:on|onto|to)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+"
+                 r"(?:(?:the|our|their)\s+)?)?")
 # "is enough" after a count said again: "ten cherries, nah eight is enough"
 _ENOUGH_SAID = r"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b"
 _ENOUGH = re.compile("^" + _ENOUGH_SAID, re.I)
+_DANGLING = re.compile(r"(?:[,;]?\s*\b(?:no+|nah|nope|wait|oh|uh+|um+|sorry|hmm+|actually)\b)+[,.!\s]*$", re.I)
+# "take them from the south one instead its closer": the value meant, "instead" and its reason said after it.
+_INSTEAD = re.compile(r"^\s+instead\b(?:\s*,?\s*(?:it'?s|its|cuz|because|coz|since|that'?s)\b[^,.;!?]*)?", re.I)
 _VALUE = re.compile(
     rf"^{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"^{_JUST}(?P<list>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})+)(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n)\b))|"
-    rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of)\b|"
+    rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
+    rf"instead|its|it'?s|cuz|because|coz|since)\b|"
     rf"{_ENOUGH_SAID}))|"
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
-    rf"^{_JUST}(?P<support>{_SUPPORT})", re.I)
+    rf"^{_JUST}(?P<support>{_SUPPORT})|"
+    rf"^{_JUST}(?:the\s+)?(?P<compass>{_COMPASS})(?=\s+(?:one|corner|stack|side)\b)", re.I)
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(
@@ -70,13 +83,14 @@ _TO_ROBOT = re.compile(
     rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{ROBOT})\b(?:\s+instead\b)?|"
     rf"^(?P<c>{ROBOT})\s*,?\s*not\s+{ROBOT}\b|"
     rf"^(?P<d>{ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
-_FORGET = re.compile(r"^(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?"
-                     r"(?P<what>[a-z]+)", re.I)
+_FORGET = re.compile(r"^(?:(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?|"
+                     r"scratch\s+the\s+)(?P<what>[a-z]+)(?:\s+(?:bit|part|one|thing|order))?", re.I)
 # What a forgotten noun is about, as the clause says it ("the waiting" is "wait 5 seconds").
 _ABOUT = {"waiting": "wait", "wait": "wait", "pause": "wait", "cherries": "cherr", "cherry": "cherr",
           "basket": "basket", "funny": "funny", "dance": "funny", "show": "funny", "cake": "cake", "steal": "steal",
           "stealing": "steal", "estimate": "estimat|announc", "announcement": "announc", "score": "estimat|announc",
-          "home": "home", "waypoint": "waypoint|wp", "stack": "stack", "layers": "layer"}
+          "home": "home", "waypoint": "waypoint|wp", "stack": "stack", "layers": "layer",
+          "last": r"\S"}  # "scratch the last bit": whatever the last clause said
 
 
 # "No, scratch plate 4, make it plate 3", "scratch plate 4, shogun do plate 3": the value taken back is said,
@@ -148,6 +162,11 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
         if colour is not None and colour.end() <= old.start():
             out = out[:colour.start()] + value.group("scolor").lower() + out[colour.end():]
         return out, old.group(0), new
+    elif value.group("compass"):
+        old = _last(rf"\b{_COMPASS}\b", before)
+        new = value.group("compass")
+        if old is None:
+            return None
     elif value.group("support"):
         old = _last(_SUPPORT, before)
         if old is None:
@@ -167,8 +186,8 @@ def _drop_clause(before: str, about: str) -> tuple[str, str] | None:
     bounds = [0] + [m.end() for m in re.finditer(r"[.;!?]\s*|,\s*(?:then\s+|and\s+)?|\s+then\s+|\s+and\s+", before)]
     for start, end in reversed(list(zip(bounds, bounds[1:] + [len(before)]))):
         if re.search(about, before[start:end], re.I):
-            return (before[:start] + before[end:]).rstrip(" ,;") + ("." if before[start:end].rstrip()[-1:] == "."
-                                                                    and start else ""), before[start:end].strip()
+            kept = (before[:start] + before[end:]).rstrip(" ,;")
+            return kept + ("." if before[start:end].rstrip()[-1:] == "." and start else ""), before[start:end].strip()
     return None
 
 
@@ -192,11 +211,14 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
                 new_before, old, new = replaced
                 tail = rest[value.end():]
                 tail = tail[enough.end():] if (enough := _ENOUGH.match(tail)) else tail
+                tail = _INSTEAD.sub("", tail)
                 # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
                 said_again = re.match(r"[^,.;!?]*", tail).group(0)
                 if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(
                         said_again.strip()):
                     tail = tail[len(said_again):]
+                # a marker said just before this one, that took nothing back ("no, wait, I cancel that, 60")
+                new_before = _DANGLING.sub("", new_before) if new_before.rstrip() != before.rstrip() else new_before
                 done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
         elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)):
             name = next(g for g in robot.groups() if g)
@@ -213,10 +235,18 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
                 new_before, clause = dropped
                 end = _CLAUSE_END.search(rest, forget.end())
                 tail = rest[end.end():].lstrip(" ,") if end is not None else ""
+                stop = end.group(0).strip()[:1] if end is not None else ""
+                if not tail or stop in (".", ";", "!", "?"):
+                    # the connector that led to the dropped clause goes with it ("go to plate 2 and wait 10 s. no
+                    # scratch the wait."); one the rest of the sentence follows stays
+                    new_before = re.sub(r"(?:\s+(?:and|then|n))+$", "", new_before, flags=re.I)
+                if tail and new_before.strip() and stop in (".", ";", "!", "?") and \
+                        not new_before.rstrip().endswith((".", ";", "!", "?")):
+                    new_before = new_before.rstrip(" ,") + stop  # "... nah scratch the basket. shogun home": two sentences
                 done = (new_before + (" " if tail else "") + tail, f"{clause} ... {m.group(0).strip()} "
                         f"{forget.group(0)}", "")
         if done is None:
-            pos = m.end()
+            pos = max(m.end(), m.start() + 1)  # a marker that reads nothing (a look-ahead) still moves on
             continue
         text, said, new = done
         changes.append((said, new))

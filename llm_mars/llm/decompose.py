@@ -45,11 +45,21 @@ _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
                      r"(?:[ ,!]+(?:thanks|thank you|please|asap|quickly|now))*$", re.I)
 # "a cherry on each of them", "both cakes": "each" and "both" of things, not of robots.
 _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|the\s+plates|plates|"
-                         rf"his|her|its|their|{NAMES_POSSESSIVE})\b|\b(?:each|both)\s+(?:cake|plate)s?\b", re.I)
+                         rf"his|her|its|their|{NAMES_POSSESSIVE})\b|\b(?:each|both)\s+(?:cake|plate)s?\b|"
+                         r"\bany\s+(?:\d|one|two|three|colou?rs?|layers?|cakes?|kind|order|recipe|way|brown|yellow|pink|"
+                         r"stack|plate|support)\b", re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
 # A sentence addressed at its end ("Drive to waypoint four and wait there, Black Samurai"): every clause of it is
 # that robot's, so the name goes in front, where the clause reading carries it to each clause.
 _TRAILING_ROBOT = re.compile(rf"^(?P<body>.+?),\s*(?P<robot>{ROBOT_ALTERNATION})\s*$", re.I)
+# "Samurai takes care of both.", "Orange Shogun, all of that is yours, and announce 45", "Shogun does both
+# steals": the orders said before without a robot are that robot's (the rest of the sentence goes on as said).
+_HANDOVER = re.compile(
+    rf"^(?P<robot>{ROBOT_ALTERNATION})\s*,?\s*(?:(?:all\s+of\s+)?(?:that|this|it)(?:\s+one)?(?:'s|\s+is|\s+are)\s+(?:yours|your|his|"
+    r"for\s+you)|"
+    r"(?:takes?|will\s+take)\s+care\s+of\s+(?:both|that|this|it|them|those|all\s+of\s+(?:that|it|them))|"
+    r"(?:does|do|handles?|will\s+do)\s+(?:both(?:\s+steals|\s+of\s+them)?|that|this|it|them|those|all\s+of\s+(?:that|it|them)|"
+    r"the\s+\w+ing))\b\s*,?\s*(?:and\s+)?(?P<rest>.*)$", re.I)
 _BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before (?:that|this)|b4 (?:that|this)|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
@@ -118,6 +128,15 @@ def split_command(command: str) -> list[str]:
             said = trailing.group("body")
             body = f"{trailing.group('robot')}, {said[0].lower()}{said[1:]}"
             moved = True
+        handover = _HANDOVER.match(body)
+        if handover and parts and not _ROBOT.search(parts[-1]) and not _ANYONE.search(_NOT_ROBOTS.sub("", parts[-1])):
+            robot = _last_robot(handover.group("robot"))
+            if robot is not None:
+                parts[-1] = f"{FULL_NAME[robot]}, {parts[-1][0].lower()}{parts[-1][1:]}"
+                said_last, moved = robot, True
+                if not handover.group("rest").strip():
+                    continue
+                body = f"{FULL_NAME[robot]}, {handover.group('rest')}"
         if _aside(body, sentence.endswith("?")) and len(sentences) > 1:
             asides += 1
             addressed = _last_robot(body) or addressed  # "Samurai, can you hear me? Wait 4 seconds."

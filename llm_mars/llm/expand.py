@@ -136,7 +136,9 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
         want = int(p.get("count", 0))
         out = []
         if held.cherries < max(1, want):
-            need = want if want > 0 else 10
+            # Past one load the collector takes what it holds; FillBasket's trips bring the rest.
+            capacity = int(load_field().robot["cherry_capacity"])
+            need = min(want, capacity) if want > 0 else capacity
             out.append(_node("CollectCherries", support=_nearest_support("basket", team, held.emptied_by_others),
                              count=need))
             held.cherries = min(10, held.cherries + need)

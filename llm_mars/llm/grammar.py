@@ -19,8 +19,8 @@ import re
 from dataclasses import dataclass
 
 from ..text.words import NUMBER_WORDS, ORDINALS
-from .program import (COLORS, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS, N_WAYPOINTS, NONE, SUPPORTS,
-                      tokenize_words)
+from .program import (COLORS, MAX_BASKET, MAX_COLLECT, MAX_ITEMS, MAX_TASKS_PER_WRAPPER, N_PLATES, N_STACKS,
+                      N_WAYPOINTS, NONE, SUPPORTS, tokenize_words)
 
 _WORD_NUMBERS = {w: n for n, w in NUMBER_WORDS.items()} | {w: n for n, w in ORDINALS.items()} | {
     "once": 1, "twice": 2, "thrice": 3, "a couple": 2, "half": 50, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4,
@@ -334,7 +334,9 @@ def program_ebnf(values: ValueSet = FULL) -> str:
     # "fill_basket 3" for "then brown three next, put all cherries into the basket".
     counts = values.for_slot("count")
     said = dict(values.typed).get("count", frozenset()) | values.untyped
-    count = " ncount?" if n is None or any(1 <= v <= 10 for v in said) else ""
+    count = " ncount?" if n is None or any(1 <= v <= MAX_COLLECT for v in said) else ""
+    # "fifteen cherries in the basket": past one load, FillBasket's trips make up the rest.
+    basket = " nbasket?" if n is None or any(1 <= v <= MAX_BASKET for v in said) else ""
     rules = {
         "root": f'(entry (" ;" entry){{0,{MAX_ITEMS - 1}}}) | " {NONE}"',
         "entry": '(" black_samurai" | " orange_shogun" | " any" | " both") item',
@@ -349,7 +351,7 @@ def program_ebnf(values: ValueSet = FULL) -> str:
             ("build_cake", '" build_cake" plate (" legendary" | " any")'),
             ("cherry_on_cake", '" cherry_on_cake" plate'),
             ("collect_cherries", f'" collect_cherries" support?{count}'),
-            ("fill_basket", f'" fill_basket"{count}'),
+            ("fill_basket", f'" fill_basket"{basket}'),
             ("steal_cake", '" steal_cake" (" opponent" plate | " any") plate'),
             ("go_to", '" go_to" place'),
             ("return_home", '" return_home"'), ("funny_action", '" funny_action"'),
@@ -364,7 +366,8 @@ def program_ebnf(values: ValueSet = FULL) -> str:
         "nplate": _number_rule(values.for_slot("plate"), 1, N_PLATES),
         "nstack": _number_rule(values.for_slot("stack"), 1, N_STACKS),
         "nwp": _number_rule(values.for_slot("waypoint"), 1, N_WAYPOINTS),
-        "ncount": _number_rule(counts, 1, 10),
+        "ncount": _number_rule(counts, 1, MAX_COLLECT),
+        "nbasket": _number_rule(counts, 1, MAX_BASKET),
         "nretry": _number_rule(values.for_slot("retry"), 2, 10),
         "nsec": _number_rule(values.for_slot("sec"), 1, 100),
         "nscore": _number_rule(values.for_slot("score"), 0, 999) if n and any(0 <= v <= 999 for v in n) else

@@ -75,12 +75,13 @@ def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
     return True
 
 
-_MERGED = ("collect_cherries", "fill_basket", "build_cake", "cherry_on_cake")
+_MERGED = ("collect_cherries", "fill_basket", "build_cake", "cherry_on_cake", "funny_action")
 
 
 def _one_task(a: Task, b: Task, text: str) -> Task | None:
     """Two tasks of one kind the model wrote side by side for one thing said ("collect_cherries support
-    north ; collect_cherries 10", "build_cake plate 5 any ; build_cake plate 5 legendary"), as one; None when
+    north ; collect_cherries 10", "build_cake plate 5 any ; build_cake plate 5 legendary", a show written twice
+    for "do your dance thing, the funny action"), as one; None when
     they are two things."""
     if a.robot != b.robot or a.type != b.type or a.type not in _MERGED:
         return None

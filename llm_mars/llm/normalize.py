@@ -55,7 +55,8 @@ _COUNTING = ("cherry", "cherries", "seconds", "second", "secs", "sec", "s", "poi
 # A deadline or a wait: "home before ninety", "b4 eighty", "wait ten".
 _BEFORE_NUMBER = ("before", "by", "b4", "until", "under", "within", "wait", "for", "least", "most", "exactly",
                   "make it", "make that")
-_SCORE_VERBS = ("announce", "announces", "estimate", "declare", "say", "predict", "guess")
+_SCORE_VERBS = ("announce", "announces", "estimate", "declare", "say", "predict", "guess", "call out", "calls out",
+                "shout out", "shouts out")
 _NUMBER_WORD = "|".join(sorted(list(UNITS) + list(TENS), key=len, reverse=True))
 _NUMBER = rf"(?:(?:{'|'.join(TENS)})(?:[ -](?:{'|'.join(k for k in UNITS if 0 < UNITS[k] < 10)}))?|{_NUMBER_WORD})"
 _LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+n\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
@@ -152,11 +153,13 @@ _NAMED = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER
 _COUNTED = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
 # "announce forty two", "estimate sixty", "estimate the score seventy".
 _ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+|"
-                       rf"(?:the\s+|our\s+)?score\s+(?:of\s+)?)?)({_NUMBER})\b", re.I)
+                       rf"(?:the\s+|our\s+)?score\s+(?:of\s+)?)?(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
 # "home before ninety", "wait ten", "at least eight".
 _PRECEDED = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
 # "say 80 points", "tell them 55 pts": an announcement.
-_SAY = re.compile(r"\b(?:say|says|tell|tells|call|calls|shout)\s+(?:them\s+|us\s+|out\s+)?(\d+)\s+(?:points?|pts)\b", re.I)
+_SAY = re.compile(r"\b(?:say|says|tell|tells|call|calls|shout)\s+(?:them\s+|us\s+|out\s+)?(\d+)\s+(?:points?|pts)\b|"
+                  r"\b(?:call|calls|shout|shouts|yell|yells|sing|sings)\s+out\s+(?:(?:a\s+)?score\s+of\s+)?(\d+)\b(?!\s*(?:s|sec\w*)\b)",
+                  re.I)
 # "their 4th plate" -> "their plate 4".
 _NTH = re.compile(r"\b(\d)\s*(?:st|nd|rd|th)\s+(plate|stack)\b", re.I)
 # "the second plate", "their third plate" -> "plate 2": the form the program writes.
@@ -193,7 +196,7 @@ def _numbers_to_digits(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _ANNOUNCED.sub(in_tail, text)
     # ("one" is left: "one by one", "wait for one of them".)
     text = _PRECEDED.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else in_tail(m), text)
-    text = _SAY.sub(recorded(lambda m: f"announce {m.group(1)} points", changes), text)
+    text = _SAY.sub(recorded(lambda m: f"announce {m.group(1) or m.group(2)} points", changes), text)
     text = _NTH.sub(recorded(lambda m: f"{m.group(2)} {m.group(1)}", changes), text)
     text = _ORDINAL_OF.sub(recorded(lambda m: f"{m.group(2)} {_ORDINAL[m.group(1).lower()]}", changes), text)
     return text, changes
@@ -211,7 +214,8 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     """The command in the words the model knows, and what was changed (see the module doc)."""
     lex = lexicon if lexicon is not None else default_lexicon()
     edits: list[Edit] = []
-    out = _apply_aliases(text, lex, team, edits)
+    out = _rewrite(lambda t: _rewritten(_COMPASS_TYPED, _compass_typed, t), text, "spelling", edits)
+    out = _apply_aliases(out, lex, team, edits)
     out = _correct_spelling(out, lex, edits)
     out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
     out = _apply_aliases(out, lex, team, edits)  # a corrected word may complete an alias ("dispensr" ...)
@@ -220,7 +224,14 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _rewrite(_list_items, out, "alias", edits)
     out = _rewrite(resolve_corrections, out, "correction", edits)
     out = _rewrite(_numbers_to_digits, out, "number", edits)
+    out = _rewrite(lambda t: _rewritten(_POINTS_ASIDE, _points_aside, t), out, "aside", edits)
+    out = _rewrite(lambda t: _rewritten(_MANY_CHERRY, lambda m: f"{m.group(1)} cherries", t), out, "number", edits)
+    out = _rewrite(lambda t: _non_native(t, team), out, "alias", edits)
+    out = _rewrite(_hedges_and_states, out, "alias", edits)
     out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
+    # A correction whose value is a place named by a landmark ("scratch that: on our plate by the blue
+    # dispenser") is one once the place has its name.
+    out = _rewrite(resolve_corrections, out, "correction", edits)
     out = _rewrite(resolve_references, out, "reference", edits)
     return Normalized(out, tuple(edits))
 
@@ -243,12 +254,17 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _AFTER_THEN.sub(recorded(lambda m: f"{m.group(1)} then ", changes), text)
     text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
     text = _FUNNY_SLIP.sub(recorded(_funny_slip, changes), text)
+    text = _DANCE.sub(recorded(_dance, changes), text)
+    text = _ONE_GOES_ON.sub(recorded(lambda m: "put a cherry ", changes), text)
+    text = _YOU_TWO_WHOEVER.sub(recorded(lambda m: "", changes), text)
+    text = _THEIR_CAKE.sub(recorded(lambda m: "steal their cake", changes), text)
     text = _AT_LAST.sub(recorded(lambda m: "at least ", changes), text)
     text = _ON_HOME.sub(recorded(lambda m: f"{m.group(1)} plate 5", changes), text)
     text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
     text = _PLATE_SLOT.sub(recorded(_plate_number, changes), text)
     text = _SOUNDS_LIKE.sub(recorded(_sounded_number, changes), text)
     text = _TOO_MANY.sub(recorded(lambda m: "two", changes), text)
+    text = _FOR_MANY.sub(recorded(lambda m: f"{m.group(1)}four", changes), text)
     text = _TENS_SOUNDED.sub(recorded(lambda m: f"{m.group(1)} {_HOMOPHONES[m.group(2).lower()]}", changes), text)
     text = _EACH_ON.sub(recorded(_each_on, changes), text)
     return _PAIR.sub(recorded(_pair, changes), text), changes
@@ -341,6 +357,9 @@ def _sounded_number(m: re.Match[str]) -> str:
 
 # "build too cakes": "two" before what it counts.
 _TOO_MANY = re.compile(r"\btoo\b(?=\s+(?:cakes|cherries|layers|seconds|secs|points|pts|plates)\b)", re.I)
+# "take for cherries", "wait for seconds": "four" with its u dropped, after a verb that takes a count.
+_FOR_MANY = re.compile(r"\b((?:take|takes|grab|grabs|get|gets|collect|collects|put|puts|drop|drops|wait|waits)\s+)"
+                       r"(?:for|fore)\b(?=\s+(?:cherries|cherry|layers|seconds|secs|sec)\b)", re.I)
 # "forty too points", "thirty for seconds": the units of a number as speech-to-text writes them.
 _TENS_SOUNDED = re.compile(rf"\b({'|'.join(TENS)})[ -](too|to|won|fore?)\b(?=\s+(?:points?|pts|seconds?|secs?|"
                            r"cherries)\b)", re.I)
@@ -350,6 +369,21 @@ _TENS_SOUNDED = re.compile(rf"\b({'|'.join(TENS)})[ -](too|to|won|fore?)\b(?=\s+
 _GOT_TO = re.compile(r"\bgot\s+(?=(?:the\s+|our\s+)?(?:waypoint|wp|home|center|centre|middle|basket)\b)", re.I)
 # "do the fuy action", "the fun thing": the funny action, its first word short and slipped.
 _FUNNY_SLIP = re.compile(r"\b(f[a-z]{1,4})(?=\s+(?:action|thing|bit|show|dance)\b)", re.I)
+
+
+# "do the wiggle dance", "then ur little wiggle to finish", "then dance": the funny action, in the words the
+# model was trained on; a bare "dance" is the verb.
+_DANCE = re.compile(r"\b(?:(?P<det>the|a|your|ur|his|her|its|their|some)\s+)?(?P<adj>(?:(?:little|lil|funny|happy|"
+                    r"victory|wiggle|silly|fun|short|cute|robot|celebration)\s+)*)(?P<noun>wiggle|dance|jig|boogie|"
+                    r"shimmy|(?<=dance |ittle |funny |ctory )routine)s?\b(?!\s+(?:floor|move))", re.I)
+
+
+def _dance(m: re.Match[str]) -> str:
+    if m.group("det"):
+        return f"{m.group('det')} funny action"
+    verb = re.search(r"\b(?:do|does|doing|perform|performs|show|shows|finish with|end with|with)\s*$",
+                     m.string[:m.start()], re.I)
+    return "the funny action" if verb else "do the funny action"
 
 
 def _funny_slip(m: re.Match[str]) -> str | None:
@@ -373,8 +407,116 @@ _AFTER_THEN = re.compile(r"((?:[,;]|\band\b))\s*after\s+(?=(?:go|goes|goto|make|
                          r"drives|steal|steals|fill|fills|wait|waits|announce|announces|grab|grabs)\b)", re.I)
 
 
+# "thats like 20 pts sitting there", "hurry thats 20 pts", "it's worth the 5 for the basket": what a task is
+# worth, said in passing, is no score to announce (an announcement says so: "announce 20", "say it's 20").
+_POINTS_ASIDE = re.compile(
+    r"(?P<lead>\s*[,;:-]\s*|\s+)(?:(?:hurry|quick|come on|cuz|because|coz)[,!]?\s+)?(?:that'?s|thats|that is|it'?s|its|"
+    r"it is|this is|which is|worth)\s+(?:(?:like|about|around|easily|another|our|the|an?|easy|free|extra|worth|"
+    r"good|big|nice)\s+)*\d+\s*(?:pts|points?|pt)?(?:\s+(?:for\s+(?:free|the\s+\w+|us)|sitting\s+there|right\s+there|"
+    r"in\s+the\s+bag|on\s+the\s+table|plus\s+\w+|points?|pts|easy|free))*(?P<end>\s*(?:[,.;!?]|$)|(?=\s+(?:dont|don't|so|"
+    r"pls|please|then|and|n)\b))", re.I)
+_SCORE_SAID = re.compile(r"\b(?:announce|say|says|estimate|call out|calls out|tell|tells|shout|predict|declare)\w*\b"
+                         r"[^,.;!?]*$", re.I)
+
+
+# "sough-wesr quarter", "notrh-eact", "nkrth-wet": a compass point typed in a hurry, read before the spelling
+# pass takes "eact" for "each" (the two halves are read together: east or west, whichever is nearer).
+_COMPASS_TYPED = re.compile(r"\b([ns][a-z]{3,5})([- ]?)([a-z]{2,5})\b", re.I)
+
+
+def _compass_typed(m: re.Match[str]) -> str | None:
+    first, sep, second = m.group(1).lower(), m.group(2), m.group(3).lower()
+    ns = [w for w in ("north", "south") if OSA.distance(first, w) <= 1]
+    if len(ns) != 1 or second in ("east", "west"):
+        return None
+    d_east, d_west = OSA.distance(second, "east"), OSA.distance(second, "west")
+    if min(d_east, d_west) > (1 if len(second) <= 3 else 2) or d_east == d_west:
+        return None
+    return f"{ns[0]}{sep or '-'}{'east' if d_east < d_west else 'west'}"
+
+
+# Words of another language's build, as non-native operators type them: "put the cherry over the cake" (on),
+# "go until the middle" (to), "a cake of three floors" (layers), "you make a cake on the plate 5", "the cake of
+# Samurai" (Samurai's cake), "steal the cake of the green plate 2" (a plate by the team's colour).
+_OVER = re.compile(r"\b(cherr(?:y|ies)|one|it|them)\s+over\s+(?=(?:the|it|this|that|our|his|her|your|ur|each|both)\b)",
+                   re.I)
+_UNTIL = re.compile(r"\b(go|goes|going|drive|drives|come|comes|bring|brings|return|returns|it|them|him|back)\s+until\s+"
+                    r"(?=(?:the|our|their|plate|home|wp|waypoint|center|basket)\b)", re.I)
+_FLOORS = re.compile(r"\b(\d|one|two|three|of)(\s*-?\s*)floors?\b", re.I)
+_THE_PLATE_N = re.compile(r"\b(on|to|onto|at|from|of|in)\s+the\s+plate\s+(?=\d\b)", re.I)
+_CAKE_OF_ROBOT = re.compile(rf"\bthe\s+cake\s+of\s+(?P<robot>{ROBOT})\b", re.I)
+_PLATE_BY_COLOUR = re.compile(r"\b(?:the\s+)?(?P<colour>blue|green)\s+(?P<noun>plates?)\s+(?=\d\b)", re.I)
+
+
+# "take 5 cherry" ("cherrys" is one slip from "cherry"): more than one is cherries, as the model reads a count.
+_MANY_CHERRY = re.compile(r"\b([2-9]|[1-9]\d)\s+cherry\b", re.I)
+# "one goes on the cake on plate 1, the rest in the basket": a cherry put on it.
+_ONE_GOES_ON = re.compile(r"\b(?:one|1|a\s+cherry)\s+(?:goes|go)\s+(?=on\b|onto\b)", re.I)
+# "ok you two whoevers free, get 12 cherries in the basket": one of them, not both.
+_YOU_TWO_WHOEVER = re.compile(r"\b(?:you|u)\s+(?:two|2|guys)\s*,?\s+(?=whoever)", re.I)
+# "take whatever cake they've managed to build": theirs, stolen.
+_THEIR_CAKE = re.compile(r"\b(?:take|grab|nick|pinch|snatch|pull)\s+whatever\s+cakes?\s+(?:they'?ve|they\s+have|they'?d|"
+                         r"they|there)\s+(?:managed\s+to\s+|got\s+(?:out|there)?\s*|(?:built|made|got)\s*)?(?:build|make|bake)?\b",
+                         re.I)
+
+
+# Hedges around an order ("then maybe announce 45, i guess", "perhaps go home, if ok"): the order stands.
+_HEDGE_AFTER = re.compile(r"\s*,?\s*\b(?:i\s+guess|i\s+suppose|i\s+think|if\s+(?:ok|okay|possible|you\s+can|you\s+don'?t\s+mind|"
+                          r"that'?s\s+ok(?:ay)?))\b(?=\s*(?:[,.;!?]|$))", re.I)
+_HEDGE_BEFORE = re.compile(r"\b(?:maybe|perhaps|possibly)\s+(?=(?:go|goes|take|takes|build|builds|make|makes|put|puts|"
+                           r"announce|announces|wait|waits|collect|collects|grab|grabs|steal|steals|do|does|come|comes|drive|"
+                           r"drives|bring|brings|fill|fills|a\s+cake|a\s+cherry)\b)", re.I)
+# "by the end, plate 2 should have their cake on it", "our plate 3 should hold the cake from their plate 1": a
+# steal said by the state it leaves; "the cake on our plate 1 needs a cherry": a cherry put on it.
+_SHOULD_HOLD = re.compile(r"\b(?:our\s+)?plate\s+(?P<to>\d)\s+(?:should|must|needs?\s+to)\s+(?:hold|have|get)\s+"
+                          r"(?:the\s+cake\s+from\s+their\s+plate\s+(?P<from>\d)|their\s+cake|one\s+of\s+their\s+cakes)"
+                          r"(?:\s+on\s+it)?", re.I)
+# "I want a legendary cake on plate 2", "we need two cakes": an order to build them; "by the end, ..." orders
+# nothing by itself (what follows it is the order).
+_WANT_A_CAKE = re.compile(r"\b(?:i|we)\s+(?:want|need|'d\s+like|would\s+like)\s+(?=(?:a|an|two|three|\d)\s+(?:[\w-]+\s+){0,3}"
+                          r"cakes?\b)", re.I)
+_BY_THE_END = re.compile(r"(?:^|(?<=[.;!?]\s))(?:(?:by|before)\s+the\s+(?:end(?:\s+of\s+the\s+match)?|final\s+whistle)|"
+                         r"when\s+(?:the\s+)?time\s+(?:runs?\s+out|is\s+up))\s*,\s*", re.I)
+_NEEDS_A_CHERRY = re.compile(r"\b(?P<cake>the\s+cake\s+(?:on|at)\s+(?:our\s+)?plate\s+\d)\s+(?:needs|should\s+get|should\s+have|"
+                             r"gets|must\s+get)\s+a\s+cherry(?:\s+on\s+(?:it|top))?", re.I)
+
+
+def _hedges_and_states(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    text = _HEDGE_AFTER.sub(recorded(lambda m: "", changes), text)
+    text = _HEDGE_BEFORE.sub(recorded(lambda m: "", changes), text)
+    text = _SHOULD_HOLD.sub(recorded(lambda m: f"steal the cake from their plate {m.group('from')} and put it on our plate "
+                                               f"{m.group('to')}" if m.group("from") else
+                                               f"steal their cake and put it on our plate {m.group('to')}", changes), text)
+    text = _NEEDS_A_CHERRY.sub(recorded(lambda m: f"put a cherry on {m.group('cake')}", changes), text)
+    text = _WANT_A_CAKE.sub(recorded(lambda m: "build ", changes), text)
+    text = _BY_THE_END.sub(recorded(lambda m: "", changes), text)
+    return text, changes
+
+
+def _non_native(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    text = _OVER.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
+    text = _UNTIL.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text)
+    text = _FLOORS.sub(recorded(lambda m: f"{m.group(1)}{m.group(2)}{'layer' if m.group(1).lower() in ('1', 'one') else 'layers'}",
+                                changes), text)
+    text = _THE_PLATE_N.sub(recorded(lambda m: f"{m.group(1)} plate ", changes), text)
+    text = _CAKE_OF_ROBOT.sub(recorded(lambda m: f"{m.group('robot')}'s cake", changes), text)
+    text = _PLATE_BY_COLOUR.sub(recorded(
+        lambda m: f"{'our' if m.group('colour').lower() == team else 'their'} {m.group('noun')} ", changes), text)
+    return text, changes
+
+
+def _points_aside(m: re.Match[str]) -> str | None:
+    if _SCORE_SAID.search(m.string[:m.start()]):
+        return None  # "announce that it's 60 points"
+    end = m.group("end") or ""
+    return end if end.strip() else (" " if end else "")
+
+
 # "sit there ten sec", "hold still for 5 s": a wait, said with its time ("sit there" alone is a stay).
-_SIT = re.compile(rf"\b(?:sit|stay|hold|stand)\s+(?:there|tight|still|put)\s+(?:for\s+)?((?:\d+|{_NUMBER})\s*"
+_SIT = re.compile(rf"\b(?:(?:sit|stay|hold|stand)\s+(?:there|tight|still|put)|(?:hang|chill|rest|idle)(?:\s+(?:there|here|"
+                  rf"around|out|on))?)\s+(?:for\s+)?(?:like\s+|about\s+|around\s+)?((?:\d+|{_NUMBER})\s*"
                   r"(?:seconds?|secs?|s)\b)", re.I)
 
 
@@ -406,6 +548,12 @@ def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
         changes.append((m.group(0), new))
         text = before + new + (" " if new == "" and before else "") + text[m.end():]
     return text, changes[::-1]
+
+
+def _rewritten(pattern: re.Pattern[str], repl: Callable[[re.Match[str]], str | None],
+               text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    return pattern.sub(recorded(repl, changes), text), changes
 
 
 def _rewrite(step: Callable[[str], tuple[str, list[tuple[str, str]]]], text: str, kind: str,

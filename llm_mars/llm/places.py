@@ -37,6 +37,9 @@ _SUPPORT_SIDE = re.compile(
     r"(?P<side>blue|green|our|their|west|east)\s+(?:side|edge|wall)(?:\s+of\s+the\s+(?:table|field|board))?\b|"
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:at|on|by|along)\s+the\s+"
     r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side|wall)\b", re.I)
+# "the dispenser of the west", "the distributor of the north": a support by its side of the table.
+_SUPPORT_OF = re.compile(r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder)\s+(?:of|on|at|in)\s+the\s+"
+                         r"(?P<dir>west|east|north|south)(?!\s*(?:-|\s)\s*(?:west|east|side|edge|wall|end))\b", re.I)
 # "the dispenser at the far end", "the one on the end wall by home", "the rack in the center of the far end
 # wall", "the support at the basket end of the table", "the dispenser on the opposite long wall": home and
 # the basket are at the north end for both teams, so the far end is the south one; the long walls are the
@@ -64,10 +67,63 @@ _PLATE_BETWEEN = re.compile(
 # "their corner plate on our side": a plate in a corner of the table, said before the noun.
 _CORNER_PLATE = re.compile(r"\b(?P<owner>our|their|there)\s+corner\s+plate\b(?=\s+(?:on|at|in|by)\s)", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
+_DIRECTION_SUPPORT = {"west": "blue", "east": "green", "north": "north", "south": "south"}
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
 _TWICE = re.compile(r"\b(brown|yellow|pink)\s+\1\b", re.I)
+# The table's quarters and corners by compass, as an operator facing the table from the south says them too:
+# top and bottom for north and south, left and right for west and east (field.json's frame).
+_COMPASS = (r"(?P<compass>(?:north|south)[- ]?(?:west|east)|n[we]|s[we]|"
+            r"(?:top|upper|bottom|lower)[- ]?(?:left|right)|(?:left|right)[- ]?(?:top|bottom))")
+_COMPASS_WORDS = {"north": "n", "top": "n", "upper": "n", "south": "s", "bottom": "s", "lower": "s",
+                  "west": "w", "left": "w", "east": "e", "right": "e"}
+# "the south-west quarter", "the nw quarter of the table": the waypoint in that quarter.
+_QUARTER = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:quarter|quadrant)(?:\s+of\s+the\s+(?:table|field|board|map))?\b|"
+                      rf"\b(?:the\s+)?(?:quarter|quadrant)\s+(?:of\s+the\s+)?{_COMPASS.replace('compass', 'compass2')}"
+                      r"(?:\s+of\s+the\s+(?:table|field|board|map))?\b", re.I)
+# "the south west yellow stack", "the pink stack down in the south west corner", "the yellow one thats on the
+# bottom right", "then the pink south west", "the brown stack near the middle, the north-west one": a stack
+# of that colour by the corner of the table it is nearest to.
+_STACK_COMPASS = re.compile(
+    rf"\b(?:the\s+)?{_COMPASS}\s+{_COLOR}\s+(?:stack|one|layers|pile)s?\b|"
+    rf"\b(?:the\s+)?{_COLOR.replace('color', 'color2')}\s+(?:(?:stack|one|layers|pile)s?\s+)?"
+    rf"(?:(?:near|by|in|at)\s+the\s+(?:center|middle)\s*,\s*the\s+|(?:that'?s\s+|that\s+is\s+|which\s+is\s+)?"
+    rf"(?:(?:up|down|over|out)\s+)?(?:(?:in|on|at)\s+the\s+)?)"
+    rf"{_COMPASS.replace('compass', 'compass2')}(?:\s+(?:corner|quarter|side|one|stack))?(?:-?ish)?\b"
+    rf"(?!\s+(?:quarter|corner\s+plate|plate))", re.I)
+# "the yellow stack up north on our side": a stack at that end of the table, on that team's side.
+_STACK_END_SIDE = re.compile(
+    rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|layers|pile)s?\s+(?:up|down|over|out)?\s*(?:at\s+the\s+)?"
+    rf"(?P<end>north|south)(?:\s+end)?\s+on\s+(?P<side>our|their)\s+side\b", re.I)
+# "the south east corner plate", "our plate in the nw corner": the plate in that corner of the table.
+_CORNER_PLATE_COMPASS = re.compile(
+    rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+corner\s+plate\b|"
+    rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b", re.I)
+# "the corner plate at the bottom", "our corner plate at the far end": our plate in a corner at that end.
+_CORNER_PLATE_END = re.compile(r"\b(?:the|our)\s+corner\s+plate\s+(?:at|on|by|in)\s+the\s+(?P<end>bottom|top|south|north|far|"
+                               r"home|basket)(?:\s+(?:end|side|edge))?\b", re.I)
+# "the brown ones from the middle stack on the bottom left": the colour said just before.
+_STACK_COMPASS_AFTER = re.compile(
+    rf"\b(?:the\s+)?{_COMPASS.replace('compass', 'compass2')}\s+(?:stack|pile)\b|"
+    rf"\b(?:the\s+)?(?:(?:center|middle)\s+)?stack\s+(?:that'?s\s+)?(?:(?:up|down|over)\s+)?(?:on|in|at)\s+the\s+"
+    rf"{_COMPASS}(?:\s+(?:corner|quarter|side|one))?\b", re.I)
+# "go to waypoint 4, then pick up the yellow layers from the yellow stack up there": by the place said last.
+_STACK_THERE = re.compile(rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|pile)\s+(?:up|down|over|out)\s+there\b", re.I)
+_PLACE_SAID = re.compile(r"\b(?:waypoint\s+\d|(?:our\s+)?plate\s+\d|(?:the\s+)?(?:north|south|blue|green)\s+support|"
+                         r"support_(?:north|south|blue|green)|center)\b", re.I)
+# "our plate by the blue dispenser", "the plate next to the south support": our plate nearest the landmark.
+_OWN_PLATE_NEAR = re.compile(
+    rf"\b(?:our|the)\s+plate\s+(?:that'?s\s+|that is\s+|which is\s+)?{_NEAR}\s+{_LANDMARK}\b", re.I)
+
+
+def _corner(compass: str) -> tuple[float, float]:
+    """The corner's (x, y) of "south-west", "nw", "bottom right" (the key "sw" of _CORNERS)."""
+    words = re.findall(r"north|south|west|east|top|upper|bottom|lower|left|right|[nswe]", compass.lower())
+    keys = [_COMPASS_WORDS.get(w, w) for w in words]
+    ns = next(k for k in keys if k in "ns")
+    we = next(k for k in keys if k in "we")
+    return _CORNERS[ns + we]
 _ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
 
 
@@ -216,12 +272,88 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             return math.dist((px, py), (a[0] + s * dx, a[1] + s * dy)) if 0.0 < s < 1.0 else math.inf
         return _plate_said(names, off, theirs, within_m=0.3)
 
+    def quarter(m: re.Match[str]) -> str:
+        xy = _corner(m.group("compass") or m.group("compass2"))
+        wps = {n: tuple(v) for n, v in field.raw["waypoints"].items() if n.startswith("wp_")}
+        return f"waypoint {_nearest(wps, xy).rsplit('_', 1)[1]}"
+
+    def stack_by_corner(color: str, xy: tuple[float, float]) -> str:
+        stacks = {n: tuple(s["xy"]) for n, s in field.stacks.items() if s["color"] == color.lower()}
+        return f"the {color.lower()} stack {_nearest(stacks, xy).rsplit('_', 1)[1]}"
+
+    def stack_compass(m: re.Match[str]) -> str:
+        color = m.group("color") or m.group("color2")
+        return stack_by_corner(color, _corner(m.group("compass") or m.group("compass2")))
+
+    def stack_end_side(m: re.Match[str]) -> str:
+        ours_west = team == "blue"
+        west = ours_west if m.group("side").lower() == "our" else not ours_west
+        return stack_by_corner(m.group("color"), _CORNERS[m.group("end")[0].lower() + ("w" if west else "e")])
+
+    def corner_plate(m: re.Match[str]) -> str | None:
+        xy = _corner(m.group("compass") or m.group("compass2"))
+        plates = {n: field.position(n, team) for n in
+                  [f"plate_{k}" for k in range(1, 6)] + [f"opponent_plate_{k}" for k in range(1, 6)]}
+        best = _nearest(plates, xy)
+        if math.dist(plates[best], xy) > float(field.raw["plate_size_m"]):
+            return None  # no plate in that corner
+        k = best.rsplit("_", 1)[1]
+        return f"their plate {k}" if best.startswith("opponent_") else f"our plate {k}"
+
+    def corner_plate_end(m: re.Match[str]) -> str | None:
+        end = m.group("end").lower()
+        y = 0.0 if end in ("bottom", "south", "far") else field.length_m
+        corners = [(0.0, y), (field.width_m, y)]
+        plates = {f"plate_{k}": field.position(f"plate_{k}", team) for k in range(1, 6)}
+        inside = [n for n in sorted(plates) if min(math.dist(plates[n], c) for c in corners) <= 0.5]
+        return f"our plate {inside[0].rsplit('_', 1)[1]}" if len(inside) == 1 else None
+
+    def stack_compass_after(m: re.Match[str]) -> str | None:
+        before = re.findall(r"\b(brown|yellow|pink)\b", m.string[max(0, m.start() - 40):m.start()], re.I)
+        if not before:
+            return None
+        return stack_by_corner(before[-1], _corner(m.group("compass") or m.group("compass2")))
+
+    def stack_there(m: re.Match[str]) -> str | None:
+        said = list(_PLACE_SAID.finditer(m.string, 0, m.start()))
+        if not said:
+            return None
+        name = said[-1].group(0).lower()
+        name = re.sub(r"^(?:our|the)\s+", "", name)
+        name = re.sub(r"^(north|south|blue|green)\s+support$", r"support_\1", name)
+        name = re.sub(r"^(waypoint|plate)\s+(\d)$", lambda k: f"{'wp' if k.group(1) == 'waypoint' else 'plate'}_{k.group(2)}",
+                      name)
+        try:
+            xy = field.position(name, team)
+        except (KeyError, ValueError):
+            return None
+        return stack_by_corner(m.group("color"), xy)
+
+    def own_plate_near(m: re.Match[str]) -> str | None:
+        landmark = m.group("landmark")
+        xy = _landmark_xy(field, landmark, team)
+        if xy is None:
+            return None
+        named = re.fullmatch(r"plate[\s_](\d)", landmark.lower())
+        plates = {f"plate_{k}": field.position(f"plate_{k}", team) for k in range(1, 6)
+                  if named is None or str(k) != named.group(1)}  # "the plate next to plate 3" is another one
+        return f"our plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
+
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
+    text = _STACK_END_SIDE.sub(recorded(stack_end_side, changes), text)
+    text = _STACK_COMPASS.sub(recorded(stack_compass, changes), text)
+    text = _STACK_COMPASS_AFTER.sub(recorded(stack_compass_after, changes), text)
+    text = _QUARTER.sub(recorded(quarter, changes), text)
+    text = _STACK_THERE.sub(recorded(stack_there, changes), text)
+    text = _CORNER_PLATE_END.sub(recorded(corner_plate_end, changes), text)
+    text = _CORNER_PLATE_COMPASS.sub(recorded(corner_plate, changes), text)
+    text = _OWN_PLATE_NEAR.sub(recorded(own_plate_near, changes), text)
     text = _CORNER_PLATE.sub(recorded(lambda m: f"{'our' if m.group('owner').lower() == 'our' else 'their'} plate "
                                                "in the corner", changes), text)
     text = _PLATE_BETWEEN.sub(recorded(plate_between, changes), text)
     text = _PLATE_BY_EDGE.sub(recorded(plate_by_edge, changes), text)
+    text = _SUPPORT_OF.sub(recorded(lambda m: f"the {_DIRECTION_SUPPORT[m.group('dir').lower()]} support", changes), text)
     text = _SUPPORT_END.sub(recorded(support_end, changes), text)
     text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)
     text = _OPP_PLATE_NEAR.sub(recorded(opp_plate, changes), text)

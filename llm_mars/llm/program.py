@@ -31,6 +31,8 @@ MAX_RECIPE_LAYERS = 3  # "build_cake plate 2 layers brown pink": colours from th
 N_PLATES = 5
 N_STACKS = 4
 N_WAYPOINTS = 4
+MAX_COLLECT = 10  # a collector's load
+MAX_BASKET = 40  # every cherry of the four supports: more than one load is more than one trip
 MAX_ITEMS = 16  # tasks or wrapped groups in one program
 MAX_TASKS_PER_WRAPPER = 3
 MAX_NUMBER = 999
@@ -309,10 +311,10 @@ def _parse_task(r: _Reader, robot: str) -> Task:
     elif kind == "collect_cherries":
         if r.peek() == "support":  # left out when the command names no support
             p["support"] = r.support()
-        if (n := r.maybe_number(1, 10)) is not None:
+        if (n := r.maybe_number(1, MAX_COLLECT)) is not None:
             p["count"] = n
     elif kind == "fill_basket":
-        if (n := r.maybe_number(1, 10)) is not None:
+        if (n := r.maybe_number(1, MAX_BASKET)) is not None:
             p["count"] = n
     elif kind == "steal_cake":
         if r.peek() == "any":  # no plate of theirs said: the robot takes a cake it sees on one

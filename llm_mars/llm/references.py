@@ -17,6 +17,7 @@ import re
 
 from .edits import recorded
 from .recipes import RECIPE_PATTERN
+from .decompose import robots_named
 from .robot_words import NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
 
 _COLOR = r"(?:brown|yellow|pink)"
@@ -38,7 +39,8 @@ _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|a
 _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
 _PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
-_LEAD = re.compile(r"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please)[, ]+)*"
+_PRIORITY = r"(?:priority|step|job|task)\s+(?:one|two|three|four|five|six|\d)[,:]?"  # "priority two, Shogun ..."
+_LEAD = re.compile(rf"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please|{_PRIORITY})[, ]+)*"
                    rf"{ROBOT}?\s*[,:]?\s*"
                    r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
                    r"is going to|is gonna|gonna|should|must)[, ]+)*", re.I)
@@ -100,7 +102,7 @@ def _recipes(text: str, changes: list[tuple[str, str]]) -> str:
 
 
 _ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
-_ADDRESS = re.compile(rf"\s*(?:(?:and|then|now|ok|so|um+|uh+)[, ]+)*(?:{ROBOT_ALTERNATION}|you)"
+_ADDRESS = re.compile(rf"\s*(?:(?:and|then|now|ok|so|um+|uh+|{_PRIORITY})[, ]+)*(?:{ROBOT_ALTERNATION}|you)"
                       r"\s*[,:]?\s*(?:(?:you|u|will|should|can|pls|please|just|now)[, ]+)*", re.I)
 
 
@@ -121,7 +123,7 @@ def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     names = list(_ROBOT.finditer(text, 0, start))
     if not names:
         return None
-    block = text[names[-1].end():start].strip(" ,:;.!?")
+    block = _LEAD.sub("", text[names[-1].end():start]).strip(" ,:;.!?")
     said, new = _what_changes(m)
     if not said.search(block) or len(block.split()) < 3:
         return None
@@ -135,7 +137,35 @@ def _joined(before: str, said: str, after: str) -> str:
     return before + gap + said + after
 
 
+# "do the same on the plate u started on": the plate where the sentence's robot starts (field.json), by number,
+# so that the repeated order has a plate to change.
+_SAME_ON_START = re.compile(r"\bsame(?:\s+(?:thing|again|here))*\s*,?\s+(?:(?:but|only|just)\s+)?(?:on|at|onto)\s+"
+                            r"(?P<where>the\s+plate\s+(?:that\s+|where\s+)?(?:you|u|he|she|it)\s+(?:start(?:ed)?\s+"
+                            r"(?:from|on|at|in)|started|began))\b", re.I)
+
+
+def _start_plates() -> dict[str, int]:
+    from ..field import load_field
+
+    return {r: int(v["start_plate"]) for r, v in load_field().raw["robots"].items()}
+
+
+def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
+    def plate(m: re.Match[str]) -> str | None:
+        names = list(_ROBOT.finditer(text, _sentence_start(text, m.start()), m.start()))
+        if not names:
+            return None
+        robot = robots_named(names[-1].group(0))
+        if len(robot) != 1:
+            return None
+        where = f"plate {_start_plates()[robot.pop()]}"
+        return m.group(0)[:m.start("where") - m.start()] + where
+
+    return _SAME_ON_START.sub(recorded(plate, changes), text)
+
+
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
+    text = _same_on_start(text, changes)
     while True:
         m = _SAME.search(text)
         if m is None:

@@ -156,6 +156,7 @@ class FakeRobot:
         self.other_robots: list[tuple[float, float, float]] = []  # others(): (x, y, radius) as perceived
         self.params_of: dict[str, dict[str, Any]] = {}  # the last parameters each mechanism was started with
         self.basket_misses = 0  # cherries that will miss the basket, first come
+        self.throw_misses: list[int] = []  # or, per throw in turn, how many of it miss
         self._goal: tuple[float, float, float | None] | None = None
         self._drive_left = 0
         self._handle: FakeHandle | None = None
@@ -228,11 +229,16 @@ class FakeRobot:
             self.cherries -= 1
         elif h.name == "fill_basket":
             n = self.cherries if not int(p.get("count", 0)) else min(self.cherries, int(p["count"]))
-            missed = min(n, self.basket_misses)  # the first deliveries' misses, as the mechanism reports them
-            self.basket_misses -= missed
+            if self.throw_misses:
+                missed = min(n, self.throw_misses.pop(0))
+            else:
+                missed = min(n, self.basket_misses)  # the first deliveries' misses, as the mechanism reports them
+                self.basket_misses -= missed
             self.basket += n - missed
             h.reason = f"{n - missed} of {n} in the basket"
             self.cherries -= n
+            if n and missed == n:  # as the mechanism fails it
+                h.status, h.reason = "failed", "every cherry missed the basket"
 
     def held_layers(self) -> list[list[str]]:
         return [list(g) for g in self.grippers]

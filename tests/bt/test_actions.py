@@ -298,6 +298,18 @@ def test_cherries_that_missed_the_basket_are_made_up_for_with_another_trip():
     assert [t.reason for t in rec.transitions if t.status == "SUCCESS"] == ["10 of 10 in the basket (1 more trip)"]
 
 
+def test_a_make_up_throw_that_misses_is_thrown_again_with_the_spare():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.cherries, ctx.throw_misses = 10, [1, 1]  # 9 of 10 go in; the one short misses on the first make-up
+    tree, rec = robot_tree(ctx, doc('<FillBasket count="10"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    # the trip collects two (one spare), the throw of one misses, the spare held is thrown from the basket
+    assert ctx.basket == 10 and ctx.cherries == 0
+    assert [a for kind, a in ctx.log if kind == "start"] == ["fill_basket", "collect_cherries", "fill_basket",
+                                                            "fill_basket"]
+    assert [t.reason for t in rec.transitions if t.status == "SUCCESS"] == ["10 of 10 in the basket (2 more trips)"]
+
+
 def test_making_up_for_a_miss_keeps_the_cherries_held_for_later_tasks():
     ctx = FakeRobot(drive_ticks=0, act_ticks=1)
     ctx.cherries, ctx.basket_misses = 8, 1  # six for the basket, two for cakes; one of the six misses

@@ -232,11 +232,12 @@ def test_a_count_is_written_only_where_the_command_says_a_number_a_count_can_be(
     from llm_mars.llm.grammar import command_values, program_ebnf
 
     def has_count(command: str) -> bool:
-        return '" fill_basket" ncount?' in program_ebnf(command_values(command))
+        return '" fill_basket" nbasket?' in program_ebnf(command_values(command))
 
     assert not has_count("go to their plate 5, then brown three next, put all cherries into the basket")
     assert has_count("put 4 cherries into the basket")
     assert has_count("orange shogun, 4 in the basket and build on plate number 4")  # 4 said once as no kind
+    assert has_count("put 15 cherries into the basket")  # more than one load: FillBasket's trips bring the rest
 
 
 def test_a_stack_number_is_one_the_command_says_with_that_colour():

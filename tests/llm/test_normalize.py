@@ -184,9 +184,9 @@ def test_aliases_leave_no_word_twice_and_then_is_read_for_than() -> None:
 
 
 def test_plates_said_as_the_operators_see_them() -> None:
-    assert normalize_command("build a cake on the mid-right plate").text == "build a cake on the plate 4"
+    assert normalize_command("build a cake on the mid-right plate").text == "build a cake on plate 4"
     assert normalize_command("build a cake on our middle left plate").text == "build a cake on our plate 3"
-    assert normalize_command("build it on the plate in our home corner").text == "build it on the plate 5"
+    assert normalize_command("build it on the plate in our home corner").text == "build it on plate 5"
     assert normalize_command("steal a cake and bring it to our home").text == "steal a cake and bring it to plate 5"
 
 

@@ -73,7 +73,7 @@ def test_a_correction_that_names_the_value_taken_back():
     assert resolve_corrections("fill the basket w 10 cherries, nah eight is enough, then go")[0] == \
         "fill the basket w eight cherries, then go"
     assert resolve_corrections("steal from their plate 2 and put it on plate 1. no wait scratch that, put it on "
-                               "plate 3 instead")[0] == "steal from their plate 2 and put it on plate 3 instead"
+                               "plate 3 instead")[0] == "steal from their plate 2 and put it on plate 3"
     # "do not forget" keeps what it names.
     kept = "build a cake on plate 3 and put a cherry on it, and do not forget the cherry"
     assert resolve_corrections(kept)[0] == kept

@@ -1,0 +1,49 @@
+"""A robot that waits in place for what its action needs (a cake to put its cherry on) stands idle: it makes
+way for a teammate whose goal it blocks, like a robot whose tree is done (match/make_way.py), and its action
+goes on once it is back."""
+from __future__ import annotations
+
+import pytest
+
+from llm_mars.match import MatchSpec, run_match
+from llm_mars.msgs import ActionOutcome
+from llm_mars.record import ListSink
+
+# Black Samurai puts a one-layer cake on plate 1, then one on plate 2. Orange Shogun collects cherries at the
+# south support, whose access spot is next to plate 1 (it blocks the samurai's goal there), and waits there
+# for the samurai's cake on plate 2 to drop a cherry on it.
+SAMURAI = ('<TakeStack stack="stack_brown_3"/><PlaceCake plate="plate_1"/><TakeStack stack="stack_brown_4"/>'
+           '<PlaceCake plate="plate_2"/>')
+SHOGUN = '<CollectCherries support="support_south" count="3"/><DropCherry plate="plate_2"/>'
+
+
+def tree(robot: str, body: str) -> str:
+    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
+
+
+@pytest.fixture(scope="module")
+def match() -> ListSink:
+    sink = ListSink()
+    run_match(MatchSpec(seed=3, opponents="none", duration_s=70.0),
+              {"black_samurai": tree("black_samurai", SAMURAI), "orange_shogun": tree("orange_shogun", SHOGUN)}, sink)
+    return sink
+
+
+def outcomes(sink: ListSink, robot: str, action: str, phase: str | None = None) -> list[ActionOutcome]:
+    return [e for e in sink.events(ActionOutcome)
+            if e.robot == robot and e.action == action and (phase is None or e.phase == phase)]
+
+
+def test_the_waiting_robot_clears_the_teammates_goal(match):
+    moved = outcomes(match, "orange_shogun", "make_way", "started")
+    assert moved and "black_samurai" in (moved[0].reason or "")
+    placed = outcomes(match, "black_samurai", "place_cake", "succeeded")
+    assert [dict(e.params)["plate"] for e in placed] == ["plate_1", "plate_2"]
+    assert moved[0].t_ns < placed[0].t_ns
+
+
+def test_its_cherry_goes_on_the_cake_it_waited_for(match):
+    placed = outcomes(match, "black_samurai", "place_cake", "succeeded")
+    drops = outcomes(match, "orange_shogun", "drop_cherry", "succeeded")
+    assert drops and drops[0].t_ns > placed[-1].t_ns
+    assert not outcomes(match, "orange_shogun", "drop_cherry", "failed")
