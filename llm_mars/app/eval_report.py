@@ -86,6 +86,10 @@ def _failure_counts(summary: dict[str, Any]) -> str:
             for g in it[m] or []:
                 if not g["passed"]:
                     counts[(m, g["type"])] = counts.get((m, g["type"]), 0) + 1
+        # the tree has the task, the match did not do it: the runtime's share, apart from the reading's
+        for st, ex in zip(it["structural"] or [], it["execution"] or []):
+            if st["passed"] and not ex["passed"]:
+                counts[("execution only", ex["type"])] = counts.get(("execution only", ex["type"]), 0) + 1
     rows = ["## Failures (counts: a test set's items are not listed)", "", f"Invalid trees: {invalid}.", "",
             "| measure | task type | failed |", "|---|---|---|"]
     rows += [f"| {m} | {t} | {n} |" for (m, t), n in sorted(counts.items())]

@@ -21,6 +21,11 @@ normaliser rewrites a command in three passes, each recorded as an ``Edit``:
    four", "plates one and three", "forty two points") becomes digits, as the
    program writes them; "one" in "the other one", "one by one" stays a word.
 
+Self-corrections are applied before the numbers (``corrections.py``); after them, orders said another
+way are said as the model reads them (``phrasing.py``), places are named (``places.py``; the corrections
+are read again, for a value that was a place named by a landmark) and references resolved
+(``references.py``).
+
 It is a pure function of the text and the team: the same command always reads
 the same, live and in evaluation.
 """
@@ -39,6 +44,7 @@ from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value, zipf_
 from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
+from .phrasing import compass_typed, read_plainly
 from .places import resolve_places
 from .program import COLORS
 from .references import resolve_references
@@ -71,7 +77,7 @@ TYPED_COMMON_ZIPF = 3.4
 
 @dataclass(frozen=True)
 class Edit:
-    kind: str  # alias | spelling | number
+    kind: str  # alias | spelling | number | phrasing | correction | place | reference
     before: str
     after: str
 
@@ -214,7 +220,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     """The command in the words the model knows, and what was changed (see the module doc)."""
     lex = lexicon if lexicon is not None else default_lexicon()
     edits: list[Edit] = []
-    out = _rewrite(lambda t: _rewritten(_COMPASS_TYPED, _compass_typed, t), text, "spelling", edits)
+    out = _rewrite(compass_typed, text, "spelling", edits)
     out = _apply_aliases(out, lex, team, edits)
     out = _correct_spelling(out, lex, edits)
     out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
@@ -224,10 +230,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _rewrite(_list_items, out, "alias", edits)
     out = _rewrite(resolve_corrections, out, "correction", edits)
     out = _rewrite(_numbers_to_digits, out, "number", edits)
-    out = _rewrite(lambda t: _rewritten(_POINTS_ASIDE, _points_aside, t), out, "aside", edits)
-    out = _rewrite(lambda t: _rewritten(_MANY_CHERRY, lambda m: f"{m.group(1)} cherries", t), out, "number", edits)
-    out = _rewrite(lambda t: _non_native(t, team), out, "alias", edits)
-    out = _rewrite(_hedges_and_states, out, "alias", edits)
+    out = _rewrite(lambda t: read_plainly(t, team), out, "phrasing", edits)
     out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
     # A correction whose value is a place named by a landmark ("scratch that: on our plate by the blue
     # dispenser") is one once the place has its name.
@@ -255,9 +258,6 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _CAKE_OF.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
     text = _FUNNY_SLIP.sub(recorded(_funny_slip, changes), text)
     text = _DANCE.sub(recorded(_dance, changes), text)
-    text = _ONE_GOES_ON.sub(recorded(lambda m: "put a cherry ", changes), text)
-    text = _YOU_TWO_WHOEVER.sub(recorded(lambda m: "", changes), text)
-    text = _THEIR_CAKE.sub(recorded(lambda m: "steal their cake", changes), text)
     text = _AT_LAST.sub(recorded(lambda m: "at least ", changes), text)
     text = _ON_HOME.sub(recorded(lambda m: f"{m.group(1)} plate 5", changes), text)
     text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
@@ -407,113 +407,6 @@ _AFTER_THEN = re.compile(r"((?:[,;]|\band\b))\s*after\s+(?=(?:go|goes|goto|make|
                          r"drives|steal|steals|fill|fills|wait|waits|announce|announces|grab|grabs)\b)", re.I)
 
 
-# "thats like 20 pts sitting there", "hurry thats 20 pts", "it's worth the 5 for the basket": what a task is
-# worth, said in passing, is no score to announce (an announcement says so: "announce 20", "say it's 20").
-_POINTS_ASIDE = re.compile(
-    r"(?P<lead>\s*[,;:-]\s*|\s+)(?:(?:hurry|quick|come on|cuz|because|coz)[,!]?\s+)?(?:that'?s|thats|that is|it'?s|its|"
-    r"it is|this is|which is|worth)\s+(?:(?:like|about|around|easily|another|our|the|an?|easy|free|extra|worth|"
-    r"good|big|nice)\s+)*\d+\s*(?:pts|points?|pt)?(?:\s+(?:for\s+(?:free|the\s+\w+|us)|sitting\s+there|right\s+there|"
-    r"in\s+the\s+bag|on\s+the\s+table|plus\s+\w+|points?|pts|easy|free))*(?P<end>\s*(?:[,.;!?]|$)|(?=\s+(?:dont|don't|so|"
-    r"pls|please|then|and|n)\b))", re.I)
-_SCORE_SAID = re.compile(r"\b(?:announce|say|says|estimate|call out|calls out|tell|tells|shout|predict|declare)\w*\b"
-                         r"[^,.;!?]*$", re.I)
-
-
-# "sough-wesr quarter", "notrh-eact", "nkrth-wet": a compass point typed in a hurry, read before the spelling
-# pass takes "eact" for "each" (the two halves are read together: east or west, whichever is nearer).
-_COMPASS_TYPED = re.compile(r"\b([ns][a-z]{3,5})([- ]?)([a-z]{2,5})\b", re.I)
-
-
-def _compass_typed(m: re.Match[str]) -> str | None:
-    first, sep, second = m.group(1).lower(), m.group(2), m.group(3).lower()
-    ns = [w for w in ("north", "south") if OSA.distance(first, w) <= 1]
-    if len(ns) != 1 or second in ("east", "west"):
-        return None
-    d_east, d_west = OSA.distance(second, "east"), OSA.distance(second, "west")
-    if min(d_east, d_west) > (1 if len(second) <= 3 else 2) or d_east == d_west:
-        return None
-    return f"{ns[0]}{sep or '-'}{'east' if d_east < d_west else 'west'}"
-
-
-# Words of another language's build, as non-native operators type them: "put the cherry over the cake" (on),
-# "go until the middle" (to), "a cake of three floors" (layers), "you make a cake on the plate 5", "the cake of
-# Samurai" (Samurai's cake), "steal the cake of the green plate 2" (a plate by the team's colour).
-_OVER = re.compile(r"\b(cherr(?:y|ies)|one|it|them)\s+over\s+(?=(?:the|it|this|that|our|his|her|your|ur|each|both)\b)",
-                   re.I)
-_UNTIL = re.compile(r"\b(go|goes|going|drive|drives|come|comes|bring|brings|return|returns|it|them|him|back)\s+until\s+"
-                    r"(?=(?:the|our|their|plate|home|wp|waypoint|center|basket)\b)", re.I)
-_FLOORS = re.compile(r"\b(\d|one|two|three|of)(\s*-?\s*)floors?\b", re.I)
-_THE_PLATE_N = re.compile(r"\b(on|to|onto|at|from|of|in)\s+the\s+plate\s+(?=\d\b)", re.I)
-_CAKE_OF_ROBOT = re.compile(rf"\bthe\s+cake\s+of\s+(?P<robot>{ROBOT})\b", re.I)
-_PLATE_BY_COLOUR = re.compile(r"\b(?:the\s+)?(?P<colour>blue|green)\s+(?P<noun>plates?)\s+(?=\d\b)", re.I)
-
-
-# "take 5 cherry" ("cherrys" is one slip from "cherry"): more than one is cherries, as the model reads a count.
-_MANY_CHERRY = re.compile(r"\b([2-9]|[1-9]\d)\s+cherry\b", re.I)
-# "one goes on the cake on plate 1, the rest in the basket": a cherry put on it.
-_ONE_GOES_ON = re.compile(r"\b(?:one|1|a\s+cherry)\s+(?:goes|go)\s+(?=on\b|onto\b)", re.I)
-# "ok you two whoevers free, get 12 cherries in the basket": one of them, not both.
-_YOU_TWO_WHOEVER = re.compile(r"\b(?:you|u)\s+(?:two|2|guys)\s*,?\s+(?=whoever)", re.I)
-# "take whatever cake they've managed to build": theirs, stolen.
-_THEIR_CAKE = re.compile(r"\b(?:take|grab|nick|pinch|snatch|pull)\s+whatever\s+cakes?\s+(?:they'?ve|they\s+have|they'?d|"
-                         r"they|there)\s+(?:managed\s+to\s+|got\s+(?:out|there)?\s*|(?:built|made|got)\s*)?(?:build|make|bake)?\b",
-                         re.I)
-
-
-# Hedges around an order ("then maybe announce 45, i guess", "perhaps go home, if ok"): the order stands.
-_HEDGE_AFTER = re.compile(r"\s*,?\s*\b(?:i\s+guess|i\s+suppose|i\s+think|if\s+(?:ok|okay|possible|you\s+can|you\s+don'?t\s+mind|"
-                          r"that'?s\s+ok(?:ay)?))\b(?=\s*(?:[,.;!?]|$))", re.I)
-_HEDGE_BEFORE = re.compile(r"\b(?:maybe|perhaps|possibly)\s+(?=(?:go|goes|take|takes|build|builds|make|makes|put|puts|"
-                           r"announce|announces|wait|waits|collect|collects|grab|grabs|steal|steals|do|does|come|comes|drive|"
-                           r"drives|bring|brings|fill|fills|a\s+cake|a\s+cherry)\b)", re.I)
-# "by the end, plate 2 should have their cake on it", "our plate 3 should hold the cake from their plate 1": a
-# steal said by the state it leaves; "the cake on our plate 1 needs a cherry": a cherry put on it.
-_SHOULD_HOLD = re.compile(r"\b(?:our\s+)?plate\s+(?P<to>\d)\s+(?:should|must|needs?\s+to)\s+(?:hold|have|get)\s+"
-                          r"(?:the\s+cake\s+from\s+their\s+plate\s+(?P<from>\d)|their\s+cake|one\s+of\s+their\s+cakes)"
-                          r"(?:\s+on\s+it)?", re.I)
-# "I want a legendary cake on plate 2", "we need two cakes": an order to build them; "by the end, ..." orders
-# nothing by itself (what follows it is the order).
-_WANT_A_CAKE = re.compile(r"\b(?:i|we)\s+(?:want|need|'d\s+like|would\s+like)\s+(?=(?:a|an|two|three|\d)\s+(?:[\w-]+\s+){0,3}"
-                          r"cakes?\b)", re.I)
-_BY_THE_END = re.compile(r"(?:^|(?<=[.;!?]\s))(?:(?:by|before)\s+the\s+(?:end(?:\s+of\s+the\s+match)?|final\s+whistle)|"
-                         r"when\s+(?:the\s+)?time\s+(?:runs?\s+out|is\s+up))\s*,\s*", re.I)
-_NEEDS_A_CHERRY = re.compile(r"\b(?P<cake>the\s+cake\s+(?:on|at)\s+(?:our\s+)?plate\s+\d)\s+(?:needs|should\s+get|should\s+have|"
-                             r"gets|must\s+get)\s+a\s+cherry(?:\s+on\s+(?:it|top))?", re.I)
-
-
-def _hedges_and_states(text: str) -> tuple[str, list[tuple[str, str]]]:
-    changes: list[tuple[str, str]] = []
-    text = _HEDGE_AFTER.sub(recorded(lambda m: "", changes), text)
-    text = _HEDGE_BEFORE.sub(recorded(lambda m: "", changes), text)
-    text = _SHOULD_HOLD.sub(recorded(lambda m: f"steal the cake from their plate {m.group('from')} and put it on our plate "
-                                               f"{m.group('to')}" if m.group("from") else
-                                               f"steal their cake and put it on our plate {m.group('to')}", changes), text)
-    text = _NEEDS_A_CHERRY.sub(recorded(lambda m: f"put a cherry on {m.group('cake')}", changes), text)
-    text = _WANT_A_CAKE.sub(recorded(lambda m: "build ", changes), text)
-    text = _BY_THE_END.sub(recorded(lambda m: "", changes), text)
-    return text, changes
-
-
-def _non_native(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
-    changes: list[tuple[str, str]] = []
-    text = _OVER.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
-    text = _UNTIL.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text)
-    text = _FLOORS.sub(recorded(lambda m: f"{m.group(1)}{m.group(2)}{'layer' if m.group(1).lower() in ('1', 'one') else 'layers'}",
-                                changes), text)
-    text = _THE_PLATE_N.sub(recorded(lambda m: f"{m.group(1)} plate ", changes), text)
-    text = _CAKE_OF_ROBOT.sub(recorded(lambda m: f"{m.group('robot')}'s cake", changes), text)
-    text = _PLATE_BY_COLOUR.sub(recorded(
-        lambda m: f"{'our' if m.group('colour').lower() == team else 'their'} {m.group('noun')} ", changes), text)
-    return text, changes
-
-
-def _points_aside(m: re.Match[str]) -> str | None:
-    if _SCORE_SAID.search(m.string[:m.start()]):
-        return None  # "announce that it's 60 points"
-    end = m.group("end") or ""
-    return end if end.strip() else (" " if end else "")
-
-
 # "sit there ten sec", "hold still for 5 s": a wait, said with its time ("sit there" alone is a stay).
 _SIT = re.compile(rf"\b(?:(?:sit|stay|hold|stand)\s+(?:there|tight|still|put)|(?:hang|chill|rest|idle)(?:\s+(?:there|here|"
                   rf"around|out|on))?)\s+(?:for\s+)?(?:like\s+|about\s+|around\s+)?((?:\d+|{_NUMBER})\s*"
@@ -548,12 +441,6 @@ def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
         changes.append((m.group(0), new))
         text = before + new + (" " if new == "" and before else "") + text[m.end():]
     return text, changes[::-1]
-
-
-def _rewritten(pattern: re.Pattern[str], repl: Callable[[re.Match[str]], str | None],
-               text: str) -> tuple[str, list[tuple[str, str]]]:
-    changes: list[tuple[str, str]] = []
-    return pattern.sub(recorded(repl, changes), text), changes
 
 
 def _rewrite(step: Callable[[str], tuple[str, list[tuple[str, str]]]], text: str, kind: str,

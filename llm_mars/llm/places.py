@@ -72,6 +72,7 @@ _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
 _TWICE = re.compile(r"\b(brown|yellow|pink)\s+\1\b", re.I)
+_ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
 # The table's quarters and corners by compass, as an operator facing the table from the south says them too:
 # top and bottom for north and south, left and right for west and east (field.json's frame).
 _COMPASS = (r"(?P<compass>(?:north|south)[- ]?(?:west|east)|n[we]|s[we]|"
@@ -124,7 +125,6 @@ def _corner(compass: str) -> tuple[float, float]:
     ns = next(k for k in keys if k in "ns")
     we = next(k for k in keys if k in "we")
     return _CORNERS[ns + we]
-_ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
 
 
 def _landmark_xy(field: Field, landmark: str, team: Team) -> tuple[float, float] | None:
@@ -136,6 +136,7 @@ def _landmark_xy(field: Field, landmark: str, team: Team) -> tuple[float, float]
         name = "home"
     if re.fullmatch(r"(north|south|blue|green)_support", name):
         name = "support_" + name.split("_")[0]
+    name = re.sub(r"^waypoint_(\d)$", r"wp_\1", name)
     try:
         return field.position(name, team)
     except (KeyError, ValueError):
@@ -318,16 +319,8 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         said = list(_PLACE_SAID.finditer(m.string, 0, m.start()))
         if not said:
             return None
-        name = said[-1].group(0).lower()
-        name = re.sub(r"^(?:our|the)\s+", "", name)
-        name = re.sub(r"^(north|south|blue|green)\s+support$", r"support_\1", name)
-        name = re.sub(r"^(waypoint|plate)\s+(\d)$", lambda k: f"{'wp' if k.group(1) == 'waypoint' else 'plate'}_{k.group(2)}",
-                      name)
-        try:
-            xy = field.position(name, team)
-        except (KeyError, ValueError):
-            return None
-        return stack_by_corner(m.group("color"), xy)
+        xy = _landmark_xy(field, re.sub(r"^(?:our|the)\s+", "", said[-1].group(0), flags=re.I), team)
+        return None if xy is None else stack_by_corner(m.group("color"), xy)
 
     def own_plate_near(m: re.Match[str]) -> str | None:
         landmark = m.group("landmark")

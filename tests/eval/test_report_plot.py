@@ -33,3 +33,25 @@ def test_equal_measures_are_both_visible_and_each_task_count_gives_its_n(tmp_pat
     assert "n:" in ax.get_xlabel()
     plot(_summary(items), tmp_path / "accuracy.png")
     assert (tmp_path / "accuracy.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_test_sets_report_counts_failures_and_names_no_item() -> None:
+    from llm_mars.app.eval_report import _failure_counts
+
+    def grade(task_type: str, passed: bool) -> dict:
+        return {"type": task_type, "passed": passed}
+
+    per_item = [
+        # the tree lacks the cherry (a reading failure: both measures count it)
+        {"id": "secret_1", "command": "samurai build on plate 1, cherry on it", "valid": True,
+         "structural": [grade("build_cake", True), grade("cherry_on_cake", False)],
+         "execution": [grade("build_cake", True), grade("cherry_on_cake", False)]},
+        # the tree has the collect, the match fell short of it (the runtime's share)
+        {"id": "secret_2", "command": "shogun collect ten cherries", "valid": True,
+         "structural": [grade("collect_cherries", True)], "execution": [grade("collect_cherries", False)]},
+    ]
+    text = _failure_counts({"per_item": per_item})
+    assert "| structural | cherry_on_cake | 1 |" in text and "| execution | cherry_on_cake | 1 |" in text
+    assert "| execution | collect_cherries | 1 |" in text and "| execution only | collect_cherries | 1 |" in text
+    assert "execution only | cherry_on_cake" not in text
+    assert "secret" not in text and "samurai" not in text and "shogun" not in text

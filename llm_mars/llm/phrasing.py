@@ -1,0 +1,142 @@
+"""Orders said another way than the model was taught, read as the orders they are, before the places are named.
+
+Operators say what a task is worth in passing ("thats 20 pts sitting there": no score to announce),
+hedge ("maybe announce 45, i guess"), say the state they want rather than the work ("by the end, plate 2
+should have their cake on it", "the cake on plate 1 needs a cherry", "I want a cake on plate 1"), build
+their sentences the way another language does ("go until the middle", "the cherry over the cake", "a cake
+of three floors", "the cake of Samurai", "the green plate 2"), count cherries loosely ("5 cherry", "one goes
+on the cake") and type compass points in a hurry ("sough-wesr", read before the spelling pass would make
+"eact" into "each"). Each rewrite is recorded as (before, after); pure and deterministic.
+"""
+from __future__ import annotations
+
+import re
+
+from rapidfuzz.distance import OSA
+
+from .edits import recorded
+from .robot_words import ROBOT
+
+# "thats like 20 pts sitting there", "hurry thats 20 pts", "it's worth the 5 for the basket": what a task is
+# worth, said in passing, is no score to announce (an announcement says so: "announce 20", "say it's 20").
+_POINTS_ASIDE = re.compile(
+    r"(?P<lead>\s*[,;:-]\s*|\s+)(?:(?:hurry|quick|come on|cuz|because|coz)[,!]?\s+)?(?:that'?s|thats|that is|it'?s|its|"
+    r"it is|this is|which is|worth)\s+(?:(?:like|about|around|easily|another|our|the|an?|easy|free|extra|worth|"
+    r"good|big|nice)\s+)*\d+\s*(?:pts|points?|pt)?(?:\s+(?:for\s+(?:free|the\s+\w+|us)|sitting\s+there|right\s+there|"
+    r"in\s+the\s+bag|on\s+the\s+table|plus\s+\w+|points?|pts|easy|free))*(?P<end>\s*(?:[,.;!?]|$)|(?=\s+(?:dont|don't|so|"
+    r"pls|please|then|and|n)\b))", re.I)
+_SCORE_SAID = re.compile(r"\b(?:announce|say|says|estimate|call out|calls out|tell|tells|shout|predict|declare)\w*\b"
+                         r"[^,.;!?]*$", re.I)
+
+
+# "sough-wesr quarter", "notrh-eact", "nkrth-wet": a compass point typed in a hurry, read before the spelling
+# pass takes "eact" for "each" (the two halves are read together: east or west, whichever is nearer).
+_COMPASS_TYPED = re.compile(r"\b([ns][a-z]{3,5})([- ]?)([a-z]{2,5})\b", re.I)
+
+
+def _compass_typed(m: re.Match[str]) -> str | None:
+    first, sep, second = m.group(1).lower(), m.group(2), m.group(3).lower()
+    ns = [w for w in ("north", "south") if OSA.distance(first, w) <= 1]
+    if len(ns) != 1 or second in ("east", "west"):
+        return None
+    d_east, d_west = OSA.distance(second, "east"), OSA.distance(second, "west")
+    if min(d_east, d_west) > (1 if len(second) <= 3 else 2) or d_east == d_west:
+        return None
+    return f"{ns[0]}{sep or '-'}{'east' if d_east < d_west else 'west'}"
+
+
+# Words of another language's build, as non-native operators type them: "put the cherry over the cake" (on),
+# "go until the middle" (to), "a cake of three floors" (layers), "you make a cake on the plate 5", "the cake of
+# Samurai" (Samurai's cake), "steal the cake of the green plate 2" (a plate by the team's colour).
+_OVER = re.compile(r"\b(cherr(?:y|ies)|one|it|them)\s+over\s+(?=(?:the|it|this|that|our|his|her|your|ur|each|both)\b)",
+                   re.I)
+_UNTIL = re.compile(r"\b(go|goes|going|drive|drives|come|comes|bring|brings|return|returns|it|them|him|back)\s+until\s+"
+                    r"(?=(?:the|our|their|plate|home|wp|waypoint|center|basket)\b)", re.I)
+_FLOORS = re.compile(r"\b(\d|one|two|three|of)(\s*-?\s*)floors?\b", re.I)
+_THE_PLATE_N = re.compile(r"\b(on|to|onto|at|from|of|in)\s+the\s+plate\s+(?=\d\b)", re.I)
+_CAKE_OF_ROBOT = re.compile(rf"\bthe\s+cake\s+of\s+(?P<robot>{ROBOT})\b", re.I)
+_PLATE_BY_COLOUR = re.compile(r"\b(?:the\s+)?(?P<colour>blue|green)\s+(?P<noun>plates?)\s+(?=\d\b)", re.I)
+
+
+# "take 5 cherry" ("cherrys" is one slip from "cherry"): more than one is cherries, as the model reads a count.
+_MANY_CHERRY = re.compile(r"\b([2-9]|[1-9]\d)\s+cherry\b", re.I)
+# "one goes on the cake on plate 1, the rest in the basket": a cherry put on it.
+_ONE_GOES_ON = re.compile(r"\b(?:one|1|a\s+cherry)\s+(?:goes|go)\s+(?=on\b|onto\b)", re.I)
+# "ok you two whoevers free, get 12 cherries in the basket": one of them, not both.
+_YOU_TWO_WHOEVER = re.compile(r"\b(?:you|u)\s+(?:two|2|guys)\s*,?\s+(?=whoever)", re.I)
+# "take whatever cake they've managed to build": theirs, stolen.
+_THEIR_CAKE = re.compile(r"\b(?:take|grab|nick|pinch|snatch|pull)\s+whatever\s+cakes?\s+(?:they'?ve|they\s+have|they'?d|"
+                         r"they|there)\s+(?:managed\s+to\s+|got\s+(?:out|there)?\s*|(?:built|made|got)\s*)?(?:build|make|bake)?\b",
+                         re.I)
+
+
+# Hedges around an order ("then maybe announce 45, i guess", "perhaps go home, if ok"): the order stands.
+_HEDGE_AFTER = re.compile(r"\s*,?\s*\b(?:i\s+guess|i\s+suppose|i\s+think|if\s+(?:ok|okay|possible|you\s+can|you\s+don'?t\s+mind|"
+                          r"that'?s\s+ok(?:ay)?))\b(?=\s*(?:[,.;!?]|$))", re.I)
+_HEDGE_BEFORE = re.compile(r"\b(?:maybe|perhaps|possibly)\s+(?=(?:go|goes|take|takes|build|builds|make|makes|put|puts|"
+                           r"announce|announces|wait|waits|collect|collects|grab|grabs|steal|steals|do|does|come|comes|drive|"
+                           r"drives|bring|brings|fill|fills|a\s+cake|a\s+cherry)\b)", re.I)
+# "by the end, plate 2 should have their cake on it", "our plate 3 should hold the cake from their plate 1": a
+# steal said by the state it leaves; "the cake on our plate 1 needs a cherry": a cherry put on it.
+_SHOULD_HOLD = re.compile(r"\b(?:our\s+)?plate\s+(?P<to>\d)\s+(?:should|must|needs?\s+to)\s+(?:hold|have|get)\s+"
+                          r"(?:the\s+cake\s+from\s+their\s+plate\s+(?P<from>\d)|their\s+cake|one\s+of\s+their\s+cakes)"
+                          r"(?:\s+on\s+it)?", re.I)
+# "I want a legendary cake on plate 2", "we need two cakes": an order to build them; "by the end, ..." orders
+# nothing by itself (what follows it is the order).
+_WANT_A_CAKE = re.compile(r"\b(?:i|we)\s+(?:want|need|'d\s+like|would\s+like)\s+(?=(?:a|an|two|three|\d)\s+(?:[\w-]+\s+){0,3}"
+                          r"cakes?\b)", re.I)
+_BY_THE_END = re.compile(r"(?:^|(?<=[.;!?]\s))(?:(?:by|before)\s+the\s+(?:end(?:\s+of\s+the\s+match)?|final\s+whistle)|"
+                         r"when\s+(?:the\s+)?time\s+(?:runs?\s+out|is\s+up))\s*,\s*", re.I)
+_NEEDS_A_CHERRY = re.compile(r"\b(?P<cake>the\s+cake\s+(?:on|at)\s+(?:our\s+)?plate\s+\d)\s+(?:needs|should\s+get|should\s+have|"
+                             r"gets|must\s+get)\s+a\s+cherry(?:\s+on\s+(?:it|top))?", re.I)
+
+
+def _hedges_and_states(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    text = _HEDGE_AFTER.sub(recorded(lambda m: "", changes), text)
+    text = _HEDGE_BEFORE.sub(recorded(lambda m: "", changes), text)
+    text = _SHOULD_HOLD.sub(recorded(lambda m: f"steal the cake from their plate {m.group('from')} and put it on our plate "
+                                               f"{m.group('to')}" if m.group("from") else
+                                               f"steal their cake and put it on our plate {m.group('to')}", changes), text)
+    text = _NEEDS_A_CHERRY.sub(recorded(lambda m: f"put a cherry on {m.group('cake')}", changes), text)
+    text = _WANT_A_CAKE.sub(recorded(lambda m: "build ", changes), text)
+    text = _BY_THE_END.sub(recorded(lambda m: "", changes), text)
+    return text, changes
+
+
+def _non_native(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    text = _OVER.sub(recorded(lambda m: f"{m.group(1)} on ", changes), text)
+    text = _UNTIL.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text)
+    text = _FLOORS.sub(recorded(lambda m: f"{m.group(1)}{m.group(2)}{'layer' if m.group(1).lower() in ('1', 'one') else 'layers'}",
+                                changes), text)
+    text = _THE_PLATE_N.sub(recorded(lambda m: f"{m.group(1)} plate ", changes), text)
+    text = _CAKE_OF_ROBOT.sub(recorded(lambda m: f"{m.group('robot')}'s cake", changes), text)
+    text = _PLATE_BY_COLOUR.sub(recorded(
+        lambda m: f"{'our' if m.group('colour').lower() == team else 'their'} {m.group('noun')} ", changes), text)
+    return text, changes
+
+
+def _points_aside(m: re.Match[str]) -> str | None:
+    if _SCORE_SAID.search(m.string[:m.start()]):
+        return None  # "announce that it's 60 points"
+    end = m.group("end") or ""
+    return end if end.strip() else (" " if end else "")
+
+
+def compass_typed(text: str) -> tuple[str, list[tuple[str, str]]]:
+    changes: list[tuple[str, str]] = []
+    return _COMPASS_TYPED.sub(recorded(_compass_typed, changes), text), changes
+
+
+def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
+    """The command with the forms above said as the orders the model reads (numbers already digits)."""
+    changes: list[tuple[str, str]] = []
+    text = _POINTS_ASIDE.sub(recorded(_points_aside, changes), text)
+    text = _MANY_CHERRY.sub(recorded(lambda m: f"{m.group(1)} cherries", changes), text)
+    text = _ONE_GOES_ON.sub(recorded(lambda m: "put a cherry ", changes), text)
+    text = _YOU_TWO_WHOEVER.sub(recorded(lambda m: "", changes), text)
+    text = _THEIR_CAKE.sub(recorded(lambda m: "steal their cake", changes), text)
+    text, native = _non_native(text, team)
+    text, stated = _hedges_and_states(text)
+    return text, changes + native + stated
