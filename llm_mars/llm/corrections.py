@@ -73,7 +73,7 @@ _VALUE = re.compile(
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
     rf"^{_JUST}(?P<support>{_SUPPORT})|"
-    rf"^{_JUST}(?:the\s+)?(?P<compass>{_COMPASS})(?=\s+(?:one|corner|stack|side)\b)", re.I)
+    rf"^{_JUST}(?:the\s+)?(?P<compass>{_COMPASS})(?:\s+one\b|(?=\s+(?:corner|stack|side)\b))", re.I)
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(

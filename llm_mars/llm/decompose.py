@@ -59,7 +59,8 @@ _HANDOVER = re.compile(
     r"for\s+you)|"
     r"(?:takes?|will\s+take)\s+care\s+of\s+(?:both|that|this|it|them|those|all\s+of\s+(?:that|it|them))|"
     r"(?:does|do|handles?|will\s+do)\s+(?:both(?:\s+steals|\s+of\s+them)?|that|this|it|them|those|all\s+of\s+(?:that|it|them)|"
-    r"the\s+\w+ing))\b\s*,?\s*(?:and\s+)?(?P<rest>.*)$", re.I)
+    r"the\s+\w+ing)|(?:that'?s|that\s+is)\s+(?:all|it|everything)(?:\s+for\s+(?:you|him|her))?)\b\s*,?\s*(?:and\s+)?"
+    r"(?P<rest>.*)$", re.I)
 _BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before (?:that|this)|b4 (?:that|this)|first)\b", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.

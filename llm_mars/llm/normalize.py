@@ -45,7 +45,7 @@ from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
 from .phrasing import compass_typed, read_plainly
-from .places import resolve_places
+from .places import name_waypoints, resolve_places
 from .program import COLORS
 from .references import resolve_references
 from .decompose import robots_named
@@ -61,8 +61,8 @@ _COUNTING = ("cherry", "cherries", "seconds", "second", "secs", "sec", "s", "poi
 # A deadline or a wait: "home before ninety", "b4 eighty", "wait ten".
 _BEFORE_NUMBER = ("before", "by", "b4", "until", "under", "within", "wait", "for", "least", "most", "exactly",
                   "make it", "make that")
-_SCORE_VERBS = ("announce", "announces", "estimate", "declare", "say", "predict", "guess", "call out", "calls out",
-                "shout out", "shouts out")
+_SCORE_VERBS = ("announce", "announces", "announcing", "estimate", "estimating", "declare", "declaring", "say",
+                "saying", "predict", "guess", "call out", "calls out", "calling out", "shout out", "shouts out")
 _NUMBER_WORD = "|".join(sorted(list(UNITS) + list(TENS), key=len, reverse=True))
 _NUMBER = rf"(?:(?:{'|'.join(TENS)})(?:[ -](?:{'|'.join(k for k in UNITS if 0 < UNITS[k] < 10)}))?|{_NUMBER_WORD})"
 _LIST_SEP = r"(?:\s*,\s*|\s+and\s+|\s+n\s+|\s+or\s+|\s*&\s*|\s*,\s*and\s+)"
@@ -159,7 +159,8 @@ _NAMED = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER
 _COUNTED = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
 # "announce forty two", "estimate sixty", "estimate the score seventy".
 _ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+|"
-                       rf"(?:the\s+|our\s+)?score\s+(?:of\s+)?)?(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
+                       rf"(?:the\s+|our\s+)?score\s+(?:of\s+|\s*[-,:]\s*(?:say\s+|like\s+)?)?|that\s+(?:we'?re|we\s+are)\s+at\s+)?"
+                       rf"(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
 # "home before ninety", "wait ten", "at least eight".
 _PRECEDED = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
 # "say 80 points", "tell them 55 pts": an announcement.
@@ -229,6 +230,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     out = _rewrite(_two_for_to, out, "alias", edits)
     out = _rewrite(_list_items, out, "alias", edits)
     out = _rewrite(resolve_corrections, out, "correction", edits)
+    out = _rewrite(lambda t: name_waypoints(t, team), out, "place", edits)
     out = _rewrite(_numbers_to_digits, out, "number", edits)
     out = _rewrite(lambda t: read_plainly(t, team), out, "phrasing", edits)
     out = _rewrite(lambda t: resolve_places(t, team), out, "place", edits)
@@ -348,7 +350,7 @@ _HOMOPHONES = {"too": "two", "to": "two", "won": "one", "for": "four", "fore": "
 _SOUNDS_LIKE = re.compile(rf"\b((?:plates?|waypoints?|wp|stacks?)\s+(?:(?:\d|{_NUMBER}){_LIST_SEP})*|"
                           rf"(?:\d|{_NUMBER})\s+and\s+(?=(?:too|won|fore?)\b))"
                           r"(too|to|won|fore?)\b(?!\s*(?:\d|the|our|r|their|there|a|an|me|us|you|u|him|her|them|it|"
-                          r"plates?|home|basket|center|waypoint|wp|stack|support)\b)", re.I)
+                          rf"plates?|home|basket|center|waypoint|wp|stack|support|{_NUMBER})\b)", re.I)  # "for eight seconds"
 
 
 def _sounded_number(m: re.Match[str]) -> str:

@@ -58,6 +58,16 @@ _CAKE_OF_ROBOT = re.compile(rf"\bthe\s+cake\s+of\s+(?P<robot>{ROBOT})\b", re.I)
 _PLATE_BY_COLOUR = re.compile(r"\b(?:the\s+)?(?P<colour>blue|green)\s+(?P<noun>plates?)\s+(?=\d\b)", re.I)
 
 
+# "legendary on plate 5 + cherry", "cherry it too", "top it with a cherry": a cherry put on that cake.
+_PLUS_CHERRY = re.compile(r"\s*\+\s*(?:a\s+)?cherry\b(?!\s+(?:on|onto))", re.I)
+_CHERRY_IT = re.compile(r"\b(?:cherry|top)\s+(it|them)(?:\s+(?:off\s+)?with\s+a\s+cherry)?\b", re.I)
+# "everybody home by 95": both robots.
+_EVERYBODY = re.compile(r"\b(?:everybody|everyone|you\s+all|y'?all)\s+(?=(?:home|go|be|back|return|get|park)\b)", re.I)
+# "announce our score - say eighty", "announce our score: 80": the score said after it.
+_SCORE_SAID_AFTER = re.compile(r"\b(announce|tell\s+us|give\s+us)\s+(?:our|the)\s+score\s*[.,:;-]+\s*(?:say|like|about)?\s*"
+                               r"(\d+)\b", re.I)
+
+
 # "take 5 cherry" ("cherrys" is one slip from "cherry"): more than one is cherries, as the model reads a count.
 _MANY_CHERRY = re.compile(r"\b([2-9]|[1-9]\d)\s+cherry\b", re.I)
 # "one goes on the cake on plate 1, the rest in the basket": a cherry put on it.
@@ -137,6 +147,10 @@ def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     text = _ONE_GOES_ON.sub(recorded(lambda m: "put a cherry ", changes), text)
     text = _YOU_TWO_WHOEVER.sub(recorded(lambda m: "", changes), text)
     text = _THEIR_CAKE.sub(recorded(lambda m: "steal their cake", changes), text)
+    text = _PLUS_CHERRY.sub(recorded(lambda m: " and put a cherry on it", changes), text)
+    text = _CHERRY_IT.sub(recorded(lambda m: f"put a cherry on {m.group(1)}", changes), text)
+    text = _EVERYBODY.sub(recorded(lambda m: "both of you ", changes), text)
+    text = _SCORE_SAID_AFTER.sub(recorded(lambda m: f"announce {m.group(2)} points", changes), text)
     text, native = _non_native(text, team)
     text, stated = _hedges_and_states(text)
     return text, changes + native + stated

@@ -71,7 +71,9 @@ _DIRECTION_SUPPORT = {"west": "blue", "east": "green", "north": "north", "south"
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
-_TWICE = re.compile(r"\b(brown|yellow|pink)\s+\1\b", re.I)
+# (not in a list of layers: "brown brown yellow" is a recipe)
+_TWICE = re.compile(r"(?<!brown )(?<!yellow )(?<!pink )\b(brown|yellow|pink)\s+\1\b"
+                    r"(?!\s*,?\s*(?:and\s+|then\s+)?(?:brown|yellow|pink)\b)", re.I)
 _ENDS = {"north": "north", "top": "north", "upper": "north", "south": "south", "bottom": "south", "lower": "south"}
 # The table's quarters and corners by compass, as an operator facing the table from the south says them too:
 # top and bottom for north and south, left and right for west and east (field.json's frame).
@@ -97,6 +99,10 @@ _STACK_COMPASS = re.compile(
 _STACK_END_SIDE = re.compile(
     rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|layers|pile)s?\s+(?:up|down|over|out)?\s*(?:at\s+the\s+)?"
     rf"(?P<end>north|south)(?:\s+end)?\s+on\s+(?P<side>our|their)\s+side\b", re.I)
+# "the north-east waypoint", "the waypoint in the south-west": the waypoint of that quarter.
+_WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!\s*\d)|"
+                               rf"\b(?:the\s+)?(?:waypoint|wp)\s+(?:in|at)\s+the\s+{_COMPASS.replace('compass', 'compass2')}"
+                               r"(?:\s+(?:quarter|corner))?\b", re.I)
 # "the south east corner plate", "our plate in the nw corner": the plate in that corner of the table.
 _CORNER_PLATE_COMPASS = re.compile(
     rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+corner\s+plate\b|"
@@ -116,6 +122,19 @@ _PLACE_SAID = re.compile(r"\b(?:waypoint\s+\d|(?:our\s+)?plate\s+\d|(?:the\s+)?(
 # "our plate by the blue dispenser", "the plate next to the south support": our plate nearest the landmark.
 _OWN_PLATE_NEAR = re.compile(
     rf"\b(?:our|the)\s+plate\s+(?:that'?s\s+|that is\s+|which is\s+)?{_NEAR}\s+{_LANDMARK}\b", re.I)
+
+
+def name_waypoints(text: str, team: Team = "blue", field: Field | None = None) -> tuple[str, list[tuple[str, str]]]:
+    """Waypoints named by their quarter of the table, before the numbers are read ("the south-east waypoint
+    for eight seconds" is waypoint 2, not waypoint 4): the waypoint nearest that corner (absolute names)."""
+    field = field or load_field()
+    changes: list[tuple[str, str]] = []
+    wps = {n: tuple(v) for n, v in field.raw["waypoints"].items() if n.startswith("wp_")}
+
+    def waypoint(m: re.Match[str]) -> str:
+        return f"waypoint {_nearest(wps, _corner(m.group('compass') or m.group('compass2'))).rsplit('_', 1)[1]}"
+
+    return _WAYPOINT_COMPASS.sub(recorded(waypoint, changes), text), changes
 
 
 def _corner(compass: str) -> tuple[float, float]:

@@ -192,3 +192,35 @@ def test_orders_handed_to_a_robot_after_they_were_said():
     # orders said to a robot already stay its own
     assert split_command("Samurai, build a cake on plate 1. Shogun takes care of that.")[0] == \
         "Samurai, build a cake on plate 1."
+
+
+def test_waypoints_by_their_quarter_before_the_numbers():
+    assert norm("drive to the north-east waypoint. Actually, make it the north-west one. Then go home.") == \
+        "drive to waypoint 3. Then go home."
+    # "for eight seconds" is how long, not waypoint four
+    assert norm("go wait at the south-east waypoint for eight seconds") == "go wait at waypoint 2 for 8 seconds"
+    assert norm("shogun drive to way point too") == "shogun drive to waypoint 2"
+
+
+def test_scores_cherries_and_robots_said_in_passing():
+    assert norm("then announce our score - say eighty. Does that sound doable?") == \
+        "then announce 80 points. Does that sound doable?"
+    assert norm("finish by announcing seventy-five.") == "finish by announcing 75."
+    assert norm("announce that we are at eighty-five.") == "announce that we are at 85."
+    assert norm("samurai: legendary on plate 5 + cherry. shogun") == \
+        "samurai: legendary on plate 5 and put a cherry on the cake on plate 5. shogun"
+    assert norm("os steal the cake off their plate 5 onto our 3 n cherry it too") == \
+        "os steal the cake off their plate 5 onto our plate 3 n put a cherry on the cake on plate 3 too"
+    assert norm("put it on our plate 1 and top it with a cherry.") == \
+        "put it on our plate 1 and put a cherry on the cake on plate 1."
+    assert norm("everybody home by 95 ok") == "both of you home by 95 ok"
+    # a recipe of one colour twice is no slip
+    assert norm("samurai build cake on plate 1 brown brown yellow") == "samurai build cake on plate 1 brown brown yellow"
+    assert norm("the pink icing pile") == "the pink pile"
+
+
+def test_that_is_all_for_you_hands_the_orders_over():
+    from llm_mars.llm.decompose import split_command
+
+    assert split_command("Take the yellow stack 3, build a cake with them on plate 5. That's all for you, Shogun.") == \
+        ["Orange Shogun, take the yellow stack 3, build a cake with them on plate 5."]
