@@ -71,6 +71,10 @@ class Field:
     def home_plate(self, team: Team) -> str:
         return self.plate_name(team, int(self.raw["home_plate"]))
 
+    def start_plate(self, robot: str) -> int:
+        """The number of the team's plate the robot starts the match on."""
+        return int(self.raw["robots"][robot]["start_plate"])
+
     def absolute_name(self, name: str, team: Team) -> str:
         """Turn a team-relative name ("plate_2", "opponent_plate_1", "basket", "home") into the absolute one."""
         if name.startswith("opponent_plate_"):

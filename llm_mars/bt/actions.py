@@ -154,6 +154,10 @@ class TeamLink:
     def only_the_end_left(self, robot: str) -> bool:
         return self.done.get(robot, False) or robot in self.waiting
 
+    def stands_idle(self, robot: str) -> bool:
+        """Nothing drives the robot now (its tree is done, or it waits): it can make way (match/make_way.py)."""
+        return self.only_the_end_left(robot) or robot in self.standing_by
+
 
 class TeamClaims:
     """The team blackboard for claims, shared by the team's robot contexts (when no sim provides one)."""

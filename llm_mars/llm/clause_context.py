@@ -75,7 +75,7 @@ _START_PLATE = re.compile(
     rf"\b(?P<owner>your|ur|his|her|its|(?:{ROBOT_ALTERNATION})'?s)\s+(?:own\s+|start(?:ing)?\s+)plate\b|"
     r"\b(?:your|ur|his|her|its)\s+plate\b|"
     r"\b(?:your|ur|his|her|its|the)\s+start(?:ing)?\s+(?:plate|spot|position|point)\b", re.I)
-_START_PLATES = {r: f"plate_{int(load_field().raw['robots'][r]['start_plate'])}" for r in OUR_ROBOTS}
+_START_PLATES = {r: f"plate_{load_field().start_plate(r)}" for r in OUR_ROBOTS}
 _HOME_PLATE = f"plate_{int(load_field().raw['home_plate'])}"
 
 

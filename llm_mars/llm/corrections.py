@@ -29,7 +29,7 @@ _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twel
 _NUM = rf"(?:\d+|(?:twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety)(?:[ -](?:one|two|three|four|five|six|" \
        rf"seven|eight|nine))?|{_NUM_WORDS})"
 _COLOR = r"(?:brown|yellow|pink)"
-# A corner of the table as places.py reads it ("the bottom right", "the north-west one").
+# A corner of the table in the long forms places.py reads ("the bottom right", "the north-west one").
 _COMPASS = r"(?:(?:north|south)[- ]?(?:west|east)|(?:top|upper|bottom|lower)[- ]?(?:left|right))"
 # A cherry support as the command says it before the places are named ("the north support", "the one on our side").
 _SUPPORT = (r"(?:the\s+)?(?:(?:north|south|blue|green)\s+(?:support|one)\b|support_(?:north|south|blue|green)\b|"

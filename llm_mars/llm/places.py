@@ -129,12 +129,13 @@ def name_waypoints(text: str, team: Team = "blue", field: Field | None = None) -
     for eight seconds" is waypoint 2, not waypoint 4): the waypoint nearest that corner (absolute names)."""
     field = field or load_field()
     changes: list[tuple[str, str]] = []
-    wps = {n: tuple(v) for n, v in field.raw["waypoints"].items() if n.startswith("wp_")}
+    return _WAYPOINT_COMPASS.sub(recorded(lambda m: _waypoint_by_corner(field, m), changes), text), changes
 
-    def waypoint(m: re.Match[str]) -> str:
-        return f"waypoint {_nearest(wps, _corner(m.group('compass') or m.group('compass2'))).rsplit('_', 1)[1]}"
 
-    return _WAYPOINT_COMPASS.sub(recorded(waypoint, changes), text), changes
+def _waypoint_by_corner(field: Field, m: re.Match[str]) -> str:
+    """The waypoint in the quarter of the corner a match names ("the south-east ..." is waypoint 2)."""
+    wps = {n: xy for n, xy in field.waypoints.items() if n.startswith("wp_")}
+    return f"waypoint {_nearest(wps, _corner(m.group('compass') or m.group('compass2'))).rsplit('_', 1)[1]}"
 
 
 def _corner(compass: str) -> tuple[float, float]:
@@ -292,11 +293,6 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             return math.dist((px, py), (a[0] + s * dx, a[1] + s * dy)) if 0.0 < s < 1.0 else math.inf
         return _plate_said(names, off, theirs, within_m=0.3)
 
-    def quarter(m: re.Match[str]) -> str:
-        xy = _corner(m.group("compass") or m.group("compass2"))
-        wps = {n: tuple(v) for n, v in field.raw["waypoints"].items() if n.startswith("wp_")}
-        return f"waypoint {_nearest(wps, xy).rsplit('_', 1)[1]}"
-
     def stack_by_corner(color: str, xy: tuple[float, float]) -> str:
         stacks = {n: tuple(s["xy"]) for n, s in field.stacks.items() if s["color"] == color.lower()}
         return f"the {color.lower()} stack {_nearest(stacks, xy).rsplit('_', 1)[1]}"
@@ -356,7 +352,7 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
     text = _STACK_END_SIDE.sub(recorded(stack_end_side, changes), text)
     text = _STACK_COMPASS.sub(recorded(stack_compass, changes), text)
     text = _STACK_COMPASS_AFTER.sub(recorded(stack_compass_after, changes), text)
-    text = _QUARTER.sub(recorded(quarter, changes), text)
+    text = _QUARTER.sub(recorded(lambda m: _waypoint_by_corner(field, m), changes), text)
     text = _STACK_THERE.sub(recorded(stack_there, changes), text)
     text = _CORNER_PLATE_END.sub(recorded(corner_plate_end, changes), text)
     text = _CORNER_PLATE_COMPASS.sub(recorded(corner_plate, changes), text)

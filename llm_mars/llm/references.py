@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import re
 
+from ..field import load_field
 from .edits import recorded
 from .recipes import RECIPE_PATTERN
 from .decompose import robots_named
@@ -144,12 +145,6 @@ _SAME_ON_START = re.compile(r"\bsame(?:\s+(?:thing|again|here))*\s*,?\s+(?:(?:bu
                             r"(?:from|on|at|in)|started|began))\b", re.I)
 
 
-def _start_plates() -> dict[str, int]:
-    from ..field import load_field
-
-    return {r: int(v["start_plate"]) for r, v in load_field().raw["robots"].items()}
-
-
 def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
     def plate(m: re.Match[str]) -> str | None:
         names = list(_ROBOT.finditer(text, _sentence_start(text, m.start()), m.start()))
@@ -158,7 +153,7 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
         robot = robots_named(names[-1].group(0))
         if len(robot) != 1:
             return None
-        where = f"plate {_start_plates()[robot.pop()]}"
+        where = f"plate {load_field().start_plate(robot.pop())}"
         return m.group(0)[:m.start("where") - m.start()] + where
 
     return _SAME_ON_START.sub(recorded(plate, changes), text)

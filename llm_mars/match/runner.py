@@ -325,8 +325,7 @@ class MatchRunner:
                 assert self._make_way is not None
                 # A robot waiting for its teammate (WaitForTeammate) or for what its action needs stands idle: it
                 # makes way like a robot done.
-                self._make_way.update(sim.now_ns, {r: self._link.only_the_end_left(r) or r in self._link.standing_by
-                                                   for r in self._contexts})
+                self._make_way.update(sim.now_ns, {r: self._link.stands_idle(r) for r in self._contexts})
                 self._link.making_way = set(self._make_way.moving())
                 settled = "RUNNING" not in self.status.values() and not self._make_way.active
                 if not settled:
