@@ -212,6 +212,9 @@ class RobotAction(StatefulActionNode):
         self._i = 0
         self._handle: ActionHandleLike | None = None
         self._claimed: list[str] = []
+        # Elements claimed for a drive that failed (a robot parked at one): a later plan, a retry of the
+        # action, chooses another where it can.
+        self._unreached: set[str] = set()
         self._before: tuple[list[list[str]], int] = ([], 0)  # what it held when its mechanism started
 
     # --- what a subclass says ------------------------------------------------------------------
@@ -340,12 +343,16 @@ class RobotAction(StatefulActionNode):
                     return self._wait_again()
                 if status != "arrived":
                     self.ctx.stop()
+                    self._unreached.update(self._claimed)
                     pause = self.NAV_BACKOFF_S * 2 ** self._nav_failures
                     if self._nav_failures < self.NAV_RETRIES and self.ctx.time_left_s() > pause:
                         self._nav_failures += 1
                         self._retry_at_left = self.ctx.time_left_s() - pause
                         self._release()  # a re-plan may choose another spot or element
                         self._steps, self._i = [], 0
+                        # Stopped until the pause is over: where it stands may be what the teammate waits
+                        # for (each one's goal the spot the other holds), so it makes way meanwhile.
+                        self.ctx.team_link().standing_by.add(self.ctx.robot)
                         return RUNNING
                     tries = f" ({self._nav_failures + 1} tries)" if self._nav_failures else ""
                     return self._end(FAILURE, (why or "navigation failed") + tries)
@@ -459,7 +466,9 @@ class TakeLayers(TakeStack):
         if not candidates:
             return f"no {color} stack left"
         stacks = self.ctx.field.stacks
-        best = min(candidates, key=lambda s: (math.hypot(stacks[s]["xy"][0] - x, stacks[s]["xy"][1] - y), s))
+        # A stack the drive could not reach (a robot parked at it) comes after the others of its colour.
+        best = min(candidates, key=lambda s: (s in self._unreached,
+                                              math.hypot(stacks[s]["xy"][0] - x, stacks[s]["xy"][1] - y), s))
         return self._take(best)
 
 
@@ -547,10 +556,32 @@ class DropCherry(RobotAction):
         self._found_empty.setdefault(plate, self.ctx.time_left_s())
         return True
 
+    def _fetch_cherry(self) -> list[Step] | str:
+        """With no cherry held (one that missed the collector left a task short): one from the nearest
+        support that has any and no teammate holds."""
+        if self.ctx.held_cherries() > 0:
+            return []
+        x, y, _ = self.ctx.pose()
+        me, team = self.ctx.robot, self.ctx.team
+        supports = [s for s in sorted(self.ctx.field.supports)
+                    if self.ctx.support_remaining(s) > 0 and self.ctx.claimed_by(s) in (None, me)]
+        if not supports:
+            return "no cherries held"
+        near = min(supports, key=lambda s: math.dist(self.ctx.field.position(s, team), (x, y)))
+        d = self.place(near)
+        if isinstance(d, str) or self.claim(near) is not None:
+            return "no cherries held"
+        return [d, Act("collect_cherries", (("support", near), ("count", 1)))]
+
     def plan(self) -> list[Step] | str:
         plate = str(self.get_input("plate"))
-        if self.ctx.held_cherries() <= 0:
-            return "no cherries held"
+        steps = self._plan(plate)
+        if isinstance(steps, str):
+            return steps
+        fetch = self._fetch_cherry()
+        return fetch if isinstance(fetch, str) else fetch + steps
+
+    def _plan(self, plate: str) -> list[Step] | str:
         if plate in self._found_empty and not _cake_known_on(self.ctx, plate):
             if self._found_empty[plate] - self.ctx.time_left_s() > self.BUSY_PATIENCE_S:
                 return f"no cake on {plate} for {self.BUSY_PATIENCE_S:g} s"  # tried again: as long, no longer

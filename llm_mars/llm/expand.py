@@ -172,6 +172,15 @@ def _recipe_cake_nodes(t: Task, colours: tuple[str, ...], held: _Held) -> list[s
         held.n_takes = max(0, held.n_takes - 1)
         return [place]
     distinct = tuple(dict.fromkeys(colours))
+    if held.legendary > 0 and len(distinct) > 1 and max(colours.count(c) for c in distinct) <= held.legendary:
+        # The legendary cakes still held have a layer of each colour: the sorter makes this recipe of them
+        # (the grippers have no room for more stacks).
+        n = held.legendary // max(colours.count(c) for c in distinct)
+        held.sorted_recipe, held.sorted_n = colours, n - 1
+        held.colours.clear()
+        held.legendary = 0
+        held.n_takes = max(0, held.n_takes - 1)
+        return [_node("Restack", recipe=";".join(colours)), place]
     out = [_node("TakeLayers", color=c) for c in distinct if c not in held.colours]
     held.n_takes = min(GRIPPERS, held.n_takes + len(out))
     if len(distinct) > 1:

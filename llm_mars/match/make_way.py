@@ -53,6 +53,10 @@ class MakeWayConfig:
     spot_angles: int = 24  # candidate spots per ring
     clear_of_way_m: float = 0.5  # a spot this close to A's straight way to its goal is in the way (the
     # planner keeps 0.38 m from robots: a spot nearer leaves A no corridor)
+    # Where no spot is that clear (a goal in a corner, another robot parked below it): farther rings, and
+    # spots just clear of the planner's corridor.
+    tight_spot_radii_m: tuple[float, ...] = (0.5, 0.65, 0.8, 0.95, 1.1)
+    tight_clear_of_way_m: float = 0.4
     corner_way_m: float = 0.6  # a robot this near the end zone's corner spot closes the way into it
     # A failed drive's goal is still A's for this long: longer than the pauses a drive takes before it
     # plans again (bt.actions: 1, 2, then 4 s), so that B neither misses it nor comes back in a pause.
@@ -179,15 +183,30 @@ class MakeWay:
                     ctx.release(name)
             ctx.navigate_to(corner[0], corner[1], None)
             self._event(robot, t_ns, "started", f"parking in the corner spot for {other}", self._yields[robot], corner)
+            back = self._yields.get(other)
+            if back is not None and back.phase == "returning":
+                # The teammate was coming back to the corner from its own yield: like a ReturnHome planned
+                # again, it parks on the open side instead.
+                spot = self._home_spot(self.contexts[other], back.origin[:2], corner)
+                if spot is not None:
+                    back.origin, back.other_spot = (spot[0], spot[1], back.origin[2]), True
+                    self.contexts[other].navigate_to(spot[0], spot[1], back.origin[2])
             return
         spot = self._spot(robot, ctx, other, goal, clear_m)
         if spot is None:
             return  # nowhere to go: the teammate's navigator reports the blocked goal
-        state = _Yield(other, origin if origin is not None else (x, y, yaw), "leaving", clear_m=clear_m)
+        fresh = origin is None
+        if origin is None:
+            # Parked on one of the end zone's spots (its estimate a few cm off): it comes back to the spot
+            # itself, which the end zone's rules above know.
+            spot_xy = [(sx, sy) for _, sx, sy in home_spots(ctx.field, ctx.team)
+                       if _dist((sx, sy), (x, y)) <= ESTIMATE_SLACK_M]
+            origin = (spot_xy[0][0], spot_xy[0][1], yaw) if spot_xy else (x, y, yaw)
+        state = _Yield(other, origin, "leaving", clear_m=clear_m)
         self._yields[robot] = state
         ctx.stop()
         ctx.navigate_to(spot[0], spot[1], None)
-        if origin is None:
+        if fresh:
             self._event(robot, t_ns, "started", f"clearing the way for {other}", state, spot)
 
     def _corner_for(self, ctx: SimRobotContext, at: Point, goal: Point) -> Point | None:
@@ -206,20 +225,25 @@ class MakeWay:
         way_from = self.contexts[other].pose()[:2]
         grid = ctx.navigator.grid
         grid.set_robots(ctx.others())
-        best: tuple[float, Point] | None = None
-        for r in cfg.spot_radii_m:
-            if r < clear_m:  # a spot that near would close the way again
-                continue
-            for k in range(cfg.spot_angles):
-                a = 2.0 * math.pi * k / cfg.spot_angles
-                p = (goal[0] + r * math.cos(a), goal[1] + r * math.sin(a))
-                if _dist_to_segment(p, way_from, goal) < cfg.clear_of_way_m or grid.occupant(*p) is not None:
+        passes = [(cfg.spot_radii_m, cfg.clear_of_way_m)]
+        if not any(_dist((x, y), goal) <= ESTIMATE_SLACK_M for _, x, y in home_spots(ctx.field, ctx.team)):
+            # (a teammate heading for a parking spot parks beside, by the end zone's rules above)
+            passes.append((cfg.tight_spot_radii_m, cfg.tight_clear_of_way_m))
+        for radii, clear_of_way in passes:
+            for r in radii:
+                if r < clear_m:  # a spot that near would close the way again
                     continue
-                d = _dist(p, here)
-                if best is None or d < best[0] - 1e-9:
-                    best = (d, p)
-            if best is not None:
-                return best[1]
+                best: tuple[float, Point] | None = None
+                for k in range(cfg.spot_angles):
+                    a = 2.0 * math.pi * k / cfg.spot_angles
+                    p = (goal[0] + r * math.cos(a), goal[1] + r * math.sin(a))
+                    if _dist_to_segment(p, way_from, goal) < clear_of_way or grid.occupant(*p) is not None:
+                        continue
+                    d = _dist(p, here)
+                    if best is None or d < best[0] - 1e-9:
+                        best = (d, p)
+                if best is not None:
+                    return best[1]
         return None
 
     def _advance(self, robot: str, ctx: SimRobotContext, y: _Yield, t_ns: int, other_done: bool) -> None:

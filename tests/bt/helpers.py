@@ -139,6 +139,7 @@ class FakeRobot:
     supports: dict[str, int] = field(default_factory=lambda: {s: 10 for s in load_field().supports})
     fail_actions: dict[str, str] = field(default_factory=dict)  # action name -> reason
     fail_drive: str | None = None
+    unreachable: set[tuple[float, float]] = field(default_factory=set)  # goals a robot stands on
     time_left: float = 100.0
     log: list[tuple[str, Any]] = field(default_factory=list)
 
@@ -171,6 +172,8 @@ class FakeRobot:
             self.log.append(("goal", (round(x_m, 3), round(y_m, 3))))
         if self.fail_drive is not None:
             return "failed", self.fail_drive
+        if (round(x_m, 3), round(y_m, 3)) in self.unreachable:
+            return "failed", f"goal occupied by robot at ({x_m:.2f}, {y_m:.2f})"
         if self._drive_left > 0:
             self._drive_left -= 1
             return "running", None

@@ -396,3 +396,49 @@ def test_a_stolen_cake_whose_way_home_was_blocked_is_delivered_not_stolen_again(
     tree, rec = robot_tree(ctx, doc('<StealCake from_plate="opponent_plate_2" to_plate="plate_5"/>'))
     assert run_robot(ctx, tree)[0] == "SUCCESS"
     assert [a for kind, a in ctx.log if kind == "start"] == ["steal_cake", "place_cake"]
+
+
+def test_a_robot_pausing_before_it_plans_a_blocked_drive_again_stands_by_for_its_teammate():
+    # Stopped between tries, it may stand where the teammate must go (each one's goal the spot the other
+    # holds): the team's link says it stands idle, so it makes way (match/make_way.py).
+    ctx = FakeRobot(fail_drive="goal occupied by robot at (1.00, 1.50)")
+    tree, _ = robot_tree(ctx, doc('<GoTo place="center"/>'))
+    assert tree.tick_once() == "RUNNING"
+    assert ctx.link.stands_idle("black_samurai")
+    while tree.tick_once() == "RUNNING":
+        ctx.time_left -= 0.5
+    assert not ctx.link.stands_idle("black_samurai")  # failed for good: its tree goes on
+
+
+def test_take_layers_tries_another_stack_of_the_colour_when_a_robot_holds_the_nearest():
+    ctx = FakeRobot()  # at (0.2, 2.7): stack_pink_3 is the nearest pink stack
+    pink_3 = tuple(round(v, 3) for v in ctx.field.stacks["stack_pink_3"]["xy"])
+    ctx.unreachable.add(pink_3)
+    tree, rec = robot_tree(ctx, doc('<RetryUntilSuccessful num_attempts="2"><TakeLayers color="pink"/>'
+                                    '</RetryUntilSuccessful>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert [g for kind, g in ctx.log if kind == "goal"] == [pink_3, (1.775, 2.425)]  # then stack_pink_4
+    assert ctx.stacks["stack_pink_4"] == 0 and ctx.stacks["stack_pink_3"] == 3
+    # The control: reachable, the nearest is the one taken.
+    ctx = FakeRobot()
+    tree, _ = robot_tree(ctx, doc('<TakeLayers color="pink"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS" and ctx.log[0] == ("goal", pink_3)
+
+
+def test_a_cherry_with_none_held_is_fetched_from_the_nearest_support_first():
+    # The collect before it came up short (a cherry missed the collector, the support emptied).
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.placed = ["plate_5"]
+    tree, _ = robot_tree(ctx, doc('<DropCherry plate="plate_5"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    north = tuple(round(v, 3) for v in ctx.field.position("support_north", "blue"))
+    assert ctx.log == [("goal", north), ("start", "collect_cherries"), ("goal", (0.225, 2.775)),
+                       ("start", "drop_cherry")]
+    assert ctx.params_of["collect_cherries"] == {"support": "support_north", "count": 1}
+    assert ctx.cherries == 0 and ctx.supports["support_north"] == 9
+    # With every support empty there is none to fetch: it fails, saying so.
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.placed, ctx.supports = ["plate_5"], {s: 0 for s in ctx.supports}
+    tree, rec = robot_tree(ctx, doc('<DropCherry plate="plate_5"/>'))
+    assert run_robot(ctx, tree)[0] == "FAILURE" and ctx.log == []
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == ["no cherries held"]

@@ -62,3 +62,19 @@ def test_a_recipe_said_from_the_top_down_is_read_bottom_up():
     for said in ("build a cake on plate 1 with pink over brown.", "build a cake on plate 1, pink on top of brown.",
                  "build a cake on plate 1, brown under pink."):
         assert cut_recipes(said)[1] == [Recipe(("brown", "pink"), ("plate_1",))], said
+
+
+def test_a_recipe_cake_after_a_legendary_one_is_sorted_from_the_legendary_cakes_still_held():
+    # A Restack of three stacks leaves three legendary cakes: after one is placed the grippers hold two
+    # and have no room for more stacks, and those two hold a layer of each colour.
+    prog = parse_program("black_samurai build_cake plate 2 legendary ; "
+                         "black_samurai build_cake plate 1 layers yellow pink")
+    doc = expand_program(prog).trees["black_samurai"]
+    leaves = [line.strip() for line in doc.splitlines() if line.strip().startswith(("<TakeLayers", "<Restack",
+                                                                                    "<PlaceCake"))]
+    assert leaves == ['<TakeLayers color="brown"/>', '<TakeLayers color="yellow"/>', '<TakeLayers color="pink"/>',
+                      '<Restack/>', '<PlaceCake plate="plate_2"/>', '<Restack recipe="yellow;pink"/>',
+                      '<PlaceCake plate="plate_1" recipe="yellow;pink"/>']
+    # The control: with no legendary cake held, the recipe's stacks are taken.
+    alone = expand_program(parse_program("black_samurai build_cake plate 1 layers yellow pink")).trees["black_samurai"]
+    assert '<TakeLayers color="yellow"/>' in alone and '<TakeLayers color="pink"/>' in alone

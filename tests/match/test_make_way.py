@@ -151,3 +151,24 @@ def test_a_robot_whose_end_zone_spot_was_taken_while_it_made_way_parks_on_the_ot
     for robot in ("black_samurai", "orange_shogun"):
         x, y, _ = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1].xy_yaw()
         assert x < 0.45 and y > 2.55, (robot, x, y)  # in the blue end zone (plate 5's square)
+
+
+def test_a_teammate_coming_back_to_the_corner_spot_parks_beside_the_one_that_took_it():
+    # The samurai, parked in the corner spot (over the basket's throwing spot), makes way for the shogun
+    # filling the basket, and comes back to that spot; the shogun, going home from the basket inside the
+    # zone, takes the corner itself: the samurai's way back turns to the open-side spot, and both end home.
+    from llm_mars.field import load_field
+    from llm_mars.llm.expand import expand_program
+    from llm_mars.llm.program import parse_program
+    from llm_mars.sim.scoring import in_home_zone
+
+    trees = expand_program(parse_program("both return_home ; orange_shogun fill_basket 5")).trees
+    sink = ListSink()
+    result = run_match(MatchSpec(seed=12211, opponents="static", duration_s=40.0), trees, sink)
+    assert result.tree_status == {"black_samurai": "SUCCESS", "orange_shogun": "SUCCESS"}
+    assert [(e.phase, e.reason) for e in outcomes(sink, "orange_shogun", "make_way")] == [
+        ("started", "parking in the corner spot for black_samurai"), ("succeeded", "parked in the corner spot")]
+    assert [e.phase for e in outcomes(sink, "black_samurai", "make_way")] == ["started", "succeeded"]
+    for robot in ("black_samurai", "orange_shogun"):
+        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
+        assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot

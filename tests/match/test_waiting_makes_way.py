@@ -47,3 +47,22 @@ def test_its_cherry_goes_on_the_cake_it_waited_for(match):
     drops = outcomes(match, "orange_shogun", "drop_cherry", "succeeded")
     assert drops and drops[0].t_ns > placed[-1].t_ns
     assert not outcomes(match, "orange_shogun", "drop_cherry", "failed")
+
+
+def test_two_robots_sent_to_each_others_start_plates_both_get_there():
+    # Each one's goal is the spot the other holds: both wait, then the one pausing before its next try makes
+    # way; the other gets through, and the first one goes on once its own goal is free.
+    from llm_mars.field import load_field
+
+    sink = ListSink()
+    result = run_match(MatchSpec(seed=2, opponents="none", duration_s=40.0),
+                       {"black_samurai": tree("black_samurai", '<GoTo place="plate_3"/>'),
+                        "orange_shogun": tree("orange_shogun", '<GoTo place="plate_5"/>')}, sink)
+    assert result.tree_status == {"black_samurai": "SUCCESS", "orange_shogun": "SUCCESS"}
+    assert outcomes(sink, "black_samurai", "make_way", "started")
+    field = load_field()
+    for robot, plate in (("black_samurai", "plate_3"), ("orange_shogun", "plate_5")):
+        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
+        px, py = field.position(plate, "blue")
+        x, y = last.xy_yaw()[:2]
+        assert abs(x - px) <= 0.225 and abs(y - py) <= 0.225, (robot, x, y)
