@@ -70,7 +70,9 @@ _QUESTION = re.compile(r"^(?:(?:uh+|um+|so|ok(?:ay)?|hey|btw|and|oh|also|by the 
 # action", "are you two ready to ..." are orders.
 _INTERROGATIVE = re.compile(r"^(?:uh+|um+|so|ok(?:ay)?|hey|btw|and)?[, ]*(?:how|hows|how's|what|what's|whats|where|why|"
                             r"who)\b", re.I)
-_REQUEST = re.compile(r"\b(?:can|cn|could|would|will|wud|wld)\s+(?:you|u|ya)\b|\b(?:are|r)\s+(?:you|u)\s+able\b|"
+_REQUEST = re.compile(r"\b(?:can|cn|could|would|will|wud|wld)\s+(?:you|u|ya|(?:one|either|any|each|both)\s+of\s+(?:you|u)|"
+                      rf"somebody|someone|anyone|anybody|{ROBOT_SAID})\b|\b(?:are|r)\s+(?:you|u)\s+able\b|"
+                      r"\b(?:would|will)\s+it\s+be\s+possible\b|"
                       r"\bis it possible\b|\b(?:do|would) (?:you|u) mind\b|\bplease\b|\bpls\b|\bplz\b", re.I)
 _ASIDE = re.compile(r"^(?:never ?mind|nvm|doesn'?t matter|does not matter|no matter|anyway|whatever|forget it|"
                     r"dont answer that|don't answer that)\b", re.I)
@@ -83,8 +85,10 @@ def _aside(body: str, asked: bool = False) -> bool:
     from .program import tokenize_words
 
     if _REQUEST.search(body):
-        # "Can you build a cake on plate 2?" is an order; "can you hear me?" asks for no task.
-        return asked and not any(w in DOMAIN_WORDS for w in tokenize_words(_ROBOT.sub(" ", body)))
+        # "Can you build a cake on plate 2?" is an order; "can you hear me?", "can either of you see the
+        # opponent?" ask for no task: no order's word, or what a robot perceives and no order's verb.
+        return asked and (not any(w in DOMAIN_WORDS for w in tokenize_words(_ROBOT.sub(" ", body)))
+                          or bool(_PERCEIVING.search(body)) and not _ORDER_VERB.search(body))
     if _QUESTION.match(body) and (asked or body.rstrip().endswith("?") or
                                    (_INTERROGATIVE.match(body) and not _ROBOT.search(body))):
         return True
@@ -185,12 +189,15 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
           r"does|perform|performs|announce|announces|estimate|estimates|say|says|tell|wait|waits|pause|pauses|"
           r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|move|moves|"
           r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand")
+_ORDER_VERB = re.compile(rf"\b(?:{_VERBS})\b", re.I)
+_PERCEIVING = re.compile(r"\b(?:see|sees|seeing|hear|spot|notice|know|tell\s+(?:me|us)|find|track|watch)\b", re.I)
+_FILLER = r"(?:(?:just|also|please|quickly|simply)\s+)?"  # "announce 80 and just wait 10 seconds"
 _CLAUSE_CUT = re.compile(
     rf"\s*(?:->|→|=>)\s*|"  # "os -> 10 cherries north rack -> basket": an arrow is a "then"
     rf"\s+-\s+(?={ROBOT_SAID}\b)|"  # "- bs: ... - os: ...": a list of orders by robot
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
-    rf"\s*[,;]\s*(?:and\s+|n\s+)?(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+(?=(?:{_VERBS})\b)|"
+    rf"\s*[,;]\s*(?:and\s+|n\s+)?{_FILLER}(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+{_FILLER}(?=(?:{_VERBS})\b)|"
     rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
     re.I)
 # "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
@@ -290,12 +297,21 @@ def split_clauses(part: str) -> list[str]:
     order: list[tuple[str, str, str | None]] = []
     for cue, text, who in clauses:
         if _FIRST.match(cue) and order:
-            # Before the robot's previous order (the one this "but first" is about).
+            # Before the robot's orders said just before it, all of them ("collect ten and put 8 in the
+            # basket, but first announce 60": the announcement comes before both).
             at = max((i for i, (_, _, w) in enumerate(order) if w == who), default=len(order) - 1)
+            while at > 0 and order[at - 1][2] == who and order[at - 1][2] is not None:
+                at -= 1
             order.insert(at, (cue, text, who))
         else:
             order.append((cue, text, who))
     last = [c for c in order if _LAST.match(c[0]) or _LAST.search(c[1])]
+    # "at the end, come home and do the funny action": what the end's order is joined to comes at the end too
+    for i, c in enumerate(order):
+        if i and order[i - 1] in last and c not in last and c[0].lower() in ("and", "and then", "then") \
+                and c[2] == order[i - 1][2]:
+            last.append(c)
+    last.sort(key=order.index)
     order = [c for c in order if c not in last] + last
     out = [text.rstrip(".") + "." for _, text, _ in order]
     return [scene + out[0]] + out[1:] if scene else out

@@ -100,10 +100,22 @@ def _one_task(a: Task, b: Task, text: str) -> Task | None:
     return Task(a.robot, a.type, {**a.params, **b.params})
 
 
+def _from_the_support_driven_to(before: Task, task: Task) -> Task:
+    """Cherries collected with no support, written after a drive to one ("north support grab 5 cherries" ->
+    go_to support north ; collect_cherries 5): that support's (the drive itself stays only where a word of
+    motion says it)."""
+    place = str(before.params.get("place", ""))
+    if task.type != "collect_cherries" or "support" in task.params or before.type != "go_to" or \
+            before.robot != task.robot or not place.startswith("support_"):
+        return task
+    return Task(task.robot, task.type, {"support": place, **task.params})
+
+
 def _merged(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[str, Item], ...]:
     out: list[tuple[str, Item]] = []
     for who, item in items:
         if out and isinstance(item, Task) and isinstance(out[-1][1], Task) and out[-1][0] == who:
+            item = _from_the_support_driven_to(out[-1][1], item)  # type: ignore[arg-type]
             one = _one_task(out[-1][1], item, text)  # type: ignore[arg-type]
             if one is not None:
                 out[-1] = (who, one)

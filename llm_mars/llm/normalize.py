@@ -44,7 +44,7 @@ from ..text.words import TENS, UNITS, Lexicon, correct_word, number_value, zipf_
 from .context_spelling import correct_in_context, written_counts
 from .corrections import resolve_corrections
 from .edits import recorded
-from .phrasing import compass_typed, read_plainly
+from .phrasing import chat_shorthand, compass_typed, read_plainly
 from .places import name_waypoints, resolve_places
 from .program import COLORS
 from .references import resolve_references
@@ -222,6 +222,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     lex = lexicon if lexicon is not None else default_lexicon()
     edits: list[Edit] = []
     out = _rewrite(compass_typed, text, "spelling", edits)
+    out = _rewrite(chat_shorthand, out, "alias", edits)
     out = _apply_aliases(out, lex, team, edits)
     out = _correct_spelling(out, lex, edits)
     out = _rewrite(lambda t: correct_in_context(t, lex.targets), out, "spelling", edits)
@@ -325,11 +326,14 @@ _REASON = re.compile(r"\s*,?\s*\b(?:so\s+that|so\s+as\s+to|in\s+order\s+to)\b[^.
 # brown by then, and after the arrows, "->" is "to".)
 _LAYER = "(?:" + "|".join(COLORS) + ")"
 _LAYERS_DIRECTED = re.compile(
-    rf"\b(?P<run>{_LAYER}(?:\s*(?:,|/|\band\b|\bthen\b|\bto\b)?\s*{_LAYER}){{1,2}})\s*,?\s*\(?\s*(?:from\s+)?(?:the\s+)?"
-    r"(?P<first>bottom|top)(?:\s*(?:to|-+|up\s+to|down\s+to)\s*(?:the\s+)?(?:top|bottom)|[\s-]+(?:up|down)(?:wards?)?)\b", re.I)
+    rf"\b(?P<run>{_LAYER}(?:\s*(?:,|/|\band\b|\bthen\b|\bto\b)?\s*{_LAYER}){{1,2}})\s*,?\s*\(?\s*(?:(?P<from>from)\s+)?(?:the\s+)?"
+    r"(?P<first>bottom|top)(?P<tail>\s*(?:to|-+|up\s+to|down\s+to)\s*(?:the\s+)?(?:top|bottom)|[\s-]+(?:up|down)(?:wards?)?)?\b"
+    r"(?!\s+(?:of|layer))", re.I)
 
 
-def _layers_placed(m: re.Match[str]) -> str:
+def _layers_placed(m: re.Match[str]) -> str | None:
+    if not (m.group("from") or m.group("tail")):
+        return None  # "brown, yellow, pink top": the last one's place, not the list's direction
     colours = re.findall(_LAYER, m.group("run"), re.I)
     if m.group("first").lower() == "top":
         colours.reverse()

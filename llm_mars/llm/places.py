@@ -99,6 +99,18 @@ _STACK_COMPASS = re.compile(
 _STACK_END_SIDE = re.compile(
     rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|layers|pile)s?\s+(?:up|down|over|out)?\s*(?:at\s+the\s+)?"
     rf"(?P<end>north|south)(?:\s+end)?\s+on\s+(?P<side>our|their)\s+side\b", re.I)
+# "the southern brown stack on our half", "the brown stack on the north side of our half", "the centre stack on
+# our half of the south side" (its colour said before it), "the brown one south side" (our side, unless said):
+# a stack at that end of the table, on that team's half.
+_END = r"(?:north|south)(?:ern)?(?![- ]?(?:east|west|[ew]\b))"  # (north-east is a corner: _STACK_COMPASS)
+_STACK_HALF = re.compile(
+    rf"\b(?:the\s+)?(?:(?P<end1>{_END})\s+)?(?:{_COLOR}\s+)?(?:(?:center|centre|middle)\s+)?"
+    rf"(?P<noun>stack|one|pile|layers)s?\s+(?:(?:up|down|over|out)\s+)?(?:"
+    rf"(?:on|in|at)\s+the\s+(?P<end2>{_END})(?:\s+(?:side|half|end|part))?(?:\s+(?:of|on)\s+(?P<side2>our|their)"
+    rf"\s+(?:half|side))?|"
+    rf"(?:on|in|at|from)\s+(?P<side>our|their)\s+(?:half|side)(?:\s+(?:of|on|at)\s+the\s+(?P<end3>{_END})"
+    rf"(?:\s+(?:side|half|end))?)?|"
+    rf"(?P<end4>{_END})\s+side)\b", re.I)
 # "the north-east waypoint", "the waypoint in the south-west": the waypoint of that quarter.
 _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!\s*\d)|"
                                rf"\b(?:the\s+)?(?:waypoint|wp)\s+(?:in|at)\s+the\s+{_COMPASS.replace('compass', 'compass2')}"
@@ -116,8 +128,9 @@ _STACK_COMPASS_AFTER = re.compile(
     rf"\b(?:the\s+)?(?:(?:center|middle)\s+)?stack\s+(?:that'?s\s+)?(?:(?:up|down|over)\s+)?(?:on|in|at)\s+the\s+"
     rf"{_COMPASS}(?:\s+(?:corner|quarter|side|one))?\b", re.I)
 # "go to waypoint 4, then pick up the yellow layers from the yellow stack up there": by the place said last.
-_STACK_THERE = re.compile(rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|pile)\s+(?:up|down|over|out)\s+there\b", re.I)
+_STACK_THERE = re.compile(rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|pile)\s+(?:(?:up|down|over|out)\s+)?there\b", re.I)
 _PLACE_SAID = re.compile(r"\b(?:waypoint\s+\d|(?:our\s+)?plate\s+\d|(?:the\s+)?(?:north|south|blue|green)\s+support|"
+                         r"(?:brown|yellow|pink)\s+stack\s+\d|"
                          r"support_(?:north|south|blue|green)|center)\b", re.I)
 # "our plate by the blue dispenser", "the plate next to the south support": our plate nearest the landmark.
 _OWN_PLATE_NEAR = re.compile(
@@ -157,6 +170,7 @@ def _landmark_xy(field: Field, landmark: str, team: Team) -> tuple[float, float]
     if re.fullmatch(r"(north|south|blue|green)_support", name):
         name = "support_" + name.split("_")[0]
     name = re.sub(r"^waypoint_(\d)$", r"wp_\1", name)
+    name = re.sub(r"^(brown|yellow|pink)_stack_(\d)$", r"stack_\1_\2", name)
     try:
         return field.position(name, team)
     except (KeyError, ValueError):
@@ -306,6 +320,18 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         west = ours_west if m.group("side").lower() == "our" else not ours_west
         return stack_by_corner(m.group("color"), _CORNERS[m.group("end")[0].lower() + ("w" if west else "e")])
 
+    def stack_half(m: re.Match[str]) -> str | None:
+        end = next((m.group(g) for g in ("end1", "end2", "end3", "end4") if m.group(g)), None)
+        color = m.group("color")
+        if color is None:  # "the brown layers from the centre stack ...": the colour said just before
+            before = re.findall(r"\b(brown|yellow|pink)\b", m.string[max(0, m.start() - 40):m.start()], re.I)
+            color = before[-1] if before else None
+        if end is None or color is None or (m.group("noun").lower() == "layers" and not m.group("end1")):
+            return None
+        side = (m.group("side") or m.group("side2") or "our").lower()
+        west = (team == "blue") == (side == "our")
+        return stack_by_corner(color, _CORNERS[end[0].lower() + ("w" if west else "e")])
+
     def corner_plate(m: re.Match[str]) -> str | None:
         xy = _corner(m.group("compass") or m.group("compass2"))
         plates = {n: field.position(n, team) for n in
@@ -350,6 +376,7 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
     text = _STACK_END_SIDE.sub(recorded(stack_end_side, changes), text)
+    text = _STACK_HALF.sub(recorded(stack_half, changes), text)
     text = _STACK_COMPASS.sub(recorded(stack_compass, changes), text)
     text = _STACK_COMPASS_AFTER.sub(recorded(stack_compass_after, changes), text)
     text = _QUARTER.sub(recorded(lambda m: _waypoint_by_corner(field, m), changes), text)

@@ -57,6 +57,9 @@ def _ordered(m: re.Match[str]) -> tuple[str, ...]:
             if m.group(f"c{i}")]
     if _TOP_DOWN.match(m.group(0)[m.start("c0") - m.start():]):
         said.reverse()
+    # "the pink and brown layers, pink on the bottom": a colour named, then placed, is one layer
+    # ("brown at the bottom, then brown, yellow on top" is two brown layers)
+    said = [(c, w) for k, (c, w) in enumerate(said) if w or not any(c == c2 and w2 for c2, w2 in said[k + 1:])]
     ranked = sorted(range(len(said)), key=lambda k: (_RANK.get(said[k][1], 1), k))
     return tuple(said[k][0] for k in ranked)
 

@@ -72,7 +72,7 @@ def test_the_show_and_the_wait_as_operators_name_them():
 def test_corrections_said_with_their_verb_or_a_place_named_by_what_is_near():
     assert norm("take the yellow layers from stack 3 no actually stack 4, then announce 65") == \
         "take the yellow stack 4, then announce 65"
-    assert norm("say sixty, no wait say seventy its gona be more") == "say 70 its gona be more"
+    assert norm("say sixty, no wait say seventy its gona be more") == "announce 70 points its gona be more"
     assert norm("the yellow stack on the bottom right, no the top right one") == "the yellow stack 4"
     assert norm("grab all 10 from the north dispenser. no wait scratch that, take them from the south one instead "
                 "its closer") == "grab all 10 from the south support"
@@ -93,7 +93,7 @@ def test_the_same_on_the_start_plate_and_after_a_priority():
 
 def test_cherries_counted_and_cakes_taken():
     assert norm("one goes on the cake on plate 1, the rest in the basket") == \
-        "put a cherry on the cake on plate 1, the rest in the basket"
+        "put a cherry on the cake on plate 1, put the rest in the basket"
     assert norm("take for cherries from the south support") == "take 4 cherries from the south support"
     assert norm("go for cherries") == "go for cherries"
     assert norm("take 5 cherry from the north support") == "take 5 cherries from the north support"
@@ -210,7 +210,7 @@ def test_scores_cherries_and_robots_said_in_passing():
     assert norm("samurai: legendary on plate 5 + cherry. shogun") == \
         "samurai: legendary on plate 5 and put a cherry on the cake on plate 5. shogun"
     assert norm("os steal the cake off their plate 5 onto our 3 n cherry it too") == \
-        "os steal the cake off their plate 5 onto our plate 3 n put a cherry on the cake on plate 3 too"
+        "os steal the cake from their plate 5 onto our plate 3 and put a cherry on the cake on plate 3 too"
     assert norm("put it on our plate 1 and top it with a cherry.") == \
         "put it on our plate 1 and put a cherry on the cake on plate 1."
     assert norm("everybody home by 95 ok") == "both of you home by 95 ok"

@@ -50,9 +50,13 @@ def test_cherries_waits_and_cakes_the_clause_does_not_say_are_dropped() -> None:
 
 
 def test_a_drive_said_without_a_verb_to_a_place_no_other_task_goes_to_stays() -> None:
+    assert _kept("Orange Shogun, then the north support, wait 2 s",
+                 "orange_shogun go_to support north ; orange_shogun wait 2") == \
+        "orange_shogun go_to support north ; orange_shogun wait 2"
+    # cherries collected there, with no support written, come from it: the drive is the collection's
     assert _kept("Orange Shogun, then the north support, 2 cherries",
                  "orange_shogun go_to support north ; orange_shogun collect_cherries 2") == \
-        "orange_shogun go_to support north ; orange_shogun collect_cherries 2"
+        "orange_shogun collect_cherries support north 2"
 
 
 def test_a_drive_to_a_place_the_clause_never_names_is_dropped() -> None:

@@ -204,7 +204,7 @@ def test_the_same_from_another_support_repeats_the_order_with_that_support() -> 
 
 def test_stacks_said_by_colour_and_number_or_by_a_corner() -> None:
     assert normalize_command("bs take brown 1 yellow 1 pink 1 n build legendary on plate 1").text == \
-        "bs take the brown stack 1 the yellow stack 1 the pink stack 1 n build legendary on plate 1"
+        "bs take the brown stack 1 the yellow stack 1 the pink stack 1 and build legendary on plate 1"
     assert normalize_command("os yellow frm stack 4 then plate 2").text == "os the yellow stack 4 then plate 2"
     # a count of layers, a plate, a stack already named: no stack made up
     assert normalize_command("build brown 2 layers on plate 2, then take the pink stack 1").text == \
@@ -250,7 +250,7 @@ def test_plates_said_by_the_edge_and_end_of_the_table() -> None:
 
 def test_two_typed_for_to_after_a_motion() -> None:
     assert normalize_command("shogun go 2 the middle n bring it 2 r plate 2").text == \
-        "shogun go to the center n bring it to our plate 2"
+        "shogun go to the center and bring it to our plate 2"
     assert normalize_command("grab 2 the pink layers").text == "grab 2 the pink layers"  # a count stays
 
 

@@ -114,7 +114,7 @@ def test_slips_in_questions_numbers_and_the_show():
     assert norm("announce one hundrd and ten") == "announce 110"
     assert norm("get at last eight cherries") == "get at least 8 cherries"
     assert norm("at last we are done") == "at last we are done"
-    assert norm("steal the cake off their plate closet to our home") == "steal the cake off their plate 4"
+    assert norm("steal the cake off their plate closet to our home") == "steal the cake from their plate 4"
     assert norm("shogun do the fuy thing at the end") == "shogun do the funny thing at the end"
     assert norm("do the fun action") == "do the funny action"
     assert norm("the first action") == "the first action"  # a word of its own

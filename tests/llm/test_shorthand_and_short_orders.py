@@ -1,0 +1,152 @@
+"""Chat shorthand, orders said in few words, requests put as questions, stacks by the half of the table, and
+a cherry collection written after the drive to its support: each rule beside a control it must leave alone."""
+from __future__ import annotations
+
+from llm_mars.llm.decompose import split_clauses, split_command
+from llm_mars.llm.grounding import unsaid_dropped
+from llm_mars.llm.normalize import normalize_command
+from llm_mars.llm.program import format_program, parse_program, Program
+
+
+def norm(text: str, team: str = "blue") -> str:
+    return normalize_command(text, team).text
+
+
+def test_chat_shorthand_is_read_and_a_compass_letter_stays():
+    assert norm("legendary on plate 3, also w cherry") == "legendary on plate 3, also with cherry"
+    assert norm("grab ten n dump em in the basket").startswith("grab ten and dump them")
+    assert norm("go home b4 95") == "go home before 95"
+    assert norm("steal the cake on opp plate 1") == "steal the cake on their plate 1"
+    assert "build a cake on plate 3" in norm("build smth on plate 3")
+    # the controls: a letter that names a side or a support, a list of numbers
+    assert norm("go to the n support") == "go to the n support"
+    assert norm("plates 2 n 3") == "plates 2 n 3"  # the list reader knows it
+    assert "with side" not in norm("take cherries from the w side dispenser")
+
+
+def test_a_basket_filled_from_a_support_collects_there_first():
+    assert norm("fill the basket with five cherries from the south dispenser") == \
+        "collect 5 cherries from the south support and put them in the basket"
+    assert norm("bs fill the basket w ten from the blue support") == \
+        "bs collect 10 cherries from the blue support and put them in the basket"
+    assert norm("fill the basket with one from the north rack") == \
+        "collect 1 cherry from the north support and put it in the basket"
+    assert norm("fill the basket with 6 cherries") == "fill the basket with 6 cherries"  # no support said
+
+
+def test_cherries_off_a_support_come_from_it_and_driving_off_a_plate_is_no_take():
+    assert norm("grab four cherries off the south one") == "grab 4 cherries from the south support"
+    assert norm("grab the cake off their plate 2") == "grab the cake from their plate 2"
+    assert norm("drive off the plate and go home") == "drive off the plate and go home"
+
+
+def test_a_score_said_shouted_or_yelled_is_announced_and_a_time_is_not():
+    assert norm("then somebody say 60") == "then somebody announce 60 points"
+    assert norm("bs shout 50 at some point") == "bs announce 50 points at some point"
+    assert norm("say 5 seconds later") == "say 5 seconds later"
+
+
+def test_a_robot_named_after_its_orders_gets_them():
+    assert norm("Wait five seconds, then drive to waypoint 4. That one's for Black Samurai.") == \
+        "Black Samurai, wait 5 seconds, then drive to waypoint 4."
+    # the control: orders that name their robot keep it
+    assert norm("Shogun, go home. That's for Black Samurai.") == "Shogun, go home. That's for Black Samurai."
+
+
+def test_the_show_said_as_dancing_and_a_cake_said_as_something():
+    assert norm("finish w both dancing") == "finish with both doing the funny action"
+    assert norm("shogun build smth on plate 3, dont care which colours") == \
+        "shogun build a cake on plate 3, any colours"
+    assert norm("the dancing floor") == "the dancing floor"
+
+
+def test_where_a_stolen_cake_goes_said_next_is_the_steals():
+    assert norm("Could one of you steal the cake the other team has built? Put it on our plate 4.") == \
+        "Could one of you steal the cake the other team has built and put it on our plate 4."
+    assert norm("Steal their cake. Then go home.") == "Steal their cake. Then go home."
+
+
+def test_a_request_asked_as_a_question_is_an_order_and_a_question_of_seeing_is_not():
+    assert split_command("Could one of you steal their cake and bring it to our plate 4?") == \
+        ["Could one of you steal their cake and bring it to our plate 4?"]
+    parts = split_command("Can either of you see the opponent? Never mind. Samurai, go home.")
+    assert parts == ["Samurai, go home."]
+
+
+def test_but_first_comes_before_every_order_said_before_it():
+    clauses = split_clauses("Orange Shogun, collect all 10 cherries from the green support and put 8 of them in "
+                            "the basket, but first announce 60.")
+    assert [c.split(", ", 1)[1] for c in clauses] == [
+        "announce 60.", "collect all 10 cherries from the green support.", "put 8 of them in the basket."]
+
+
+def test_a_stack_by_the_half_of_the_table_it_stands_on():
+    assert norm("take the brown layers from the southern brown stack on our half") == "take the brown stack 1"
+    assert norm("grab the brown stack on the north side of our half") == "grab the brown stack 3"
+    assert norm("take the northern pink stack on their side") == "take the pink stack 4"
+    assert norm("take the northern pink stack on our side", "green") == "take the pink stack 4"
+    assert norm("take the brown layers from the centre stack on our half of the south side") == \
+        "take the brown stack 1"
+    assert norm("go to the south side") == "go to the south side"  # no stack
+
+
+def test_a_stack_there_is_the_one_by_the_stack_said_before_and_there_is_no_number():
+    assert norm("take the pink stack 3 and the yellow one there too") == "take the pink stack 3 and the yellow stack 3 too"
+    assert norm("bs take the yellow one there too") == "bs take the yellow one there too"
+
+
+def test_cherries_collected_after_a_drive_to_a_support_come_from_it():
+    prog = parse_program("black_samurai go_to support north ; black_samurai collect_cherries 5")
+    out = unsaid_dropped("north support grab 5 cherries", prog.items)
+    assert format_program(Program(out)) == "black_samurai collect_cherries support north 5"
+    said = unsaid_dropped("go to the north support and grab 5 cherries", prog.items)
+    assert format_program(Program(said)) == \
+        "black_samurai go_to support north ; black_samurai collect_cherries support north 5"
+    # the control: a collect that says its support keeps it
+    other = parse_program("black_samurai go_to support north ; black_samurai collect_cherries support south 5")
+    assert format_program(Program(unsaid_dropped("go to the north support, then 5 from the south one",
+                                                 other.items))) == format_program(other)
+
+
+def test_orders_joined_to_the_end_come_at_the_end_in_the_order_said():
+    assert split_clauses("Both of you: at the end, come home and do the funny action.")[-2:] == [
+        "Both robots, come home.", "Both robots, do the funny action."]
+    # the control: an order joined to one said before the end stays before it
+    assert split_clauses("Samurai, collect 5 cherries and fill the basket, and at the end go home.") == [
+        "Samurai, collect 5 cherries.", "Black Samurai, fill the basket.", "Black Samurai, go home."]
+
+
+def test_an_order_after_and_just_is_an_order_of_its_own():
+    assert split_clauses("Orange Shogun, announce 80 and just wait 10 seconds.") == [
+        "Orange Shogun, announce 80.", "Orange Shogun, wait 10 seconds."]
+
+
+def test_one_cherry_on_the_cake_and_the_other_in_the_basket():
+    assert norm("put 1 on the cake on plate 5 n the other in the basket") == \
+        "put a cherry on the cake on plate 5 and put 1 in the basket"
+    assert norm("grab a cherry from the north support and put it on ur cake") == \
+        "grab a cherry from the north support and put a cherry on your cake"
+    # the control: a stolen cake put on a plate stays a steal's
+    assert norm("steal their cake and put it on our plate 2") == "steal their cake and put it on our plate 2"
+
+
+def test_a_cake_on_each_of_the_plates_said():
+    assert norm("Shogun, a legendary one on each of plates 1 and 3") == "Shogun, legendary cakes on plates 1 and 3"
+
+
+def test_a_list_of_layers_from_the_bottom_or_from_the_top():
+    assert norm("make a cake on plate 4: brown, yellow, pink from the bottom") == "make a legendary cake on plate 4"
+    assert norm("make a cake on plate 4: pink, yellow, brown from the top") == "make a legendary cake on plate 4"
+    assert norm("cake on plate 2 yellow and pink from the bottom up") == \
+        "cake on plate 2 yellow at the bottom, pink on top"
+    assert norm("a cake on plate 1, pink then brown, from the top of the cake") == \
+        "a cake on plate 1, pink then brown, from the top of the cake"  # no direction of the list
+
+
+def test_a_colour_named_then_placed_is_one_layer_and_two_said_are_two():
+    from llm_mars.llm.recipes import cut_recipes
+
+    assert cut_recipes("build a cake on plate 2 using the pink and brown layers, pink on the bottom")[1][0].colours == \
+        ("pink", "brown")
+    assert cut_recipes("a cake on plate 1 brown at the bottom, then brown, yellow on top")[1][0].colours == \
+        ("brown", "brown", "yellow")
