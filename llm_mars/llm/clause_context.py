@@ -74,7 +74,10 @@ _START_PLATE = re.compile(
     r"\b(?:where\s+(?:you|u|he|she|it)\s+(?:started|began|start(?:ed)?\s+from))\b|"
     rf"\b(?P<owner>your|ur|his|her|its|(?:{ROBOT_ALTERNATION})'?s)\s+(?:own\s+|start(?:ing)?\s+)plate\b|"
     r"\b(?:your|ur|his|her|its)\s+plate\b|"
-    r"\b(?:your|ur|his|her|its|the)\s+start(?:ing)?\s+(?:plate|spot|position|point)\b", re.I)
+    r"\b(?:your|ur|his|her|its|the)\s+start(?:ing)?\s+(?:plate|spot|position|point)\b|"
+    # "the plate ur sitting on", "the plate you're parked on right now" (said at the start: where it starts)
+    r"\b(?:the\s+)?plate\s+(?:that\s+)?(?:you'?re|your|you\s+are|u\s+r|ur|he'?s|she'?s|it'?s)\s+(?:sitting|sat|parked|"
+    r"standing|waiting)\s+on\b(?:\s+(?:right\s+)?now)?", re.I)
 _START_PLATES = {r: f"plate_{load_field().start_plate(r)}" for r in OUR_ROBOTS}
 _HOME_PLATE = f"plate_{int(load_field().raw['home_plate'])}"
 

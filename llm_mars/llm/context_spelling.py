@@ -30,7 +30,8 @@ _TOKEN = re.compile(r"[a-z]+|\d+", re.I)
 MIN_SEEN = 3  # times the neighbours were seen beside the order word
 MIN_WORD_COUNT = 20  # an order word is one the written commands use at least this often
 TWO_SLIP_ZIPF = 2.0  # a word rarer than this in English may be two slips from an order word
-COMMON_ZIPF = 5.5  # "there", "then", "free": words this common after a number are meant as typed
+COMMON_ZIPF = 5.5  # "there", "then", "free": words this common are meant as typed, but after ...
+_NUMBERED = frozenset({"plate", "plates", "stack", "stacks", "waypoint", "waypoints", "wp"})  # ... these
 
 
 @lru_cache(maxsize=1)
@@ -148,10 +149,10 @@ def correct_in_context(text: str, targets: tuple[str, ...]) -> tuple[str, list[t
                         if (d[0] == w[0] or d[:2] == w[1::-1]) and OSA.distance(w, d, score_cutoff=1) <= 1
                         and d != w + "s" and w != d + "s"  # a plural said is meant
                         and (not english or one_slip(w, d))
-                        # A word of the commonest English after a number is no slip for another one ("the
-                        # yellow one there too": "one" is a number beside it, "three" one swap from "there"),
-                        # while "plate there" may be "plate three".
-                        and not (_neighbour(d) == _NUMBER and before == _NUMBER and zipf_frequency(w) >= COMMON_ZIPF)]
+                        # A word of the commonest English is a number only after what takes one ("plate
+                        # there" may be "plate three"; not "the yellow one there", "the stack up there").
+                        and not (_neighbour(d) == _NUMBER and zipf_frequency(w) >= COMMON_ZIPF
+                                 and before not in _NUMBERED)]
                 best = _best_supported(pairs, before, after, near, margin=1, typed_is_written=words[w] >= MIN_SEEN)
                 # Two slips in one word ("billd" for "bild", itself short for "build"; "yeloe", "bastk"):
                 # only in a word nobody writes and no English one, and by a clear margin.

@@ -51,11 +51,11 @@ _MARKER = re.compile(
     r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
 _CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
 # The verb said again with the value: "no wait say seventy", "scratch that, take them from the south one".
-_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|"
-               r"cherries))?(?:\s+(?:from|at|off))?)\s+)?")
+_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|"
+               r"cherries))?(?:\s+(?:from|at|off))?|from|off)\s+)?")  # ("no scratch that, from the south one")
 _JUST = rf"(?:(?:just|only)\s+)?{_VERB_AGAIN}(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
-_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:not\s+[^,.;!?]{1,20},\s*)?(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
+_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
                  r"(?:on|onto|to|at|in)\s+|(?:on|onto|to)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+"
                  r"(?:(?:the|our|their)\s+)?)?")
 # "is enough" after a count said again: "ten cherries, nah eight is enough"

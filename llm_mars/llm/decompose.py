@@ -61,7 +61,8 @@ _HANDOVER = re.compile(
     r"(?:does|do|handles?|will\s+do)\s+(?:both(?:\s+steals|\s+of\s+them)?|that|this|it|them|those|all\s+of\s+(?:that|it|them)|"
     r"the\s+\w+ing)|(?:that'?s|that\s+is)\s+(?:all|it|everything)(?:\s+for\s+(?:you|him|her))?)\b\s*,?\s*(?:and\s+)?"
     r"(?P<rest>.*)$", re.I)
-_BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before (?:that|this)|b4 (?:that|this)|first)\b", re.I)
+_BEFORE_THAT = re.compile(r"^(?:but\s+)?(?:before (?:that|this)|b4 (?:that|this)|first)\b"
+                          r"(?P<filler>\s*,?\s*(?:though|tho|of course|obviously|naturally)\b)?", re.I)
 # A question asked in passing ("How are we doing? Anyway, Samurai, go home.") is no order; a request put as a
 # question ("Can you build a cake on plate 2?") is one.
 _QUESTION = re.compile(r"^(?:(?:uh+|um+|so|ok(?:ay)?|hey|btw|and|oh|also|by the way|just curious|out of curiosity)[, ]*)*(?:how|what|what's|whats|where|why|when|who|"
@@ -156,6 +157,9 @@ def split_command(command: str) -> list[str]:
         if parts and other and _last_robot(parts[-1]) is not None:
             robot = "orange_shogun" if _last_robot(parts[-1]) == "black_samurai" else "black_samurai"
             body = f"{FULL_NAME[robot]}, {body[other.end():].lstrip(' ,:')}"
+        first = _BEFORE_THAT.match(body)  # "... . Before that, though, pick up 4 cherries": this part goes first
+        if first and first.group("filler"):
+            body = body[:first.start("filler")] + body[first.end("filler"):]
         unnamed = not _ROBOT.search(_POSSESSIVE.sub("", _TEAMMATE_WAIT.sub("", body))) and not _ANYONE.search(_NOT_ROBOTS.sub("", body))
         if parts and (unnamed or _PRONOUN_START.match(body)):
             # the robot of the sentence said just before ("First, Shogun, ... . Then put a cherry on it"),
@@ -165,7 +169,7 @@ def split_command(command: str) -> list[str]:
                 body = f"{FULL_NAME[robot]}, {body[0].lower()}{body[1:]}"
         elif not parts and unnamed and addressed is not None:
             body = f"{FULL_NAME[addressed]}, {body[0].lower()}{body[1:]}"
-        if parts and _BEFORE_THAT.match(body):
+        if parts and first:
             parts.insert(len(parts) - 1, scene + body + ".")  # "... at the end. Before that, X": X first
         else:
             parts.append(scene + body + ".")
@@ -187,7 +191,7 @@ def split_command(command: str) -> list[str]:
 _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|grab|grabs|pick|picks|collect|"
           r"collects|fill|fills|go|goes|drive|drives|head|heads|return|returns|come|comes|steal|steals|nick|do|"
           r"does|perform|performs|announce|announces|estimate|estimates|say|says|tell|wait|waits|pause|pauses|"
-          r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|move|moves|"
+          r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|finishes|move|moves|"
           r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand")
 _ORDER_VERB = re.compile(rf"\b(?:{_VERBS})\b", re.I)
 _PERCEIVING = re.compile(r"\b(?:see|sees|seeing|hear|spot|notice|know|tell\s+(?:me|us)|find|track|watch)\b", re.I)
@@ -198,7 +202,7 @@ _CLAUSE_CUT = re.compile(
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?{_FILLER}(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+{_FILLER}(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
     re.I)
 # "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
 # so that the teammate's name does not take the order.
@@ -213,7 +217,7 @@ _ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
 _ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{ROBOT_SAID}\s*[,:]?\s*$", re.I)
 _POSSESSIVE = re.compile(rf"\b{ROBOT_SAID}(?:'s|s)\b", re.I)
 _FIRST = re.compile(r"^\s*(?:but\s+)?(?:first|before that|but before that)\b", re.I)
-_LAST = re.compile(r"^\s*(?:and\s+)?(?:finally|at the end|finish (?:with|by))\b|\b(?:at the end|to finish|"
+_LAST = re.compile(r"^\s*(?:and\s+)?(?:finally|at the end|finish(?:es|ing)? (?:with|by)|ends? with)\b|\b(?:at the end|to finish|"
                    r"last of all)\s*[.!]?\s*$", re.I)
 _BACK_REFERENCE = re.compile(r"\b(?:it|there)\b|^\s*(?:and\s+)?(?:put|puts|bring|brings|carry|carries|move|moves|place|"
                              r"places|drop|drops|take|takes|deliver|delivers|set|sets)\s+(?:it\s+|them\s+)?"

@@ -156,7 +156,8 @@ _NUMBER_RE = re.compile(_NUMBER, re.I)
 # "plate four", "plates one and three", "stack number two": the nouns a number names, then a list.
 _NAMED = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER}(?:{_LIST_SEP}{_NUMBER})*)\b", re.I)
 # "four cherries", "forty two points", "five seconds", "three times".
-_COUNTED = re.compile(rf"\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)", re.I)
+_COUNTED = re.compile(rf"(?<!\beach )(?<!\bevery )\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)",
+                      re.I)  # ("a cherry on each one of them": no count)
 # "announce forty two", "estimate sixty", "estimate the score seventy".
 _ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+|"
                        rf"(?:the\s+|our\s+)?score\s+(?:of\s+|\s*[-,:]\s*(?:say\s+|like\s+)?)?|that\s+(?:we'?re|we\s+are)\s+at\s+)?"
@@ -251,6 +252,7 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     text = _ARROW.sub(recorded(lambda m: " to ", changes), text)
     text = _REASON.sub(recorded(lambda m: "", changes), text)
+    text = _REASON_SO.sub(recorded(lambda m: m.group("prev"), changes), text)
     text = _LAYERS_DIRECTED.sub(recorded(_layers_placed, changes), text)
     text = _SLASHED_NUMBERS.sub(recorded(lambda m: re.sub(r"\s*/\s*", " and ", m.group(0)), changes), text)
     text = _SLASHED_COLOURS.sub(recorded(lambda m: re.sub(r"\s*/\s*", ", ", m.group(0)), changes), text)
@@ -319,6 +321,11 @@ def _plate_number(m: re.Match[str]) -> str | None:
 # "wait ten seconds first so that you do not get in Shogun's way": the reason for an order is no order (and
 # the robot it names is not the one ordered).
 _REASON = re.compile(r"\s*,?\s*\b(?:so\s+that|so\s+as\s+to|in\s+order\s+to)\b[^.,;:!?]*", re.I)
+# "wait 2 seconds so Samurai can get out of your way", after a wait or a drive: the robot named in the reason
+# gets no order.
+_REASON_SO = re.compile(rf"(?P<prev>\b(?:seconds?|secs?|s|first|start|there|aside|back|way|home|wait|waits))\s*,?\s+so\s+"
+                        rf"(?=(?:{ROBOT}|you|u|he|she|it|they|the\s+other(?:\s+one)?)\s+(?:can|could|will|has\s+time|"
+                        r"doesn'?t|don'?t|dont|won'?t|isn'?t)\b)[^.,;:!?]*", re.I)
 
 
 # "brown, yellow, pink bottom to top", "pink/yellow/brown (top down)": a list of layers with the way it is read;
@@ -402,7 +409,7 @@ def _funny_slip(m: re.Match[str]) -> str | None:
 # "get at last eight cherries": "at least", one letter off, before a count ("at last we are done" stays).
 _AT_LAST = re.compile(rf"\bat\s+last\s+(?=(?:\d+|{_NUMBER})\b)", re.I)
 # "build a cake on home", "put it on our home plate": the home plate is our plate 5.
-_ON_HOME = re.compile(r"\b((?:cakes?|it|one|them|that)\s+(?:on|onto))\s+(?:our\s+)?home\b(?!\s+(?:zone|base|area))", re.I)
+_ON_HOME = re.compile(r"\b((?:cakes?|it|one|them|that|legendary)\s+(?:on|onto))\s+(?:our\s+)?home\b(?!\s+(?:zone|base|area))", re.I)
 # "the cake of plate 2": the cake on it.
 _CAKE_OF = re.compile(r"\b(cakes?)\s+of\s+(?=(?:our\s+)?plate\s+(?:\d|one|two|three|four|five)\b)", re.I)
 

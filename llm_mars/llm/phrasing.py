@@ -63,7 +63,7 @@ _PLATE_BY_COLOUR = re.compile(r"\b(?:the\s+)?(?P<colour>blue|green)\s+(?P<noun>p
 
 
 # "legendary on plate 5 + cherry", "cherry it too", "top it with a cherry": a cherry put on that cake.
-_PLUS_CHERRY = re.compile(r"\s*\+\s*(?:a\s+)?cherry\b(?!\s+(?:on|onto))", re.I)
+_PLUS_CHERRY = re.compile(r"\s*\+\s*(?:a\s+)?cherry\b(?!\s+(?:on|onto)\b(?!\s+(?:it|top)\b))(?:\s+on\s+(?:it|top))?", re.I)
 _CHERRY_IT = re.compile(r"\b(?:cherry|top)\s+(it|them)(?:\s+(?:off\s+)?with\s+a\s+cherry)?\b", re.I)
 # "everybody home by 95": both robots.
 _EVERYBODY = re.compile(r"\b(?:everybody|everyone|you\s+all|y'?all)\s+(?=(?:home|go|be|back|return|get|park)\b)", re.I)
@@ -192,6 +192,11 @@ _OFF_THE = re.compile(r"\b(?P<what>cherries|cherrys|cherry|layers|cake|them|it|e
 _SAY_A_SCORE = re.compile(r"\b(?:say|says|shout|shouts|yell|yells|holler|scream)\s+(?:out\s+)?(?P<n>\d+)\b"
                           r"(?!\s*(?:s|secs?|seconds?|cherr\w*|layers?|cakes?|times?|%|more|of)\b)", re.I)
 # "Wait 5 seconds, then drive to waypoint 4. That one's for Black Samurai.": the robot named after its orders.
+# "go to wp4 wait 3 secs then over to plate 4. orange one thats for u": the robot named, then told the orders are its.
+_YOURS = re.compile(rf"(?P<orders>(?:^|(?<=[.!?]\s))[^.!?]+?)\s*[.!?]+\s+(?P<robot>{ROBOT})\s*,?\s+(?:that'?s|thats|this\s+is|"
+                    r"those\s+are)\s+(?:for\s+(?:you|u|ya)|yours|your\s+job)\s*(?:[.!]+|$)", re.I)
+# "os takes 10 cherries from our support, 7 go in the basket": those cherries put in it.
+_N_GO_IN = re.compile(r"(?P<lead>,\s*|\band\s+)(?P<n>\d+|all(?:\s+of\s+them)?)\s+(?:go|goes)\s+(?=(?:in|into)\s+the\s+basket\b)", re.I)
 _THAT_IS_FOR = re.compile(rf"(?P<orders>(?:^|(?<=[.!?]\s))[^.!?]+?)\s*[.!?]+\s+(?:that|this|those|these)(?:\s+ones?)?"
                           rf"(?:'s|'re|s|\s+is|\s+are)?\s+(?:for|to|on|yours|up\s+to)\s+(?P<robot>{ROBOT})\s*(?:[.!]+|$)", re.I)
 
@@ -238,6 +243,35 @@ def _the_rest(m: re.Match[str]) -> str:
     return f"{m.group('join')} put {'1' if rest.lower() == 'the other' else rest} "
 
 
+# Steals said by their plates: "steal their cake off plate 2" (theirs), "their plate 1 goes to our plate 2",
+# "the one on their plate 3 comes to our plate 4", "steal the cakes from their plates 1 and 3 and put them on our
+# plates 1 and 2", "take the cake from their plate 5 and put it on ours" (our plate of that number).
+_STEAL_VERB = r"(?:steal|steals|nick|nicks|snatch|snatches|pinch|take|takes|grab|grabs)"
+_THEIR_CAKE_OFF = re.compile(rf"\b(?P<verb>{_STEAL_VERB})\s+(?:their|the\s+opponents?'?s?)\s+cake\s+(?:off|from|on)\s+"
+                             r"(?:of\s+)?plate\s+(?=\d)", re.I)
+_GOES_TO_OURS = re.compile(r"\b(?:the\s+(?:one|cake)\s+(?:on|from|off)\s+)?(?:their|opponent)\s+plate\s+(?P<a>\d)\s+(?:goes|comes|"
+                           r"moves|should\s+go|go)\s+(?:to|on|onto)\s+(?:our\s+)?plate\s+(?P<b>\d)\b", re.I)
+_CAKES_FROM_PLATES = re.compile(
+    rf"\b(?P<verb>{_STEAL_VERB})\s+(?:the|their|both|two|2)\s+cakes\s+(?:from|off|on)\s+their\s+plates?\s+(?P<a>\d)\s+"
+    r"(?:and|&|n)\s+(?:their\s+)?(?:plate\s+)?(?P<b>\d)\s*,?\s+(?:and\s+)?(?:put|bring|move|drop|take)\s+them\s+(?:on|onto|to)\s+"
+    r"(?:our\s+)?plates?\s+(?P<c>\d)\s+(?:and|&|n)\s+(?:plate\s+)?(?P<d>\d)(?:\s*,?\s*(?:in\s+that\s+order|respectively))?", re.I)
+_ON_OURS = re.compile(r"\b(?P<lead>(?:their|opponent)\s+plate\s+(?P<n>\d)\b[^.;!?]*?\b(?:on|onto|to)\s+)ours\b", re.I)
+# "bring it home to plate 4" ("home" read as "to plate 5" by the aliases): the plate said is where it goes.
+_HOME_TO_PLATE = re.compile(r"\bto\s+plate\s+5\s+(?=(?:to|on|onto)\s+(?:our\s+)?plate\s+\d)", re.I)
+
+
+# "bs legendary on 5 n on 4": plates by their number alone, after a cake said with "on".
+_ON_A_NUMBER = re.compile(r"\b(?P<lead>(?:legendary|cakes?|one)\s+(?:on|onto)|(?:and|n|&|,)\s+(?:on|onto))\s+(?P<n>[1-5])\b"
+                          r"(?!\s*(?:s\b|secs?|seconds?|cherr\w*|layers?|points?|pts|min\w*|more|of|and\s+[1-5]\s+(?:s|sec)))", re.I)
+
+
+def _on_a_number(m: re.Match[str]) -> str | None:
+    if m.group("lead")[0].isalpha() and m.group("lead").split()[0].lower() in ("and", "n") and \
+            not re.search(r"\b(?:legendary|cakes?)\s+on\s+(?:plate\s+)?[1-5]\b[^.;!?]{0,12}$", m.string[:m.start()], re.I):
+        return None  # "... and on 4" is a plate only after a cake said on one
+    return f"{m.group('lead')} plate {m.group('n')}"
+
+
 def _orders_said_shortly(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     text = _FILL_FROM.sub(recorded(_fill_from, changes), text)
@@ -245,12 +279,23 @@ def _orders_said_shortly(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _OFF_THE.sub(recorded(lambda m: f"{m.group('what')} from ", changes), text)
     text = _SAY_A_SCORE.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)
     text = _THAT_IS_FOR.sub(recorded(_that_is_for, changes), text)
+    text = _YOURS.sub(recorded(_that_is_for, changes), text)
+    text = _N_GO_IN.sub(recorded(lambda m: f"{m.group('lead')}put {m.group('n')} ", changes), text)
     text = _BUILD_SOMETHING.sub(recorded(lambda m: f"{m.group('verb')} a cake", changes), text)
     text = _ANY_COLOURS.sub(recorded(lambda m: f"any {m.group('what').lower()}", changes), text)
     text = _DANCING.sub(recorded(lambda m: "doing the funny action", changes), text)
     text = _CHERRY_PUT_IT.sub(recorded(lambda m: f"{m.group('cherry')}{m.group('mid')}a cherry ", changes), text)
     text = _PUT_ONE_ON.sub(recorded(lambda m: f"{m.group('verb')} a cherry ", changes), text)
     text = _AND_THE_REST.sub(recorded(_the_rest, changes), text)
+    text = _THEIR_CAKE_OFF.sub(recorded(lambda m: f"{m.group('verb')} the cake from their plate ", changes), text)
+    text = _CAKES_FROM_PLATES.sub(recorded(
+        lambda m: f"{m.group('verb')} the cake from their plate {m.group('a')} and put it on our plate {m.group('c')}, and "
+                  f"steal the cake from their plate {m.group('b')} and put it on our plate {m.group('d')}", changes), text)
+    text = _GOES_TO_OURS.sub(recorded(
+        lambda m: f"steal the cake from their plate {m.group('a')} and put it on our plate {m.group('b')}", changes), text)
+    text = _ON_OURS.sub(recorded(lambda m: f"{m.group('lead')}our plate {m.group('n')}", changes), text)
+    text = _HOME_TO_PLATE.sub(recorded(lambda m: "", changes), text)
+    text = _ON_A_NUMBER.sub(recorded(_on_a_number, changes), text)
     text = _ONE_ON_EACH.sub(recorded(lambda m: f"{m.group('kind')}cakes on plates ", changes), text)
     return text, changes
 

@@ -104,13 +104,13 @@ _STACK_END_SIDE = re.compile(
 # a stack at that end of the table, on that team's half.
 _END = r"(?:north|south)(?:ern)?(?![- ]?(?:east|west|[ew]\b))"  # (north-east is a corner: _STACK_COMPASS)
 _STACK_HALF = re.compile(
-    rf"\b(?:the\s+)?(?:(?P<end1>{_END})\s+)?(?:{_COLOR}\s+)?(?:(?:center|centre|middle)\s+)?"
-    rf"(?P<noun>stack|one|pile|layers)s?\s+(?:(?:up|down|over|out)\s+)?(?:"
+    rf"\b(?:the\s+|(?P<side0>our|their)\s+)?(?:(?P<end1>{_END})\s+)?(?:{_COLOR}\s+)?(?:(?:center|centre|middle)\s+)?"
+    rf"(?P<noun>stack|one|pile|layers)s?\b(?:\s+(?:(?:up|down|over|out)\s+)?(?:"
     rf"(?:on|in|at)\s+the\s+(?P<end2>{_END})(?:\s+(?:side|half|end|part))?(?:\s+(?:of|on)\s+(?P<side2>our|their)"
     rf"\s+(?:half|side))?|"
     rf"(?:on|in|at|from)\s+(?P<side>our|their)\s+(?:half|side)(?:\s+(?:of|on|at)\s+the\s+(?P<end3>{_END})"
     rf"(?:\s+(?:side|half|end))?)?|"
-    rf"(?P<end4>{_END})\s+side)\b", re.I)
+    rf"(?P<end4>{_END})\s+side)\b)?", re.I)
 # "the north-east waypoint", "the waypoint in the south-west": the waypoint of that quarter.
 _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!\s*\d)|"
                                rf"\b(?:the\s+)?(?:waypoint|wp)\s+(?:in|at)\s+the\s+{_COMPASS.replace('compass', 'compass2')}"
@@ -119,16 +119,22 @@ _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!
 _CORNER_PLATE_COMPASS = re.compile(
     rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+corner\s+plate\b|"
     rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b", re.I)
+# "the one in their south-west corner", "steal their cake from the north east corner", "a legendary cake in the
+# south-east corner": the plate in that corner (theirs where theirs is said, or stolen from).
+_CAKE_IN_CORNER = re.compile(
+    rf"\b(?P<what>(?:their\s+|the\s+|a\s+|an?\s+legendary\s+|one\s+)?(?:legendary\s+)?(?:cake|one))\s+(?P<prep>from|off|in|on|at)\s+"
+    rf"(?:the\s+|(?P<their>their)\s+){_COMPASS}\s+corner\b(?!\s+plate)", re.I)
+_STEALING = re.compile(r"\b(?:steal\w*|nick\w*|snatch\w*|pinch\w*)\b[^.;!?]*$", re.I)
 # "the corner plate at the bottom", "our corner plate at the far end": our plate in a corner at that end.
-_CORNER_PLATE_END = re.compile(r"\b(?:the|our)\s+corner\s+plate\s+(?:at|on|by|in)\s+the\s+(?P<end>bottom|top|south|north|far|"
-                               r"home|basket)(?:\s+(?:end|side|edge))?\b", re.I)
+_CORNER_PLATE_END = re.compile(r"\b(?:the|our)\s+corner\s+plate\s+(?:(?:at|on|by|in)\s+the\s+|(?:down|up|over)\s+(?:at\s+the\s+|in\s+the\s+)?)"
+                               r"(?P<end>bottom|top|south|north|far|home|basket)(?:\s+(?:end|side|edge))?\b", re.I)
 # "the brown ones from the middle stack on the bottom left": the colour said just before.
 _STACK_COMPASS_AFTER = re.compile(
     rf"\b(?:the\s+)?{_COMPASS.replace('compass', 'compass2')}\s+(?:stack|pile)\b|"
     rf"\b(?:the\s+)?(?:(?:center|middle)\s+)?stack\s+(?:that'?s\s+)?(?:(?:up|down|over)\s+)?(?:on|in|at)\s+the\s+"
     rf"{_COMPASS}(?:\s+(?:corner|quarter|side|one))?\b", re.I)
 # "go to waypoint 4, then pick up the yellow layers from the yellow stack up there": by the place said last.
-_STACK_THERE = re.compile(rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|pile)\s+(?:(?:up|down|over|out)\s+)?there\b", re.I)
+_STACK_THERE = re.compile(rf"\b(?:the\s+)?(?:{_COLOR}\s+)?(?:stack|one|pile)\s+(?:(?:up|down|over|out)\s+)?there\b", re.I)
 _PLACE_SAID = re.compile(r"\b(?:waypoint\s+\d|(?:our\s+)?plate\s+\d|(?:the\s+)?(?:north|south|blue|green)\s+support|"
                          r"(?:brown|yellow|pink)\s+stack\s+\d|"
                          r"support_(?:north|south|blue|green)|center)\b", re.I)
@@ -328,9 +334,17 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             color = before[-1] if before else None
         if end is None or color is None or (m.group("noun").lower() == "layers" and not m.group("end1")):
             return None
-        side = (m.group("side") or m.group("side2") or "our").lower()
+        if not (m.group("side0") and m.group("end1")) and not any(m.group(g) for g in ("end2", "end3", "end4", "side")):
+            return None  # "the brown stack", "the southern stack": no half said
+        side = (m.group("side") or m.group("side2") or m.group("side0") or "our").lower()
         west = (team == "blue") == (side == "our")
         return stack_by_corner(color, _CORNERS[end[0].lower() + ("w" if west else "e")])
+
+    def cake_in_corner(m: re.Match[str]) -> str:
+        theirs = bool(m.group("their") or re.match(r"their\b", m.group("what"), re.I)
+                      or _STEALING.search(m.string[max(m.string.rfind(c, 0, m.start()) for c in ".;!?") + 1:m.start()]))
+        prep = "from" if m.group("prep").lower() in ("from", "off") else "on"
+        return f"{m.group('what')} {prep} {'their' if theirs else 'our'} plate in the {m.group('compass')} corner"
 
     def corner_plate(m: re.Match[str]) -> str | None:
         xy = _corner(m.group("compass") or m.group("compass2"))
@@ -358,10 +372,14 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
 
     def stack_there(m: re.Match[str]) -> str | None:
         said = list(_PLACE_SAID.finditer(m.string, 0, m.start()))
-        if not said:
+        color = m.group("color")
+        if color is None:  # "the pink layers from the stack up there": the colour said just before
+            before = re.findall(r"\b(brown|yellow|pink)\b", m.string[max(0, m.start() - 30):m.start()], re.I)
+            color = before[-1] if before else None
+        if not said or color is None:
             return None
         xy = _landmark_xy(field, re.sub(r"^(?:our|the)\s+", "", said[-1].group(0), flags=re.I), team)
-        return None if xy is None else stack_by_corner(m.group("color"), xy)
+        return None if xy is None else stack_by_corner(color, xy)
 
     def own_plate_near(m: re.Match[str]) -> str | None:
         landmark = m.group("landmark")
@@ -382,6 +400,7 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
     text = _QUARTER.sub(recorded(lambda m: _waypoint_by_corner(field, m), changes), text)
     text = _STACK_THERE.sub(recorded(stack_there, changes), text)
     text = _CORNER_PLATE_END.sub(recorded(corner_plate_end, changes), text)
+    text = _CAKE_IN_CORNER.sub(recorded(cake_in_corner, changes), text)
     text = _CORNER_PLATE_COMPASS.sub(recorded(corner_plate, changes), text)
     text = _OWN_PLATE_NEAR.sub(recorded(own_plate_near, changes), text)
     text = _CORNER_PLATE.sub(recorded(lambda m: f"{'our' if m.group('owner').lower() == 'our' else 'their'} plate "

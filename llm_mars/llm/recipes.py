@@ -21,7 +21,7 @@ from .program import MAX_RECIPE_LAYERS, Program, Task, Wrapper
 
 _COLOR = r"(?:brown|yellow|pink)"
 # Where a colour sits in the cake, said after it ("brown at the bottom", "pink on top", "yellow bottom").
-_WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:right|just|up|all\s+the\s+way)\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+(?:very\s+)?)?"
+_WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:goes|go|is|sits|comes)\s+)?(?:(?:right|just|up|all\s+the\s+way)\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+(?:very\s+)?)?"
           r"(?P<w{i}>bottom|botom|bottem|base|top|middle|center|centre|first|last)(?:\s+of\s+(?:it|the\s+cake))?)?")
 _JOIN = (r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|\bunder\b|\bbelow\b|"
          r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the|that|this|some|one)\s+)?"
@@ -78,10 +78,47 @@ def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
     return tuple(f"plate_{d}" for d in re.findall(r"\d", m.group(1)))
 
 
+# A cake of one colour: "a cake of two brown layers", "just 2 layers of pink", "an all-brown cake, 3 layers".
+_COUNT = r"(?P<n>[123]|one|two|three|single)"
+_ONE_COLOUR = re.compile(
+    rf"\s*,?\s*\b(?:of\s+|with\s+)?(?:just\s+|only\s+)?{_COUNT}\s+(?P<c>{_COLOR})\s+layers?\b|"
+    rf"\s*,?\s*\b(?:of\s+|with\s+)?(?:just\s+|only\s+)?(?P<n2>[123]|one|two|three)\s+layers?\s+of\s+(?P<c2>{_COLOR})\b|"
+    rf"\b(?P<all>all[- ](?P<c3>{_COLOR}|sponge|cream|icing))\b", re.I)
+_NICKNAME = {"sponge": "brown", "cream": "yellow", "icing": "pink"}  # (the aliases leave "all-sponge" as typed)
+_COUNTS = {"1": 1, "2": 2, "3": 3, "one": 1, "two": 2, "three": 3, "single": 1}
+_LAYERS_SAID = re.compile(r"\b(?P<n>[123]|one|two|three)[- ]?layers?\b", re.I)
+
+
+def _one_colour(sentence: str) -> tuple[str, list[Recipe]]:
+    out, recipes = sentence, []
+    for m in reversed(list(_ONE_COLOUR.finditer(sentence))):
+        first = next(m.start(g) for g in ("n", "n2", "all") if m.group(g))
+        if _TAKE_BEFORE.search(sentence[:first]) or _STACK_AFTER.match(sentence, m.end()):
+            continue  # "take the two brown layers from stack 1": layers to take
+        colour = (m.group("c") or m.group("c2") or m.group("c3")).lower()
+        colour = _NICKNAME.get(colour, colour)
+        if m.group("all"):
+            said = _LAYERS_SAID.search(sentence)
+            n = _COUNTS[said.group("n").lower()] if said else 3
+            before = re.sub(r"\ban\s+$", "a ", out[:m.start()])  # "an all-brown cake" -> "a cake"
+            new = before + out[m.end():].lstrip("- ")
+        else:
+            n = _COUNTS[(m.group("n") or m.group("n2")).lower()]
+            new = out[:m.start()] + out[m.end():]
+        if n < 2:
+            continue  # one layer is no cake a stack makes
+        recipes.append(Recipe((colour,) * n, _plates_near(sentence, m.start(), m.end())))
+        out = re.sub(r"\s{2,}", " ", new)
+    return out, recipes[::-1]
+
+
 def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
     """The sentence without the recipes said by layers in it, and those recipes."""
     if not _CAKE_WORDS.search(sentence):
         return sentence, []
+    sentence, single = _one_colour(sentence)
+    if single:
+        return sentence, single
     # "a brown sponge layer" reads "brown brown layer" once sponge is named by its colour: one layer.
     sentence = re.sub(rf"\b({_COLOR})\s+\1\b", r"\1", sentence, flags=re.I)
     out, recipes = sentence, []

@@ -23,13 +23,15 @@ from .robot_words import NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
 
 _COLOR = r"(?:brown|yellow|pink)"
 # Words that may sit between the colours of a recipe said by its layers.
-_GLUE = (r"(?:\s+|\s*(?:,|\band\b|\bthen\b|\bat\b|\bon\b|\bthe\b|\bbottom\b|\btop\b|\bin\b|\bmiddle\b|\bcenter\b|"
+_GLUE = (r"(?:\s+|\s*(?:,|\band\b|\bthen\b|\bat\b|\bon\b|\bthe\b|\bbottom\b|\btop\b|\bin\b|\bmiddle\b|\bcenter\b|\bgoes\b|"
          r"\bnext\b|\bover\b|\babove\b|\bthan\b|\bit\b|\blayers?\b|\bfirst\b|\bsecond\b|\bthird\b|\blast\b|\bfinally\b|"
          r"\bwith\b|\bas\b|\bbase\b|\b-+\b|/|>)\s*)*")
 _RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{_GLUE}\b(?P<b>{_COLOR})\b{_GLUE}"
-                     rf"\b(?P<c>{_COLOR})\b(?:\s+(?:right\s+|just\s+)?(?:(?:on|at)\s+(?:the\s+)?)?(?:top|bottom)\b)?"
+                     rf"\b(?P<c>{_COLOR})\b(?:\s+(?:goes\s+|go\s+|is\s+|sits\s+|comes\s+)?(?:right\s+|just\s+)?(?:(?:on|at)\s+"
+                     r"(?:the\s+)?)?(?:top|bottom)\b)?"
                      r"(?:\s+like always)?", re.I)
-_POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:at|on|in)\s+(?:the\s+)?(?P<where>bottom|top|middle)",
+_POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:(?:goes|go|is|sits|comes)\s+)?(?:at|on|in)\s+(?:the\s+)?"
+                       r"(?P<where>bottom|top|middle)",
                        re.I)
 _SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b",
                            re.I)
@@ -41,7 +43,7 @@ _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
 _PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
 _PRIORITY = r"(?:priority|step|job|task)\s+(?:one|two|three|four|five|six|\d)[,:]?"  # "priority two, Shogun ..."
-_LEAD = re.compile(rf"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please|{_PRIORITY})[, ]+)*"
+_LEAD = re.compile(rf"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please|first|then|next|{_PRIORITY})[, ]+)*"
                    rf"{ROBOT}?\s*[,:]?\s*"
                    r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
                    r"is going to|is gonna|gonna|should|must)[, ]+)*", re.I)
@@ -159,6 +161,10 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
     return _SAME_ON_START.sub(recorded(plate, changes), text)
 
 
+_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:put|puts|drop|drops|place|add)\s+a\s+cherry\s+on\s+"
+                           r"(?:it|top|the\s+cake\s+on\s+plate\s+\d)\b", re.I)
+
+
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
     text = _same_on_start(text, changes)
     while True:
@@ -184,6 +190,9 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         there = re.compile(r"\s*(?:and|n)\s+[^.;!?,]*?\bthere\b").match(before, end.start()) if end else None
         if there is not None:  # "go to plate 3 and make a cake there, then the same on plate 1": both
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, there.end())
+        cherry = _CHERRY_AFTER.match(before, end.start()) if end and said is _PLATE else None
+        if cherry is not None:  # "a cake on plate 2 and a cherry on it, then do the same on plate 4": both
+            end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, cherry.end())
         order = before[start:end.start() if end else len(before)]
         cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
         order = order[:cut.start()] if cut else order
@@ -234,6 +243,15 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
             # "once Shogun's first cake is down, put a cherry on it": the cake said first
             numbers = re.findall(r"\d", lists[0].group(1))[:1]
         every = re.search(r"each|both|them|all", m.group("it"), re.I)
+        whose = re.search(rf"\b({NAMES})'?s?\s+cakes\b", m.group("it"), re.I)
+        if every and whose:
+            # "a cherry on each of Shogun's cakes": the plates said since that robot was last told its orders
+            named_at = m.start() + m.group(0).find(whose.group(1))
+            told = [r.start() for r in re.finditer(rf"\b{re.escape(whose.group(1))}\b", text[:named_at], re.I)]
+            since = told[-1] if told else start
+            said = list(dict.fromkeys(n for lst in lists if lst.start() >= since for n in re.findall(r"\d", lst.group(1))))
+            if said:
+                numbers, start = said, since
         if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
             numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
                                          for n in re.findall(r"\d", lst.group(1)))) or numbers

@@ -5,7 +5,8 @@ from __future__ import annotations
 from llm_mars.llm.decompose import split_clauses, split_command
 from llm_mars.llm.grounding import unsaid_dropped
 from llm_mars.llm.normalize import normalize_command
-from llm_mars.llm.program import format_program, parse_program, Program
+from llm_mars.llm.program import Program, format_program, parse_program
+from llm_mars.llm.recipes import Recipe
 
 
 def norm(text: str, team: str = "blue") -> str:
@@ -150,3 +151,91 @@ def test_a_colour_named_then_placed_is_one_layer_and_two_said_are_two():
         ("pink", "brown")
     assert cut_recipes("a cake on plate 1 brown at the bottom, then brown, yellow on top")[1][0].colours == \
         ("brown", "brown", "yellow")
+
+
+def test_steals_said_by_their_plates():
+    assert norm("samurai nick their cake off plate two and bring it home to plate 5") == \
+        "samurai steal the cake from their plate 2 and bring it to plate 5"
+    assert norm("their plate 1 goes to our plate 2, their plate 4 goes to our plate 4") == \
+        "steal the cake from their plate 1 and put it on our plate 2, steal the cake from their plate 4 and put it on " \
+        "our plate 4"
+    assert norm("Samurai, steal the cakes from their plate 1 and their plate 3 and put them on our plates 1 and 2, in "
+                "that order.") == "Samurai, steal the cake from their plate 1 and put it on our plate 1, and steal the " \
+                                  "cake from their plate 3 and put it on our plate 2."
+    assert norm("Samurai, take the cake from their home plate and put it on ours") == \
+        "Samurai, take the cake from opponent plate 5 and put it on our plate 5"
+    assert norm("take the cake from plate 2") == "take the cake from plate 2"  # whose plate is not said
+
+
+def test_a_cake_in_a_corner_is_on_the_plate_there_theirs_when_stolen():
+    assert norm("Black Samurai, a legendary cake in the south-east corner") == \
+        "Black Samurai, a legendary cake on our plate 2"
+    assert norm("samurai nick their cake from the north east corner and put it on plate 4") == \
+        "samurai steal their cake from their plate 5 and put it on plate 4"
+    assert norm("Build any cake you like on the corner plate down south") == "Build any cake you like on our plate 2"
+
+
+def test_plates_by_their_number_after_a_cake_and_each_one_is_no_count():
+    assert norm("bs legendary on 5 n on 4, os legendary on 3. cherry on each one of them") == \
+        "bs legendary on plate 5 and on plate 4, os legendary on plate 3. cherry on each one of them"
+    assert norm("wait 3 and on 4 go home") == "wait 3 and on 4 go home"
+    assert norm("bs: legendary on home, cherry on it") == "bs: legendary on plate 5, cherry on the cake on plate 5"
+
+
+def test_a_robot_named_before_its_next_order_starts_a_clause_of_its_own():
+    assert split_clauses("ok plan: bs legendary on plate 2, os legendary on plate 4.") == [
+        "ok plan: bs legendary on plate 2.", "os legendary on plate 4."]
+
+
+def test_a_cake_of_one_colour():
+    from llm_mars.llm.recipes import cut_recipes
+
+    assert cut_recipes("Shogun, build a cake of two brown layers on plate 3") == \
+        ("Shogun, build a cake on plate 3", [Recipe(("brown", "brown"), ("plate_3",))])
+    assert cut_recipes("another one, just 2 layers of pink, on plate 1")[1] == [Recipe(("pink", "pink"), ("plate_1",))]
+    assert cut_recipes("samurai all-sponge cake on plate 2")[1] == [Recipe(("brown",) * 3, ("plate_2",))]
+    assert cut_recipes("take the two brown layers from stack 1 and build a cake on plate 2")[1] == []
+
+
+def test_a_layer_that_goes_on_top_is_placed():
+    assert norm("make a cake on plate 1: sponge at the bottom, then the icing, and the cream goes on top") == \
+        "make a cake on plate 1: brown at the bottom, then the pink, and the yellow goes on top"
+    assert norm("make a cake on plate 1: sponge at the bottom, then cream, and the icing goes on top") == \
+        "make a legendary cake on plate 1"
+
+
+def test_before_that_said_with_a_filler_goes_first_and_a_reason_names_no_robot():
+    assert split_command("Samurai, go home. Before that, though, collect 5 cherries.") == [
+        "Black Samurai, before that, collect 5 cherries.", "Samurai, go home."]
+    assert norm("Shogun, wait two seconds so Samurai can get out of your way, then go to waypoint 1") == \
+        "Shogun, wait 2 seconds, then go to waypoint 1"
+    assert norm("ummm so samurai get the brown stack 1") == "ummm so samurai get the brown stack 1"  # no reason
+
+
+def test_stacks_up_there_our_south_stack_and_a_correction_of_a_support():
+    assert norm("head to waypoint 4, then pick up the pink layers from the stack up there") == \
+        "head to waypoint 4, then pick up the pink stack 4"
+    assert norm("take the brown layers from our south brown stack") == "take the brown stack 1"
+    assert norm("take 8 cherries from the green dispenser, no scratch that, from the south one") == \
+        "take 8 cherries from the south support"
+
+
+def test_orders_then_the_robot_they_are_for_and_cherries_that_go_in():
+    assert norm("go to wp4 then over to plate 4. orange one thats for u") == \
+        "Orange Shogun, go to wp4 then over to plate 4."
+    assert norm("os takes 10 cherries from our dispenser, 7 go in the basket") == \
+        "os takes 10 cherries from our support, put 7 in the basket"
+    assert norm("a cake on plate 2 + a cherry on it") == "a cake on plate 2 and put a cherry on the cake on plate 2"
+    assert norm("build a cake on plate 2 and put a cherry on it. then do the same on plate 4") == \
+        "build a cake on plate 2 and put a cherry on the cake on plate 2. then build a cake on plate 4 and put a cherry " \
+        "on the cake on plate 4"
+
+
+def test_a_cherry_on_each_of_a_robots_cakes_and_finishing_with_the_show():
+    assert norm("Orange Shogun, build a cake on plate 2. Then a cake on plate 1. Black Samurai, put a cherry on each of "
+                "Shogun's cakes.") == "Orange Shogun, build a cake on plate 2. Then a cake on plate 1. Black Samurai, put a " \
+                                     "cherry on the cake on plate 2, then put a cherry on the cake on plate 1."
+    assert split_clauses("Then each of you puts a cherry on your own cake and finishes with the funny action.") == [
+        "each of you puts a cherry on your own cake.", "Both robots, finishes with the funny action."]
+    assert norm("Shogun, build a legendary cake on plate 1. Actually, no, not plate 1, make that plate 4.") == \
+        "Shogun, build a legendary cake on plate 4."
