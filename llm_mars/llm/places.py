@@ -68,6 +68,17 @@ _PLATE_BETWEEN = re.compile(
 _CORNER_PLATE = re.compile(r"\b(?P<owner>our|their|there)\s+corner\s+plate\b(?=\s+(?:on|at|in|by)\s)", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
 _DIRECTION_SUPPORT = {"west": "blue", "east": "green", "north": "north", "south": "south"}
+# "the right-hand rack", "the top dispenser", "the lower one", "the rack on the left": the support on that side of
+# the table as the field map is drawn (north up, our west side left for blue).
+_SIDE_OF_TABLE = {"top": "north", "upper": "north", "north": "north", "northern": "north", "bottom": "south",
+                  "lower": "south", "south": "south", "southern": "south", "left": "west", "west": "west",
+                  "western": "west", "right": "east", "east": "east", "eastern": "east"}
+_SIDE = r"(?:top|upper|northern|north|bottom|lower|southern|south|left|western|west|right|eastern|east)"
+_ONE_BY_SIDE = re.compile(rf"\bthe\s+(?P<dir>{_SIDE})(?:-hand|\s+hand)?\s+one\b", re.I)  # "grab 3 cherries from the bottom one"
+_SUPPORT_BY_SIDE = re.compile(
+    rf"\b(?:the\s+)?(?P<dir>{_SIDE})(?:-hand|\s+hand)?(?:\s+side)?\s+(?:cherry\s+)?(?:support|dispenser|rack|holder|tube)\b|"
+    rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube)\s+(?:on|at|to)\s+the\s+(?P<dir2>top|bottom|left|right|"
+    r"upper|lower)(?:-hand)?(?!\s+(?:end|edge|side|wall)\s+(?:by|near))(?:\s+(?:side|end|edge))?\b", re.I)
 _SUPPORT_NEAR = re.compile(
     rf"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack)\s+(?:at the end\s+(?:of the (?:table|field)\s+)?)?"
     rf"{_NEAR}\s+{_LANDMARK}\b", re.I)
@@ -117,7 +128,7 @@ _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!
                                r"(?:\s+(?:quarter|corner))?\b", re.I)
 # "the south east corner plate", "our plate in the nw corner": the plate in that corner of the table.
 _CORNER_PLATE_COMPASS = re.compile(
-    rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+corner\s+plate\b|"
+    rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+(?:corner\s+)?plate\b(?!\s*\d)|"
     rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b", re.I)
 # "the one in their south-west corner", "steal their cake from the north east corner", "a legendary cake in the
 # south-east corner": the plate in that corner (theirs where theirs is said, or stolen from).
@@ -346,6 +357,13 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         prep = "from" if m.group("prep").lower() in ("from", "off") else "on"
         return f"{m.group('what')} {prep} {'their' if theirs else 'our'} plate in the {m.group('compass')} corner"
 
+    def one_by_side(m: re.Match[str]) -> str | None:
+        clause = m.string[max(m.string.rfind(c, 0, m.start()) for c in ".;!?,") + 1:m.start()]
+        if not re.search(r"\bcherr|\bsupports?\b|support_", clause, re.I) or re.search(r"\b(?:stack|layers?|plate|cake)\b",
+                                                                                     clause, re.I):
+            return None  # "the left one" is a support only where the clause is about cherries
+        return "the " + _DIRECTION_SUPPORT[_SIDE_OF_TABLE[m.group("dir").lower()]] + " support"
+
     def corner_plate(m: re.Match[str]) -> str | None:
         xy = _corner(m.group("compass") or m.group("compass2"))
         plates = {n: field.position(n, team) for n in
@@ -408,6 +426,9 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
     text = _PLATE_BETWEEN.sub(recorded(plate_between, changes), text)
     text = _PLATE_BY_EDGE.sub(recorded(plate_by_edge, changes), text)
     text = _SUPPORT_OF.sub(recorded(lambda m: f"the {_DIRECTION_SUPPORT[m.group('dir').lower()]} support", changes), text)
+    text = _SUPPORT_BY_SIDE.sub(recorded(lambda m: "the " + _DIRECTION_SUPPORT[_SIDE_OF_TABLE[
+        (m.group("dir") or m.group("dir2")).lower()]] + " support", changes), text)
+    text = _ONE_BY_SIDE.sub(recorded(one_by_side, changes), text)
     text = _SUPPORT_END.sub(recorded(support_end, changes), text)
     text = _SUPPORT_NEAR.sub(recorded(support_near, changes), text)
     text = _OPP_PLATE_NEAR.sub(recorded(opp_plate, changes), text)

@@ -239,3 +239,18 @@ def test_a_cherry_on_each_of_a_robots_cakes_and_finishing_with_the_show():
         "each of you puts a cherry on your own cake.", "Both robots, finishes with the funny action."]
     assert norm("Shogun, build a legendary cake on plate 1. Actually, no, not plate 1, make that plate 4.") == \
         "Shogun, build a legendary cake on plate 4."
+
+
+def test_a_support_by_the_side_of_the_table_it_is_on_as_the_map_is_drawn():
+    assert norm("take 5 cherries from the right-hand rack") == "take 5 cherries from the green support"
+    assert norm("take cherries from the top dispenser") == "take cherries from the north support"
+    assert norm("the rack on the left") == "the blue support"
+    assert norm("the lower rack") == "the south support"
+    assert norm("take the left one") == "take the left one"  # no support said
+    assert norm("grab 3 cherries from the bottom one") == "grab 3 cherries from the south support"
+    assert norm("grab the pink stack, the left one") == "grab the pink stack, the left one"
+
+
+def test_a_plate_by_its_corner_without_the_word_corner():
+    assert norm("build a cake on the bottom right plate") == "build a cake on our plate 2"
+    assert norm("steal the cake from the top right plate") == "steal the cake from their plate 5"
