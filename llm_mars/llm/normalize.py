@@ -22,7 +22,7 @@ normaliser rewrites a command in three passes, each recorded as an ``Edit``:
    program writes them; "one" in "the other one", "one by one" stays a word.
 
 Self-corrections are applied before the numbers (``corrections.py``); after them, orders said another
-way are said as the model reads them (``phrasing.py``), places are named (``places.py``; the corrections
+way or in few words are said as the model reads them (``phrasing.py``, ``short_orders.py``), places are named (``places.py``; the corrections
 are read again, for a value that was a place named by a landmark) and references resolved
 (``references.py``).
 
