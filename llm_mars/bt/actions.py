@@ -429,6 +429,13 @@ class GoToPoint(RobotAction):
         return [Drive(x, y, yaw)]
 
 
+def _nearest_free_support(ctx: RobotContext, xy: tuple[float, float]) -> str | None:
+    """The support nearest ``xy`` that has cherries and no teammate holds (None: there is none)."""
+    supports = [s for s in sorted(ctx.field.supports)
+                if ctx.support_remaining(s) > 0 and ctx.claimed_by(s) in (None, ctx.robot)]
+    return min(supports, key=lambda s: math.dist(ctx.field.position(s, ctx.team), xy)) if supports else None
+
+
 def _gripper_free(ctx: RobotContext) -> bool:
     return any(not g for g in ctx.held_layers())
 
@@ -562,12 +569,9 @@ class DropCherry(RobotAction):
         if self.ctx.held_cherries() > 0:
             return []
         x, y, _ = self.ctx.pose()
-        me, team = self.ctx.robot, self.ctx.team
-        supports = [s for s in sorted(self.ctx.field.supports)
-                    if self.ctx.support_remaining(s) > 0 and self.ctx.claimed_by(s) in (None, me)]
-        if not supports:
+        near = _nearest_free_support(self.ctx, (x, y))
+        if near is None:
             return "no cherries held"
-        near = min(supports, key=lambda s: math.dist(self.ctx.field.position(s, team), (x, y)))
         d = self.place(near)
         if isinstance(d, str) or self.claim(near) is not None:
             return "no cherries held"
@@ -617,13 +621,9 @@ class FillBasket(RobotAction):
             self._trips += 1
             self._spare -= short
             return [Act("fill_basket", (("count", short),))]
-        me = self.ctx.robot
-        supports = [s for s in sorted(self.ctx.field.supports)
-                    if self.ctx.support_remaining(s) > 0 and self.ctx.claimed_by(s) in (None, me)]
-        if not supports:
+        near = _nearest_free_support(self.ctx, self.ctx.field.position("basket", self.ctx.team))
+        if near is None:
             return []
-        bx, by = self.ctx.field.position("basket", self.ctx.team)
-        near = min(supports, key=lambda s: math.dist(self.ctx.field.position(s, self.ctx.team), (bx, by)))
         to_support, to_basket = self.place(near), self.place("basket")
         if isinstance(to_support, str) or isinstance(to_basket, str):
             return []

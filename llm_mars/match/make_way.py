@@ -87,6 +87,11 @@ def _dist_to_segment(p: Point, a: Point, b: Point) -> float:
     return math.hypot(p[0] - (a[0] + t * ax), p[1] - (a[1] + t * ay))
 
 
+def _home_spot_at(ctx: SimRobotContext, p: Point) -> Point | None:
+    """The end zone's parking spot at ``p`` (within an estimate's slack), or None."""
+    return next(((x, y) for _, x, y in home_spots(ctx.field, ctx.team) if _dist((x, y), p) <= ESTIMATE_SLACK_M), None)
+
+
 class MakeWay:
     """The match runner's yield protocol between our two robots (see module doc)."""
 
@@ -199,9 +204,8 @@ class MakeWay:
         if origin is None:
             # Parked on one of the end zone's spots (its estimate a few cm off): it comes back to the spot
             # itself, which the end zone's rules above know.
-            spot_xy = [(sx, sy) for _, sx, sy in home_spots(ctx.field, ctx.team)
-                       if _dist((sx, sy), (x, y)) <= ESTIMATE_SLACK_M]
-            origin = (spot_xy[0][0], spot_xy[0][1], yaw) if spot_xy else (x, y, yaw)
+            parked = _home_spot_at(ctx, (x, y))
+            origin = (parked[0], parked[1], yaw) if parked else (x, y, yaw)
         state = _Yield(other, origin, "leaving", clear_m=clear_m)
         self._yields[robot] = state
         ctx.stop()
@@ -226,7 +230,7 @@ class MakeWay:
         grid = ctx.navigator.grid
         grid.set_robots(ctx.others())
         passes = [(cfg.spot_radii_m, cfg.clear_of_way_m)]
-        if not any(_dist((x, y), goal) <= ESTIMATE_SLACK_M for _, x, y in home_spots(ctx.field, ctx.team)):
+        if _home_spot_at(ctx, goal) is None:
             # (a teammate heading for a parking spot parks beside, by the end zone's rules above)
             passes.append((cfg.tight_spot_radii_m, cfg.tight_clear_of_way_m))
         for radii, clear_of_way in passes:
