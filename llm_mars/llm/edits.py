@@ -1,4 +1,5 @@
-"""The one way the command rewrites (normalize, corrections, places, references) replace text and say so."""
+"""The one way the command rewrites (normalize, corrections, places, references) replace text and say so, and where
+the sentence a match stands in starts."""
 from __future__ import annotations
 
 import re
@@ -17,3 +18,8 @@ def recorded(render: Callable[[re.Match[str]], str | None],
         return out
 
     return sub
+
+
+def sentence_start(text: str, at: int, marks: str = ".;!?") -> int:
+    """Where the sentence (or the clause, with more marks) that holds position ``at`` starts."""
+    return max(text.rfind(mark, 0, at) for mark in marks) + 1

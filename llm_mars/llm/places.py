@@ -15,7 +15,7 @@ import re
 from typing import Callable
 
 from ..field import Field, Team, load_field
-from .edits import recorded
+from .edits import recorded, sentence_start
 
 _COLOR = r"(?P<color>brown|yellow|pink)"
 _NEAR = r"(?:(?:right|just|directly)\s+(?:by|near|next to|beside)|by|near|next to|closest to|nearest to|nearest|closest|beside|close to|at|up by|near to|in(?=\s+(?:the\s+)?(?:north|south|sw|nw|se|ne)\b))"
@@ -353,12 +353,12 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
 
     def cake_in_corner(m: re.Match[str]) -> str:
         theirs = bool(m.group("their") or re.match(r"their\b", m.group("what"), re.I)
-                      or _STEALING.search(m.string[max(m.string.rfind(c, 0, m.start()) for c in ".;!?") + 1:m.start()]))
+                      or _STEALING.search(m.string[sentence_start(m.string, m.start()):m.start()]))
         prep = "from" if m.group("prep").lower() in ("from", "off") else "on"
         return f"{m.group('what')} {prep} {'their' if theirs else 'our'} plate in the {m.group('compass')} corner"
 
     def one_by_side(m: re.Match[str]) -> str | None:
-        clause = m.string[max(m.string.rfind(c, 0, m.start()) for c in ".;!?,") + 1:m.start()]
+        clause = m.string[sentence_start(m.string, m.start(), ".;!?,"):m.start()]
         if not re.search(r"\bcherr|\bsupports?\b|support_", clause, re.I) or re.search(r"\b(?:stack|layers?|plate|cake)\b",
                                                                                      clause, re.I):
             return None  # "the left one" is a support only where the clause is about cherries

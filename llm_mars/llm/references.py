@@ -16,7 +16,7 @@ from __future__ import annotations
 import re
 
 from ..field import load_field
-from .edits import recorded
+from .edits import recorded, sentence_start
 from .recipes import RECIPE_PATTERN
 from .decompose import robots_named
 from .robot_words import NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
@@ -47,11 +47,6 @@ _LEAD = re.compile(rf"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please|first|t
                    rf"{ROBOT}?\s*[,:]?\s*"
                    r"(?:(?:first|then|and|next|after that|begin by|start by|start with|you|u|will|are going to|"
                    r"is going to|is gonna|gonna|should|must)[, ]+)*", re.I)
-
-
-def _sentence_start(text: str, at: int, marks: str = ".;!?") -> int:
-    """Where the sentence (or the clause, with more marks) that holds position ``at`` starts."""
-    return max(text.rfind(mark, 0, at) for mark in marks) + 1
 
 
 def _legendary_order(span: str, colors: list[str]) -> bool:
@@ -120,7 +115,7 @@ def _what_changes(m: re.Match[str]) -> tuple[re.Pattern[str], str]:
 def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     """ "Samurai, build a cake on plate 4, then a cherry on it. Shogun, same again on plate 2": every order
     said to the robot before, from its name to this sentence, on the new plate (None: not so said)."""
-    start = _sentence_start(text, m.start())
+    start = sentence_start(text, m.start())
     if not _ADDRESS.fullmatch(text[start:m.start()]):
         return None
     names = list(_ROBOT.finditer(text, 0, start))
@@ -149,7 +144,7 @@ _SAME_ON_START = re.compile(r"\bsame(?:\s+(?:thing|again|here))*\s*,?\s+(?:(?:bu
 
 def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
     def plate(m: re.Match[str]) -> str | None:
-        names = list(_ROBOT.finditer(text, _sentence_start(text, m.start()), m.start()))
+        names = list(_ROBOT.finditer(text, sentence_start(text, m.start()), m.start()))
         if not names:
             return None
         robot = robots_named(names[-1].group(0))
@@ -184,7 +179,7 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         if not plates:
             return text
         last = plates[-1]
-        start = _sentence_start(before, last.start(), ".;!?:")
+        start = sentence_start(before, last.start(), ".;!?:")
         recipe = _RECIPE_AFTER.match(before, last.end()) if said is _PLATE else None  # "on plate 4, brown then pink"
         end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, recipe.end() if recipe else last.end())
         there = re.compile(r"\s*(?:and|n)\s+[^.;!?,]*?\bthere\b").match(before, end.start()) if end else None
@@ -224,7 +219,7 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if not lists:
             return None
         numbers = re.findall(r"\d", lists[-1].group(1))
-        start = _sentence_start(text, m.start())
+        start = sentence_start(text, m.start())
         if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
                 re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
             return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
@@ -326,7 +321,7 @@ _SAME_RECIPE = re.compile(r"\s*,?\s*(?:with\s+|using\s+)?(?:the\s+)?same\s+(?:re
 def _same_recipe(text: str, changes: list[tuple[str, str]]) -> str:
     for m in reversed(list(_SAME_RECIPE.finditer(text))):
         before = text[:m.start()]
-        start = _sentence_start(before, len(before), ".;!?)")
+        start = sentence_start(before, len(before), ".;!?)")
         cake = list(re.finditer(r"\b(?:an?\s+)?(cakes?)\b", before[start:], re.I))
         if not cake or not re.search(r"\blegendary\s+cakes?\b", before[:start], re.I) or \
                 re.search(r"\blegendary\b", before[start:], re.I):

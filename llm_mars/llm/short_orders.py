@@ -43,12 +43,12 @@ _OFF_THE = re.compile(r"\b(?P<what>cherries|cherrys|cherry|layers|cake|them|it|e
 # "then somebody say 60", "bs shout 50 at some point": a score said, no count of anything else.
 _SAY_A_SCORE = re.compile(r"\b(?:say|says|shout|shouts|yell|yells|holler|scream)\s+(?:out\s+)?(?P<n>\d+)\b"
                           r"(?!\s*(?:s|secs?|seconds?|cherr\w*|layers?|cakes?|times?|%|more|of)\b)", re.I)
-# "Wait 5 seconds, then drive to waypoint 4. That one's for Black Samurai.": the robot named after its orders.
 # "go to wp4 wait 3 secs then over to plate 4. orange one thats for u": the robot named, then told the orders are its.
 _YOURS = re.compile(rf"(?P<orders>(?:^|(?<=[.!?]\s))[^.!?]+?)\s*[.!?]+\s+(?P<robot>{ROBOT})\s*,?\s+(?:that'?s|thats|this\s+is|"
                     r"those\s+are)\s+(?:for\s+(?:you|u|ya)|yours|your\s+job)\s*(?:[.!]+|$)", re.I)
 # "os takes 10 cherries from our support, 7 go in the basket": those cherries put in it.
 _N_GO_IN = re.compile(r"(?P<lead>,\s*|\band\s+)(?P<n>\d+|all(?:\s+of\s+them)?)\s+(?:go|goes)\s+(?=(?:in|into)\s+the\s+basket\b)", re.I)
+# "Wait 5 seconds, then drive to waypoint 4. That one's for Black Samurai.": the robot named after its orders.
 _THAT_IS_FOR = re.compile(rf"(?P<orders>(?:^|(?<=[.!?]\s))[^.!?]+?)\s*[.!?]+\s+(?:that|this|those|these)(?:\s+ones?)?"
                           rf"(?:'s|'re|s|\s+is|\s+are)?\s+(?:for|to|on|yours|up\s+to)\s+(?P<robot>{ROBOT})\s*(?:[.!]+|$)", re.I)
 
