@@ -13,9 +13,7 @@ from llm_mars.msgs import AnswerGiven, CommandReceived, MatchEnded, QuestionAske
 from llm_mars.qa.chat import is_quit, route
 from llm_mars.qa.reference import answer_from_facts
 
-
-def tree(robot: str, body: str) -> str:
-    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
+from .helpers import tree
 
 
 ORDERS = {  # what the model would write, by hand: fast and the same every time

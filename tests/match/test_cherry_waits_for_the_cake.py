@@ -11,15 +11,13 @@ from llm_mars.msgs import ActionOutcome
 from llm_mars.msgs.bt import NodeTransitioned
 from llm_mars.record import ListSink
 
+from .helpers import tree
+
 # Orange Shogun builds a legendary cake on plate 1 (about 17 s); Black Samurai collects one cherry at the
 # south support, next to plate 1, and is there long before the cake.
 BUILD = ('<TakeStack stack="stack_brown_1"/><TakeStack stack="stack_yellow_1"/><TakeStack stack="stack_pink_1"/>'
          '<Restack/><PlaceCake plate="plate_1"/>')
 CHERRY = '<CollectCherries support="support_south" count="1"/><DropCherry plate="plate_1"/>'
-
-
-def tree(robot: str, body: str) -> str:
-    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
 
 
 @pytest.fixture(scope="module")

@@ -4,22 +4,15 @@ from __future__ import annotations
 import pytest
 
 from llm_mars.match import MatchSpec, run_match
-from llm_mars.msgs import ActionOutcome
 from llm_mars.record import ListSink
 
-
-def tree(robot: str, body: str) -> str:
-    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
+from .helpers import final_xy, outcomes, tree
 
 
 def play(trees: dict[str, str]) -> ListSink:
     sink = ListSink()
     run_match(MatchSpec(seed=2, opponents="none", duration_s=40.0), trees, sink)
     return sink
-
-
-def outcomes(sink: ListSink, robot: str, action: str | None = None) -> list[ActionOutcome]:
-    return [e for e in sink.events(ActionOutcome) if e.robot == robot and (action is None or e.action == action)]
 
 
 @pytest.fixture(scope="module")
@@ -85,8 +78,7 @@ def test_a_teammate_parked_on_the_open_side_takes_the_corner_and_leaves_its_spot
     assert [(e.phase, e.reason) for e in way] == [("started", "parking in the corner spot for black_samurai"),
                                                   ("succeeded", "parked in the corner spot")]
     for robot in ("black_samurai", "orange_shogun"):
-        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
-        assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot
+        assert in_home_zone(load_field(), "blue", *final_xy(sink, robot)), robot
 
 
 
@@ -105,8 +97,7 @@ def _both_home(sink: ListSink) -> None:
     from llm_mars.sim.scoring import in_home_zone
 
     for robot in ("black_samurai", "orange_shogun"):
-        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
-        assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot
+        assert in_home_zone(load_field(), "blue", *final_xy(sink, robot)), robot
 
 
 def test_a_robot_parked_where_it_closes_the_way_in_makes_way_once():
@@ -149,7 +140,7 @@ def test_a_robot_whose_end_zone_spot_was_taken_while_it_made_way_parks_on_the_ot
     run_match(MatchSpec(seed=9996, opponents="none", opponent_cakes={"opponent_plate_2": ("brown", "yellow")},
                         end_when_done=False), trees, sink)
     for robot in ("black_samurai", "orange_shogun"):
-        x, y, _ = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1].xy_yaw()
+        x, y = final_xy(sink, robot)
         assert x < 0.45 and y > 2.55, (robot, x, y)  # in the blue end zone (plate 5's square)
 
 
@@ -170,5 +161,4 @@ def test_a_teammate_coming_back_to_the_corner_spot_parks_beside_the_one_that_too
         ("started", "parking in the corner spot for black_samurai"), ("succeeded", "parked in the corner spot")]
     assert [e.phase for e in outcomes(sink, "black_samurai", "make_way")] == ["started", "succeeded"]
     for robot in ("black_samurai", "orange_shogun"):
-        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
-        assert in_home_zone(load_field(), "blue", *last.xy_yaw()[:2]), robot
+        assert in_home_zone(load_field(), "blue", *final_xy(sink, robot)), robot

@@ -9,11 +9,9 @@ from llm_mars.msgs import CommandReceived, MatchEnded, RunStarted, TreeGenerated
 from llm_mars.record import ListSink
 from llm_mars.replay.consumers import replay_consumers
 
+from .helpers import tree
+
 SPEC = MatchSpec(seed=3, opponents="patrol")
-
-
-def tree(robot: str, body: str) -> str:
-    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
 
 
 TAKE = {"black_samurai": tree("black_samurai", '<TakeLayers color="brown"/>')}

@@ -8,11 +8,9 @@ from llm_mars.match import MatchSpec, run_match
 from llm_mars.msgs import ActionOutcome
 from llm_mars.record import ListSink
 
+from .helpers import tree
+
 S, O = "black_samurai", "orange_shogun"
-
-
-def tree(robot: str, body: str) -> str:
-    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
 
 
 def play(trees: dict[str, str], duration_s: float = 40.0) -> ListSink:

@@ -6,8 +6,9 @@ from __future__ import annotations
 import pytest
 
 from llm_mars.match import MatchSpec, run_match
-from llm_mars.msgs import ActionOutcome
 from llm_mars.record import ListSink
+
+from .helpers import final_xy, outcomes, tree
 
 # Black Samurai puts a one-layer cake on plate 1, then one on plate 2. Orange Shogun collects cherries at the
 # south support, whose access spot is next to plate 1 (it blocks the samurai's goal there), and waits there
@@ -17,21 +18,12 @@ SAMURAI = ('<TakeStack stack="stack_brown_3"/><PlaceCake plate="plate_1"/><TakeS
 SHOGUN = '<CollectCherries support="support_south" count="3"/><DropCherry plate="plate_2"/>'
 
 
-def tree(robot: str, body: str) -> str:
-    return f'<root BTCPP_format="4"><BehaviorTree ID="{robot}"><Sequence>{body}</Sequence></BehaviorTree></root>'
-
-
 @pytest.fixture(scope="module")
 def match() -> ListSink:
     sink = ListSink()
     run_match(MatchSpec(seed=3, opponents="none", duration_s=70.0),
               {"black_samurai": tree("black_samurai", SAMURAI), "orange_shogun": tree("orange_shogun", SHOGUN)}, sink)
     return sink
-
-
-def outcomes(sink: ListSink, robot: str, action: str, phase: str | None = None) -> list[ActionOutcome]:
-    return [e for e in sink.events(ActionOutcome)
-            if e.robot == robot and e.action == action and (phase is None or e.phase == phase)]
 
 
 def test_the_waiting_robot_clears_the_teammates_goal(match):
@@ -62,7 +54,6 @@ def test_two_robots_sent_to_each_others_start_plates_both_get_there():
     assert outcomes(sink, "black_samurai", "make_way", "started")
     field = load_field()
     for robot, plate in (("black_samurai", "plate_3"), ("orange_shogun", "plate_5")):
-        last = [r.event for r in sink.records if r.topic == f"/truth/{robot}/pose"][-1]
         px, py = field.position(plate, "blue")
-        x, y = last.xy_yaw()[:2]
+        x, y = final_xy(sink, robot)
         assert abs(x - px) <= 0.225 and abs(y - py) <= 0.225, (robot, x, y)
