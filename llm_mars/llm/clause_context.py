@@ -58,11 +58,16 @@ _TAKE_SAID = re.compile(r"\b(?:take|takes|took|grab\w*|pick\w*|get|gets|collect\
 _ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\s+(?:on|onto|at)\s+(?:our\s+)?plate\s+\d",
                          re.I)
 _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
+# "go to their plate 2 and steal the cake there": the plate of theirs a clause names by its number.
+_THEIR_PLATE = re.compile(r"\b(?:their|opponent'?s?|opponents'?|enemy'?s?|other\s+team'?s?)\s+plates?\s+(\d)\b", re.I)
 # "grab a cherry n put it on shogun's cake when it's there": a cherry on the cake the other robot placed.
 _ROBOTS_CAKE = re.compile(rf"\b(?P<owner>{ROBOT_ALTERNATION})(?:'s|s)?\s+cakes?\b", re.I)
 _PUT_IT_ON = re.compile(r"\b(?:put|stick|place|drop|add|set|pop)\w*\s+(?:it|one|1|a\s+cherry|the\s+cherry)\s+(?:on|onto|atop)\b",
                         re.I)
-_OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b", re.I)
+# "his own cake", "the cake you brought", "the one u moved": the cake the robot itself placed.
+OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b|"
+                      r"\b(?:the\s+)?(?:cake|one)\s+(?:that\s+)?(?:you|u|he|she|it|they)\s+(?:just\s+)?"
+                      r"(?:brought|moved|stole|carried|built|made|baked|placed|put\s+(?:down|there)|took|nabbed|grabbed)\b", re.I)
 
 
 # "the plate you started from", "where u started", "ur own plate", "the plate ur standing on", "the plate
@@ -134,6 +139,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
     last_any: str | None = None
     last_own: dict[str, str] = {}
     last_support: dict[str, str | None] = {}  # robot -> the support its last go_to drove to
+    at_theirs: dict[str, str | None] = {}  # robot -> the plate of theirs its last go_to drove to
     collected: dict[str, int | None] = {}  # robot -> the cherries it collected since it last filled the basket
     out: list[list[tuple[str, Item]]] = []
     last_cake: Task | None = None  # the last cake to build, whose recipe "one on plate 4" repeats
@@ -153,7 +159,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             if whose in last_own and who in OUR_ROBOTS:
                 items = [*items, (who, Task(who, "cherry_on_cake", {"plate": last_own[whose]}))]
         free = not _SAYS_A_PLATE.search(text) and not _START_PLATE.search(text)
-        own = bool(_OWN_CAKE.search(text))
+        own = bool(OWN_CAKE.search(text))
         kept: list[tuple[str, Item]] = []
         if last_any is not None and len(text.split()) <= 8 and _JUST_A_CHERRY.search(text) and \
                 not _GATHER_WORDS.search(text) and "?" not in text and items and not any(
@@ -210,6 +216,11 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             if isinstance(item, Task) and item.type == "collect_cherries" and "support" not in item.params and \
                     there and not _SAYS_A_SUPPORT.search(text):
                 item = replace(item, params={**item.params, "support": there})
+            theirs = at_theirs.get(who) if who in OUR_ROBOTS else None
+            if isinstance(item, Task) and item.type == "steal_cake" and theirs is not None and \
+                    set(_THEIR_PLATE.findall(text)) <= {theirs.rsplit("_", 1)[1]}:
+                # "go to their plate 2 and steal the cake there": the cake of the plate it drove to
+                item = replace(item, params={**item.params, "from_plate": theirs})
             each_own = who == "both" or (who == "any" and own)  # "each will put a cherry on its own cake"
             if cherry and each_own and len(set(last_own.get(r, last_any) for r in OUR_ROBOTS)) > 1:
                 kept.extend((r, replace(item, robot=r, params={**item.params, "plate": last_own.get(r, last_any)}))
@@ -230,6 +241,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
                     place = str(task.params.get("place", "")) if task.type == "go_to" else ""
                     for r in (OUR_ROBOTS if who == "both" else (who,)):
                         last_support[r] = place if place.startswith("support_") else None
+                        at_theirs[r] = place if place.startswith("opponent_plate_") else None
                 plate = _cake_plate(task)
                 if plate is not None:
                     last_any = plate

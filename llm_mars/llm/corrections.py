@@ -10,7 +10,8 @@ rewrites the command as the operator meant it:
 - a marker ("no", "nah", "uh no", "actually", "scratch that", "wait no",
   "make that", "I mean", ...) followed by a value replaces the last value of
   the same kind said before it: a plate (or a list of plates) by a plate, a
-  list of numbers by the list of plates said before it, a number by a number, a colour by a colour, a cherry support by a support;
+  list of numbers by the list of plates said before it, a number by a number, a recipe said by its colours
+  ("brown then pink") by a recipe, a colour by a colour, a cherry support by a support;
 - "forget / cancel / skip / drop the X" removes the last clause about X;
 - "no wait, Shogun does that", "give that job to Samurai", "no, make it Shogun": the robot named last
   before the marker becomes that robot.
@@ -37,6 +38,9 @@ _SUPPORT = (r"(?:the\s+)?(?:(?:north|south|blue|green)\s+(?:support|one)\b|suppo
             r"(?:one|support|dispenser|rack)\s+(?:on|at|by|in)\s+(?:the\s+|our\s+|their\s+)?(?:[a-z]+\s+){0,3}?"
             r"(?:side|end|wall|edge)\b(?:\s+(?:by|near|at)\s+(?:our\s+|the\s+)?(?:home|basket))?)")
 _KIND = r"(?:plates?|waypoints?|wp|stacks?)"
+# A recipe said by its colours: "brown then pink", "pink bottom n yellow on top", "brown/yellow/pink".
+_AT = r"(?:\s+(?:layers?\s+)?(?:(?:at|on|in)\s+(?:the\s+)?)?(?:bottom|botom|base|top|middle))?"
+_RECIPE = rf"\b{_COLOR}{_AT}(?:\s*(?:,|/|\+|->|&)?\s*(?:(?:and|n|then)\s+)?(?:then\s+)?{_COLOR}\b{_AT}){{1,2}}"
 # "plate one, three layers": the three counts layers; it is not the list's next plate.
 _NOT_A_COUNT = r"(?!\s*-?\s*(?:layers?|cherr\w*|sec\w*|s\b|points?|pts|times|of\b))"
 _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
@@ -70,6 +74,7 @@ _VALUE = re.compile(
     rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
     rf"instead|its|it'?s|cuz|because|coz|since)\b|"
     rf"{_ENOUGH_SAID}))|"
+    rf"^{_JUST}(?:\d\s*-?\s*layers?\s*,?\s*)?(?P<recipe>{_RECIPE})|"
     rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
     rf"^{_JUST}(?P<support>{_SUPPORT})|"
@@ -79,7 +84,8 @@ _VALUE = re.compile(
 _TO_ROBOT = re.compile(
     rf"^(?:let\s+|have\s+)?(?P<a>{ROBOT})\s*,?\s+(?:u\s+|you\s+)?(?:does|do|will do|should do|can do|takes?|gets?|"
     rf"handles?)\s+"
-    rf"(?:that|it|this)(?:\s+(?:one|job|task|instead))*\b|"
+    rf"(?:that|it|this|the\s+(?P<task>steal|stealing|cherry|cherries|cake|basket|layers|waiting|wait|funny\s+action|"
+    rf"estimate|announcement|collecting|drive|trip))(?:\s+(?:one|job|task|part|bit|instead))*\b|"
     rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{ROBOT})\b(?:\s+instead\b)?|"
     rf"^(?P<c>{ROBOT})\s*,?\s*not\s+{ROBOT}\b|"
     rf"^(?P<d>{ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
@@ -143,6 +149,12 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
     elif value.group("num"):
         old = _last(rf"(?<![\w_]){_NUM}(?![\w_])", before)
         new = value.group("num")
+        if old is None:
+            return None
+    elif value.group("recipe"):
+        # "brown then pink, um no, pink then yellow": the recipe said last, by its colours
+        old = _last(_RECIPE, before)
+        new = value.group("recipe")
         if old is None:
             return None
     elif value.group("scolor"):
@@ -220,13 +232,28 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
                 # a marker said just before this one, that took nothing back ("no, wait, I cancel that, 60")
                 new_before = _DANGLING.sub("", new_before) if new_before.rstrip() != before.rstrip() else new_before
                 done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
-        elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)):
-            name = next(g for g in robot.groups() if g)
+        elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)) and (
+                # "let Shogun do the steal": the order said last is that one
+                not robot.group("task") or re.search(_ABOUT.get(robot.group("task").lower(), robot.group("task")[:5]),
+                                                     before[old.end():], re.I)):
+            name = next(robot.group(g) for g in "abcd" if robot.group(g))
             tail = rest[robot.end():].lstrip(" ,")
             tail = re.sub(r"^[.;!]\s*", "", tail) if before.rstrip()[-1:] in ".;!" else tail
-            new_before = before[:old.start()] + name + before[old.end():]
-            done = (new_before.rstrip() + (" " if tail and not tail.startswith((".", ";", ",")) else "") + tail,
-                    f"{old.group(0)} ... {m.group(0).strip()} {robot.group(0)}", name)
+            task = robot.group("task")
+            said = before[old.end():]
+            moved = _drop_clause(said, _ABOUT.get(task.lower(), task[:5])) if task else None
+            if moved is not None and said[:said.find(moved[1])].strip(" ,.;:"):
+                # "Samurai, build a cake, then put a cherry on it. No, Shogun does the cherry": that order alone
+                # (the robot's first order is the one it was given: the name changes)
+                kept, clause = moved
+                clause = re.sub(r"^(?:(?:and|then|n)\b\s*)+|[\s,;.]*(?:\b(?:and|then|n)\b)?[\s,;.]*$", "", clause.strip())
+                done = (f"{before[:old.end()]}{kept.rstrip(' ,;.')}. {name}, {clause}"
+                        + (" " if tail and not tail.startswith((".", ";", ",")) else "") + (tail or "."),
+                        f"{clause} ... {m.group(0).strip()} {robot.group(0)}", f"{name}, {clause}")
+            else:
+                new_before = before[:old.start()] + name + before[old.end():]
+                done = (new_before.rstrip() + (" " if tail and not tail.startswith((".", ";", ",")) else "") + tail,
+                        f"{old.group(0)} ... {m.group(0).strip()} {robot.group(0)}", name)
         elif forget is not None and before.strip() and not re.search(r"\b(?:not|don'?t|never)\s*$", before, re.I):
             # ("do not forget the cherry" keeps it)
             what = forget.group("what").lower()

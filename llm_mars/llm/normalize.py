@@ -23,8 +23,8 @@ normaliser rewrites a command in three passes, each recorded as an ``Edit``:
 
 Self-corrections are applied before the numbers (``corrections.py``); after them, orders said another
 way or in few words are said as the model reads them (``phrasing.py``, ``short_orders.py``), places are named (``places.py``; the corrections
-are read again, for a value that was a place named by a landmark) and references resolved
-(``references.py``).
+are read again, for a value that was a place named by a landmark), cherry collections said in shared or
+clipped words are said out one by one (``collect_orders.py``) and references resolved (``references.py``).
 
 It is a pure function of the text and the team: the same command always reads
 the same, live and in evaluation.
@@ -48,6 +48,7 @@ from .phrasing import chat_shorthand, compass_typed, read_plainly
 from .places import name_waypoints, resolve_places
 from .program import COLORS
 from .references import resolve_references
+from .collect_orders import read_collect_orders
 from .decompose import robots_named
 from .robot_words import ROBOT
 
@@ -175,7 +176,8 @@ _ORDINAL_OF = re.compile(r"\b(first|second|third|fourth|fifth)\s+(plate|stack)\b
 
 
 # "a hundred and ten points", "one hundred twenty": scores past 99.
-_HUNDRED = re.compile(rf"\b(?:a|one|1)\s+hundred(?:\s+(?:and\s+)?(?P<rest>{_NUMBER}|\d{{1,2}}))?\b", re.I)
+# ("estimate score hundred n ten": a score said without its "one")
+_HUNDRED = re.compile(rf"\b(?:(?:a|one|1)\s+|(?<=score )|(?<=estimate )|(?<=announce )|(?<=say ))hundred(?:\s+(?:and\s+)?(?P<rest>{_NUMBER}|\d{{1,2}}))?\b", re.I)
 
 
 def _hundreds(m: re.Match[str]) -> str | None:
@@ -239,6 +241,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     # A correction whose value is a place named by a landmark ("scratch that: on our plate by the blue
     # dispenser") is one once the place has its name.
     out = _rewrite(resolve_corrections, out, "correction", edits)
+    out = _rewrite(read_collect_orders, out, "phrasing", edits)
     out = _rewrite(resolve_references, out, "reference", edits)
     return Normalized(out, tuple(edits))
 

@@ -144,7 +144,9 @@ _PLACE_NOUN = r"(?:side|half|end|edge|wall|corner|support|dispenser|rack|stack|p
 _CHAT_LETTER = re.compile(rf"(?<![\w'/-])(?<!\bthe )(?<!\bour )(?<!\btheir )(?<!\bthat )(?P<letter>[wn])(?P<slash>/)?"
                           rf"(?=\s+[a-z])(?!\s+{_PLACE_NOUN}\b)", re.I)
 _CHAT_WORDS = {"b4": "before", "smth": "something", "sth": "something", "smthg": "something", "bc": "because",
-               "cuz": "because", "coz": "because", "wd": "would", "opp": "their", "opps": "their", "opp's": "their"}
+               "cuz": "because", "coz": "because", "wd": "would", "opp": "their", "opps": "their", "opp's": "their",
+               # ("any1 estimate 50": the 1 is no score)
+               "any1": "anyone", "some1": "someone", "every1": "everyone", "no1": "no one"}
 _CHAT_WORD = re.compile(rf"(?<![\w'])(?P<word>{'|'.join(sorted(map(re.escape, _CHAT_WORDS), key=len, reverse=True))})"
                         rf"(?![\w'])(?<!b4(?=\s+(?:\d|{'|'.join([*UNITS, *TENS])})\b))", re.I)  # ("b4 70s": a
 # deadline, which no program says: the model reads it as a wait)

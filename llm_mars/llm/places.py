@@ -30,12 +30,14 @@ _STACK_NEAR = re.compile(
 _OPP_PLATE_NEAR = re.compile(
     rf"\b(?:their|the opponents?'?s?|the enemy'?s?|the other team'?s)\s+plate\s+(?:that'?s\s+|that is\s+|which is\s+)?"
     rf"(?:in the corner\s+)?{_NEAR}\s+{_LANDMARK}\b", re.I)
-# "the rack on the west wall", "the holder on our side of the table": the side by colour, compass (the
-# field's x runs west to east, blue on the west) or team.
+# "the rack on the west wall", "the holder on our side of the table", "the rack at the centre of the south
+# edge": the side by colour, compass (the field's x runs west to east, blue on the west) or team.
 _SUPPORT_SIDE = re.compile(
-    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:on|at|by|along|of)\s+(?:the\s+)?"
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in|at|on)\s+the\s+(?:center|centre|middle)\s+of|"
+    r"on|at|by|along|of)\s+(?:the\s+)?"
     r"(?P<side>blue|green|our|their|west|east)\s+(?:side|edge|wall)(?:\s+of\s+the\s+(?:table|field|board))?\b|"
-    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:at|on|by|along)\s+the\s+"
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in|at|on)\s+the\s+(?:center|centre|middle)\s+of|"
+    r"at|on|by|along)\s+the\s+"
     r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side|wall)\b", re.I)
 # "the dispenser of the west", "the distributor of the north": a support by its side of the table.
 _SUPPORT_OF = re.compile(r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder)\s+(?:of|on|at|in)\s+the\s+"
@@ -45,7 +47,7 @@ _SUPPORT_OF = re.compile(r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|
 # the basket are at the north end for both teams, so the far end is the south one; the long walls are the
 # teams' sides.
 _SUPPORT_END = re.compile(
-    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in\s+the\s+(?:center|middle)\s+of|on|"
+    r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:(?:in|at)\s+the\s+(?:center|centre|middle)\s+of|on|"
     r"at|by|along|against)\s+)?(?:the\s+)?(?:(?P<which>far|home|basket|our\s+home|our\s+basket|opposite)\s+)?"
     r"(?P<long>long\s+)?(?P<short>short\s+)?(?P<noun>end|wall|edge|side)(?:\s+wall)?(?:\s+of\s+the\s+(?:table|field|board))?"
     r"(?:\s*,?\s*(?:(?:by|near|at|next\s+to|closest\s+to|nearest)\s+(?:the\s+|our\s+)?(?P<by>home|basket)(?:\s+end)?|"

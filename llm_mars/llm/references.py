@@ -18,6 +18,7 @@ import re
 from ..field import load_field
 from .edits import recorded, sentence_start
 from .recipes import RECIPE_PATTERN
+from .clause_context import OWN_CAKE
 from .decompose import robots_named
 from .robot_words import NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
 
@@ -35,7 +36,7 @@ _POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:(?:goes|go|i
                        re.I)
 _SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b",
                            re.I)
-_SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here))*\s*,?\s+"
+_SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here|cake))*\s*,?\s+"
                    r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
                    r"(?:(?:from|at|with|on|using)\s+|(?<=but ))(?P<support>" + _SUPPORT_SAID.pattern +
                    r"|(?:blue|green|north|south)\s+support\b))", re.I)
@@ -116,8 +117,8 @@ def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     """ "Samurai, build a cake on plate 4, then a cherry on it. Shogun, same again on plate 2": every order
     said to the robot before, from its name to this sentence, on the new plate (None: not so said)."""
     start = sentence_start(text, m.start())
-    if not _ADDRESS.fullmatch(text[start:m.start()]):
-        return None
+    if not _ADDRESS.fullmatch(text[start:m.start()]) or re.search(r"\bcake\b", m.group(0), re.I):
+        return None  # ("Shogun, same cake on plate 1": the cake, not every order)
     names = list(_ROBOT.finditer(text, 0, start))
     if not names:
         return None
@@ -156,12 +157,17 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
     return _SAME_ON_START.sub(recorded(plate, changes), text)
 
 
+# "then on plate 3 same": the same order said after its plate.
+_PLATE_THEN_SAME = re.compile(r"\b(?P<on>on|at)\s+(?P<plate>plate\s+\d)\s+(?:the\s+)?same\b(?:\s+(?:thing|again))?", re.I)
+# "os same cake on plate 1, no cherry": the order again, without the cherry said with it.
+_NO_CHERRY = re.compile(r"(?:\s*,?\s*(?:no\s+rush|no\s+hurry|take\s+your\s+time))?\s*,?\s*(?:but\s+)?(?:no|without(?:\s+a|\s+the)?)\s+cherr(?:y|ies)\b(?:\s+(?:this|that)\s+time)?", re.I)
 _CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:put|puts|drop|drops|place|add)\s+a\s+cherry\s+on\s+"
                            r"(?:it|top|the\s+cake\s+on\s+plate\s+\d)\b", re.I)
 
 
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
     text = _same_on_start(text, changes)
+    text = _PLATE_THEN_SAME.sub(recorded(lambda m: f"the same {m.group('on')} {m.group('plate')}", changes), text)
     while True:
         m = _SAME.search(text)
         if m is None:
@@ -186,6 +192,12 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         if there is not None:  # "go to plate 3 and make a cake there, then the same on plate 1": both
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, there.end())
         cherry = _CHERRY_AFTER.match(before, end.start()) if end and said is _PLATE else None
+        no_cherry = _NO_CHERRY.match(text, m.end())
+        if no_cherry is not None:
+            cherry = None
+            m_end = no_cherry.end()
+        else:
+            m_end = m.end()
         if cherry is not None:  # "a cake on plate 2 and a cherry on it, then do the same on plate 4": both
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, cherry.end())
         order = before[start:end.start() if end else len(before)]
@@ -197,8 +209,8 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         numbers = re.findall(r"\d", m.group("plate")) if m.group("plate") else [None]
         # "then do the same on plate 2 and plate 3": the order once for each plate
         repeated = ", then ".join(said.sub(new if n is None else f"plate {n}", order) for n in numbers)
-        changes.append((m.group(0), repeated))
-        text = _joined(text[:m.start()], repeated, text[m.end():])
+        changes.append((text[m.start():m_end], repeated))
+        text = _joined(text[:m.start()], repeated, text[m_end:])
 
 
 # "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
@@ -220,6 +232,8 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
             return None
         numbers = re.findall(r"\d", lists[-1].group(1))
         start = sentence_start(text, m.start())
+        if OWN_CAKE.match(text, m.start("it")):
+            return None  # "each of you, a cherry on the cake you brought": each robot's own (clause_context)
         if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
                 re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
             return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
@@ -255,6 +269,30 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
             f", then put a cherry on the cake on plate {p}" for p in plates[1:])
 
     return _CHERRY_ON_IT.sub(recorded(cherry_plates, changes), text)
+
+
+# "a cherry on the cake on plate 2 and plate 3", "cherries on the cakes on plates 1 and 4": one cherry a plate.
+_CHERRY_ON_PLATES = re.compile(r"\b(?:a\s+)?(?:cherry|cherries)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the\s+|both\s+)?cakes?\s+"
+                               r"(?:on|at)\s+(?:our\s+)?plates?\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:plate\s+)?\d)+)\b"
+                               r"(?!\s*(?:layers?|cherr))", re.I)
+
+
+def _cherry_on_plates(m: re.Match[str]) -> str:
+    plates = [m.group("a"), *re.findall(r"\d", m.group("rest"))]
+    return "a cherry on the cake on plate " + ", then put a cherry on the cake on plate ".join(dict.fromkeys(plates))
+
+
+# "Is the south support still full? Samurai, take 5 cherries from it.": the support the question was about.
+_ASKED_SUPPORT = re.compile(r"(?P<q>[^.!?]*\b(?P<s>(?:north|south|blue|green)\s+support)\b[^.!?]*\?+)(?P<gap>\s+[^.!?]*?"
+                            r"\b(?:cherries|cherrys|cherry|\d+|them|em|some))\s+(?P<it>from\s+(?:it|there|that\s+one)|"
+                            r"of\s+(?:them|those|em)|there)\b", re.I)
+
+
+def _asked_support(m: re.Match[str]) -> str | None:
+    if len(re.findall(r"\bsupport\b", m.group("q"), re.I)) != 1:
+        return None  # "is the north support fuller than the south one?": which one is not said
+    of = re.match(r"of\s", m.group("it"), re.I)
+    return f"{m.group('q')}{m.group('gap')}{' cherries' if of else ''} from the {m.group('s')}"
 
 
 _BUILD_IT_THERE = re.compile(r"\b(?:go|drive|head|move)\s+to\s+(?:our\s+)?plate\s+(\d)\s*(?:,|and|then|n)\s*(?:then\s+)?"
@@ -340,4 +378,6 @@ def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _same_recipe(text, changes)
     text = _same(text, changes)
     text = _cherry_on_it(text, changes)
+    text = _CHERRY_ON_PLATES.sub(recorded(_cherry_on_plates, changes), text)
+    text = _ASKED_SUPPORT.sub(recorded(_asked_support, changes), text)
     return text, changes

@@ -270,7 +270,7 @@ def test_a_correction_names_another_support() -> None:
     assert normalize_command("samurai grab 3 from the south support, no the north support").text == \
         "samurai grab 3 from the north support"
     assert normalize_command("samurai 10 cherries from the north dispenser.. actually no the one on our side. then home",
-                             "green").text == "samurai 10 cherries from the green support. then home"
+                             "green").text == "samurai, collect 10 cherries from the green support. then home"
 
 
 def test_a_correction_names_another_stack_by_colour_and_number_or_their_plate() -> None:

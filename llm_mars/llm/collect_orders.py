@@ -1,0 +1,97 @@
+"""Cherry collections said in shared or clipped words, said out as one order each.
+
+Operators share one verb between two collects: "both of you collect 5 cherries each: Samurai from the south
+support, Shogun from the north one", "bs 5 from the green support os 5 from south", "collect 5 from the
+north support and five more from the south support". The model reads a clause as one order with one support
+and writes the first support twice; said out, each collect is a clause of its own. They also clip it: "bs 5
+from the green support" and "shogun north support 5 cherries" have no verb, and in "go to the blue support
+n grab five" what is grabbed, and where, is left unsaid. Read after the places are named; each rewrite is
+recorded as (before, after); pure and deterministic.
+"""
+from __future__ import annotations
+
+import re
+
+from ..text.words import TENS, UNITS, number_value
+from .edits import recorded
+from .robot_words import ROBOT
+
+_N = rf"(?:\d+|{'|'.join(sorted([*UNITS, *TENS], key=len, reverse=True))})"
+_CHERRIES = r"(?:cherries|cherrys|cherry)"
+_GATHER = r"(?:collect|collects|grab|grabs|take|takes|get|gets|fetch|fetches|pick\s+up|picks\s+up)"
+_FROM = r"(?:from|frm|off|at)\s+(?:the\s+)?(?P<s{i}>north|south|blue|green)(?:\s+(?:support|one))?\b"
+# "both of you collect 5 cherries each: " said before the two robots' parts
+_LEAD = (rf"(?P<lead>(?:(?:both|you\s+two)(?:\s+of\s+(?:you|u))?\s*,?\s*)?{_GATHER}\s+(?:(?P<n0>{_N})\s+)?(?:{_CHERRIES}\s*)?"
+         rf"(?:(?P<n9>{_N})\s+)?(?:each\s*)?[:,]?\s+)?")
+_ROBOT_PART = (rf"(?P<r{{i}}>{ROBOT})\s*[:,]?\s*{{verb}}(?:(?P<n{{i}}>{_N})\s+)?(?:{_CHERRIES}\s+)?(?:each\s+)?"
+               + _FROM.replace("{i}", "{i}"))
+# (the second part has no verb of its own: "... and shogun get four from the south one" is read as said)
+_TWO_ROBOTS = re.compile(r"\b" + _LEAD + _ROBOT_PART.format(i=1, verb=rf"(?:{_GATHER}\s+)?")
+                         + r"\s*(?:,|;|&|\band\b|\bn\b)?\s*(?:and\s+|n\s+)?" + _ROBOT_PART.format(i=2, verb=""), re.I)
+_TWO_SUPPORTS = re.compile(
+    rf"\b(?P<verb>{_GATHER})\s+(?P<n1>{_N})\s+(?:{_CHERRIES}\s+)?" + _FROM.format(i=1)
+    + rf"\s*(?:,|&|\+|\band\b|\bn\b|\bplus\b)\s*(?:then\s+)?(?:{_GATHER}\s+)?(?:another\s+)?(?P<n2>{_N})\s+(?:more\s+)?"
+    rf"(?:{_CHERRIES}\s+)?" + _FROM.format(i=2), re.I)
+
+
+# "bs 5 from the green support then basket": an order with no verb, the robot and what it collects where.
+_NO_VERB = re.compile(rf"(?P<r>\b{ROBOT})\s*[:,]?\s*(?:(?:then|also)\s+)?(?P<n>{_N})\s+(?:{_CHERRIES}\s+)?(?:from|frm)\s+"
+                      r"(?:the\s+)?(?P<s>north|south|blue|green)(?:\s+(?:support|side))?\b(?!\s+(?:plate|stack))", re.I)
+
+
+# "shogun north support 5 cherries", "bs the south support 5": the support, then the count.
+_SUPPORT_THEN_COUNT = re.compile(rf"(?P<r>\b{ROBOT})\s*[:,]?\s*(?:(?:then|also)\s+)?(?:the\s+)?(?P<s>north|south|blue|green)\s+"
+                                 rf"support\s+(?P<n>{_N})\b(?:\s+{_CHERRIES})?(?!\s*(?:s\b|sec|seconds|times|layers?))", re.I)
+# "go to the blue support n grab five": the cherries, grabbed where the robot went.
+_THERE = re.compile(rf"(?P<go>\b(?:go|goes|drive|drives|head|heads|move|moves|to)\s+(?:over\s+|back\s+)?(?:to\s+)?(?:the\s+)?"
+                    r"(?:(?P<s>north|south|blue|green)\s+support|support_(?P<id>north|south|blue|green)))\b"
+                    r"(?P<j>\s*(?:,|and|n|then|&)?\s*(?:then\s+)?)"
+                    rf"(?P<v>grab|grabs|take|takes|get|gets|collect|collects|pick\s+up)\s+(?P<n>{_N})(?:\s+{_CHERRIES})?\b"
+                    r"(?!\s*(?:from|frm|off|there|of|layers?|s\b|sec|seconds))", re.I)
+
+
+def _count(said: str | None) -> str:
+    if said is None:
+        return ""
+    n = said if said.isdigit() else number_value(said)
+    return f"{n} " if n is not None else ""
+
+
+def _cherries(said: str | None) -> str:
+    n = _count(said)
+    return f"{n}cherry" if n == "1 " else f"{n}cherries"
+
+
+def _two_robots(m: re.Match[str]) -> str | None:
+    if m.group("s1").lower() == m.group("s2").lower():
+        return None  # one support for both: the model reads that as it is
+    shared = m.group("n0") or m.group("n9")
+    verb = "collect"
+    parts = []
+    for i in (1, 2):
+        n = m.group(f"n{i}") or shared or m.group(f"n{3 - i}")
+        parts.append(f"{m.group(f'r{i}')}, {verb} {_cherries(n)} from the "
+                     f"{m.group(f's{i}').lower()} support")
+    return ". ".join(parts)
+
+
+def _two_supports(m: re.Match[str]) -> str | None:
+    if m.group("s1").lower() == m.group("s2").lower():
+        return None
+    verb = m.group("verb")
+    return (f"{verb} {_cherries(m.group('n1'))} from the {m.group('s1').lower()} support, then {verb} "
+            f"{_cherries(m.group('n2'))} from the {m.group('s2').lower()} support")
+
+
+def read_collect_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
+    """The command with its collects said out one by one, each with its verb, count and support."""
+    changes: list[tuple[str, str]] = []
+    text = _TWO_ROBOTS.sub(recorded(_two_robots, changes), text)
+    text = _TWO_SUPPORTS.sub(recorded(_two_supports, changes), text)
+    text = _NO_VERB.sub(recorded(lambda m: f"{m.group('r')}, collect {_cherries(m.group('n'))} from the "
+                                           f"{m.group('s').lower()} support", changes), text)
+    text = _SUPPORT_THEN_COUNT.sub(recorded(lambda m: f"{m.group('r')}, collect {_cherries(m.group('n'))} from the "
+                                                      f"{m.group('s').lower()} support", changes), text)
+    text = _THERE.sub(recorded(lambda m: f"{m.group('go')}{m.group('j')}{m.group('v')} {_cherries(m.group('n'))} "
+                                         f"from the {(m.group('s') or m.group('id')).lower()} support", changes), text)
+    return text, changes
