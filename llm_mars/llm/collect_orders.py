@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import re
 
-from ..text.words import TENS, UNITS, number_value
+from ..text.words import COUNT, count_text
 from .edits import recorded
 from .robot_words import ROBOT
 
-_N = rf"(?:\d+|{'|'.join(sorted([*UNITS, *TENS], key=len, reverse=True))})"
+_N = COUNT
 _CHERRIES = r"(?:cherries|cherrys|cherry)"
 _GATHER = r"(?:collect|collects|grab|grabs|take|takes|get|gets|fetch|fetches|pick\s+up|picks\s+up)"
 _FROM = r"(?:from|frm|off|at)\s+(?:the\s+)?(?P<s{i}>north|south|blue|green)(?:\s+(?:support|one))?\b"
@@ -24,7 +24,7 @@ _FROM = r"(?:from|frm|off|at)\s+(?:the\s+)?(?P<s{i}>north|south|blue|green)(?:\s
 _LEAD = (rf"(?P<lead>(?:(?:both|you\s+two)(?:\s+of\s+(?:you|u))?\s*,?\s*)?{_GATHER}\s+(?:(?P<n0>{_N})\s+)?(?:{_CHERRIES}\s*)?"
          rf"(?:(?P<n9>{_N})\s+)?(?:each\s*)?[:,]?\s+)?")
 _ROBOT_PART = (rf"(?P<r{{i}}>{ROBOT})\s*[:,]?\s*{{verb}}(?:(?P<n{{i}}>{_N})\s+)?(?:{_CHERRIES}\s+)?(?:each\s+)?"
-               + _FROM.replace("{i}", "{i}"))
+               + _FROM)
 # (the second part has no verb of its own: "... and shogun get four from the south one" is read as said)
 _TWO_ROBOTS = re.compile(r"\b" + _LEAD + _ROBOT_PART.format(i=1, verb=rf"(?:{_GATHER}\s+)?")
                          + r"\s*(?:,|;|&|\band\b|\bn\b)?\s*(?:and\s+|n\s+)?" + _ROBOT_PART.format(i=2, verb=""), re.I)
@@ -50,29 +50,22 @@ _THERE = re.compile(rf"(?P<go>\b(?:go|goes|drive|drives|head|heads|move|moves|to
                     r"(?!\s*(?:from|frm|off|there|of|layers?|s\b|sec|seconds))", re.I)
 
 
-def _count(said: str | None) -> str:
-    if said is None:
-        return ""
-    n = said if said.isdigit() else number_value(said)
-    return f"{n} " if n is not None else ""
-
-
 def _cherries(said: str | None) -> str:
-    n = _count(said)
-    return f"{n}cherry" if n == "1 " else f"{n}cherries"
+    """ "5 cherries", "1 cherry", "cherries" (no count said)."""
+    n = count_text(said) if said is not None else None
+    return "cherries" if n is None else f"{n} cherry" if n == "1" else f"{n} cherries"
+
+
+def _collect(robot: str, count: str | None, support: str) -> str:
+    return f"{robot}, collect {_cherries(count)} from the {support.lower()} support"
 
 
 def _two_robots(m: re.Match[str]) -> str | None:
     if m.group("s1").lower() == m.group("s2").lower():
         return None  # one support for both: the model reads that as it is
     shared = m.group("n0") or m.group("n9")
-    verb = "collect"
-    parts = []
-    for i in (1, 2):
-        n = m.group(f"n{i}") or shared or m.group(f"n{3 - i}")
-        parts.append(f"{m.group(f'r{i}')}, {verb} {_cherries(n)} from the "
-                     f"{m.group(f's{i}').lower()} support")
-    return ". ".join(parts)
+    return ". ".join(_collect(m.group(f"r{i}"), m.group(f"n{i}") or shared or m.group(f"n{3 - i}"), m.group(f"s{i}"))
+                     for i in (1, 2))
 
 
 def _two_supports(m: re.Match[str]) -> str | None:
@@ -88,10 +81,9 @@ def read_collect_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     text = _TWO_ROBOTS.sub(recorded(_two_robots, changes), text)
     text = _TWO_SUPPORTS.sub(recorded(_two_supports, changes), text)
-    text = _NO_VERB.sub(recorded(lambda m: f"{m.group('r')}, collect {_cherries(m.group('n'))} from the "
-                                           f"{m.group('s').lower()} support", changes), text)
-    text = _SUPPORT_THEN_COUNT.sub(recorded(lambda m: f"{m.group('r')}, collect {_cherries(m.group('n'))} from the "
-                                                      f"{m.group('s').lower()} support", changes), text)
+    said_out = recorded(lambda m: _collect(m.group("r"), m.group("n"), m.group("s")), changes)
+    text = _NO_VERB.sub(said_out, text)
+    text = _SUPPORT_THEN_COUNT.sub(said_out, text)
     text = _THERE.sub(recorded(lambda m: f"{m.group('go')}{m.group('j')}{m.group('v')} {_cherries(m.group('n'))} "
                                          f"from the {(m.group('s') or m.group('id')).lower()} support", changes), text)
     return text, changes

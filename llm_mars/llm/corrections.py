@@ -193,6 +193,12 @@ def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | 
     return before[:old.start()] + new + before[old.end():], old.group(0), new
 
 
+def _handed(robot: re.Match[str]) -> str | None:
+    """What the order handed over by its name is about ("let Shogun do the steal": steal); None: "do that"."""
+    task = robot.group("task")
+    return None if task is None else _ABOUT.get(task.lower(), task[:5])
+
+
 def _drop_clause(before: str, about: str) -> tuple[str, str] | None:
     """``before`` without its last clause mentioning ``about``: (new text, the clause dropped)."""
     bounds = [0] + [m.end() for m in re.finditer(r"[.;!?]\s*|,\s*(?:then\s+|and\s+)?|\s+then\s+|\s+and\s+", before)]
@@ -234,14 +240,12 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
                 done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
         elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)) and (
                 # "let Shogun do the steal": the order said last is that one
-                not robot.group("task") or re.search(_ABOUT.get(robot.group("task").lower(), robot.group("task")[:5]),
-                                                     before[old.end():], re.I)):
+                (about := _handed(robot)) is None or re.search(about, before[old.end():], re.I)):
             name = next(robot.group(g) for g in "abcd" if robot.group(g))
             tail = rest[robot.end():].lstrip(" ,")
             tail = re.sub(r"^[.;!]\s*", "", tail) if before.rstrip()[-1:] in ".;!" else tail
-            task = robot.group("task")
             said = before[old.end():]
-            moved = _drop_clause(said, _ABOUT.get(task.lower(), task[:5])) if task else None
+            moved = _drop_clause(said, about) if about is not None else None
             if moved is not None and said[:said.find(moved[1])].strip(" ,.;:"):
                 # "Samurai, build a cake, then put a cherry on it. No, Shogun does the cherry": that order alone
                 # (the robot's first order is the one it was given: the name changes)

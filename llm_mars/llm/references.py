@@ -193,11 +193,9 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, there.end())
         cherry = _CHERRY_AFTER.match(before, end.start()) if end and said is _PLATE else None
         no_cherry = _NO_CHERRY.match(text, m.end())
-        if no_cherry is not None:
+        if no_cherry is not None:  # ("..., no cherry" is said with the order and goes with it)
             cherry = None
-            m_end = no_cherry.end()
-        else:
-            m_end = m.end()
+        m_end = no_cherry.end() if no_cherry is not None else m.end()
         if cherry is not None:  # "a cake on plate 2 and a cherry on it, then do the same on plate 4": both
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, cherry.end())
         order = before[start:end.start() if end else len(before)]

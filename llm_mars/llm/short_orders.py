@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 
-from ..text.words import TENS, UNITS, number_value
+from ..text.words import COUNT, count_text
 from .edits import recorded
 from .robot_words import ROBOT
 
@@ -25,14 +25,14 @@ _STEAL_THEN_IT = re.compile(r"\b(?P<steal>(?:steal|steals|snatch|nick|grab)\s+[^
 
 # "fill the basket with 5 cherries from the south support": the cherries are collected there first.
 _FILL_FROM = re.compile(r"\b(?P<verb>fill|fills|filling)\s+(?:up\s+)?(?:the|our)\s+basket\s+(?:up\s+)?with\s+"
-                        rf"(?:(?P<n>\d+|{'|'.join(sorted([*UNITS, *TENS], key=len, reverse=True))})\s+)?"
+                        rf"(?:(?P<n>{COUNT})\s+)?"
                         r"(?:cherries|cherrys|cherry)?\s*(?P<src>from\s+(?:the|our|their)\s+"
                         r"(?:[a-z-]+\s+){0,3}?(?:support|rack)(?:_\w+)?)\b", re.I)
 
 
 def _fill_from(m: re.Match[str]) -> str:
     said = m.group("n")
-    n = f"{said if said.isdigit() else number_value(said)} " if said else ""
+    n = f"{count_text(said)} " if said else ""
     verb = {"fill": "collect", "fills": "collects", "filling": "collecting"}[m.group("verb").lower()]
     what = "cherry" if n == "1 " else "cherries"
     return f"{verb} {n}{what} {m.group('src')} and put {'it' if n == '1 ' else 'them'} in the basket"

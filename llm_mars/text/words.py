@@ -199,6 +199,18 @@ def _common_prefix(a: str, b: str) -> int:
     return n
 
 
+# A count as operators write it: digits or one number word ("5", "five", "twenty").
+COUNT = rf"(?:\d+|{'|'.join(sorted([*UNITS, *TENS], key=len, reverse=True))})"
+
+
+def count_text(said: str) -> str | None:
+    """A COUNT as the program writes it: "5" -> "5", "five" -> "5"; None for anything else."""
+    if said.isdigit():
+        return said
+    value = number_value(said)
+    return None if value is None else str(value)
+
+
 def number_value(words: str) -> int | None:
     """"four" -> 4, "forty two"/"forty-two" -> 42; None for anything else."""
     parts = re.split(r"[ -]+", words.strip().lower())
