@@ -66,6 +66,7 @@ _PUT_IT_ON = re.compile(r"\b(?:put|stick|place|drop|add|set|pop)\w*\s+(?:it|one|
                         re.I)
 # "his own cake", "the cake you brought", "the one u moved": the cake the robot itself placed.
 OWN_CAKE = re.compile(r"\b(?:his|her|ur|your|its|their)\s+(?:own\s+)?cakes?\b|\bown\s+cakes?\b|"
+                      r"\beach\s+(?:on\s+)?(?:his|her|ur|your|its|their)\s+own\b(?!\s+plate)|"
                       r"\b(?:the\s+)?(?:cake|one)\s+(?:that\s+)?(?:you|u|he|she|it|they)\s+(?:just\s+)?"
                       r"(?:brought|moved|stole|carried|built|made|baked|placed|put\s+(?:down|there)|took|nabbed|grabbed)\b", re.I)
 
@@ -110,6 +111,15 @@ def _started_on(text: str, items: Sequence[tuple[str, Item]]) -> list[tuple[str,
     return out
 
 
+# A count said for the basket ("put 3 in the basket", "basket 5 of them"); the count of a collect ("collect 4 cherries
+# from the green support and put them in the basket") is none.
+_BASKET_COUNT = re.compile(r"\b\d+\b(?!\s*cherr\w*\s+(?:from|frm|off|at)\b)(?=[^.;!?\d]{0,25}\bbasket)|"
+                           r"\bbasket\b[^.;!?\d]{0,12}\b\d+\b", re.I)
+
+
+_SAYS_A_STACK = re.compile(r"\bstacks?\s+\d\b.*\bstacks?\s+\d\b|\b(?:take|grab|get)\w*\s+(?:the\s+)?(?:brown|yellow|pink)\b", re.I | re.S)
+
+
 def _cake_plate(task: Task) -> str | None:
     if task.type == "build_cake":
         plate = task.params.get("plate")
@@ -140,6 +150,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
     last_own: dict[str, str] = {}
     last_support: dict[str, str | None] = {}  # robot -> the support its last go_to drove to
     at_theirs: dict[str, str | None] = {}  # robot -> the plate of theirs its last go_to drove to
+    last_stack: dict[str, str | None] = {}  # robot -> the stack its last go_to drove to
     collected: dict[str, int | None] = {}  # robot -> the cherries it collected since it last filled the basket
     out: list[list[tuple[str, Item]]] = []
     last_cake: Task | None = None  # the last cake to build, whose recipe "one on plate 4" repeats
@@ -175,6 +186,12 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             plates = cakes[-2:] if re.search(r"\bboth\b", _ON_EACH.search(text).group(0), re.I) else cakes
             items = [it for it in items if it not in cherries] + [
                 (who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
+            if len({last_own.get(r) for r in OUR_ROBOTS} - {None}) > 1 and \
+                    OWN_CAKE.search(text, _ON_EACH.search(text).start()):
+                # "cherries on both, each your own": each robot on its own cake
+                items = [it for it in items if it not in cherries and not (
+                    isinstance(it[1], Task) and it[1].type == "cherry_on_cake")] + [
+                    (r, Task(r, "cherry_on_cake", {"plate": last_own[r]})) for r in OUR_ROBOTS if r in last_own]
             free = False
         if re.search(r"\bcakes?\b", text, re.I) and not re.search(r"\bcherr|\bsteal|\btheir\b|\bopponent|\benemy", text, re.I) \
                 and not _MOTION.search(text):
@@ -211,11 +228,16 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             cherry = isinstance(item, Task) and item.type == "cherry_on_cake" and free
             there = last_support.get(who) if who != "both" else None
             if isinstance(item, Task) and item.type == "fill_basket" and "count" not in item.params and \
-                    not re.search(r"\d", text) and (held := collected.get(who)) is not None:
+                    not _BASKET_COUNT.search(text) and (held := collected.get(who)) is not None:
                 item = replace(item, params={**item.params, "count": held})
             if isinstance(item, Task) and item.type == "collect_cherries" and "support" not in item.params and \
                     there and not _SAYS_A_SUPPORT.search(text):
                 item = replace(item, params={**item.params, "support": there})
+            stack = last_stack.get(who) if who != "both" else None
+            if isinstance(item, Task) and item.type == "take_layers" and "stack" not in item.params and stack and \
+                    not _SAYS_A_STACK.search(text):
+                # "go to the pink stack 1 and take some layers": that stack's (the model guesses a colour)
+                item = replace(item, params={"stack": stack, "color": stack.split("_")[1]})
             theirs = at_theirs.get(who) if who in OUR_ROBOTS else None
             if isinstance(item, Task) and item.type == "steal_cake" and theirs is not None and \
                     set(_THEIR_PLATE.findall(text)) <= {theirs.rsplit("_", 1)[1]}:
@@ -237,10 +259,13 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
                         collected[r] = int(count) if count is not None else None
                     elif task.type == "fill_basket":
                         collected[r] = None
+                    elif task.type == "cherry_on_cake" and collected.get(r):
+                        collected[r] -= 1  # ("put a cherry on each cake and the rest in the basket")
                 if task.type not in _STAYS:  # the robot drove elsewhere (or to a support)
                     place = str(task.params.get("place", "")) if task.type == "go_to" else ""
                     for r in (OUR_ROBOTS if who == "both" else (who,)):
                         last_support[r] = place if place.startswith("support_") else None
+                        last_stack[r] = place if place.startswith("stack_") else None
                         at_theirs[r] = place if place.startswith("opponent_plate_") else None
                 plate = _cake_plate(task)
                 if plate is not None:

@@ -36,7 +36,11 @@ _TWO_SUPPORTS = re.compile(
 
 # "bs 5 from the green support then basket": an order with no verb, the robot and what it collects where.
 _NO_VERB = re.compile(rf"(?P<r>\b{ROBOT})\s*[:,]?\s*(?:(?:then|also)\s+)?(?P<n>{_N})\s+(?:{_CHERRIES}\s+)?(?:from|frm)\s+"
-                      r"(?:the\s+)?(?P<s>north|south|blue|green)(?:\s+(?:support|side))?\b(?!\s+(?:plate|stack))", re.I)
+                      r"(?:the\s+)?(?:(?P<s>north|south|blue|green)(?:\s+(?:support|side))?|support_(?P<id>north|south|blue|green))\b"
+                      r"(?!\s+(?:plate|stack))", re.I)
+# "shogun north support 5 cherries, basket. then 5 more from south": another collect, from another support.
+_MORE = re.compile(rf"\b(?P<j>then|and|n|plus)\s+(?P<n>{_N})\s+more\s+(?:{_CHERRIES}\s+)?(?:from|frm)\s+(?:the\s+)?"
+                   r"(?P<s>north|south|blue|green)(?:\s+(?:support|side|one))?\b(?!\s+(?:plate|stack))", re.I)
 
 
 # "shogun north support 5 cherries", "bs the south support 5": the support, then the count.
@@ -47,7 +51,7 @@ _THERE = re.compile(rf"(?P<go>\b(?:go|goes|drive|drives|head|heads|move|moves|to
                     r"(?:(?P<s>north|south|blue|green)\s+support|support_(?P<id>north|south|blue|green)))\b"
                     r"(?P<j>\s*(?:,|and|n|then|&)?\s*(?:then\s+)?)"
                     rf"(?P<v>grab|grabs|take|takes|get|gets|collect|collects|pick\s+up)\s+(?P<n>{_N})(?:\s+{_CHERRIES})?\b"
-                    r"(?!\s*(?:from|frm|off|there|of|layers?|s\b|sec|seconds))", re.I)
+                    rf"(?!\s*(?:{_CHERRIES}\s+)?(?:from|frm|off|there|of|layers?|s\b|sec|seconds))", re.I)
 
 
 def _cherries(said: str | None) -> str:
@@ -76,13 +80,22 @@ def _two_supports(m: re.Match[str]) -> str | None:
             f"{_cherries(m.group('n2'))} from the {m.group('s2').lower()} support")
 
 
+def _more(m: re.Match[str]) -> str | None:
+    said = re.findall(r"\b(north|south|blue|green)\b", m.string[:m.start()], re.I)
+    if said and said[-1].lower() == m.group("s").lower():
+        return None  # "5 from the north support and 5 more from the north support": left to the model
+    return f"{m.group('j')} collect {_cherries(m.group('n'))} from the {m.group('s').lower()} support"
+
+
 def read_collect_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with its collects said out one by one, each with its verb, count and support."""
     changes: list[tuple[str, str]] = []
     text = _TWO_ROBOTS.sub(recorded(_two_robots, changes), text)
     text = _TWO_SUPPORTS.sub(recorded(_two_supports, changes), text)
+    text = _NO_VERB.sub(recorded(lambda m: _collect(m.group("r"), m.group("n"), m.group("s") or m.group("id")), changes),
+                        text)
     said_out = recorded(lambda m: _collect(m.group("r"), m.group("n"), m.group("s")), changes)
-    text = _NO_VERB.sub(said_out, text)
+    text = _MORE.sub(recorded(_more, changes), text)
     text = _SUPPORT_THEN_COUNT.sub(said_out, text)
     text = _THERE.sub(recorded(lambda m: f"{m.group('go')}{m.group('j')}{m.group('v')} {_cherries(m.group('n'))} "
                                          f"from the {(m.group('s') or m.group('id')).lower()} support", changes), text)

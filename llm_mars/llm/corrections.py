@@ -10,9 +10,13 @@ rewrites the command as the operator meant it:
 - a marker ("no", "nah", "uh no", "actually", "scratch that", "wait no",
   "make that", "I mean", ...) followed by a value replaces the last value of
   the same kind said before it: a plate (or a list of plates) by a plate, a
-  list of numbers by the list of plates said before it, a number by a number, a recipe said by its colours
-  ("brown then pink") by a recipe, a colour by a colour, a cherry support by a support;
+  list of numbers by the list of plates said before it, a number by a number (a score by a score), a recipe
+  said by its colours ("brown then pink") by a recipe, a colour by a colour, a cherry support by a support,
+  a cake by a legendary one. The value is looked for where the correction points: in the orders of the
+  robot it names ("no wait os plate 4"), among their plates or ours ("no wait their plate 4"), at the
+  value it takes back ("plate 2 not 4"), at the cake its verb names ("build it on plate 2 instead");
 - "forget / cancel / skip / drop the X" removes the last clause about X;
+- "scratch that" followed by an order puts that order in the place of the last one;
 - "no wait, Shogun does that", "give that job to Samurai", "no, make it Shogun": the robot named last
   before the marker becomes that robot.
 
@@ -23,7 +27,8 @@ from __future__ import annotations
 
 import re
 
-from .robot_words import ROBOT
+from .edits import sentence_start
+from .robot_words import INITIALS, NAMED, ROBOT
 
 _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|fifteen|twenty|thirty|forty|"
               "fifty|sixty|seventy|eighty|ninety")
@@ -36,7 +41,8 @@ _COMPASS = r"(?:(?:north|south)[- ]?(?:west|east)|(?:top|upper|bottom|lower)[- ]
 _SUPPORT = (r"(?:the\s+)?(?:(?:north|south|blue|green)\s+(?:support|one)\b|support_(?:north|south|blue|green)\b|"
             r"(?:support|dispenser|rack)\s+(?:right\s+|just\s+)?(?:next\s+to|by|beside|near)\s+(?:u|you|me|us|him|her)\b|"
             r"(?:one|support|dispenser|rack)\s+(?:on|at|by|in)\s+(?:the\s+|our\s+|their\s+)?(?:[a-z]+\s+){0,3}?"
-            r"(?:side|end|wall|edge)\b(?:\s+(?:by|near|at)\s+(?:our\s+|the\s+)?(?:home|basket))?)")
+            r"(?:side|end|wall|edge)\b(?:\s+(?:by|near|at)\s+(?:our\s+|the\s+)?(?:home|basket))?|"
+            r"(?<=\bfrom\s)(?:north|south)\b(?!\s+(?:plate|stack|side|support|one|rack|wall|edge|end)))")
 _KIND = r"(?:plates?|waypoints?|wp|stacks?)"
 # A recipe said by its colours: "brown then pink", "pink bottom n yellow on top", "brown/yellow/pink".
 _AT = r"(?:\s+(?:layers?\s+)?(?:(?:at|on|in)\s+(?:the\s+)?)?(?:bottom|botom|base|top|middle))?"
@@ -47,38 +53,49 @@ _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
 # What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
 _MARKER = re.compile(
     r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^|(?<=\s))" + _FILLER +
-    r"(?P<m>(?:no+|nah|nope|negative)\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
+    r"(?P<m>(?:no+|nah|nope|negative)\b\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
     r"actually[,.]?\s*(?:no[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"
-    r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no|i mean|correction:?|"
+    r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no\b|i mean|correction:?|"
+    r"wait[,.]?\s*(?=not\s)|"  # "uh wait, not plate 4, plate 2"
     r"make (?:that|it)|rather|change (?:that|it) to|"
     r"(?=(?:forget|cancel|skip) (?:the|that|about)|scratch the\b))"
     r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
-_CLAUSE_END = re.compile(r"\s*(?:[.;!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
+_CLAUSE_END = re.compile(r"\s*(?:[.;:!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
 # The verb said again with the value: "no wait say seventy", "scratch that, take them from the south one".
-_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|"
+_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|yours|mine|his|"
                r"cherries))?(?:\s+(?:from|at|off))?|from|off)\s+)?")  # ("no scratch that, from the south one")
 _JUST = rf"(?:(?:just|only)\s+)?{_VERB_AGAIN}(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
-_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?(?:(?:put|bring|take|move|drop|place|carry)\s+(?:it|them|that)\s+"
-                 r"(?:on|onto|to|at|in)\s+|(?:on|onto|to)\s+)?(?:(?:the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+"
-                 r"(?:(?:the|our|their)\s+)?)?")
+_JUST_A_PLACE = (r"(?:(?:just|only)\s+)?"
+                 r"(?:not\s+(?P<was>[^,.;!?]{1,20}),\s*(?:make\s+(?:that|it)\s+|i\s+mean[t]?\s+|rather\s+)?)?"
+                 r"(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?"
+                 r"(?:(?:it'?s|it\s+is)\s+(?:on\s+)?|(?:do|use)\s+|(?P<verb>put|bring|take|move|drop|place|carry|build|make|bake)\s+"
+                 r"(?:it|them|that|yours|mine|his|ours|the\s+cake)\s+(?:on|onto|to|at|in)\s+|(?P<prep>on|onto|to|from)\s+)?"
+                 r"(?:(?P<side>the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+(?:(?P<side2>the|our|their)\s+)?)?")
 # "is enough" after a count said again: "ten cherries, nah eight is enough"
 _ENOUGH_SAID = r"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b"
 _ENOUGH = re.compile("^" + _ENOUGH_SAID, re.I)
-_DANGLING = re.compile(r"(?:[,;]?\s*\b(?:no+|nah|nope|wait|oh|uh+|um+|sorry|hmm+|actually)\b)+[,.!\s]*$", re.I)
+_DANGLING = re.compile(r"(?:[,;]?\s*\b(?:no+|nah|nope|wait|oh|uh+|um+|sorry|hmm+|actually|and|also|scratch\s+that)\b)+[,.:!\s]*$",
+                       re.I)
 # "take them from the south one instead its closer": the value meant, "instead" and its reason said after it.
 _INSTEAD = re.compile(r"^\s+instead\b(?:\s*,?\s*(?:it'?s|its|cuz|because|coz|since|that'?s)\b[^,.;!?]*)?", re.I)
+# "no wait, their plate 2 has the better cake, take that one instead", "no their plate 3, same target": why the
+# value is meant, said after it.
+_WHY = re.compile(r"^(?:\s+(?:has|have|is|looks?)\s+[^,.;!?]*(?:,\s*(?:take|use|get|steal|do)\s+(?:that|this|it)"
+                  r"(?:\s+one)?(?:\s+instead)?\b)?|\s*,\s*same\s+(?:target|destination|plate|place)\b)", re.I)
 _VALUE = re.compile(
-    rf"^{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
-    rf"^{_JUST}(?P<list>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})+)(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n)\b))|"
-    rf"^{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
+    rf"{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
+    rf"{_JUST}(?P<list>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})+)(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n)\b))|"
+    rf"{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
     rf"instead|its|it'?s|cuz|because|coz|since)\b|"
     rf"{_ENOUGH_SAID}))|"
-    rf"^{_JUST}(?:\d\s*-?\s*layers?\s*,?\s*)?(?P<recipe>{_RECIPE})|"
-    rf"^{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4])\b(?!\s*(?:layers?|cherr|sec|s\b))|"
-    rf"^{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
-    rf"^{_JUST}(?P<support>{_SUPPORT})|"
-    rf"^{_JUST}(?:the\s+)?(?P<compass>{_COMPASS})(?:\s+one\b|(?=\s+(?:corner|stack|side)\b))", re.I)
+    rf"{_JUST}(?:\d\s*-?\s*layers?\s*,?\s*)?(?P<recipe>{_RECIPE})|"
+    rf"{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4]|(?<=stack\s)(?:one|two|three|four))\b"
+    r"(?!\s*(?:layers?|cherr|sec|s\b))|"
+    rf"{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
+    rf"{_JUST}(?P<support>{_SUPPORT})|"
+    rf"{_JUST}(?:an?\s+)?(?P<legend>legendary)(?:\s+(?:one|cake))?\b|"
+    rf"{_JUST}(?:the\s+)?(?P<compass>{_COMPASS})(?:\s+one\b|(?=\s+(?:corner|stack|side)\b))", re.I)
 # "no wait, Shogun does that", "scratch that, give that job to Samurai", "no, make it Shogun": the order
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(
@@ -131,62 +148,155 @@ def _last(pattern: str, text: str) -> re.Match[str] | None:
     return found
 
 
-def _replace_value(before: str, value: re.Match[str]) -> tuple[str, str, str] | None:
-    """``before`` with its last value of the kind ``value`` holds replaced: (new text, old, new)."""
+_ADDRESSED = re.compile(rf"(?P<who>{ROBOT})\s*,?\s+", re.I)
+# Each robot's words in a command, one pattern a robot: "black samurai", "samurai", "bs".
+_EACH_ROBOT = tuple(re.compile(rf"\b(?:{named}|{initials})\b", re.I) for named, initials in zip(NAMED, INITIALS.split("|")))
+_THEIRS = re.compile(r"\b(?:their|opponents?'?|enemy)\s+$", re.I)
+# The value a correction takes back, said after the one meant: "do plate 2 not 4", "it's on plate 2 not 1".
+_NOT_SAID = re.compile(r"^\s*,?\s*(?:and\s+)?not\s+(?:(?:the|our|their)\s+)?(?:plate|waypoint|wp|stack)?\s*"
+                       r"(?P<n>[1-5]|one|two|three|four|five)\b", re.I)
+# A plate said by its number alone, before the references name it ("steal their 4 to our 4").
+_PLATE_ALONE = r"(?:(?<=\bour\s)|(?<=\btheir\s)|(?<=\br\s))[1-5]\b(?!\s*(?:-|cherr|layers?|points?|pts|sec|s\b|cakes?|plates?))"
+# What makes a cake: a correction that says "build it on plate 2" moves the plate of the cake.
+_BUILDS = re.compile(r"\b(?:build|make|bake|legendary|cake|layers?)\b", re.I)
+
+
+def _place_said(before: str, value: re.Match[str], kind: str, pattern: str, was: str | None,
+                orders: tuple[int, int]) -> re.Match[str] | None:
+    """The place said before that a correction's place replaces.
+
+    The last place of the kind in the orders of the robot it names ("no wait os plate 4": Shogun's), narrowed by
+    what the correction says of it: whose plate, strictly ("their plate 4", "from their plate 5": one of theirs;
+    "to our plate 2": one of ours); then, each narrowing dropped if nothing is left, the value taken back ("plate 2
+    not 4", "not plate 3, I meant plate 1") and the verb ("build it on plate 2": the plate of a cake)."""
+    found = [m for m in re.finditer(pattern, before, re.I) if orders[0] <= m.start() < orders[1]]
+    side = (value.group("side") or value.group("side2") or "").lower()
+    side = "their" if not side and value.group("prep") == "from" else side
+    if kind == "plate" and side in ("their", "our"):
+        # strictly: "bs steal their plate 4 to our 4, no wait to our plate 2" waits for "our 4" to be a plate
+        found = [m for m in found if bool(_THEIRS.search(before[:m.start()])) == (side == "their")]
+    said_was = _number_in(value.group("was")) or _number_in(was)
+    verb = (value.group("verb") or "").lower()
+    narrowings = [
+        (lambda m: said_was in re.findall(r"\d", m.group(0))) if said_was else None,
+        (lambda m: bool(_BUILDS.search(re.split(r"[.;!?,]|\b(?:then|and|n)\b", before[:m.start()])[-1]))) if verb in (
+            "build", "make", "bake") else None,
+    ]
+    for keep in narrowings:
+        if keep is not None and (narrowed := [m for m in found if keep(m)]):
+            found = narrowed
+    return found[-1] if found else None
+
+
+def _orders_of(before: str, who: str | None) -> tuple[int, int]:
+    """Where the orders of the robot a correction names are: from its last mention to the next robot's, or the
+    whole text if it names none."""
+    robot = next((w for w in _EACH_ROBOT if w.fullmatch(who or "")), None)
+    said = _last(robot.pattern, before) if robot is not None else None
+    if said is None:
+        return 0, len(before)
+    other = [m.start() for w in _EACH_ROBOT if w is not robot for m in w.finditer(before, said.end())]
+    return said.start(), min(other, default=len(before))
+
+
+def _number_in(said: str | None) -> str | None:
+    """The number a phrase holds as a digit ("plate three": 3), or None."""
+    if not said:
+        return None
+    m = re.search(r"\b(?:[1-5]|one|two|three|four|five)\b", said, re.I)
+    return None if m is None else next((d for d, w in _DIGIT_WORD.items() if w == m.group(0).lower()), m.group(0))
+
+
+def _replace_value(before: str, value: re.Match[str], was: str | None = None,
+                   who: str | None = None) -> tuple[str, str, str] | None:
+    """``before`` with its last value of the kind ``value`` holds replaced: (new text, old, new); the last in the
+    orders of the robot the correction names, if any there ("no wait os do yellow then pink")."""
+    orders = _orders_of(before, who)
+
+    def last(pattern: str, text: str = before) -> re.Match[str] | None:
+        return next((m for m in reversed(list(re.finditer(pattern, text, re.I))) if orders[0] <= m.start() < orders[1]),
+                    None)
+
     if value.group("kind"):
         kind = value.group("kind").lower().rstrip("s")
         kinds = {"plate": r"plates?", "waypoint": r"waypoints?", "wp": r"wp", "stack": r"stacks?"}[kind]
-        old = _last(rf"\b(?:{kinds})\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})*", before)
+        said = rf"\b(?:{kinds})\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})*"
+        old = _place_said(before, value, kind, said + (f"|{_PLATE_ALONE}" if kind == "plate" else ""), was, orders)
         new = f"{kind} {value.group('nums')}"
         if old is None:
             return None
     elif value.group("list"):
         # "plates one and three, no wait one and four": a list said again is the list of the kind said last
-        old = _last(rf"\b(?:plates?|waypoints?|wp|stacks?)\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})+", before)
+        old = last(rf"\b(?:plates?|waypoints?|wp|stacks?)\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})+", before)
         if old is None:
             return None
         new = f"{old.group(0).split()[0]} {value.group('list')}"
     elif value.group("num"):
-        old = _last(rf"(?<![\w_]){_NUM}(?![\w_])", before)
+        old = last(rf"(?<![\w_]){_NUM}(?![\w_])", before)
+        if _SCORE_WORD.search(value.group(0)):
+            # "No, scratch that, just announce ninety points": a score said again corrects a score, no other number
+            scores = [n for n in re.finditer(rf"(?<![\w_]){_NUM}(?![\w_])", before, re.I)
+                      if orders[0] <= n.start() < orders[1] and (_SCORE_WORD.search(before[max(0, n.start() - 30):n.start()])
+                                                                 or re.match(r"\s*(?:points?|pts)\b", before[n.end():], re.I))]
+            old = scores[-1] if scores else None
         new = value.group("num")
         if old is None:
             return None
     elif value.group("recipe"):
         # "brown then pink, um no, pink then yellow": the recipe said last, by its colours
-        old = _last(_RECIPE, before)
+        old = last(_RECIPE, before)
         new = value.group("recipe")
         if old is None:
-            return None
+            # "os legendary plate 4. no wait os make it brown then pink": the legendary cake becomes one of these
+            legendary = last(r"\blegendary(?:\s+cake)?\b(?P<where>\s+(?:on\s+)?plate\s+\d)?")
+            if legendary is None:
+                return None
+            cake = f"cake{legendary.group('where') or ''} {new}"
+            return before[:legendary.start()] + cake + before[legendary.end():], legendary.group(0), cake
+        if (too := re.match(r"\s+(?:too|as\s+well)\b", before[old.end():], re.I)) is not None:
+            # "os cake on plate 2 brown yellow too, wait no os do yellow then pink": not the same any more
+            return before[:old.start()] + new + before[old.end() + too.end():], old.group(0) + too.group(0), new
     elif value.group("scolor"):
         # "take brown from stack 3.. no wait brown 4": the stack said last, and the colour said before it
-        old = _last(rf"\bstacks?\s+{_NUM}\b|\b{_COLOR}\s+[1-4]\b", before)
-        said = _last(rf"\b{_COLOR}\b", before)
+        old = last(rf"\bstacks?\s+{_NUM}\b|\b{_COLOR}\s+[1-4]\b", before)
+        said = last(rf"\b{_COLOR}\b", before)
         if said is not None and (old is None or said.start() >= old.end()):
             # "the brown from stack 4, then the same but pink, i mean pink stack 4": the colour said last
-            new = f"{value.group('scolor').lower()} stack {value.group('snum')}"
-            return before[:said.start()] + new + before[said.end():], said.group(0), new
+            new = f"{value.group('scolor').lower()} stack {_number_in(value.group('snum'))}"
+            # ("the yellow stack next to home. No, scratch that, yellow stack one": the stack said by its place too)
+            place = re.match(r"\s+(?:stack|pile|one|layers?)\b(?:\s+(?:next\s+to|by|near|beside|at|in)\s+(?:the\s+|our\s+)?"
+                             r"[a-z]+(?:\s+corner)?)?", before[said.end():], re.I)
+            end = said.end() + (place.end() if place else 0)
+            return before[:said.start()] + new + before[end:], before[said.start():end], new
         if old is None:
             return None
-        colour = _last(rf"\b{_COLOR}\b", before[:old.end()])
-        new = f"stack {value.group('snum')}" if old.group(0).lower().startswith("stack") else \
-            f"{value.group('scolor').lower()} {value.group('snum')}"
+        colour = last(rf"\b{_COLOR}\b", before[:old.end()])
+        number = _number_in(value.group("snum"))
+        new = f"stack {number}" if old.group(0).lower().startswith("stack") else f"{value.group('scolor').lower()} {number}"
         out = before[:old.start()] + new + before[old.end():]
         if colour is not None and colour.end() <= old.start():
             out = out[:colour.start()] + value.group("scolor").lower() + out[colour.end():]
         return out, old.group(0), new
+    elif value.group("legend"):
+        # "a cake on plate 3 with 3 layers of anything. Actually, make it a legendary one": that cake, legendary
+        old = last(r"\b(?:an?\s+)?(?:(?:\d|one|two|three)[- ]layers?\s+)?cake\b(?P<rest>[^.;!?]*?)(?:\s*,?\s*(?:with\s+)?"
+                   r"(?:\d|three|two)\s+layers?(?:\s+of\s+(?:anything|any\s+colou?rs?|whatever))?)?(?=\s*[.;!?,]|$)")
+        if old is None or re.search(r"\blegendary\b", old.group(0), re.I):
+            return None
+        new = f"a legendary cake{old.group('rest')}"
     elif value.group("compass"):
-        old = _last(rf"\b{_COMPASS}\b", before)
+        old = last(rf"\b{_COMPASS}\b", before)
         new = value.group("compass")
         if old is None:
             return None
     elif value.group("support"):
-        old = _last(_SUPPORT, before)
+        old = last(_SUPPORT, before)
         if old is None:
             return None
         new = value.group("support")
         new = "the " + new if old.group(0).lower().startswith("the ") and not new.lower().startswith("the ") else new
     else:
-        old = _last(rf"\b{_COLOR}s?\b", before)
+        old = last(rf"\b{_COLOR}s?\b", before)
         new = value.group("color").lower()
         if old is None:
             return None
@@ -197,6 +307,21 @@ def _handed(robot: re.Match[str]) -> str | None:
     """What the order handed over by its name is about ("let Shogun do the steal": steal); None: "do that"."""
     task = robot.group("task")
     return None if task is None else _ABOUT.get(task.lower(), task[:5])
+
+
+_NAME_FIRST = re.compile(rf"\s*(?:(?:ok|so|um+|uh+)[,\s]+)*{ROBOT}\s*[,:]?\s+", re.I)
+_SCORE_WORD = re.compile(r"\b(?:announce\w*|say|says|estimate\w*|predict\w*|score)\b", re.I)
+_RETRACTED = re.compile(r"\bscratch\s+that\b|\b(?:forget|cancel)\s+(?:that|this)\b", re.I)
+# An order said after "scratch that": a verb, or a robot and its verb ("make it plate 2" is a value said again).
+_ORDER_SAID = re.compile(rf"(?!\s*make\s+(?:it|that)\b)\s*(?:(?:{ROBOT})\s*,?\s+)?(?:(?:please|pls|just|instead|rather)\s+)*(?:go|drive|head|be|build|make|"
+                         r"take|grab|collect|steal|put|fill|wait|do|announce|estimate|say|return|come|stay)\b", re.I)
+
+
+def _last_clause(before: str) -> int:
+    """Where the last clause of ``before`` starts (after its sentence's start, ", then", " and ", ", ")."""
+    bounds = [0] + [m.end() for m in re.finditer(r"[.;!?]\s*|,\s*(?:then\s+|and\s+)?|\s+then\s+|\s+and\s+", before)
+                    if m.end() < len(before.rstrip())]
+    return bounds[-1]
 
 
 def _drop_clause(before: str, about: str) -> tuple[str, str] | None:
@@ -221,23 +346,43 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
         rest = text[m.end():]
         before = text[:m.start()]
         value = _VALUE.match(rest)
+        # "no wait os plate 4", "No, wait, Shogun, put yours on plate 4": the robot whose order it corrects
+        who = addressed.group("who") if value is None and (addressed := _ADDRESSED.match(rest)) and (
+            value := _VALUE.match(rest, addressed.end())) else None
         forget = _FORGET.match(rest)
         done = None
-        if value is not None and before.strip():
-            replaced = _replace_value(before, value)
-            if replaced is not None:
-                new_before, old, new = replaced
-                tail = rest[value.end():]
-                tail = tail[enough.end():] if (enough := _ENOUGH.match(tail)) else tail
-                tail = _INSTEAD.sub("", tail)
-                # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
-                said_again = re.match(r"[^,.;!?]*", tail).group(0)
-                if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(
-                        said_again.strip()):
-                    tail = tail[len(said_again):]
-                # a marker said just before this one, that took nothing back ("no, wait, I cancel that, 60")
-                new_before = _DANGLING.sub("", new_before) if new_before.rstrip() != before.rstrip() else new_before
-                done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
+        tail = rest[value.end():] if value is not None else ""
+        was = _NOT_SAID.match(tail) if value is not None and value.group("kind") else None
+        replaced = _replace_value(before, value, was.group("n") if was else None, who) \
+            if value is not None and before.strip() else None
+        if value is not None and replaced is not None:
+            new_before, old, new = replaced
+            tail = tail[was.end():] if was else tail
+            tail = tail[enough.end():] if (enough := _ENOUGH.match(tail)) else tail
+            tail = _WHY.sub("", _INSTEAD.sub("", tail)) if value.group("kind") else _INSTEAD.sub("", tail)
+            # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
+            said_again = re.match(r"[^,.;!?]*", tail).group(0)
+            if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(
+                    said_again.strip()):
+                tail = tail[len(said_again):]
+            # a marker said just before this one, that took nothing back ("no, wait, I cancel that, 60")
+            new_before = _DANGLING.sub("", new_before) if new_before.rstrip() != before.rstrip() else new_before
+            if new_before.rstrip()[-1:] in (".", ";", "!", "?") and tail.lstrip()[:1] in (".", ";", "!", "?"):
+                tail = tail.lstrip()[1:]  # "put a cherry on it. And, um, no, not plate 3, plate 1. Also": one stop
+            done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
+        elif _RETRACTED.search(m.group("m")) and before.strip() and _ORDER_SAID.match(rest) and not (
+                (handed := _TO_ROBOT.match(rest)) and (handed.group("a") or handed.group("b") or handed.group("c") or
+                                                      not re.match(r"\s*,", rest[handed.end():]))):
+            # "go to the north support. No, scratch that, go home before 60 seconds": the new order in the
+            # place of the one taken back
+            start = _last_clause(before)
+            if _ADDRESSED.match(rest):  # "Black Samurai, be home by 90. No, scratch that, Samurai, ...": one name
+                start = sentence_start(before, start, ".;!?")
+            elif (name := _NAME_FIRST.match(before, start)) is not None:
+                start = name.end()  # "shogun go to center. no scratch that, go to wp 4": still Shogun's
+            kept = before[:start]
+            done = (kept + ("" if not kept or kept[-1].isspace() else " ") + rest,
+                    f"{before[start:].strip()} ... {m.group(0).strip()}", rest.split(".")[0])
         elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)) and (
                 # "let Shogun do the steal": the order said last is that one
                 (about := _handed(robot)) is None or re.search(about, before[old.end():], re.I)):

@@ -51,7 +51,8 @@ _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|t
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
 # A sentence addressed at its end ("Drive to waypoint four and wait there, Black Samurai"): every clause of it is
 # that robot's, so the name goes in front, where the clause reading carries it to each clause.
-_TRAILING_ROBOT = re.compile(rf"^(?P<body>.+?),\s*(?P<robot>{ROBOT_ALTERNATION})\s*$", re.I)
+# ("go to wp2, then center pls shogun": the robot after a please, with no comma)
+_TRAILING_ROBOT = re.compile(rf"^(?P<body>.+?)(?:,\s*|\s+(?:pls|please|plz)\s+)(?P<robot>{ROBOT_ALTERNATION})\s*$", re.I)
 # "Samurai takes care of both.", "Orange Shogun, all of that is yours, and announce 45", "Shogun does both
 # steals": the orders said before without a robot are that robot's (the rest of the sentence goes on as said).
 _HANDOVER = re.compile(
@@ -210,7 +211,8 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the
                             rf"(?:cakes?\s+(?:is|are|has been|have been)\s+|has\s+|is\s+)?"
                             rf"(?:there|ready|done|finished|built|standing|delivered it|put [a-z ]+ down|[a-z]+ed)\b",
                             re.I)
-_IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been)\s+"
+_IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been|"
+                          r"(?:both|the|the two|our)\s+cakes\s+(?:are|have been))\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
 _THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:(?:the\s+)?other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
 _ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
@@ -225,7 +227,8 @@ _BACK_REFERENCE = re.compile(r"\b(?:it|there)\b|^\s*(?:and\s+)?(?:put|puts|bring
 _CUE_WORDS = re.compile(r"^\s*(?:and then|then|after that|afterwards|and after that|and finally|finally|next|"
                         r"once done|when done|followed by|but first|but before that|before that|and at the end|"
                         r"at the end)\b[\s,:]*", re.I)
-_BOTH = re.compile(r"\b(?:both|you two|u two|the two of you|each of you|each of u|everyone|all of you)\b", re.I)
+_BOTH = re.compile(r"\b(?:both|you two|u two|the two of you|each of you|each of u|everyone|all of you|they each|"
+                   r"they both)\b", re.I)
 
 
 def _cut(part: str) -> list[tuple[str, str]]:

@@ -6,7 +6,8 @@ a drive to the place of a take ("take yellow from stack 4" -> go_to stack 4 ; ta
 the take makes anyway. The
 extra trip costs match time the asked tasks needed and is work nobody ordered. A trip home or a drive
 is kept only when its clause says one (a word for home, a word of motion), and so for cherries, waits
-and the plate of a cake.
+and the plate of a cake. Where a clause names one support, or one plate of ours or of theirs, a task
+of the model's at another is put there (``_as_said``).
 
 Pure: the same clause and items give the same items.
 """
@@ -124,6 +125,44 @@ def _merged(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[str, It
     return tuple(out)
 
 
+# ("the south one", "from north": a support too, when counting those a clause names)
+_SUPPORT_NAMED = re.compile(r"\b(north|south|blue|green)\s+(?:support|one|rack|side|dispenser|holder)\b|"
+                            r"\bsupport_(north|south|blue|green)\b|\bfrom\s+(?:the\s+)?(north|south)\b", re.I)
+_THEIR_PLATE_NAMED = re.compile(r"\b(?:their|opponents?'?|enemy'?s?)\s+plates?\s+([1-5])\b", re.I)
+_OUR_PLATE_NAMED = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!opponents' )(?<!enemy )(?<!enemy's )"
+                              r"\bplates?\s+([1-5])\b(?!\s*(?:,|and|&|or|n)\s*\d)", re.I)
+
+
+def _as_said(task: Task, text: str, items: Sequence[tuple[str, Item]]) -> Task:
+    """The task with the one support, or the one plate of ours or theirs, its clause names, where the model
+    wrote another ("We're green today. Shogun, go to the blue support" -> go_to support green). A clause that
+    names two of a kind, or none, leaves the model's reading; so does a value another task of its kind in the
+    clause already has (the unsaid one is dropped after)."""
+    supports = {"".join(said).lower() for said in _SUPPORT_NAMED.findall(text)}
+    theirs = set(_THEIR_PLATE_NAMED.findall(text))
+    ours = set(_OUR_PLATE_NAMED.findall(_THEIR_PLATE_NAMED.sub(" ", text)))
+    written = {str(v) for _, it in items if isinstance(it, Task) and it.type == task.type and it is not task
+               for v in it.params.values()}
+
+    def one(task: Task, key: str, said: set[str], name: str) -> Task:
+        value = str(task.params.get(key, ""))
+        if len(said) != 1 or not value.startswith(name.format("")):
+            return task
+        meant = name.format(next(iter(said)))
+        if value == meant or meant in written:
+            return task
+        return Task(task.robot, task.type, {**task.params, key: meant})
+
+    if task.type == "go_to" and str(task.params.get("place", "")).startswith("support_") or \
+            task.type == "collect_cherries":
+        return one(task, "place" if task.type == "go_to" else "support", supports, "support_{}")
+    if task.type in ("build_cake", "cherry_on_cake"):
+        return one(task, "plate", ours, "plate_{}")
+    if task.type == "steal_cake":
+        return one(one(task, "from_plate", theirs, "opponent_plate_{}"), "to_plate", ours, "plate_{}")
+    return task
+
+
 def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[str, Item], ...]:
     """The items of a clause without a lone task the clause does not say: a trip home with no word for
     one, a drive with no word of motion to where another of its tasks is done anyway, cherries collected or a wait with no word for them, a cake on a plate other than the
@@ -131,6 +170,7 @@ def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[
     fallback is the model's reading of a wrapper that was said, and stays. Two tasks of one kind written
     side by side for one thing said are one (``_one_task``)."""
     items = _merged(text, items)
+    items = tuple((who, _as_said(it, text, items) if isinstance(it, Task) else it) for who, it in items)
     plates = {d for m in _PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
     worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
     kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))

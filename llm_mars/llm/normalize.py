@@ -49,6 +49,7 @@ from .places import name_waypoints, resolve_places
 from .program import COLORS
 from .references import resolve_references
 from .collect_orders import read_collect_orders
+from .each_orders import read_each_orders
 from .decompose import robots_named
 from .robot_words import ROBOT
 
@@ -160,7 +161,8 @@ _NAMED = re.compile(rf"\b((?:{'|'.join(map(re.escape, _NAMED_BY))})\s+)({_NUMBER
 _COUNTED = re.compile(rf"(?<!\beach )(?<!\bevery )\b({_NUMBER})(?=\s+(?:more\s+|extra\s+|of\s+the\s+)?(?:{'|'.join(_COUNTING)})\b)",
                       re.I)  # ("a cherry on each one of them": no count)
 # "announce forty two", "estimate sixty", "estimate the score seventy".
-_ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+|"
+_ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s+|that\s+we\s+have\s+|an?\s+estimate\s+of\s+|"
+                       r"(?:that\s+)?(?:we|we'll|we\s+will|we'?re\s+gonna|we\s+should)\s+(?:get|score|make|have)\s+|"
                        rf"(?:the\s+|our\s+)?score\s+(?:of\s+|\s*[-,:]\s*(?:say\s+|like\s+)?)?|that\s+(?:we'?re|we\s+are)\s+at\s+)?"
                        rf"(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
 # "home before ninety", "wait ten", "at least eight".
@@ -241,6 +243,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
     # A correction whose value is a place named by a landmark ("scratch that: on our plate by the blue
     # dispenser") is one once the place has its name.
     out = _rewrite(resolve_corrections, out, "correction", edits)
+    out = _rewrite(read_each_orders, out, "phrasing", edits)
     out = _rewrite(read_collect_orders, out, "phrasing", edits)
     out = _rewrite(resolve_references, out, "reference", edits)
     return Normalized(out, tuple(edits))
@@ -253,7 +256,9 @@ _TWO_FOR_TO = re.compile(r"\b(go|goes|going|drive|drives|head|heads|come|comes|g
 
 def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
-    text = _ARROW.sub(recorded(lambda m: " to ", changes), text)
+    text = _ARROW.sub(recorded(_arrow, changes), text)
+    text = _WAIT_AFTER.sub(recorded(lambda m: f"{m.group(1)}, ", changes), text)
+    text = _PLACE_LIST.sub(recorded(_place_list, changes), text)
     text = _REASON.sub(recorded(lambda m: "", changes), text)
     text = _REASON_SO.sub(recorded(lambda m: m.group("prev"), changes), text)
     text = _LAYERS_DIRECTED.sub(recorded(_layers_placed, changes), text)
@@ -353,6 +358,36 @@ def _layers_placed(m: re.Match[str]) -> str | None:
 
 # Terminal shorthand: "steal frm their plate 4 -> plate 3", "bottom->top", "plates 3/5", "brown/yellow/pink".
 _ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
+# "os wait 3s -> go to their plate 5 -> steal the cake", "brown 1 -> yellow 1 -> legendary on plate 1 -> cherry":
+# an arrow between orders is a "then"; one before a plate or the basket ("their plate 1 -> our plate 4",
+# "8 cherries -> basket") is a "to"; one after a robot's name ("os -> 10 cherries") addresses it.
+_TO_A_PLACE = re.compile(r"(?:(?:our|their|r|the)\s+)?(?:plate\s*\d|(?:our|their|r)\s+\d|basket\b|(?:our\s+|the\s+)?home\s+plate|"
+                         r"top\b|bottom\b)", re.I)  # ("brown/yellow/pink bottom->top")
+_NAME_BEFORE = re.compile(rf"(?:^|[.;:!?,]\s*)(?:ok\s+|so\s+|um\s+)*{ROBOT}\s*:?\s*$", re.I)
+
+
+_A_PLACE_AFTER = re.compile(r"(?:the\s+)?(?:stack_|support_|wp\s*\d|waypoint|cent(?:er|re)\b|basket\b|plate)", re.I)
+
+
+def _arrow(m: re.Match[str]) -> str:
+    if _NAME_BEFORE.search(m.string[:m.start()]):
+        return ", go to " if _A_PLACE_AFTER.match(m.string, m.end()) else ", "  # ("os -> support_blue collect 6")
+    return " to " if _TO_A_PLACE.match(m.string, m.end()) else ", then "
+# "shogun go to wp1 wait 5s then center": a wait after a place is an order of its own.
+_WAIT_AFTER = re.compile(rf"\b(wp\s*\d|waypoint\s+(?:\d|{_NUMBER})|center|centre|home|basket|there)\s+"
+                         rf"(?=wait\s+(?:\d|(?:{_NUMBER})\b))", re.I)
+# "shogun go wp1, wp2, wp3, wp4 then center", "go to wp 1, wp 2 and the center": one drive a place, in turn.
+_PLACE = rf"(?:wp\s*(?:\d|{_NUMBER})\b|waypoint\s+(?:\d|{_NUMBER})\b|(?:the\s+)?(?:center|centre)\b)"
+_PLACE_LIST = re.compile(rf"\b(?P<go>go|goes|drive|drives|head|heads)\s+(?:to\s+)?(?P<first>{_PLACE})"
+                         rf"(?P<rest>(?:\s*,\s*(?:then\s+)?{_PLACE})+(?:\s*,?\s+(?:and|then|n)\s+(?:then\s+)?{_PLACE})?)", re.I)
+
+
+def _place_list(m: re.Match[str]) -> str:
+    places = [m.group("first")] + [p.strip() for p in re.split(r"\s*,\s*(?:then\s+)?|\s*,?\s+(?:and|then|n)\s+(?:then\s+)?",
+                                                             m.group("rest")) if p.strip()]
+    return f"{m.group('go')} to " + ", then ".join(places)
+
+
 _SLASHED_NUMBERS = re.compile(rf"(?<![\w/])(?:\d|{_NUMBER})(?:\s*/\s*(?:\d|{_NUMBER}))+(?![\w/])", re.I)
 _SLASHED_COLOURS = re.compile(rf"\b{_LAYER}(?:\s*/\s*{_LAYER})+\b", re.I)
 
@@ -413,8 +448,9 @@ def _funny_slip(m: re.Match[str]) -> str | None:
 _AT_LAST = re.compile(rf"\bat\s+last\s+(?=(?:\d+|{_NUMBER})\b)", re.I)
 # "build a cake on home", "put it on our home plate": the home plate is our plate 5.
 _ON_HOME = re.compile(r"\b((?:cakes?|it|one|them|that|legendary)\s+(?:on|onto))\s+(?:our\s+)?home\b(?!\s+(?:zone|base|area))", re.I)
-# "the cake of plate 2": the cake on it.
-_CAKE_OF = re.compile(r"\b(cakes?)\s+of\s+(?=(?:our\s+)?plate\s+(?:\d|one|two|three|four|five)\b)", re.I)
+# "a cake of plate 2", "bs legendary plate 2": the cake on that plate (the model reads "legendary plate 2, os cake
+# on plate 4" as the other way round).
+_CAKE_OF = re.compile(r"\b(cakes?|legendary)\s+(?:of\s+)?(?=(?:our\s+)?plate\s*(?:\d|one|two|three|four|five)\b)", re.I)
 
 
 # "wait ten seconds, after go to the middle": "after" for "afterwards" (a bare verb after it: no "after you X").

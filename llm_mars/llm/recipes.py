@@ -39,7 +39,7 @@ _CAKE_WORDS = re.compile(r"\b(?:cakes?|build\w*|bild|make|bake\w*|layers?|plates
 _TAKE_BEFORE = re.compile(r"\b(?:grab\w*|take\w*|pick\w*|get|gets|fetch\w*|collect\w*|load\w*|bring\w*)\s+(?:up\s+)?"
                           r"(?:the\s+|some\s+|all\s+)?(?:\w+\s+)?$", re.I)
 _STACK_AFTER = re.compile(r"\s*(?:stacks?|ones?|pile|layers?\s+(?:from|off|at|of|by|next|near|beside))\b", re.I)
-_PLATES = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|n)\s*\d)*)|(?<=\bon )(?:our\s+)?(home)\b|"
+_PLATES = re.compile(r"\bplates?\s*(\d(?:\s*(?:,|and|&|n)\s*\d)*)|(?<=\bon )(?:our\s+)?(home)\b|"
                      r"(?<=\bat )(?:our\s+)?(home)\b", re.I)
 _LAYERS_AFTER_PLATE = re.compile(r"(\bplates?\s+\d)\s*,?\s*\d\s*-?\s*layers?\b(?!\s+(?:from|of|off)\b)", re.I)
 _RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "center": 1, "centre": 1, "top": 2,

@@ -5,7 +5,10 @@
   recipe (brown at the bottom, yellow in the middle, pink on top), which the
   program names ``legendary``; the layers become that word.
 - "do the same on plate 4" repeats the last order said with a plate, on plate 4:
-  "build a legendary cake on plate 5, then do the same on plate 3" is two cakes.
+  "build a legendary cake on plate 5, then do the same on plate 3" is two cakes ("..., but brown then
+  yellow": with that recipe; "same for shogun from south": Shogun's, from that support).
+- A cherry by reference: "then put a cherry on it", "cherry" alone after a cake, "on the stolen cake",
+  "on os cake", "1 on the stolen cake, 3 in basket": on the cake of the plate said for it.
 
 What only the programs read can tell ("then put a cherry on it" after a cake) is clause_context.py's.
 
@@ -20,7 +23,7 @@ from .edits import recorded, sentence_start
 from .recipes import RECIPE_PATTERN
 from .clause_context import OWN_CAKE
 from .decompose import robots_named
-from .robot_words import NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
+from .robot_words import INITIALS, NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
 
 _COLOR = r"(?:brown|yellow|pink)"
 # Words that may sit between the colours of a recipe said by its layers.
@@ -34,15 +37,20 @@ _RECIPE = re.compile(rf"(?:\bwith\s+(?:a\s+)?)?(?:\bthe\s+)?\b(?P<a>{_COLOR})\b{
 _POSITION = re.compile(rf"\b(?P<color>{_COLOR})\b\s+(?:layer\s+)?(?:(?:goes|go|is|sits|comes)\s+)?(?:at|on|in)\s+(?:the\s+)?"
                        r"(?P<where>bottom|top|middle)",
                        re.I)
-_SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b",
-                           re.I)
+# (cherries "from green side" are from the green support, as the model reads them)
+_SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?:the\s+)?support_(?:blue|green|north|south)\b|"
+                           r"(?<=\bfrom\s)(?:the\s+)?(?:blue|green)\s+side\b|(?<=\bfrom\s)(?:north|south)\b(?!\s+\w+)", re.I)
 _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here|cake))*\s*,?\s+"
+                   rf"(?:for\s+(?P<for>{ROBOT})\s+)?"
                    r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
                    r"(?:(?:from|at|with|on|using)\s+|(?<=but ))(?P<support>" + _SUPPORT_SAID.pattern +
-                   r"|(?:blue|green|north|south)\s+support\b))", re.I)
-_RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:" + RECIPE_PATTERN + ")", re.I)
+                   r"|(?:the\s+)?(?:blue|green|north|south)(?:\s+(?:support|one))?\b(?!\s+(?:plate|stack|wp|waypoint))))", re.I)
+_RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:(?:\d|one|two|three)[\s-]*layers?\s*[,:]?\s*)?(?:" + RECIPE_PATTERN + ")", re.I)
+# "Samurai, do the same on plate 4, but brown then yellow": the order again with another recipe.
+_BUT_RECIPE = re.compile(r"\s*,?\s*but\s+(?:with\s+|make\s+it\s+|(?:this|that)\s+time\s+)?(?P<recipe>" + RECIPE_PATTERN + ")",
+                         re.I)
 # A plate said for an order; "on our home" is the home plate (the alias of "home plate").
-_PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d)*|(?<=\bon )(?:our\s+)?home\b", re.I)
+_PLATE = re.compile(r"\bplates?\s+\d(?:\s*(?:,|and|&)\s*\d(?!\s*-?\s*layers?\b))*|(?<=\bon )(?:our\s+)?home\b", re.I)
 _PRIORITY = r"(?:priority|step|job|task)\s+(?:one|two|three|four|five|six|\d)[,:]?"  # "priority two, Shogun ..."
 _LEAD = re.compile(rf"^\s*(?:(?:um+|uh+|ok|okay|so|well|right|pls|please|first|then|next|{_PRIORITY})[, ]+)*"
                    rf"{ROBOT}?\s*[,:]?\s*"
@@ -110,7 +118,9 @@ def _what_changes(m: re.Match[str]) -> tuple[re.Pattern[str], str]:
     if m.group("plate"):
         return _PLATE, "plate " + re.findall(r"\d", m.group("plate"))[0]
     support = m.group("support")
-    return _SUPPORT_SAID, support if re.match(r"the\s|support_", support, re.I) else "the " + support
+    if re.match(r"(?:the\s+)?support_", support, re.I):
+        return _SUPPORT_SAID, support
+    return _SUPPORT_SAID, f"the {re.search(r'blue|green|north|south', support, re.I).group(0).lower()} support"
 
 
 def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
@@ -127,6 +137,17 @@ def _same_as_teammate(text: str, m: re.Match[str]) -> str | None:
     if not said.search(block) or len(block.split()) < 3:
         return None
     return said.sub(new, block)
+
+
+def _but_recipe(order: str, text: str, end: int) -> tuple[str, int]:
+    """The order repeated with the recipe said after "same" ("do the same on plate 4, but brown then yellow")
+    in place of its own, and where what "same" says ends."""
+    but = _BUT_RECIPE.match(text, end)
+    if but is None:
+        return order, end
+    said = re.search(RECIPE_PATTERN, order, re.I)
+    recipe = f"with {but.group('recipe')}"
+    return (order[:said.start()] + recipe + order[said.end():] if said else f"{order} {recipe}"), but.end()
 
 
 def _joined(before: str, said: str, after: str) -> str:
@@ -161,8 +182,12 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
 _PLATE_THEN_SAME = re.compile(r"\b(?P<on>on|at)\s+(?P<plate>plate\s+\d)\s+(?:the\s+)?same\b(?:\s+(?:thing|again))?", re.I)
 # "os same cake on plate 1, no cherry": the order again, without the cherry said with it.
 _NO_CHERRY = re.compile(r"(?:\s*,?\s*(?:no\s+rush|no\s+hurry|take\s+your\s+time))?\s*,?\s*(?:but\s+)?(?:no|without(?:\s+a|\s+the)?)\s+cherr(?:y|ies)\b(?:\s+(?:this|that)\s+time)?", re.I)
-_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:put|puts|drop|drops|place|add)\s+a\s+cherry\s+on\s+"
+_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|place|add)\s+)?a\s+cherry\s+on\s+"
                            r"(?:it|top|the\s+cake\s+on\s+plate\s+\d)\b", re.I)
+
+_BASKET_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|dump|dumps|place)\s+(?:them|em|"
+                           r"it|those)\s+(?:all\s+)?(?:in|into)\s+(?:the\s+|our\s+)?basket|fill\s+the\s+basket|basket\s+(?:them|em))\b",
+                           re.I)
 
 
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
@@ -174,8 +199,9 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
             return text
         whole = _same_as_teammate(text, m)
         if whole is not None:
-            changes.append((m.group(0), whole))
-            text = _joined(text[:m.start()], whole, text[m.end():])
+            whole, end = _but_recipe(whole, text, m.end())
+            changes.append((text[m.start():end], whole))
+            text = _joined(text[:m.start()], whole, text[end:])
             continue
         before = text[:m.start()]
         said, new = _what_changes(m)
@@ -191,12 +217,14 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         there = re.compile(r"\s*(?:and|n)\s+[^.;!?,]*?\bthere\b").match(before, end.start()) if end else None
         if there is not None:  # "go to plate 3 and make a cake there, then the same on plate 1": both
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, there.end())
-        cherry = _CHERRY_AFTER.match(before, end.start()) if end and said is _PLATE else None
+        cherry = _CHERRY_AFTER.match(before, end.start()) if end and said is _PLATE else \
+            _BASKET_AFTER.match(before, end.start()) if end else None
         no_cherry = _NO_CHERRY.match(text, m.end())
         if no_cherry is not None:  # ("..., no cherry" is said with the order and goes with it)
             cherry = None
         m_end = no_cherry.end() if no_cherry is not None else m.end()
         if cherry is not None:  # "a cake on plate 2 and a cherry on it, then do the same on plate 4": both
+            # ("collect 4 from the green support and put them in the basket, same for shogun from south": both)
             end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b|$").search(before, cherry.end())
         order = before[start:end.start() if end else len(before)]
         cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
@@ -204,9 +232,15 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         order = _LEAD.sub("", order).strip(" ,")
         if not order:
             return text
+        if said is _PLATE:
+            order, m_end = _but_recipe(order, text, m_end)
         numbers = re.findall(r"\d", m.group("plate")) if m.group("plate") else [None]
         # "then do the same on plate 2 and plate 3": the order once for each plate
         repeated = ", then ".join(said.sub(new if n is None else f"plate {n}", order) for n in numbers)
+        if m.group("for"):  # "..., same for shogun from south": Shogun's order
+            changes.append((text[m.start():m_end], f"{m.group('for')}, {repeated}"))
+            text = f"{text[:m.start()].rstrip(' ,;')}. {m.group('for')}, {repeated}{text[m_end:]}"
+            continue
         changes.append((text[m.start():m_end], repeated))
         text = _joined(text[:m.start()], repeated, text[m_end:])
 
@@ -217,10 +251,54 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|th(?:at|is)\s+one|"
                            rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
-                           rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?)"
+                           rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?|(?:the\s+)?(?:{ROBOT_ALTERNATION})'?s?\s+stolen\s+(?:cake|one)|"
+                           rf"(?:the\s+)?(?:{INITIALS})'?s?\s+cake|(?:the|that)\s+stolen\s+(?:cake|one))"
                            r"\b(?!\s+(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
-_OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+(\d(?:\s*(?:,|and|&)\s*\d)*)",
-                         re.I)
+# ("a cake on plate 5, 3 layers whatever": the 3 counts layers)
+_OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+([1-5](?:\s*(?:,|and|&)\s*[1-5]"
+                         r"(?!\s*-?\s*layers?\b))*)\b", re.I)
+
+
+# "4 cherries from our support, 3 in basket, 1 on the stolen cake", "put 1 of them on that cake", "2 of them on the
+# cakes on plates 1 and 2": the cherries shared out, each share an order of its own.
+_SHARE_START = r"(?:(?<=[,;:]\s)|(?<=\band\s)|(?<=\bn\s)|(?<=\bthen\s)|(?<=\bput\s))"
+_IN_BASKET = re.compile(_SHARE_START + r"(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:in|into)\s+(?:the\s+|our\s+)?basket\b", re.I)
+_ON_A_CAKE_SHARE = re.compile(_SHARE_START + r"(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:on|onto)\s+(?=(?:the|that|this|it\b|"
+                              rf"(?:{ROBOT_ALTERNATION})'?s?\s+(?:stolen\s+)?cake))", re.I)
+
+
+# "legendary on plate 5, then cherry", "cake on plate 2, cherry, home": a cherry on the cake said before it, said
+# by the one word.
+_BARE_CHERRY = re.compile(r"(?:(?<=,\s)|(?<=\bthen\s)|(?<=\band\s)|(?<=\bn\s)|(?<=\+\s))(?:a\s+)?cherry(?:\s+on\s+top)?"
+                          r"(?=\s*(?:[,.;!?]|$|\bthen\b|\band\b|\bn\b))", re.I)
+
+
+# "Samurai puts a cherry on plate 3 and Shogun on plate 4": the second robot's cherry, its verb left out.
+_CHERRY_AND_ROBOT = re.compile(rf"(?P<head>\b{ROBOT}\s+(?:puts?|places?|adds?|drops?)\s+a\s+cherry\s+on\s+)(?P<a>[^,.;!?]+?)"
+                               rf"\s*,?\s+and\s+(?P<r2>{ROBOT})\s+on\s+(?P<b>[^,.;!?]+?)(?=\s*(?:[,.;!?]|$))", re.I)
+
+
+def _bare_cherry(text: str, changes: list[tuple[str, str]]) -> str:
+    text = _CHERRY_AND_ROBOT.sub(recorded(lambda m: f"{m.group('head')}{m.group('a')}, and {m.group('r2')} puts a "
+                                                    f"cherry on {m.group('b')}", changes), text)
+    def on_it(m: re.Match[str]) -> str | None:
+        return "put a cherry on it" if re.search(r"\b(?:cakes?|legendary)\b", text[:m.start()], re.I) else None
+
+    return _BARE_CHERRY.sub(recorded(on_it, changes), text)
+
+
+def _shares(text: str, changes: list[tuple[str, str]]) -> str:
+    put = re.compile(r"\bput\s+$", re.I)
+
+    def basket(m: re.Match[str]) -> str | None:
+        if put.search(m.string[:m.start()]):
+            return None  # "put 7 in the basket" is said
+        return f"put {m.group('n')} {'cherry' if m.group('n') == '1' else 'cherries'} in the basket"
+
+    def on_cake(m: re.Match[str]) -> str:
+        return f"{'' if put.search(m.string[:m.start()]) else 'put '}a cherry on "
+
+    return _ON_A_CAKE_SHARE.sub(recorded(on_cake, changes), _IN_BASKET.sub(recorded(basket, changes), text))
 
 
 def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
@@ -249,6 +327,24 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
                 not _OUR_PLATES.search(text, start, m.start()):
             # "once Shogun's first cake is down, put a cherry on it": the cake said first
             numbers = re.findall(r"\d", lists[0].group(1))[:1]
+        stolen = re.search(r"\bstolen\b", m.group("it"), re.I)
+        if stolen:
+            # "a cherry on the stolen cake", "on bs's stolen one": the plate a cake was stolen to
+            stolen_to = [lst for lst in lists if re.search(r"\bst(?:eal|ole)\w*\b[^.;!?]*$", text[:lst.start()], re.I)]
+            if not stolen_to:
+                return None
+            numbers = re.findall(r"\d", stolen_to[-1].group(1))
+        owner = re.match(rf"(?:the\s+)?({ROBOT_ALTERNATION})'?s?\s+(?:stolen\s+)?cake\b", m.group("it"), re.I)
+        if owner and not re.search(r"each|both", m.group("it"), re.I):
+            # "bs, a cherry on os cake when it's done": the plate of the last cake said in that robot's orders
+            (robot,) = robots_named(owner.group(1)) or ("",)
+            told = [r for r in _ROBOT.finditer(text, 0, m.start()) if robots_named(r.group(0)) == {robot}]
+            if told:
+                others = [r.start() for r in _ROBOT.finditer(text, told[-1].end(), m.start())
+                          if robots_named(r.group(0)) != {robot}]
+                theirs = [lst for lst in lists if told[-1].start() <= lst.start() < min(others, default=m.start())]
+                if theirs:
+                    numbers = re.findall(r"\d", theirs[-1].group(1))
         every = re.search(r"each|both|them|all", m.group("it"), re.I)
         whose = re.search(rf"\b({NAMES})'?s?\s+cakes\b", m.group("it"), re.I)
         if every and whose:
@@ -306,6 +402,25 @@ _ONE_CHERRY = re.compile(r"\b(put|drop|place|stick|add|set)\s+(?:the\s+last\s+on
 
 
 # "take brown 1, yellow 1, pink 1", "bs: pink 4 -> yellow 4": a stack by its colour and number.
+# "the green dispenser on our side" (green): its colour, then the support it names.
+_SUPPORT_SAID_TWICE = re.compile(r"\b(?:the\s+)?(blue|green|north|south)\s+support_\1\b", re.I)
+# "put one on the cake already at 4", "the home cake": the cake on that plate of ours.
+_CAKE_AT = re.compile(r"\bthe\s+cake\s+(?:that'?s\s+|that\s+is\s+)?(?:already\s+)?(?:at|on)\s+([1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))|"
+                      r"\bthe\s+home\s+cake\b(?P<home>)", re.I)
+# "then cake on plate 4, legendary": a legendary cake, said after its plate.
+_LEGENDARY_AFTER = re.compile(r"\b(an?\s+)?(cake\s+on\s+plate\s+\d)\s*,?\s*(?:a\s+)?legendary(?:\s+one)?\b(?!\s+(?:cake|on))",
+                              re.I)
+# "the layers from the second brown stack", "the first brown pile": that stack, by its number.
+_NTH = {"first": 1, "second": 2, "third": 3, "fourth": 4}
+_NTH_STACK = re.compile(r"\bthe\s+(first|second|third|fourth)\s+(brown|yellow|pink)\s+(?:stack|pile)\b", re.I)
+# "the pink stack 3, the yellow stack 3, brown stack 1": the last of a list of stacks said without its article.
+_STACK_NO_ARTICLE = re.compile(r"(?<=\bstack [1-4], )(?P<a>and\s+)?(?P<s>(?:brown|yellow|pink)\s+stack\s+[1-4])\b(?!\s*(?:layers?\b|-))",
+                               re.I)
+# "yellow stack 2 layers", "brown stack 3 layers": the stack to take, its layers said after it.
+_STACK_LAYERS = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+stack\s+([1-4])\s+layers\b", re.I)
+# "brown, yellow and pink stacks 1": a stack of each colour, by one number.
+_STACKS_OF_ONE_NUMBER = re.compile(r"\b(brown|yellow|pink)(?:\s*,\s*|\s+and\s+|\s+n\s+)(brown|yellow|pink)"
+                                   r"(?:(?:\s*,\s*|\s*,?\s+and\s+|\s+n\s+)(brown|yellow|pink))?\s+stacks\s+([1-4])\b", re.I)
 _COLOR_NUMBER = re.compile(r"(?<!\bstack )(?<!\bplate )\b(brown|yellow|pink)\s+([1-4])\b(?!\s*-?\s*(?:layers?|x\b|times|cherr|"
                            r"sec|s\b|points?|pts|cakes?))", re.I)
 
@@ -337,14 +452,22 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
     def cherry(m: re.Match[str]) -> str | None:
         return f"{m.group(1)} a cherry {m.group(2)}" if re.search(r"\bcherr", text[:m.start()], re.I) else None
 
+    text = _NTH_STACK.sub(recorded(lambda m: f"the {m.group(2).lower()} stack {_NTH[m.group(1).lower()]}", changes), text)
     text = _LAYERS_OF_A_STACK.sub(recorded(layers, changes), _BUILD_IT_THERE.sub(recorded(build, changes), text))
     def numbered(m: re.Match[str]) -> str:
         said_the = re.search(r"\bthe\s+$", m.string[:m.start()], re.I)
         return f"{'' if said_the else 'the '}{m.group(1).lower()} stack {m.group(2)}"
 
+    text = _STACK_NO_ARTICLE.sub(recorded(lambda m: f"{m.group('a') or ''}the {m.group('s')}", changes), text)
+    text = _STACK_LAYERS.sub(recorded(lambda m: f"the {m.group(1).lower()} stack {m.group(2)}", changes), text)
+    text = _STACKS_OF_ONE_NUMBER.sub(recorded(lambda m: ", ".join(
+        f"the {c.lower()} stack {m.group(4)}" for c in m.groups()[:3] if c), changes), text)
     text = _COLOR_NUMBER.sub(recorded(numbered, changes), text)
     text = _PLATE_BY_NUMBER.sub(recorded(lambda m: f"{m.group(1)} plate {m.group(2)}", changes), text)
     text = _THEIR_PLATE.sub(recorded(lambda m: f"their {m.group(1)}", changes), text)
+    text = _SUPPORT_SAID_TWICE.sub(recorded(lambda m: f"the support_{m.group(1).lower()}", changes), text)
+    text = _CAKE_AT.sub(recorded(lambda m: f"the cake on plate {m.group(1) or 5}", changes), text)
+    text = _LEGENDARY_AFTER.sub(recorded(lambda m: f"{m.group(1) or ''}legendary {m.group(2)}", changes), text)
     text = _ONCE_ROBOTS_CAKE.sub(recorded(lambda m: f"{m.group(1)} the {m.group(2)}", changes), text)
     return _ONE_CHERRY.sub(recorded(cherry, changes), text)
 
@@ -375,6 +498,8 @@ def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _recipes(text, changes)
     text = _same_recipe(text, changes)
     text = _same(text, changes)
+    text = _shares(text, changes)
+    text = _bare_cherry(text, changes)
     text = _cherry_on_it(text, changes)
     text = _CHERRY_ON_PLATES.sub(recorded(_cherry_on_plates, changes), text)
     text = _ASKED_SUPPORT.sub(recorded(_asked_support, changes), text)

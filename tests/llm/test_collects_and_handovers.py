@@ -67,9 +67,12 @@ def test_a_recipe_corrected_by_its_colours_is_the_one_meant() -> None:
     assert norm("Black Samurai, build a cake on plate 2 with two layers, pink at the bottom and brown on top. Um, no, "
                 "brown at the bottom and pink on top.") == \
         "Black Samurai, build a cake on plate 2 with 2 layers, brown at the bottom and pink on top."
-    # the controls: one colour corrected stays a colour; a correction with no recipe said before is left
+    # a legendary cake corrected by colours is a cake of those colours, on its plate
+    assert norm("um ok bs legendary plate 2, os legendary plate 4. no wait os make it 2 layers brown then pink") == \
+        "um ok bs legendary on plate 2, os cake on plate 4 brown then pink"
+    # the controls: one colour corrected stays a colour; a correction with no cake said before is left
     assert norm("grab the pink stack, no wait, the yellow one") == "grab the yellow stack"
-    assert "no wait" in norm("bs legendary on plate 2. no wait, brown then pink")
+    assert "no wait" in norm("bs go to plate 2. no wait, brown then pink")
 
 
 def test_an_order_handed_to_the_other_robot_by_its_name() -> None:
@@ -148,3 +151,51 @@ def test_a_cherry_on_the_cakes_of_a_list_of_plates_is_one_cherry_a_plate() -> No
     # the control: a cake of layers on a plate is no second plate
     assert norm("a cherry on the cake on plate 2 and 3 layers on plate 4") == \
         "a cherry on the cake on plate 2 and 3 layers on plate 4"
+
+
+def test_a_collect_repeated_for_the_other_robot_from_another_support() -> None:
+    assert norm("samurai 4 cherrys from green side n basket em, same for shogun from south") == \
+        ("samurai, collect 4 cherries from the green support and put them in the basket. shogun, collect 4 cherries "
+         "from the south support and put them in the basket")
+    assert norm("uh the black one take 3 cherrys from south, put em in basket. then the orange one do the same from "
+                "the north one") == ("uh Black Samurai take 3 cherries from south, put them in basket. then Orange "
+                                     "Shogun take 3 cherries from the north support, put them in basket")
+    # the control: "the same" with nothing of a support or plate to change is left to the model
+    assert "same" in norm("samurai go home, same for shogun")
+
+
+def test_more_cherries_from_another_support_and_a_support_by_its_id() -> None:
+    assert "then collect 5 cherries from the south support" in norm("shogun north rack 5 cherrys, basket. then 5 more "
+                                                                    "from south, basket again")
+    assert norm("shogun 8 from west rack, basket too") == "shogun, collect 8 cherries from the blue support, basket too"
+
+
+def test_the_basket_takes_what_was_collected_unless_its_count_is_said() -> None:
+    from llm_mars.batch.eval_jobs import ModelTrees
+
+    trees = ModelTrees()
+    for said, basket in (("samurai, collect 4 cherries from the green support and put them in the basket", "fill_basket 4"),
+                         ("samurai, collect 4 cherries from the green support and put 3 in the basket", "fill_basket 3")):
+        trees(said, "blue")
+        assert basket in trees.last_program(said, "blue")
+
+
+def test_a_score_said_with_the_words_around_it() -> None:
+    assert "estimate of 55" in norm("Shogun will announce an estimate of fifty-five.")
+    assert norm("bs announce we get like eighty") == "bs announce we get like 80"
+    assert "score about 70" in norm("Then please announce that we'll score about seventy.")
+    # the control: with no score verb the number stays a word
+    assert "like eighty" in norm("we get like eighty, samurai go home")
+
+
+def test_a_cake_order_for_both_robots_with_a_plate_each() -> None:
+    assert norm("um both of u steal a cake each frm them n put em on plt 2 n plt 3") == \
+        "um Black Samurai, steal a cake to our plate 2. Orange Shogun, steal a cake to our plate 3"
+    assert norm("you two build a legendary cake each on plates one and four") == \
+        "Black Samurai, build a legendary cake on plate 1. Orange Shogun, build a legendary cake on plate 4"
+    assert norm("then u both build 2 layer cakes brown bottom pink top, samurai on plate 3 shogun on plate 4") == \
+        ("then samurai, build a 2 layer cake brown bottom pink top on plate 3. shogun, build a 2 layer cake brown "
+         "bottom pink top on plate 4")
+    # the controls: a cake for both with no "each" may be built together; one plate said twice is no split
+    assert norm("both of you build a cake on plates 2 and 3") == "both of you build a cake on plates 2 and 3"
+    assert "both of you" in norm("both of you build a cake each on plates 2 and 2")

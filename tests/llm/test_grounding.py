@@ -92,3 +92,20 @@ def test_a_cherry_written_twice_on_one_cake_is_one() -> None:
     assert _kept("samurai put a cherry on the cakes on plates 2 and 3",
                  "black_samurai cherry_on_cake plate 2 ; black_samurai cherry_on_cake plate 3") == \
         "black_samurai cherry_on_cake plate 2 ; black_samurai cherry_on_cake plate 3"
+
+
+def test_the_one_support_or_plate_a_clause_names_is_the_one_written() -> None:
+    assert _kept("We're green today. Shogun, go to the blue support, collect 4 cherries from the blue support",
+                 "orange_shogun go_to support green ; orange_shogun collect_cherries support blue 4") == \
+        "orange_shogun go_to support blue ; orange_shogun collect_cherries support blue 4"
+    assert _kept("bs steal the cake on their plate 4 to our plate 2",
+                 "black_samurai steal_cake opponent plate 1 plate 4") == "black_samurai steal_cake opponent plate 4 plate 2"
+    assert _kept("Samurai, put a cherry on the cake on plate 3", "black_samurai cherry_on_cake plate 1") == \
+        "black_samurai cherry_on_cake plate 3"
+    # the controls: a clause that names two supports, or another task of the kind with the plate said, leaves it
+    assert _kept("go to the north support, then 5 from the south one",
+                 "black_samurai go_to support north ; black_samurai collect_cherries support south 5") == \
+        "black_samurai go_to support north ; black_samurai collect_cherries support south 5"
+    assert _kept("build a two-layer cake on plate 5",
+                 "black_samurai build_cake plate 5 any ; black_samurai build_cake plate 2 any") == \
+        "black_samurai build_cake plate 5 any"

@@ -1,0 +1,61 @@
+"""A cake order said once for both robots with a plate for each, said out as one order a robot.
+
+"both of you steal a cake each from their plates and put them on plate 2 and plate 3", "you two build a
+legendary cake each on plates 1 and 4": one cake a robot, the plates in the order the robots are named
+everywhere (Samurai, then Shogun). The model reads such a clause as one order for both robots and writes
+both plates for both, or a cake it was not asked for. Read once the places and numbers are named; each
+rewrite is recorded as (before, after); pure and deterministic.
+"""
+from __future__ import annotations
+
+import re
+
+from .edits import recorded
+from .decompose import robots_named
+from .robot_words import FULL_NAME, ROBOT, ROBOTS
+
+_BOTH = r"(?:both\s+of\s+(?:you|u)|(?:you|u)\s+both|both|you\s+two|u\s+two|each\s+of\s+(?:you|u))"
+_CAKE = r"(?P<obj>(?:a|one)\s+(?:(?P<kind>legendary|[1-3][- ]layers?)\s+)?cake)"
+_EACH_PLATE = re.compile(
+    rf"\b{_BOTH}\s*,?\s+(?P<verb>steal|build|make|bake)\s+{_CAKE}(?P<each>\s+each)?(?P<mid>[^.;!?]*?)"
+    r"\b(?:on|to|onto)\s+(?:our\s+)?(?:plates?\s+)?(?P<a>[1-5])\s*(?:,|\band\b|\bn\b|&)\s*(?:our\s+)?(?:plate\s+)?"
+    r"(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr))", re.I)
+
+
+def _each_plate(m: re.Match[str]) -> str | None:
+    if m.group("a") == m.group("b"):
+        return None
+    steal = m.group("verb").lower() == "steal"
+    if not m.group("each") and not re.search(r"\beach\b", m.group("mid"), re.I) and not steal:
+        return None  # "both of you build a cake on plates 2 and 3": one cake built together is a reading too
+    if steal:
+        said = [f"steal a cake to our plate {m.group(p)}" for p in "ab"]
+    else:
+        mid = m.group("mid").strip(" ,")
+        said = [f"{m.group('verb').lower()} {m.group('obj')}{' ' + mid if mid else ''} on plate {m.group(p)}"
+                for p in "ab"]
+    return ". ".join(f"{FULL_NAME[robot]}, {order}" for robot, order in zip(ROBOTS, said))
+
+
+# "u both build 2 layer cakes brown bottom pink top, samurai on plate 3 shogun on plate 4": the cakes said once,
+# then each robot with its plate.
+_EACH_ROBOT_PLATE = re.compile(
+    rf"\b{_BOTH}\s*,?\s+(?P<verb>build|make|bake|do)\s+(?:(?:some|the|two|2)\s+)?(?P<kind>(?:legendary\s+|[1-3][- ]layers?\s+)?)"
+    rf"cakes(?P<mid>[^.;!?]*?)\s*,?\s*(?P<r1>{ROBOT})\s+(?:on\s+)?(?:plate\s+)?(?P<a>[1-5])\s*(?:,|\band\b|\bn\b|&)?\s*"
+    rf"(?P<r2>{ROBOT})\s+(?:on\s+)?(?:plate\s+)?(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr))", re.I)
+
+
+def _each_robot_plate(m: re.Match[str]) -> str | None:
+    if robots_named(m.group("r1")) == robots_named(m.group("r2")) or m.group("a") == m.group("b"):
+        return None
+    verb = "build" if m.group("verb").lower() == "do" else m.group("verb").lower()
+    mid = m.group("mid").strip(" ,")
+    cake = f"a {m.group('kind')}cake" + (f" {mid}" if mid else "")
+    return ". ".join(f"{m.group(r)}, {verb} {cake} on plate {m.group(p)}" for r, p in (("r1", "a"), ("r2", "b")))
+
+
+def read_each_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
+    """The command with each cake order said for both robots said once a robot, its plate its own."""
+    changes: list[tuple[str, str]] = []
+    text = _EACH_ROBOT_PLATE.sub(recorded(_each_robot_plate, changes), text)
+    return _EACH_PLATE.sub(recorded(_each_plate, changes), text), changes
