@@ -1,0 +1,173 @@
+"""Cherries said by reference, spelt out before the model reads them (a pass of references.py).
+
+"then put a cherry on it", "cherry" alone after a cake, "a cherry on the stolen cake", "on os cake",
+"3 in basket, 1 on the stolen cake", "a cherry on the cakes on plates 1 and 2", and cherries taken
+"from it" after a question about a support: each named by the plate or support it means, where the
+text before it says one. What only the programs can tell is clause_context.py's.
+
+Pure and deterministic; each change is recorded as (before, after).
+"""
+from __future__ import annotations
+
+import re
+
+from .clause_context import OWN_CAKE
+from .decompose import robots_named
+from .edits import recorded, sentence_start
+from .robot_words import INITIALS, NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
+
+_ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
+
+
+# "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
+# ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list;
+# "on the other one": the one other plate said before; "it" after "the first cake": the plate said first.
+_CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
+                           r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|th(?:at|is)\s+one|"
+                           rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
+                           rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?|(?:the\s+)?(?:{ROBOT_ALTERNATION})'?s?\s+stolen\s+(?:cake|one)|"
+                           rf"(?:the\s+)?(?:{INITIALS})'?s?\s+cake|(?:the|that)\s+stolen\s+(?:cake|one))"
+                           r"\b(?!\s+(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
+# ("a cake on plate 5, 3 layers whatever": the 3 counts layers)
+_OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+([1-5](?:\s*(?:,|and|&)\s*[1-5]"
+                         r"(?!\s*-?\s*layers?\b))*)\b", re.I)
+
+
+# "4 cherries from our support, 3 in basket, 1 on the stolen cake", "put 1 of them on that cake", "2 of them on the
+# cakes on plates 1 and 2": the cherries shared out, each share an order of its own.
+_SHARE_START = r"(?:(?<=[,;:]\s)|(?<=\band\s)|(?<=\bn\s)|(?<=\bthen\s)|(?<=\bput\s))"
+_IN_BASKET = re.compile(_SHARE_START + r"(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:in|into)\s+(?:the\s+|our\s+)?basket\b", re.I)
+_ON_A_CAKE_SHARE = re.compile(_SHARE_START + r"(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:on|onto)\s+(?=(?:the|that|this|it\b|"
+                              rf"(?:{ROBOT_ALTERNATION})'?s?\s+(?:stolen\s+)?cake))", re.I)
+
+
+# "legendary on plate 5, then cherry", "cake on plate 2, cherry, home": a cherry on the cake said before it, said
+# by the one word.
+_BARE_CHERRY = re.compile(r"(?:(?<=,\s)|(?<=\bthen\s)|(?<=\band\s)|(?<=\bn\s)|(?<=\+\s))(?:a\s+)?cherry(?:\s+on\s+top)?"
+                          r"(?=\s*(?:[,.;!?]|$|\bthen\b|\band\b|\bn\b))", re.I)
+
+
+# "Samurai puts a cherry on plate 3 and Shogun on plate 4": the second robot's cherry, its verb left out.
+_CHERRY_AND_ROBOT = re.compile(rf"(?P<head>\b{ROBOT}\s+(?:puts?|places?|adds?|drops?)\s+a\s+cherry\s+on\s+)(?P<a>[^,.;!?]+?)"
+                               rf"\s*,?\s+and\s+(?P<r2>{ROBOT})\s+on\s+(?P<b>[^,.;!?]+?)(?=\s*(?:[,.;!?]|$))", re.I)
+
+
+def _bare_cherry(text: str, changes: list[tuple[str, str]]) -> str:
+    text = _CHERRY_AND_ROBOT.sub(recorded(lambda m: f"{m.group('head')}{m.group('a')}, and {m.group('r2')} puts a "
+                                                    f"cherry on {m.group('b')}", changes), text)
+    def on_it(m: re.Match[str]) -> str | None:
+        return "put a cherry on it" if re.search(r"\b(?:cakes?|legendary)\b", text[:m.start()], re.I) else None
+
+    return _BARE_CHERRY.sub(recorded(on_it, changes), text)
+
+
+def _shares(text: str, changes: list[tuple[str, str]]) -> str:
+    put = re.compile(r"\bput\s+$", re.I)
+
+    def basket(m: re.Match[str]) -> str | None:
+        if put.search(m.string[:m.start()]):
+            return None  # "put 7 in the basket" is said
+        return f"put {m.group('n')} {'cherry' if m.group('n') == '1' else 'cherries'} in the basket"
+
+    def on_cake(m: re.Match[str]) -> str:
+        return f"{'' if put.search(m.string[:m.start()]) else 'put '}a cherry on "
+
+    return _ON_A_CAKE_SHARE.sub(recorded(on_cake, changes), _IN_BASKET.sub(recorded(basket, changes), text))
+
+
+def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
+    def cherry_plates(m: re.Match[str]) -> str | None:
+        lists = list(_OUR_PLATES.finditer(text, 0, m.start()))
+        if not lists:
+            return None
+        numbers = re.findall(r"\d", lists[-1].group(1))
+        start = sentence_start(text, m.start())
+        if OWN_CAKE.match(text, m.start("it")):
+            return None  # "each of you, a cherry on the cake you brought": each robot's own (clause_context)
+        if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
+                re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
+            return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
+        if re.match(r"the other", m.group("it"), re.I):
+            if re.match(r"[^.;!?]{0,30}?\bplate\s+\d", text[m.end():], re.I):
+                return None  # "on the other cake as well, the one on plate 3": said
+            # "a cake on plate 5, then on plate 3 ... a cherry on it, then on the other one": the plate said
+            # before other than the last one
+            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
+            others = [n for n in said if n != numbers[-1]]
+            if len(others) != 1:
+                return None
+            numbers = others
+        elif re.search(r"\bfirst\s+cake\b", text[start:m.start()], re.I) and \
+                not _OUR_PLATES.search(text, start, m.start()):
+            # "once Shogun's first cake is down, put a cherry on it": the cake said first
+            numbers = re.findall(r"\d", lists[0].group(1))[:1]
+        stolen = re.search(r"\bstolen\b", m.group("it"), re.I)
+        if stolen:
+            # "a cherry on the stolen cake", "on bs's stolen one": the plate a cake was stolen to
+            stolen_to = [lst for lst in lists if re.search(r"\bst(?:eal|ole)\w*\b[^.;!?]*$", text[:lst.start()], re.I)]
+            if not stolen_to:
+                return None
+            numbers = re.findall(r"\d", stolen_to[-1].group(1))
+        owner = re.match(rf"(?:the\s+)?({ROBOT_ALTERNATION})'?s?\s+(?:stolen\s+)?cake\b", m.group("it"), re.I)
+        if owner and not re.search(r"each|both", m.group("it"), re.I):
+            # "bs, a cherry on os cake when it's done": the plate of the last cake said in that robot's orders
+            (robot,) = robots_named(owner.group(1)) or ("",)
+            told = [r for r in _ROBOT.finditer(text, 0, m.start()) if robots_named(r.group(0)) == {robot}]
+            if told:
+                others = [r.start() for r in _ROBOT.finditer(text, told[-1].end(), m.start())
+                          if robots_named(r.group(0)) != {robot}]
+                theirs = [lst for lst in lists if told[-1].start() <= lst.start() < min(others, default=m.start())]
+                if theirs:
+                    numbers = re.findall(r"\d", theirs[-1].group(1))
+        every = re.search(r"each|both|them|all", m.group("it"), re.I)
+        whose = re.search(rf"\b({NAMES})'?s?\s+cakes\b", m.group("it"), re.I)
+        if every and whose:
+            # "a cherry on each of Shogun's cakes": the plates said since that robot was last told its orders
+            named_at = m.start() + m.group(0).find(whose.group(1))
+            told = [r.start() for r in re.finditer(rf"\b{re.escape(whose.group(1))}\b", text[:named_at], re.I)]
+            since = told[-1] if told else start
+            said = list(dict.fromkeys(n for lst in lists if lst.start() >= since for n in re.findall(r"\d", lst.group(1))))
+            if said:
+                numbers, start = said, since
+        if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
+            numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
+                                         for n in re.findall(r"\d", lst.group(1)))) or numbers
+        plates = numbers if every else numbers[-1:]
+        return f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
+            f", then put a cherry on the cake on plate {p}" for p in plates[1:])
+
+    return _CHERRY_ON_IT.sub(recorded(cherry_plates, changes), text)
+
+
+# "a cherry on the cake on plate 2 and plate 3", "cherries on the cakes on plates 1 and 4": one cherry a plate.
+_CHERRY_ON_PLATES = re.compile(r"\b(?:a\s+)?(?:cherry|cherries)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the\s+|both\s+)?cakes?\s+"
+                               r"(?:on|at)\s+(?:our\s+)?plates?\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:plate\s+)?\d)+)\b"
+                               r"(?!\s*(?:layers?|cherr))", re.I)
+
+
+def _cherry_on_plates(m: re.Match[str]) -> str:
+    plates = [m.group("a"), *re.findall(r"\d", m.group("rest"))]
+    return "a cherry on the cake on plate " + ", then put a cherry on the cake on plate ".join(dict.fromkeys(plates))
+
+
+# "Is the south support still full? Samurai, take 5 cherries from it.": the support the question was about.
+_ASKED_SUPPORT = re.compile(r"(?P<q>[^.!?]*\b(?P<s>(?:north|south|blue|green)\s+support)\b[^.!?]*\?+)(?P<gap>\s+[^.!?]*?"
+                            r"\b(?:cherries|cherrys|cherry|\d+|them|em|some))\s+(?P<it>from\s+(?:it|there|that\s+one)|"
+                            r"of\s+(?:them|those|em)|there)\b", re.I)
+
+
+def _asked_support(m: re.Match[str]) -> str | None:
+    if len(re.findall(r"\bsupport\b", m.group("q"), re.I)) != 1:
+        return None  # "is the north support fuller than the south one?": which one is not said
+    of = re.match(r"of\s", m.group("it"), re.I)
+    return f"{m.group('q')}{m.group('gap')}{' cherries' if of else ''} from the {m.group('s')}"
+
+
+
+def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
+    """The text with its cherries by reference named by plate (or support), each change added to ``changes``."""
+    text = _shares(text, changes)
+    text = _bare_cherry(text, changes)
+    text = _cherry_on_it(text, changes)
+    text = _CHERRY_ON_PLATES.sub(recorded(_cherry_on_plates, changes), text)
+    return _ASKED_SUPPORT.sub(recorded(_asked_support, changes), text)
