@@ -23,8 +23,9 @@ normaliser rewrites a command in three passes, each recorded as an ``Edit``:
 
 Self-corrections are applied before the numbers (``corrections.py``); after them, orders said another
 way or in few words are said as the model reads them (``phrasing.py``, ``short_orders.py``), places are named (``places.py``; the corrections
-are read again, for a value that was a place named by a landmark), cherry collections said in shared or
-clipped words are said out one by one (``collect_orders.py``) and references resolved (``references.py``).
+are read again, for a value that was a place named by a landmark), a cake order said once for both robots
+with a plate each is said once a robot (``each_orders.py``), cherry collections said in shared or clipped
+words are said out one by one (``collect_orders.py``) and references resolved (``references.py``).
 
 It is a pure function of the text and the team: the same command always reads
 the same, live and in evaluation.
