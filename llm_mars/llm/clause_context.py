@@ -117,6 +117,8 @@ _BASKET_COUNT = re.compile(r"\b\d+\b(?!\s*cherr\w*\s+(?:from|frm|off|at)\b)(?=[^
                            r"\bbasket\b[^.;!?\d]{0,12}\b\d+\b", re.I)
 
 
+# A clause that says which stack its take is from: two stacks named, or a colour taken ("go to pink stack 4 and
+# take the yellow stack 2").
 _SAYS_A_STACK = re.compile(r"\bstacks?\s+\d\b.*\bstacks?\s+\d\b|\b(?:take|grab|get)\w*\s+(?:the\s+)?(?:brown|yellow|pink)\b", re.I | re.S)
 
 
@@ -182,16 +184,16 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
         if free and cherries and len(cakes) > 1 and _ON_EACH.search(text):
             # "then cherries on both", "a cherry on each of those cakes": every cake placed so far ("both":
             # the last two), by whoever the cherry was given to
-            who = cherries[0][0]
-            plates = cakes[-2:] if re.search(r"\bboth\b", _ON_EACH.search(text).group(0), re.I) else cakes
-            items = [it for it in items if it not in cherries] + [
-                (who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
-            if len({last_own.get(r) for r in OUR_ROBOTS} - {None}) > 1 and \
-                    OWN_CAKE.search(text, _ON_EACH.search(text).start()):
+            on_each = _ON_EACH.search(text)
+            kept_items = [it for it in items if it not in cherries]
+            if len({last_own.get(r) for r in OUR_ROBOTS} - {None}) > 1 and OWN_CAKE.search(text, on_each.start()):
                 # "cherries on both, each your own": each robot on its own cake
-                items = [it for it in items if it not in cherries and not (
-                    isinstance(it[1], Task) and it[1].type == "cherry_on_cake")] + [
+                items = [it for it in kept_items if not (isinstance(it[1], Task) and it[1].type == "cherry_on_cake")] + [
                     (r, Task(r, "cherry_on_cake", {"plate": last_own[r]})) for r in OUR_ROBOTS if r in last_own]
+            else:
+                who = cherries[0][0]
+                plates = cakes[-2:] if re.search(r"\bboth\b", on_each.group(0), re.I) else cakes
+                items = kept_items + [(who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
             free = False
         if re.search(r"\bcakes?\b", text, re.I) and not re.search(r"\bcherr|\bsteal|\btheir\b|\bopponent|\benemy", text, re.I) \
                 and not _MOTION.search(text):

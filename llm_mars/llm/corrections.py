@@ -169,7 +169,7 @@ def _place_said(before: str, value: re.Match[str], kind: str, pattern: str, was:
     what the correction says of it: whose plate, strictly ("their plate 4", "from their plate 5": one of theirs;
     "to our plate 2": one of ours); then, each narrowing dropped if nothing is left, the value taken back ("plate 2
     not 4", "not plate 3, I meant plate 1") and the verb ("build it on plate 2": the plate of a cake)."""
-    found = [m for m in re.finditer(pattern, before, re.I) if orders[0] <= m.start() < orders[1]]
+    found = _said_in(pattern, before, orders)
     side = (value.group("side") or value.group("side2") or "").lower()
     side = "their" if not side and value.group("prep") == "from" else side
     if kind == "plate" and side in ("their", "our"):
@@ -186,6 +186,11 @@ def _place_said(before: str, value: re.Match[str], kind: str, pattern: str, was:
         if keep is not None and (narrowed := [m for m in found if keep(m)]):
             found = narrowed
     return found[-1] if found else None
+
+
+def _said_in(pattern: str, text: str, orders: tuple[int, int]) -> list[re.Match[str]]:
+    """The matches of ``pattern`` in ``text`` that start within ``orders`` (a span from ``_orders_of``)."""
+    return [m for m in re.finditer(pattern, text, re.I) if orders[0] <= m.start() < orders[1]]
 
 
 def _orders_of(before: str, who: str | None) -> tuple[int, int]:
@@ -214,8 +219,8 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
     orders = _orders_of(before, who)
 
     def last(pattern: str, text: str = before) -> re.Match[str] | None:
-        return next((m for m in reversed(list(re.finditer(pattern, text, re.I))) if orders[0] <= m.start() < orders[1]),
-                    None)
+        found = _said_in(pattern, text, orders)
+        return found[-1] if found else None
 
     if value.group("kind"):
         kind = value.group("kind").lower().rstrip("s")
@@ -232,13 +237,12 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
             return None
         new = f"{old.group(0).split()[0]} {value.group('list')}"
     elif value.group("num"):
-        old = last(rf"(?<![\w_]){_NUM}(?![\w_])", before)
+        numbers = _said_in(rf"(?<![\w_]){_NUM}(?![\w_])", before, orders)
         if _SCORE_WORD.search(value.group(0)):
             # "No, scratch that, just announce ninety points": a score said again corrects a score, no other number
-            scores = [n for n in re.finditer(rf"(?<![\w_]){_NUM}(?![\w_])", before, re.I)
-                      if orders[0] <= n.start() < orders[1] and (_SCORE_WORD.search(before[max(0, n.start() - 30):n.start()])
-                                                                 or re.match(r"\s*(?:points?|pts)\b", before[n.end():], re.I))]
-            old = scores[-1] if scores else None
+            numbers = [n for n in numbers if _SCORE_WORD.search(before[max(0, n.start() - 30):n.start()])
+                       or re.match(r"\s*(?:points?|pts)\b", before[n.end():], re.I)]
+        old = numbers[-1] if numbers else None
         new = value.group("num")
         if old is None:
             return None

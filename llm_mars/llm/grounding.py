@@ -133,14 +133,18 @@ _OUR_PLATE_NAMED = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!oppo
                               r"\bplates?\s+([1-5])\b(?!\s*(?:,|and|&|or|n)\s*\d)", re.I)
 
 
-def _as_said(task: Task, text: str, items: Sequence[tuple[str, Item]]) -> Task:
-    """The task with the one support, or the one plate of ours or theirs, its clause names, where the model
-    wrote another ("We're green today. Shogun, go to the blue support" -> go_to support green). A clause that
-    names two of a kind, or none, leaves the model's reading; so does a value another task of its kind in the
-    clause already has (the unsaid one is dropped after)."""
-    supports = {"".join(said).lower() for said in _SUPPORT_NAMED.findall(text)}
-    theirs = set(_THEIR_PLATE_NAMED.findall(text))
-    ours = set(_OUR_PLATE_NAMED.findall(_THEIR_PLATE_NAMED.sub(" ", text)))
+def _named(text: str) -> tuple[set[str], set[str], set[str]]:
+    """The supports, plates of theirs and plates of ours a clause names."""
+    return ({"".join(said).lower() for said in _SUPPORT_NAMED.findall(text)}, set(_THEIR_PLATE_NAMED.findall(text)),
+            set(_OUR_PLATE_NAMED.findall(_THEIR_PLATE_NAMED.sub(" ", text))))
+
+
+def _as_said(task: Task, named: tuple[set[str], set[str], set[str]], items: Sequence[tuple[str, Item]]) -> Task:
+    """The task with the one support, or the one plate of ours or theirs, its clause names (``_named``), where
+    the model wrote another ("We're green today. Shogun, go to the blue support" -> go_to support green). A
+    clause that names two of a kind, or none, leaves the model's reading; so does a value another task of its
+    kind in the clause already has (the unsaid one is dropped after)."""
+    supports, theirs, ours = named
     written = {str(v) for _, it in items if isinstance(it, Task) and it.type == task.type and it is not task
                for v in it.params.values()}
 
@@ -170,7 +174,8 @@ def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[
     fallback is the model's reading of a wrapper that was said, and stays. Two tasks of one kind written
     side by side for one thing said are one (``_one_task``)."""
     items = _merged(text, items)
-    items = tuple((who, _as_said(it, text, items) if isinstance(it, Task) else it) for who, it in items)
+    named = _named(text)
+    items = tuple((who, _as_said(it, named, items) if isinstance(it, Task) else it) for who, it in items)
     plates = {d for m in _PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
     worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
     kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))

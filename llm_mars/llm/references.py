@@ -262,7 +262,7 @@ _ONE_CHERRY = re.compile(r"\b(put|drop|place|stick|add|set)\s+(?:the\s+last\s+on
 _SUPPORT_SAID_TWICE = re.compile(r"\b(?:the\s+)?(blue|green|north|south)\s+support_\1\b", re.I)
 # "put one on the cake already at 4", "the home cake": the cake on that plate of ours.
 _CAKE_AT = re.compile(r"\bthe\s+cake\s+(?:that'?s\s+|that\s+is\s+)?(?:already\s+)?(?:at|on)\s+([1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))|"
-                      r"\bthe\s+home\s+cake\b(?P<home>)", re.I)
+                      r"\bthe\s+home\s+cake\b", re.I)
 # "then cake on plate 4, legendary": a legendary cake, said after its plate.
 _LEGENDARY_AFTER = re.compile(r"\b(an?\s+)?(cake\s+on\s+plate\s+\d)\s*,?\s*(?:a\s+)?legendary(?:\s+one)?\b(?!\s+(?:cake|on))",
                               re.I)
