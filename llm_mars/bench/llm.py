@@ -99,7 +99,8 @@ BENCH_SETS: tuple[tuple[str, str], ...] = (("seed60", "development"), ("operator
                                            ("dev90c", "development"), ("dev90d", "development"),
                                            ("dev90e", "development"), ("dev90f", "development"),
                                            ("dev90g", "development"), ("dev90h", "development"),
-                                           ("dev90i", "development"), ("blind120", "test"))
+                                           ("dev90i", "development"), ("dev90k", "development"),
+                                           ("dev90l", "development"), ("blind120", "test"))
 
 
 def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any = None) -> dict[str, Any]:

@@ -24,6 +24,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, replace
 from typing import Any, Callable, Mapping, Sequence
 
+from ..bt.actions import FillBasket
 from ..bt.builtins import PRE_CONDITIONS, V3_NODE_RENAMES, builtin_node_specs
 from ..bt.library import robot_library
 from ..bt.nodes import FAILURE, SKIPPED, SUCCESS
@@ -169,11 +170,15 @@ def _collected(step: Step) -> float:
 
 
 def _basket_delivery(step: Step, held: float) -> float | None:
-    """Cherries a FillBasket puts in the basket when the robot holds ``held`` (None: unreadable count)."""
+    """Cherries a FillBasket puts in the basket when the robot holds ``held`` (None: unreadable count). A
+    count past what is held is made up by the action's own trips to a support (``FillBasket.TRIPS``, a
+    collector's load each), once the robot brings some."""
     port = _num(step.ports.get("count"), 0)
     if port is None:
         return None
-    return held if port <= 0 else min(port, held)
+    if port <= 0 or held <= 0:
+        return held
+    return min(port, held + FillBasket.TRIPS * load_field().robot["cherry_capacity"])
 
 
 def _places_cake(step: Step) -> bool:
@@ -196,7 +201,7 @@ def _after(h: Holding, step: Step) -> Holding:
     if step.name == "CollectCherries":
         return replace(h, cherries=min(load_field().robot["cherry_capacity"], h.cherries + _collected(step)))
     if step.name == "FillBasket":
-        return replace(h, cherries=h.cherries - (_basket_delivery(step, h.cherries) or 0.0))
+        return replace(h, cherries=max(0.0, h.cherries - (_basket_delivery(step, h.cherries) or 0.0)))
     if step.name == "DropCherry":
         return replace(h, cherries=max(0.0, h.cherries - 1))
     return h

@@ -14,6 +14,7 @@ import re
 from .clause_context import OWN_CAKE
 from .decompose import robots_named
 from .edits import recorded, sentence_start
+from ..text.words import number_value
 from .robot_words import INITIALS, NAMES, NAMES_POSSESSIVE, ROBOT, ROBOT_ALTERNATION
 
 _ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
@@ -24,6 +25,7 @@ _ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
 # "on the other one": the one other plate said before; "it" after "the first cake": the plate said first.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|th(?:at|is)\s+one|"
+                           r"that(?=\s+(?:once|when|after|as\s+soon|too|as\s+well)\b|\s*[,.;!?]|\s*$)|"
                            rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
                            rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?|(?:the\s+)?(?:{ROBOT_ALTERNATION})'?s?\s+stolen\s+(?:cake|one)|"
                            rf"(?:the\s+)?(?:{INITIALS})'?s?\s+cake|(?:the|that)\s+stolen\s+(?:cake|one))"
@@ -152,7 +154,8 @@ def _cherry_on_plates(m: re.Match[str]) -> str:
 
 # "Is the south support still full? Samurai, take 5 cherries from it.": the support the question was about.
 _ASKED_SUPPORT = re.compile(r"(?P<q>[^.!?]*\b(?P<s>(?:north|south|blue|green)\s+support)\b[^.!?]*\?+)(?P<gap>\s+[^.!?]*?"
-                            r"\b(?:cherries|cherrys|cherry|\d+|them|em|some))\s+(?P<it>from\s+(?:it|there|that\s+one)|"
+                            r"\b(?:cherries|cherrys|cherry|\d+|them|em|some|(?P<word>one|two|three|four|five|six|seven|eight|nine|ten)))"
+                            r"\s+(?P<it>from\s+(?:it|there|that\s+one)|"
                             r"of\s+(?:them|those|em)|there)\b", re.I)
 
 
@@ -160,14 +163,51 @@ def _asked_support(m: re.Match[str]) -> str | None:
     if len(re.findall(r"\bsupport\b", m.group("q"), re.I)) != 1:
         return None  # "is the north support fuller than the south one?": which one is not said
     of = re.match(r"of\s", m.group("it"), re.I)
-    return f"{m.group('q')}{m.group('gap')}{' cherries' if of else ''} from the {m.group('s')}"
+    gap = m.group("gap")
+    if m.group("word"):  # "take five from it": a count said as a word, of cherries
+        gap = gap[:m.start("word") - m.start("gap")] + str(number_value(m.group("word"))) + " cherries"
+    return f"{m.group('q')}{gap}{' cherries' if of else ''} from the {m.group('s')}"
 
+
+
+# "build a cake on plate 2 with a cherry on top": the cherry an order of its own once its cake is named (the
+# model reads "a cake ... with a cherry on the cake on plate 2" as two cakes).
+_BUILT_WITH_CHERRY = re.compile(r"(?P<head>\b(?:build|builds|make|makes|bake|bakes)\b[^.;!?,]*?\bcake\b[^.;!?,]*?)\s*,?\s+"
+                                r"with\s+(?P<cherry>(?:a|one)\s+cherry\s+on\s+the\s+cake\s+on\s+plate\s+[1-5])\b", re.I)
+
+
+# "sam cherry on the 5 one": the cake on that plate.
+_THE_NUMBER_ONE = re.compile(r"\b(?P<head>cherr(?:y|ies)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?)the\s+(?:plate\s+)?(?P<n>[1-5])\s+"
+                             r"(?:one|cake)\b", re.I)
+
+
+# "put a cherry on the legendary one": the cake said legendary before it, when one was.
+_ON_THE_LEGENDARY = re.compile(r"\b(?P<head>cherr(?:y|ies)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?)the\s+legendary\s+"
+                               r"(?:one|cake)\b", re.I)
+_LEGENDARY_ON = re.compile(r"\blegendary\b[^.;!?]{0,25}?\bplate\s+([1-5])\b", re.I)
+
+
+def _on_the_legendary(m: re.Match[str]) -> str | None:
+    plates = set(_LEGENDARY_ON.findall(m.string[:m.start()]))
+    return f"{m.group('head')}the cake on plate {plates.pop()}" if len(plates) == 1 else None
+
+
+# "a cherry on the plate 5 cake first and then one on its own cake": that one is a cherry too.
+_ONE_ON_OWN = re.compile(r"\bone(?=\s+on\s+(?:its|his|her|your|ur|their)\s+own\s+(?:cake|one)\b)", re.I)
+
+
+def _one_on_own(m: re.Match[str]) -> str | None:
+    return "a cherry" if re.search(r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I) else None
 
 
 def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
     """The text with its cherries by reference named by plate (or support), each change added to ``changes``."""
+    text = _ONE_ON_OWN.sub(recorded(_one_on_own, changes), text)
+    text = _ON_THE_LEGENDARY.sub(recorded(_on_the_legendary, changes), text)
+    text = _THE_NUMBER_ONE.sub(recorded(lambda m: f"{m.group('head')}the cake on plate {m.group('n')}", changes), text)
     text = _shares(text, changes)
     text = _bare_cherry(text, changes)
     text = _cherry_on_it(text, changes)
+    text = _BUILT_WITH_CHERRY.sub(recorded(lambda m: f"{m.group('head')} and put {m.group('cherry')}", changes), text)
     text = _CHERRY_ON_PLATES.sub(recorded(_cherry_on_plates, changes), text)
     return _ASKED_SUPPORT.sub(recorded(_asked_support, changes), text)

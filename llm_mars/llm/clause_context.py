@@ -13,7 +13,7 @@ from dataclasses import replace
 
 from ..field import load_field
 from ..names import OUR_ROBOTS
-from .decompose import robots_named
+from .decompose import robots_addressed, robots_named
 from .program import Item, Task, Wrapper
 from .robot_words import NAMED, ROBOT_ALTERNATION
 
@@ -27,7 +27,8 @@ _SAYS_A_PLATE = re.compile(r"\bplates?\s+\d|\bhome\s+plate\b|\b\d(?:st|nd|rd|th)
 # "put one on the cake on plate 2", "a cherry on the cake already on plate 1": a cherry on a cake that stands
 # there, which the model, seeing a cake and a plate, may read as a cake to build.
 _ON_A_CAKE = re.compile(r"\bcherr\w*|\bcakes?\s+(?:that\s+is\s+|that'?s\s+|which\s+is\s+)?already\b|"
-                        r"\b(?:1|one|it|them)\s+(?:on|onto)\s+(?:the|that|this)\s+cake\b|\b(?:put|place|drop|stick|add|set)\w*\s+(?:it|one|them|the last one)\s+"
+                        r"\b(?:1|one|it|them)\s+(?:on|onto)\s+(?:the|that|this)\s+cake\b|"
+                        r"\b(?:1|one)\s+(?:on|onto)\s+(?:the\s+)?plate\s+\d\s+cake\b|\b(?:put|place|drop|stick|add|set)\w*\s+(?:it|one|them|the last one)\s+"
                         r"(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the|that|this|his|her|its|their|our)?\s*cakes?\b", re.I)
 _BUILD_WORDS = re.compile(r"\b(?:build|builds|building|built|make|makes|bake|bakes|assemble|stack them|layers?|"
                           r"legendary|recipe|brown|yellow|pink)\b", re.I)
@@ -57,6 +58,11 @@ _TAKE_SAID = re.compile(r"\b(?:take|takes|took|grab\w*|pick\w*|get|gets|collect\
                         r"scoop\w*|lift\w*|bring\w*|carry\w*|empty|clear|use)\b", re.I)
 _ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\s+(?:on|onto|at)\s+(?:our\s+)?plate\s+\d",
                          re.I)
+# "build legendary cakes first on plate 1, then on plate 2", "..., same thing on plate 4": a clause of a plate
+# alone, after a cake's
+_THE_CAKES = re.compile(r"\b(?:the|those|these|both)\s+cakes\b|\beach\s+of\s+the\s+cakes?\b", re.I)
+_ONLY_A_PLATE = re.compile(rf"^(?:(?:{ROBOT_ALTERNATION})\s*,\s*)?(?:(?:and\s+)?then\s+|and\s+|also\s+)?"
+                           r"(?:(?:do\s+)?(?:the\s+)?same(?:\s+thing)?\s+)?(?:on|onto)\s+(?:our\s+)?plate\s+\d\s*[.!]?$", re.I)
 _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
 # "go to their plate 2 and steal the cake there": the plate of theirs a clause names by its number.
 _THEIR_PLATE = re.compile(r"\b(?:their|opponent'?s?|opponents'?|enemy'?s?|other\s+team'?s?)\s+plates?\s+(\d)\b", re.I)
@@ -157,6 +163,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
     out: list[list[tuple[str, Item]]] = []
     last_cake: Task | None = None  # the last cake to build, whose recipe "one on plate 4" repeats
     cakes: list[str] = []  # plates a cake was placed on, in the order said
+    placed_by: dict[str, str] = {}  # plate -> the robot said to place its cake
     for text, items in parts:
         too = _TOO.fullmatch(text.strip())
         if too and out and out[-1] and not any(who == "both" for who, _ in out[-1]):
@@ -193,7 +200,12 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             else:
                 who = cherries[0][0]
                 plates = cakes[-2:] if re.search(r"\bboth\b", on_each.group(0), re.I) else cakes
-                items = kept_items + [(who, Task(who, "cherry_on_cake", {"plate": p})) for p in plates]
+                named = robots_addressed(text)
+                who = next(iter(named)) if who not in OUR_ROBOTS and len(named) == 1 else who  # "shogun does that"
+                # (given to no one robot: each cake's cherry by the robot that placed it)
+                by = {p: placed_by[p] if who not in OUR_ROBOTS and placed_by.get(p) in OUR_ROBOTS else who
+                      for p in plates}
+                items = kept_items + [(by[p], Task(by[p], "cherry_on_cake", {"plate": p})) for p in plates]
             free = False
         if re.search(r"\bcakes?\b", text, re.I) and not re.search(r"\bcherr|\bsteal|\btheir\b|\bopponent|\benemy", text, re.I) \
                 and not _MOTION.search(text):
@@ -206,7 +218,9 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             items = [(who, Task(it.robot, "go_to", {"place": str(it.params["stack"])}))
                      if isinstance(it, Task) and it.type == "take_layers" and "stack" in it.params else (who, it)
                      for who, it in items]
-        if last_cake is not None and _ANOTHER_ON.search(text) and not _MOTION.search(text):
+        cake_before = bool(out) and any(isinstance(it, Task) and it.type == "build_cake" for _, it in out[-1])
+        if last_cake is not None and not _MOTION.search(text) and (
+                _ANOTHER_ON.search(text) or (cake_before and _ONLY_A_PLATE.match(text.strip()))):
             # "build a cake on plate 3, then another one on plate 4": that cake again, read as a drive there
             items = [(who, Task(it.robot, "build_cake", {**{k: v for k, v in last_cake.params.items() if k != "plate"},
                                                          "plate": str(it.params["place"])}))
@@ -216,9 +230,11 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
         on_a_cake = _ON_A_CAKE.search(text) and not _BUILD_WORDS.search(text)
         cherried = {it.params.get("plate") for _, it in items if isinstance(it, Task) and it.type == "cherry_on_cake"}
         for who, item in items:
-            if on_a_cake and isinstance(item, Task) and item.type == "build_cake" and \
-                    item.params.get("plate") not in cherried:  # "a cake on plate 2 with a cherry": both
-                item = Task(item.robot, "cherry_on_cake", {"plate": item.params.get("plate", "plate_1")})
+            if on_a_cake and isinstance(item, Task) and item.type == "build_cake":
+                if item.params.get("plate") not in cherried:  # "a cake on plate 2 with a cherry": both
+                    item = Task(item.robot, "cherry_on_cake", {"plate": item.params.get("plate", "plate_1")})
+                elif _THE_CAKES.search(text):
+                    continue  # "a cherry on each of the cakes on plates 2 and 4": cakes there, not to build
             if isinstance(item, Task) and item.type == "build_cake" and last_cake is not None and \
                     _ONE_LIKE_IT.search(text) and not _RECIPE_SAID.search(text) and \
                     item.params.get("recipe") == "any" and "colors" not in item.params:
@@ -273,6 +289,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
                 if plate is not None:
                     last_any = plate
                     cakes = [p for p in cakes if p != plate] + [plate]
+                    placed_by[plate] = who
                     for r in (OUR_ROBOTS if who == "both" else (who,)):
                         last_own[r] = plate
         out.append(kept)

@@ -54,7 +54,7 @@ _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
 _MARKER = re.compile(
     r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^|(?<=\s))" + _FILLER +
     r"(?P<m>(?:no+|nah|nope|negative)\b\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
-    r"actually[,.]?\s*(?:no[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"
+    r"actually[,.]?\s*(?:no\b[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"  # ("actually not plate 1")
     r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no\b|i mean|correction:?|"
     r"wait[,.]?\s*(?=not\s)|"  # "uh wait, not plate 4, plate 2"
     r"make (?:that|it)|rather|change (?:that|it) to|"
@@ -63,14 +63,15 @@ _MARKER = re.compile(
 _CLAUSE_END = re.compile(r"\s*(?:[.;:!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
 # The verb said again with the value: "no wait say seventy", "scratch that, take them from the south one".
 _VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|yours|mine|his|"
-               r"cherries))?(?:\s+(?:from|at|off))?|from|off)\s+)?")  # ("no scratch that, from the south one")
+               r"cherries))?(?:\s+(?:from|at|off))?|from|off|onto|into|to)\s+)?")  # ("no scratch that, from the south one")
 _JUST = rf"(?:(?:just|only)\s+)?{_VERB_AGAIN}(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
 _JUST_A_PLACE = (r"(?:(?:just|only)\s+)?"
                  r"(?:not\s+(?P<was>[^,.;!?]{1,20}),\s*(?:make\s+(?:that|it)\s+|i\s+mean[t]?\s+|rather\s+)?)?"
                  r"(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?"
                  r"(?:(?:it'?s|it\s+is)\s+(?:on\s+)?|(?:do|use)\s+|(?P<verb>put|bring|take|move|drop|place|carry|build|make|bake)\s+"
-                 r"(?:it|them|that|yours|mine|his|ours|the\s+cake)\s+(?:on|onto|to|at|in)\s+|(?P<prep>on|onto|to|from)\s+)?"
+                 r"(?:it|them|that|yours|mine|his|ours|the\s+cake|(?P<nth>the\s+(?:second|2nd|other|last)\s+(?:one|cake)))\s+"
+                 r"(?:on|onto|to|at|in)\s+|(?P<prep>on|onto|to|from)\s+)?"
                  r"(?:(?P<side>the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+(?:(?P<side2>the|our|their)\s+)?)?")
 # "is enough" after a count said again: "ten cherries, nah eight is enough"
 _ENOUGH_SAID = r"\s+(?:is|are|will do|should do)\s+(?:enough|fine|plenty|ok|okay)\b"
@@ -90,7 +91,8 @@ _VALUE = re.compile(
     rf"instead|its|it'?s|cuz|because|coz|since)\b|"
     rf"{_ENOUGH_SAID}))|"
     rf"{_JUST}(?:\d\s*-?\s*layers?\s*,?\s*)?(?P<recipe>{_RECIPE})|"
-    rf"{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:stack\s+)?(?P<snum>[1-4]|(?<=stack\s)(?:one|two|three|four))\b"
+    rf"{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:(?:layers?|ones?)\s+)?(?:(?:from|off|at)\s+(?:the\s+)?)?(?:stack\s+)?"
+    r"(?P<snum>[1-4]|(?<=stack\s)(?:one|two|three|four))\b"
     r"(?!\s*(?:layers?|cherr|sec|s\b))|"
     rf"{_JUST}(?:the\s+)?(?P<color>{_COLOR})s?\b(?:\s+(?:ones?|stacks?|layers?)\b)?|"
     rf"{_JUST}(?P<support>{_SUPPORT})|"
@@ -107,6 +109,7 @@ _TO_ROBOT = re.compile(
     rf"^(?P<c>{ROBOT})\s*,?\s*not\s+{ROBOT}\b|"
     rf"^(?P<d>{ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
 _FORGET = re.compile(r"^(?:(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?|"
+                     r"(?:don'?t|do\s+not)\s+(?:do\s+)?(?:the\s+|that\s+|a\s+|any\s+)?|"  # "no dont dance, go to wp 2"
                      r"scratch\s+the\s+)(?P<what>[a-z]+)(?:\s+(?:bit|part|one|thing|order))?", re.I)
 # What a forgotten noun is about, as the clause says it ("the waiting" is "wait 5 seconds").
 _ABOUT = {"waiting": "wait", "wait": "wait", "pause": "wait", "cherries": "cherr", "cherry": "cherr",
@@ -180,7 +183,7 @@ def _place_said(before: str, value: re.Match[str], kind: str, pattern: str, was:
     narrowings = [
         (lambda m: said_was in re.findall(r"\d", m.group(0))) if said_was else None,
         (lambda m: bool(_BUILDS.search(re.split(r"[.;!?,]|\b(?:then|and|n)\b", before[:m.start()])[-1]))) if verb in (
-            "build", "make", "bake") else None,
+            "build", "make", "bake") and not value.group("nth") else None,  # ("the second one": the plate said last)
     ]
     for keep in narrowings:
         if keep is not None and (narrowed := [m for m in found if keep(m)]):
@@ -227,9 +230,17 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         kinds = {"plate": r"plates?", "waypoint": r"waypoints?", "wp": r"wp", "stack": r"stacks?"}[kind]
         said = rf"\b(?:{kinds})\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})*"
         old = _place_said(before, value, kind, said + (f"|{_PLATE_ALONE}" if kind == "plate" else ""), was, orders)
-        new = f"{kind} {value.group('nums')}"
+        several = kind != "wp" and len(re.findall(rf"{_NUM}", value.group("nums"))) > 1
+        new = f"{kind}{'s' if several else ''} {value.group('nums')}"
         if old is None:
             return None
+        said_was = _number_in(value.group("was")) or _number_in(was)
+        listed = list(re.finditer(r"\d", old.group(0)))
+        taken_back = [d for d in listed if d.group(0) == said_was]
+        if len(listed) > 1 and len(taken_back) == 1 and re.fullmatch(r"[1-5]", value.group("nums")):
+            # "cakes on plates 3 and 1. actually not plate 1, plate 2": the one plate taken back, in its list
+            n = taken_back[0]
+            new = old.group(0)[:n.start()] + value.group("nums") + old.group(0)[n.end():]
     elif value.group("list"):
         # "plates one and three, no wait one and four": a list said again is the list of the kind said last
         old = last(rf"\b(?:plates?|waypoints?|wp|stacks?)\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})+", before)

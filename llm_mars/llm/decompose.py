@@ -46,8 +46,17 @@ _POLITE = re.compile(r"^(?:thanks|thank you|please|asap|quickly|ok|okay|go|now)"
 # "a cherry on each of them", "both cakes": "each" and "both" of things, not of robots.
 _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|the\s+plates|plates|"
                          rf"his|her|its|their|{NAMES_POSSESSIVE})\b|\b(?:each|both)\s+(?:cake|plate)s?\b|"
+                         r"\b(?:on|onto)\s+(?:each|both|all)\b(?!\s+(?:of\s+)?(?:you|u|ya)\b)|"  # "cherry on both then home"
+                         r"\bboth\s+(?:pink|brown|yellow|layers?|colou?rs?|the\s+same)\b|"  # "2 layers, both pink"
                          r"\bany\s+(?:\d|one|two|three|colou?rs?|layers?|cakes?|kind|order|recipe|way|brown|yellow|pink|"
                          r"stack|plate|support)\b", re.I)
+# "but first, before anything else, go get the pink layers", "first of all": one "first".
+_FIRST_SAID_TWICE = re.compile(r"\bfirst\s*,?\s*(?:before\s+(?:anything|everything)\s+else|of\s+all)\b", re.I)
+_PLACE_NOUN = re.compile(r"\b(?:plates?|stacks?|waypoints?|wp|supports?|basket|cent(?:er|re)|middle|home)\b", re.I)
+_CAKE_SAID = re.compile(r"\b(?:cakes?|legendary|steal\w*|build\w*)\b", re.I)
+# "each" and "both" of the cakes said before, by whichever robot built them
+_OF_THINGS = re.compile(r"\b(?:each|both)\b|\ball\s+(?:of\s+)?(?:them|those|these|the\s+cakes|cakes|three|the\s+plates)\b",
+                        re.I)
 _SENTENCE_END = re.compile(r"(?<=[.;!?])\s+")
 # A sentence addressed at its end ("Drive to waypoint four and wait there, Black Samurai"): every clause of it is
 # that robot's, so the name goes in front, where the clause reading carries it to each clause.
@@ -94,12 +103,33 @@ def _aside(body: str, asked: bool = False) -> bool:
     if _QUESTION.match(body) and (asked or body.rstrip().endswith("?") or
                                    (_INTERROGATIVE.match(body) and not _ROBOT.search(body))):
         return True
+    if _WHO_I_MEANT.match(body):
+        return True  # "i mean the black one, sorry": who the orders are for, said after them
     return bool(_ASIDE.match(body)) and not any(w in DOMAIN_WORDS for w in tokenize_words(body))
+
+
+_WHO_I_MEANT = re.compile(rf"^\W*(?:(?:i\s+mean[t]?|sorry|oh|um+|uh+|that'?s|that\s+is|for)\W+)*(?:the\s+)?{ROBOT_SAID}"
+                          r"(?:\W+(?:sorry|please|pls|thanks|thank\s+you|ok|okay))*\W*$", re.I)
 
 
 def robots_named(text: str) -> set[str]:
     """The robots a text names ("Samurai", "the orange one" aside: by name or initials)."""
     return {robot for robot, pattern in _ROBOT_WORDS if re.search(rf"\b(?:{pattern})\b", text, re.I)}
+
+
+def said_to_both(text: str) -> bool:
+    """The text gives an order to both robots ("both home at the end"; "a cherry on both" is of cakes)."""
+    return bool(_BOTH.search(_NOT_ROBOTS.sub("", text)))
+
+
+def cake_robots(text: str) -> set[str]:
+    """The robots a part gives cakes to (builds, steals), by name."""
+    return robots_addressed(text) if _CAKE_SAID.search(text) else set()
+
+
+def robots_addressed(text: str) -> set[str]:
+    """The robots a text names as doers: "Shogun's cake" names no doer."""
+    return robots_named(_POSSESSIVE.sub("", text))
 
 
 def _last_robot(text: str) -> str | None:
@@ -126,6 +156,7 @@ def split_command(command: str) -> list[str]:
     addressed: str | None = None
     moved = False  # a robot named at a sentence's end was put in front
     said_last: str | None = None  # the robot the sentences so far named last, in the order they were said
+    aside_robots: set[str] = set()  # the robots named in sentences that hold no order
     for sentence in sentences:
         body = sentence.rstrip(".;!? ")
         if not body:
@@ -147,6 +178,7 @@ def split_command(command: str) -> list[str]:
         if _aside(body, sentence.endswith("?")) and len(sentences) > 1:
             asides += 1
             addressed = _last_robot(body) or addressed  # "Samurai, can you hear me? Wait 4 seconds."
+            aside_robots |= robots_addressed(body)
             continue
         if _sets_the_scene(body):
             scene += sentence.rstrip(";") + (" " if sentence[-1] in ".!?" else ". ")
@@ -162,7 +194,11 @@ def split_command(command: str) -> list[str]:
         if first and first.group("filler"):
             body = body[:first.start("filler")] + body[first.end("filler"):]
         unnamed = not _ROBOT.search(_POSSESSIVE.sub("", _TEAMMATE_WAIT.sub("", body))) and not _ANYONE.search(_NOT_ROBOTS.sub("", body))
-        if parts and (unnamed or _PRONOUN_START.match(body)):
+        # ("Samurai legendary on 5, Shogun legendary on 3. A cherry on each of them": cakes both robots were
+        # given, so neither is carried; the cherries go to each cake's robot)
+        of_both = unnamed and _OF_THINGS.search(body) is not None and \
+            len({r for p in parts for r in cake_robots(p)}) > 1
+        if parts and (unnamed or _PRONOUN_START.match(body)) and not of_both:
             # the robot of the sentence said just before ("First, Shogun, ... . Then put a cherry on it"),
             # which is not the part before when "first" or "before that" moved one
             robot = said_last
@@ -176,11 +212,31 @@ def split_command(command: str) -> list[str]:
             parts.append(scene + body + ".")
         said_last = _last_robot(body) or said_last
         scene = ""
+    parts = _to_the_one_named(parts, aside_robots)
     if len(parts) <= 1:
         return [scene + parts[0] if parts else command.strip()] if asides or moved else [command.strip()]
     if scene:  # the scene was set last ("..., good luck!"): it belongs to the last part
         parts[-1] = f"{parts[-1]} {scene.strip()}"
     return parts
+
+
+_YOU = re.compile(r"\b(?:you|u|ya|your|ur)\b", re.I)
+
+
+def _to_the_one_named(parts: list[str], also_named: set[str]) -> list[str]:
+    """A command that names one robot only, and no one else, and says "you" speaks to that robot: "Could you
+    go to the south-west quarter first? Then take the pink layers ... And come home at the end, Shogun." Its
+    parts that name no robot are that robot's."""
+    named = {r for p in parts for r in robots_addressed(p)} | also_named
+    if len(named) != 1 or any(_ANYONE.search(_NOT_ROBOTS.sub("", p)) for p in parts) or \
+            not any(_YOU.search(p) for p in parts):
+        return parts
+    from .generate import DOMAIN_WORDS
+    from .program import tokenize_words
+
+    (robot,) = named
+    return [f"{FULL_NAME[robot]}, {p[0].lower()}{p[1:]}" if not robots_addressed(p) and
+            any(w in DOMAIN_WORDS for w in tokenize_words(p)) else p for p in parts]  # ("sorry if that's weird": none)
 
 
 # ---------------------------------------------------------------- clauses
@@ -193,7 +249,7 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
           r"collects|fill|fills|go|goes|drive|drives|head|heads|return|returns|come|comes|steal|steals|nick|do|"
           r"does|perform|performs|announce|announces|estimate|estimates|say|says|tell|wait|waits|pause|pauses|"
           r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|finishes|move|moves|"
-          r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand")
+          r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand|stick|sticks")
 _ORDER_VERB = re.compile(rf"\b(?:{_VERBS})\b", re.I)
 _PERCEIVING = re.compile(r"\b(?:see|sees|seeing|hear|spot|notice|know|tell\s+(?:me|us)|find|track|watch)\b", re.I)
 _FILLER = r"(?:(?:just|also|please|quickly|simply)\s+)?"  # "announce 80 and just wait 10 seconds"
@@ -203,16 +259,19 @@ _CLAUSE_CUT = re.compile(
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?{_FILLER}(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+{_FILLER}(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?:also\s+)?(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
     re.I)
-# "once Samurai's cake is there": a wait on the teammate, which the program cannot say; left out of the clause
-# so that the teammate's name does not take the order.
-_TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}(?:'s|s)?\s+"
-                            rf"(?:cakes?\s+(?:is|are|has been|have been)\s+|has\s+|is\s+)?"
+# "once Samurai's cake is there", "once all of Samurai's cakes are done", "after Samurai's cake on plate 1 is
+# finished": a wait on the teammate, which the program cannot say (the cherry's robot waits for a cake its
+# teammate's tree puts there anyway); left out of the clause so that the teammate's name does not take the order.
+_TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:(?:all|both)\s+(?:of\s+)?)?(?:the\s+)?"
+                            rf"{ROBOT_SAID}(?:'s|s)?\s+"
+                            rf"(?:cakes?\s+(?:on\s+(?:our\s+)?plate\s+\d\s+)?(?:is|are|has been|have been)\s+|has\s+|is\s+)?"
                             rf"(?:there|ready|done|finished|built|standing|delivered it|put [a-z ]+ down|[a-z]+ed)\b",
                             re.I)
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been|"
-                          r"(?:both|the|the two|our)\s+cakes\s+(?:are|have been))\s+"
+                          r"(?:both|the|the two|our)\s+cakes\s+(?:are|have been)|"
+                          r"(?:that|the|this)\s+(?:stolen\s+)?(?:cake|one)\s+(?:is|has been))\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
 _THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:(?:the\s+)?other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
 _ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
@@ -252,10 +311,11 @@ def _cut(part: str) -> list[tuple[str, str]]:
     return [(c, p) for c, p in pieces if p.strip(" ,;.")]
 
 
-def split_clauses(part: str) -> list[str]:
+def split_clauses(part: str, cakes_by: frozenset[str] = frozenset()) -> list[str]:
     """The orders of one part (a sentence with its robot, from split_command), each as a short command,
     those introduced by "but first" / "before that" moved in front of the order before them, and those by
-    "finally" / "at the end" behind the robot's others."""
+    "finally" / "at the end" behind the robot's others. ``cakes_by``: the robots earlier parts gave cakes
+    (a cherry "on both" after cakes of both robots is no one robot's)."""
     from .generate import DOMAIN_WORDS
     from .program import tokenize_words
 
@@ -263,6 +323,7 @@ def split_clauses(part: str) -> list[str]:
     if (cut := body.rfind(". ", 0, len(body) - 1)) >= 0:  # "We're green. Samurai, ...": the scene stays whole
         scene, body = body[:cut + 2], body[cut + 2:]
     body = _IT_IS_THERE.sub("", _TEAMMATE_WAIT.sub("", body)).lstrip(" ,")
+    body = _FIRST_SAID_TWICE.sub("first", body)
     pieces = _cut(body.rstrip("."))
     if len(pieces) <= 1:
         return [scene + body]
@@ -274,7 +335,14 @@ def split_clauses(part: str) -> list[str]:
             continue
         clause, vocative = vocative + clause, ""
         words = tokenize_words(clause)
-        refers_back = bool(_BACK_REFERENCE.search(clause)) and not re.search(r"\bcherr", clause, re.I)
+        # ("put a cherry on it" is an order of its own; "put it on plate 1, cherry on top" refers back)
+        # (an order that opens with a robot's name is that robot's own: "Shogun, there's a cake on plate 2, ...",
+        # "and Shogun will finish it off with a cherry")
+        # ("go to waypoint 1, need u there before 20s": "there" is the place said before it in the clause)
+        refers_back = (back := _BACK_REFERENCE.search(clause)) is not None and \
+            not re.search(r"\bcherr", clause[:back.start()], re.I) and \
+            not (back.group(0).lower() == "there" and _PLACE_NOUN.search(clause[:back.start()])) and \
+            not re.match(rf"\s*(?:(?:and|n|then)\s+)?{ROBOT_SAID}\b(?!'s)", clause, re.I)  # "and Shogun will finish it"
         arrow = cue in ("->", "→", "=>")  # "... -> home": one word is a whole step
         if merged and (refers_back or not any(w in DOMAIN_WORDS for w in words) or (len(words) < 2 and not arrow)):
             last_cue, last = merged[-1]
@@ -287,20 +355,37 @@ def split_clauses(part: str) -> list[str]:
     clauses: list[tuple[str, str, str | None]] = []  # (cue, clause, robot)
     robot: str | None = None
     both = False
+    said_by: set[str] = set(cakes_by)  # the robots the clauses so far give cakes
+    bodies: list[str] = []  # each clause as said, before a robot was carried into it
     for cue, clause in merged:
+        handover = _HANDOVER.match(clause.strip(" ,")) if clauses else None
+        if handover and (given := _last_robot(handover.group("robot"))) is not None:
+            # "cherries on both cakes, shogun does that, ...": the order before is that robot's
+            clauses[-1] = (clauses[-1][0], f"{FULL_NAME[given]}, {bodies[-1]}", given)
+            robot, both = given, False
+            clause = handover.group("rest")
+            if not clause.strip(" ,.;"):
+                continue
         other = _THE_OTHER.match(clause)
         if other and robot is not None:
             robot = "orange_shogun" if robot == "black_samurai" else "black_samurai"
             clause = f"{FULL_NAME[robot]}, {clause[other.end():].lstrip(' ,:')}"
         named = _last_robot(_POSSESSIVE.sub("", clause))
+        if _CAKE_SAID.search(clause):
+            said_by |= robots_addressed(clause)
         if named is not None:
             robot, both = named, False
-        elif _BOTH.search(clause):
+        to_both = bool(_BOTH.search(_NOT_ROBOTS.sub("", clause)))  # ("legendary both", "a cherry on both": cakes)
+        if named is None and to_both:
             robot, both = None, True
-        who = "Both robots" if both and named is None and not _BOTH.search(clause) else \
-            (FULL_NAME[robot] if named is None and robot is not None and not _BOTH.search(clause) else None)
+        # "cherry on each one of them" after both robots' cakes: of the cakes, whoever built them, so no robot
+        # is carried into it
+        of_things = named is None and not to_both and bool(_OF_THINGS.search(clause)) and len(said_by) > 1
+        who = None if of_things else "Both robots" if both and named is None and not to_both else \
+            (FULL_NAME[robot] if named is None and robot is not None and not to_both else None)
         text = f"{who}, {clause}" if who else clause
         clauses.append((cue, text, "both" if both else robot))
+        bodies.append(clause)
     order: list[tuple[str, str, str | None]] = []
     for cue, text, who in clauses:
         if _FIRST.match(cue) and order:
@@ -320,5 +405,6 @@ def split_clauses(part: str) -> list[str]:
             last.append(c)
     last.sort(key=order.index)
     order = [c for c in order if c not in last] + last
-    out = [text.rstrip(".") + "." for _, text, _ in order]
+    # (a clause whose wait on the teammate was left out may end on its comma: "put a cherry on it, and")
+    out = [re.sub(r"(?:\s*,)?(?:\s+(?:and|then|n))?\s*,?\s*$", "", text.rstrip(".")) + "." for _, text, _ in order]
     return [scene + out[0]] + out[1:] if scene else out

@@ -54,8 +54,38 @@ def _each_robot_plate(m: re.Match[str]) -> str | None:
     return ". ".join(f"{m.group(r)}, {verb} {cake} on plate {m.group(p)}" for r, p in (("r1", "a"), ("r2", "b")))
 
 
+# "build legendary cakes on plates 1 and 4, samurai does 1 shogun does 4", "cakes on plates 1 and 2. os does 1,
+# bs the other one": the cakes said once with their plates, then which robot builds which.
+_DOES = r"(?:does|do|takes|take|gets|get|handles|handle|builds|build|makes|make|bakes|bake|on|at|is\s+on|for)"
+_PLATE_NUMBER = r"(?:[1-5]|one|two|three|four|five)"
+_PLATES_THEN_ROBOTS = re.compile(
+    rf"(?:\b{_BOTH}\s*,?\s+)?\b(?:(?P<verb>build|make|bake)\s+)?(?:(?:some|the|two|2)\s+)?"
+    r"(?P<kind>(?:legendary\s+|[1-3][- ]layers?\s+)?)cakes\s+(?:on|onto|at)\s+(?:our\s+)?plates\s+(?P<a>[1-5])\s*"
+    r"(?:,|\band\b|\bn\b|&)\s*(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr))(?P<mid>[^.;!?]*?)\s*[,.;:!]*\s*"
+    rf"(?P<r1>{ROBOT})\s*,?\s+(?:(?:u|you)\s+)?{_DOES}\s+(?:plate\s+)?(?P<x>{_PLATE_NUMBER})\b\s*(?:,|\band\b|\bn\b|&)?\s*"
+    rf"(?P<r2>{ROBOT})\s*,?\s+(?:(?:u|you)\s+)?"
+    rf"(?:(?:{_DOES}\s+)?(?:plate\s+)?(?P<y>{_PLATE_NUMBER})\b|(?:(?:does|takes|gets|handles|builds)\s+)?the\s+(?:other(?:\s+one)?|rest))",
+    re.I)
+_NUMBER_OF = {"one": "1", "two": "2", "three": "3", "four": "4", "five": "5"}
+
+
+def _plates_then_robots(m: re.Match[str]) -> str | None:
+    plates = {m.group("a"), m.group("b")}
+    said = [_NUMBER_OF.get(v.lower(), v) if v else None for v in (m.group("x"), m.group("y"))]
+    x, y = said[0], said[1] or ((plates - {said[0]}).pop() if len(plates) == 2 and said[0] in plates else None)
+    if len(plates) != 2 or robots_named(m.group("r1")) == robots_named(m.group("r2")) or {x, y} != plates:
+        return None
+    verb = (m.group("verb") or "build").lower()
+    # what was said of both cakes is said of each: "with a cherry on each" -> "with a cherry on it"
+    mid = re.sub(r"\bon\s+(?:each(?:\s+one)?|both|them|top\s+of\s+(?:each|both|them))\b", "on it",
+                 m.group("mid").strip(" ,"), flags=re.I)
+    return ". ".join(f"{m.group(r)}, {verb} a {m.group('kind')}cake on plate {p}" + (f" {mid}" if mid else "")
+                     for r, p in (("r1", x), ("r2", y)))
+
+
 def read_each_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with each cake order said for both robots said once a robot, its plate its own."""
     changes: list[tuple[str, str]] = []
+    text = _PLATES_THEN_ROBOTS.sub(recorded(_plates_then_robots, changes), text)
     text = _EACH_ROBOT_PLATE.sub(recorded(_each_robot_plate, changes), text)
     return _EACH_PLATE.sub(recorded(_each_plate, changes), text), changes

@@ -27,7 +27,7 @@ from ..text.language import not_english
 from ..text.words import zipf_frequency
 from . import default_model_dir  # noqa: F401 (re-exported: train and tests import it from here)
 from .coverage import MAX_RESTARTS, CoverageGuide, Stutter, command_cues
-from .decompose import split_clauses, split_command
+from .decompose import cake_robots, split_clauses, split_command
 from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
 from .normalize import Normalized, default_lexicon, normalize_command
@@ -220,9 +220,12 @@ def sentence_parts(text: str, decoding: DecodingConfig = DecodingConfig()) -> li
     """What the model reads of a (normalised) command: sentence by sentence, its clauses, and the recipes said
     by their layers that were cut out of it (read by rule and given to the sentence's cakes afterwards)."""
     out = []
+    cakes_by: frozenset[str] = frozenset()
     for sentence in (split_command(text) if decoding.decompose else [text]):
         sentence, recipes = cut_recipes(sentence) if decoding.normalize else (sentence, [])
-        out.append((split_clauses(sentence) if decoding.decompose and decoding.clauses else [sentence], recipes))
+        out.append((split_clauses(sentence, cakes_by) if decoding.decompose and decoding.clauses else [sentence],
+                    recipes))
+        cakes_by |= cake_robots(sentence)
     return out
 
 

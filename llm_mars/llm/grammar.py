@@ -95,7 +95,10 @@ _BEFORE = {"plate": {"plate", "plates"}, "stack": {"stack", "stacks"}, "waypoint
 _AFTER = {"sec": {"seconds", "second", "s", "sec", "secs"}, "count": {"cherries", "cherry"},
           "score": {"points", "point", "pts"},
           "retry": {"times", "tries", "attempts", "retries"}, "plate": {"plate", "plates"},
-          "waypoint": {"waypoint"}, "stack": {"stack", "stacks"}}
+          "waypoint": {"waypoint"}, "stack": {"stack", "stacks"},
+          # "2 layers each", "a 3-layer cake": a size, never a plate ("plates 3 and 1, 2 layers each" had the
+          # 2 listed after the plates read as a third plate)
+          "layer": {"layer", "layers", "layered", "tier", "tiers", "tiered"}}
 _SKIP = {"number", "#", "no", "nr", "the", "our", "their", "opponent", "opponents", "'", "s", "yellow", "brown",
          "pink", "more", "than", "least", "at", "most", "up", "to", "exactly", "only", "extra", "_", "-"}
 _COLORS = {"yellow", "brown", "pink"}
@@ -180,11 +183,12 @@ def _number_kinds(command: str) -> list[tuple[int, set[str]]]:
         if not k and {"least", "most"} & set(words[i + 1:a]):
             k.add("count")  # "at least six (cherries) into the basket"
         nxt = words[b + 1] if b + 1 < len(words) else ""
-        if nxt in ("more", "extra", "of") or nxt in _COLORS:  # "the third brown stack", "six more cherries"
+        if nxt in ("more", "extra", "of", "-") or nxt in _COLORS:  # "the third brown stack", "six more cherries"
             nxt = words[b + 2] if b + 2 < len(words) else ""
         elif nxt == "or" and b + 3 < len(words) and words[b + 2] == "more":  # "3 or more cherries"
             nxt = words[b + 3]
-        k |= {kind for kind, ws in _AFTER.items() if nxt in ws or misspelt(nxt, ws)}
+        # (a layer count only as typed: "times" and "tries" are a slip away from "tiers")
+        k |= {kind for kind, ws in _AFTER.items() if nxt in ws or (kind != "layer" and misspelt(nxt, ws))}
         if prev in _SCORE_BEFORE and _SCORE_WORDS & set(words[max(0, i - 4):i]):
             k.add("score")  # "announce a score of 21", "estimate the score as 84"
         if not k and prev in _LIST and kinds:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
+from .as_said import PLATES_SAID, drives_as_said, legendary_said, one_robot, stack_said, takes_first, to_the_named
 from .program import Item, Task
 
 _HOME_SAID = re.compile(r"\b(?:home|base|end\s*zone|start(?:ing)?\s+(?:zone|area|corner)|zone|back|return\w*|"
@@ -32,7 +33,6 @@ _CHERRIES_SAID = re.compile(r"\bch[a-z]*r|\bcher|\bsupports?\b|support_|\brack|\
                             r"\bfrom\b|\bfrm\b|\bcollect", re.I)
 _WAIT_SAID = re.compile(r"\bwait|\bpaus|\bhold|\bsec|\d+\s*s\b|\bidle|\bstay|\bsit\b|\bnothing|\brest\b|\bchill|"
                         r"\brelax|\bbreak\b|\bmoment|\bmin(?:ute)?s?\b", re.I)
-_PLATES_SAID = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|or|then|n)\s*\d)*)", re.I)
 
 
 # Words that name a place of each kind (go_to's place, by its name's first part).
@@ -46,6 +46,10 @@ _PLACE_SAID = {
     "basket": re.compile(r"\bbasket|\bbskt", re.I),
     "home": _HOME_SAID,
 }
+
+
+_BY_THE_BASKET = re.compile(r"\b(?:by|near|next\s+to|beside|closest\s+to|nearest(?:\s+to)?|close\s+to|near\s+to)\s+"
+                            r"(?:the\s+|our\s+|their\s+)?basket\b", re.I)
 
 
 def _places(task: Task) -> set[str]:
@@ -71,6 +75,9 @@ def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
         return bool(_CHERRIES_SAID.search(text))
     if task.type == "wait":
         return bool(_WAIT_SAID.search(text))
+    if task.type == "fill_basket":
+        # ("take the layers from the one by the basket": the basket a landmark)
+        return bool(_PLACE_SAID["basket"].search(_BY_THE_BASKET.sub(" ", text)))
     if task.type == "build_cake" and plates:
         return str(task.params.get("plate", "")).rsplit("_", 1)[-1] in plates
     return True
@@ -172,11 +179,14 @@ def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[
     one, a drive with no word of motion to where another of its tasks is done anyway, cherries collected or a wait with no word for them, a cake on a plate other than the
     clause's ("build a two-layer cake on plate 5" -> plate 2 beside plate 5). A task inside a retry or
     fallback is the model's reading of a wrapper that was said, and stays. Two tasks of one kind written
-    side by side for one thing said are one (``_one_task``)."""
-    items = _merged(text, items)
+    side by side for one thing said are one (``_one_task``); who does a task, a cake's recipe, a take's stack
+    and the order of takes and drives are first put as the clause says them (``as_said``)."""
+    items = to_the_named(text, tuple(one_robot(who, it, text) for who, it in _merged(text, items)))
     named = _named(text)
     items = tuple((who, _as_said(it, named, items) if isinstance(it, Task) else it) for who, it in items)
-    plates = {d for m in _PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
+    items = tuple((who, stack_said(it, text, items) if isinstance(it, Task) else it) for who, it in items)
+    items = drives_as_said(text, takes_first(legendary_said(text, items)))
+    plates = {d for m in PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
     worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
     kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))
     if kept:

@@ -166,6 +166,12 @@ _ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s
                        r"(?:that\s+)?(?:we|we'll|we\s+will|we'?re\s+gonna|we\s+should)\s+(?:get|score|make|have)\s+|"
                        rf"(?:the\s+|our\s+)?score\s+(?:of\s+|\s*[-,:]\s*(?:say\s+|like\s+)?)?|that\s+(?:we'?re|we\s+are)\s+at\s+)?"
                        rf"(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
+# "call out our score first, ninety five": the score's number said a few words after it.
+_SCORE_THEN = re.compile(rf"\b(score\b(?:\s*[-,:]?\s*(?:first|now|then|like|about|around|maybe|roughly|of|is|at|be|say)\b)*"
+                         rf"\s*[-,:]?\s*)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
+# "grab cherries from the south support, like four": a count said after the cherries, hedged.
+_COUNT_AFTER = re.compile(rf"(\bcherr\w*\b[^.;!?\d]{{0,40}}?,\s*(?:like|about|around|maybe|roughly|say)\s+)({_NUMBER})\b"
+                          r"(?!\s*(?:of\s+(?:you|u|us|them)|robots?|sec\w*|s\b|points?|pts))", re.I)
 # "home before ninety", "wait ten", "at least eight".
 _PRECEDED = re.compile(rf"\b((?:{'|'.join(_BEFORE_NUMBER)})\s+)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
 # "say 80 points", "tell them 55 pts": an announcement.
@@ -207,6 +213,8 @@ def _numbers_to_digits(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _NAMED.sub(in_tail, text)
     text = _COUNTED.sub(digits, text)
     text = _ANNOUNCED.sub(in_tail, text)
+    text = _SCORE_THEN.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else in_tail(m), text)
+    text = _COUNT_AFTER.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else in_tail(m), text)
     # ("one" is left: "one by one", "wait for one of them".)
     text = _PRECEDED.sub(lambda m: m.group(0) if m.group(2).lower() == "one" else in_tail(m), text)
     text = _SAY.sub(recorded(lambda m: f"announce {m.group(1) or m.group(2)} points", changes), text)
@@ -275,6 +283,9 @@ def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _AT_LAST.sub(recorded(lambda m: "at least ", changes), text)
     text = _ON_HOME.sub(recorded(lambda m: f"{m.group(1)} plate 5", changes), text)
     text = _GOT_TO.sub(recorded(lambda m: "go to ", changes), text)
+    text = _GO_NO_TO.sub(recorded(lambda m: f"{m.group(1)} to ", changes), text)
+    text = _THERE_SECONDS.sub(recorded(lambda m: "three", changes), text)
+    text = _WIT.sub(recorded(lambda m: "wait", changes), text)
     text = _PLATE_SLOT.sub(recorded(_plate_number, changes), text)
     text = _SOUNDS_LIKE.sub(recorded(_sounded_number, changes), text)
     text = _TOO_MANY.sub(recorded(lambda m: "two", changes), text)
@@ -295,16 +306,16 @@ def _pair(m: re.Match[str]) -> str | None:
 
 # "both of you make one legendary cake each, Samurai on plate 5 and Shogun on plate 3": one order per robot.
 _EACH_ON = re.compile(
-    rf"(?:(?:both of you|you two|u two|each of you|both)\s+)?(?P<verb>make|makes|build|builds|bake|bakes)\s+"
+    rf"(?:(?:both of you|you two|u two|each of you|both)\s*[,:]?\s+)?(?:(?P<verb>make|makes|build|builds|bake|bakes)\s+)?"
     rf"(?P<obj>(?:one|a|an)\s+(?:[^\W\d_]+\s+)?cake)\s+each\s*[,:]?\s*(?P<a>{ROBOT})\s+(?:on|at)\s+"
-    rf"(?P<pa>plate\s+(?:\d|{_NUMBER}))\s*(?:,\s*|\s+and\s+|\s*&\s*)+(?P<b>{ROBOT})\s+(?:on|at)\s+"
-    rf"(?P<pb>plate\s+(?:\d|{_NUMBER}))", re.I)
+    rf"(?:plate\s+)?(?P<pa>[1-5]|{_NUMBER})\s*(?:,\s*|\s+and\s+|\s+n\s+|\s*&\s*|\s+)+(?P<b>{ROBOT})\s+(?:on|at)\s+"
+    rf"(?:plate\s+)?(?P<pb>[1-5]|{_NUMBER})\b(?!\s*(?:-|layers?|cherr|sec|s\b))", re.I)
 
 
 def _each_on(m: re.Match[str]) -> str:
-    verb = m.group("verb").lower().rstrip("s")  # "makes" -> "make"
-    return (f"{m.group('a')}, {verb} {m.group('obj')} on {m.group('pa')}, and {m.group('b')}, {verb} "
-            f"{m.group('obj')} on {m.group('pb')}")
+    verb = (m.group("verb") or "build").lower().rstrip("s")  # "makes" -> "make"; "one cake each: ..." -> "build"
+    return (f"{m.group('a')}, {verb} {m.group('obj')} on plate {m.group('pa')}, and {m.group('b')}, {verb} "
+            f"{m.group('obj')} on plate {m.group('pb')}")
 
 
 # "plate treee", "plates one and trew": a plate's number typed two slips off ("three" is the only number word
@@ -419,6 +430,13 @@ _TENS_SOUNDED = re.compile(rf"\b({'|'.join(TENS)})[ -](too|to|won|fore?)\b(?=\s+
 
 # "got waypoint one", "got the middle of the field": "goto" with a slip, before a place (nothing is got there).
 _GOT_TO = re.compile(r"\bgot\s+(?=(?:the\s+|our\s+)?(?:waypoint|wp|home|center|centre|middle|basket)\b)", re.I)
+# "samurai wit 5 sec": "wait" short of its "a", before a time.
+_WIT = re.compile(rf"\bwit(?=\s+(?:\d|{_NUMBER}\b|for\b|like\b|about\b|there\b|here\b|until\b|til\b))", re.I)
+# "wait there seconds": "three" with its letters swapped, before a unit of time.
+_THERE_SECONDS = re.compile(r"\bthere(?=\s+(?:seconds?|secs?|sec)\b)", re.I)
+# "samurai go plate 3", "drive wp 2": a drive that drops its "to" (read as a take from stack 3).
+_GO_NO_TO = re.compile(r"\b(go|goes|drive|drives|head|heads|move|moves)\s+(?=(?:our\s+|their\s+)?(?:plate|waypoint|wp)\s*_?\d)",
+                       re.I)
 # "do the fuy action", "the fun thing": the funny action, its first word short and slipped.
 _FUNNY_SLIP = re.compile(r"\b(f[a-z]{1,4})(?=\s+(?:action|thing|bit|show|dance)\b)", re.I)
 

@@ -152,8 +152,13 @@ _CHAT_WORD = re.compile(rf"(?<![\w'])(?P<word>{'|'.join(sorted(map(re.escape, _C
 # deadline, which no program says: the model reads it as a wait)
 
 
+# "onto our p2", "um actually p3": a plate by its letter and number.
+_P_PLATE = re.compile(r"(?<![\w-])p([1-5])\b(?![.\-]\d)", re.I)
+
+
 def chat_shorthand(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
+    text = _P_PLATE.sub(recorded(lambda m: f"plate {m.group(1)}", changes), text)
     text = _CHAT_LETTER.sub(recorded(lambda m: "with" if m.group("letter").lower() == "w" else
                                      (None if m.group("slash") else "and"), changes), text)
     text = _CHAT_WORD.sub(recorded(lambda m: _CHAT_WORDS[m.group("word").lower()], changes), text)

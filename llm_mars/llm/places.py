@@ -132,12 +132,26 @@ _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!
 _CORNER_PLATE_COMPASS = re.compile(
     rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+(?:corner\s+)?plate\b(?!\s*\d)|"
     rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b", re.I)
+# "the corner plate south east", "the corner plate in the nw": the same, the corner said after the noun.
+_CORNER_PLATE_THEN_COMPASS = re.compile(
+    rf"\b(?:the|our|their)\s+corner\s+plate\s+(?:(?:in|at|on)\s+the\s+)?{_COMPASS}(?:\s+(?:corner|one))?\b", re.I)
+# "our south corner plate", "the north corner plate": our plate in a corner at that end.
+_END_CORNER_PLATE = re.compile(r"\b(?:the|our)\s+(?P<end>south|north|bottom|top|far|home)(?:ern)?\s+corner\s+plate\b", re.I)
+# "the east edge plate", "the plate at the east edge": the plate along that edge of the table (see
+# _plate_on_edge), ours unless it is what a steal takes from.
+_EDGE_PLATE = re.compile(r"\b(?:the|our)\s+(?P<edge>east|west|north|south)(?:ern)?\s+(?:edge|side|wall)\s+plate\b|"
+                         r"\bthe\s+plate\s+(?:at|on|along|by)\s+(?:the|our)\s+(?P<edge2>east|west|north|south)(?:ern)?\s+(?:edge|wall)\b",
+                         re.I)
 # "the one in their south-west corner", "steal their cake from the north east corner", "a legendary cake in the
 # south-east corner": the plate in that corner (theirs where theirs is said, or stolen from).
 _CAKE_IN_CORNER = re.compile(
     rf"\b(?P<what>(?:their\s+|the\s+|a\s+|an?\s+legendary\s+|one\s+)?(?:legendary\s+)?(?:cake|one))\s+(?P<prep>from|off|in|on|at)\s+"
     rf"(?:the\s+|(?P<their>their)\s+){_COMPASS}\s+corner\b(?!\s+plate)", re.I)
 _STEALING = re.compile(r"\b(?:steal\w*|nick\w*|snatch\w*|pinch\w*)\b[^.;!?]*$", re.I)
+# "go to the se corner", "drive into the north-west corner": to the plate in that corner, ours or theirs.
+_DRIVE_TO_CORNER = re.compile(
+    rf"\b(?P<verb>go|goes|drive|drives|head|heads|move|moves|park|parks|travel|navigate)\s+(?:over\s+|down\s+|up\s+)?"
+    rf"(?:to|into)\s+the\s+(?:far\s+)?{_COMPASS}\s+corner\b(?!\s+plate)", re.I)
 # "the corner plate at the bottom", "our corner plate at the far end": our plate in a corner at that end.
 _CORNER_PLATE_END = re.compile(r"\b(?:the|our)\s+corner\s+plate\s+(?:(?:at|on|by|in)\s+the\s+|(?:down|up|over)\s+(?:at\s+the\s+|in\s+the\s+)?)"
                                r"(?P<end>bottom|top|south|north|far|home|basket)(?:\s+(?:end|side|edge))?\b", re.I)
@@ -209,6 +223,24 @@ def _plate_said(names: list[str], off: Callable[[str], float], theirs: bool,
         return None
     k = ranked[0].rsplit("_", 1)[1]
     return f"their plate {k}" if theirs else f"our plate {k}"
+
+
+def _plate_on_edge(names: list[str], edge: str, team: Team, field: Field, theirs: bool) -> str | None:
+    """"our plate on the east edge": the one plate of ``names`` along that edge of the table that is not in a
+    corner (a corner plate is called by its corner), or the one plate there at all; None when two fit."""
+    size = float(field.raw["plate_size_m"])
+    gap = {"west": lambda x, y: x, "east": lambda x, y: field.width_m - x, "south": lambda x, y: y,
+           "north": lambda x, y: field.length_m - y}[edge]
+    along = [n for n in names if gap(*field.position(n, team)) < size]
+
+    def in_corner(name: str) -> bool:
+        x, y = field.position(name, team)
+        return min(x, field.width_m - x) < size and min(y, field.length_m - y) < size
+
+    inner = [n for n in along if not in_corner(n)] or along
+    if len(inner) != 1:
+        return None
+    return f"{'their' if theirs else 'our'} plate {inner[0].rsplit('_', 1)[1]}"
 
 
 def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -> tuple[str, list[tuple[str, str]]]:
@@ -291,10 +323,13 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             x = theirs_x  # our home is in the corner of our side at the home end
         if re.search(r"\bdiagonally\s+opposite\s+(?:our\s+|the\s+)?(?:home|basket)\b", desc):
             x, y = theirs_x, 0.0
-        if x is None and y is None:
-            return None
         theirs = not m.group("owner").lower().startswith("our")
         names = [f"{'opponent_' if theirs else ''}plate_{k}" for k in range(1, 6)]
+        compass = re.search(r"\b(east|west|north|south)(?:ern)?\s+(?:long\s+|short\s+)?(?:edge|side|wall|end)\b", desc)
+        if x is None and y is None and compass is not None and not re.search(r"\bcorner\b", desc):
+            return _plate_on_edge(names, compass.group(1), team, field, theirs)
+        if x is None and y is None:
+            return None
         if y is None and re.search(r"\bcorner\b", desc):  # a corner of the table: a plate at either end
             names = [n for n in names if min(field.position(n, team)[1], field.length_m - field.position(n, team)[1])
                      < float(field.raw["plate_size_m"])]
@@ -376,6 +411,12 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         k = best.rsplit("_", 1)[1]
         return f"their plate {k}" if best.startswith("opponent_") else f"our plate {k}"
 
+    def edge_plate(m: re.Match[str]) -> str | None:
+        theirs = bool(re.search(r"\b(?:from|off)\s+$", m.string[:m.start()], re.I)) and \
+            bool(_STEALING.search(m.string[sentence_start(m.string, m.start()):m.start()]))
+        names = [f"{'opponent_' if theirs else ''}plate_{k}" for k in range(1, 6)]
+        return _plate_on_edge(names, (m.group("edge") or m.group("edge2")).lower(), team, field, theirs)
+
     def corner_plate_end(m: re.Match[str]) -> str | None:
         end = m.group("end").lower()
         y = 0.0 if end in ("bottom", "south", "far") else field.length_m
@@ -415,11 +456,16 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
     text = _STACK_END_SIDE.sub(recorded(stack_end_side, changes), text)
     text = _STACK_HALF.sub(recorded(stack_half, changes), text)
+    text = _DRIVE_TO_CORNER.sub(recorded(lambda m: (f"{m.group('verb')} to {plate}" if (plate := corner_plate(m))
+                                                     else None), changes), text)
     text = _STACK_COMPASS.sub(recorded(stack_compass, changes), text)
     text = _STACK_COMPASS_AFTER.sub(recorded(stack_compass_after, changes), text)
     text = _QUARTER.sub(recorded(lambda m: _waypoint_by_corner(field, m), changes), text)
     text = _STACK_THERE.sub(recorded(stack_there, changes), text)
     text = _CORNER_PLATE_END.sub(recorded(corner_plate_end, changes), text)
+    text = _END_CORNER_PLATE.sub(recorded(corner_plate_end, changes), text)
+    text = _CORNER_PLATE_THEN_COMPASS.sub(recorded(corner_plate, changes), text)
+    text = _EDGE_PLATE.sub(recorded(edge_plate, changes), text)
     text = _CAKE_IN_CORNER.sub(recorded(cake_in_corner, changes), text)
     text = _CORNER_PLATE_COMPASS.sub(recorded(corner_plate, changes), text)
     text = _OWN_PLATE_NEAR.sub(recorded(own_plate_near, changes), text)

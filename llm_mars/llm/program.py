@@ -379,8 +379,9 @@ def parse_program(text: str | list[str]) -> Program:
 
 def _depends_on(task: Task, earlier: list[Task]) -> str | None:
     """The robot that must do ``task`` because an earlier task leaves it what ``task`` needs, if any:
-    a cherry goes on a cake its plate's builder (or thief) put there, the basket is filled by whoever
-    collected cherries, a cake is built by whoever picked up layers. Giving such a task to the other
+    a cherry goes on a cake its plate's builder (or thief) put there (on another cake, from whoever collected
+    cherries), the basket is filled by whoever collected cherries, a cake is built by whoever picked up
+    layers. Giving such a task to the other
     robot would split one job between two robots that do not wait for each other (the cherry's robot
     arrives at an empty plate)."""
     wants = {"cherry_on_cake": ("build_cake", "steal_cake"), "fill_basket": ("collect_cherries",),
@@ -394,6 +395,10 @@ def _depends_on(task: Task, earlier: list[Task]) -> str | None:
         if task.type == "cherry_on_cake" and plate != t.params.get("plate" if t.type == "build_cake" else "to_plate"):
             continue
         return t.robot
+    if task.type == "cherry_on_cake":
+        # a cherry on a cake no earlier task placed: by whoever collected cherries ("shogun, 3 cherries from the
+        # green support, then one on each of the cakes on plates 1, 2 and 3")
+        return next((t.robot for t in reversed(earlier) if t.type == "collect_cherries"), None)
     return None
 
 

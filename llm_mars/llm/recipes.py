@@ -24,13 +24,13 @@ _COLOR = r"(?:brown|yellow|pink)"
 _WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:goes|go|is|sits|comes)\s+)?(?:(?:right|just|up|all\s+the\s+way)\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+(?:very\s+)?)?"
           r"(?P<w{i}>bottom|botom|bottem|base|top|middle|center|centre|first|last)(?:\s+of\s+(?:it|the\s+cake))?)?")
 _JOIN = (r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|\bunder\b|\bbelow\b|"
-         r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>)\s*|\s+)+(?:(?:a|an|the|that|this|some|one)\s+)?"
+         r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>|\+)\s*|\s+)+(?:(?:a|an|the|that|this|some|one)\s+)?"
          r"(?:(?:nice|lovely|gorgeous|beautiful|delicious|sweet|fresh|tasty|yummy|fluffy|creamy|soft|thick)\s+)?")
 # "pink over brown", "pink on top of brown": said from the top down.
 _TOP_DOWN = re.compile(r"^\S+(?:\s+layers?)?\s+(?:over|above|atop|on top of|on)\s", re.I)
 RECIPE_PATTERN = (
     r"(?:\b(?:each\s+)?with\s+(?:a\s+|an\s+)?)?\b(?P<c0>{c})\b(?:\s+layers?)?{w0}".format(c=_COLOR, w0=_WHERE.format(i=0, color=_COLOR))
-    + "".join(r"(?:{j}\b(?P<c{i}>{c})\b(?:\s+layers?)?{w})?".format(j=_JOIN, c=_COLOR, i=i,
+    + "".join(r"(?:{j}\b(?P<c{i}>{c})\b(?:\s+(?:layers?|ones?))?{w})?".format(j=_JOIN, c=_COLOR, i=i,
                                                                   w=_WHERE.format(i=i, color=_COLOR))
               for i in range(1, MAX_RECIPE_LAYERS)))
 _RECIPE = re.compile(RECIPE_PATTERN, re.I)

@@ -182,7 +182,7 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
 _PLATE_THEN_SAME = re.compile(r"\b(?P<on>on|at)\s+(?P<plate>plate\s+\d)\s+(?:the\s+)?same\b(?:\s+(?:thing|again))?", re.I)
 # "os same cake on plate 1, no cherry": the order again, without the cherry said with it.
 _NO_CHERRY = re.compile(r"(?:\s*,?\s*(?:no\s+rush|no\s+hurry|take\s+your\s+time))?\s*,?\s*(?:but\s+)?(?:no|without(?:\s+a|\s+the)?)\s+cherr(?:y|ies)\b(?:\s+(?:this|that)\s+time)?", re.I)
-_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|place|add)\s+)?a\s+cherry\s+on\s+"
+_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|place|add)\s+)?(?:a\s+)?cherry\s+on\s+"
                            r"(?:it|top|the\s+cake\s+on\s+plate\s+\d)\b", re.I)
 
 _BASKET_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|dump|dumps|place)\s+(?:them|em|"

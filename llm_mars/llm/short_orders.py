@@ -22,6 +22,10 @@ _STEAL_THEN_IT = re.compile(r"\b(?P<steal>(?:steal|steals|snatch|nick|grab)\s+[^
                             r"(?:and\s+|then\s+)?(?P<put>(?:put|bring|take|drop|place|move|carry)\s+it\s+(?:on|onto|to)\s+"
                             r"(?:our\s+)?plate\b)", re.I)
 
+# "steal the cake off their plate 5, drop it on plate 4": the same, said after a comma.
+_STEAL_COMMA_IT = re.compile(r"\b(?P<steal>(?:(?:steal|steals|snatch|nick)\s+|(?:grab|take)\s+[^.?!,;]*?\bcake\b)[^.?!,;]*?"
+                             r"\b(?:their|opponent)\s+plate\s+[1-5])\s*,\s*(?:and\s+|then\s+|n\s+)?(?:put|bring|take|drop|place|move|carry)\s+it\s+"
+                             r"(?:on|onto|to)\s+(?:our\s+plate|plate|our)\s+(?P<to>[1-5])\b", re.I)
 
 # "fill the basket with 5 cherries from the south support": the cherries are collected there first.
 _FILL_FROM = re.compile(r"\b(?P<verb>fill|fills|filling)\s+(?:up\s+)?(?:the|our)\s+basket\s+(?:up\s+)?with\s+"
@@ -124,10 +128,51 @@ def _on_a_number(m: re.Match[str]) -> str | None:
     return f"{m.group('lead')} plate {m.group('n')}"
 
 
+# Cakes said by a list of plates the way people type one: "plates 1 2 and 3" (no commas), "plate 3 n plate 1"
+# (the noun said twice), "2 cakes, plates 3 and 1" (no "on"), "..., 2 layers each" (a size said after the list,
+# which the model took for one more cake: "any" cakes are a full load, more layers than any size said).
+_NOT_A_PLATE = r"(?!\s*-?\s*(?:layers?|cherr\w*|sec\w*|s\b|points?|pts|times|cakes?|min\w*))"
+_PLATES_SPACED = re.compile(rf"\bplates\s+[1-5](?:(?:\s*,\s*(?:and\s+)?|\s+(?:and|n|&)\s+|\s+)[1-5]\b{_NOT_A_PLATE})+", re.I)
+_PLATE_AND_PLATE = re.compile(rf"(?<=\bcakes)(?P<lead>[^.;!?]*?)\bplate\s+(?P<a>[1-5])\s+(?:and|n|&)\s+plate\s+"
+                              rf"(?P<b>[1-5])\b{_NOT_A_PLATE}", re.I)
+_CAKES_ON_NUMBERS = re.compile(rf"\b(?P<lead>cakes\s+(?:on|onto|at))\s+(?P<list>[1-5](?:(?:\s*,\s*(?:and\s+)?|\s+(?:and|n|&)\s+)"
+                               rf"[1-5]\b{_NOT_A_PLATE})+)", re.I)
+_CAKES_THEN_PLATES = re.compile(r"\b(?P<cakes>cakes)\s*[,:]\s*(?=plates\s+[1-5]\b)", re.I)
+_SIZE_EACH = re.compile(r"(?P<list>\bcakes\s+(?:on|at|onto)\s+plates\s+[1-5](?:\s*(?:,|and|&|n)\s*[1-5])+)\s*,?\s*"
+                        r"(?:(?:pls|please|plz)\s*,?\s*)?(?:(?:with|just|only)\s+)?"
+                        r"[1-3]\s*-?\s*layers?\s+(?:each|apiece|per\s+cake)\b(?!\s*,?\s*(?:brown|yellow|pink|sponge|cream|icing))",
+                        re.I)
+
+# "cherry on both then home", "..., n home": a trip home said by its place alone, after another order.
+_THEN_HOME = re.compile(r"\b(?P<join>then|and\s+then|n\s+then|after\s+that|,\s*then)\s+(?:back\s+)?(?:home|hme)\b"
+                        r"(?=\s*(?:[.;!?,]|$|\s+(?:before|by|at|pls|please|plz)\b))", re.I)
+# "cakes on plates 1 and 2, legendary both", "three cakes on plates 1, 2 and 4, legendary all of them": the
+# recipe said after the list is every cake's.
+_LEGENDARY_AFTER_LIST = re.compile(
+    r"\b(?P<cakes>cakes\s+(?:on|at|onto)\s+plates\s+[1-5](?:\s*(?:,|and|&|n)\s*[1-5])+)\s*,?\s*(?:(?:pls|please|plz)\s*,?\s*)?"
+    r"(?:(?:both|all|all\s+of\s+them|each|every\s+one)\s+)?legendary(?:\s+(?:both|all|all\s+of\s+them|each|ones|every\s+one|"
+    r"pls|please))?\b(?=\s*(?:[,.;!?]|$|\s+(?:then|and|n|with)\b))", re.I)
+
+def _plates_listed(m: re.Match[str], listed: str | None = None) -> str | None:
+    listed = m.group(0) if listed is None else listed
+    numbers = re.findall(r"[1-5]", listed[len("plates"):])
+    said = f"plates {', '.join(numbers[:-1])} and {numbers[-1]}"
+    return None if said == m.group(0) else said
+
+
 def read_short_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with the orders above said in full (numbers already digits)."""
     changes: list[tuple[str, str]] = []
+    text = _CAKES_ON_NUMBERS.sub(recorded(lambda m: f"{m.group('lead')} {_plates_listed(m, 'plates ' + m.group('list'))}",
+                                          changes), text)
+    text = _PLATES_SPACED.sub(recorded(_plates_listed, changes), text)
+    text = _PLATE_AND_PLATE.sub(recorded(lambda m: f"{m.group('lead')}plates {m.group('a')} and {m.group('b')}", changes), text)
+    text = _CAKES_THEN_PLATES.sub(recorded(lambda m: f"{m.group('cakes')} on ", changes), text)
+    text = _SIZE_EACH.sub(recorded(lambda m: m.group("list"), changes), text)
+    text = _LEGENDARY_AFTER_LIST.sub(recorded(lambda m: f"legendary {m.group('cakes')}", changes), text)
+    text = _THEN_HOME.sub(recorded(lambda m: f"{m.group('join')} go home", changes), text)
     text = _FILL_FROM.sub(recorded(_fill_from, changes), text)
+    text = _STEAL_COMMA_IT.sub(recorded(lambda m: f"{m.group('steal')} and put it on our plate {m.group('to')}", changes), text)
     text = _STEAL_THEN_IT.sub(recorded(lambda m: f"{m.group('steal')} and {m.group('put').lower()}", changes), text)
     text = _OFF_THE.sub(recorded(lambda m: f"{m.group('what')} from ", changes), text)
     text = _SAY_A_SCORE.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)

@@ -69,10 +69,19 @@ def zipf_frequency(word: str, lang: str = "en") -> float:
 _BEFORE_A_NUMBER = ("plate", "plates", "stack", "stacks", "waypoint", "wait", "announce", "estimate")
 
 
+_DRAWN_OUT = re.compile(r"(.)\1{2,}")
+
+
 def correct_word(word: str, lex: Lexicon, before_number: bool = False) -> str | None:
     """The lexicon word a misspelt word stands for, or None (known, too short, none close, or a tie).
     ``before_number``: the word stands before a number, where only the words that name one are candidates."""
     low = word.lower()
+    if _DRAWN_OUT.search(low):
+        # "samuraiiii", "goooo": a letter held down; the word with it once, or twice, when that is a word
+        for held in (_DRAWN_OUT.sub(r"\1", low), _DRAWN_OUT.sub(r"\1\1", low)):
+            if held in lex.known:
+                return held
+        low = _DRAWN_OUT.sub(r"\1\1", low)
     if before_number and low not in _BEFORE_A_NUMBER and len(low) >= 3:
         found = extract(low, _BEFORE_A_NUMBER, scorer=OSA.distance, score_cutoff=1, limit=None)
         found = [w for w, _, _ in found if w[0] == low[0]]

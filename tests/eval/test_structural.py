@@ -178,3 +178,13 @@ def test_a_task_said_to_follow_another_comes_after_it_in_the_robots_tree():
     other = item([{"type": "take_layers", "robot": "orange_shogun", "color": "yellow"},
                   {"type": "go_to", "robot": "black_samurai", "place": "center", "after": [0]}])
     assert passed(other, doc(black='<GoTo place="center"/>', orange='<TakeStack stack="stack_yellow_3"/>')) == [True, True]
+
+
+def test_a_basket_count_past_one_load_is_made_up_by_the_fill_basket_trips():
+    tasks = [{"type": "fill_basket", "count": 12}]
+    trips = doc('<Sequence><CollectCherries support="support_south"/><FillBasket count="12"/></Sequence>')
+    assert passed(item(tasks), trips) == [True]
+    # the controls: nothing collected first, or more than its trips can bring
+    assert passed(item(tasks), doc('<Sequence><FillBasket count="12"/></Sequence>')) == [False]
+    far = doc('<Sequence><CollectCherries support="support_south"/><FillBasket count="35"/></Sequence>')
+    assert passed(item([{"type": "fill_basket", "count": 35}]), far) == [False]

@@ -270,12 +270,12 @@ def test_a_correction_names_another_support() -> None:
     assert normalize_command("samurai grab 3 from the south support, no the north support").text == \
         "samurai grab 3 from the north support"
     assert normalize_command("samurai 10 cherries from the north dispenser.. actually no the one on our side. then home",
-                             "green").text == "samurai, collect 10 cherries from the green support. then home"
+                             "green").text == "samurai, collect 10 cherries from the green support. then go home"
 
 
 def test_a_correction_names_another_stack_by_colour_and_number_or_their_plate() -> None:
     assert normalize_command("shogun take brown from stak 3.. no wait brown 4. then home").text == \
-        "shogun take the brown stack 4. then home"
+        "shogun take the brown stack 4. then go home"
     assert normalize_command("shogun take the brown stack 3, no the yellow 2").text == "shogun take the yellow stack 2"
     assert normalize_command("then go to their plate 4. Hmm, no, their plate 5. Samurai, home").text == \
         "then go to their plate 5. Samurai, home"

@@ -35,7 +35,7 @@ def test_the_robot_after_a_please_at_the_end_of_a_sentence() -> None:
 def test_arrows_between_stacks_and_orders_are_thens_and_after_a_name_an_address() -> None:
     assert norm("bs: brown 1 -> yellow 1 -> pink 1 -> legendary on plate 1 -> cherry -> home") == \
         ("bs: the brown stack 1, then the yellow stack 1, then the pink stack 1, then legendary on plate 1, then put "
-         "a cherry on the cake on plate 1, then home")
+         "a cherry on the cake on plate 1, then go home")
     assert norm("os -> 10 cherries from the north rack -> basket") == \
         "os, collect 10 cherries from the north support to basket"
     assert norm("os -> support_blue collect 6").startswith("os, go to support_blue collect 6")

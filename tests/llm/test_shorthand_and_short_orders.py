@@ -21,7 +21,7 @@ def test_chat_shorthand_is_read_and_a_compass_letter_stays():
     assert "build a cake on plate 3" in norm("build smth on plate 3")
     # the controls: a letter that names a side or a support, a list of numbers
     assert norm("go to the n support") == "go to the n support"
-    assert norm("plates 2 n 3") == "plates 2 n 3"  # the list reader knows it
+    assert norm("plates 2 n 3") == "plates 2 and 3"  # a list: "n" is "and" there, not north
     assert "with side" not in norm("take cherries from the w side dispenser")
 
 
