@@ -14,8 +14,9 @@ import re
 from collections.abc import Sequence
 from dataclasses import replace
 
+from ..names import OUR_ROBOTS
 from .decompose import robots_addressed, robots_named, said_to_both
-from .program import Item, Task
+from .program import Item, Task, for_robot
 from .robot_words import ROBOT_SAID
 
 # "plates 1 and 3", "plate 4": the plates of ours a clause names by number.
@@ -24,7 +25,6 @@ PLATES_SAID = re.compile(r"\bplates?\s+(\d(?:\s*(?:,|and|&|or|then|n)\s*\d)*)", 
 # A clause said to both robots ("both of you, ...", "Both robots, ..." as decompose carries it on).
 _TO_BOTH = re.compile(r"\b(?:both\s+(?:of\s+)?(?:you|u|ya|robots|bots)|(?:you|u)\s+(?:two|both)|each\s+of\s+(?:you|u)|"
                       r"the\s+two\s+of\s+(?:you|u)|they\s+(?:each|both)|everyone|all\s+of\s+you)\b", re.I)
-_OUR_ROBOTS = ("black_samurai", "orange_shogun")
 # "Black Samurai, ...", "ok then samurai announce 120": a clause said to a robot.
 _OPENS_WITH_A_ROBOT = re.compile(rf"^\W*(?:(?:ok|okay|so|and|then|now|uh+|um+)\W+)*{ROBOT_SAID}\b(?!'s)", re.I)
 # Tasks done at one plate: one cake a plate, one cherry a cake, one steal a cake.
@@ -104,14 +104,8 @@ def to_the_named(text: str, items: tuple[tuple[str, Item], ...]) -> tuple[tuple[
     if len(named) != 1 or _TO_BOTH.search(text) or said_to_both(text) or not _OPENS_WITH_A_ROBOT.match(text):
         return items  # (a robot named later in the clause may take over from the one carried in)
     (robot,) = named
-    return tuple((robot, _given_to(it, robot)) if who in (*_OUR_ROBOTS, "both") and who != robot else (who, it)
+    return tuple((robot, for_robot(it, robot)) if who in (*OUR_ROBOTS, "both") and who != robot else (who, it)
                  for who, it in items)
-
-
-def _given_to(item: Item, robot: str) -> Item:
-    if isinstance(item, Task):
-        return replace(item, robot=robot)
-    return replace(item, tasks=tuple(replace(t, robot=robot) for t in item.tasks))
 
 
 _LEGENDARY = re.compile(r"(?<!\bnot\s)(?<!\bno\s)(?<!\bnon\s)(?<!\bnon-)\blegendary\b", re.I)

@@ -14,7 +14,7 @@ from dataclasses import replace
 from ..field import load_field
 from ..names import OUR_ROBOTS
 from .decompose import robots_addressed, robots_named
-from .program import Item, Task, Wrapper
+from .program import Item, Task, Wrapper, for_robot
 from .robot_words import NAMED, ROBOT_ALTERNATION
 
 # A clause read alone loses what "it" was: "build a cake on plate 3" and "then put a cherry on it" are two
@@ -143,12 +143,6 @@ def repeats_for_another_robot(text: str) -> bool:
     return _TOO.fullmatch(text.strip()) is not None
 
 
-def _for_robot(item: Item, robot: str) -> Item:
-    if isinstance(item, Wrapper):
-        return replace(item, tasks=tuple(replace(t, robot=robot) for t in item.tasks))
-    return replace(item, robot=robot)
-
-
 def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, Item]]]]) -> list[list[tuple[str, Item]]]:
     """The items of each (clause, items) part, a cherry said without a plate put on the cake before it and
     cherries said without a support taken where the robot went, a basket filled with what was collected.
@@ -169,7 +163,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
         if too and out and out[-1] and not any(who == "both" for who, _ in out[-1]):
             # "bs home b4 90, os too": the orders just said, for the robot named now
             (robot,) = robots_named(too.group("robot"))
-            items = [(robot, _for_robot(it, robot)) for _, it in out[-1]]
+            items = [(robot, for_robot(it, robot)) for _, it in out[-1]]
         items = _started_on(text, items)
         owner = _ROBOTS_CAKE.search(text)
         if owner and _PUT_IT_ON.search(text) and items and not any(

@@ -371,8 +371,7 @@ def split_clauses(part: str, cakes_by: frozenset[str] = frozenset()) -> list[str
             robot = "orange_shogun" if robot == "black_samurai" else "black_samurai"
             clause = f"{FULL_NAME[robot]}, {clause[other.end():].lstrip(' ,:')}"
         named = _last_robot(_POSSESSIVE.sub("", clause))
-        if _CAKE_SAID.search(clause):
-            said_by |= robots_addressed(clause)
+        said_by |= cake_robots(clause)
         if named is not None:
             robot, both = named, False
         to_both = bool(_BOTH.search(_NOT_ROBOTS.sub("", clause)))  # ("legendary both", "a cherry on both": cakes)

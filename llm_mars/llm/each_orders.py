@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 
+from ..text.words import number_value
 from .edits import recorded
 from .decompose import robots_named
 from .robot_words import FULL_NAME, ROBOT, ROBOTS
@@ -66,12 +67,12 @@ _PLATES_THEN_ROBOTS = re.compile(
     rf"(?P<r2>{ROBOT})\s*,?\s+(?:(?:u|you)\s+)?"
     rf"(?:(?:{_DOES}\s+)?(?:plate\s+)?(?P<y>{_PLATE_NUMBER})\b|(?:(?:does|takes|gets|handles|builds)\s+)?the\s+(?:other(?:\s+one)?|rest))",
     re.I)
-_NUMBER_OF = {"one": "1", "two": "2", "three": "3", "four": "4", "five": "5"}
+
 
 
 def _plates_then_robots(m: re.Match[str]) -> str | None:
     plates = {m.group("a"), m.group("b")}
-    said = [_NUMBER_OF.get(v.lower(), v) if v else None for v in (m.group("x"), m.group("y"))]
+    said = [(v if v.isdigit() else str(number_value(v))) if v else None for v in (m.group("x"), m.group("y"))]
     x, y = said[0], said[1] or ((plates - {said[0]}).pop() if len(plates) == 2 and said[0] in plates else None)
     if len(plates) != 2 or robots_named(m.group("r1")) == robots_named(m.group("r2")) or {x, y} != plates:
         return None

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Union
 
 from ..names import OUR_ROBOTS
@@ -113,6 +113,13 @@ class Program:
         """The items of one assignee, in order (for a robot: its own and the "both" ones)."""
         return tuple(_assigned(it, robot) for who, it in self.items
                      if who == robot or (who == "both" and robot in OUR_ROBOTS))
+
+
+def for_robot(item: Item, robot: str) -> Item:
+    """The item, every task of it given to ``robot``."""
+    if isinstance(item, Wrapper):
+        return replace(item, tasks=tuple(replace(t, robot=robot) for t in item.tasks))
+    return replace(item, robot=robot)
 
 
 def drop_repeated_takes(prog: Program) -> Program:

@@ -138,7 +138,9 @@ _PLATE_AND_PLATE = re.compile(rf"(?<=\bcakes)(?P<lead>[^.;!?]*?)\bplate\s+(?P<a>
 _CAKES_ON_NUMBERS = re.compile(rf"\b(?P<lead>cakes\s+(?:on|onto|at))\s+(?P<list>[1-5](?:(?:\s*,\s*(?:and\s+)?|\s+(?:and|n|&)\s+)"
                                rf"[1-5]\b{_NOT_A_PLATE})+)", re.I)
 _CAKES_THEN_PLATES = re.compile(r"\b(?P<cakes>cakes)\s*[,:]\s*(?=plates\s+[1-5]\b)", re.I)
-_SIZE_EACH = re.compile(r"(?P<list>\bcakes\s+(?:on|at|onto)\s+plates\s+[1-5](?:\s*(?:,|and|&|n)\s*[1-5])+)\s*,?\s*"
+# "cakes on plates 1, 2 and 4" once the lists above are read
+_CAKES_ON_PLATES = r"cakes\s+(?:on|at|onto)\s+plates\s+[1-5](?:\s*(?:,|and|&|n)\s*[1-5])+"
+_SIZE_EACH = re.compile(rf"(?P<list>\b{_CAKES_ON_PLATES})\s*,?\s*"
                         r"(?:(?:pls|please|plz)\s*,?\s*)?(?:(?:with|just|only)\s+)?"
                         r"[1-3]\s*-?\s*layers?\s+(?:each|apiece|per\s+cake)\b(?!\s*,?\s*(?:brown|yellow|pink|sponge|cream|icing))",
                         re.I)
@@ -149,9 +151,10 @@ _THEN_HOME = re.compile(r"\b(?P<join>then|and\s+then|n\s+then|after\s+that|,\s*t
 # "cakes on plates 1 and 2, legendary both", "three cakes on plates 1, 2 and 4, legendary all of them": the
 # recipe said after the list is every cake's.
 _LEGENDARY_AFTER_LIST = re.compile(
-    r"\b(?P<cakes>cakes\s+(?:on|at|onto)\s+plates\s+[1-5](?:\s*(?:,|and|&|n)\s*[1-5])+)\s*,?\s*(?:(?:pls|please|plz)\s*,?\s*)?"
+    rf"\b(?P<cakes>{_CAKES_ON_PLATES})\s*,?\s*(?:(?:pls|please|plz)\s*,?\s*)?"
     r"(?:(?:both|all|all\s+of\s+them|each|every\s+one)\s+)?legendary(?:\s+(?:both|all|all\s+of\s+them|each|ones|every\s+one|"
     r"pls|please))?\b(?=\s*(?:[,.;!?]|$|\s+(?:then|and|n|with)\b))", re.I)
+
 
 def _plates_listed(m: re.Match[str], listed: str | None = None) -> str | None:
     listed = m.group(0) if listed is None else listed
