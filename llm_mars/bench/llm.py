@@ -100,7 +100,10 @@ BENCH_SETS: tuple[tuple[str, str], ...] = (("seed60", "development"), ("operator
                                            ("dev90e", "development"), ("dev90f", "development"),
                                            ("dev90g", "development"), ("dev90h", "development"),
                                            ("dev90i", "development"), ("dev90k", "development"),
-                                           ("dev90l", "development"), ("blind120", "test"))
+                                           ("dev90l", "development"), ("dev90m", "development"),
+                                           ("dev90n", "development"), ("dev90o", "development"),
+                                           ("dev90p", "development"), ("dev90q", "development"),
+                                           ("dev90r", "development"), ("blind120", "test"))
 
 
 def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any = None) -> dict[str, Any]:

@@ -143,8 +143,26 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
 
 # "a cherry on the cake on plate 2 and plate 3", "cherries on the cakes on plates 1 and 4": one cherry a plate.
 _CHERRY_ON_PLATES = re.compile(r"\b(?:a\s+)?(?:cherry|cherries)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?(?:the\s+|both\s+)?cakes?\s+"
-                               r"(?:on|at)\s+(?:our\s+)?plates?\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:plate\s+)?\d)+)\b"
-                               r"(?!\s*(?:layers?|cherr))", re.I)
+                               r"(?:(?:already\s+)?(?:standing|sitting|waiting)\s+)?"
+                               r"(?:on|at)\s+(?:our\s+)?plates?\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:(?:on|at)\s+)?(?:our\s+)?"
+                               r"(?:plate\s+)?\d)+)\b(?!\s*(?:layers?|cherr))", re.I)
+
+
+# "grab 3 cherries and drop them on the cakes on plates 2, 3 and 4, one each": those cherries.
+_THEM_ON_PLATES = re.compile(r"\b(?P<verb>drop|put|place|stick)\s+(?:them|em|those|one)\s+(?:on|onto)\s+(?:top\s+of\s+)?the\s+cakes\s+"
+                             r"(?:on|at)\s+(?:our\s+)?plates\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:plate\s+)?\d)+)\b"
+                             r"(?:\s*,?\s*one\s+(?:each|on\s+each))?", re.I)
+
+
+# "grab cherries and put 1 on each of those": a cherry on each of the cakes said.
+_ONE_ON_EACH = re.compile(r"\b(?P<verb>put|drop|place|stick)\s+(?:1|one|a\s+cherry)\s+on\s+(?:top\s+of\s+)?each\s+(?:one\s+)?"
+                          r"(?:of\s+)?(?:those|them|these|the\s+cakes)\b", re.I)
+
+
+def _them_on_plates(m: re.Match[str]) -> str | None:
+    if not re.search(r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I):
+        return None
+    return "put " + _cherry_on_plates(m)
 
 
 def _cherry_on_plates(m: re.Match[str]) -> str:
@@ -200,6 +218,20 @@ def _one_on_own(m: re.Match[str]) -> str | None:
     return "a cherry" if re.search(r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I) else None
 
 
+# "Once Shogun's cake is ready, Samurai puts a cherry on it": that robot's cake; "As soon as each one is finished,
+# Shogun puts a cherry on it": on each of the cakes said.
+_WHOSE_CAKE_WAITED = re.compile(rf"\b(?:once|when|after|as\s+soon\s+as)\s+(?:the\s+)?(?:(?P<r>{ROBOT})(?:'s|s)\s+(?:cake|one)|"
+                                r"(?P<each>each\s+(?:one|cake|of\s+them)))\s+(?:is|has\s+been|'s)\s+(?:ready|done|finished|"
+                                r"built|there|placed|down)\s*,?\s*(?P<rest>[^.;!?]*?\bcherr(?:y|ies)\s+(?:on|onto)\s+(?:top\s+of\s+)?)"
+                                r"(?:it|that(?:\s+one)?)\b", re.I)
+
+
+def cakes_waited_for(text: str, changes: list[tuple[str, str]]) -> str:
+    """The cherries put on a cake said by the wait for it (read before the waits lose their robot's name)."""
+    return _WHOSE_CAKE_WAITED.sub(recorded(lambda m: m.group("rest") + ("each of them" if m.group("each")
+                                                                         else f"{m.group('r')}'s cake"), changes), text)
+
+
 def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
     """The text with its cherries by reference named by plate (or support), each change added to ``changes``."""
     text = _ONE_ON_OWN.sub(recorded(_one_on_own, changes), text)
@@ -210,4 +242,7 @@ def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
     text = _cherry_on_it(text, changes)
     text = _BUILT_WITH_CHERRY.sub(recorded(lambda m: f"{m.group('head')} and put {m.group('cherry')}", changes), text)
     text = _CHERRY_ON_PLATES.sub(recorded(_cherry_on_plates, changes), text)
+    text = _THEM_ON_PLATES.sub(recorded(_them_on_plates, changes), text)
+    text = _ONE_ON_EACH.sub(recorded(lambda m: f"{m.group('verb')} a cherry on each of them" if re.search(
+        r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I) else None, changes), text)
     return _ASKED_SUPPORT.sub(recorded(_asked_support, changes), text)

@@ -43,7 +43,7 @@ _TOO = re.compile(rf"(?:and\s+|n\s+)?(?P<robot>{ROBOT_ALTERNATION})\s*,?\s*"
                   r"(?:too|as well|also|the same|same)\s*[.!]*", re.I)
 # "Samurai builds a legendary cake on plate 2 and Shogun builds one on plate 4": that recipe again.
 _ONE_LIKE_IT = re.compile(r"\b(?:one|another|same)\b", re.I)
-_RECIPE_SAID = re.compile(r"\b(?:legendary|layers?|any|anything|whatever|colou?rs?|brown|yellow|pink|recipe)\b", re.I)
+_RECIPE_SAID = re.compile(r"\b(?:legendary|layers?|tiers?|tiered|any|anything|whatever|colou?rs?|brown|yellow|pink|recipe)\b", re.I)
 _ON_EACH = re.compile(r"\bon\s+(?:each|both|all|every)(?:\s+(?:of\s+)?(?:them|those|these|the|our|his|her|"
                       + "|".join(rf"{named}'?s?" for named in NAMED) + r")?\s*(?:cakes?|ones?|plates?)?)?\b", re.I)
 _JUST_A_CHERRY = re.compile(r"\bcherr(?:y|ies)\b", re.I)
@@ -54,6 +54,8 @@ _STAYS = ("wait", "estimate_score", "collect_cherries")  # tasks done where the 
 _TO_A_STACK = re.compile(r"\b(?:(?:go|goes|drive|drives|head|heads|move|moves|park|parks|roll|rolls)\s+(?:over\s+|back\s+)?"
                          r"(?:to|by|next\s+to|up\s+to)|goto)\s+(?:the\s+)?(?:(?:brown|yellow|pink)\s+stack|stack\s+(?:brown|yellow|pink))\b",
                          re.I)
+_TO_A_STACK_NAMED = re.compile(r"\b(?:go|goes|drive|drives|head|heads|move|moves)\s+(?:over\s+)?to\s+(?:the\s+)?"
+                               r"(?P<c>brown|yellow|pink)\s+stack\s+(?P<n>[1-4])\b", re.I)
 _TAKE_SAID = re.compile(r"\b(?:take|takes|took|grab\w*|pick\w*|get|gets|collect\w*|nab\w*|fetch\w*|layers?|load\w*|"
                         r"scoop\w*|lift\w*|bring\w*|carry\w*|empty|clear|use)\b", re.I)
 _ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\s+(?:on|onto|at)\s+(?:our\s+)?plate\s+\d",
@@ -63,6 +65,9 @@ _ANOTHER_ON = re.compile(r"\b(?:another(?:\s+one)?|one\s+more|a\s+second\s+one)\
 _THE_CAKES = re.compile(r"\b(?:the|those|these|both)\s+cakes\b|\beach\s+of\s+the\s+cakes?\b", re.I)
 _ONLY_A_PLATE = re.compile(rf"^(?:(?:{ROBOT_ALTERNATION})\s*,\s*)?(?:(?:and\s+)?then\s+|and\s+|also\s+)?"
                            r"(?:(?:do\s+)?(?:the\s+)?same(?:\s+thing)?\s+)?(?:on|onto)\s+(?:our\s+)?plate\s+\d\s*[.!]?$", re.I)
+# "go to wp3 then pink stack 3": a clause that is a place alone.
+_ONLY_A_PLACE = re.compile(rf"^(?:(?:{ROBOT_ALTERNATION})\s*,\s*)?(?:(?:and\s+)?then\s+|and\s+)?(?:to\s+)?(?:the\s+)?"
+                           r"(?:(?:brown|yellow|pink)\s+stack\s+\d|(?:north|south|blue|green)\s+support)\s*[.!]?$", re.I)
 _SAYS_A_SUPPORT = re.compile(r"\bsupports?\b|\bsupport_\w+", re.I)
 # "go to their plate 2 and steal the cake there": the plate of theirs a clause names by its number.
 _THEIR_PLATE = re.compile(r"\b(?:their|opponent'?s?|opponents'?|enemy'?s?|other\s+team'?s?)\s+plates?\s+(\d)\b", re.I)
@@ -158,6 +163,7 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
     last_cake: Task | None = None  # the last cake to build, whose recipe "one on plate 4" repeats
     cakes: list[str] = []  # plates a cake was placed on, in the order said
     placed_by: dict[str, str] = {}  # plate -> the robot said to place its cake
+    prev_text = ""
     for text, items in parts:
         too = _TOO.fullmatch(text.strip())
         if too and out and out[-1] and not any(who == "both" for who, _ in out[-1]):
@@ -207,10 +213,29 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
             items = [(who, Task(it.robot, "build_cake", {"plate": str(it.params["place"]), "recipe": "any"}))
                      if isinstance(it, Task) and it.type == "go_to" and str(it.params.get("place", "")).startswith("plate_")
                      else (who, it) for who, it in items]
+        drove_to = _TO_A_STACK_NAMED.search(text)
+        if drove_to and _TAKE_SAID.search(text):
+            # "go to yellow stack 1 and take the yellow there": the drive, then the take
+            stack = f"stack_{drove_to.group('c').lower()}_{drove_to.group('n')}"
+            first = next((i for i, (_, it) in enumerate(items) if isinstance(it, Task) and it.type == "take_layers"
+                          and it.params.get("stack") == stack), None)
+            if first is not None and not any(isinstance(it, Task) and it.type == "go_to" and it.params.get("place") == stack
+                                             for _, it in items):
+                who0 = items[first][0]
+                items = items[:first] + [(who0, Task(items[first][1].robot, "go_to", {"place": stack}))] + items[first:]
         if _TO_A_STACK.search(text) and not _TAKE_SAID.search(text):
             # "goto the yellow stack next to home n sit there": a drive to the stack, read as a take from it
             items = [(who, Task(it.robot, "go_to", {"place": str(it.params["stack"])}))
                      if isinstance(it, Task) and it.type == "take_layers" and "stack" in it.params else (who, it)
+                     for who, it in items]
+        drove_before = bool(out) and bool(out[-1]) and isinstance(out[-1][-1][1], Task) and out[-1][-1][1].type == "go_to" \
+            and bool(_MOTION.search(prev_text))  # (a drive said, not one read into "the layers in the centre")
+        if drove_before and _ONLY_A_PLACE.match(text.strip()):
+            # "go to wp3 then pink stack 3": the next place of the drive, read as a take there
+            items = [(who, Task(it.robot, "go_to", {"place": str(it.params["stack"])}))
+                     if isinstance(it, Task) and it.type == "take_layers" and "stack" in it.params else
+                     (who, Task(it.robot, "go_to", {"place": str(it.params["support"])}))
+                     if isinstance(it, Task) and it.type == "collect_cherries" and "support" in it.params else (who, it)
                      for who, it in items]
         cake_before = bool(out) and any(isinstance(it, Task) and it.type == "build_cake" for _, it in out[-1])
         if last_cake is not None and not _MOTION.search(text) and (
@@ -246,8 +271,10 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
                     there and not _SAYS_A_SUPPORT.search(text):
                 item = replace(item, params={**item.params, "support": there})
             stack = last_stack.get(who) if who != "both" else None
+            # ("go to pink stack 1 n grab the pinks": that stack's colour said again is still that stack)
             if isinstance(item, Task) and item.type == "take_layers" and "stack" not in item.params and stack and \
-                    not _SAYS_A_STACK.search(text):
+                    (not _SAYS_A_STACK.search(text) or item.params.get("color") == stack.split("_")[1]
+                     and not re.search(r"\bstacks?\s+\d", text, re.I)):
                 # "go to the pink stack 1 and take some layers": that stack's (the model guesses a colour)
                 item = replace(item, params={"stack": stack, "color": stack.split("_")[1]})
             theirs = at_theirs.get(who) if who in OUR_ROBOTS else None
@@ -287,4 +314,5 @@ def resolve_program_references(parts: Sequence[tuple[str, Sequence[tuple[str, It
                     for r in (OUR_ROBOTS if who == "both" else (who,)):
                         last_own[r] = plate
         out.append(kept)
+        prev_text = text
     return out

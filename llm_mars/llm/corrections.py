@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import re
 
-from .edits import sentence_start
+from .edits import recorded, sentence_start
 from .robot_words import INITIALS, NAMED, ROBOT
 
 _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|fifteen|twenty|thirty|forty|"
@@ -49,7 +49,7 @@ _AT = r"(?:\s+(?:layers?\s+)?(?:(?:at|on|in)\s+(?:the\s+)?)?(?:bottom|botom|base
 _RECIPE = rf"\b{_COLOR}{_AT}(?:\s*(?:,|/|\+|->|&)?\s*(?:(?:and|n|then)\s+)?(?:then\s+)?{_COLOR}\b{_AT}){{1,2}}"
 # "plate one, three layers": the three counts layers; it is not the list's next plate.
 _NOT_A_COUNT = r"(?!\s*-?\s*(?:layers?|cherr\w*|sec\w*|s\b|points?|pts|times|of\b))"
-_FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry)[,.!]?\s+)*"
+_FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry|you know what)[,.!]?\s+)*"
 # What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
 _MARKER = re.compile(
     r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^|(?<=\s))" + _FILLER +
@@ -69,7 +69,7 @@ _JUST = rf"(?:(?:just|only)\s+)?{_VERB_AGAIN}(?:(?:the|our)\s+)?(?:(?:one|cake)\
 _JUST_A_PLACE = (r"(?:(?:just|only)\s+)?"
                  r"(?:not\s+(?P<was>[^,.;!?]{1,20}),\s*(?:make\s+(?:that|it)\s+|i\s+mean[t]?\s+|rather\s+)?)?"
                  r"(?:i\s+(?:prefer|want|'d\s+prefer|would\s+prefer)\s+)?"
-                 r"(?:(?:it'?s|it\s+is)\s+(?:on\s+)?|(?:do|use)\s+|(?P<verb>put|bring|take|move|drop|place|carry|build|make|bake)\s+"
+                 r"(?:(?:it'?s|it\s+is)\s+(?:on\s+)?|(?:do|use)\s+|(?P<goverb>go|goes|drive|drives|head|heads)\s+(?:to\s+)?|(?P<verb>put|bring|take|move|drop|place|carry|build|make|bake|do)\s+"
                  r"(?:it|them|that|yours|mine|his|ours|the\s+cake|(?P<nth>the\s+(?:second|2nd|other|last)\s+(?:one|cake)))\s+"
                  r"(?:on|onto|to|at|in)\s+|(?P<prep>on|onto|to|from)\s+)?"
                  r"(?:(?P<side>the|our|their)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+(?:(?P<side2>the|our|their)\s+)?)?")
@@ -85,11 +85,15 @@ _INSTEAD = re.compile(r"^\s+instead\b(?:\s*,?\s*(?:it'?s|its|cuz|because|coz|sin
 _WHY = re.compile(r"^(?:\s+(?:has|have|is|looks?)\s+[^,.;!?]*(?:,\s*(?:take|use|get|steal|do)\s+(?:that|this|it)"
                   r"(?:\s+one)?(?:\s+instead)?\b)?|\s*,\s*same\s+(?:target|destination|plate|place)\b)", re.I)
 _VALUE = re.compile(
-    rf"{_JUST_A_PLACE}(?P<kind>{_KIND})\s+(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
+    rf"{_JUST_A_PLACE}(?P<kind>{_KIND})(?:\s+|(?<=wp))(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"{_JUST}(?P<list>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})+)(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n)\b))|"
-    rf"{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
+    rf"{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|(?:s|secs?|seconds)\b|-?\s*layers?\b(?!\s*,?\s*(?:of\s+)?(?:{_COLOR}))|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
     rf"instead|its|it'?s|cuz|because|coz|since)\b|"
     rf"{_ENOUGH_SAID}))|"
+    # "Actually, no, put pink in the middle and yellow on top": layers of the recipe said moved
+    rf"(?:(?:just\s+)?(?:put|make|have)\s+)?(?P<pc1>{_COLOR})\s+(?:layer\s+)?(?:in|at|on)\s+(?:the\s+)?(?P<pw1>bottom|middle|center|centre|top)"
+    rf"\s*(?:,|and|&)\s*(?:(?:put|make|have)\s+)?(?P<pc2>{_COLOR})\s+(?:layer\s+)?(?:in|at|on)\s+(?:the\s+)?"
+    r"(?P<pw2>bottom|middle|center|centre|top)\b|"
     rf"{_JUST}(?:\d\s*-?\s*layers?\s*,?\s*)?(?P<recipe>{_RECIPE})|"
     rf"{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:(?:layers?|ones?)\s+)?(?:(?:from|off|at)\s+(?:the\s+)?)?(?:stack\s+)?"
     r"(?P<snum>[1-4]|(?<=stack\s)(?:one|two|three|four))\b"
@@ -227,8 +231,8 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
 
     if value.group("kind"):
         kind = value.group("kind").lower().rstrip("s")
-        kinds = {"plate": r"plates?", "waypoint": r"waypoints?", "wp": r"wp", "stack": r"stacks?"}[kind]
-        said = rf"\b(?:{kinds})\s+{_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})*"
+        kinds = {"plate": r"plates?", "waypoint": r"waypoints?|wp", "wp": r"waypoints?|wp", "stack": r"stacks?"}[kind]
+        said = rf"\b(?:{kinds})(?:\s+|(?<=wp)){_NUM}(?:\s*(?:,|and|&)\s*{_NUM}{_NOT_A_COUNT})*"
         old = _place_said(before, value, kind, said + (f"|{_PLATE_ALONE}" if kind == "plate" else ""), was, orders)
         several = kind != "wp" and len(re.findall(rf"{_NUM}", value.group("nums"))) > 1
         new = f"{kind}{'s' if several else ''} {value.group('nums')}"
@@ -248,7 +252,10 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
             return None
         new = f"{old.group(0).split()[0]} {value.group('list')}"
     elif value.group("num"):
-        numbers = _said_in(rf"(?<![\w_]){_NUM}(?![\w_])", before, orders)
+        numbers = _said_in(rf"(?<![\w_]){_NUM}(?=(?:s|secs?)?(?![\w_]))", before, orders)  # ("wait 20s")
+        if re.match(r"\s*-?\s*layers?\b", rest_of(value)):
+            # "two layers, brown then yellow. Actually, make it three layers": a count of layers corrects one
+            numbers = [n for n in numbers if re.match(r"\s*-?\s*layers?\b", before[n.end():], re.I)]
         if _SCORE_WORD.search(value.group(0)):
             # "No, scratch that, just announce ninety points": a score said again corrects a score, no other number
             numbers = [n for n in numbers if _SCORE_WORD.search(before[max(0, n.start() - 30):n.start()])
@@ -257,6 +264,25 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         new = value.group("num")
         if old is None:
             return None
+    elif value.group("pc1"):
+        # the recipe said last, its layers moved where the correction puts them (the layer there takes the
+        # place the moved one left)
+        old = last(_RECIPE, before)
+        if old is None:
+            return None
+        layers = [c.lower() for c in re.findall(_COLOR, old.group(0), re.I)]
+        said = [(c.lower(), w.lower()) for c, w in ((value.group("pc1"), value.group("pw1")),
+                                                      (value.group("pc2"), value.group("pw2")))]
+        placed = re.search(r"\b(?:bottom|botom|base|top|middle|center|centre)\b", old.group(0), re.I)
+        if placed or len(layers) < 3 or any(c not in layers for c, _ in said):
+            # a recipe said with places of its own, or of two layers: the one said now is the recipe
+            new = re.sub(r"^(?:just\s+)?(?:put|make|have)\s+", "", value.group(0), flags=re.I)
+        else:
+            for c, w in said:
+                at = {"bottom": 0, "middle": 1, "center": 1, "centre": 1, "top": len(layers) - 1}[w]
+                was = layers.index(c)
+                layers[was], layers[at] = layers[at], c
+            new = ", ".join(layers)
     elif value.group("recipe"):
         # "brown then pink, um no, pink then yellow": the recipe said last, by its colours
         old = last(_RECIPE, before)
@@ -298,7 +324,9 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
                    r"(?:\d|three|two)\s+layers?(?:\s+of\s+(?:anything|any\s+colou?rs?|whatever))?)?(?=\s*[.;!?,]|$)")
         if old is None or re.search(r"\blegendary\b", old.group(0), re.I):
             return None
-        new = f"a legendary cake{old.group('rest')}"
+        # ("2 layer cake plate 1 brown then yellow, um no make it legendary": the colours said go with it)
+        rest = re.sub(rf",?\s*{_RECIPE}", "", old.group("rest"), flags=re.I)
+        new = f"a legendary cake{rest}"
     elif value.group("compass"):
         old = last(rf"\b{_COMPASS}\b", before)
         new = value.group("compass")
@@ -308,7 +336,7 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         old = last(_SUPPORT, before)
         if old is None:
             return None
-        new = value.group("support")
+        new = re.sub(r"\b(north|south|blue|green)\s+one$", r"\1 support", value.group("support"), flags=re.I)
         new = "the " + new if old.group(0).lower().startswith("the ") and not new.lower().startswith("the ") else new
     else:
         old = last(rf"\b{_COLOR}s?\b", before)
@@ -316,6 +344,11 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         if old is None:
             return None
     return before[:old.start()] + new + before[old.end():], old.group(0), new
+
+
+def rest_of(value: re.Match[str]) -> str:
+    """What the command says after a value."""
+    return value.string[value.end():]
 
 
 def _handed(robot: re.Match[str]) -> str | None:
@@ -330,6 +363,28 @@ _RETRACTED = re.compile(r"\bscratch\s+that\b|\b(?:forget|cancel)\s+(?:that|this)
 # An order said after "scratch that": a verb, or a robot and its verb ("make it plate 2" is a value said again).
 _ORDER_SAID = re.compile(rf"(?!\s*make\s+(?:it|that)\b)\s*(?:(?:{ROBOT})\s*,?\s+)?(?:(?:please|pls|just|instead|rather)\s+)*(?:go|drive|head|be|build|make|"
                          r"take|grab|collect|steal|put|fill|wait|do|announce|estimate|say|return|come|stay)\b", re.I)
+
+
+# Verbs that give the same order: "go to the center, wait no actually go to wp2" says the drive again.
+_VERB_KINDS = (r"go|goes|drive|drives|head|heads|move|moves", r"build|builds|make|makes|bake|bakes",
+               r"take|takes|grab|grabs|get|gets|collect|collects|pick|picks", r"steal|steals", r"announce|announces|say|says",
+               r"wait|waits|pause|pauses")
+
+
+def _same_verb_again(before: str, rest: str) -> bool:
+    """The order after a correction's marker says the verb of the clause just before it again: that clause is
+    taken back, not added to ("build it on 2, no wait, build one on 4 too" adds one)."""
+    said = re.match(rf"\s*(?:(?:{ROBOT})\s*,?\s+)?(?:(?:please|pls|just|instead|rather)\s+)*(?P<v>[a-z]+)\b(?P<rest>[^,.;!?]*)",
+                    rest, re.I)
+    if said is None or re.search(r"\b(?:too|as\s+well|also)\b", said.group("rest"), re.I) or \
+            re.match(r"\s*(?:that|it)\b", said.group("rest"), re.I):
+        return False  # ("Actually, Samurai, make that plate 2": a value said again)
+    start = _last_clause(before)
+    if (name := _NAME_FIRST.match(before, start)) is not None:
+        start = name.end()
+    last = re.match(r"\s*(?:(?:please|pls|just|then|and)\s+)*(?P<v>[a-z]+)\b", before[start:], re.I)
+    return last is not None and any(re.fullmatch(kind, said.group("v"), re.I) and re.fullmatch(kind, last.group("v"), re.I)
+                                    for kind in _VERB_KINDS)
 
 
 def _last_clause(before: str) -> int:
@@ -349,9 +404,14 @@ def _drop_clause(before: str, about: str) -> tuple[str, str] | None:
     return None
 
 
+_BRACKETED = re.compile(r"\s*\((\s*(?:no+|nah|nope|wait|actually|i\s+mean|sorry|oops|scratch\s+that)\b[^()]*)\)", re.I)
+
+
 def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with its self-corrections applied, and each change as (before, after)."""
     changes: list[tuple[str, str]] = []
+    # "take yellow frm stk 4 (no wait, stk 2)": a correction said in brackets is one said after a comma
+    text = _BRACKETED.sub(recorded(lambda m: f", {m.group(1).strip()}", changes), text)
     text = _scratch_named(text, changes)
     pos = 0
     while True:
@@ -361,6 +421,12 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
         rest = text[m.end():]
         before = text[:m.start()]
         value = _VALUE.match(rest)
+        if value is not None and value.group("goverb") and (_RETRACTED.search(m.group("m")) or (
+                _same_verb_again(before, rest)
+                and not re.search(rf"\b(?:{value.group('kind')})", before[_last_clause(before):], re.I))):
+            # "go to the center, wait no actually go to wp2": the drive said again, to a place of another kind;
+            # "... then wait 5 s. scratch that, go to wp 3": the order said last taken back, a drive in its place
+            value = None
         # "no wait os plate 4", "No, wait, Shogun, put yours on plate 4": the robot whose order it corrects
         who = addressed.group("who") if value is None and (addressed := _ADDRESSED.match(rest)) and (
             value := _VALUE.match(rest, addressed.end())) else None
@@ -374,6 +440,8 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             new_before, old, new = replaced
             tail = tail[was.end():] if was else tail
             tail = tail[enough.end():] if (enough := _ENOUGH.match(tail)) else tail
+            if value.group("num") and (layers := re.match(r"\s*-?\s*layers?\b", tail, re.I)):
+                tail = tail[layers.end():]  # the count's "layers" is said with the count it corrects
             tail = _WHY.sub("", _INSTEAD.sub("", tail)) if value.group("kind") else _INSTEAD.sub("", tail)
             # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
             said_again = re.match(r"[^,.;!?]*", tail).group(0)
@@ -385,7 +453,8 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             if new_before.rstrip()[-1:] in (".", ";", "!", "?") and tail.lstrip()[:1] in (".", ";", "!", "?"):
                 tail = tail.lstrip()[1:]  # "put a cherry on it. And, um, no, not plate 3, plate 1. Also": one stop
             done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
-        elif _RETRACTED.search(m.group("m")) and before.strip() and _ORDER_SAID.match(rest) and not (
+        elif (_RETRACTED.search(m.group("m")) or _same_verb_again(before, rest)) and before.strip() and \
+                _ORDER_SAID.match(rest) and not (
                 (handed := _TO_ROBOT.match(rest)) and (handed.group("a") or handed.group("b") or handed.group("c") or
                                                       not re.match(r"\s*,", rest[handed.end():]))):
             # "go to the north support. No, scratch that, go home before 60 seconds": the new order in the

@@ -48,6 +48,9 @@ _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|t
                          rf"his|her|its|their|{NAMES_POSSESSIVE})\b|\b(?:each|both)\s+(?:cake|plate)s?\b|"
                          r"\b(?:on|onto)\s+(?:each|both|all)\b(?!\s+(?:of\s+)?(?:you|u|ya)\b)|"  # "cherry on both then home"
                          r"\bboth\s+(?:pink|brown|yellow|layers?|colou?rs?|the\s+same)\b|"  # "2 layers, both pink"
+                         # "collect two cherries and drop both into our basket": what is carried
+                         r"\b(?:drop|dump|put|place|throw|toss|bring|deliver|carry|stick|basket)s?\s+both\b"
+                         r"(?!\s+(?:of\s+)?(?:you|u|ya|robots|bots)\b)|"
                          r"\bany\s+(?:\d|one|two|three|colou?rs?|layers?|cakes?|kind|order|recipe|way|brown|yellow|pink|"
                          r"stack|plate|support)\b", re.I)
 # "but first, before anything else, go get the pink layers", "first of all": one "first".
@@ -105,9 +108,42 @@ def _aside(body: str, asked: bool = False) -> bool:
         return True
     if _WHO_I_MEANT.match(body):
         return True  # "i mean the black one, sorry": who the orders are for, said after them
+    if _TIME_FOR.match(body) or _COMMENTARY.match(body):
+        return True  # "both bots: steal time!", "and samurai takes the lead!": about the orders, not one
+    if _REMARK.match(body) and not _ORDER_VERB.search(_NOT_AN_ORDER.sub(" ", body)) and not _A_PLACE.search(body) \
+            and not _sets_the_scene(body):  # ("We're green.": the scene, said for the orders after it)
+        # "Honestly it'll be the prettiest cake on the table": a remark, no order ("I think a legendary cake on
+        # plate 2 would be good" wishes for one)
+        return True
     return bool(_ASIDE.match(body)) and not any(w in DOMAIN_WORDS for w in tokenize_words(body))
 
 
+# "this one's all yours, Shogun is sitting it out": a robot given nothing, which is no order and not the
+# robot the orders after it are for.
+_SITS_OUT = re.compile(rf"\s*[,;:]?\s*(?:and\s+|while\s+|but\s+)?(?:the\s+)?{ROBOT_SAID}\s+(?:(?:is|'s|will\s+be|can)\s+)?"
+                       r"(?:(?:sitting|sits?)\s+(?:this\s+one|this|it)\s+out|resting|idle|off\s+duty|on\s+(?:a\s+)?break|"
+                       r"(?:is|'s)?\s*(?:not|n't)\s+needed|does\s+nothing|(?:takes?|taking|gets?|getting)\s+a\s+(?:break|rest))\b"
+                       r"(?:\s+(?:for\s+)?(?:this\s+time|this\s+one|this\s+match|this|now|today))?", re.I)
+# "each of you puts your four cherries in our basket, the Samurai first": the order between the robots, which
+# a program does not say.
+_WHO_FIRST = re.compile(rf"\s*,\s*(?:with\s+)?(?:the\s+)?{ROBOT_SAID}\s+(?:goes\s+|going\s+)?first\s*$", re.I)
+# "say we got 80, i dunno which of u is closer to the mic lol": what the speaker thinks, said after the orders.
+_TRAILING_REMARK = re.compile(r"\s*[,;-]\s*(?:but\s+|and\s+|tho\s+)?(?:i|we)\s*(?:dunno|don'?t\s+know|do\s+not\s+know|"
+                              r"have\s+no\s+idea|(?:'m|\s+am)\s+not\s+sure|not\s+sure|guess|suppose|know|think|hope|bet)\b"
+                              r"(?P<said>[^,.;!?]*)$", re.I)
+# A sentence that opens with a speaker's or a thing's statement ("Sneaky, I know, but it's all within the
+# rules", "ya i know its random, just trust the plan") and has no order's verb but the ones a statement uses.
+_REMARK = re.compile(r"^(?:[a-z]+(?:\s+[a-z]+){0,2}\s*,\s*)?"  # "Nice and steady, it's our signature move"
+                     r"(?:(?:ok(?:ay)?|so|oh|and|but|well|honestly|seriously|sneaky|nice|cool|great|ya|yeah|yep|yes|lol|"
+                     r"haha|trust\s+me)\b[\s,!]*)*(?:it|its|that|this(?:\s+one)?|i|we)(?:'ll|'s|'re|'ve|'m|'d|\s+(?:will|is|are|"
+                     r"was|were|know|knew|think|guess|have|has|had|got|should|would|might|may|can|could))\b", re.I)
+_TIME_FOR = re.compile(r"^(?:[\w' ]{0,25}[,:-]\s*)?(?:ok(?:ay)?\s+|alright\s+|right\s+)?(?:it'?s\s+)?(?:steal(?:ing)?|cake|cherry|"
+                       r"cherries|game|show|go|party|crunch|action|basket)\s+time\W*$", re.I)
+_COMMENTARY = re.compile(rf"^(?:and\s+|oh\s+|wow\s+|look\s+)?(?:(?:the\s+)?{ROBOT_SAID}|we|they)\s+(?:takes?|has|have|is|are)\s+"
+                         r"(?:the\s+lead|in\s+the\s+lead|on\s+fire|ahead|winning|flying)\W*$", re.I)
+_A_PLACE = re.compile(r"\d|\b(?:plates?|stacks?|supports?|basket|home|waypoints?|wp|center|centre|middle)\b", re.I)
+_NOT_AN_ORDER = re.compile(r"\b(?:be|do|does|get|gets|got|say|says|end|stand|hold)\b|"
+                           r"\b(?:our|a|the|my|your|his|her|signature|good|nice|smart)\s+(?:move|end|stand|drive|visit|load)\b", re.I)
 _WHO_I_MEANT = re.compile(rf"^\W*(?:(?:i\s+mean[t]?|sorry|oh|um+|uh+|that'?s|that\s+is|for)\W+)*(?:the\s+)?{ROBOT_SAID}"
                           r"(?:\W+(?:sorry|please|pls|thanks|thank\s+you|ok|okay))*\W*$", re.I)
 
@@ -145,6 +181,19 @@ def _sets_the_scene(body: str) -> bool:
     return bool(_SCENE.match(body)) and not _ROBOT.search(body) and not _STEAL.search(body)
 
 
+def _named_at_the_end(parts: list[str], named_at_end: set[int]) -> list[str]:
+    """The parts before the first one that names a robot, when that one named it at its end ("First pick up
+    cherries at the south support, then take ... . Finish with a cherry on that cake, Samurai."): that robot's
+    too, the name said once after all of its orders."""
+    first = next((i for i, p in enumerate(parts) if _ROBOT.search(p) or _ANYONE.search(_NOT_ROBOTS.sub("", p))), None)
+    if not first or first not in named_at_end or not _ROBOT.search(parts[first]):
+        return parts
+    robot = _last_robot(parts[first])
+    if robot is None:
+        return parts
+    return [f"{FULL_NAME[robot]}, {p[0].lower()}{p[1:]}" for p in parts[:first]] + parts[first:]
+
+
 def split_command(command: str) -> list[str]:
     """The parts of a command, each a sentence the model can read alone (see module doc).
 
@@ -157,8 +206,15 @@ def split_command(command: str) -> list[str]:
     moved = False  # a robot named at a sentence's end was put in front
     said_last: str | None = None  # the robot the sentences so far named last, in the order they were said
     aside_robots: set[str] = set()  # the robots named in sentences that hold no order
+    named_at_end: set[int] = set()  # the parts whose robot was named at their sentence's end
     for sentence in sentences:
-        body = sentence.rstrip(".;!? ")
+        body = _SITS_OUT.sub("", sentence.rstrip(".;!? ")).strip(" ,;:")
+        body = _EACH_OF_THEM.sub(lambda m: "then both robots " if m.group("then") else "both robots ", body)
+        body = _WHO_FIRST.sub("", body)
+        if (remark := _TRAILING_REMARK.search(body)) is not None and not _ORDER_VERB.search(remark.group("said")):
+            body = body[:remark.start()]
+        if body != sentence.rstrip(".;!? "):
+            asides += 1  # the command as said is not one part
         if not body:
             continue
         trailing = _TRAILING_ROBOT.match(body)
@@ -166,11 +222,17 @@ def split_command(command: str) -> list[str]:
             said = trailing.group("body")
             body = f"{trailing.group('robot')}, {said[0].lower()}{said[1:]}"
             moved = True
+            named_at_end.add(len(parts))
         handover = _HANDOVER.match(body)
         if handover and parts and not _ROBOT.search(parts[-1]) and not _ANYONE.search(_NOT_ROBOTS.sub("", parts[-1])):
             robot = _last_robot(handover.group("robot"))
             if robot is not None:
-                parts[-1] = f"{FULL_NAME[robot]}, {parts[-1][0].lower()}{parts[-1][1:]}"
+                # every order said before it with no robot ("Build a cake on plate 3. Do the same on plate 1.
+                # That's all for you, Samurai.")
+                k = len(parts) - 1
+                while k >= 0 and not _ROBOT.search(parts[k]) and not _ANYONE.search(_NOT_ROBOTS.sub("", parts[k])):
+                    parts[k] = f"{FULL_NAME[robot]}, {parts[k][0].lower()}{parts[k][1:]}"
+                    k -= 1
                 said_last, moved = robot, True
                 if not handover.group("rest").strip():
                     continue
@@ -210,9 +272,9 @@ def split_command(command: str) -> list[str]:
             parts.insert(len(parts) - 1, scene + body + ".")  # "... at the end. Before that, X": X first
         else:
             parts.append(scene + body + ".")
-        said_last = _last_robot(body) or said_last
+        said_last = _last_robot(_TEAMMATE_WAIT.sub("", body)) or said_last
         scene = ""
-    parts = _to_the_one_named(parts, aside_robots)
+    parts = _to_the_one_named(_named_at_the_end(parts, named_at_end), aside_robots)
     if len(parts) <= 1:
         return [scene + parts[0] if parts else command.strip()] if asides or moved else [command.strip()]
     if scene:  # the scene was set last ("..., good luck!"): it belongs to the last part
@@ -251,13 +313,17 @@ _VERBS = (r"build|builds|make|makes|put|puts|place|places|drop|drops|take|takes|
           r"hold|stay|stays|park|parks|bring|brings|deliver|delivers|get|gets|fetch|fetches|finish|finishes|move|moves|"
           r"travel|navigate|snatch|load|loads|gather|harvest|visit|be|end|stand|stick|sticks")
 _ORDER_VERB = re.compile(rf"\b(?:{_VERBS})\b", re.I)
+# "...; each of them then puts those five cherries in our basket": both robots, said as the doers of a verb
+# ("a cherry on each of them" is of cakes).
+_EACH_OF_THEM = re.compile(rf"\b(?:each|both|all)\s+of\s+them\s+(?P<then>then\s+)?(?=(?:also\s+)?(?:{_VERBS})\b)", re.I)
 _PERCEIVING = re.compile(r"\b(?:see|sees|seeing|hear|spot|notice|know|tell\s+(?:me|us)|find|track|watch)\b", re.I)
 _FILLER = r"(?:(?:just|also|please|quickly|simply)\s+)?"  # "announce 80 and just wait 10 seconds"
 _CLAUSE_CUT = re.compile(
     rf"\s*(?:->|→|=>)\s*|"  # "os -> 10 cherries north rack -> basket": an arrow is a "then"
     rf"\s+-\s+(?={ROBOT_SAID}\b)|"  # "- bs: ... - os: ...": a list of orders by robot
     rf"\s*[,;]?\s*\b(?:and then|then|after that|afterwards|and after that|and finally|finally|next|once done|"
-    rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of))\b[\s,:]*|"
+    rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of)|"
+    rf"(?:once|when|after)\s+(?:that'?s|thats|it'?s|its|that\s+is|it\s+is)\s+(?:done|finished|built|ready|there|over))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?{_FILLER}(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+{_FILLER}(?=(?:{_VERBS})\b)|"
     rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?:also\s+)?(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
     re.I)
@@ -267,15 +333,42 @@ _CLAUSE_CUT = re.compile(
 _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:(?:all|both)\s+(?:of\s+)?)?(?:the\s+)?"
                             rf"{ROBOT_SAID}(?:'s|s)?\s+"
                             rf"(?:cakes?\s+(?:on\s+(?:our\s+)?plate\s+\d\s+)?(?:is|are|has been|have been)\s+|has\s+|is\s+)?"
-                            rf"(?:there|ready|done|finished|built|standing|delivered it|put [a-z ]+ down|[a-z]+ed)\b",
+                            rf"(?:there|ready|done|finished|built|standing|delivered it|put [a-z ]+ down|[a-z]+ed|"
+                            r"home|back(?:\s+home)?|parked|in\s+place)\b"
+                            # "once Samurai has that stolen cake on plate 1, put a cherry on it": up to the order
+                            rf"(?:[^,.;!?]{{0,50}}(?=,\s*(?:and\s+)?(?:then\s+)?(?:{_VERBS})\b))?|"
+                            # "once the Shogun's cherries are in", "after samurai drops that cake", "wait until the
+                            # Samurai is home", "once samurai's done waiting"
+                            rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}(?:'s|s)\s+(?:cakes?|cherries|cherry|"
+                            r"layers?|steal|job)\s+(?:is|are|has\s+been|have\s+been|'s|'re)\s+(?:in|done|there|down|on|ready|"
+                            r"finished|placed|built)\b\s*,?|"
+                            rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}\s+(?:drops|places|puts\s+down|puts|"
+                            r"lands|delivers|brings|builds|steals)\s+(?:(?:that|the|its|his|her|this|those|these)\s+(?:cakes?|ones?|"
+                            r"cherry|stack)|them|em|it)\b"
+                            r"(?:\s+(?:down|there|on\s+(?:our\s+)?plate\s+\d))?\s*,?|"
+                            rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}(?:'s|\s+is)\s+done\s+"
+                            r"(?:waiting|with\s+(?:that|it|the\s+\w+))\b\s*,?|"
+                            rf"\s*,?\s*\bwait\s+(?:until|till|til|for)\s+(?:the\s+)?{ROBOT_SAID}\s+(?:is|'s|has|gets?|got|finishes|"
+                            r"finished)\b[^,.;!?]*?(?=\s*,|\s+then\b|\s*$)|"
+                            r"\s*,?\s*\bwait\s+for\s+(?:it|that|the\s+cake|him|her|them)\b(?=\s*,|\s+then\b|\s*$)|"
+                            # "when shogun finish the cake put cherry on it"
+                            rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}\s+(?:finish|finishes|completes?|"
+                            r"is\s+done\s+with|(?:has|is)\s+finished)\s+(?:the|his|her|its|that|their)\s+(?:cakes?|steal|job|work|"
+                            r"task)\b\s*,?|"
+                            rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}\s+(?:has|have|gets|got)\s+"
+                            rf"(?:that|the|this|his|her|its|their)\b[^,.;!?]{{0,50}}(?=,\s*(?:and\s+)?(?:then\s+)?(?:{_VERBS})\b)",
                             re.I)
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been|"
                           r"(?:both|the|the two|our)\s+cakes\s+(?:are|have been)|"
                           r"(?:that|the|this)\s+(?:stolen\s+)?(?:cake|one)\s+(?:is|has been))\s+"
-                          r"(?:there|ready|done|built|finished|standing|in place)\b", re.I)
+                          r"(?:there|ready|done|built|finished|standing|in place)\b|"
+                          # "then on p2 after that one lands"
+                          r"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:it|that\s+one|that\s+cake|the\s+cake|this\s+one)\s+"
+                          r"(?:lands|landed|is\s+down|is\s+placed|gets\s+there)\b", re.I)
 _THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:(?:the\s+)?other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
 _ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
-_ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{ROBOT_SAID}\s*[,:]?\s*$", re.I)
+_ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{ROBOT_SAID}\s*[,:]?\s*(?:first(?:\s+of\s+all)?|then|next|now)?\s*$",
+                          re.I)  # ("Orange Shogun: first, take the yellow stack 2")
 _POSSESSIVE = re.compile(rf"\b{ROBOT_SAID}(?:'s|s)\b", re.I)
 _FIRST = re.compile(r"^\s*(?:but\s+)?(?:first|before that|but before that)\b", re.I)
 _LAST = re.compile(r"^\s*(?:and\s+)?(?:finally|at the end|finish(?:es|ing)? (?:with|by)|ends? with)\b|\b(?:at the end|to finish|"
@@ -287,7 +380,8 @@ _CUE_WORDS = re.compile(r"^\s*(?:and then|then|after that|afterwards|and after t
                         r"once done|when done|followed by|but first|but before that|before that|and at the end|"
                         r"at the end)\b[\s,:]*", re.I)
 _BOTH = re.compile(r"\b(?:both|you two|u two|the two of you|each of you|each of u|everyone|all of you|they each|"
-                   r"they both)\b", re.I)
+                   rf"they both)\b|^\s*(?:then\s+|and\s+)?each\s+(?=(?:then\s+)?(?:(?:{_VERBS})\b|[a-z]+\s+(?:them|em|it|the|their|a|one)\b))",
+                   re.I)
 
 
 def _cut(part: str) -> list[tuple[str, str]]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 
+from ..field import load_field
 from ..text.words import number_value
 from .edits import recorded
 from .decompose import robots_named
@@ -84,9 +85,46 @@ def _plates_then_robots(m: re.Match[str]) -> str | None:
                      for r, p in (("r1", x), ("r2", y)))
 
 
+# "both of u build a cake on ur start plates, then a cherry on each", "you two steal a cake each onto your own
+# plates": each robot's own plate is the one it starts the match on (field.json), which the model cannot know.
+_EACH_OWN_PLATE = re.compile(
+    rf"\b{_BOTH}\s*,?\s+(?P<verb>steal|build|make|bake)\s+(?P<obj>(?:a|one)\s+(?:(?:legendary|[1-3][- ]layers?)\s+)?cake|"
+    r"(?:(?:legendary|[1-3][- ]layers?)\s+)?cakes)(?:\s+each)?\s+(?:on|to|onto)\s+(?:your|their)\s+"
+    r"(?:(?:own|start|starting)\s+)+plates?\b(?:\s+each)?(?P<rest>[^.;!?]*)", re.I)
+_START_PLATE = {robot: load_field().start_plate(robot) for robot in ROBOTS}
+
+
+def _each_own_plate(m: re.Match[str]) -> str:
+    obj = m.group("obj")
+    if obj.lower().endswith("cakes"):
+        obj = "a " + obj[:-1]
+    rest = re.sub(r"\bon\s+(?:each(?:\s+one)?|both|them|top\s+of\s+(?:each|both|them))\b", "on it",
+                  m.group("rest").rstrip(" ,"), flags=re.I)
+    to = "to our" if m.group("verb").lower() == "steal" else "on"
+    return ". ".join(f"{FULL_NAME[robot]}, {m.group('verb').lower()} {obj} {to} plate {_START_PLATE[robot]}{rest}"
+                     for robot in ROBOTS)
+
+
+# "both of u grab 3 cherries: samurai from our dispenser, shogun from the south one": the order said once,
+# then where each robot does it.
+_EACH_FROM = re.compile(
+    rf"\b{_BOTH}\s*,?\s+(?P<verb>grab|take|collect|get|fetch|pick\s+up)\s+(?P<what>(?:\d+\s+)?cherries)\s*[:,;-]?\s*"
+    rf"(?P<r1>{ROBOT})\s+(?:from\s+|at\s+)?(?P<a>[^,;.!?]+?)\s*(?:,|;|\band\b|\bn\b|&)\s*(?:and\s+)?"
+    rf"(?P<r2>{ROBOT})\s+(?:from\s+|at\s+)?(?P<b>[^,;.!?]+?)(?=\s*(?:[.;!?]|$))", re.I)
+
+
+def _each_from(m: re.Match[str]) -> str | None:
+    if robots_named(m.group("r1")) == robots_named(m.group("r2")):
+        return None
+    return ". ".join(f"{m.group(r)}, {m.group('verb').lower()} {m.group('what')} from {m.group(p)}"
+                     for r, p in (("r1", "a"), ("r2", "b")))
+
+
 def read_each_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with each cake order said for both robots said once a robot, its plate its own."""
     changes: list[tuple[str, str]] = []
     text = _PLATES_THEN_ROBOTS.sub(recorded(_plates_then_robots, changes), text)
     text = _EACH_ROBOT_PLATE.sub(recorded(_each_robot_plate, changes), text)
+    text = _EACH_OWN_PLATE.sub(recorded(_each_own_plate, changes), text)
+    text = _EACH_FROM.sub(recorded(_each_from, changes), text)
     return _EACH_PLATE.sub(recorded(_each_plate, changes), text), changes

@@ -67,6 +67,16 @@ def _nearest_support(target: str, team: Team, avoid: frozenset[str] = frozenset(
     return min(left, key=lambda s: (math.hypot(f.position(s, team)[0] - tx, f.position(s, team)[1] - ty), s))
 
 
+def _collect_near(target: str, team: Team, avoid: frozenset[str], count: int) -> str:
+    """Cherries the plan fetches on its own, for a cake or the basket: from the support nearest the target,
+    or, when the robot finds that one empty (an opponent took its cherries), from the next nearest. Each
+    collect is retried as every mechanism is."""
+    first = _nearest_support(target, team, avoid)
+    second = _nearest_support(target, team, avoid | {first})
+    collects = [_node("CollectCherries", support=s, count=count) for s in dict.fromkeys((first, second))]
+    return collects[0] if len(collects) == 1 else "<Fallback>" + "".join(map(_with_retries, collects)) + "</Fallback>"
+
+
 def emptied_supports(robots_items: dict[str, Sequence[Task | Wrapper]], team: Team) -> dict[str, str]:
     """The supports that the robots' tasks take every cherry of, each with the robot that does: a collect
     of a support's load (or of no count said), and a basket of that many that no collect of the same robot
@@ -119,8 +129,7 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
     if t.type == "cherry_on_cake":
         out = []
         if held.cherries <= 0:
-            support = _nearest_support(str(p["plate"]), team, held.emptied)
-            out.append(_node("CollectCherries", support=support, count=CHERRIES_FOR_ONE_DROP))
+            out.append(_collect_near(str(p["plate"]), team, held.emptied, CHERRIES_FOR_ONE_DROP))
             held.cherries = CHERRIES_FOR_ONE_DROP
         held.cherries -= 1
         return out + [_node("DropCherry", plate=p["plate"])]
@@ -139,8 +148,7 @@ def task_nodes(t: Task, held: _Held, team: Team) -> list[str]:
             # Past one load the collector takes what it holds; FillBasket's trips bring the rest.
             capacity = int(load_field().robot["cherry_capacity"])
             need = min(want, capacity) if want > 0 else capacity
-            out.append(_node("CollectCherries", support=_nearest_support("basket", team, held.emptied_by_others),
-                             count=need))
+            out.append(_collect_near("basket", team, held.emptied_by_others, need))
             held.cherries = min(10, held.cherries + need)
         # No count said ("collect ten cherries and basket them"): every cherry the plan collected is meant
         # for the basket, so that many is the count FillBasket makes up for when some miss.

@@ -32,7 +32,7 @@ from .expand import expand_program
 from .grammar import FULL, command_values, program_ebnf
 from .normalize import Normalized, default_lexicon, normalize_command
 from .model import bt_prompt_ids, folder_hash, is_word_level, qa_prompt_ids
-from .program import (Program, ProgramError, drop_repeated_takes, format_program, open_steals, parse_program,
+from .program import (Program, ProgramError, drop_repeated_takes, drop_summaries, format_program, open_steals, parse_program,
                       tokenize_words)
 from .recipes import Recipe, apply_recipes, cut_recipes
 from .grounding import unsaid_dropped
@@ -525,7 +525,7 @@ class TreeGenerator:
             sentences.append((first, len(kept), recipes))
         resolved = resolve_program_references([(part, unsaid_dropped(part, r.program.items))
                                                for part, r in zip(kept, read)])
-        programs = [apply_recipes(Program(tuple(it for items in resolved[a:b] for it in items)), recipes)
+        programs = [drop_summaries(apply_recipes(Program(tuple(it for items in resolved[a:b] for it in items)), recipes))
                     for a, b, recipes in sentences]
         parts = kept
         if not read:

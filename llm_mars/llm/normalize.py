@@ -52,7 +52,7 @@ from .references import resolve_references
 from .collect_orders import read_collect_orders
 from .each_orders import read_each_orders
 from .decompose import robots_named
-from .robot_words import ROBOT
+from .robot_words import ROBOT, ROBOT_ALTERNATION
 
 _DATA = Path(__file__).resolve().parent.parent / "data" / "lexicon.json"
 _WORD = re.compile(r"[^\W\d_]+")
@@ -167,7 +167,7 @@ _ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s
                        rf"(?:the\s+|our\s+)?score\s+(?:of\s+|\s*[-,:]\s*(?:say\s+|like\s+)?)?|that\s+(?:we'?re|we\s+are)\s+at\s+)?"
                        rf"(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
 # "call out our score first, ninety five": the score's number said a few words after it.
-_SCORE_THEN = re.compile(rf"\b(score\b(?:\s*[-,:]?\s*(?:first|now|then|like|about|around|maybe|roughly|of|is|at|be|say)\b)*"
+_SCORE_THEN = re.compile(rf"\b(score(?:\s+(?:estimation|estimate|guess|prediction))?\b(?:\s*[-,:]?\s*(?:first|now|then|like|about|around|maybe|roughly|of|is|at|be|say)\b)*"
                          rf"\s*[-,:]?\s*)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
 # "grab cherries from the south support, like four": a count said after the cherries, hedged.
 _COUNT_AFTER = re.compile(rf"(\bcherr\w*\b[^.;!?\d]{{0,40}}?,\s*(?:like|about|around|maybe|roughly|say)\s+)({_NUMBER})\b"
@@ -260,7 +260,7 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
 
 # "go 2 the south rack", "bring it 2 r plate 2": "to", as people type it (never a count: no noun follows).
 _TWO_FOR_TO = re.compile(r"\b(go|goes|going|drive|drives|head|heads|come|comes|get|gets|move|moves|back|over|it|them|"
-                         r"em)\s+2\s+(?=(?:the|our|r|their|there|home|hme|plate|plt|wp|waypoint|center|basket|it)\b)", re.I)
+                         r"em)\s+2\s+(?=(?:the|our|r|their|there|home|hme|plate|plt|wp|waypoint|center|basket|it)\b|wp\d)", re.I)
 
 
 def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:
@@ -494,13 +494,21 @@ _TAKES_A_NUMBER = frozenset(_NAMED_BY + _BEFORE_NUMBER + _SCORE_VERBS + ("pl", "
 _LIST_ITEM = re.compile(r"(?:^|(?<=\s))(?:\((?P<p>\d)\)|(?P<n>\d)[).]|-+|\u2022|\*)\s+(?=[^\W\d_])")
 
 
+_LINE_END = re.compile(r"(?<=[^\s.;:!?,])[ \t]*\n\s*(?=\S)")
+# What an item of a list of orders starts with: a robot, or an order's word.
+_ORDER_AFTER = re.compile(rf"(?:{ROBOT_ALTERNATION}|both|each|then|first|finally|take|grab|get|go|goto|drive|head|build|"
+                          r"make|bake|put|drop|steal|collect|fill|wait|announce|say|do|return|come|bring|pick|park|"
+                          r"legendary|cake|cherr\w*)\b", re.I)
+
+
 def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     bullets, numbered = [], []
     for m in _LIST_ITEM.finditer(text):
         number = m.group("p") or m.group("n")
         if number is None:
-            bullets.append(m)
+            if m.start() == 0 or "\n" in text[max(0, m.start() - 2):m.start()] or _ORDER_AFTER.match(text, m.end()):
+                bullets.append(m)  # ("plate 3 - no wait plate 1 - yellow bottom": dashes around a correction)
         elif int(number) == len(numbered) + 1:
             word = re.search(r"([^\W\d_]+)\W*$", text[:m.start()])  # "on our 1.": a plate's number
             if not (word and word.group(1).lower() in _TAKES_A_NUMBER):
@@ -511,7 +519,9 @@ def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
         new = "" if not before or before[-1] in ".;:!?," else ". "
         changes.append((m.group(0), new))
         text = before + new + (" " if new == "" and before else "") + text[m.end():]
-    return text, changes[::-1]
+    changes.reverse()
+    # a line of its own ends its sentence ("... cake on plate 3\nBlack Samurai: ...")
+    return _LINE_END.sub(recorded(lambda m: ". ", changes), text), changes
 
 
 def _rewrite(step: Callable[[str], tuple[str, list[tuple[str, str]]]], text: str, kind: str,

@@ -71,6 +71,36 @@ _SCORE_SAID_AFTER = re.compile(r"\b(announce|tell\s+us|give\s+us)\s+(?:our|the)\
                                r"(\d+)\b", re.I)
 
 
+# "give a score estimate, say ninety", "make our score estimate: 80": one announcement, its value said after it.
+_ESTIMATE_THEN_VALUE = re.compile(r"\b(?:gives?|makes?|do|does|announces?|calls?\s+out)\s+(?:a|an|our|the)\s+(?:score\s+)?(?:estimate|estimation|guess)"
+                                  r"(?:\s+of\s+(?:our|the)\s+score)?\s*[,:;-]?\s*(?:say|like|about|of|around|maybe)?\s*(?P<n>\d+)\b"
+                                  r"(?:\s*(?:pts|points?))?", re.I)
+# "say we got 80", "tell the ref we have 65 pts", "let the referee know we're at 70": a score announced, however
+# the teller is named.
+_SAY_SCORE = re.compile(r"\b(?:say|says|tell\s+(?:the\s+)?(?:ref|refs|referee|judges?|them)|let\s+(?:the\s+)?(?:ref|referee|judges?)"
+                        r"\s+know)\s+(?:that\s+)?(?:we\s*(?:'ve|'re|'ll|\s+have|\s+got|\s+are|\s+will|\s+should)?\s*"
+                        r"(?:got|get|have|scored|score|be|at|are\s+at|make|made)?\s+)?(?:about\s+|like\s+|around\s+|roughly\s+)?"
+                        r"(?P<n>\d+)\b(?!\s*(?:cherr|sec|s\b|layers?|cakes?|times))(?:\s*(?:pts|points?))?", re.I)
+# "shogun - whats the time btw? - just go park at wp4", "(how long have we got?)": a question set off inside
+# an order, which is no part of it.
+_QUESTION_SET_OFF = re.compile(r"\s+-+\s+[^-.;!?]*\?\s*-+\s+|\s*\([^()]*\?\s*\)", re.I)
+# "Black Samurai makes a legendary one on plate 4 and Orange Shogun a two-tier one on plate 3": the verb said
+# once for both robots.
+_GAPPED = re.compile(rf"\b(?P<r1>{ROBOT})\s+(?P<verb>makes|builds|bakes|takes|grabs|steals|collects|puts|gets)\s+[^,.;!?]*?"
+                     rf"(?:,\s*|\s+)(?:and|while|n)\s+(?P<r2>{ROBOT})\s+(?=(?:an?|one|the|two|three|four|five|six|\d+)\b)", re.I)
+# "samurai steal 2 cakes frm them, whatever plates, first onto our 1 then our 2": two steals, one a plate.
+_TWO_STEALS_ONTO = re.compile(r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:2|two)\s+(?:of\s+their\s+)?cakes\b(?P<mid>[^.;!?]*?)\s*,?\s*"
+                              r"(?:first\s+)?(?:onto|to|on)\s+(?:our\s+)?(?:plate\s+)?(?P<a>[1-5])\s*,?\s*(?:then|and|&|n)\s+"
+                              r"(?:(?:onto|to|on)\s+)?(?:our\s+)?(?:plate\s+)?(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))", re.I)
+# "collect cherries from the north support, 4 pcs": the count said after them.
+_PIECES = re.compile(r"\bcherr(?:y|ies)\b(?P<mid>[^.;!?\d]{0,40}?)\s*,?\s*(?P<n>\d+)\s*(?:pcs|pieces)\b", re.I)
+# "collects five cherries on the green support": from it.
+_CHERRIES_ON_SUPPORT = re.compile(r"\b((?:collect|collects|take|takes|grab|grabs|get|gets|pick\s+up|picks\s+up)\s+"
+                                  r"(?:\d+\s+|some\s+|all\s+|the\s+)?cherr(?:y|ies))\s+(?:on|at|in)\s+"
+                                  r"(?=(?:the\s+)?(?:north|south|blue|green)\s+support\b)", re.I)
+# "the cake which stands on plate 2", "the one that is on plate 4": the cake on that plate.
+_WHICH_STANDS = re.compile(r"\b(cake|one)\s+(?:which|that)\s+(?:stands|is|sits|lies|stays|is\s+standing|is\s+sitting)\s+"
+                           r"(?:already\s+)?(on|at)\s+(?=(?:our\s+|their\s+)?plate\b)", re.I)
 # "take 5 cherry" ("cherrys" is one slip from "cherry"): more than one is cherries, as the model reads a count.
 _MANY_CHERRY = re.compile(r"\b([2-9]|[1-9]\d)\s+cherry\b", re.I)
 # "one goes on the cake on plate 1, the rest in the basket": a cherry put on it.
@@ -182,6 +212,15 @@ def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     text = _CHERRY_IT.sub(recorded(lambda m: f"put a cherry on {m.group(1)}", changes), text)
     text = _EVERYBODY.sub(recorded(lambda m: "both of you ", changes), text)
     text = _SCORE_SAID_AFTER.sub(recorded(lambda m: f"announce {m.group(2)} points", changes), text)
+    text = _QUESTION_SET_OFF.sub(recorded(lambda m: " " if m.group(0).strip().startswith("-") else "", changes), text)
+    text = _TWO_STEALS_ONTO.sub(recorded(lambda m: f"{m.group('verb')} a cake{m.group('mid')} onto our plate {m.group('a')}, "
+                                                   f"then {m.group('verb')} a cake onto our plate {m.group('b')}", changes), text)
+    text = _PIECES.sub(recorded(lambda m: f"{m.group('n')} cherries{m.group('mid')}", changes), text)
+    text = _GAPPED.sub(recorded(lambda m: f"{m.group(0)}{m.group('verb')} ", changes), text)
+    text = _CHERRIES_ON_SUPPORT.sub(recorded(lambda m: f"{m.group(1)} from ", changes), text)
+    text = _WHICH_STANDS.sub(recorded(lambda m: f"{m.group(1)} {m.group(2)} ", changes), text)
+    text = _ESTIMATE_THEN_VALUE.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)
+    text = _SAY_SCORE.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)
     text, native = _non_native(text, team)
     text, stated = _hedges_and_states(text)
     text, short = read_short_orders(text)

@@ -16,6 +16,7 @@ from typing import Callable
 
 from ..field import Field, Team, load_field
 from .edits import recorded, sentence_start
+from .robot_words import INITIALS, NAMED, ROBOTS
 
 _COLOR = r"(?P<color>brown|yellow|pink)"
 _NEAR = r"(?:(?:right|just|directly)\s+(?:by|near|next to|beside)|by|near|next to|closest to|nearest to|nearest|closest|beside|close to|at|up by|near to|in(?=\s+(?:the\s+)?(?:north|south|sw|nw|se|ne)\b))"
@@ -39,6 +40,11 @@ _SUPPORT_SIDE = re.compile(
     r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder|tube|one)\s+(?:(?:in|at|on)\s+the\s+(?:center|centre|middle)\s+of|"
     r"at|on|by|along)\s+the\s+"
     r"(?P<end>north|south|top|bottom|upper|lower)\s+(?:end|edge|side|wall)\b", re.I)
+# "the little cherry holder up top", "the dispenser down at the bottom": a support by the end of the table.
+_SUPPORT_UP = re.compile(r"\b(?:the\s+)?(?:(?:little|small|tiny)\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder)\s+"
+                         r"(?:all\s+the\s+way\s+)?(?:(?P<top>up\s+(?:top|north|at\s+the\s+top)|at\s+the\s+top)|"
+                         r"(?P<bottom>down\s+(?:bottom|south|low|at\s+the\s+bottom)|at\s+the\s+bottom))\b"
+                         r"(?!\s+(?:end|edge|wall|side))", re.I)
 # "the dispenser of the west", "the distributor of the north": a support by its side of the table.
 _SUPPORT_OF = re.compile(r"\b(?:the\s+)?(?:cherry\s+)?(?:support|dispenser|rack|holder)\s+(?:of|on|at|in)\s+the\s+"
                          r"(?P<dir>west|east|north|south)(?!\s*(?:-|\s)\s*(?:west|east|side|edge|wall|end))\b", re.I)
@@ -108,6 +114,24 @@ _STACK_COMPASS = re.compile(
     rf"(?:(?:up|down|over|out)\s+)?(?:(?:in|on|at)\s+the\s+)?)"
     rf"{_COMPASS.replace('compass', 'compass2')}(?:\s+(?:corner|quarter|side|one|stack))?(?:-?ish)?\b"
     rf"(?!\s+(?:quarter|corner\s+plate|plate))", re.I)
+# "the pink stack up north by the east edge", "the yellow stack on the west edge toward the south", "the brown
+# stack just north-west of the centre", "the pink stack on the west edge just south of your starting plate": a
+# stack of that colour by what is said of where it is (edges, ends, sides of the centre or of a plate), when
+# that leaves one; read up to the end of the clause.
+_STACK_DESC = re.compile(
+    rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|pile)s?\s+(?P<desc>(?:(?:that'?s|which\s+is|is|sitting|standing)\s+)?"
+    r"(?=(?:(?:just|right|directly|slightly|up|down|over|out|a\s+bit)\s+)*(?:on|in|at|by|along|near|toward|towards|"
+    r"north|south|east|west|below|under|beneath|above)\b)[^,.;!?]*?)(?=\s*(?:[,.;!?]|$|\b(?:then|and|n|before|after|once|while)\b))",
+    re.I)
+NEXT_TO_M = 0.6  # a stack said to be beside a place (a plate, home) is this near it
+_EDGE_X = re.compile(r"\b(west|east)(?:ern)?\s+(?:long\s+)?(?:edge|side|wall)\b", re.I)
+_END_Y = re.compile(r"\b(north|south)(?:ern)?\s+(?:short\s+)?(?:edge|end|wall)\b|"
+                    r"\b(?:toward|towards|near|nearer|closer\s+to|in|at|up|down|to)\s+(?:the\s+)?(north|south)\b"
+                    r"(?!\s*-?\s*(?:west|east|of)\b)", re.I)
+_OF_CENTRE = re.compile(r"\b(?P<ns>north|south)?[- ]?(?P<ew>west|east)?\s+of\s+(?:the\s+)?(?:center|centre|middle)\b", re.I)
+_OF_LANDMARK = re.compile(r"\b(?:(?P<dir>north|south|east|west)\s+of|(?P<under>below|under|beneath|underneath)|(?P<above>above))\s+"
+                          r"(?P<what>(?:our\s+|the\s+)?(?:plate\s+\d|home(?:\s+plate)?|basket)|"
+                          r"(?:your|ur|his|its|her)\s+start(?:ing)?\s+plate)\b", re.I)
 # "the yellow stack up north on our side": a stack at that end of the table, on that team's side.
 _STACK_END_SIDE = re.compile(
     rf"\b(?:the\s+)?{_COLOR}\s+(?:stack|one|layers|pile)s?\s+(?:up|down|over|out)?\s*(?:at\s+the\s+)?"
@@ -132,6 +156,11 @@ _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!
 _CORNER_PLATE_COMPASS = re.compile(
     rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+(?:corner\s+)?plate\b(?!\s*\d)|"
     rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b", re.I)
+# "pick up the pink layers in the south-east corner and make a cake on the corner plate right next to them": the
+# plate of ours in the corner said before it.
+_CORNER_PLATE_BY_THEM = re.compile(r"\bthe\s+corner\s+plate\s+(?:right\s+|just\s+)?(?:next\s+to|by|beside|near)\s+"
+                                   r"(?:them|it|those)\b|\bthe\s+corner\s+plate\s+there\b", re.I)
+_CORNER_SAID = re.compile(rf"\b{_COMPASS}\s+corner\b", re.I)
 # "the corner plate south east", "the corner plate in the nw": the same, the corner said after the noun.
 _CORNER_PLATE_THEN_COMPASS = re.compile(
     rf"\b(?:the|our|their)\s+corner\s+plate\s+(?:(?:in|at|on)\s+the\s+)?{_COMPASS}(?:\s+(?:corner|one))?\b", re.I)
@@ -411,6 +440,15 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         k = best.rsplit("_", 1)[1]
         return f"their plate {k}" if best.startswith("opponent_") else f"our plate {k}"
 
+    def corner_plate_by_them(m: re.Match[str]) -> str | None:
+        said = list(_CORNER_SAID.finditer(m.string, sentence_start(m.string, m.start()), m.start()))
+        if not said:
+            return None
+        plates = {f"plate_{k}": field.position(f"plate_{k}", team) for k in range(1, 6)}
+        xy = _corner(said[-1].group("compass"))
+        best = _nearest(plates, xy)
+        return f"our plate {best.rsplit('_', 1)[1]}" if math.dist(plates[best], xy) <= float(field.raw["plate_size_m"]) else None
+
     def edge_plate(m: re.Match[str]) -> str | None:
         theirs = bool(re.search(r"\b(?:from|off)\s+$", m.string[:m.start()], re.I)) and \
             bool(_STEALING.search(m.string[sentence_start(m.string, m.start()):m.start()]))
@@ -452,8 +490,51 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
                   if named is None or str(k) != named.group(1)}  # "the plate next to plate 3" is another one
         return f"our plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
 
+    def stack_desc(m: re.Match[str]) -> str | None:
+        desc = m.group("desc")
+        keep: list[Callable[[tuple[float, float]], bool]] = []
+        landmark: tuple[float, float] | None = None
+        mid_x, mid_y = field.width_m / 2, field.length_m / 2
+        for e in _EDGE_X.finditer(desc):
+            keep.append(lambda xy, west=e.group(1).lower() == "west": (xy[0] < mid_x) == west)
+        for e in _END_Y.finditer(desc):
+            keep.append(lambda xy, north=(e.group(1) or e.group(2)).lower() == "north": (xy[1] > mid_y) == north)
+        for e in _OF_CENTRE.finditer(desc):
+            if e.group("ns"):
+                keep.append(lambda xy, north=e.group("ns").lower() == "north": (xy[1] > mid_y) == north)
+            if e.group("ew"):
+                keep.append(lambda xy, west=e.group("ew").lower() == "west": (xy[0] < mid_x) == west)
+        for e in _OF_LANDMARK.finditer(desc):
+            what = re.sub(r"^(?:our|the)\s+|\s+plate$", "", e.group("what").lower()) if "home" in e.group("what").lower() \
+                else re.sub(r"^(?:our|the)\s+", "", e.group("what").lower())
+            if "start" in what:  # the start plate of the robot the sentence names
+                before = m.string[sentence_start(m.string, m.start()):m.start()]
+                said = {r for r, pattern in zip(ROBOTS * 2, NAMED + tuple(INITIALS.split("|")))
+                        if re.search(rf"\b(?:{pattern})\b", before, re.I)}
+                if len(said) != 1:
+                    return None
+                what = f"plate {field.start_plate(said.pop())}"
+            at = _landmark_xy(field, what, team)
+            if at is None:
+                return None
+            d = "south" if e.group("under") else "north" if e.group("above") else e.group("dir").lower()
+            axis, above = (1, d == "north") if d in ("north", "south") else (0, d == "east")
+            keep.append(lambda xy, a=axis, up=above, ref=at: (xy[a] > ref[a]) == up)
+            landmark = at
+        if not keep:
+            return None
+        left = [n for n, spec in sorted(field.stacks.items()) if spec["color"] == m.group("color").lower()
+                and all(k(tuple(spec["xy"])) for k in keep)]
+        if len(left) > 1 and landmark is not None:
+            # "the pink stack just below our home": on that side of it, and the one next to it
+            near = [n for n in left if math.dist(field.stacks[n]["xy"], landmark) <= NEXT_TO_M]
+            left = near if len(near) == 1 else left
+        return f"the {m.group('color').lower()} stack {left[0].rsplit('_', 1)[1]}" if len(left) == 1 else None
+
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
+    text = _CORNER_PLATE_BY_THEM.sub(recorded(corner_plate_by_them, changes), text)  # (before the corner is named)
+    text = _STACK_DESC.sub(recorded(stack_desc, changes), text)
     text = _STACK_END_SIDE.sub(recorded(stack_end_side, changes), text)
     text = _STACK_HALF.sub(recorded(stack_half, changes), text)
     text = _DRIVE_TO_CORNER.sub(recorded(lambda m: (f"{m.group('verb')} to {plate}" if (plate := corner_plate(m))
@@ -473,6 +554,7 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
                                                "in the corner", changes), text)
     text = _PLATE_BETWEEN.sub(recorded(plate_between, changes), text)
     text = _PLATE_BY_EDGE.sub(recorded(plate_by_edge, changes), text)
+    text = _SUPPORT_UP.sub(recorded(lambda m: "the north support" if m.group("top") else "the south support", changes), text)
     text = _SUPPORT_OF.sub(recorded(lambda m: f"the {_DIRECTION_SUPPORT[m.group('dir').lower()]} support", changes), text)
     text = _SUPPORT_BY_SIDE.sub(recorded(lambda m: "the " + _DIRECTION_SUPPORT[_SIDE_OF_TABLE[
         (m.group("dir") or m.group("dir2")).lower()]] + " support", changes), text)

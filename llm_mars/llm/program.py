@@ -125,10 +125,13 @@ def for_robot(item: Item, robot: str) -> Item:
 def drop_repeated_takes(prog: Program) -> Program:
     """The program without a take the model wrote twice: the same stack taken again right after (a stack's
     layers all go into one gripper: the second take finds it empty), or a take by colour beside a take of
-    that colour's named stack ("take the yellow layers from yellow stack 2" is one take)."""
+    that colour's named stack ("take the yellow layers from yellow stack 2" is one take); and an announcement
+    written twice in a row (one robot announces a score once: the second is the model's echo)."""
     out: list[tuple[str, Item]] = []
     for who, it in prog.items:
         prev = out[-1] if out else None
+        if isinstance(it, Task) and it.type == "estimate_score" and prev == (who, it):
+            continue
         if isinstance(it, Task) and it.type == "take_layers" and prev is not None and prev[0] == who \
                 and isinstance(prev[1], Task) and prev[1].type == "take_layers" \
                 and prev[1].params.get("color") == it.params.get("color"):
@@ -139,6 +142,24 @@ def drop_repeated_takes(prog: Program) -> Program:
                 continue
         out.append((who, it))
     return Program(tuple(out))
+
+
+def drop_summaries(prog: Program) -> Program:
+    """A sentence's program without an order for both robots that the orders after it give each robot in full
+    ("both of you grab pink layers, samurai from pink 2 and shogun from pink 4": two takes, not four; the
+    order for both, read first, would take the nearest stack, one the other robot was given)."""
+    items = list(prog.items)
+
+    def said_again(i: int, it: Task) -> bool:
+        for robot in OUR_ROBOTS:
+            if not any(who == robot and isinstance(t, Task) and t.type == it.type and t.params != it.params
+                       and all(str(v) in " ".join(map(str, t.params.values())) for v in it.params.values())
+                       for who, t in items[i + 1:]):
+                return False
+        return True
+
+    return Program(tuple((who, it) for i, (who, it) in enumerate(items)
+                         if not (who == "both" and isinstance(it, Task) and said_again(i, it))))
 
 
 def open_steals(prog: Program) -> Program:

@@ -64,15 +64,22 @@ def _ordered(m: re.Match[str]) -> tuple[str, ...]:
     return tuple(said[k][0] for k in ranked)
 
 
+_LEGENDARY_AFTER = re.compile(r"[^.;!?]*?\b(?:actually|no|wait|instead|make\s+it|scratch\s+that)\b[^.;!?]*\blegendary\b|"
+                              r"\s*,\s*legendary\s*(?:[.;!?]|$)", re.I)
+_NEXT_ORDER = re.compile(r"\bthen\b|;", re.I)
+
+
 def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
     """The plates said nearest the recipe in its sentence, before or after it."""
     before = [p for p in _PLATES.finditer(sentence, 0, start)]
     after = [p for p in _PLATES.finditer(sentence, end)]
-    near = ([(start - before[-1].end(), before[-1])] if before else []) + \
-        ([(after[0].start() - end, after[0])] if after else [])
+    near = ([(start - before[-1].end(), before[-1].end(), start, before[-1])] if before else []) + \
+        ([(after[0].start() - end, end, after[0].start(), after[0])] if after else [])
     if not near:
         return ()
-    m = min(near, key=lambda dm: dm[0])[1]
+    # a plate across a "then" is the next order's ("builds on plate 2 a cake with two layers, brown and pink,
+    # and then the same on plate 4")
+    m = min(near, key=lambda d: (bool(_NEXT_ORDER.search(sentence, d[1], d[2])), d[0]))[3]
     if m.group(1) is None:
         return ("plate_5",)  # the home plate
     return tuple(f"plate_{d}" for d in re.findall(r"\d", m.group(1)))
@@ -81,6 +88,7 @@ def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
 # A cake of one colour: "a cake of two brown layers", "just 2 layers of pink", "an all-brown cake, 3 layers".
 _COUNT = r"(?P<n>[123]|one|two|three|single)"
 _ONE_COLOUR = re.compile(
+    rf"\b(?P<n3>[123]|one|two|three|single)[- ]?(?:layer|tier)(?:ed)?\s+(?P<c4>{_COLOR})(?=\s+cake\b)|"  # "a one-layer pink cake"
     rf"\s*,?\s*\b(?:of\s+|with\s+)?(?:just\s+|only\s+)?{_COUNT}\s+(?P<c>{_COLOR})\s+layers?\b|"
     rf"\s*,?\s*\b(?:of\s+|with\s+)?(?:just\s+|only\s+)?(?P<n2>[123]|one|two|three)\s+layers?\s+of\s+(?P<c2>{_COLOR})\b|"
     rf"\b(?P<all>all[- ](?P<c3>{_COLOR}|sponge|cream|icing))\b", re.I)
@@ -92,10 +100,10 @@ _LAYERS_SAID = re.compile(r"\b(?P<n>[123]|one|two|three)[- ]?layers?\b", re.I)
 def _one_colour(sentence: str) -> tuple[str, list[Recipe]]:
     out, recipes = sentence, []
     for m in reversed(list(_ONE_COLOUR.finditer(sentence))):
-        first = next(m.start(g) for g in ("n", "n2", "all") if m.group(g))
+        first = next(m.start(g) for g in ("n", "n2", "n3", "all") if m.group(g))
         if _TAKE_BEFORE.search(sentence[:first]) or _STACK_AFTER.match(sentence, m.end()):
             continue  # "take the two brown layers from stack 1": layers to take
-        colour = (m.group("c") or m.group("c2") or m.group("c3")).lower()
+        colour = (m.group("c") or m.group("c2") or m.group("c3") or m.group("c4")).lower()
         colour = _NICKNAME.get(colour, colour)
         if m.group("all"):
             said = _LAYERS_SAID.search(sentence)
@@ -103,13 +111,34 @@ def _one_colour(sentence: str) -> tuple[str, list[Recipe]]:
             before = re.sub(r"\ban\s+$", "a ", out[:m.start()])  # "an all-brown cake" -> "a cake"
             new = before + out[m.end():].lstrip("- ")
         else:
-            n = _COUNTS[(m.group("n") or m.group("n2")).lower()]
-            new = out[:m.start()] + out[m.end():]
-        if n < 2:
-            continue  # one layer is no cake a stack makes
+            n = _COUNTS[(m.group("n") or m.group("n2") or m.group("n3")).lower()]
+            # ("put a single pink layer on plate 2": the layer is the cake said)
+            cake = "" if re.search(r"\bcakes?\b", sentence, re.I) else " a cake"
+            new = re.sub(r"\b(?:an?|the)\s*$", "", out[:m.start()]) + cake + out[m.end():]
+        # (one layer: a cake of that colour; the gripper puts down the stack's whole load, so it is the
+        # colour's cake, with all its layers, that stands on the plate)
         recipes.append(Recipe((colour,) * n, _plates_near(sentence, m.start(), m.end())))
         out = re.sub(r"\s{2,}", " ", new)
     return out, recipes[::-1]
+
+
+def _to_count(sentence: str, colours: tuple[str, ...], m: re.Match[str]) -> tuple[str, ...]:
+    """The colours said, up to the layer count the sentence says ("a three-layer cake with brown at the bottom and
+    yellow in the middle": any top will do; the legendary one where the colours said begin it, else the top
+    colour again). The count is the one said last before the colours in their clause, and the colours said do
+    not reach the top."""
+    counts = [c for c in _LAYERS_SAID.finditer(sentence, 0, m.start())
+              if not re.search(r"\bthen\b|\band\b|[;.,]", sentence[c.end():m.start()], re.I)
+              or re.fullmatch(r"(?:\s*cake\s+(?:on\s+)?(?:our\s+)?plate\s+\d)?\s*[,:]?\s*(?:with\s+)?", sentence[c.end():m.start()],
+                              re.I)]
+    if not counts or any((m.group(f"w{i}") or "").lower() in ("top", "last") for i in range(MAX_RECIPE_LAYERS)):
+        return colours
+    n = _COUNTS[counts[-1].group("n").lower()]
+    if len(colours) >= n:
+        return colours
+    if colours == LEGENDARY_RECIPE[:len(colours)]:
+        return LEGENDARY_RECIPE[:n]
+    return colours + (colours[-1],) * (n - len(colours))
 
 
 def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
@@ -129,7 +158,12 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
             continue  # "a brown cake", "the pink one": a colour, not a recipe said by its layers
         if _TAKE_BEFORE.search(sentence[:m.start()]) or _STACK_AFTER.match(sentence, m.end()):
             continue
-        recipes.append(Recipe(colours, _plates_near(sentence, m.start(), m.end())))
+        rest = out[m.end():].lstrip(" ,")
+        if _LEGENDARY_AFTER.match(sentence, m.end()):
+            # "brown n pink... actually make it three layers, legendary": the cake said again, legendary
+            out = (out[:m.start()].rstrip(" ,.") + ("" if not rest or not rest[0].isalnum() else " ") + rest).strip()
+            continue
+        recipes.append(Recipe(_to_count(sentence, colours, m), _plates_near(sentence, m.start(), m.end())))
         rest = out[m.end():].lstrip(" ,")
         out = (out[:m.start()].rstrip(" ,") + ("" if not rest or not rest[0].isalnum() else " ") + rest).strip()
     # "cake on plate 1, 2 layers": a count of layers said right after the plate reads as another plate.

@@ -21,7 +21,7 @@ import re
 from ..field import load_field
 from .edits import recorded, sentence_start
 from .recipes import RECIPE_PATTERN
-from .cherry_references import resolve_cherries
+from .cherry_references import cakes_waited_for, resolve_cherries
 from .decompose import robots_named
 from .robot_words import ROBOT, ROBOT_ALTERNATION
 
@@ -45,7 +45,8 @@ _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|a
                    r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
                    r"(?:(?:from|at|with|on|using)\s+|(?<=but ))(?P<support>" + _SUPPORT_SAID.pattern +
                    r"|(?:the\s+)?(?:blue|green|north|south)(?:\s+(?:support|one))?\b(?!\s+(?:plate|stack|wp|waypoint))))", re.I)
-_RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:(?:\d|one|two|three)[\s-]*layers?\s*[,:]?\s*)?(?:" + RECIPE_PATTERN + ")", re.I)
+_RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:an?\s+cake\s+(?:with\s+)?)?(?:(?:\d|one|two|three)[\s-]*layers?\s*[,:]?\s*)?(?:" +
+                           RECIPE_PATTERN + ")", re.I)  # ("builds on plate 2 a cake with two layers, brown and pink")
 # "Samurai, do the same on plate 4, but brown then yellow": the order again with another recipe.
 _BUT_RECIPE = re.compile(r"\s*,?\s*but\s+(?:with\s+|make\s+it\s+|(?:this|that)\s+time\s+)?(?P<recipe>" + RECIPE_PATTERN + ")",
                          re.I)
@@ -180,6 +181,15 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
 
 # "then on plate 3 same": the same order said after its plate.
 _PLATE_THEN_SAME = re.compile(r"\b(?P<on>on|at)\s+(?P<plate>plate\s+\d)\s+(?:the\s+)?same\b(?:\s+(?:thing|again))?", re.I)
+# "put a cherry on plate 1 then on plate 3 too": the order before again, on another plate (said with its
+# place alone, up to the clause's end).
+_THEN_ON_PLATE = re.compile(r"(?P<lead>\s*,?\s*(?:and\s+)?then\s+(?:also\s+)?|\s*,\s*(?:and\s+)?(?:also\s+)?|\s+and\s+(?:also\s+)?)"
+                            r"(?:one\s+)?(?P<on>on|onto)\s+(?P<plate>(?:our\s+)?plate\s+\d)(?P<too>\s+(?:too|as\s+well|also))?"
+                            r"(?=\s*(?:[,.;!?]|$|\b(?:then|and|n|after|once|when)\b))", re.I)
+# "cherry on the p3 cake then the p1 cake", "then plate 3 cake": the order before again, on that plate's cake.
+_THEN_THE_CAKE = re.compile(r"(?P<lead>\s*,?\s*(?:and\s+)?then\s+(?:also\s+)?)(?:on\s+)?(?:the\s+)?(?:(?P<p1>plate\s+\d)\s+cake\b|"
+                            r"(?:cake|one)\s+on\s+(?P<p2>(?:our\s+)?plate\s+\d))"
+                            r"(?=\s*(?:[,.;!?]|$|\b(?:then|and|n|after|once|when)\b))", re.I)
 # "os same cake on plate 1, no cherry": the order again, without the cherry said with it.
 _NO_CHERRY = re.compile(r"(?:\s*,?\s*(?:no\s+rush|no\s+hurry|take\s+your\s+time))?\s*,?\s*(?:but\s+)?(?:no|without(?:\s+a|\s+the)?)\s+cherr(?:y|ies)\b(?:\s+(?:this|that)\s+time)?", re.I)
 _CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|place|add)\s+)?(?:a\s+)?cherry\s+on\s+"
@@ -190,8 +200,42 @@ _BASKET_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|put
                            re.I)
 
 
+def _then_the_cake(m: re.Match[str]) -> str | None:
+    before = m.string[:m.start()]
+    last = re.search(r"(?:\bcherry\s+on(?:\s+top\s+of)?|\bon)\s+(?:the\s+)?(?:cake\s+on\s+)?plate\s+\d(?:\s+cake)?\s*$", before, re.I)
+    if last is None:
+        return None  # ("steal their cake then the plate 2 cake": no order on a cake said just before)
+    return _said_again(m, m.group("p1") or m.group("p2"), "on")
+
+
+def _then_on_plate(m: re.Match[str]) -> str | None:
+    """The clause before, up to its plate, said again with this plate (else "do the same" on it)."""
+    if not (m.group("too") or "then" in m.group("lead").lower()):
+        return None
+    return _said_again(m, m.group("plate"), m.group("on"))
+
+
+def _said_again(m: re.Match[str], plate: str, on: str) -> str:
+    before = m.string[:m.start()]
+    # the last clause with a plate that says its verb ("build cakes on plate 1, then on plate 2, then on plate 4":
+    # the third one is the first one's again)
+    for said in reversed(list(re.finditer(r"\bplate\s+\d\b", before, re.I))):
+        start = max([sentence_start(before, said.start(), ".;!?:"),
+                     *(c.end() for c in re.finditer(r",|\bthen\b|\band\b", before[:said.start()], re.I))])
+        order = _LEAD.sub("", before[start:said.start()]).strip(" ,")
+        if re.match(r"(?:put|puts|build|builds|make|makes|bake|bakes|bring|brings|drop|drops|place|places|(?:a\s+)?cherry)\b",
+                    order, re.I):
+            order = re.sub(r"(?:the\s+)?(?:cake\s+on\s+)?(?:our\s+)?$", "", order).rstrip()
+            return f"{m.group('lead')}{order} {plate}"
+        if not re.fullmatch(r"(?:on|onto)(?:\s+our)?", order, re.I):
+            break  # a clause of another kind: "do the same" finds the order
+    return f"{m.group('lead')}do the same {on} {plate}"
+
+
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
     text = _same_on_start(text, changes)
+    text = _THEN_ON_PLATE.sub(recorded(_then_on_plate, changes), text)
+    text = _THEN_THE_CAKE.sub(recorded(_then_the_cake, changes), text)
     text = _PLATE_THEN_SAME.sub(recorded(lambda m: f"the same {m.group('on')} {m.group('plate')}", changes), text)
     while True:
         m = _SAME.search(text)
@@ -247,6 +291,10 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 
 _BUILD_IT_THERE = re.compile(r"\b(?:go|drive|head|move)\s+to\s+(?:our\s+)?plate\s+(\d)\s*(?:,|and|then|n)\s*(?:then\s+)?"
                              r"(build|make|bake)\s+it\b", re.I)
+# "go to our plate 2, then build a two-layer cake there": the cake on the plate it went to.
+_CAKE_THERE = re.compile(r"\b(?:go|goes|drive|drives|head|heads|move|moves)\s+(?:over\s+)?to\s+(?:our\s+)?plate\s+(?P<n>\d)\b"
+                         r"(?P<mid>\s*(?:,|and|then|n)\s*(?:then\s+)?(?:build|make|bake|put)s?\s+(?:an?\s+|the\s+)?"
+                         r"(?:[\w-]+\s+){0,3}?cake)\s+there\b", re.I)
 _LAYERS_OF_A_STACK = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+(?:layers\s+)?(?:from|at|off|of)\s+(?:the\s+)?(?:\1\s+)?"
                                 r"stack\s+(\d)\b",
                                 re.I)
@@ -310,6 +358,8 @@ def _spelt_out(text: str, changes: list[tuple[str, str]]) -> str:
 
     text = _NTH_STACK.sub(recorded(lambda m: f"the {m.group(2).lower()} stack {_NTH[m.group(1).lower()]}", changes), text)
     text = _LAYERS_OF_A_STACK.sub(recorded(layers, changes), _BUILD_IT_THERE.sub(recorded(build, changes), text))
+    text = _CAKE_THERE.sub(recorded(lambda m: f"{m.group(0)[:m.start('mid') - m.start()]}{m.group('mid')} on plate {m.group('n')}",
+                                    changes), text)
     def numbered(m: re.Match[str]) -> str:
         said_the = re.search(r"\bthe\s+$", m.string[:m.start()], re.I)
         return f"{'' if said_the else 'the '}{m.group(1).lower()} stack {m.group(2)}"
@@ -350,6 +400,7 @@ def _same_recipe(text: str, changes: list[tuple[str, str]]) -> str:
 
 def resolve_references(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
+    text = cakes_waited_for(text, changes)
     text = _spelt_out(text, changes)
     text = _recipes(text, changes)
     text = _same_recipe(text, changes)

@@ -181,7 +181,7 @@ def test_the_basket_takes_what_was_collected_unless_its_count_is_said() -> None:
 
 
 def test_a_score_said_with_the_words_around_it() -> None:
-    assert "estimate of 55" in norm("Shogun will announce an estimate of fifty-five.")
+    assert "announce 55" in norm("Shogun will announce an estimate of fifty-five.")
     assert norm("bs announce we get like eighty") == "bs announce we get like 80"
     assert "score about 70" in norm("Then please announce that we'll score about seventy.")
     # the control: with no score verb the number stays a word

@@ -161,21 +161,22 @@ def test_a_cherry_fetched_for_a_cake_comes_from_a_support_no_task_empties() -> N
     def supports(program: str, robot: str) -> list[str]:
         return re.findall(r'<CollectCherries support="(\w+)"', expand_program(parse_program(program)).trees[robot])
 
-    # Alone, the cherry for plate 3 comes from the support nearest the plate: ours.
-    assert supports("orange_shogun cherry_on_cake plate 3", "orange_shogun") == ["support_blue"]
+    # Alone, the cherry for plate 3 comes from the support nearest the plate: ours (the next nearest is
+    # tried when the robot finds it empty).
+    assert supports("orange_shogun cherry_on_cake plate 3", "orange_shogun") == ["support_blue", "support_south"]
     # The samurai takes all ten of ours: the shogun's cherry comes from the next nearest one.
     prog = "black_samurai collect_cherries support blue 10 ; orange_shogun cherry_on_cake plate 3"
-    assert supports(prog, "orange_shogun") == ["support_south"]
-    assert supports("any collect_cherries ; orange_shogun cherry_on_cake plate 3", "orange_shogun")[-1] != "support_blue"
+    assert supports(prog, "orange_shogun") == ["support_south", "support_green"]
+    assert "support_blue" not in supports("any collect_cherries ; orange_shogun cherry_on_cake plate 3", "orange_shogun")
     # A part of a support leaves the rest of it.
     prog = "black_samurai collect_cherries support blue 4 ; orange_shogun cherry_on_cake plate 3"
-    assert supports(prog, "orange_shogun") == ["support_blue"]
+    assert supports(prog, "orange_shogun")[0] == "support_blue"
     # Ten cherries for the basket come from the support nearest it and empty it: the teammate's cherry for
     # the cake at home comes from another one, and the basket's own cherries still from the nearest.
     prog = "black_samurai build_cake plate 5 legendary ; black_samurai cherry_on_cake plate 5 ; orange_shogun fill_basket 10"
-    assert supports(prog, "orange_shogun") == ["support_north"]
-    assert supports(prog, "black_samurai") not in (["support_north"], [])
+    assert supports(prog, "orange_shogun")[0] == "support_north"
+    assert "support_north" not in supports(prog, "black_samurai") and supports(prog, "black_samurai")
     # A basket fed by the robot's own collect before it takes nothing more from the support by the basket.
     prog = ("black_samurai cherry_on_cake plate 5 ; orange_shogun collect_cherries support green 10 ; "
             "orange_shogun fill_basket 10")
-    assert supports(prog, "black_samurai") == ["support_north"]
+    assert supports(prog, "black_samurai")[0] == "support_north"

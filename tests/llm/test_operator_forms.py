@@ -89,7 +89,7 @@ def test_a_recipe_said_with_its_adjectives_and_the_middle_as_centre():
 
 def test_the_same_repeats_what_was_done_there():
     assert resolve_references("Samurai goes to plate 3 and makes a cake there, then he does the same on plate 1.")[0] \
-        == "Samurai goes to plate 3 and makes a cake there, then he goes to plate 1 and makes a cake there."
+        == "Samurai goes to plate 3 and makes a cake on plate 3, then he goes to plate 1 and makes a cake on plate 1."
     assert resolve_references("go to plate 3, then do the same on plate 4")[0] == "go to plate 3, then go to plate 4"
 
 

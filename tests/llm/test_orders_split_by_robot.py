@@ -102,7 +102,7 @@ def test_a_drive_to_a_corner_is_to_the_plate_there_ours_or_theirs() -> None:
 
 
 def test_short_names_and_words_said_loosely() -> None:
-    assert norm("sam: say we got 75 points") == "samurai: say we got 75 points"
+    assert norm("sam: say we got 75 points") == "samurai: announce 75 points"
     assert norm("osh make a legend cake on plate 2") == "shogun make a legendary cake on plate 2"
     assert norm("samurai call out our score first, ninety five, then go home") == \
         "samurai call out our score first, 95, then go home"

@@ -143,8 +143,10 @@ def test_a_drive_to_a_stack_is_no_take_unless_a_take_is_said() -> None:
         "black_samurai go_to stack yellow 3"
     assert _resolved(("shogun, go to stack pink 3 please", "orange_shogun take_layers stack pink 3")) == \
         "orange_shogun go_to stack pink 3"
+    # (with a take said, the drive there and the take)
     assert _resolved(("samurai go to the yellow stack 3 and grab its layers",
-                      "black_samurai take_layers stack yellow 3")) == "black_samurai take_layers stack yellow 3"
+                      "black_samurai take_layers stack yellow 3")) == \
+        "black_samurai go_to stack yellow 3 ; black_samurai take_layers stack yellow 3"
 
 
 def test_another_one_on_a_plate_is_the_cake_before_it_again() -> None:

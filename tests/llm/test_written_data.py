@@ -27,8 +27,10 @@ def test_no_training_command_is_a_benchmark_command():
     benches = [f for f in (DATA / "bench").glob("*.jsonl") if not f.name.startswith("qa_")]
     assert {f.name for f in benches} >= {"blind120.jsonl", "dev144.jsonl", "dev90.jsonl", "dev90b.jsonl", "dev90c.jsonl",
                                           "dev90d.jsonl", "dev90e.jsonl", "dev90f.jsonl", "dev90g.jsonl",
-                                          "dev90h.jsonl", "dev90i.jsonl", "dev90k.jsonl", "dev90l.jsonl",
-                                          "opdev90.jsonl", "seed60.jsonl"}
+                                          "dev90h.jsonl", "dev90i.jsonl", "dev90k.jsonl", "dev90l.jsonl", "dev90m.jsonl",
+                                          "dev90n.jsonl", "dev90o.jsonl",
+                                          "dev90p.jsonl", "dev90q.jsonl", "dev90r.jsonl", "opdev90.jsonl",
+                                          "seed60.jsonl"}
     shared = [(f.name, i.id) for f in benches for i in load_bench(f) if _words(i.command) in train]
     assert shared == []
     ids = [i.id for f in (DATA / "train").glob("written_*.jsonl") for i in load_bench(f)]
