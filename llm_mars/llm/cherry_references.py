@@ -159,10 +159,13 @@ _ONE_ON_EACH = re.compile(r"\b(?P<verb>put|drop|place|stick)\s+(?:1|one|a\s+cher
                           r"(?:of\s+)?(?:those|them|these|the\s+cakes)\b", re.I)
 
 
+def _cherries_said_before(m: re.Match[str]) -> bool:
+    """The sentence says cherries before the match: "them", "one" are those cherries."""
+    return re.search(r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I) is not None
+
+
 def _them_on_plates(m: re.Match[str]) -> str | None:
-    if not re.search(r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I):
-        return None
-    return "put " + _cherry_on_plates(m)
+    return "put " + _cherry_on_plates(m) if _cherries_said_before(m) else None
 
 
 def _cherry_on_plates(m: re.Match[str]) -> str:
@@ -243,6 +246,6 @@ def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
     text = _BUILT_WITH_CHERRY.sub(recorded(lambda m: f"{m.group('head')} and put {m.group('cherry')}", changes), text)
     text = _CHERRY_ON_PLATES.sub(recorded(_cherry_on_plates, changes), text)
     text = _THEM_ON_PLATES.sub(recorded(_them_on_plates, changes), text)
-    text = _ONE_ON_EACH.sub(recorded(lambda m: f"{m.group('verb')} a cherry on each of them" if re.search(
-        r"\bcherr", m.string[sentence_start(m.string, m.start()):m.start()], re.I) else None, changes), text)
+    text = _ONE_ON_EACH.sub(recorded(lambda m: f"{m.group('verb')} a cherry on each of them" if _cherries_said_before(m)
+                                     else None, changes), text)
     return _ASKED_SUPPORT.sub(recorded(_asked_support, changes), text)

@@ -28,7 +28,7 @@ from __future__ import annotations
 import re
 
 from .edits import recorded, sentence_start
-from .robot_words import INITIALS, NAMED, ROBOT
+from .robot_words import NAME_OR_INITIALS, ROBOT
 
 _NUM_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|fifteen|twenty|thirty|forty|"
               "fifty|sixty|seventy|eighty|ninety")
@@ -157,7 +157,7 @@ def _last(pattern: str, text: str) -> re.Match[str] | None:
 
 _ADDRESSED = re.compile(rf"(?P<who>{ROBOT})\s*,?\s+", re.I)
 # Each robot's words in a command, one pattern a robot: "black samurai", "samurai", "bs".
-_EACH_ROBOT = tuple(re.compile(rf"\b(?:{named}|{initials})\b", re.I) for named, initials in zip(NAMED, INITIALS.split("|")))
+_EACH_ROBOT = tuple(re.compile(rf"\b(?:{said})\b", re.I) for said in NAME_OR_INITIALS)
 _THEIRS = re.compile(r"\b(?:their|opponents?'?|enemy)\s+$", re.I)
 # The value a correction takes back, said after the one meant: "do plate 2 not 4", "it's on plate 2 not 1".
 _NOT_SAID = re.compile(r"^\s*,?\s*(?:and\s+)?not\s+(?:(?:the|our|their)\s+)?(?:plate|waypoint|wp|stack)?\s*"
@@ -253,7 +253,7 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         new = f"{old.group(0).split()[0]} {value.group('list')}"
     elif value.group("num"):
         numbers = _said_in(rf"(?<![\w_]){_NUM}(?=(?:s|secs?)?(?![\w_]))", before, orders)  # ("wait 20s")
-        if re.match(r"\s*-?\s*layers?\b", rest_of(value)):
+        if re.match(r"\s*-?\s*layers?\b", value.string[value.end():]):
             # "two layers, brown then yellow. Actually, make it three layers": a count of layers corrects one
             numbers = [n for n in numbers if re.match(r"\s*-?\s*layers?\b", before[n.end():], re.I)]
         if _SCORE_WORD.search(value.group(0)):
@@ -344,11 +344,6 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         if old is None:
             return None
     return before[:old.start()] + new + before[old.end():], old.group(0), new
-
-
-def rest_of(value: re.Match[str]) -> str:
-    """What the command says after a value."""
-    return value.string[value.end():]
 
 
 def _handed(robot: re.Match[str]) -> str | None:

@@ -16,7 +16,7 @@ from typing import Callable
 
 from ..field import Field, Team, load_field
 from .edits import recorded, sentence_start
-from .robot_words import INITIALS, NAMED, ROBOTS
+from .robot_words import NAME_OR_INITIALS, ROBOTS
 
 _COLOR = r"(?P<color>brown|yellow|pink)"
 _NEAR = r"(?:(?:right|just|directly)\s+(?:by|near|next to|beside)|by|near|next to|closest to|nearest to|nearest|closest|beside|close to|at|up by|near to|in(?=\s+(?:the\s+)?(?:north|south|sw|nw|se|ne)\b))"
@@ -430,24 +430,23 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             return None  # "the left one" is a support only where the clause is about cherries
         return "the " + _DIRECTION_SUPPORT[_SIDE_OF_TABLE[m.group("dir").lower()]] + " support"
 
-    def corner_plate(m: re.Match[str]) -> str | None:
-        xy = _corner(m.group("compass") or m.group("compass2"))
+    def plate_in_corner(compass: str, theirs: bool = True) -> str | None:
+        """The plate in a corner of the table ("our plate 2", "their plate 5"), of ours only unless ``theirs``."""
+        xy = _corner(compass)
         plates = {n: field.position(n, team) for n in
-                  [f"plate_{k}" for k in range(1, 6)] + [f"opponent_plate_{k}" for k in range(1, 6)]}
+                  [f"plate_{k}" for k in range(1, 6)] + ([f"opponent_plate_{k}" for k in range(1, 6)] if theirs else [])}
         best = _nearest(plates, xy)
         if math.dist(plates[best], xy) > float(field.raw["plate_size_m"]):
             return None  # no plate in that corner
         k = best.rsplit("_", 1)[1]
         return f"their plate {k}" if best.startswith("opponent_") else f"our plate {k}"
 
+    def corner_plate(m: re.Match[str]) -> str | None:
+        return plate_in_corner(m.group("compass") or m.group("compass2"))
+
     def corner_plate_by_them(m: re.Match[str]) -> str | None:
         said = list(_CORNER_SAID.finditer(m.string, sentence_start(m.string, m.start()), m.start()))
-        if not said:
-            return None
-        plates = {f"plate_{k}": field.position(f"plate_{k}", team) for k in range(1, 6)}
-        xy = _corner(said[-1].group("compass"))
-        best = _nearest(plates, xy)
-        return f"our plate {best.rsplit('_', 1)[1]}" if math.dist(plates[best], xy) <= float(field.raw["plate_size_m"]) else None
+        return plate_in_corner(said[-1].group("compass"), theirs=False) if said else None
 
     def edge_plate(m: re.Match[str]) -> str | None:
         theirs = bool(re.search(r"\b(?:from|off)\s+$", m.string[:m.start()], re.I)) and \
@@ -505,12 +504,11 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
             if e.group("ew"):
                 keep.append(lambda xy, west=e.group("ew").lower() == "west": (xy[0] < mid_x) == west)
         for e in _OF_LANDMARK.finditer(desc):
-            what = re.sub(r"^(?:our|the)\s+|\s+plate$", "", e.group("what").lower()) if "home" in e.group("what").lower() \
-                else re.sub(r"^(?:our|the)\s+", "", e.group("what").lower())
+            what = re.sub(r"^(?:our|the)\s+", "", e.group("what").lower())
+            what = "home" if what.startswith("home") else what  # ("below our home plate")
             if "start" in what:  # the start plate of the robot the sentence names
                 before = m.string[sentence_start(m.string, m.start()):m.start()]
-                said = {r for r, pattern in zip(ROBOTS * 2, NAMED + tuple(INITIALS.split("|")))
-                        if re.search(rf"\b(?:{pattern})\b", before, re.I)}
+                said = {r for r, pattern in zip(ROBOTS, NAME_OR_INITIALS) if re.search(rf"\b(?:{pattern})\b", before, re.I)}
                 if len(said) != 1:
                     return None
                 what = f"plate {field.start_plate(said.pop())}"

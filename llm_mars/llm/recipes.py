@@ -111,12 +111,11 @@ def _one_colour(sentence: str) -> tuple[str, list[Recipe]]:
             before = re.sub(r"\ban\s+$", "a ", out[:m.start()])  # "an all-brown cake" -> "a cake"
             new = before + out[m.end():].lstrip("- ")
         else:
+            # (one layer is a cake of that colour: a gripper puts down a stack's whole load)
             n = _COUNTS[(m.group("n") or m.group("n2") or m.group("n3")).lower()]
             # ("put a single pink layer on plate 2": the layer is the cake said)
             cake = "" if re.search(r"\bcakes?\b", sentence, re.I) else " a cake"
             new = re.sub(r"\b(?:an?|the)\s*$", "", out[:m.start()]) + cake + out[m.end():]
-        # (one layer: a cake of that colour; the gripper puts down the stack's whole load, so it is the
-        # colour's cake, with all its layers, that stands on the plate)
         recipes.append(Recipe((colour,) * n, _plates_near(sentence, m.start(), m.end())))
         out = re.sub(r"\s{2,}", " ", new)
     return out, recipes[::-1]
@@ -158,14 +157,13 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
             continue  # "a brown cake", "the pink one": a colour, not a recipe said by its layers
         if _TAKE_BEFORE.search(sentence[:m.start()]) or _STACK_AFTER.match(sentence, m.end()):
             continue
+        # "brown n pink... actually make it three layers, legendary": the cake said again, legendary, has no recipe
+        legendary = _LEGENDARY_AFTER.match(sentence, m.end()) is not None
+        if not legendary:
+            recipes.append(Recipe(_to_count(sentence, colours, m), _plates_near(sentence, m.start(), m.end())))
         rest = out[m.end():].lstrip(" ,")
-        if _LEGENDARY_AFTER.match(sentence, m.end()):
-            # "brown n pink... actually make it three layers, legendary": the cake said again, legendary
-            out = (out[:m.start()].rstrip(" ,.") + ("" if not rest or not rest[0].isalnum() else " ") + rest).strip()
-            continue
-        recipes.append(Recipe(_to_count(sentence, colours, m), _plates_near(sentence, m.start(), m.end())))
-        rest = out[m.end():].lstrip(" ,")
-        out = (out[:m.start()].rstrip(" ,") + ("" if not rest or not rest[0].isalnum() else " ") + rest).strip()
+        out = (out[:m.start()].rstrip(" ,." if legendary else " ,") + ("" if not rest or not rest[0].isalnum() else " ")
+               + rest).strip()
     # "cake on plate 1, 2 layers": a count of layers said right after the plate reads as another plate.
     out = _LAYERS_AFTER_PLATE.sub(r"\1", out)
     return out, recipes[::-1]

@@ -25,6 +25,9 @@ INITIALS = "|".join(initials for _, _, _, initials in _WORDS)  # bs|os
 # "samurai's", "samurais": a name alone as the owner of something.
 NAMES_POSSESSIVE = "|".join(rf"{name}'?s" for _, _, name, _ in _WORDS)
 
+# Each robot by name (colour optional) or initials, in ROBOTS' order: "(?:black\s+)?samurai|bs".
+NAME_OR_INITIALS: tuple[str, ...] = tuple(rf"(?:{colour}\s+)?{name}|{initials}" for _, colour, name, initials in _WORDS)
+
 # THE robot-name alternation: either robot by name (colour optional) or initials.
 ROBOT_ALTERNATION = "|".join(NAMED) + "|" + INITIALS  # (?:black\s+)?samurai|(?:orange\s+)?shogun|bs|os
 ROBOT = f"(?:{ROBOT_ALTERNATION})"
