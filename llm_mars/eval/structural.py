@@ -723,6 +723,9 @@ def _match(task: TaskBase, steps: list[Step], i: int, team: Team, collect_for_ch
               and task.to_plate in (None, s.ports.get("to_plate")))
         return f"StealCake {s.ports.get('from_plate')} -> {s.ports.get('to_plate')}" if ok else None
     if t == "go_to":
+        # "go home" drives into the home zone: what ReturnHome does (the mirror of return_home below).
+        if s.name == "ReturnHome" and f.absolute_name(task.place, team) == f.home_plate(team):
+            return "ReturnHome"
         if s.name == "GoTo" and s.ports.get("place") in f.relative_place_names():
             same = f.absolute_name(s.ports["place"], team) == f.absolute_name(task.place, team)
             return f"GoTo {s.ports['place']}" if same else None

@@ -106,12 +106,13 @@ _VALUE = re.compile(
 # said before goes to the other robot.
 _TO_ROBOT = re.compile(
     rf"^(?:let\s+|have\s+)?(?P<a>{ROBOT})\s*,?\s+(?:u\s+|you\s+)?(?:does|do|will do|should do|can do|takes?|gets?|"
-    rf"handles?)\s+"
+    rf"handles?|builds?|makes?|steals?|puts?|grabs?|collects?|fills?)\s+"
     rf"(?:that|it|this|the\s+(?P<task>steal|stealing|cherry|cherries|cake|basket|layers|waiting|wait|funny\s+action|"
     rf"estimate|announcement|collecting|drive|trip))(?:\s+(?:one|job|task|part|bit|instead))*\b|"
-    rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+to\s+(?P<b>{ROBOT})\b(?:\s+instead\b)?|"
+    rf"^(?:give|hand|pass)\s+(?:that|it|this)(?:\s+(?:job|one|task))?\s+(?:over\s+)?to\s+(?P<b>{ROBOT})\b(?:\s+instead\b)?|"
+    rf"^make\s+(?:it|that)\s+(?P<e>{ROBOT})(?:\s+who\s+(?:does|do|will\s+do)\s+(?:that|it|this))?(?:\s+instead)?\b|"
     rf"^(?P<c>{ROBOT})\s*,?\s*not\s+{ROBOT}\b|"
-    rf"^(?P<d>{ROBOT})(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
+    rf"^(?P<d>{ROBOT})(?:\s+who\s+(?:does|do|will\s+do)\s+(?:that|it|this))?(?:\s+instead)?(?=\s*(?:[.,;!?]|$))", re.I)
 _FORGET = re.compile(r"^(?:(?:forget|cancel|skip|drop|never mind)\s+(?:about\s+)?(?:the\s+|that\s+|doing\s+the\s+)?|"
                      r"(?:don'?t|do\s+not)\s+(?:do\s+)?(?:the\s+|that\s+|a\s+|any\s+)?|"  # "no dont dance, go to wp 2"
                      r"scratch\s+the\s+)(?P<what>[a-z]+)(?:\s+(?:bit|part|one|thing|order))?", re.I)
@@ -450,7 +451,7 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             done = (new_before + tail, f"{old} ... {m.group(0).strip()} {value.group(0).strip()}", new)
         elif (_RETRACTED.search(m.group("m")) or _same_verb_again(before, rest)) and before.strip() and \
                 _ORDER_SAID.match(rest) and not (
-                (handed := _TO_ROBOT.match(rest)) and (handed.group("a") or handed.group("b") or handed.group("c") or
+                (handed := _TO_ROBOT.match(rest)) and (handed.group("a") or handed.group("b") or handed.group("c") or handed.group("e") or
                                                       not re.match(r"\s*,", rest[handed.end():]))):
             # "go to the north support. No, scratch that, go home before 60 seconds": the new order in the
             # place of the one taken back
@@ -465,7 +466,7 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
         elif (robot := _TO_ROBOT.match(rest)) is not None and (old := _last(rf"\b{ROBOT}\b", before)) and (
                 # "let Shogun do the steal": the order said last is that one
                 (about := _handed(robot)) is None or re.search(about, before[old.end():], re.I)):
-            name = next(robot.group(g) for g in "abcd" if robot.group(g))
+            name = next(robot.group(g) for g in "abcde" if robot.group(g))
             tail = rest[robot.end():].lstrip(" ,")
             tail = re.sub(r"^[.;!]\s*", "", tail) if before.rstrip()[-1:] in ".;!" else tail
             said = before[old.end():]

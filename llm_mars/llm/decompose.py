@@ -89,7 +89,8 @@ _REQUEST = re.compile(r"\b(?:can|cn|could|would|will|wud|wld)\s+(?:you|u|ya|(?:o
                       r"\b(?:would|will)\s+it\s+be\s+possible\b|"
                       r"\bis it possible\b|\b(?:do|would) (?:you|u) mind\b|\bplease\b|\bpls\b|\bplz\b", re.I)
 _ASIDE = re.compile(r"^(?:never ?mind|nvm|doesn'?t matter|does not matter|no matter|anyway|whatever|forget it|"
-                    r"dont answer that|don't answer that)\b", re.I)
+                    r"dont answer that|don't answer that|that'?s all|thats all|that is all|that'?s it|thats it|"
+                    r"that is it|fast|faster|quick|quickly|asap|hurry(?:\s+up)?|be quick|go go go)\b", re.I)
 
 
 def _aside(body: str, asked: bool = False) -> bool:

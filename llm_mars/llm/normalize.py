@@ -435,8 +435,8 @@ _WIT = re.compile(rf"\bwit(?=\s+(?:\d|{_NUMBER}\b|for\b|like\b|about\b|there\b|h
 # "wait there seconds": "three" with its letters swapped, before a unit of time.
 _THERE_SECONDS = re.compile(r"\bthere(?=\s+(?:seconds?|secs?|sec)\b)", re.I)
 # "samurai go plate 3", "drive wp 2": a drive that drops its "to" (read as a take from stack 3).
-_GO_NO_TO = re.compile(r"\b(go|goes|drive|drives|head|heads|move|moves)\s+(?=(?:our\s+|their\s+)?(?:plate|waypoint|wp)\s*_?\d)",
-                       re.I)
+_GO_NO_TO = re.compile(r"\b(go|goes|drive|drives|head|heads|move|moves)\s+(?=(?:our\s+|their\s+)?(?:plate|waypoint|wp)\s*_?\d|"
+                       r"(?:stack|support)_[a-z]+(?:_\d)?\b)", re.I)
 # "do the fuy action", "the fun thing": the funny action, its first word short and slipped.
 _FUNNY_SLIP = re.compile(r"\b(f[a-z]{1,4})(?=\s+(?:action|thing|bit|show|dance)\b)", re.I)
 
@@ -491,7 +491,9 @@ _TREE = re.compile(rf"(\bplates?\s+(?:\d|{_NUMBER})(?:{_LIST_SEP}(?:\d|{_NUMBER}
 # the middle - shogun: wait there"): each item is a sentence of its own. A number is an item's only where
 # the numbers count up from 1 ("plates 1 and 3. Samurai, ..." ends a sentence).
 _TAKES_A_NUMBER = frozenset(_NAMED_BY + _BEFORE_NUMBER + _SCORE_VERBS + ("pl", "plt", "our", "their", "there", "on", "to"))
-_LIST_ITEM = re.compile(r"(?:^|(?<=\s))(?:\((?P<p>\d)\)|(?P<n>\d)[).]|-+|\u2022|\*)\s+(?=[^\W\d_])")
+# "1 bs: go wp2  2 bs: wait 6s": an item's number before the robot it is for.
+_LIST_ITEM = re.compile(rf"(?:^|(?<=\s))(?:\((?P<p>\d)\)|(?P<n>\d)[).]|(?P<r>\d)(?=\s+(?:{ROBOT_ALTERNATION})\s*:)|-+|\u2022|\*)"
+                        r"\s+(?=[^\W\d_])", re.I)
 
 
 _LINE_END = re.compile(r"(?<=[^\s.;:!?,])[ \t]*\n\s*(?=\S)")
@@ -505,7 +507,7 @@ def _list_items(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     bullets, numbered = [], []
     for m in _LIST_ITEM.finditer(text):
-        number = m.group("p") or m.group("n")
+        number = m.group("p") or m.group("n") or m.group("r")
         if number is None:
             if m.start() == 0 or "\n" in text[max(0, m.start() - 2):m.start()] or _ORDER_AFTER.match(text, m.end()):
                 bullets.append(m)  # ("plate 3 - no wait plate 1 - yellow bottom": dashes around a correction)

@@ -15,7 +15,7 @@ import re
 
 from rapidfuzz.distance import OSA
 
-from ..text.words import TENS, UNITS
+from ..text.words import ORDINAL_VALUE, TENS, UNITS
 from .edits import recorded
 from .robot_words import ROBOT
 from .short_orders import read_short_orders
@@ -92,6 +92,51 @@ _GAPPED = re.compile(rf"\b(?P<r1>{ROBOT})\s+(?P<verb>makes|builds|bakes|takes|gr
 _TWO_STEALS_ONTO = re.compile(r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:2|two)\s+(?:of\s+their\s+)?cakes\b(?P<mid>[^.;!?]*?)\s*,?\s*"
                               r"(?:first\s+)?(?:onto|to|on)\s+(?:our\s+)?(?:plate\s+)?(?P<a>[1-5])\s*,?\s*(?:then|and|&|n)\s+"
                               r"(?:(?:onto|to|on)\s+)?(?:our\s+)?(?:plate\s+)?(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))", re.I)
+# "take the brown layers from stacks 1 and 2", "brown stack 1 n stack 2": two takes of that colour, each said
+# whole (the second number alone reads as a plate).
+_STACK_PAIR = re.compile(r"\b(?P<col>brown|yellow|pink)\s+(?:layers?\s+)?(?:from\s+)?(?:the\s+)?stacks?\s+(?P<a>[1-4])"
+                         r"(?:\s*,\s*|\s+)(?:and|n|&|plus)\s+(?:the\s+)?(?:stack\s+)?(?P<b>[1-4])\b"
+                         r"(?!\s*(?:-|cherr|layers?|sec|s\b|points?|pts))", re.I)
+# "wait, say, 15 seconds", "wait there for a little while, say 8 seconds": "say" hedges the duration that
+# follows it (a score is said in points, or with no unit).
+_SAY_DURATION = re.compile(r"(?P<wait>\b(?:wait|waits|pause|pauses|stay|stays|there|while|bit|moment)\b)"
+                           r"(?:\s+for\s+a\s+(?:little\s+|short\s+)?(?:while|bit|moment|sec)\b)?\s*,?\s*\b(?:say|like)\b\s*,?\s*"
+                           r"(?=\d+\s*(?:seconds?|secs?|s)\b)", re.I)
+# "to make his way over to the middle": a drive.
+_MAKE_WAY = re.compile(r"\bmakes?\s+(?:his|her|its|your|ur|their|the)\s+way\s+(?:over\s+|back\s+|across\s+|down\s+|up\s+)?"
+                       r"(?:to|towards?|into)\b", re.I)
+# "samurai's gonna grab pink stack 2 n build on plate 4", "Shogun will take four cherries": what a robot is to do,
+# told about it: an order to it, for every clause that follows.
+_ROBOT_WILL = re.compile(rf"\b(?P<robot>(?:the\s+)?{ROBOT})(?:'s\s+gonna|\s+is\s+gonna|\s+is\s+going\s+to|\s+will|'ll)\s+"
+                         r"(?!be\b|have\b|need\b|get\s+(?:there|home\s+first)\b)", re.I)
+# "then come back to the middle of the field": a drive to that place (back home is a return home).
+_BACK_TO = re.compile(r"\b(?:(?:come|comes|coming|get|gets|head|heads|go|goes|drive|drives|move|moves)|(?<=then\s)|(?<=and\s))"
+                      r"\s*back\s+"
+                      r"(?=to\s+(?:the\s+|our\s+|their\s+)?(?:center|centre|middle|waypoint|wp|plate|stack|support|basket|"
+                      r"opponent|brown|yellow|pink|north|south|blue|green)\b)", re.I)
+# "shogun go to the blue dispenser take 2 cherries": a drive and the order after it, said without "and".
+_GO_THEN_VERB = re.compile(r"\b(?P<go>(?:go|goes|drive|drives|head|heads)\s+to\s+(?:the\s+|our\s+|their\s+)?"
+                           r"(?:(?:blue|green|north|south)\s+support|support_[a-z]+|(?:brown|yellow|pink)\s+stack\s+\d|"
+                           r"stack_[a-z]+_\d|(?:opponent\s+)?plate\s+\d|waypoint\s+\d|wp\s*\d|center|centre|basket))\s+"
+                           r"(?=(?:take|takes|grab|grabs|get|gets|collect|collects|pick|picks|steal|steals|build|builds|put|puts|"
+                           r"drop|drops|wait|waits)\b)", re.I)
+# "... from yellow stack 2, bs funny action at the end": a robot after a comma, with a task of its own but no
+# verb, starts its own order.
+_ROBOT_TASK_AFTER_COMMA = re.compile(rf"\s*,\s+(?=(?:{ROBOT})\s*:?\s+(?:the\s+|a\s+)?(?:funny|dance|legendary|cakes?|"
+                                     r"cherr\w*|home|wp\s*\d|waypoint|estimate|announce)\b)", re.I)
+# "..., but before that it is going to wait 3 seconds": the robot said before, what it is to do.
+_PRONOUN_WILL = re.compile(r"\b(?:it|he|she)(?:'s\s+gonna|\s+is\s+gonna|\s+is\s+going\s+to|\s+will|'ll)\s+"
+                           r"(?!be\b|have\b|need\b|not\b)", re.I)
+# "but before any of that": before the orders said so far.
+_BEFORE_ANY_OF_THAT = re.compile(r"\bbefore\s+(?:any|all)\s+of\s+(?:that|this|it)\b", re.I)
+# "take layers from the brown stack 3. Wait, no, the second one": the stack of that colour by that number.
+_NTH_ONE_AGAIN = re.compile(r"(?P<m>\b(?:no|nah|nope|actually|wait|sorry|i\s+mean)\b[,.]?\s*(?:(?:no|wait|sorry)\b[,.]?\s*)*)"
+                            r"the\s+(?P<ord>first|second|third|fourth|1st|2nd|3rd|4th)\s+(?:one|pile|stack)\b", re.I)
+_STACK_SAID = re.compile(r"\b(?:(brown|yellow|pink)\s+(?:stack|pile)\s+[1-4]|(?:first|second|third|fourth|1st|2nd|3rd|4th)\s+"
+                         r"(brown|yellow|pink)\s+(?:stack|pile))\b", re.I)
+# "Ten cherries from our dispenser, then all of them in the basket. Shogun.": the robot the orders before were for,
+# named alone after them.
+_NAME_ALONE_AT_END = re.compile(rf"^(?P<orders>.+?[.!?])\s*(?P<robot>(?:the\s+)?{ROBOT})\s*[.!]*\s*$", re.I | re.S)
 # "collect cherries from the north support, 4 pcs": the count said after them.
 _PIECES = re.compile(r"\bcherr(?:y|ies)\b(?P<mid>[^.;!?\d]{0,40}?)\s*,?\s*(?P<n>\d+)\s*(?:pcs|pieces)\b", re.I)
 # "collects five cherries on the green support": from it.
@@ -200,6 +245,33 @@ def compass_typed(text: str) -> tuple[str, list[tuple[str, str]]]:
     return _COMPASS_TYPED.sub(recorded(_compass_typed, changes), text), changes
 
 
+def _robot_will(m: re.Match[str]) -> str | None:
+    # "..., but before that, Shogun will announce 60": the order said first, as it is read already
+    if re.search(r"\bbefore\s+(?:that|this|it|any\s+of\s+that)\s*,?\s*$", m.string[max(0, m.start() - 30):m.start()], re.I):
+        return None
+    return f"{m.group('robot')}, "
+
+
+def _nth_one_again(text: str, changes: list[tuple[str, str]]) -> str:
+    """The stack said last, by the number said again after it; the correction is then said."""
+    for m in reversed(list(_NTH_ONE_AGAIN.finditer(text))):
+        lo = max(0, m.start() - 80)
+        said = list(_STACK_SAID.finditer(text, lo, m.start()))
+        if not said or re.search(r"\bplates?\b", text[said[-1].end():m.start()], re.I):
+            continue  # the thing said last is no stack
+        old = said[-1]
+        new = f"{(old.group(1) or old.group(2)).lower()} stack {ORDINAL_VALUE[m.group('ord').lower()]}"
+        changes.append((text[old.start():m.end()], new))
+        text = text[:old.start()] + new + text[old.end():m.start()].rstrip(" ,;.") + text[m.end():]
+    return text
+
+
+def _name_alone_at_end(m: re.Match[str]) -> str | None:
+    if re.search(rf"\b(?:{ROBOT}|both|each|either|you\s+two|one\s+of\s+you)\b", m.group("orders"), re.I):
+        return None  # the orders say who does them
+    return f"{m.group('robot')}, {m.group('orders')}"
+
+
 def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with the forms above said as the orders the model reads (numbers already digits)."""
     changes: list[tuple[str, str]] = []
@@ -215,6 +287,19 @@ def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     text = _QUESTION_SET_OFF.sub(recorded(lambda m: " " if m.group(0).strip().startswith("-") else "", changes), text)
     text = _TWO_STEALS_ONTO.sub(recorded(lambda m: f"{m.group('verb')} a cake{m.group('mid')} onto our plate {m.group('a')}, "
                                                    f"then {m.group('verb')} a cake onto our plate {m.group('b')}", changes), text)
+    text = _ROBOT_TASK_AFTER_COMMA.sub(recorded(lambda m: ". ", changes), text)
+    text = _GO_THEN_VERB.sub(recorded(lambda m: f"{m.group('go')} and ", changes), text)
+    text = _BACK_TO.sub(recorded(lambda m: "go ", changes), text)
+    text = _nth_one_again(text, changes)
+    text = _NAME_ALONE_AT_END.sub(recorded(_name_alone_at_end, changes), text)
+    text = _ROBOT_WILL.sub(recorded(_robot_will, changes), text)
+    if re.search(rf"\b{ROBOT}\b", text, re.I):  # ("it" is a robot only where one was named)
+        text = _PRONOUN_WILL.sub(recorded(lambda m: "", changes), text)
+    text = _BEFORE_ANY_OF_THAT.sub(recorded(lambda m: "before that", changes), text)
+    text = _MAKE_WAY.sub(recorded(lambda m: "go to", changes), text)
+    text = _SAY_DURATION.sub(recorded(lambda m: f"{m.group('wait')} for ", changes), text)
+    text = _STACK_PAIR.sub(recorded(lambda m: f"{m.group('col')} stack {m.group('a')} and {m.group('col')} stack "
+                                              f"{m.group('b')}", changes), text)
     text = _PIECES.sub(recorded(lambda m: f"{m.group('n')} cherries{m.group('mid')}", changes), text)
     text = _GAPPED.sub(recorded(lambda m: f"{m.group(0)}{m.group('verb')} ", changes), text)
     text = _CHERRIES_ON_SUPPORT.sub(recorded(lambda m: f"{m.group(1)} from ", changes), text)

@@ -15,6 +15,7 @@ import re
 from typing import Callable
 
 from ..field import Field, Team, load_field
+from ..text.words import ORDINAL_VALUE
 from .edits import recorded, sentence_start
 from .robot_words import NAME_OR_INITIALS, ROBOTS
 
@@ -72,6 +73,15 @@ _PLATE_BETWEEN = re.compile(
     r"\b(?:(?P<owner>our|their|the\s+opponents?'?s?|the\s+other\s+team'?s|the\s+enemy'?s?)\s+plate|the\s+one)\s+"
     r"(?:that'?s\s+|that\s+is\s+|which\s+is\s+|right\s+|just\s+)*between\s+(?:the\s+|our\s+)?"
     r"(?P<a>home|basket|plate\s+\d)\s+and\s+(?:the\s+|our\s+)?(?P<b>home|basket|plate\s+\d)\b", re.I)
+# "the plate in the middle of the left half of the table", "the plate in the middle of the table on the right-hand
+# side": our plate on that long side nearest the table's middle (the table as the field map is drawn).
+_PLATE_MID_SIDE = re.compile(
+    r"\b(?:the|our)\s+plate\s+(?:in|at)\s+the\s+(?:center|centre|middle)\s+(?:of\s+the\s+|on\s+the\s+)?"
+    r"(?:(?:table|field)\s+on\s+the\s+)?(?P<side>left|right|west|east)(?:-hand|\s+hand)?\s+(?:half|side|edge)"
+    r"(?:\s+of\s+the\s+(?:table|field))?\b", re.I)
+# "on the plate down at the bottom edge, the second one": the plate's number said after what is said of it.
+_PLATE_THEN_ORDINAL = re.compile(r"\b(?P<owner>the|our|their)\s+plate\b(?P<desc>[^,.;!?\d]{0,40}?),\s*the\s+"
+                                 r"(?P<ord>first|second|third|fourth|fifth)\s+one\b(?=\s*(?:[,.;!?]|$))", re.I)
 # "their corner plate on our side": a plate in a corner of the table, said before the noun.
 _CORNER_PLATE = re.compile(r"\b(?P<owner>our|their|there)\s+corner\s+plate\b(?=\s+(?:on|at|in|by)\s)", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}
@@ -184,9 +194,10 @@ _DRIVE_TO_CORNER = re.compile(
 # "the corner plate at the bottom", "our corner plate at the far end": our plate in a corner at that end.
 _CORNER_PLATE_END = re.compile(r"\b(?:the|our)\s+corner\s+plate\s+(?:(?:at|on|by|in)\s+the\s+|(?:down|up|over)\s+(?:at\s+the\s+|in\s+the\s+)?)"
                                r"(?P<end>bottom|top|south|north|far|home|basket)(?:\s+(?:end|side|edge))?\b", re.I)
-# "the brown ones from the middle stack on the bottom left": the colour said just before.
+# "the brown ones from the middle stack on the bottom left", "yellow layers from the sw corner pile": the colour
+# said just before.
 _STACK_COMPASS_AFTER = re.compile(
-    rf"\b(?:the\s+)?{_COMPASS.replace('compass', 'compass2')}\s+(?:stack|pile)\b|"
+    rf"\b(?:the\s+)?{_COMPASS.replace('compass', 'compass2')}(?:\s+corner)?\s+(?:stack|pile)\b|"
     rf"\b(?:the\s+)?(?:(?:center|middle)\s+)?stack\s+(?:that'?s\s+)?(?:(?:up|down|over)\s+)?(?:on|in|at)\s+the\s+"
     rf"{_COMPASS}(?:\s+(?:corner|quarter|side|one))?\b", re.I)
 # "go to waypoint 4, then pick up the yellow layers from the yellow stack up there": by the place said last.
@@ -333,6 +344,12 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         if m.group("away") or which == ["far"]:
             return "the south support"
         return None
+
+    def plate_mid_side(m: re.Match[str]) -> str:
+        west = m.group("side").lower() in ("left", "west")
+        plates = [(abs(xy[1] - field.length_m / 2), k) for k in range(1, len(field.plates) // 2 + 1)
+                  if ((xy := field.position(f"plate_{k}", team))[0] < field.width_m / 2) == west]
+        return f"our plate {min(plates)[1]}"
 
     def plate_by_edge(m: re.Match[str]) -> str | None:
         desc = (m.group("desc") + (m.group("tail") or "")).lower()
@@ -531,6 +548,9 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
 
     # "the pink icing pile" after the aliases: one colour said twice
     text = _TWICE.sub(recorded(lambda m: m.group(1), changes), text)
+    text = _PLATE_THEN_ORDINAL.sub(recorded(lambda m: f"{'their' if m.group('owner').lower() == 'their' else 'our'} "
+                                                      f"plate {ORDINAL_VALUE[m.group('ord').lower()]}", changes), text)
+    text = _PLATE_MID_SIDE.sub(recorded(plate_mid_side, changes), text)
     text = _CORNER_PLATE_BY_THEM.sub(recorded(corner_plate_by_them, changes), text)  # (before the corner is named)
     text = _STACK_DESC.sub(recorded(stack_desc, changes), text)
     text = _STACK_END_SIDE.sub(recorded(stack_end_side, changes), text)

@@ -35,6 +35,7 @@ NUMBER_WORDS: dict[int, str] = {
     40: "forty", 50: "fifty", 60: "sixty", 70: "seventy", 80: "eighty", 90: "ninety",
 }
 ORDINALS: dict[int, str] = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
+ORDINAL_VALUE: dict[str, int] = {**{w: n for n, w in ORDINALS.items()}, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4, "5th": 5}
 
 
 @dataclass(frozen=True)

@@ -188,3 +188,13 @@ def test_a_basket_count_past_one_load_is_made_up_by_the_fill_basket_trips():
     assert passed(item(tasks), doc('<Sequence><FillBasket count="12"/></Sequence>')) == [False]
     far = doc('<Sequence><CollectCherries support="support_south"/><FillBasket count="35"/></Sequence>')
     assert passed(item([{"type": "fill_basket", "count": 35}]), far) == [False]
+
+
+def test_go_home_is_done_by_return_home_and_no_other_place_is():
+    xml = doc('<Sequence><GoTo place="wp_1"/><ReturnHome/></Sequence>')
+    home = {"type": "go_to", "robot": "black_samurai", "place": "home"}
+    assert passed(item([home]), xml) == [True]
+    assert passed(item([dict(home, place="plate_5")]), xml) == [True]  # blue's home plate
+    # the controls: a plate that is not home, and green's plate 5 read for blue's home elsewhere
+    assert passed(item([dict(home, place="plate_3")]), xml) == [False]
+    assert passed(item([dict(home, place="opponent_plate_5")]), xml) == [False]

@@ -49,7 +49,7 @@ def test_an_order_with_no_verb_collects() -> None:
 
 def test_cherries_taken_where_the_robot_went_and_a_support_before_its_count() -> None:
     assert norm("shogun go to the north rack get 8 cherries") == \
-        "shogun go to the north support get 8 cherries from the north support"
+        "shogun go to the north support and get 8 cherries from the north support"
     assert norm("os to green dispenser, take 10") == "os to green support, take 10 cherries from the green support"
     assert norm("then bs north rack 5, os south rack 5") == \
         "then bs, collect 5 cherries from the north support, os, collect 5 cherries from the south support"
@@ -69,7 +69,7 @@ def test_a_recipe_corrected_by_its_colours_is_the_one_meant() -> None:
         "Black Samurai, build a cake on plate 2 with 2 layers, brown at the bottom and pink on top."
     # a legendary cake corrected by colours is a cake of those colours, on its plate
     assert norm("um ok bs legendary plate 2, os legendary plate 4. no wait os make it 2 layers brown then pink") == \
-        "um ok bs legendary on plate 2, os cake on plate 4 brown then pink"
+        "um ok bs legendary on plate 2. os cake on plate 4 brown then pink"
     # the controls: one colour corrected stays a colour; a correction with no cake said before is left
     assert norm("grab the pink stack, no wait, the yellow one") == "grab the yellow stack"
     assert "no wait" in norm("bs go to plate 2. no wait, brown then pink")

@@ -351,3 +351,163 @@ def test_a_layer_said_alone_a_count_in_pieces_and_the_corner_plate_by_them() -> 
     # the controls: a place alone after a drive read into other words is not a drive
     assert program("Black Samurai, take the brown layers from the centre, then the yellow layers from the pile beside "
                    "our home") .endswith("black_samurai take_layers stack yellow 3")
+
+
+def test_two_stacks_of_one_colour_said_in_one_breath_are_two_takes() -> None:
+    assert program("Orange Shogun, take the brown layers from stacks 1 and 2") == \
+        "orange_shogun take_layers stack brown 1 ; orange_shogun take_layers stack brown 2"
+    assert program("os take brown from stack 1 n stack 2") == \
+        "orange_shogun take_layers stack brown 1 ; orange_shogun take_layers stack brown 2"
+    # the control: a count after the stack is cherries, not a second stack
+    assert program("Samurai, take brown stack 1 and 2 cherries from the south support") == \
+        "black_samurai take_layers stack brown 1 ; black_samurai collect_cherries support south 2"
+
+
+def test_say_before_a_duration_hedges_the_wait() -> None:
+    assert program("Orange Shogun, take layers from brown pile number four and then wait, say, fifteen seconds.") == \
+        "orange_shogun take_layers stack brown 4 ; orange_shogun wait 15"
+    assert program("bs wait like 5 sec then go center") == "black_samurai wait 5 ; black_samurai go_to center"
+    # the controls: "say" before points is a score told
+    assert program("Samurai, say 15 points and wait 3 seconds") == \
+        "black_samurai estimate_score 15 ; black_samurai wait 3"
+
+
+def test_a_stack_said_by_its_corner_before_the_noun() -> None:
+    assert program("bs go waypoint 2 b4 20 sec, then take yellow layers from the sw corner pile, then end at home") == \
+        "black_samurai go_to waypoint 2 ; black_samurai take_layers stack yellow 1 ; black_samurai return_home"
+    assert program("Samurai, take the pink layers from the north-west corner stack") == \
+        "black_samurai take_layers stack pink 3"
+    # the control: a corner plate is a plate, not a stack
+    assert program("Samurai, take the yellow layers and build a cake on the se corner plate") == \
+        "black_samurai take_layers yellow ; black_samurai build_cake plate 2 any"
+
+
+def test_the_support_on_the_other_side_is_theirs() -> None:
+    assert program("Shogun, collect two cherries from the support on the other side.", "green") == \
+        "orange_shogun collect_cherries support blue 2"
+    assert program("bs get 3 cherries from the rack on the far side", "blue") == \
+        "black_samurai collect_cherries support green 3"
+    # the control: our side is ours
+    assert program("Shogun, collect two cherries from the support on our side.", "green") == \
+        "orange_shogun collect_cherries support green 2"
+
+
+def test_the_cherry_thing_is_a_support() -> None:
+    assert program("orange one pls drive over to the cherry thingy on the south wall") == \
+        "orange_shogun go_to support south"
+    # the control: a cherry put on a cake stays a cherry
+    assert program("Samurai, put a cherry thing on the cake on plate 2") == "black_samurai cherry_on_cake plate 2"
+
+
+def test_the_plate_in_the_middle_of_a_side_is_ours_there() -> None:
+    assert program("Black Samurai, drive to the plate in the middle of the left half of the table.") == \
+        "black_samurai go_to plate 3"
+    assert program("Orange Shogun, build a cake on the plate in the middle of the right half of the table", "green") == \
+        "orange_shogun build_cake plate 3 any"
+    # the control: the middle of the table is the centre
+    assert program("Black Samurai, drive to the middle of the table.") == "black_samurai go_to center"
+
+
+def test_an_items_number_before_its_robot_is_no_place() -> None:
+    assert program("ok so. 1 bs: go wp2  2 bs: wait 6s  3 os: go wp4  4 os: wait 6s", "green") == \
+        "black_samurai go_to waypoint 2 ; black_samurai wait 6 ; orange_shogun go_to waypoint 4 ; orange_shogun wait 6"
+    # the control: a plate's number before a robot's words stays a plate
+    assert program("Samurai, build a cake on plate 3. Shogun, go home") == \
+        "black_samurai build_cake plate 3 any ; orange_shogun return_home"
+
+
+def test_making_ones_way_is_a_drive_and_thats_all_is_no_order() -> None:
+    assert program("Samurai, make your way to plate 4 and build a cake there") == \
+        "black_samurai go_to plate 4 ; black_samurai build_cake plate 4 any"
+    assert program("Black Samurai, go to the centre. That is all for now.") == "black_samurai go_to center"
+    # the control: "make" a cake stays a build
+    assert program("Samurai, make a cake on plate 4") == "black_samurai build_cake plate 4 any"
+
+
+def test_a_plates_number_said_after_what_is_said_of_it() -> None:
+    assert program("Could you build the legendary cake on the plate down at the bottom edge, the second one?") == \
+        "any build_cake plate 2 legendary"
+    # the control: "the first one" that goes on is no plate's number
+    assert norm("Samurai, put a cherry on the cake on the plate, the first one you built") == \
+        "Samurai, put a cherry on the cake on the plate, the first one you built"
+
+
+def test_what_a_robot_is_gonna_do_is_an_order_to_it() -> None:
+    assert program("the orange one's gonna wait 5 secs then roll to the center", "green") == \
+        "orange_shogun wait 5 ; orange_shogun go_to center"
+    assert program("Samurai, build a cake on plate 2 and Shogun will put a cherry on it") == \
+        "black_samurai build_cake plate 2 any ; orange_shogun cherry_on_cake plate 2"
+    # the control: what a robot will be is no order of its own
+    assert norm("Samurai will be home before 90 s") == "Samurai will be home before 90 s"
+    assert program("Both of our robots are going to finish the match in the home zone, but before that, Shogun will "
+                   "announce a score estimate of sixty points.") == "orange_shogun estimate_score 60 ; both return_home"
+
+
+def test_back_to_a_place_is_a_drive_there() -> None:
+    assert program("Samurai, put a cherry on the cake on plate 5, and then come back to the middle of the field.") == \
+        "black_samurai cherry_on_cake plate 5 ; black_samurai go_to center"
+    assert program("Samurai, go to plate 3 and then back to the center") == \
+        "black_samurai go_to plate 3 ; black_samurai go_to center"
+    # the control: back home is the way home
+    assert program("Samurai, go to plate 3, then come back home") == \
+        "black_samurai go_to plate 3 ; black_samurai return_home"
+
+
+def test_the_support_on_the_opponents_side_is_theirs() -> None:
+    assert program("Black Samurai, collect ten cherries from the dispenser on the opponents' side.") == \
+        "black_samurai collect_cherries support green 10"
+    # the control: the dispenser on our side
+    assert program("Black Samurai, collect ten cherries from the dispenser on our side.") == \
+        "black_samurai collect_cherries support blue 10"
+
+
+def test_a_drive_and_the_order_after_it_said_without_and() -> None:
+    assert program("shogun go to the blue dispenser take 2 cherries") == \
+        "orange_shogun go_to support blue ; orange_shogun collect_cherries support blue 2"
+    assert norm("os go support_green n grab 3").startswith("os go to support_green and grab 3")
+    # the control: a drive with its own place name after it stays one drive
+    assert program("samurai go to the center and wait 3 seconds") == \
+        "black_samurai go_to center ; black_samurai wait 3"
+
+
+def test_a_robot_after_a_comma_with_a_task_of_its_own_starts_its_order() -> None:
+    assert program("os grab the layers from pink stack 4 n then the yellow ones from yellow stack 2, bs funny action at the end",
+                   "green") == ("orange_shogun take_layers stack pink 4 ; orange_shogun take_layers stack yellow 2 ; "
+                                "black_samurai funny_action")
+    assert program("bs go center, wait 3s, then wp2, then home. fast") == \
+        "black_samurai go_to center ; black_samurai wait 3 ; black_samurai go_to waypoint 2 ; black_samurai return_home"
+    # the control: a robot named at the end of its own order stays that order's robot
+    assert program("build a cake on plate 2, samurai") == "black_samurai build_cake plate 2 any"
+
+
+def test_what_it_is_going_to_do_before_that_comes_first() -> None:
+    assert program("At the end, Shogun will do the funny action, but before any of that it is going to announce "
+                   "that we expect 55 points.") == "orange_shogun estimate_score 55 ; orange_shogun funny_action"
+    # the control: what "it" will be is no order
+    assert program("Samurai, go home, it will be fine") == "black_samurai return_home"
+
+
+def test_an_order_handed_to_the_other_robot_in_more_words() -> None:
+    assert program("shogun make cake on plate 5. actually no, let samurai build it instead.") == \
+        "black_samurai build_cake plate 5 any"
+    assert program("Samurai, take the pink layers from stack_pink_1. Actually, make it Shogun who does that, and "
+                   "Samurai goes to wp_4 instead.", "green") == \
+        "orange_shogun take_layers stack pink 1 ; black_samurai go_to waypoint 4"
+    assert program("Samurai, build a legendary cake on plate three. Actually, hand that over to Shogun.") == \
+        "orange_shogun build_cake plate 3 legendary"
+    # the control: "make it" a value corrects the value, not the robot
+    assert program("Samurai, build a cake on plate 3, no make it plate 4") == "black_samurai build_cake plate 4 any"
+
+
+def test_the_stack_said_last_by_the_number_said_again() -> None:
+    assert program("Orange Shogun, go to the centre first. Then take layers from the third sponge pile. Wait, no, "
+                   "the second one.") == "orange_shogun go_to center ; orange_shogun take_layers stack brown 2"
+    # the control: a plate said last is left to the plate's own reading
+    assert "stack" not in norm("Shogun, build on plate 3. No, the second one.")
+
+
+def test_a_robot_named_alone_after_the_orders_does_them() -> None:
+    assert program("Ten cherries from our dispenser, then all of them in the basket. Shogun.") == \
+        "orange_shogun collect_cherries support blue 10 ; orange_shogun fill_basket 10"
+    # the control: orders that name their robot keep it
+    assert program("Samurai, go home. Shogun.") == "black_samurai return_home"

@@ -38,7 +38,7 @@ def test_arrows_between_stacks_and_orders_are_thens_and_after_a_name_an_address(
          "a cherry on the cake on plate 1, then go home")
     assert norm("os -> 10 cherries from the north rack -> basket") == \
         "os, collect 10 cherries from the north support to basket"
-    assert norm("os -> support_blue collect 6").startswith("os, go to support_blue collect 6")
+    assert norm("os -> support_blue collect 6").startswith("os, go to support_blue and collect 6")
     assert norm("samurai: pink 4 -> cake plate 4, legendary") == "samurai: the pink stack 4, then legendary cake on plate 4"
 
 

@@ -177,7 +177,7 @@ def test_a_cake_in_a_corner_is_on_the_plate_there_theirs_when_stolen():
 
 def test_plates_by_their_number_after_a_cake_and_each_one_is_no_count():
     assert norm("bs legendary on 5 n on 4, os legendary on 3. cherry on each one of them") == \
-        "bs legendary on plate 5 and on plate 4, os legendary on plate 3. cherry on each one of them"
+        "bs legendary on plate 5 and on plate 4. os legendary on plate 3. cherry on each one of them"
     assert norm("wait 3 and on 4 go home") == "wait 3 and on 4 go home"
     assert norm("bs: legendary on home, cherry on it") == "bs: legendary on plate 5, cherry on the cake on plate 5"
 

@@ -35,3 +35,37 @@ def test_no_training_command_is_a_benchmark_command():
     assert shared == []
     ids = [i.id for f in (DATA / "train").glob("written_*.jsonl") for i in load_bench(f)]
     assert len(ids) == len(set(ids)) == 1440
+
+
+_BY_OUR_CORNER = re.compile(r"\b(pink|icing|yellow|cream)\b[^.,;:\n]{0,30}?\b(?:by|beside|next to|near|nearest)\s+"
+                            r"(?:to\s+)?(?:the\s+|our\s+)*(?:basket|home)\b", re.I)
+_COLOUR = {"pink": "pink", "icing": "pink", "yellow": "yellow", "cream": "yellow"}
+_NUMBER_WORDS = {3: ("3", "three", "third"), 4: ("4", "four", "fourth")}
+
+
+def test_a_stack_told_by_our_basket_or_home_is_the_one_on_our_side():
+    """Stacks have absolute names (field.json): for green, the pink and yellow stacks by our basket and home
+    are stack_pink_4 and stack_yellow_4, not blue's 3s. A label naming the other side's stack of that colour
+    must come from a number the command says."""
+    files = [*(DATA / "train").glob("written_*.jsonl"),
+             *(f for f in (DATA / "bench").glob("*.jsonl") if f.name != "blind120.jsonl" and not f.name.startswith("qa_"))]
+    checked, wrong = 0, []
+    for f in files:
+        for item in load_bench(f):
+            colours = {_COLOUR[m.group(1).lower()] for m in _BY_OUR_CORNER.finditer(item.command)}
+            if not colours:
+                continue
+            other = 4 if item.team == "blue" else 3
+            said = any(re.search(rf"\b{w}\b", item.command, re.I) for w in _NUMBER_WORDS[other])
+            stacks = {t.stack for t in (*item.tasks, *item.retracted) if getattr(t, "stack", None)}
+            checked += 1
+            wrong += [(f.name, item.id, s) for c in colours for s in stacks if s == f"stack_{c}_{other}" and not said]
+    assert checked >= 40
+    assert wrong == []
+
+
+def test_the_stack_check_catches_a_blue_side_label_for_green():
+    item = {"command": "shogun grab the pink layers by the basket", "team": "green"}
+    colours = {_COLOUR[m.group(1).lower()] for m in _BY_OUR_CORNER.finditer(item["command"])}
+    assert colours == {"pink"}
+    assert not _BY_OUR_CORNER.search("take pink stack 3, then go to the basket and fill it")
