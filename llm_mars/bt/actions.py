@@ -685,7 +685,8 @@ def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
 
 
 def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
-    """The nearest opponent plate where the camera's last frame shows a cake, or why there is none."""
+    """The nearest opponent plate where the camera's last frame shows a cake and no teammate is stealing
+    from, or why there is none."""
     seen = ctx.cakes_seen()
     if seen is None:
         return Busy("no camera frame yet")
@@ -693,7 +694,10 @@ def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
     plates = [(math.dist(ctx.field.position(name, ctx.team), (x, y)), name)
               for name in (f"opponent_plate_{k}" for k in range(1, len(ctx.field.plates) // 2 + 1))
               if _seen_on(ctx, name, seen)]
-    return min(plates)[1] if plates else "no cake seen on their plates"
+    free = [p for p in plates if ctx.claimed_by(ctx.field.absolute_name(p[1], ctx.team)) in (None, ctx.robot)]
+    if plates and not free:
+        return f"the cakes seen on their plates are a teammate's to steal ({', '.join(sorted(n for _, n in plates))})"
+    return min(free)[1] if free else "no cake seen on their plates"
 
 
 class StealCake(RobotAction):
@@ -718,6 +722,9 @@ class StealCake(RobotAction):
             src = plate_with_a_cake_seen(self.ctx)
             if isinstance(src, Busy) or not src.startswith("opponent_plate_"):
                 return src
+            # A teammate told to steal "any" cake too goes for another one (released when this action ends).
+            if (why := self.claim(self.ctx.field.absolute_name(src, self.ctx.team))) is not None:
+                return why
         a, b = self.place(src), self.place(dst)
         if isinstance(a, str):
             return a

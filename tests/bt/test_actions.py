@@ -116,6 +116,24 @@ def test_an_open_steal_takes_from_the_nearest_of_their_plates_where_the_camera_s
     assert ctx.log[:2] == [("goal", (0.225, 1.875)), ("start", "steal_cake")]
 
 
+def test_an_open_steal_leaves_the_cake_a_teammate_went_for_and_takes_the_next_one():
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)  # at (0.2, 2.7), near their plate 4 (0.225, 1.875)
+    ctx.seen = [(0.23, 0.22), (0.21, 1.88)]  # on their plates 2 and 4
+    ctx.claims.claim("orange_shogun", "plate_green_4")  # the teammate's open steal chose their plate 4
+    tree, _ = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log[:2] == [("goal", (0.225, 0.225)), ("start", "steal_cake")]
+    assert ctx.claimed_by("plate_green_2") is None  # released when done
+    # the control: with every cake seen taken by the teammate, there is none to steal
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.seen = [(0.21, 1.88)]
+    ctx.claims.claim("orange_shogun", "plate_green_4")
+    tree, rec = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert tree.tick_once() == "FAILURE" and ctx.log == []
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == [
+        "the cakes seen on their plates are a teammate's to steal (opponent_plate_4)"]
+
+
 def test_an_open_steal_fails_when_no_cake_is_seen_and_waits_for_a_first_frame():
     ctx = FakeRobot(drive_ticks=0, act_ticks=1)
     tree, rec = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
