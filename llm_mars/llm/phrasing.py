@@ -107,7 +107,8 @@ _MAKE_WAY = re.compile(r"\bmakes?\s+(?:his|her|its|your|ur|their|the)\s+way\s+(?
                        r"(?:to|towards?|into)\b", re.I)
 # "samurai's gonna grab pink stack 2 n build on plate 4", "Shogun will take four cherries": what a robot is to do,
 # told about it: an order to it, for every clause that follows.
-_ROBOT_WILL = re.compile(rf"\b(?P<robot>(?:the\s+)?{ROBOT})(?:'s\s+gonna|\s+is\s+gonna|\s+is\s+going\s+to|\s+will|'ll)\s+"
+_WILL_DO = r"(?:'s\s+gonna|\s+is\s+gonna|\s+is\s+going\s+to|\s+will|'ll)\s+"  # (after who is to do it)
+_ROBOT_WILL = re.compile(rf"\b(?P<robot>(?:the\s+)?{ROBOT}){_WILL_DO}"
                          r"(?!be\b|have\b|need\b|get\s+(?:there|home\s+first)\b)", re.I)
 # "then come back to the middle of the field": a drive to that place (back home is a return home).
 _BACK_TO = re.compile(r"\b(?:(?:come|comes|coming|get|gets|head|heads|go|goes|drive|drives|move|moves)|(?<=then\s)|(?<=and\s))"
@@ -125,8 +126,7 @@ _GO_THEN_VERB = re.compile(r"\b(?P<go>(?:go|goes|drive|drives|head|heads)\s+to\s
 _ROBOT_TASK_AFTER_COMMA = re.compile(rf"\s*,\s+(?=(?:{ROBOT})\s*:?\s+(?:the\s+|a\s+)?(?:funny|dance|legendary|cakes?|"
                                      r"cherr\w*|home|wp\s*\d|waypoint|estimate|announce)\b)", re.I)
 # "..., but before that it is going to wait 3 seconds": the robot said before, what it is to do.
-_PRONOUN_WILL = re.compile(r"\b(?:it|he|she)(?:'s\s+gonna|\s+is\s+gonna|\s+is\s+going\s+to|\s+will|'ll)\s+"
-                           r"(?!be\b|have\b|need\b|not\b)", re.I)
+_PRONOUN_WILL = re.compile(rf"\b(?:it|he|she){_WILL_DO}(?!be\b|have\b|need\b|not\b)", re.I)
 # "but before any of that": before the orders said so far.
 _BEFORE_ANY_OF_THAT = re.compile(r"\bbefore\s+(?:any|all)\s+of\s+(?:that|this|it)\b", re.I)
 # "take layers from the brown stack 3. Wait, no, the second one": the stack of that colour by that number.

@@ -15,7 +15,7 @@ import re
 from typing import Callable
 
 from ..field import Field, Team, load_field
-from ..text.words import ORDINAL_VALUE
+from ..text.words import ORDINAL_VALUE, ORDINALS
 from .edits import recorded, sentence_start
 from .robot_words import NAME_OR_INITIALS, ROBOTS
 
@@ -81,7 +81,7 @@ _PLATE_MID_SIDE = re.compile(
     r"(?:\s+of\s+the\s+(?:table|field))?\b", re.I)
 # "on the plate down at the bottom edge, the second one": the plate's number said after what is said of it.
 _PLATE_THEN_ORDINAL = re.compile(r"\b(?P<owner>the|our|their)\s+plate\b(?P<desc>[^,.;!?\d]{0,40}?),\s*the\s+"
-                                 r"(?P<ord>first|second|third|fourth|fifth)\s+one\b(?=\s*(?:[,.;!?]|$))", re.I)
+                                 rf"(?P<ord>{'|'.join(ORDINALS.values())})\s+one\b(?=\s*(?:[,.;!?]|$))", re.I)
 # "their corner plate on our side": a plate in a corner of the table, said before the noun.
 _CORNER_PLATE = re.compile(r"\b(?P<owner>our|their|there)\s+corner\s+plate\b(?=\s+(?:on|at|in|by)\s)", re.I)
 _SIDES = {"blue": "blue", "green": "green", "west": "blue", "east": "green"}

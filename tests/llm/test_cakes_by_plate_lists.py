@@ -6,12 +6,8 @@ from llm_mars.llm.corrections import resolve_corrections
 from llm_mars.llm.decompose import split_clauses
 from llm_mars.llm.grammar import typed_numbers
 from llm_mars.llm.grounding import unsaid_dropped
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.program import Task
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def test_a_plate_list_typed_without_commas_or_with_the_noun_twice_is_one_list() -> None:

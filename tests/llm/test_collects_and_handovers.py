@@ -4,13 +4,9 @@ drove to, and a support named in a question: each rule beside a control it must 
 from __future__ import annotations
 
 from llm_mars.llm.clause_context import resolve_program_references
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.program import Program, format_program, parse_program
 from llm_mars.llm.collect_orders import read_collect_orders
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def _resolved(*parts: tuple[str, str]) -> str:

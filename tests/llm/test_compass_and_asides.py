@@ -4,12 +4,8 @@ from __future__ import annotations
 
 from llm_mars.llm.expand import expand_program
 from llm_mars.llm.grammar import ValueSet, program_ebnf
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.program import parse_program
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def test_a_quarter_of_the_table_is_its_waypoint():

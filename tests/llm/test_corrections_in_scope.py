@@ -1,11 +1,7 @@
 """Corrections said with what they correct: the robot, whose plate, the value taken back, the verb; said
 sentences later; and orders repeated with a recipe of their own. Each rule beside a control."""
 from llm_mars.llm.corrections import resolve_corrections
-from llm_mars.llm.normalize import normalize_command
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def fixed(text: str) -> str:

@@ -4,14 +4,10 @@ from __future__ import annotations
 
 from llm_mars.llm.corrections import resolve_corrections
 from llm_mars.llm.decompose import split_clauses, split_command
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.places import resolve_places
 from llm_mars.llm.recipes import cut_recipes
 from llm_mars.llm.references import resolve_references
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def test_a_plate_between_two_places_is_the_one_on_the_way_from_one_to_the_other():

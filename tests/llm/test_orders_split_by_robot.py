@@ -1,21 +1,10 @@
 """Cakes listed once and then shared out between the robots, a cherry on a cake said inside the build, a
 clause that opens with a robot's name, cherries on "each of them" after both robots' cakes, and a cake said
 to be legendary after its plate. Each rule beside a control."""
-from llm_mars.batch.eval_jobs import ModelTrees
 from llm_mars.llm.decompose import split_clauses
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.program import Program, Task, allocate_any
 from llm_mars.llm.recipes import cut_recipes
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
-
-
-def program(said: str, team: str = "blue") -> str:
-    trees = ModelTrees()
-    trees(said, team)
-    return trees.last_program(said, team)
+from .said import norm, program
 
 
 def test_cakes_on_a_plate_list_then_shared_out_by_plate() -> None:

@@ -2,21 +2,10 @@
 a drive said again after "no actually", a score said to the referee, "each of them" as the doers, an order
 said again on another plate, both robots' own plates, and a layer count longer than the colours said. Each
 rule beside a control."""
-from llm_mars.batch.eval_jobs import ModelTrees
 from llm_mars.llm.corrections import resolve_corrections
 from llm_mars.llm.decompose import split_command
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.recipes import cut_recipes
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
-
-
-def program(said: str, team: str = "blue") -> str:
-    trees = ModelTrees()
-    trees(said, team)
-    return trees.last_program(said, team)
+from .said import norm, program
 
 
 def test_a_remark_after_the_orders_is_no_order() -> None:

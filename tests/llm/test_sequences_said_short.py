@@ -2,11 +2,7 @@
 the robot after a please at the end. Each rule beside a control."""
 from llm_mars.batch.eval_jobs import ModelTrees
 from llm_mars.llm.decompose import split_clauses, split_command
-from llm_mars.llm.normalize import normalize_command
-
-
-def norm(text: str) -> str:
-    return normalize_command(text, "blue").text
+from .said import norm
 
 
 def test_an_arrow_before_an_order_is_a_then_and_before_a_place_a_to() -> None:

@@ -4,13 +4,9 @@ from __future__ import annotations
 
 from llm_mars.llm.decompose import split_clauses, split_command
 from llm_mars.llm.grounding import unsaid_dropped
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.program import Program, format_program, parse_program
 from llm_mars.llm.recipes import Recipe
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def test_chat_shorthand_is_read_and_a_compass_letter_stays():

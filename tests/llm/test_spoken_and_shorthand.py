@@ -4,12 +4,8 @@ from __future__ import annotations
 
 from llm_mars.llm.corrections import resolve_corrections
 from llm_mars.llm.decompose import split_command
-from llm_mars.llm.normalize import normalize_command
 from llm_mars.llm.references import resolve_references
-
-
-def norm(text: str, team: str = "blue") -> str:
-    return normalize_command(text, team).text
+from .said import norm
 
 
 def test_a_plate_number_that_sounds_like_a_word():
