@@ -111,6 +111,28 @@ def to_the_named(text: str, items: tuple[tuple[str, Item], ...]) -> tuple[tuple[
 _LEGENDARY = re.compile(r"(?<!\bnot\s)(?<!\bno\s)(?<!\bnon\s)(?<!\bnon-)\blegendary\b", re.I)
 
 
+# ("cake on plate 3, 10 cherries in the basket": no list)
+_PLATE_LIST = re.compile(r"\bplates?\s+([1-5](?:\s*(?:,|and|&|then|n)\s*(?:plate\s+)?[1-5]\b)+)"
+                         r"(?!\s*(?:\d|-?\s*layers?|cherr|sec|s\b|points?|pts))", re.I)
+
+
+def cakes_in_said_order(text: str, items: tuple[tuple[str, Item], ...]) -> tuple[tuple[str, Item], ...]:
+    """Cakes over a list of plates are built in the list's order ("legendary cakes on plates 1, 2 and 4, then a
+    cherry on the one on plate 4"): the model wrote the same cakes in another order. Only where its cakes are
+    one robot's and their plates are the list's, each once."""
+    said = next((re.findall(r"\d", m.group(1)) for m in _PLATE_LIST.finditer(text)), None)
+    at = [i for i, (_, it) in enumerate(items) if isinstance(it, Task) and it.type == "build_cake"]
+    plates = [str(items[i][1].params.get("plate", "")).rsplit("_", 1)[-1] for i in at]  # type: ignore[union-attr]
+    if said is None or len(set(said)) != len(said) or sorted(plates) != sorted(said) or plates == said \
+            or len({items[i][0] for i in at}) != 1:
+        return items
+    by_plate = {p: items[i] for p, i in zip(plates, at)}
+    out = list(items)
+    for i, p in zip(at, said):
+        out[i] = by_plate[p]
+    return tuple(out)
+
+
 def legendary_said(text: str, items: tuple[tuple[str, Item], ...]) -> tuple[tuple[str, Item], ...]:
     """A cake said to be legendary is legendary: the one cake of a clause that says "legendary" ("a cake of
     three layers on plate 1, the legendary one"), or a cake whose plate the word is said beside ("plate 1

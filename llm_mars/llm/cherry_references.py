@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 
+from ..field import load_field
 from .clause_context import OWN_CAKE
 from .decompose import robots_named
 from .edits import recorded, sentence_start
@@ -26,10 +27,12 @@ _ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|th(?:at|is)\s+one|"
                            r"that(?=\s+(?:once|when|after|as\s+soon|too|as\s+well)\b|\s*[,.;!?]|\s*$)|"
-                           rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|his|her|their|{NAMES_POSSESSIVE}|ur|your) cakes|"
-                           rf"(?:each\s+)?(?:the\s+)?(?:{NAMES})'?s?\s+cakes?|(?:the\s+)?(?:{ROBOT_ALTERNATION})'?s?\s+stolen\s+(?:cake|one)|"
+                           rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|those|these|his|her|their|{NAMES_POSSESSIVE}|ur|your) "
+                           r"(?:stolen\s+)?cakes|(?:each|both)\s+(?:of\s+the\s+)?stolen\s+(?:cakes|ones)|"
+                           rf"(?:each\s+)?(?:the\s+)?(?:black\s+|orange\s+)?(?:{NAMES})'?s?\s+cakes?|(?:the\s+)?(?:{ROBOT_ALTERNATION})'?s?\s+stolen\s+(?:cake|one)|"
                            rf"(?:the\s+)?(?:{INITIALS})'?s?\s+cake|(?:the|that)\s+stolen\s+(?:cake|one))"
-                           r"\b(?!\s+(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
+                           r"\b(?!\s+(?:(?:that'?s|that\s+is|which\s+is|already|still|now|standing|sitting|waiting)\s+)*"
+                           r"(?:on|at|of|in)\s+(?:our\s+)?plate)", re.I)
 # ("a cake on plate 5, 3 layers whatever": the 3 counts layers)
 _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\bplates?\s+([1-5](?:\s*(?:,|and|&)\s*[1-5]"
                          r"(?!\s*-?\s*layers?\b))*)\b", re.I)
@@ -38,8 +41,8 @@ _OUR_PLATES = re.compile(r"(?<!their )(?<!opponent )(?<!opponents )(?<!enemy )\b
 # "4 cherries from our support, 3 in basket, 1 on the stolen cake", "put 1 of them on that cake", "2 of them on the
 # cakes on plates 1 and 2": the cherries shared out, each share an order of its own.
 _SHARE_START = r"(?:(?<=[,;:]\s)|(?<=\band\s)|(?<=\bn\s)|(?<=\bthen\s)|(?<=\bput\s))"
-_IN_BASKET = re.compile(_SHARE_START + r"(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:in|into)\s+(?:the\s+|our\s+)?basket\b", re.I)
-_ON_A_CAKE_SHARE = re.compile(_SHARE_START + r"(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:on|onto)\s+(?=(?:the|that|this|it\b|"
+_IN_BASKET = re.compile(_SHARE_START + r"(?:the\s+)?(?:other|remaining|last|rest\s+of\s+the)?\s*(?P<n>\d+)\s+(?:of\s+(?:them|em)\s+)?(?:in|into)\s+(?:the\s+|our\s+)?basket\b", re.I)
+_ON_A_CAKE_SHARE = re.compile(_SHARE_START + r"(?P<n>\d+|one)\s+(?:of\s+(?:them|em)\s+)?(?:on|onto)\s+(?=(?:the|that|this|it\b|"
                               rf"(?:{ROBOT_ALTERNATION})'?s?\s+(?:stolen\s+)?cake))", re.I)
 
 
@@ -71,10 +74,20 @@ def _shares(text: str, changes: list[tuple[str, str]]) -> str:
             return None  # "put 7 in the basket" is said
         return f"put {m.group('n')} {'cherry' if m.group('n') == '1' else 'cherries'} in the basket"
 
-    def on_cake(m: re.Match[str]) -> str:
+    def on_cake(m: re.Match[str]) -> str | None:
+        if not m.group("n").isdigit() and not _cherries_said_before(m):
+            return None  # "one on the cake" is a cherry where the sentence said cherries
         return f"{'' if put.search(m.string[:m.start()]) else 'put '}a cherry on "
 
     return _ON_A_CAKE_SHARE.sub(recorded(on_cake, changes), _IN_BASKET.sub(recorded(basket, changes), text))
+
+
+def _clause_start(text: str, end: int) -> int:
+    """Where the clause that ``end`` is in starts: its sentence's start, or the last "once" / "when" / "after"
+    in it ("Once the first one is finished, Shogun puts a cherry on it, and once the second one is ...")."""
+    start = sentence_start(text, end)
+    return max([start, *(w.start() for w in re.finditer(r"\b(?:once|when|after|as\s+soon\s+as)\b", text[:end], re.I)
+                         if w.start() >= start)])
 
 
 def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
@@ -99,17 +112,24 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
             if len(others) != 1:
                 return None
             numbers = others
-        elif re.search(r"\bfirst\s+cake\b", text[start:m.start()], re.I) and \
-                not _OUR_PLATES.search(text, start, m.start()):
-            # "once Shogun's first cake is down, put a cherry on it": the cake said first
-            numbers = re.findall(r"\d", lists[0].group(1))[:1]
+        elif (nth := re.search(r"\b(?P<nth>first|second)\s+(?:cake|one)\b(?![^,.;!?]*\bplate\s+\d)",
+                               text[_clause_start(text, m.start()):m.start()], re.I)) and \
+                not _OUR_PLATES.search(text, _clause_start(text, m.start()), m.start()):
+            # "once Shogun's first cake is down, put a cherry on it", "once the second one is finished, a cherry on
+            # that one too": the cake said first (second)
+            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
+            k = 0 if nth.group("nth").lower() == "first" else 1
+            if len(said) <= k:
+                return None
+            numbers = said[k:k + 1]
         stolen = re.search(r"\bstolen\b", m.group("it"), re.I)
         if stolen:
             # "a cherry on the stolen cake", "on bs's stolen one": the plate a cake was stolen to
             stolen_to = [lst for lst in lists if re.search(r"\bst(?:eal|ole)\w*\b[^.;!?]*$", text[:lst.start()], re.I)]
             if not stolen_to:
                 return None
-            numbers = re.findall(r"\d", stolen_to[-1].group(1))
+            numbers = [n for lst in (stolen_to if re.match(r"each|both", m.group("it"), re.I) else stolen_to[-1:])
+                       for n in re.findall(r"\d", lst.group(1))]  # ("a cherry on each of the stolen cakes": all)
         owner = re.match(rf"(?:the\s+)?({ROBOT_ALTERNATION})'?s?\s+(?:stolen\s+)?cake\b", m.group("it"), re.I)
         if owner and not re.search(r"each|both", m.group("it"), re.I):
             # "bs, a cherry on os cake when it's done": the plate of the last cake said in that robot's orders
@@ -134,6 +154,9 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if every and len(numbers) == 1:  # "a cake on plate 2 and another on plate 4, a cherry on each"
             numbers = list(dict.fromkeys(n for lst in lists if lst.start() >= start
                                          for n in re.findall(r"\d", lst.group(1)))) or numbers
+        if every and len(numbers) == 1 and re.search(r"\b(?:those|these)\b", m.group("it"), re.I):
+            # "Shogun, steal ... to our plate 1, then ... to our plate 2. Samurai, a cherry on each of those cakes"
+            numbers = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
         plates = numbers if every else numbers[-1:]
         return f"{m.group('what')} on the cake on plate {plates[0]}" + "".join(
             f", then put a cherry on the cake on plate {p}" for p in plates[1:])
@@ -150,7 +173,7 @@ _CHERRY_ON_PLATES = re.compile(r"\b(?:a\s+)?(?:cherry|cherries)\s+(?:on|onto|ato
 
 # "grab 3 cherries and drop them on the cakes on plates 2, 3 and 4, one each": those cherries.
 _THEM_ON_PLATES = re.compile(r"\b(?P<verb>drop|put|place|stick)\s+(?:them|em|those|one)\s+(?:on|onto)\s+(?:top\s+of\s+)?the\s+cakes\s+"
-                             r"(?:on|at)\s+(?:our\s+)?plates\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:plate\s+)?\d)+)\b"
+                             r"(?:(?:that\s+are\s+|already\s+)*(?:standing\s+|sitting\s+|waiting\s+)?)?(?:on|at)\s+(?:our\s+)?plates\s+(?P<a>\d)(?P<rest>(?:\s*(?:,|and|&|n)\s*(?:plate\s+)?\d)+)\b"
                              r"(?:\s*,?\s*one\s+(?:each|on\s+each))?", re.I)
 
 
@@ -226,7 +249,7 @@ def _one_on_own(m: re.Match[str]) -> str | None:
 _WHOSE_CAKE_WAITED = re.compile(rf"\b(?:once|when|after|as\s+soon\s+as)\s+(?:the\s+)?(?:(?P<r>{ROBOT})(?:'s|s)\s+(?:cake|one)|"
                                 r"(?P<each>each\s+(?:one|cake|of\s+them)))\s+(?:is|has\s+been|'s)\s+(?:ready|done|finished|"
                                 r"built|there|placed|down)\s*,?\s*(?P<rest>[^.;!?]*?\bcherr(?:y|ies)\s+(?:on|onto)\s+(?:top\s+of\s+)?)"
-                                r"(?:it|that(?:\s+one)?)\b", re.I)
+                                r"(?:it|that(?:\s+(?:one|cake))?)\b", re.I)
 
 
 def cakes_waited_for(text: str, changes: list[tuple[str, str]]) -> str:
@@ -235,9 +258,59 @@ def cakes_waited_for(text: str, changes: list[tuple[str, str]]) -> str:
                                                                          else f"{m.group('r')}'s cake"), changes), text)
 
 
+# "top both stolen cakes with them": a cherry on each.
+_TOP_WITH = re.compile(r"\btop\s+(?P<which>both|each\s+of\s+the|the\s+two|the)\s+(?P<stolen>stolen\s+)?cakes\s+(?:off\s+)?with\s+"
+                       r"(?:them|em|those|cherries|a\s+cherry(?:\s+each)?)\b", re.I)
+# "cherry on p1 and p3", "a cherry on plate 2 and plate 4": a cherry a plate (the model reads the second as a drive).
+_CHERRY_ON_TWO = re.compile(r"\b(?P<head>cherr(?:y|ies)\s+on\s+(?:top\s+of\s+)?(?:our\s+)?)"
+                            r"plate\s+(?P<a>[1-5])\s*(?:,|\band\b|&|\bn\b)\s*(?:on\s+)?(?:our\s+)?plate\s+(?P<b>[1-5])\b"
+                            r"(?!\s*(?:-|layers?|cherr|sec|s\b|points?|pts))", re.I)
+# "put a cherry on each of them, plate 1 first": the order of the cakes, said after "each".
+_EACH_FIRST = re.compile(r"(?P<each>\bcherr(?:y|ies)\s+on\s+(?:top\s+of\s+)?(?:each|both)(?:\s+one)?(?:\s+of\s+(?:them|em|those|the\s+cakes))?)"
+                         r"\s*,?\s*(?:starting\s+with\s+)?(?:the\s+one\s+on\s+)?plate\s+(?P<n>[1-5])(?:\s+first)?\b"
+                         r"(?=\s*(?:[,.;!?]|$))", re.I)
+
+
+def _each_first(m: re.Match[str]) -> str | None:
+    """"each, plate N first" where N is the first of the plates said before (in the orders of the robot said
+    last, else in the command) is the order they were said in: the plate said again would read as the one
+    cake meant."""
+    told = [r.start() for r in _ROBOT.finditer(m.string, 0, m.start())]  # the plates of these orders' robot first
+    said = [n for since in (told[-1:] or [0]) + [0] for lst in _OUR_PLATES.finditer(m.string, since, m.start())
+            for n in re.findall(r"\d", lst.group(1))]
+    if not said or said[0] != m.group("n") or not (m.group(0).lower().endswith("first") or "starting" in m.group(0).lower()):
+        return None
+    return m.group("each")
+
+
+# "cherry on the cake shogun stole": that robot's stolen cake, said the way the references read it.
+_CAKE_THE_ROBOT_STOLE = re.compile(rf"\b(?P<on>on|onto)\s+the\s+(?:cake|one)\s+(?:that\s+)?(?P<r>{ROBOT_ALTERNATION})\s+"
+                                   r"(?P<verb>stole|nicked|snatched|took|brought|built|made|baked)\b", re.I)
+
+
+def _cake_the_robot_stole(m: re.Match[str]) -> str:
+    stolen = m.group("verb").lower() in ("stole", "nicked", "snatched", "took", "brought")
+    return f"{m.group('on')} {m.group('r')}'s {'stolen ' if stolen else ''}cake"
+
+
+# "1 on plate 3s cake": the cake on that plate.
+_PLATES_CAKE = re.compile(r"\b(?:the\s+)?plate\s+([1-5])'?s\s+cake\b", re.I)
+# "a cherry on the cake already standing at home": the cake on the home plate.
+_CAKE_AT_HOME = re.compile(r"\b(?P<head>cake\s+(?:that'?s\s+|already\s+|still\s+)*(?:standing\s+|sitting\s+|waiting\s+)?)"
+                           r"(?:at|on|in)\s+(?:our\s+)?home\b(?!\s+(?:zone|corner|base))", re.I)
+
+
 def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
     """The text with its cherries by reference named by plate (or support), each change added to ``changes``."""
     text = _ONE_ON_OWN.sub(recorded(_one_on_own, changes), text)
+    text = _EACH_FIRST.sub(recorded(_each_first, changes), text)
+    text = _CAKE_THE_ROBOT_STOLE.sub(recorded(_cake_the_robot_stole, changes), text)
+    text = _PLATES_CAKE.sub(recorded(lambda m: f"the cake on plate {m.group(1)}", changes), text)
+    home = load_field().raw["home_plate"]
+    text = _CAKE_AT_HOME.sub(recorded(lambda m: f"cake on plate {home}", changes), text)
+    text = _TOP_WITH.sub(recorded(lambda m: f"put a cherry on each of the {m.group('stolen') or ''}cakes", changes), text)
+    text = _CHERRY_ON_TWO.sub(recorded(lambda m: f"{m.group('head')}plate {m.group('a')}, then put a cherry on plate "
+                                                 f"{m.group('b')}" if m.group("a") != m.group("b") else None, changes), text)
     text = _ON_THE_LEGENDARY.sub(recorded(_on_the_legendary, changes), text)
     text = _THE_NUMBER_ONE.sub(recorded(lambda m: f"{m.group('head')}the cake on plate {m.group('n')}", changes), text)
     text = _shares(text, changes)

@@ -27,7 +27,9 @@ _ROBOT_PART = (rf"(?P<r{{i}}>{ROBOT})\s*[:,]?\s*{{verb}}(?:(?P<n{{i}}>{_N})\s+)?
                + _FROM)
 # (the second part has no verb of its own: "... and shogun get four from the south one" is read as said)
 _TWO_ROBOTS = re.compile(r"\b" + _LEAD + _ROBOT_PART.format(i=1, verb=rf"(?:{_GATHER}\s+)?")
-                         + r"\s*(?:,|;|&|\band\b|\bn\b)?\s*(?:and\s+|n\s+)?" + _ROBOT_PART.format(i=2, verb=""), re.I)
+                         + r"\s*(?:,|;|&|\band\b|\bn\b)?\s*(?:and\s+|n\s+)?" + _ROBOT_PART.format(i=2, verb="")
+                         # ("..., samurai at blue support shogun at the south one, 8 each": the count said after both)
+                         + rf"(?:\s*,?\s*(?P<n8>{_N})\s+(?:{_CHERRIES}\s+)?each\b)?", re.I)
 _TWO_SUPPORTS = re.compile(
     rf"\b(?P<verb>{_GATHER})\s+(?P<n1>{_N})\s+(?:{_CHERRIES}\s+)?" + _FROM.format(i=1)
     + rf"\s*(?:,|&|\+|\band\b|\bn\b|\bplus\b)\s*(?:then\s+)?(?:{_GATHER}\s+)?(?:another\s+)?(?P<n2>{_N})\s+(?:more\s+)?"
@@ -67,7 +69,7 @@ def _collect(robot: str, count: str | None, support: str) -> str:
 def _two_robots(m: re.Match[str]) -> str | None:
     if m.group("s1").lower() == m.group("s2").lower():
         return None  # one support for both: the model reads that as it is
-    shared = m.group("n0") or m.group("n9")
+    shared = m.group("n0") or m.group("n9") or m.group("n8")
     return ". ".join(_collect(m.group(f"r{i}"), m.group(f"n{i}") or shared or m.group(f"n{3 - i}"), m.group(f"s{i}"))
                      for i in (1, 2))
 

@@ -53,16 +53,16 @@ _FILLER = r"(?:(?:uh+|um+|er+|oh|hmm+|sorry|oops|wait|hold on|sry|you know what)
 # What opens a correction. "no" alone must be set off (", no," / "no scratch that"), not "no one".
 _MARKER = re.compile(
     r"(?P<sep>\s*(?:[,.;:!?]+|\.\.+|\s-+)?\s+|^|(?<=\s))" + _FILLER +
-    r"(?P<m>(?:no+|nah|nope|negative)\b\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i mean|sorry)?|"
-    r"actually[,.]?\s*(?:no\b[,.]?\s*)?(?:make (?:that|it)|scratch that|i mean)?|"  # ("actually not plate 1")
-    r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no\b|i mean|correction:?|"
+    r"(?P<m>(?:no+|nah|nope|negative)\b\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i\s+meant?|sorry)?|"
+    r"actually[,.]?\s*(?:no\b[,.]?\s*)?(?:make (?:that|it)|scratch that|i\s+meant?)?|"  # ("actually not plate 1")
+    r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no\b|i\s+meant?\b|correction:?|"
     r"wait[,.]?\s*(?=not\s)|"  # "uh wait, not plate 4, plate 2"
     r"make (?:that|it)|rather|change (?:that|it) to|"
     r"(?=(?:forget|cancel|skip) (?:the|that|about)|scratch the\b))"
     r"[,.:!]?\s*(?:to\s+|use\s+|go with\s+)?" + _FILLER, re.I)
 _CLAUSE_END = re.compile(r"\s*(?:[.;:!?]|,\s*(?:then|and)\b|,|\bthen\b|\band\b|\bn\b|$)", re.I)
 # The verb said again with the value: "no wait say seventy", "scratch that, take them from the south one".
-_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|yours|mine|his|"
+_VERB_AGAIN = (r"(?:not\s+[^,.;!?]{1,20},\s*(?:make\s+(?:that|it)\s+|i\s+mean\s+|rather\s+)?)?(?:(?:you|u|i)\s+)?(?:(?:say|says|announce|wait(?:\s+for)?|pause(?:\s+for)?|put|drop|dump|prefer|want|'d\s+prefer|would\s+prefer|use|do|make\s+it|go\s+with|(?:take|get|grab|collect)(?:\s+(?:them|em|it|those|yours|mine|his|"
                r"cherries))?(?:\s+(?:from|at|off))?|from|off|onto|into|to)\s+)?")  # ("no scratch that, from the south one")
 _JUST = rf"(?:(?:just|only)\s+)?{_VERB_AGAIN}(?:(?:the|our)\s+)?(?:(?:one|cake)\s+(?:on|at)\s+)?"
 # "no, their plate 5": a plate of theirs said again (their number alone, "um no, their 2", is left to the model)
@@ -87,14 +87,15 @@ _WHY = re.compile(r"^(?:\s+(?:has|have|is|looks?)\s+[^,.;!?]*(?:,\s*(?:take|use|
 _VALUE = re.compile(
     rf"{_JUST_A_PLACE}(?P<kind>{_KIND})(?:\s+|(?<=wp))(?P<nums>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})*)|"
     rf"{_JUST}(?P<list>{_NUM}(?:\s*(?:,|and|&)\s*{_NUM})+)(?=\s*(?:[.,;!?]|$|\s+(?:then|and|n)\b))|"
-    rf"{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|(?:s|secs?|seconds)\b|-?\s*layers?\b(?!\s*,?\s*(?:of\s+)?(?:{_COLOR}))|\s+(?:then|and|n|cherries|cherrys|seconds|secs?|s|points|pts|of|"
+    rf"{_JUST}(?P<num>{_NUM})(?=\s*(?:[.,;!?]|$|(?:s|secs?|seconds)\b|-?\s*layers?\b(?!\s*,?\s*(?:of\s+)?(?:{_COLOR}))|\s+(?:then|and|n|not|cherries|cherrys|seconds|secs?|s|points|pts|of|in(?=\s*(?:[.,;!?]|$|then\b|and\b))|"
     rf"instead|its|it'?s|cuz|because|coz|since)\b|"
     rf"{_ENOUGH_SAID}))|"
     # "Actually, no, put pink in the middle and yellow on top": layers of the recipe said moved
     rf"(?:(?:just\s+)?(?:put|make|have)\s+)?(?P<pc1>{_COLOR})\s+(?:layer\s+)?(?:in|at|on)\s+(?:the\s+)?(?P<pw1>bottom|middle|center|centre|top)"
     rf"\s*(?:,|and|&)\s*(?:(?:put|make|have)\s+)?(?P<pc2>{_COLOR})\s+(?:layer\s+)?(?:in|at|on)\s+(?:the\s+)?"
     r"(?P<pw2>bottom|middle|center|centre|top)\b|"
-    rf"{_JUST}(?:\d\s*-?\s*layers?\s*,?\s*)?(?P<recipe>{_RECIPE})|"
+    rf"{_JUST}(?:an?\s+)?(?:(?:\d|one|two|three)\s*-?\s*(?:layers?|tiers?)\s*,?\s*)?(?:cake\s+)?(?:(?:of|with)\s+)?"
+    rf"(?P<recipe>{_RECIPE})|"
     rf"{_JUST}(?:the\s+)?(?P<scolor>{_COLOR})\s+(?:(?:layers?|ones?)\s+)?(?:(?:from|off|at)\s+(?:the\s+)?)?(?:stack\s+)?"
     r"(?P<snum>[1-4]|(?<=stack\s)(?:one|two|three|four))\b"
     r"(?!\s*(?:layers?|cherr|sec|s\b))|"
@@ -163,6 +164,7 @@ _THEIRS = re.compile(r"\b(?:their|opponents?'?|enemy)\s+$", re.I)
 # The value a correction takes back, said after the one meant: "do plate 2 not 4", "it's on plate 2 not 1".
 _NOT_SAID = re.compile(r"^\s*,?\s*(?:and\s+)?not\s+(?:(?:the|our|their)\s+)?(?:plate|waypoint|wp|stack)?\s*"
                        r"(?P<n>[1-5]|one|two|three|four|five)\b", re.I)
+_NOT_NUM = re.compile(rf"^\s*,?\s*(?:and\s+)?not\s+{_NUM}(?:\s*(?:s|secs?|seconds?|points?|pts|cherr\w*|layers?))?\b", re.I)
 # A plate said by its number alone, before the references name it ("steal their 4 to our 4").
 _PLATE_ALONE = r"(?:(?<=\bour\s)|(?<=\btheir\s)|(?<=\br\s))[1-5]\b(?!\s*(?:-|cherr|layers?|points?|pts|sec|s\b|cakes?|plates?))"
 # What makes a cake: a correction that says "build it on plate 2" moves the plate of the cake.
@@ -254,6 +256,10 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
         new = f"{old.group(0).split()[0]} {value.group('list')}"
     elif value.group("num"):
         numbers = _said_in(rf"(?<![\w_]){_NUM}(?=(?:s|secs?)?(?![\w_]))", before, orders)  # ("wait 20s")
+        if _SECONDS_AFTER.match(value.string, value.end()) or re.match(r"(?:wait|pause)\b", value.group(0), re.I):
+            # "wait 10 s then a cake on plate 2. actually wait 15 seconds": a time corrects a time
+            numbers = [n for n in numbers if _SECONDS_AFTER.match(before, n.end())
+                       or re.search(r"\b(?:wait|pause)\w*\s+(?:for\s+)?$", before[max(0, n.start() - 20):n.start()], re.I)]
         if re.match(r"\s*-?\s*layers?\b", value.string[value.end():]):
             # "two layers, brown then yellow. Actually, make it three layers": a count of layers corrects one
             numbers = [n for n in numbers if re.match(r"\s*-?\s*layers?\b", before[n.end():], re.I)]
@@ -292,7 +298,14 @@ def _replace_value(before: str, value: re.Match[str], was: str | None = None,
             # "os legendary plate 4. no wait os make it brown then pink": the legendary cake becomes one of these
             legendary = last(r"\blegendary(?:\s+cake)?\b(?P<where>\s+(?:on\s+)?plate\s+\d)?")
             if legendary is None:
-                return None
+                # "a one-layer yellow cake on plate 4. No wait, make it two layers, yellow on the bottom and pink
+                # on top": the cake said last (with one colour, a size or neither) gets the layers said now
+                cake = last(rf"\b(?:(?:\d|one|two|three|single)[- ]?layer(?:ed)?\s+)?(?:{_COLOR}\s+)?cake\b"
+                            r"(?P<where>\s+(?:on\s+)?(?:our\s+)?plate\s+\d)?")
+                if cake is None:
+                    return None
+                said = f"cake{cake.group('where') or ''}, {new}"
+                return before[:cake.start()] + said + before[cake.end():], cake.group(0), said
             cake = f"cake{legendary.group('where') or ''} {new}"
             return before[:legendary.start()] + cake + before[legendary.end():], legendary.group(0), cake
         if (too := re.match(r"\s+(?:too|as\s+well)\b", before[old.end():], re.I)) is not None:
@@ -354,6 +367,7 @@ def _handed(robot: re.Match[str]) -> str | None:
 
 
 _NAME_FIRST = re.compile(rf"\s*(?:(?:ok|so|um+|uh+)[,\s]+)*{ROBOT}\s*[,:]?\s+", re.I)
+_SECONDS_AFTER = re.compile(r"\s*(?:s|secs?|seconds?)\b", re.I)
 _SCORE_WORD = re.compile(r"\b(?:announce\w*|say|says|estimate\w*|predict\w*|score)\b", re.I)
 _RETRACTED = re.compile(r"\bscratch\s+that\b|\b(?:forget|cancel)\s+(?:that|this)\b", re.I)
 # An order said after "scratch that": a verb, or a robot and its verb ("make it plate 2" is a value said again).
@@ -436,14 +450,17 @@ def resolve_corrections(text: str) -> tuple[str, list[tuple[str, str]]]:
             new_before, old, new = replaced
             tail = tail[was.end():] if was else tail
             tail = tail[enough.end():] if (enough := _ENOUGH.match(tail)) else tail
-            if value.group("num") and (layers := re.match(r"\s*-?\s*layers?\b", tail, re.I)):
-                tail = tail[layers.end():]  # the count's "layers" is said with the count it corrects
+            if value.group("num") and (layers := re.match(r"\s*-?\s*layers?\b|\s+in\b(?=\s*(?:[.,;!?]|$|then\b|and\b))",
+                                                          tail, re.I)):
+                tail = tail[layers.end():]  # the count's "layers" ("in") is said with the count it corrects
             tail = _WHY.sub("", _INSTEAD.sub("", tail)) if value.group("kind") else _INSTEAD.sub("", tail)
             # "the pink by home, nah the yellow by home": what follows the new value repeats the old one's.
             said_again = re.match(r"[^,.;!?]*", tail).group(0)
             if said_again.strip() and new_before[new_before.rfind(new) + len(new):].lstrip().startswith(
                     said_again.strip()):
                 tail = tail[len(said_again):]
+            if value.group("num") and (not_num := _NOT_NUM.match(tail)):
+                tail = tail[not_num.end():]  # "wait 15 seconds, not ten": the number taken back, said after
             # a marker said just before this one, that took nothing back ("no, wait, I cancel that, 60")
             new_before = _DANGLING.sub("", new_before) if new_before.rstrip() != before.rstrip() else new_before
             if new_before.rstrip()[-1:] in (".", ";", "!", "?") and tail.lstrip()[:1] in (".", ";", "!", "?"):

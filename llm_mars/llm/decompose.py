@@ -49,7 +49,7 @@ _NOT_ROBOTS = re.compile(r"\b(?:each|both|all)\s+(?:of\s+)?(?:them|those|these|t
                          r"\b(?:on|onto)\s+(?:each|both|all)\b(?!\s+(?:of\s+)?(?:you|u|ya)\b)|"  # "cherry on both then home"
                          r"\bboth\s+(?:pink|brown|yellow|layers?|colou?rs?|the\s+same)\b|"  # "2 layers, both pink"
                          # "collect two cherries and drop both into our basket": what is carried
-                         r"\b(?:drop|dump|put|place|throw|toss|bring|deliver|carry|stick|basket)s?\s+both\b"
+                         r"\b(?:drop|dump|put|place|throw|toss|bring|deliver|carry|stick|basket)s?\s+(?:them\s+|em\s+|those\s+)?both\b"
                          r"(?!\s+(?:of\s+)?(?:you|u|ya|robots|bots)\b)|"
                          r"\bany\s+(?:\d|one|two|three|colou?rs?|layers?|cakes?|kind|order|recipe|way|brown|yellow|pink|"
                          r"stack|plate|support)\b", re.I)
@@ -103,7 +103,7 @@ def _aside(body: str, asked: bool = False) -> bool:
         # "Can you build a cake on plate 2?" is an order; "can you hear me?", "can either of you see the
         # opponent?" ask for no task: no order's word, or what a robot perceives and no order's verb.
         return asked and (not any(w in DOMAIN_WORDS for w in tokenize_words(_ROBOT.sub(" ", body)))
-                          or bool(_PERCEIVING.search(body)) and not _ORDER_VERB.search(body))
+                          or bool(_PERCEIVING.search(body)) and not _ORDER_VERB.search(_PERCEIVING.sub(" ", body)))
     if _QUESTION.match(body) and (asked or body.rstrip().endswith("?") or
                                    (_INTERROGATIVE.match(body) and not _ROBOT.search(body))):
         return True
@@ -241,6 +241,9 @@ def split_command(command: str) -> list[str]:
         if _aside(body, sentence.endswith("?")) and len(sentences) > 1:
             asides += 1
             addressed = _last_robot(body) or addressed  # "Samurai, can you hear me? Wait 4 seconds."
+            if parts and (called := re.match(rf"\s*{ROBOT_SAID}\s*[,:]", body, re.I)) is not None:
+                # "Shogun, go home. Samurai, can you hear me? Build a cake": the next orders are the one called's
+                said_last = _last_robot(called.group(0)) or said_last
             aside_robots |= robots_addressed(body)
             continue
         if _sets_the_scene(body):
@@ -280,7 +283,15 @@ def split_command(command: str) -> list[str]:
         return [scene + parts[0] if parts else command.strip()] if asides or moved else [command.strip()]
     if scene:  # the scene was set last ("..., good luck!"): it belongs to the last part
         parts[-1] = f"{parts[-1]} {scene.strip()}"
+    elif (end := _AT_THE_END.search(parts[-1])) is not None and _ORDER_VERB.search(parts[-1][:end.start()]):
+        # "... . both wait 5 sec at the end": the last part is at the end as said (the model reads the words as a
+        # trip home)
+        parts[-1] = parts[-1][:end.start()] + "."
     return parts
+
+
+_AT_THE_END = re.compile(r"\s*,?\s*\b(?:at\s+the\s+(?:very\s+)?end(?:\s+of\s+the\s+match)?|to\s+finish|last\s+of\s+all)\s*[.!]*$",
+                         re.I)
 
 
 _YOU = re.compile(r"\b(?:you|u|ya|your|ur)\b", re.I)
@@ -326,7 +337,8 @@ _CLAUSE_CUT = re.compile(
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of)|"
     rf"(?:once|when|after)\s+(?:that'?s|thats|it'?s|its|that\s+is|it\s+is)\s+(?:done|finished|built|ready|there|over))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?{_FILLER}(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+{_FILLER}(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?:also\s+)?(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?:also\s+)?(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:(?:uh+|um+|er+|erm|pls|please|plz|now)\s*,?\s*)?"
+    rf"(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
     re.I)
 # "once Samurai's cake is there", "once all of Samurai's cakes are done", "after Samurai's cake on plate 1 is
 # finished": a wait on the teammate, which the program cannot say (the cherry's robot waits for a cake its
@@ -345,7 +357,7 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:(?:
                             r"finished|placed|built)\b\s*,?|"
                             rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}\s+(?:drops|places|puts\s+down|puts|"
                             r"lands|delivers|brings|builds|steals)\s+(?:(?:that|the|its|his|her|this|those|these)\s+(?:cakes?|ones?|"
-                            r"cherry|stack)|them|em|it)\b"
+                            r"cherry|stack)|them|em|it|each(?:\s+one)?)\b"
                             r"(?:\s+(?:down|there|on\s+(?:our\s+)?plate\s+\d))?\s*,?|"
                             rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:the\s+)?{ROBOT_SAID}(?:'s|\s+is)\s+done\s+"
                             r"(?:waiting|with\s+(?:that|it|the\s+\w+))\b\s*,?|"
@@ -360,13 +372,16 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:(?:
                             rf"(?:that|the|this|his|her|its|their)\b[^,.;!?]{{0,50}}(?=,\s*(?:and\s+)?(?:then\s+)?(?:{_VERBS})\b)",
                             re.I)
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been|"
-                          r"(?:both|the|the two|our)\s+cakes\s+(?:are|have been)|"
+                          r"(?:all\s+)?(?:both|the|the two|our|(?:the\s+)?(?:[2-5]|two|three|four|five)|(?:of\s+)?(?:the|those|these|them|em))"
+                          r"(?:\s+(?:cakes|steals|stolen\s+cakes|ones))?\s+(?:are|have been)|"
                           r"(?:that|the|this)\s+(?:stolen\s+)?(?:cake|one)\s+(?:is|has been))\s+"
                           r"(?:there|ready|done|built|finished|standing|in place)\b|"
                           # "then on p2 after that one lands"
                           r"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:it|that\s+one|that\s+cake|the\s+cake|this\s+one)\s+"
                           r"(?:lands|landed|is\s+down|is\s+placed|gets\s+there)\b", re.I)
-_THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:(?:the\s+)?other\s+(?:one|robot|bot|guy)|the\s+other)\b", re.I)
+# ("then the other onto plate 3" after two steals is the other cake: a robot is "the other" only before its order)
+_THE_OTHER = re.compile(r"^\s*(?:and\s+|n\s+)?(?:(?:the\s+)?other\s+(?:one|robot|bot|guy)|the\s+other)\b"
+                        r"(?!\s+(?:onto|on|to|into|from|off|at|in|cake|stack|plate|support|one\s+(?:onto|on|to|into|from)))", re.I)
 _ROBOT_PAIR = re.compile(rf"(?:^|[\s,:]){ROBOT_SAID}\s*$", re.I)
 _ONLY_A_NAME = re.compile(rf"^\s*(?:ok|okay|so|uh|um|and|now)?[\s,]*{ROBOT_SAID}\s*[,:]?\s*(?:first(?:\s+of\s+all)?|then|next|now)?\s*$",
                           re.I)  # ("Orange Shogun: first, take the yellow stack 2")

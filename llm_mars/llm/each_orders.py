@@ -16,7 +16,7 @@ from .edits import recorded
 from .decompose import robots_named
 from .robot_words import FULL_NAME, ROBOT, ROBOTS
 
-_BOTH = r"(?:both\s+of\s+(?:you|u)|(?:you|u)\s+both|both|you\s+two|u\s+two|each\s+of\s+(?:you|u))"
+_BOTH = r"(?:both\s+of\s+(?:you|u|ya|yall|y'all)|both\s+(?:robots|bots)|(?:you|u)\s+both|both|you\s+two|u\s+two|each\s+of\s+(?:you|u))"
 _CAKE = r"(?P<obj>(?:a|one)\s+(?:(?P<kind>legendary|[1-3][- ]layers?)\s+)?cake)"
 _EACH_PLATE = re.compile(
     rf"\b{_BOTH}\s*,?\s+(?P<verb>steal|build|make|bake)\s+{_CAKE}(?P<each>\s+each)?(?P<mid>[^.;!?]*?)"
@@ -39,21 +39,30 @@ def _each_plate(m: re.Match[str]) -> str | None:
     return ". ".join(f"{FULL_NAME[robot]}, {order}" for robot, order in zip(ROBOTS, said))
 
 
-# "u both build 2 layer cakes brown bottom pink top, samurai on plate 3 shogun on plate 4": the cakes said once,
-# then each robot with its plate.
+# "u both build 2 layer cakes brown bottom pink top, samurai on plate 3 shogun on plate 4", "both of you, build a
+# legendary cake: Samurai on plate 5 and Shogun on plate 3", "samurai on p5 then p4, shogun on p3": the cakes said
+# once, then each robot with its plates.
+_ROBOT_PLATES = r"(?:plate\s+)?[1-5](?:\s*(?:,\s*then|,|\band\s+then|\band\b|\bthen\b|\bn\b|&)\s*(?:plate\s+)?[1-5])*"
 _EACH_ROBOT_PLATE = re.compile(
-    rf"\b{_BOTH}\s*,?\s+(?P<verb>build|make|bake|do)\s+(?:(?:some|the|two|2)\s+)?(?P<kind>(?:legendary\s+|[1-3][- ]layers?\s+)?)"
-    rf"cakes(?P<mid>[^.;!?]*?)\s*,?\s*(?P<r1>{ROBOT})\s+(?:on\s+)?(?:plate\s+)?(?P<a>[1-5])\s*(?:,|\band\b|\bn\b|&)?\s*"
-    rf"(?P<r2>{ROBOT})\s+(?:on\s+)?(?:plate\s+)?(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr))", re.I)
+    rf"\b{_BOTH}\s*,?\s+(?P<verb>build|make|bake|do)\s+(?P<obj>(?:(?:a|an|one|some|the|two|2)\s+)?"
+    r"(?:(?!(?:on|and|then|plates?)\b)[\w-]+\s+){0,4}?cakes?)\b(?P<mid>(?:(?!\bplates?\b)[^.;!?])*?)\s*[,:]?\s*"
+    rf"(?P<r1>{ROBOT})\s+(?:on\s+)?(?P<a>{_ROBOT_PLATES})\s*(?:,|\band\b|\bn\b|&)?\s*"
+    rf"(?P<r2>{ROBOT})\s+(?:on\s+)?(?P<b>{_ROBOT_PLATES})\b(?!\s*(?:-|layers?|cherr))", re.I)
 
 
 def _each_robot_plate(m: re.Match[str]) -> str | None:
-    if robots_named(m.group("r1")) == robots_named(m.group("r2")) or m.group("a") == m.group("b"):
+    plates = {r: re.findall(r"[1-5]", m.group(p)) for r, p in (("r1", "a"), ("r2", "b"))}
+    if robots_named(m.group("r1")) == robots_named(m.group("r2")) or set(plates["r1"]) & set(plates["r2"]):
         return None
     verb = "build" if m.group("verb").lower() == "do" else m.group("verb").lower()
-    mid = m.group("mid").strip(" ,")
-    cake = f"a {m.group('kind')}cake" + (f" {mid}" if mid else "")
-    return ". ".join(f"{m.group(r)}, {verb} {cake} on plate {m.group(p)}" for r, p in (("r1", "a"), ("r2", "b")))
+    # one cake a plate: "legendary cakes", "the two-layer cakes" -> "a legendary cake", "a two-layer cake"
+    obj = re.sub(r"^(?:(?:a|an|one|some|the|two|2)\s+(?![-\s]*layer))?", "", m.group("obj"), flags=re.I)
+    obj = re.sub(r"cakes$", "cake", obj, flags=re.I)
+    mid = m.group("mid").strip(" ,:")
+    cake = f"a {obj}" + (f" {mid}" if mid else "")
+    # one sentence, as said: "before that" in the next one comes before both robots' cakes
+    return ", and ".join(f"{m.group(r)}, " + ", then ".join(f"{verb} {cake} on plate {p}" for p in plates[r])
+                         for r in ("r1", "r2"))
 
 
 # "build legendary cakes on plates 1 and 4, samurai does 1 shogun does 4", "cakes on plates 1 and 2. os does 1,
@@ -108,7 +117,9 @@ def _each_own_plate(m: re.Match[str]) -> str:
 # "both of u grab 3 cherries: samurai from our dispenser, shogun from the south one": the order said once,
 # then where each robot does it.
 _EACH_FROM = re.compile(
-    rf"\b{_BOTH}\s*,?\s+(?P<verb>grab|take|collect|get|fetch|pick\s+up)\s+(?P<what>(?:\d+\s+)?cherries)\s*[:,;-]?\s*"
+    rf"\b{_BOTH}\s*,?\s+(?P<verb>grab|take|collect|get|fetch|pick\s+up)\s+(?P<what>(?:\d+\s+)?cherries)(?:\s+each)?"
+    # ("both robots grab 4 cherries each then dump em in the basket, samurai from ...": the order after, each's too)
+    r"(?P<then>\s*,?\s*(?:and\s+)?then\s+[^,.;!?]+?)?\s*[:,;-]?\s*"
     rf"(?P<r1>{ROBOT})\s+(?:from\s+|at\s+)?(?P<a>[^,;.!?]+?)\s*(?:,|;|\band\b|\bn\b|&)\s*(?:and\s+)?"
     rf"(?P<r2>{ROBOT})\s+(?:from\s+|at\s+)?(?P<b>[^,;.!?]+?)(?=\s*(?:[.;!?]|$))", re.I)
 
@@ -116,8 +127,30 @@ _EACH_FROM = re.compile(
 def _each_from(m: re.Match[str]) -> str | None:
     if robots_named(m.group("r1")) == robots_named(m.group("r2")):
         return None
-    return ". ".join(f"{m.group(r)}, {m.group('verb').lower()} {m.group('what')} from {m.group(p)}"
+    then = m.group("then") or ""
+    return ". ".join(f"{m.group(r)}, {m.group('verb').lower()} {m.group('what')} from {m.group(p)}{then}"
                      for r, p in (("r1", "a"), ("r2", "b")))
+
+
+# "both of u steal a cake each, dont care from where. samurai to plate 1, shogun to plate 3", "each steal one: samurai
+# from their plate 4 to our 3, shogun whatever else u can reach to our plate 2": one steal a robot, each to its plate.
+_STEAL_PART = r"(?P<p{i}>[^,.;!?]*?)\b(?:on)?to\s+(?:our\s+)?(?:plate\s+)?(?P<{n}>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))"
+_EACH_STEAL = re.compile(
+    rf"\b{_BOTH}\s*,?\s+(?:each\s+)?(?P<verb>steal|nick|snatch|pinch)\s+(?:a\s+cake|one)(?:\s+each)?[^.;!?:]*[.:;,!]?\s*"
+    rf"(?P<r1>{ROBOT})\s*,?\s+{_STEAL_PART.format(i=1, n='a')}\s*[,;]?\s*(?:and\s+|n\s+)?"
+    rf"(?P<r2>{ROBOT})\s*,?\s+{_STEAL_PART.format(i=2, n='b')}", re.I)
+
+
+def _each_steal(m: re.Match[str]) -> str | None:
+    if robots_named(m.group("r1")) == robots_named(m.group("r2")) or m.group("a") == m.group("b"):
+        return None
+
+    def source(said: str) -> str:
+        plate = re.search(r"\bfrom\s+(?:their|opponent)\s+plate\s+([1-5])\b", said, re.I)
+        return f" from their plate {plate.group(1)}" if plate else ""
+
+    return ". ".join(f"{m.group(r)}, {m.group('verb').lower()} a cake{source(m.group(p))} to our plate {m.group(n)}"
+                     for r, p, n in (("r1", "p1", "a"), ("r2", "p2", "b")))
 
 
 def read_each_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
@@ -127,4 +160,5 @@ def read_each_orders(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _EACH_ROBOT_PLATE.sub(recorded(_each_robot_plate, changes), text)
     text = _EACH_OWN_PLATE.sub(recorded(_each_own_plate, changes), text)
     text = _EACH_FROM.sub(recorded(_each_from, changes), text)
+    text = _EACH_STEAL.sub(recorded(_each_steal, changes), text)
     return _EACH_PLATE.sub(recorded(_each_plate, changes), text), changes

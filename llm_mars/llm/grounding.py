@@ -16,7 +16,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from .as_said import PLATES_SAID, drives_as_said, legendary_said, one_robot, stack_said, takes_first, to_the_named
+from .as_said import PLATES_SAID, cakes_in_said_order, drives_as_said, legendary_said, one_robot, stack_said, takes_first, to_the_named
 from .program import Item, Task
 
 _HOME_SAID = re.compile(r"\b(?:home|base|end\s*zone|start(?:ing)?\s+(?:zone|area|corner)|zone|back|return\w*|"
@@ -81,6 +81,28 @@ def _said(task: Task, text: str, plates: set[str], worked_at: set[str]) -> bool:
     if task.type == "build_cake" and plates:
         return str(task.params.get("plate", "")).rsplit("_", 1)[-1] in plates
     return True
+
+
+_BUILD_SAID = re.compile(r"\b(?:build\w*|bu?ild|make|makes|making|bake\w*|layers?|legendary|recipe|tiers?|brown|yellow|"
+                         r"pink|sponge|cream|icing)\b", re.I)
+
+
+def _a_steals_drop(task: Task, stolen_to: set[str], text: str) -> bool:
+    """A cake the model wrote on the plate a steal of the clause puts its cake on, in a clause that says no
+    building ("take the cake on their plate 3 to our plate 3": the steal's drop, not a cake of ours)."""
+    return task.type == "build_cake" and str(task.params.get("plate")) in stolen_to and not _BUILD_SAID.search(text)
+
+
+_COLLECT_SAID = re.compile(r"\b(?:collect\w*|grab\w*|take|takes|taking|get|gets|getting|pick\w*|fetch\w*|load\w*|gather\w*|"
+                           r"from|frm|supports?|dispens\w*|rack|holder)\b|support_", re.I)
+
+
+def _the_cherrys_collect(task: Task, items: Sequence[tuple[str, Item]], text: str) -> bool:
+    """Cherries collected, none said, beside a cherry on a cake in a clause that says no collecting ("then put a
+    cherry on the cake already standing on our plate 4"): the model's own trip for the cherry, which the tree
+    makes anyway where the robot holds none."""
+    return task.type == "collect_cherries" and not task.params and not _COLLECT_SAID.search(text) and any(
+        isinstance(it, Task) and it.type == "cherry_on_cake" for _, it in items)
 
 
 _MERGED = ("collect_cherries", "fill_basket", "build_cake", "cherry_on_cake", "funny_action")
@@ -185,10 +207,13 @@ def unsaid_dropped(text: str, items: Sequence[tuple[str, Item]]) -> tuple[tuple[
     named = _named(text)
     items = tuple((who, _as_said(it, named, items) if isinstance(it, Task) else it) for who, it in items)
     items = tuple((who, stack_said(it, text, items) if isinstance(it, Task) else it) for who, it in items)
-    items = drives_as_said(text, takes_first(legendary_said(text, items)))
+    items = drives_as_said(text, takes_first(cakes_in_said_order(text, legendary_said(text, items))))
     plates = {d for m in PLATES_SAID.finditer(text) for d in re.findall(r"\d", m.group(1))}
     worked_at = {p for _, it in items if isinstance(it, Task) and it.type != "go_to" for p in _places(it)}
-    kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or _said(it, text, plates, worked_at))
+    stolen_to = {str(it.params.get("to_plate")) for _, it in items if isinstance(it, Task) and it.type == "steal_cake"}
+    kept = tuple((who, it) for who, it in items if not isinstance(it, Task) or (
+        _said(it, text, plates, worked_at) and not _a_steals_drop(it, stolen_to, text)
+        and not _the_cherrys_collect(it, items, text)))
     if kept:
         return kept
     if all(isinstance(it, Task) and it.type == "go_to" for _, it in items) and \

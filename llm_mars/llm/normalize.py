@@ -167,7 +167,8 @@ _ANNOUNCED = re.compile(rf"\b((?:{'|'.join(_SCORE_VERBS)})\s+(?:a\s+score\s+of\s
                        rf"(?:the\s+|our\s+)?score\s+(?:of\s+|\s*[-,:]\s*(?:say\s+|like\s+)?)?|that\s+(?:we'?re|we\s+are)\s+at\s+)?"
                        rf"(?:like\s+|about\s+|around\s+)?)({_NUMBER})\b", re.I)
 # "call out our score first, ninety five": the score's number said a few words after it.
-_SCORE_THEN = re.compile(rf"\b(score(?:\s+(?:estimation|estimate|guess|prediction))?\b(?:\s*[-,:]?\s*(?:first|now|then|like|about|around|maybe|roughly|of|is|at|be|say)\b)*"
+_SCORE_THEN = re.compile(rf"\b(score(?:\s+(?:estimation|estimate|guess|prediction))?\b(?:\s*[-,:]?\s*(?:first|now|then|like|about|around|maybe|roughly|of|is|at|be|say|which|should|would|will|probably|"
+                         r"approximately|close|to|something|somewhere|call\s+it|make\s+it|put\s+it\s+at)\b)*"
                          rf"\s*[-,:]?\s*)({_NUMBER})\b(?!\s*(?:of\s+(?:you|u|us)|robots?))", re.I)
 # "grab cherries from the south support, like four": a count said after the cherries, hedged.
 _COUNT_AFTER = re.compile(rf"(\bcherr\w*\b[^.;!?\d]{{0,40}}?,\s*(?:like|about|around|maybe|roughly|say)\s+)({_NUMBER})\b"
@@ -260,7 +261,8 @@ def normalize_command(text: str, team: str = "blue", lexicon: Lexicon | None = N
 
 # "go 2 the south rack", "bring it 2 r plate 2": "to", as people type it (never a count: no noun follows).
 _TWO_FOR_TO = re.compile(r"\b(go|goes|going|drive|drives|head|heads|come|comes|get|gets|move|moves|back|over|it|them|"
-                         r"em)\s+2\s+(?=(?:the|our|r|their|there|home|hme|plate|plt|wp|waypoint|center|basket|it)\b|wp\d)", re.I)
+                         r"em)\s+2\s+(?=(?:the|our|r|their|there|home|hme|plate|plt|wp|waypoint|center|basket|it|pink|brown|yellow|"
+                         r"stack|support|middle|north|south|blue|green)\b|wp\d)", re.I)
 
 
 def _two_for_to(text: str) -> tuple[str, list[tuple[str, str]]]:

@@ -66,9 +66,10 @@ _PLUS_CHERRY = re.compile(r"\s*\+\s*(?:a\s+)?cherry\b(?!\s+(?:on|onto)\b(?!\s+(?
 _CHERRY_IT = re.compile(r"\b(?:cherry|top)\s+(it|them)(?:\s+(?:off\s+)?with\s+a\s+cherry)?\b", re.I)
 # "everybody home by 95": both robots.
 _EVERYBODY = re.compile(r"\b(?:everybody|everyone|you\s+all|y'?all)\s+(?=(?:home|go|be|back|return|get|park)\b)", re.I)
-# "announce our score - say eighty", "announce our score: 80": the score said after it.
-_SCORE_SAID_AFTER = re.compile(r"\b(announce|tell\s+us|give\s+us)\s+(?:our|the)\s+score\s*[.,:;-]+\s*(?:say|like|about)?\s*"
-                               r"(\d+)\b", re.I)
+# "announce our score - say eighty", "announce our score: 80", "estimate our score, call it 85": the score said
+# after it.
+_SCORE_SAID_AFTER = re.compile(r"\b(announce|tell\s+us|give\s+us|estimate)\s+(?:our|the)\s+score\s*[.,:;-]+\s*"
+                               r"(?:say|like|about|call\s+it|make\s+it)?\s*(\d+)\b(?!\s*(?:s\b|sec))", re.I)
 
 
 # "give a score estimate, say ninety", "make our score estimate: 80": one announcement, its value said after it.
@@ -88,10 +89,23 @@ _QUESTION_SET_OFF = re.compile(r"\s+-+\s+[^-.;!?]*\?\s*-+\s+|\s*\([^()]*\?\s*\)"
 # once for both robots.
 _GAPPED = re.compile(rf"\b(?P<r1>{ROBOT})\s+(?P<verb>makes|builds|bakes|takes|grabs|steals|collects|puts|gets)\s+[^,.;!?]*?"
                      rf"(?:,\s*|\s+)(?:and|while|n)\s+(?P<r2>{ROBOT})\s+(?=(?:an?|one|the|two|three|four|five|six|\d+)\b)", re.I)
-# "samurai steal 2 cakes frm them, whatever plates, first onto our 1 then our 2": two steals, one a plate.
+# "samurai steal 2 cakes frm them, whatever plates, first onto our 1 then our 2", "..., 1st onto p1 then the other
+# onto p3": two steals, one a plate.
 _TWO_STEALS_ONTO = re.compile(r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:2|two)\s+(?:of\s+their\s+)?cakes\b(?P<mid>[^.;!?]*?)\s*,?\s*"
-                              r"(?:first\s+)?(?:onto|to|on)\s+(?:our\s+)?(?:plate\s+)?(?P<a>[1-5])\s*,?\s*(?:then|and|&|n)\s+"
+                              r"(?:(?:first|1st)\s+(?:one\s+)?|one\s+)?(?:onto|to|on)\s+(?:our\s+)?(?:plate\s+)?(?P<a>[1-5])"
+                              r"(?:\s*,?\s*(?:then|and|&|n)\s+(?:then\s+)?|\s*,?\s*(?=(?:the\s+)?(?:other|second|2nd|next|one)\s))"
+                              r"(?:(?:the\s+)?(?:other|second|2nd|next)(?:\s+one)?\s+|one\s+)?"
                               r"(?:(?:onto|to|on)\s+)?(?:our\s+)?(?:plate\s+)?(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))", re.I)
+# "steal the cakes from their plates 1 and 3 and put them on our plates 1 and 2 respectively": two steals, each
+# source to its destination in the order said.
+_STEALS_RESPECTIVELY = re.compile(
+    r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:the\s+|both\s+)?cakes\s+(?:from|off|on)\s+(?:their|opponent|the\s+opponents?'?s?|the\s+opponents')\s+plates\s+"
+    r"(?P<a>[1-5])\s*(?:,|and|&|n)\s*(?P<b>[1-5])\s*,?\s+(?:and\s+)?(?:then\s+)?(?:put|bring|move|take|carry|drop)\s+(?:them|em)\s+"
+    r"(?:on|onto|to)\s+(?:our\s+)?plates\s+(?P<c>[1-5])\s*(?:,|and|&|n)\s*(?P<d>[1-5])\b(?:\s*,?\s*respectively)?", re.I)
+# "announce we're at 85", "say we have about 70": the score said ("announce that we are at 85" the model reads).
+_SCORE_WE_ARE_AT = re.compile(r"\b(?:announce|say|tell\s+(?:us|them|everyone))\s+(?:we'?re|we\s+are|we\s+have|"
+                              r"we'?ve\s+got|we\s+got)\s+(?:at\s+)?(?:about\s+|around\s+|like\s+|roughly\s+)?(?P<n>\d+)\b"
+                              r"(?:\s*(?:points?|pts))?(?!\s*(?:s\b|sec|cherr|cakes?|layers?))", re.I)
 # "take the brown layers from stacks 1 and 2", "brown stack 1 n stack 2": two takes of that colour, each said
 # whole (the second number alone reads as a plate).
 _STACK_PAIR = re.compile(r"\b(?P<col>brown|yellow|pink)\s+(?:layers?\s+)?(?:from\s+)?(?:the\s+)?stacks?\s+(?P<a>[1-4])"
@@ -285,6 +299,10 @@ def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     text = _EVERYBODY.sub(recorded(lambda m: "both of you ", changes), text)
     text = _SCORE_SAID_AFTER.sub(recorded(lambda m: f"announce {m.group(2)} points", changes), text)
     text = _QUESTION_SET_OFF.sub(recorded(lambda m: " " if m.group(0).strip().startswith("-") else "", changes), text)
+    text = _STEALS_RESPECTIVELY.sub(recorded(lambda m: f"{m.group('verb')} the cake from their plate {m.group('a')} to our "
+                                                       f"plate {m.group('c')}, then {m.group('verb')} the cake from their "
+                                                       f"plate {m.group('b')} to our plate {m.group('d')}", changes), text)
+    text = _SCORE_WE_ARE_AT.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)
     text = _TWO_STEALS_ONTO.sub(recorded(lambda m: f"{m.group('verb')} a cake{m.group('mid')} onto our plate {m.group('a')}, "
                                                    f"then {m.group('verb')} a cake onto our plate {m.group('b')}", changes), text)
     text = _ROBOT_TASK_AFTER_COMMA.sub(recorded(lambda m: ". ", changes), text)

@@ -182,9 +182,11 @@ _EDGE_PLATE = re.compile(r"\b(?:the|our)\s+(?P<edge>east|west|north|south)(?:ern
                          r"\bthe\s+plate\s+(?:at|on|along|by)\s+(?:the|our)\s+(?P<edge2>east|west|north|south)(?:ern)?\s+(?:edge|wall)\b",
                          re.I)
 # "the one in their south-west corner", "steal their cake from the north east corner", "a legendary cake in the
-# south-east corner": the plate in that corner (theirs where theirs is said, or stolen from).
+# south-east corner", "steal from their NE corner": the plate in that corner (theirs where theirs is said, or
+# stolen from).
 _CAKE_IN_CORNER = re.compile(
-    rf"\b(?P<what>(?:their\s+|the\s+|a\s+|an?\s+legendary\s+|one\s+)?(?:legendary\s+)?(?:cake|one))\s+(?P<prep>from|off|in|on|at)\s+"
+    rf"\b(?P<what>(?:their\s+|the\s+|a\s+|an?\s+legendary\s+|one\s+)?(?:legendary\s+)?(?:cake|one)|"
+    r"steal|steals|nick|nicks|snatch|snatches|pinch|pinches)\s+(?P<prep>from|off|in|on|at)\s+"
     rf"(?:the\s+|(?P<their>their)\s+){_COMPASS}\s+corner\b(?!\s+plate)", re.I)
 _STEALING = re.compile(r"\b(?:steal\w*|nick\w*|snatch\w*|pinch\w*)\b[^.;!?]*$", re.I)
 # "go to the se corner", "drive into the north-west corner": to the plate in that corner, ours or theirs.
@@ -312,8 +314,16 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         plates = {f"opponent_plate_{k}": field.position(f"opponent_plate_{k}", team) for k in range(1, 6)}
         return f"their plate {_nearest(plates, xy).rsplit('_', 1)[1]}"
 
-    def support(m: re.Match[str]) -> str:
+    def support(m: re.Match[str]) -> str | None:
         side = (m.group("side") or "").lower()
+        said = m.string[sentence_start(m.string, m.start()):m.start()]
+        if re.match(r"(?:the\s+)?one\b", m.group(0), re.I) and _STEALING.search(said) and not re.search(r"\bcherr", said, re.I):
+            # "steal the cakes from their edge plates: the one on the east edge to our plate 3": a plate of theirs
+            edge = side or m.group("end").lower()
+            if edge not in ("west", "east", "north", "south"):
+                return None
+            plate = _plate_on_edge([f"opponent_plate_{k}" for k in range(1, 6)], edge, team, field, True)
+            return None if plate is None else f"the cake on {plate}"
         if side in ("our", "their"):
             named = team if side == "our" else ("green" if team == "blue" else "blue")
         else:

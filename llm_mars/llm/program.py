@@ -126,11 +126,16 @@ def drop_repeated_takes(prog: Program) -> Program:
     """The program without a take the model wrote twice: the same stack taken again right after (a stack's
     layers all go into one gripper: the second take finds it empty), or a take by colour beside a take of
     that colour's named stack ("take the yellow layers from yellow stack 2" is one take); and an announcement
-    written twice in a row (one robot announces a score once: the second is the model's echo)."""
+    written twice in a row (one robot announces a score once: the second is the model's echo, the one with
+    the number said kept)."""
     out: list[tuple[str, Item]] = []
     for who, it in prog.items:
         prev = out[-1] if out else None
-        if isinstance(it, Task) and it.type == "estimate_score" and prev == (who, it):
+        if isinstance(it, Task) and it.type == "estimate_score" and prev is not None and prev[0] == who \
+                and isinstance(prev[1], Task) and prev[1].type == "estimate_score" \
+                and (prev[1] == it or not prev[1].params or not it.params):
+            if not prev[1].params:
+                out[-1] = (who, it)  # keep the one with the number said
             continue
         if isinstance(it, Task) and it.type == "take_layers" and prev is not None and prev[0] == who \
                 and isinstance(prev[1], Task) and prev[1].type == "take_layers" \

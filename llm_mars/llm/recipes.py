@@ -91,7 +91,9 @@ _ONE_COLOUR = re.compile(
     rf"\b(?P<n3>[123]|one|two|three|single)[- ]?(?:layer|tier)(?:ed)?\s+(?P<c4>{_COLOR})(?=\s+cake\b)|"  # "a one-layer pink cake"
     rf"\s*,?\s*\b(?:of\s+|with\s+)?(?:just\s+|only\s+)?{_COUNT}\s+(?P<c>{_COLOR})\s+layers?\b|"
     rf"\s*,?\s*\b(?:of\s+|with\s+)?(?:just\s+|only\s+)?(?P<n2>[123]|one|two|three)\s+layers?\s+of\s+(?P<c2>{_COLOR})\b|"
-    rf"\b(?P<all>all[- ](?P<c3>{_COLOR}|sponge|cream|icing))\b", re.I)
+    rf"\b(?P<all>all[- ](?P<c3>{_COLOR}|sponge|cream|icing))\b|"
+    # "2 cakes, plates 1 and 2, both 1 layer pink": every cake of the sentence
+    rf"\s*,?\s*\b(?P<every>both|each|all)\s+(?P<n4>[123]|one|two|three|single)[- ]?layers?\s+(?:of\s+)?(?P<c5>{_COLOR})\b", re.I)
 _NICKNAME = {"sponge": "brown", "cream": "yellow", "icing": "pink"}  # (the aliases leave "all-sponge" as typed)
 _COUNTS = {"1": 1, "2": 2, "3": 3, "one": 1, "two": 2, "three": 3, "single": 1}
 _LAYERS_SAID = re.compile(r"\b(?P<n>[123]|one|two|three)[- ]?layers?\b", re.I)
@@ -100,10 +102,10 @@ _LAYERS_SAID = re.compile(r"\b(?P<n>[123]|one|two|three)[- ]?layers?\b", re.I)
 def _one_colour(sentence: str) -> tuple[str, list[Recipe]]:
     out, recipes = sentence, []
     for m in reversed(list(_ONE_COLOUR.finditer(sentence))):
-        first = next(m.start(g) for g in ("n", "n2", "n3", "all") if m.group(g))
+        first = next(m.start(g) for g in ("n", "n2", "n3", "all", "every") if m.group(g))
         if _TAKE_BEFORE.search(sentence[:first]) or _STACK_AFTER.match(sentence, m.end()):
             continue  # "take the two brown layers from stack 1": layers to take
-        colour = (m.group("c") or m.group("c2") or m.group("c3") or m.group("c4")).lower()
+        colour = (m.group("c") or m.group("c2") or m.group("c3") or m.group("c4") or m.group("c5")).lower()
         colour = _NICKNAME.get(colour, colour)
         if m.group("all"):
             said = _LAYERS_SAID.search(sentence)
@@ -112,11 +114,11 @@ def _one_colour(sentence: str) -> tuple[str, list[Recipe]]:
             new = before + out[m.end():].lstrip("- ")
         else:
             # (one layer is a cake of that colour: a gripper puts down a stack's whole load)
-            n = _COUNTS[(m.group("n") or m.group("n2") or m.group("n3")).lower()]
+            n = _COUNTS[(m.group("n") or m.group("n2") or m.group("n3") or m.group("n4")).lower()]
             # ("put a single pink layer on plate 2": the layer is the cake said)
             cake = "" if re.search(r"\bcakes?\b", sentence, re.I) else " a cake"
             new = re.sub(r"\b(?:an?|the)\s*$", "", out[:m.start()]) + cake + out[m.end():]
-        recipes.append(Recipe((colour,) * n, _plates_near(sentence, m.start(), m.end())))
+        recipes.append(Recipe((colour,) * n, () if m.group("every") else _plates_near(sentence, m.start(), m.end())))
         out = re.sub(r"\s{2,}", " ", new)
     return out, recipes[::-1]
 
@@ -140,6 +142,11 @@ def _to_count(sentence: str, colours: tuple[str, ...], m: re.Match[str]) -> tupl
     return colours + (colours[-1],) * (n - len(colours))
 
 
+_PAIR = re.compile(rf"\b({_COLOR})\s+\1\b", re.I)
+_SAID_TWICE = re.compile(rf"\b({_COLOR})\s+\1\b(?!\s*,?\s*(?:(?:and|n|then)\s+)?{_COLOR}\b)", re.I)
+_COLOR_BEFORE = re.compile(rf"\b{_COLOR}\s*,?\s*(?:(?:and|n|then)\s+)?$", re.I)
+
+
 def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
     """The sentence without the recipes said by layers in it, and those recipes."""
     if not _CAKE_WORDS.search(sentence):
@@ -148,7 +155,14 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
     if single:
         return sentence, single
     # "a brown sponge layer" reads "brown brown layer" once sponge is named by its colour: one layer.
-    sentence = re.sub(rf"\b({_COLOR})\s+\1\b", r"\1", sentence, flags=re.I)
+    # ("brwn brwn pink" is a list of three layers: a colour beside the pair is no sponge said by its colour)
+    # ("brown sponge, yellow cream and pink icing": every colour said twice, each pair one layer)
+    pairs = len(_PAIR.findall(sentence))
+    if pairs > 1:
+        sentence = _PAIR.sub(r"\1", sentence)
+    else:
+        sentence = _SAID_TWICE.sub(lambda m: m.group(0) if _COLOR_BEFORE.search(m.string, 0, m.start()) else m.group(1),
+                                   sentence)
     out, recipes = sentence, []
     for m in reversed(list(_RECIPE.finditer(sentence))):
         colours = _ordered(m)

@@ -42,7 +42,7 @@ _SUPPORT_SAID = re.compile(r"\bthe\s+(?:blue|green|north|south)\s+support\b|\b(?
                            r"(?<=\bfrom\s)(?:the\s+)?(?:blue|green)\s+side\b|(?<=\bfrom\s)(?:north|south)\b(?!\s+\w+)", re.I)
 _SAME = re.compile(r"\b(?:do|does|make|build)?\s*(?:the\s+)?same(?:\s+(?:thing|again|here|cake))*\s*,?\s+"
                    rf"(?:for\s+(?P<for>{ROBOT})\s+)?"
-                   r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
+                   r"(?:(?:but|only|just)\s+)?(?:(?:on|for|at|with|to|onto)\s+(?:the\s+(?:cake|one)\s+(?:on|at)\s+)?(?P<plate>(?:our\s+)?plates?\s+\d(?:\s*(?:,|and|&)\s*(?:plate\s+)?\d)*)|"
                    r"(?:(?:from|at|with|on|using)\s+|(?<=but ))(?P<support>" + _SUPPORT_SAID.pattern +
                    r"|(?:the\s+)?(?:blue|green|north|south)(?:\s+(?:support|one))?\b(?!\s+(?:plate|stack|wp|waypoint))))", re.I)
 _RECIPE_AFTER = re.compile(r"\s*[,:]?\s*(?:an?\s+cake\s+(?:with\s+)?)?(?:(?:\d|one|two|three)[\s-]*layers?\s*[,:]?\s*)?(?:" +
@@ -181,10 +181,14 @@ def _same_on_start(text: str, changes: list[tuple[str, str]]) -> str:
 
 # "then on plate 3 same": the same order said after its plate.
 _PLATE_THEN_SAME = re.compile(r"\b(?P<on>on|at)\s+(?P<plate>plate\s+\d)\s+(?:the\s+)?same\b(?:\s+(?:thing|again))?", re.I)
+# "then another one like that on plate 1", "another like it on plate 2": the cake before, again on that plate.
+_ANOTHER_LIKE = re.compile(r"\b(?:(?:build|builds|make|makes|bake|do)\s+)?(?:an?other|one\s+more)(?:\s+(?:one|cake))?\s+"
+                           r"(?:(?:just|exactly)\s+)?(?:like\s+(?:that|it|this|the\s+first)(?:\s+(?:one|cake))?|the\s+same"
+                           r"(?:\s+way)?|identical(?:\s+one)?)\s*,?\s+(?=(?:on|at|onto)\s+(?:our\s+)?plates?\s+\d)", re.I)
 # "put a cherry on plate 1 then on plate 3 too": the order before again, on another plate (said with its
 # place alone, up to the clause's end).
 _THEN_ON_PLATE = re.compile(r"(?P<lead>\s*,?\s*(?:and\s+)?then\s+(?:also\s+)?|\s*,\s*(?:and\s+)?(?:also\s+)?|\s+and\s+(?:also\s+)?)"
-                            r"(?:one\s+)?(?P<on>on|onto)\s+(?P<plate>(?:our\s+)?plate\s+\d)(?P<too>\s+(?:too|as\s+well|also))?"
+                            r"(?:one\s+)?(?P<on>on|onto)\s+(?P<the>the\s+(?:one|cake)\s+on\s+)?(?P<plate>(?:our\s+)?plate\s+\d)(?P<too>\s+(?:too|as\s+well|also))?"
                             r"(?=\s*(?:[,.;!?]|$|\b(?:then|and|n|after|once|when)\b))", re.I)
 # "cherry on the p3 cake then the p1 cake", "then plate 3 cake": the order before again, on that plate's cake.
 _THEN_THE_CAKE = re.compile(r"(?P<lead>\s*,?\s*(?:and\s+)?then\s+(?:also\s+)?)(?:on\s+)?(?:the\s+)?(?:(?P<p1>plate\s+\d)\s+cake\b|"
@@ -192,8 +196,8 @@ _THEN_THE_CAKE = re.compile(r"(?P<lead>\s*,?\s*(?:and\s+)?then\s+(?:also\s+)?)(?
                             r"(?=\s*(?:[,.;!?]|$|\b(?:then|and|n|after|once|when)\b))", re.I)
 # "os same cake on plate 1, no cherry": the order again, without the cherry said with it.
 _NO_CHERRY = re.compile(r"(?:\s*,?\s*(?:no\s+rush|no\s+hurry|take\s+your\s+time))?\s*,?\s*(?:but\s+)?(?:no|without(?:\s+a|\s+the)?)\s+cherr(?:y|ies)\b(?:\s+(?:this|that)\s+time)?", re.I)
-_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|place|add)\s+)?(?:a\s+)?cherry\s+on\s+"
-                           r"(?:it|top|the\s+cake\s+on\s+plate\s+\d)\b", re.I)
+_CHERRY_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|place|add)\s+)?(?:a\s+)?cherry(?:\s+on\s+"
+                           r"(?:it|top|the\s+cake\s+on\s+plate\s+\d)\b|(?=\s*(?:[,.;!?]|$|\bthen\b|\band\b)))", re.I)
 
 _BASKET_AFTER = re.compile(r"\s*,?\s*(?:and|then|n)?\s*(?:then\s+)?(?:(?:put|puts|drop|drops|dump|dumps|place)\s+(?:them|em|"
                            r"it|those)\s+(?:all\s+)?(?:in|into)\s+(?:the\s+|our\s+)?basket|fill\s+the\s+basket|basket\s+(?:them|em))\b",
@@ -212,6 +216,9 @@ def _then_on_plate(m: re.Match[str]) -> str | None:
     """The clause before, up to its plate, said again with this plate (else "do the same" on it)."""
     if not (m.group("too") or "then" in m.group("lead").lower()):
         return None
+    if m.group("the") and ("then" not in m.group("lead").lower() or m.group(0).lstrip(" ,").lower().startswith(
+            ("one ", "then one ", "and then one "))):
+        return None  # "..., and one on the cake on plate 5 too": a cherry's "one"
     return _said_again(m, m.group("plate"), m.group("on"))
 
 
@@ -225,17 +232,23 @@ def _said_again(m: re.Match[str], plate: str, on: str) -> str:
         order = _LEAD.sub("", before[start:said.start()]).strip(" ,")
         if re.match(r"(?:put|puts|build|builds|make|makes|bake|bakes|bring|brings|drop|drops|place|places|(?:a\s+)?cherry)\b",
                     order, re.I):
-            order = re.sub(r"(?:the\s+)?(?:cake\s+on\s+)?(?:our\s+)?$", "", order).rstrip()
+            order = re.sub(r"(?:the\s+)?(?:(?:cake|one)\s+on\s+)?(?:our\s+)?$", "", order).rstrip()
             return f"{m.group('lead')}{order} {plate}"
         if not re.fullmatch(r"(?:on|onto)(?:\s+our)?", order, re.I):
             break  # a clause of another kind: "do the same" finds the order
     return f"{m.group('lead')}do the same {on} {plate}"
 
 
+_CLAUSE_OPENING = re.compile(r",\s*(?:and\s+)?then\s+|,\s*and\s+|;\s*", re.I)
+_ORDER_OPENS = re.compile(r"(?:also\s+)?(?:put|puts|place|places|drop|drops|build|builds|make|makes|bake|bakes|steal|steals|"
+                          r"take|takes|grab|grabs|collect|collects|bring|brings)\b", re.I)
+
+
 def _same(text: str, changes: list[tuple[str, str]]) -> str:
     text = _same_on_start(text, changes)
     text = _THEN_ON_PLATE.sub(recorded(_then_on_plate, changes), text)
     text = _THEN_THE_CAKE.sub(recorded(_then_the_cake, changes), text)
+    text = _ANOTHER_LIKE.sub(recorded(lambda m: "do the same ", changes), text)
     text = _PLATE_THEN_SAME.sub(recorded(lambda m: f"the same {m.group('on')} {m.group('plate')}", changes), text)
     while True:
         m = _SAME.search(text)
@@ -256,6 +269,12 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
             return text
         last = plates[-1]
         start = sentence_start(before, last.start(), ".;!?:")
+        # "collect 10 cherries, then put 4 in the basket, then put one on the cake on plate 4, and do the same for the
+        # cake on plate 1": the clause of that plate, where it opens with its own verb
+        for cut in reversed([c.end() for c in _CLAUSE_OPENING.finditer(before, start, last.start())]):
+            if _ORDER_OPENS.match(before, cut):
+                start = cut
+                break
         recipe = _RECIPE_AFTER.match(before, last.end()) if said is _PLATE else None  # "on plate 4, brown then pink"
         end = re.compile(r"[.;!?,]|\b(?:and|then|n)\b").search(before, recipe.end() if recipe else last.end())
         there = re.compile(r"\s*(?:and|n)\s+[^.;!?,]*?\bthere\b").match(before, end.start()) if end else None
@@ -274,6 +293,12 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
         cut = re.search(r",?\s*\b(?:then|and then|and)\s*$|,\s*$", order)
         order = order[:cut.start()] if cut else order
         order = _LEAD.sub("", order).strip(" ,")
+        found = list(said.finditer(order))
+        if cherry is None and len(found) > 1 and len({f.group(0).lower() for f in found}) > 1:
+            # "build cakes: first on plate 1, then on plate 2, then the same on plate 3": the last plate's clause,
+            # not every plate said in the sentence again
+            cut = max((c.end() for c in re.finditer(r",|\bthen\b|\band\b", order[:found[-1].start()], re.I)), default=0)
+            order = _LEAD.sub("", order[cut:]).strip(" ,")
         if not order:
             return text
         if said is _PLATE:
@@ -292,9 +317,10 @@ def _same(text: str, changes: list[tuple[str, str]]) -> str:
 _BUILD_IT_THERE = re.compile(r"\b(?:go|drive|head|move)\s+to\s+(?:our\s+)?plate\s+(\d)\s*(?:,|and|then|n)\s*(?:then\s+)?"
                              r"(build|make|bake)\s+it\b", re.I)
 # "go to our plate 2, then build a two-layer cake there": the cake on the plate it went to.
+# ("go to plate 4, build a 1 layer yellow cake": the cake said with no plate, right after the drive, is there too)
 _CAKE_THERE = re.compile(r"\b(?:go|goes|drive|drives|head|heads|move|moves)\s+(?:over\s+)?to\s+(?:our\s+)?plate\s+(?P<n>\d)\b"
                          r"(?P<mid>\s*(?:,|and|then|n)\s*(?:then\s+)?(?:build|make|bake|put)s?\s+(?:an?\s+|the\s+)?"
-                         r"(?:[\w-]+\s+){0,3}?cake)\s+there\b", re.I)
+                         r"(?:[\w-]+\s+){0,3}?cake)(?:\s+there\b|(?=\s*(?:[.;!?]|$)))", re.I)
 _LAYERS_OF_A_STACK = re.compile(r"\b(?:the\s+)?(brown|yellow|pink)\s+(?:layers\s+)?(?:from|at|off|of)\s+(?:the\s+)?(?:\1\s+)?"
                                 r"stack\s+(\d)\b",
                                 re.I)

@@ -137,7 +137,7 @@ _PLATE_AND_PLATE = re.compile(rf"(?<=\bcakes)(?P<lead>[^.;!?]*?)\bplate\s+(?P<a>
                               rf"(?P<b>[1-5])\b{_NOT_A_PLATE}", re.I)
 _CAKES_ON_NUMBERS = re.compile(rf"\b(?P<lead>cakes\s+(?:on|onto|at))\s+(?P<list>[1-5](?:(?:\s*,\s*(?:and\s+)?|\s+(?:and|n|&)\s+)"
                                rf"[1-5]\b{_NOT_A_PLATE})+)", re.I)
-_CAKES_THEN_PLATES = re.compile(r"\b(?P<cakes>cakes)\s*[,:]\s*(?=plates\s+[1-5]\b)", re.I)
+_CAKES_THEN_PLATES = re.compile(r"\b(?P<cakes>cakes)\s*(?:\s(?:pls|please|plz))?\s*[,:]\s*(?=plates\s+[1-5]\b)", re.I)
 # "cakes on plates 1, 2 and 4" once the lists above are read
 _CAKES_ON_PLATES = r"cakes\s+(?:on|at|onto)\s+plates\s+[1-5](?:\s*(?:,|and|&|n)\s*[1-5])+"
 _SIZE_EACH = re.compile(rf"(?P<list>\b{_CAKES_ON_PLATES})\s*,?\s*"

@@ -190,7 +190,7 @@ def test_a_cake_order_for_both_robots_with_a_plate_each() -> None:
     assert norm("you two build a legendary cake each on plates one and four") == \
         "Black Samurai, build a legendary cake on plate 1. Orange Shogun, build a legendary cake on plate 4"
     assert norm("then u both build 2 layer cakes brown bottom pink top, samurai on plate 3 shogun on plate 4") == \
-        ("then samurai, build a 2 layer cake brown bottom pink top on plate 3. shogun, build a 2 layer cake brown "
+        ("then samurai, build a 2 layer cake brown bottom pink top on plate 3, and shogun, build a 2 layer cake brown "
          "bottom pink top on plate 4")
     # the controls: a cake for both with no "each" may be built together; one plate said twice is no split
     assert norm("both of you build a cake on plates 2 and 3") == "both of you build a cake on plates 2 and 3"

@@ -128,3 +128,14 @@ def test_cakes_named_by_where_they_stand() -> None:
         "please collect 2 cherries from the support_green"
     # the control: a count after "at" is no plate
     assert "at 4 layers" in norm("build the cake at 4 layers")
+
+
+def test_a_time_said_again_corrects_the_time_not_the_plate() -> None:
+    assert norm("Samurai, wait ten seconds, then build a legendary cake on plate 2. Actually wait fifteen "
+                "seconds, not ten.") == "Samurai, wait 15 seconds, then build a legendary cake on plate 2."
+    assert fixed("bs build a cake on plate 2 then wait 5 s. no wait 8") == "bs build a cake on plate 2 then wait 8 s"
+    # the number taken back said after the one meant
+    assert fixed("os fill the basket with 6 cherries, no 8 not 6") == "os fill the basket with 8 cherries"
+    # the control: a count said again with no time corrects the count said last
+    assert fixed("samurai wait 10s, grab 4 cherries from the north support. actually 6 cherries") == \
+        "samurai wait 10s, grab 6 cherries from the north support"
