@@ -113,8 +113,8 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
                 return None
             numbers = others
         elif (nth := re.search(r"\b(?P<nth>first|second)\s+(?:cake|one)\b(?![^,.;!?]*\bplate\s+\d)",
-                               text[_clause_start(text, m.start()):m.start()], re.I)) and \
-                not _OUR_PLATES.search(text, _clause_start(text, m.start()), m.start()):
+                               text[(clause := _clause_start(text, m.start())):m.start()], re.I)) and \
+                not _OUR_PLATES.search(text, clause, m.start()):
             # "once Shogun's first cake is down, put a cherry on it", "once the second one is finished, a cherry on
             # that one too": the cake said first (second)
             said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
@@ -267,20 +267,20 @@ _CHERRY_ON_TWO = re.compile(r"\b(?P<head>cherr(?:y|ies)\s+on\s+(?:top\s+of\s+)?(
                             r"(?!\s*(?:-|layers?|cherr|sec|s\b|points?|pts))", re.I)
 # "put a cherry on each of them, plate 1 first": the order of the cakes, said after "each".
 _EACH_FIRST = re.compile(r"(?P<each>\bcherr(?:y|ies)\s+on\s+(?:top\s+of\s+)?(?:each|both)(?:\s+one)?(?:\s+of\s+(?:them|em|those|the\s+cakes))?)"
-                         r"\s*,?\s*(?:starting\s+with\s+)?(?:the\s+one\s+on\s+)?plate\s+(?P<n>[1-5])(?:\s+first)?\b"
-                         r"(?=\s*(?:[,.;!?]|$))", re.I)
+                         r"\s*,?\s*(?:starting\s+with\s+(?:the\s+one\s+on\s+)?plate\s+(?P<n>[1-5])(?:\s+first)?|"
+                         r"(?:the\s+one\s+on\s+)?plate\s+(?P<n2>[1-5])\s+first)\b(?=\s*(?:[,.;!?]|$))", re.I)
 
 
 def _each_first(m: re.Match[str]) -> str | None:
     """"each, plate N first" where N is the first of the plates said before (in the orders of the robot said
     last, else in the command) is the order they were said in: the plate said again would read as the one
     cake meant."""
-    told = [r.start() for r in _ROBOT.finditer(m.string, 0, m.start())]  # the plates of these orders' robot first
-    said = [n for since in (told[-1:] or [0]) + [0] for lst in _OUR_PLATES.finditer(m.string, since, m.start())
-            for n in re.findall(r"\d", lst.group(1))]
-    if not said or said[0] != m.group("n") or not (m.group(0).lower().endswith("first") or "starting" in m.group(0).lower()):
-        return None
-    return m.group("each")
+    def plates_since(start: int) -> list[str]:
+        return [n for lst in _OUR_PLATES.finditer(m.string, start, m.start()) for n in re.findall(r"\d", lst.group(1))]
+
+    told = [r.start() for r in _ROBOT.finditer(m.string, 0, m.start())]
+    said = (plates_since(told[-1]) if told else []) or plates_since(0)
+    return m.group("each") if said and said[0] == (m.group("n") or m.group("n2")) else None
 
 
 # "cherry on the cake shogun stole": that robot's stolen cake, said the way the references read it.
@@ -296,6 +296,7 @@ def _cake_the_robot_stole(m: re.Match[str]) -> str:
 # "1 on plate 3s cake": the cake on that plate.
 _PLATES_CAKE = re.compile(r"\b(?:the\s+)?plate\s+([1-5])'?s\s+cake\b", re.I)
 # "a cherry on the cake already standing at home": the cake on the home plate.
+_HOME_PLATE = load_field().raw["home_plate"]
 _CAKE_AT_HOME = re.compile(r"\b(?P<head>cake\s+(?:that'?s\s+|already\s+|still\s+)*(?:standing\s+|sitting\s+|waiting\s+)?)"
                            r"(?:at|on|in)\s+(?:our\s+)?home\b(?!\s+(?:zone|corner|base))", re.I)
 
@@ -306,8 +307,7 @@ def resolve_cherries(text: str, changes: list[tuple[str, str]]) -> str:
     text = _EACH_FIRST.sub(recorded(_each_first, changes), text)
     text = _CAKE_THE_ROBOT_STOLE.sub(recorded(_cake_the_robot_stole, changes), text)
     text = _PLATES_CAKE.sub(recorded(lambda m: f"the cake on plate {m.group(1)}", changes), text)
-    home = load_field().raw["home_plate"]
-    text = _CAKE_AT_HOME.sub(recorded(lambda m: f"cake on plate {home}", changes), text)
+    text = _CAKE_AT_HOME.sub(recorded(lambda m: f"cake on plate {_HOME_PLATE}", changes), text)
     text = _TOP_WITH.sub(recorded(lambda m: f"put a cherry on each of the {m.group('stolen') or ''}cakes", changes), text)
     text = _CHERRY_ON_TWO.sub(recorded(lambda m: f"{m.group('head')}plate {m.group('a')}, then put a cherry on plate "
                                                  f"{m.group('b')}" if m.group("a") != m.group("b") else None, changes), text)

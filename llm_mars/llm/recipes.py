@@ -142,9 +142,10 @@ def _to_count(sentence: str, colours: tuple[str, ...], m: re.Match[str]) -> tupl
     return colours + (colours[-1],) * (n - len(colours))
 
 
+# A colour said twice ("brown brown"), and a colour said right before or after such a pair.
 _PAIR = re.compile(rf"\b({_COLOR})\s+\1\b", re.I)
-_SAID_TWICE = re.compile(rf"\b({_COLOR})\s+\1\b(?!\s*,?\s*(?:(?:and|n|then)\s+)?{_COLOR}\b)", re.I)
 _COLOR_BEFORE = re.compile(rf"\b{_COLOR}\s*,?\s*(?:(?:and|n|then)\s+)?$", re.I)
+_COLOR_AFTER = re.compile(rf"\s*,?\s*(?:(?:and|n|then)\s+)?{_COLOR}\b", re.I)
 
 
 def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
@@ -157,12 +158,13 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
     # "a brown sponge layer" reads "brown brown layer" once sponge is named by its colour: one layer.
     # ("brwn brwn pink" is a list of three layers: a colour beside the pair is no sponge said by its colour)
     # ("brown sponge, yellow cream and pink icing": every colour said twice, each pair one layer)
-    pairs = len(_PAIR.findall(sentence))
-    if pairs > 1:
-        sentence = _PAIR.sub(r"\1", sentence)
-    else:
-        sentence = _SAID_TWICE.sub(lambda m: m.group(0) if _COLOR_BEFORE.search(m.string, 0, m.start()) else m.group(1),
-                                   sentence)
+    every = len(_PAIR.findall(sentence)) > 1
+
+    def one_layer(m: re.Match[str]) -> str:
+        listed = _COLOR_BEFORE.search(m.string, 0, m.start()) or _COLOR_AFTER.match(m.string, m.end())
+        return m.group(1) if every or not listed else m.group(0)
+
+    sentence = _PAIR.sub(one_layer, sentence)
     out, recipes = sentence, []
     for m in reversed(list(_RECIPE.finditer(sentence))):
         colours = _ordered(m)

@@ -214,10 +214,10 @@ def _then_the_cake(m: re.Match[str]) -> str | None:
 
 def _then_on_plate(m: re.Match[str]) -> str | None:
     """The clause before, up to its plate, said again with this plate (else "do the same" on it)."""
-    if not (m.group("too") or "then" in m.group("lead").lower()):
+    then = "then" in m.group("lead").lower()
+    if not (m.group("too") or then):
         return None
-    if m.group("the") and ("then" not in m.group("lead").lower() or m.group(0).lstrip(" ,").lower().startswith(
-            ("one ", "then one ", "and then one "))):
+    if m.group("the") and (not then or m.group(0).lstrip(" ,").lower().startswith(("one ", "then one ", "and then one "))):
         return None  # "..., and one on the cake on plate 5 too": a cherry's "one"
     return _said_again(m, m.group("plate"), m.group("on"))
 
