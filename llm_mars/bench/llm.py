@@ -105,7 +105,7 @@ BENCH_SETS: tuple[tuple[str, str], ...] = (("seed60", "development"), ("operator
                                            ("dev90p", "development"), ("dev90q", "development"),
                                            ("dev90r", "development"), ("dev120c", "development"),
                                            ("dev120d", "development"), ("dev120e", "development"),
-                                           ("blind120", "test"))
+                                           ("dev120f", "development"), ("blind120", "test"))
 
 
 def benchmark_sets(names: tuple[tuple[str, str], ...] = BENCH_SETS, folder: Any = None) -> dict[str, Any]:

@@ -150,6 +150,7 @@ class TeamLink:
     # idle, such a robot makes way like one whose tree is done (match/make_way.py).
     standing_by: set[str] = field(default_factory=set)
     cakes_planned: dict[str, frozenset[str]] = field(default_factory=dict)  # plates each tree puts a cake on
+    steals_named: dict[str, frozenset[str]] = field(default_factory=dict)  # opponent plates each tree steals from
 
     def only_the_end_left(self, robot: str) -> bool:
         return self.done.get(robot, False) or robot in self.waiting
@@ -513,6 +514,11 @@ class CollectCherries(RobotAction):
         self._top_ups += 1
         return [Act("collect_cherries", (("support", self._support), ("count", short)))]
 
+    def follow_up_failed(self, step: Act, reason: str | None) -> list[Step]:
+        # A top-up whose every cherry missed the collector ("1 of 1" missed) is tried again while tries and
+        # cherries are left: the support still holds what the order asked for.
+        return self.follow_up()
+
     def success_reason(self, last: str | None) -> str | None:
         if self._top_ups == 0:
             return last
@@ -685,8 +691,8 @@ def _cake_seen_on(ctx: RobotContext, plate: str) -> bool:
 
 
 def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
-    """The nearest opponent plate where the camera's last frame shows a cake and no teammate is stealing
-    from, or why there is none."""
+    """The nearest opponent plate where the camera's last frame shows a cake, no teammate is stealing from and
+    no steal of the team names, or why there is none."""
     seen = ctx.cakes_seen()
     if seen is None:
         return Busy("no camera frame yet")
@@ -694,9 +700,13 @@ def plate_with_a_cake_seen(ctx: RobotContext) -> str | Busy:
     plates = [(math.dist(ctx.field.position(name, ctx.team), (x, y)), name)
               for name in (f"opponent_plate_{k}" for k in range(1, len(ctx.field.plates) // 2 + 1))
               if _seen_on(ctx, name, seen)]
-    free = [p for p in plates if ctx.claimed_by(ctx.field.absolute_name(p[1], ctx.team)) in (None, ctx.robot)]
+    # A plate a tree of the team steals from by name is that steal's, whichever robot's (the radio says so).
+    named = set().union(*ctx.team_link().steals_named.values())
+    free = [p for p in plates if ctx.claimed_by(ctx.field.absolute_name(p[1], ctx.team)) in (None, ctx.robot)
+            and p[1] not in named]
     if plates and not free:
-        return f"the cakes seen on their plates are a teammate's to steal ({', '.join(sorted(n for _, n in plates))})"
+        whose = "a teammate's to steal" if not named & {n for _, n in plates} else "other steals' of the team"
+        return f"the cakes seen on their plates are {whose} ({', '.join(sorted(n for _, n in plates))})"
     return min(free)[1] if free else "no cake seen on their plates"
 
 
@@ -933,6 +943,19 @@ def cakes_planned(tree: Any) -> frozenset[str]:
                 plates.add(str(node.get_input("plate")))
             elif isinstance(node, StealCake):
                 plates.add(str(node.get_input("to_plate")))
+        except BTRuntimeError:  # a port read from the blackboard, not set yet: not known ahead
+            continue
+    return frozenset(plates)
+
+
+def steals_named(tree: Any) -> frozenset[str]:
+    """The opponent plates a robot's tree steals from by name ("opponent_plate_3"; not "any"): an open steal
+    of the team leaves their cakes to those steals."""
+    plates = set()
+    for node in tree.nodes:
+        try:
+            if isinstance(node, StealCake) and str(node.get_input("from_plate")) != "any":
+                plates.add(str(node.get_input("from_plate")))
         except BTRuntimeError:  # a port read from the blackboard, not set yet: not known ahead
             continue
     return frozenset(plates)

@@ -23,11 +23,12 @@ _ROBOT = re.compile(rf"\b{ROBOT}\b", re.I)
 
 # "then put a cherry on it", "a cherry on that same cake", "cherry on top": the cake of the last plate of
 # ours said before (a stolen cake's too: "to our plate 2"); "on each of them": every plate of that list;
-# "on the other one": the one other plate said before; "it" after "the first cake": the plate said first.
+# "on the other one": the one other plate said before; "it" after "the first cake", "on the first one": the plate
+# said first.
 _CHERRY_ON_IT = re.compile(r"\b(?P<what>cherr(?:y|ies)|one)\s+(?:on|onto|atop)\s+(?:top\s+of\s+)?"
                            r"(?P<it>it|them|top|that(?:\s+same)?\s+cake|the same cake|th(?:at|is)\s+one|"
                            r"that(?=\s+(?:once|when|after|as\s+soon|too|as\s+well)\b|\s*[,.;!?]|\s*$)|"
-                           rf"this cake|the cake|the other (?:one|cake)|(?:each|both) of (?:the|those|these|his|her|their|{NAMES_POSSESSIVE}|ur|your) "
+                           rf"this cake|the\s+(?:first|second|last)(?:\s+(?:one|cake))?|the cake|the other (?:one|cake)|(?:each|both) of (?:the|those|these|his|her|their|{NAMES_POSSESSIVE}|ur|your) "
                            r"(?:stolen\s+)?cakes|(?:each|both)\s+(?:of\s+the\s+)?stolen\s+(?:cakes|ones)|"
                            rf"(?:each\s+)?(?:the\s+)?(?:black\s+|orange\s+)?(?:{NAMES})'?s?\s+cakes?|(?:the\s+)?(?:{ROBOT_ALTERNATION})'?s?\s+stolen\s+(?:cake|one)|"
                            rf"(?:the\s+)?(?:{INITIALS})'?s?\s+cake|(?:the|that)\s+stolen\s+(?:cake|one))"
@@ -102,7 +103,15 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
                 re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
             return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
-        if re.match(r"the other", m.group("it"), re.I):
+        nth_said = re.fullmatch(r"the\s+(first|second|last)(?:\s+(?:one|cake))?", m.group("it"), re.I)
+        if nth_said:
+            # "cakes on plates 1 and 2. Shogun, a cherry on the first (one)": the plate said first (second, last)
+            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
+            k = {"first": 0, "second": 1, "last": len(said) - 1}[nth_said.group(1).lower()]
+            if len(said) < 2 or not 0 <= k < len(said):
+                return None
+            numbers = said[k:k + 1]
+        elif re.match(r"the other", m.group("it"), re.I):
             if re.match(r"[^.;!?]{0,30}?\bplate\s+\d", text[m.end():], re.I):
                 return None  # "on the other cake as well, the one on plate 3": said
             # "a cake on plate 5, then on plate 3 ... a cherry on it, then on the other one": the plate said

@@ -20,8 +20,8 @@ _N = COUNT
 _CHERRIES = r"(?:cherries|cherrys|cherry)"
 _GATHER = r"(?:collect|collects|grab|grabs|take|takes|get|gets|fetch|fetches|pick\s+up|picks\s+up)"
 _FROM = r"(?:from|frm|off|at)\s+(?:the\s+)?(?P<s{i}>north|south|blue|green)(?:\s+(?:support|one))?\b"
-# "both of you collect 5 cherries each: " said before the two robots' parts
-_LEAD = (rf"(?P<lead>(?:(?:both|you\s+two)(?:\s+of\s+(?:you|u))?\s*,?\s*)?{_GATHER}\s+(?:(?P<n0>{_N})\s+)?(?:{_CHERRIES}\s*)?"
+# "both of you collect 5 cherries each: ", "u both go take 5 cherries, " said before the two robots' parts
+_LEAD = (rf"(?P<lead>(?:(?:(?:you|u|ya)\s+both|both|you\s+two)(?:\s+of\s+(?:you|u))?\s*,?\s*)?(?:go\s+(?:and\s+)?)?{_GATHER}\s+(?:(?P<n0>{_N})\s+)?(?:{_CHERRIES}\s*)?"
          rf"(?:(?P<n9>{_N})\s+)?(?:each\s*)?[:,]?\s+)?")
 _ROBOT_PART = (rf"(?P<r{{i}}>{ROBOT})\s*[:,]?\s*{{verb}}(?:(?P<n{{i}}>{_N})\s+)?(?:{_CHERRIES}\s+)?(?:each\s+)?"
                + _FROM)
@@ -29,7 +29,9 @@ _ROBOT_PART = (rf"(?P<r{{i}}>{ROBOT})\s*[:,]?\s*{{verb}}(?:(?P<n{{i}}>{_N})\s+)?
 _TWO_ROBOTS = re.compile(r"\b" + _LEAD + _ROBOT_PART.format(i=1, verb=rf"(?:{_GATHER}\s+)?")
                          + r"\s*(?:,|;|&|\band\b|\bn\b)?\s*(?:and\s+|n\s+)?" + _ROBOT_PART.format(i=2, verb="")
                          # ("..., samurai at blue support shogun at the south one, 8 each": the count said after both)
-                         + rf"(?:\s*,?\s*(?P<n8>{_N})\s+(?:{_CHERRIES}\s+)?each\b)?", re.I)
+                         + rf"(?:\s*,?\s*(?P<n8>{_N})\s+(?:{_CHERRIES}\s+)?each\b)?"
+                         # ("..., shogun from the north one, each dump em in the basket": each robot's next order)
+                         + r"(?P<each>\s*,\s*(?=each\s+(?!other\b)))?", re.I)
 _TWO_SUPPORTS = re.compile(
     rf"\b(?P<verb>{_GATHER})\s+(?P<n1>{_N})\s+(?:{_CHERRIES}\s+)?" + _FROM.format(i=1)
     + rf"\s*(?:,|&|\+|\band\b|\bn\b|\bplus\b)\s*(?:then\s+)?(?:{_GATHER}\s+)?(?:another\s+)?(?P<n2>{_N})\s+(?:more\s+)?"
@@ -71,7 +73,7 @@ def _two_robots(m: re.Match[str]) -> str | None:
         return None  # one support for both: the model reads that as it is
     shared = m.group("n0") or m.group("n9") or m.group("n8")
     return ". ".join(_collect(m.group(f"r{i}"), m.group(f"n{i}") or shared or m.group(f"n{3 - i}"), m.group(f"s{i}"))
-                     for i in (1, 2))
+                     for i in (1, 2)) + (". " if m.group("each") else "")
 
 
 def _two_supports(m: re.Match[str]) -> str | None:

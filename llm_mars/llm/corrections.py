@@ -56,6 +56,7 @@ _MARKER = re.compile(
     r"(?P<m>(?:no+|nah|nope|negative)\b\s*[,.!]?\s*(?:wait[,.]?\s*)?(?:actually[,.]?\s*)?(?:scratch that[,.]?\s*)?(?:make (?:that|it)|i\s+meant?|sorry)?|"
     r"actually[,.]?\s*(?:no\b[,.]?\s*)?(?:make (?:that|it)|scratch that|i\s+meant?)?|"  # ("actually not plate 1")
     r"scratch that|(?:i\s+)?(?:cancel|forget)\s+(?:that|this)(?=\s*[,.;:!])|wait[,.]?\s*no\b|i\s+meant?\b|correction:?|"
+    r"(?:never\s*mind|nvm)(?:\s+that)?(?=[,.!\s]+[^.;!?]*\binstead\b)|"  # "never mind, go to plate 3 instead"
     r"wait[,.]?\s*(?=not\s)|"  # "uh wait, not plate 4, plate 2"
     r"make (?:that|it)|rather|change (?:that|it) to|"
     r"(?=(?:forget|cancel|skip) (?:the|that|about)|scratch the\b))"

@@ -337,7 +337,7 @@ _CLAUSE_CUT = re.compile(
     rf"when done|followed by|but first|but before that|before that|and at the end|at the end(?! of)|"
     rf"(?:once|when|after)\s+(?:that'?s|thats|it'?s|its|that\s+is|it\s+is)\s+(?:done|finished|built|ready|there|over))\b[\s,:]*|"
     rf"\s*[,;]\s*(?:and\s+|n\s+)?{_FILLER}(?=(?:{_VERBS})\b)|\s+(?:and|n|&)\s+{_FILLER}(?=(?:{_VERBS})\b)|"
-    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?:also\s+)?(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:(?:uh+|um+|er+|erm|pls|please|plz|now)\s*,?\s*)?"
+    rf"\s*[,;]?\s+(?:and|n|&|while|meanwhile)\s+(?:also\s+)?(?={ROBOT_SAID}\b)|\s*,\s*(?={ROBOT_SAID}\s+(?:too|as well|also)\b)|\s*[,;]\s*(?=(?:the )?other (?:one|robot)\b)|\s*[,;]\s*(?={ROBOT_SAID}\b\s*[,:]?\s*(?:(?:uh+|um+|er+|erm|pls|please|plz|now|just|also)\s*,?\s*)?"
     rf"(?:{_VERBS}|u|you|legendary|an?\s+(?:legendary\s+)?cake|same)\b)",
     re.I)
 # "once Samurai's cake is there", "once all of Samurai's cakes are done", "after Samurai's cake on plate 1 is
@@ -374,8 +374,9 @@ _TEAMMATE_WAIT = re.compile(rf"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:(?:
 _IT_IS_THERE = re.compile(r"\s*,?\s*\b(?:once|when|as soon as)\s+(?:it'?s|it is|they'?re|they are|it has been|"
                           r"(?:all\s+)?(?:both|the|the two|our|(?:the\s+)?(?:[2-5]|two|three|four|five)|(?:of\s+)?(?:the|those|these|them|em))"
                           r"(?:\s+(?:cakes|steals|stolen\s+cakes|ones))?\s+(?:are|have been)|"
-                          r"(?:that|the|this)\s+(?:stolen\s+)?(?:cake|one)\s+(?:is|has been))\s+"
-                          r"(?:there|ready|done|built|finished|standing|in place)\b|"
+                          r"(?:that|the|this)\s+(?:(?:stolen|first|second|other|new)\s+)?(?:cake|one)\s+(?:is|has been))\s+"
+                          # ("once the first cake is on plate 3, put a cherry on it": a wait, not a cake to build)
+                          r"(?:there|ready|done|built|finished|standing|in place|on\s+(?:our\s+)?plate\s+\d)\b|"
                           # "then on p2 after that one lands"
                           r"\s*,?\s*\b(?:once|when|after|as soon as)\s+(?:it|that\s+one|that\s+cake|the\s+cake|this\s+one)\s+"
                           r"(?:lands|landed|is\s+down|is\s+placed|gets\s+there)\b", re.I)

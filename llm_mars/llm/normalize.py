@@ -371,8 +371,9 @@ def _layers_placed(m: re.Match[str]) -> str | None:
 
 
 # Terminal shorthand: "steal frm their plate 4 -> plate 3", "bottom->top", "plates 3/5", "brown/yellow/pink".
-_ARROW = re.compile(r"\s*(?:->|=>|\u2192)\s*")
-# "os wait 3s -> go to their plate 5 -> steal the cake", "brown 1 -> yellow 1 -> legendary on plate 1 -> cherry":
+_ARROW = re.compile(r"\s*(?:->|=>|>>|\u2192)\s*")
+# "os wait 3s -> go to their plate 5 -> steal the cake", "brown 1 -> yellow 1 -> legendary on plate 1 -> cherry",
+# "shogun >> 4 cherries south >> basket":
 # an arrow between orders is a "then"; one before a plate or the basket ("their plate 1 -> our plate 4",
 # "8 cherries -> basket") is a "to"; one after a robot's name ("os -> 10 cherries") addresses it.
 _TO_A_PLACE = re.compile(r"(?:(?:our|their|r|the)\s+)?(?:plate\s*\d|(?:our|their|r)\s+\d|basket\b|(?:our\s+|the\s+)?home\s+plate|"
@@ -482,7 +483,7 @@ _AFTER_THEN = re.compile(r"((?:[,;]|\band\b))\s*after\s+(?=(?:go|goes|goto|make|
 
 # "sit there ten sec", "hold still for 5 s": a wait, said with its time ("sit there" alone is a stay).
 _SIT = re.compile(rf"\b(?:(?:sit|stay|hold|stand)\s+(?:there|tight|still|put)|(?:hang|chill|rest|idle)(?:\s+(?:there|here|"
-                  rf"around|out|on))?)\s+(?:for\s+)?(?:like\s+|about\s+|around\s+)?((?:\d+|{_NUMBER})\s*"
+                  rf"around|out|on|tight))?)\s+(?:for\s+)?(?:like\s+|about\s+|around\s+)?((?:\d+|{_NUMBER})\s*"
                   r"(?:seconds?|secs?|s)\b)", re.I)
 
 

@@ -16,9 +16,12 @@ import re
 from rapidfuzz.distance import OSA
 
 from ..text.words import ORDINAL_VALUE, TENS, UNITS
+from .clause_order import read_clause_order
 from .edits import recorded
+from .other_words import read_other_words
 from .robot_words import ROBOT
 from .short_orders import read_short_orders
+from .typed_slips import read_typed_slips
 
 # "thats like 20 pts sitting there", "hurry thats 20 pts", "it's worth the 5 for the basket": what a task is
 # worth, said in passing, is no score to announce (an announcement says so: "announce 20", "say it's 20").
@@ -68,8 +71,9 @@ _CHERRY_IT = re.compile(r"\b(?:cherry|top)\s+(it|them)(?:\s+(?:off\s+)?with\s+a\
 _EVERYBODY = re.compile(r"\b(?:everybody|everyone|you\s+all|y'?all)\s+(?=(?:home|go|be|back|return|get|park)\b)", re.I)
 # "announce our score - say eighty", "announce our score: 80", "estimate our score, call it 85": the score said
 # after it.
-_SCORE_SAID_AFTER = re.compile(r"\b(announce|tell\s+us|give\s+us|estimate)\s+(?:our|the)\s+score\s*[.,:;-]+\s*"
-                               r"(?:say|like|about|call\s+it|make\s+it)?\s*(\d+)\b(?!\s*(?:s\b|sec))", re.I)
+_SCORE_SAID_AFTER = re.compile(r"\b(announce|tell\s+us|give\s+us|estimate|guess|predict)\s+(?:our|the)\s+score\s*[.,:;-]+\s*"
+                               r"(?:say|like|about|around|roughly|maybe|approximately|call\s+it|make\s+it)?\s*(\d+)\b"
+                               r"(?!\s*(?:s\b|sec))", re.I)
 
 
 # "give a score estimate, say ninety", "make our score estimate: 80": one announcement, its value said after it.
@@ -78,9 +82,10 @@ _ESTIMATE_THEN_VALUE = re.compile(r"\b(?:gives?|makes?|do|does|announces?|calls?
                                   r"(?:\s*(?:pts|points?))?", re.I)
 # "say we got 80", "tell the ref we have 65 pts", "let the referee know we're at 70": a score announced, however
 # the teller is named.
-_SAY_SCORE = re.compile(r"\b(?:say|says|tell\s+(?:the\s+)?(?:ref|refs|referee|judges?|them)|let\s+(?:the\s+)?(?:ref|referee|judges?)"
+_SAY_SCORE = re.compile(r"\b(?:say|says|tell\s+(?:the\s+)?(?:ref|refs|referee|judges?|them)|let\s+(?:the\s+)?(?:ref|referee|judges?|"
+                        r"everyone|everybody|us|them|crowd|audience)"
                         r"\s+know)\s+(?:that\s+)?(?:we\s*(?:'ve|'re|'ll|\s+have|\s+got|\s+are|\s+will|\s+should)?\s*"
-                        r"(?:got|get|have|scored|score|be|at|are\s+at|make|made)?\s+)?(?:about\s+|like\s+|around\s+|roughly\s+)?"
+                        r"(?:got|get|have|scored|score|be|at|are\s+at|make|made|expect|reach)?\s+)?(?:about\s+|like\s+|around\s+|roughly\s+)?"
                         r"(?P<n>\d+)\b(?!\s*(?:cherr|sec|s\b|layers?|cakes?|times))(?:\s*(?:pts|points?))?", re.I)
 # "shogun - whats the time btw? - just go park at wp4", "(how long have we got?)": a question set off inside
 # an order, which is no part of it.
@@ -91,16 +96,25 @@ _GAPPED = re.compile(rf"\b(?P<r1>{ROBOT})\s+(?P<verb>makes|builds|bakes|takes|gr
                      rf"(?:,\s*|\s+)(?:and|while|n)\s+(?P<r2>{ROBOT})\s+(?=(?:an?|one|the|two|three|four|five|six|\d+)\b)", re.I)
 # "samurai steal 2 cakes frm them, whatever plates, first onto our 1 then our 2", "..., 1st onto p1 then the other
 # onto p3": two steals, one a plate.
-_TWO_STEALS_ONTO = re.compile(r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:2|two)\s+(?:of\s+their\s+)?cakes\b(?P<mid>[^.;!?]*?)\s*,?\s*"
-                              r"(?:(?:first|1st)\s+(?:one\s+)?|one\s+)?(?:onto|to|on)\s+(?:our\s+)?(?:plate\s+)?(?P<a>[1-5])"
+_TWO_STEALS_ONTO = re.compile(r"\b(?P<verb>steal|steals|nick|snatch|pinch|snag)\s+(?:2|two|both)\s+(?:of\s+their\s+)?cakes\b"
+                              r"(?P<mid>[^.;!?]*?)\s*,?\s*(?:(?:and\s+)?(?:put|place|drop|set)\s+(?:them\s+)?(?=\S+\s+(?:one\s+)?(?:onto|to|on)\b))?"
+                              r"(?:(?:first|1st|1)\s+(?:one\s+)?|one\s+)?(?:onto|to|on)\s+(?:our\s+)?(?:plates?\s+)?(?P<a>[1-5])"
                               r"(?:\s*,?\s*(?:then|and|&|n)\s+(?:then\s+)?|\s*,?\s*(?=(?:the\s+)?(?:other|second|2nd|next|one)\s))"
                               r"(?:(?:the\s+)?(?:other|second|2nd|next)(?:\s+one)?\s+|one\s+)?"
                               r"(?:(?:onto|to|on)\s+)?(?:our\s+)?(?:plate\s+)?(?P<b>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))", re.I)
+
+
+def _two_steals_onto(m: re.Match[str]) -> str:
+    verb = "steal" if m.group("verb").lower() == "snag" else m.group("verb")  # ("snag" takes cherries too)
+    return f"{verb} a cake{m.group('mid')} onto our plate {m.group('a')}, then {verb} a cake onto our plate {m.group('b')}"
+
+
 # "steal the cakes from their plates 1 and 3 and put them on our plates 1 and 2 respectively": two steals, each
 # source to its destination in the order said.
 _STEALS_RESPECTIVELY = re.compile(
-    r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:the\s+|both\s+)?cakes\s+(?:from|off|on)\s+(?:their|opponent|the\s+opponents?'?s?|the\s+opponents')\s+plates\s+"
-    r"(?P<a>[1-5])\s*(?:,|and|&|n)\s*(?P<b>[1-5])\s*,?\s+(?:and\s+)?(?:then\s+)?(?:put|bring|move|take|carry|drop)\s+(?:them|em)\s+"
+    r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:the\s+|both\s+|their\s+|both\s+of\s+their\s+)?cakes\s+(?:from|off|on)\s+"
+    r"(?:their|opponent|the\s+opponents?'?s?|the\s+opponents')?\s*plates\s+"
+    r"(?P<a>[1-5])\s*(?:,|and|&|n)\s*(?P<b>[1-5])\s*,?\s+(?:and\s+)?(?:then\s+)?(?:(?:put|bring|move|take|carry|drop)\s+(?:them|em)\s+)?"
     r"(?:on|onto|to)\s+(?:our\s+)?plates\s+(?P<c>[1-5])\s*(?:,|and|&|n)\s*(?P<d>[1-5])\b(?:\s*,?\s*respectively)?", re.I)
 # "announce we're at 85", "say we have about 70": the score said ("announce that we are at 85" the model reads).
 _SCORE_WE_ARE_AT = re.compile(r"\b(?:announce|say|tell\s+(?:us|them|everyone))\s+(?:we'?re|we\s+are|we\s+have|"
@@ -111,6 +125,27 @@ _SCORE_WE_ARE_AT = re.compile(r"\b(?:announce|say|tell\s+(?:us|them|everyone))\s
 _STACK_PAIR = re.compile(r"\b(?P<col>brown|yellow|pink)\s+(?:layers?\s+)?(?:from\s+)?(?:the\s+)?stacks?\s+(?P<a>[1-4])"
                          r"(?:\s*,\s*|\s+)(?:and|n|&|plus)\s+(?:the\s+)?(?:stack\s+)?(?P<b>[1-4])\b"
                          r"(?!\s*(?:-|cherr|layers?|sec|s\b|points?|pts))", re.I)
+# "grab brwn, yel n pink frm the #1 stacks", "brown and pink from stack 2": each colour from its stack of that
+# number (each colour has a stack 1..4).
+_COLOURS_FROM_STACKS = re.compile(
+    r"(?:\bthe\s+)?\b(?P<cols>(?:brown|yellow|pink)(?:\s*(?:,|and|n|&|\+)\s*(?:(?:and|n|&)\s+)?(?:the\s+)?"
+    r"(?:brown|yellow|pink)){1,2})\s+(?:layers?\s+|ones\s+)?(?:from|off|of)\s+(?:the\s+)?"
+    r"(?:(?:#|number\s+|no\.?\s*)?(?P<a>[1-4])\s*(?:stacks|ones)|stacks?\s+(?:#|number\s+)?(?P<b>[1-4](?:\s*(?:,|and|n|&)\s*[1-4])*))"
+    r"(?:\s+respectively)?\b", re.I)
+
+
+def _colours_from_stacks(m: re.Match[str]) -> str | None:
+    """Each colour from the stack of the one number said, or of its own number in a list as long."""
+    colours = [c.lower() for c in re.findall(r"brown|yellow|pink", m.group("cols"), re.I)]
+    numbers = re.findall(r"[1-4]", m.group("a") or m.group("b"))
+    if len(numbers) == 1:
+        numbers *= len(colours)
+    if len(numbers) != len(colours):
+        return None
+    takes = [f"the {c} stack {n}" for c, n in zip(colours, numbers)]
+    return ", ".join(takes[:-1]) + f" and {takes[-1]}"
+
+
 # "wait, say, 15 seconds", "wait there for a little while, say 8 seconds": "say" hedges the duration that
 # follows it (a score is said in points, or with no unit).
 _SAY_DURATION = re.compile(r"(?P<wait>\b(?:wait|waits|pause|pauses|stay|stays|there|while|bit|moment)\b)"
@@ -139,6 +174,27 @@ _GO_THEN_VERB = re.compile(r"\b(?P<go>(?:go|goes|drive|drives|head|heads)\s+to\s
 # verb, starts its own order.
 _ROBOT_TASK_AFTER_COMMA = re.compile(rf"\s*,\s+(?=(?:{ROBOT})\s*:?\s+(?:the\s+|a\s+)?(?:funny|dance|legendary|cakes?|"
                                      r"cherr\w*|home|wp\s*\d|waypoint|estimate|announce)\b)", re.I)
+# "samurai go home shogun go to center": the next robot's order, said without a stop, after an order that began
+# with its own robot ("no wait shogun does plate 3", "but first bs builds ..." go on as said; "samurai does 1
+# shogun does 4" shares plates out).
+_NEXT_ROBOT_ORDER = re.compile(rf"(?<=[a-z0-9])\s+(?=(?:{ROBOT})\s+(?:go|goes|build|builds|make|makes|take|takes|grab|grabs|"
+                               r"collect|collects|steal|steals|wait|waits|put|puts|fill|fills|announce|announces|"
+                               r"return|returns|drive|drives|head|heads)\b)", re.I)
+_ORDER_OF_A_ROBOT = re.compile(rf"^\s*(?:{ROBOT})\s*[,:]?\s+(?:go|goes|build|builds|make|makes|take|takes|grab|grabs|collect|"
+                               r"collects|steal|steals|wait|waits|put|puts|fill|fills|announce|announces|return|returns|"
+                               r"drive|drives|head|heads)\b[^,;:]*?\s(?:plate|stack|support|home|center|centre|middle|basket|wp|"
+                               r"waypoint|cherr\w*|cake|\d)\w*$", re.I)
+
+
+def _next_robot_order(m: re.Match[str]) -> str | None:
+    said = m.string[max(m.string.rfind(c, 0, m.start()) for c in ".;!?,:") + 1:m.start()]
+    return ". " if _ORDER_OF_A_ROBOT.match(said) else None
+
+
+# "bs 10 cherries north, dump in basket": the support said by its name alone.
+_CHERRIES_THEN_SUPPORT = re.compile(r"\b(?P<n>\d+)\s+(?P<what>cherries|cherrys|cherry)\s+(?:at\s+|from\s+)?(?:the\s+)?"
+                                    r"(?P<s>north|south|blue|green)\b(?!\s+(?:support|dispenser|rack|one|side|edge|plate|stack))",
+                                    re.I)
 # "..., but before that it is going to wait 3 seconds": the robot said before, what it is to do.
 _PRONOUN_WILL = re.compile(rf"\b(?:it|he|she){_WILL_DO}(?!be\b|have\b|need\b|not\b)", re.I)
 # "but before any of that": before the orders said so far.
@@ -154,9 +210,10 @@ _NAME_ALONE_AT_END = re.compile(rf"^(?P<orders>.+?[.!?])\s*(?P<robot>(?:the\s+)?
 # "collect cherries from the north support, 4 pcs": the count said after them.
 _PIECES = re.compile(r"\bcherr(?:y|ies)\b(?P<mid>[^.;!?\d]{0,40}?)\s*,?\s*(?P<n>\d+)\s*(?:pcs|pieces)\b", re.I)
 # "collects five cherries on the green support": from it.
-_CHERRIES_ON_SUPPORT = re.compile(r"\b((?:collect|collects|take|takes|grab|grabs|get|gets|pick\s+up|picks\s+up)\s+"
-                                  r"(?:\d+\s+|some\s+|all\s+|the\s+)?cherr(?:y|ies))\s+(?:on|at|in)\s+"
-                                  r"(?=(?:the\s+)?(?:north|south|blue|green)\s+support\b)", re.I)
+_CHERRIES_ON_SUPPORT = re.compile(r"\b((?:collect|collects|take|takes|grab|grabs|get|gets|pick\s+up|picks\s+up|harvest|harvests|"
+                                  r"gather|gathers|scoop\s+up|scoops\s+up|hoover\s+up|vacuum)\s+"
+                                  r"(?:\d+\s+|some\s+|all\s+(?:the\s+)?|the\s+|every\s+|each\s+)?cherr(?:y|ies))\s+(?:on|at|in)\s+"
+                                  r"(?=(?:the\s+)?(?:(?:north|south|blue|green)\s+)?(?:support|dispenser|rack)\b)", re.I)
 # "the cake which stands on plate 2", "the one that is on plate 4": the cake on that plate.
 _WHICH_STANDS = re.compile(r"\b(cake|one)\s+(?:which|that)\s+(?:stands|is|sits|lies|stays|is\s+standing|is\s+sitting)\s+"
                            r"(?:already\s+)?(on|at)\s+(?=(?:our\s+|their\s+)?plate\b)", re.I)
@@ -248,6 +305,8 @@ _P_PLATE = re.compile(r"(?<![\w-])p([1-5])\b(?![.\-]\d)", re.I)
 def chat_shorthand(text: str) -> tuple[str, list[tuple[str, str]]]:
     changes: list[tuple[str, str]] = []
     text = _P_PLATE.sub(recorded(lambda m: f"plate {m.group(1)}", changes), text)
+    text, slips = read_typed_slips(text)
+    changes += slips
     text = _CHAT_LETTER.sub(recorded(lambda m: "with" if m.group("letter").lower() == "w" else
                                      (None if m.group("slash") else "and"), changes), text)
     text = _CHAT_WORD.sub(recorded(lambda m: _CHAT_WORDS[m.group("word").lower()], changes), text)
@@ -289,6 +348,8 @@ def _name_alone_at_end(m: re.Match[str]) -> str | None:
 def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     """The command with the forms above said as the orders the model reads (numbers already digits)."""
     changes: list[tuple[str, str]] = []
+    text, ordered = read_clause_order(text)
+    changes += ordered
     text = _POINTS_ASIDE.sub(recorded(_points_aside, changes), text)
     text = _MANY_CHERRY.sub(recorded(lambda m: f"{m.group(1)} cherries", changes), text)
     text = _ONE_GOES_ON.sub(recorded(lambda m: "put a cherry ", changes), text)
@@ -303,8 +364,10 @@ def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
                                                        f"plate {m.group('c')}, then {m.group('verb')} the cake from their "
                                                        f"plate {m.group('b')} to our plate {m.group('d')}", changes), text)
     text = _SCORE_WE_ARE_AT.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)
-    text = _TWO_STEALS_ONTO.sub(recorded(lambda m: f"{m.group('verb')} a cake{m.group('mid')} onto our plate {m.group('a')}, "
-                                                   f"then {m.group('verb')} a cake onto our plate {m.group('b')}", changes), text)
+    text = _TWO_STEALS_ONTO.sub(recorded(_two_steals_onto, changes), text)
+    text = _NEXT_ROBOT_ORDER.sub(recorded(_next_robot_order, changes), text)
+    text = _CHERRIES_THEN_SUPPORT.sub(recorded(lambda m: f"{m.group('n')} {m.group('what')} from the {m.group('s').lower()} support",
+                                               changes), text)
     text = _ROBOT_TASK_AFTER_COMMA.sub(recorded(lambda m: ". ", changes), text)
     text = _GO_THEN_VERB.sub(recorded(lambda m: f"{m.group('go')} and ", changes), text)
     text = _BACK_TO.sub(recorded(lambda m: "go ", changes), text)
@@ -316,10 +379,13 @@ def read_plainly(text: str, team: str) -> tuple[str, list[tuple[str, str]]]:
     text = _BEFORE_ANY_OF_THAT.sub(recorded(lambda m: "before that", changes), text)
     text = _MAKE_WAY.sub(recorded(lambda m: "go to", changes), text)
     text = _SAY_DURATION.sub(recorded(lambda m: f"{m.group('wait')} for ", changes), text)
+    text = _COLOURS_FROM_STACKS.sub(recorded(_colours_from_stacks, changes), text)
     text = _STACK_PAIR.sub(recorded(lambda m: f"{m.group('col')} stack {m.group('a')} and {m.group('col')} stack "
                                               f"{m.group('b')}", changes), text)
     text = _PIECES.sub(recorded(lambda m: f"{m.group('n')} cherries{m.group('mid')}", changes), text)
     text = _GAPPED.sub(recorded(lambda m: f"{m.group(0)}{m.group('verb')} ", changes), text)
+    text, other = read_other_words(text)
+    changes += other
     text = _CHERRIES_ON_SUPPORT.sub(recorded(lambda m: f"{m.group(1)} from ", changes), text)
     text = _WHICH_STANDS.sub(recorded(lambda m: f"{m.group(1)} {m.group(2)} ", changes), text)
     text = _ESTIMATE_THEN_VALUE.sub(recorded(lambda m: f"announce {m.group('n')} points", changes), text)

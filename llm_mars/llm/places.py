@@ -165,7 +165,10 @@ _WAYPOINT_COMPASS = re.compile(rf"\b(?:the\s+)?{_COMPASS}\s+(?:waypoint|wp)\b(?!
 # "the south east corner plate", "our plate in the nw corner": the plate in that corner of the table.
 _CORNER_PLATE_COMPASS = re.compile(
     rf"\b(?:the\s+|our\s+|their\s+)?{_COMPASS}\s+(?:corner\s+)?plate\b(?!\s*\d)|"
-    rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b", re.I)
+    rf"\b(?:the|our|their)\s+plate\s+in\s+the\s+{_COMPASS.replace('compass', 'compass2')}\s+corner\b|"
+    # ("build on plate 4.. um actually the sw corner one": a plate said again in a correction)
+    rf"(?:(?<=actually )|(?<=actually, )|(?<=i mean )|(?<=no, )|(?<=no ))(?:the\s+)?"
+    rf"{_COMPASS.replace('compass', 'compass3')}\s+corner\s+one\b", re.I)
 # "pick up the pink layers in the south-east corner and make a cake on the corner plate right next to them": the
 # plate of ours in the corner said before it.
 _CORNER_PLATE_BY_THEM = re.compile(r"\bthe\s+corner\s+plate\s+(?:right\s+|just\s+)?(?:next\s+to|by|beside|near)\s+"
@@ -469,7 +472,11 @@ def resolve_places(text: str, team: Team = "blue", field: Field | None = None) -
         return f"their plate {k}" if best.startswith("opponent_") else f"our plate {k}"
 
     def corner_plate(m: re.Match[str]) -> str | None:
-        return plate_in_corner(m.group("compass") or m.group("compass2"))
+        groups = m.groupdict()
+        if groups.get("compass3"):
+            nouns = re.findall(r"\b(plate|stack|support)s?\b", m.string[:m.start()], re.I)
+            return plate_in_corner(groups["compass3"]) if nouns and nouns[-1].lower() == "plate" else None
+        return plate_in_corner(groups.get("compass") or groups.get("compass2"))
 
     def corner_plate_by_them(m: re.Match[str]) -> str | None:
         said = list(_CORNER_SAID.finditer(m.string, sentence_start(m.string, m.start()), m.start()))

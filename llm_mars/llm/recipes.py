@@ -22,12 +22,12 @@ from .program import MAX_RECIPE_LAYERS, Program, Task, Wrapper
 _COLOR = r"(?:brown|yellow|pink)"
 # Where a colour sits in the cake, said after it ("brown at the bottom", "pink on top", "yellow bottom").
 _WHERE = (r"(?:\s+(?:layers?\s+)?(?:(?:goes|go|is|sits|comes)\s+)?(?:(?:right|just|up|all\s+the\s+way)\s+)?(?:(?:at|on|in|as)\s+)?(?:the\s+(?:very\s+)?)?"
-          r"(?P<w{i}>bottom|botom|bottem|base|top|middle|center|centre|first|last)(?:\s+of\s+(?:it|the\s+cake))?)?")
+          r"(?P<w{i}>bottom|botom|bottem|base|top|middle|center|centre|filling|first|last)(?:\s+of\s+(?:it|the\s+cake))?)?")
 _JOIN = (r"(?:\s*(?:,|\band\b|\bn\b|&|\bthen\b|\bthan\b|\bwith\b|\bover\b|\babove\b|\bof\b|\bunder\b|\bbelow\b|"
          r"\bbeneath\b|\bunderneath\b|\bon\b|-+|/|>|\+)\s*|\s+)+(?:(?:a|an|the|that|this|some|one)\s+)?"
          r"(?:(?:nice|lovely|gorgeous|beautiful|delicious|sweet|fresh|tasty|yummy|fluffy|creamy|soft|thick)\s+)?")
-# "pink over brown", "pink on top of brown": said from the top down.
-_TOP_DOWN = re.compile(r"^\S+(?:\s+layers?)?\s+(?:over|above|atop|on top of|on)\s", re.I)
+# "pink over brown", "pink on top of brown", "a pink-on-brown cake": said from the top down.
+_TOP_DOWN = re.compile(r"^[^\s-]+(?:\s+layers?)?(?:\s+|-)(?:over|above|atop|on top of|on)(?:\s|-)", re.I)
 RECIPE_PATTERN = (
     r"(?:\b(?:each\s+)?with\s+(?:a\s+|an\s+)?)?\b(?P<c0>{c})\b(?:\s+layers?)?{w0}".format(c=_COLOR, w0=_WHERE.format(i=0, color=_COLOR))
     + "".join(r"(?:{j}\b(?P<c{i}>{c})\b(?:\s+(?:layers?|ones?))?{w})?".format(j=_JOIN, c=_COLOR, i=i,
@@ -42,7 +42,7 @@ _STACK_AFTER = re.compile(r"\s*(?:stacks?|ones?|pile|layers?\s+(?:from|off|at|of
 _PLATES = re.compile(r"\bplates?\s*(\d(?:\s*(?:,|and|&|n)\s*\d)*)|(?<=\bon )(?:our\s+)?(home)\b|"
                      r"(?<=\bat )(?:our\s+)?(home)\b", re.I)
 _LAYERS_AFTER_PLATE = re.compile(r"(\bplates?\s+\d)\s*,?\s*\d\s*-?\s*layers?\b(?!\s+(?:from|of|off)\b)", re.I)
-_RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "center": 1, "centre": 1, "top": 2,
+_RANK = {"bottom": 0, "botom": 0, "bottem": 0, "base": 0, "first": 0, "middle": 1, "center": 1, "centre": 1, "filling": 1, "top": 2,
          "last": 2}
 
 
@@ -69,6 +69,9 @@ _LEGENDARY_AFTER = re.compile(r"[^.;!?]*?\b(?:actually|no|wait|instead|make\s+it
 _NEXT_ORDER = re.compile(r"\bthen\b|;", re.I)
 
 
+_CAKE_ON = re.compile(r"^\s*(?:layers?\s+)?cakes?\s+(?:on|at|onto|for)\s+(?:our\s+)?$", re.I)
+
+
 def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
     """The plates said nearest the recipe in its sentence, before or after it."""
     before = [p for p in _PLATES.finditer(sentence, 0, start)]
@@ -79,6 +82,9 @@ def _plates_near(sentence: str, start: int, end: int) -> tuple[str, ...]:
         return ()
     # a plate across a "then" is the next order's ("builds on plate 2 a cake with two layers, brown and pink,
     # and then the same on plate 4")
+    if after and _CAKE_ON.match(sentence[end:after[0].start()]):
+        # "a legendary cake on plate 2 and a 1 layer brown cake on plate 4": the plate of the cake it describes
+        near = near[-1:]
     m = min(near, key=lambda d: (bool(_NEXT_ORDER.search(sentence, d[1], d[2])), d[0]))[3]
     if m.group(1) is None:
         return ("plate_5",)  # the home plate
@@ -148,12 +154,16 @@ _COLOR_BEFORE = re.compile(rf"\b{_COLOR}\s*,?\s*(?:(?:and|n|then)\s+)?$", re.I)
 _COLOR_AFTER = re.compile(rf"\s*,?\s*(?:(?:and|n|then)\s+)?{_COLOR}\b", re.I)
 
 
+# Two colours said together as one cake's layers ("brown and pink", "pink-on-brown"), beside a cake of one colour.
+_RECIPE_OF_SEVERAL = re.compile(rf"\b{_COLOR}\b(?:\s*(?:,|and|&|-|/|then|on|over)\s*){_COLOR}\b", re.I)
+
+
 def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
     """The sentence without the recipes said by layers in it, and those recipes."""
     if not _CAKE_WORDS.search(sentence):
         return sentence, []
     sentence, single = _one_colour(sentence)
-    if single:
+    if single and not _RECIPE_OF_SEVERAL.search(sentence):
         return sentence, single
     # "a brown sponge layer" reads "brown brown layer" once sponge is named by its colour: one layer.
     # ("brwn brwn pink" is a list of three layers: a colour beside the pair is no sponge said by its colour)
@@ -182,7 +192,7 @@ def cut_recipes(sentence: str) -> tuple[str, list[Recipe]]:
                + rest).strip()
     # "cake on plate 1, 2 layers": a count of layers said right after the plate reads as another plate.
     out = _LAYERS_AFTER_PLATE.sub(r"\1", out)
-    return out, recipes[::-1]
+    return out, single + recipes[::-1]
 
 
 def _with_recipe(t: Task, recipes: list[Recipe]) -> Task:

@@ -27,9 +27,10 @@ _STEAL_COMMA_IT = re.compile(r"\b(?P<steal>(?:(?:steal|steals|snatch|nick)\s+|(?
                              r"\b(?:their|opponent)\s+plate\s+[1-5])\s*,\s*(?:and\s+|then\s+|n\s+)?(?:put|bring|take|drop|place|move|carry)\s+it\s+"
                              r"(?:on|onto|to)\s+(?:our\s+plate|plate|our)\s+(?P<to>[1-5])\b", re.I)
 
-# "fill the basket with 5 cherries from the south support": the cherries are collected there first.
-_FILL_FROM = re.compile(r"\b(?P<verb>fill|fills|filling)\s+(?:up\s+)?(?:the|our)\s+basket\s+(?:up\s+)?with\s+"
-                        rf"(?:(?P<n>{COUNT})\s+)?"
+# "fill the basket with 5 cherries from the south support", "fill our basket using cherries from ...", "fill the
+# basket from the north support": the cherries are collected there first.
+_FILL_FROM = re.compile(r"\b(?P<verb>fill|fills|filling)\s+(?:up\s+)?(?:the|our)\s+basket\s+(?:up\s+)?(?:(?:with|using)\s+)?"
+                        rf"(?:(?P<n>{COUNT})\s+)?(?:the\s+)?"
                         r"(?:cherries|cherrys|cherry)?\s*(?P<src>from\s+(?:the|our|their)\s+"
                         r"(?:[a-z-]+\s+){0,3}?(?:support|rack)(?:_\w+)?)\b", re.I)
 

@@ -22,7 +22,7 @@ import numpy as np
 from .. import __version__
 from ..bt.observe import EventEmitter
 from .robot_context import NAV_STAGE_ID, TICK_PERIOD_NS, ElementMemory, SimRobotContext
-from ..bt.actions import TeamLedger, TeamLink, cakes_planned, robot_factory
+from ..bt.actions import TeamLedger, TeamLink, cakes_planned, robot_factory, steals_named
 from ..bt.runtime import Tree
 from ..bt.xml import parse_document
 from .camera_ahead import take_or_start, worth_it
@@ -391,6 +391,7 @@ class MatchRunner:
             self._bt[robot] = tree
             self.status[robot] = "RUNNING"
             self._link.cakes_planned[robot] = cakes_planned(tree)
+            self._link.steals_named[robot] = steals_named(tree)
         self._done_since = None
 
     def _require_started(self) -> Simulation:

@@ -102,16 +102,39 @@ class World:
         return [r for r in self.robots.values() if r.team == team]
 
 
+def _start_plates(config: SimConfig, field_: Field, names: tuple[str, ...]) -> dict[str, str]:
+    """Each robot's start plate (field.json's). An opponent whose start plate holds a cake of the setup (one
+    it built there, the setup says) stands on the nearest plate of its team that holds none, as it would
+    have driven off the cake it put down; a robot and a cake never share a place."""
+    them = other_team(config.team)
+    caked = {field_.absolute_name(rel, config.team) for rel in config.opponent_cakes}
+    starts: dict[str, str] = {}
+    for name in names:
+        robot_team: Team = config.team if name in OUR_ROBOTS else them
+        starts[name] = field_.plate_name(robot_team, field_.start_plate(name))
+    taken = set(starts.values()) | caked
+    for name in names:
+        if name in OUR_ROBOTS or starts[name] not in caked:
+            continue
+        sx, sy = field_.plates[starts[name]]
+        free = [p for p in sorted(field_.plates) if p.startswith(field_.plate_name(them, 0)[:-1]) and p not in taken]
+        if free:
+            starts[name] = min(free, key=lambda p: (math.hypot(field_.plates[p][0] - sx, field_.plates[p][1] - sy), p))
+            taken.add(starts[name])
+    return starts
+
+
 def build_world(config: SimConfig, field_: Field, spawn_opponents: bool) -> World:
     """The table at the start: elements in place, robots on their start plates."""
     team = config.team
     them = other_team(team)
     robots: dict[str, RobotState] = {}
     names = OUR_ROBOTS + (OPPONENTS if spawn_opponents else ())
+    starts = _start_plates(config, field_, names)
     for name in names:
         spec = field_.raw["robots"][name]
         robot_team: Team = team if name in OUR_ROBOTS else them
-        x, y = field_.plates[field_.plate_name(robot_team, int(spec["start_plate"]))]
+        x, y = field_.plates[starts[name]]
         yaw = float(spec["start_yaw_rad"])
         # field.json writes start yaws for the default sides (ours blue, theirs green); mirror about x = 1
         if robot_team != ("blue" if name in OUR_ROBOTS else "green"):

@@ -134,6 +134,36 @@ def test_an_open_steal_leaves_the_cake_a_teammate_went_for_and_takes_the_next_on
         "the cakes seen on their plates are a teammate's to steal (opponent_plate_4)"]
 
 
+def test_an_open_steal_leaves_the_cake_a_steal_of_the_team_names():
+    """The teammate's tree steals from their plate 4 by name: the open steal takes the cake on their plate 2,
+    though plate 4's is nearer, and fails when plate 4's is the only one seen."""
+    from llm_mars.bt.actions import steals_named
+
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)  # at (0.2, 2.7), near their plate 4 (0.225, 1.875)
+    ctx.seen = [(0.23, 0.22), (0.21, 1.88)]  # on their plates 2 and 4
+    mate, _ = robot_tree(FakeRobot("orange_shogun"), doc('<StealCake from_plate="opponent_plate_4" to_plate="plate_3"/>'))
+    ctx.team_link().steals_named["orange_shogun"] = steals_named(mate)
+    assert ctx.team_link().steals_named["orange_shogun"] == {"opponent_plate_4"}
+    tree, _ = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log[:2] == [("goal", (0.225, 0.225)), ("start", "steal_cake")]
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.seen = [(0.21, 1.88)]
+    ctx.team_link().steals_named["orange_shogun"] = frozenset({"opponent_plate_4"})
+    tree, rec = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert tree.tick_once() == "FAILURE" and ctx.log == []
+    assert [t.reason for t in rec.transitions if t.status == "FAILURE"] == [
+        "the cakes seen on their plates are other steals' of the team (opponent_plate_4)"]
+    # the control: an open steal of the teammate names no plate, and the nearest cake is taken
+    ctx = FakeRobot(drive_ticks=0, act_ticks=1)
+    ctx.seen = [(0.23, 0.22), (0.21, 1.88)]
+    open_mate, _ = robot_tree(FakeRobot("orange_shogun"), doc('<StealCake from_plate="any" to_plate="plate_3"/>'))
+    ctx.team_link().steals_named["orange_shogun"] = steals_named(open_mate)
+    tree, _ = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert ctx.log[:2] == [("goal", (0.225, 1.875)), ("start", "steal_cake")]
+
+
 def test_an_open_steal_fails_when_no_cake_is_seen_and_waits_for_a_first_frame():
     ctx = FakeRobot(drive_ticks=0, act_ticks=1)
     tree, rec = robot_tree(ctx, doc('<StealCake from_plate="any" to_plate="plate_1"/>'))
@@ -271,6 +301,39 @@ def test_collect_cherries_makes_up_for_missed_cherries_twice_at_most(misses, col
     reason = [t.reason for t in rec.transitions if t.status == "SUCCESS"][0]
     assert reason == (None if collections == 1 else f"{held} of 6 collected ({collections - 1} more "
                       f"{'try' if collections == 2 else 'tries'})")
+
+
+class ToppingUpMisses(MissingCollector):
+    """One cherry of the first collection misses, and then the whole of the first top-up (one cherry, missed:
+    the mechanism fails "every cherry missed the collector")."""
+
+    def _apply(self, h) -> None:
+        first_top_up = h.name == "collect_cherries" and self.misses == 0 and not getattr(self, "_topped", False)
+        super()._apply(h)
+        if first_top_up and [e for e in self.log if e[0] == "start"].count(("start", "collect_cherries")) == 2:
+            self._topped = True
+            self.cherries -= int(h.params["count"])
+            h.status, h.reason = "failed", "every cherry missed the collector"
+
+
+def test_a_top_up_that_missed_whole_is_tried_again():
+    ctx = ToppingUpMisses(1)
+    tree, rec = robot_tree(ctx, doc('<CollectCherries support="support_north" count="8"/>'))
+    assert run_robot(ctx, tree)[0] == "SUCCESS"
+    assert [e for e in ctx.log if e[0] == "start"] == [("start", "collect_cherries")] * 3
+    assert ctx.cherries == 8
+    assert [t.reason for t in rec.transitions if t.status == "SUCCESS"][0] == "8 of 8 collected (2 more tries)"
+    # the control: with no tries left (one top-up allowed), the failed top-up ends the task with what it holds
+    ctx = ToppingUpMisses(1)
+    tree, rec = robot_tree(ctx, doc('<CollectCherries support="support_north" count="8"/>'))
+    from llm_mars.bt.actions import CollectCherries
+    old, CollectCherries.TOP_UPS = CollectCherries.TOP_UPS, 1
+    try:
+        assert run_robot(ctx, tree)[0] == "SUCCESS"
+    finally:
+        CollectCherries.TOP_UPS = old
+    assert ctx.cherries == 7
+    assert [t.reason for t in rec.transitions if t.status == "SUCCESS"][0] == "7 of 8 collected (1 more try)"
 
 
 def test_a_top_up_stops_at_the_collector_capacity():

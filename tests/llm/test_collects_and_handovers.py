@@ -154,7 +154,7 @@ def test_a_collect_repeated_for_the_other_robot_from_another_support() -> None:
         ("samurai, collect 4 cherries from the green support and put them in the basket. shogun, collect 4 cherries "
          "from the south support and put them in the basket")
     assert norm("uh the black one take 3 cherrys from south, put em in basket. then the orange one do the same from "
-                "the north one") == ("uh Black Samurai take 3 cherries from south, put them in basket. then Orange "
+                "the north one") == ("uh Black Samurai take 3 cherries from the south support, put them in basket. then Orange "
                                      "Shogun take 3 cherries from the north support, put them in basket")
     # the control: "the same" with nothing of a support or plate to change is left to the model
     assert "same" in norm("samurai go home, same for shogun")

@@ -30,7 +30,7 @@ def test_no_training_command_is_a_benchmark_command():
                                           "dev90h.jsonl", "dev90i.jsonl", "dev90k.jsonl", "dev90l.jsonl", "dev90m.jsonl",
                                           "dev90n.jsonl", "dev90o.jsonl",
                                           "dev90p.jsonl", "dev90q.jsonl", "dev90r.jsonl", "dev120c.jsonl",
-                                          "dev120d.jsonl", "dev120e.jsonl", "opdev90.jsonl",
+                                          "dev120d.jsonl", "dev120e.jsonl", "dev120f.jsonl", "opdev90.jsonl",
                                           "seed60.jsonl"}
     shared = [(f.name, i.id) for f in benches for i in load_bench(f) if _words(i.command) in train]
     assert shared == []

@@ -37,3 +37,23 @@ def test_an_opponent_squeezed_between_two_robots_touches_neither():
     teleport(sim, "orange_shogun", 1.45, 0.87, 0.0)
     sim.run_until(15_000_000_000)
     assert _collisions(sink, "opponent_2") == []
+
+
+def test_an_opponent_does_not_start_on_a_cake_the_setup_put_on_its_start_plate():
+    """The setup's cake on their plate 3 (where opponent_2 starts) is one they built and drove off: opponent_2
+    stands on the nearest plate of theirs with no cake, and the cake can be reached."""
+    from llm_mars.field import load_field
+
+    f = load_field()
+    for team, them in (("blue", "green"), ("green", "blue")):
+        sim, _ = make_sim("static", team=team, opponent_cakes={"opponent_plate_3": ("brown", "yellow", "pink")})
+        r = sim.world.robots["opponent_2"]
+        assert (r.x_m, r.y_m) == tuple(f.plates[f"plate_{them}_1"])
+        cake = next(k for k in sim.world.cakes if k.plate == f"plate_{them}_3")
+        assert min(((o.x_m - cake.x_m) ** 2 + (o.y_m - cake.y_m) ** 2) ** 0.5
+                   for o in (sim.world.robots["opponent_1"], r)) > 0.3
+        assert (sim.world.robots["opponent_1"].x_m, sim.world.robots["opponent_1"].y_m) == \
+            tuple(f.plates[f"plate_{them}_5"])
+    # the control: a cake on a plate no robot starts on moves nobody
+    sim, _ = make_sim("static", opponent_cakes={"opponent_plate_1": ("brown",)})
+    assert (sim.world.robots["opponent_2"].x_m, sim.world.robots["opponent_2"].y_m) == tuple(f.plates["plate_green_3"])
