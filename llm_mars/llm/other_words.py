@@ -25,9 +25,12 @@ _COUNT_FROM_SUPPORT = re.compile(r"\b((?:collect|collects|take|takes|grab|grabs|
                                  rf"(\d+|{'|'.join([*UNITS, *TENS])})\s+(?:(?:from|frm|off)\s+the\s+(north|south|blue|green)\s+one|"
                                  r"at\s+the\s+(north|south|blue|green)\s+(?:one|support|dispenser))\b", re.I)
 
-# "move their cake from plate 3 to our plate 4", "nick their cake on 3": the plate is theirs.
-_THEIR_CAKE_FROM = re.compile(r"(?<![\d-] )(?<![\d-])(?<!one )(?<!two )(?<!three )\b(?:their|the\s+opponents?'?s?|the\s+opponents')\s+cake\s+(?P<prep>from|off|on|at)\s+"
-                              r"(?:plate\s+)?(?P<n>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))", re.I)
+# "move their cake from plate 3 to our plate 4", "nick their cake on 3", "their cake on the plate by the green
+# support": the plate is theirs (named by its number, or by what is near).
+_THEIR_CAKE_FROM = re.compile(r"(?<![\d-] )(?<![\d-])(?<!one )(?<!two )(?<!three )\b(?:their|the\s+opponents?'?s?|the\s+opponents')\s+"
+                              r"cake\s+(?P<prep>from|off|on|at)\s+(?:(?:plate\s+)?(?P<n>[1-5])\b(?!\s*(?:-|layers?|cherr|sec|s\b))|"
+                              r"the\s+plate\s+(?=(?:right\s+|just\s+)?(?:by|near|next\s+to|beside|closest\s+to|in\s+front\s+of)\b))",
+                              re.I)
 
 # "Shogun, you too, on plate 2", "Shogun, same as Samurai but on plate 2": the order said before, again on that
 # plate.
@@ -105,9 +108,6 @@ _BOTH_EACH = re.compile(r"\b(?P<both>both\s+of\s+(?:you|u)|you\s+two|u\s+two)\s+
 _THEIR_SIDE = re.compile(r"(?P<steal>\b(?:steal|steals|nick|snatch|pinch)\s+(?:(?:a|an|one|the|any|their)\s+)?(?:of\s+their\s+)?cakes?\s+)"
                          r"(?:from|off|on)\s+(?:the\s+)?(?:green|blue|their|"
                          r"opponents?'?s?|other\s+team'?s)\s+(?:side|half)(?:\s+of\s+the\s+(?:field|table|board))?\b", re.I)
-# "their cake on the plate by the green support": the plate is theirs, named by what is near.
-_THEIR_CAKE_ON_THE_PLATE = re.compile(r"\btheir\s+cake\s+(?P<prep>on|from|off)\s+the\s+plate\s+(?=(?:right\s+|just\s+)?(?:by|near|next\s+to|"
-                                      r"beside|closest\s+to|in\s+front\s+of)\b)", re.I)
 # "steal their cakes: plate 1 to our plate 1, plate 3 to our plate 2": two steals, each said by its plates.
 _STEALS_BY_PLATES = re.compile(r"\b(?P<verb>steal|steals|nick|snatch|pinch)\s+(?:their|the|both)\s+cakes?\s*[:,]?\s*(?:from\s+)?(?:their\s+)?"
                                r"plate\s+(?P<a>[1-5])\s+(?:to|onto|on)\s+(?:our\s+)?(?:plate\s+)?(?P<b>[1-5])\s*(?:,|;|and)\s*(?:and\s+)?"
@@ -159,10 +159,9 @@ def read_other_words(text: str) -> tuple[str, list[tuple[str, str]]]:
                               text)
     text = _RECIPE_AFTER.sub(recorded(lambda m: f"legendary {m.group('cake')} {m.group('on')}", changes), text)
     text = _YOU_TOO.sub(recorded(lambda m: "same thing ", changes), text)
-    text = _THEIR_CAKE_FROM.sub(recorded(lambda m: f"the cake {m.group('prep').lower()} their plate {m.group('n')}", changes),
-                                text)
+    text = _THEIR_CAKE_FROM.sub(recorded(lambda m: f"the cake {m.group('prep').lower()} their plate "
+                                                   + (m.group("n") or ""), changes), text)
     text = _THEIR_SIDE.sub(recorded(lambda m: f"{m.group('steal')}from their plates", changes), text)
-    text = _THEIR_CAKE_ON_THE_PLATE.sub(recorded(lambda m: f"the cake {m.group('prep').lower()} their plate ", changes), text)
     text = _STEALS_BY_PLATES.sub(recorded(lambda m: f"{m.group('verb')} the cake from their plate {m.group('a')} to our plate "
                                                     f"{m.group('b')}, then {m.group('verb')} the cake from their plate "
                                                     f"{m.group('c')} to our plate {m.group('d')}", changes), text)

@@ -177,13 +177,11 @@ _ROBOT_TASK_AFTER_COMMA = re.compile(rf"\s*,\s+(?=(?:{ROBOT})\s*:?\s+(?:the\s+|a
 # "samurai go home shogun go to center": the next robot's order, said without a stop, after an order that began
 # with its own robot ("no wait shogun does plate 3", "but first bs builds ..." go on as said; "samurai does 1
 # shogun does 4" shares plates out).
-_NEXT_ROBOT_ORDER = re.compile(rf"(?<=[a-z0-9])\s+(?=(?:{ROBOT})\s+(?:go|goes|build|builds|make|makes|take|takes|grab|grabs|"
-                               r"collect|collects|steal|steals|wait|waits|put|puts|fill|fills|announce|announces|"
-                               r"return|returns|drive|drives|head|heads)\b)", re.I)
-_ORDER_OF_A_ROBOT = re.compile(rf"^\s*(?:{ROBOT})\s*[,:]?\s+(?:go|goes|build|builds|make|makes|take|takes|grab|grabs|collect|"
-                               r"collects|steal|steals|wait|waits|put|puts|fill|fills|announce|announces|return|returns|"
-                               r"drive|drives|head|heads)\b[^,;:]*?\s(?:plate|stack|support|home|center|centre|middle|basket|wp|"
-                               r"waypoint|cherr\w*|cake|\d)\w*$", re.I)
+_A_ROBOTS_VERB = (r"(?:go|goes|build|builds|make|makes|take|takes|grab|grabs|collect|collects|steal|steals|wait|waits|put|puts|"
+                  r"fill|fills|announce|announces|return|returns|drive|drives|head|heads)\b")
+_NEXT_ROBOT_ORDER = re.compile(rf"(?<=[a-z0-9])\s+(?=(?:{ROBOT})\s+{_A_ROBOTS_VERB})", re.I)
+_ORDER_OF_A_ROBOT = re.compile(rf"^\s*(?:{ROBOT})\s*[,:]?\s+{_A_ROBOTS_VERB}[^,;:]*?\s(?:plate|stack|support|home|center|centre|"
+                               r"middle|basket|wp|waypoint|cherr\w*|cake|\d)\w*$", re.I)
 
 
 def _next_robot_order(m: re.Match[str]) -> str | None:
