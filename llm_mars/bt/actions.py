@@ -933,32 +933,30 @@ ROBOT_NODE_CLASSES: dict[str, type[TreeNode]] = {
 }
 
 
+def _ports_set(tree: Any, ports: tuple[tuple[type, str], ...]) -> frozenset[str]:
+    """The values a tree's nodes of these kinds give these ports in its XML (a port read from the blackboard is
+    not set yet: not known ahead)."""
+    values = set()
+    for node in tree.nodes:
+        for kind, port in ports:
+            if isinstance(node, kind):
+                try:
+                    values.add(str(node.get_input(port)))
+                except BTRuntimeError:
+                    pass
+    return frozenset(values)
+
+
 def cakes_planned(tree: Any) -> frozenset[str]:
     """The plates a robot's tree puts a cake on (PlaceCake, StealCake's destination): what it tells its
     teammate of its plan."""
-    plates = set()
-    for node in tree.nodes:
-        try:
-            if isinstance(node, PlaceCake):
-                plates.add(str(node.get_input("plate")))
-            elif isinstance(node, StealCake):
-                plates.add(str(node.get_input("to_plate")))
-        except BTRuntimeError:  # a port read from the blackboard, not set yet: not known ahead
-            continue
-    return frozenset(plates)
+    return _ports_set(tree, ((PlaceCake, "plate"), (StealCake, "to_plate")))
 
 
 def steals_named(tree: Any) -> frozenset[str]:
     """The opponent plates a robot's tree steals from by name ("opponent_plate_3"; not "any"): an open steal
     of the team leaves their cakes to those steals."""
-    plates = set()
-    for node in tree.nodes:
-        try:
-            if isinstance(node, StealCake) and str(node.get_input("from_plate")) != "any":
-                plates.add(str(node.get_input("from_plate")))
-        except BTRuntimeError:  # a port read from the blackboard, not set yet: not known ahead
-            continue
-    return frozenset(plates)
+    return _ports_set(tree, ((StealCake, "from_plate"),)) - {"any"}
 
 
 def _builder(cls: Callable[[RobotContext], TreeNode], ctx: RobotContext) -> Callable[[], TreeNode]:

@@ -103,10 +103,11 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
         if re.match(r"th(?:at|is) one", m.group("it"), re.I) and \
                 re.search(r"\bplates?\b(?!\s*\d)", text[lists[-1].end():m.start()], re.I):
             return None  # "a cake on the plate where you started, then a cherry on that one": not said by number
+        # every plate of ours said before, once each in the order said
+        said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
         nth_said = re.fullmatch(r"the\s+(first|second|last)(?:\s+(?:one|cake))?", m.group("it"), re.I)
         if nth_said:
             # "cakes on plates 1 and 2. Shogun, a cherry on the first (one)": the plate said first (second, last)
-            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
             k = {"first": 0, "second": 1, "last": len(said) - 1}[nth_said.group(1).lower()]
             if len(said) < 2 or not 0 <= k < len(said):
                 return None
@@ -116,7 +117,6 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
                 return None  # "on the other cake as well, the one on plate 3": said
             # "a cake on plate 5, then on plate 3 ... a cherry on it, then on the other one": the plate said
             # before other than the last one
-            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
             others = [n for n in said if n != numbers[-1]]
             if len(others) != 1:
                 return None
@@ -126,7 +126,6 @@ def _cherry_on_it(text: str, changes: list[tuple[str, str]]) -> str:
                 not _OUR_PLATES.search(text, clause, m.start()):
             # "once Shogun's first cake is down, put a cherry on it", "once the second one is finished, a cherry on
             # that one too": the cake said first (second)
-            said = list(dict.fromkeys(n for lst in lists for n in re.findall(r"\d", lst.group(1))))
             k = 0 if nth.group("nth").lower() == "first" else 1
             if len(said) <= k:
                 return None

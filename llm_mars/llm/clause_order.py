@@ -16,8 +16,7 @@ from .robot_words import ROBOT
 
 # A task's verb as a clause of time says it ("after putting", "after you've collected", "before you go"),
 # and the imperative that says it as an order.
-_VERB_FORMS: dict[str, str] = {}
-for _base, _forms in {
+_FORMS_OF: dict[str, tuple[str, ...]] = {
     "put": ("put", "putting", "puts"), "collect": ("collect", "collecting", "collected", "collects"),
     "take": ("take", "taking", "taken", "took", "takes"), "build": ("build", "building", "built", "builds"),
     "make": ("make", "making", "made", "makes"), "steal": ("steal", "stealing", "stolen", "stole", "steals"),
@@ -29,9 +28,8 @@ for _base, _forms in {
     "dance": ("dance", "dancing", "danced", "dances"), "do": ("do", "doing", "done", "did", "does"),
     "announce": ("announce", "announcing", "announced", "announces"),
     "place": ("place", "placing", "placed", "places"), "visit": ("visit", "visiting", "visited", "visits"),
-}.items():
-    for _form in _forms:
-        _VERB_FORMS[_form] = _base
+}
+_VERB_FORMS = {form: base for base, forms in _FORMS_OF.items() for form in forms}
 _VERB = "|".join(sorted(_VERB_FORMS, key=len, reverse=True))
 # (the robot told, or no one: "after he gets em" is often the teammate, whose work is no order of this robot's)
 _DOER = r"(?:(?:you|u)(?:\s+have|'ve|\s+ve)?\s+)?"

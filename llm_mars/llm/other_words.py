@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 
 from ..field import LEGENDARY_RECIPE
-from ..text.words import TENS, UNITS, number_value
+from ..text.words import COUNT, count_text
 from .edits import recorded
 from .robot_words import ROBOT
 
@@ -22,7 +22,7 @@ from .robot_words import ROBOT
 # 3 at the north dispenser": the cherries said once, and "the green one" a support (no stack is blue, green,
 # north or south).
 _COUNT_FROM_SUPPORT = re.compile(r"\b((?:collect|collects|take|takes|grab|grabs|get|gets|pick\s+up|picks\s+up)\s+)"
-                                 rf"(\d+|{'|'.join([*UNITS, *TENS])})\s+(?:(?:from|frm|off)\s+the\s+(north|south|blue|green)\s+one|"
+                                 rf"({COUNT})\s+(?:(?:from|frm|off)\s+the\s+(north|south|blue|green)\s+one|"
                                  r"at\s+the\s+(north|south|blue|green)\s+(?:one|support|dispenser))\b", re.I)
 
 # "move their cake from plate 3 to our plate 4", "nick their cake on 3", "their cake on the plate by the green
@@ -71,11 +71,10 @@ _RECIPE_AFTER = re.compile(r"\b(?P<cake>cake)\s+(?P<on>on\s+(?:our\s+)?plate\s+\
 # there first, then what is done there.
 _PLACE_SAID_AFTER = (r"(?:the\s+)?(?:center|centre|middle(?:\s+of\s+the\s+(?:field|table|board))?)|(?:our\s+)?plate\s+\d|wp\s*\d|"
                      r"waypoint\s+\d|the\s+basket")
-_DONE_THERE = re.compile(r"\b(?P<act>wait\s+(?:for\s+)?\d+\s*(?:seconds?|secs?|s)|do\s+(?:the|a|your)\s+(?:little\s+)?(?:funny\s+action|dance)|"
-                         rf"dance|announce\s+\d+(?:\s+points)?)\s+(?:at|in|on)\s+(?P<place>{_PLACE_SAID_AFTER})\b"
-                         r"(?!\s*(?:-|layers?|cherr))", re.I)
-_WHEN_HOME = re.compile(r"\b(?P<act>wait\s+(?:for\s+)?\d+\s*(?:seconds?|secs?|s)|do\s+(?:the|a|your)\s+(?:little\s+)?(?:funny\s+action|dance)|"
-                        r"dance|announce\s+\d+(?:\s+points)?)\s+(?:when|once|after)\s+(?:you\s+)?(?:get|are|arrive|reach|'re|re)\s+"
+_DONE_AT_A_PLACE = (r"(?P<act>wait\s+(?:for\s+)?\d+\s*(?:seconds?|secs?|s)|do\s+(?:the|a|your)\s+(?:little\s+)?(?:funny\s+action|"
+                    r"dance)|dance|announce\s+\d+(?:\s+points)?)")
+_DONE_THERE = re.compile(rf"\b{_DONE_AT_A_PLACE}\s+(?:at|in|on)\s+(?P<place>{_PLACE_SAID_AFTER})\b(?!\s*(?:-|layers?|cherr))", re.I)
+_WHEN_HOME = re.compile(rf"\b{_DONE_AT_A_PLACE}\s+(?:when|once|after)\s+(?:you\s+)?(?:get|are|arrive|reach|'re|re)\s+"
                         r"(?:back\s+)?(?:at\s+)?home\b", re.I)
 
 # "score them in the basket": put them there (no score is announced).
@@ -182,6 +181,6 @@ def read_other_words(text: str) -> tuple[str, list[tuple[str, str]]]:
     text = _ALL_THREE_LAYERS.sub(recorded(lambda m: f"three layer cake{m.group('mid') or ''}", changes), text)
     text = _GIVE_IT.sub(recorded(lambda m: "wait ", changes), text)
     text = _AFTER_SECONDS.sub(recorded(lambda m: f"wait {m.group('n')} seconds, then ", changes), text)
-    text = _COUNT_FROM_SUPPORT.sub(recorded(lambda m: f"{m.group(1)}{number_value(m.group(2)) or m.group(2)} cherries from the "
+    text = _COUNT_FROM_SUPPORT.sub(recorded(lambda m: f"{m.group(1)}{count_text(m.group(2))} cherries from the "
                                                       f"{(m.group(3) or m.group(4)).lower()} support", changes), text)
     return text, changes

@@ -71,7 +71,7 @@ _WHAT_TYPED = re.compile(r"\b(wat)(s?)\b(?=\s+(?:is|was|are|were|time|do|does|di
 def read_typed_slips(text: str) -> tuple[str, list[tuple[str, str]]]:
     """The text with the slips above said as the words they stand for."""
     changes: list[tuple[str, str]] = []
-    text = _AMOUNT.sub(recorded(lambda m: _AMOUNTS[re.sub(r"\s+", " ", m.group(0).lower())], changes), text)
+    text = _AMOUNT.sub(recorded(lambda m: _AMOUNTS[m.group(0).lower()], changes), text)
     text = _TIER_TYPED.sub(recorded(_tier_typed, changes), text)
     text = _ROBOT_ON_A_NUMBER.sub(recorded(lambda m: f"{m.group('robot')} on plate {m.group('n')}", changes), text)
     text = _GLUED_NUMBER.sub(recorded(lambda m: f"{m.group(1)} {m.group(2)}", changes), text)

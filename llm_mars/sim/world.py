@@ -117,7 +117,8 @@ def _start_plates(config: SimConfig, field_: Field, names: tuple[str, ...]) -> d
         if name in OUR_ROBOTS or starts[name] not in caked:
             continue
         sx, sy = field_.plates[starts[name]]
-        free = [p for p in sorted(field_.plates) if p.startswith(field_.plate_name(them, 0)[:-1]) and p not in taken]
+        theirs = (field_.plate_name(them, k) for k in range(1, len(field_.plates) // 2 + 1))
+        free = [p for p in theirs if p not in taken]
         if free:
             starts[name] = min(free, key=lambda p: (math.hypot(field_.plates[p][0] - sx, field_.plates[p][1] - sy), p))
             taken.add(starts[name])
